@@ -1,0 +1,389 @@
+//! The syntax tree: what the source says, with spans, before any name or type is resolved.
+
+use dxr_diag::Span;
+
+/// A name with its span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ident {
+    /// The text.
+    pub name: String,
+    /// Where.
+    pub span: Span,
+}
+
+/// A parsed file.
+#[derive(Clone, Debug, Default)]
+pub struct File {
+    /// Top-level declarations in source order.
+    pub items: Vec<Item>,
+}
+
+/// A top-level declaration.
+#[derive(Clone, Debug)]
+pub enum Item {
+    /// `struct S { … };`
+    Struct(StructDecl),
+    /// `cbuffer B : register(b0) { … };`
+    CBuffer(CBufferDecl),
+    /// A global variable, resource or constant.
+    Var(VarDecl),
+    /// A function, possibly an entry point.
+    Function(FunctionDecl),
+    /// `typedef T Name;`
+    Typedef(TypedefDecl),
+    /// What remained of a declaration after a syntax error.
+    Error(Span),
+}
+
+/// `[name(args)]`
+#[derive(Clone, Debug)]
+pub struct Attribute {
+    /// The attribute name.
+    pub name: Ident,
+    /// Its arguments.
+    pub args: Vec<Expr>,
+    /// The whole attribute.
+    pub span: Span,
+}
+
+/// A written type: `float4`, `RWTexture2D<float4>`, `Payload`, `vector<float, 3>`.
+#[derive(Clone, Debug)]
+pub struct TypeRef {
+    /// The type's name.
+    pub name: Ident,
+    /// Template arguments, if any.
+    pub args: Vec<TemplateArg>,
+    /// The whole type.
+    pub span: Span,
+}
+
+/// One template argument.
+#[derive(Clone, Debug)]
+pub enum TemplateArg {
+    /// A type.
+    Type(TypeRef),
+    /// A constant expression.
+    Expr(Expr),
+}
+
+/// `struct Name { fields };`
+#[derive(Clone, Debug)]
+pub struct StructDecl {
+    /// The struct's name.
+    pub name: Ident,
+    /// Its fields.
+    pub fields: Vec<VarDecl>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `cbuffer Name : register(bN) { fields };`
+#[derive(Clone, Debug)]
+pub struct CBufferDecl {
+    /// The buffer's name.
+    pub name: Ident,
+    /// The register, if written.
+    pub register: Option<RegisterSpec>,
+    /// Its members (globals in HLSL).
+    pub fields: Vec<VarDecl>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `typedef T Name;`
+#[derive(Clone, Debug)]
+pub struct TypedefDecl {
+    /// The aliased type.
+    pub ty: TypeRef,
+    /// The new name.
+    pub name: Ident,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `register(t0, space1)`
+#[derive(Clone, Debug)]
+pub struct RegisterSpec {
+    /// `t0`
+    pub slot: Ident,
+    /// `space1`
+    pub space: Option<Ident>,
+    /// The whole clause.
+    pub span: Span,
+}
+
+/// A storage or type modifier keyword.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Modifier {
+    /// `static`
+    Static,
+    /// `const`
+    Const,
+    /// `uniform`
+    Uniform,
+    /// `precise`
+    Precise,
+    /// `inline`
+    Inline,
+    /// `row_major`
+    RowMajor,
+    /// `column_major`
+    ColumnMajor,
+}
+
+/// A variable declaration with one or more declarators: `static const float a = 1, b = 2;`
+#[derive(Clone, Debug)]
+pub struct VarDecl {
+    /// Modifiers with their spans.
+    pub modifiers: Vec<(Modifier, Span)>,
+    /// The declared type.
+    pub ty: TypeRef,
+    /// The names.
+    pub declarators: Vec<Declarator>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// One declared name.
+#[derive(Clone, Debug)]
+pub struct Declarator {
+    /// The name.
+    pub name: Ident,
+    /// Array dimensions (`[4]`, `[]`).
+    pub array: Vec<Option<Expr>>,
+    /// `: SEMANTIC`
+    pub semantic: Option<Ident>,
+    /// `: register(…)`
+    pub register: Option<RegisterSpec>,
+    /// `= init`
+    pub init: Option<Expr>,
+    /// The declarator.
+    pub span: Span,
+}
+
+/// A parameter's direction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamDir {
+    /// `in` (the default)
+    In,
+    /// `out`
+    Out,
+    /// `inout` or `in out`
+    InOut,
+}
+
+/// A function parameter.
+#[derive(Clone, Debug)]
+pub struct Param {
+    /// Direction.
+    pub dir: ParamDir,
+    /// Other modifiers (`const`, `uniform`).
+    pub modifiers: Vec<(Modifier, Span)>,
+    /// The type.
+    pub ty: TypeRef,
+    /// The name.
+    pub name: Ident,
+    /// `: SV_RayPayload` and similar.
+    pub semantic: Option<Ident>,
+    /// `= default`
+    pub default: Option<Expr>,
+    /// The whole parameter.
+    pub span: Span,
+}
+
+/// A function definition or declaration.
+#[derive(Clone, Debug)]
+pub struct FunctionDecl {
+    /// `[shader("miss")]` and others.
+    pub attrs: Vec<Attribute>,
+    /// Modifiers before the return type.
+    pub modifiers: Vec<(Modifier, Span)>,
+    /// The return type.
+    pub ret: TypeRef,
+    /// The name.
+    pub name: Ident,
+    /// The parameters.
+    pub params: Vec<Param>,
+    /// The body (`None` for a prototype).
+    pub body: Option<Block>,
+    /// The whole function.
+    pub span: Span,
+}
+
+/// `{ stmts }`
+#[derive(Clone, Debug)]
+pub struct Block {
+    /// The statements.
+    pub stmts: Vec<Stmt>,
+    /// From `{` to `}`.
+    pub span: Span,
+}
+
+/// A statement.
+#[derive(Clone, Debug)]
+pub struct Stmt {
+    /// What kind.
+    pub kind: StmtKind,
+    /// Where.
+    pub span: Span,
+}
+
+/// The kinds of statement.
+#[derive(Clone, Debug)]
+pub enum StmtKind {
+    /// `{ … }`
+    Block(Block),
+    /// A local declaration.
+    Decl(VarDecl),
+    /// An expression statement.
+    Expr(Expr),
+    /// `if (c) a else b`
+    If(Expr, Box<Stmt>, Option<Box<Stmt>>),
+    /// `while (c) body`
+    While(Expr, Box<Stmt>),
+    /// `do body while (c);`
+    DoWhile(Box<Stmt>, Expr),
+    /// `for (init; cond; step) body`
+    For(Option<Box<Stmt>>, Option<Expr>, Option<Expr>, Box<Stmt>),
+    /// `break;`
+    Break,
+    /// `continue;`
+    Continue,
+    /// `return e;`
+    Return(Option<Expr>),
+    /// `discard;`
+    Discard,
+    /// `;`
+    Empty,
+    /// What remained after a syntax error.
+    Error,
+}
+
+/// An expression.
+#[derive(Clone, Debug)]
+pub struct Expr {
+    /// What kind.
+    pub kind: ExprKind,
+    /// Where.
+    pub span: Span,
+}
+
+/// Binary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Rem,
+    Shl,
+    Shr,
+    BitAnd,
+    BitOr,
+    BitXor,
+    LogAnd,
+    LogOr,
+    Eq,
+    Ne,
+    Lt,
+    Gt,
+    Le,
+    Ge,
+}
+
+impl BinOp {
+    /// The operator's spelling.
+    pub fn symbol(self) -> &'static str {
+        use BinOp::*;
+        match self {
+            Add => "+",
+            Sub => "-",
+            Mul => "*",
+            Div => "/",
+            Rem => "%",
+            Shl => "<<",
+            Shr => ">>",
+            BitAnd => "&",
+            BitOr => "|",
+            BitXor => "^",
+            LogAnd => "&&",
+            LogOr => "||",
+            Eq => "==",
+            Ne => "!=",
+            Lt => "<",
+            Gt => ">",
+            Le => "<=",
+            Ge => ">=",
+        }
+    }
+}
+
+/// Unary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum UnOp {
+    Neg,
+    Plus,
+    Not,
+    BitNot,
+    PreInc,
+    PreDec,
+    PostInc,
+    PostDec,
+}
+
+/// The kinds of expression.
+#[derive(Clone, Debug)]
+pub enum ExprKind {
+    /// A name.
+    Ident(Ident),
+    /// An integer literal.
+    Int(crate::IntLit),
+    /// A float literal.
+    Float(crate::FloatLit),
+    /// `true` / `false`
+    Bool(bool),
+    /// A string (attribute arguments only).
+    Str(String),
+    /// `op e`
+    Unary(UnOp, Box<Expr>),
+    /// `a op b`
+    Binary(BinOp, Box<Expr>, Box<Expr>),
+    /// `a = b`, `a += b`
+    Assign(Option<BinOp>, Box<Expr>, Box<Expr>),
+    /// `c ? a : b`
+    Ternary(Box<Expr>, Box<Expr>, Box<Expr>),
+    /// `f(args)` or `obj.method(args)`
+    Call(Box<Expr>, Vec<Expr>),
+    /// `float3(1, 2, 3)`
+    Construct(TypeRef, Vec<Expr>),
+    /// `(T)e`
+    Cast(TypeRef, Box<Expr>),
+    /// `e.name`
+    Member(Box<Expr>, Ident),
+    /// `e[i]`
+    Index(Box<Expr>, Box<Expr>),
+    /// `{ a, b }`
+    InitList(Vec<Expr>),
+    /// `a, b`
+    Comma(Box<Expr>, Box<Expr>),
+    /// What remained after a syntax error.
+    Error,
+}
+
+/// Builds a binary expression (used by the grammar).
+pub fn bin(file: dxr_diag::FileId, l: usize, r: usize, op: BinOp, a: Expr, b: Expr) -> Expr {
+    Expr {
+        kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
+        span: Span::new(file, l, r),
+    }
+}
+
+/// Builds a statement (used by the grammar).
+pub fn stmt(file: dxr_diag::FileId, l: usize, r: usize, kind: StmtKind) -> Stmt {
+    Stmt {
+        kind,
+        span: Span::new(file, l, r),
+    }
+}

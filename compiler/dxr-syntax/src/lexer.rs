@@ -1,0 +1,492 @@
+//! The logos lexer and the token pre-pass that feeds lalrpop.
+//!
+//! The pre-pass does two things an LR(1) grammar cannot: it reclassifies identifiers that name
+//! types (built-in type names and the file's own `struct`/`typedef` names) as [`Tok::TypeName`],
+//! which makes casts, constructors and declarations unambiguous; and it splits `>>` into two `>`
+//! inside template argument lists (`Texture2D<vector<float, 4>>`). Characters the lexer does not
+//! know become [`Tok::Error`] plus a diagnostic, so the parser keeps going.
+
+use dxr_diag::{Diagnostic, FileId, Span};
+use logos::Logos;
+use std::collections::HashSet;
+use std::fmt;
+
+/// An integer literal with its suffix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntLit {
+    /// The value (wrapped to 64 bits).
+    pub value: u64,
+    /// `u`/`U` suffix.
+    pub unsigned: bool,
+    /// `l`/`L` suffix.
+    pub long: bool,
+}
+
+/// A float literal with its suffix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloatLit {
+    /// The value, parsed at double precision.
+    pub value: f64,
+    /// `f`, `h`, `l` or none.
+    pub suffix: Option<char>,
+}
+
+fn int_lit(lex: &mut logos::Lexer<Tok>) -> Option<IntLit> {
+    let s = lex.slice();
+    let body = s.trim_end_matches(['u', 'U', 'l', 'L']);
+    let suffix = &s[body.len()..];
+    let value = if let Some(hex) = body.strip_prefix("0x").or_else(|| body.strip_prefix("0X")) {
+        u64::from_str_radix(hex, 16).ok()?
+    } else if body.len() > 1 && body.starts_with('0') {
+        u64::from_str_radix(&body[1..], 8).ok()?
+    } else {
+        body.parse::<u64>().ok()?
+    };
+    Some(IntLit {
+        value,
+        unsigned: suffix.contains(['u', 'U']),
+        long: suffix.contains(['l', 'L']),
+    })
+}
+
+fn float_lit(lex: &mut logos::Lexer<Tok>) -> Option<FloatLit> {
+    let s = lex.slice();
+    let last = s.chars().last()?;
+    let (body, suffix) = if "fFhHlL".contains(last) {
+        (&s[..s.len() - 1], Some(last.to_ascii_lowercase()))
+    } else {
+        (s, None)
+    };
+    Some(FloatLit {
+        value: body.parse::<f64>().ok()?,
+        suffix,
+    })
+}
+
+/// A token. `TypeName` and `Error` are produced by the pre-pass, never by logos itself.
+#[derive(Logos, Clone, Debug, PartialEq)]
+#[logos(skip r"[ \t\r\n\f]+")]
+#[logos(skip(r"//[^\n]*", allow_greedy = true))]
+#[logos(skip r"/\*([^*]|\*+[^*/])*\*+/")]
+#[allow(missing_docs)]
+pub enum Tok {
+    #[token("struct")]
+    Struct,
+    #[token("cbuffer")]
+    CBuffer,
+    #[token("typedef")]
+    Typedef,
+    #[token("register")]
+    Register,
+    #[token("if")]
+    If,
+    #[token("else")]
+    Else,
+    #[token("for")]
+    For,
+    #[token("while")]
+    While,
+    #[token("do")]
+    Do,
+    #[token("break")]
+    Break,
+    #[token("continue")]
+    Continue,
+    #[token("return")]
+    Return,
+    #[token("discard")]
+    Discard,
+    #[token("true")]
+    True,
+    #[token("false")]
+    False,
+    #[token("static")]
+    Static,
+    #[token("const")]
+    Const,
+    #[token("uniform")]
+    Uniform,
+    #[token("precise")]
+    Precise,
+    #[token("inline")]
+    Inline,
+    #[token("in")]
+    In,
+    #[token("out")]
+    Out,
+    #[token("inout")]
+    InOut,
+    #[token("row_major")]
+    RowMajor,
+    #[token("column_major")]
+    ColumnMajor,
+
+    #[regex("[A-Za-z_][A-Za-z0-9_]*", |lex| lex.slice().to_string())]
+    Ident(String),
+    TypeName(String),
+    #[regex("0[xX][0-9a-fA-F]+[uUlL]*", int_lit)]
+    #[regex("[0-9]+[uUlL]*", int_lit)]
+    Int(IntLit),
+    #[regex(r"[0-9]+\.[0-9]*([eE][+-]?[0-9]+)?[fFhHlL]?", float_lit)]
+    #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?[fFhHlL]?", float_lit)]
+    #[regex(r"[0-9]+[eE][+-]?[0-9]+[fFhHlL]?", float_lit)]
+    Float(FloatLit),
+    #[regex(r#""([^"\\\n]|\\.)*""#, |lex| { let s = lex.slice(); s[1..s.len() - 1].to_string() })]
+    Str(String),
+
+    #[token("(")]
+    LParen,
+    #[token(")")]
+    RParen,
+    #[token("[")]
+    LBracket,
+    #[token("]")]
+    RBracket,
+    #[token("{")]
+    LBrace,
+    #[token("}")]
+    RBrace,
+    #[token(";")]
+    Semi,
+    #[token(",")]
+    Comma,
+    #[token(".")]
+    Dot,
+    #[token(":")]
+    Colon,
+    #[token("?")]
+    Question,
+    #[token("=")]
+    Assign,
+    #[token("+=")]
+    AddAssign,
+    #[token("-=")]
+    SubAssign,
+    #[token("*=")]
+    MulAssign,
+    #[token("/=")]
+    DivAssign,
+    #[token("%=")]
+    RemAssign,
+    #[token("&=")]
+    AndAssign,
+    #[token("|=")]
+    OrAssign,
+    #[token("^=")]
+    XorAssign,
+    #[token("<<=")]
+    ShlAssign,
+    #[token(">>=")]
+    ShrAssign,
+    #[token("+")]
+    Plus,
+    #[token("-")]
+    Minus,
+    #[token("*")]
+    Star,
+    #[token("/")]
+    Slash,
+    #[token("%")]
+    Percent,
+    #[token("++")]
+    PlusPlus,
+    #[token("--")]
+    MinusMinus,
+    #[token("&")]
+    Amp,
+    #[token("|")]
+    Pipe,
+    #[token("^")]
+    Caret,
+    #[token("~")]
+    Tilde,
+    #[token("!")]
+    Bang,
+    #[token("&&")]
+    AndAnd,
+    #[token("||")]
+    OrOr,
+    #[token("==")]
+    EqEq,
+    #[token("!=")]
+    NotEq,
+    #[token("<")]
+    Lt,
+    #[token(">")]
+    Gt,
+    #[token("<=")]
+    Le,
+    #[token(">=")]
+    Ge,
+    #[token("<<")]
+    Shl,
+    #[token(">>")]
+    Shr,
+    Error,
+}
+
+impl fmt::Display for Tok {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Tok::Ident(s) => write!(f, "identifier `{s}`"),
+            Tok::TypeName(s) => write!(f, "type `{s}`"),
+            Tok::Int(i) => write!(f, "integer `{}`", i.value),
+            Tok::Float(x) => write!(f, "number `{}`", x.value),
+            Tok::Str(s) => write!(f, "string \"{s}\""),
+            Tok::Error => write!(f, "invalid character"),
+            other => write!(f, "`{}`", token_text(other)),
+        }
+    }
+}
+
+/// The source spelling of a fixed token.
+pub fn token_text(t: &Tok) -> &'static str {
+    use Tok::*;
+    match t {
+        Struct => "struct",
+        CBuffer => "cbuffer",
+        Typedef => "typedef",
+        Register => "register",
+        If => "if",
+        Else => "else",
+        For => "for",
+        While => "while",
+        Do => "do",
+        Break => "break",
+        Continue => "continue",
+        Return => "return",
+        Discard => "discard",
+        True => "true",
+        False => "false",
+        Static => "static",
+        Const => "const",
+        Uniform => "uniform",
+        Precise => "precise",
+        Inline => "inline",
+        In => "in",
+        Out => "out",
+        InOut => "inout",
+        RowMajor => "row_major",
+        ColumnMajor => "column_major",
+        LParen => "(",
+        RParen => ")",
+        LBracket => "[",
+        RBracket => "]",
+        LBrace => "{",
+        RBrace => "}",
+        Semi => ";",
+        Comma => ",",
+        Dot => ".",
+        Colon => ":",
+        Question => "?",
+        Assign => "=",
+        AddAssign => "+=",
+        SubAssign => "-=",
+        MulAssign => "*=",
+        DivAssign => "/=",
+        RemAssign => "%=",
+        AndAssign => "&=",
+        OrAssign => "|=",
+        XorAssign => "^=",
+        ShlAssign => "<<=",
+        ShrAssign => ">>=",
+        Plus => "+",
+        Minus => "-",
+        Star => "*",
+        Slash => "/",
+        Percent => "%",
+        PlusPlus => "++",
+        MinusMinus => "--",
+        Amp => "&",
+        Pipe => "|",
+        Caret => "^",
+        Tilde => "~",
+        Bang => "!",
+        AndAnd => "&&",
+        OrOr => "||",
+        EqEq => "==",
+        NotEq => "!=",
+        Lt => "<",
+        Gt => ">",
+        Le => "<=",
+        Ge => ">=",
+        Shl => "<<",
+        Shr => ">>",
+        Ident(_) | TypeName(_) | Int(_) | Float(_) | Str(_) | Error => "",
+    }
+}
+
+/// The scalar type names HLSL knows.
+pub const SCALAR_TYPES: &[&str] = &[
+    "bool", "int", "uint", "dword", "half", "float", "double", "min16float", "min10float",
+    "min16int", "min12int", "min16uint", "int16_t", "uint16_t", "int32_t", "uint32_t",
+    "int64_t", "uint64_t", "float16_t", "float32_t", "float64_t",
+];
+
+/// Built-in type names that are not scalars, vectors or matrices.
+pub const OBJECT_TYPES: &[&str] = &[
+    "void", "vector", "matrix", "RayDesc", "BuiltInTriangleIntersectionAttributes",
+    "RaytracingAccelerationStructure", "RayQuery", "SamplerState", "SamplerComparisonState",
+    "Texture1D", "Texture1DArray", "Texture2D", "Texture2DArray", "Texture3D", "TextureCube",
+    "TextureCubeArray", "RWTexture1D", "RWTexture1DArray", "RWTexture2D", "RWTexture2DArray",
+    "RWTexture3D", "Buffer", "RWBuffer", "StructuredBuffer", "RWStructuredBuffer",
+    "ByteAddressBuffer", "RWByteAddressBuffer", "ConstantBuffer",
+];
+
+/// Whether `name` is a built-in type name: a scalar, `scalarN`, `scalarRxC`, or an object type.
+pub fn is_builtin_type(name: &str) -> bool {
+    if OBJECT_TYPES.contains(&name) {
+        return true;
+    }
+    SCALAR_TYPES.iter().any(|s| {
+        name.strip_prefix(s).is_some_and(|rest| {
+            let b = rest.as_bytes();
+            let dim = |c: u8| (b'1'..=b'4').contains(&c);
+            rest.is_empty()
+                || (b.len() == 1 && dim(b[0]))
+                || (b.len() == 3 && dim(b[0]) && b[1] == b'x' && dim(b[2]))
+        })
+    })
+}
+
+/// A token with its byte range, as lalrpop consumes it.
+pub type Spanned = (usize, Tok, usize);
+
+/// Lexes `text` and runs the pre-pass. Lexer problems are pushed to `diags`.
+pub fn lex(file: FileId, text: &str, diags: &mut Vec<Diagnostic>) -> Vec<Spanned> {
+    let mut raw = Vec::new();
+    let mut lexer = Tok::lexer(text);
+    while let Some(r) = lexer.next() {
+        let span = lexer.span();
+        match r {
+            Ok(t) => raw.push((span.start, t, span.end)),
+            Err(()) => {
+                let slice = lexer.slice();
+                let msg = if slice.starts_with('#') {
+                    "preprocessor directives are not supported yet".to_string()
+                } else if slice.starts_with('"') {
+                    "unterminated string literal".to_string()
+                } else if slice.chars().next().is_some_and(|c| c.is_ascii_digit()) {
+                    format!("invalid number literal `{slice}`")
+                } else {
+                    format!("unexpected character `{slice}`")
+                };
+                diags.push(
+                    Diagnostic::error("E0001", Span::new(file, span.start, span.end), msg)
+                        .with_label("the lexer does not know this"),
+                );
+                raw.push((span.start, Tok::Error, span.end));
+            }
+        }
+    }
+    prepass(raw)
+}
+
+/// Names the file itself declares as types (`struct X`, `typedef … X;`).
+fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
+    let mut names = HashSet::new();
+    for (i, (_, t, _)) in toks.iter().enumerate() {
+        match t {
+            Tok::Struct => {
+                if let Some((_, Tok::Ident(n), _)) = toks.get(i + 1) {
+                    names.insert(n.clone());
+                }
+            }
+            Tok::Typedef => {
+                // The declared name is the last identifier before the `;`.
+                let mut j = i + 1;
+                let mut last = None;
+                while let Some((_, t, _)) = toks.get(j) {
+                    match t {
+                        Tok::Semi => break,
+                        Tok::Ident(n) => last = Some(n.clone()),
+                        _ => {}
+                    }
+                    j += 1;
+                }
+                if let Some(n) = last {
+                    names.insert(n);
+                }
+            }
+            _ => {}
+        }
+    }
+    names
+}
+
+fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
+    let user = user_type_names(&raw);
+    let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
+    // Open template argument lists: a `<` directly after a type name opens one.
+    let mut depth = 0usize;
+    for (l, t, r) in raw {
+        match t {
+            Tok::Ident(n) if is_builtin_type(&n) || user.contains(&n) => {
+                // `struct X` keeps X an identifier: the declaration names it.
+                if matches!(out.last(), Some((_, Tok::Struct, _))) {
+                    out.push((l, Tok::Ident(n), r));
+                } else {
+                    out.push((l, Tok::TypeName(n), r));
+                }
+            }
+            Tok::Lt if matches!(out.last(), Some((_, Tok::TypeName(_), _))) => {
+                depth += 1;
+                out.push((l, t, r));
+            }
+            Tok::Gt if depth > 0 => {
+                depth -= 1;
+                out.push((l, t, r));
+            }
+            Tok::Shr if depth >= 2 => {
+                depth -= 2;
+                out.push((l, Tok::Gt, l + 1));
+                out.push((l + 1, Tok::Gt, r));
+            }
+            Tok::Semi | Tok::LBrace | Tok::RBrace => {
+                depth = 0;
+                out.push((l, t, r));
+            }
+            _ => out.push((l, t, r)),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(src: &str) -> Vec<Tok> {
+        let mut d = Vec::new();
+        let v = lex(FileId(0), src, &mut d);
+        assert!(d.is_empty(), "{d:?}");
+        v.into_iter().map(|(_, t, _)| t).collect()
+    }
+
+    #[test]
+    fn type_names_and_literals() {
+        let t = kinds("struct P { float3 c; }; P p; uint x = 0x10u; float f = 1e+38f; // c\n");
+        assert_eq!(t[1], Tok::Ident("P".into()));
+        assert_eq!(t[3], Tok::TypeName("float3".into()));
+        assert_eq!(t[8], Tok::TypeName("P".into()));
+        assert!(t.contains(&Tok::Int(IntLit { value: 16, unsigned: true, long: false })));
+        assert!(t.contains(&Tok::Float(FloatLit { value: 1e38, suffix: Some('f') })));
+    }
+
+    #[test]
+    fn splits_nested_template_close() {
+        let t = kinds("Texture2D<vector<float, 4>> t; uint a = b >> 2;");
+        assert_eq!(t.iter().filter(|t| **t == Tok::Gt).count(), 2);
+        assert_eq!(t.iter().filter(|t| **t == Tok::Shr).count(), 1);
+    }
+
+    #[test]
+    fn builtin_type_names() {
+        for n in ["float", "float4", "uint2", "float3x4", "min16float2", "RWTexture2D"] {
+            assert!(is_builtin_type(n), "{n}");
+        }
+        for n in ["float5", "float4x", "RWTexture", "wsCamW"] {
+            assert!(!is_builtin_type(n), "{n}");
+        }
+    }
+}

@@ -1,0 +1,148 @@
+//! What a compiled library tells the runtime about itself: entry points and resource bindings.
+
+use crate::{EntryFn, Stage};
+
+/// A scalar element type as stored in memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ElemScalar {
+    /// `float`
+    Float,
+    /// `int`
+    Int,
+    /// `uint`
+    Uint,
+    /// `bool` (4 bytes)
+    Bool,
+}
+
+/// A scalar or vector element: `float4`, `uint`, …
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ElemType {
+    /// The scalar kind.
+    pub scalar: ElemScalar,
+    /// 1 to 4 components.
+    pub components: u8,
+}
+
+impl ElemType {
+    /// Bytes in memory (4 per component).
+    pub fn size(self) -> u32 {
+        4 * self.components as u32
+    }
+
+    /// The HLSL spelling.
+    pub fn hlsl(self) -> String {
+        let s = match self.scalar {
+            ElemScalar::Float => "float",
+            ElemScalar::Int => "int",
+            ElemScalar::Uint => "uint",
+            ElemScalar::Bool => "bool",
+        };
+        if self.components == 1 {
+            s.to_string()
+        } else {
+            format!("{s}{}", self.components)
+        }
+    }
+}
+
+/// One field of a constant buffer, at its packed offset.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CBufferField {
+    /// The field name (a global name in HLSL).
+    pub name: String,
+    /// Byte offset under the cbuffer packing rules.
+    pub offset: u32,
+    /// The field's type.
+    pub ty: ElemType,
+}
+
+/// What a binding slot holds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BindingKind {
+    /// A constant buffer with its packed layout.
+    ConstantBuffer {
+        /// Size in bytes (rounded up to 16).
+        size: u32,
+        /// Fields in declaration order.
+        fields: Vec<CBufferField>,
+    },
+    /// `RaytracingAccelerationStructure`
+    AccelerationStructure,
+    /// `RWTexture2D<T>`
+    RwTexture2D {
+        /// The texel type.
+        texel: ElemType,
+    },
+}
+
+/// A `register(xN, spaceM)` assignment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Register {
+    /// `t`, `u`, `b` or `s`.
+    pub class: char,
+    /// N
+    pub index: u32,
+    /// M (0 when not written).
+    pub space: u32,
+}
+
+/// One resource the library declares, at its binding slot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Binding {
+    /// Index into the [`crate::ResourceDesc`] array.
+    pub slot: u32,
+    /// The HLSL name.
+    pub name: String,
+    /// What it holds.
+    pub kind: BindingKind,
+    /// The explicit register, if any.
+    pub register: Option<Register>,
+}
+
+/// The layout of a payload or attribute struct.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StructLayoutInfo {
+    /// The struct's name.
+    pub name: String,
+    /// Size in bytes (scalars count 4 bytes each, as DXR counts them).
+    pub size: u32,
+    /// A hash of the layout, compared between TraceRay callers and callees.
+    pub type_id: u32,
+}
+
+/// A compiled entry point.
+#[derive(Clone, Debug)]
+pub struct EntryPoint {
+    /// The export name.
+    pub name: String,
+    /// The stage from `[shader("…")]`.
+    pub stage: Stage,
+    /// The payload (AH/CH/MS) or callable parameter (CL) struct.
+    pub payload: Option<StructLayoutInfo>,
+    /// The attribute struct (AH/CH).
+    pub attributes: Option<StructLayoutInfo>,
+    /// The native code.
+    pub func: EntryFn,
+}
+
+/// Everything the runtime needs to know about a compiled library.
+#[derive(Clone, Debug, Default)]
+pub struct Reflection {
+    /// Entry points in source order.
+    pub entries: Vec<EntryPoint>,
+    /// Resource bindings by slot.
+    pub bindings: Vec<Binding>,
+}
+
+impl Reflection {
+    /// The entry point named `name`.
+    pub fn entry(&self, name: &str) -> Option<&EntryPoint> {
+        self.entries.iter().find(|e| e.name == name)
+    }
+
+    /// The binding named `name`.
+    pub fn binding(&self, name: &str) -> Option<&Binding> {
+        self.bindings.iter().find(|b| b.name == name)
+    }
+}
