@@ -1,1 +1,599 @@
-//! placeholder
+//! The project's typed IR: what sema produces and codegen consumes. Data only, plus a printer.
+//!
+//! # Semantics
+//! - A [`Module`] holds structs, globals (resources and constant-buffer fields), functions and the
+//!   entry points that name them.
+//! - A [`Function`] owns an arena of typed expressions. Expressions form trees: every [`ExprId`] is
+//!   used by exactly one parent (an expression or a statement), and it is evaluated when that
+//!   statement executes. Expressions have no side effects; a [`ExprKind::Load`] reads its place at
+//!   that moment.
+//! - Side effects are statements: stores, calls, `TraceRay`, texture writes, control flow.
+//! - Values of scalar and vector type flow through expressions. Structs and arrays live only in
+//!   places (locals, parameters, globals) and move with [`Stmt::Copy`].
+//! - All operand types are already unified by sema: a binary operator's operands have the result
+//!   type (comparisons: the operand type, result bool), so codegen needs no conversion rules.
+
+mod print;
+
+pub use dxr_diag::Span;
+pub use print::print_module;
+
+/// A scalar kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ScalarKind {
+    /// `bool` (4 bytes in memory)
+    Bool,
+    /// `int` (32-bit, two's complement)
+    Int,
+    /// `uint` (32-bit)
+    Uint,
+    /// `float` (IEEE binary32)
+    Float,
+}
+
+impl ScalarKind {
+    /// The HLSL name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ScalarKind::Bool => "bool",
+            ScalarKind::Int => "int",
+            ScalarKind::Uint => "uint",
+            ScalarKind::Float => "float",
+        }
+    }
+
+    /// Whether this is `int` or `uint`.
+    pub fn is_integer(self) -> bool {
+        matches!(self, ScalarKind::Int | ScalarKind::Uint)
+    }
+}
+
+/// Index of a struct in [`Module::structs`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct StructId(pub u32);
+/// Index of a global in [`Module::globals`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct GlobalId(pub u32);
+/// Index of a function in [`Module::functions`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FuncId(pub u32);
+/// Index of a local in [`Function::locals`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct LocalId(pub u32);
+/// Index of an expression in [`Function::exprs`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ExprId(pub u32);
+
+/// A resource type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ResourceType {
+    /// `RaytracingAccelerationStructure`
+    AccelerationStructure,
+    /// `RWTexture2D<T>` with a scalar or vector texel.
+    RwTexture2D(ScalarKind, u8),
+}
+
+/// A type.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Type {
+    /// No value.
+    Void,
+    /// A scalar.
+    Scalar(ScalarKind),
+    /// A vector of 2 to 4 components (`float1` is the scalar).
+    Vector(ScalarKind, u8),
+    /// A struct.
+    Struct(StructId),
+    /// A fixed-size array.
+    Array(Box<Type>, u32),
+    /// A resource (only in globals).
+    Resource(ResourceType),
+}
+
+impl Type {
+    /// `float`
+    pub const FLOAT: Type = Type::Scalar(ScalarKind::Float);
+    /// `uint`
+    pub const UINT: Type = Type::Scalar(ScalarKind::Uint);
+    /// `int`
+    pub const INT: Type = Type::Scalar(ScalarKind::Int);
+    /// `bool`
+    pub const BOOL: Type = Type::Scalar(ScalarKind::Bool);
+
+    /// A scalar (`n == 1`) or vector type.
+    pub fn vec(kind: ScalarKind, n: u8) -> Type {
+        if n == 1 {
+            Type::Scalar(kind)
+        } else {
+            Type::Vector(kind, n)
+        }
+    }
+
+    /// The scalar kind of a scalar or vector.
+    pub fn scalar_kind(&self) -> Option<ScalarKind> {
+        match self {
+            Type::Scalar(k) | Type::Vector(k, _) => Some(*k),
+            _ => None,
+        }
+    }
+
+    /// Components of a scalar (1) or vector.
+    pub fn components(&self) -> Option<u8> {
+        match self {
+            Type::Scalar(_) => Some(1),
+            Type::Vector(_, n) => Some(*n),
+            _ => None,
+        }
+    }
+
+    /// Whether values of this type flow through expressions (scalars and vectors).
+    pub fn is_value(&self) -> bool {
+        matches!(self, Type::Scalar(_) | Type::Vector(..))
+    }
+}
+
+/// A struct definition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StructDef {
+    /// The name.
+    pub name: String,
+    /// Fields in order.
+    pub fields: Vec<(String, Type)>,
+}
+
+/// What a global is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GlobalKind {
+    /// A resource at a binding slot.
+    Resource {
+        /// The slot in the resource table.
+        slot: u32,
+        /// Its type.
+        ty: ResourceType,
+    },
+    /// A read-only member of a constant buffer.
+    CBufferField {
+        /// The constant buffer's slot.
+        slot: u32,
+        /// Byte offset under cbuffer packing.
+        offset: u32,
+        /// The member's type.
+        ty: Type,
+    },
+}
+
+/// A module-scope variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Global {
+    /// The name.
+    pub name: String,
+    /// What it is.
+    pub kind: GlobalKind,
+}
+
+/// How a parameter is passed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKind {
+    /// Copied in; the callee owns a copy.
+    In,
+    /// Copied out after the call.
+    Out,
+    /// Copied in and out.
+    InOut,
+}
+
+/// A function parameter. Entry parameters (payload, attributes) are passed by pointer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    /// The name.
+    pub name: String,
+    /// The type.
+    pub ty: Type,
+    /// How it is passed.
+    pub kind: ParamKind,
+}
+
+/// A local variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Local {
+    /// The source name (temporaries start with `$`).
+    pub name: String,
+    /// The type.
+    pub ty: Type,
+}
+
+/// A literal scalar.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Literal {
+    /// `bool`
+    Bool(bool),
+    /// `int`
+    Int(i32),
+    /// `uint`
+    Uint(u32),
+    /// `float`
+    Float(f32),
+}
+
+/// Unary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnaryOp {
+    /// Arithmetic negation.
+    Neg,
+    /// Logical not (bool).
+    Not,
+    /// Bitwise not (integers).
+    BitNot,
+}
+
+/// Binary operators. Operands share one type; comparisons produce bool of the same shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum BinaryOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Rem,
+    Shl,
+    Shr,
+    And,
+    Or,
+    Xor,
+    LogicalAnd,
+    LogicalOr,
+    Eq,
+    Ne,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+}
+
+impl BinaryOp {
+    /// Whether the result is bool.
+    pub fn is_comparison(self) -> bool {
+        use BinaryOp::*;
+        matches!(self, Eq | Ne | Lt | Le | Gt | Ge)
+    }
+
+    /// The printer's name.
+    pub fn name(self) -> &'static str {
+        use BinaryOp::*;
+        match self {
+            Add => "add",
+            Sub => "sub",
+            Mul => "mul",
+            Div => "div",
+            Rem => "rem",
+            Shl => "shl",
+            Shr => "shr",
+            And => "and",
+            Or => "or",
+            Xor => "xor",
+            LogicalAnd => "land",
+            LogicalOr => "lor",
+            Eq => "eq",
+            Ne => "ne",
+            Lt => "lt",
+            Le => "le",
+            Gt => "gt",
+            Ge => "ge",
+        }
+    }
+}
+
+/// Pure math intrinsics, componentwise unless stated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MathFn {
+    /// `dot(a, b)` → scalar
+    Dot,
+    /// `normalize(v)` = v * (1 / sqrt(dot(v, v)))
+    Normalize,
+    /// `length(v)` → scalar
+    Length,
+    /// `cross(a, b)` (float3)
+    Cross,
+    /// `sqrt`
+    Sqrt,
+    /// `abs`
+    Abs,
+    /// `min` (float: the non-NaN operand)
+    Min,
+    /// `max` (float: the non-NaN operand)
+    Max,
+    /// `saturate` = min(1, max(0, x)), NaN → 0
+    Saturate,
+    /// `floor`
+    Floor,
+    /// `ceil`
+    Ceil,
+    /// `lerp(x, y, s)` = x + s * (y - x)
+    Lerp,
+}
+
+impl MathFn {
+    /// The HLSL name.
+    pub fn name(self) -> &'static str {
+        match self {
+            MathFn::Dot => "dot",
+            MathFn::Normalize => "normalize",
+            MathFn::Length => "length",
+            MathFn::Cross => "cross",
+            MathFn::Sqrt => "sqrt",
+            MathFn::Abs => "abs",
+            MathFn::Min => "min",
+            MathFn::Max => "max",
+            MathFn::Saturate => "saturate",
+            MathFn::Floor => "floor",
+            MathFn::Ceil => "ceil",
+            MathFn::Lerp => "lerp",
+        }
+    }
+}
+
+/// Where a value lives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaceRoot {
+    /// A local of the current function.
+    Local(LocalId),
+    /// A parameter of the current function.
+    Param(u32),
+    /// A global (constant-buffer fields are read-only).
+    Global(GlobalId),
+}
+
+/// One step from a place into a part of it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlaceElem {
+    /// A struct field by index.
+    Field(u32),
+    /// An array element (bounds-checked: out-of-range reads give 0, writes are dropped).
+    Index(ExprId),
+    /// Vector components: a read swizzle, or a write mask with distinct components.
+    Components(Vec<u8>),
+}
+
+/// An lvalue path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Place {
+    /// The variable.
+    pub root: PlaceRoot,
+    /// Steps into it.
+    pub path: Vec<PlaceElem>,
+}
+
+impl Place {
+    /// The whole of `root`.
+    pub fn root(root: PlaceRoot) -> Place {
+        Place { root, path: vec![] }
+    }
+}
+
+/// An expression node.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    /// A constant.
+    Literal(Literal),
+    /// Reads a place of scalar or vector type.
+    Load(Place),
+    /// Builds a vector from scalars and vectors whose components add up to the result's.
+    Compose(Vec<ExprId>),
+    /// Repeats a scalar into every component.
+    Splat(ExprId),
+    /// Picks components of a vector (or of a scalar, with pattern `[0, 0, …]`).
+    Swizzle(ExprId, Vec<u8>),
+    /// A unary operator.
+    Unary(UnaryOp, ExprId),
+    /// A binary operator.
+    Binary(BinaryOp, ExprId, ExprId),
+    /// Converts componentwise to the expression's scalar kind (float→int saturates, NaN → 0).
+    Convert(ExprId),
+    /// `cond ? accept : reject`, componentwise when `cond` is a vector.
+    Select(ExprId, ExprId, ExprId),
+    /// A math intrinsic.
+    Math(MathFn, Vec<ExprId>),
+    /// A DXR system value: the index of its row in `dxr_abi::INTRINSICS`.
+    SystemValue(u32),
+    /// Reads a texel; out-of-range coordinates read 0.
+    TextureLoad(GlobalId, ExprId),
+}
+
+/// A typed expression with its source span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    /// What it computes.
+    pub kind: ExprKind,
+    /// Its type (scalar or vector).
+    pub ty: Type,
+    /// Where it came from.
+    pub span: Span,
+}
+
+/// An argument of a user function call.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Arg {
+    /// An `in` value.
+    Value(ExprId),
+    /// An `in` struct or array, copied from a place.
+    Aggregate(Place),
+    /// An `out`/`inout` argument: the callee's parameter is copied back to this place.
+    Ref(Place),
+}
+
+/// The operands of `TraceRay`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TraceRay {
+    /// The acceleration structure global.
+    pub accel: GlobalId,
+    /// `RayFlags`
+    pub flags: ExprId,
+    /// `InstanceInclusionMask`
+    pub mask: ExprId,
+    /// `RayContributionToHitGroupIndex`
+    pub contribution: ExprId,
+    /// `MultiplierForGeometryContributionToHitGroupIndex`
+    pub multiplier: ExprId,
+    /// `MissShaderIndex`
+    pub miss: ExprId,
+    /// A place of type `RayDesc`.
+    pub ray: Place,
+    /// The payload place (a user struct), passed inout.
+    pub payload: Place,
+    /// The payload struct.
+    pub payload_type: StructId,
+}
+
+/// A statement.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stmt {
+    /// Writes a scalar or vector value to a place.
+    Store(Place, ExprId),
+    /// Copies a struct or array (`dst = src`).
+    Copy(Place, Place),
+    /// Zero-fills a place (struct and array locals start zeroed, so no value is ever undefined).
+    Zero(Place),
+    /// `if`
+    If(ExprId, Block, Block),
+    /// A loop: `body` runs until a `Break`; `continuing` runs after each iteration and on `Continue`.
+    Loop(Block, Block),
+    /// Leaves the innermost loop.
+    Break,
+    /// Goes to the innermost loop's `continuing` block.
+    Continue,
+    /// Returns, with a value for non-void functions.
+    Return(Option<ExprId>),
+    /// Calls a user function; the result (if any) is stored into the local.
+    Call(FuncId, Vec<Arg>, Option<LocalId>),
+    /// `TraceRay(…)`
+    TraceRay(Box<TraceRay>),
+    /// `tex[coord] = value`; out-of-range writes are dropped.
+    TextureStore(GlobalId, ExprId, ExprId),
+}
+
+/// A sequence of statements, each with its span.
+pub type Block = Vec<(Stmt, Span)>;
+
+/// A function.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Function {
+    /// The name.
+    pub name: String,
+    /// Parameters.
+    pub params: Vec<Param>,
+    /// The return type.
+    pub ret: Type,
+    /// Locals, including sema's temporaries.
+    pub locals: Vec<Local>,
+    /// The expression arena.
+    pub exprs: Vec<Expr>,
+    /// The body.
+    pub body: Block,
+    /// Where it is defined.
+    pub span: Span,
+}
+
+impl Function {
+    /// The expression `id`.
+    pub fn expr(&self, id: ExprId) -> &Expr {
+        &self.exprs[id.0 as usize]
+    }
+}
+
+/// An entry point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EntryPoint {
+    /// The export name.
+    pub name: String,
+    /// The stage.
+    pub stage: dxr_abi::Stage,
+    /// The function.
+    pub func: FuncId,
+}
+
+/// A constant buffer and its packed size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CBuffer {
+    /// The name.
+    pub name: String,
+    /// Its binding slot.
+    pub slot: u32,
+    /// Size in bytes, rounded up to 16.
+    pub size: u32,
+    /// Its members, as globals.
+    pub fields: Vec<GlobalId>,
+}
+
+/// A compiled translation unit.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Module {
+    /// Struct definitions (built-ins such as `RayDesc` included).
+    pub structs: Vec<StructDef>,
+    /// Globals.
+    pub globals: Vec<Global>,
+    /// Constant buffers.
+    pub cbuffers: Vec<CBuffer>,
+    /// Functions.
+    pub functions: Vec<Function>,
+    /// Entry points.
+    pub entries: Vec<EntryPoint>,
+}
+
+impl Module {
+    /// The struct `id`.
+    pub fn struct_def(&self, id: StructId) -> &StructDef {
+        &self.structs[id.0 as usize]
+    }
+
+    /// The global `id`.
+    pub fn global(&self, id: GlobalId) -> &Global {
+        &self.globals[id.0 as usize]
+    }
+
+    /// The function `id`.
+    pub fn function(&self, id: FuncId) -> &Function {
+        &self.functions[id.0 as usize]
+    }
+
+    /// The HLSL spelling of a type.
+    pub fn type_name(&self, ty: &Type) -> String {
+        match ty {
+            Type::Void => "void".into(),
+            Type::Scalar(k) => k.name().into(),
+            Type::Vector(k, n) => format!("{}{n}", k.name()),
+            Type::Struct(s) => self.struct_def(*s).name.clone(),
+            Type::Array(t, n) => format!("{}[{n}]", self.type_name(t)),
+            Type::Resource(ResourceType::AccelerationStructure) => {
+                "RaytracingAccelerationStructure".into()
+            }
+            Type::Resource(ResourceType::RwTexture2D(k, n)) => {
+                format!("RWTexture2D<{}>", self.type_name(&Type::vec(*k, *n)))
+            }
+        }
+    }
+
+    /// Size in bytes of a type in private memory (locals, payloads, attributes): every scalar
+    /// takes 4 bytes and there is no padding, which is how DXR counts payload and attribute sizes.
+    pub fn size_of(&self, ty: &Type) -> u32 {
+        match ty {
+            Type::Void | Type::Resource(_) => 0,
+            Type::Scalar(_) => 4,
+            Type::Vector(_, n) => 4 * *n as u32,
+            Type::Struct(s) => self
+                .struct_def(*s)
+                .fields
+                .iter()
+                .map(|(_, t)| self.size_of(t))
+                .sum(),
+            Type::Array(t, n) => self.size_of(t) * n,
+        }
+    }
+
+    /// Byte offset of field `index` of struct `id` in private memory.
+    pub fn field_offset(&self, id: StructId, index: u32) -> u32 {
+        self.struct_def(id).fields[..index as usize]
+            .iter()
+            .map(|(_, t)| self.size_of(t))
+            .sum()
+    }
+}

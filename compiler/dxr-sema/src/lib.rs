@@ -1,1 +1,558 @@
-//! placeholder
+//! Name resolution, type checking and lowering from the syntax tree to the IR.
+//!
+//! [`lower`] works through the whole file even after errors: an expression that failed to type
+//! becomes a poison value that silences follow-on errors, so every independent mistake is
+//! reported once. It returns the module and every diagnostic; the module is only meant for code
+//! generation when no diagnostic is an error.
+
+mod call;
+mod check;
+mod expr;
+mod stmt;
+mod types;
+
+use dxr_diag::{suggest, Diagnostic, Span};
+use dxr_ir as ir;
+use dxr_syntax::ast;
+use std::collections::HashMap;
+
+pub use call::math_intrinsics;
+pub use types::{cbuffer_layout, BUILTIN_STRUCTS};
+
+/// What a name at module scope refers to.
+#[derive(Clone, Debug)]
+enum GlobalName {
+    /// A resource or constant-buffer field.
+    Global(ir::GlobalId, ir::Type),
+    /// A `static const` whose initializer is re-lowered at each use (it is pure).
+    Const(usize),
+    /// A predefined constant (`RAY_FLAG_*`, `HIT_KIND_*`).
+    Builtin(u32),
+}
+
+#[derive(Clone, Debug)]
+struct ConstDecl<'a> {
+    ty: ir::Type,
+    init: &'a ast::Expr,
+    span: Span,
+}
+
+/// A function signature known before bodies are lowered.
+#[derive(Clone, Debug)]
+struct Signature {
+    params: Vec<ir::Param>,
+    ret: ir::Type,
+    span: Span,
+}
+
+/// Facts sema records for the stage and call-graph checks.
+#[derive(Clone, Debug, Default)]
+pub struct FunctionFacts {
+    /// Intrinsics used directly, with their call spans.
+    pub intrinsics: Vec<(u32, Span)>,
+    /// User functions called, with their call spans.
+    pub calls: Vec<(ir::FuncId, Span)>,
+}
+
+struct Sema<'a> {
+    module: ir::Module,
+    diags: Vec<Diagnostic>,
+    /// Named types: user structs and typedefs.
+    types: HashMap<String, ir::Type>,
+    globals: HashMap<String, GlobalName>,
+    consts: Vec<ConstDecl<'a>>,
+    functions: HashMap<String, Vec<ir::FuncId>>,
+    signatures: Vec<Signature>,
+    facts: Vec<FunctionFacts>,
+    next_slot: u32,
+    /// Constants being expanded, to catch `static const int a = a;`.
+    expanding: Vec<usize>,
+    /// Plain globals, which go to the implicit `$Globals` constant buffer.
+    implicit_globals: Vec<(ast::Ident, ir::Type, Span)>,
+}
+
+/// The result of lowering one file.
+pub struct Lowered {
+    /// The module (complete only when there are no errors).
+    pub module: ir::Module,
+    /// Every problem found.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Per-function facts, indexed like `module.functions`.
+    pub facts: Vec<FunctionFacts>,
+}
+
+/// Lowers a parsed file to IR.
+pub fn lower(file: &ast::File) -> Lowered {
+    let mut s = Sema {
+        module: ir::Module::default(),
+        diags: Vec::new(),
+        types: HashMap::new(),
+        globals: HashMap::new(),
+        consts: Vec::new(),
+        functions: HashMap::new(),
+        signatures: Vec::new(),
+        facts: Vec::new(),
+        next_slot: 0,
+        expanding: Vec::new(),
+        implicit_globals: Vec::new(),
+    };
+    for (i, (name, fields)) in BUILTIN_STRUCTS.iter().enumerate() {
+        s.module.structs.push(ir::StructDef {
+            name: name.to_string(),
+            fields: fields
+                .iter()
+                .map(|(n, k, c)| (n.to_string(), ir::Type::vec(*k, *c)))
+                .collect(),
+        });
+        s.types
+            .insert(name.to_string(), ir::Type::Struct(ir::StructId(i as u32)));
+    }
+    for (i, (name, _)) in dxr_abi::CONSTANTS.iter().enumerate() {
+        s.globals
+            .insert(name.to_string(), GlobalName::Builtin(i as u32));
+    }
+    // Module-scope declarations in order (HLSL requires declaration before use), then bodies.
+    let mut bodies = Vec::new();
+    for item in &file.items {
+        match item {
+            ast::Item::Struct(st) => s.declare_struct(st),
+            ast::Item::Typedef(td) => {
+                if let Some(t) = s.resolve_type(&td.ty) {
+                    s.types.insert(td.name.name.clone(), t);
+                }
+            }
+            ast::Item::CBuffer(cb) => s.declare_cbuffer(cb),
+            ast::Item::Var(v) => s.declare_global(v),
+            ast::Item::Function(f) => {
+                if let Some(id) = s.declare_function(f) {
+                    bodies.push((id, f));
+                }
+            }
+            ast::Item::Error(_) => {}
+        }
+    }
+    s.declare_implicit_globals();
+    for (id, f) in bodies {
+        s.lower_function(id, f);
+    }
+    check::check_module(&mut s);
+    Lowered {
+        module: s.module,
+        diagnostics: s.diags,
+        facts: s.facts,
+    }
+}
+
+impl<'a> Sema<'a> {
+    fn error(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+
+    fn all_type_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = self.types.keys().cloned().collect();
+        names.extend(dxr_syntax::OBJECT_TYPES.iter().map(|s| s.to_string()));
+        for s in ["bool", "int", "uint", "float", "half", "double"] {
+            names.push(s.to_string());
+            for n in 2..=4 {
+                names.push(format!("{s}{n}"));
+            }
+        }
+        names.sort();
+        names.dedup();
+        names
+    }
+
+    fn unknown_type(&mut self, name: &ast::Ident) {
+        let names = self.all_type_names();
+        let hint = suggest(&name.name, names.iter().map(|s| s.as_str()));
+        self.error(
+            Diagnostic::error("E0201", name.span, format!("unknown type `{}`", name.name))
+                .with_label("not a type in scope")
+                .with_suggestion(hint),
+        );
+    }
+
+    fn declare_struct(&mut self, st: &ast::StructDecl) {
+        let mut fields = Vec::new();
+        for f in &st.fields {
+            let Some(ty) = self.resolve_type(&f.ty) else {
+                continue;
+            };
+            if matches!(ty, ir::Type::Resource(_)) {
+                self.error(
+                    Diagnostic::error(
+                        "E0202",
+                        f.ty.span,
+                        "resources cannot be struct fields",
+                    )
+                    .with_label("resource type here"),
+                );
+                continue;
+            }
+            for d in &f.declarators {
+                let Some(ty) = self.array_type(ty.clone(), d) else {
+                    continue;
+                };
+                fields.push((d.name.name.clone(), ty));
+            }
+        }
+        if self.types.contains_key(&st.name.name) {
+            self.error(
+                Diagnostic::error(
+                    "E0203",
+                    st.name.span,
+                    format!("`{}` is defined more than once", st.name.name),
+                )
+                .with_label("redefined here"),
+            );
+            return;
+        }
+        let id = ir::StructId(self.module.structs.len() as u32);
+        self.module.structs.push(ir::StructDef {
+            name: st.name.name.clone(),
+            fields,
+        });
+        self.types
+            .insert(st.name.name.clone(), ir::Type::Struct(id));
+    }
+
+    /// Applies a declarator's array dimensions to `ty`.
+    fn array_type(&mut self, ty: ir::Type, d: &ast::Declarator) -> Option<ir::Type> {
+        let mut ty = ty;
+        for dim in d.array.iter().rev() {
+            let n = match dim {
+                Some(e) => self.const_u32(e)?,
+                None => {
+                    self.error(
+                        Diagnostic::error("E0204", d.name.span, "array size is required here")
+                            .with_label("unsized array"),
+                    );
+                    return None;
+                }
+            };
+            if n == 0 {
+                self.error(
+                    Diagnostic::error("E0204", d.name.span, "array size must be at least 1")
+                        .with_label("zero-sized array"),
+                );
+                return None;
+            }
+            ty = ir::Type::Array(Box::new(ty), n);
+        }
+        Some(ty)
+    }
+
+    fn alloc_slot(&mut self) -> u32 {
+        let s = self.next_slot;
+        self.next_slot += 1;
+        s
+    }
+
+    fn declare_cbuffer(&mut self, cb: &ast::CBufferDecl) {
+        let mut members = Vec::new();
+        for f in &cb.fields {
+            let Some(ty) = self.resolve_type(&f.ty) else {
+                continue;
+            };
+            for d in &f.declarators {
+                members.push((d.name.clone(), ty.clone(), f.ty.span));
+            }
+        }
+        self.add_cbuffer(cb.name.name.clone(), members);
+    }
+
+    fn add_cbuffer(&mut self, name: String, members: Vec<(ast::Ident, ir::Type, Span)>) {
+        let slot = self.alloc_slot();
+        let mut offset = 0u32;
+        let mut fields = Vec::new();
+        for (ident, ty, tspan) in members {
+            let Some((size, align_row)) = types::cbuffer_member(&ty) else {
+                self.error(
+                    Diagnostic::error(
+                        "E0205",
+                        tspan,
+                        format!(
+                            "`{}` cannot be a constant buffer member yet: only scalars and vectors are supported",
+                            self.module.type_name(&ty)
+                        ),
+                    )
+                    .with_label("unsupported member type"),
+                );
+                continue;
+            };
+            offset = types::cbuffer_place(offset, size, align_row);
+            let g = ir::GlobalId(self.module.globals.len() as u32);
+            self.module.globals.push(ir::Global {
+                name: ident.name.clone(),
+                kind: ir::GlobalKind::CBufferField {
+                    slot,
+                    offset,
+                    ty: ty.clone(),
+                },
+            });
+            self.define_global(&ident, GlobalName::Global(g, ty));
+            fields.push(g);
+            offset += size;
+        }
+        self.module.cbuffers.push(ir::CBuffer {
+            name,
+            slot,
+            size: offset.div_ceil(16) * 16,
+            fields,
+        });
+    }
+
+    fn define_global(&mut self, ident: &ast::Ident, g: GlobalName) {
+        if self.globals.contains_key(&ident.name)
+            && !matches!(self.globals.get(&ident.name), Some(GlobalName::Builtin(_)))
+        {
+            self.error(
+                Diagnostic::error(
+                    "E0203",
+                    ident.span,
+                    format!("`{}` is defined more than once", ident.name),
+                )
+                .with_label("redefined here"),
+            );
+            return;
+        }
+        self.globals.insert(ident.name.clone(), g);
+    }
+
+    fn declare_global(&mut self, v: &'a ast::VarDecl) {
+        let Some(ty) = self.resolve_type(&v.ty) else {
+            // Still define the names, so that uses do not report a second error.
+            for d in &v.declarators {
+                self.globals.insert(
+                    d.name.name.clone(),
+                    GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
+                );
+            }
+            return;
+        };
+        let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
+        let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
+        for d in &v.declarators {
+            if let ir::Type::Resource(rt) = ty {
+                let slot = self.alloc_slot();
+                let g = ir::GlobalId(self.module.globals.len() as u32);
+                self.module.globals.push(ir::Global {
+                    name: d.name.name.clone(),
+                    kind: ir::GlobalKind::Resource { slot, ty: rt },
+                });
+                self.define_global(&d.name, GlobalName::Global(g, ty.clone()));
+                continue;
+            }
+            if is_static {
+                if !is_const {
+                    self.error(
+                        Diagnostic::error(
+                            "E0207",
+                            d.name.span,
+                            "mutable `static` globals are not supported yet",
+                        )
+                        .with_label("declare it `static const`, or move it into a function"),
+                    );
+                    continue;
+                }
+                let Some(init) = &d.init else {
+                    self.error(
+                        Diagnostic::error(
+                            "E0208",
+                            d.name.span,
+                            format!("`static const {}` needs an initializer", d.name.name),
+                        )
+                        .with_label("no value given"),
+                    );
+                    continue;
+                };
+                if !ty.is_value() {
+                    self.error(
+                        Diagnostic::error(
+                            "E0205",
+                            v.ty.span,
+                            "only scalar and vector `static const` values are supported yet",
+                        )
+                        .with_label("unsupported constant type"),
+                    );
+                    continue;
+                }
+                let idx = self.consts.len();
+                self.consts.push(ConstDecl {
+                    ty: ty.clone(),
+                    init,
+                    span: d.name.span,
+                });
+                self.define_global(&d.name, GlobalName::Const(idx));
+                continue;
+            }
+            // A plain global is a uniform in the implicit `$Globals` constant buffer.
+            self.implicit_globals
+                .push((d.name.clone(), ty.clone(), v.ty.span));
+        }
+    }
+
+    fn declare_implicit_globals(&mut self) {
+        let members = std::mem::take(&mut self.implicit_globals);
+        if !members.is_empty() {
+            self.add_cbuffer("$Globals".to_string(), members);
+        }
+    }
+
+    fn declare_function(&mut self, f: &ast::FunctionDecl) -> Option<ir::FuncId> {
+        let ret = self.resolve_type(&f.ret);
+        let mut params = Vec::new();
+        let mut ok = ret.is_some();
+        for p in &f.params {
+            let Some(ty) = self.resolve_type(&p.ty) else {
+                ok = false;
+                continue;
+            };
+            let kind = match p.dir {
+                ast::ParamDir::In => ir::ParamKind::In,
+                ast::ParamDir::Out => ir::ParamKind::Out,
+                ast::ParamDir::InOut => ir::ParamKind::InOut,
+            };
+            if matches!(ty, ir::Type::Resource(_)) {
+                self.error(
+                    Diagnostic::error(
+                        "E0202",
+                        p.ty.span,
+                        "resources cannot be passed as parameters yet",
+                    )
+                    .with_label("resource parameter"),
+                );
+                ok = false;
+                continue;
+            }
+            params.push(ir::Param {
+                name: p.name.name.clone(),
+                ty,
+                kind,
+            });
+        }
+        let ret = ret.unwrap_or(ir::Type::Void);
+        if f.body.is_none() {
+            // A prototype: the definition that follows provides the body.
+            return None;
+        }
+        let id = ir::FuncId(self.module.functions.len() as u32);
+        self.module.functions.push(ir::Function {
+            name: f.name.name.clone(),
+            params: params.clone(),
+            ret: ret.clone(),
+            locals: Vec::new(),
+            exprs: Vec::new(),
+            body: Vec::new(),
+            span: f.span,
+        });
+        self.facts.push(FunctionFacts::default());
+        self.signatures.push(Signature {
+            params,
+            ret,
+            span: f.name.span,
+        });
+        self.functions
+            .entry(f.name.name.clone())
+            .or_default()
+            .push(id);
+        self.declare_entry(id, f, ok);
+        Some(id)
+    }
+
+    fn declare_entry(&mut self, id: ir::FuncId, f: &ast::FunctionDecl, sig_ok: bool) {
+        let Some(attr) = f.attrs.iter().find(|a| a.name.name == "shader") else {
+            return;
+        };
+        let stage_name = match attr.args.as_slice() {
+            [ast::Expr {
+                kind: ast::ExprKind::Str(s),
+                ..
+            }] => s.clone(),
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0300",
+                        attr.span,
+                        "`shader` takes one string: the stage name",
+                    )
+                    .with_label("expected [shader(\"raygeneration\")] or similar"),
+                );
+                return;
+            }
+        };
+        let Some(stage) = dxr_abi::Stage::from_attribute_name(&stage_name) else {
+            let names: Vec<&str> = dxr_abi::Stage::ALL
+                .iter()
+                .map(|s| s.attribute_name())
+                .collect();
+            let hint = suggest(&stage_name, names.iter().copied());
+            self.error(
+                Diagnostic::error(
+                    "E0300",
+                    attr.args[0].span,
+                    format!("unknown shader stage \"{stage_name}\""),
+                )
+                .with_label("not a ray-tracing stage")
+                .with_note(format!("the stages are: {}", names.join(", ")))
+                .with_suggestion(hint),
+            );
+            return;
+        };
+        if sig_ok {
+            check::check_entry_signature(self, id, f, stage);
+        }
+        self.module.entries.push(ir::EntryPoint {
+            name: f.name.name.clone(),
+            stage,
+            func: id,
+        });
+    }
+
+    /// Looks up a module-scope name, reporting "cannot find" with a suggestion.
+    fn unknown_name(&mut self, ident: &ast::Ident, visible: Vec<String>) {
+        let mut candidates = visible;
+        candidates.extend(self.globals.keys().cloned());
+        candidates.extend(self.functions.keys().cloned());
+        candidates.sort();
+        candidates.dedup();
+        let hint = suggest(&ident.name, candidates.iter().map(|s| s.as_str()));
+        self.error(
+            Diagnostic::error(
+                "E0200",
+                ident.span,
+                format!("cannot find `{}` in this scope", ident.name),
+            )
+            .with_label("not declared")
+            .with_suggestion(hint),
+        );
+    }
+
+    /// Evaluates a constant integer expression (array sizes).
+    fn const_u32(&mut self, e: &ast::Expr) -> Option<u32> {
+        match &e.kind {
+            ast::ExprKind::Int(i) if i.value <= u32::MAX as u64 => Some(i.value as u32),
+            ast::ExprKind::Ident(id) => match self.globals.get(&id.name) {
+                Some(GlobalName::Builtin(i)) => Some(dxr_abi::CONSTANTS[*i as usize].1),
+                Some(GlobalName::Const(c)) => {
+                    let init = self.consts[*c].init;
+                    self.const_u32(init)
+                }
+                _ => {
+                    self.error(
+                        Diagnostic::error("E0209", e.span, "expected a constant integer")
+                            .with_label("not a constant"),
+                    );
+                    None
+                }
+            },
+            _ => {
+                self.error(
+                    Diagnostic::error("E0209", e.span, "expected a constant integer")
+                        .with_label("not a constant"),
+                );
+                None
+            }
+        }
+    }
+}

@@ -1,0 +1,275 @@
+//! The IR's text form, used by snapshot tests and `dxr-run ir`.
+//!
+//! Expressions print as `op.type(operands)`; places as `root.field[index].xyz`. The output is
+//! deterministic: it depends only on the module.
+
+use crate::*;
+use std::fmt::Write;
+
+const COMPONENTS: [char; 4] = ['x', 'y', 'z', 'w'];
+
+/// Prints a whole module.
+pub fn print_module(m: &Module) -> String {
+    let mut out = String::new();
+    for s in &m.structs {
+        let fields: Vec<String> = s
+            .fields
+            .iter()
+            .map(|(n, t)| format!("{n}: {}", m.type_name(t)))
+            .collect();
+        let _ = writeln!(out, "struct {} {{ {} }}", s.name, fields.join(", "));
+    }
+    for (i, g) in m.globals.iter().enumerate() {
+        match &g.kind {
+            GlobalKind::Resource { slot, ty } => {
+                let _ = writeln!(
+                    out,
+                    "global g{i} {}: {} slot {slot}",
+                    g.name,
+                    m.type_name(&Type::Resource(*ty))
+                );
+            }
+            GlobalKind::CBufferField { slot, offset, ty } => {
+                let _ = writeln!(
+                    out,
+                    "global g{i} {}: {} cbuffer slot {slot} offset {offset}",
+                    g.name,
+                    m.type_name(ty)
+                );
+            }
+        }
+    }
+    for c in &m.cbuffers {
+        let _ = writeln!(out, "cbuffer {} slot {} size {}", c.name, c.slot, c.size);
+    }
+    for e in &m.entries {
+        let _ = writeln!(out, "entry {} {} = fn{}", e.stage, e.name, e.func.0);
+    }
+    for (i, f) in m.functions.iter().enumerate() {
+        out.push('\n');
+        print_function(m, i, f, &mut out);
+    }
+    out
+}
+
+fn print_function(m: &Module, index: usize, f: &Function, out: &mut String) {
+    let params: Vec<String> = f
+        .params
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let kind = match p.kind {
+                ParamKind::In => "",
+                ParamKind::Out => "out ",
+                ParamKind::InOut => "inout ",
+            };
+            format!("{kind}p{i} {}: {}", p.name, m.type_name(&p.ty))
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "fn fn{index} {}({}) -> {} {{",
+        f.name,
+        params.join(", "),
+        m.type_name(&f.ret)
+    );
+    for (i, l) in f.locals.iter().enumerate() {
+        let _ = writeln!(out, "    local l{i} {}: {}", l.name, m.type_name(&l.ty));
+    }
+    let p = Printer { m, f };
+    p.block(&f.body, 1, out);
+    out.push_str("}\n");
+}
+
+struct Printer<'a> {
+    m: &'a Module,
+    f: &'a Function,
+}
+
+impl Printer<'_> {
+    fn block(&self, b: &Block, depth: usize, out: &mut String) {
+        for (s, _) in b {
+            self.stmt(s, depth, out);
+        }
+    }
+
+    fn stmt(&self, s: &Stmt, depth: usize, out: &mut String) {
+        let ind = "    ".repeat(depth);
+        match s {
+            Stmt::Store(p, v) => {
+                let _ = writeln!(out, "{ind}store {} = {}", self.place(p), self.expr(*v));
+            }
+            Stmt::Copy(d, s) => {
+                let _ = writeln!(out, "{ind}copy {} = {}", self.place(d), self.place(s));
+            }
+            Stmt::Zero(p) => {
+                let _ = writeln!(out, "{ind}zero {}", self.place(p));
+            }
+            Stmt::If(c, t, e) => {
+                let _ = writeln!(out, "{ind}if {} {{", self.expr(*c));
+                self.block(t, depth + 1, out);
+                if !e.is_empty() {
+                    let _ = writeln!(out, "{ind}}} else {{");
+                    self.block(e, depth + 1, out);
+                }
+                let _ = writeln!(out, "{ind}}}");
+            }
+            Stmt::Loop(b, c) => {
+                let _ = writeln!(out, "{ind}loop {{");
+                self.block(b, depth + 1, out);
+                if !c.is_empty() {
+                    let _ = writeln!(out, "{ind}}} continuing {{");
+                    self.block(c, depth + 1, out);
+                }
+                let _ = writeln!(out, "{ind}}}");
+            }
+            Stmt::Break => {
+                let _ = writeln!(out, "{ind}break");
+            }
+            Stmt::Continue => {
+                let _ = writeln!(out, "{ind}continue");
+            }
+            Stmt::Return(v) => match v {
+                Some(v) => {
+                    let _ = writeln!(out, "{ind}return {}", self.expr(*v));
+                }
+                None => {
+                    let _ = writeln!(out, "{ind}return");
+                }
+            },
+            Stmt::Call(func, args, result) => {
+                let args: Vec<String> = args
+                    .iter()
+                    .map(|a| match a {
+                        Arg::Value(e) => self.expr(*e),
+                        Arg::Aggregate(p) => self.place(p),
+                        Arg::Ref(p) => format!("&{}", self.place(p)),
+                    })
+                    .collect();
+                let res = result.map(|l| format!("l{} = ", l.0)).unwrap_or_default();
+                let _ = writeln!(
+                    out,
+                    "{ind}{res}call fn{} {}({})",
+                    func.0,
+                    self.m.function(*func).name,
+                    args.join(", ")
+                );
+            }
+            Stmt::TraceRay(t) => {
+                let _ = writeln!(
+                    out,
+                    "{ind}trace_ray g{} flags={} mask={} contribution={} multiplier={} miss={} ray={} payload={}: {}",
+                    t.accel.0,
+                    self.expr(t.flags),
+                    self.expr(t.mask),
+                    self.expr(t.contribution),
+                    self.expr(t.multiplier),
+                    self.expr(t.miss),
+                    self.place(&t.ray),
+                    self.place(&t.payload),
+                    self.m.struct_def(t.payload_type).name
+                );
+            }
+            Stmt::TextureStore(g, c, v) => {
+                let _ = writeln!(
+                    out,
+                    "{ind}texture_store {}[{}] = {}",
+                    self.m.global(*g).name,
+                    self.expr(*c),
+                    self.expr(*v)
+                );
+            }
+        }
+    }
+
+    fn place(&self, p: &Place) -> String {
+        let (mut s, mut ty) = match p.root {
+            PlaceRoot::Local(l) => (format!("l{}", l.0), self.f.locals[l.0 as usize].ty.clone()),
+            PlaceRoot::Param(i) => (format!("p{i}"), self.f.params[i as usize].ty.clone()),
+            PlaceRoot::Global(g) => {
+                let gl = self.m.global(g);
+                let ty = match &gl.kind {
+                    GlobalKind::CBufferField { ty, .. } => ty.clone(),
+                    GlobalKind::Resource { ty, .. } => Type::Resource(*ty),
+                };
+                (gl.name.clone(), ty)
+            }
+        };
+        for e in &p.path {
+            match e {
+                PlaceElem::Field(i) => {
+                    if let Type::Struct(sid) = ty {
+                        let (name, fty) = &self.m.struct_def(sid).fields[*i as usize];
+                        let _ = write!(s, ".{name}");
+                        ty = fty.clone();
+                    } else {
+                        let _ = write!(s, ".f{i}");
+                    }
+                }
+                PlaceElem::Index(i) => {
+                    let _ = write!(s, "[{}]", self.expr(*i));
+                    if let Type::Array(t, _) = ty {
+                        ty = *t;
+                    }
+                }
+                PlaceElem::Components(c) => {
+                    s.push('.');
+                    s.extend(c.iter().map(|c| COMPONENTS[*c as usize]));
+                }
+            }
+        }
+        s
+    }
+
+    fn expr(&self, id: ExprId) -> String {
+        let e = self.f.expr(id);
+        let ty = self.m.type_name(&e.ty);
+        match &e.kind {
+            ExprKind::Literal(l) => match l {
+                Literal::Bool(b) => format!("{b}"),
+                Literal::Int(i) => format!("{i}i"),
+                Literal::Uint(u) => format!("{u}u"),
+                Literal::Float(f) => format!("{f:?}f"),
+            },
+            ExprKind::Load(p) => format!("load.{ty}({})", self.place(p)),
+            ExprKind::Compose(parts) => format!("{ty}({})", self.list(parts)),
+            ExprKind::Splat(v) => format!("splat.{ty}({})", self.expr(*v)),
+            ExprKind::Swizzle(v, c) => {
+                let c: String = c.iter().map(|c| COMPONENTS[*c as usize]).collect();
+                format!("swizzle.{ty}({}, {c})", self.expr(*v))
+            }
+            ExprKind::Unary(op, v) => {
+                let name = match op {
+                    UnaryOp::Neg => "neg",
+                    UnaryOp::Not => "not",
+                    UnaryOp::BitNot => "bitnot",
+                };
+                format!("{name}.{ty}({})", self.expr(*v))
+            }
+            ExprKind::Binary(op, a, b) => {
+                format!("{}.{ty}({}, {})", op.name(), self.expr(*a), self.expr(*b))
+            }
+            ExprKind::Convert(v) => format!("convert.{ty}({})", self.expr(*v)),
+            ExprKind::Select(c, a, b) => format!(
+                "select.{ty}({}, {}, {})",
+                self.expr(*c),
+                self.expr(*a),
+                self.expr(*b)
+            ),
+            ExprKind::Math(f, args) => format!("{}.{ty}({})", f.name(), self.list(args)),
+            ExprKind::SystemValue(i) => {
+                format!("sysval.{ty}({})", dxr_abi::INTRINSICS[*i as usize].name)
+            }
+            ExprKind::TextureLoad(g, c) => {
+                format!("texture_load.{ty}({}, {})", self.m.global(*g).name, self.expr(*c))
+            }
+        }
+    }
+
+    fn list(&self, ids: &[ExprId]) -> String {
+        ids.iter()
+            .map(|i| self.expr(*i))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}

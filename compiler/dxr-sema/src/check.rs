@@ -1,0 +1,199 @@
+//! Whole-module checks: entry signatures, recursion, and the per-stage intrinsic table applied
+//! over each entry point's call graph.
+
+use crate::Sema;
+use dxr_abi::{Stage, INTRINSICS};
+use dxr_diag::{Diagnostic, Span};
+use dxr_ir::{self as ir, Type};
+use dxr_syntax::ast;
+use std::collections::HashSet;
+
+/// The largest attribute struct DXR allows (D3D12_RAYTRACING_MAX_ATTRIBUTE_SIZE_IN_BYTES).
+pub const MAX_ATTRIBUTE_BYTES: u32 = 32;
+
+impl Sema<'_> {
+    /// Whether `ty` is a user struct made only of numeric fields (payload, attribute and callable
+    /// parameter types must be).
+    fn numeric_struct(&self, ty: &Type) -> bool {
+        fn numeric(m: &ir::Module, t: &Type) -> bool {
+            match t {
+                Type::Scalar(_) | Type::Vector(..) => true,
+                Type::Array(t, _) => numeric(m, t),
+                Type::Struct(s) => m.struct_def(*s).fields.iter().all(|(_, t)| numeric(m, t)),
+                _ => false,
+            }
+        }
+        matches!(ty, Type::Struct(_)) && numeric(&self.module, ty)
+    }
+}
+
+pub(crate) fn check_entry_signature(s: &mut Sema, id: ir::FuncId, f: &ast::FunctionDecl, stage: Stage) {
+    let sig = s.signatures[id.0 as usize].clone();
+    if sig.ret != Type::Void {
+        s.error(
+            Diagnostic::error("E0301", f.ret.span, format!("a {stage} shader must return `void`"))
+                .with_label(format!("returns `{}`", s.type_str(&sig.ret))),
+        );
+    }
+    let want: &[&str] = match stage {
+        Stage::RayGeneration | Stage::Intersection => &[],
+        Stage::AnyHit | Stage::ClosestHit => &["payload", "attributes"],
+        Stage::Miss => &["payload"],
+        Stage::Callable => &["parameter"],
+    };
+    if f.params.len() != want.len() {
+        let expected = match stage {
+            Stage::RayGeneration | Stage::Intersection => "no parameters".to_string(),
+            Stage::AnyHit | Stage::ClosestHit => "`(inout Payload payload, in Attributes attr)`".to_string(),
+            Stage::Miss => "`(inout Payload payload)`".to_string(),
+            Stage::Callable => "`(inout Param param)`".to_string(),
+        };
+        s.error(
+            Diagnostic::error(
+                "E0302",
+                f.name.span,
+                format!("incorrect number of entry parameters: a {stage} shader takes {expected}"),
+            )
+            .with_label(format!("has {} parameter{}", f.params.len(), if f.params.len() == 1 { "" } else { "s" })),
+        );
+        return;
+    }
+    for (i, role) in want.iter().enumerate() {
+        let p = &f.params[i];
+        let ty = sig.params[i].ty.clone();
+        if !s.numeric_struct(&ty) {
+            s.error(
+                Diagnostic::error(
+                    "E0303",
+                    p.ty.span,
+                    format!("the {role} of a {stage} shader must be a user-defined struct of numeric fields"),
+                )
+                .with_label(format!("found `{}`", s.type_str(&ty))),
+            );
+            continue;
+        }
+        if *role == "attributes" {
+            if p.dir != ast::ParamDir::In {
+                s.error(
+                    Diagnostic::error("E0305", p.span, "the attribute parameter must be `in`")
+                        .with_label("remove `out`/`inout`"),
+                );
+            }
+            let size = s.module.size_of(&ty);
+            if size > MAX_ATTRIBUTE_BYTES {
+                s.error(
+                    Diagnostic::error(
+                        "E0306",
+                        p.ty.span,
+                        format!("attribute structs may hold at most {MAX_ATTRIBUTE_BYTES} bytes; `{}` has {size}", s.type_str(&ty)),
+                    )
+                    .with_label("too large"),
+                );
+            }
+        } else if p.dir != ast::ParamDir::InOut {
+            s.error(
+                Diagnostic::error("E0304", p.span, format!("the {role} parameter of a {stage} shader must be `inout`"))
+                    .with_label("declare it `inout`"),
+            );
+        }
+    }
+}
+
+pub(crate) fn check_module(s: &mut Sema) {
+    check_recursion(s);
+    let entries = s.module.entries.clone();
+    for e in &entries {
+        let mut reported = HashSet::new();
+        let mut path = vec![(e.func, None::<Span>)];
+        walk_stage(s, e, &mut path, &mut reported);
+    }
+}
+
+fn walk_stage(
+    s: &mut Sema,
+    entry: &ir::EntryPoint,
+    path: &mut Vec<(ir::FuncId, Option<Span>)>,
+    reported: &mut HashSet<(u32, Span)>,
+) {
+    let (func, _) = *path.last().expect("non-empty path");
+    let facts = s.facts[func.0 as usize].clone();
+    for (idx, span) in facts.intrinsics {
+        let info = &INTRINSICS[idx as usize];
+        if info.stages.contains(entry.stage) || !reported.insert((idx, span)) {
+            continue;
+        }
+        let mut chain: Vec<String> = path
+            .iter()
+            .map(|(f, _)| s.module.function(*f).name.clone())
+            .collect();
+        chain.push(info.name.to_string());
+        let allowed: Vec<&str> = info.stages.stages().map(|st| st.attribute_name()).collect();
+        let mut d = Diagnostic::error(
+            "E0400",
+            span,
+            format!("`{}` is not available in {}: {}", info.name, entry.stage, chain.join(" → ")),
+        )
+        .with_label(format!("not available in {}", entry.stage))
+        .with_note(format!("`{}` is available in: {}", info.name, allowed.join(", ")));
+        for (f, call) in path.iter().skip(1) {
+            if let Some(c) = call {
+                d = d.with_secondary(*c, format!("`{}` called here", s.module.function(*f).name));
+            }
+        }
+        if let Some(fs) = s.signatures.get(entry.func.0 as usize) {
+            d = d.with_secondary(fs.span, format!("{} entry point", entry.stage));
+        }
+        if info.name == "HitKind" && entry.stage == Stage::Intersection {
+            d = d.with_note("DXC accepts HitKind() in intersection shaders, but its value there is undefined");
+        }
+        s.error(d);
+    }
+    for (callee, span) in facts.calls {
+        if path.iter().any(|(f, _)| *f == callee) {
+            continue; // recursion, reported separately
+        }
+        path.push((callee, Some(span)));
+        walk_stage(s, entry, path, reported);
+        path.pop();
+    }
+}
+
+fn check_recursion(s: &mut Sema) {
+    let n = s.module.functions.len();
+    // 0 = unvisited, 1 = on the stack, 2 = done.
+    let mut state = vec![0u8; n];
+    let mut stack = Vec::new();
+    for f in 0..n {
+        if state[f] == 0 {
+            dfs(s, f, &mut state, &mut stack);
+        }
+    }
+}
+
+fn dfs(s: &mut Sema, f: usize, state: &mut [u8], stack: &mut Vec<usize>) {
+    state[f] = 1;
+    stack.push(f);
+    for (callee, span) in s.facts[f].calls.clone() {
+        let c = callee.0 as usize;
+        if state[c] == 1 {
+            let start = stack.iter().position(|x| *x == c).unwrap_or(0);
+            let mut chain: Vec<String> = stack[start..]
+                .iter()
+                .map(|x| s.module.functions[*x].name.clone())
+                .collect();
+            chain.push(s.module.functions[c].name.clone());
+            s.error(
+                Diagnostic::error(
+                    "E0307",
+                    span,
+                    format!("recursion is not allowed in HLSL: {}", chain.join(" → ")),
+                )
+                .with_label("recursive call"),
+            );
+        } else if state[c] == 0 {
+            dfs(s, c, state, stack);
+        }
+    }
+    stack.pop();
+    state[f] = 2;
+}

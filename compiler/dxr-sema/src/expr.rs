@@ -1,0 +1,1063 @@
+//! Expressions: typing with HLSL's implicit conversions, and lowering to IR expression trees.
+
+use crate::{GlobalName, Sema};
+use dxr_diag::{suggest, Diagnostic, Span};
+use dxr_ir::{self as ir, ExprId, ExprKind, ScalarKind, Type};
+use dxr_syntax::ast;
+use std::collections::HashMap;
+
+/// What an expression denotes before it is used.
+#[derive(Clone, Debug)]
+pub(crate) enum Val {
+    /// A scalar or vector value.
+    Value(ExprId, Type),
+    /// An lvalue of any type.
+    Place(ir::Place, Type),
+    /// `tex[coord]`: a texel of a RWTexture2D.
+    Texel(ir::GlobalId, ExprId, Type),
+    /// The result of a `void` call.
+    Void,
+    /// An expression that already failed; uses of it report nothing more.
+    Poison,
+}
+
+/// The function being lowered.
+pub(crate) struct FnCx {
+    pub id: ir::FuncId,
+    pub func: ir::Function,
+    pub scopes: Vec<HashMap<String, ir::LocalId>>,
+    pub params: HashMap<String, u32>,
+    /// Blocks being filled; statements go to the last one.
+    pub blocks: Vec<ir::Block>,
+    pub loop_depth: u32,
+    /// > 0 while a `static const` initializer is expanded: locals are not visible there.
+    pub global_only: u32,
+}
+
+impl FnCx {
+    pub fn new(id: ir::FuncId, func: ir::Function) -> FnCx {
+        let params = func
+            .params
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p.name.clone(), i as u32))
+            .collect();
+        FnCx {
+            id,
+            func,
+            scopes: vec![HashMap::new()],
+            params,
+            blocks: vec![Vec::new()],
+            loop_depth: 0,
+            global_only: 0,
+        }
+    }
+
+    pub fn emit(&mut self, s: ir::Stmt, span: Span) {
+        self.blocks.last_mut().expect("a block is open").push((s, span));
+    }
+
+    pub fn push(&mut self, kind: ExprKind, ty: Type, span: Span) -> ExprId {
+        let id = ExprId(self.func.exprs.len() as u32);
+        self.func.exprs.push(ir::Expr { kind, ty, span });
+        id
+    }
+
+    pub fn new_local(&mut self, name: &str, ty: Type) -> ir::LocalId {
+        let id = ir::LocalId(self.func.locals.len() as u32);
+        self.func.locals.push(ir::Local {
+            name: name.to_string(),
+            ty,
+        });
+        id
+    }
+
+    pub fn temp(&mut self, ty: Type) -> ir::LocalId {
+        let n = self.func.locals.len();
+        self.new_local(&format!("$t{n}"), ty)
+    }
+
+    fn lookup_local(&self, name: &str) -> Option<ir::LocalId> {
+        if self.global_only > 0 {
+            return None;
+        }
+        self.scopes.iter().rev().find_map(|s| s.get(name).copied())
+    }
+
+    fn visible_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.scopes.iter().flat_map(|s| s.keys().cloned()).collect();
+        v.extend(self.params.keys().cloned());
+        v
+    }
+
+    /// A deep copy of an expression tree (each id has one parent, so reuse needs a copy).
+    pub fn clone_expr(&mut self, id: ExprId) -> ExprId {
+        let e = self.func.exprs[id.0 as usize].clone();
+        let kind = match e.kind {
+            ExprKind::Literal(_) | ExprKind::SystemValue(_) => e.kind,
+            ExprKind::Load(p) => ExprKind::Load(self.clone_place(&p)),
+            ExprKind::Compose(v) => ExprKind::Compose(v.iter().map(|i| self.clone_expr(*i)).collect()),
+            ExprKind::Splat(a) => ExprKind::Splat(self.clone_expr(a)),
+            ExprKind::Swizzle(a, c) => ExprKind::Swizzle(self.clone_expr(a), c),
+            ExprKind::Unary(op, a) => ExprKind::Unary(op, self.clone_expr(a)),
+            ExprKind::Binary(op, a, b) => {
+                let a = self.clone_expr(a);
+                ExprKind::Binary(op, a, self.clone_expr(b))
+            }
+            ExprKind::Convert(a) => ExprKind::Convert(self.clone_expr(a)),
+            ExprKind::Select(c, a, b) => {
+                let c = self.clone_expr(c);
+                let a = self.clone_expr(a);
+                ExprKind::Select(c, a, self.clone_expr(b))
+            }
+            ExprKind::Math(f, v) => ExprKind::Math(f, v.iter().map(|i| self.clone_expr(*i)).collect()),
+            ExprKind::TextureLoad(g, c) => ExprKind::TextureLoad(g, self.clone_expr(c)),
+        };
+        self.push(kind, e.ty, e.span)
+    }
+
+    pub fn clone_place(&mut self, p: &ir::Place) -> ir::Place {
+        ir::Place {
+            root: p.root,
+            path: p
+                .path
+                .iter()
+                .map(|e| match e {
+                    ir::PlaceElem::Index(i) => ir::PlaceElem::Index(self.clone_expr(*i)),
+                    other => other.clone(),
+                })
+                .collect(),
+        }
+    }
+}
+
+fn rank(k: ScalarKind) -> u8 {
+    match k {
+        ScalarKind::Bool | ScalarKind::Int => 1,
+        ScalarKind::Uint => 2,
+        ScalarKind::Float => 3,
+    }
+}
+
+/// The usual arithmetic conversions: bool and int → int, with uint → uint, with float → float.
+fn common_kind(a: ScalarKind, b: ScalarKind) -> ScalarKind {
+    let k = if rank(a) >= rank(b) { a } else { b };
+    if k == ScalarKind::Bool {
+        ScalarKind::Int
+    } else {
+        k
+    }
+}
+
+fn swizzle_pattern(name: &str) -> Option<Vec<u8>> {
+    if name.is_empty() || name.len() > 4 {
+        return None;
+    }
+    let xyzw: Option<Vec<u8>> = name.chars().map(|c| "xyzw".find(c).map(|i| i as u8)).collect();
+    xyzw.or_else(|| name.chars().map(|c| "rgba".find(c).map(|i| i as u8)).collect())
+}
+
+fn binop(op: ast::BinOp) -> ir::BinaryOp {
+    use ast::BinOp as A;
+    use ir::BinaryOp as B;
+    match op {
+        A::Add => B::Add,
+        A::Sub => B::Sub,
+        A::Mul => B::Mul,
+        A::Div => B::Div,
+        A::Rem => B::Rem,
+        A::Shl => B::Shl,
+        A::Shr => B::Shr,
+        A::BitAnd => B::And,
+        A::BitOr => B::Or,
+        A::BitXor => B::Xor,
+        A::LogAnd => B::LogicalAnd,
+        A::LogOr => B::LogicalOr,
+        A::Eq => B::Eq,
+        A::Ne => B::Ne,
+        A::Lt => B::Lt,
+        A::Gt => B::Gt,
+        A::Le => B::Le,
+        A::Ge => B::Ge,
+    }
+}
+
+impl Sema<'_> {
+    pub(crate) fn type_str(&self, t: &Type) -> String {
+        self.module.type_name(t)
+    }
+
+    /// Lowers an expression to what it denotes.
+    pub(crate) fn expr(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Val {
+        use ast::ExprKind as K;
+        match &e.kind {
+            K::Int(i) => {
+                let (lit, ty) = if i.unsigned || i.value > i32::MAX as u64 {
+                    (ir::Literal::Uint(i.value as u32), Type::UINT)
+                } else {
+                    (ir::Literal::Int(i.value as i32), Type::INT)
+                };
+                if i.value > u32::MAX as u64 || i.long {
+                    self.error(
+                        Diagnostic::error("E0211", e.span, "64-bit integer literals are not supported yet")
+                            .with_label("does not fit in 32 bits"),
+                    );
+                    return Val::Poison;
+                }
+                Val::Value(cx.push(ExprKind::Literal(lit), ty.clone(), e.span), ty)
+            }
+            K::Float(f) => {
+                if f.suffix == Some('l') {
+                    self.error(
+                        Diagnostic::error("E0211", e.span, "`double` literals are not supported yet")
+                            .with_label("`l` suffix"),
+                    );
+                }
+                let id = cx.push(
+                    ExprKind::Literal(ir::Literal::Float(f.value as f32)),
+                    Type::FLOAT,
+                    e.span,
+                );
+                Val::Value(id, Type::FLOAT)
+            }
+            K::Bool(b) => Val::Value(
+                cx.push(ExprKind::Literal(ir::Literal::Bool(*b)), Type::BOOL, e.span),
+                Type::BOOL,
+            ),
+            K::Str(_) => {
+                self.error(
+                    Diagnostic::error("E0227", e.span, "strings are only allowed in attributes")
+                        .with_label("string here"),
+                );
+                Val::Poison
+            }
+            K::Ident(id) => self.ident(cx, id),
+            K::Unary(op, a) => self.unary(cx, *op, a, e.span),
+            K::Binary(op, a, b) => {
+                let (Some(a), Some(b)) = (self.value(cx, a), self.value(cx, b)) else {
+                    return Val::Poison;
+                };
+                match self.binary(cx, binop(*op), a, b, e.span) {
+                    Some((id, ty)) => Val::Value(id, ty),
+                    None => Val::Poison,
+                }
+            }
+            K::Assign(op, a, b) => self.assign(cx, op.map(binop), a, b, e.span),
+            K::Ternary(c, a, b) => {
+                let c = self.value(cx, c);
+                let a = self.value(cx, a);
+                let b = self.value(cx, b);
+                let (Some(c), Some(a), Some(b)) = (c, a, b) else {
+                    return Val::Poison;
+                };
+                if c.1.components() != Some(1) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0222",
+                            e.span,
+                            "the condition of `?:` must be a scalar (HLSL 2021); use `select()` for vectors",
+                        )
+                        .with_label("vector condition"),
+                    );
+                    return Val::Poison;
+                }
+                let Some(c) = self.coerce(cx, c, &Type::BOOL, e.span) else {
+                    return Val::Poison;
+                };
+                let Some(ty) = self.unify(&a.1, &b.1, e.span) else {
+                    return Val::Poison;
+                };
+                let (Some(a), Some(b)) = (
+                    self.coerce(cx, a, &ty, e.span),
+                    self.coerce(cx, b, &ty, e.span),
+                ) else {
+                    return Val::Poison;
+                };
+                Val::Value(cx.push(ExprKind::Select(c, a, b), ty.clone(), e.span), ty)
+            }
+            K::Call(callee, args) => self.call(cx, callee, args, e.span),
+            K::Construct(t, args) => self.construct(cx, t, args, e.span),
+            K::Cast(t, a) => self.cast(cx, t, a, e.span),
+            K::Member(base, name) => {
+                let base = self.expr(cx, base);
+                self.member(cx, base, name, e.span)
+            }
+            K::Index(base, index) => {
+                let base = self.expr(cx, base);
+                self.index(cx, base, index, e.span)
+            }
+            K::InitList(_) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0228",
+                        e.span,
+                        "an initializer list is only allowed in a declaration",
+                    )
+                    .with_label("initializer list here"),
+                );
+                Val::Poison
+            }
+            K::Comma(a, b) => {
+                let _ = self.expr(cx, a);
+                self.expr(cx, b)
+            }
+            K::Error => Val::Poison,
+        }
+    }
+
+    fn ident(&mut self, cx: &mut FnCx, id: &ast::Ident) -> Val {
+        if let Some(l) = cx.lookup_local(&id.name) {
+            let ty = cx.func.locals[l.0 as usize].ty.clone();
+            if ty == Type::Void {
+                // Declared with an unknown type, already reported.
+                return Val::Poison;
+            }
+            return Val::Place(ir::Place::root(ir::PlaceRoot::Local(l)), ty);
+        }
+        if cx.global_only == 0 {
+            if let Some(p) = cx.params.get(&id.name) {
+                let ty = cx.func.params[*p as usize].ty.clone();
+                return Val::Place(ir::Place::root(ir::PlaceRoot::Param(*p)), ty);
+            }
+        }
+        match self.globals.get(&id.name).cloned() {
+            Some(GlobalName::Global(g, ty)) => {
+                if g.0 == u32::MAX {
+                    return Val::Poison;
+                }
+                Val::Place(ir::Place::root(ir::PlaceRoot::Global(g)), ty)
+            }
+            Some(GlobalName::Builtin(i)) => {
+                let v = dxr_abi::CONSTANTS[i as usize].1;
+                Val::Value(
+                    cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, id.span),
+                    Type::UINT,
+                )
+            }
+            Some(GlobalName::Const(c)) => {
+                if self.expanding.contains(&c) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0229",
+                            id.span,
+                            format!("`{}` is defined in terms of itself", id.name),
+                        )
+                        .with_label("used in its own initializer"),
+                    );
+                    return Val::Poison;
+                }
+                let decl = self.consts[c].clone();
+                self.expanding.push(c);
+                cx.global_only += 1;
+                let v = self.value(cx, decl.init);
+                cx.global_only -= 1;
+                self.expanding.pop();
+                match v.and_then(|v| self.coerce(cx, v, &decl.ty, decl.span)) {
+                    Some(v) => Val::Value(v, decl.ty),
+                    None => Val::Poison,
+                }
+            }
+            None => {
+                if self.functions.contains_key(&id.name) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0230",
+                            id.span,
+                            format!("`{}` is a function; call it with `(…)`", id.name),
+                        )
+                        .with_label("function used as a value"),
+                    );
+                    return Val::Poison;
+                }
+                let visible = if cx.global_only > 0 {
+                    Vec::new()
+                } else {
+                    cx.visible_names()
+                };
+                self.unknown_name(id, visible);
+                Val::Poison
+            }
+        }
+    }
+
+    /// Lowers an expression that must produce a scalar or vector value.
+    pub(crate) fn value(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<(ExprId, Type)> {
+        let v = self.expr(cx, e);
+        self.to_value(cx, v, e.span)
+    }
+
+    pub(crate) fn to_value(&mut self, cx: &mut FnCx, v: Val, span: Span) -> Option<(ExprId, Type)> {
+        match v {
+            Val::Value(id, ty) => Some((id, ty)),
+            Val::Place(p, ty) if ty.is_value() => {
+                Some((cx.push(ExprKind::Load(p), ty.clone(), span), ty))
+            }
+            Val::Place(_, ty) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0220",
+                        span,
+                        format!("expected a scalar or vector value, found `{}`", self.type_str(&ty)),
+                    )
+                    .with_label("not a value"),
+                );
+                None
+            }
+            Val::Texel(g, coord, ty) => {
+                Some((cx.push(ExprKind::TextureLoad(g, coord), ty.clone(), span), ty))
+            }
+            Val::Void => {
+                self.error(
+                    Diagnostic::error("E0220", span, "this call returns nothing (`void`)")
+                        .with_label("no value"),
+                );
+                None
+            }
+            Val::Poison => None,
+        }
+    }
+
+    /// The common type of two value types (for `?:`), following the arithmetic conversions.
+    fn unify(&mut self, a: &Type, b: &Type, span: Span) -> Option<Type> {
+        let (ka, kb) = (a.scalar_kind()?, b.scalar_kind()?);
+        let (na, nb) = (a.components()?, b.components()?);
+        let n = if na == 1 {
+            nb
+        } else if nb == 1 {
+            na
+        } else {
+            if na != nb {
+                self.truncation_warning(span);
+            }
+            na.min(nb)
+        };
+        let k = if ka == kb { ka } else { common_kind(ka, kb) };
+        Some(Type::vec(k, n))
+    }
+
+    fn truncation_warning(&mut self, span: Span) {
+        self.error(
+            Diagnostic::warning("W0001", span, "implicit truncation of vector type")
+                .with_label("the extra components are dropped"),
+        );
+    }
+
+    /// Implicit conversion of a value to `to` (splat, truncation, scalar conversion).
+    pub(crate) fn coerce(
+        &mut self,
+        cx: &mut FnCx,
+        (id, from): (ExprId, Type),
+        to: &Type,
+        span: Span,
+    ) -> Option<ExprId> {
+        self.convert(cx, (id, from), to, span, false)
+    }
+
+    fn convert(
+        &mut self,
+        cx: &mut FnCx,
+        (id, from): (ExprId, Type),
+        to: &Type,
+        span: Span,
+        explicit: bool,
+    ) -> Option<ExprId> {
+        if &from == to {
+            return Some(id);
+        }
+        let (Some(kf), Some(nf), Some(kt), Some(nt)) = (
+            from.scalar_kind(),
+            from.components(),
+            to.scalar_kind(),
+            to.components(),
+        ) else {
+            self.error(
+                Diagnostic::error(
+                    "E0220",
+                    span,
+                    format!(
+                        "mismatched types: expected `{}`, found `{}`",
+                        self.type_str(to),
+                        self.type_str(&from)
+                    ),
+                )
+                .with_label(format!("expected `{}`", self.type_str(to))),
+            );
+            return None;
+        };
+        // Shape first, then the scalar kind.
+        let mut cur = (id, from.clone());
+        if nf != nt {
+            if nf == 1 {
+                let ty = Type::vec(kf, nt);
+                cur = (cx.push(ExprKind::Splat(cur.0), ty.clone(), span), ty);
+            } else if nf > nt {
+                if !explicit {
+                    self.truncation_warning(span);
+                }
+                let ty = Type::vec(kf, nt);
+                let pat = (0..nt).collect();
+                cur = (cx.push(ExprKind::Swizzle(cur.0, pat), ty.clone(), span), ty);
+            } else {
+                self.error(
+                    Diagnostic::error(
+                        "E0220",
+                        span,
+                        format!(
+                            "cannot convert `{}` to `{}`: vectors never grow implicitly",
+                            self.type_str(&from),
+                            self.type_str(to)
+                        ),
+                    )
+                    .with_label(format!("expected `{}`", self.type_str(to))),
+                );
+                return None;
+            }
+        }
+        if kf != kt {
+            cur = (cx.push(ExprKind::Convert(cur.0), to.clone(), span), to.clone());
+        }
+        Some(cur.0)
+    }
+
+    fn unary(&mut self, cx: &mut FnCx, op: ast::UnOp, a: &ast::Expr, span: Span) -> Val {
+        use ast::UnOp as U;
+        match op {
+            U::PreInc | U::PreDec | U::PostInc | U::PostDec => {
+                let add = matches!(op, U::PreInc | U::PostInc);
+                let target = self.expr(cx, a);
+                let Val::Place(p, ty) = target else {
+                    if !matches!(target, Val::Poison) {
+                        self.error(
+                            Diagnostic::error("E0226", a.span, "cannot increment this expression")
+                                .with_label("not a variable"),
+                        );
+                    }
+                    return Val::Poison;
+                };
+                if !self.writable(&p, a.span) || !ty.is_value() {
+                    return Val::Poison;
+                }
+                let old = { let pc = cx.clone_place(&p); cx.push(ExprKind::Load(pc), ty.clone(), span) };
+                let k = ty.scalar_kind().unwrap_or(ScalarKind::Int);
+                let one = match k {
+                    ScalarKind::Float => ir::Literal::Float(1.0),
+                    ScalarKind::Uint => ir::Literal::Uint(1),
+                    _ => ir::Literal::Int(1),
+                };
+                let one_ty = Type::Scalar(if k == ScalarKind::Bool { ScalarKind::Int } else { k });
+                let one = cx.push(ExprKind::Literal(one), one_ty.clone(), span);
+                let bop = if add { ir::BinaryOp::Add } else { ir::BinaryOp::Sub };
+                let Some(new) = self.binary(cx, bop, (old, ty.clone()), (one, one_ty), span) else {
+                    return Val::Poison;
+                };
+                let Some(new) = self.coerce(cx, new, &ty, span) else {
+                    return Val::Poison;
+                };
+                if matches!(op, U::PostInc | U::PostDec) {
+                    // The value of `x++` is the old value: keep it in a temporary.
+                    let t = cx.temp(ty.clone());
+                    let old = { let pc = cx.clone_place(&p); cx.push(ExprKind::Load(pc), ty.clone(), span) };
+                    cx.emit(ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), old), span);
+                    cx.emit(ir::Stmt::Store(p, new), span);
+                    Val::Place(ir::Place::root(ir::PlaceRoot::Local(t)), ty)
+                } else {
+                    let pc = cx.clone_place(&p);
+                    cx.emit(ir::Stmt::Store(p, new), span);
+                    Val::Place(pc, ty)
+                }
+            }
+            U::Plus => self.expr(cx, a),
+            U::Neg | U::Not | U::BitNot => {
+                let Some((v, ty)) = self.value(cx, a) else {
+                    return Val::Poison;
+                };
+                let k = ty.scalar_kind().unwrap_or(ScalarKind::Int);
+                let n = ty.components().unwrap_or(1);
+                let (op, rt) = match op {
+                    U::Neg => (
+                        ir::UnaryOp::Neg,
+                        Type::vec(if k == ScalarKind::Bool { ScalarKind::Int } else { k }, n),
+                    ),
+                    U::Not => (ir::UnaryOp::Not, Type::vec(ScalarKind::Bool, n)),
+                    _ => {
+                        if k == ScalarKind::Float {
+                            self.error(
+                                Diagnostic::error("E0221", span, "`~` needs an integer operand")
+                                    .with_label(format!("found `{}`", self.type_str(&ty))),
+                            );
+                            return Val::Poison;
+                        }
+                        (
+                            ir::UnaryOp::BitNot,
+                            Type::vec(if k == ScalarKind::Bool { ScalarKind::Int } else { k }, n),
+                        )
+                    }
+                };
+                let Some(v) = self.coerce(cx, (v, ty), &rt, span) else {
+                    return Val::Poison;
+                };
+                Val::Value(cx.push(ExprKind::Unary(op, v), rt.clone(), span), rt)
+            }
+        }
+    }
+
+    /// Types and lowers a binary operator with HLSL's conversions.
+    pub(crate) fn binary(
+        &mut self,
+        cx: &mut FnCx,
+        op: ir::BinaryOp,
+        a: (ExprId, Type),
+        b: (ExprId, Type),
+        span: Span,
+    ) -> Option<(ExprId, Type)> {
+        use ir::BinaryOp as B;
+        let (Some(ka), Some(kb), Some(na), Some(nb)) = (
+            a.1.scalar_kind(),
+            b.1.scalar_kind(),
+            a.1.components(),
+            b.1.components(),
+        ) else {
+            let bad = if a.1.is_value() { &b.1 } else { &a.1 };
+            self.error(
+                Diagnostic::error(
+                    "E0221",
+                    span,
+                    format!("operator `{}` cannot be applied to `{}`", op.name(), self.type_str(bad)),
+                )
+                .with_label("needs scalar or vector operands"),
+            );
+            return None;
+        };
+        let n = if na == 1 {
+            nb
+        } else if nb == 1 {
+            na
+        } else {
+            if na != nb {
+                self.truncation_warning(span);
+            }
+            na.min(nb)
+        };
+        let (operand_kind, result_kind) = match op {
+            B::LogicalAnd | B::LogicalOr => {
+                if n != 1 {
+                    self.error(
+                        Diagnostic::error(
+                            "E0222",
+                            span,
+                            "`&&` and `||` need scalar operands (HLSL 2021); use `and()`/`or()` for vectors",
+                        )
+                        .with_label("vector operand"),
+                    );
+                    return None;
+                }
+                (ScalarKind::Bool, ScalarKind::Bool)
+            }
+            B::Eq | B::Ne | B::Lt | B::Le | B::Gt | B::Ge => (common_kind(ka, kb), ScalarKind::Bool),
+            B::And | B::Or | B::Xor | B::Shl | B::Shr => {
+                if ka == ScalarKind::Float || kb == ScalarKind::Float {
+                    self.error(
+                        Diagnostic::error(
+                            "E0221",
+                            span,
+                            format!("operator `{}` needs integer operands", op.name()),
+                        )
+                        .with_label("float operand"),
+                    );
+                    return None;
+                }
+                // Shifts keep the left operand's type, as in C.
+                let k = if matches!(op, B::Shl | B::Shr) {
+                    common_kind(ka, ka)
+                } else {
+                    common_kind(ka, kb)
+                };
+                (k, k)
+            }
+            _ => {
+                let k = common_kind(ka, kb);
+                (k, k)
+            }
+        };
+        let ot = Type::vec(operand_kind, n);
+        let a = self.coerce(cx, a, &ot, span)?;
+        let b = self.coerce(cx, b, &ot, span)?;
+        let rt = Type::vec(result_kind, n);
+        Some((cx.push(ExprKind::Binary(op, a, b), rt.clone(), span), rt))
+    }
+
+    /// Whether a place may be written; reports when not.
+    pub(crate) fn writable(&mut self, p: &ir::Place, span: Span) -> bool {
+        if let ir::PlaceRoot::Global(g) = p.root {
+            let name = self.module.global(g).name.clone();
+            self.error(
+                Diagnostic::error(
+                    "E0206",
+                    span,
+                    format!("cannot assign to `{name}`: constant-buffer members are read-only"),
+                )
+                .with_label("read-only"),
+            );
+            return false;
+        }
+        for e in &p.path {
+            if let ir::PlaceElem::Components(c) = e {
+                let mut seen = [false; 4];
+                for &i in c {
+                    if seen[i as usize] {
+                        self.error(
+                            Diagnostic::error(
+                                "E0225",
+                                span,
+                                "a write mask may name each component only once",
+                            )
+                            .with_label("repeated component"),
+                        );
+                        return false;
+                    }
+                    seen[i as usize] = true;
+                }
+            }
+        }
+        true
+    }
+
+    pub(crate) fn assign(
+        &mut self,
+        cx: &mut FnCx,
+        op: Option<ir::BinaryOp>,
+        lhs: &ast::Expr,
+        rhs: &ast::Expr,
+        span: Span,
+    ) -> Val {
+        let target = self.expr(cx, lhs);
+        match target {
+            Val::Place(p, ty) => {
+                if !self.writable(&p, lhs.span) {
+                    let _ = self.expr(cx, rhs);
+                    return Val::Poison;
+                }
+                if !ty.is_value() {
+                    if op.is_some() {
+                        self.error(
+                            Diagnostic::error(
+                                "E0221",
+                                span,
+                                format!("compound assignment is not defined for `{}`", self.type_str(&ty)),
+                            )
+                            .with_label("not a scalar or vector"),
+                        );
+                        return Val::Poison;
+                    }
+                    return match self.expr(cx, rhs) {
+                        Val::Place(src, sty) if sty == ty => {
+                            let pc = cx.clone_place(&p);
+                            cx.emit(ir::Stmt::Copy(p, src), span);
+                            Val::Place(pc, ty)
+                        }
+                        Val::Poison => Val::Poison,
+                        Val::Place(_, sty) | Val::Value(_, sty) | Val::Texel(_, _, sty) => {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0220",
+                                    rhs.span,
+                                    format!(
+                                        "mismatched types: expected `{}`, found `{}`",
+                                        self.type_str(&ty),
+                                        self.type_str(&sty)
+                                    ),
+                                )
+                                .with_label(format!("expected `{}`", self.type_str(&ty))),
+                            );
+                            Val::Poison
+                        }
+                        Val::Void => {
+                            self.error(
+                                Diagnostic::error("E0220", rhs.span, "this call returns nothing (`void`)")
+                                    .with_label("no value"),
+                            );
+                            Val::Poison
+                        }
+                    };
+                }
+                let Some(v) = self.value(cx, rhs) else {
+                    return Val::Poison;
+                };
+                let v = match op {
+                    Some(op) => {
+                        let old = { let pc = cx.clone_place(&p); cx.push(ExprKind::Load(pc), ty.clone(), span) };
+                        match self.binary(cx, op, (old, ty.clone()), v, span) {
+                            Some(v) => v,
+                            None => return Val::Poison,
+                        }
+                    }
+                    None => v,
+                };
+                let Some(v) = self.coerce(cx, v, &ty, rhs.span) else {
+                    return Val::Poison;
+                };
+                let pc = cx.clone_place(&p);
+                cx.emit(ir::Stmt::Store(p, v), span);
+                Val::Place(pc, ty)
+            }
+            Val::Texel(g, coord, ty) => {
+                let Some(v) = self.value(cx, rhs) else {
+                    return Val::Poison;
+                };
+                let v = match op {
+                    Some(op) => {
+                        let c2 = cx.clone_expr(coord);
+                        let old = cx.push(ExprKind::TextureLoad(g, c2), ty.clone(), span);
+                        match self.binary(cx, op, (old, ty.clone()), v, span) {
+                            Some(v) => v,
+                            None => return Val::Poison,
+                        }
+                    }
+                    None => v,
+                };
+                let Some(v) = self.coerce(cx, v, &ty, rhs.span) else {
+                    return Val::Poison;
+                };
+                let c2 = cx.clone_expr(coord);
+                cx.emit(ir::Stmt::TextureStore(g, coord, v), span);
+                Val::Texel(g, c2, ty)
+            }
+            Val::Poison => {
+                let _ = self.expr(cx, rhs);
+                Val::Poison
+            }
+            Val::Value(..) | Val::Void => {
+                self.error(
+                    Diagnostic::error("E0226", lhs.span, "cannot assign to this expression")
+                        .with_label("not a variable"),
+                );
+                Val::Poison
+            }
+        }
+    }
+
+    fn member(&mut self, cx: &mut FnCx, base: Val, name: &ast::Ident, span: Span) -> Val {
+        let ty = match &base {
+            Val::Place(_, t) | Val::Value(_, t) | Val::Texel(_, _, t) => t.clone(),
+            Val::Poison => return Val::Poison,
+            Val::Void => {
+                self.error(
+                    Diagnostic::error("E0220", span, "this call returns nothing (`void`)")
+                        .with_label("no value"),
+                );
+                return Val::Poison;
+            }
+        };
+        if let Type::Struct(sid) = ty {
+            let def = self.module.struct_def(sid).clone();
+            let Some(idx) = def.fields.iter().position(|(n, _)| *n == name.name) else {
+                let hint = suggest(&name.name, def.fields.iter().map(|(n, _)| n.as_str()));
+                self.error(
+                    Diagnostic::error(
+                        "E0223",
+                        name.span,
+                        format!("`{}` has no field `{}`", def.name, name.name),
+                    )
+                    .with_label("unknown field")
+                    .with_suggestion(hint),
+                );
+                return Val::Poison;
+            };
+            let fty = def.fields[idx].1.clone();
+            return match base {
+                Val::Place(mut p, _) => {
+                    p.path.push(ir::PlaceElem::Field(idx as u32));
+                    Val::Place(p, fty)
+                }
+                _ => Val::Poison,
+            };
+        }
+        if let (Some(k), Some(n)) = (ty.scalar_kind(), ty.components()) {
+            let Some(pat) = swizzle_pattern(&name.name) else {
+                self.error(
+                    Diagnostic::error(
+                        "E0224",
+                        name.span,
+                        format!("invalid swizzle `{}` on `{}`", name.name, self.type_str(&ty)),
+                    )
+                    .with_label("use 1 to 4 of x, y, z, w (or r, g, b, a)"),
+                );
+                return Val::Poison;
+            };
+            if let Some(bad) = pat.iter().find(|c| **c >= n) {
+                self.error(
+                    Diagnostic::error(
+                        "E0224",
+                        name.span,
+                        format!(
+                            "swizzle component `{}` is out of range for `{}`",
+                            ['x', 'y', 'z', 'w'][*bad as usize],
+                            self.type_str(&ty)
+                        ),
+                    )
+                    .with_label("no such component"),
+                );
+                return Val::Poison;
+            }
+            let rty = Type::vec(k, pat.len() as u8);
+            return match base {
+                Val::Place(mut p, _) if n > 1 => {
+                    p.path.push(ir::PlaceElem::Components(pat));
+                    Val::Place(p, rty)
+                }
+                other => {
+                    let Some((v, _)) = self.to_value(cx, other, span) else {
+                        return Val::Poison;
+                    };
+                    Val::Value(cx.push(ExprKind::Swizzle(v, pat), rty.clone(), span), rty)
+                }
+            };
+        }
+        self.error(
+            Diagnostic::error(
+                "E0223",
+                name.span,
+                format!("`{}` has no member `{}`", self.type_str(&ty), name.name),
+            )
+            .with_label("unknown member"),
+        );
+        Val::Poison
+    }
+
+    fn index(&mut self, cx: &mut FnCx, base: Val, index: &ast::Expr, span: Span) -> Val {
+        let Some(iv) = self.value(cx, index) else {
+            return Val::Poison;
+        };
+        match base {
+            Val::Place(p, Type::Resource(ir::ResourceType::RwTexture2D(k, n))) => {
+                let ir::PlaceRoot::Global(g) = p.root else {
+                    return Val::Poison;
+                };
+                let Some(c) = self.coerce(cx, iv, &Type::vec(ScalarKind::Uint, 2), index.span) else {
+                    return Val::Poison;
+                };
+                Val::Texel(g, c, Type::vec(k, n))
+            }
+            Val::Place(mut p, Type::Array(elem, _)) => {
+                let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {
+                    return Val::Poison;
+                };
+                p.path.push(ir::PlaceElem::Index(i));
+                Val::Place(p, *elem)
+            }
+            Val::Place(mut p, Type::Vector(k, n)) => {
+                let ExprKind::Literal(lit) = cx.func.exprs[iv.0 .0 as usize].kind else {
+                    self.error(
+                        Diagnostic::error("E0211", index.span, "dynamic vector indexing is not supported yet")
+                            .with_label("use a constant index"),
+                    );
+                    return Val::Poison;
+                };
+                let i = match lit {
+                    ir::Literal::Int(i) if (0..n as i32).contains(&i) => i as u8,
+                    ir::Literal::Uint(i) if i < n as u32 => i as u8,
+                    _ => {
+                        self.error(
+                            Diagnostic::error("E0231", index.span, "vector index out of range")
+                                .with_label(format!("`{}` has {n} components", self.type_str(&Type::Vector(k, n)))),
+                        );
+                        return Val::Poison;
+                    }
+                };
+                p.path.push(ir::PlaceElem::Components(vec![i]));
+                Val::Place(p, Type::Scalar(k))
+            }
+            Val::Poison => Val::Poison,
+            Val::Place(_, t) | Val::Value(_, t) | Val::Texel(_, _, t) => {
+                self.error(
+                    Diagnostic::error("E0231", span, format!("`{}` cannot be indexed", self.type_str(&t)))
+                        .with_label("not an array, vector or texture"),
+                );
+                Val::Poison
+            }
+            Val::Void => Val::Poison,
+        }
+    }
+
+    fn construct(&mut self, cx: &mut FnCx, t: &ast::TypeRef, args: &[ast::Expr], span: Span) -> Val {
+        let Some(ty) = self.resolve_type(t) else {
+            for a in args {
+                let _ = self.expr(cx, a);
+            }
+            return Val::Poison;
+        };
+        let (Some(k), Some(n)) = (ty.scalar_kind(), ty.components()) else {
+            self.error(
+                Diagnostic::error(
+                    "E0232",
+                    span,
+                    format!("`{}` cannot be constructed with `(…)`", self.type_str(&ty)),
+                )
+                .with_label("use an initializer list in a declaration"),
+            );
+            return Val::Poison;
+        };
+        let mut parts = Vec::new();
+        let mut count = 0u8;
+        let mut ok = true;
+        for a in args {
+            let Some((v, vt)) = self.value(cx, a) else {
+                ok = false;
+                continue;
+            };
+            let c = vt.components().unwrap_or(1);
+            count = count.saturating_add(c);
+            match self.coerce(cx, (v, vt), &Type::vec(k, c), a.span) {
+                Some(v) => parts.push(v),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            return Val::Poison;
+        }
+        if count != n {
+            self.error(
+                Diagnostic::error(
+                    "E0233",
+                    span,
+                    format!(
+                        "`{}` needs {n} component{}, found {count}",
+                        self.type_str(&ty),
+                        if n == 1 { "" } else { "s" }
+                    ),
+                )
+                .with_label("wrong number of components"),
+            );
+            return Val::Poison;
+        }
+        if parts.len() == 1 {
+            return Val::Value(parts[0], ty);
+        }
+        Val::Value(cx.push(ExprKind::Compose(parts), ty.clone(), span), ty)
+    }
+
+    fn cast(&mut self, cx: &mut FnCx, t: &ast::TypeRef, a: &ast::Expr, span: Span) -> Val {
+        let Some(ty) = self.resolve_type(t) else {
+            let _ = self.expr(cx, a);
+            return Val::Poison;
+        };
+        let Some(v) = self.value(cx, a) else {
+            return Val::Poison;
+        };
+        if !ty.is_value() {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    span,
+                    format!("casts to `{}` are not supported yet", self.type_str(&ty)),
+                )
+                .with_label("only scalar and vector casts"),
+            );
+            return Val::Poison;
+        }
+        match self.convert(cx, v, &ty, span, true) {
+            Some(id) => Val::Value(id, ty),
+            None => Val::Poison,
+        }
+    }
+}

@@ -1,0 +1,400 @@
+//! Function bodies: statements, local declarations and initializer lists.
+
+use crate::expr::{FnCx, Val};
+use crate::Sema;
+use dxr_diag::{Diagnostic, Span};
+use dxr_ir::{self as ir, ExprKind, Type};
+use dxr_syntax::ast;
+
+impl Sema<'_> {
+    pub(crate) fn lower_function(&mut self, id: ir::FuncId, f: &ast::FunctionDecl) {
+        let func = std::mem::replace(
+            &mut self.module.functions[id.0 as usize],
+            ir::Function {
+                name: String::new(),
+                params: vec![],
+                ret: Type::Void,
+                locals: vec![],
+                exprs: vec![],
+                body: vec![],
+                span: f.span,
+            },
+        );
+        let mut cx = FnCx::new(id, func);
+        if let Some(body) = &f.body {
+            for s in &body.stmts {
+                self.stmt(&mut cx, s);
+            }
+        }
+        let mut func = cx.func;
+        func.body = cx.blocks.pop().unwrap_or_default();
+        if func.ret != Type::Void && !ends_in_return(&func.body) {
+            self.error(
+                Diagnostic::error(
+                    "E0238",
+                    f.name.span,
+                    format!("`{}` may reach its end without returning a value", f.name.name),
+                )
+                .with_label("missing `return`"),
+            );
+        }
+        self.module.functions[id.0 as usize] = func;
+    }
+
+    fn block(&mut self, cx: &mut FnCx, stmts: &[ast::Stmt]) -> ir::Block {
+        cx.blocks.push(Vec::new());
+        cx.scopes.push(Default::default());
+        for s in stmts {
+            self.stmt(cx, s);
+        }
+        cx.scopes.pop();
+        cx.blocks.pop().unwrap_or_default()
+    }
+
+    fn sub_stmt(&mut self, cx: &mut FnCx, s: &ast::Stmt) -> ir::Block {
+        match &s.kind {
+            ast::StmtKind::Block(b) => self.block(cx, &b.stmts),
+            _ => self.block(cx, std::slice::from_ref(s)),
+        }
+    }
+
+    /// `if (!cond) break;` for loop headers.
+    fn break_unless(&mut self, cx: &mut FnCx, cond: &ast::Expr) -> Option<(ir::Stmt, Span)> {
+        let c = self.condition(cx, cond)?;
+        let not = cx.push(ExprKind::Unary(ir::UnaryOp::Not, c), Type::BOOL, cond.span);
+        Some((ir::Stmt::If(not, vec![(ir::Stmt::Break, cond.span)], vec![]), cond.span))
+    }
+
+    fn condition(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<ir::ExprId> {
+        let v = self.value(cx, e)?;
+        if v.1.components() != Some(1) {
+            self.error(
+                Diagnostic::error("E0222", e.span, "a condition must be a scalar")
+                    .with_label(format!("found `{}`", self.type_str(&v.1))),
+            );
+            return None;
+        }
+        self.coerce(cx, v, &Type::BOOL, e.span)
+    }
+
+    fn stmt(&mut self, cx: &mut FnCx, s: &ast::Stmt) {
+        use ast::StmtKind as S;
+        match &s.kind {
+            S::Block(b) => {
+                let b = self.block(cx, &b.stmts);
+                cx.blocks.last_mut().expect("open block").extend(b);
+            }
+            S::Decl(d) => self.local_decl(cx, d),
+            S::Expr(e) => {
+                let _ = self.expr(cx, e);
+            }
+            S::If(c, t, e) => {
+                let c = self.condition(cx, c);
+                let t = self.sub_stmt(cx, t);
+                let e = e.as_ref().map(|e| self.sub_stmt(cx, e)).unwrap_or_default();
+                if let Some(c) = c {
+                    cx.emit(ir::Stmt::If(c, t, e), s.span);
+                }
+            }
+            S::While(c, body) => {
+                cx.blocks.push(Vec::new());
+                let head = self.break_unless(cx, c);
+                let mut pre = cx.blocks.pop().unwrap_or_default();
+                cx.loop_depth += 1;
+                let b = self.sub_stmt(cx, body);
+                cx.loop_depth -= 1;
+                if let Some(h) = head {
+                    pre.push(h);
+                    pre.extend(b);
+                    cx.emit(ir::Stmt::Loop(pre, vec![]), s.span);
+                }
+            }
+            S::DoWhile(body, c) => {
+                cx.loop_depth += 1;
+                let b = self.sub_stmt(cx, body);
+                cx.loop_depth -= 1;
+                cx.blocks.push(Vec::new());
+                let tail = self.break_unless(cx, c);
+                let mut cont = cx.blocks.pop().unwrap_or_default();
+                if let Some(t) = tail {
+                    cont.push(t);
+                    cx.emit(ir::Stmt::Loop(b, cont), s.span);
+                }
+            }
+            S::For(init, c, step, body) => {
+                cx.scopes.push(Default::default());
+                cx.blocks.push(Vec::new());
+                if let Some(i) = init {
+                    self.stmt(cx, i);
+                }
+                cx.blocks.push(Vec::new());
+                let head = match c {
+                    Some(c) => self.break_unless(cx, c),
+                    None => None,
+                };
+                let mut pre = cx.blocks.pop().unwrap_or_default();
+                if let Some(h) = head {
+                    pre.push(h);
+                }
+                cx.blocks.push(Vec::new());
+                if let Some(st) = step {
+                    let _ = self.expr(cx, st);
+                }
+                let cont = cx.blocks.pop().unwrap_or_default();
+                cx.loop_depth += 1;
+                let b = self.sub_stmt(cx, body);
+                cx.loop_depth -= 1;
+                pre.extend(b);
+                cx.emit(ir::Stmt::Loop(pre, cont), s.span);
+                let outer = cx.blocks.pop().unwrap_or_default();
+                cx.scopes.pop();
+                cx.blocks.last_mut().expect("open block").extend(outer);
+            }
+            S::Break | S::Continue => {
+                if cx.loop_depth == 0 {
+                    self.error(
+                        Diagnostic::error("E0239", s.span, "`break`/`continue` outside of a loop")
+                            .with_label("not in a loop"),
+                    );
+                    return;
+                }
+                let st = if matches!(s.kind, S::Break) { ir::Stmt::Break } else { ir::Stmt::Continue };
+                cx.emit(st, s.span);
+            }
+            S::Return(e) => {
+                let ret = cx.func.ret.clone();
+                match (e, &ret) {
+                    (None, Type::Void) => cx.emit(ir::Stmt::Return(None), s.span),
+                    (Some(e), Type::Void) => {
+                        self.error(
+                            Diagnostic::error("E0240", e.span, "a `void` function cannot return a value")
+                                .with_label("unexpected value"),
+                        );
+                    }
+                    (None, _) => {
+                        self.error(
+                            Diagnostic::error("E0240", s.span, format!("this function must return `{}`", self.type_str(&ret)))
+                                .with_label("missing value"),
+                        );
+                    }
+                    (Some(e), t) if t.is_value() => {
+                        if let Some(v) = self.value(cx, e).and_then(|v| self.coerce(cx, v, &ret, e.span)) {
+                            cx.emit(ir::Stmt::Return(Some(v)), s.span);
+                        }
+                    }
+                    (Some(e), _) => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0211",
+                                e.span,
+                                "functions returning structs or arrays are not supported yet",
+                            )
+                            .with_label("aggregate return"),
+                        );
+                    }
+                }
+            }
+            S::Discard => {
+                self.error(
+                    Diagnostic::error("E0241", s.span, "`discard` is only allowed in pixel shaders")
+                        .with_label("not available in ray-tracing stages"),
+                );
+            }
+            S::Empty | S::Error => {}
+        }
+    }
+
+    fn local_decl(&mut self, cx: &mut FnCx, d: &ast::VarDecl) {
+        if let Some((m, span)) = d.modifiers.iter().find(|(m, _)| *m == ast::Modifier::Static) {
+            let _ = m;
+            self.error(
+                Diagnostic::error("E0207", *span, "`static` locals are not supported yet")
+                    .with_label("static local"),
+            );
+            return;
+        }
+        let Some(base) = self.resolve_type(&d.ty) else {
+            // Declare the names anyway so that their uses do not report again.
+            for decl in &d.declarators {
+                let l = cx.new_local(&decl.name.name, Type::Void);
+                cx.scopes.last_mut().expect("scope").insert(decl.name.name.clone(), l);
+            }
+            return;
+        };
+        if matches!(base, Type::Resource(_)) {
+            self.error(
+                Diagnostic::error("E0202", d.ty.span, "resources can only be declared at file scope")
+                    .with_label("local resource"),
+            );
+            return;
+        }
+        if base == Type::Void {
+            self.error(
+                Diagnostic::error("E0210", d.ty.span, "variables cannot have type `void`")
+                    .with_label("void variable"),
+            );
+            return;
+        }
+        for decl in &d.declarators {
+            let Some(ty) = self.array_type(base.clone(), decl) else {
+                continue;
+            };
+            // The initializer is evaluated before the name comes into scope.
+            let local = cx.new_local(&decl.name.name, ty.clone());
+            let place = ir::Place::root(ir::PlaceRoot::Local(local));
+            match &decl.init {
+                None => cx.emit(ir::Stmt::Zero(place), decl.span),
+                Some(init) => self.initialize(cx, place, &ty, init),
+            }
+            cx.scopes.last_mut().expect("scope").insert(decl.name.name.clone(), local);
+        }
+    }
+
+    fn initialize(&mut self, cx: &mut FnCx, place: ir::Place, ty: &Type, init: &ast::Expr) {
+        if let ast::ExprKind::InitList(items) = &init.kind {
+            // Initializer lists are flattened to scalars and matched to the leaves in order.
+            let mut scalars = Vec::new();
+            for item in items {
+                self.flatten_init(cx, item, &mut scalars);
+            }
+            let leaves = leaves(&self.module, place.clone(), ty);
+            let total: usize = leaves.iter().map(|(_, t)| t.components().unwrap_or(1) as usize).sum();
+            if scalars.iter().any(|s| s.is_none()) {
+                return;
+            }
+            if scalars.len() != total {
+                self.error(
+                    Diagnostic::error(
+                        "E0233",
+                        init.span,
+                        format!(
+                            "`{}` needs {total} initializer value{}, found {}",
+                            self.type_str(ty),
+                            if total == 1 { "" } else { "s" },
+                            scalars.len()
+                        ),
+                    )
+                    .with_label("wrong number of values"),
+                );
+                return;
+            }
+            let mut it = scalars.into_iter().flatten();
+            for (leaf, lty) in leaves {
+                let n = lty.components().unwrap_or(1);
+                let k = lty.scalar_kind().unwrap_or(ir::ScalarKind::Float);
+                let mut parts = Vec::new();
+                for _ in 0..n {
+                    let (v, vt, span) = it.next().expect("counted above");
+                    match self.coerce(cx, (v, vt), &Type::Scalar(k), span) {
+                        Some(v) => parts.push(v),
+                        None => return,
+                    }
+                }
+                let v = if parts.len() == 1 {
+                    parts[0]
+                } else {
+                    cx.push(ExprKind::Compose(parts), lty.clone(), init.span)
+                };
+                cx.emit(ir::Stmt::Store(leaf, v), init.span);
+            }
+            return;
+        }
+        if ty.is_value() {
+            if let Some(v) = self.value(cx, init).and_then(|v| self.coerce(cx, v, ty, init.span)) {
+                cx.emit(ir::Stmt::Store(place, v), init.span);
+            }
+            return;
+        }
+        match self.expr(cx, init) {
+            Val::Place(src, sty) if &sty == ty => cx.emit(ir::Stmt::Copy(place, src), init.span),
+            Val::Poison => {}
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0220",
+                        init.span,
+                        format!("mismatched types: expected `{}`", self.type_str(ty)),
+                    )
+                    .with_label("use a value of the same type or an initializer list"),
+                );
+            }
+        }
+    }
+
+    /// Appends the scalar components of an initializer item (`None` marks a failed item).
+    #[allow(clippy::type_complexity)]
+    fn flatten_init(&mut self, cx: &mut FnCx, item: &ast::Expr, out: &mut Vec<Option<(ir::ExprId, Type, Span)>>) {
+        if let ast::ExprKind::InitList(items) = &item.kind {
+            for i in items {
+                self.flatten_init(cx, i, out);
+            }
+            return;
+        }
+        let v = self.expr(cx, item);
+        let (place, ty) = match v {
+            Val::Poison => {
+                out.push(None);
+                return;
+            }
+            Val::Place(p, t) => (p, t),
+            other => {
+                let Some((id, ty)) = self.to_value(cx, other, item.span) else {
+                    out.push(None);
+                    return;
+                };
+                if ty.components() == Some(1) {
+                    out.push(Some((id, ty, item.span)));
+                    return;
+                }
+                // A vector value is kept in a temporary so that each component can be read.
+                let t = cx.temp(ty.clone());
+                cx.emit(ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), id), item.span);
+                (ir::Place::root(ir::PlaceRoot::Local(t)), ty)
+            }
+        };
+        for (leaf, lty) in leaves(&self.module, place, &ty) {
+            let n = lty.components().unwrap_or(1);
+            let k = lty.scalar_kind().unwrap_or(ir::ScalarKind::Float);
+            for c in 0..n {
+                let mut p = cx.clone_place(&leaf);
+                if n > 1 {
+                    p.path.push(ir::PlaceElem::Components(vec![c]));
+                }
+                let sty = Type::Scalar(k);
+                out.push(Some((cx.push(ExprKind::Load(p), sty.clone(), item.span), sty, item.span)));
+            }
+        }
+    }
+}
+
+/// The scalar and vector leaves of a place, in memory order.
+fn leaves(m: &ir::Module, place: ir::Place, ty: &Type) -> Vec<(ir::Place, Type)> {
+    let mut out = Vec::new();
+    fn walk(m: &ir::Module, place: ir::Place, ty: &Type, out: &mut Vec<(ir::Place, Type)>) {
+        match ty {
+            Type::Struct(s) => {
+                for (i, (_, ft)) in m.struct_def(*s).fields.iter().enumerate() {
+                    let mut p = place.clone();
+                    p.path.push(ir::PlaceElem::Field(i as u32));
+                    walk(m, p, ft, out);
+                }
+            }
+            Type::Array(..) => {
+                // Array leaves need index expressions, which only a function can hold; the
+                // caller reports arrays in initializer lists as unsupported through the count.
+            }
+            t if t.is_value() => out.push((place, t.clone())),
+            _ => {}
+        }
+    }
+    walk(m, place, ty, &mut out);
+    out
+}
+
+fn ends_in_return(b: &ir::Block) -> bool {
+    match b.last() {
+        Some((ir::Stmt::Return(_), _)) => true,
+        Some((ir::Stmt::If(_, t, e), _)) => ends_in_return(t) && ends_in_return(e),
+        _ => false,
+    }
+}

@@ -1,0 +1,230 @@
+//! Type names, built-in structs and constant-buffer packing.
+
+use crate::Sema;
+use dxr_diag::Diagnostic;
+use dxr_ir::{self as ir, ScalarKind};
+use dxr_syntax::ast;
+
+type BuiltinStruct = (&'static str, &'static [(&'static str, ScalarKind, u8)]);
+
+/// Structs HLSL predefines for ray tracing, registered first in every module (fact sheet §7).
+pub static BUILTIN_STRUCTS: &[BuiltinStruct] = &[
+    (
+        "RayDesc",
+        &[
+            ("Origin", ScalarKind::Float, 3),
+            ("TMin", ScalarKind::Float, 1),
+            ("Direction", ScalarKind::Float, 3),
+            ("TMax", ScalarKind::Float, 1),
+        ],
+    ),
+    (
+        "BuiltInTriangleIntersectionAttributes",
+        &[("barycentrics", ScalarKind::Float, 2)],
+    ),
+];
+
+/// The struct id of `RayDesc`.
+pub const RAY_DESC: ir::StructId = ir::StructId(0);
+
+/// Parses a scalar, vector or matrix type name: `(kind, rows, cols)` with rows = 0 for
+/// scalars and vectors.
+fn numeric_type(name: &str) -> Option<(ScalarKind, u8, u8)> {
+    const SCALARS: &[(&str, ScalarKind)] = &[
+        ("bool", ScalarKind::Bool),
+        ("int", ScalarKind::Int),
+        ("int32_t", ScalarKind::Int),
+        ("min16int", ScalarKind::Int),
+        ("min12int", ScalarKind::Int),
+        ("uint", ScalarKind::Uint),
+        ("uint32_t", ScalarKind::Uint),
+        ("dword", ScalarKind::Uint),
+        ("min16uint", ScalarKind::Uint),
+        ("float", ScalarKind::Float),
+        ("float32_t", ScalarKind::Float),
+        // 16-bit types are 32-bit unless 16-bit types are enabled, as in DXC.
+        ("half", ScalarKind::Float),
+        ("min16float", ScalarKind::Float),
+        ("min10float", ScalarKind::Float),
+    ];
+    // Longest prefix first, so that `uint` is not read as `u` + `int`.
+    let mut best: Option<(&str, ScalarKind)> = None;
+    for (s, k) in SCALARS {
+        if name.starts_with(s) && best.is_none_or(|(b, _)| s.len() > b.len()) {
+            best = Some((s, *k));
+        }
+    }
+    let (prefix, kind) = best?;
+    let rest = name[prefix.len()..].as_bytes();
+    let dim = |c: u8| (b'1'..=b'4').contains(&c).then_some(c - b'0');
+    match rest {
+        [] => Some((kind, 0, 1)),
+        [n] => Some((kind, 0, dim(*n)?)),
+        [r, b'x', c] => Some((kind, dim(*r)?, dim(*c)?)),
+        _ => None,
+    }
+}
+
+impl Sema<'_> {
+    /// Resolves a written type, reporting unknown or unsupported types.
+    pub(crate) fn resolve_type(&mut self, t: &ast::TypeRef) -> Option<ir::Type> {
+        let name = t.name.name.as_str();
+        if let Some((kind, rows, cols)) = numeric_type(name) {
+            if !t.args.is_empty() {
+                self.error(
+                    Diagnostic::error("E0210", t.span, format!("`{name}` takes no template arguments"))
+                        .with_label("unexpected `<…>`"),
+                );
+                return None;
+            }
+            if rows > 0 {
+                return self.unsupported(t, "matrix types");
+            }
+            return Some(ir::Type::vec(kind, cols));
+        }
+        match name {
+            "void" => return Some(ir::Type::Void),
+            "RaytracingAccelerationStructure" => {
+                return Some(ir::Type::Resource(ir::ResourceType::AccelerationStructure))
+            }
+            "vector" => {
+                return match t.args.as_slice() {
+                    [ast::TemplateArg::Type(inner), ast::TemplateArg::Expr(n)] => {
+                        let inner = self.resolve_type(inner)?;
+                        let n = self.const_u32(n)?;
+                        match (inner, n) {
+                            (ir::Type::Scalar(k), 1..=4) => Some(ir::Type::vec(k, n as u8)),
+                            _ => {
+                                self.error(
+                                    Diagnostic::error(
+                                        "E0210",
+                                        t.span,
+                                        "`vector<T, N>` needs a scalar T and N from 1 to 4",
+                                    )
+                                    .with_label("invalid vector type"),
+                                );
+                                None
+                            }
+                        }
+                    }
+                    _ => {
+                        self.error(
+                            Diagnostic::error("E0210", t.span, "`vector` takes `<T, N>`")
+                                .with_label("invalid vector type"),
+                        );
+                        None
+                    }
+                };
+            }
+            "RWTexture2D" => {
+                let texel = match t.args.as_slice() {
+                    [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
+                    [] => ir::Type::vec(ScalarKind::Float, 4),
+                    _ => {
+                        self.error(
+                            Diagnostic::error("E0210", t.span, "`RWTexture2D` takes one texel type")
+                                .with_label("invalid texture type"),
+                        );
+                        return None;
+                    }
+                };
+                return match texel {
+                    ir::Type::Scalar(k) | ir::Type::Vector(k, _) if k != ScalarKind::Bool => {
+                        let n = texel.components().unwrap_or(1);
+                        Some(ir::Type::Resource(ir::ResourceType::RwTexture2D(k, n)))
+                    }
+                    _ => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0210",
+                                t.span,
+                                "a texture's texel type must be a float, int or uint scalar or vector",
+                            )
+                            .with_label("invalid texel type"),
+                        );
+                        None
+                    }
+                };
+            }
+            _ => {}
+        }
+        if let Some(ty) = self.types.get(name) {
+            return Some(ty.clone());
+        }
+        if dxr_syntax::OBJECT_TYPES.contains(&name) {
+            return self.unsupported(t, &format!("`{name}`"));
+        }
+        self.unknown_type(&t.name);
+        None
+    }
+
+    fn unsupported(&mut self, t: &ast::TypeRef, what: &str) -> Option<ir::Type> {
+        self.error(
+            Diagnostic::error("E0211", t.span, format!("{what} are not supported yet"))
+                .with_label("unsupported type")
+                .with_note("spec/hlsl-subset.md lists what is supported"),
+        );
+        None
+    }
+}
+
+/// Size and whether a constant-buffer member must start a new 16-byte row, or `None` for a type
+/// that cannot be a member yet.
+pub(crate) fn cbuffer_member(ty: &ir::Type) -> Option<(u32, bool)> {
+    match ty {
+        ir::Type::Scalar(_) => Some((4, false)),
+        ir::Type::Vector(_, n) => Some((4 * *n as u32, false)),
+        _ => None,
+    }
+}
+
+/// The offset of a member of `size` bytes placed after `offset` under the cbuffer packing rules:
+/// a member never straddles a 16-byte row.
+pub(crate) fn cbuffer_place(offset: u32, size: u32, new_row: bool) -> u32 {
+    let row_used = offset % 16;
+    if new_row && row_used != 0 || row_used + size > 16 {
+        offset.div_ceil(16) * 16
+    } else {
+        offset
+    }
+}
+
+/// Offsets of scalar/vector members laid out in one cbuffer, for tools that build cbuffer data.
+pub fn cbuffer_layout(members: &[ir::Type]) -> Vec<u32> {
+    let mut offset = 0;
+    members
+        .iter()
+        .map(|t| {
+            let (size, row) = cbuffer_member(t).unwrap_or((16, true));
+            offset = cbuffer_place(offset, size, row);
+            let o = offset;
+            offset += size;
+            o
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numeric_names() {
+        assert_eq!(numeric_type("uint2"), Some((ScalarKind::Uint, 0, 2)));
+        assert_eq!(numeric_type("float"), Some((ScalarKind::Float, 0, 1)));
+        assert_eq!(numeric_type("float3x4"), Some((ScalarKind::Float, 3, 4)));
+        assert_eq!(numeric_type("int5"), None);
+        assert_eq!(numeric_type("half4"), Some((ScalarKind::Float, 0, 4)));
+    }
+
+    #[test]
+    fn cbuffer_packing_never_straddles_rows() {
+        let f = |n| ir::Type::vec(ScalarKind::Float, n);
+        // float3 wsCamPos; float3 U, V, W;  → 0, 16, 32, 48
+        assert_eq!(cbuffer_layout(&[f(3), f(3), f(3), f(3)]), vec![0, 16, 32, 48]);
+        // float a; float3 b; → 0, 4 (fits in the first row)
+        assert_eq!(cbuffer_layout(&[f(1), f(3)]), vec![0, 4]);
+        // float2 a; float3 b; → 0, 16
+        assert_eq!(cbuffer_layout(&[f(2), f(3)]), vec![0, 16]);
+    }
+}
