@@ -1,1 +1,251 @@
-//! placeholder
+//! The compiler's API boundary: HLSL source in, native entry points plus reflection out.
+//!
+//! ```
+//! use dxr_compiler::{compile, Options};
+//! use dxr_diag::SourceMap;
+//!
+//! let mut sources = SourceMap::new();
+//! let file = sources.add("miss.hlsl", r#"
+//!     struct Payload { float3 color; };
+//!     [shader("miss")]
+//!     void Miss(inout Payload p) { p.color = float3(0, 0, 1); }
+//! "#);
+//! let lib = compile(&sources, file, &Options::default()).expect("compiles");
+//! assert_eq!(lib.reflection.entries[0].name, "Miss");
+//! ```
+//!
+//! The driver does no IO: callers hand it a [`SourceMap`]. Every failure is a list of
+//! diagnostics, never a panic.
+
+use dxr_abi::{
+    Binding, BindingKind, CBufferField, ElemScalar, ElemType, EntryPoint, Reflection, StructLayoutInfo,
+};
+use dxr_diag::{Diagnostic, FileId, SourceMap, Span};
+use dxr_ir as ir;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+pub use dxr_jit::OptLevel;
+
+/// Compilation options.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Cranelift optimization level.
+    pub opt_level: OptLevel,
+    /// Keep the printed Cranelift IR (see [`Library::clif`]).
+    pub keep_clif: bool,
+}
+
+/// How long each phase took.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    /// Lexing and parsing.
+    pub parse: Duration,
+    /// Name resolution, type checking, lowering and stage checks.
+    pub check: Duration,
+    /// Cranelift code generation and finalization.
+    pub jit: Duration,
+}
+
+/// A compiled shader library.
+pub struct Library {
+    /// Entry points and bindings, with native function pointers.
+    pub reflection: Reflection,
+    /// The IR that was compiled.
+    pub module: ir::Module,
+    /// Warnings.
+    pub warnings: Vec<Diagnostic>,
+    /// Printed Cranelift IR per function, when requested.
+    pub clif: Vec<(String, String)>,
+    /// Phase timings.
+    pub timings: Timings,
+    code: Arc<dxr_jit::CompiledLibrary>,
+}
+
+impl Library {
+    /// A handle that keeps the native code alive; the runtime holds it while it may call entries.
+    pub fn code(&self) -> Arc<dyn std::any::Any + Send + Sync> {
+        self.code.clone()
+    }
+}
+
+impl std::fmt::Debug for Library {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Library")
+            .field("reflection", &self.reflection)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The result of checking without code generation.
+pub struct Checked {
+    /// The IR (meaningful only without errors).
+    pub module: ir::Module,
+    /// Every diagnostic, errors and warnings, in source order.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Phase timings (no JIT).
+    pub timings: Timings,
+}
+
+impl Checked {
+    /// Whether any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(|d| d.is_error())
+    }
+}
+
+/// Parses and checks one file: every diagnostic, no code.
+pub fn check(sources: &SourceMap, file: FileId) -> Checked {
+    let t0 = Instant::now();
+    let (ast, mut diags) = dxr_syntax::parse(file, sources.text(file));
+    let t1 = Instant::now();
+    let lowered = dxr_sema::lower(&ast);
+    diags.extend(lowered.diagnostics);
+    // Source order, errors before warnings at the same place: stable output for tests and CI.
+    diags.sort_by_key(|d| (d.span.file, d.span.start, std::cmp::Reverse(d.severity)));
+    Checked {
+        module: lowered.module,
+        diagnostics: diags,
+        timings: Timings {
+            parse: t1 - t0,
+            check: t1.elapsed(),
+            jit: Duration::ZERO,
+        },
+    }
+}
+
+fn elem(ty: &ir::Type) -> Option<ElemType> {
+    let scalar = match ty.scalar_kind()? {
+        ir::ScalarKind::Float => ElemScalar::Float,
+        ir::ScalarKind::Int => ElemScalar::Int,
+        ir::ScalarKind::Uint => ElemScalar::Uint,
+        ir::ScalarKind::Bool => ElemScalar::Bool,
+    };
+    Some(ElemType {
+        scalar,
+        components: ty.components()?,
+    })
+}
+
+fn struct_info(m: &ir::Module, ty: &ir::Type) -> Option<StructLayoutInfo> {
+    let ir::Type::Struct(s) = ty else {
+        return None;
+    };
+    Some(StructLayoutInfo {
+        name: m.struct_def(*s).name.clone(),
+        size: m.size_of(ty),
+        type_id: m.layout_id(*s),
+    })
+}
+
+/// The bindings a module declares, by slot.
+fn bindings(m: &ir::Module) -> Vec<Binding> {
+    let mut out = Vec::new();
+    for g in &m.globals {
+        if let ir::GlobalKind::Resource { slot, ty } = &g.kind {
+            let kind = match ty {
+                ir::ResourceType::AccelerationStructure => BindingKind::AccelerationStructure,
+                ir::ResourceType::RwTexture2D(k, n) => BindingKind::RwTexture2D {
+                    texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(ElemType {
+                        scalar: ElemScalar::Float,
+                        components: 4,
+                    }),
+                },
+            };
+            out.push(Binding {
+                slot: *slot,
+                name: g.name.clone(),
+                kind,
+                register: None,
+            });
+        }
+    }
+    for c in &m.cbuffers {
+        let fields = c
+            .fields
+            .iter()
+            .filter_map(|g| {
+                let gl = m.global(*g);
+                let ir::GlobalKind::CBufferField { offset, ty, .. } = &gl.kind else {
+                    return None;
+                };
+                Some(CBufferField {
+                    name: gl.name.clone(),
+                    offset: *offset,
+                    ty: elem(ty)?,
+                })
+            })
+            .collect();
+        out.push(Binding {
+            slot: c.slot,
+            name: c.name.clone(),
+            kind: BindingKind::ConstantBuffer {
+                size: c.size,
+                fields,
+            },
+            register: None,
+        });
+    }
+    out.sort_by_key(|b| b.slot);
+    out
+}
+
+/// Compiles one file to native code. On failure, returns every diagnostic (errors and warnings).
+pub fn compile(sources: &SourceMap, file: FileId, opts: &Options) -> Result<Library, Vec<Diagnostic>> {
+    let checked = check(sources, file);
+    if checked.has_errors() {
+        return Err(checked.diagnostics);
+    }
+    let m = checked.module;
+    let jit = dxr_jit::compile(
+        &m,
+        &dxr_jit::Options {
+            opt_level: opts.opt_level,
+            keep_clif: opts.keep_clif,
+        },
+    )
+    .map_err(|e| {
+        vec![Diagnostic::error("E9000", Span::new(file, 0, 0), e.to_string())
+            .with_note("this is a compiler bug: please report it with the shader")]
+    })?;
+    let entries = m
+        .entries
+        .iter()
+        .zip(&jit.entries)
+        .map(|(e, c)| {
+            let f = m.function(e.func);
+            EntryPoint {
+                name: e.name.clone(),
+                stage: e.stage,
+                payload: f.params.first().and_then(|p| struct_info(&m, &p.ty)),
+                attributes: f.params.get(1).and_then(|p| struct_info(&m, &p.ty)),
+                func: c.func,
+            }
+        })
+        .collect();
+    let reflection = Reflection {
+        entries,
+        bindings: bindings(&m),
+    };
+    let timings = Timings {
+        jit: jit.compile_time,
+        ..checked.timings
+    };
+    Ok(Library {
+        reflection,
+        warnings: checked.diagnostics,
+        clif: jit.clif.clone(),
+        timings,
+        module: m,
+        code: Arc::new(jit),
+    })
+}
+
+/// The IR text of a file that checks cleanly, or its diagnostics.
+pub fn ir_text(sources: &SourceMap, file: FileId) -> Result<String, Vec<Diagnostic>> {
+    let checked = check(sources, file);
+    if checked.has_errors() {
+        return Err(checked.diagnostics);
+    }
+    Ok(ir::print_module(&checked.module))
+}

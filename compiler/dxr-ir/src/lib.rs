@@ -597,3 +597,24 @@ impl Module {
             .sum()
     }
 }
+
+impl Module {
+    /// A 32-bit id of a struct's layout (its name and field types, FNV-1a), compared at run time
+    /// between a `TraceRay` caller's payload and the payload the called shaders declare.
+    pub fn layout_id(&self, id: StructId) -> u32 {
+        let mut h: u32 = 0x811c_9dc5;
+        let mut eat = |s: &str| {
+            for b in s.bytes() {
+                h ^= b as u32;
+                h = h.wrapping_mul(0x0100_0193);
+            }
+        };
+        let def = self.struct_def(id);
+        eat(&def.name);
+        for (n, t) in &def.fields {
+            eat(n);
+            eat(&self.type_name(t));
+        }
+        h
+    }
+}

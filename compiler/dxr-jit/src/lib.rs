@@ -1,1 +1,208 @@
-//! placeholder
+//! Lowers validated IR to Cranelift and JIT-compiles it into native entry points.
+//!
+//! Every IR function becomes one native function that returns a `u32` status (0, or a
+//! [`dxr_abi::Fault`] code propagated from a host call). Generated code reaches the runtime only
+//! through the [`dxr_abi::InvocationCtx`] it is given: resource descriptors through
+//! `ctx.resources`, host functions through the `ctx.host` table with `call_indirect`. No absolute
+//! address is embedded, and no Cranelift trap instruction is ever emitted for a shader fault:
+//! integer division is guarded, float→int conversions saturate, and out-of-range accesses are
+//! masked (reads give 0, writes are dropped).
+//!
+//! This is the only crate that uses `unsafe` on the compiler side: turning finalized code into
+//! [`dxr_abi::EntryFn`] pointers.
+
+mod gen;
+
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{default_libcall_names, Linkage, Module as _};
+use dxr_abi::{EntryFn, Stage};
+use dxr_ir as ir;
+use std::time::{Duration, Instant};
+
+/// How hard Cranelift optimizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum OptLevel {
+    /// No optimization (fastest compile).
+    None,
+    /// Cranelift's `speed` level.
+    #[default]
+    Speed,
+}
+
+/// Code generation options.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Optimization level.
+    pub opt_level: OptLevel,
+    /// Keep the printed Cranelift IR of every function (for tests and `dxr-run clif`).
+    pub keep_clif: bool,
+}
+
+/// Why code generation failed. With IR that sema accepted this indicates a compiler bug; it is
+/// reported as an internal error, never a panic.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JitError(pub String);
+
+impl std::fmt::Display for JitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "internal code generation error: {}", self.0)
+    }
+}
+
+impl std::error::Error for JitError {}
+
+/// A compiled entry point.
+#[derive(Clone, Debug)]
+pub struct CompiledEntry {
+    /// The export name.
+    pub name: String,
+    /// The stage.
+    pub stage: Stage,
+    /// The native function.
+    pub func: EntryFn,
+}
+
+/// Native code for a module. The code stays valid while this value lives.
+pub struct CompiledLibrary {
+    module: Option<JITModule>,
+    /// Entry points in module order.
+    pub entries: Vec<CompiledEntry>,
+    /// The printed Cranelift IR, when [`Options::keep_clif`] was set.
+    pub clif: Vec<(String, String)>,
+    /// Time spent in Cranelift (define + finalize).
+    pub compile_time: Duration,
+}
+
+// SAFETY: after `finalize_definitions` the JIT memory is immutable executable code that is only
+// read; the module is never touched again until it is dropped.
+unsafe impl Send for CompiledLibrary {}
+// SAFETY: as above; shared references never mutate the module.
+unsafe impl Sync for CompiledLibrary {}
+
+impl Drop for CompiledLibrary {
+    fn drop(&mut self) {
+        if let Some(m) = self.module.take() {
+            // SAFETY: entry pointers are only reachable through `self`, which is going away.
+            unsafe { m.free_memory() };
+        }
+    }
+}
+
+impl std::fmt::Debug for CompiledLibrary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CompiledLibrary")
+            .field("entries", &self.entries)
+            .finish_non_exhaustive()
+    }
+}
+
+fn jit_err(e: impl std::fmt::Display) -> JitError {
+    JitError(e.to_string())
+}
+
+/// Compiles every function of `m` and returns its entry points.
+pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitError> {
+    let start = Instant::now();
+    let mut flags = settings::builder();
+    let opt = match opts.opt_level {
+        OptLevel::None => "none",
+        OptLevel::Speed => "speed",
+    };
+    flags.set("opt_level", opt).map_err(jit_err)?;
+    flags.set("is_pic", "false").map_err(jit_err)?;
+    flags.set("use_colocated_libcalls", "false").map_err(jit_err)?;
+    flags.set("enable_verifier", "true").map_err(jit_err)?;
+    let isa = cranelift_native::builder()
+        .map_err(jit_err)?
+        .finish(settings::Flags::new(flags))
+        .map_err(jit_err)?;
+    let builder = JITBuilder::with_isa(isa, default_libcall_names());
+    let mut module = JITModule::new(builder);
+
+    // Declare everything first so that calls can refer to any function.
+    let called: Vec<bool> = {
+        let mut c = vec![false; m.functions.len()];
+        for f in &m.functions {
+            gen::visit_calls(&f.body, &mut |id| c[id.0 as usize] = true);
+        }
+        c
+    };
+    let mut callee_ids = Vec::new();
+    for (i, f) in m.functions.iter().enumerate() {
+        if called[i] {
+            let sig = gen::callee_signature(&module, m, f);
+            let id = module
+                .declare_function(&format!("fn{i}_{}", f.name), Linkage::Local, &sig)
+                .map_err(jit_err)?;
+            callee_ids.push(Some(id));
+        } else {
+            callee_ids.push(None);
+        }
+    }
+    let mut entry_ids = Vec::new();
+    for (i, e) in m.entries.iter().enumerate() {
+        let sig = gen::entry_signature(&module);
+        let id = module
+            .declare_function(&format!("entry{i}_{}", e.name), Linkage::Local, &sig)
+            .map_err(jit_err)?;
+        entry_ids.push(id);
+    }
+
+    let mut clif = Vec::new();
+    let mut ctx = module.make_context();
+    let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
+    let mut define = |module: &mut JITModule,
+                      ctx: &mut cranelift_codegen::Context,
+                      fid: ir::FuncId,
+                      id: cranelift_module::FuncId,
+                      entry: bool,
+                      label: String|
+     -> Result<(), JitError> {
+        module.clear_context(ctx);
+        ctx.func.signature = if entry {
+            gen::entry_signature(module)
+        } else {
+            gen::callee_signature(module, m, m.function(fid))
+        };
+        gen::generate(module, m, fid, entry, &callee_ids, &mut ctx.func, &mut fctx)?;
+        if opts.keep_clif {
+            clif.push((label, ctx.func.display().to_string()));
+        }
+        module
+            .define_function(id, ctx)
+            .map_err(|e| JitError(format!("{e:?}")))?;
+        Ok(())
+    };
+    for (i, id) in callee_ids.iter().enumerate() {
+        if let Some(id) = id {
+            let f = ir::FuncId(i as u32);
+            define(&mut module, &mut ctx, f, *id, false, m.function(f).name.clone())?;
+        }
+    }
+    for (e, id) in m.entries.iter().zip(&entry_ids) {
+        define(&mut module, &mut ctx, e.func, *id, true, format!("entry {}", e.name))?;
+    }
+    module.finalize_definitions().map_err(jit_err)?;
+    let entries = m
+        .entries
+        .iter()
+        .zip(&entry_ids)
+        .map(|(e, id)| {
+            let ptr = module.get_finalized_function(*id);
+            CompiledEntry {
+                name: e.name.clone(),
+                stage: e.stage,
+                // SAFETY: the function was generated with `entry_signature`, which is the
+                // `EntryFn` ABI (three pointers in, u32 out, the platform's C convention).
+                func: unsafe { std::mem::transmute::<*const u8, EntryFn>(ptr) },
+            }
+        })
+        .collect();
+    Ok(CompiledLibrary {
+        module: Some(module),
+        entries,
+        clif,
+        compile_time: start.elapsed(),
+    })
+}

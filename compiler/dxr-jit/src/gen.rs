@@ -1,0 +1,1314 @@
+//! IR → Cranelift IR for one function.
+//!
+//! Value representation: `bool` is `i8` (0/1), `int`/`uint` are `i32`, `float` is `f32`; vectors
+//! of 2–4 components are one 128-bit value (`f32x4` for float, `i32x4` for int, uint and bool
+//! with 0/1 lanes). Unused lanes hold whatever the operation produced and are never observed.
+//! Scalar and vector locals are SSA variables; structs and arrays live in stack slots.
+
+use crate::JitError;
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::{
+    self as cl, types, AbiParam, Block, BlockArg, InstBuilder, MemFlagsData, StackSlot,
+    StackSlotData, StackSlotKind, Value,
+};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext, Variable};
+use cranelift_jit::JITModule;
+use cranelift_module::Module as _;
+use dxr_abi::{ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, ValueType, INTRINSICS};
+use dxr_ir::{self as ir, ExprKind, ScalarKind, Type};
+use std::collections::HashMap;
+use std::mem::offset_of;
+
+type R<T> = Result<T, JitError>;
+
+fn err<T>(msg: impl Into<String>) -> R<T> {
+    Err(JitError(msg.into()))
+}
+
+const PTR: cl::Type = types::I64;
+
+fn flags() -> MemFlagsData {
+    MemFlagsData::trusted()
+}
+
+/// Calls every function a block (recursively) calls.
+pub(crate) fn visit_calls(b: &ir::Block, f: &mut dyn FnMut(ir::FuncId)) {
+    for (s, _) in b {
+        match s {
+            ir::Stmt::Call(id, _, _) => f(*id),
+            ir::Stmt::If(_, t, e) => {
+                visit_calls(t, f);
+                visit_calls(e, f);
+            }
+            ir::Stmt::Loop(b, c) => {
+                visit_calls(b, f);
+                visit_calls(c, f);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// `entry(ctx, payload, attributes) -> status`
+pub(crate) fn entry_signature(module: &JITModule) -> cl::Signature {
+    let mut sig = module.make_signature();
+    for _ in 0..3 {
+        sig.params.push(AbiParam::new(PTR));
+    }
+    sig.returns.push(AbiParam::new(types::I32));
+    sig
+}
+
+fn value_type(t: &Type) -> Option<cl::Type> {
+    Some(match t {
+        Type::Scalar(ScalarKind::Bool) => types::I8,
+        Type::Scalar(ScalarKind::Float) => types::F32,
+        Type::Scalar(_) => types::I32,
+        Type::Vector(ScalarKind::Float, _) => types::F32X4,
+        Type::Vector(..) => types::I32X4,
+        _ => return None,
+    })
+}
+
+/// Whether a parameter is passed as a pointer (aggregates, out and inout).
+fn by_pointer(p: &ir::Param) -> bool {
+    p.kind != ir::ParamKind::In || !p.ty.is_value()
+}
+
+/// `f(ctx, [ret_ptr], params…) -> status`
+pub(crate) fn callee_signature(module: &JITModule, _m: &ir::Module, f: &ir::Function) -> cl::Signature {
+    let mut sig = module.make_signature();
+    sig.params.push(AbiParam::new(PTR));
+    if f.ret != Type::Void {
+        sig.params.push(AbiParam::new(PTR));
+    }
+    for p in &f.params {
+        let t = if by_pointer(p) { PTR } else { value_type(&p.ty).unwrap_or(PTR) };
+        sig.params.push(AbiParam::new(t));
+    }
+    sig.returns.push(AbiParam::new(types::I32));
+    sig
+}
+
+#[derive(Clone, Copy)]
+enum Storage {
+    Var(Variable),
+    Mem(StackSlot),
+    Ptr(Value),
+}
+
+/// Where a place resolved to.
+enum Loc {
+    /// An SSA variable of `var_ty`, optionally through a component selection.
+    Var(Variable, Type, Option<Vec<u8>>),
+    /// Memory at `addr + offset`; `valid` (i8) is false when an array index was out of range.
+    Mem {
+        addr: Value,
+        offset: i32,
+        valid: Option<Value>,
+        comps: Option<Vec<u8>>,
+    },
+}
+
+struct Gen<'a, 'b> {
+    m: &'a ir::Module,
+    f: &'a ir::Function,
+    b: FunctionBuilder<'b>,
+    ctx: Value,
+    ret_ptr: Option<Value>,
+    locals: Vec<Storage>,
+    params: Vec<Storage>,
+    fault: Block,
+    loops: Vec<(Block, Block)>,
+    funcs: HashMap<u32, cl::FuncRef>,
+    host_sigs: HashMap<u32, cl::SigRef>,
+    callee_sigs: HashMap<u32, cl::SigRef>,
+}
+
+pub(crate) fn generate(
+    module: &mut JITModule,
+    m: &ir::Module,
+    fid: ir::FuncId,
+    entry: bool,
+    callee_ids: &[Option<cranelift_module::FuncId>],
+    func: &mut cl::Function,
+    fctx: &mut FunctionBuilderContext,
+) -> R<()> {
+    let f = m.function(fid);
+    let mut funcs = HashMap::new();
+    let mut called = Vec::new();
+    visit_calls(&f.body, &mut |id| called.push(id));
+    for id in called {
+        if let Some(Some(cid)) = callee_ids.get(id.0 as usize) {
+            let r = module.declare_func_in_func(*cid, func);
+            funcs.insert(id.0, r);
+        }
+    }
+    let mut host_sigs = HashMap::new();
+    for h in HostFn::ALL {
+        let mut sig = module.make_signature();
+        sig.params.push(AbiParam::new(PTR));
+        for p in h.params() {
+            sig.params.push(AbiParam::new(match p {
+                dxr_abi::AbiType::Ptr => PTR,
+                dxr_abi::AbiType::U32 => types::I32,
+                dxr_abi::AbiType::F32 => types::F32,
+            }));
+        }
+        sig.returns.push(AbiParam::new(types::I32));
+        host_sigs.insert(h as u32, func.import_signature(sig));
+    }
+    let mut callee_sigs = HashMap::new();
+    for (i, id) in callee_ids.iter().enumerate() {
+        if id.is_some() {
+            let sig = callee_signature(module, m, &m.functions[i]);
+            callee_sigs.insert(i as u32, func.import_signature(sig));
+        }
+    }
+
+    let target = module.target_config();
+    let mut b = FunctionBuilder::new(func, fctx);
+    let start = b.create_block();
+    b.append_block_params_for_function_params(start);
+    b.switch_to_block(start);
+    let args = b.block_params(start).to_vec();
+    let fault = b.create_block();
+    b.append_block_param(fault, types::I32);
+
+    let ctx = args[0];
+    let mut next = 1;
+    let ret_ptr = if !entry && f.ret != Type::Void {
+        next += 1;
+        Some(args[1])
+    } else {
+        None
+    };
+    let mut g = Gen {
+        m,
+        f,
+        b,
+        ctx,
+        ret_ptr,
+        locals: Vec::new(),
+        params: Vec::new(),
+        fault,
+        loops: Vec::new(),
+        funcs,
+        host_sigs,
+        callee_sigs,
+    };
+    for (i, p) in f.params.iter().enumerate() {
+        let v = args.get(next + i).copied();
+        let Some(v) = v else {
+            return err(format!("missing parameter {i} of {}", f.name));
+        };
+        if entry || by_pointer(p) {
+            g.params.push(Storage::Ptr(v));
+        } else {
+            let ty = value_type(&p.ty).ok_or_else(|| JitError("parameter type".into()))?;
+            let var = g.b.declare_var(ty);
+            g.b.def_var(var, v);
+            g.params.push(Storage::Var(var));
+        }
+    }
+    for l in &f.locals {
+        let s = match value_type(&l.ty) {
+            Some(t) => {
+                let var = g.b.declare_var(t);
+                let z = g.zero(&l.ty)?;
+                g.b.def_var(var, z);
+                Storage::Var(var)
+            }
+            None => {
+                let size = m.size_of(&l.ty).max(4);
+                Storage::Mem(g.b.create_sized_stack_slot(StackSlotData::new(
+                    StackSlotKind::ExplicitSlot,
+                    size,
+                    4,
+                )))
+            }
+        };
+        g.locals.push(s);
+    }
+    g.block(&f.body)?;
+    if !g.terminated() {
+        let z = g.b.ins().iconst(types::I32, 0);
+        g.b.ins().return_(&[z]);
+    }
+    g.b.switch_to_block(fault);
+    let status = g.b.block_params(fault)[0];
+    g.b.ins().return_(&[status]);
+    g.b.seal_all_blocks();
+    g.b.finalize(target);
+    Ok(())
+}
+
+impl Gen<'_, '_> {
+    fn terminated(&self) -> bool {
+        let Some(block) = self.b.current_block() else {
+            return true;
+        };
+        match self.b.func.layout.last_inst(block) {
+            Some(inst) => self.b.func.dfg.insts[inst].opcode().is_terminator(),
+            None => false,
+        }
+    }
+
+    /// Starts a fresh (unreachable) block after a terminator so that later statements have a
+    /// place to go.
+    fn after_terminator(&mut self) {
+        let b = self.b.create_block();
+        self.b.switch_to_block(b);
+    }
+
+    fn iconst(&mut self, v: i64) -> Value {
+        self.b.ins().iconst(types::I32, v)
+    }
+
+    fn zero(&mut self, t: &Type) -> R<Value> {
+        Ok(match value_type(t) {
+            Some(types::I8) => self.b.ins().iconst(types::I8, 0),
+            Some(types::I32) => self.iconst(0),
+            Some(types::F32) => self.b.ins().f32const(0.0),
+            Some(types::F32X4) => {
+                let z = self.b.ins().f32const(0.0);
+                self.b.ins().splat(types::F32X4, z)
+            }
+            Some(types::I32X4) => {
+                let z = self.iconst(0);
+                self.b.ins().splat(types::I32X4, z)
+            }
+            _ => return err("zero of a non-value type"),
+        })
+    }
+
+    fn block(&mut self, b: &ir::Block) -> R<()> {
+        for (s, _) in b {
+            if self.terminated() {
+                self.after_terminator();
+            }
+            self.stmt(s)?;
+        }
+        Ok(())
+    }
+
+    // ---- host calls -------------------------------------------------------------------------
+
+    fn host_call(&mut self, h: HostFn, args: &[Value]) -> R<()> {
+        let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::HOST);
+        let fptr = self.b.ins().load(PTR, flags(), table, host_fn_offset(h));
+        let sig = self.host_sigs[&(h as u32)];
+        let mut all = vec![self.ctx];
+        all.extend_from_slice(args);
+        let call = self.b.ins().call_indirect(sig, fptr, &all);
+        let status = self.b.inst_results(call)[0];
+        self.check_status(status);
+        Ok(())
+    }
+
+    /// Leaves the function with `status` when it is not 0.
+    fn check_status(&mut self, status: Value) {
+        let cont = self.b.create_block();
+        self.b
+            .ins()
+            .brif(status, self.fault, &[BlockArg::Value(status)], cont, &[]);
+        self.b.switch_to_block(cont);
+    }
+
+    fn slot(&mut self, size: u32) -> StackSlot {
+        self.b
+            .create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, size.max(4), 4))
+    }
+
+    fn resource_desc(&mut self, slot: u32) -> Value {
+        let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::RESOURCES);
+        self.b.ins().iadd_imm_s(table, (slot as i64) * rd::SIZE as i64)
+    }
+
+    // ---- memory -----------------------------------------------------------------------------
+
+    fn mem_scalar(k: ScalarKind) -> cl::Type {
+        if k == ScalarKind::Float {
+            types::F32
+        } else {
+            types::I32
+        }
+    }
+
+    fn load_scalar(&mut self, k: ScalarKind, addr: Value, off: i32) -> Value {
+        let v = self.b.ins().load(Self::mem_scalar(k), flags(), addr, off);
+        if k == ScalarKind::Bool {
+            self.b.ins().icmp_imm_s(IntCC::NotEqual, v, 0)
+        } else {
+            v
+        }
+    }
+
+    fn store_scalar(&mut self, k: ScalarKind, v: Value, addr: Value, off: i32) {
+        let v = if k == ScalarKind::Bool { self.b.ins().uextend(types::I32, v) } else { v };
+        self.b.ins().store(flags(), v, addr, off);
+    }
+
+    /// Lane `i` of a value of type `t`, as a scalar of the element kind.
+    fn lane(&mut self, v: Value, t: &Type, i: u8) -> Value {
+        match t {
+            Type::Vector(k, _) => {
+                let x = self.b.ins().extractlane(v, i);
+                if *k == ScalarKind::Bool {
+                    self.b.ins().ireduce(types::I8, x)
+                } else {
+                    x
+                }
+            }
+            _ => v,
+        }
+    }
+
+    /// A vector of kind `k` from scalar lanes (1 lane gives the scalar itself).
+    fn build(&mut self, k: ScalarKind, lanes: &[Value]) -> Value {
+        if lanes.len() == 1 {
+            return lanes[0];
+        }
+        let widen = |g: &mut Self, v: Value| {
+            if k == ScalarKind::Bool {
+                g.b.ins().uextend(types::I32, v)
+            } else {
+                v
+            }
+        };
+        let ty = if k == ScalarKind::Float { types::F32X4 } else { types::I32X4 };
+        let first = widen(self, lanes[0]);
+        let mut v = self.b.ins().splat(ty, first);
+        for (i, l) in lanes.iter().enumerate().skip(1) {
+            let l = widen(self, *l);
+            v = self.b.ins().insertlane(v, l, i as u8);
+        }
+        v
+    }
+
+    fn load_value(&mut self, t: &Type, addr: Value, off: i32) -> R<Value> {
+        let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
+            return err("load of a non-value type");
+        };
+        let lanes: Vec<Value> = (0..n).map(|i| self.load_scalar(k, addr, off + 4 * i as i32)).collect();
+        Ok(self.build(k, &lanes))
+    }
+
+    fn store_value(&mut self, t: &Type, v: Value, addr: Value, off: i32) -> R<()> {
+        let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
+            return err("store of a non-value type");
+        };
+        for i in 0..n {
+            let l = self.lane(v, t, i);
+            self.store_scalar(k, l, addr, off + 4 * i as i32);
+        }
+        Ok(())
+    }
+
+    fn copy_bytes(&mut self, dst: Value, doff: i32, src: Value, soff: i32, size: u32) {
+        let mut o = 0i32;
+        while o + 8 <= size as i32 {
+            let v = self.b.ins().load(types::I64, flags(), src, soff + o);
+            self.b.ins().store(flags(), v, dst, doff + o);
+            o += 8;
+        }
+        while o + 4 <= size as i32 {
+            let v = self.b.ins().load(types::I32, flags(), src, soff + o);
+            self.b.ins().store(flags(), v, dst, doff + o);
+            o += 4;
+        }
+    }
+
+    fn zero_bytes(&mut self, dst: Value, doff: i32, size: u32) {
+        let z64 = self.b.ins().iconst(types::I64, 0);
+        let z32 = self.iconst(0);
+        let mut o = 0i32;
+        while o + 8 <= size as i32 {
+            self.b.ins().store(flags(), z64, dst, doff + o);
+            o += 8;
+        }
+        while o + 4 <= size as i32 {
+            self.b.ins().store(flags(), z32, dst, doff + o);
+            o += 4;
+        }
+    }
+
+    /// Runs `body` only when `valid` (i8) is true.
+    fn guarded(&mut self, valid: Option<Value>, body: impl FnOnce(&mut Self) -> R<()>) -> R<()> {
+        match valid {
+            None => body(self),
+            Some(v) => {
+                let then = self.b.create_block();
+                let done = self.b.create_block();
+                self.b.ins().brif(v, then, &[], done, &[]);
+                self.b.switch_to_block(then);
+                body(self)?;
+                self.b.ins().jump(done, &[]);
+                self.b.switch_to_block(done);
+                Ok(())
+            }
+        }
+    }
+
+    // ---- places -----------------------------------------------------------------------------
+
+    fn root_type(&self, r: ir::PlaceRoot) -> Type {
+        match r {
+            ir::PlaceRoot::Local(l) => self.f.locals[l.0 as usize].ty.clone(),
+            ir::PlaceRoot::Param(i) => self.f.params[i as usize].ty.clone(),
+            ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
+                ir::GlobalKind::CBufferField { ty, .. } => ty.clone(),
+                ir::GlobalKind::Resource { ty, .. } => Type::Resource(*ty),
+            },
+        }
+    }
+
+    /// Resolves a place to its storage and the type it denotes.
+    fn place(&mut self, p: &ir::Place) -> R<(Loc, Type)> {
+        let mut ty = self.root_type(p.root);
+        let (mut addr, mut offset) = match p.root {
+            ir::PlaceRoot::Local(l) => match self.locals[l.0 as usize] {
+                Storage::Var(v) => {
+                    let comps = match p.path.as_slice() {
+                        [] => None,
+                        [ir::PlaceElem::Components(c)] => Some(c.clone()),
+                        _ => return err("path into a value variable"),
+                    };
+                    let var_ty = ty.clone();
+                    let rty = match &comps {
+                        Some(c) => Type::vec(var_ty.scalar_kind().unwrap_or(ScalarKind::Float), c.len() as u8),
+                        None => var_ty.clone(),
+                    };
+                    return Ok((Loc::Var(v, var_ty, comps), rty));
+                }
+                Storage::Mem(s) => (self.b.ins().stack_addr(PTR, s, 0), 0),
+                Storage::Ptr(v) => (v, 0),
+            },
+            ir::PlaceRoot::Param(i) => match self.params[i as usize] {
+                Storage::Var(v) => {
+                    let comps = match p.path.as_slice() {
+                        [] => None,
+                        [ir::PlaceElem::Components(c)] => Some(c.clone()),
+                        _ => return err("path into a value parameter"),
+                    };
+                    let var_ty = ty.clone();
+                    let rty = match &comps {
+                        Some(c) => Type::vec(var_ty.scalar_kind().unwrap_or(ScalarKind::Float), c.len() as u8),
+                        None => var_ty.clone(),
+                    };
+                    return Ok((Loc::Var(v, var_ty, comps), rty));
+                }
+                Storage::Ptr(v) => (v, 0),
+                Storage::Mem(s) => (self.b.ins().stack_addr(PTR, s, 0), 0),
+            },
+            ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
+                ir::GlobalKind::CBufferField { slot, offset, .. } => {
+                    let desc = self.resource_desc(*slot);
+                    let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
+                    (data, *offset as i32)
+                }
+                ir::GlobalKind::Resource { .. } => return err("a resource used as a memory place"),
+            },
+        };
+        let mut valid: Option<Value> = None;
+        let mut comps = None;
+        for e in &p.path {
+            match e {
+                ir::PlaceElem::Field(i) => {
+                    let Type::Struct(s) = ty else {
+                        return err("field of a non-struct");
+                    };
+                    offset += self.m.field_offset(s, *i) as i32;
+                    ty = self.m.struct_def(s).fields[*i as usize].1.clone();
+                }
+                ir::PlaceElem::Index(ix) => {
+                    let Type::Array(elem, n) = ty else {
+                        return err("index of a non-array");
+                    };
+                    let i = self.expr(*ix)?;
+                    let inb = self.b.ins().icmp_imm_s(IntCC::UnsignedLessThan, i, n as i64);
+                    let zero = self.iconst(0);
+                    let safe = self.b.ins().select(inb, i, zero);
+                    let wide = self.b.ins().uextend(PTR, safe);
+                    let scaled = self.b.ins().imul_imm_s(wide, self.m.size_of(&elem) as i64);
+                    addr = self.b.ins().iadd(addr, scaled);
+                    valid = Some(match valid {
+                        Some(v) => self.b.ins().band(v, inb),
+                        None => inb,
+                    });
+                    ty = *elem;
+                }
+                ir::PlaceElem::Components(c) => {
+                    let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                    comps = Some(c.clone());
+                    ty = Type::vec(k, c.len() as u8);
+                }
+            }
+        }
+        Ok((
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                comps,
+            },
+            ty,
+        ))
+    }
+
+    fn read(&mut self, p: &ir::Place) -> R<Value> {
+        let (loc, ty) = self.place(p)?;
+        match loc {
+            Loc::Var(v, var_ty, comps) => {
+                let val = self.b.use_var(v);
+                match comps {
+                    None => Ok(val),
+                    Some(c) => Ok(self.swizzle(val, &var_ty, &c)),
+                }
+            }
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                comps,
+            } => {
+                let val = match comps {
+                    None => self.load_value(&ty, addr, offset)?,
+                    Some(c) => {
+                        let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                        let lanes: Vec<Value> =
+                            c.iter().map(|i| self.load_scalar(k, addr, offset + 4 * *i as i32)).collect();
+                        self.build(k, &lanes)
+                    }
+                };
+                match valid {
+                    None => Ok(val),
+                    Some(ok) => {
+                        let z = self.zero(&ty)?;
+                        Ok(self.b.ins().select(ok, val, z))
+                    }
+                }
+            }
+        }
+    }
+
+    fn write(&mut self, p: &ir::Place, v: Value) -> R<()> {
+        let (loc, ty) = self.place(p)?;
+        match loc {
+            Loc::Var(var, var_ty, comps) => {
+                match comps {
+                    None => self.b.def_var(var, v),
+                    Some(c) => {
+                        let mut cur = self.b.use_var(var);
+                        let k = var_ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                        for (j, ci) in c.iter().enumerate() {
+                            let mut l = self.lane(v, &ty, j as u8);
+                            if k == ScalarKind::Bool {
+                                l = self.b.ins().uextend(types::I32, l);
+                            }
+                            cur = self.b.ins().insertlane(cur, l, *ci);
+                        }
+                        self.b.def_var(var, cur);
+                    }
+                }
+                Ok(())
+            }
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                comps,
+            } => self.guarded(valid, |g| match comps {
+                None => g.store_value(&ty, v, addr, offset),
+                Some(c) => {
+                    let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                    for (j, ci) in c.iter().enumerate() {
+                        let l = g.lane(v, &ty, j as u8);
+                        g.store_scalar(k, l, addr, offset + 4 * *ci as i32);
+                    }
+                    Ok(())
+                }
+            }),
+        }
+    }
+
+    /// The address of an aggregate place (struct or array in memory).
+    fn address(&mut self, p: &ir::Place) -> R<(Value, i32, Option<Value>, Type)> {
+        let (loc, ty) = self.place(p)?;
+        match loc {
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                comps: None,
+            } => Ok((addr, offset, valid, ty)),
+            _ => err("address of a value place"),
+        }
+    }
+
+    fn swizzle(&mut self, v: Value, t: &Type, pat: &[u8]) -> Value {
+        let k = t.scalar_kind().unwrap_or(ScalarKind::Float);
+        if t.components() == Some(1) {
+            let lanes = vec![v; pat.len()];
+            return self.build(k, &lanes);
+        }
+        let lanes: Vec<Value> = pat.iter().map(|i| self.lane(v, t, *i)).collect();
+        self.build(k, &lanes)
+    }
+
+    // ---- statements -------------------------------------------------------------------------
+
+    fn stmt(&mut self, s: &ir::Stmt) -> R<()> {
+        match s {
+            ir::Stmt::Store(p, v) => {
+                let v = self.expr(*v)?;
+                self.write(p, v)
+            }
+            ir::Stmt::Copy(d, s) => {
+                let (sa, so, sv, ty) = self.address(s)?;
+                let (da, doff, dv, _) = self.address(d)?;
+                let size = self.m.size_of(&ty);
+                let valid = match (sv, dv) {
+                    (Some(a), Some(b)) => Some(self.b.ins().band(a, b)),
+                    (a, b) => a.or(b),
+                };
+                self.guarded(valid, |g| {
+                    g.copy_bytes(da, doff, sa, so, size);
+                    Ok(())
+                })
+            }
+            ir::Stmt::Zero(p) => {
+                let (loc, ty) = self.place(p)?;
+                match loc {
+                    Loc::Var(var, vt, None) => {
+                        let z = self.zero(&vt)?;
+                        self.b.def_var(var, z);
+                        Ok(())
+                    }
+                    Loc::Mem {
+                        addr,
+                        offset,
+                        valid,
+                        comps: None,
+                    } => {
+                        let size = self.m.size_of(&ty);
+                        self.guarded(valid, |g| {
+                            g.zero_bytes(addr, offset, size);
+                            Ok(())
+                        })
+                    }
+                    _ => {
+                        let z = self.zero(&ty)?;
+                        self.write(p, z)
+                    }
+                }
+            }
+            ir::Stmt::If(c, t, e) => {
+                let c = self.expr(*c)?;
+                let then = self.b.create_block();
+                let els = self.b.create_block();
+                let done = self.b.create_block();
+                self.b.ins().brif(c, then, &[], els, &[]);
+                self.b.switch_to_block(then);
+                self.block(t)?;
+                if !self.terminated() {
+                    self.b.ins().jump(done, &[]);
+                }
+                self.b.switch_to_block(els);
+                self.block(e)?;
+                if !self.terminated() {
+                    self.b.ins().jump(done, &[]);
+                }
+                self.b.switch_to_block(done);
+                Ok(())
+            }
+            ir::Stmt::Loop(body, cont) => {
+                let head = self.b.create_block();
+                let cblock = self.b.create_block();
+                let exit = self.b.create_block();
+                self.b.ins().jump(head, &[]);
+                self.b.switch_to_block(head);
+                self.loops.push((cblock, exit));
+                self.block(body)?;
+                if !self.terminated() {
+                    self.b.ins().jump(cblock, &[]);
+                }
+                self.b.switch_to_block(cblock);
+                self.block(cont)?;
+                if !self.terminated() {
+                    self.b.ins().jump(head, &[]);
+                }
+                self.loops.pop();
+                self.b.switch_to_block(exit);
+                Ok(())
+            }
+            ir::Stmt::Break | ir::Stmt::Continue => {
+                let Some((c, e)) = self.loops.last().copied() else {
+                    return err("break outside a loop");
+                };
+                let target = if matches!(s, ir::Stmt::Break) { e } else { c };
+                self.b.ins().jump(target, &[]);
+                Ok(())
+            }
+            ir::Stmt::Return(v) => {
+                if let Some(v) = v {
+                    let ty = self.f.expr(*v).ty.clone();
+                    let val = self.expr(*v)?;
+                    let Some(rp) = self.ret_ptr else {
+                        return err("return value without a return slot");
+                    };
+                    self.store_value(&ty, val, rp, 0)?;
+                }
+                let z = self.iconst(0);
+                self.b.ins().return_(&[z]);
+                Ok(())
+            }
+            ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
+            ir::Stmt::TraceRay(t) => self.trace_ray(t),
+            ir::Stmt::TextureStore(g, coord, value) => {
+                let ir::GlobalKind::Resource {
+                    slot,
+                    ty: ir::ResourceType::RwTexture2D(k, n),
+                } = self.m.global(*g).kind
+                else {
+                    return err("texture store to a non-texture");
+                };
+                let c = self.expr(*coord)?;
+                let v = self.expr(*value)?;
+                let (addr, inb) = self.texel_address(slot, c, n)?;
+                let vt = Type::vec(k, n);
+                self.guarded(Some(inb), |g| g.store_value(&vt, v, addr, 0))
+            }
+        }
+    }
+
+    /// The address of texel `coord` (uint2) and whether it is inside the texture.
+    fn texel_address(&mut self, slot: u32, coord: Value, n: u8) -> R<(Value, Value)> {
+        let desc = self.resource_desc(slot);
+        let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
+        let w = self.b.ins().load(types::I32, flags(), desc, rd::WIDTH);
+        let h = self.b.ins().load(types::I32, flags(), desc, rd::HEIGHT);
+        let x = self.b.ins().extractlane(coord, 0);
+        let y = self.b.ins().extractlane(coord, 1);
+        let inx = self.b.ins().icmp(IntCC::UnsignedLessThan, x, w);
+        let iny = self.b.ins().icmp(IntCC::UnsignedLessThan, y, h);
+        let inb = self.b.ins().band(inx, iny);
+        let x64 = self.b.ins().uextend(PTR, x);
+        let y64 = self.b.ins().uextend(PTR, y);
+        let w64 = self.b.ins().uextend(PTR, w);
+        let row = self.b.ins().imul(y64, w64);
+        let idx = self.b.ins().iadd(row, x64);
+        let bytes = self.b.ins().imul_imm_s(idx, 4 * n as i64);
+        let zero = self.b.ins().iconst(PTR, 0);
+        let bytes = self.b.ins().select(inb, bytes, zero);
+        let addr = self.b.ins().iadd(data, bytes);
+        Ok((addr, inb))
+    }
+
+    fn trace_ray(&mut self, t: &ir::TraceRay) -> R<()> {
+        use dxr_abi::TraceRayArgs as A;
+        let ir::GlobalKind::Resource { slot, .. } = self.m.global(t.accel).kind else {
+            return err("TraceRay on a non-resource");
+        };
+        let vals = [
+            self.expr(t.flags)?,
+            self.expr(t.mask)?,
+            self.expr(t.contribution)?,
+            self.expr(t.multiplier)?,
+            self.expr(t.miss)?,
+        ];
+        let ss = self.slot(std::mem::size_of::<A>() as u32);
+        let args = self.b.ins().stack_addr(PTR, ss, 0);
+        let accel = self.iconst(slot as i64);
+        self.b.ins().store(flags(), accel, args, offset_of!(A, accel_slot) as i32);
+        let offs = [
+            offset_of!(A, ray_flags),
+            offset_of!(A, instance_mask),
+            offset_of!(A, ray_contribution),
+            offset_of!(A, geometry_multiplier),
+            offset_of!(A, miss_index),
+        ];
+        for (v, o) in vals.iter().zip(offs) {
+            self.b.ins().store(flags(), *v, args, o as i32);
+        }
+        let psize = self.m.size_of(&Type::Struct(t.payload_type));
+        let ps = self.iconst(psize as i64);
+        self.b.ins().store(flags(), ps, args, offset_of!(A, payload_size) as i32);
+        let pid = self.iconst(self.m.layout_id(t.payload_type) as i64);
+        self.b.ins().store(flags(), pid, args, offset_of!(A, payload_type) as i32);
+        let (ra, ro, _, _) = self.address(&t.ray)?;
+        self.copy_bytes(args, offset_of!(A, ray) as i32, ra, ro, 32);
+        let (pa, po, _, _) = self.address(&t.payload)?;
+        let payload = self.b.ins().iadd_imm_s(pa, po as i64);
+        self.host_call(HostFn::TraceRay, &[args, payload])
+    }
+
+    fn call(&mut self, fid: ir::FuncId, args: &[ir::Arg], result: Option<ir::LocalId>) -> R<()> {
+        let callee = self.m.function(fid);
+        let Some(fref) = self.funcs.get(&fid.0).copied() else {
+            return err("call to an undeclared function");
+        };
+        let _ = self.callee_sigs.get(&fid.0);
+        let mut vals = vec![self.ctx];
+        let ret_slot = if callee.ret != Type::Void {
+            let s = self.slot(self.m.size_of(&callee.ret));
+            let a = self.b.ins().stack_addr(PTR, s, 0);
+            vals.push(a);
+            Some(s)
+        } else {
+            None
+        };
+        // Out and inout arguments go through temporaries and are copied back after the call,
+        // in parameter order.
+        let mut copy_back = Vec::new();
+        for (p, a) in callee.params.iter().zip(args) {
+            match a {
+                ir::Arg::Value(e) => {
+                    let v = self.expr(*e)?;
+                    vals.push(v);
+                }
+                ir::Arg::Aggregate(place) | ir::Arg::Ref(place) => {
+                    let size = self.m.size_of(&p.ty);
+                    let s = self.slot(size);
+                    let tmp = self.b.ins().stack_addr(PTR, s, 0);
+                    let copy_in = matches!(a, ir::Arg::Aggregate(_)) || p.kind == ir::ParamKind::InOut;
+                    if p.ty.is_value() {
+                        if copy_in {
+                            let v = self.read(place)?;
+                            self.store_value(&p.ty, v, tmp, 0)?;
+                        } else {
+                            self.zero_bytes(tmp, 0, size);
+                        }
+                    } else if copy_in {
+                        let (sa, so, _, _) = self.address(place)?;
+                        self.copy_bytes(tmp, 0, sa, so, size);
+                    } else {
+                        self.zero_bytes(tmp, 0, size);
+                    }
+                    if matches!(a, ir::Arg::Ref(_)) {
+                        copy_back.push((place.clone(), p.ty.clone(), tmp));
+                    }
+                    vals.push(tmp);
+                }
+            }
+        }
+        let call = self.b.ins().call(fref, &vals);
+        let status = self.b.inst_results(call)[0];
+        self.check_status(status);
+        for (place, ty, tmp) in copy_back {
+            if ty.is_value() {
+                let v = self.load_value(&ty, tmp, 0)?;
+                self.write(&place, v)?;
+            } else {
+                let (da, doff, _, _) = self.address(&place)?;
+                let size = self.m.size_of(&ty);
+                self.copy_bytes(da, doff, tmp, 0, size);
+            }
+        }
+        if let (Some(l), Some(s)) = (result, ret_slot) {
+            let a = self.b.ins().stack_addr(PTR, s, 0);
+            let ty = callee.ret.clone();
+            let place = ir::Place::root(ir::PlaceRoot::Local(l));
+            if ty.is_value() {
+                let v = self.load_value(&ty, a, 0)?;
+                self.write(&place, v)?;
+            } else {
+                let (da, doff, _, _) = self.address(&place)?;
+                self.copy_bytes(da, doff, a, 0, self.m.size_of(&ty));
+            }
+        }
+        Ok(())
+    }
+
+    // ---- expressions ------------------------------------------------------------------------
+
+    fn expr(&mut self, id: ir::ExprId) -> R<Value> {
+        let e = self.f.expr(id);
+        let ty = e.ty.clone();
+        match &e.kind {
+            ExprKind::Literal(l) => Ok(match l {
+                ir::Literal::Bool(b) => self.b.ins().iconst(types::I8, *b as i64),
+                ir::Literal::Int(i) => self.iconst(*i as i64),
+                ir::Literal::Uint(u) => self.iconst(*u as i32 as i64),
+                ir::Literal::Float(f) => self.b.ins().f32const(*f),
+            }),
+            ExprKind::Load(p) => self.read(p),
+            ExprKind::Compose(parts) => {
+                let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                let mut lanes = Vec::new();
+                for p in parts {
+                    let pt = self.f.expr(*p).ty.clone();
+                    let v = self.expr(*p)?;
+                    for i in 0..pt.components().unwrap_or(1) {
+                        lanes.push(self.lane(v, &pt, i));
+                    }
+                }
+                Ok(self.build(k, &lanes))
+            }
+            ExprKind::Splat(v) => {
+                let st = self.f.expr(*v).ty.clone();
+                let x = self.expr(*v)?;
+                let n = ty.components().unwrap_or(1) as usize;
+                let k = st.scalar_kind().unwrap_or(ScalarKind::Float);
+                Ok(self.build(k, &vec![x; n]))
+            }
+            ExprKind::Swizzle(v, pat) => {
+                let st = self.f.expr(*v).ty.clone();
+                let x = self.expr(*v)?;
+                Ok(self.swizzle(x, &st, pat))
+            }
+            ExprKind::Unary(op, v) => {
+                let x = self.expr(*v)?;
+                let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                Ok(match op {
+                    ir::UnaryOp::Neg if k == ScalarKind::Float => self.b.ins().fneg(x),
+                    ir::UnaryOp::Neg => self.b.ins().ineg(x),
+                    ir::UnaryOp::BitNot => self.b.ins().bnot(x),
+                    ir::UnaryOp::Not => {
+                        if ty.components() == Some(1) {
+                            self.b.ins().bxor_imm_s(x, 1)
+                        } else {
+                            let one = self.iconst(1);
+                            let ones = self.b.ins().splat(types::I32X4, one);
+                            self.b.ins().bxor(x, ones)
+                        }
+                    }
+                })
+            }
+            ExprKind::Binary(op, a, b) => {
+                let ot = self.f.expr(*a).ty.clone();
+                let x = self.expr(*a)?;
+                let y = self.expr(*b)?;
+                self.binary(*op, &ot, x, y)
+            }
+            ExprKind::Convert(v) => {
+                let st = self.f.expr(*v).ty.clone();
+                let x = self.expr(*v)?;
+                self.convert(x, &st, &ty)
+            }
+            ExprKind::Select(c, a, b) => {
+                let ct = self.f.expr(*c).ty.clone();
+                let cv = self.expr(*c)?;
+                let x = self.expr(*a)?;
+                let y = self.expr(*b)?;
+                if ct.components() == Some(1) {
+                    Ok(self.b.ins().select(cv, x, y))
+                } else {
+                    let mask = self.b.ins().ineg(cv);
+                    let vt = value_type(&ty).unwrap_or(types::I32X4);
+                    let mask = if vt == types::F32X4 {
+                        self.b.ins().bitcast(types::F32X4, MemFlagsData::new().with_endianness(cl::Endianness::Little), mask)
+                    } else {
+                        mask
+                    };
+                    Ok(self.b.ins().bitselect(mask, x, y))
+                }
+            }
+            ExprKind::Math(f, args) => self.math(*f, args, &ty),
+            ExprKind::SystemValue(idx) => {
+                let info = &INTRINSICS[*idx as usize];
+                let words = info.returns.words() as u32;
+                let ss = self.slot(4 * words.max(1));
+                let out = self.b.ins().stack_addr(PTR, ss, 0);
+                let i = self.iconst(*idx as i64);
+                self.host_call(HostFn::SysVal, &[i, out])?;
+                match info.returns {
+                    ValueType::Bool => Ok(self.load_scalar(ScalarKind::Bool, out, 0)),
+                    _ => self.load_value(&ty, out, 0),
+                }
+            }
+            ExprKind::TextureLoad(g, coord) => {
+                let ir::GlobalKind::Resource {
+                    slot,
+                    ty: ir::ResourceType::RwTexture2D(_, n),
+                } = self.m.global(*g).kind
+                else {
+                    return err("texture load from a non-texture");
+                };
+                let c = self.expr(*coord)?;
+                let (addr, inb) = self.texel_address(slot, c, n)?;
+                let done = self.b.create_block();
+                let vt = value_type(&ty).unwrap_or(types::F32X4);
+                self.b.append_block_param(done, vt);
+                let then = self.b.create_block();
+                let z = self.zero(&ty)?;
+                self.b.ins().brif(inb, then, &[], done, &[BlockArg::Value(z)]);
+                self.b.switch_to_block(then);
+                let v = self.load_value(&ty, addr, 0)?;
+                self.b.ins().jump(done, &[BlockArg::Value(v)]);
+                self.b.switch_to_block(done);
+                Ok(self.b.block_params(done)[0])
+            }
+        }
+    }
+
+    /// Applies a scalar operation lane by lane (for operations Cranelift has no SIMD form of).
+    fn per_lane(
+        &mut self,
+        t: &Type,
+        rk: ScalarKind,
+        x: Value,
+        y: Value,
+        f: &mut dyn FnMut(&mut Self, Value, Value) -> Value,
+    ) -> Value {
+        let n = t.components().unwrap_or(1);
+        if n == 1 {
+            return f(self, x, y);
+        }
+        let lanes: Vec<Value> = (0..n)
+            .map(|i| {
+                let a = self.lane(x, t, i);
+                let b = self.lane(y, t, i);
+                f(self, a, b)
+            })
+            .collect();
+        self.build(rk, &lanes)
+    }
+
+    fn binary(&mut self, op: ir::BinaryOp, t: &Type, x: Value, y: Value) -> R<Value> {
+        use ir::BinaryOp as B;
+        let k = t.scalar_kind().unwrap_or(ScalarKind::Float);
+        let vector = t.components() != Some(1);
+        if op.is_comparison() {
+            let v = if k == ScalarKind::Float {
+                let cc = match op {
+                    B::Eq => FloatCC::Equal,
+                    B::Ne => FloatCC::NotEqual,
+                    B::Lt => FloatCC::LessThan,
+                    B::Le => FloatCC::LessThanOrEqual,
+                    B::Gt => FloatCC::GreaterThan,
+                    _ => FloatCC::GreaterThanOrEqual,
+                };
+                self.b.ins().fcmp(cc, x, y)
+            } else {
+                let signed = k == ScalarKind::Int;
+                let cc = match (op, signed) {
+                    (B::Eq, _) => IntCC::Equal,
+                    (B::Ne, _) => IntCC::NotEqual,
+                    (B::Lt, true) => IntCC::SignedLessThan,
+                    (B::Le, true) => IntCC::SignedLessThanOrEqual,
+                    (B::Gt, true) => IntCC::SignedGreaterThan,
+                    (B::Ge, true) => IntCC::SignedGreaterThanOrEqual,
+                    (B::Lt, false) => IntCC::UnsignedLessThan,
+                    (B::Le, false) => IntCC::UnsignedLessThanOrEqual,
+                    (B::Gt, false) => IntCC::UnsignedGreaterThan,
+                    _ => IntCC::UnsignedGreaterThanOrEqual,
+                };
+                self.b.ins().icmp(cc, x, y)
+            };
+            if vector {
+                // Lane masks (all ones) → 0/1 lanes.
+                let v = if k == ScalarKind::Float {
+                    self.b.ins().bitcast(types::I32X4, MemFlagsData::new().with_endianness(cl::Endianness::Little), v)
+                } else {
+                    v
+                };
+                return Ok(self.b.ins().ushr_imm_s(v, 31));
+            }
+            return Ok(v);
+        }
+        Ok(match (op, k) {
+            (B::Add, ScalarKind::Float) => self.b.ins().fadd(x, y),
+            (B::Sub, ScalarKind::Float) => self.b.ins().fsub(x, y),
+            (B::Mul, ScalarKind::Float) => self.b.ins().fmul(x, y),
+            (B::Div, ScalarKind::Float) => self.b.ins().fdiv(x, y),
+            (B::Rem, ScalarKind::Float) => {
+                // fmod-style: x - y * trunc(x / y), the sign of x.
+                let q = self.b.ins().fdiv(x, y);
+                let t = self.b.ins().trunc(q);
+                let m = self.b.ins().fmul(y, t);
+                self.b.ins().fsub(x, m)
+            }
+            (B::Add, _) => self.b.ins().iadd(x, y),
+            (B::Sub, _) => self.b.ins().isub(x, y),
+            (B::Mul, _) => self.b.ins().imul(x, y),
+            (B::Div | B::Rem, _) => {
+                let signed = k == ScalarKind::Int;
+                let rem = op == B::Rem;
+                self.per_lane(t, k, x, y, &mut |g, a, b| g.guarded_div(a, b, signed, rem))
+            }
+            (B::Shl | B::Shr, _) => {
+                let signed = k == ScalarKind::Int;
+                let left = op == B::Shl;
+                self.per_lane(t, k, x, y, &mut |g, a, b| {
+                    // Shift counts are masked to the operand width (DXC).
+                    let s = g.b.ins().band_imm_s(b, 31);
+                    if left {
+                        g.b.ins().ishl(a, s)
+                    } else if signed {
+                        g.b.ins().sshr(a, s)
+                    } else {
+                        g.b.ins().ushr(a, s)
+                    }
+                })
+            }
+            (B::And | B::LogicalAnd, _) => self.b.ins().band(x, y),
+            (B::Or | B::LogicalOr, _) => self.b.ins().bor(x, y),
+            (B::Xor, _) => self.b.ins().bxor(x, y),
+            _ => return err(format!("binary {} on {:?}", op.name(), k)),
+        })
+    }
+
+    /// Integer division without traps: x / 0 gives 0xFFFFFFFF (D3D's unsigned rule, also used for
+    /// signed as our policy), and INT_MIN / -1 wraps.
+    fn guarded_div(&mut self, a: Value, b: Value, signed: bool, rem: bool) -> Value {
+        let is_zero = self.b.ins().icmp_imm_s(IntCC::Equal, b, 0);
+        let one = self.iconst(1);
+        let mut safe = self.b.ins().select(is_zero, one, b);
+        if signed {
+            let min = self.b.ins().icmp_imm_s(IntCC::Equal, a, i32::MIN as i64);
+            let neg1 = self.b.ins().icmp_imm_s(IntCC::Equal, b, -1);
+            let both = self.b.ins().band(min, neg1);
+            safe = self.b.ins().select(both, one, safe);
+        }
+        let r = match (signed, rem) {
+            (true, false) => self.b.ins().sdiv(a, safe),
+            (true, true) => self.b.ins().srem(a, safe),
+            (false, false) => self.b.ins().udiv(a, safe),
+            (false, true) => self.b.ins().urem(a, safe),
+        };
+        let all = self.iconst(-1);
+        self.b.ins().select(is_zero, all, r)
+    }
+
+    fn convert(&mut self, x: Value, from: &Type, to: &Type) -> R<Value> {
+        let (Some(kf), Some(kt)) = (from.scalar_kind(), to.scalar_kind()) else {
+            return err("conversion of a non-value");
+        };
+        let n = to.components().unwrap_or(1);
+        let lanes: Vec<Value> = (0..n)
+            .map(|i| {
+                let l = self.lane(x, from, i);
+                self.convert_scalar(l, kf, kt)
+            })
+            .collect();
+        Ok(self.build(kt, &lanes))
+    }
+
+    fn convert_scalar(&mut self, x: Value, from: ScalarKind, to: ScalarKind) -> Value {
+        use ScalarKind::*;
+        match (from, to) {
+            _ if from == to => x,
+            (Int, Uint) | (Uint, Int) => x,
+            (Float, Int) => self.b.ins().fcvt_to_sint_sat(types::I32, x),
+            (Float, Uint) => self.b.ins().fcvt_to_uint_sat(types::I32, x),
+            (Int, Float) => self.b.ins().fcvt_from_sint(types::F32, x),
+            (Uint, Float) => self.b.ins().fcvt_from_uint(types::F32, x),
+            (Bool, Int | Uint) => self.b.ins().uextend(types::I32, x),
+            (Bool, Float) => {
+                let i = self.b.ins().uextend(types::I32, x);
+                self.b.ins().fcvt_from_uint(types::F32, i)
+            }
+            (Float, Bool) => {
+                let z = self.b.ins().f32const(0.0);
+                self.b.ins().fcmp(FloatCC::NotEqual, x, z)
+            }
+            (_, Bool) => self.b.ins().icmp_imm_s(IntCC::NotEqual, x, 0),
+            _ => x,
+        }
+    }
+
+    /// IEEE minNum/maxNum: the non-NaN operand wins (Cranelift's fmin/fmax propagate NaN).
+    fn min_max_float(&mut self, x: Value, y: Value, max: bool, vector: bool) -> Value {
+        let r = if max { self.b.ins().fmax(x, y) } else { self.b.ins().fmin(x, y) };
+        let xn = self.b.ins().fcmp(FloatCC::Unordered, x, x);
+        let yn = self.b.ins().fcmp(FloatCC::Unordered, y, y);
+        if vector {
+            let le = MemFlagsData::new().with_endianness(cl::Endianness::Little);
+            let xn = self.b.ins().bitcast(types::F32X4, le, xn);
+            let yn = self.b.ins().bitcast(types::F32X4, le, yn);
+            let r = self.b.ins().bitselect(xn, y, r);
+            self.b.ins().bitselect(yn, x, r)
+        } else {
+            let r = self.b.ins().select(xn, y, r);
+            self.b.ins().select(yn, x, r)
+        }
+    }
+
+    /// Σ x[i]·y[i] in lane order, so the result does not depend on the vector width.
+    fn dot(&mut self, x: Value, y: Value, t: &Type) -> Value {
+        let p = self.b.ins().fmul(x, y);
+        let n = t.components().unwrap_or(1);
+        let mut acc = self.lane(p, t, 0);
+        for i in 1..n {
+            let l = self.lane(p, t, i);
+            acc = self.b.ins().fadd(acc, l);
+        }
+        acc
+    }
+
+    fn math(&mut self, f: ir::MathFn, args: &[ir::ExprId], ty: &Type) -> R<Value> {
+        use ir::MathFn as M;
+        let at = self.f.expr(args[0]).ty.clone();
+        let mut v = Vec::new();
+        for a in args {
+            v.push(self.expr(*a)?);
+        }
+        let k = at.scalar_kind().unwrap_or(ScalarKind::Float);
+        let vector = at.components() != Some(1);
+        Ok(match f {
+            M::Dot => self.dot(v[0], v[1], &at),
+            M::Length => {
+                let d = self.dot(v[0], v[0], &at);
+                self.b.ins().sqrt(d)
+            }
+            M::Normalize => {
+                let d = self.dot(v[0], v[0], &at);
+                let s = self.b.ins().sqrt(d);
+                let one = self.b.ins().f32const(1.0);
+                let r = self.b.ins().fdiv(one, s);
+                let r = if vector { self.b.ins().splat(types::F32X4, r) } else { r };
+                self.b.ins().fmul(v[0], r)
+            }
+            M::Cross => {
+                let a: Vec<Value> = (0..3).map(|i| self.lane(v[0], &at, i)).collect();
+                let b: Vec<Value> = (0..3).map(|i| self.lane(v[1], &at, i)).collect();
+                let mut c = Vec::new();
+                for (i, j) in [(1, 2), (2, 0), (0, 1)] {
+                    let p = self.b.ins().fmul(a[i], b[j]);
+                    let q = self.b.ins().fmul(a[j], b[i]);
+                    c.push(self.b.ins().fsub(p, q));
+                }
+                self.build(ScalarKind::Float, &c)
+            }
+            M::Sqrt => self.b.ins().sqrt(v[0]),
+            M::Floor => self.b.ins().floor(v[0]),
+            M::Ceil => self.b.ins().ceil(v[0]),
+            M::Abs => match k {
+                ScalarKind::Float => self.b.ins().fabs(v[0]),
+                ScalarKind::Int => self.b.ins().iabs(v[0]),
+                _ => v[0],
+            },
+            M::Min | M::Max => {
+                let max = f == M::Max;
+                match k {
+                    ScalarKind::Float => self.min_max_float(v[0], v[1], max, vector),
+                    ScalarKind::Int if max => self.b.ins().smax(v[0], v[1]),
+                    ScalarKind::Int => self.b.ins().smin(v[0], v[1]),
+                    _ if max => self.b.ins().umax(v[0], v[1]),
+                    _ => self.b.ins().umin(v[0], v[1]),
+                }
+            }
+            M::Saturate => {
+                let (z, o) = if vector {
+                    let z = self.b.ins().f32const(0.0);
+                    let o = self.b.ins().f32const(1.0);
+                    (self.b.ins().splat(types::F32X4, z), self.b.ins().splat(types::F32X4, o))
+                } else {
+                    (self.b.ins().f32const(0.0), self.b.ins().f32const(1.0))
+                };
+                let lo = self.min_max_float(v[0], z, true, vector);
+                self.min_max_float(lo, o, false, vector)
+            }
+            M::Lerp => {
+                let d = self.b.ins().fsub(v[1], v[0]);
+                let m = self.b.ins().fmul(v[2], d);
+                self.b.ins().fadd(v[0], m)
+            }
+        })
+        .map(|r| {
+            let _ = ty;
+            r
+        })
+    }
+}
