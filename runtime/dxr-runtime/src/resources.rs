@@ -1,0 +1,258 @@
+//! Resources and their binding to the slots a library declares.
+
+use crate::{AccelerationStructure, Pipeline, RuntimeError};
+use dxr_abi::{Binding, BindingKind, ElemScalar, ElemType, ResourceDesc, ResourceKind};
+use std::sync::Arc;
+
+/// A 2D texture of 32-bit components, rows tightly packed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// The texel type.
+    pub texel: ElemType,
+    /// `width × height × components` words (f32, i32 or u32 bits).
+    pub data: Vec<u32>,
+}
+
+impl Texture {
+    /// A zero-filled texture.
+    pub fn new(width: u32, height: u32, texel: ElemType) -> Texture {
+        Texture {
+            width,
+            height,
+            texel,
+            data: vec![0; width as usize * height as usize * texel.components as usize],
+        }
+    }
+
+    /// The components of texel `(x, y)` as floats (integer texels are converted).
+    pub fn texel_f32(&self, x: u32, y: u32) -> Vec<f32> {
+        let n = self.texel.components as usize;
+        let i = (y as usize * self.width as usize + x as usize) * n;
+        self.data[i..i + n]
+            .iter()
+            .map(|w| match self.texel.scalar {
+                ElemScalar::Float => f32::from_bits(*w),
+                ElemScalar::Int => *w as i32 as f32,
+                ElemScalar::Uint | ElemScalar::Bool => *w as f32,
+            })
+            .collect()
+    }
+}
+
+/// A resource bound to a slot.
+#[derive(Clone, Debug)]
+pub enum Resource {
+    /// Constant-buffer bytes in the packed layout.
+    ConstantBuffer(Vec<u8>),
+    /// An acceleration structure.
+    AccelerationStructure(Arc<AccelerationStructure>),
+    /// A read-write 2D texture.
+    Texture2D(Texture),
+}
+
+/// The resources for one pipeline's bindings, by slot.
+#[derive(Debug)]
+pub struct Bindings {
+    layout: Vec<Binding>,
+    slots: Vec<Option<Resource>>,
+}
+
+impl Bindings {
+    /// Empty bindings for a pipeline; constant buffers start zero-filled.
+    pub fn new(pipeline: &Pipeline) -> Bindings {
+        Bindings::for_layout(&pipeline.reflection.bindings)
+    }
+
+    /// Empty bindings for a binding layout.
+    pub fn for_layout(layout: &[Binding]) -> Bindings {
+        let n = layout.iter().map(|b| b.slot as usize + 1).max().unwrap_or(0);
+        let mut slots = vec![None; n];
+        for b in layout {
+            if let BindingKind::ConstantBuffer { size, .. } = &b.kind {
+                slots[b.slot as usize] = Some(Resource::ConstantBuffer(vec![0; *size as usize]));
+            }
+        }
+        Bindings {
+            layout: layout.to_vec(),
+            slots,
+        }
+    }
+
+    fn binding(&self, name: &str) -> Result<&Binding, RuntimeError> {
+        self.layout.iter().find(|b| b.name == name).ok_or_else(|| {
+            let names: Vec<&str> = self.layout.iter().map(|b| b.name.as_str()).collect();
+            RuntimeError::Binding(format!(
+                "the shader declares no resource `{name}` (it declares: {})",
+                names.join(", ")
+            ))
+        })
+    }
+
+    /// Binds a resource by the name the shader declares, checking its kind.
+    pub fn bind(&mut self, name: &str, r: Resource) -> Result<(), RuntimeError> {
+        let b = self.binding(name)?.clone();
+        match (&b.kind, &r) {
+            (BindingKind::ConstantBuffer { size, .. }, Resource::ConstantBuffer(bytes)) => {
+                if bytes.len() < *size as usize {
+                    return Err(RuntimeError::Binding(format!(
+                        "constant buffer `{name}` needs {size} bytes, got {}",
+                        bytes.len()
+                    )));
+                }
+            }
+            (BindingKind::AccelerationStructure, Resource::AccelerationStructure(_)) => {}
+            (BindingKind::RwTexture2D { texel }, Resource::Texture2D(t)) => {
+                if t.texel != *texel {
+                    return Err(RuntimeError::Binding(format!(
+                        "`{name}` is RWTexture2D<{}>, but the bound texture holds {}",
+                        texel.hlsl(),
+                        t.texel.hlsl()
+                    )));
+                }
+            }
+            (kind, _) => {
+                return Err(RuntimeError::Binding(format!(
+                    "`{name}` is declared as {}, which does not match the bound resource",
+                    kind_name(kind)
+                )))
+            }
+        }
+        self.slots[b.slot as usize] = Some(r);
+        Ok(())
+    }
+
+    /// Writes one constant-buffer field (a global such as `wsCamPos`) from 32-bit words.
+    pub fn set_field(&mut self, field: &str, words: &[u32]) -> Result<(), RuntimeError> {
+        for b in &self.layout {
+            let BindingKind::ConstantBuffer { fields, .. } = &b.kind else {
+                continue;
+            };
+            let Some(f) = fields.iter().find(|f| f.name == field) else {
+                continue;
+            };
+            if words.len() != f.ty.components as usize {
+                return Err(RuntimeError::Binding(format!(
+                    "`{field}` is {}, which needs {} values, got {}",
+                    f.ty.hlsl(),
+                    f.ty.components,
+                    words.len()
+                )));
+            }
+            let Some(Resource::ConstantBuffer(bytes)) = &mut self.slots[b.slot as usize] else {
+                return Err(RuntimeError::Binding(format!("constant buffer `{}` is not bound", b.name)));
+            };
+            for (i, w) in words.iter().enumerate() {
+                let o = f.offset as usize + 4 * i;
+                bytes[o..o + 4].copy_from_slice(&w.to_le_bytes());
+            }
+            return Ok(());
+        }
+        Err(RuntimeError::Binding(format!("no constant-buffer field named `{field}`")))
+    }
+
+    /// Writes a float or float-vector constant-buffer field.
+    pub fn set_field_f32(&mut self, field: &str, values: &[f32]) -> Result<(), RuntimeError> {
+        let words: Vec<u32> = values.iter().map(|v| v.to_bits()).collect();
+        self.set_field(field, &words)
+    }
+
+    /// The resource bound under `name`.
+    pub fn get(&self, name: &str) -> Option<&Resource> {
+        let b = self.layout.iter().find(|b| b.name == name)?;
+        self.slots.get(b.slot as usize)?.as_ref()
+    }
+
+    /// The texture bound under `name`.
+    pub fn texture(&self, name: &str) -> Option<&Texture> {
+        match self.get(name) {
+            Some(Resource::Texture2D(t)) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// Takes the texture bound under `name` out of the bindings.
+    pub fn take_texture(&mut self, name: &str) -> Option<Texture> {
+        let b = self.layout.iter().find(|b| b.name == name)?;
+        match self.slots.get_mut(b.slot as usize)?.take() {
+            Some(Resource::Texture2D(t)) => Some(t),
+            other => {
+                self.slots[b.slot as usize] = other;
+                None
+            }
+        }
+    }
+
+    /// The binding layout.
+    pub fn layout(&self) -> &[Binding] {
+        &self.layout
+    }
+
+    /// Checks that every slot is bound, then builds the descriptor array generated code reads.
+    /// The descriptors point into `self`, which must stay borrowed while they are used.
+    pub(crate) fn descriptors(&mut self) -> Result<Vec<ResourceDesc>, RuntimeError> {
+        let mut out = Vec::with_capacity(self.slots.len());
+        for (i, s) in self.slots.iter_mut().enumerate() {
+            let empty = ResourceDesc {
+                data: std::ptr::null_mut(),
+                len: 0,
+                width: 0,
+                height: 0,
+                depth: 0,
+                stride: 0,
+                kind: 0,
+                _pad: 0,
+            };
+            let d = match s {
+                None => {
+                    let b = self.layout.iter().find(|b| b.slot as usize == i);
+                    let name = b.map(|b| b.name.as_str()).unwrap_or("?");
+                    let kind = b.map(|b| kind_name(&b.kind)).unwrap_or("resource");
+                    return Err(RuntimeError::Binding(format!("{kind} `{name}` is not bound")));
+                }
+                Some(Resource::ConstantBuffer(bytes)) => ResourceDesc {
+                    data: bytes.as_mut_ptr(),
+                    len: bytes.len() as u64,
+                    kind: ResourceKind::ConstantBuffer as u32,
+                    ..empty
+                },
+                Some(Resource::AccelerationStructure(a)) => ResourceDesc {
+                    data: Arc::as_ptr(a) as *mut u8,
+                    kind: ResourceKind::AccelerationStructure as u32,
+                    ..empty
+                },
+                Some(Resource::Texture2D(t)) => ResourceDesc {
+                    data: t.data.as_mut_ptr() as *mut u8,
+                    len: 4 * t.data.len() as u64,
+                    width: t.width,
+                    height: t.height,
+                    depth: 1,
+                    stride: t.texel.size(),
+                    kind: ResourceKind::RwTexture2D as u32,
+                    _pad: 0,
+                },
+            };
+            out.push(d);
+        }
+        Ok(out)
+    }
+
+    /// The acceleration structure at `slot`.
+    pub(crate) fn accel(&self, slot: u32) -> Option<&Arc<AccelerationStructure>> {
+        match self.slots.get(slot as usize)? {
+            Some(Resource::AccelerationStructure(a)) => Some(a),
+            _ => None,
+        }
+    }
+}
+
+fn kind_name(k: &BindingKind) -> &'static str {
+    match k {
+        BindingKind::ConstantBuffer { .. } => "constant buffer",
+        BindingKind::AccelerationStructure => "RaytracingAccelerationStructure",
+        BindingKind::RwTexture2D { .. } => "RWTexture2D",
+    }
+}

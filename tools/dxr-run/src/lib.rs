@@ -1,0 +1,455 @@
+//! Run files, the embedded default scene, and rendering: what `dxr-run render` does, as a library
+//! so that tests and benchmarks take the same path as the command line.
+//!
+//! All file IO of the project lives here and in `main.rs`.
+
+pub mod runfile;
+
+use dxr_abi::BindingKind;
+use dxr_compiler::{Library, OptLevel, Options};
+use dxr_diag::{Diagnostic, SourceMap};
+use dxr_runtime::{
+    AccelerationStructure, Bindings, DispatchOptions, DispatchStats, HitGroupDesc, Pipeline,
+    PipelineDesc, Resource, RuntimeError, Stage, Texture,
+};
+use dxr_scene::TriangleMesh;
+use glam::Vec3;
+use runfile::{CameraSpec, RunFile};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Why a run failed, with the exit code the CLI uses for it.
+#[derive(Debug)]
+pub enum RunError {
+    /// A file could not be read or written (exit 3).
+    Io(PathBuf, std::io::Error),
+    /// The run file or scene is wrong (exit 3).
+    RunFile(String),
+    /// The shader did not compile (exit 1): rendered diagnostics.
+    Compile(String),
+    /// A shader faulted or a binding was wrong at run time (exit 4).
+    Runtime(RuntimeError),
+}
+
+impl RunError {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            RunError::Compile(_) => 1,
+            RunError::Io(..) | RunError::RunFile(_) => 3,
+            RunError::Runtime(_) => 4,
+        }
+    }
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Io(p, e) => write!(f, "error: {}: {e}", p.display()),
+            RunError::RunFile(m) => write!(f, "error: {m}"),
+            RunError::Compile(d) => write!(f, "{d}"),
+            RunError::Runtime(e) => write!(f, "error: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}
+
+/// A loaded run: the resolved run file and the shader source.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The run description (defaults filled in later, from the shader's reflection).
+    pub spec: RunFile,
+    /// The shader file.
+    pub shader_path: PathBuf,
+    /// The shader text.
+    pub shader_text: String,
+    /// Where relative paths in the run file are resolved.
+    pub base_dir: PathBuf,
+}
+
+fn read(path: &Path) -> Result<String, RunError> {
+    std::fs::read_to_string(path).map_err(|e| RunError::Io(path.to_path_buf(), e))
+}
+
+/// Loads a run from a sample folder (its `run.toml`, or its only `.hlsl` file), a run file, or an
+/// `.hlsl` file (which then runs with the embedded default scene and camera).
+pub fn load(path: &Path) -> Result<Run, RunError> {
+    if path.is_dir() {
+        let toml = path.join("run.toml");
+        if toml.is_file() {
+            return load(&toml);
+        }
+        let mut hlsl: Vec<PathBuf> = std::fs::read_dir(path)
+            .map_err(|e| RunError::Io(path.to_path_buf(), e))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "hlsl"))
+            .collect();
+        hlsl.sort();
+        return match hlsl.as_slice() {
+            [one] => load(one),
+            [] => Err(RunError::RunFile(format!(
+                "{}: no run.toml and no .hlsl file in this folder",
+                path.display()
+            ))),
+            _ => Err(RunError::RunFile(format!(
+                "{}: several .hlsl files and no run.toml to say which one runs",
+                path.display()
+            ))),
+        };
+    }
+    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("toml") => {
+            let text = read(path)?;
+            let spec = runfile::parse(&text).map_err(|e| RunError::RunFile(format!("{}: {e}", path.display())))?;
+            let shader_path = base_dir.join(&spec.shader);
+            let shader_text = read(&shader_path)?;
+            Ok(Run {
+                spec,
+                shader_path,
+                shader_text,
+                base_dir,
+            })
+        }
+        Some("hlsl") | Some("hlsli") => {
+            let shader_text = read(path)?;
+            Ok(Run {
+                spec: RunFile {
+                    shader: path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
+                    ..RunFile::default()
+                },
+                shader_path: path.to_path_buf(),
+                shader_text,
+                base_dir,
+            })
+        }
+        _ => Err(RunError::RunFile(format!(
+            "{}: expected a sample folder, a .toml run file or an .hlsl file",
+            path.display()
+        ))),
+    }
+}
+
+/// The embedded default scene: an octahedron of radius 1 around the origin.
+pub fn default_scene() -> TriangleMesh {
+    let positions = vec![
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
+    let indices = vec![
+        [2, 4, 0],
+        [2, 1, 4],
+        [2, 5, 1],
+        [2, 0, 5],
+        [3, 0, 4],
+        [3, 4, 1],
+        [3, 1, 5],
+        [3, 5, 0],
+    ];
+    TriangleMesh { positions, indices }
+}
+
+/// The embedded default camera: 3 units in front of the origin, looking at it.
+pub fn default_camera() -> CameraSpec {
+    CameraSpec {
+        position: [0.0, 0.6, -3.2],
+        look_at: [0.0, 0.0, 0.0],
+        up: [0.0, 1.0, 0.0],
+        vfov: 45.0,
+        fields: None,
+    }
+}
+
+/// The pinhole basis for a camera: `(U, V, W)` such that the ray through normalized device
+/// coordinates `(x, y)` has direction `x·U + y·V + W` (D3D's left-handed convention).
+pub fn camera_basis(c: &CameraSpec, aspect: f32) -> (Vec3, Vec3, Vec3) {
+    let pos = Vec3::from_array(c.position);
+    let w = (Vec3::from_array(c.look_at) - pos).normalize();
+    let u = Vec3::from_array(c.up).cross(w).normalize();
+    let v = w.cross(u);
+    let h = (c.vfov.to_radians() * 0.5).tan();
+    (u * h * aspect, v * h, w)
+}
+
+/// Options from the command line that override the run file.
+#[derive(Clone, Debug, Default)]
+pub struct RenderOptions {
+    /// Override the dispatch width.
+    pub width: Option<u32>,
+    /// Override the dispatch height.
+    pub height: Option<u32>,
+    /// Worker threads.
+    pub threads: Option<usize>,
+    /// Cranelift optimization level.
+    pub opt_level: OptLevel,
+}
+
+/// Time per phase of a render.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PhaseTimings {
+    /// Lexing and parsing.
+    pub parse: Duration,
+    /// Semantic checks and lowering.
+    pub check: Duration,
+    /// Cranelift.
+    pub jit: Duration,
+    /// BVH construction.
+    pub bvh: Duration,
+    /// DispatchRays.
+    pub dispatch: Duration,
+}
+
+/// The result of a render.
+pub struct Rendered {
+    /// The output texture.
+    pub image: Texture,
+    /// Dispatch statistics.
+    pub stats: DispatchStats,
+    /// Phase timings.
+    pub timings: PhaseTimings,
+    /// Where the run file says to write the image, if it says.
+    pub output_file: Option<PathBuf>,
+    /// Rendered compiler warnings (may be empty).
+    pub warnings: String,
+}
+
+/// Compiles a run's shader, reporting diagnostics rendered against its source.
+pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), RunError> {
+    let mut sources = SourceMap::new();
+    let file = sources.add(run.shader_path.display().to_string(), run.shader_text.clone());
+    let opts = Options {
+        opt_level: opt,
+        keep_clif: false,
+    };
+    match dxr_compiler::compile(&sources, file, &opts) {
+        Ok(lib) => Ok((lib, sources)),
+        Err(diags) => Err(RunError::Compile(render_diagnostics(&sources, &diags))),
+    }
+}
+
+/// Renders diagnostics clang-style, followed by a count line.
+pub fn render_diagnostics(sources: &SourceMap, diags: &[Diagnostic]) -> String {
+    let mut out = String::new();
+    for d in diags {
+        out.push_str(&sources.render(d));
+    }
+    let errors = diags.iter().filter(|d| d.is_error()).count();
+    let warnings = diags.len() - errors;
+    if errors > 0 {
+        out.push_str(&format!(
+            "error: {errors} error{}{} generated\n",
+            if errors == 1 { "" } else { "s" },
+            if warnings > 0 { format!(" and {warnings} warning{}", if warnings == 1 { "" } else { "s" }) } else { String::new() }
+        ));
+    }
+    out
+}
+
+/// The pipeline a run describes, with defaults from the library: the only ray-generation entry,
+/// every miss entry in source order, one hit group per closest-hit entry in source order.
+pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError> {
+    let of = |s: Stage| -> Vec<String> {
+        lib.reflection.entries.iter().filter(|e| e.stage == s).map(|e| e.name.clone()).collect()
+    };
+    let p = run.spec.pipeline.clone().unwrap_or_default();
+    let raygen = match p.raygen {
+        Some(r) => r,
+        None => {
+            let rg = of(Stage::RayGeneration);
+            match rg.as_slice() {
+                [one] => one.clone(),
+                [] => return Err(RunError::RunFile(format!("{}: no raygeneration shader to run", run.shader_path.display()))),
+                _ => {
+                    return Err(RunError::RunFile(format!(
+                        "{}: several raygeneration shaders ({}); name one in [pipeline] raygen",
+                        run.shader_path.display(),
+                        rg.join(", ")
+                    )))
+                }
+            }
+        }
+    };
+    let miss = p.miss.unwrap_or_else(|| of(Stage::Miss)).into_iter().map(Some).collect();
+    let hit_groups = match p.hit_groups {
+        Some(h) => h.into_iter().map(|h| HitGroupDesc { closest_hit: h.closest_hit }).collect(),
+        None => of(Stage::ClosestHit)
+            .into_iter()
+            .map(|n| HitGroupDesc { closest_hit: Some(n) })
+            .collect(),
+    };
+    Ok(PipelineDesc {
+        raygen,
+        miss,
+        hit_groups,
+        max_recursion_depth: p.max_recursion_depth.unwrap_or(1),
+    })
+}
+
+/// The mesh a run's scene describes.
+pub fn scene_mesh(run: &Run) -> Result<TriangleMesh, RunError> {
+    let s = run.spec.scene.clone().unwrap_or_default();
+    match (s.geometry.as_deref(), s.positions, s.indices) {
+        (Some("default") | None, None, None) => Ok(default_scene()),
+        (None, Some(positions), Some(indices)) => Ok(TriangleMesh { positions, indices }),
+        (Some(g), None, None) => Err(RunError::RunFile(format!(
+            "[scene] geometry = \"{g}\": only \"default\" or inline `positions` and `indices` are supported"
+        ))),
+        _ => Err(RunError::RunFile(
+            "[scene] needs either geometry = \"default\" or both `positions` and `indices`".into(),
+        )),
+    }
+}
+
+/// Compiles, builds the scene, binds everything and dispatches.
+pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
+    let (lib, sources) = compile_run(run, opts.opt_level)?;
+    let warnings = render_diagnostics(&sources, &lib.warnings);
+    let desc = pipeline_desc(run, &lib)?;
+    let pipeline = Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(RunError::Runtime)?;
+    let d = run.spec.dispatch.clone().unwrap_or_default();
+    let width = opts.width.or(d.width).unwrap_or(512);
+    let height = opts.height.or(d.height).unwrap_or(512);
+    let depth = d.depth.unwrap_or(1);
+    if width == 0 || height == 0 {
+        return Err(RunError::RunFile("the dispatch size must be at least 1×1".into()));
+    }
+
+    let mut bindings = Bindings::new(&pipeline);
+    let layout = bindings.layout().to_vec();
+    let first_of = |pred: &dyn Fn(&BindingKind) -> bool| layout.iter().find(|b| pred(&b.kind)).map(|b| b.name.clone());
+
+    // Scene → the acceleration structure binding.
+    let t_bvh = Instant::now();
+    let mesh = scene_mesh(run)?;
+    let accel = AccelerationStructure::from_mesh(&mesh).map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+    let bvh_time = t_bvh.elapsed();
+    let scene = run.spec.scene.clone().unwrap_or_default();
+    let accel_name = scene
+        .accel
+        .or_else(|| first_of(&|k| matches!(k, BindingKind::AccelerationStructure)));
+    if let Some(name) = &accel_name {
+        bindings
+            .bind(name, Resource::AccelerationStructure(Arc::new(accel)))
+            .map_err(|e| RunError::RunFile(format!("[scene] accel: {e}")))?;
+    }
+
+    // Output texture.
+    let out = run.spec.output.clone().unwrap_or_default();
+    let tex_name = out
+        .texture
+        .or_else(|| first_of(&|k| matches!(k, BindingKind::RwTexture2D { .. })))
+        .ok_or_else(|| RunError::RunFile("the shader declares no RWTexture2D to render into".into()))?;
+    let texel = match layout.iter().find(|b| b.name == tex_name).map(|b| &b.kind) {
+        Some(BindingKind::RwTexture2D { texel }) => *texel,
+        _ => {
+            return Err(RunError::RunFile(format!(
+                "[output] texture = \"{tex_name}\": the shader declares no RWTexture2D of that name"
+            )))
+        }
+    };
+    bindings
+        .bind(&tex_name, Resource::Texture2D(Texture::new(width, height, texel)))
+        .map_err(RunError::Runtime)?;
+
+    // Camera → named cbuffer fields.
+    let cam = run.spec.camera.clone().unwrap_or_else(default_camera);
+    let fields = cam.fields.clone().unwrap_or_default();
+    let has_field = |n: &str| {
+        layout.iter().any(|b| match &b.kind {
+            BindingKind::ConstantBuffer { fields, .. } => fields.iter().any(|f| f.name == n),
+            _ => false,
+        })
+    };
+    let (u, v, w) = camera_basis(&cam, width as f32 / height as f32);
+    let explicit = cam.fields.is_some();
+    for (field, value) in [
+        (fields.position.as_deref().unwrap_or("wsCamPos"), Vec3::from_array(cam.position)),
+        (fields.u.as_deref().unwrap_or("wsCamU"), u),
+        (fields.v.as_deref().unwrap_or("wsCamV"), v),
+        (fields.w.as_deref().unwrap_or("wsCamW"), w),
+    ] {
+        if explicit || has_field(field) {
+            bindings
+                .set_field_f32(field, &value.to_array())
+                .map_err(|e| RunError::RunFile(format!("[camera] fields: {e}")))?;
+        }
+    }
+    // Other cbuffer values.
+    for (name, value) in &run.spec.cbuffer {
+        let words = runfile::value_words(value).map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
+        bindings
+            .set_field(name, &words)
+            .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
+    }
+
+    let stats = dxr_runtime::dispatch(
+        &pipeline,
+        &mut bindings,
+        [width, height, depth],
+        &DispatchOptions {
+            threads: opts.threads,
+            ..Default::default()
+        },
+    )
+    .map_err(RunError::Runtime)?;
+    let image = bindings
+        .take_texture(&tex_name)
+        .ok_or_else(|| RunError::RunFile("the output texture disappeared".into()))?;
+    Ok(Rendered {
+        image,
+        timings: PhaseTimings {
+            parse: lib.timings.parse,
+            check: lib.timings.check,
+            jit: lib.timings.jit,
+            bvh: bvh_time,
+            dispatch: stats.time,
+        },
+        stats,
+        output_file: out.file.map(|f| run.base_dir.join(f)),
+        warnings,
+    })
+}
+
+/// The sRGB transfer function for a linear value in [0, 1].
+pub fn srgb_encode(x: f32) -> u8 {
+    let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// Converts a float texture (1 to 4 components of linear colour) to 8-bit sRGB RGBA.
+pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
+    let mut img = image::RgbaImage::new(t.width, t.height);
+    for y in 0..t.height {
+        for x in 0..t.width {
+            let c = t.texel_f32(x, y);
+            let get = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
+            let (r, g, b) = if c.len() == 1 { (c[0], c[0], c[0]) } else { (get(0, 0.0), get(1, 0.0), get(2, 0.0)) };
+            let a = get(3, 1.0);
+            img.put_pixel(
+                x,
+                y,
+                image::Rgba([srgb_encode(r), srgb_encode(g), srgb_encode(b), (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8]),
+            );
+        }
+    }
+    img
+}
+
+/// Writes a texture as an sRGB PNG.
+pub fn write_png(t: &Texture, path: &Path) -> Result<(), RunError> {
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(|e| RunError::Io(dir.to_path_buf(), e))?;
+        }
+    }
+    to_rgba8(t)
+        .save(path)
+        .map_err(|e| RunError::Io(path.to_path_buf(), std::io::Error::other(e.to_string())))
+}

@@ -1,0 +1,144 @@
+//! The TOML run file (`spec/run-files.md`). Unknown keys are errors, so a typo never goes
+//! unnoticed.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+/// A whole run file.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunFile {
+    /// The shader file, relative to the run file.
+    pub shader: String,
+    /// Shader tables and limits.
+    pub pipeline: Option<PipelineSpec>,
+    /// The DispatchRays grid.
+    pub dispatch: Option<DispatchSpec>,
+    /// Geometry.
+    pub scene: Option<SceneSpec>,
+    /// A camera written into named cbuffer fields.
+    pub camera: Option<CameraSpec>,
+    /// What to write.
+    pub output: Option<OutputSpec>,
+    /// Constant-buffer field values by name: numbers or arrays of numbers.
+    #[serde(default)]
+    pub cbuffer: BTreeMap<String, toml::Value>,
+}
+
+/// `[pipeline]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PipelineSpec {
+    /// The ray-generation entry.
+    pub raygen: Option<String>,
+    /// Miss entries by MissShaderIndex.
+    pub miss: Option<Vec<String>>,
+    /// Hit groups by index.
+    pub hit_groups: Option<Vec<HitGroupSpec>>,
+    /// MaxTraceRecursionDepth (default 1).
+    pub max_recursion_depth: Option<u32>,
+}
+
+/// One hit group.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HitGroupSpec {
+    /// The closest-hit entry.
+    pub closest_hit: Option<String>,
+}
+
+/// `[dispatch]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DispatchSpec {
+    /// Width (default 512).
+    pub width: Option<u32>,
+    /// Height (default 512).
+    pub height: Option<u32>,
+    /// Depth (default 1).
+    pub depth: Option<u32>,
+}
+
+/// `[scene]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// The acceleration-structure binding that receives the scene (default: the first one).
+    pub accel: Option<String>,
+    /// `"default"`: the embedded scene.
+    pub geometry: Option<String>,
+    /// Inline vertex positions.
+    pub positions: Option<Vec<[f32; 3]>>,
+    /// Inline triangles.
+    pub indices: Option<Vec<[u32; 3]>>,
+}
+
+/// `[camera]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    /// Eye position.
+    pub position: [f32; 3],
+    /// Point looked at.
+    pub look_at: [f32; 3],
+    /// Up direction.
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees.
+    pub vfov: f32,
+    /// Which cbuffer fields receive the position and the U, V, W basis.
+    pub fields: Option<CameraFields>,
+}
+
+/// Names of the cbuffer fields a camera fills.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraFields {
+    /// float3 eye position (default `wsCamPos`).
+    pub position: Option<String>,
+    /// float3 right vector scaled by tan(vfov/2)·aspect (default `wsCamU`).
+    pub u: Option<String>,
+    /// float3 up vector scaled by tan(vfov/2) (default `wsCamV`).
+    pub v: Option<String>,
+    /// float3 forward vector (default `wsCamW`).
+    pub w: Option<String>,
+}
+
+/// `[output]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// The RWTexture2D to save (default: the first one).
+    pub texture: Option<String>,
+    /// The PNG to write when `-o` is not given.
+    pub file: Option<String>,
+}
+
+/// Parses a run file.
+pub fn parse(text: &str) -> Result<RunFile, String> {
+    toml::from_str(text).map_err(|e| e.to_string())
+}
+
+/// The 32-bit words of a cbuffer value: floats become f32 bits, integers u32 (or i32) bits.
+pub fn value_words(v: &toml::Value) -> Result<Vec<u32>, String> {
+    match v {
+        toml::Value::Float(f) => Ok(vec![(*f as f32).to_bits()]),
+        toml::Value::Integer(i) => {
+            if *i < i32::MIN as i64 || *i > u32::MAX as i64 {
+                return Err(format!("{i} does not fit in 32 bits"));
+            }
+            Ok(vec![*i as u32])
+        }
+        toml::Value::Boolean(b) => Ok(vec![*b as u32]),
+        toml::Value::Array(a) => {
+            let mut out = Vec::new();
+            for x in a {
+                match x {
+                    toml::Value::Array(_) => return Err("nested arrays are not supported".into()),
+                    _ => out.extend(value_words(x)?),
+                }
+            }
+            Ok(out)
+        }
+        other => Err(format!("expected a number or an array of numbers, found {}", other.type_str())),
+    }
+}
