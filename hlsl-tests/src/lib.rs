@@ -1,1 +1,345 @@
-//! placeholder
+//! The file-driven harness. Each `.hlsl` file under `hlsl-tests/` says what to do with it and
+//! what must come out; the grammar is in `spec/testing.md`.
+//!
+//! - `//@ test: check` compiles the file; every diagnostic must be matched by an annotation
+//!   under the offending line, and every annotation by a diagnostic.
+//! - `//@ test: ir` compiles the file and snapshots its IR text (insta, in the test binary).
+//! - `//@ test: run` renders (the file itself, or `//@ render: PATH`) and checks
+//!   `//@ expect-pixel:` lines, or `//@ expect-run-error:`.
+//!
+//! Annotations: `//    ^^^^ error[E0200]: message` marks the columns of the line above (the
+//! nearest line that is not an annotation). Carets stand at their own columns; an annotation
+//! written `//^…` with no space marks from column 1. A following `//    = note text` line expects
+//! that note on the same diagnostic.
+
+use dxr_diag::{Diagnostic, SourceMap};
+use std::path::{Path, PathBuf};
+
+/// What a test file asks for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Kind {
+    /// Diagnostics only.
+    Check,
+    /// IR snapshot.
+    Ir,
+    /// Render and check pixels.
+    Run,
+}
+
+/// One expected diagnostic.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expected {
+    /// 1-based line of the code the annotation points at.
+    pub line: u32,
+    /// 1-based first column.
+    pub col: u32,
+    /// Number of carets.
+    pub len: u32,
+    /// `error`, `warning` or `note`.
+    pub severity: String,
+    /// The code, e.g. `E0200`.
+    pub code: String,
+    /// The exact message.
+    pub message: String,
+    /// Notes that must be present.
+    pub notes: Vec<String>,
+    /// The annotation's own line, for failure messages.
+    pub at: u32,
+}
+
+/// A pixel expectation: `//@ expect-pixel: x y = r g b a [~tol]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PixelExpect {
+    /// Column.
+    pub x: u32,
+    /// Row.
+    pub y: u32,
+    /// Expected components.
+    pub value: Vec<f32>,
+    /// Absolute tolerance per component.
+    pub tol: f32,
+}
+
+/// A parsed test file.
+#[derive(Clone, Debug)]
+pub struct TestFile {
+    /// The file.
+    pub path: PathBuf,
+    /// Its text.
+    pub text: String,
+    /// What to do.
+    pub kind: Kind,
+    /// Expected diagnostics.
+    pub expected: Vec<Expected>,
+    /// `//@ render: PATH` (relative to the test file).
+    pub render: Option<PathBuf>,
+    /// `//@ size: WxH`
+    pub size: Option<(u32, u32)>,
+    /// Pixel checks.
+    pub pixels: Vec<PixelExpect>,
+    /// `//@ expect-run-error: text` (a substring of the error).
+    pub run_error: Option<String>,
+    /// `//@ threads: N`
+    pub threads: Option<usize>,
+}
+
+fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
+    let trimmed = line.trim_start();
+    let indent = line.len() - trimmed.len();
+    let rest = trimmed.strip_prefix("//")?;
+    let (col, after) = if let Some(r) = rest.strip_prefix('^') {
+        // `//^` marks from column 1.
+        let _ = r;
+        (1u32, rest)
+    } else {
+        let r2 = rest.trim_start();
+        if !r2.starts_with('^') {
+            return None;
+        }
+        let col = (indent + 2 + (rest.len() - r2.len())) as u32 + 1;
+        (col, r2)
+    };
+    let carets = after.chars().take_while(|c| *c == '^').count() as u32;
+    let text = after[carets as usize..].trim().to_string();
+    Some((col, carets, text))
+}
+
+/// Parses directives and annotations.
+pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
+    let mut kind = None;
+    let mut expected: Vec<Expected> = Vec::new();
+    let mut render = None;
+    let mut size = None;
+    let mut pixels = Vec::new();
+    let mut run_error = None;
+    let mut threads = None;
+    let mut last_code_line = 0u32;
+    for (i, line) in text.lines().enumerate() {
+        let n = i as u32 + 1;
+        let t = line.trim_start();
+        if let Some(d) = t.strip_prefix("//@") {
+            let (key, value) = d.split_once(':').ok_or_else(|| format!("line {n}: directive without `:`"))?;
+            let value = value.trim();
+            match key.trim() {
+                "test" => {
+                    kind = Some(match value {
+                        "check" => Kind::Check,
+                        "ir" => Kind::Ir,
+                        "run" => Kind::Run,
+                        other => return Err(format!("line {n}: unknown test kind `{other}`")),
+                    })
+                }
+                "render" => render = Some(PathBuf::from(value)),
+                "size" => {
+                    let (w, h) = value.split_once('x').ok_or_else(|| format!("line {n}: size is WxH"))?;
+                    size = Some((
+                        w.trim().parse().map_err(|_| format!("line {n}: bad width"))?,
+                        h.trim().parse().map_err(|_| format!("line {n}: bad height"))?,
+                    ));
+                }
+                "threads" => threads = Some(value.parse().map_err(|_| format!("line {n}: bad thread count"))?),
+                "expect-pixel" => {
+                    let (xy, rest) = value.split_once('=').ok_or_else(|| format!("line {n}: expect-pixel: x y = r g b a"))?;
+                    let xy: Vec<u32> = xy.split_whitespace().map(|v| v.parse().map_err(|_| format!("line {n}: bad coordinate"))).collect::<Result<_, _>>()?;
+                    let (vals, tol) = match rest.split_once('~') {
+                        Some((v, t)) => (v, t.trim().parse().map_err(|_| format!("line {n}: bad tolerance"))?),
+                        None => (rest, 1e-6),
+                    };
+                    let value: Vec<f32> = vals.split_whitespace().map(|v| v.parse().map_err(|_| format!("line {n}: bad value `{v}`"))).collect::<Result<_, _>>()?;
+                    if xy.len() != 2 {
+                        return Err(format!("line {n}: expect-pixel needs x and y"));
+                    }
+                    pixels.push(PixelExpect { x: xy[0], y: xy[1], value, tol });
+                }
+                "expect-run-error" => run_error = Some(value.to_string()),
+                other => return Err(format!("line {n}: unknown directive `{other}`")),
+            }
+            continue;
+        }
+        if let Some((col, len, text)) = parse_annotation(line) {
+            if last_code_line == 0 {
+                return Err(format!("line {n}: an annotation needs a line above it"));
+            }
+            let (sev, rest) = text.split_once('[').ok_or_else(|| format!("line {n}: annotation is `severity[CODE]: message`"))?;
+            let (code, msg) = rest.split_once("]:").ok_or_else(|| format!("line {n}: annotation is `severity[CODE]: message`"))?;
+            expected.push(Expected {
+                line: last_code_line,
+                col,
+                len,
+                severity: sev.trim().to_string(),
+                code: code.trim().to_string(),
+                message: msg.trim().to_string(),
+                notes: Vec::new(),
+                at: n,
+            });
+            continue;
+        }
+        if let Some(note) = t.strip_prefix("//").map(str::trim).and_then(|r| r.strip_prefix("= ")) {
+            if let Some(e) = expected.last_mut() {
+                if e.at + e.notes.len() as u32 + 1 == n {
+                    e.notes.push(note.trim().to_string());
+                    continue;
+                }
+            }
+        }
+        last_code_line = n;
+    }
+    let kind = kind.ok_or("missing `//@ test: check|ir|run`")?;
+    Ok(TestFile {
+        path: path.to_path_buf(),
+        text: text.to_string(),
+        kind,
+        expected,
+        render,
+        size,
+        pixels,
+        run_error,
+        threads,
+    })
+}
+
+/// Compares diagnostics with annotations; returns the problems.
+pub fn compare_diagnostics(t: &TestFile, sources: &SourceMap, diags: &[Diagnostic]) -> Vec<String> {
+    let mut problems = Vec::new();
+    let mut used = vec![false; t.expected.len()];
+    for d in diags {
+        let start = sources.line_col(d.span.file, d.span.start);
+        let len = (d.span.end - d.span.start).max(1);
+        let found = t.expected.iter().enumerate().position(|(i, e)| {
+            !used[i]
+                && e.line == start.line
+                && e.col == start.column
+                && e.len == len
+                && e.code == d.code
+                && e.severity == d.severity.as_str()
+                && e.message == d.message
+                && e.notes.iter().all(|n| d.notes.iter().any(|dn| dn == n))
+        });
+        match found {
+            Some(i) => used[i] = true,
+            None => problems.push(format!(
+                "unexpected diagnostic at {}:{} (len {len}): {}[{}]: {}\n  notes: {:?}",
+                start.line,
+                start.column,
+                d.severity.as_str(),
+                d.code,
+                d.message,
+                d.notes
+            )),
+        }
+    }
+    for (e, u) in t.expected.iter().zip(used) {
+        if !u {
+            problems.push(format!(
+                "missing diagnostic (annotation on line {}): line {} col {} len {}: {}[{}]: {} {:?}",
+                e.at, e.line, e.col, e.len, e.severity, e.code, e.message, e.notes
+            ));
+        }
+    }
+    problems
+}
+
+/// Runs a `check` test.
+pub fn run_check(t: &TestFile) -> Vec<String> {
+    let mut sources = SourceMap::new();
+    let file = sources.add(t.path.display().to_string(), t.text.clone());
+    let checked = dxr_compiler::check(&sources, file);
+    let mut problems = compare_diagnostics(t, &sources, &checked.diagnostics);
+    // Every diagnostic must also render with its location (what users see).
+    for d in &checked.diagnostics {
+        let r = sources.render(d);
+        if !r.contains(&format!("{}:", t.path.display())) || !r.contains('^') {
+            problems.push(format!("diagnostic renders without location or caret:\n{r}"));
+        }
+    }
+    problems
+}
+
+/// The IR text of an `ir` test, or the problems.
+pub fn run_ir(t: &TestFile) -> Result<String, Vec<String>> {
+    let mut sources = SourceMap::new();
+    let file = sources.add(t.path.display().to_string(), t.text.clone());
+    dxr_compiler::ir_text(&sources, file).map_err(|d| d.iter().map(|d| sources.render(d)).collect())
+}
+
+/// Runs a `run` test.
+pub fn run_render(t: &TestFile) -> Vec<String> {
+    let target = match &t.render {
+        Some(p) => t.path.parent().unwrap_or(Path::new(".")).join(p),
+        None => t.path.clone(),
+    };
+    let run = match dxr_run::load(&target) {
+        Ok(r) => r,
+        Err(e) => return vec![format!("cannot load {}: {e}", target.display())],
+    };
+    let opts = dxr_run::RenderOptions {
+        width: t.size.map(|s| s.0),
+        height: t.size.map(|s| s.1),
+        threads: t.threads,
+        ..Default::default()
+    };
+    let r = match dxr_run::render(&run, &opts) {
+        Ok(r) => r,
+        Err(e) => {
+            let msg = e.to_string();
+            return match &t.run_error {
+                Some(want) if msg.contains(want.as_str()) => Vec::new(),
+                Some(want) => vec![format!("run error `{msg}` does not contain `{want}`")],
+                None => vec![format!("render failed: {msg}")],
+            };
+        }
+    };
+    if let Some(want) = &t.run_error {
+        return vec![format!("expected a run error containing `{want}`, but the render succeeded")];
+    }
+    let mut problems = Vec::new();
+    if t.pixels.is_empty() {
+        problems.push("a run test needs at least one `//@ expect-pixel:`".to_string());
+    }
+    for p in &t.pixels {
+        if p.x >= r.image.width || p.y >= r.image.height {
+            problems.push(format!("pixel ({}, {}) is outside the {}×{} image", p.x, p.y, r.image.width, r.image.height));
+            continue;
+        }
+        let got = r.image.texel_f32(p.x, p.y);
+        let ok = got.len() == p.value.len() && got.iter().zip(&p.value).all(|(a, b)| (a - b).abs() <= p.tol);
+        if !ok {
+            problems.push(format!("pixel ({}, {}) is {:?}, expected {:?} ~{}", p.x, p.y, got, p.value, p.tol));
+        }
+    }
+    problems
+}
+
+/// Every `.hlsl` file under `dir`, sorted.
+pub fn collect(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "hlsl") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn annotations_point_at_columns() {
+        let src = "//@ test: check\nfloat x = y;\n//        ^ error[E0200]: cannot find `y` in this scope\n//        = help: did you mean `x`?\nRWTexture t;\n//^^^^^^^^^ error[E0201]: unknown type `RWTexture`\n";
+        let t = parse_test(Path::new("a.hlsl"), src).unwrap();
+        assert_eq!(t.expected.len(), 2);
+        assert_eq!((t.expected[0].line, t.expected[0].col, t.expected[0].len), (2, 11, 1));
+        assert_eq!(t.expected[0].notes, vec!["help: did you mean `x`?".to_string()]);
+        assert_eq!((t.expected[1].line, t.expected[1].col, t.expected[1].len), (5, 1, 9));
+    }
+}

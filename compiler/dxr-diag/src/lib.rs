@@ -141,8 +141,8 @@ impl Diagnostic {
 /// The closest name in `candidates` to `name`, if one is close enough to be a likely typo.
 ///
 /// Similarity is Jaro-Winkler on the lower-cased names (so `Builtin…` finds `BuiltIn…`); ties go
-/// to the candidate whose differing letters are nearest in the alphabet, then to the first name in
-/// sorted order, so the answer never depends on declaration order.
+/// to the candidate whose differing letters are nearest in the alphabet, then to the candidate
+/// that comes first: callers list likelier names (the file's own, then common built-ins) first.
 pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
     let lower = name.to_ascii_lowercase();
     let letter_distance = |c: &str| -> u32 {
@@ -154,8 +154,8 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
             .map(|(a, b)| (a.to_ascii_lowercase() as i32 - b.to_ascii_lowercase() as i32).unsigned_abs())
             .sum()
     };
-    let mut best: Option<(f64, u32, &str)> = None;
-    for c in candidates {
+    let mut best: Option<(f64, u32, usize, &str)> = None;
+    for (order, c) in candidates.into_iter().enumerate() {
         if c == name {
             continue;
         }
@@ -166,15 +166,15 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         let dist = letter_distance(c);
         let better = match best {
             None => true,
-            Some((bs, bd, bn)) => {
-                score > bs + 1e-9 || ((score - bs).abs() <= 1e-9 && (dist, c) < (bd, bn))
+            Some((bs, bd, bo, _)) => {
+                score > bs + 1e-9 || ((score - bs).abs() <= 1e-9 && (dist, order) < (bd, bo))
             }
         };
         if better {
-            best = Some((score, dist, c));
+            best = Some((score, dist, order, c));
         }
     }
-    best.map(|(_, _, c)| c.to_string())
+    best.map(|(_, _, _, c)| c.to_string())
 }
 
 /// The files of one compilation, with their names and text.

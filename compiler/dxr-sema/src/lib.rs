@@ -148,17 +148,28 @@ impl<'a> Sema<'a> {
         self.diags.push(d);
     }
 
+    /// Type names for "did you mean": the file's own first, then built-ins by how often DXR
+    /// shaders use them, then the rest.
     fn all_type_names(&self) -> Vec<String> {
-        let mut names: Vec<String> = self.types.keys().cloned().collect();
+        const COMMON: &[&str] = &[
+            "RWTexture2D", "Texture2D", "RaytracingAccelerationStructure", "RayDesc",
+            "BuiltInTriangleIntersectionAttributes", "StructuredBuffer", "RWStructuredBuffer",
+            "ByteAddressBuffer", "RWByteAddressBuffer", "SamplerState", "ConstantBuffer",
+            "float4", "float3", "float2", "float", "uint", "uint2", "uint3", "uint4", "int",
+            "int2", "int3", "int4", "bool", "half", "double",
+        ];
+        let mut user: Vec<String> = self.types.keys().cloned().collect();
+        user.sort();
+        let mut names = user;
+        names.extend(COMMON.iter().map(|s| s.to_string()));
         names.extend(dxr_syntax::OBJECT_TYPES.iter().map(|s| s.to_string()));
         for s in ["bool", "int", "uint", "float", "half", "double"] {
-            names.push(s.to_string());
-            for n in 2..=4 {
+            for n in 1..=4 {
                 names.push(format!("{s}{n}"));
             }
         }
-        names.sort();
-        names.dedup();
+        let mut seen = std::collections::HashSet::new();
+        names.retain(|n| seen.insert(n.clone()));
         names
     }
 

@@ -21,6 +21,7 @@ impl Sema<'_> {
             },
         );
         let mut cx = FnCx::new(id, func);
+        let errors_before = self.diags.iter().filter(|d| d.is_error()).count();
         if let Some(body) = &f.body {
             for s in &body.stmts {
                 self.stmt(&mut cx, s);
@@ -28,7 +29,11 @@ impl Sema<'_> {
         }
         let mut func = cx.func;
         func.body = cx.blocks.pop().unwrap_or_default();
-        if func.ret != Type::Void && !ends_in_return(&func.body) {
+        // A body that already failed (or lost statements to a syntax error) says nothing reliable
+        // about its returns.
+        let clean = self.diags.iter().filter(|d| d.is_error()).count() == errors_before
+            && !f.body.as_ref().is_some_and(|b| has_error_stmt(&b.stmts));
+        if clean && func.ret != Type::Void && !ends_in_return(&func.body) {
             self.error(
                 Diagnostic::error(
                     "E0238",
@@ -397,4 +402,17 @@ fn ends_in_return(b: &ir::Block) -> bool {
         Some((ir::Stmt::If(_, t, e), _)) => ends_in_return(t) && ends_in_return(e),
         _ => false,
     }
+}
+
+fn has_error_stmt(stmts: &[ast::Stmt]) -> bool {
+    use ast::StmtKind as S;
+    stmts.iter().any(|s| match &s.kind {
+        S::Error => true,
+        S::Block(b) => has_error_stmt(&b.stmts),
+        S::If(_, t, e) => {
+            has_error_stmt(std::slice::from_ref(t)) || e.as_ref().is_some_and(|e| has_error_stmt(std::slice::from_ref(e)))
+        }
+        S::While(_, b) | S::DoWhile(b, _) | S::For(_, _, _, b) => has_error_stmt(std::slice::from_ref(b)),
+        _ => false,
+    })
 }

@@ -45,6 +45,10 @@ pub fn parse(file: FileId, text: &str) -> (ast::File, Vec<Diagnostic>) {
 }
 
 fn pretty_expected(expected: &[String]) -> String {
+    let has = |t: &str| expected.iter().any(|e| e == t);
+    if has("IDENT") && has("INT") && has("\"(\"") {
+        return "expected an expression".to_string();
+    }
     let names: Vec<String> = expected
         .iter()
         .map(|e| match e.as_str() {
