@@ -1,0 +1,112 @@
+//! The `dxr-run` binary end to end: exit codes, diagnostics and the rendered sample.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn dxr_run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_dxr-run"))
+        .args(args)
+        .current_dir(workspace())
+        .output()
+        .expect("dxr-run runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dxr-run-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn verbatim_slide_gives_three_errors_with_suggestions() {
+    let (code, _, err) = dxr_run(&["check", "hlsl-tests/sema/slide-verbatim.hlsl"]);
+    assert_eq!(code, 1, "{err}");
+    for want in ["did you mean `RWTexture2D`?", "did you mean `wsCamW`?", "did you mean `BuiltInTriangleIntersectionAttributes`?"] {
+        assert!(err.contains(want), "missing `{want}` in:\n{err}");
+    }
+    assert_eq!(err.matches("error[").count(), 3, "{err}");
+    assert!(err.contains("slide-verbatim.hlsl:9:1"), "{err}");
+    assert!(err.contains("error: 3 errors generated"), "{err}");
+}
+
+#[test]
+fn check_is_clean_on_the_sample_and_prints_gnu_lines() {
+    let (code, _, err) = dxr_run(&["check", "samples/pinhole/pinhole.hlsl"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = dxr_run(&["check", "--diagnostics-format", "gnu", "hlsl-tests/syntax/two-syntax-errors.hlsl"]);
+    assert_eq!(code, 1);
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(lines[0].starts_with("hlsl-tests/syntax/two-syntax-errors.hlsl:4:13: error: syntax error"), "{err}");
+}
+
+#[test]
+fn render_sample_writes_red_on_blue() {
+    let out = temp("pinhole.png");
+    let (code, _, err) = dxr_run(&["render", "samples/pinhole", "-o", out.to_str().unwrap(), "--width", "96", "--height", "64"]);
+    assert_eq!(code, 0, "{err}");
+    let img = image::open(&out).expect("a PNG").to_rgba8();
+    assert_eq!(img.dimensions(), (96, 64));
+    assert_eq!(img.get_pixel(48, 32).0, [255, 0, 0, 255]);
+    assert_eq!(img.get_pixel(0, 0).0, [0, 0, 255, 255]);
+    assert_eq!(img.get_pixel(95, 63).0, [0, 0, 255, 255]);
+}
+
+#[test]
+fn render_an_hlsl_file_with_the_embedded_scene() {
+    let out = temp("embedded.png");
+    let (code, _, err) = dxr_run(&["render", "samples/pinhole/pinhole.hlsl", "-o", out.to_str().unwrap(), "--width", "32", "--height", "32", "--quiet"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(img.get_pixel(16, 16).0, [255, 0, 0, 255]);
+    assert_eq!(img.get_pixel(1, 1).0, [0, 0, 255, 255]);
+}
+
+#[test]
+fn a_wrong_run_file_key_is_exit_3_naming_the_key() {
+    let dir = temp("badkey");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(workspace().join("samples/pinhole/pinhole.hlsl"), dir.join("pinhole.hlsl")).unwrap();
+    std::fs::write(dir.join("run.toml"), "shader = \"pinhole.hlsl\"\n[dispatch]\nwidht = 4\n").unwrap();
+    let (code, _, err) = dxr_run(&["render", dir.to_str().unwrap(), "-o", temp("x.png").to_str().unwrap()]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("widht") && err.contains("run.toml"), "{err}");
+}
+
+#[test]
+fn compile_errors_in_render_are_exit_1() {
+    let (code, _, err) = dxr_run(&["render", "hlsl-tests/sema/slide-verbatim.hlsl", "-o", temp("y.png").to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("unknown type `RWTexture`"), "{err}");
+}
+
+#[test]
+fn missing_file_is_exit_3() {
+    let (code, _, err) = dxr_run(&["check", "no/such/file.hlsl"]);
+    assert_eq!(code, 3, "{err}");
+    let (code, _, _) = dxr_run(&["render", "no/such/file.hlsl"]);
+    assert_eq!(code, 3);
+}
+
+#[test]
+fn usage_errors_are_exit_2() {
+    let (code, _, _) = dxr_run(&["render"]);
+    assert_eq!(code, 2);
+}
+
+#[test]
+fn stage_table_spec_is_current() {
+    let (code, table, _) = dxr_run(&["stage-table"]);
+    assert_eq!(code, 0);
+    let committed = std::fs::read_to_string(workspace().join("spec/stages.md")).expect("spec/stages.md exists");
+    assert_eq!(committed, table, "spec/stages.md is stale: run `cargo run -p dxr-run -- stage-table > spec/stages.md`");
+}
