@@ -118,7 +118,9 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         let n = i as u32 + 1;
         let t = line.trim_start();
         if let Some(d) = t.strip_prefix("//@") {
-            let (key, value) = d.split_once(':').ok_or_else(|| format!("line {n}: directive without `:`"))?;
+            let (key, value) = d
+                .split_once(':')
+                .ok_or_else(|| format!("line {n}: directive without `:`"))?;
             let value = value.trim();
             match key.trim() {
                 "test" => {
@@ -131,25 +133,55 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                 }
                 "render" => render = Some(PathBuf::from(value)),
                 "size" => {
-                    let (w, h) = value.split_once('x').ok_or_else(|| format!("line {n}: size is WxH"))?;
+                    let (w, h) = value
+                        .split_once('x')
+                        .ok_or_else(|| format!("line {n}: size is WxH"))?;
                     size = Some((
-                        w.trim().parse().map_err(|_| format!("line {n}: bad width"))?,
-                        h.trim().parse().map_err(|_| format!("line {n}: bad height"))?,
+                        w.trim()
+                            .parse()
+                            .map_err(|_| format!("line {n}: bad width"))?,
+                        h.trim()
+                            .parse()
+                            .map_err(|_| format!("line {n}: bad height"))?,
                     ));
                 }
-                "threads" => threads = Some(value.parse().map_err(|_| format!("line {n}: bad thread count"))?),
+                "threads" => {
+                    threads = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: bad thread count"))?,
+                    )
+                }
                 "expect-pixel" => {
-                    let (xy, rest) = value.split_once('=').ok_or_else(|| format!("line {n}: expect-pixel: x y = r g b a"))?;
-                    let xy: Vec<u32> = xy.split_whitespace().map(|v| v.parse().map_err(|_| format!("line {n}: bad coordinate"))).collect::<Result<_, _>>()?;
+                    let (xy, rest) = value
+                        .split_once('=')
+                        .ok_or_else(|| format!("line {n}: expect-pixel: x y = r g b a"))?;
+                    let xy: Vec<u32> = xy
+                        .split_whitespace()
+                        .map(|v| v.parse().map_err(|_| format!("line {n}: bad coordinate")))
+                        .collect::<Result<_, _>>()?;
                     let (vals, tol) = match rest.split_once('~') {
-                        Some((v, t)) => (v, t.trim().parse().map_err(|_| format!("line {n}: bad tolerance"))?),
+                        Some((v, t)) => (
+                            v,
+                            t.trim()
+                                .parse()
+                                .map_err(|_| format!("line {n}: bad tolerance"))?,
+                        ),
                         None => (rest, 1e-6),
                     };
-                    let value: Vec<f32> = vals.split_whitespace().map(|v| v.parse().map_err(|_| format!("line {n}: bad value `{v}`"))).collect::<Result<_, _>>()?;
+                    let value: Vec<f32> = vals
+                        .split_whitespace()
+                        .map(|v| v.parse().map_err(|_| format!("line {n}: bad value `{v}`")))
+                        .collect::<Result<_, _>>()?;
                     if xy.len() != 2 {
                         return Err(format!("line {n}: expect-pixel needs x and y"));
                     }
-                    pixels.push(PixelExpect { x: xy[0], y: xy[1], value, tol });
+                    pixels.push(PixelExpect {
+                        x: xy[0],
+                        y: xy[1],
+                        value,
+                        tol,
+                    });
                 }
                 "expect-run-error" => run_error = Some(value.to_string()),
                 other => return Err(format!("line {n}: unknown directive `{other}`")),
@@ -160,8 +192,12 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
             if last_code_line == 0 {
                 return Err(format!("line {n}: an annotation needs a line above it"));
             }
-            let (sev, rest) = text.split_once('[').ok_or_else(|| format!("line {n}: annotation is `severity[CODE]: message`"))?;
-            let (code, msg) = rest.split_once("]:").ok_or_else(|| format!("line {n}: annotation is `severity[CODE]: message`"))?;
+            let (sev, rest) = text
+                .split_once('[')
+                .ok_or_else(|| format!("line {n}: annotation is `severity[CODE]: message`"))?;
+            let (code, msg) = rest
+                .split_once("]:")
+                .ok_or_else(|| format!("line {n}: annotation is `severity[CODE]: message`"))?;
             expected.push(Expected {
                 line: last_code_line,
                 col,
@@ -174,7 +210,11 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
             });
             continue;
         }
-        if let Some(note) = t.strip_prefix("//").map(str::trim).and_then(|r| r.strip_prefix("= ")) {
+        if let Some(note) = t
+            .strip_prefix("//")
+            .map(str::trim)
+            .and_then(|r| r.strip_prefix("= "))
+        {
             if let Some(e) = expected.last_mut() {
                 if e.at + e.notes.len() as u32 + 1 == n {
                     e.notes.push(note.trim().to_string());
@@ -249,7 +289,9 @@ pub fn run_check(t: &TestFile) -> Vec<String> {
     for d in &checked.diagnostics {
         let r = sources.render(d);
         if !r.contains(&format!("{}:", t.path.display())) || !r.contains('^') {
-            problems.push(format!("diagnostic renders without location or caret:\n{r}"));
+            problems.push(format!(
+                "diagnostic renders without location or caret:\n{r}"
+            ));
         }
     }
     problems
@@ -290,7 +332,9 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         }
     };
     if let Some(want) = &t.run_error {
-        return vec![format!("expected a run error containing `{want}`, but the render succeeded")];
+        return vec![format!(
+            "expected a run error containing `{want}`, but the render succeeded"
+        )];
     }
     let mut problems = Vec::new();
     if t.pixels.is_empty() {
@@ -298,13 +342,23 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
     }
     for p in &t.pixels {
         if p.x >= r.image.width || p.y >= r.image.height {
-            problems.push(format!("pixel ({}, {}) is outside the {}×{} image", p.x, p.y, r.image.width, r.image.height));
+            problems.push(format!(
+                "pixel ({}, {}) is outside the {}×{} image",
+                p.x, p.y, r.image.width, r.image.height
+            ));
             continue;
         }
         let got = r.image.texel_f32(p.x, p.y);
-        let ok = got.len() == p.value.len() && got.iter().zip(&p.value).all(|(a, b)| (a - b).abs() <= p.tol);
+        let ok = got.len() == p.value.len()
+            && got
+                .iter()
+                .zip(&p.value)
+                .all(|(a, b)| (a - b).abs() <= p.tol);
         if !ok {
-            problems.push(format!("pixel ({}, {}) is {:?}, expected {:?} ~{}", p.x, p.y, got, p.value, p.tol));
+            problems.push(format!(
+                "pixel ({}, {}) is {:?}, expected {:?} ~{}",
+                p.x, p.y, got, p.value, p.tol
+            ));
         }
     }
     problems
@@ -315,7 +369,9 @@ pub fn collect(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
         for e in rd.flatten() {
             let p = e.path();
             if p.is_dir() {
@@ -338,8 +394,17 @@ mod tests {
         let src = "//@ test: check\nfloat x = y;\n//        ^ error[E0200]: cannot find `y` in this scope\n//        = help: did you mean `x`?\nRWTexture t;\n//^^^^^^^^^ error[E0201]: unknown type `RWTexture`\n";
         let t = parse_test(Path::new("a.hlsl"), src).unwrap();
         assert_eq!(t.expected.len(), 2);
-        assert_eq!((t.expected[0].line, t.expected[0].col, t.expected[0].len), (2, 11, 1));
-        assert_eq!(t.expected[0].notes, vec!["help: did you mean `x`?".to_string()]);
-        assert_eq!((t.expected[1].line, t.expected[1].col, t.expected[1].len), (5, 1, 9));
+        assert_eq!(
+            (t.expected[0].line, t.expected[0].col, t.expected[0].len),
+            (2, 11, 1)
+        );
+        assert_eq!(
+            t.expected[0].notes,
+            vec!["help: did you mean `x`?".to_string()]
+        );
+        assert_eq!(
+            (t.expected[1].line, t.expected[1].col, t.expected[1].len),
+            (5, 1, 9)
+        );
     }
 }

@@ -22,7 +22,10 @@ fn run_folder(folder: &str) {
                 continue;
             }
         };
-        let t = hlsl_tests::TestFile { path: f.clone(), ..t };
+        let t = hlsl_tests::TestFile {
+            path: f.clone(),
+            ..t
+        };
         let problems = match t.kind {
             Kind::Check => run_check(&t),
             Kind::Run => run_render(&t),
@@ -46,7 +49,13 @@ fn run_folder(folder: &str) {
             failures.push(format!("{rel}:\n  {}", problems.join("\n  ")));
         }
     }
-    assert!(failures.is_empty(), "{} of {} cases failed:\n{}", failures.len(), files.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases failed:\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]

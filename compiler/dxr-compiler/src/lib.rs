@@ -18,7 +18,8 @@
 //! diagnostics, never a panic.
 
 use dxr_abi::{
-    Binding, BindingKind, CBufferField, ElemScalar, ElemType, EntryPoint, Reflection, StructLayoutInfo,
+    Binding, BindingKind, CBufferField, ElemScalar, ElemType, EntryPoint, Reflection,
+    StructLayoutInfo,
 };
 use dxr_diag::{Diagnostic, FileId, SourceMap, Span};
 use dxr_ir as ir;
@@ -191,7 +192,11 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
 }
 
 /// Compiles one file to native code. On failure, returns every diagnostic (errors and warnings).
-pub fn compile(sources: &SourceMap, file: FileId, opts: &Options) -> Result<Library, Vec<Diagnostic>> {
+pub fn compile(
+    sources: &SourceMap,
+    file: FileId,
+    opts: &Options,
+) -> Result<Library, Vec<Diagnostic>> {
     let checked = check(sources, file);
     if checked.has_errors() {
         return Err(checked.diagnostics);
@@ -205,8 +210,10 @@ pub fn compile(sources: &SourceMap, file: FileId, opts: &Options) -> Result<Libr
         },
     )
     .map_err(|e| {
-        vec![Diagnostic::error("E9000", Span::new(file, 0, 0), e.to_string())
-            .with_note("this is a compiler bug: please report it with the shader")]
+        vec![
+            Diagnostic::error("E9000", Span::new(file, 0, 0), e.to_string())
+                .with_note("this is a compiler bug: please report it with the shader"),
+        ]
     })?;
     let entries = m
         .entries

@@ -151,7 +151,9 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         }
         c.bytes()
             .zip(name.bytes())
-            .map(|(a, b)| (a.to_ascii_lowercase() as i32 - b.to_ascii_lowercase() as i32).unsigned_abs())
+            .map(|(a, b)| {
+                (a.to_ascii_lowercase() as i32 - b.to_ascii_lowercase() as i32).unsigned_abs()
+            })
             .sum()
     };
     let mut best: Option<(f64, u32, usize, &str)> = None;
@@ -321,6 +323,9 @@ mod tests {
         let out = sm.render(&d);
         assert!(out.contains("a.hlsl:1:11"), "{out}");
         assert!(out.contains('^'), "{out}");
-        assert_eq!(sm.render_short(&d), "a.hlsl:1:11: error: cannot find `y` [E0200]");
+        assert_eq!(
+            sm.render_short(&d),
+            "a.hlsl:1:11: error: cannot find `y` [E0200]"
+        );
     }
 }

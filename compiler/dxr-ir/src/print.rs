@@ -261,7 +261,11 @@ impl Printer<'_> {
                 format!("sysval.{ty}({})", dxr_abi::INTRINSICS[*i as usize].name)
             }
             ExprKind::TextureLoad(g, c) => {
-                format!("texture_load.{ty}({}, {})", self.m.global(*g).name, self.expr(*c))
+                format!(
+                    "texture_load.{ty}({}, {})",
+                    self.m.global(*g).name,
+                    self.expr(*c)
+                )
             }
         }
     }

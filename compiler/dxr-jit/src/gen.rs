@@ -14,7 +14,9 @@ use cranelift_codegen::ir::{
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext, Variable};
 use cranelift_jit::JITModule;
 use cranelift_module::Module as _;
-use dxr_abi::{ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, ValueType, INTRINSICS};
+use dxr_abi::{
+    ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, ValueType, INTRINSICS,
+};
 use dxr_ir::{self as ir, ExprKind, ScalarKind, Type};
 use std::collections::HashMap;
 use std::mem::offset_of;
@@ -76,14 +78,22 @@ fn by_pointer(p: &ir::Param) -> bool {
 }
 
 /// `f(ctx, [ret_ptr], params…) -> status`
-pub(crate) fn callee_signature(module: &JITModule, _m: &ir::Module, f: &ir::Function) -> cl::Signature {
+pub(crate) fn callee_signature(
+    module: &JITModule,
+    _m: &ir::Module,
+    f: &ir::Function,
+) -> cl::Signature {
     let mut sig = module.make_signature();
     sig.params.push(AbiParam::new(PTR));
     if f.ret != Type::Void {
         sig.params.push(AbiParam::new(PTR));
     }
     for p in &f.params {
-        let t = if by_pointer(p) { PTR } else { value_type(&p.ty).unwrap_or(PTR) };
+        let t = if by_pointer(p) {
+            PTR
+        } else {
+            value_type(&p.ty).unwrap_or(PTR)
+        };
         sig.params.push(AbiParam::new(t));
     }
     sig.returns.push(AbiParam::new(types::I32));
@@ -316,13 +326,21 @@ impl Gen<'_, '_> {
     }
 
     fn slot(&mut self, size: u32) -> StackSlot {
-        self.b
-            .create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, size.max(4), 4))
+        self.b.create_sized_stack_slot(StackSlotData::new(
+            StackSlotKind::ExplicitSlot,
+            size.max(4),
+            4,
+        ))
     }
 
     fn resource_desc(&mut self, slot: u32) -> Value {
-        let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::RESOURCES);
-        self.b.ins().iadd_imm_s(table, (slot as i64) * rd::SIZE as i64)
+        let table = self
+            .b
+            .ins()
+            .load(PTR, flags(), self.ctx, ctx_offsets::RESOURCES);
+        self.b
+            .ins()
+            .iadd_imm_s(table, (slot as i64) * rd::SIZE as i64)
     }
 
     // ---- memory -----------------------------------------------------------------------------
@@ -345,7 +363,11 @@ impl Gen<'_, '_> {
     }
 
     fn store_scalar(&mut self, k: ScalarKind, v: Value, addr: Value, off: i32) {
-        let v = if k == ScalarKind::Bool { self.b.ins().uextend(types::I32, v) } else { v };
+        let v = if k == ScalarKind::Bool {
+            self.b.ins().uextend(types::I32, v)
+        } else {
+            v
+        };
         self.b.ins().store(flags(), v, addr, off);
     }
 
@@ -376,7 +398,11 @@ impl Gen<'_, '_> {
                 v
             }
         };
-        let ty = if k == ScalarKind::Float { types::F32X4 } else { types::I32X4 };
+        let ty = if k == ScalarKind::Float {
+            types::F32X4
+        } else {
+            types::I32X4
+        };
         let first = widen(self, lanes[0]);
         let mut v = self.b.ins().splat(ty, first);
         for (i, l) in lanes.iter().enumerate().skip(1) {
@@ -390,7 +416,9 @@ impl Gen<'_, '_> {
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
             return err("load of a non-value type");
         };
-        let lanes: Vec<Value> = (0..n).map(|i| self.load_scalar(k, addr, off + 4 * i as i32)).collect();
+        let lanes: Vec<Value> = (0..n)
+            .map(|i| self.load_scalar(k, addr, off + 4 * i as i32))
+            .collect();
         Ok(self.build(k, &lanes))
     }
 
@@ -476,7 +504,10 @@ impl Gen<'_, '_> {
                     };
                     let var_ty = ty.clone();
                     let rty = match &comps {
-                        Some(c) => Type::vec(var_ty.scalar_kind().unwrap_or(ScalarKind::Float), c.len() as u8),
+                        Some(c) => Type::vec(
+                            var_ty.scalar_kind().unwrap_or(ScalarKind::Float),
+                            c.len() as u8,
+                        ),
                         None => var_ty.clone(),
                     };
                     return Ok((Loc::Var(v, var_ty, comps), rty));
@@ -493,7 +524,10 @@ impl Gen<'_, '_> {
                     };
                     let var_ty = ty.clone();
                     let rty = match &comps {
-                        Some(c) => Type::vec(var_ty.scalar_kind().unwrap_or(ScalarKind::Float), c.len() as u8),
+                        Some(c) => Type::vec(
+                            var_ty.scalar_kind().unwrap_or(ScalarKind::Float),
+                            c.len() as u8,
+                        ),
                         None => var_ty.clone(),
                     };
                     return Ok((Loc::Var(v, var_ty, comps), rty));
@@ -526,7 +560,10 @@ impl Gen<'_, '_> {
                         return err("index of a non-array");
                     };
                     let i = self.expr(*ix)?;
-                    let inb = self.b.ins().icmp_imm_s(IntCC::UnsignedLessThan, i, n as i64);
+                    let inb = self
+                        .b
+                        .ins()
+                        .icmp_imm_s(IntCC::UnsignedLessThan, i, n as i64);
                     let zero = self.iconst(0);
                     let safe = self.b.ins().select(inb, i, zero);
                     let wide = self.b.ins().uextend(PTR, safe);
@@ -576,8 +613,10 @@ impl Gen<'_, '_> {
                     None => self.load_value(&ty, addr, offset)?,
                     Some(c) => {
                         let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
-                        let lanes: Vec<Value> =
-                            c.iter().map(|i| self.load_scalar(k, addr, offset + 4 * *i as i32)).collect();
+                        let lanes: Vec<Value> = c
+                            .iter()
+                            .map(|i| self.load_scalar(k, addr, offset + 4 * *i as i32))
+                            .collect();
                         self.build(k, &lanes)
                     }
                 };
@@ -820,7 +859,9 @@ impl Gen<'_, '_> {
         let ss = self.slot(std::mem::size_of::<A>() as u32);
         let args = self.b.ins().stack_addr(PTR, ss, 0);
         let accel = self.iconst(slot as i64);
-        self.b.ins().store(flags(), accel, args, offset_of!(A, accel_slot) as i32);
+        self.b
+            .ins()
+            .store(flags(), accel, args, offset_of!(A, accel_slot) as i32);
         let offs = [
             offset_of!(A, ray_flags),
             offset_of!(A, instance_mask),
@@ -833,9 +874,13 @@ impl Gen<'_, '_> {
         }
         let psize = self.m.size_of(&Type::Struct(t.payload_type));
         let ps = self.iconst(psize as i64);
-        self.b.ins().store(flags(), ps, args, offset_of!(A, payload_size) as i32);
+        self.b
+            .ins()
+            .store(flags(), ps, args, offset_of!(A, payload_size) as i32);
         let pid = self.iconst(self.m.layout_id(t.payload_type) as i64);
-        self.b.ins().store(flags(), pid, args, offset_of!(A, payload_type) as i32);
+        self.b
+            .ins()
+            .store(flags(), pid, args, offset_of!(A, payload_type) as i32);
         let (ra, ro, _, _) = self.address(&t.ray)?;
         self.copy_bytes(args, offset_of!(A, ray) as i32, ra, ro, 32);
         let (pa, po, _, _) = self.address(&t.payload)?;
@@ -871,7 +916,8 @@ impl Gen<'_, '_> {
                     let size = self.m.size_of(&p.ty);
                     let s = self.slot(size);
                     let tmp = self.b.ins().stack_addr(PTR, s, 0);
-                    let copy_in = matches!(a, ir::Arg::Aggregate(_)) || p.kind == ir::ParamKind::InOut;
+                    let copy_in =
+                        matches!(a, ir::Arg::Aggregate(_)) || p.kind == ir::ParamKind::InOut;
                     if p.ty.is_value() {
                         if copy_in {
                             let v = self.read(place)?;
@@ -997,14 +1043,18 @@ impl Gen<'_, '_> {
                     let mask = self.b.ins().ineg(cv);
                     let vt = value_type(&ty).unwrap_or(types::I32X4);
                     let mask = if vt == types::F32X4 {
-                        self.b.ins().bitcast(types::F32X4, MemFlagsData::new().with_endianness(cl::Endianness::Little), mask)
+                        self.b.ins().bitcast(
+                            types::F32X4,
+                            MemFlagsData::new().with_endianness(cl::Endianness::Little),
+                            mask,
+                        )
                     } else {
                         mask
                     };
                     Ok(self.b.ins().bitselect(mask, x, y))
                 }
             }
-            ExprKind::Math(f, args) => self.math(*f, args, &ty),
+            ExprKind::Math(f, args) => self.math(*f, args),
             ExprKind::SystemValue(idx) => {
                 let info = &INTRINSICS[*idx as usize];
                 let words = info.returns.words() as u32;
@@ -1032,7 +1082,9 @@ impl Gen<'_, '_> {
                 self.b.append_block_param(done, vt);
                 let then = self.b.create_block();
                 let z = self.zero(&ty)?;
-                self.b.ins().brif(inb, then, &[], done, &[BlockArg::Value(z)]);
+                self.b
+                    .ins()
+                    .brif(inb, then, &[], done, &[BlockArg::Value(z)]);
                 self.b.switch_to_block(then);
                 let v = self.load_value(&ty, addr, 0)?;
                 self.b.ins().jump(done, &[BlockArg::Value(v)]);
@@ -1099,7 +1151,11 @@ impl Gen<'_, '_> {
             if vector {
                 // Lane masks (all ones) → 0/1 lanes.
                 let v = if k == ScalarKind::Float {
-                    self.b.ins().bitcast(types::I32X4, MemFlagsData::new().with_endianness(cl::Endianness::Little), v)
+                    self.b.ins().bitcast(
+                        types::I32X4,
+                        MemFlagsData::new().with_endianness(cl::Endianness::Little),
+                        v,
+                    )
                 } else {
                     v
                 };
@@ -1210,7 +1266,11 @@ impl Gen<'_, '_> {
 
     /// IEEE minNum/maxNum: the non-NaN operand wins (Cranelift's fmin/fmax propagate NaN).
     fn min_max_float(&mut self, x: Value, y: Value, max: bool, vector: bool) -> Value {
-        let r = if max { self.b.ins().fmax(x, y) } else { self.b.ins().fmin(x, y) };
+        let r = if max {
+            self.b.ins().fmax(x, y)
+        } else {
+            self.b.ins().fmin(x, y)
+        };
         let xn = self.b.ins().fcmp(FloatCC::Unordered, x, x);
         let yn = self.b.ins().fcmp(FloatCC::Unordered, y, y);
         if vector {
@@ -1237,7 +1297,7 @@ impl Gen<'_, '_> {
         acc
     }
 
-    fn math(&mut self, f: ir::MathFn, args: &[ir::ExprId], ty: &Type) -> R<Value> {
+    fn math(&mut self, f: ir::MathFn, args: &[ir::ExprId]) -> R<Value> {
         use ir::MathFn as M;
         let at = self.f.expr(args[0]).ty.clone();
         let mut v = Vec::new();
@@ -1257,7 +1317,11 @@ impl Gen<'_, '_> {
                 let s = self.b.ins().sqrt(d);
                 let one = self.b.ins().f32const(1.0);
                 let r = self.b.ins().fdiv(one, s);
-                let r = if vector { self.b.ins().splat(types::F32X4, r) } else { r };
+                let r = if vector {
+                    self.b.ins().splat(types::F32X4, r)
+                } else {
+                    r
+                };
                 self.b.ins().fmul(v[0], r)
             }
             M::Cross => {
@@ -1293,7 +1357,10 @@ impl Gen<'_, '_> {
                 let (z, o) = if vector {
                     let z = self.b.ins().f32const(0.0);
                     let o = self.b.ins().f32const(1.0);
-                    (self.b.ins().splat(types::F32X4, z), self.b.ins().splat(types::F32X4, o))
+                    (
+                        self.b.ins().splat(types::F32X4, z),
+                        self.b.ins().splat(types::F32X4, o),
+                    )
                 } else {
                     (self.b.ins().f32const(0.0), self.b.ins().f32const(1.0))
                 };
@@ -1305,10 +1372,6 @@ impl Gen<'_, '_> {
                 let m = self.b.ins().fmul(v[2], d);
                 self.b.ins().fadd(v[0], m)
             }
-        })
-        .map(|r| {
-            let _ = ty;
-            r
         })
     }
 }

@@ -111,7 +111,9 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
     };
     flags.set("opt_level", opt).map_err(jit_err)?;
     flags.set("is_pic", "false").map_err(jit_err)?;
-    flags.set("use_colocated_libcalls", "false").map_err(jit_err)?;
+    flags
+        .set("use_colocated_libcalls", "false")
+        .map_err(jit_err)?;
     flags.set("enable_verifier", "true").map_err(jit_err)?;
     let isa = cranelift_native::builder()
         .map_err(jit_err)?
@@ -177,11 +179,25 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
     for (i, id) in callee_ids.iter().enumerate() {
         if let Some(id) = id {
             let f = ir::FuncId(i as u32);
-            define(&mut module, &mut ctx, f, *id, false, m.function(f).name.clone())?;
+            define(
+                &mut module,
+                &mut ctx,
+                f,
+                *id,
+                false,
+                m.function(f).name.clone(),
+            )?;
         }
     }
     for (e, id) in m.entries.iter().zip(&entry_ids) {
-        define(&mut module, &mut ctx, e.func, *id, true, format!("entry {}", e.name))?;
+        define(
+            &mut module,
+            &mut ctx,
+            e.func,
+            *id,
+            true,
+            format!("entry {}", e.name),
+        )?;
     }
     module.finalize_definitions().map_err(jit_err)?;
     let entries = m

@@ -36,13 +36,23 @@ fn value_type(v: ValueType) -> Option<Type> {
 }
 
 impl Sema<'_> {
-    pub(crate) fn call(&mut self, cx: &mut FnCx, callee: &ast::Expr, args: &[ast::Expr], span: Span) -> Val {
+    pub(crate) fn call(
+        &mut self,
+        cx: &mut FnCx,
+        callee: &ast::Expr,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
         let name = match &callee.kind {
             ast::ExprKind::Ident(name) => name,
             ast::ExprKind::Member(_, m) => {
                 self.error(
-                    Diagnostic::error("E0211", m.span, format!("method calls (`.{}()`) are not supported yet", m.name))
-                        .with_label("method call"),
+                    Diagnostic::error(
+                        "E0211",
+                        m.span,
+                        format!("method calls (`.{}()`) are not supported yet", m.name),
+                    )
+                    .with_label("method call"),
                 );
                 return Val::Poison;
             }
@@ -92,9 +102,18 @@ impl Sema<'_> {
         false
     }
 
-    fn dxr_intrinsic(&mut self, cx: &mut FnCx, idx: u32, name: &ast::Ident, args: &[ast::Expr], span: Span) -> Val {
+    fn dxr_intrinsic(
+        &mut self,
+        cx: &mut FnCx,
+        idx: u32,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
         let info = &INTRINSICS[idx as usize];
-        self.facts[cx.id.0 as usize].intrinsics.push((idx, name.span));
+        self.facts[cx.id.0 as usize]
+            .intrinsics
+            .push((idx, name.span));
         match info.kind {
             IntrinsicKind::SystemValue => {
                 if !self.arity(name, args, 0, span) {
@@ -105,7 +124,10 @@ impl Sema<'_> {
                         Diagnostic::error(
                             "E0211",
                             name.span,
-                            format!("`{}` returns a matrix; matrix types are not supported yet", info.name),
+                            format!(
+                                "`{}` returns a matrix; matrix types are not supported yet",
+                                info.name
+                            ),
                         )
                         .with_label("matrix-valued system value"),
                     );
@@ -131,7 +153,13 @@ impl Sema<'_> {
         }
     }
 
-    fn trace_ray(&mut self, cx: &mut FnCx, name: &ast::Ident, args: &[ast::Expr], span: Span) -> Val {
+    fn trace_ray(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
         if !self.arity(name, args, 8, span) {
             for a in args {
                 let _ = self.expr(cx, a);
@@ -161,7 +189,9 @@ impl Sema<'_> {
         };
         let mut uints = Vec::new();
         for a in &args[1..6] {
-            let v = self.value(cx, a).and_then(|v| self.coerce(cx, v, &Type::UINT, a.span));
+            let v = self
+                .value(cx, a)
+                .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span));
             uints.push(v);
         }
         let ray = match self.expr(cx, &args[6]) {
@@ -207,7 +237,8 @@ impl Sema<'_> {
         let (Some(accel), Some(ray), Some((payload, payload_type))) = (accel, ray, payload) else {
             return Val::Poison;
         };
-        let [Some(flags), Some(mask), Some(contribution), Some(multiplier), Some(miss)] = uints[..] else {
+        let [Some(flags), Some(mask), Some(contribution), Some(multiplier), Some(miss)] = uints[..]
+        else {
             return Val::Poison;
         };
         cx.emit(
@@ -227,7 +258,15 @@ impl Sema<'_> {
         Val::Void
     }
 
-    fn math(&mut self, cx: &mut FnCx, f: MathFn, arity: usize, name: &ast::Ident, args: &[ast::Expr], span: Span) -> Val {
+    fn math(
+        &mut self,
+        cx: &mut FnCx,
+        f: MathFn,
+        arity: usize,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
         if !self.arity(name, args, arity, span) {
             return Val::Poison;
         }
@@ -241,9 +280,12 @@ impl Sema<'_> {
         // The common shape and kind of all operands.
         let mut ty = vals[0].1.clone();
         for v in &vals[1..] {
-            let (Some(ka), Some(kb), Some(na), Some(nb)) =
-                (ty.scalar_kind(), v.1.scalar_kind(), ty.components(), v.1.components())
-            else {
+            let (Some(ka), Some(kb), Some(na), Some(nb)) = (
+                ty.scalar_kind(),
+                v.1.scalar_kind(),
+                ty.components(),
+                v.1.components(),
+            ) else {
                 return Val::Poison;
             };
             let k = if ka == ScalarKind::Float || kb == ScalarKind::Float {
@@ -253,7 +295,13 @@ impl Sema<'_> {
             } else {
                 ScalarKind::Int
             };
-            let n = if na == 1 { nb } else if nb == 1 { na } else { na.min(nb) };
+            let n = if na == 1 {
+                nb
+            } else if nb == 1 {
+                na
+            } else {
+                na.min(nb)
+            };
             ty = Type::vec(k, n);
         }
         let float_only = !matches!(f, MathFn::Abs | MathFn::Min | MathFn::Max);
@@ -282,7 +330,14 @@ impl Sema<'_> {
         Val::Value(cx.push(ExprKind::Math(f, ids), rt.clone(), span), rt)
     }
 
-    fn user_call(&mut self, cx: &mut FnCx, cands: &[ir::FuncId], name: &ast::Ident, args: &[ast::Expr], span: Span) -> Val {
+    fn user_call(
+        &mut self,
+        cx: &mut FnCx,
+        cands: &[ir::FuncId],
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
         let mut vals = Vec::new();
         for a in args {
             vals.push(self.expr(cx, a));
@@ -315,7 +370,12 @@ impl Sema<'_> {
                 Diagnostic::error(
                     "E0234",
                     span,
-                    format!("`{}` takes {want} argument{}, found {}", name.name, if want == 1 { "" } else { "s" }, args.len()),
+                    format!(
+                        "`{}` takes {want} argument{}, found {}",
+                        name.name,
+                        if want == 1 { "" } else { "s" },
+                        args.len()
+                    ),
                 )
                 .with_label("wrong number of arguments")
                 .with_secondary(def, "defined here"),
@@ -327,7 +387,7 @@ impl Sema<'_> {
         for ((p, v), a) in sig.params.iter().zip(vals).zip(args) {
             match p.kind {
                 ir::ParamKind::In if p.ty.is_value() => {
-                    let Some(v) = self.to_value(cx, v, a.span) else {
+                    let Some(v) = self.use_value(cx, v, a.span) else {
                         return Val::Poison;
                     };
                     let Some(v) = self.coerce(cx, v, &p.ty, a.span) else {
@@ -343,7 +403,11 @@ impl Sema<'_> {
                                 a.span,
                                 format!("argument for parameter `{}` must be a variable", p.name),
                             )
-                            .with_label(if kind == ir::ParamKind::In { "expected a struct variable" } else { "`out`/`inout` needs a variable" }),
+                            .with_label(if kind == ir::ParamKind::In {
+                                "expected a struct variable"
+                            } else {
+                                "`out`/`inout` needs a variable"
+                            }),
                         );
                         return Val::Poison;
                     };

@@ -27,12 +27,21 @@ impl Sema<'_> {
     }
 }
 
-pub(crate) fn check_entry_signature(s: &mut Sema, id: ir::FuncId, f: &ast::FunctionDecl, stage: Stage) {
+pub(crate) fn check_entry_signature(
+    s: &mut Sema,
+    id: ir::FuncId,
+    f: &ast::FunctionDecl,
+    stage: Stage,
+) {
     let sig = s.signatures[id.0 as usize].clone();
     if sig.ret != Type::Void {
         s.error(
-            Diagnostic::error("E0301", f.ret.span, format!("a {stage} shader must return `void`"))
-                .with_label(format!("returns `{}`", s.type_str(&sig.ret))),
+            Diagnostic::error(
+                "E0301",
+                f.ret.span,
+                format!("a {stage} shader must return `void`"),
+            )
+            .with_label(format!("returns `{}`", s.type_str(&sig.ret))),
         );
     }
     let want: &[&str] = match stage {
@@ -44,7 +53,9 @@ pub(crate) fn check_entry_signature(s: &mut Sema, id: ir::FuncId, f: &ast::Funct
     if f.params.len() != want.len() {
         let expected = match stage {
             Stage::RayGeneration | Stage::Intersection => "no parameters".to_string(),
-            Stage::AnyHit | Stage::ClosestHit => "`(inout Payload payload, in Attributes attr)`".to_string(),
+            Stage::AnyHit | Stage::ClosestHit => {
+                "`(inout Payload payload, in Attributes attr)`".to_string()
+            }
             Stage::Miss => "`(inout Payload payload)`".to_string(),
             Stage::Callable => "`(inout Param param)`".to_string(),
         };
@@ -54,7 +65,11 @@ pub(crate) fn check_entry_signature(s: &mut Sema, id: ir::FuncId, f: &ast::Funct
                 f.name.span,
                 format!("incorrect number of entry parameters: a {stage} shader takes {expected}"),
             )
-            .with_label(format!("has {} parameter{}", f.params.len(), if f.params.len() == 1 { "" } else { "s" })),
+            .with_label(format!(
+                "has {} parameter{}",
+                f.params.len(),
+                if f.params.len() == 1 { "" } else { "s" }
+            )),
         );
         return;
     }
@@ -92,8 +107,12 @@ pub(crate) fn check_entry_signature(s: &mut Sema, id: ir::FuncId, f: &ast::Funct
             }
         } else if p.dir != ast::ParamDir::InOut {
             s.error(
-                Diagnostic::error("E0304", p.span, format!("the {role} parameter of a {stage} shader must be `inout`"))
-                    .with_label("declare it `inout`"),
+                Diagnostic::error(
+                    "E0304",
+                    p.span,
+                    format!("the {role} parameter of a {stage} shader must be `inout`"),
+                )
+                .with_label("declare it `inout`"),
             );
         }
     }
@@ -131,10 +150,19 @@ fn walk_stage(
         let mut d = Diagnostic::error(
             "E0400",
             span,
-            format!("`{}` is not available in {}: {}", info.name, entry.stage, chain.join(" → ")),
+            format!(
+                "`{}` is not available in {}: {}",
+                info.name,
+                entry.stage,
+                chain.join(" → ")
+            ),
         )
         .with_label(format!("not available in {}", entry.stage))
-        .with_note(format!("`{}` is available in: {}", info.name, allowed.join(", ")));
+        .with_note(format!(
+            "`{}` is available in: {}",
+            info.name,
+            allowed.join(", ")
+        ));
         for (f, call) in path.iter().skip(1) {
             if let Some(c) = call {
                 d = d.with_secondary(*c, format!("`{}` called here", s.module.function(*f).name));
@@ -144,7 +172,9 @@ fn walk_stage(
             d = d.with_secondary(fs.span, format!("{} entry point", entry.stage));
         }
         if info.name == "HitKind" && entry.stage == Stage::Intersection {
-            d = d.with_note("DXC accepts HitKind() in intersection shaders, but its value there is undefined");
+            d = d.with_note(
+                "DXC accepts HitKind() in intersection shaders, but its value there is undefined",
+            );
         }
         s.error(d);
     }

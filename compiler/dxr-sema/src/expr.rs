@@ -54,7 +54,10 @@ impl FnCx {
     }
 
     pub fn emit(&mut self, s: ir::Stmt, span: Span) {
-        self.blocks.last_mut().expect("a block is open").push((s, span));
+        self.blocks
+            .last_mut()
+            .expect("a block is open")
+            .push((s, span));
     }
 
     pub fn push(&mut self, kind: ExprKind, ty: Type, span: Span) -> ExprId {
@@ -96,7 +99,9 @@ impl FnCx {
         let kind = match e.kind {
             ExprKind::Literal(_) | ExprKind::SystemValue(_) => e.kind,
             ExprKind::Load(p) => ExprKind::Load(self.clone_place(&p)),
-            ExprKind::Compose(v) => ExprKind::Compose(v.iter().map(|i| self.clone_expr(*i)).collect()),
+            ExprKind::Compose(v) => {
+                ExprKind::Compose(v.iter().map(|i| self.clone_expr(*i)).collect())
+            }
             ExprKind::Splat(a) => ExprKind::Splat(self.clone_expr(a)),
             ExprKind::Swizzle(a, c) => ExprKind::Swizzle(self.clone_expr(a), c),
             ExprKind::Unary(op, a) => ExprKind::Unary(op, self.clone_expr(a)),
@@ -110,7 +115,9 @@ impl FnCx {
                 let a = self.clone_expr(a);
                 ExprKind::Select(c, a, self.clone_expr(b))
             }
-            ExprKind::Math(f, v) => ExprKind::Math(f, v.iter().map(|i| self.clone_expr(*i)).collect()),
+            ExprKind::Math(f, v) => {
+                ExprKind::Math(f, v.iter().map(|i| self.clone_expr(*i)).collect())
+            }
             ExprKind::TextureLoad(g, c) => ExprKind::TextureLoad(g, self.clone_expr(c)),
         };
         self.push(kind, e.ty, e.span)
@@ -153,8 +160,15 @@ fn swizzle_pattern(name: &str) -> Option<Vec<u8>> {
     if name.is_empty() || name.len() > 4 {
         return None;
     }
-    let xyzw: Option<Vec<u8>> = name.chars().map(|c| "xyzw".find(c).map(|i| i as u8)).collect();
-    xyzw.or_else(|| name.chars().map(|c| "rgba".find(c).map(|i| i as u8)).collect())
+    let xyzw: Option<Vec<u8>> = name
+        .chars()
+        .map(|c| "xyzw".find(c).map(|i| i as u8))
+        .collect();
+    xyzw.or_else(|| {
+        name.chars()
+            .map(|c| "rgba".find(c).map(|i| i as u8))
+            .collect()
+    })
 }
 
 fn binop(op: ast::BinOp) -> ir::BinaryOp {
@@ -199,8 +213,12 @@ impl Sema<'_> {
                 };
                 if i.value > u32::MAX as u64 || i.long {
                     self.error(
-                        Diagnostic::error("E0211", e.span, "64-bit integer literals are not supported yet")
-                            .with_label("does not fit in 32 bits"),
+                        Diagnostic::error(
+                            "E0211",
+                            e.span,
+                            "64-bit integer literals are not supported yet",
+                        )
+                        .with_label("does not fit in 32 bits"),
                     );
                     return Val::Poison;
                 }
@@ -209,8 +227,12 @@ impl Sema<'_> {
             K::Float(f) => {
                 if f.suffix == Some('l') {
                     self.error(
-                        Diagnostic::error("E0211", e.span, "`double` literals are not supported yet")
-                            .with_label("`l` suffix"),
+                        Diagnostic::error(
+                            "E0211",
+                            e.span,
+                            "`double` literals are not supported yet",
+                        )
+                        .with_label("`l` suffix"),
                     );
                 }
                 let id = cx.push(
@@ -383,10 +405,15 @@ impl Sema<'_> {
     /// Lowers an expression that must produce a scalar or vector value.
     pub(crate) fn value(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<(ExprId, Type)> {
         let v = self.expr(cx, e);
-        self.to_value(cx, v, e.span)
+        self.use_value(cx, v, e.span)
     }
 
-    pub(crate) fn to_value(&mut self, cx: &mut FnCx, v: Val, span: Span) -> Option<(ExprId, Type)> {
+    pub(crate) fn use_value(
+        &mut self,
+        cx: &mut FnCx,
+        v: Val,
+        span: Span,
+    ) -> Option<(ExprId, Type)> {
         match v {
             Val::Value(id, ty) => Some((id, ty)),
             Val::Place(p, ty) if ty.is_value() => {
@@ -397,15 +424,19 @@ impl Sema<'_> {
                     Diagnostic::error(
                         "E0220",
                         span,
-                        format!("expected a scalar or vector value, found `{}`", self.type_str(&ty)),
+                        format!(
+                            "expected a scalar or vector value, found `{}`",
+                            self.type_str(&ty)
+                        ),
                     )
                     .with_label("not a value"),
                 );
                 None
             }
-            Val::Texel(g, coord, ty) => {
-                Some((cx.push(ExprKind::TextureLoad(g, coord), ty.clone(), span), ty))
-            }
+            Val::Texel(g, coord, ty) => Some((
+                cx.push(ExprKind::TextureLoad(g, coord), ty.clone(), span),
+                ty,
+            )),
             Val::Void => {
                 self.error(
                     Diagnostic::error("E0220", span, "this call returns nothing (`void`)")
@@ -514,7 +545,10 @@ impl Sema<'_> {
             }
         }
         if kf != kt {
-            cur = (cx.push(ExprKind::Convert(cur.0), to.clone(), span), to.clone());
+            cur = (
+                cx.push(ExprKind::Convert(cur.0), to.clone(), span),
+                to.clone(),
+            );
         }
         Some(cur.0)
     }
@@ -537,16 +571,27 @@ impl Sema<'_> {
                 if !self.writable(&p, a.span) || !ty.is_value() {
                     return Val::Poison;
                 }
-                let old = { let pc = cx.clone_place(&p); cx.push(ExprKind::Load(pc), ty.clone(), span) };
+                let old = {
+                    let pc = cx.clone_place(&p);
+                    cx.push(ExprKind::Load(pc), ty.clone(), span)
+                };
                 let k = ty.scalar_kind().unwrap_or(ScalarKind::Int);
                 let one = match k {
                     ScalarKind::Float => ir::Literal::Float(1.0),
                     ScalarKind::Uint => ir::Literal::Uint(1),
                     _ => ir::Literal::Int(1),
                 };
-                let one_ty = Type::Scalar(if k == ScalarKind::Bool { ScalarKind::Int } else { k });
+                let one_ty = Type::Scalar(if k == ScalarKind::Bool {
+                    ScalarKind::Int
+                } else {
+                    k
+                });
                 let one = cx.push(ExprKind::Literal(one), one_ty.clone(), span);
-                let bop = if add { ir::BinaryOp::Add } else { ir::BinaryOp::Sub };
+                let bop = if add {
+                    ir::BinaryOp::Add
+                } else {
+                    ir::BinaryOp::Sub
+                };
                 let Some(new) = self.binary(cx, bop, (old, ty.clone()), (one, one_ty), span) else {
                     return Val::Poison;
                 };
@@ -556,8 +601,14 @@ impl Sema<'_> {
                 if matches!(op, U::PostInc | U::PostDec) {
                     // The value of `x++` is the old value: keep it in a temporary.
                     let t = cx.temp(ty.clone());
-                    let old = { let pc = cx.clone_place(&p); cx.push(ExprKind::Load(pc), ty.clone(), span) };
-                    cx.emit(ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), old), span);
+                    let old = {
+                        let pc = cx.clone_place(&p);
+                        cx.push(ExprKind::Load(pc), ty.clone(), span)
+                    };
+                    cx.emit(
+                        ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), old),
+                        span,
+                    );
                     cx.emit(ir::Stmt::Store(p, new), span);
                     Val::Place(ir::Place::root(ir::PlaceRoot::Local(t)), ty)
                 } else {
@@ -576,7 +627,14 @@ impl Sema<'_> {
                 let (op, rt) = match op {
                     U::Neg => (
                         ir::UnaryOp::Neg,
-                        Type::vec(if k == ScalarKind::Bool { ScalarKind::Int } else { k }, n),
+                        Type::vec(
+                            if k == ScalarKind::Bool {
+                                ScalarKind::Int
+                            } else {
+                                k
+                            },
+                            n,
+                        ),
                     ),
                     U::Not => (ir::UnaryOp::Not, Type::vec(ScalarKind::Bool, n)),
                     _ => {
@@ -589,7 +647,14 @@ impl Sema<'_> {
                         }
                         (
                             ir::UnaryOp::BitNot,
-                            Type::vec(if k == ScalarKind::Bool { ScalarKind::Int } else { k }, n),
+                            Type::vec(
+                                if k == ScalarKind::Bool {
+                                    ScalarKind::Int
+                                } else {
+                                    k
+                                },
+                                n,
+                            ),
                         )
                     }
                 };
@@ -622,7 +687,11 @@ impl Sema<'_> {
                 Diagnostic::error(
                     "E0221",
                     span,
-                    format!("operator `{}` cannot be applied to `{}`", op.name(), self.type_str(bad)),
+                    format!(
+                        "operator `{}` cannot be applied to `{}`",
+                        op.name(),
+                        self.type_str(bad)
+                    ),
                 )
                 .with_label("needs scalar or vector operands"),
             );
@@ -653,7 +722,9 @@ impl Sema<'_> {
                 }
                 (ScalarKind::Bool, ScalarKind::Bool)
             }
-            B::Eq | B::Ne | B::Lt | B::Le | B::Gt | B::Ge => (common_kind(ka, kb), ScalarKind::Bool),
+            B::Eq | B::Ne | B::Lt | B::Le | B::Gt | B::Ge => {
+                (common_kind(ka, kb), ScalarKind::Bool)
+            }
             B::And | B::Or | B::Xor | B::Shl | B::Shr => {
                 if ka == ScalarKind::Float || kb == ScalarKind::Float {
                     self.error(
@@ -743,7 +814,10 @@ impl Sema<'_> {
                             Diagnostic::error(
                                 "E0221",
                                 span,
-                                format!("compound assignment is not defined for `{}`", self.type_str(&ty)),
+                                format!(
+                                    "compound assignment is not defined for `{}`",
+                                    self.type_str(&ty)
+                                ),
                             )
                             .with_label("not a scalar or vector"),
                         );
@@ -773,8 +847,12 @@ impl Sema<'_> {
                         }
                         Val::Void => {
                             self.error(
-                                Diagnostic::error("E0220", rhs.span, "this call returns nothing (`void`)")
-                                    .with_label("no value"),
+                                Diagnostic::error(
+                                    "E0220",
+                                    rhs.span,
+                                    "this call returns nothing (`void`)",
+                                )
+                                .with_label("no value"),
                             );
                             Val::Poison
                         }
@@ -785,7 +863,10 @@ impl Sema<'_> {
                 };
                 let v = match op {
                     Some(op) => {
-                        let old = { let pc = cx.clone_place(&p); cx.push(ExprKind::Load(pc), ty.clone(), span) };
+                        let old = {
+                            let pc = cx.clone_place(&p);
+                            cx.push(ExprKind::Load(pc), ty.clone(), span)
+                        };
                         match self.binary(cx, op, (old, ty.clone()), v, span) {
                             Some(v) => v,
                             None => return Val::Poison,
@@ -878,7 +959,11 @@ impl Sema<'_> {
                     Diagnostic::error(
                         "E0224",
                         name.span,
-                        format!("invalid swizzle `{}` on `{}`", name.name, self.type_str(&ty)),
+                        format!(
+                            "invalid swizzle `{}` on `{}`",
+                            name.name,
+                            self.type_str(&ty)
+                        ),
                     )
                     .with_label("use 1 to 4 of x, y, z, w (or r, g, b, a)"),
                 );
@@ -906,7 +991,7 @@ impl Sema<'_> {
                     Val::Place(p, rty)
                 }
                 other => {
-                    let Some((v, _)) = self.to_value(cx, other, span) else {
+                    let Some((v, _)) = self.use_value(cx, other, span) else {
                         return Val::Poison;
                     };
                     Val::Value(cx.push(ExprKind::Swizzle(v, pat), rty.clone(), span), rty)
@@ -933,7 +1018,8 @@ impl Sema<'_> {
                 let ir::PlaceRoot::Global(g) = p.root else {
                     return Val::Poison;
                 };
-                let Some(c) = self.coerce(cx, iv, &Type::vec(ScalarKind::Uint, 2), index.span) else {
+                let Some(c) = self.coerce(cx, iv, &Type::vec(ScalarKind::Uint, 2), index.span)
+                else {
                     return Val::Poison;
                 };
                 Val::Texel(g, c, Type::vec(k, n))
@@ -948,8 +1034,12 @@ impl Sema<'_> {
             Val::Place(mut p, Type::Vector(k, n)) => {
                 let ExprKind::Literal(lit) = cx.func.exprs[iv.0 .0 as usize].kind else {
                     self.error(
-                        Diagnostic::error("E0211", index.span, "dynamic vector indexing is not supported yet")
-                            .with_label("use a constant index"),
+                        Diagnostic::error(
+                            "E0211",
+                            index.span,
+                            "dynamic vector indexing is not supported yet",
+                        )
+                        .with_label("use a constant index"),
                     );
                     return Val::Poison;
                 };
@@ -959,7 +1049,10 @@ impl Sema<'_> {
                     _ => {
                         self.error(
                             Diagnostic::error("E0231", index.span, "vector index out of range")
-                                .with_label(format!("`{}` has {n} components", self.type_str(&Type::Vector(k, n)))),
+                                .with_label(format!(
+                                    "`{}` has {n} components",
+                                    self.type_str(&Type::Vector(k, n))
+                                )),
                         );
                         return Val::Poison;
                     }
@@ -970,8 +1063,12 @@ impl Sema<'_> {
             Val::Poison => Val::Poison,
             Val::Place(_, t) | Val::Value(_, t) | Val::Texel(_, _, t) => {
                 self.error(
-                    Diagnostic::error("E0231", span, format!("`{}` cannot be indexed", self.type_str(&t)))
-                        .with_label("not an array, vector or texture"),
+                    Diagnostic::error(
+                        "E0231",
+                        span,
+                        format!("`{}` cannot be indexed", self.type_str(&t)),
+                    )
+                    .with_label("not an array, vector or texture"),
                 );
                 Val::Poison
             }
@@ -979,7 +1076,13 @@ impl Sema<'_> {
         }
     }
 
-    fn construct(&mut self, cx: &mut FnCx, t: &ast::TypeRef, args: &[ast::Expr], span: Span) -> Val {
+    fn construct(
+        &mut self,
+        cx: &mut FnCx,
+        t: &ast::TypeRef,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
         let Some(ty) = self.resolve_type(t) else {
             for a in args {
                 let _ = self.expr(cx, a);

@@ -152,11 +152,32 @@ impl<'a> Sema<'a> {
     /// shaders use them, then the rest.
     fn all_type_names(&self) -> Vec<String> {
         const COMMON: &[&str] = &[
-            "RWTexture2D", "Texture2D", "RaytracingAccelerationStructure", "RayDesc",
-            "BuiltInTriangleIntersectionAttributes", "StructuredBuffer", "RWStructuredBuffer",
-            "ByteAddressBuffer", "RWByteAddressBuffer", "SamplerState", "ConstantBuffer",
-            "float4", "float3", "float2", "float", "uint", "uint2", "uint3", "uint4", "int",
-            "int2", "int3", "int4", "bool", "half", "double",
+            "RWTexture2D",
+            "Texture2D",
+            "RaytracingAccelerationStructure",
+            "RayDesc",
+            "BuiltInTriangleIntersectionAttributes",
+            "StructuredBuffer",
+            "RWStructuredBuffer",
+            "ByteAddressBuffer",
+            "RWByteAddressBuffer",
+            "SamplerState",
+            "ConstantBuffer",
+            "float4",
+            "float3",
+            "float2",
+            "float",
+            "uint",
+            "uint2",
+            "uint3",
+            "uint4",
+            "int",
+            "int2",
+            "int3",
+            "int4",
+            "bool",
+            "half",
+            "double",
         ];
         let mut user: Vec<String> = self.types.keys().cloned().collect();
         user.sort();
@@ -191,12 +212,8 @@ impl<'a> Sema<'a> {
             };
             if matches!(ty, ir::Type::Resource(_)) {
                 self.error(
-                    Diagnostic::error(
-                        "E0202",
-                        f.ty.span,
-                        "resources cannot be struct fields",
-                    )
-                    .with_label("resource type here"),
+                    Diagnostic::error("E0202", f.ty.span, "resources cannot be struct fields")
+                        .with_label("resource type here"),
                 );
                 continue;
             }
@@ -443,10 +460,8 @@ impl<'a> Sema<'a> {
             });
         }
         let ret = ret.unwrap_or(ir::Type::Void);
-        if f.body.is_none() {
-            // A prototype: the definition that follows provides the body.
-            return None;
-        }
+        // A prototype: the definition that follows provides the body.
+        f.body.as_ref()?;
         let id = ir::FuncId(self.module.functions.len() as u32);
         self.module.functions.push(ir::Function {
             name: f.name.name.clone(),

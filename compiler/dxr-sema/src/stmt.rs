@@ -38,7 +38,10 @@ impl Sema<'_> {
                 Diagnostic::error(
                     "E0238",
                     f.name.span,
-                    format!("`{}` may reach its end without returning a value", f.name.name),
+                    format!(
+                        "`{}` may reach its end without returning a value",
+                        f.name.name
+                    ),
                 )
                 .with_label("missing `return`"),
             );
@@ -67,7 +70,10 @@ impl Sema<'_> {
     fn break_unless(&mut self, cx: &mut FnCx, cond: &ast::Expr) -> Option<(ir::Stmt, Span)> {
         let c = self.condition(cx, cond)?;
         let not = cx.push(ExprKind::Unary(ir::UnaryOp::Not, c), Type::BOOL, cond.span);
-        Some((ir::Stmt::If(not, vec![(ir::Stmt::Break, cond.span)], vec![]), cond.span))
+        Some((
+            ir::Stmt::If(not, vec![(ir::Stmt::Break, cond.span)], vec![]),
+            cond.span,
+        ))
     }
 
     fn condition(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<ir::ExprId> {
@@ -163,7 +169,11 @@ impl Sema<'_> {
                     );
                     return;
                 }
-                let st = if matches!(s.kind, S::Break) { ir::Stmt::Break } else { ir::Stmt::Continue };
+                let st = if matches!(s.kind, S::Break) {
+                    ir::Stmt::Break
+                } else {
+                    ir::Stmt::Continue
+                };
                 cx.emit(st, s.span);
             }
             S::Return(e) => {
@@ -172,18 +182,29 @@ impl Sema<'_> {
                     (None, Type::Void) => cx.emit(ir::Stmt::Return(None), s.span),
                     (Some(e), Type::Void) => {
                         self.error(
-                            Diagnostic::error("E0240", e.span, "a `void` function cannot return a value")
-                                .with_label("unexpected value"),
+                            Diagnostic::error(
+                                "E0240",
+                                e.span,
+                                "a `void` function cannot return a value",
+                            )
+                            .with_label("unexpected value"),
                         );
                     }
                     (None, _) => {
                         self.error(
-                            Diagnostic::error("E0240", s.span, format!("this function must return `{}`", self.type_str(&ret)))
-                                .with_label("missing value"),
+                            Diagnostic::error(
+                                "E0240",
+                                s.span,
+                                format!("this function must return `{}`", self.type_str(&ret)),
+                            )
+                            .with_label("missing value"),
                         );
                     }
                     (Some(e), t) if t.is_value() => {
-                        if let Some(v) = self.value(cx, e).and_then(|v| self.coerce(cx, v, &ret, e.span)) {
+                        if let Some(v) = self
+                            .value(cx, e)
+                            .and_then(|v| self.coerce(cx, v, &ret, e.span))
+                        {
                             cx.emit(ir::Stmt::Return(Some(v)), s.span);
                         }
                     }
@@ -201,8 +222,12 @@ impl Sema<'_> {
             }
             S::Discard => {
                 self.error(
-                    Diagnostic::error("E0241", s.span, "`discard` is only allowed in pixel shaders")
-                        .with_label("not available in ray-tracing stages"),
+                    Diagnostic::error(
+                        "E0241",
+                        s.span,
+                        "`discard` is only allowed in pixel shaders",
+                    )
+                    .with_label("not available in ray-tracing stages"),
                 );
             }
             S::Empty | S::Error => {}
@@ -210,7 +235,11 @@ impl Sema<'_> {
     }
 
     fn local_decl(&mut self, cx: &mut FnCx, d: &ast::VarDecl) {
-        if let Some((m, span)) = d.modifiers.iter().find(|(m, _)| *m == ast::Modifier::Static) {
+        if let Some((m, span)) = d
+            .modifiers
+            .iter()
+            .find(|(m, _)| *m == ast::Modifier::Static)
+        {
             let _ = m;
             self.error(
                 Diagnostic::error("E0207", *span, "`static` locals are not supported yet")
@@ -222,14 +251,21 @@ impl Sema<'_> {
             // Declare the names anyway so that their uses do not report again.
             for decl in &d.declarators {
                 let l = cx.new_local(&decl.name.name, Type::Void);
-                cx.scopes.last_mut().expect("scope").insert(decl.name.name.clone(), l);
+                cx.scopes
+                    .last_mut()
+                    .expect("scope")
+                    .insert(decl.name.name.clone(), l);
             }
             return;
         };
         if matches!(base, Type::Resource(_)) {
             self.error(
-                Diagnostic::error("E0202", d.ty.span, "resources can only be declared at file scope")
-                    .with_label("local resource"),
+                Diagnostic::error(
+                    "E0202",
+                    d.ty.span,
+                    "resources can only be declared at file scope",
+                )
+                .with_label("local resource"),
             );
             return;
         }
@@ -251,7 +287,10 @@ impl Sema<'_> {
                 None => cx.emit(ir::Stmt::Zero(place), decl.span),
                 Some(init) => self.initialize(cx, place, &ty, init),
             }
-            cx.scopes.last_mut().expect("scope").insert(decl.name.name.clone(), local);
+            cx.scopes
+                .last_mut()
+                .expect("scope")
+                .insert(decl.name.name.clone(), local);
         }
     }
 
@@ -263,7 +302,10 @@ impl Sema<'_> {
                 self.flatten_init(cx, item, &mut scalars);
             }
             let leaves = leaves(&self.module, place.clone(), ty);
-            let total: usize = leaves.iter().map(|(_, t)| t.components().unwrap_or(1) as usize).sum();
+            let total: usize = leaves
+                .iter()
+                .map(|(_, t)| t.components().unwrap_or(1) as usize)
+                .sum();
             if scalars.iter().any(|s| s.is_none()) {
                 return;
             }
@@ -305,7 +347,10 @@ impl Sema<'_> {
             return;
         }
         if ty.is_value() {
-            if let Some(v) = self.value(cx, init).and_then(|v| self.coerce(cx, v, ty, init.span)) {
+            if let Some(v) = self
+                .value(cx, init)
+                .and_then(|v| self.coerce(cx, v, ty, init.span))
+            {
                 cx.emit(ir::Stmt::Store(place, v), init.span);
             }
             return;
@@ -328,7 +373,12 @@ impl Sema<'_> {
 
     /// Appends the scalar components of an initializer item (`None` marks a failed item).
     #[allow(clippy::type_complexity)]
-    fn flatten_init(&mut self, cx: &mut FnCx, item: &ast::Expr, out: &mut Vec<Option<(ir::ExprId, Type, Span)>>) {
+    fn flatten_init(
+        &mut self,
+        cx: &mut FnCx,
+        item: &ast::Expr,
+        out: &mut Vec<Option<(ir::ExprId, Type, Span)>>,
+    ) {
         if let ast::ExprKind::InitList(items) = &item.kind {
             for i in items {
                 self.flatten_init(cx, i, out);
@@ -343,7 +393,7 @@ impl Sema<'_> {
             }
             Val::Place(p, t) => (p, t),
             other => {
-                let Some((id, ty)) = self.to_value(cx, other, item.span) else {
+                let Some((id, ty)) = self.use_value(cx, other, item.span) else {
                     out.push(None);
                     return;
                 };
@@ -353,7 +403,10 @@ impl Sema<'_> {
                 }
                 // A vector value is kept in a temporary so that each component can be read.
                 let t = cx.temp(ty.clone());
-                cx.emit(ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), id), item.span);
+                cx.emit(
+                    ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), id),
+                    item.span,
+                );
                 (ir::Place::root(ir::PlaceRoot::Local(t)), ty)
             }
         };
@@ -366,7 +419,11 @@ impl Sema<'_> {
                     p.path.push(ir::PlaceElem::Components(vec![c]));
                 }
                 let sty = Type::Scalar(k);
-                out.push(Some((cx.push(ExprKind::Load(p), sty.clone(), item.span), sty, item.span)));
+                out.push(Some((
+                    cx.push(ExprKind::Load(p), sty.clone(), item.span),
+                    sty,
+                    item.span,
+                )));
             }
         }
     }
@@ -410,9 +467,13 @@ fn has_error_stmt(stmts: &[ast::Stmt]) -> bool {
         S::Error => true,
         S::Block(b) => has_error_stmt(&b.stmts),
         S::If(_, t, e) => {
-            has_error_stmt(std::slice::from_ref(t)) || e.as_ref().is_some_and(|e| has_error_stmt(std::slice::from_ref(e)))
+            has_error_stmt(std::slice::from_ref(t))
+                || e.as_ref()
+                    .is_some_and(|e| has_error_stmt(std::slice::from_ref(e)))
         }
-        S::While(_, b) | S::DoWhile(b, _) | S::For(_, _, _, b) => has_error_stmt(std::slice::from_ref(b)),
+        S::While(_, b) | S::DoWhile(b, _) | S::For(_, _, _, b) => {
+            has_error_stmt(std::slice::from_ref(b))
+        }
         _ => false,
     })
 }

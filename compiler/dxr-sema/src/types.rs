@@ -55,7 +55,7 @@ fn numeric_type(name: &str) -> Option<(ScalarKind, u8, u8)> {
         }
     }
     let (prefix, kind) = best?;
-    let rest = name[prefix.len()..].as_bytes();
+    let rest = &name.as_bytes()[prefix.len()..];
     let dim = |c: u8| (b'1'..=b'4').contains(&c).then_some(c - b'0');
     match rest {
         [] => Some((kind, 0, 1)),
@@ -72,8 +72,12 @@ impl Sema<'_> {
         if let Some((kind, rows, cols)) = numeric_type(name) {
             if !t.args.is_empty() {
                 self.error(
-                    Diagnostic::error("E0210", t.span, format!("`{name}` takes no template arguments"))
-                        .with_label("unexpected `<…>`"),
+                    Diagnostic::error(
+                        "E0210",
+                        t.span,
+                        format!("`{name}` takes no template arguments"),
+                    )
+                    .with_label("unexpected `<…>`"),
                 );
                 return None;
             }
@@ -122,8 +126,12 @@ impl Sema<'_> {
                     [] => ir::Type::vec(ScalarKind::Float, 4),
                     _ => {
                         self.error(
-                            Diagnostic::error("E0210", t.span, "`RWTexture2D` takes one texel type")
-                                .with_label("invalid texture type"),
+                            Diagnostic::error(
+                                "E0210",
+                                t.span,
+                                "`RWTexture2D` takes one texel type",
+                            )
+                            .with_label("invalid texture type"),
                         );
                         return None;
                     }
@@ -221,7 +229,10 @@ mod tests {
     fn cbuffer_packing_never_straddles_rows() {
         let f = |n| ir::Type::vec(ScalarKind::Float, n);
         // float3 wsCamPos; float3 U, V, W;  → 0, 16, 32, 48
-        assert_eq!(cbuffer_layout(&[f(3), f(3), f(3), f(3)]), vec![0, 16, 32, 48]);
+        assert_eq!(
+            cbuffer_layout(&[f(3), f(3), f(3), f(3)]),
+            vec![0, 16, 32, 48]
+        );
         // float a; float3 b; → 0, 4 (fits in the first row)
         assert_eq!(cbuffer_layout(&[f(1), f(3)]), vec![0, 4]);
         // float2 a; float3 b; → 0, 16

@@ -318,19 +318,59 @@ pub fn token_text(t: &Tok) -> &'static str {
 
 /// The scalar type names HLSL knows.
 pub const SCALAR_TYPES: &[&str] = &[
-    "bool", "int", "uint", "dword", "half", "float", "double", "min16float", "min10float",
-    "min16int", "min12int", "min16uint", "int16_t", "uint16_t", "int32_t", "uint32_t",
-    "int64_t", "uint64_t", "float16_t", "float32_t", "float64_t",
+    "bool",
+    "int",
+    "uint",
+    "dword",
+    "half",
+    "float",
+    "double",
+    "min16float",
+    "min10float",
+    "min16int",
+    "min12int",
+    "min16uint",
+    "int16_t",
+    "uint16_t",
+    "int32_t",
+    "uint32_t",
+    "int64_t",
+    "uint64_t",
+    "float16_t",
+    "float32_t",
+    "float64_t",
 ];
 
 /// Built-in type names that are not scalars, vectors or matrices.
 pub const OBJECT_TYPES: &[&str] = &[
-    "void", "vector", "matrix", "RayDesc", "BuiltInTriangleIntersectionAttributes",
-    "RaytracingAccelerationStructure", "RayQuery", "SamplerState", "SamplerComparisonState",
-    "Texture1D", "Texture1DArray", "Texture2D", "Texture2DArray", "Texture3D", "TextureCube",
-    "TextureCubeArray", "RWTexture1D", "RWTexture1DArray", "RWTexture2D", "RWTexture2DArray",
-    "RWTexture3D", "Buffer", "RWBuffer", "StructuredBuffer", "RWStructuredBuffer",
-    "ByteAddressBuffer", "RWByteAddressBuffer", "ConstantBuffer",
+    "void",
+    "vector",
+    "matrix",
+    "RayDesc",
+    "BuiltInTriangleIntersectionAttributes",
+    "RaytracingAccelerationStructure",
+    "RayQuery",
+    "SamplerState",
+    "SamplerComparisonState",
+    "Texture1D",
+    "Texture1DArray",
+    "Texture2D",
+    "Texture2DArray",
+    "Texture3D",
+    "TextureCube",
+    "TextureCubeArray",
+    "RWTexture1D",
+    "RWTexture1DArray",
+    "RWTexture2D",
+    "RWTexture2DArray",
+    "RWTexture3D",
+    "Buffer",
+    "RWBuffer",
+    "StructuredBuffer",
+    "RWStructuredBuffer",
+    "ByteAddressBuffer",
+    "RWByteAddressBuffer",
+    "ConstantBuffer",
 ];
 
 /// Whether `name` is a built-in type name: a scalar, `scalarN`, `scalarRxC`, or an object type.
@@ -469,8 +509,15 @@ mod tests {
         assert_eq!(t[1], Tok::Ident("P".into()));
         assert_eq!(t[3], Tok::TypeName("float3".into()));
         assert_eq!(t[8], Tok::TypeName("P".into()));
-        assert!(t.contains(&Tok::Int(IntLit { value: 16, unsigned: true, long: false })));
-        assert!(t.contains(&Tok::Float(FloatLit { value: 1e38, suffix: Some('f') })));
+        assert!(t.contains(&Tok::Int(IntLit {
+            value: 16,
+            unsigned: true,
+            long: false
+        })));
+        assert!(t.contains(&Tok::Float(FloatLit {
+            value: 1e38,
+            suffix: Some('f')
+        })));
     }
 
     #[test]
@@ -482,7 +529,14 @@ mod tests {
 
     #[test]
     fn builtin_type_names() {
-        for n in ["float", "float4", "uint2", "float3x4", "min16float2", "RWTexture2D"] {
+        for n in [
+            "float",
+            "float4",
+            "uint2",
+            "float3x4",
+            "min16float2",
+            "RWTexture2D",
+        ] {
             assert!(is_builtin_type(n), "{n}");
         }
         for n in ["float5", "float4x", "RWTexture", "wsCamW"] {

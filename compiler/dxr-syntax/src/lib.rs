@@ -22,11 +22,8 @@ pub fn parse(file: FileId, text: &str) -> (ast::File, Vec<Diagnostic>) {
     let mut diags = Vec::new();
     let tokens = lexer::lex(file, text, &mut diags);
     let mut recovered: Vec<ErrorRecovery<usize, Tok, ()>> = Vec::new();
-    let result = grammar::FileParser::new().parse(
-        file,
-        &mut recovered,
-        tokens.into_iter().map(Ok::<_, ()>),
-    );
+    let result =
+        grammar::FileParser::new().parse(file, &mut recovered, tokens.into_iter().map(Ok::<_, ()>));
     for r in recovered {
         if let Some(d) = syntax_error(file, text, r.error) {
             diags.push(d);
@@ -95,9 +92,11 @@ fn syntax_error(file: FileId, text: &str, e: ParseError<usize, Tok, ()>) -> Opti
         ParseError::ExtraToken { token: (l, t, r) } => {
             (Span::new(file, l, r), t.to_string(), Vec::new())
         }
-        ParseError::InvalidToken { location } => {
-            (Span::new(file, location, location + 1), "invalid token".into(), Vec::new())
-        }
+        ParseError::InvalidToken { location } => (
+            Span::new(file, location, location + 1),
+            "invalid token".into(),
+            Vec::new(),
+        ),
     };
     let exp = pretty_expected(&expected);
     let message = if exp.is_empty() {

@@ -279,7 +279,9 @@ pub mod ray_flags {
             return Some("at most one of FORCE_OPAQUE, FORCE_NON_OPAQUE, CULL_OPAQUE and CULL_NON_OPAQUE may be set");
         }
         if flags & CULL_BACK_FACING_TRIANGLES != 0 && flags & CULL_FRONT_FACING_TRIANGLES != 0 {
-            return Some("CULL_BACK_FACING_TRIANGLES and CULL_FRONT_FACING_TRIANGLES exclude each other");
+            return Some(
+                "CULL_BACK_FACING_TRIANGLES and CULL_FRONT_FACING_TRIANGLES exclude each other",
+            );
         }
         if flags & SKIP_TRIANGLES != 0
             && flags
@@ -288,7 +290,9 @@ pub mod ray_flags {
                     | SKIP_PROCEDURAL_PRIMITIVES)
                 != 0
         {
-            return Some("SKIP_TRIANGLES excludes the face-culling flags and SKIP_PROCEDURAL_PRIMITIVES");
+            return Some(
+                "SKIP_TRIANGLES excludes the face-culling flags and SKIP_PROCEDURAL_PRIMITIVES",
+            );
         }
         None
     }
@@ -310,7 +314,12 @@ pub fn stage_table_markdown() -> String {
     }
     s.push_str("---|\n");
     for i in INTRINSICS {
-        s.push_str(&format!("| `{}` | `{}` | {} |", i.name, i.returns.hlsl(), i.tier.as_str()));
+        s.push_str(&format!(
+            "| `{}` | `{}` | {} |",
+            i.name,
+            i.returns.hlsl(),
+            i.tier.as_str()
+        ));
         for st in Stage::ALL {
             s.push_str(if i.stages.contains(st) { " Y |" } else { " |" });
         }

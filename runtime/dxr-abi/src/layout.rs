@@ -166,8 +166,7 @@ pub struct HostTable {
     /// See [`HostFn::SysVal`].
     pub sysval: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u32) -> u32,
     /// See [`HostFn::TraceRay`].
-    pub trace_ray:
-        unsafe extern "C" fn(*mut InvocationCtx, *const TraceRayArgs, *mut u8) -> u32,
+    pub trace_ray: unsafe extern "C" fn(*mut InvocationCtx, *const TraceRayArgs, *mut u8) -> u32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].

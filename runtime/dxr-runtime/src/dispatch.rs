@@ -172,12 +172,18 @@ fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]>
         "PrimitiveIndex" => w[0] = hit?.0.primitive,
         "HitKind" => w[0] = hit?.1,
         "ObjectToWorld3x4" | "WorldToObject3x4" | "ObjectToWorld" | "WorldToObject" => {
-            for (i, v) in [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.].iter().enumerate() {
+            for (i, v) in [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.]
+                .iter()
+                .enumerate()
+            {
                 w[i] = f(*v);
             }
         }
         "ObjectToWorld4x3" | "WorldToObject4x3" => {
-            for (i, v) in [1., 0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0.].iter().enumerate() {
+            for (i, v) in [1., 0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0.]
+                .iter()
+                .enumerate()
+            {
                 w[i] = f(*v);
             }
         }
@@ -245,38 +251,39 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         ray,
         flags: args.ray_flags,
     };
-    let (entry, stage, hit_info): (Option<&EntryPoint>, Stage, Option<(TriangleHit, u32)>) = match hit {
-        Some(h) => {
-            if args.ray_flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
-                return 0;
+    let (entry, stage, hit_info): (Option<&EntryPoint>, Stage, Option<(TriangleHit, u32)>) =
+        match hit {
+            Some(h) => {
+                if args.ray_flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
+                    return 0;
+                }
+                // RayContribution + Multiplier × GeometryIndex + InstanceContribution (fact sheet §4),
+                // with one geometry (index 0) in one instance (contribution 0).
+                let index = (args.ray_contribution & 0xF) as usize;
+                let Some(group) = pipeline.hit_groups.get(index) else {
+                    return inv.fail(format!(
+                        "hit group index {index} is outside the hit group table ({} records)",
+                        pipeline.hit_groups.len()
+                    ));
+                };
+                let kind = if h.front_face {
+                    dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
+                } else {
+                    dxr_abi::hit_kind::TRIANGLE_BACK_FACE
+                };
+                (group.as_ref(), Stage::ClosestHit, Some((h, kind)))
             }
-            // RayContribution + Multiplier × GeometryIndex + InstanceContribution (fact sheet §4),
-            // with one geometry (index 0) in one instance (contribution 0).
-            let index = (args.ray_contribution & 0xF) as usize;
-            let Some(group) = pipeline.hit_groups.get(index) else {
-                return inv.fail(format!(
-                    "hit group index {index} is outside the hit group table ({} records)",
-                    pipeline.hit_groups.len()
-                ));
-            };
-            let kind = if h.front_face {
-                dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
-            } else {
-                dxr_abi::hit_kind::TRIANGLE_BACK_FACE
-            };
-            (group.as_ref(), Stage::ClosestHit, Some((h, kind)))
-        }
-        None => {
-            let index = (args.miss_index & 0xFFFF) as usize;
-            let Some(miss) = pipeline.miss.get(index) else {
-                return inv.fail(format!(
-                    "miss shader index {index} is outside the miss shader table ({} records)",
-                    pipeline.miss.len()
-                ));
-            };
-            (miss.as_ref(), Stage::Miss, None)
-        }
-    };
+            None => {
+                let index = (args.miss_index & 0xFFFF) as usize;
+                let Some(miss) = pipeline.miss.get(index) else {
+                    return inv.fail(format!(
+                        "miss shader index {index} is outside the miss shader table ({} records)",
+                        pipeline.miss.len()
+                    ));
+                };
+                (miss.as_ref(), Stage::Miss, None)
+            }
+        };
     let Some(entry) = entry else {
         return 0; // a null record: no shader runs
     };
@@ -406,7 +413,11 @@ pub fn dispatch(
     }
     let threads = opts
         .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
         .max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)

@@ -149,7 +149,12 @@ impl Pipeline {
         let hit_groups = desc
             .hit_groups
             .iter()
-            .map(|h| h.closest_hit.as_deref().map(|n| find(n, Stage::ClosestHit)).transpose())
+            .map(|h| {
+                h.closest_hit
+                    .as_deref()
+                    .map(|n| find(n, Stage::ClosestHit))
+                    .transpose()
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Pipeline {
             raygen,

@@ -69,7 +69,11 @@ impl Bindings {
 
     /// Empty bindings for a binding layout.
     pub fn for_layout(layout: &[Binding]) -> Bindings {
-        let n = layout.iter().map(|b| b.slot as usize + 1).max().unwrap_or(0);
+        let n = layout
+            .iter()
+            .map(|b| b.slot as usize + 1)
+            .max()
+            .unwrap_or(0);
         let mut slots = vec![None; n];
         for b in layout {
             if let BindingKind::ConstantBuffer { size, .. } = &b.kind {
@@ -143,7 +147,10 @@ impl Bindings {
                 )));
             }
             let Some(Resource::ConstantBuffer(bytes)) = &mut self.slots[b.slot as usize] else {
-                return Err(RuntimeError::Binding(format!("constant buffer `{}` is not bound", b.name)));
+                return Err(RuntimeError::Binding(format!(
+                    "constant buffer `{}` is not bound",
+                    b.name
+                )));
             };
             for (i, w) in words.iter().enumerate() {
                 let o = f.offset as usize + 4 * i;
@@ -151,7 +158,9 @@ impl Bindings {
             }
             return Ok(());
         }
-        Err(RuntimeError::Binding(format!("no constant-buffer field named `{field}`")))
+        Err(RuntimeError::Binding(format!(
+            "no constant-buffer field named `{field}`"
+        )))
     }
 
     /// Writes a float or float-vector constant-buffer field.
@@ -211,7 +220,9 @@ impl Bindings {
                     let b = self.layout.iter().find(|b| b.slot as usize == i);
                     let name = b.map(|b| b.name.as_str()).unwrap_or("?");
                     let kind = b.map(|b| kind_name(&b.kind)).unwrap_or("resource");
-                    return Err(RuntimeError::Binding(format!("{kind} `{name}` is not bound")));
+                    return Err(RuntimeError::Binding(format!(
+                        "{kind} `{name}` is not bound"
+                    )));
                 }
                 Some(Resource::ConstantBuffer(bytes)) => ResourceDesc {
                     data: bytes.as_mut_ptr(),

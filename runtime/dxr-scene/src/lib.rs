@@ -102,7 +102,11 @@ pub fn intersect_triangle(
 ) -> Option<(f32, [f32; 2], bool)> {
     let ad = dir.abs();
     let kz = if ad.x > ad.y {
-        if ad.x > ad.z { 0 } else { 2 }
+        if ad.x > ad.z {
+            0
+        } else {
+            2
+        }
     } else if ad.y > ad.z {
         1
     } else {
@@ -129,7 +133,9 @@ pub fn intersect_triangle(
     let mut vv = ax * cy - ay * cx;
     let mut w = bx * ay - by * ax;
     if u == 0.0 || vv == 0.0 || w == 0.0 {
-        let (ax, ay, bx, by, cx, cy) = (ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64);
+        let (ax, ay, bx, by, cx, cy) = (
+            ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64,
+        );
         u = (cx * by - cy * bx) as f32;
         vv = (ax * cy - ay * cx) as f32;
         w = (bx * ay - by * ax) as f32;
@@ -189,11 +195,14 @@ impl TriangleBlas {
         for (i, idx) in mesh.indices.iter().enumerate() {
             let mut v = [Vec3A::ZERO; 3];
             for (k, &ix) in idx.iter().enumerate() {
-                let p = mesh.positions.get(ix as usize).ok_or(SceneError::IndexOutOfRange {
-                    triangle: i,
-                    index: ix,
-                    vertices: mesh.positions.len(),
-                })?;
+                let p = mesh
+                    .positions
+                    .get(ix as usize)
+                    .ok_or(SceneError::IndexOutOfRange {
+                        triangle: i,
+                        index: ix,
+                        vertices: mesh.positions.len(),
+                    })?;
                 v[k] = Vec3A::from_array(*p);
             }
             triangles.push(v);
@@ -277,7 +286,12 @@ mod tests {
     fn quad() -> TriangleMesh {
         // Two triangles sharing the diagonal from (-1,-1) to (1,1) in the plane z = 1.
         TriangleMesh {
-            positions: vec![[-1.0, -1.0, 1.0], [-1.0, 1.0, 1.0], [1.0, 1.0, 1.0], [1.0, -1.0, 1.0]],
+            positions: vec![
+                [-1.0, -1.0, 1.0],
+                [-1.0, 1.0, 1.0],
+                [1.0, 1.0, 1.0],
+                [1.0, -1.0, 1.0],
+            ],
             indices: vec![[0, 1, 2], [0, 2, 3]],
         }
     }
@@ -317,8 +331,14 @@ mod tests {
                 .iter()
                 .filter(|idx| {
                     let v = idx.map(|k| Vec3A::from_array(m.positions[k as usize]));
-                    intersect_triangle(Vec3A::from_array(r.origin), Vec3A::from_array(r.direction), r.tmin, r.tmax, v)
-                        .is_some()
+                    intersect_triangle(
+                        Vec3A::from_array(r.origin),
+                        Vec3A::from_array(r.direction),
+                        r.tmin,
+                        r.tmax,
+                        v,
+                    )
+                    .is_some()
                 })
                 .count();
             assert!(hits >= 1, "gap on the shared edge at {s}");
@@ -342,6 +362,9 @@ mod tests {
             positions: vec![[0.0; 3]],
             indices: vec![[0, 0, 5]],
         };
-        assert!(matches!(TriangleBlas::build(&m), Err(SceneError::IndexOutOfRange { index: 5, .. })));
+        assert!(matches!(
+            TriangleBlas::build(&m),
+            Err(SceneError::IndexOutOfRange { index: 5, .. })
+        ));
     }
 }

@@ -20,12 +20,22 @@ fn median(mut v: Vec<Duration>) -> Duration {
 }
 
 /// The sample's three shaders, written in Rust: PinholeCamera, RayMiss, RayClosestHit.
-fn native(accel: &dxr_runtime::AccelerationStructure, cam: &dxr_run::runfile::CameraSpec, threads: usize) -> (Vec<[f32; 4]>, Duration) {
+fn native(
+    accel: &dxr_runtime::AccelerationStructure,
+    cam: &dxr_run::runfile::CameraSpec,
+    threads: usize,
+) -> (Vec<[f32; 4]>, Duration) {
     let (u, v, w) = camera_basis(cam, 1.0);
     let pos = Vec3::from_array(cam.position);
     let mut out = vec![[0.0f32; 4]; (SIZE * SIZE) as usize];
-    let tiles: Vec<(u32, u32)> = (0..SIZE).step_by(TILE as usize).flat_map(|y| (0..SIZE).step_by(TILE as usize).map(move |x| (x, y))).collect();
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let tiles: Vec<(u32, u32)> = (0..SIZE)
+        .step_by(TILE as usize)
+        .flat_map(|y| (0..SIZE).step_by(TILE as usize).map(move |x| (x, y)))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     let start = Instant::now();
     let rows: Vec<Vec<(u32, [f32; 4])>> = pool.install(|| {
         tiles
@@ -34,10 +44,16 @@ fn native(accel: &dxr_runtime::AccelerationStructure, cam: &dxr_run::runfile::Ca
                 let mut px = Vec::with_capacity((TILE * TILE) as usize);
                 for y in y0..(y0 + TILE).min(SIZE) {
                     for x in x0..(x0 + TILE).min(SIZE) {
-                        let center = (Vec2::new(x as f32, y as f32) + 0.5) / Vec2::splat(SIZE as f32);
+                        let center =
+                            (Vec2::new(x as f32, y as f32) + 0.5) / Vec2::splat(SIZE as f32);
                         let ndc = Vec2::new(2.0, -2.0) * center + Vec2::new(-1.0, 1.0);
                         let dir = (ndc.x * u + ndc.y * v + w).normalize();
-                        let ray = RayInput { origin: pos.to_array(), direction: dir.to_array(), tmin: 0.0, tmax: 1e38 };
+                        let ray = RayInput {
+                            origin: pos.to_array(),
+                            direction: dir.to_array(),
+                            tmin: 0.0,
+                            tmax: 1e38,
+                        };
                         let color = match accel.blas().closest_hit(&ray) {
                             Some(_) => [1.0, 0.0, 0.0, 1.0],
                             None => [0.0, 0.0, 1.0, 1.0],
@@ -61,8 +77,15 @@ fn native(accel: &dxr_runtime::AccelerationStructure, cam: &dxr_run::runfile::Ca
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole");
     let run = load(&root).expect("the sample loads");
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
-    let opts = RenderOptions { width: Some(SIZE), height: Some(SIZE), threads: Some(threads), ..Default::default() };
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let opts = RenderOptions {
+        width: Some(SIZE),
+        height: Some(SIZE),
+        threads: Some(threads),
+        ..Default::default()
+    };
 
     // JIT compile time alone (parse + check + Cranelift), median of several compiles.
     let mut compile = Vec::new();
@@ -85,7 +108,11 @@ fn main() {
 
     let mesh = dxr_run::scene_mesh(&run).unwrap();
     let accel = dxr_runtime::AccelerationStructure::from_mesh(&mesh).unwrap();
-    let cam = run.spec.camera.clone().unwrap_or_else(dxr_run::default_camera);
+    let cam = run
+        .spec
+        .camera
+        .clone()
+        .unwrap_or_else(dxr_run::default_camera);
     let mut native_times = Vec::new();
     let mut native_image = Vec::new();
     for _ in 0..RUNS {
@@ -105,9 +132,28 @@ fn main() {
     let nat = median(native_times);
     let mr = |d: Duration| rays / d.as_secs_f64() / 1e6;
     println!("dxr-bench: pinhole sample, {SIZE}x{SIZE}, {} triangles, {threads} threads, median of {RUNS}", mesh.indices.len());
-    println!("  jit     : {:8.2} Mrays/s ({:.2} ms)", mr(jit), jit.as_secs_f64() * 1e3);
-    println!("  native  : {:8.2} Mrays/s ({:.2} ms)", mr(nat), nat.as_secs_f64() * 1e3);
-    println!("  ratio   : {:8.3} (jit / native throughput)", mr(jit) / mr(nat));
-    println!("  compile : {:8.3} ms parse+check+jit, {:.3} ms in Cranelift", median(compile).as_secs_f64() * 1e3, median(jit_only).as_secs_f64() * 1e3);
-    println!("  images  : {} of {} pixels differ", mismatches, SIZE * SIZE);
+    println!(
+        "  jit     : {:8.2} Mrays/s ({:.2} ms)",
+        mr(jit),
+        jit.as_secs_f64() * 1e3
+    );
+    println!(
+        "  native  : {:8.2} Mrays/s ({:.2} ms)",
+        mr(nat),
+        nat.as_secs_f64() * 1e3
+    );
+    println!(
+        "  ratio   : {:8.3} (jit / native throughput)",
+        mr(jit) / mr(nat)
+    );
+    println!(
+        "  compile : {:8.3} ms parse+check+jit, {:.3} ms in Cranelift",
+        median(compile).as_secs_f64() * 1e3,
+        median(jit_only).as_secs_f64() * 1e3
+    );
+    println!(
+        "  images  : {} of {} pixels differ",
+        mismatches,
+        SIZE * SIZE
+    );
 }

@@ -103,7 +103,8 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("toml") => {
             let text = read(path)?;
-            let spec = runfile::parse(&text).map_err(|e| RunError::RunFile(format!("{}: {e}", path.display())))?;
+            let spec = runfile::parse(&text)
+                .map_err(|e| RunError::RunFile(format!("{}: {e}", path.display())))?;
             let shader_path = base_dir.join(&spec.shader);
             let shader_text = read(&shader_path)?;
             Ok(Run {
@@ -117,7 +118,10 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
             let shader_text = read(path)?;
             Ok(Run {
                 spec: RunFile {
-                    shader: path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default(),
+                    shader: path
+                        .file_name()
+                        .map(|f| f.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
                     ..RunFile::default()
                 },
                 shader_path: path.to_path_buf(),
@@ -222,7 +226,10 @@ pub struct Rendered {
 /// Compiles a run's shader, reporting diagnostics rendered against its source.
 pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), RunError> {
     let mut sources = SourceMap::new();
-    let file = sources.add(run.shader_path.display().to_string(), run.shader_text.clone());
+    let file = sources.add(
+        run.shader_path.display().to_string(),
+        run.shader_text.clone(),
+    );
     let opts = Options {
         opt_level: opt,
         keep_clif: false,
@@ -245,7 +252,14 @@ pub fn render_diagnostics(sources: &SourceMap, diags: &[Diagnostic]) -> String {
         out.push_str(&format!(
             "error: {errors} error{}{} generated\n",
             if errors == 1 { "" } else { "s" },
-            if warnings > 0 { format!(" and {warnings} warning{}", if warnings == 1 { "" } else { "s" }) } else { String::new() }
+            if warnings > 0 {
+                format!(
+                    " and {warnings} warning{}",
+                    if warnings == 1 { "" } else { "s" }
+                )
+            } else {
+                String::new()
+            }
         ));
     }
     out
@@ -255,7 +269,12 @@ pub fn render_diagnostics(sources: &SourceMap, diags: &[Diagnostic]) -> String {
 /// every miss entry in source order, one hit group per closest-hit entry in source order.
 pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError> {
     let of = |s: Stage| -> Vec<String> {
-        lib.reflection.entries.iter().filter(|e| e.stage == s).map(|e| e.name.clone()).collect()
+        lib.reflection
+            .entries
+            .iter()
+            .filter(|e| e.stage == s)
+            .map(|e| e.name.clone())
+            .collect()
     };
     let p = run.spec.pipeline.clone().unwrap_or_default();
     let raygen = match p.raygen {
@@ -264,7 +283,12 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
             let rg = of(Stage::RayGeneration);
             match rg.as_slice() {
                 [one] => one.clone(),
-                [] => return Err(RunError::RunFile(format!("{}: no raygeneration shader to run", run.shader_path.display()))),
+                [] => {
+                    return Err(RunError::RunFile(format!(
+                        "{}: no raygeneration shader to run",
+                        run.shader_path.display()
+                    )))
+                }
                 _ => {
                     return Err(RunError::RunFile(format!(
                         "{}: several raygeneration shaders ({}); name one in [pipeline] raygen",
@@ -275,12 +299,24 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
             }
         }
     };
-    let miss = p.miss.unwrap_or_else(|| of(Stage::Miss)).into_iter().map(Some).collect();
+    let miss = p
+        .miss
+        .unwrap_or_else(|| of(Stage::Miss))
+        .into_iter()
+        .map(Some)
+        .collect();
     let hit_groups = match p.hit_groups {
-        Some(h) => h.into_iter().map(|h| HitGroupDesc { closest_hit: h.closest_hit }).collect(),
+        Some(h) => h
+            .into_iter()
+            .map(|h| HitGroupDesc {
+                closest_hit: h.closest_hit,
+            })
+            .collect(),
         None => of(Stage::ClosestHit)
             .into_iter()
-            .map(|n| HitGroupDesc { closest_hit: Some(n) })
+            .map(|n| HitGroupDesc {
+                closest_hit: Some(n),
+            })
             .collect(),
     };
     Ok(PipelineDesc {
@@ -311,23 +347,32 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let (lib, sources) = compile_run(run, opts.opt_level)?;
     let warnings = render_diagnostics(&sources, &lib.warnings);
     let desc = pipeline_desc(run, &lib)?;
-    let pipeline = Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(RunError::Runtime)?;
+    let pipeline =
+        Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(RunError::Runtime)?;
     let d = run.spec.dispatch.clone().unwrap_or_default();
     let width = opts.width.or(d.width).unwrap_or(512);
     let height = opts.height.or(d.height).unwrap_or(512);
     let depth = d.depth.unwrap_or(1);
     if width == 0 || height == 0 {
-        return Err(RunError::RunFile("the dispatch size must be at least 1×1".into()));
+        return Err(RunError::RunFile(
+            "the dispatch size must be at least 1×1".into(),
+        ));
     }
 
     let mut bindings = Bindings::new(&pipeline);
     let layout = bindings.layout().to_vec();
-    let first_of = |pred: &dyn Fn(&BindingKind) -> bool| layout.iter().find(|b| pred(&b.kind)).map(|b| b.name.clone());
+    let first_of = |pred: &dyn Fn(&BindingKind) -> bool| {
+        layout
+            .iter()
+            .find(|b| pred(&b.kind))
+            .map(|b| b.name.clone())
+    };
 
     // Scene → the acceleration structure binding.
     let t_bvh = Instant::now();
     let mesh = scene_mesh(run)?;
-    let accel = AccelerationStructure::from_mesh(&mesh).map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+    let accel = AccelerationStructure::from_mesh(&mesh)
+        .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
     let bvh_time = t_bvh.elapsed();
     let scene = run.spec.scene.clone().unwrap_or_default();
     let accel_name = scene
@@ -344,7 +389,9 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let tex_name = out
         .texture
         .or_else(|| first_of(&|k| matches!(k, BindingKind::RwTexture2D { .. })))
-        .ok_or_else(|| RunError::RunFile("the shader declares no RWTexture2D to render into".into()))?;
+        .ok_or_else(|| {
+            RunError::RunFile("the shader declares no RWTexture2D to render into".into())
+        })?;
     let texel = match layout.iter().find(|b| b.name == tex_name).map(|b| &b.kind) {
         Some(BindingKind::RwTexture2D { texel }) => *texel,
         _ => {
@@ -354,7 +401,10 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         }
     };
     bindings
-        .bind(&tex_name, Resource::Texture2D(Texture::new(width, height, texel)))
+        .bind(
+            &tex_name,
+            Resource::Texture2D(Texture::new(width, height, texel)),
+        )
         .map_err(RunError::Runtime)?;
 
     // Camera → named cbuffer fields.
@@ -369,7 +419,10 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let (u, v, w) = camera_basis(&cam, width as f32 / height as f32);
     let explicit = cam.fields.is_some();
     for (field, value) in [
-        (fields.position.as_deref().unwrap_or("wsCamPos"), Vec3::from_array(cam.position)),
+        (
+            fields.position.as_deref().unwrap_or("wsCamPos"),
+            Vec3::from_array(cam.position),
+        ),
         (fields.u.as_deref().unwrap_or("wsCamU"), u),
         (fields.v.as_deref().unwrap_or("wsCamV"), v),
         (fields.w.as_deref().unwrap_or("wsCamW"), w),
@@ -382,7 +435,8 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     }
     // Other cbuffer values.
     for (name, value) in &run.spec.cbuffer {
-        let words = runfile::value_words(value).map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
+        let words = runfile::value_words(value)
+            .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
         bindings
             .set_field(name, &words)
             .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
@@ -419,7 +473,11 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
 /// The sRGB transfer function for a linear value in [0, 1].
 pub fn srgb_encode(x: f32) -> u8 {
     let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
-    let s = if x <= 0.003_130_8 { 12.92 * x } else { 1.055 * x.powf(1.0 / 2.4) - 0.055 };
+    let s = if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    };
     (s * 255.0 + 0.5) as u8
 }
 
@@ -430,12 +488,21 @@ pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
         for x in 0..t.width {
             let c = t.texel_f32(x, y);
             let get = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
-            let (r, g, b) = if c.len() == 1 { (c[0], c[0], c[0]) } else { (get(0, 0.0), get(1, 0.0), get(2, 0.0)) };
+            let (r, g, b) = if c.len() == 1 {
+                (c[0], c[0], c[0])
+            } else {
+                (get(0, 0.0), get(1, 0.0), get(2, 0.0))
+            };
             let a = get(3, 1.0);
             img.put_pixel(
                 x,
                 y,
-                image::Rgba([srgb_encode(r), srgb_encode(g), srgb_encode(b), (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8]),
+                image::Rgba([
+                    srgb_encode(r),
+                    srgb_encode(g),
+                    srgb_encode(b),
+                    (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+                ]),
             );
         }
     }

@@ -12,7 +12,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "dxr-run", version, about = "Compile DXR HLSL shaders and run them on the CPU")]
+#[command(
+    name = "dxr-run",
+    version,
+    about = "Compile DXR HLSL shaders and run them on the CPU"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -115,13 +119,19 @@ fn render(
             width,
             height,
             threads,
-            opt_level: if no_opt { OptLevel::None } else { OptLevel::Speed },
+            opt_level: if no_opt {
+                OptLevel::None
+            } else {
+                OptLevel::Speed
+            },
         };
         let r = dxr_run::render(&run, &opts)?;
         if !quiet && !r.warnings.is_empty() {
             eprint!("{}", r.warnings);
         }
-        let out = output.or(r.output_file.clone()).unwrap_or_else(|| PathBuf::from("out.png"));
+        let out = output
+            .or(r.output_file.clone())
+            .unwrap_or_else(|| PathBuf::from("out.png"));
         dxr_run::write_png(&r.image, &out)?;
         if r.stats.invalid_rays > 0 {
             eprintln!(
@@ -193,7 +203,11 @@ fn check(files: &[PathBuf], format: DiagFormat) -> i32 {
         any_error |= checked.has_errors();
         match format {
             DiagFormat::Human => {
-                let _ = write!(err, "{}", dxr_run::render_diagnostics(&sources, &checked.diagnostics));
+                let _ = write!(
+                    err,
+                    "{}",
+                    dxr_run::render_diagnostics(&sources, &checked.diagnostics)
+                );
             }
             DiagFormat::Gnu => {
                 for d in &checked.diagnostics {

@@ -139,6 +139,9 @@ pub fn value_words(v: &toml::Value) -> Result<Vec<u32>, String> {
             }
             Ok(out)
         }
-        other => Err(format!("expected a number or an array of numbers, found {}", other.type_str())),
+        other => Err(format!(
+            "expected a number or an array of numbers, found {}",
+            other.type_str()
+        )),
     }
 }

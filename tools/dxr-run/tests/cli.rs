@@ -30,7 +30,11 @@ fn temp(name: &str) -> PathBuf {
 fn verbatim_slide_gives_three_errors_with_suggestions() {
     let (code, _, err) = dxr_run(&["check", "hlsl-tests/sema/slide-verbatim.hlsl"]);
     assert_eq!(code, 1, "{err}");
-    for want in ["did you mean `RWTexture2D`?", "did you mean `wsCamW`?", "did you mean `BuiltInTriangleIntersectionAttributes`?"] {
+    for want in [
+        "did you mean `RWTexture2D`?",
+        "did you mean `wsCamW`?",
+        "did you mean `BuiltInTriangleIntersectionAttributes`?",
+    ] {
         assert!(err.contains(want), "missing `{want}` in:\n{err}");
     }
     assert_eq!(err.matches("error[").count(), 3, "{err}");
@@ -42,17 +46,34 @@ fn verbatim_slide_gives_three_errors_with_suggestions() {
 fn check_is_clean_on_the_sample_and_prints_gnu_lines() {
     let (code, _, err) = dxr_run(&["check", "samples/pinhole/pinhole.hlsl"]);
     assert_eq!((code, err.as_str()), (0, ""));
-    let (code, _, err) = dxr_run(&["check", "--diagnostics-format", "gnu", "hlsl-tests/syntax/two-syntax-errors.hlsl"]);
+    let (code, _, err) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "gnu",
+        "hlsl-tests/syntax/two-syntax-errors.hlsl",
+    ]);
     assert_eq!(code, 1);
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 2, "{err}");
-    assert!(lines[0].starts_with("hlsl-tests/syntax/two-syntax-errors.hlsl:4:13: error: syntax error"), "{err}");
+    assert!(
+        lines[0].starts_with("hlsl-tests/syntax/two-syntax-errors.hlsl:4:13: error: syntax error"),
+        "{err}"
+    );
 }
 
 #[test]
 fn render_sample_writes_red_on_blue() {
     let out = temp("pinhole.png");
-    let (code, _, err) = dxr_run(&["render", "samples/pinhole", "-o", out.to_str().unwrap(), "--width", "96", "--height", "64"]);
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "96",
+        "--height",
+        "64",
+    ]);
     assert_eq!(code, 0, "{err}");
     let img = image::open(&out).expect("a PNG").to_rgba8();
     assert_eq!(img.dimensions(), (96, 64));
@@ -64,7 +85,17 @@ fn render_sample_writes_red_on_blue() {
 #[test]
 fn render_an_hlsl_file_with_the_embedded_scene() {
     let out = temp("embedded.png");
-    let (code, _, err) = dxr_run(&["render", "samples/pinhole/pinhole.hlsl", "-o", out.to_str().unwrap(), "--width", "32", "--height", "32", "--quiet"]);
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole/pinhole.hlsl",
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "32",
+        "--height",
+        "32",
+        "--quiet",
+    ]);
     assert_eq!((code, err.as_str()), (0, ""));
     let img = image::open(&out).unwrap().to_rgba8();
     assert_eq!(img.get_pixel(16, 16).0, [255, 0, 0, 255]);
@@ -75,16 +106,34 @@ fn render_an_hlsl_file_with_the_embedded_scene() {
 fn a_wrong_run_file_key_is_exit_3_naming_the_key() {
     let dir = temp("badkey");
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::copy(workspace().join("samples/pinhole/pinhole.hlsl"), dir.join("pinhole.hlsl")).unwrap();
-    std::fs::write(dir.join("run.toml"), "shader = \"pinhole.hlsl\"\n[dispatch]\nwidht = 4\n").unwrap();
-    let (code, _, err) = dxr_run(&["render", dir.to_str().unwrap(), "-o", temp("x.png").to_str().unwrap()]);
+    std::fs::copy(
+        workspace().join("samples/pinhole/pinhole.hlsl"),
+        dir.join("pinhole.hlsl"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("run.toml"),
+        "shader = \"pinhole.hlsl\"\n[dispatch]\nwidht = 4\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&[
+        "render",
+        dir.to_str().unwrap(),
+        "-o",
+        temp("x.png").to_str().unwrap(),
+    ]);
     assert_eq!(code, 3, "{err}");
     assert!(err.contains("widht") && err.contains("run.toml"), "{err}");
 }
 
 #[test]
 fn compile_errors_in_render_are_exit_1() {
-    let (code, _, err) = dxr_run(&["render", "hlsl-tests/sema/slide-verbatim.hlsl", "-o", temp("y.png").to_str().unwrap()]);
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "hlsl-tests/sema/slide-verbatim.hlsl",
+        "-o",
+        temp("y.png").to_str().unwrap(),
+    ]);
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("unknown type `RWTexture`"), "{err}");
 }
@@ -107,6 +156,10 @@ fn usage_errors_are_exit_2() {
 fn stage_table_spec_is_current() {
     let (code, table, _) = dxr_run(&["stage-table"]);
     assert_eq!(code, 0);
-    let committed = std::fs::read_to_string(workspace().join("spec/stages.md")).expect("spec/stages.md exists");
-    assert_eq!(committed, table, "spec/stages.md is stale: run `cargo run -p dxr-run -- stage-table > spec/stages.md`");
+    let committed =
+        std::fs::read_to_string(workspace().join("spec/stages.md")).expect("spec/stages.md exists");
+    assert_eq!(
+        committed, table,
+        "spec/stages.md is stale: run `cargo run -p dxr-run -- stage-table > spec/stages.md`"
+    );
 }

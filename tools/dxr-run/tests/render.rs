@@ -4,14 +4,20 @@ use dxr_run::{load, render, RenderOptions};
 use std::path::Path;
 
 fn sample() -> dxr_run::Run {
-    load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole")).expect("the sample loads")
+    load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole"))
+        .expect("the sample loads")
 }
 
 #[test]
 fn output_does_not_depend_on_thread_count() {
     let run = sample();
     let at = |threads| {
-        let opts = RenderOptions { width: Some(77), height: Some(53), threads: Some(threads), ..Default::default() };
+        let opts = RenderOptions {
+            width: Some(77),
+            height: Some(53),
+            threads: Some(threads),
+            ..Default::default()
+        };
         render(&run, &opts).expect("renders").image
     };
     let one = at(1);
@@ -25,12 +31,23 @@ fn sample_covers_a_plausible_area() {
     // the frame. The count is exact for a given camera, so a change in traversal or camera
     // conventions shows up here.
     let run = sample();
-    let r = render(&run, &RenderOptions { width: Some(128), height: Some(128), ..Default::default() }).unwrap();
+    let r = render(
+        &run,
+        &RenderOptions {
+            width: Some(128),
+            height: Some(128),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut red = 0;
     for y in 0..128 {
         for x in 0..128 {
             let c = r.image.texel_f32(x, y);
-            assert!(c == [1.0, 0.0, 0.0, 1.0] || c == [0.0, 0.0, 1.0, 1.0], "pixel ({x},{y}) = {c:?}");
+            assert!(
+                c == [1.0, 0.0, 0.0, 1.0] || c == [0.0, 0.0, 1.0, 1.0],
+                "pixel ({x},{y}) = {c:?}"
+            );
             red += (c[0] == 1.0) as u32;
         }
     }
