@@ -283,7 +283,15 @@ pub fn compare_diagnostics(t: &TestFile, sources: &SourceMap, diags: &[Diagnosti
 pub fn run_check(t: &TestFile) -> Vec<String> {
     let mut sources = SourceMap::new();
     let file = sources.add(t.path.display().to_string(), t.text.clone());
-    let checked = dxr_compiler::check(&sources, file);
+    let opts = dxr_compiler::Options::default();
+    let mut includes = dxr_run::FsIncludes {
+        dirs: t
+            .path
+            .parent()
+            .map(|p| vec![p.join("include")])
+            .unwrap_or_default(),
+    };
+    let checked = dxr_compiler::check_with(&mut sources, file, &opts, &mut includes);
     let mut problems = compare_diagnostics(t, &sources, &checked.diagnostics);
     // Every diagnostic must also render with its location (what users see).
     for d in &checked.diagnostics {
@@ -301,7 +309,8 @@ pub fn run_check(t: &TestFile) -> Vec<String> {
 pub fn run_ir(t: &TestFile) -> Result<String, Vec<String>> {
     let mut sources = SourceMap::new();
     let file = sources.add(t.path.display().to_string(), t.text.clone());
-    dxr_compiler::ir_text(&sources, file).map_err(|d| d.iter().map(|d| sources.render(d)).collect())
+    dxr_compiler::ir_text(&mut sources, file)
+        .map_err(|d| d.iter().map(|d| sources.render(d)).collect())
 }
 
 /// Runs a `run` test.

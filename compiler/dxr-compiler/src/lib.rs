@@ -10,7 +10,7 @@
 //!     [shader("miss")]
 //!     void Miss(inout Payload p) { p.color = float3(0, 0, 1); }
 //! "#);
-//! let lib = compile(&sources, file, &Options::default()).expect("compiles");
+//! let lib = compile(&mut sources, file, &Options::default()).expect("compiles");
 //! assert_eq!(lib.reflection.entries[0].name, "Miss");
 //! ```
 //!
@@ -27,6 +27,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 pub use dxr_jit::OptLevel;
+pub use dxr_syntax::{IncludeHandler, NoIncludes};
 
 /// Compilation options.
 #[derive(Clone, Debug, Default)]
@@ -35,6 +36,8 @@ pub struct Options {
     pub opt_level: OptLevel,
     /// Keep the printed Cranelift IR (see [`Library::clif`]).
     pub keep_clif: bool,
+    /// `-D NAME=VALUE` preprocessor definitions.
+    pub defines: Vec<(String, String)>,
 }
 
 /// How long each phase took.
@@ -95,13 +98,36 @@ impl Checked {
     }
 }
 
-/// Parses and checks one file: every diagnostic, no code.
-pub fn check(sources: &SourceMap, file: FileId) -> Checked {
+/// Preprocesses, parses and checks one file without includes: every diagnostic, no code.
+pub fn check(sources: &mut SourceMap, file: FileId) -> Checked {
+    check_with(sources, file, &Options::default(), &mut NoIncludes)
+}
+
+/// Preprocesses (with `includes` for `#include`), parses and checks one file.
+pub fn check_with(
+    sources: &mut SourceMap,
+    file: FileId,
+    opts: &Options,
+    includes: &mut dyn IncludeHandler,
+) -> Checked {
     let t0 = Instant::now();
-    let (ast, mut diags) = dxr_syntax::parse(file, sources.text(file));
+    let pp = dxr_syntax::preprocess(
+        sources,
+        file,
+        &dxr_syntax::PreprocessOptions {
+            defines: opts.defines.clone(),
+        },
+        includes,
+    );
+    let mut diags = pp.diagnostics;
+    let (ast, parse_diags) = dxr_syntax::parse_tokens(file, pp.tokens);
+    diags.extend(parse_diags);
     let t1 = Instant::now();
     let lowered = dxr_sema::lower(&ast);
     diags.extend(lowered.diagnostics);
+    for d in &mut diags {
+        add_expansion_notes(d, &pp.expansions);
+    }
     // Source order, errors before warnings at the same place: stable output for tests and CI.
     diags.sort_by_key(|d| (d.span.file, d.span.start, std::cmp::Reverse(d.severity)));
     Checked {
@@ -112,6 +138,19 @@ pub fn check(sources: &SourceMap, file: FileId) -> Checked {
             check: t1.elapsed(),
             jit: Duration::ZERO,
         },
+    }
+}
+
+/// Says "in expansion of macro X" on diagnostics that point into a macro use.
+fn add_expansion_notes(d: &mut Diagnostic, expansions: &[dxr_syntax::Expansion]) {
+    let inside = |s: &Span| s.file == d.span.file && s.start <= d.span.start && d.span.end <= s.end;
+    // The outermost expansion covers the others; name it once.
+    if let Some(e) = expansions.iter().find(|e| inside(&e.site)) {
+        d.notes.push(format!("in expansion of macro `{}`", e.name));
+        if let Some(def) = e.definition {
+            d.secondary
+                .push((def, format!("`{}` defined here", e.name)));
+        }
     }
 }
 
@@ -193,11 +232,21 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
 
 /// Compiles one file to native code. On failure, returns every diagnostic (errors and warnings).
 pub fn compile(
-    sources: &SourceMap,
+    sources: &mut SourceMap,
     file: FileId,
     opts: &Options,
 ) -> Result<Library, Vec<Diagnostic>> {
-    let checked = check(sources, file);
+    compile_with(sources, file, opts, &mut NoIncludes)
+}
+
+/// [`compile`] with an include handler.
+pub fn compile_with(
+    sources: &mut SourceMap,
+    file: FileId,
+    opts: &Options,
+    includes: &mut dyn IncludeHandler,
+) -> Result<Library, Vec<Diagnostic>> {
+    let checked = check_with(sources, file, opts, includes);
     if checked.has_errors() {
         return Err(checked.diagnostics);
     }
@@ -249,7 +298,7 @@ pub fn compile(
 }
 
 /// The IR text of a file that checks cleanly, or its diagnostics.
-pub fn ir_text(sources: &SourceMap, file: FileId) -> Result<String, Vec<Diagnostic>> {
+pub fn ir_text(sources: &mut SourceMap, file: FileId) -> Result<String, Vec<Diagnostic>> {
     let checked = check(sources, file);
     if checked.has_errors() {
         return Err(checked.diagnostics);

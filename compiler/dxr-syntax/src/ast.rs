@@ -373,17 +373,17 @@ pub enum ExprKind {
 }
 
 /// Builds a binary expression (used by the grammar).
-pub fn bin(file: dxr_diag::FileId, l: usize, r: usize, op: BinOp, a: Expr, b: Expr) -> Expr {
+pub fn bin(_file: dxr_diag::FileId, l: usize, r: usize, op: BinOp, a: Expr, b: Expr) -> Expr {
     Expr {
         kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
-        span: Span::new(file, l, r),
+        span: crate::span(l, r),
     }
 }
 
 /// Builds a statement (used by the grammar).
-pub fn stmt(file: dxr_diag::FileId, l: usize, r: usize, kind: StmtKind) -> Stmt {
+pub fn stmt(_file: dxr_diag::FileId, l: usize, r: usize, kind: StmtKind) -> Stmt {
     Stmt {
         kind,
-        span: Span::new(file, l, r),
+        span: crate::span(l, r),
     }
 }

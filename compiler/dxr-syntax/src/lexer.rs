@@ -6,7 +6,7 @@
 //! inside template argument lists (`Texture2D<vector<float, 4>>`). Characters the lexer does not
 //! know become [`Tok::Error`] plus a diagnostic, so the parser keeps going.
 
-use dxr_diag::{Diagnostic, FileId, Span};
+use dxr_diag::{Diagnostic, FileId};
 use logos::Logos;
 use std::collections::HashSet;
 use std::fmt;
@@ -222,6 +222,10 @@ pub enum Tok {
     Shl,
     #[token(">>")]
     Shr,
+    #[token("#")]
+    Hash,
+    #[token("##")]
+    HashHash,
     Error,
 }
 
@@ -312,6 +316,8 @@ pub fn token_text(t: &Tok) -> &'static str {
         Ge => ">=",
         Shl => "<<",
         Shr => ">>",
+        Hash => "#",
+        HashHash => "##",
         Ident(_) | TypeName(_) | Int(_) | Float(_) | Str(_) | Error => "",
     }
 }
@@ -392,19 +398,27 @@ pub fn is_builtin_type(name: &str) -> bool {
 /// A token with its byte range, as lalrpop consumes it.
 pub type Spanned = (usize, Tok, usize);
 
-/// Lexes `text` and runs the pre-pass. Lexer problems are pushed to `diags`.
+/// Lexes `text` and runs the pre-pass (no preprocessing).
 pub fn lex(file: FileId, text: &str, diags: &mut Vec<Diagnostic>) -> Vec<Spanned> {
+    prepass(lex_raw(file, text, 0, diags))
+}
+
+/// Lexes `text`, whose first byte is at offset `base` of `file`. Locations are encoded with
+/// [`crate::loc`]. Problems are pushed to `diags`.
+pub fn lex_raw(file: FileId, text: &str, base: usize, diags: &mut Vec<Diagnostic>) -> Vec<Spanned> {
     let mut raw = Vec::new();
     let mut lexer = Tok::lexer(text);
     while let Some(r) = lexer.next() {
         let span = lexer.span();
+        let (lo, hi) = (
+            crate::loc(file, base + span.start),
+            crate::loc(file, base + span.end),
+        );
         match r {
-            Ok(t) => raw.push((span.start, t, span.end)),
+            Ok(t) => raw.push((lo, t, hi)),
             Err(()) => {
                 let slice = lexer.slice();
-                let msg = if slice.starts_with('#') {
-                    "preprocessor directives are not supported yet".to_string()
-                } else if slice.starts_with('"') {
+                let msg = if slice.starts_with('"') {
                     "unterminated string literal".to_string()
                 } else if slice.chars().next().is_some_and(|c| c.is_ascii_digit()) {
                     format!("invalid number literal `{slice}`")
@@ -412,14 +426,14 @@ pub fn lex(file: FileId, text: &str, diags: &mut Vec<Diagnostic>) -> Vec<Spanned
                     format!("unexpected character `{slice}`")
                 };
                 diags.push(
-                    Diagnostic::error("E0001", Span::new(file, span.start, span.end), msg)
+                    Diagnostic::error("E0001", crate::span(lo, hi), msg)
                         .with_label("the lexer does not know this"),
                 );
-                raw.push((span.start, Tok::Error, span.end));
+                raw.push((lo, Tok::Error, hi));
             }
         }
     }
-    prepass(raw)
+    raw
 }
 
 /// Names the file itself declares as types (`struct X`, `typedef … X;`).
@@ -454,7 +468,8 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
     names
 }
 
-fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
+/// Reclassifies type names and splits `>>` in template argument lists (see the module docs).
+pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let user = user_type_names(&raw);
     let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
     // Open template argument lists: a `<` directly after a type name opens one.

@@ -5,8 +5,32 @@
 
 pub mod ast;
 mod lexer;
+mod preprocess;
 
 pub use lexer::{is_builtin_type, FloatLit, IntLit, Tok, OBJECT_TYPES, SCALAR_TYPES};
+pub use preprocess::{
+    preprocess, Expansion, IncludeHandler, NoIncludes, PreprocessOptions, Preprocessed,
+};
+
+/// Token locations in this crate are (file, offset) pairs packed into one `usize`, so that
+/// tokens from included files keep pointing at their own file.
+pub fn loc(file: FileId, offset: usize) -> usize {
+    ((file.0 as usize) << 32) | (offset & 0xFFFF_FFFF)
+}
+
+/// The span between two packed locations.
+pub fn span(lo: usize, hi: usize) -> Span {
+    let file = FileId((lo >> 32) as u32);
+    Span::new(
+        file,
+        lo & 0xFFFF_FFFF,
+        if hi >> 32 == lo >> 32 {
+            hi & 0xFFFF_FFFF
+        } else {
+            lo & 0xFFFF_FFFF
+        },
+    )
+}
 
 use dxr_diag::{Diagnostic, FileId, Span};
 use lalrpop_util::{lalrpop_mod, ErrorRecovery, ParseError};
@@ -21,18 +45,30 @@ lalrpop_mod!(
 pub fn parse(file: FileId, text: &str) -> (ast::File, Vec<Diagnostic>) {
     let mut diags = Vec::new();
     let tokens = lexer::lex(file, text, &mut diags);
+    let (tree, more) = parse_tokens(file, tokens);
+    diags.extend(more);
+    (tree, diags)
+}
+
+/// Parses preprocessed tokens (locations packed with [`loc`]).
+pub fn parse_tokens(
+    file: FileId,
+    tokens: Vec<(usize, Tok, usize)>,
+) -> (ast::File, Vec<Diagnostic>) {
+    let mut diags = Vec::new();
+    let tokens = lexer::prepass(tokens);
     let mut recovered: Vec<ErrorRecovery<usize, Tok, ()>> = Vec::new();
     let result =
         grammar::FileParser::new().parse(file, &mut recovered, tokens.into_iter().map(Ok::<_, ()>));
     for r in recovered {
-        if let Some(d) = syntax_error(file, text, r.error) {
+        if let Some(d) = syntax_error(r.error) {
             diags.push(d);
         }
     }
     let tree = match result {
         Ok(f) => f,
         Err(e) => {
-            if let Some(d) = syntax_error(file, text, e) {
+            if let Some(d) = syntax_error(e) {
                 diags.push(d);
             }
             ast::File::default()
@@ -72,8 +108,8 @@ fn pretty_expected(expected: &[String]) -> String {
     }
 }
 
-fn syntax_error(file: FileId, text: &str, e: ParseError<usize, Tok, ()>) -> Option<Diagnostic> {
-    let (span, found, expected) = match e {
+fn syntax_error(e: ParseError<usize, Tok, ()>) -> Option<Diagnostic> {
+    let (sp, found, expected) = match e {
         // The lexer already reported its own errors.
         ParseError::UnrecognizedToken {
             token: (_, Tok::Error, _),
@@ -83,17 +119,15 @@ fn syntax_error(file: FileId, text: &str, e: ParseError<usize, Tok, ()>) -> Opti
         ParseError::UnrecognizedToken {
             token: (l, t, r),
             expected,
-        } => (Span::new(file, l, r), t.to_string(), expected),
+        } => (span(l, r), t.to_string(), expected),
         ParseError::UnrecognizedEof { location, expected } => (
-            Span::new(file, location.min(text.len()), location.min(text.len())),
+            span(location, location),
             "end of file".to_string(),
             expected,
         ),
-        ParseError::ExtraToken { token: (l, t, r) } => {
-            (Span::new(file, l, r), t.to_string(), Vec::new())
-        }
+        ParseError::ExtraToken { token: (l, t, r) } => (span(l, r), t.to_string(), Vec::new()),
         ParseError::InvalidToken { location } => (
-            Span::new(file, location, location + 1),
+            span(location, location + 1),
             "invalid token".into(),
             Vec::new(),
         ),
@@ -104,7 +138,7 @@ fn syntax_error(file: FileId, text: &str, e: ParseError<usize, Tok, ()>) -> Opti
     } else {
         format!("syntax error: {exp}, found {found}")
     };
-    Some(Diagnostic::error("E0002", span, message).with_label("unexpected here"))
+    Some(Diagnostic::error("E0002", sp, message).with_label("unexpected here"))
 }
 
 #[cfg(test)]

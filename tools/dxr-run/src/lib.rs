@@ -56,6 +56,46 @@ impl std::fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
+/// Finds `#include`d files on disk: `"…"` first next to the including file, then in the
+/// include directories in order; `<…>` only in the include directories.
+pub struct FsIncludes {
+    /// `-I` directories, in search order.
+    pub dirs: Vec<PathBuf>,
+}
+
+impl dxr_compiler::IncludeHandler for FsIncludes {
+    fn include(
+        &mut self,
+        path: &str,
+        angled: bool,
+        includer: &str,
+    ) -> Result<(String, String), String> {
+        let mut candidates = Vec::new();
+        if !angled {
+            let base = Path::new(includer).parent().unwrap_or(Path::new(""));
+            candidates.push(base.join(path));
+        }
+        candidates.extend(self.dirs.iter().map(|d| d.join(path)));
+        for c in &candidates {
+            if c.is_file() {
+                return std::fs::read_to_string(c)
+                    .map(|t| (c.display().to_string(), t))
+                    .map_err(|e| format!("{}: {e}", c.display()));
+            }
+        }
+        let searched: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
+        Err(format!("not found (searched: {})", searched.join(", ")))
+    }
+}
+
+/// Parses `NAME` or `NAME=VALUE`.
+pub fn parse_define(d: &str) -> (String, String) {
+    match d.split_once('=') {
+        Some((n, v)) => (n.to_string(), v.to_string()),
+        None => (d.to_string(), String::new()),
+    }
+}
+
 /// A loaded run: the resolved run file and the shader source.
 #[derive(Debug, Clone)]
 pub struct Run {
@@ -233,8 +273,22 @@ pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), Run
     let opts = Options {
         opt_level: opt,
         keep_clif: false,
+        defines: run
+            .spec
+            .defines
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect(),
     };
-    match dxr_compiler::compile(&sources, file, &opts) {
+    let mut includes = FsIncludes {
+        dirs: run
+            .spec
+            .include_dirs
+            .iter()
+            .map(|d| run.base_dir.join(d))
+            .collect(),
+    };
+    match dxr_compiler::compile_with(&mut sources, file, &opts, &mut includes) {
         Ok(lib) => Ok((lib, sources)),
         Err(diags) => Err(RunError::Compile(render_diagnostics(&sources, &diags))),
     }

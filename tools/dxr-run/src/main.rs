@@ -63,6 +63,12 @@ enum Command {
         /// Shader files.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Add an include directory.
+        #[arg(short = 'I', value_name = "DIR")]
+        include: Vec<PathBuf>,
+        /// Define a macro: NAME or NAME=VALUE.
+        #[arg(short = 'D', value_name = "NAME[=VALUE]")]
+        define: Vec<String>,
         /// How to print diagnostics.
         #[arg(long, value_enum, default_value = "human")]
         diagnostics_format: DiagFormat,
@@ -91,8 +97,10 @@ fn main() -> ExitCode {
         } => render(path, output, width, height, threads, timings, quiet, no_opt),
         Command::Check {
             files,
+            include,
+            define,
             diagnostics_format,
-        } => check(&files, diagnostics_format),
+        } => check(&files, include, &define, diagnostics_format),
         Command::Ir { file } => ir(&file),
         Command::StageTable => {
             print!("{}", dxr_abi::stage_table_markdown());
@@ -183,7 +191,12 @@ fn render(
     }
 }
 
-fn check(files: &[PathBuf], format: DiagFormat) -> i32 {
+fn check(files: &[PathBuf], include: Vec<PathBuf>, define: &[String], format: DiagFormat) -> i32 {
+    let opts = dxr_compiler::Options {
+        defines: define.iter().map(|d| dxr_run::parse_define(d)).collect(),
+        ..Default::default()
+    };
+    let mut includes = dxr_run::FsIncludes { dirs: include };
     let mut any_error = false;
     let mut io_error = false;
     let stderr = std::io::stderr();
@@ -199,7 +212,7 @@ fn check(files: &[PathBuf], format: DiagFormat) -> i32 {
         };
         let mut sources = SourceMap::new();
         let file = sources.add(path.display().to_string(), text);
-        let checked = dxr_compiler::check(&sources, file);
+        let checked = dxr_compiler::check_with(&mut sources, file, &opts, &mut includes);
         any_error |= checked.has_errors();
         match format {
             DiagFormat::Human => {
@@ -235,7 +248,7 @@ fn ir(path: &PathBuf) -> i32 {
     };
     let mut sources = SourceMap::new();
     let file = sources.add(path.display().to_string(), text);
-    match dxr_compiler::ir_text(&sources, file) {
+    match dxr_compiler::ir_text(&mut sources, file) {
         Ok(t) => {
             print!("{t}");
             0

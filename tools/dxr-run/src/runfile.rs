@@ -10,6 +10,12 @@ use std::collections::BTreeMap;
 pub struct RunFile {
     /// The shader file, relative to the run file.
     pub shader: String,
+    /// Preprocessor definitions.
+    #[serde(default)]
+    pub defines: BTreeMap<String, String>,
+    /// `#include` search directories, relative to the run file.
+    #[serde(default)]
+    pub include_dirs: Vec<String>,
     /// Shader tables and limits.
     pub pipeline: Option<PipelineSpec>,
     /// The DispatchRays grid.
