@@ -283,53 +283,146 @@ impl BinaryOp {
     }
 }
 
-/// Pure math intrinsics, componentwise unless stated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MathFn {
-    /// `dot(a, b)` → scalar
-    Dot,
-    /// `normalize(v)` = v * (1 / sqrt(dot(v, v)))
-    Normalize,
-    /// `length(v)` → scalar
-    Length,
-    /// `cross(a, b)` (float3)
-    Cross,
-    /// `sqrt`
-    Sqrt,
-    /// `abs`
-    Abs,
-    /// `min` (float: the non-NaN operand)
-    Min,
-    /// `max` (float: the non-NaN operand)
-    Max,
-    /// `saturate` = min(1, max(0, x)), NaN → 0
-    Saturate,
-    /// `floor`
-    Floor,
-    /// `ceil`
-    Ceil,
-    /// `lerp(x, y, s)` = x + s * (y - x)
-    Lerp,
+macro_rules! math_fns {
+    ($($(#[$doc:meta])* $v:ident = $name:literal,)*) => {
+        /// Pure math intrinsics, componentwise unless stated. Exact definitions follow the fact
+        /// sheet §9.6 (DXC's lowering); `spec/hlsl-subset.md` lists them.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum MathFn {
+            $($(#[$doc])* $v,)*
+        }
+
+        impl MathFn {
+            /// Every math intrinsic.
+            pub const ALL: &'static [MathFn] = &[$(MathFn::$v,)*];
+
+            /// The HLSL name.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(MathFn::$v => $name,)*
+                }
+            }
+        }
+    };
 }
 
-impl MathFn {
-    /// The HLSL name.
-    pub fn name(self) -> &'static str {
-        match self {
-            MathFn::Dot => "dot",
-            MathFn::Normalize => "normalize",
-            MathFn::Length => "length",
-            MathFn::Cross => "cross",
-            MathFn::Sqrt => "sqrt",
-            MathFn::Abs => "abs",
-            MathFn::Min => "min",
-            MathFn::Max => "max",
-            MathFn::Saturate => "saturate",
-            MathFn::Floor => "floor",
-            MathFn::Ceil => "ceil",
-            MathFn::Lerp => "lerp",
-        }
-    }
+math_fns! {
+    /// `dot(a, b)` → scalar, summed in component order
+    Dot = "dot",
+    /// `normalize(v)` = v * (1 / sqrt(dot(v, v)))
+    Normalize = "normalize",
+    /// `length(v)` = sqrt(dot(v, v)) → scalar
+    Length = "length",
+    /// `distance(a, b)` = length(a − b)
+    Distance = "distance",
+    /// `cross(a, b)` (float3)
+    Cross = "cross",
+    /// `reflect(i, n)` = i − 2·dot(i, n)·n
+    Reflect = "reflect",
+    /// `refract(i, n, eta)`
+    Refract = "refract",
+    /// `sqrt`
+    Sqrt = "sqrt",
+    /// `rsqrt(x)` = 1 / sqrt(x)
+    Rsqrt = "rsqrt",
+    /// `rcp(x)` = 1 / x
+    Rcp = "rcp",
+    /// `abs` (float or int)
+    Abs = "abs",
+    /// `sign` → int: (0 < x) − (x < 0)
+    Sign = "sign",
+    /// `min` (float: the non-NaN operand)
+    Min = "min",
+    /// `max` (float: the non-NaN operand)
+    Max = "max",
+    /// `clamp(x, lo, hi)` = min(max(x, lo), hi)
+    Clamp = "clamp",
+    /// `saturate` = min(1, max(0, x)), NaN → 0
+    Saturate = "saturate",
+    /// `floor`
+    Floor = "floor",
+    /// `ceil`
+    Ceil = "ceil",
+    /// `trunc`
+    Trunc = "trunc",
+    /// `round` (to nearest even)
+    Round = "round",
+    /// `frac(x)` = x − floor(x)
+    Frac = "frac",
+    /// `fmod(x, y)` (sign of x)
+    Fmod = "fmod",
+    /// `lerp(x, y, s)` = x + s·(y − x)
+    Lerp = "lerp",
+    /// `mad(a, b, c)` = a·b + c (not fused)
+    Mad = "mad",
+    /// `step(y, x)` = x < y ? 0 : 1
+    Step = "step",
+    /// `smoothstep(a, b, x)`
+    Smoothstep = "smoothstep",
+    /// `degrees`
+    Degrees = "degrees",
+    /// `radians`
+    Radians = "radians",
+    /// `sin`
+    Sin = "sin",
+    /// `cos`
+    Cos = "cos",
+    /// `tan`
+    Tan = "tan",
+    /// `asin`
+    Asin = "asin",
+    /// `acos`
+    Acos = "acos",
+    /// `atan`
+    Atan = "atan",
+    /// `atan2(y, x)`
+    Atan2 = "atan2",
+    /// `sinh`
+    Sinh = "sinh",
+    /// `cosh`
+    Cosh = "cosh",
+    /// `tanh`
+    Tanh = "tanh",
+    /// `exp(x)` = exp2(x · log2(e))
+    Exp = "exp",
+    /// `exp2`
+    Exp2 = "exp2",
+    /// `log(x)` = log2(x) · ln 2
+    Log = "log",
+    /// `log2`
+    Log2 = "log2",
+    /// `log10(x)` = log2(x) · (ln 2 / ln 10)
+    Log10 = "log10",
+    /// `pow(x, y)` = exp2(y · log2(x)); pow(x < 0, y) and pow(0, 0) are NaN
+    Pow = "pow",
+    /// `isnan` → bool
+    IsNan = "isnan",
+    /// `isinf` → bool
+    IsInf = "isinf",
+    /// `isfinite` → bool
+    IsFinite = "isfinite",
+    /// `any(x)` → bool scalar
+    Any = "any",
+    /// `all(x)` → bool scalar
+    All = "all",
+    /// `countbits` → uint
+    Countbits = "countbits",
+    /// `reversebits` → uint
+    Reversebits = "reversebits",
+    /// `firstbithigh` → uint (0xFFFFFFFF when none)
+    Firstbithigh = "firstbithigh",
+    /// `firstbitlow` → uint (0xFFFFFFFF when none)
+    Firstbitlow = "firstbitlow",
+    /// `asuint` (bit reinterpretation)
+    Asuint = "asuint",
+    /// `asint` (bit reinterpretation)
+    Asint = "asint",
+    /// `asfloat` (bit reinterpretation)
+    Asfloat = "asfloat",
+    /// `f32tof16` → uint (round toward zero, clamp to ±65504)
+    F32tof16 = "f32tof16",
+    /// `f16tof32` → float
+    F16tof32 = "f16tof32",
 }
 
 /// Where a value lives.

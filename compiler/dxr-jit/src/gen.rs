@@ -157,7 +157,9 @@ pub(crate) fn generate(
     let mut host_sigs = HashMap::new();
     for h in HostFn::ALL {
         let mut sig = module.make_signature();
-        sig.params.push(AbiParam::new(PTR));
+        if h.is_runtime_call() {
+            sig.params.push(AbiParam::new(PTR));
+        }
         for p in h.params() {
             sig.params.push(AbiParam::new(match p {
                 dxr_abi::AbiType::Ptr => PTR,
@@ -165,7 +167,11 @@ pub(crate) fn generate(
                 dxr_abi::AbiType::F32 => types::F32,
             }));
         }
-        sig.returns.push(AbiParam::new(types::I32));
+        sig.returns.push(AbiParam::new(if h.is_runtime_call() {
+            types::I32
+        } else {
+            types::F32
+        }));
         host_sigs.insert(h as u32, func.import_signature(sig));
     }
     let mut callee_sigs = HashMap::new();
@@ -1054,7 +1060,7 @@ impl Gen<'_, '_> {
                     Ok(self.b.ins().bitselect(mask, x, y))
                 }
             }
-            ExprKind::Math(f, args) => self.math(*f, args),
+            ExprKind::Math(f, args) => self.math(*f, args, &ty),
             ExprKind::SystemValue(idx) => {
                 let info = &INTRINSICS[*idx as usize];
                 let words = info.returns.words() as u32;
@@ -1297,7 +1303,77 @@ impl Gen<'_, '_> {
         acc
     }
 
-    fn math(&mut self, f: ir::MathFn, args: &[ir::ExprId]) -> R<Value> {
+    /// A pure float host function (transcendentals), lane by lane.
+    fn host_math(&mut self, op: dxr_abi::MathOp, x: Value, y: Option<Value>) -> Value {
+        let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::HOST);
+        let h = if y.is_some() {
+            HostFn::Math2
+        } else {
+            HostFn::Math1
+        };
+        let fptr = self.b.ins().load(PTR, flags(), table, host_fn_offset(h));
+        let sig = self.host_sigs[&(h as u32)];
+        let opv = self.iconst(op as i64);
+        let mut args = vec![opv, x];
+        args.extend(y);
+        let call = self.b.ins().call_indirect(sig, fptr, &args);
+        self.b.inst_results(call)[0]
+    }
+
+    /// Applies `f` to each lane of `x` (of type `t`), building a value of kind `out`.
+    fn map1(
+        &mut self,
+        t: &Type,
+        out: ScalarKind,
+        x: Value,
+        f: &mut dyn FnMut(&mut Self, Value) -> Value,
+    ) -> Value {
+        let n = t.components().unwrap_or(1);
+        let lanes: Vec<Value> = (0..n)
+            .map(|i| {
+                let l = self.lane(x, t, i);
+                f(self, l)
+            })
+            .collect();
+        self.build(out, &lanes)
+    }
+
+    fn fconst(&mut self, t: &Type, v: f32) -> Value {
+        let c = self.b.ins().f32const(v);
+        if t.components() == Some(1) {
+            c
+        } else {
+            self.b.ins().splat(types::F32X4, c)
+        }
+    }
+
+    fn int_dot(&mut self, x: Value, y: Value, t: &Type) -> Value {
+        let p = self.b.ins().imul(x, y);
+        let n = t.components().unwrap_or(1);
+        let mut acc = self.lane(p, t, 0);
+        for i in 1..n {
+            let l = self.lane(p, t, i);
+            acc = self.b.ins().iadd(acc, l);
+        }
+        acc
+    }
+
+    fn frac(&mut self, x: Value) -> Value {
+        let f = self.b.ins().floor(x);
+        self.b.ins().fsub(x, f)
+    }
+
+    fn bitcast_to(&mut self, x: Value, to: cl::Type) -> Value {
+        let le = MemFlagsData::new().with_endianness(cl::Endianness::Little);
+        if self.b.func.dfg.value_type(x) == to {
+            x
+        } else {
+            self.b.ins().bitcast(to, le, x)
+        }
+    }
+
+    fn math(&mut self, f: ir::MathFn, args: &[ir::ExprId], rty: &Type) -> R<Value> {
+        use dxr_abi::MathOp as O;
         use ir::MathFn as M;
         let at = self.f.expr(args[0]).ty.clone();
         let mut v = Vec::new();
@@ -1306,11 +1382,18 @@ impl Gen<'_, '_> {
         }
         let k = at.scalar_kind().unwrap_or(ScalarKind::Float);
         let vector = at.components() != Some(1);
+        let float = k == ScalarKind::Float;
         Ok(match f {
-            M::Dot => self.dot(v[0], v[1], &at),
+            M::Dot if float => self.dot(v[0], v[1], &at),
+            M::Dot => self.int_dot(v[0], v[1], &at),
             M::Length => {
                 let d = self.dot(v[0], v[0], &at);
                 self.b.ins().sqrt(d)
+            }
+            M::Distance => {
+                let d = self.b.ins().fsub(v[0], v[1]);
+                let s = self.dot(d, d, &at);
+                self.b.ins().sqrt(s)
             }
             M::Normalize => {
                 let d = self.dot(v[0], v[0], &at);
@@ -1324,6 +1407,47 @@ impl Gen<'_, '_> {
                 };
                 self.b.ins().fmul(v[0], r)
             }
+            M::Reflect => {
+                let d = self.dot(v[0], v[1], &at);
+                let two = self.b.ins().f32const(2.0);
+                let d2 = self.b.ins().fmul(two, d);
+                let d2 = if vector {
+                    self.b.ins().splat(types::F32X4, d2)
+                } else {
+                    d2
+                };
+                let m = self.b.ins().fmul(d2, v[1]);
+                self.b.ins().fsub(v[0], m)
+            }
+            M::Refract => {
+                // d = dot(i, n); k = 1 − eta²(1 − d²); k ≥ 0 ? eta·i − (eta·d + sqrt(k))·n : 0
+                let (i, n, eta) = (v[0], v[1], v[2]);
+                let d = self.dot(i, n, &at);
+                let one = self.b.ins().f32const(1.0);
+                let d2 = self.b.ins().fmul(d, d);
+                let omd = self.b.ins().fsub(one, d2);
+                let e2 = self.b.ins().fmul(eta, eta);
+                let t = self.b.ins().fmul(e2, omd);
+                let kk = self.b.ins().fsub(one, t);
+                let sk = self.b.ins().sqrt(kk);
+                let ed = self.b.ins().fmul(eta, d);
+                let c = self.b.ins().fadd(ed, sk);
+                let (etav, cv) = if vector {
+                    (
+                        self.b.ins().splat(types::F32X4, eta),
+                        self.b.ins().splat(types::F32X4, c),
+                    )
+                } else {
+                    (eta, c)
+                };
+                let a = self.b.ins().fmul(etav, i);
+                let bb = self.b.ins().fmul(cv, n);
+                let r = self.b.ins().fsub(a, bb);
+                let zero = self.b.ins().f32const(0.0);
+                let ok = self.b.ins().fcmp(FloatCC::GreaterThanOrEqual, kk, zero);
+                let z = self.zero(&at)?;
+                self.b.ins().select(ok, r, z)
+            }
             M::Cross => {
                 let a: Vec<Value> = (0..3).map(|i| self.lane(v[0], &at, i)).collect();
                 let b: Vec<Value> = (0..3).map(|i| self.lane(v[1], &at, i)).collect();
@@ -1336,8 +1460,20 @@ impl Gen<'_, '_> {
                 self.build(ScalarKind::Float, &c)
             }
             M::Sqrt => self.b.ins().sqrt(v[0]),
+            M::Rsqrt => {
+                let s = self.b.ins().sqrt(v[0]);
+                let one = self.fconst(&at, 1.0);
+                self.b.ins().fdiv(one, s)
+            }
+            M::Rcp => {
+                let one = self.fconst(&at, 1.0);
+                self.b.ins().fdiv(one, v[0])
+            }
             M::Floor => self.b.ins().floor(v[0]),
             M::Ceil => self.b.ins().ceil(v[0]),
+            M::Trunc => self.b.ins().trunc(v[0]),
+            M::Round => self.b.ins().nearest(v[0]),
+            M::Frac => self.frac(v[0]),
             M::Abs => match k {
                 ScalarKind::Float => self.b.ins().fabs(v[0]),
                 ScalarKind::Int => self.b.ins().iabs(v[0]),
@@ -1345,25 +1481,15 @@ impl Gen<'_, '_> {
             },
             M::Min | M::Max => {
                 let max = f == M::Max;
-                match k {
-                    ScalarKind::Float => self.min_max_float(v[0], v[1], max, vector),
-                    ScalarKind::Int if max => self.b.ins().smax(v[0], v[1]),
-                    ScalarKind::Int => self.b.ins().smin(v[0], v[1]),
-                    _ if max => self.b.ins().umax(v[0], v[1]),
-                    _ => self.b.ins().umin(v[0], v[1]),
-                }
+                self.min_max(k, v[0], v[1], max, vector)
+            }
+            M::Clamp => {
+                let lo = self.min_max(k, v[0], v[1], true, vector);
+                self.min_max(k, lo, v[2], false, vector)
             }
             M::Saturate => {
-                let (z, o) = if vector {
-                    let z = self.b.ins().f32const(0.0);
-                    let o = self.b.ins().f32const(1.0);
-                    (
-                        self.b.ins().splat(types::F32X4, z),
-                        self.b.ins().splat(types::F32X4, o),
-                    )
-                } else {
-                    (self.b.ins().f32const(0.0), self.b.ins().f32const(1.0))
-                };
+                let z = self.fconst(&at, 0.0);
+                let o = self.fconst(&at, 1.0);
                 let lo = self.min_max_float(v[0], z, true, vector);
                 self.min_max_float(lo, o, false, vector)
             }
@@ -1372,6 +1498,249 @@ impl Gen<'_, '_> {
                 let m = self.b.ins().fmul(v[2], d);
                 self.b.ins().fadd(v[0], m)
             }
+            M::Mad if float => {
+                let m = self.b.ins().fmul(v[0], v[1]);
+                self.b.ins().fadd(m, v[2])
+            }
+            M::Mad => {
+                let m = self.b.ins().imul(v[0], v[1]);
+                self.b.ins().iadd(m, v[2])
+            }
+            M::Fmod => {
+                // q = x/y; f = frac(|q|), negated when q < 0; result f·y (DXC's lowering).
+                let (x, y) = (v[0], v[1]);
+                let n = at.components().unwrap_or(1);
+                let lanes: Vec<Value> = (0..n)
+                    .map(|i| {
+                        let a = self.lane(x, &at, i);
+                        let b = self.lane(y, &at, i);
+                        let q = self.b.ins().fdiv(a, b);
+                        let aq = self.b.ins().fabs(q);
+                        let fr = self.frac(aq);
+                        let neg = self.b.ins().fneg(fr);
+                        let zero = self.b.ins().f32const(0.0);
+                        let lt = self.b.ins().fcmp(FloatCC::LessThan, q, zero);
+                        let fr = self.b.ins().select(lt, neg, fr);
+                        self.b.ins().fmul(fr, b)
+                    })
+                    .collect();
+                self.build(ScalarKind::Float, &lanes)
+            }
+            M::Step => {
+                // step(y, x) = x < y ? 0 : 1
+                let (y, x) = (v[0], v[1]);
+                let n = at.components().unwrap_or(1);
+                let lanes: Vec<Value> = (0..n)
+                    .map(|i| {
+                        let yl = self.lane(y, &at, i);
+                        let xl = self.lane(x, &at, i);
+                        let lt = self.b.ins().fcmp(FloatCC::LessThan, xl, yl);
+                        let zero = self.b.ins().f32const(0.0);
+                        let one = self.b.ins().f32const(1.0);
+                        self.b.ins().select(lt, zero, one)
+                    })
+                    .collect();
+                self.build(ScalarKind::Float, &lanes)
+            }
+            M::Smoothstep => {
+                // t = saturate((x − a)/(b − a)); t·t·(3 − 2t)
+                let num = self.b.ins().fsub(v[2], v[0]);
+                let den = self.b.ins().fsub(v[1], v[0]);
+                let q = self.b.ins().fdiv(num, den);
+                let z = self.fconst(&at, 0.0);
+                let o = self.fconst(&at, 1.0);
+                let lo = self.min_max_float(q, z, true, vector);
+                let t = self.min_max_float(lo, o, false, vector);
+                let two = self.fconst(&at, 2.0);
+                let three = self.fconst(&at, 3.0);
+                let tt = self.b.ins().fmul(two, t);
+                let s = self.b.ins().fsub(three, tt);
+                let t2 = self.b.ins().fmul(t, t);
+                self.b.ins().fmul(t2, s)
+            }
+            M::Degrees => {
+                let c = self.fconst(&at, 180.0 / std::f32::consts::PI);
+                self.b.ins().fmul(v[0], c)
+            }
+            M::Radians => {
+                let c = self.fconst(&at, std::f32::consts::PI / 180.0);
+                self.b.ins().fmul(v[0], c)
+            }
+            M::Sin
+            | M::Cos
+            | M::Tan
+            | M::Asin
+            | M::Acos
+            | M::Atan
+            | M::Sinh
+            | M::Cosh
+            | M::Tanh
+            | M::Exp2
+            | M::Log2 => {
+                let op = match f {
+                    M::Sin => O::Sin,
+                    M::Cos => O::Cos,
+                    M::Tan => O::Tan,
+                    M::Asin => O::Asin,
+                    M::Acos => O::Acos,
+                    M::Atan => O::Atan,
+                    M::Sinh => O::Sinh,
+                    M::Cosh => O::Cosh,
+                    M::Tanh => O::Tanh,
+                    M::Exp2 => O::Exp2,
+                    _ => O::Log2,
+                };
+                self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
+                    g.host_math(op, x, None)
+                })
+            }
+            M::Exp => {
+                // exp(x) = exp2(x · log2(e))
+                let c = self.fconst(&at, std::f32::consts::LOG2_E);
+                let x = self.b.ins().fmul(v[0], c);
+                self.map1(&at, ScalarKind::Float, x, &mut |g, x| {
+                    g.host_math(O::Exp2, x, None)
+                })
+            }
+            M::Log | M::Log10 => {
+                let l = self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
+                    g.host_math(O::Log2, x, None)
+                });
+                let c = if f == M::Log {
+                    std::f32::consts::LN_2
+                } else {
+                    std::f32::consts::LN_2 / std::f32::consts::LN_10
+                };
+                let c = self.fconst(&at, c);
+                self.b.ins().fmul(l, c)
+            }
+            M::Pow => {
+                let two = matches!(self.f.expr(args[1]).kind, ExprKind::Literal(ir::Literal::Float(x)) if x == 2.0);
+                if two {
+                    // A constant exponent of 2 is x·x (DXC), so pow(-2, 2) = 4.
+                    self.b.ins().fmul(v[0], v[0])
+                } else {
+                    // pow(x, y) = exp2(y · log2(x)): NaN for x < 0 and for pow(0, 0).
+                    let l = self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
+                        g.host_math(O::Log2, x, None)
+                    });
+                    let p = self.b.ins().fmul(v[1], l);
+                    self.map1(&at, ScalarKind::Float, p, &mut |g, x| {
+                        g.host_math(O::Exp2, x, None)
+                    })
+                }
+            }
+            M::Atan2 => {
+                let (y, x) = (v[0], v[1]);
+                let n = at.components().unwrap_or(1);
+                let lanes: Vec<Value> = (0..n)
+                    .map(|i| {
+                        let yl = self.lane(y, &at, i);
+                        let xl = self.lane(x, &at, i);
+                        self.host_math(O::Atan2, yl, Some(xl))
+                    })
+                    .collect();
+                self.build(ScalarKind::Float, &lanes)
+            }
+            M::Sign => self.map1(&at, ScalarKind::Int, v[0], &mut |g, x| {
+                let (gt, lt) = match k {
+                    ScalarKind::Float => {
+                        let z = g.b.ins().f32const(0.0);
+                        (
+                            g.b.ins().fcmp(FloatCC::GreaterThan, x, z),
+                            g.b.ins().fcmp(FloatCC::LessThan, x, z),
+                        )
+                    }
+                    ScalarKind::Int => (
+                        g.b.ins().icmp_imm_s(IntCC::SignedGreaterThan, x, 0),
+                        g.b.ins().icmp_imm_s(IntCC::SignedLessThan, x, 0),
+                    ),
+                    _ => (
+                        g.b.ins().icmp_imm_s(IntCC::NotEqual, x, 0),
+                        g.b.ins().iconst(types::I8, 0),
+                    ),
+                };
+                let gt = g.b.ins().uextend(types::I32, gt);
+                let lt = g.b.ins().uextend(types::I32, lt);
+                g.b.ins().isub(gt, lt)
+            }),
+            M::IsNan | M::IsInf | M::IsFinite => {
+                self.map1(&at, ScalarKind::Bool, v[0], &mut |g, x| match f {
+                    M::IsNan => g.b.ins().fcmp(FloatCC::Unordered, x, x),
+                    _ => {
+                        let a = g.b.ins().fabs(x);
+                        let inf = g.b.ins().f32const(f32::INFINITY);
+                        let cc = if f == M::IsInf {
+                            FloatCC::Equal
+                        } else {
+                            FloatCC::LessThan
+                        };
+                        g.b.ins().fcmp(cc, a, inf)
+                    }
+                })
+            }
+            M::Any | M::All => {
+                let n = at.components().unwrap_or(1);
+                let mut acc: Option<Value> = None;
+                for i in 0..n {
+                    let l = self.lane(v[0], &at, i);
+                    let b = self.convert_scalar(l, k, ScalarKind::Bool);
+                    acc = Some(match acc {
+                        None => b,
+                        Some(a) if f == M::Any => self.b.ins().bor(a, b),
+                        Some(a) => self.b.ins().band(a, b),
+                    });
+                }
+                acc.unwrap_or_else(|| self.b.ins().iconst(types::I8, 0))
+            }
+            M::Countbits => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| g.b.ins().popcnt(x)),
+            M::Reversebits => {
+                self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| g.b.ins().bitrev(x))
+            }
+            M::Firstbitlow => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| {
+                let tz = g.b.ins().ctz(x);
+                let none = g.iconst(-1);
+                let zero = g.b.ins().icmp_imm_s(IntCC::Equal, x, 0);
+                g.b.ins().select(zero, none, tz)
+            }),
+            M::Firstbithigh => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| {
+                // For int, the first bit that differs from the sign: search ~x when x < 0.
+                let x = if k == ScalarKind::Int {
+                    let neg = g.b.ins().icmp_imm_s(IntCC::SignedLessThan, x, 0);
+                    let inv = g.b.ins().bnot(x);
+                    g.b.ins().select(neg, inv, x)
+                } else {
+                    x
+                };
+                let lz = g.b.ins().clz(x);
+                let thirty_one = g.iconst(31);
+                let idx = g.b.ins().isub(thirty_one, lz);
+                let none = g.iconst(-1);
+                let zero = g.b.ins().icmp_imm_s(IntCC::Equal, x, 0);
+                g.b.ins().select(zero, none, idx)
+            }),
+            M::Asuint | M::Asint | M::Asfloat => {
+                let to = value_type(rty).unwrap_or(types::I32);
+                self.bitcast_to(v[0], to)
+            }
+            M::F32tof16 => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| {
+                let r = g.host_math(O::F32ToF16, x, None);
+                g.bitcast_to(r, types::I32)
+            }),
+            M::F16tof32 => self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
+                let bits = g.bitcast_to(x, types::F32);
+                g.host_math(O::F16ToF32, bits, None)
+            }),
         })
+    }
+
+    fn min_max(&mut self, k: ScalarKind, x: Value, y: Value, max: bool, vector: bool) -> Value {
+        match k {
+            ScalarKind::Float => self.min_max_float(x, y, max, vector),
+            ScalarKind::Int if max => self.b.ins().smax(x, y),
+            ScalarKind::Int => self.b.ins().smin(x, y),
+            _ if max => self.b.ins().umax(x, y),
+            _ => self.b.ins().umin(x, y),
+        }
     }
 }

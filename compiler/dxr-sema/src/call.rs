@@ -8,20 +8,91 @@ use dxr_diag::{Diagnostic, Span};
 use dxr_ir::{self as ir, ExprKind, MathFn, ScalarKind, Type};
 use dxr_syntax::ast;
 
-const MATH: &[(&str, MathFn, usize)] = &[
-    ("dot", MathFn::Dot, 2),
-    ("normalize", MathFn::Normalize, 1),
-    ("length", MathFn::Length, 1),
-    ("cross", MathFn::Cross, 2),
-    ("sqrt", MathFn::Sqrt, 1),
-    ("abs", MathFn::Abs, 1),
-    ("min", MathFn::Min, 2),
-    ("max", MathFn::Max, 2),
-    ("saturate", MathFn::Saturate, 1),
-    ("floor", MathFn::Floor, 1),
-    ("ceil", MathFn::Ceil, 1),
-    ("lerp", MathFn::Lerp, 3),
-];
+/// How a math intrinsic is typed.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Class {
+    /// Float operands and result of one shape.
+    Float,
+    /// Float or integer operands; the result keeps their kind.
+    Numeric,
+    /// `sign`: numeric in, int out.
+    Sign,
+    /// `dot`: vectors in, a scalar of their kind out.
+    Dot,
+    /// `length`, `distance`: float vectors in, float out.
+    Length,
+    /// `cross`: float3 × float3.
+    Cross,
+    /// `refract(i, n, eta)`: two float vectors and a float scalar.
+    Refract,
+    /// `isnan` and friends: float in, bool of the same shape out.
+    Test,
+    /// `any`, `all`: anything in, bool scalar out.
+    Reduce,
+    /// Bit counting: integers in, uint out.
+    Bits,
+    /// Bit reinterpretation to the given kind, same shape.
+    As(ScalarKind),
+    /// `f32tof16`: float in, uint out.
+    ToHalf,
+    /// `f16tof32`: uint in, float out.
+    FromHalf,
+}
+
+fn classify(f: MathFn) -> (Class, usize) {
+    use MathFn as M;
+    match f {
+        M::Dot => (Class::Dot, 2),
+        M::Length => (Class::Length, 1),
+        M::Distance => (Class::Length, 2),
+        M::Cross => (Class::Cross, 2),
+        M::Refract => (Class::Refract, 3),
+        M::Normalize
+        | M::Sqrt
+        | M::Rsqrt
+        | M::Rcp
+        | M::Saturate
+        | M::Floor
+        | M::Ceil
+        | M::Trunc
+        | M::Round
+        | M::Frac
+        | M::Degrees
+        | M::Radians
+        | M::Sin
+        | M::Cos
+        | M::Tan
+        | M::Asin
+        | M::Acos
+        | M::Atan
+        | M::Sinh
+        | M::Cosh
+        | M::Tanh
+        | M::Exp
+        | M::Exp2
+        | M::Log
+        | M::Log2
+        | M::Log10 => (Class::Float, 1),
+        M::Reflect | M::Fmod | M::Step | M::Atan2 | M::Pow => (Class::Float, 2),
+        M::Lerp | M::Smoothstep => (Class::Float, 3),
+        M::Abs => (Class::Numeric, 1),
+        M::Min | M::Max => (Class::Numeric, 2),
+        M::Clamp | M::Mad => (Class::Numeric, 3),
+        M::Sign => (Class::Sign, 1),
+        M::IsNan | M::IsInf | M::IsFinite => (Class::Test, 1),
+        M::Any | M::All => (Class::Reduce, 1),
+        M::Countbits | M::Reversebits | M::Firstbithigh | M::Firstbitlow => (Class::Bits, 1),
+        M::Asuint => (Class::As(ScalarKind::Uint), 1),
+        M::Asint => (Class::As(ScalarKind::Int), 1),
+        M::Asfloat => (Class::As(ScalarKind::Float), 1),
+        M::F32tof16 => (Class::ToHalf, 1),
+        M::F16tof32 => (Class::FromHalf, 1),
+    }
+}
+
+fn math_fn(name: &str) -> Option<MathFn> {
+    MathFn::ALL.iter().copied().find(|f| f.name() == name)
+}
 
 fn value_type(v: ValueType) -> Option<Type> {
     Some(match v {
@@ -67,14 +138,17 @@ impl Sema<'_> {
         if let Some(idx) = dxr_abi::intrinsic_index(&name.name) {
             return self.dxr_intrinsic(cx, idx, name, args, span);
         }
-        if let Some((_, f, arity)) = MATH.iter().find(|(n, _, _)| *n == name.name) {
-            return self.math(cx, *f, *arity, name, args, span);
+        if let Some(f) = math_fn(&name.name) {
+            return self.math(cx, f, name, args, span);
+        }
+        if matches!(name.name.as_str(), "select" | "and" | "or") {
+            return self.select_and_or(cx, name, args, span);
         }
         if let Some(cands) = self.functions.get(&name.name).cloned() {
             return self.user_call(cx, &cands, name, args, span);
         }
         let mut visible: Vec<String> = INTRINSICS.iter().map(|i| i.name.to_string()).collect();
-        visible.extend(MATH.iter().map(|(n, _, _)| n.to_string()));
+        visible.extend(MathFn::ALL.iter().map(|f| f.name().to_string()));
         self.unknown_name(name, visible);
         for a in args {
             let _ = self.expr(cx, a);
@@ -262,11 +336,11 @@ impl Sema<'_> {
         &mut self,
         cx: &mut FnCx,
         f: MathFn,
-        arity: usize,
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
+        let (class, arity) = classify(f);
         if !self.arity(name, args, arity, span) {
             return Val::Poison;
         }
@@ -277,9 +351,14 @@ impl Sema<'_> {
                 None => return Val::Poison,
             }
         }
-        // The common shape and kind of all operands.
-        let mut ty = vals[0].1.clone();
-        for v in &vals[1..] {
+        // The common shape and kind of the operands (refract's eta is a scalar on its own).
+        let shaped = if class == Class::Refract {
+            &vals[..2]
+        } else {
+            &vals[..]
+        };
+        let mut ty = shaped[0].1.clone();
+        for v in &shaped[1..] {
             let (Some(ka), Some(kb), Some(na), Some(nb)) = (
                 ty.scalar_kind(),
                 v.1.scalar_kind(),
@@ -304,12 +383,56 @@ impl Sema<'_> {
             };
             ty = Type::vec(k, n);
         }
-        let float_only = !matches!(f, MathFn::Abs | MathFn::Min | MathFn::Max);
-        if float_only || ty.scalar_kind() == Some(ScalarKind::Bool) {
-            ty = Type::vec(ScalarKind::Float, ty.components().unwrap_or(1));
-        }
         let n = ty.components().unwrap_or(1);
-        if f == MathFn::Cross && n != 3 {
+        let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+        let int_k = if k == ScalarKind::Bool {
+            ScalarKind::Int
+        } else {
+            k
+        };
+        let (operand, result) = match class {
+            Class::Float | Class::Length | Class::Cross | Class::Refract => {
+                let t = Type::vec(ScalarKind::Float, n);
+                let r = if class == Class::Length {
+                    Type::FLOAT
+                } else {
+                    t.clone()
+                };
+                (t, r)
+            }
+            Class::Numeric => (Type::vec(int_k, n), Type::vec(int_k, n)),
+            Class::Sign => (Type::vec(int_k, n), Type::vec(ScalarKind::Int, n)),
+            Class::Dot => (Type::vec(int_k, n), Type::Scalar(int_k)),
+            Class::Test => (
+                Type::vec(ScalarKind::Float, n),
+                Type::vec(ScalarKind::Bool, n),
+            ),
+            Class::Reduce => (ty.clone(), Type::BOOL),
+            Class::Bits => {
+                if k == ScalarKind::Float {
+                    self.error(
+                        Diagnostic::error(
+                            "E0236",
+                            span,
+                            format!("`{}` needs integer operands", f.name()),
+                        )
+                        .with_label(format!("found `{}`", self.type_str(&ty))),
+                    );
+                    return Val::Poison;
+                }
+                (Type::vec(int_k, n), Type::vec(ScalarKind::Uint, n))
+            }
+            Class::As(to) => (ty.clone(), Type::vec(to, n)),
+            Class::ToHalf => (
+                Type::vec(ScalarKind::Float, n),
+                Type::vec(ScalarKind::Uint, n),
+            ),
+            Class::FromHalf => (
+                Type::vec(ScalarKind::Uint, n),
+                Type::vec(ScalarKind::Float, n),
+            ),
+        };
+        if class == Class::Cross && n != 3 {
             self.error(
                 Diagnostic::error("E0236", span, "`cross` needs two `float3` operands")
                     .with_label(format!("found `{}`", self.type_str(&ty))),
@@ -317,17 +440,82 @@ impl Sema<'_> {
             return Val::Poison;
         }
         let mut ids = Vec::new();
-        for (v, a) in vals.into_iter().zip(args) {
-            match self.coerce(cx, v, &ty, a.span) {
+        for (i, (v, a)) in vals.into_iter().zip(args).enumerate() {
+            let want = if class == Class::Refract && i == 2 {
+                Type::FLOAT
+            } else {
+                operand.clone()
+            };
+            match self.coerce(cx, v, &want, a.span) {
                 Some(id) => ids.push(id),
                 None => return Val::Poison,
             }
         }
-        let rt = match f {
-            MathFn::Dot | MathFn::Length => Type::FLOAT,
-            _ => ty,
+        Val::Value(
+            cx.push(ExprKind::Math(f, ids), result.clone(), span),
+            result,
+        )
+    }
+
+    /// `select(c, a, b)`, `and(a, b)`, `or(a, b)`: the componentwise forms of `?:`, `&&`, `||`.
+    fn select_and_or(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let want = if name.name == "select" { 3 } else { 2 };
+        if !self.arity(name, args, want, span) {
+            return Val::Poison;
+        }
+        let mut vals = Vec::new();
+        for a in args {
+            match self.value(cx, a) {
+                Some(v) => vals.push(v),
+                None => return Val::Poison,
+            }
+        }
+        let n = vals
+            .iter()
+            .filter_map(|v| v.1.components())
+            .max()
+            .unwrap_or(1);
+        let bool_t = Type::vec(ScalarKind::Bool, n);
+        if name.name == "select" {
+            let (c, a, b) = (vals[0].clone(), vals[1].clone(), vals[2].clone());
+            let kind = match (a.1.scalar_kind(), b.1.scalar_kind()) {
+                (Some(x), Some(y)) if x == y => x,
+                (Some(ScalarKind::Float), _) | (_, Some(ScalarKind::Float)) => ScalarKind::Float,
+                (Some(ScalarKind::Uint), _) | (_, Some(ScalarKind::Uint)) => ScalarKind::Uint,
+                _ => ScalarKind::Int,
+            };
+            let t = Type::vec(kind, n);
+            let (Some(c), Some(a), Some(b)) = (
+                self.coerce(cx, c, &bool_t, args[0].span),
+                self.coerce(cx, a, &t, args[1].span),
+                self.coerce(cx, b, &t, args[2].span),
+            ) else {
+                return Val::Poison;
+            };
+            return Val::Value(cx.push(ExprKind::Select(c, a, b), t.clone(), span), t);
+        }
+        let op = if name.name == "and" {
+            ir::BinaryOp::LogicalAnd
+        } else {
+            ir::BinaryOp::LogicalOr
         };
-        Val::Value(cx.push(ExprKind::Math(f, ids), rt.clone(), span), rt)
+        let (a, b) = (vals[0].clone(), vals[1].clone());
+        let (Some(a), Some(b)) = (
+            self.coerce(cx, a, &bool_t, args[0].span),
+            self.coerce(cx, b, &bool_t, args[1].span),
+        ) else {
+            return Val::Poison;
+        };
+        Val::Value(
+            cx.push(ExprKind::Binary(op, a, b), bool_t.clone(), span),
+            bool_t,
+        )
     }
 
     fn user_call(
@@ -452,5 +640,5 @@ impl Sema<'_> {
 
 /// Names of the math intrinsics sema knows (for `spec/hlsl-subset.md`).
 pub fn math_intrinsics() -> impl Iterator<Item = &'static str> {
-    MATH.iter().map(|(n, _, _)| *n)
+    MathFn::ALL.iter().map(|f| f.name())
 }

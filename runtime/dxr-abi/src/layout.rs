@@ -144,19 +144,139 @@ pub enum HostFn {
     SysVal = 0,
     /// `trace_ray(ctx, args: *const TraceRayArgs, payload: *mut u8) -> status`.
     TraceRay = 1,
+    /// `math1(op, x) -> f32`: a pure one-argument float function ([`MathOp`]); no ctx, no status.
+    Math1 = 2,
+    /// `math2(op, x, y) -> f32`: a pure two-argument float function; no ctx, no status.
+    Math2 = 3,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 2] = [HostFn::SysVal, HostFn::TraceRay];
+    pub const ALL: [HostFn; 4] = [
+        HostFn::SysVal,
+        HostFn::TraceRay,
+        HostFn::Math1,
+        HostFn::Math2,
+    ];
 
-    /// The parameter types after the leading context pointer.
+    /// Whether the first argument is the invocation context and the result a status.
+    pub fn is_runtime_call(self) -> bool {
+        matches!(self, HostFn::SysVal | HostFn::TraceRay)
+    }
+
+    /// The parameter types (after the leading context pointer, for runtime calls).
     pub fn params(self) -> &'static [AbiType] {
         match self {
             HostFn::SysVal => &[AbiType::U32, AbiType::Ptr],
             HostFn::TraceRay => &[AbiType::Ptr, AbiType::Ptr],
+            HostFn::Math1 => &[AbiType::U32, AbiType::F32],
+            HostFn::Math2 => &[AbiType::U32, AbiType::F32, AbiType::F32],
         }
     }
+}
+
+/// The float functions behind [`HostFn::Math1`] and [`HostFn::Math2`] (Cranelift has no
+/// transcendental instructions). Their definitions follow DXC's lowering (fact sheet §9.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+#[allow(missing_docs)]
+pub enum MathOp {
+    Sin = 0,
+    Cos = 1,
+    Tan = 2,
+    Asin = 3,
+    Acos = 4,
+    Atan = 5,
+    Sinh = 6,
+    Cosh = 7,
+    Tanh = 8,
+    Exp2 = 9,
+    Log2 = 10,
+    /// `atan2(y, x)` (two arguments)
+    Atan2 = 11,
+    /// `f32tof16` bits as f32-encoded u32 (one argument; the result is u32 bits)
+    F32ToF16 = 12,
+    /// `f16tof32` from u32 bits passed as f32 bits
+    F16ToF32 = 13,
+}
+
+impl MathOp {
+    /// Evaluates a one-argument op.
+    pub fn eval1(op: u32, x: f32) -> f32 {
+        match op {
+            0 => x.sin(),
+            1 => x.cos(),
+            2 => x.tan(),
+            3 => x.asin(),
+            4 => x.acos(),
+            5 => x.atan(),
+            6 => x.sinh(),
+            7 => x.cosh(),
+            8 => x.tanh(),
+            9 => x.exp2(),
+            10 => x.log2(),
+            12 => f32::from_bits(f32_to_f16_bits(x) as u32),
+            13 => f16_bits_to_f32(x.to_bits() as u16),
+            _ => f32::NAN,
+        }
+    }
+
+    /// Evaluates a two-argument op.
+    pub fn eval2(op: u32, x: f32, y: f32) -> f32 {
+        match op {
+            11 => x.atan2(y),
+            _ => f32::NAN,
+        }
+    }
+}
+
+/// `f32tof16`: D3D rounds toward zero and clamps finite overflow to ±65504 (fact sheet §9.3).
+pub fn f32_to_f16_bits(x: f32) -> u16 {
+    let bits = x.to_bits();
+    let sign = ((bits >> 16) & 0x8000) as u16;
+    if x.is_nan() {
+        return sign | 0x7E00;
+    }
+    let a = x.abs();
+    if a.is_infinite() {
+        return sign | 0x7C00;
+    }
+    if a >= 65504.0 {
+        return sign | 0x7BFF;
+    }
+    if a < 5.960_464_5e-8 {
+        return sign; // below the smallest subnormal half: truncates to zero
+    }
+    let e = ((bits >> 23) & 0xFF) as i32 - 127;
+    let m = bits & 0x7F_FFFF;
+    if e >= -14 {
+        // Normal half: drop the low 13 mantissa bits (toward zero).
+        sign | (((e + 15) as u16) << 10) | (m >> 13) as u16
+    } else {
+        // Subnormal half: value = m_half * 2^-24.
+        let full = m | 0x80_0000;
+        let shift = (-14 - e) as u32 + 13;
+        sign | (full >> shift) as u16
+    }
+}
+
+/// `f16tof32` of the low 16 bits.
+pub fn f16_bits_to_f32(h: u16) -> f32 {
+    let sign = ((h as u32) & 0x8000) << 16;
+    let e = ((h >> 10) & 0x1F) as u32;
+    let m = (h & 0x3FF) as u32;
+    let bits = match (e, m) {
+        (0, 0) => sign,
+        (0, m) => {
+            // Subnormal: normalize.
+            let v = m as f32 * (1.0 / 16_777_216.0);
+            return if sign != 0 { -v } else { v };
+        }
+        (31, 0) => sign | 0x7F80_0000,
+        (31, m) => sign | 0x7FC0_0000 | (m << 13),
+        (e, m) => sign | ((e + 112) << 23) | (m << 13),
+    };
+    f32::from_bits(bits)
 }
 
 /// The host function table: one C function pointer per [`HostFn`], in order.
@@ -167,6 +287,10 @@ pub struct HostTable {
     pub sysval: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u32) -> u32,
     /// See [`HostFn::TraceRay`].
     pub trace_ray: unsafe extern "C" fn(*mut InvocationCtx, *const TraceRayArgs, *mut u8) -> u32,
+    /// See [`HostFn::Math1`].
+    pub math1: extern "C" fn(u32, f32) -> f32,
+    /// See [`HostFn::Math2`].
+    pub math2: extern "C" fn(u32, f32, f32) -> f32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].
@@ -201,3 +325,4 @@ pub mod hit_kind {
 const _: () = assert!(std::mem::size_of::<RayDesc>() == 32);
 const _: () = assert!(std::mem::size_of::<ResourceDesc>() == 40);
 const _: () = assert!(offset_of!(HostTable, trace_ray) == 8);
+const _: () = assert!(offset_of!(HostTable, math2) == 24);

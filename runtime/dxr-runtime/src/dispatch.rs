@@ -96,9 +96,19 @@ impl Inv<'_> {
     }
 }
 
+extern "C" fn host_math1(op: u32, x: f32) -> f32 {
+    dxr_abi::MathOp::eval1(op, x)
+}
+
+extern "C" fn host_math2(op: u32, x: f32, y: f32) -> f32 {
+    dxr_abi::MathOp::eval2(op, x, y)
+}
+
 static HOST: HostTable = HostTable {
     sysval: host_sysval,
     trace_ray: host_trace_ray,
+    math1: host_math1,
+    math2: host_math2,
 };
 
 fn stage_of(ctx: &InvocationCtx) -> Stage {
