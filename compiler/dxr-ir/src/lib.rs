@@ -82,6 +82,9 @@ pub enum Type {
     Scalar(ScalarKind),
     /// A vector of 2 to 4 components (`float1` is the scalar).
     Vector(ScalarKind, u8),
+    /// A matrix with rows × columns, each 1 to 4. In private memory (locals, payloads) it is
+    /// stored row by row; constant buffers use the declared packing.
+    Matrix(ScalarKind, u8, u8),
     /// A struct.
     Struct(StructId),
     /// A fixed-size array.
@@ -112,7 +115,7 @@ impl Type {
     /// The scalar kind of a scalar or vector.
     pub fn scalar_kind(&self) -> Option<ScalarKind> {
         match self {
-            Type::Scalar(k) | Type::Vector(k, _) => Some(*k),
+            Type::Scalar(k) | Type::Vector(k, _) | Type::Matrix(k, _, _) => Some(*k),
             _ => None,
         }
     }
@@ -126,9 +129,17 @@ impl Type {
         }
     }
 
-    /// Whether values of this type flow through expressions (scalars and vectors).
+    /// Whether values of this type flow through expressions (scalars, vectors, matrices).
     pub fn is_value(&self) -> bool {
-        matches!(self, Type::Scalar(_) | Type::Vector(..))
+        matches!(self, Type::Scalar(_) | Type::Vector(..) | Type::Matrix(..))
+    }
+
+    /// Rows and columns of a matrix.
+    pub fn matrix_dims(&self) -> Option<(u8, u8)> {
+        match self {
+            Type::Matrix(_, r, c) => Some((*r, *c)),
+            _ => None,
+        }
     }
 }
 
@@ -159,6 +170,9 @@ pub enum GlobalKind {
         offset: u32,
         /// The member's type.
         ty: Type,
+        /// For matrices: `row_major` packing (each row in its own 16-byte register) instead of
+        /// the default `column_major`.
+        row_major: bool,
     },
 }
 
@@ -423,6 +437,11 @@ math_fns! {
     F32tof16 = "f32tof16",
     /// `f16tof32` → float
     F16tof32 = "f16tof32",
+    /// `mul(a, b)`: scalar scaling, dot product, vector × matrix, matrix × vector or matrix
+    /// product, by the operand shapes (fact sheet §9.5)
+    Mul = "mul",
+    /// `transpose(m)`
+    Transpose = "transpose",
 }
 
 /// Where a value lives.
@@ -490,6 +509,8 @@ pub enum ExprKind {
     SystemValue(u32),
     /// Reads a texel; out-of-range coordinates read 0.
     TextureLoad(GlobalId, ExprId),
+    /// The top-left block of a matrix (`(float3x3)m`).
+    MatrixResize(ExprId),
 }
 
 /// A typed expression with its source span.
@@ -654,6 +675,7 @@ impl Module {
             Type::Void => "void".into(),
             Type::Scalar(k) => k.name().into(),
             Type::Vector(k, n) => format!("{}{n}", k.name()),
+            Type::Matrix(k, r, c) => format!("{}{r}x{c}", k.name()),
             Type::Struct(s) => self.struct_def(*s).name.clone(),
             Type::Array(t, n) => format!("{}[{n}]", self.type_name(t)),
             Type::Resource(ResourceType::AccelerationStructure) => {
@@ -672,6 +694,7 @@ impl Module {
             Type::Void | Type::Resource(_) => 0,
             Type::Scalar(_) => 4,
             Type::Vector(_, n) => 4 * *n as u32,
+            Type::Matrix(_, r, c) => 4 * *r as u32 * *c as u32,
             Type::Struct(s) => self
                 .struct_def(*s)
                 .fields

@@ -29,7 +29,9 @@ pub fn print_module(m: &Module) -> String {
                     m.type_name(&Type::Resource(*ty))
                 );
             }
-            GlobalKind::CBufferField { slot, offset, ty } => {
+            GlobalKind::CBufferField {
+                slot, offset, ty, ..
+            } => {
                 let _ = writeln!(
                     out,
                     "global g{i} {}: {} cbuffer slot {slot} offset {offset}",
@@ -260,6 +262,7 @@ impl Printer<'_> {
             ExprKind::SystemValue(i) => {
                 format!("sysval.{ty}({})", dxr_abi::INTRINSICS[*i as usize].name)
             }
+            ExprKind::MatrixResize(m) => format!("resize.{ty}({})", self.expr(*m)),
             ExprKind::TextureLoad(g, c) => {
                 format!(
                     "texture_load.{ty}({}, {})",

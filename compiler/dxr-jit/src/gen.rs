@@ -74,7 +74,7 @@ fn value_type(t: &Type) -> Option<cl::Type> {
 
 /// Whether a parameter is passed as a pointer (aggregates, out and inout).
 fn by_pointer(p: &ir::Param) -> bool {
-    p.kind != ir::ParamKind::In || !p.ty.is_value()
+    p.kind != ir::ParamKind::In || value_type(&p.ty).is_none()
 }
 
 /// `f(ctx, [ret_ptr], params…) -> status`
@@ -419,6 +419,14 @@ impl Gen<'_, '_> {
     }
 
     fn load_value(&mut self, t: &Type, addr: Value, off: i32) -> R<Value> {
+        if let Type::Matrix(..) = t {
+            // A matrix value is the address of its row-major elements: copy them out.
+            let size = self.m.size_of(t);
+            let s = self.slot(size);
+            let dst = self.b.ins().stack_addr(PTR, s, 0);
+            self.copy_bytes(dst, 0, addr, off, size);
+            return Ok(dst);
+        }
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
             return err("load of a non-value type");
         };
@@ -429,6 +437,11 @@ impl Gen<'_, '_> {
     }
 
     fn store_value(&mut self, t: &Type, v: Value, addr: Value, off: i32) -> R<()> {
+        if let Type::Matrix(..) = t {
+            let size = self.m.size_of(t);
+            self.copy_bytes(addr, off, v, 0, size);
+            return Ok(());
+        }
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
             return err("store of a non-value type");
         };
@@ -562,8 +575,11 @@ impl Gen<'_, '_> {
                     ty = self.m.struct_def(s).fields[*i as usize].1.clone();
                 }
                 ir::PlaceElem::Index(ix) => {
-                    let Type::Array(elem, n) = ty else {
-                        return err("index of a non-array");
+                    // A matrix in private memory is an array of its rows.
+                    let (elem, n) = match ty {
+                        Type::Array(elem, n) => (elem, n),
+                        Type::Matrix(k, r, c) => (Box::new(Type::vec(k, c)), r as u32),
+                        _ => return err("index of a non-array"),
                     };
                     let i = self.expr(*ix)?;
                     let inb = self
@@ -601,6 +617,57 @@ impl Gen<'_, '_> {
 
     fn read(&mut self, p: &ir::Place) -> R<Value> {
         let (loc, ty) = self.place(p)?;
+        if let (
+            Type::Matrix(k, r, c),
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                ..
+            },
+        ) = (&ty, &loc)
+        {
+            let (k, r, c) = (*k, *r, *c);
+            let row_major = match p.root {
+                ir::PlaceRoot::Global(g) => match self.m.global(g).kind {
+                    ir::GlobalKind::CBufferField { row_major, .. } => Some(row_major),
+                    _ => None,
+                },
+                _ => None,
+            };
+            let size = 4 * r as u32 * c as u32;
+            let s = self.slot(size);
+            let dst = self.b.ins().stack_addr(PTR, s, 0);
+            if let Some(row_major) = row_major {
+                // Constant-buffer packing: one 16-byte register per row or column.
+                for i in 0..r {
+                    for j in 0..c {
+                        let o = if row_major {
+                            i as i32 * 16 + j as i32 * 4
+                        } else {
+                            j as i32 * 16 + i as i32 * 4
+                        };
+                        let v = self
+                            .b
+                            .ins()
+                            .load(Self::mem_scalar(k), flags(), *addr, offset + o);
+                        self.b
+                            .ins()
+                            .store(flags(), v, dst, (i as i32 * c as i32 + j as i32) * 4);
+                    }
+                }
+            } else {
+                if valid.is_some() {
+                    self.zero_bytes(dst, 0, size);
+                }
+                let (a, o) = (*addr, *offset);
+                self.guarded(*valid, |g| {
+                    g.copy_bytes(dst, 0, a, o, size);
+                    Ok(())
+                })?;
+            }
+            return Ok(dst);
+        }
         match loc {
             Loc::Var(v, var_ty, comps) => {
                 let val = self.b.use_var(v);
@@ -639,6 +706,23 @@ impl Gen<'_, '_> {
 
     fn write(&mut self, p: &ir::Place, v: Value) -> R<()> {
         let (loc, ty) = self.place(p)?;
+        if let (
+            Type::Matrix(..),
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                ..
+            },
+        ) = (&ty, &loc)
+        {
+            let size = self.m.size_of(&ty);
+            let (a, o) = (*addr, *offset);
+            return self.guarded(*valid, |g| {
+                g.copy_bytes(a, o, v, 0, size);
+                Ok(())
+            });
+        }
         match loc {
             Loc::Var(var, var_ty, comps) => {
                 match comps {
@@ -916,6 +1000,12 @@ impl Gen<'_, '_> {
             match a {
                 ir::Arg::Value(e) => {
                     let v = self.expr(*e)?;
+                    // Matrices go by pointer; the callee gets its own copy.
+                    let v = if let Type::Matrix(..) = p.ty {
+                        self.load_value(&p.ty, v, 0)?
+                    } else {
+                        v
+                    };
                     vals.push(v);
                 }
                 ir::Arg::Aggregate(place) | ir::Arg::Ref(place) => {
@@ -977,6 +1067,11 @@ impl Gen<'_, '_> {
     fn expr(&mut self, id: ir::ExprId) -> R<Value> {
         let e = self.f.expr(id);
         let ty = e.ty.clone();
+        if let Type::Matrix(k, r, c) = ty {
+            if let Some(v) = self.matrix_expr(&e.kind, k, r, c)? {
+                return Ok(v);
+            }
+        }
         match &e.kind {
             ExprKind::Literal(l) => Ok(match l {
                 ir::Literal::Bool(b) => self.b.ins().iconst(types::I8, *b as i64),
@@ -1073,6 +1168,7 @@ impl Gen<'_, '_> {
                     _ => self.load_value(&ty, out, 0),
                 }
             }
+            ExprKind::MatrixResize(_) => err("matrix resize with a non-matrix result"),
             ExprKind::TextureLoad(g, coord) => {
                 let ir::GlobalKind::Resource {
                     slot,
@@ -1375,6 +1471,9 @@ impl Gen<'_, '_> {
     fn math(&mut self, f: ir::MathFn, args: &[ir::ExprId], rty: &Type) -> R<Value> {
         use dxr_abi::MathOp as O;
         use ir::MathFn as M;
+        if f == M::Mul {
+            return self.mul_vector(args, rty);
+        }
         let at = self.f.expr(args[0]).ty.clone();
         let mut v = Vec::new();
         for a in args {
@@ -1384,6 +1483,7 @@ impl Gen<'_, '_> {
         let vector = at.components() != Some(1);
         let float = k == ScalarKind::Float;
         Ok(match f {
+            M::Mul | M::Transpose => return err("matrix-valued math on the scalar path"),
             M::Dot if float => self.dot(v[0], v[1], &at),
             M::Dot => self.int_dot(v[0], v[1], &at),
             M::Length => {
@@ -1732,6 +1832,223 @@ impl Gen<'_, '_> {
                 g.host_math(O::F16ToF32, bits, None)
             }),
         })
+    }
+
+    /// A fresh row-major matrix slot and its address.
+    fn mat_slot(&mut self, r: u8, c: u8) -> Value {
+        let s = self.slot(4 * r as u32 * c as u32);
+        self.b.ins().stack_addr(PTR, s, 0)
+    }
+
+    fn mat_row(&mut self, m: Value, k: ScalarKind, c: u8, i: u8) -> Value {
+        let lanes: Vec<Value> = (0..c)
+            .map(|j| self.load_scalar(k, m, (i as i32 * c as i32 + j as i32) * 4))
+            .collect();
+        self.build(k, &lanes)
+    }
+
+    fn mat_store_row(&mut self, m: Value, k: ScalarKind, c: u8, i: u8, row: Value) {
+        let t = Type::vec(k, c);
+        for j in 0..c {
+            let l = self.lane(row, &t, j);
+            self.store_scalar(k, l, m, (i as i32 * c as i32 + j as i32) * 4);
+        }
+    }
+
+    /// Matrix-valued expressions produce the address of a fresh row-major slot. `None` means
+    /// the generic path handles it (loads, system values, calls' results).
+    fn matrix_expr(&mut self, kind: &ExprKind, k: ScalarKind, r: u8, c: u8) -> R<Option<Value>> {
+        Ok(Some(match kind {
+            ExprKind::Compose(parts) => {
+                let dst = self.mat_slot(r, c);
+                let mut idx = 0i32;
+                for p in parts {
+                    let pt = self.f.expr(*p).ty.clone();
+                    let v = self.expr(*p)?;
+                    for i in 0..pt.components().unwrap_or(1) {
+                        let l = self.lane(v, &pt, i);
+                        self.store_scalar(k, l, dst, idx * 4);
+                        idx += 1;
+                    }
+                }
+                dst
+            }
+            ExprKind::Splat(s) => {
+                let v = self.expr(*s)?;
+                let dst = self.mat_slot(r, c);
+                for i in 0..(r as i32 * c as i32) {
+                    self.store_scalar(k, v, dst, i * 4);
+                }
+                dst
+            }
+            ExprKind::Unary(_, a) => {
+                let m = self.expr(*a)?;
+                let dst = self.mat_slot(r, c);
+                for i in 0..r {
+                    let row = self.mat_row(m, k, c, i);
+                    let neg = if k == ScalarKind::Float {
+                        self.b.ins().fneg(row)
+                    } else {
+                        self.b.ins().ineg(row)
+                    };
+                    self.mat_store_row(dst, k, c, i, neg);
+                }
+                dst
+            }
+            ExprKind::Binary(op, a, b) => {
+                let x = self.expr(*a)?;
+                let y = self.expr(*b)?;
+                let dst = self.mat_slot(r, c);
+                let rt = Type::vec(k, c);
+                for i in 0..r {
+                    let xr = self.mat_row(x, k, c, i);
+                    let yr = self.mat_row(y, k, c, i);
+                    let v = self.binary(*op, &rt, xr, yr)?;
+                    self.mat_store_row(dst, k, c, i, v);
+                }
+                dst
+            }
+            ExprKind::Convert(a) => {
+                let from = self
+                    .f
+                    .expr(*a)
+                    .ty
+                    .scalar_kind()
+                    .unwrap_or(ScalarKind::Float);
+                let m = self.expr(*a)?;
+                let dst = self.mat_slot(r, c);
+                for i in 0..(r as i32 * c as i32) {
+                    let v = self.load_scalar(from, m, i * 4);
+                    let v = self.convert_scalar(v, from, k);
+                    self.store_scalar(k, v, dst, i * 4);
+                }
+                dst
+            }
+            ExprKind::MatrixResize(a) => {
+                let Some((_, sc)) = self.f.expr(*a).ty.matrix_dims() else {
+                    return err("resize of a non-matrix");
+                };
+                let m = self.expr(*a)?;
+                let dst = self.mat_slot(r, c);
+                for i in 0..r {
+                    for j in 0..c {
+                        let v = self.b.ins().load(
+                            types::I32,
+                            flags(),
+                            m,
+                            (i as i32 * sc as i32 + j as i32) * 4,
+                        );
+                        self.b
+                            .ins()
+                            .store(flags(), v, dst, (i as i32 * c as i32 + j as i32) * 4);
+                    }
+                }
+                dst
+            }
+            ExprKind::Math(ir::MathFn::Transpose, args) => {
+                let m = self.expr(args[0])?;
+                let dst = self.mat_slot(r, c);
+                // The source is c × r.
+                for i in 0..r {
+                    for j in 0..c {
+                        let v = self.b.ins().load(
+                            types::I32,
+                            flags(),
+                            m,
+                            (j as i32 * r as i32 + i as i32) * 4,
+                        );
+                        self.b
+                            .ins()
+                            .store(flags(), v, dst, (i as i32 * c as i32 + j as i32) * 4);
+                    }
+                }
+                dst
+            }
+            ExprKind::Math(ir::MathFn::Mul, args) => {
+                // Matrix × matrix: row i of the result is Σ_k A[i][k] · B[k].
+                let Some((_, inner)) = self.f.expr(args[0]).ty.matrix_dims() else {
+                    return err("matrix product of a non-matrix");
+                };
+                let a = self.expr(args[0])?;
+                let b = self.expr(args[1])?;
+                let dst = self.mat_slot(r, c);
+                for i in 0..r {
+                    let mut acc: Option<Value> = None;
+                    for kk in 0..inner {
+                        let s = self.load_scalar(k, a, (i as i32 * inner as i32 + kk as i32) * 4);
+                        let row = self.mat_row(b, k, c, kk);
+                        let sv = self.build(k, &vec![s; c as usize]);
+                        let p = if k == ScalarKind::Float {
+                            self.b.ins().fmul(sv, row)
+                        } else {
+                            self.b.ins().imul(sv, row)
+                        };
+                        acc = Some(match acc {
+                            None => p,
+                            Some(x) if k == ScalarKind::Float => self.b.ins().fadd(x, p),
+                            Some(x) => self.b.ins().iadd(x, p),
+                        });
+                    }
+                    let row = acc.ok_or_else(|| JitError("empty matrix product".into()))?;
+                    self.mat_store_row(dst, k, c, i, row);
+                }
+                dst
+            }
+            _ => return Ok(None),
+        }))
+    }
+
+    /// `mul` with a vector result or a dot product.
+    fn mul_vector(&mut self, args: &[ir::ExprId], rty: &Type) -> R<Value> {
+        let ta = self.f.expr(args[0]).ty.clone();
+        let tb = self.f.expr(args[1]).ty.clone();
+        let a = self.expr(args[0])?;
+        let b = self.expr(args[1])?;
+        let k = rty.scalar_kind().unwrap_or(ScalarKind::Float);
+        let float = k == ScalarKind::Float;
+        match (&ta, &tb) {
+            (Type::Vector(..), Type::Vector(..)) => Ok(if float {
+                self.dot(a, b, &ta)
+            } else {
+                self.int_dot(a, b, &ta)
+            }),
+            (Type::Matrix(_, r, c), _) => {
+                // M × v: r[i] = Σ_j M[i][j]·v[j], one dot product per row.
+                let lanes: Vec<Value> = (0..*r)
+                    .map(|i| {
+                        let row = self.mat_row(a, k, *c, i);
+                        let rt = Type::vec(k, *c);
+                        if float {
+                            self.dot(row, b, &rt)
+                        } else {
+                            self.int_dot(row, b, &rt)
+                        }
+                    })
+                    .collect();
+                Ok(self.build(k, &lanes))
+            }
+            (_, Type::Matrix(_, r, c)) => {
+                // v × M: Σ_i v[i]·M[i], accumulated row by row in order.
+                let mut acc: Option<Value> = None;
+                for i in 0..*r {
+                    let s = self.lane(a, &ta, i);
+                    let row = self.mat_row(b, k, *c, i);
+                    let sv = self.build(k, &vec![s; *c as usize]);
+                    let p = if float {
+                        self.b.ins().fmul(sv, row)
+                    } else {
+                        self.b.ins().imul(sv, row)
+                    };
+                    acc = Some(match acc {
+                        None => p,
+                        Some(x) if float => self.b.ins().fadd(x, p),
+                        Some(x) => self.b.ins().iadd(x, p),
+                    });
+                }
+                acc.ok_or_else(|| JitError("empty vector-matrix product".into()))
+            }
+            _ => err("mul with unexpected shapes"),
+        }
     }
 
     fn min_max(&mut self, k: ScalarKind, x: Value, y: Value, max: bool, vector: bool) -> Value {

@@ -42,6 +42,8 @@ enum Class {
 fn classify(f: MathFn) -> (Class, usize) {
     use MathFn as M;
     match f {
+        // Typed by `mul_transpose`, never classified.
+        M::Mul | M::Transpose => (Class::Float, 2),
         M::Dot => (Class::Dot, 2),
         M::Length => (Class::Length, 1),
         M::Distance => (Class::Length, 2),
@@ -102,7 +104,8 @@ fn value_type(v: ValueType) -> Option<Type> {
         ValueType::Float => Type::FLOAT,
         ValueType::Uint3 => Type::Vector(ScalarKind::Uint, 3),
         ValueType::Float3 => Type::Vector(ScalarKind::Float, 3),
-        ValueType::Float3x4 | ValueType::Float4x3 => return None,
+        ValueType::Float3x4 => Type::Matrix(ScalarKind::Float, 3, 4),
+        ValueType::Float4x3 => Type::Matrix(ScalarKind::Float, 4, 3),
     })
 }
 
@@ -340,6 +343,9 @@ impl Sema<'_> {
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
+        if matches!(f, MathFn::Mul | MathFn::Transpose) {
+            return self.mul_transpose(cx, f, name, args, span);
+        }
         let (class, arity) = classify(f);
         if !self.arity(name, args, arity, span) {
             return Val::Poison;
@@ -453,6 +459,99 @@ impl Sema<'_> {
         }
         Val::Value(
             cx.push(ExprKind::Math(f, ids), result.clone(), span),
+            result,
+        )
+    }
+
+    /// `mul` by operand shapes (fact sheet §9.5) and `transpose`.
+    fn mul_transpose(
+        &mut self,
+        cx: &mut FnCx,
+        f: MathFn,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let want = if f == MathFn::Mul { 2 } else { 1 };
+        if !self.arity(name, args, want, span) {
+            return Val::Poison;
+        }
+        let mut vals = Vec::new();
+        for a in args {
+            match self.value(cx, a) {
+                Some(v) => vals.push(v),
+                None => return Val::Poison,
+            }
+        }
+        let k = |t: &Type| t.scalar_kind().unwrap_or(ScalarKind::Float);
+        let kind = if vals.iter().any(|v| k(&v.1) == ScalarKind::Float) {
+            ScalarKind::Float
+        } else if vals.iter().any(|v| k(&v.1) == ScalarKind::Uint) {
+            ScalarKind::Uint
+        } else {
+            ScalarKind::Int
+        };
+        let re = |t: &Type| match t {
+            Type::Matrix(_, r, c) => Type::Matrix(kind, *r, *c),
+            t => Type::vec(kind, t.components().unwrap_or(1)),
+        };
+        if f == MathFn::Transpose {
+            let Some((r, c)) = vals[0].1.matrix_dims() else {
+                self.error(
+                    Diagnostic::error("E0236", span, "`transpose` needs a matrix")
+                        .with_label(format!("found `{}`", self.type_str(&vals[0].1))),
+                );
+                return Val::Poison;
+            };
+            let ty = vals[0].1.clone();
+            let rt = Type::Matrix(k(&ty), c, r);
+            let v = vals.pop().expect("one argument");
+            return Val::Value(cx.push(ExprKind::Math(f, vec![v.0]), rt.clone(), span), rt);
+        }
+        let (a, b) = (vals[0].clone(), vals[1].clone());
+        let (ta, tb) = (re(&a.1), re(&b.1));
+        let result = match (&ta, &tb) {
+            // A scalar scales the other operand.
+            (Type::Scalar(_), t) | (t, Type::Scalar(_)) => {
+                let t = t.clone();
+                let (Some(x), Some(y)) = (
+                    self.coerce(cx, a, &t, args[0].span),
+                    self.coerce(cx, b, &t, args[1].span),
+                ) else {
+                    return Val::Poison;
+                };
+                return Val::Value(
+                    cx.push(ExprKind::Binary(ir::BinaryOp::Mul, x, y), t.clone(), span),
+                    t,
+                );
+            }
+            (Type::Vector(_, n), Type::Vector(_, m)) if n == m => Type::Scalar(kind),
+            (Type::Vector(_, n), Type::Matrix(_, r, c)) if n == r => Type::vec(kind, *c),
+            (Type::Matrix(_, r, c), Type::Vector(_, n)) if c == n => Type::vec(kind, *r),
+            (Type::Matrix(_, r, k1), Type::Matrix(_, k2, c)) if k1 == k2 => {
+                Type::Matrix(kind, *r, *c)
+            }
+            _ => {
+                let (sa, sb) = (self.type_str(&a.1), self.type_str(&b.1));
+                self.error(
+                    Diagnostic::error(
+                        "E0236",
+                        span,
+                        format!("`mul` cannot multiply `{sa}` by `{sb}`"),
+                    )
+                    .with_label("the inner dimensions must agree"),
+                );
+                return Val::Poison;
+            }
+        };
+        let (Some(x), Some(y)) = (
+            self.coerce(cx, a, &ta, args[0].span),
+            self.coerce(cx, b, &tb, args[1].span),
+        ) else {
+            return Val::Poison;
+        };
+        Val::Value(
+            cx.push(ExprKind::Math(f, vec![x, y]), result.clone(), span),
             result,
         )
     }

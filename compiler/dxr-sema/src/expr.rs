@@ -119,6 +119,7 @@ impl FnCx {
                 ExprKind::Math(f, v.iter().map(|i| self.clone_expr(*i)).collect())
             }
             ExprKind::TextureLoad(g, c) => ExprKind::TextureLoad(g, self.clone_expr(c)),
+            ExprKind::MatrixResize(m) => ExprKind::MatrixResize(self.clone_expr(m)),
         };
         self.push(kind, e.ty, e.span)
     }
@@ -153,6 +154,17 @@ fn common_kind(a: ScalarKind, b: ScalarKind) -> ScalarKind {
         ScalarKind::Int
     } else {
         k
+    }
+}
+
+/// `_m01` (zero-based) or `_12` (one-based) → (row, column).
+fn matrix_element(name: &str) -> Option<(u8, u8)> {
+    let b = name.as_bytes();
+    let digit = |c: u8| c.is_ascii_digit().then(|| c - b'0');
+    match b {
+        [b'_', b'm', r, c] => Some((digit(*r)?, digit(*c)?)),
+        [b'_', r, c] => Some((digit(*r)?.checked_sub(1)?, digit(*c)?.checked_sub(1)?)),
+        _ => None,
     }
 }
 
@@ -347,7 +359,12 @@ impl Sema<'_> {
                 if g.0 == u32::MAX {
                     return Val::Poison;
                 }
-                Val::Place(ir::Place::root(ir::PlaceRoot::Global(g)), ty)
+                let place = ir::Place::root(ir::PlaceRoot::Global(g));
+                if ty.matrix_dims().is_some() {
+                    // Constant-buffer matrices have their own packing: read them whole.
+                    return Val::Value(cx.push(ExprKind::Load(place), ty.clone(), id.span), ty);
+                }
+                Val::Place(place, ty)
             }
             Some(GlobalName::Builtin(i)) => {
                 let v = dxr_abi::CONSTANTS[i as usize].1;
@@ -495,6 +512,9 @@ impl Sema<'_> {
         if &from == to {
             return Some(id);
         }
+        if from.matrix_dims().is_some() || to.matrix_dims().is_some() {
+            return self.convert_matrix(cx, (id, from), to, span, explicit);
+        }
         let (Some(kf), Some(nf), Some(kt), Some(nt)) = (
             from.scalar_kind(),
             from.components(),
@@ -551,6 +571,52 @@ impl Sema<'_> {
             );
         }
         Some(cur.0)
+    }
+
+    fn convert_matrix(
+        &mut self,
+        cx: &mut FnCx,
+        (id, from): (ExprId, Type),
+        to: &Type,
+        span: Span,
+        explicit: bool,
+    ) -> Option<ExprId> {
+        let mismatch = |s: &mut Self| {
+            let (ft, tt) = (s.type_str(&from), s.type_str(to));
+            s.error(
+                Diagnostic::error("E0220", span, format!("cannot convert `{ft}` to `{tt}`"))
+                    .with_label(format!("expected `{tt}`")),
+            );
+            None
+        };
+        match (&from, to) {
+            (Type::Scalar(kf), Type::Matrix(kt, _, _)) => {
+                let s = if kf != kt {
+                    cx.push(ExprKind::Convert(id), Type::Scalar(*kt), span)
+                } else {
+                    id
+                };
+                Some(cx.push(ExprKind::Splat(s), to.clone(), span))
+            }
+            (Type::Matrix(kf, r1, c1), Type::Matrix(kt, r2, c2)) if r2 <= r1 && c2 <= c1 => {
+                let mut cur = id;
+                if (r1, c1) != (r2, c2) {
+                    if !explicit {
+                        self.truncation_warning(span);
+                    }
+                    cur = cx.push(
+                        ExprKind::MatrixResize(cur),
+                        Type::Matrix(*kf, *r2, *c2),
+                        span,
+                    );
+                }
+                if kf != kt {
+                    cur = cx.push(ExprKind::Convert(cur), to.clone(), span);
+                }
+                Some(cur)
+            }
+            _ => mismatch(self),
+        }
     }
 
     fn unary(&mut self, cx: &mut FnCx, op: ast::UnOp, a: &ast::Expr, span: Span) -> Val {
@@ -623,6 +689,19 @@ impl Sema<'_> {
                     return Val::Poison;
                 };
                 let k = ty.scalar_kind().unwrap_or(ScalarKind::Int);
+                if let Type::Matrix(..) = ty {
+                    if op != U::Neg {
+                        self.error(
+                            Diagnostic::error("E0221", span, "only `-` applies to matrices")
+                                .with_label(format!("found `{}`", self.type_str(&ty))),
+                        );
+                        return Val::Poison;
+                    }
+                    return Val::Value(
+                        cx.push(ExprKind::Unary(ir::UnaryOp::Neg, v), ty.clone(), span),
+                        ty,
+                    );
+                }
                 let n = ty.components().unwrap_or(1);
                 let (op, rt) = match op {
                     U::Neg => (
@@ -676,6 +755,40 @@ impl Sema<'_> {
         span: Span,
     ) -> Option<(ExprId, Type)> {
         use ir::BinaryOp as B;
+        if a.1.matrix_dims().is_some() || b.1.matrix_dims().is_some() {
+            // Matrix arithmetic is componentwise (`M1 * M2` is not a matrix product).
+            let dims =
+                a.1.matrix_dims()
+                    .or(b.1.matrix_dims())
+                    .expect("one is a matrix");
+            let ok_shape = |t: &Type| {
+                t.matrix_dims().is_none_or(|d| d == dims) && t.matrix_dims().is_some()
+                    || t.components() == Some(1)
+            };
+            let arith = matches!(op, B::Add | B::Sub | B::Mul | B::Div | B::Rem);
+            if !arith || !ok_shape(&a.1) || !ok_shape(&b.1) {
+                let (ta, tb) = (self.type_str(&a.1), self.type_str(&b.1));
+                self.error(
+                    Diagnostic::error(
+                        "E0221",
+                        span,
+                        format!(
+                            "operator `{}` cannot be applied to `{ta}` and `{tb}`",
+                            op.name()
+                        ),
+                    )
+                    .with_label(
+                        "matrices take + - * / % with a matrix of the same shape or a scalar",
+                    ),
+                );
+                return None;
+            }
+            let k = common_kind(a.1.scalar_kind()?, b.1.scalar_kind()?);
+            let t = Type::Matrix(k, dims.0, dims.1);
+            let x = self.coerce(cx, a, &t, span)?;
+            let y = self.coerce(cx, b, &t, span)?;
+            return Some((cx.push(ExprKind::Binary(op, x, y), t.clone(), span), t));
+        }
         let (Some(ka), Some(kb), Some(na), Some(nb)) = (
             a.1.scalar_kind(),
             b.1.scalar_kind(),
@@ -953,6 +1066,49 @@ impl Sema<'_> {
                 _ => Val::Poison,
             };
         }
+        if let Type::Matrix(k, r, c) = ty {
+            let Some((row, col)) = matrix_element(&name.name).filter(|(i, j)| *i < r && *j < c)
+            else {
+                self.error(
+                    Diagnostic::error(
+                        "E0224",
+                        name.span,
+                        format!(
+                            "invalid matrix member `{}` on `{}`",
+                            name.name,
+                            self.type_str(&ty)
+                        ),
+                    )
+                    .with_label("use one element: `_m01` (from 0) or `_12` (from 1)"),
+                );
+                return Val::Poison;
+            };
+            let p = match base {
+                Val::Place(p, _) => p,
+                other => {
+                    let Some((v, _)) = self.use_value(cx, other, span) else {
+                        return Val::Poison;
+                    };
+                    let t = cx.temp(ty.clone());
+                    cx.emit(
+                        ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), v),
+                        span,
+                    );
+                    ir::Place::root(ir::PlaceRoot::Local(t))
+                }
+            };
+            let mut p = p;
+            let ri = cx.push(
+                ExprKind::Literal(ir::Literal::Uint(row as u32)),
+                Type::UINT,
+                span,
+            );
+            p.path.push(ir::PlaceElem::Index(ri));
+            if c > 1 {
+                p.path.push(ir::PlaceElem::Components(vec![col]));
+            }
+            return Val::Place(p, Type::Scalar(k));
+        }
         if let (Some(k), Some(n)) = (ty.scalar_kind(), ty.components()) {
             let Some(pat) = swizzle_pattern(&name.name) else {
                 self.error(
@@ -1024,6 +1180,27 @@ impl Sema<'_> {
                 };
                 Val::Texel(g, c, Type::vec(k, n))
             }
+            Val::Place(mut p, Type::Matrix(k, _, c)) => {
+                // `m[i]` is row i.
+                let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {
+                    return Val::Poison;
+                };
+                p.path.push(ir::PlaceElem::Index(i));
+                Val::Place(p, Type::vec(k, c))
+            }
+            Val::Value(m, ty @ Type::Matrix(k, _, c)) => {
+                let t = cx.temp(ty);
+                cx.emit(
+                    ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), m),
+                    span,
+                );
+                let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {
+                    return Val::Poison;
+                };
+                let mut p = ir::Place::root(ir::PlaceRoot::Local(t));
+                p.path.push(ir::PlaceElem::Index(i));
+                Val::Place(p, Type::vec(k, c))
+            }
             Val::Place(mut p, Type::Array(elem, _)) => {
                 let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {
                     return Val::Poison;
@@ -1089,7 +1266,11 @@ impl Sema<'_> {
             }
             return Val::Poison;
         };
-        let (Some(k), Some(n)) = (ty.scalar_kind(), ty.components()) else {
+        let n = match &ty {
+            Type::Matrix(_, r, c) => Some(r * c),
+            t => t.components(),
+        };
+        let (Some(k), Some(n)) = (ty.scalar_kind(), n) else {
             self.error(
                 Diagnostic::error(
                     "E0232",

@@ -68,7 +68,7 @@ struct Sema<'a> {
     /// Constants being expanded, to catch `static const int a = a;`.
     expanding: Vec<usize>,
     /// Plain globals, which go to the implicit `$Globals` constant buffer.
-    implicit_globals: Vec<(ast::Ident, ir::Type, Span)>,
+    implicit_globals: Vec<(ast::Ident, ir::Type, Span, bool)>,
 }
 
 /// The result of lowering one file.
@@ -282,19 +282,23 @@ impl<'a> Sema<'a> {
             let Some(ty) = self.resolve_type(&f.ty) else {
                 continue;
             };
+            let row_major = f
+                .modifiers
+                .iter()
+                .any(|(m, _)| *m == ast::Modifier::RowMajor);
             for d in &f.declarators {
-                members.push((d.name.clone(), ty.clone(), f.ty.span));
+                members.push((d.name.clone(), ty.clone(), f.ty.span, row_major));
             }
         }
         self.add_cbuffer(cb.name.name.clone(), members);
     }
 
-    fn add_cbuffer(&mut self, name: String, members: Vec<(ast::Ident, ir::Type, Span)>) {
+    fn add_cbuffer(&mut self, name: String, members: Vec<(ast::Ident, ir::Type, Span, bool)>) {
         let slot = self.alloc_slot();
         let mut offset = 0u32;
         let mut fields = Vec::new();
-        for (ident, ty, tspan) in members {
-            let Some((size, align_row)) = types::cbuffer_member(&ty) else {
+        for (ident, ty, tspan, row_major) in members {
+            let Some((size, align_row)) = types::cbuffer_member(&ty, row_major) else {
                 self.error(
                     Diagnostic::error(
                         "E0205",
@@ -316,6 +320,7 @@ impl<'a> Sema<'a> {
                     slot,
                     offset,
                     ty: ty.clone(),
+                    row_major,
                 },
             });
             self.define_global(&ident, GlobalName::Global(g, ty));
@@ -415,8 +420,12 @@ impl<'a> Sema<'a> {
                 continue;
             }
             // A plain global is a uniform in the implicit `$Globals` constant buffer.
+            let row_major = v
+                .modifiers
+                .iter()
+                .any(|(m, _)| *m == ast::Modifier::RowMajor);
             self.implicit_globals
-                .push((d.name.clone(), ty.clone(), v.ty.span));
+                .push((d.name.clone(), ty.clone(), v.ty.span, row_major));
         }
     }
 

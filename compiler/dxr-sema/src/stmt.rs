@@ -302,10 +302,7 @@ impl Sema<'_> {
                 self.flatten_init(cx, item, &mut scalars);
             }
             let leaves = leaves(&self.module, place.clone(), ty);
-            let total: usize = leaves
-                .iter()
-                .map(|(_, t)| t.components().unwrap_or(1) as usize)
-                .sum();
+            let total: usize = leaves.iter().map(|(_, t)| scalar_count(t) as usize).sum();
             if scalars.iter().any(|s| s.is_none()) {
                 return;
             }
@@ -327,7 +324,7 @@ impl Sema<'_> {
             }
             let mut it = scalars.into_iter().flatten();
             for (leaf, lty) in leaves {
-                let n = lty.components().unwrap_or(1);
+                let n = scalar_count(&lty);
                 let k = lty.scalar_kind().unwrap_or(ir::ScalarKind::Float);
                 let mut parts = Vec::new();
                 for _ in 0..n {
@@ -411,11 +408,22 @@ impl Sema<'_> {
             }
         };
         for (leaf, lty) in leaves(&self.module, place, &ty) {
-            let n = lty.components().unwrap_or(1);
+            let n = scalar_count(&lty);
             let k = lty.scalar_kind().unwrap_or(ir::ScalarKind::Float);
             for c in 0..n {
                 let mut p = cx.clone_place(&leaf);
-                if n > 1 {
+                if let Some((_, cols)) = lty.matrix_dims() {
+                    // Matrices flatten row by row.
+                    let row = cx.push(
+                        ExprKind::Literal(ir::Literal::Uint((c / cols) as u32)),
+                        Type::UINT,
+                        item.span,
+                    );
+                    p.path.push(ir::PlaceElem::Index(row));
+                    if cols > 1 {
+                        p.path.push(ir::PlaceElem::Components(vec![c % cols]));
+                    }
+                } else if n > 1 {
                     p.path.push(ir::PlaceElem::Components(vec![c]));
                 }
                 let sty = Type::Scalar(k);
@@ -476,4 +484,12 @@ fn has_error_stmt(stmts: &[ast::Stmt]) -> bool {
         }
         _ => false,
     })
+}
+
+/// Scalars in a scalar, vector or matrix.
+fn scalar_count(t: &Type) -> u8 {
+    match t {
+        Type::Matrix(_, r, c) => r * c,
+        t => t.components().unwrap_or(1),
+    }
 }

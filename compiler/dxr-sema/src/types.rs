@@ -82,12 +82,45 @@ impl Sema<'_> {
                 return None;
             }
             if rows > 0 {
-                return self.unsupported(t, "matrix types");
+                return Some(ir::Type::Matrix(kind, rows, cols));
             }
             return Some(ir::Type::vec(kind, cols));
         }
         match name {
             "void" => return Some(ir::Type::Void),
+            "matrix" => {
+                return match t.args.as_slice() {
+                    [ast::TemplateArg::Type(inner), ast::TemplateArg::Expr(r), ast::TemplateArg::Expr(c)] =>
+                    {
+                        let inner = self.resolve_type(inner)?;
+                        let r = self.const_u32(r)?;
+                        let c = self.const_u32(c)?;
+                        match inner {
+                            ir::Type::Scalar(k) if (1..=4).contains(&r) && (1..=4).contains(&c) => {
+                                Some(ir::Type::Matrix(k, r as u8, c as u8))
+                            }
+                            _ => {
+                                self.error(
+                                    Diagnostic::error(
+                                        "E0210",
+                                        t.span,
+                                        "`matrix<T, R, C>` needs a scalar T and R, C from 1 to 4",
+                                    )
+                                    .with_label("invalid matrix type"),
+                                );
+                                None
+                            }
+                        }
+                    }
+                    _ => {
+                        self.error(
+                            Diagnostic::error("E0210", t.span, "`matrix` takes `<T, R, C>`")
+                                .with_label("invalid matrix type"),
+                        );
+                        None
+                    }
+                };
+            }
             "RaytracingAccelerationStructure" => {
                 return Some(ir::Type::Resource(ir::ResourceType::AccelerationStructure))
             }
@@ -178,10 +211,16 @@ impl Sema<'_> {
 
 /// Size and whether a constant-buffer member must start a new 16-byte row, or `None` for a type
 /// that cannot be a member yet.
-pub(crate) fn cbuffer_member(ty: &ir::Type) -> Option<(u32, bool)> {
+pub(crate) fn cbuffer_member(ty: &ir::Type, row_major: bool) -> Option<(u32, bool)> {
     match ty {
         ir::Type::Scalar(_) => Some((4, false)),
         ir::Type::Vector(_, n) => Some((4 * *n as u32, false)),
+        // Each column (column_major) or row (row_major) takes its own 16-byte register; the
+        // last one is not padded.
+        ir::Type::Matrix(_, r, c) => {
+            let (regs, len) = if row_major { (*r, *c) } else { (*c, *r) };
+            Some(((regs as u32 - 1) * 16 + 4 * len as u32, true))
+        }
         _ => None,
     }
 }
@@ -203,7 +242,7 @@ pub fn cbuffer_layout(members: &[ir::Type]) -> Vec<u32> {
     members
         .iter()
         .map(|t| {
-            let (size, row) = cbuffer_member(t).unwrap_or((16, true));
+            let (size, row) = cbuffer_member(t, false).unwrap_or((16, true));
             offset = cbuffer_place(offset, size, row);
             let o = offset;
             offset += size;
