@@ -4,7 +4,7 @@ use crate::expr::{FnCx, Val};
 use crate::types::RAY_DESC;
 use crate::Sema;
 use dxr_abi::{IntrinsicKind, ValueType, INTRINSICS};
-use dxr_diag::{Diagnostic, Span};
+use dxr_diag::{suggest, Diagnostic, Span};
 use dxr_ir::{self as ir, ExprKind, MathFn, ScalarKind, Type};
 use dxr_syntax::ast;
 
@@ -119,17 +119,7 @@ impl Sema<'_> {
     ) -> Val {
         let name = match &callee.kind {
             ast::ExprKind::Ident(name) => name,
-            ast::ExprKind::Member(_, m) => {
-                self.error(
-                    Diagnostic::error(
-                        "E0211",
-                        m.span,
-                        format!("method calls (`.{}()`) are not supported yet", m.name),
-                    )
-                    .with_label("method call"),
-                );
-                return Val::Poison;
-            }
+            ast::ExprKind::Member(base, m) => return self.method_call(cx, base, m, args, span),
             _ => {
                 self.error(
                     Diagnostic::error("E0230", callee.span, "this expression cannot be called")
@@ -147,8 +137,16 @@ impl Sema<'_> {
         if matches!(name.name.as_str(), "select" | "and" | "or") {
             return self.select_and_or(cx, name, args, span);
         }
-        if let Some(cands) = self.functions.get(&name.name).cloned() {
-            return self.user_call(cx, &cands, name, args, span);
+        if let Some(cands) = self.lookup_functions(&name.name) {
+            // Inside a method, a sibling method is called on `this`.
+            let receiver = cx.this_struct.and_then(|sid| {
+                let is_method = self
+                    .methods
+                    .get(&sid)
+                    .is_some_and(|ms| ms.iter().any(|(_, f)| cands.contains(f)));
+                is_method.then(|| (ir::Place::root(ir::PlaceRoot::Param(0)), Type::Struct(sid)))
+            });
+            return self.user_call(cx, &cands, name, args, span, receiver);
         }
         let mut visible: Vec<String> = INTRINSICS.iter().map(|i| i.name.to_string()).collect();
         visible.extend(MathFn::ALL.iter().map(|f| f.name().to_string()));
@@ -463,6 +461,69 @@ impl Sema<'_> {
         )
     }
 
+    fn method_call(
+        &mut self,
+        cx: &mut FnCx,
+        base: &ast::Expr,
+        m: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let recv = self.expr(cx, base);
+        let (place, sid) = match recv {
+            Val::Place(p, Type::Struct(sid)) => (p, sid),
+            Val::Poison => return Val::Poison,
+            other => {
+                let t = match other {
+                    Val::Value(_, t) | Val::Place(_, t) | Val::Texel(_, _, t) => self.type_str(&t),
+                    _ => "nothing".into(),
+                };
+                self.error(
+                    Diagnostic::error(
+                        "E0211",
+                        m.span,
+                        format!(
+                            "`.{}()` on `{t}`: methods of built-in types are not supported yet",
+                            m.name
+                        ),
+                    )
+                    .with_label("method call"),
+                );
+                return Val::Poison;
+            }
+        };
+        let cands: Vec<ir::FuncId> = self
+            .methods
+            .get(&sid)
+            .map(|ms| {
+                ms.iter()
+                    .filter(|(n, _)| *n == m.name)
+                    .map(|(_, f)| *f)
+                    .collect()
+            })
+            .unwrap_or_default();
+        if cands.is_empty() {
+            let def = self.module.struct_def(sid).clone();
+            let names: Vec<&str> = self
+                .methods
+                .get(&sid)
+                .map(|ms| ms.iter().map(|(n, _)| n.as_str()).collect())
+                .unwrap_or_default();
+            let hint = suggest(&m.name, names);
+            self.error(
+                Diagnostic::error(
+                    "E0223",
+                    m.span,
+                    format!("`{}` has no method `{}`", def.name, m.name),
+                )
+                .with_label("unknown method")
+                .with_suggestion(hint),
+            );
+            return Val::Poison;
+        }
+        self.user_call(cx, &cands, m, args, span, Some((place, Type::Struct(sid))))
+    }
+
     /// `mul` by operand shapes (fact sheet §9.5) and `transpose`.
     fn mul_transpose(
         &mut self,
@@ -624,14 +685,29 @@ impl Sema<'_> {
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
+        receiver: Option<(ir::Place, Type)>,
     ) -> Val {
+        // The receiver of a method call is the hidden first argument.
         let mut vals = Vec::new();
+        let mut spans = Vec::new();
+        if let Some((p, t)) = receiver {
+            vals.push(Val::Place(p, t));
+            spans.push(name.span);
+        }
         for a in args {
             vals.push(self.expr(cx, a));
+            spans.push(a.span);
         }
         if vals.iter().any(|v| matches!(v, Val::Poison)) {
             return Val::Poison;
         }
+        let given = vals.len();
+        let required = |s: &crate::Signature| {
+            s.defaults
+                .iter()
+                .rposition(|d| d.is_none())
+                .map_or(0, |i| i + 1)
+        };
         let arg_ty = |v: &Val| match v {
             Val::Value(_, t) | Val::Place(_, t) | Val::Texel(_, _, t) => Some(t.clone()),
             _ => None,
@@ -639,7 +715,10 @@ impl Sema<'_> {
         // Overloads: the right arity, then the most parameters whose type matches exactly.
         let best = cands
             .iter()
-            .filter(|f| self.signatures[f.0 as usize].params.len() == args.len())
+            .filter(|f| {
+                let s = &self.signatures[f.0 as usize];
+                given <= s.params.len() && given >= required(s)
+            })
             .max_by_key(|f| {
                 self.signatures[f.0 as usize]
                     .params
@@ -651,7 +730,7 @@ impl Sema<'_> {
             .copied();
         let Some(fid) = best else {
             let sig = &self.signatures[cands[0].0 as usize];
-            let want = sig.params.len();
+            let want = sig.params.len() - (given - args.len());
             let def = sig.span;
             self.error(
                 Diagnostic::error(
@@ -670,8 +749,20 @@ impl Sema<'_> {
             return Val::Poison;
         };
         let sig = self.signatures[fid.0 as usize].clone();
+        // Missing trailing arguments come from the defaults, evaluated where the call is.
+        for d in sig.defaults.iter().skip(given) {
+            let Some(d) = d else {
+                return Val::Poison;
+            };
+            cx.global_only += 1;
+            let v = self.expr(cx, d);
+            cx.global_only -= 1;
+            vals.push(v);
+            spans.push(d.span);
+        }
         let mut out_args = Vec::new();
-        for ((p, v), a) in sig.params.iter().zip(vals).zip(args) {
+        for ((p, v), a_span) in sig.params.iter().zip(vals).zip(spans) {
+            let a = DummySpan { span: a_span };
             match p.kind {
                 ir::ParamKind::In if p.ty.is_value() => {
                     let Some(v) = self.use_value(cx, v, a.span) else {
@@ -740,4 +831,9 @@ impl Sema<'_> {
 /// Names of the math intrinsics sema knows (for `spec/hlsl-subset.md`).
 pub fn math_intrinsics() -> impl Iterator<Item = &'static str> {
     MathFn::ALL.iter().map(|f| f.name())
+}
+
+/// The span of an argument (a written one, a default, or the receiver).
+struct DummySpan {
+    span: Span,
 }

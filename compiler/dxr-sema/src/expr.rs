@@ -29,9 +29,12 @@ pub(crate) struct FnCx {
     pub params: HashMap<String, u32>,
     /// Blocks being filled; statements go to the last one.
     pub blocks: Vec<ir::Block>,
-    pub loop_depth: u32,
     /// > 0 while a `static const` initializer is expanded: locals are not visible there.
     pub global_only: u32,
+    /// In a method: the struct whose fields are in scope through `this` (parameter 0).
+    pub this_struct: Option<ir::StructId>,
+    /// Enclosing breakable statements, innermost last: `true` for a switch, `false` for a loop.
+    pub breakables: Vec<bool>,
 }
 
 impl FnCx {
@@ -48,8 +51,9 @@ impl FnCx {
             scopes: vec![HashMap::new()],
             params,
             blocks: vec![Vec::new()],
-            loop_depth: 0,
             global_only: 0,
+            this_struct: None,
+            breakables: Vec::new(),
         }
     }
 
@@ -354,7 +358,18 @@ impl Sema<'_> {
                 return Val::Place(ir::Place::root(ir::PlaceRoot::Param(*p)), ty);
             }
         }
-        match self.globals.get(&id.name).cloned() {
+        if let Some(this) = cx.this_struct {
+            if cx.global_only == 0 {
+                let def = self.module.struct_def(this);
+                if let Some(i) = def.fields.iter().position(|(n, _)| *n == id.name) {
+                    let ty = def.fields[i].1.clone();
+                    let mut p = ir::Place::root(ir::PlaceRoot::Param(0));
+                    p.path.push(ir::PlaceElem::Field(i as u32));
+                    return Val::Place(p, ty);
+                }
+            }
+        }
+        match self.lookup_global(&id.name) {
             Some(GlobalName::Global(g, ty)) => {
                 if g.0 == u32::MAX {
                     return Val::Poison;
@@ -366,6 +381,10 @@ impl Sema<'_> {
                 }
                 Val::Place(place, ty)
             }
+            Some(GlobalName::Enum(v)) => Val::Value(
+                cx.push(ExprKind::Literal(ir::Literal::Int(v)), Type::INT, id.span),
+                Type::INT,
+            ),
             Some(GlobalName::Builtin(i)) => {
                 let v = dxr_abi::CONSTANTS[i as usize].1;
                 Val::Value(
@@ -397,7 +416,7 @@ impl Sema<'_> {
                 }
             }
             None => {
-                if self.functions.contains_key(&id.name) {
+                if self.lookup_functions(&id.name).is_some() {
                     self.error(
                         Diagnostic::error(
                             "E0230",

@@ -28,6 +28,8 @@ enum GlobalName {
     Const(usize),
     /// A predefined constant (`RAY_FLAG_*`, `HIT_KIND_*`).
     Builtin(u32),
+    /// An enumerator.
+    Enum(i32),
 }
 
 #[derive(Clone, Debug)]
@@ -39,7 +41,9 @@ struct ConstDecl<'a> {
 
 /// A function signature known before bodies are lowered.
 #[derive(Clone, Debug)]
-struct Signature {
+struct Signature<'a> {
+    /// Default arguments, per parameter.
+    defaults: Vec<Option<&'a ast::Expr>>,
     params: Vec<ir::Param>,
     ret: ir::Type,
     span: Span,
@@ -54,7 +58,21 @@ pub struct FunctionFacts {
     pub calls: Vec<(ir::FuncId, Span)>,
 }
 
+/// A function body to lower once every declaration is known.
+struct Body<'a> {
+    id: ir::FuncId,
+    decl: &'a ast::FunctionDecl,
+    /// The namespace (or `Struct` for methods) it was declared in.
+    ns: String,
+    /// For methods: the struct `this` refers to.
+    this: Option<ir::StructId>,
+}
+
 struct Sema<'a> {
+    /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
+    cur_ns: String,
+    /// Methods by struct: (name, function).
+    methods: HashMap<ir::StructId, Vec<(String, ir::FuncId)>>,
     module: ir::Module,
     diags: Vec<Diagnostic>,
     /// Named types: user structs and typedefs.
@@ -62,7 +80,7 @@ struct Sema<'a> {
     globals: HashMap<String, GlobalName>,
     consts: Vec<ConstDecl<'a>>,
     functions: HashMap<String, Vec<ir::FuncId>>,
-    signatures: Vec<Signature>,
+    signatures: Vec<Signature<'a>>,
     facts: Vec<FunctionFacts>,
     next_slot: u32,
     /// Constants being expanded, to catch `static const int a = a;`.
@@ -84,6 +102,8 @@ pub struct Lowered {
 /// Lowers a parsed file to IR.
 pub fn lower(file: &ast::File) -> Lowered {
     let mut s = Sema {
+        cur_ns: String::new(),
+        methods: HashMap::new(),
         module: ir::Module::default(),
         diags: Vec::new(),
         types: HashMap::new(),
@@ -113,28 +133,13 @@ pub fn lower(file: &ast::File) -> Lowered {
     }
     // Module-scope declarations in order (HLSL requires declaration before use), then bodies.
     let mut bodies = Vec::new();
-    for item in &file.items {
-        match item {
-            ast::Item::Struct(st) => s.declare_struct(st),
-            ast::Item::Typedef(td) => {
-                if let Some(t) = s.resolve_type(&td.ty) {
-                    s.types.insert(td.name.name.clone(), t);
-                }
-            }
-            ast::Item::CBuffer(cb) => s.declare_cbuffer(cb),
-            ast::Item::Var(v) => s.declare_global(v),
-            ast::Item::Function(f) => {
-                if let Some(id) = s.declare_function(f) {
-                    bodies.push((id, f));
-                }
-            }
-            ast::Item::Error(_) => {}
-        }
-    }
+    s.declare_items(&file.items, &mut bodies);
     s.declare_implicit_globals();
-    for (id, f) in bodies {
-        s.lower_function(id, f);
+    for b in bodies {
+        s.cur_ns = b.ns;
+        s.lower_function(b.id, b.decl, b.this);
     }
+    s.cur_ns.clear();
     check::check_module(&mut s);
     Lowered {
         module: s.module,
@@ -146,6 +151,130 @@ pub fn lower(file: &ast::File) -> Lowered {
 impl<'a> Sema<'a> {
     fn error(&mut self, d: Diagnostic) {
         self.diags.push(d);
+    }
+
+    fn declare_items(&mut self, items: &'a [ast::Item], bodies: &mut Vec<Body<'a>>) {
+        for item in items {
+            match item {
+                ast::Item::Struct(st) => {
+                    self.declare_struct(st);
+                    self.declare_methods(st, bodies);
+                }
+                ast::Item::Typedef(td) => {
+                    if let Some(t) = self.resolve_type(&td.ty) {
+                        let n = self.qualify(&td.name.name);
+                        self.types.insert(n, t);
+                    }
+                }
+                ast::Item::CBuffer(cb) => self.declare_cbuffer(cb),
+                ast::Item::Var(v) => self.declare_global(v),
+                ast::Item::Function(f) => {
+                    if let Some(id) = self.declare_function(f, None) {
+                        bodies.push(Body {
+                            id,
+                            decl: f,
+                            ns: self.cur_ns.clone(),
+                            this: None,
+                        });
+                    }
+                }
+                ast::Item::Namespace(name, inner, _) => {
+                    let saved = self.cur_ns.clone();
+                    self.cur_ns = self.qualify(&name.name);
+                    self.declare_items(inner, bodies);
+                    self.cur_ns = saved;
+                }
+                ast::Item::Enum(e) => self.declare_enum(e),
+                ast::Item::Error(_) => {}
+            }
+        }
+    }
+
+    /// `name` in the current namespace.
+    fn qualify(&self, name: &str) -> String {
+        if self.cur_ns.is_empty() {
+            name.to_string()
+        } else {
+            format!("{}::{name}", self.cur_ns)
+        }
+    }
+
+    /// The names `name` may stand for from the current namespace, innermost first.
+    fn scoped_names(&self, name: &str) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut ns = self.cur_ns.as_str();
+        loop {
+            if ns.is_empty() {
+                out.push(name.to_string());
+                return out;
+            }
+            out.push(format!("{ns}::{name}"));
+            ns = ns.rsplit_once("::").map(|(a, _)| a).unwrap_or("");
+        }
+    }
+
+    fn lookup_global(&self, name: &str) -> Option<GlobalName> {
+        self.scoped_names(name)
+            .iter()
+            .find_map(|n| self.globals.get(n).cloned())
+    }
+
+    fn lookup_type(&self, name: &str) -> Option<ir::Type> {
+        self.scoped_names(name)
+            .iter()
+            .find_map(|n| self.types.get(n).cloned())
+    }
+
+    fn lookup_functions(&self, name: &str) -> Option<Vec<ir::FuncId>> {
+        self.scoped_names(name)
+            .iter()
+            .find_map(|n| self.functions.get(n).cloned())
+    }
+
+    fn declare_enum(&mut self, e: &ast::EnumDecl) {
+        // Enums are ints; `E::A` always names a value, plain enums also bring `A` into scope.
+        let en = self.qualify(&e.name.name);
+        self.types.insert(en.clone(), ir::Type::INT);
+        let mut next: i64 = 0;
+        for (name, value) in &e.variants {
+            if let Some(v) = value {
+                match self.const_i64(v) {
+                    Some(x) => next = x,
+                    None => continue,
+                }
+            }
+            let val = GlobalName::Enum(next as i32);
+            self.globals
+                .insert(format!("{en}::{}", name.name), val.clone());
+            if !e.scoped {
+                let q = self.qualify(&name.name);
+                self.globals.insert(q, val);
+            }
+            next += 1;
+        }
+    }
+
+    fn declare_methods(&mut self, st: &'a ast::StructDecl, bodies: &mut Vec<Body<'a>>) {
+        let Some(ir::Type::Struct(sid)) = self.lookup_type(&st.name.name) else {
+            return;
+        };
+        let saved = self.cur_ns.clone();
+        self.cur_ns = self.qualify(&st.name.name);
+        for m in &st.methods {
+            if let Some(id) = self.declare_function(m, Some(sid)) {
+                self.methods
+                    .entry(sid)
+                    .or_default()
+                    .push((m.name.name.clone(), id));
+                bodies.push(Body {
+                    id,
+                    decl: m,
+                    ns: self.cur_ns.clone(),
+                    this: Some(sid),
+                });
+            }
+        }
+        self.cur_ns = saved;
     }
 
     /// Type names for "did you mean": the file's own first, then built-ins by how often DXR
@@ -224,7 +353,8 @@ impl<'a> Sema<'a> {
                 fields.push((d.name.name.clone(), ty));
             }
         }
-        if self.types.contains_key(&st.name.name) {
+        let qname = self.qualify(&st.name.name);
+        if self.types.contains_key(&qname) {
             self.error(
                 Diagnostic::error(
                     "E0203",
@@ -240,8 +370,7 @@ impl<'a> Sema<'a> {
             name: st.name.name.clone(),
             fields,
         });
-        self.types
-            .insert(st.name.name.clone(), ir::Type::Struct(id));
+        self.types.insert(qname, ir::Type::Struct(id));
     }
 
     /// Applies a declarator's array dimensions to `ty`.
@@ -336,8 +465,9 @@ impl<'a> Sema<'a> {
     }
 
     fn define_global(&mut self, ident: &ast::Ident, g: GlobalName) {
-        if self.globals.contains_key(&ident.name)
-            && !matches!(self.globals.get(&ident.name), Some(GlobalName::Builtin(_)))
+        let name = self.qualify(&ident.name);
+        if self.globals.contains_key(&name)
+            && !matches!(self.globals.get(&name), Some(GlobalName::Builtin(_)))
         {
             self.error(
                 Diagnostic::error(
@@ -349,7 +479,7 @@ impl<'a> Sema<'a> {
             );
             return;
         }
-        self.globals.insert(ident.name.clone(), g);
+        self.globals.insert(name, g);
     }
 
     fn declare_global(&mut self, v: &'a ast::VarDecl) {
@@ -357,7 +487,7 @@ impl<'a> Sema<'a> {
             // Still define the names, so that uses do not report a second error.
             for d in &v.declarators {
                 self.globals.insert(
-                    d.name.name.clone(),
+                    self.qualify(&d.name.name),
                     GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
                 );
             }
@@ -436,9 +566,23 @@ impl<'a> Sema<'a> {
         }
     }
 
-    fn declare_function(&mut self, f: &ast::FunctionDecl) -> Option<ir::FuncId> {
+    fn declare_function(
+        &mut self,
+        f: &'a ast::FunctionDecl,
+        this: Option<ir::StructId>,
+    ) -> Option<ir::FuncId> {
         let ret = self.resolve_type(&f.ret);
         let mut params = Vec::new();
+        let mut defaults = Vec::new();
+        if let Some(sid) = this {
+            // Methods take the object as a hidden first parameter.
+            params.push(ir::Param {
+                name: "this".into(),
+                ty: ir::Type::Struct(sid),
+                kind: ir::ParamKind::InOut,
+            });
+            defaults.push(None);
+        }
         let mut ok = ret.is_some();
         for p in &f.params {
             let Some(ty) = self.resolve_type(&p.ty) else {
@@ -467,13 +611,15 @@ impl<'a> Sema<'a> {
                 ty,
                 kind,
             });
+            defaults.push(p.default.as_ref());
         }
         let ret = ret.unwrap_or(ir::Type::Void);
         // A prototype: the definition that follows provides the body.
         f.body.as_ref()?;
         let id = ir::FuncId(self.module.functions.len() as u32);
+        let qname = self.qualify(&f.name.name);
         self.module.functions.push(ir::Function {
-            name: f.name.name.clone(),
+            name: qname.clone(),
             params: params.clone(),
             ret: ret.clone(),
             locals: Vec::new(),
@@ -486,12 +632,12 @@ impl<'a> Sema<'a> {
             params,
             ret,
             span: f.name.span,
+            defaults,
         });
-        self.functions
-            .entry(f.name.name.clone())
-            .or_default()
-            .push(id);
-        self.declare_entry(id, f, ok);
+        self.functions.entry(qname).or_default().push(id);
+        if this.is_none() {
+            self.declare_entry(id, f, ok);
+        }
         Some(id)
     }
 
@@ -563,31 +709,74 @@ impl<'a> Sema<'a> {
         );
     }
 
-    /// Evaluates a constant integer expression (array sizes).
+    /// Evaluates a constant integer expression (array sizes, enum values, template arguments).
     fn const_u32(&mut self, e: &ast::Expr) -> Option<u32> {
+        let v = self.const_i64(e)?;
+        if !(0..=u32::MAX as i64).contains(&v) {
+            self.error(
+                Diagnostic::error("E0209", e.span, format!("{v} is out of range here"))
+                    .with_label("expected a non-negative 32-bit integer"),
+            );
+            return None;
+        }
+        Some(v as u32)
+    }
+
+    fn const_i64(&mut self, e: &ast::Expr) -> Option<i64> {
+        let not_const = |s: &mut Self| {
+            s.error(
+                Diagnostic::error("E0209", e.span, "expected a constant integer")
+                    .with_label("not a constant"),
+            );
+            None
+        };
         match &e.kind {
-            ast::ExprKind::Int(i) if i.value <= u32::MAX as u64 => Some(i.value as u32),
-            ast::ExprKind::Ident(id) => match self.globals.get(&id.name) {
-                Some(GlobalName::Builtin(i)) => Some(dxr_abi::CONSTANTS[*i as usize].1),
+            ast::ExprKind::Int(i) => Some(i.value as i64),
+            ast::ExprKind::Bool(b) => Some(*b as i64),
+            ast::ExprKind::Ident(id) => match self.lookup_global(&id.name) {
+                Some(GlobalName::Builtin(i)) => Some(dxr_abi::CONSTANTS[i as usize].1 as i64),
+                Some(GlobalName::Enum(v)) => Some(v as i64),
                 Some(GlobalName::Const(c)) => {
-                    let init = self.consts[*c].init;
-                    self.const_u32(init)
+                    if self.expanding.contains(&c) {
+                        return not_const(self);
+                    }
+                    let init = self.consts[c].init;
+                    self.expanding.push(c);
+                    let v = self.const_i64(init);
+                    self.expanding.pop();
+                    v
                 }
-                _ => {
-                    self.error(
-                        Diagnostic::error("E0209", e.span, "expected a constant integer")
-                            .with_label("not a constant"),
-                    );
-                    None
-                }
+                _ => not_const(self),
             },
-            _ => {
-                self.error(
-                    Diagnostic::error("E0209", e.span, "expected a constant integer")
-                        .with_label("not a constant"),
-                );
-                None
+            ast::ExprKind::Unary(op, a) => {
+                let v = self.const_i64(a)?;
+                match op {
+                    ast::UnOp::Neg => Some(v.wrapping_neg()),
+                    ast::UnOp::Plus => Some(v),
+                    ast::UnOp::BitNot => Some(!v),
+                    ast::UnOp::Not => Some((v == 0) as i64),
+                    _ => not_const(self),
+                }
             }
+            ast::ExprKind::Binary(op, a, b) => {
+                let (x, y) = (self.const_i64(a)?, self.const_i64(b)?);
+                use ast::BinOp as B;
+                Some(match op {
+                    B::Add => x.wrapping_add(y),
+                    B::Sub => x.wrapping_sub(y),
+                    B::Mul => x.wrapping_mul(y),
+                    B::Div if y != 0 => x / y,
+                    B::Rem if y != 0 => x % y,
+                    B::Shl => x.wrapping_shl(y as u32),
+                    B::Shr => x.wrapping_shr(y as u32),
+                    B::BitAnd => x & y,
+                    B::BitOr => x | y,
+                    B::BitXor => x ^ y,
+                    _ => return not_const(self),
+                })
+            }
+            ast::ExprKind::Cast(_, a) => self.const_i64(a),
+            _ => not_const(self),
         }
     }
 }

@@ -7,7 +7,12 @@ use dxr_ir::{self as ir, ExprKind, Type};
 use dxr_syntax::ast;
 
 impl Sema<'_> {
-    pub(crate) fn lower_function(&mut self, id: ir::FuncId, f: &ast::FunctionDecl) {
+    pub(crate) fn lower_function(
+        &mut self,
+        id: ir::FuncId,
+        f: &ast::FunctionDecl,
+        this: Option<ir::StructId>,
+    ) {
         let func = std::mem::replace(
             &mut self.module.functions[id.0 as usize],
             ir::Function {
@@ -21,6 +26,7 @@ impl Sema<'_> {
             },
         );
         let mut cx = FnCx::new(id, func);
+        cx.this_struct = this;
         let errors_before = self.diags.iter().filter(|d| d.is_error()).count();
         if let Some(body) = &f.body {
             for s in &body.stmts {
@@ -111,9 +117,9 @@ impl Sema<'_> {
                 cx.blocks.push(Vec::new());
                 let head = self.break_unless(cx, c);
                 let mut pre = cx.blocks.pop().unwrap_or_default();
-                cx.loop_depth += 1;
+                cx.breakables.push(false);
                 let b = self.sub_stmt(cx, body);
-                cx.loop_depth -= 1;
+                cx.breakables.pop();
                 if let Some(h) = head {
                     pre.push(h);
                     pre.extend(b);
@@ -121,9 +127,9 @@ impl Sema<'_> {
                 }
             }
             S::DoWhile(body, c) => {
-                cx.loop_depth += 1;
+                cx.breakables.push(false);
                 let b = self.sub_stmt(cx, body);
-                cx.loop_depth -= 1;
+                cx.breakables.pop();
                 cx.blocks.push(Vec::new());
                 let tail = self.break_unless(cx, c);
                 let mut cont = cx.blocks.pop().unwrap_or_default();
@@ -152,9 +158,9 @@ impl Sema<'_> {
                     let _ = self.expr(cx, st);
                 }
                 let cont = cx.blocks.pop().unwrap_or_default();
-                cx.loop_depth += 1;
+                cx.breakables.push(false);
                 let b = self.sub_stmt(cx, body);
-                cx.loop_depth -= 1;
+                cx.breakables.pop();
                 pre.extend(b);
                 cx.emit(ir::Stmt::Loop(pre, cont), s.span);
                 let outer = cx.blocks.pop().unwrap_or_default();
@@ -162,10 +168,22 @@ impl Sema<'_> {
                 cx.blocks.last_mut().expect("open block").extend(outer);
             }
             S::Break | S::Continue => {
-                if cx.loop_depth == 0 {
+                let is_break = matches!(s.kind, S::Break);
+                if cx.breakables.is_empty() || (!is_break && !cx.breakables.contains(&false)) {
                     self.error(
                         Diagnostic::error("E0239", s.span, "`break`/`continue` outside of a loop")
                             .with_label("not in a loop"),
+                    );
+                    return;
+                }
+                if !is_break && cx.breakables.last() == Some(&true) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0211",
+                            s.span,
+                            "`continue` inside a `switch` is not supported yet",
+                        )
+                        .with_label("continue in switch"),
                     );
                     return;
                 }
@@ -230,8 +248,162 @@ impl Sema<'_> {
                     .with_label("not available in ray-tracing stages"),
                 );
             }
+            S::Switch(sel, items) => self.switch(cx, sel, items, s.span),
             S::Empty | S::Error => {}
         }
+    }
+
+    /// `switch` with C fallthrough, as a one-pass loop (so `break` leaves it):
+    /// `t = sel; hit = false; any = t == c1 || …;` then per segment
+    /// `if (!hit && (t == ci || …)) hit = true;` (`default:` tests `!any`) and
+    /// `if (hit) { segment }`, then `break`.
+    fn switch(&mut self, cx: &mut FnCx, sel: &ast::Expr, items: &[ast::SwitchItem], span: Span) {
+        let Some(v) = self.value(cx, sel) else {
+            return;
+        };
+        if !v
+            .1
+            .scalar_kind()
+            .is_some_and(|k| k.is_integer() || k == ir::ScalarKind::Bool)
+            || v.1.components() != Some(1)
+        {
+            self.error(
+                Diagnostic::error(
+                    "E0222",
+                    sel.span,
+                    "a `switch` selector must be an integer scalar",
+                )
+                .with_label(format!("found `{}`", self.type_str(&v.1))),
+            );
+            return;
+        }
+        let kind = if v.1.scalar_kind() == Some(ir::ScalarKind::Uint) {
+            Type::UINT
+        } else {
+            Type::INT
+        };
+        let Some(v) = self.coerce(cx, v, &kind, sel.span) else {
+            return;
+        };
+        let t = cx.temp(kind.clone());
+        let hit = cx.temp(Type::BOOL);
+        let any = cx.temp(Type::BOOL);
+        let place = |l: ir::LocalId| ir::Place::root(ir::PlaceRoot::Local(l));
+        // Segments: the labels before a run of statements, then the statements.
+        let mut segments: Vec<(Vec<Option<&ast::Expr>>, Vec<&ast::Stmt>)> = Vec::new();
+        for it in items {
+            match it {
+                ast::SwitchItem::Case(e, _) => {
+                    if segments.last().is_none_or(|(_, st)| !st.is_empty()) {
+                        segments.push((Vec::new(), Vec::new()));
+                    }
+                    segments.last_mut().expect("pushed").0.push(Some(e));
+                }
+                ast::SwitchItem::Default(_) => {
+                    if segments.last().is_none_or(|(_, st)| !st.is_empty()) {
+                        segments.push((Vec::new(), Vec::new()));
+                    }
+                    segments.last_mut().expect("pushed").0.push(None);
+                }
+                ast::SwitchItem::Stmt(st) => match segments.last_mut() {
+                    Some(seg) => seg.1.push(st),
+                    None => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0242",
+                                st.span,
+                                "statement before the first `case` label",
+                            )
+                            .with_label("never runs"),
+                        );
+                    }
+                },
+            }
+        }
+        cx.blocks.push(Vec::new());
+        cx.emit(ir::Stmt::Store(place(t), v), span);
+        let f = cx.push(
+            ExprKind::Literal(ir::Literal::Bool(false)),
+            Type::BOOL,
+            span,
+        );
+        cx.emit(ir::Stmt::Store(place(hit), f), span);
+        // `any`: does some case match?
+        let mut any_expr = cx.push(
+            ExprKind::Literal(ir::Literal::Bool(false)),
+            Type::BOOL,
+            span,
+        );
+        let mut conds: Vec<Vec<ir::ExprId>> = Vec::new();
+        for (labels, _) in &segments {
+            let mut c = Vec::new();
+            for l in labels.iter().flatten() {
+                let Some(cv) = self
+                    .value(cx, l)
+                    .and_then(|cv| self.coerce(cx, cv, &kind, l.span))
+                else {
+                    continue;
+                };
+                let lt = cx.push(ExprKind::Load(place(t)), kind.clone(), l.span);
+                let eq = cx.push(
+                    ExprKind::Binary(ir::BinaryOp::Eq, lt, cv),
+                    Type::BOOL,
+                    l.span,
+                );
+                let eq2 = cx.clone_expr(eq);
+                any_expr = cx.push(
+                    ExprKind::Binary(ir::BinaryOp::LogicalOr, any_expr, eq),
+                    Type::BOOL,
+                    l.span,
+                );
+                c.push(eq2);
+            }
+            conds.push(c);
+        }
+        cx.emit(ir::Stmt::Store(place(any), any_expr), span);
+        cx.breakables.push(true);
+        for ((labels, stmts), c) in segments.iter().zip(conds) {
+            // enter = !hit && (eq1 || eq2 || … || (has default && !any))
+            let mut enter = cx.push(
+                ExprKind::Literal(ir::Literal::Bool(false)),
+                Type::BOOL,
+                span,
+            );
+            for e in c {
+                enter = cx.push(
+                    ExprKind::Binary(ir::BinaryOp::LogicalOr, enter, e),
+                    Type::BOOL,
+                    span,
+                );
+            }
+            if labels.iter().any(|l| l.is_none()) {
+                let a = cx.push(ExprKind::Load(place(any)), Type::BOOL, span);
+                let na = cx.push(ExprKind::Unary(ir::UnaryOp::Not, a), Type::BOOL, span);
+                enter = cx.push(
+                    ExprKind::Binary(ir::BinaryOp::LogicalOr, enter, na),
+                    Type::BOOL,
+                    span,
+                );
+            }
+            let tr = cx.push(ExprKind::Literal(ir::Literal::Bool(true)), Type::BOOL, span);
+            cx.emit(
+                ir::Stmt::If(enter, vec![(ir::Stmt::Store(place(hit), tr), span)], vec![]),
+                span,
+            );
+            cx.blocks.push(Vec::new());
+            cx.scopes.push(Default::default());
+            for st in stmts {
+                self.stmt(cx, st);
+            }
+            cx.scopes.pop();
+            let body = cx.blocks.pop().unwrap_or_default();
+            let h = cx.push(ExprKind::Load(place(hit)), Type::BOOL, span);
+            cx.emit(ir::Stmt::If(h, body, vec![]), span);
+        }
+        cx.breakables.pop();
+        cx.emit(ir::Stmt::Break, span);
+        let body = cx.blocks.pop().unwrap_or_default();
+        cx.emit(ir::Stmt::Loop(body, vec![]), span);
     }
 
     fn local_decl(&mut self, cx: &mut FnCx, d: &ast::VarDecl) {

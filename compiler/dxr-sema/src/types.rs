@@ -189,8 +189,8 @@ impl Sema<'_> {
             }
             _ => {}
         }
-        if let Some(ty) = self.types.get(name) {
-            return Some(ty.clone());
+        if let Some(ty) = self.lookup_type(name) {
+            return Some(ty);
         }
         if dxr_syntax::OBJECT_TYPES.contains(&name) {
             return self.unsupported(t, &format!("`{name}`"));

@@ -29,8 +29,12 @@ pub enum Item {
     Var(VarDecl),
     /// A function, possibly an entry point.
     Function(FunctionDecl),
-    /// `typedef T Name;`
+    /// `typedef T Name;` or `using Name = T;`
     Typedef(TypedefDecl),
+    /// `namespace N { … }`
+    Namespace(Ident, Vec<Item>, Span),
+    /// `enum E { … };` or `enum class E { … };`
+    Enum(EnumDecl),
     /// What remained of a declaration after a syntax error.
     Error(Span),
 }
@@ -73,8 +77,34 @@ pub struct StructDecl {
     pub name: Ident,
     /// Its fields.
     pub fields: Vec<VarDecl>,
+    /// Its member functions.
+    pub methods: Vec<FunctionDecl>,
     /// The whole declaration.
     pub span: Span,
+}
+
+/// `enum [class] Name { A, B = 2 };`
+#[derive(Clone, Debug)]
+pub struct EnumDecl {
+    /// The enum's name.
+    pub name: Ident,
+    /// `enum class`: values are only reachable as `Name::Value`.
+    pub scoped: bool,
+    /// The enumerators with their explicit values.
+    pub variants: Vec<(Ident, Option<Expr>)>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// One entry in a `switch` body.
+#[derive(Clone, Debug)]
+pub enum SwitchItem {
+    /// `case value:`
+    Case(Expr, Span),
+    /// `default:`
+    Default(Span),
+    /// A statement.
+    Stmt(Stmt),
 }
 
 /// `cbuffer Name : register(bN) { fields };`
@@ -245,6 +275,8 @@ pub enum StmtKind {
     DoWhile(Box<Stmt>, Expr),
     /// `for (init; cond; step) body`
     For(Option<Box<Stmt>>, Option<Expr>, Option<Expr>, Box<Stmt>),
+    /// `switch (e) { case …: … }` (C fallthrough)
+    Switch(Expr, Vec<SwitchItem>),
     /// `break;`
     Break,
     /// `continue;`

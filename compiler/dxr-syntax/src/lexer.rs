@@ -96,6 +96,22 @@ pub enum Tok {
     Return,
     #[token("discard")]
     Discard,
+    #[token("switch")]
+    Switch,
+    #[token("case")]
+    Case,
+    #[token("default")]
+    Default,
+    #[token("enum")]
+    Enum,
+    #[token("class")]
+    Class,
+    #[token("namespace")]
+    Namespace,
+    #[token("using")]
+    Using,
+    #[token("::")]
+    ColonColon,
     #[token("true")]
     True,
     #[token("false")]
@@ -260,6 +276,14 @@ pub fn token_text(t: &Tok) -> &'static str {
         Continue => "continue",
         Return => "return",
         Discard => "discard",
+        Switch => "switch",
+        Case => "case",
+        Default => "default",
+        Enum => "enum",
+        Class => "class",
+        Namespace => "namespace",
+        Using => "using",
+        ColonColon => "::",
         True => "true",
         False => "false",
         Static => "static",
@@ -437,12 +461,55 @@ pub fn lex_raw(file: FileId, text: &str, base: usize, diags: &mut Vec<Diagnostic
 }
 
 /// Names the file itself declares as types (`struct X`, `typedef … X;`).
+/// `A :: B :: c` becomes one identifier `A::B::c` (and a leading `::x` is `x`): name lookup
+/// through namespaces happens in sema.
+fn merge_qualified(raw: Vec<Spanned>) -> Vec<Spanned> {
+    let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
+    let mut it = raw.into_iter().peekable();
+    while let Some((l, t, r)) = it.next() {
+        if t == Tok::ColonColon {
+            if let Some((_, Tok::Ident(prev), pr)) = out.last_mut() {
+                if let Some((_, Tok::Ident(_), _)) = it.peek() {
+                    let Some((_, Tok::Ident(next), nr)) = it.next() else {
+                        unreachable!()
+                    };
+                    prev.push_str("::");
+                    prev.push_str(&next);
+                    *pr = nr;
+                    continue;
+                }
+            } else if let Some((_, Tok::Ident(_), _)) = it.peek() {
+                // A leading `::` names the global namespace.
+                continue;
+            }
+        }
+        out.push((l, t, r));
+    }
+    out
+}
+
 fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
     let mut names = HashSet::new();
     for (i, (_, t, _)) in toks.iter().enumerate() {
         match t {
             Tok::Struct => {
                 if let Some((_, Tok::Ident(n), _)) = toks.get(i + 1) {
+                    names.insert(n.clone());
+                }
+            }
+            Tok::Enum => {
+                let next = match toks.get(i + 1) {
+                    Some((_, Tok::Class, _)) => toks.get(i + 2),
+                    other => other,
+                };
+                if let Some((_, Tok::Ident(n), _)) = next {
+                    names.insert(n.clone());
+                }
+            }
+            Tok::Using => {
+                if let (Some((_, Tok::Ident(n), _)), Some((_, Tok::Assign, _))) =
+                    (toks.get(i + 1), toks.get(i + 2))
+                {
                     names.insert(n.clone());
                 }
             }
@@ -470,15 +537,25 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
 
 /// Reclassifies type names and splits `>>` in template argument lists (see the module docs).
 pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
+    let raw = merge_qualified(raw);
     let user = user_type_names(&raw);
     let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
     // Open template argument lists: a `<` directly after a type name opens one.
     let mut depth = 0usize;
     for (l, t, r) in raw {
         match t {
-            Tok::Ident(n) if is_builtin_type(&n) || user.contains(&n) => {
+            Tok::Ident(n)
+                if is_builtin_type(&n)
+                    || user.contains(&n)
+                    || n.rsplit("::")
+                        .next()
+                        .is_some_and(|last| last != n && user.contains(last)) =>
+            {
                 // `struct X` keeps X an identifier: the declaration names it.
-                if matches!(out.last(), Some((_, Tok::Struct, _))) {
+                if matches!(
+                    out.last(),
+                    Some((_, Tok::Struct | Tok::Enum | Tok::Class, _))
+                ) {
                     out.push((l, Tok::Ident(n), r));
                 } else {
                     out.push((l, Tok::TypeName(n), r));

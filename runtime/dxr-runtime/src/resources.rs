@@ -200,11 +200,11 @@ impl Bindings {
         &self.layout
     }
 
-    /// Checks that every slot is bound, then builds the descriptor array generated code reads.
+    /// Builds the descriptor array generated code reads (unbound slots are null descriptors).
     /// The descriptors point into `self`, which must stay borrowed while they are used.
     pub(crate) fn descriptors(&mut self) -> Result<Vec<ResourceDesc>, RuntimeError> {
         let mut out = Vec::with_capacity(self.slots.len());
-        for (i, s) in self.slots.iter_mut().enumerate() {
+        for s in self.slots.iter_mut() {
             let empty = ResourceDesc {
                 data: std::ptr::null_mut(),
                 len: 0,
@@ -216,14 +216,9 @@ impl Bindings {
                 _pad: 0,
             };
             let d = match s {
-                None => {
-                    let b = self.layout.iter().find(|b| b.slot as usize == i);
-                    let name = b.map(|b| b.name.as_str()).unwrap_or("?");
-                    let kind = b.map(|b| kind_name(&b.kind)).unwrap_or("resource");
-                    return Err(RuntimeError::Binding(format!(
-                        "{kind} `{name}` is not bound"
-                    )));
-                }
+                // An unbound slot acts as a null descriptor: reads give 0, writes are dropped,
+                // and a null acceleration structure makes every ray miss.
+                None => empty,
                 Some(Resource::ConstantBuffer(bytes)) => ResourceDesc {
                     data: bytes.as_mut_ptr(),
                     len: bytes.len() as u64,
