@@ -81,6 +81,8 @@ pub struct TestFile {
     pub run_error: Option<String>,
     /// `//@ threads: N`
     pub threads: Option<usize>,
+    /// `//@ expect-buffer: NAME = v v v [~tol]`: the words of a writable buffer after the run.
+    pub buffers: Vec<(String, Vec<f64>, f64)>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -113,6 +115,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut pixels = Vec::new();
     let mut run_error = None;
     let mut threads = None;
+    let mut buffers = Vec::new();
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -184,6 +187,25 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                     });
                 }
                 "expect-run-error" => run_error = Some(value.to_string()),
+                "expect-buffer" => {
+                    let (name, rest) = value
+                        .split_once('=')
+                        .ok_or_else(|| format!("line {n}: expect-buffer: NAME = values"))?;
+                    let (vals, tol) = match rest.split_once('~') {
+                        Some((v, t)) => (
+                            v,
+                            t.trim()
+                                .parse()
+                                .map_err(|_| format!("line {n}: bad tolerance"))?,
+                        ),
+                        None => (rest, 1e-6),
+                    };
+                    let vals: Vec<f64> = vals
+                        .split_whitespace()
+                        .map(|v| v.parse().map_err(|_| format!("line {n}: bad value `{v}`")))
+                        .collect::<Result<_, _>>()?;
+                    buffers.push((name.trim().to_string(), vals, tol));
+                }
                 other => return Err(format!("line {n}: unknown directive `{other}`")),
             }
             continue;
@@ -235,6 +257,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         pixels,
         run_error,
         threads,
+        buffers,
     })
 }
 
@@ -346,8 +369,35 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         )];
     }
     let mut problems = Vec::new();
-    if t.pixels.is_empty() {
-        problems.push("a run test needs at least one `//@ expect-pixel:`".to_string());
+    if t.pixels.is_empty() && t.buffers.is_empty() {
+        problems.push(
+            "a run test needs at least one `//@ expect-pixel:` or `//@ expect-buffer:`".to_string(),
+        );
+    }
+    for (name, want, tol) in &t.buffers {
+        let Some((_, words, kinds)) = r.buffers.iter().find(|(n, _, _)| n == name) else {
+            problems.push(format!("no writable buffer `{name}` in the shader"));
+            continue;
+        };
+        let got: Vec<f64> = words
+            .iter()
+            .enumerate()
+            .map(|(i, w)| match kinds.get(i % kinds.len().max(1)) {
+                Some(dxr_runtime::ElemScalar::Float) => f32::from_bits(*w) as f64,
+                Some(dxr_runtime::ElemScalar::Int) => *w as i32 as f64,
+                _ => *w as f64,
+            })
+            .collect();
+        let ok = got.len() == want.len()
+            && got
+                .iter()
+                .zip(want)
+                .all(|(a, b)| (a - b).abs() <= *tol || (a.is_nan() && b.is_nan()));
+        if !ok {
+            problems.push(format!(
+                "buffer `{name}` is {got:?}, expected {want:?} ~{tol}"
+            ));
+        }
     }
     for p in &t.pixels {
         if p.x >= r.image.width || p.y >= r.image.height {

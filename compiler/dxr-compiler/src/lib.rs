@@ -178,6 +178,37 @@ fn struct_info(m: &ir::Module, ty: &ir::Type) -> Option<StructLayoutInfo> {
     })
 }
 
+const FLOAT4: ElemType = ElemType {
+    scalar: ElemScalar::Float,
+    components: 4,
+};
+
+/// The scalar kind of each 4-byte word of a type in C-like layout.
+fn word_kinds(m: &ir::Module, t: &ir::Type, out: &mut Vec<ElemScalar>) {
+    let k = |s: ir::ScalarKind| match s {
+        ir::ScalarKind::Float => ElemScalar::Float,
+        ir::ScalarKind::Int => ElemScalar::Int,
+        ir::ScalarKind::Uint => ElemScalar::Uint,
+        ir::ScalarKind::Bool => ElemScalar::Bool,
+    };
+    match t {
+        ir::Type::Scalar(s) => out.push(k(*s)),
+        ir::Type::Vector(s, n) => out.extend(std::iter::repeat_n(k(*s), *n as usize)),
+        ir::Type::Matrix(s, r, c) => out.extend(std::iter::repeat_n(k(*s), (*r * *c) as usize)),
+        ir::Type::Array(e, n) => {
+            for _ in 0..*n {
+                word_kinds(m, e, out);
+            }
+        }
+        ir::Type::Struct(s) => {
+            for (_, f) in &m.struct_def(*s).fields {
+                word_kinds(m, f, out);
+            }
+        }
+        _ => {}
+    }
+}
+
 /// The bindings a module declares, by slot.
 fn bindings(m: &ir::Module) -> Vec<Binding> {
     let mut out = Vec::new();
@@ -186,11 +217,25 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
             let kind = match ty {
                 ir::ResourceType::AccelerationStructure => BindingKind::AccelerationStructure,
                 ir::ResourceType::RwTexture2D(k, n) => BindingKind::RwTexture2D {
-                    texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(ElemType {
-                        scalar: ElemScalar::Float,
-                        components: 4,
-                    }),
+                    texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(FLOAT4),
                 },
+                ir::ResourceType::Texture2D(k, n) => BindingKind::Texture2D {
+                    texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(FLOAT4),
+                },
+                ir::ResourceType::Sampler => BindingKind::Sampler,
+                ir::ResourceType::ByteAddress { writable } => BindingKind::ByteAddressBuffer {
+                    writable: *writable,
+                },
+                ir::ResourceType::Buffer { elem, writable, .. } => {
+                    let mut words = Vec::new();
+                    word_kinds(m, elem, &mut words);
+                    BindingKind::Buffer {
+                        stride: m.size_of(elem),
+                        words,
+                        writable: *writable,
+                        hlsl: m.type_name(&ir::Type::Resource(ty.clone())),
+                    }
+                }
             };
             out.push(Binding {
                 slot: *slot,

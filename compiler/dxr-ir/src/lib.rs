@@ -65,12 +65,44 @@ pub struct LocalId(pub u32);
 pub struct ExprId(pub u32);
 
 /// A resource type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum ResourceType {
     /// `RaytracingAccelerationStructure`
     AccelerationStructure,
     /// `RWTexture2D<T>` with a scalar or vector texel.
     RwTexture2D(ScalarKind, u8),
+    /// `Texture2D<T>` (read-only, sampled).
+    Texture2D(ScalarKind, u8),
+    /// `SamplerState`
+    Sampler,
+    /// `StructuredBuffer<T>`, `RWStructuredBuffer<T>`, `Buffer<T>`, `RWBuffer<T>`: an array of
+    /// elements packed C-style (4-byte alignment, no padding), bounds-checked.
+    Buffer {
+        /// The element type.
+        elem: Box<Type>,
+        /// `RW…`
+        writable: bool,
+        /// `StructuredBuffer` (as opposed to a typed `Buffer`).
+        structured: bool,
+    },
+    /// `ByteAddressBuffer` / `RWByteAddressBuffer`: bytes addressed in multiples of 4.
+    ByteAddress {
+        /// `RWByteAddressBuffer`
+        writable: bool,
+    },
+}
+
+/// What `ExprKind::ResourceInfo` reads from a resource descriptor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResourceInfo {
+    /// Width in texels, or element count.
+    Width,
+    /// Height in texels.
+    Height,
+    /// Bytes per element.
+    Stride,
+    /// Size in bytes.
+    Bytes,
 }
 
 /// A type.
@@ -511,6 +543,22 @@ pub enum ExprKind {
     TextureLoad(GlobalId, ExprId),
     /// The top-left block of a matrix (`(float3x3)m`).
     MatrixResize(ExprId),
+    /// A field of a resource's descriptor (for `GetDimensions`), as `uint`.
+    ResourceInfo(GlobalId, ResourceInfo),
+    /// Reads the expression's type from a byte-address buffer at a byte address; out of range
+    /// reads 0.
+    RawLoad(GlobalId, ExprId),
+    /// `tex.SampleLevel(sampler, uv, lod)`: float4 (or the texel type widened to 4).
+    Sample {
+        /// The Texture2D.
+        texture: GlobalId,
+        /// The SamplerState.
+        sampler: GlobalId,
+        /// float2 texture coordinates.
+        uv: ExprId,
+        /// Mip level (float).
+        lod: ExprId,
+    },
 }
 
 /// A typed expression with its source span.
@@ -583,6 +631,39 @@ pub enum Stmt {
     TraceRay(Box<TraceRay>),
     /// `tex[coord] = value`; out-of-range writes are dropped.
     TextureStore(GlobalId, ExprId, ExprId),
+    /// `buf.Store*(address, value)` on a RWByteAddressBuffer; out-of-range writes are dropped.
+    RawStore(GlobalId, ExprId, ExprId),
+    /// `InterlockedAdd`-style atomics on a `uint`/`int` place in a RW buffer; the old value goes
+    /// to the optional place.
+    Atomic(AtomicOp, Place, ExprId, Option<Place>),
+}
+
+/// The `Interlocked*` operations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum AtomicOp {
+    Add,
+    Min,
+    Max,
+    And,
+    Or,
+    Xor,
+    Exchange,
+}
+
+impl AtomicOp {
+    /// The HLSL name without `Interlocked`.
+    pub fn name(self) -> &'static str {
+        match self {
+            AtomicOp::Add => "Add",
+            AtomicOp::Min => "Min",
+            AtomicOp::Max => "Max",
+            AtomicOp::And => "And",
+            AtomicOp::Or => "Or",
+            AtomicOp::Xor => "Xor",
+            AtomicOp::Exchange => "Exchange",
+        }
+    }
 }
 
 /// A sequence of statements, each with its span.
@@ -683,6 +764,27 @@ impl Module {
             }
             Type::Resource(ResourceType::RwTexture2D(k, n)) => {
                 format!("RWTexture2D<{}>", self.type_name(&Type::vec(*k, *n)))
+            }
+            Type::Resource(ResourceType::Texture2D(k, n)) => {
+                format!("Texture2D<{}>", self.type_name(&Type::vec(*k, *n)))
+            }
+            Type::Resource(ResourceType::Sampler) => "SamplerState".into(),
+            Type::Resource(ResourceType::Buffer {
+                elem,
+                writable,
+                structured,
+            }) => format!(
+                "{}{}<{}>",
+                if *writable { "RW" } else { "" },
+                if *structured {
+                    "StructuredBuffer"
+                } else {
+                    "Buffer"
+                },
+                self.type_name(elem)
+            ),
+            Type::Resource(ResourceType::ByteAddress { writable }) => {
+                format!("{}ByteAddressBuffer", if *writable { "RW" } else { "" })
             }
         }
     }

@@ -26,7 +26,7 @@ pub fn print_module(m: &Module) -> String {
                     out,
                     "global g{i} {}: {} slot {slot}",
                     g.name,
-                    m.type_name(&Type::Resource(*ty))
+                    m.type_name(&Type::Resource(ty.clone()))
                 );
             }
             GlobalKind::CBufferField {
@@ -172,6 +172,28 @@ impl Printer<'_> {
                     self.m.struct_def(t.payload_type).name
                 );
             }
+            Stmt::RawStore(g, a, v) => {
+                let _ = writeln!(
+                    out,
+                    "{ind}raw_store {}[{}] = {}",
+                    self.m.global(*g).name,
+                    self.expr(*a),
+                    self.expr(*v)
+                );
+            }
+            Stmt::Atomic(op, p, v, old) => {
+                let old = old
+                    .as_ref()
+                    .map(|o| format!(" -> {}", self.place(o)))
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    out,
+                    "{ind}atomic_{} {} {}{old}",
+                    op.name().to_lowercase(),
+                    self.place(p),
+                    self.expr(*v)
+                );
+            }
             Stmt::TextureStore(g, c, v) => {
                 let _ = writeln!(
                     out,
@@ -192,7 +214,7 @@ impl Printer<'_> {
                 let gl = self.m.global(g);
                 let ty = match &gl.kind {
                     GlobalKind::CBufferField { ty, .. } => ty.clone(),
-                    GlobalKind::Resource { ty, .. } => Type::Resource(*ty),
+                    GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
                 };
                 (gl.name.clone(), ty)
             }
@@ -263,6 +285,26 @@ impl Printer<'_> {
                 format!("sysval.{ty}({})", dxr_abi::INTRINSICS[*i as usize].name)
             }
             ExprKind::MatrixResize(m) => format!("resize.{ty}({})", self.expr(*m)),
+            ExprKind::ResourceInfo(g, what) => {
+                format!("resource_info.{ty}({}, {what:?})", self.m.global(*g).name)
+            }
+            ExprKind::RawLoad(g, a) => format!(
+                "raw_load.{ty}({}, {})",
+                self.m.global(*g).name,
+                self.expr(*a)
+            ),
+            ExprKind::Sample {
+                texture,
+                sampler,
+                uv,
+                lod,
+            } => format!(
+                "sample.{ty}({}, {}, {}, {})",
+                self.m.global(*texture).name,
+                self.m.global(*sampler).name,
+                self.expr(*uv),
+                self.expr(*lod)
+            ),
             ExprKind::TextureLoad(g, c) => {
                 format!(
                     "texture_load.{ty}({}, {})",

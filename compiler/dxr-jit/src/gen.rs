@@ -505,7 +505,7 @@ impl Gen<'_, '_> {
             ir::PlaceRoot::Param(i) => self.f.params[i as usize].ty.clone(),
             ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
                 ir::GlobalKind::CBufferField { ty, .. } => ty.clone(),
-                ir::GlobalKind::Resource { ty, .. } => Type::Resource(*ty),
+                ir::GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
             },
         }
     }
@@ -513,6 +513,7 @@ impl Gen<'_, '_> {
     /// Resolves a place to its storage and the type it denotes.
     fn place(&mut self, p: &ir::Place) -> R<(Loc, Type)> {
         let mut ty = self.root_type(p.root);
+        let mut dyn_bound: Option<Value> = None;
         let (mut addr, mut offset) = match p.root {
             ir::PlaceRoot::Local(l) => match self.locals[l.0 as usize] {
                 Storage::Var(v) => {
@@ -560,6 +561,17 @@ impl Gen<'_, '_> {
                     let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
                     (data, *offset as i32)
                 }
+                ir::GlobalKind::Resource {
+                    slot,
+                    ty: ir::ResourceType::Buffer { .. },
+                } => {
+                    // Buffer elements: the element count bounds the first index.
+                    let desc = self.resource_desc(*slot);
+                    let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
+                    let count = self.b.ins().load(types::I32, flags(), desc, rd::WIDTH);
+                    dyn_bound = Some(count);
+                    (data, 0)
+                }
                 ir::GlobalKind::Resource { .. } => return err("a resource used as a memory place"),
             },
         };
@@ -579,13 +591,17 @@ impl Gen<'_, '_> {
                     let (elem, n) = match ty {
                         Type::Array(elem, n) => (elem, n),
                         Type::Matrix(k, r, c) => (Box::new(Type::vec(k, c)), r as u32),
+                        Type::Resource(ir::ResourceType::Buffer { elem, .. }) => (elem, 0),
                         _ => return err("index of a non-array"),
                     };
                     let i = self.expr(*ix)?;
-                    let inb = self
-                        .b
-                        .ins()
-                        .icmp_imm_s(IntCC::UnsignedLessThan, i, n as i64);
+                    let inb = match dyn_bound.take() {
+                        Some(count) => self.b.ins().icmp(IntCC::UnsignedLessThan, i, count),
+                        None => self
+                            .b
+                            .ins()
+                            .icmp_imm_s(IntCC::UnsignedLessThan, i, n as i64),
+                    };
                     let zero = self.iconst(0);
                     let safe = self.b.ins().select(inb, i, zero);
                     let wide = self.b.ins().uextend(PTR, safe);
@@ -894,6 +910,55 @@ impl Gen<'_, '_> {
             }
             ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
             ir::Stmt::TraceRay(t) => self.trace_ray(t),
+            ir::Stmt::RawStore(g, addr, value) => {
+                let vt = self.f.expr(*value).ty.clone();
+                let a = self.expr(*addr)?;
+                let v = self.expr(*value)?;
+                let (ptr, ok) = self.raw_address(*g, a, self.m.size_of(&vt))?;
+                self.guarded(Some(ok), |g| g.store_value(&vt, v, ptr, 0))
+            }
+            ir::Stmt::Atomic(op, place, value, old) => {
+                let v = self.expr(*value)?;
+                let (loc, ty) = self.place(place)?;
+                let Loc::Mem {
+                    addr,
+                    offset,
+                    valid,
+                    comps: None,
+                } = loc
+                else {
+                    return err("atomic on a non-memory place");
+                };
+                let signed = ty.scalar_kind() == Some(ScalarKind::Int);
+                use cranelift_codegen::ir::AtomicRmwOp as A;
+                let rmw = match op {
+                    ir::AtomicOp::Add => A::Add,
+                    ir::AtomicOp::Min if signed => A::Smin,
+                    ir::AtomicOp::Min => A::Umin,
+                    ir::AtomicOp::Max if signed => A::Smax,
+                    ir::AtomicOp::Max => A::Umax,
+                    ir::AtomicOp::And => A::And,
+                    ir::AtomicOp::Or => A::Or,
+                    ir::AtomicOp::Xor => A::Xor,
+                    ir::AtomicOp::Exchange => A::Xchg,
+                };
+                // Out-of-range atomics do nothing and return 0.
+                let s = self.slot(4);
+                let old_addr = self.b.ins().stack_addr(PTR, s, 0);
+                let zero = self.iconst(0);
+                self.b.ins().store(flags(), zero, old_addr, 0);
+                self.guarded(valid, |g| {
+                    let p = g.b.ins().iadd_imm_s(addr, offset as i64);
+                    let r = g.b.ins().atomic_rmw(types::I32, flags(), rmw, p, v);
+                    g.b.ins().store(flags(), r, old_addr, 0);
+                    Ok(())
+                })?;
+                if let Some(o) = old {
+                    let r = self.b.ins().load(types::I32, flags(), old_addr, 0);
+                    self.write(o, r)?;
+                }
+                Ok(())
+            }
             ir::Stmt::TextureStore(g, coord, value) => {
                 let ir::GlobalKind::Resource {
                     slot,
@@ -909,6 +974,24 @@ impl Gen<'_, '_> {
                 self.guarded(Some(inb), |g| g.store_value(&vt, v, addr, 0))
             }
         }
+    }
+
+    /// The address of `size` bytes at byte `addr` of a byte-address buffer, and whether they are
+    /// inside it.
+    fn raw_address(&mut self, g: ir::GlobalId, addr: Value, size: u32) -> R<(Value, Value)> {
+        let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
+            return err("raw access to a non-resource");
+        };
+        let desc = self.resource_desc(slot);
+        let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
+        let len = self.b.ins().load(types::I64, flags(), desc, rd::LEN);
+        let a64 = self.b.ins().uextend(PTR, addr);
+        let end = self.b.ins().iadd_imm_s(a64, size as i64);
+        let ok = self.b.ins().icmp(IntCC::UnsignedLessThanOrEqual, end, len);
+        let zero = self.b.ins().iconst(PTR, 0);
+        let off = self.b.ins().select(ok, a64, zero);
+        let ptr = self.b.ins().iadd(data, off);
+        Ok((ptr, ok))
     }
 
     /// The address of texel `coord` (uint2) and whether it is inside the texture.
@@ -1169,10 +1252,74 @@ impl Gen<'_, '_> {
                 }
             }
             ExprKind::MatrixResize(_) => err("matrix resize with a non-matrix result"),
+            ExprKind::ResourceInfo(g, what) => {
+                let ir::GlobalKind::Resource { slot, .. } = self.m.global(*g).kind else {
+                    return err("resource info of a non-resource");
+                };
+                let desc = self.resource_desc(slot);
+                Ok(match what {
+                    ir::ResourceInfo::Width => {
+                        self.b.ins().load(types::I32, flags(), desc, rd::WIDTH)
+                    }
+                    ir::ResourceInfo::Height => {
+                        self.b.ins().load(types::I32, flags(), desc, rd::HEIGHT)
+                    }
+                    ir::ResourceInfo::Stride => {
+                        self.b.ins().load(types::I32, flags(), desc, rd::STRIDE)
+                    }
+                    ir::ResourceInfo::Bytes => {
+                        let l = self.b.ins().load(types::I64, flags(), desc, rd::LEN);
+                        self.b.ins().ireduce(types::I32, l)
+                    }
+                })
+            }
+            ExprKind::RawLoad(g, addr) => {
+                let a = self.expr(*addr)?;
+                let (ptr, ok) = self.raw_address(*g, a, self.m.size_of(&ty))?;
+                let done = self.b.create_block();
+                let vt = value_type(&ty).unwrap_or(types::I32);
+                self.b.append_block_param(done, vt);
+                let then = self.b.create_block();
+                let z = self.zero(&ty)?;
+                self.b
+                    .ins()
+                    .brif(ok, then, &[], done, &[BlockArg::Value(z)]);
+                self.b.switch_to_block(then);
+                let v = self.load_value(&ty, ptr, 0)?;
+                self.b.ins().jump(done, &[BlockArg::Value(v)]);
+                self.b.switch_to_block(done);
+                Ok(self.b.block_params(done)[0])
+            }
+            ExprKind::Sample {
+                texture,
+                sampler,
+                uv,
+                lod,
+            } => {
+                let (
+                    ir::GlobalKind::Resource { slot: ts, .. },
+                    ir::GlobalKind::Resource { slot: ss, .. },
+                ) = (&self.m.global(*texture).kind, &self.m.global(*sampler).kind)
+                else {
+                    return err("sample from a non-resource");
+                };
+                let (ts, ss) = (*ts, *ss);
+                let uvt = self.f.expr(*uv).ty.clone();
+                let uvv = self.expr(*uv)?;
+                let l = self.expr(*lod)?;
+                let u = self.lane(uvv, &uvt, 0);
+                let v = self.lane(uvv, &uvt, 1);
+                let s = self.slot(16);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                let tsv = self.iconst(ts as i64);
+                let ssv = self.iconst(ss as i64);
+                self.host_call(HostFn::Sample, &[tsv, ssv, u, v, l, out])?;
+                self.load_value(&ty, out, 0)
+            }
             ExprKind::TextureLoad(g, coord) => {
                 let ir::GlobalKind::Resource {
                     slot,
-                    ty: ir::ResourceType::RwTexture2D(_, n),
+                    ty: ir::ResourceType::RwTexture2D(_, n) | ir::ResourceType::Texture2D(_, n),
                 } = self.m.global(*g).kind
                 else {
                     return err("texture load from a non-texture");

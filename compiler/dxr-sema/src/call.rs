@@ -134,6 +134,9 @@ impl Sema<'_> {
         if let Some(f) = math_fn(&name.name) {
             return self.math(cx, f, name, args, span);
         }
+        if let Some(op) = name.name.strip_prefix("Interlocked").and_then(atomic_op) {
+            return self.interlocked(cx, op, name, args, span);
+        }
         if matches!(name.name.as_str(), "select" | "and" | "or") {
             return self.select_and_or(cx, name, args, span);
         }
@@ -472,6 +475,13 @@ impl Sema<'_> {
         let recv = self.expr(cx, base);
         let (place, sid) = match recv {
             Val::Place(p, Type::Struct(sid)) => (p, sid),
+            Val::Place(
+                ir::Place {
+                    root: ir::PlaceRoot::Global(g),
+                    path,
+                },
+                Type::Resource(rt),
+            ) if path.is_empty() => return self.resource_method(cx, g, rt, m, args, span),
             Val::Poison => return Val::Poison,
             other => {
                 let t = match other {
@@ -836,4 +846,414 @@ pub fn math_intrinsics() -> impl Iterator<Item = &'static str> {
 /// The span of an argument (a written one, a default, or the receiver).
 struct DummySpan {
     span: Span,
+}
+
+fn atomic_op(name: &str) -> Option<ir::AtomicOp> {
+    use ir::AtomicOp as A;
+    Some(match name {
+        "Add" => A::Add,
+        "Min" => A::Min,
+        "Max" => A::Max,
+        "And" => A::And,
+        "Or" => A::Or,
+        "Xor" => A::Xor,
+        "Exchange" => A::Exchange,
+        _ => return None,
+    })
+}
+
+impl Sema<'_> {
+    /// Stores `value` (a uint) into the `out` argument `arg`.
+    fn store_out(&mut self, cx: &mut FnCx, arg: &ast::Expr, value: ir::ExprId, span: Span) -> bool {
+        let Val::Place(p, ty) = self.expr(cx, arg) else {
+            self.error(
+                Diagnostic::error(
+                    "E0237",
+                    arg.span,
+                    "this argument is `out`: it must be a variable",
+                )
+                .with_label("not a variable"),
+            );
+            return false;
+        };
+        if !self.writable(&p, arg.span) {
+            return false;
+        }
+        let Some(v) = self.coerce(cx, (value, Type::UINT), &ty, arg.span) else {
+            return false;
+        };
+        cx.emit(ir::Stmt::Store(p, v), span);
+        true
+    }
+
+    fn get_dimensions(
+        &mut self,
+        cx: &mut FnCx,
+        g: ir::GlobalId,
+        what: &[ir::ResourceInfo],
+        m: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        // `Texture2D.GetDimensions(mip, out w, out h, out levels)` has a leading mip level.
+        let (skip, what): (usize, Vec<Option<ir::ResourceInfo>>) = if args.len() == what.len() + 2 {
+            let mut w: Vec<Option<ir::ResourceInfo>> = what.iter().map(|x| Some(*x)).collect();
+            w.push(None);
+            (1, w)
+        } else {
+            (0, what.iter().map(|x| Some(*x)).collect())
+        };
+        if !self.arity(m, args, skip + what.len(), span) {
+            return Val::Poison;
+        }
+        for (a, w) in args[skip..].iter().zip(what) {
+            // Only mip level 0 exists, so the level count is 1.
+            let v = match w {
+                Some(w) => cx.push(ExprKind::ResourceInfo(g, w), Type::UINT, span),
+                None => cx.push(ExprKind::Literal(ir::Literal::Uint(1)), Type::UINT, span),
+            };
+            if !self.store_out(cx, a, v, span) {
+                return Val::Poison;
+            }
+        }
+        Val::Void
+    }
+
+    fn resource_method(
+        &mut self,
+        cx: &mut FnCx,
+        g: ir::GlobalId,
+        rt: ir::ResourceType,
+        m: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        use ir::ResourceInfo as I;
+        use ir::ResourceType as R;
+        let method = m.name.as_str();
+        let place = || ir::Place::root(ir::PlaceRoot::Global(g));
+        let unknown = |s: &mut Self, names: &[&str]| {
+            let hint = suggest(method, names.iter().copied());
+            let t = s.type_str(&Type::Resource(rt.clone()));
+            s.error(
+                Diagnostic::error("E0223", m.span, format!("`{t}` has no method `{method}`"))
+                    .with_label("unknown method")
+                    .with_suggestion(hint),
+            );
+            Val::Poison
+        };
+        match &rt {
+            R::Buffer { elem, .. } => match method {
+                "Load" => {
+                    if !self.arity(m, args, 1, span) {
+                        return Val::Poison;
+                    }
+                    let Some(i) = self
+                        .value(cx, &args[0])
+                        .and_then(|v| self.coerce(cx, v, &Type::UINT, args[0].span))
+                    else {
+                        return Val::Poison;
+                    };
+                    let mut p = place();
+                    p.path.push(ir::PlaceElem::Index(i));
+                    Val::Place(p, (**elem).clone())
+                }
+                "GetDimensions" => self.get_dimensions(
+                    cx,
+                    g,
+                    &[I::Width, I::Stride][..if args.len() == 1 { 1 } else { 2 }],
+                    m,
+                    args,
+                    span,
+                ),
+                _ => unknown(self, &["Load", "GetDimensions"]),
+            },
+            R::ByteAddress { writable } => {
+                let (base, n) = match method {
+                    "Load" | "Store" => (method, 1),
+                    "Load2" | "Store2" => (&method[..method.len() - 1], 2),
+                    "Load3" | "Store3" => (&method[..method.len() - 1], 3),
+                    "Load4" | "Store4" => (&method[..method.len() - 1], 4),
+                    "GetDimensions" => {
+                        return self.get_dimensions(cx, g, &[I::Bytes], m, args, span)
+                    }
+                    _ if method.starts_with("Load<") || method.starts_with("Store<") => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0211",
+                                m.span,
+                                "templated `Load<T>`/`Store<T>` are not supported yet",
+                            )
+                            .with_label("use Load/Load2/Load3/Load4 and asfloat"),
+                        );
+                        return Val::Poison;
+                    }
+                    _ => {
+                        return unknown(
+                            self,
+                            &[
+                                "Load",
+                                "Load2",
+                                "Load3",
+                                "Load4",
+                                "Store",
+                                "Store2",
+                                "Store3",
+                                "Store4",
+                                "GetDimensions",
+                            ],
+                        )
+                    }
+                };
+                let ty = Type::vec(ScalarKind::Uint, n);
+                let store = base == "Store";
+                if !self.arity(m, args, if store { 2 } else { 1 }, span) {
+                    return Val::Poison;
+                }
+                let Some(addr) = self
+                    .value(cx, &args[0])
+                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[0].span))
+                else {
+                    return Val::Poison;
+                };
+                if !store {
+                    return Val::Value(cx.push(ExprKind::RawLoad(g, addr), ty.clone(), span), ty);
+                }
+                if !writable {
+                    let name = self.module.global(g).name.clone();
+                    self.error(
+                        Diagnostic::error(
+                            "E0206",
+                            m.span,
+                            format!("cannot write to `{name}`: a `ByteAddressBuffer` is read-only"),
+                        )
+                        .with_label("read-only; use RWByteAddressBuffer"),
+                    );
+                    return Val::Poison;
+                }
+                let Some(v) = self
+                    .value(cx, &args[1])
+                    .and_then(|v| self.coerce(cx, v, &ty, args[1].span))
+                else {
+                    return Val::Poison;
+                };
+                cx.emit(ir::Stmt::RawStore(g, addr, v), span);
+                Val::Void
+            }
+            R::Texture2D(k, n) | R::RwTexture2D(k, n) => {
+                let sampled = matches!(rt, R::Texture2D(..));
+                match method {
+                    "Load" => {
+                        if !self.arity(m, args, 1, span) {
+                            return Val::Poison;
+                        }
+                        let Some(c) = self.value(cx, &args[0]) else {
+                            return Val::Poison;
+                        };
+                        // Texture2D.Load takes int3(x, y, mip); only mip 0 exists.
+                        let want = if sampled { 3 } else { 2 };
+                        let Some(c) =
+                            self.coerce(cx, c, &Type::vec(ScalarKind::Int, want), args[0].span)
+                        else {
+                            return Val::Poison;
+                        };
+                        let xy = cx.push(
+                            ExprKind::Swizzle(c, vec![0, 1]),
+                            Type::vec(ScalarKind::Int, 2),
+                            span,
+                        );
+                        let xy =
+                            cx.push(ExprKind::Convert(xy), Type::vec(ScalarKind::Uint, 2), span);
+                        let t = Type::vec(*k, *n);
+                        Val::Value(cx.push(ExprKind::TextureLoad(g, xy), t.clone(), span), t)
+                    }
+                    "GetDimensions" => {
+                        self.get_dimensions(cx, g, &[I::Width, I::Height], m, args, span)
+                    }
+                    "SampleLevel" | "SampleGrad" if sampled => {
+                        let want = if method == "SampleLevel" { 3 } else { 4 };
+                        if args.len() != want && args.len() != want + 1 {
+                            self.arity(m, args, want, span);
+                            return Val::Poison;
+                        }
+                        if args.len() == want + 1 {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0211",
+                                    args[want].span,
+                                    "texel offsets are not supported yet",
+                                )
+                                .with_label("offset argument"),
+                            );
+                            return Val::Poison;
+                        }
+                        let sampler = match self.expr(cx, &args[0]) {
+                            Val::Place(
+                                ir::Place {
+                                    root: ir::PlaceRoot::Global(s),
+                                    ..
+                                },
+                                Type::Resource(R::Sampler),
+                            ) => s,
+                            Val::Poison => return Val::Poison,
+                            _ => {
+                                self.error(
+                                    Diagnostic::error(
+                                        "E0235",
+                                        args[0].span,
+                                        "the first argument must be a `SamplerState`",
+                                    )
+                                    .with_label("not a sampler"),
+                                );
+                                return Val::Poison;
+                            }
+                        };
+                        let Some(uv) = self.value(cx, &args[1]).and_then(|v| {
+                            self.coerce(cx, v, &Type::vec(ScalarKind::Float, 2), args[1].span)
+                        }) else {
+                            return Val::Poison;
+                        };
+                        // [policy] Textures have one mip level, so SampleGrad samples level 0.
+                        let lod = if method == "SampleLevel" {
+                            let Some(l) = self
+                                .value(cx, &args[2])
+                                .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
+                            else {
+                                return Val::Poison;
+                            };
+                            l
+                        } else {
+                            for a in &args[2..] {
+                                let _ = self.value(cx, a);
+                            }
+                            cx.push(
+                                ExprKind::Literal(ir::Literal::Float(0.0)),
+                                Type::FLOAT,
+                                span,
+                            )
+                        };
+                        let f4 = Type::vec(ScalarKind::Float, 4);
+                        let s = cx.push(
+                            ExprKind::Sample {
+                                texture: g,
+                                sampler,
+                                uv,
+                                lod,
+                            },
+                            f4,
+                            span,
+                        );
+                        let t = Type::vec(ScalarKind::Float, *n);
+                        let s = if *n < 4 {
+                            cx.push(ExprKind::Swizzle(s, (0..*n).collect()), t.clone(), span)
+                        } else {
+                            s
+                        };
+                        let rt = Type::vec(*k, *n);
+                        let s = if *k != ScalarKind::Float {
+                            cx.push(ExprKind::Convert(s), rt.clone(), span)
+                        } else {
+                            s
+                        };
+                        Val::Value(s, rt)
+                    }
+                    "Sample" | "SampleBias" | "SampleCmp" if sampled => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0243",
+                                m.span,
+                                format!("`{method}` needs screen-space derivatives, which ray-tracing stages do not have"),
+                            )
+                            .with_label("not available in ray-tracing shaders")
+                            .with_note("use SampleLevel (or SampleGrad) with an explicit level"),
+                        );
+                        Val::Poison
+                    }
+                    _ => unknown(
+                        self,
+                        if sampled {
+                            &["Load", "SampleLevel", "SampleGrad", "GetDimensions"]
+                        } else {
+                            &["Load", "GetDimensions"]
+                        },
+                    ),
+                }
+            }
+            R::Sampler | R::AccelerationStructure => unknown(self, &[]),
+        }
+    }
+
+    fn interlocked(
+        &mut self,
+        cx: &mut FnCx,
+        op: ir::AtomicOp,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        if args.len() != 2 && args.len() != 3 {
+            self.arity(name, args, 3, span);
+            return Val::Poison;
+        }
+        let dest = self.expr(cx, &args[0]);
+        let (p, ty) = match dest {
+            Val::Place(p, ty @ Type::Scalar(ScalarKind::Uint | ScalarKind::Int))
+                if matches!(p.root, ir::PlaceRoot::Global(_)) =>
+            {
+                (p, ty)
+            }
+            Val::Poison => return Val::Poison,
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0235",
+                        args[0].span,
+                        format!(
+                            "`{}` needs a `uint` or `int` element of a RW buffer",
+                            name.name
+                        ),
+                    )
+                    .with_label("not a buffer element"),
+                );
+                return Val::Poison;
+            }
+        };
+        if !self.writable(&p, args[0].span) {
+            return Val::Poison;
+        }
+        let Some(v) = self
+            .value(cx, &args[1])
+            .and_then(|v| self.coerce(cx, v, &ty, args[1].span))
+        else {
+            return Val::Poison;
+        };
+        let old = match args.get(2) {
+            None => None,
+            Some(a) => match self.expr(cx, a) {
+                Val::Place(o, oty) if oty == ty => {
+                    if !self.writable(&o, a.span) {
+                        return Val::Poison;
+                    }
+                    Some(o)
+                }
+                Val::Poison => return Val::Poison,
+                _ => {
+                    self.error(
+                        Diagnostic::error(
+                            "E0237",
+                            a.span,
+                            format!(
+                                "the original value goes to a `{}` variable",
+                                self.type_str(&ty)
+                            ),
+                        )
+                        .with_label("not a variable of the element type"),
+                    );
+                    return Val::Poison;
+                }
+            },
+        };
+        cx.emit(ir::Stmt::Atomic(op, p, v, old), span);
+        Val::Void
+    }
 }

@@ -124,6 +124,22 @@ impl FnCx {
             }
             ExprKind::TextureLoad(g, c) => ExprKind::TextureLoad(g, self.clone_expr(c)),
             ExprKind::MatrixResize(m) => ExprKind::MatrixResize(self.clone_expr(m)),
+            ExprKind::ResourceInfo(..) => e.kind,
+            ExprKind::RawLoad(g, a) => ExprKind::RawLoad(g, self.clone_expr(a)),
+            ExprKind::Sample {
+                texture,
+                sampler,
+                uv,
+                lod,
+            } => {
+                let uv = self.clone_expr(uv);
+                ExprKind::Sample {
+                    texture,
+                    sampler,
+                    uv,
+                    lod: self.clone_expr(lod),
+                }
+            }
         };
         self.push(kind, e.ty, e.span)
     }
@@ -892,16 +908,26 @@ impl Sema<'_> {
     /// Whether a place may be written; reports when not.
     pub(crate) fn writable(&mut self, p: &ir::Place, span: Span) -> bool {
         if let ir::PlaceRoot::Global(g) = p.root {
-            let name = self.module.global(g).name.clone();
-            self.error(
-                Diagnostic::error(
-                    "E0206",
-                    span,
-                    format!("cannot assign to `{name}`: constant-buffer members are read-only"),
-                )
-                .with_label("read-only"),
-            );
-            return false;
+            let gl = self.module.global(g).clone();
+            let msg = match &gl.kind {
+                ir::GlobalKind::Resource {
+                    ty: ir::ResourceType::Buffer { writable: true, .. },
+                    ..
+                } => None,
+                ir::GlobalKind::Resource { ty, .. } => Some(format!(
+                    "cannot write to `{}`: a `{}` is read-only",
+                    gl.name,
+                    self.type_str(&Type::Resource(ty.clone()))
+                )),
+                ir::GlobalKind::CBufferField { .. } => Some(format!(
+                    "cannot assign to `{}`: constant-buffer members are read-only",
+                    gl.name
+                )),
+            };
+            if let Some(msg) = msg {
+                self.error(Diagnostic::error("E0206", span, msg).with_label("read-only"));
+                return false;
+            }
         }
         for e in &p.path {
             if let ir::PlaceElem::Components(c) = e {
@@ -1014,6 +1040,22 @@ impl Sema<'_> {
                 Val::Place(pc, ty)
             }
             Val::Texel(g, coord, ty) => {
+                if let ir::GlobalKind::Resource {
+                    ty: ir::ResourceType::Texture2D(..),
+                    ..
+                } = self.module.global(g).kind
+                {
+                    let name = self.module.global(g).name.clone();
+                    self.error(
+                        Diagnostic::error(
+                            "E0206",
+                            lhs.span,
+                            format!("cannot write to `{name}`: a `Texture2D` is read-only"),
+                        )
+                        .with_label("read-only; use RWTexture2D"),
+                    );
+                    return Val::Poison;
+                }
                 let Some(v) = self.value(cx, rhs) else {
                     return Val::Poison;
                 };
@@ -1189,7 +1231,12 @@ impl Sema<'_> {
             return Val::Poison;
         };
         match base {
-            Val::Place(p, Type::Resource(ir::ResourceType::RwTexture2D(k, n))) => {
+            Val::Place(
+                p,
+                Type::Resource(
+                    ir::ResourceType::RwTexture2D(k, n) | ir::ResourceType::Texture2D(k, n),
+                ),
+            ) => {
                 let ir::PlaceRoot::Global(g) = p.root else {
                     return Val::Poison;
                 };
@@ -1198,6 +1245,14 @@ impl Sema<'_> {
                     return Val::Poison;
                 };
                 Val::Texel(g, c, Type::vec(k, n))
+            }
+            Val::Place(mut p, Type::Resource(ir::ResourceType::Buffer { elem, .. })) => {
+                // An element of a buffer; bounds-checked against the bound element count.
+                let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {
+                    return Val::Poison;
+                };
+                p.path.push(ir::PlaceElem::Index(i));
+                Val::Place(p, *elem)
             }
             Val::Place(mut p, Type::Matrix(k, _, c)) => {
                 // `m[i]` is row i.

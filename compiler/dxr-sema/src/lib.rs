@@ -496,7 +496,8 @@ impl<'a> Sema<'a> {
         let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
-            if let ir::Type::Resource(rt) = ty {
+            if let ir::Type::Resource(rt) = &ty {
+                let rt = rt.clone();
                 let slot = self.alloc_slot();
                 let g = ir::GlobalId(self.module.globals.len() as u32);
                 self.module.globals.push(ir::Global {

@@ -153,7 +153,61 @@ impl Sema<'_> {
                     }
                 };
             }
-            "RWTexture2D" => {
+            "SamplerState" | "SamplerComparisonState" => {
+                return Some(ir::Type::Resource(ir::ResourceType::Sampler))
+            }
+            "ByteAddressBuffer" | "RWByteAddressBuffer" => {
+                return Some(ir::Type::Resource(ir::ResourceType::ByteAddress {
+                    writable: name.starts_with("RW"),
+                }))
+            }
+            "StructuredBuffer" | "RWStructuredBuffer" | "Buffer" | "RWBuffer" => {
+                let structured = name.contains("Structured");
+                let elem = match t.args.as_slice() {
+                    [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
+                    [] if !structured => ir::Type::vec(ScalarKind::Float, 4),
+                    _ => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0210",
+                                t.span,
+                                format!("`{name}` takes one element type"),
+                            )
+                            .with_label("invalid buffer type"),
+                        );
+                        return None;
+                    }
+                };
+                let ok = if structured {
+                    elem.is_value() || self.is_numeric_aggregate(&elem)
+                } else {
+                    matches!(elem, ir::Type::Scalar(_) | ir::Type::Vector(..))
+                };
+                if !ok {
+                    self.error(
+                        Diagnostic::error(
+                            "E0210",
+                            t.span,
+                            format!(
+                                "`{name}` elements must be numeric{}",
+                                if structured {
+                                    " (scalars, vectors, matrices, or structs and arrays of them)"
+                                } else {
+                                    " scalars or vectors"
+                                }
+                            ),
+                        )
+                        .with_label("invalid element type"),
+                    );
+                    return None;
+                }
+                return Some(ir::Type::Resource(ir::ResourceType::Buffer {
+                    elem: Box::new(elem),
+                    writable: name.starts_with("RW"),
+                    structured,
+                }));
+            }
+            "RWTexture2D" | "Texture2D" => {
                 let texel = match t.args.as_slice() {
                     [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
                     [] => ir::Type::vec(ScalarKind::Float, 4),
@@ -172,7 +226,11 @@ impl Sema<'_> {
                 return match texel {
                     ir::Type::Scalar(k) | ir::Type::Vector(k, _) if k != ScalarKind::Bool => {
                         let n = texel.components().unwrap_or(1);
-                        Some(ir::Type::Resource(ir::ResourceType::RwTexture2D(k, n)))
+                        Some(ir::Type::Resource(if name == "Texture2D" {
+                            ir::ResourceType::Texture2D(k, n)
+                        } else {
+                            ir::ResourceType::RwTexture2D(k, n)
+                        }))
                     }
                     _ => {
                         self.error(
@@ -197,6 +255,21 @@ impl Sema<'_> {
         }
         self.unknown_type(&t.name);
         None
+    }
+
+    /// Structs and arrays made of numeric values only.
+    pub(crate) fn is_numeric_aggregate(&self, t: &ir::Type) -> bool {
+        match t {
+            ir::Type::Scalar(_) | ir::Type::Vector(..) | ir::Type::Matrix(..) => true,
+            ir::Type::Array(e, _) => self.is_numeric_aggregate(e),
+            ir::Type::Struct(s) => self
+                .module
+                .struct_def(*s)
+                .fields
+                .iter()
+                .all(|(_, f)| self.is_numeric_aggregate(f)),
+            _ => false,
+        }
     }
 
     fn unsupported(&mut self, t: &ast::TypeRef, what: &str) -> Option<ir::Type> {

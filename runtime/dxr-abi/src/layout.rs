@@ -56,6 +56,13 @@ pub enum ResourceKind {
     AccelerationStructure = 1,
     /// `RWTexture2D<T>`: `width × height` texels of `stride` bytes, rows tightly packed.
     RwTexture2D = 2,
+    /// `Texture2D<T>`: as `RwTexture2D`, read-only; texels are 32-bit components.
+    Texture2D = 3,
+    /// `SamplerState`: `width` = filter (0 point, 1 linear), `height` = address mode for u,
+    /// `depth` = address mode for v (0 wrap, 1 clamp, 2 mirror, 3 border with 0).
+    Sampler = 4,
+    /// A buffer: `width` elements of `stride` bytes (`len` bytes in all).
+    Buffer = 5,
 }
 
 /// One bound resource as JIT code sees it. The runtime keeps an array of these per dispatch, in
@@ -90,6 +97,8 @@ pub mod resource_desc_offsets {
     pub const LEN: i32 = offset_of!(ResourceDesc, len) as i32;
     /// `width`
     pub const WIDTH: i32 = offset_of!(ResourceDesc, width) as i32;
+    /// `stride`
+    pub const STRIDE: i32 = offset_of!(ResourceDesc, stride) as i32;
     /// `height`
     pub const HEIGHT: i32 = offset_of!(ResourceDesc, height) as i32;
     /// Size of one descriptor.
@@ -148,20 +157,23 @@ pub enum HostFn {
     Math1 = 2,
     /// `math2(op, x, y) -> f32`: a pure two-argument float function; no ctx, no status.
     Math2 = 3,
+    /// `sample(ctx, texture_slot, sampler_slot, u, v, lod, out: *mut f32x4) -> status`.
+    Sample = 4,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 4] = [
+    pub const ALL: [HostFn; 5] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
         HostFn::Math2,
+        HostFn::Sample,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
     pub fn is_runtime_call(self) -> bool {
-        matches!(self, HostFn::SysVal | HostFn::TraceRay)
+        matches!(self, HostFn::SysVal | HostFn::TraceRay | HostFn::Sample)
     }
 
     /// The parameter types (after the leading context pointer, for runtime calls).
@@ -171,6 +183,14 @@ impl HostFn {
             HostFn::TraceRay => &[AbiType::Ptr, AbiType::Ptr],
             HostFn::Math1 => &[AbiType::U32, AbiType::F32],
             HostFn::Math2 => &[AbiType::U32, AbiType::F32, AbiType::F32],
+            HostFn::Sample => &[
+                AbiType::U32,
+                AbiType::U32,
+                AbiType::F32,
+                AbiType::F32,
+                AbiType::F32,
+                AbiType::Ptr,
+            ],
         }
     }
 }
@@ -291,6 +311,8 @@ pub struct HostTable {
     pub math1: extern "C" fn(u32, f32) -> f32,
     /// See [`HostFn::Math2`].
     pub math2: extern "C" fn(u32, f32, f32) -> f32,
+    /// See [`HostFn::Sample`].
+    pub sample: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, f32, f32, f32, *mut f32) -> u32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].

@@ -74,6 +74,29 @@ pub enum BindingKind {
         /// The texel type.
         texel: ElemType,
     },
+    /// `Texture2D<T>`
+    Texture2D {
+        /// The texel type.
+        texel: ElemType,
+    },
+    /// `SamplerState`
+    Sampler,
+    /// `StructuredBuffer<T>`, `Buffer<T>` and their `RW` forms.
+    Buffer {
+        /// Bytes per element.
+        stride: u32,
+        /// The scalar kind of each 4-byte word of an element, in memory order.
+        words: Vec<ElemScalar>,
+        /// Writable from shaders.
+        writable: bool,
+        /// The HLSL type, for messages.
+        hlsl: String,
+    },
+    /// `ByteAddressBuffer` / `RWByteAddressBuffer`
+    ByteAddressBuffer {
+        /// Writable from shaders.
+        writable: bool,
+    },
 }
 
 /// A `register(xN, spaceM)` assignment.

@@ -109,7 +109,89 @@ static HOST: HostTable = HostTable {
     trace_ray: host_trace_ray,
     math1: host_math1,
     math2: host_math2,
+    sample: host_sample,
 };
+
+/// Applies an address mode to an integer texel coordinate; `None` is the border (black).
+fn address(mode: u32, x: i64, n: i64) -> Option<i64> {
+    match mode {
+        0 => Some(x.rem_euclid(n)),
+        1 => Some(x.clamp(0, n - 1)),
+        2 => {
+            let m = x.rem_euclid(2 * n);
+            Some(if m >= n { 2 * n - 1 - m } else { m })
+        }
+        _ => (0..n).contains(&x).then_some(x),
+    }
+}
+
+/// `Texture2D.SampleLevel` on level 0 (D3D11 §7.18.7: point picks `floor(u·W)`, linear blends
+/// `floor(u·W − 0.5)` and its neighbour by the fraction). Missing components read (0, 0, 0, 1).
+unsafe extern "C" fn host_sample(
+    ctx: *mut InvocationCtx,
+    tex: u32,
+    sampler: u32,
+    u: f32,
+    v: f32,
+    _lod: f32,
+    out: *mut f32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx, whose descriptor array covers every slot the
+        // library declares, and room for four floats.
+        let ctx = unsafe { &*ctx };
+        let (t, s) = unsafe {
+            (
+                &*ctx.resources.add(tex as usize),
+                &*ctx.resources.add(sampler as usize),
+            )
+        };
+        let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
+        out.copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+        let (w, h) = (t.width as i64, t.height as i64);
+        let comps = (t.stride / 4).clamp(1, 4) as usize;
+        if w == 0 || h == 0 || t.data.is_null() {
+            return 0;
+        }
+        // SAFETY: the texture holds width × height texels of `comps` words.
+        let texels =
+            unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
+        let fetch = |x: i64, y: i64| -> [f32; 4] {
+            let mut c = [0.0, 0.0, 0.0, 1.0];
+            match (address(s.height, x, w), address(s.depth, y, h)) {
+                (Some(x), Some(y)) => {
+                    let i = (y * w + x) as usize * comps;
+                    c[..comps].copy_from_slice(&texels[i..i + comps]);
+                }
+                _ => c = [0.0; 4],
+            }
+            c
+        };
+        let (fu, fv) = (u * w as f32, v * h as f32);
+        if s.width == 0 {
+            let c = fetch(fu.floor() as i64, fv.floor() as i64);
+            out.copy_from_slice(&c);
+        } else {
+            let (x, y) = (fu - 0.5, fv - 0.5);
+            let (x0, y0) = (x.floor(), y.floor());
+            let (ax, ay) = (x - x0, y - y0);
+            let (x0, y0) = (x0 as i64, y0 as i64);
+            let (c00, c10, c01, c11) = (
+                fetch(x0, y0),
+                fetch(x0 + 1, y0),
+                fetch(x0, y0 + 1),
+                fetch(x0 + 1, y0 + 1),
+            );
+            for i in 0..4 {
+                let top = c00[i] + ax * (c10[i] - c00[i]);
+                let bottom = c01[i] + ax * (c11[i] - c01[i]);
+                out[i] = top + ay * (bottom - top);
+            }
+        }
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
 
 fn stage_of(ctx: &InvocationCtx) -> Stage {
     Stage::from_u32(ctx.stage).unwrap_or(Stage::RayGeneration)

@@ -18,7 +18,7 @@ mod resources;
 
 pub use dispatch::{dispatch, DispatchOptions, DispatchStats};
 pub use dxr_abi::{ElemScalar, ElemType, Stage};
-pub use resources::{Bindings, Resource, Texture};
+pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};
 
 use dxr_abi::{EntryPoint, Reflection};
 use dxr_scene::{TriangleBlas, TriangleMesh};

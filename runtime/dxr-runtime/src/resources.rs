@@ -43,6 +43,50 @@ impl Texture {
     }
 }
 
+/// How a sampler filters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    /// The nearest texel.
+    Point = 0,
+    /// Bilinear.
+    Linear = 1,
+}
+
+/// What a sampler does outside [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AddressMode {
+    /// Repeat.
+    Wrap = 0,
+    /// Clamp to the edge texel.
+    Clamp = 1,
+    /// Repeat mirrored.
+    Mirror = 2,
+    /// Transparent black outside.
+    Border = 3,
+}
+
+/// A `SamplerState`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sampler {
+    /// Filtering.
+    pub filter: Filter,
+    /// Addressing of u.
+    pub address_u: AddressMode,
+    /// Addressing of v.
+    pub address_v: AddressMode,
+}
+
+impl Default for Sampler {
+    /// Linear filtering with wrapping, the most common sampler in ray-tracing samples.
+    fn default() -> Self {
+        Sampler {
+            filter: Filter::Linear,
+            address_u: AddressMode::Wrap,
+            address_v: AddressMode::Wrap,
+        }
+    }
+}
+
 /// A resource bound to a slot.
 #[derive(Clone, Debug)]
 pub enum Resource {
@@ -50,8 +94,12 @@ pub enum Resource {
     ConstantBuffer(Vec<u8>),
     /// An acceleration structure.
     AccelerationStructure(Arc<AccelerationStructure>),
-    /// A read-write 2D texture.
+    /// A 2D texture (for `RWTexture2D` and `Texture2D` bindings).
     Texture2D(Texture),
+    /// Buffer contents as 32-bit words (structured, typed and byte-address buffers).
+    Buffer(Vec<u32>),
+    /// A sampler.
+    Sampler(Sampler),
 }
 
 /// The resources for one pipeline's bindings, by slot.
@@ -109,6 +157,25 @@ impl Bindings {
                 }
             }
             (BindingKind::AccelerationStructure, Resource::AccelerationStructure(_)) => {}
+            (BindingKind::Sampler, Resource::Sampler(_)) => {}
+            (BindingKind::ByteAddressBuffer { .. }, Resource::Buffer(_)) => {}
+            (BindingKind::Buffer { stride, hlsl, .. }, Resource::Buffer(words)) => {
+                if *stride == 0 || (words.len() * 4) % *stride as usize != 0 {
+                    return Err(RuntimeError::Binding(format!(
+                        "`{name}` is {hlsl} with {stride}-byte elements, but the data has {} bytes",
+                        words.len() * 4
+                    )));
+                }
+            }
+            (BindingKind::Texture2D { texel }, Resource::Texture2D(t)) => {
+                if t.texel != *texel {
+                    return Err(RuntimeError::Binding(format!(
+                        "`{name}` is Texture2D<{}>, but the bound texture holds {}",
+                        texel.hlsl(),
+                        t.texel.hlsl()
+                    )));
+                }
+            }
             (BindingKind::RwTexture2D { texel }, Resource::Texture2D(t)) => {
                 if t.texel != *texel {
                     return Err(RuntimeError::Binding(format!(
@@ -175,6 +242,14 @@ impl Bindings {
         self.slots.get(b.slot as usize)?.as_ref()
     }
 
+    /// The buffer words bound under `name`.
+    pub fn buffer(&self, name: &str) -> Option<&[u32]> {
+        match self.get(name) {
+            Some(Resource::Buffer(w)) => Some(w),
+            _ => None,
+        }
+    }
+
     /// The texture bound under `name`.
     pub fn texture(&self, name: &str) -> Option<&Texture> {
         match self.get(name) {
@@ -204,7 +279,12 @@ impl Bindings {
     /// The descriptors point into `self`, which must stay borrowed while they are used.
     pub(crate) fn descriptors(&mut self) -> Result<Vec<ResourceDesc>, RuntimeError> {
         let mut out = Vec::with_capacity(self.slots.len());
-        for s in self.slots.iter_mut() {
+        for (i, s) in self.slots.iter_mut().enumerate() {
+            let binding_kind = self
+                .layout
+                .iter()
+                .find(|b| b.slot as usize == i)
+                .map(|b| b.kind.clone());
             let empty = ResourceDesc {
                 data: std::ptr::null_mut(),
                 len: 0,
@@ -228,6 +308,30 @@ impl Bindings {
                 Some(Resource::AccelerationStructure(a)) => ResourceDesc {
                     data: Arc::as_ptr(a) as *mut u8,
                     kind: ResourceKind::AccelerationStructure as u32,
+                    ..empty
+                },
+                Some(Resource::Buffer(words)) => {
+                    let stride = match &binding_kind {
+                        Some(BindingKind::Buffer { stride, .. }) => *stride,
+                        _ => 4,
+                    };
+                    let len = 4 * words.len() as u64;
+                    ResourceDesc {
+                        data: words.as_mut_ptr() as *mut u8,
+                        len,
+                        width: (len / stride.max(1) as u64) as u32,
+                        height: 1,
+                        depth: 1,
+                        stride,
+                        kind: ResourceKind::Buffer as u32,
+                        _pad: 0,
+                    }
+                }
+                Some(Resource::Sampler(s)) => ResourceDesc {
+                    width: s.filter as u32,
+                    height: s.address_u as u32,
+                    depth: s.address_v as u32,
+                    kind: ResourceKind::Sampler as u32,
                     ..empty
                 },
                 Some(Resource::Texture2D(t)) => ResourceDesc {
@@ -260,5 +364,9 @@ fn kind_name(k: &BindingKind) -> &'static str {
         BindingKind::ConstantBuffer { .. } => "constant buffer",
         BindingKind::AccelerationStructure => "RaytracingAccelerationStructure",
         BindingKind::RwTexture2D { .. } => "RWTexture2D",
+        BindingKind::Texture2D { .. } => "Texture2D",
+        BindingKind::Sampler => "SamplerState",
+        BindingKind::Buffer { .. } => "buffer",
+        BindingKind::ByteAddressBuffer { .. } => "ByteAddressBuffer",
     }
 }

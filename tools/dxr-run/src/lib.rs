@@ -156,14 +156,25 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
         }
         Some("hlsl") | Some("hlsli") => {
             let shader_text = read(path)?;
-            Ok(Run {
-                spec: RunFile {
-                    shader: path
-                        .file_name()
-                        .map(|f| f.to_string_lossy().into_owned())
-                        .unwrap_or_default(),
+            let name = path
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            // A `/*@run … */` block in the shader is its run file.
+            let spec = match embedded_run(&shader_text) {
+                Some(toml) => {
+                    let with_shader = format!("shader = {name:?}\n{toml}");
+                    runfile::parse(&with_shader).map_err(|e| {
+                        RunError::RunFile(format!("{} (the /*@run*/ block): {e}", path.display()))
+                    })?
+                }
+                None => RunFile {
+                    shader: name,
                     ..RunFile::default()
                 },
+            };
+            Ok(Run {
+                spec,
                 shader_path: path.to_path_buf(),
                 shader_text,
                 base_dir,
@@ -174,6 +185,13 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
             path.display()
         ))),
     }
+}
+
+/// The text of a `/*@run … */` block, if the shader has one.
+pub fn embedded_run(text: &str) -> Option<&str> {
+    let start = text.find("/*@run")? + "/*@run".len();
+    let end = text[start..].find("*/")? + start;
+    Some(&text[start..end])
 }
 
 /// The embedded default scene: an octahedron of radius 1 around the origin.
@@ -261,6 +279,9 @@ pub struct Rendered {
     pub output_file: Option<PathBuf>,
     /// Rendered compiler warnings (may be empty).
     pub warnings: String,
+    /// The contents of every writable buffer after the dispatch, with the scalar kind of each
+    /// word of an element.
+    pub buffers: Vec<(String, Vec<u32>, Vec<dxr_runtime::ElemScalar>)>,
 }
 
 /// Compiles a run's shader, reporting diagnostics rendered against its source.
@@ -496,6 +517,8 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
     }
 
+    bind_resources(run, &mut bindings, &layout)?;
+
     let stats = dxr_runtime::dispatch(
         &pipeline,
         &mut bindings,
@@ -506,6 +529,30 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         },
     )
     .map_err(RunError::Runtime)?;
+    let mut buffers = Vec::new();
+    for b in &layout {
+        match &b.kind {
+            BindingKind::Buffer {
+                words,
+                writable: true,
+                ..
+            } => {
+                if let Some(w) = bindings.buffer(&b.name) {
+                    buffers.push((b.name.clone(), w.to_vec(), words.clone()));
+                }
+            }
+            BindingKind::ByteAddressBuffer { writable: true } => {
+                if let Some(w) = bindings.buffer(&b.name) {
+                    buffers.push((
+                        b.name.clone(),
+                        w.to_vec(),
+                        vec![dxr_runtime::ElemScalar::Uint],
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
     let image = bindings
         .take_texture(&tex_name)
         .ok_or_else(|| RunError::RunFile("the output texture disappeared".into()))?;
@@ -521,7 +568,203 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         stats,
         output_file: out.file.map(|f| run.base_dir.join(f)),
         warnings,
+        buffers,
     })
+}
+
+fn address_mode(s: &str, key: &str) -> Result<dxr_runtime::AddressMode, RunError> {
+    use dxr_runtime::AddressMode as A;
+    Ok(match s {
+        "wrap" => A::Wrap,
+        "clamp" => A::Clamp,
+        "mirror" => A::Mirror,
+        "border" => A::Border,
+        other => return Err(RunError::RunFile(format!(
+            "{key} address = \"{other}\": expected \"wrap\", \"clamp\", \"mirror\" or \"border\""
+        ))),
+    })
+}
+
+/// Binds `[buffers]`, `[textures]` and `[samplers]` from the run file; other buffers the shader
+/// declares get one zero element and other samplers the default, so every resource exists.
+fn bind_resources(
+    run: &Run,
+    bindings: &mut Bindings,
+    layout: &[dxr_abi::Binding],
+) -> Result<(), RunError> {
+    let spec = &run.spec;
+    for name in spec
+        .buffers
+        .keys()
+        .chain(spec.textures.keys())
+        .chain(spec.samplers.keys())
+    {
+        if !layout.iter().any(|b| &b.name == name) {
+            let names: Vec<&str> = layout.iter().map(|b| b.name.as_str()).collect();
+            return Err(RunError::RunFile(format!(
+                "the run file binds `{name}`, which the shader does not declare (it declares: {})",
+                names.join(", ")
+            )));
+        }
+    }
+    for b in layout {
+        let key = |section: &str| format!("[{section}.{}]", b.name);
+        let raw = (4, vec![dxr_runtime::ElemScalar::Uint]);
+        let buffer = match &b.kind {
+            BindingKind::Buffer { stride, words, .. } => Some((*stride, words.clone())),
+            BindingKind::ByteAddressBuffer { .. } => Some(raw),
+            _ => None,
+        };
+        if let Some((stride, kinds)) = buffer {
+            let data = match spec.buffers.get(&b.name) {
+                Some(s) => buffer_words(s, stride, &kinds)
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
+                None => vec![0; (stride as usize).div_ceil(4)],
+            };
+            bindings
+                .bind(&b.name, Resource::Buffer(data))
+                .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?;
+            continue;
+        }
+        match &b.kind {
+            BindingKind::Sampler => {
+                let s = spec.samplers.get(&b.name).cloned().unwrap_or_default();
+                let filter = match s.filter.as_deref().unwrap_or("linear") {
+                    "linear" => dxr_runtime::Filter::Linear,
+                    "point" => dxr_runtime::Filter::Point,
+                    other => {
+                        return Err(RunError::RunFile(format!(
+                            "{} filter = \"{other}\": expected \"point\" or \"linear\"",
+                            key("samplers")
+                        )))
+                    }
+                };
+                let both = s.address.as_deref().unwrap_or("wrap");
+                let sampler = dxr_runtime::Sampler {
+                    filter,
+                    address_u: address_mode(
+                        s.address_u.as_deref().unwrap_or(both),
+                        &key("samplers"),
+                    )?,
+                    address_v: address_mode(
+                        s.address_v.as_deref().unwrap_or(both),
+                        &key("samplers"),
+                    )?,
+                };
+                bindings
+                    .bind(&b.name, Resource::Sampler(sampler))
+                    .map_err(RunError::Runtime)?;
+            }
+            BindingKind::Texture2D { texel } => {
+                let Some(t) = spec.textures.get(&b.name) else {
+                    continue;
+                };
+                let tex = load_texture(run, t, *texel)
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("textures"))))?;
+                bindings
+                    .bind(&b.name, Resource::Texture2D(tex))
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("textures"))))?;
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+fn buffer_words(
+    s: &runfile::BufferSpec,
+    stride: u32,
+    kinds: &[dxr_runtime::ElemScalar],
+) -> Result<Vec<u32>, String> {
+    match (&s.data, s.count) {
+        (Some(values), None) => {
+            let mut out = Vec::with_capacity(values.len());
+            for (i, v) in values.iter().enumerate() {
+                let kind = kinds
+                    .get(i % kinds.len().max(1))
+                    .copied()
+                    .unwrap_or(dxr_runtime::ElemScalar::Uint);
+                let w = match (kind, v) {
+                    (dxr_runtime::ElemScalar::Float, toml::Value::Float(f)) => {
+                        (*f as f32).to_bits()
+                    }
+                    (dxr_runtime::ElemScalar::Float, toml::Value::Integer(n)) => {
+                        (*n as f32).to_bits()
+                    }
+                    (_, toml::Value::Integer(n))
+                        if *n >= i32::MIN as i64 && *n <= u32::MAX as i64 =>
+                    {
+                        *n as u32
+                    }
+                    (_, toml::Value::Boolean(b)) => *b as u32,
+                    (k, other) => {
+                        return Err(format!("value {i} ({other}) does not fit a {k:?} word"))
+                    }
+                };
+                out.push(w);
+            }
+            if (out.len() * 4) % stride.max(1) as usize != 0 {
+                return Err(format!(
+                    "{} values do not make whole {stride}-byte elements",
+                    out.len()
+                ));
+            }
+            Ok(out)
+        }
+        (None, Some(n)) => Ok(vec![0; n as usize * (stride as usize).div_ceil(4)]),
+        _ => Err("give either `data` or `count`".into()),
+    }
+}
+
+fn srgb_decode(c: u8) -> f32 {
+    let s = c as f32 / 255.0;
+    if s <= 0.04045 {
+        s / 12.92
+    } else {
+        ((s + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn load_texture(
+    run: &Run,
+    t: &runfile::TextureSpec,
+    texel: dxr_runtime::ElemType,
+) -> Result<Texture, String> {
+    let n = texel.components as usize;
+    if let Some(file) = &t.file {
+        let path = run.base_dir.join(file);
+        let img = image::open(&path)
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .to_rgba8();
+        let mut tex = Texture::new(img.width(), img.height(), texel);
+        for (i, p) in img.pixels().enumerate() {
+            for c in 0..n {
+                // Colour is sRGB-encoded in the file; alpha is linear.
+                let v = if c < 3 {
+                    srgb_decode(p.0[c])
+                } else {
+                    p.0[3] as f32 / 255.0
+                };
+                tex.data[i * n + c] = v.to_bits();
+            }
+        }
+        return Ok(tex);
+    }
+    let (Some(w), Some(h), Some(data)) = (t.width, t.height, &t.data) else {
+        return Err("give either `file` or `width`, `height` and `data`".into());
+    };
+    if data.len() != (w * h) as usize * n {
+        return Err(format!(
+            "{w}×{h} texels of {n} components need {} values, got {}",
+            w * h * n as u32,
+            data.len()
+        ));
+    }
+    let mut tex = Texture::new(w, h, texel);
+    for (d, v) in tex.data.iter_mut().zip(data) {
+        *d = v.to_bits();
+    }
+    Ok(tex)
 }
 
 /// The sRGB transfer function for a linear value in [0, 1].

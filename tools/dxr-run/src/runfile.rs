@@ -29,6 +29,53 @@ pub struct RunFile {
     /// Constant-buffer field values by name: numbers or arrays of numbers.
     #[serde(default)]
     pub cbuffer: BTreeMap<String, toml::Value>,
+    /// Buffer contents by binding name.
+    #[serde(default)]
+    pub buffers: BTreeMap<String, BufferSpec>,
+    /// Textures by binding name.
+    #[serde(default)]
+    pub textures: BTreeMap<String, TextureSpec>,
+    /// Samplers by binding name.
+    #[serde(default)]
+    pub samplers: BTreeMap<String, SamplerSpec>,
+}
+
+/// `[buffers.NAME]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BufferSpec {
+    /// Values, converted word by word to the element's scalar kinds.
+    pub data: Option<Vec<toml::Value>>,
+    /// Or: this many zero-filled elements.
+    pub count: Option<u32>,
+}
+
+/// `[textures.NAME]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TextureSpec {
+    /// An image file (PNG), sRGB-decoded to linear values.
+    pub file: Option<String>,
+    /// Or inline: width in texels.
+    pub width: Option<u32>,
+    /// Inline height.
+    pub height: Option<u32>,
+    /// Inline texel values, row by row.
+    pub data: Option<Vec<f32>>,
+}
+
+/// `[samplers.NAME]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SamplerSpec {
+    /// `"point"` or `"linear"` (default).
+    pub filter: Option<String>,
+    /// `"wrap"` (default), `"clamp"`, `"mirror"` or `"border"` for both axes.
+    pub address: Option<String>,
+    /// Address mode for u.
+    pub address_u: Option<String>,
+    /// Address mode for v.
+    pub address_v: Option<String>,
 }
 
 /// `[pipeline]`
