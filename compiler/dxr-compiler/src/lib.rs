@@ -209,6 +209,13 @@ fn word_kinds(m: &ir::Module, t: &ir::Type, out: &mut Vec<ElemScalar>) {
     }
 }
 
+fn register(m: &ir::Module, slot: u32) -> Option<dxr_abi::Register> {
+    m.registers
+        .iter()
+        .find(|(s, _)| *s == slot)
+        .map(|(_, r)| *r)
+}
+
 /// The bindings a module declares, by slot.
 fn bindings(m: &ir::Module) -> Vec<Binding> {
     let mut out = Vec::new();
@@ -241,7 +248,7 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
                 slot: *slot,
                 name: g.name.clone(),
                 kind,
-                register: None,
+                register: register(m, *slot),
             });
         }
     }
@@ -268,7 +275,7 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
                 size: c.size,
                 fields,
             },
-            register: None,
+            register: register(m, c.slot),
         });
     }
     out.sort_by_key(|b| b.slot);

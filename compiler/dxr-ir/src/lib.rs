@@ -206,6 +206,14 @@ pub enum GlobalKind {
         /// the default `column_major`.
         row_major: bool,
     },
+    /// A `static` global: private to each shader invocation, at `offset` in its statics block
+    /// (private layout), initialised by [`Module::static_init`] when the entry point starts.
+    Static {
+        /// Byte offset in the statics block.
+        offset: u32,
+        /// The type.
+        ty: Type,
+    },
 }
 
 /// A module-scope variable.
@@ -732,6 +740,12 @@ pub struct Module {
     pub functions: Vec<Function>,
     /// Entry points.
     pub entries: Vec<EntryPoint>,
+    /// Bytes of `static` globals per invocation.
+    pub statics_size: u32,
+    /// The function that initialises the `static` globals, run at the start of every entry.
+    pub static_init: Option<FuncId>,
+    /// Explicit `register(…)` assignments, by binding slot.
+    pub registers: Vec<(u32, dxr_abi::Register)>,
 }
 
 impl Module {

@@ -39,7 +39,21 @@ pub fn print_module(m: &Module) -> String {
                     m.type_name(ty)
                 );
             }
+            GlobalKind::Static { .. } => {}
         }
+    }
+    for (i, g) in m.globals.iter().enumerate() {
+        if let GlobalKind::Static { offset, ty } = &g.kind {
+            let _ = writeln!(
+                out,
+                "global g{i} {}: {} static offset {offset}",
+                g.name,
+                m.type_name(ty)
+            );
+        }
+    }
+    if let Some(f) = m.static_init {
+        let _ = writeln!(out, "static_init fn{}", f.0);
     }
     for c in &m.cbuffers {
         let _ = writeln!(out, "cbuffer {} slot {} size {}", c.name, c.slot, c.size);
@@ -213,7 +227,9 @@ impl Printer<'_> {
             PlaceRoot::Global(g) => {
                 let gl = self.m.global(g);
                 let ty = match &gl.kind {
-                    GlobalKind::CBufferField { ty, .. } => ty.clone(),
+                    GlobalKind::CBufferField { ty, .. } | GlobalKind::Static { ty, .. } => {
+                        ty.clone()
+                    }
                     GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
                 };
                 (gl.name.clone(), ty)

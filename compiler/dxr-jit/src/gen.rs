@@ -148,6 +148,9 @@ pub(crate) fn generate(
     let mut funcs = HashMap::new();
     let mut called = Vec::new();
     visit_calls(&f.body, &mut |id| called.push(id));
+    if entry {
+        called.extend(m.static_init);
+    }
     for id in called {
         if let Some(Some(cid)) = callee_ids.get(id.0 as usize) {
             let r = module.declare_func_in_func(*cid, func);
@@ -245,6 +248,21 @@ pub(crate) fn generate(
             }
         };
         g.locals.push(s);
+    }
+    if entry && m.statics_size > 0 {
+        // This invocation's `static` globals: zeroed, then initialised.
+        let s = g.slot(m.statics_size);
+        let addr = g.b.ins().stack_addr(PTR, s, 0);
+        g.zero_bytes(addr, 0, m.statics_size);
+        g.b.ins().store(flags(), addr, ctx, ctx_offsets::STATICS);
+        if let Some(init) = m.static_init {
+            let Some(fref) = g.funcs.get(&init.0).copied() else {
+                return err("static initializer not declared");
+            };
+            let call = g.b.ins().call(fref, &[ctx]);
+            let status = g.b.inst_results(call)[0];
+            g.check_status(status);
+        }
     }
     g.block(&f.body)?;
     if !g.terminated() {
@@ -504,7 +522,9 @@ impl Gen<'_, '_> {
             ir::PlaceRoot::Local(l) => self.f.locals[l.0 as usize].ty.clone(),
             ir::PlaceRoot::Param(i) => self.f.params[i as usize].ty.clone(),
             ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
-                ir::GlobalKind::CBufferField { ty, .. } => ty.clone(),
+                ir::GlobalKind::CBufferField { ty, .. } | ir::GlobalKind::Static { ty, .. } => {
+                    ty.clone()
+                }
                 ir::GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
             },
         }
@@ -571,6 +591,13 @@ impl Gen<'_, '_> {
                     let count = self.b.ins().load(types::I32, flags(), desc, rd::WIDTH);
                     dyn_bound = Some(count);
                     (data, 0)
+                }
+                ir::GlobalKind::Static { offset, .. } => {
+                    let base = self
+                        .b
+                        .ins()
+                        .load(PTR, flags(), self.ctx, ctx_offsets::STATICS);
+                    (base, *offset as i32)
                 }
                 ir::GlobalKind::Resource { .. } => return err("a resource used as a memory place"),
             },

@@ -128,6 +128,9 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         for f in &m.functions {
             gen::visit_calls(&f.body, &mut |id| c[id.0 as usize] = true);
         }
+        if let Some(init) = m.static_init {
+            c[init.0 as usize] = true;
+        }
         c
     };
     let mut callee_ids = Vec::new();

@@ -17,6 +17,8 @@ pub(crate) enum Val {
     Texel(ir::GlobalId, ExprId, Type),
     /// The result of a `void` call.
     Void,
+    /// A `ConstantBuffer<S>` named by the string: only `.member` may follow.
+    View(String, ir::StructId),
     /// An expression that already failed; uses of it report nothing more.
     Poison,
 }
@@ -391,12 +393,17 @@ impl Sema<'_> {
                     return Val::Poison;
                 }
                 let place = ir::Place::root(ir::PlaceRoot::Global(g));
-                if ty.matrix_dims().is_some() {
+                let in_cbuffer = matches!(
+                    self.module.global(g).kind,
+                    ir::GlobalKind::CBufferField { .. }
+                );
+                if in_cbuffer && ty.matrix_dims().is_some() {
                     // Constant-buffer matrices have their own packing: read them whole.
                     return Val::Value(cx.push(ExprKind::Load(place), ty.clone(), id.span), ty);
                 }
                 Val::Place(place, ty)
             }
+            Some(GlobalName::View(sid)) => Val::View(id.name.clone(), sid),
             Some(GlobalName::Enum(v)) => Val::Value(
                 cx.push(ExprKind::Literal(ir::Literal::Int(v)), Type::INT, id.span),
                 Type::INT,
@@ -467,6 +474,17 @@ impl Sema<'_> {
         span: Span,
     ) -> Option<(ExprId, Type)> {
         match v {
+            Val::View(name, _) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0220",
+                        span,
+                        format!("`{name}` is a ConstantBuffer: read its members (`{name}.member`)"),
+                    )
+                    .with_label("not a value"),
+                );
+                None
+            }
             Val::Value(id, ty) => Some((id, ty)),
             Val::Place(p, ty) if ty.is_value() => {
                 Some((cx.push(ExprKind::Load(p), ty.clone(), span), ty))
@@ -923,6 +941,7 @@ impl Sema<'_> {
                     "cannot assign to `{}`: constant-buffer members are read-only",
                     gl.name
                 )),
+                ir::GlobalKind::Static { .. } => None,
             };
             if let Some(msg) = msg {
                 self.error(Diagnostic::error("E0206", span, msg).with_label("read-only"));
@@ -960,7 +979,16 @@ impl Sema<'_> {
         span: Span,
     ) -> Val {
         let target = self.expr(cx, lhs);
+        if let Val::View(..) = target {
+            let _ = self.expr(cx, rhs);
+            self.error(
+                Diagnostic::error("E0206", lhs.span, "constant buffers are read-only")
+                    .with_label("read-only"),
+            );
+            return Val::Poison;
+        }
         match target {
+            Val::View(..) => Val::Poison,
             Val::Place(p, ty) => {
                 if !self.writable(&p, lhs.span) {
                     let _ = self.expr(cx, rhs);
@@ -982,6 +1010,17 @@ impl Sema<'_> {
                         return Val::Poison;
                     }
                     return match self.expr(cx, rhs) {
+                        Val::View(..) => {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0220",
+                                    rhs.span,
+                                    "a ConstantBuffer cannot be copied whole yet",
+                                )
+                                .with_label("copy its members"),
+                            );
+                            Val::Poison
+                        }
                         Val::Place(src, sty) if sty == ty => {
                             let pc = cx.clone_place(&p);
                             cx.emit(ir::Stmt::Copy(p, src), span);
@@ -1092,7 +1131,29 @@ impl Sema<'_> {
     }
 
     fn member(&mut self, cx: &mut FnCx, base: Val, name: &ast::Ident, span: Span) -> Val {
+        if let Val::View(cb, sid) = &base {
+            let def = self.module.struct_def(*sid).clone();
+            if !def.fields.iter().any(|(n, _)| *n == name.name) {
+                let hint = suggest(&name.name, def.fields.iter().map(|(n, _)| n.as_str()));
+                self.error(
+                    Diagnostic::error(
+                        "E0223",
+                        name.span,
+                        format!("`{}` has no field `{}`", def.name, name.name),
+                    )
+                    .with_label("unknown field")
+                    .with_suggestion(hint),
+                );
+                return Val::Poison;
+            }
+            let field = ast::Ident {
+                name: format!("{cb}.{}", name.name),
+                span: name.span,
+            };
+            return self.ident(cx, &field);
+        }
         let ty = match &base {
+            Val::View(..) => return Val::Poison,
             Val::Place(_, t) | Val::Value(_, t) | Val::Texel(_, _, t) => t.clone(),
             Val::Poison => return Val::Poison,
             Val::Void => {
@@ -1230,7 +1291,19 @@ impl Sema<'_> {
         let Some(iv) = self.value(cx, index) else {
             return Val::Poison;
         };
+        if let Val::View(name, _) = &base {
+            self.error(
+                Diagnostic::error(
+                    "E0231",
+                    span,
+                    format!("`{name}` is a ConstantBuffer and cannot be indexed"),
+                )
+                .with_label("not an array"),
+            );
+            return Val::Poison;
+        }
         match base {
+            Val::View(..) => Val::Poison,
             Val::Place(
                 p,
                 Type::Resource(
@@ -1402,6 +1475,19 @@ impl Sema<'_> {
         let Some(v) = self.value(cx, a) else {
             return Val::Poison;
         };
+        if matches!(ty, Type::Struct(_) | Type::Array(..)) && v.1.components() == Some(1) {
+            // `(S)0`: every scalar of the struct gets the value.
+            let t = cx.temp(ty.clone());
+            let root = ir::Place::root(ir::PlaceRoot::Local(t));
+            for (leaf, lty) in crate::stmt::leaves(&self.module, cx, root.clone(), &ty) {
+                let c = cx.clone_expr(v.0);
+                let Some(x) = self.convert(cx, (c, v.1.clone()), &lty, span, true) else {
+                    return Val::Poison;
+                };
+                cx.emit(ir::Stmt::Store(leaf, x), span);
+            }
+            return Val::Place(root, ty);
+        }
         if !ty.is_value() {
             self.error(
                 Diagnostic::error(
@@ -1409,7 +1495,7 @@ impl Sema<'_> {
                     span,
                     format!("casts to `{}` are not supported yet", self.type_str(&ty)),
                 )
-                .with_label("only scalar and vector casts"),
+                .with_label("only scalar and vector casts, and `(Struct)scalar`"),
             );
             return Val::Poison;
         }

@@ -30,6 +30,8 @@ enum GlobalName {
     Builtin(u32),
     /// An enumerator.
     Enum(i32),
+    /// A `ConstantBuffer<S>`: its members are the globals named `name.member`.
+    View(ir::StructId),
 }
 
 #[derive(Clone, Debug)]
@@ -85,6 +87,8 @@ struct Sema<'a> {
     next_slot: u32,
     /// Constants being expanded, to catch `static const int a = a;`.
     expanding: Vec<usize>,
+    /// `static` globals with their initializers, lowered into `Module::static_init`.
+    static_inits: Vec<(ir::GlobalId, ir::Type, Option<&'a ast::Expr>, Span, String)>,
     /// Plain globals, which go to the implicit `$Globals` constant buffer.
     implicit_globals: Vec<(ast::Ident, ir::Type, Span, bool)>,
 }
@@ -115,6 +119,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         next_slot: 0,
         expanding: Vec::new(),
         implicit_globals: Vec::new(),
+        static_inits: Vec::new(),
     };
     for (i, (name, fields)) in BUILTIN_STRUCTS.iter().enumerate() {
         s.module.structs.push(ir::StructDef {
@@ -135,11 +140,19 @@ pub fn lower(file: &ast::File) -> Lowered {
     let mut bodies = Vec::new();
     s.declare_items(&file.items, &mut bodies);
     s.declare_implicit_globals();
+    s.lower_static_init();
     for b in bodies {
         s.cur_ns = b.ns;
         s.lower_function(b.id, b.decl, b.this);
     }
     s.cur_ns.clear();
+    // Every entry runs the static initializers first: check them in each entry's stage.
+    if let Some(init) = s.module.static_init {
+        let span = s.module.function(init).span;
+        for e in s.module.entries.clone() {
+            s.facts[e.func.0 as usize].calls.push((init, span));
+        }
+    }
     check::check_module(&mut s);
     Lowered {
         module: s.module,
@@ -419,10 +432,66 @@ impl<'a> Sema<'a> {
                 members.push((d.name.clone(), ty.clone(), f.ty.span, row_major));
             }
         }
-        self.add_cbuffer(cb.name.name.clone(), members);
+        let slot = self.add_cbuffer(cb.name.name.clone(), members);
+        self.record_register(slot, &cb.register);
     }
 
-    fn add_cbuffer(&mut self, name: String, members: Vec<(ast::Ident, ir::Type, Span, bool)>) {
+    /// `ConstantBuffer<S> cb;`: a constant buffer whose members are read as `cb.member`.
+    fn declare_constant_buffer(&mut self, v: &'a ast::VarDecl) {
+        let sty = match v.ty.args.as_slice() {
+            [ast::TemplateArg::Type(t)] => self.resolve_type(t),
+            _ => {
+                self.error(
+                    Diagnostic::error("E0210", v.ty.span, "`ConstantBuffer` takes one struct type")
+                        .with_label("expected ConstantBuffer<Struct>"),
+                );
+                None
+            }
+        };
+        let Some(ir::Type::Struct(sid)) = sty else {
+            if sty.is_some() {
+                self.error(
+                    Diagnostic::error(
+                        "E0210",
+                        v.ty.span,
+                        "`ConstantBuffer<T>` needs a struct type",
+                    )
+                    .with_label("not a struct"),
+                );
+            }
+            for d in &v.declarators {
+                let n = self.qualify(&d.name.name);
+                self.globals.insert(
+                    n,
+                    GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
+                );
+            }
+            return;
+        };
+        let def = self.module.struct_def(sid).clone();
+        for d in &v.declarators {
+            let members = def
+                .fields
+                .iter()
+                .map(|(n, t)| {
+                    let ident = ast::Ident {
+                        name: format!("{}.{n}", d.name.name),
+                        span: d.name.span,
+                    };
+                    (ident, t.clone(), v.ty.span, false)
+                })
+                .collect();
+            let slot = self.add_cbuffer(d.name.name.clone(), members);
+            self.record_register(slot, &d.register);
+            self.define_global(&d.name, GlobalName::View(sid));
+        }
+    }
+
+    fn add_cbuffer(
+        &mut self,
+        name: String,
+        members: Vec<(ast::Ident, ir::Type, Span, bool)>,
+    ) -> u32 {
         let slot = self.alloc_slot();
         let mut offset = 0u32;
         let mut fields = Vec::new();
@@ -462,6 +531,50 @@ impl<'a> Sema<'a> {
             size: offset.div_ceil(16) * 16,
             fields,
         });
+        slot
+    }
+
+    /// Records `register(xN[, spaceM])` for a binding slot.
+    fn record_register(&mut self, slot: u32, r: &Option<ast::RegisterSpec>) {
+        let Some(r) = r else { return };
+        let s = r.slot.name.as_str();
+        let parsed = s
+            .chars()
+            .next()
+            .filter(|c| "tubsTUBS".contains(*c))
+            .and_then(|c| {
+                s[1..]
+                    .parse::<u32>()
+                    .ok()
+                    .map(|i| (c.to_ascii_lowercase(), i))
+            });
+        let space = match &r.space {
+            None => Some(0),
+            Some(sp) => sp
+                .name
+                .strip_prefix("space")
+                .and_then(|n| n.parse::<u32>().ok()),
+        };
+        match (parsed, space) {
+            (Some((class, index)), Some(space)) => {
+                self.module.registers.push((
+                    slot,
+                    dxr_abi::Register {
+                        class,
+                        index,
+                        space,
+                    },
+                ));
+            }
+            _ => self.error(
+                Diagnostic::error(
+                    "E0244",
+                    r.span,
+                    "malformed register: expected `register(t0)` or `register(u1, space2)`",
+                )
+                .with_label("not a register"),
+            ),
+        }
     }
 
     fn define_global(&mut self, ident: &ast::Ident, g: GlobalName) {
@@ -483,6 +596,9 @@ impl<'a> Sema<'a> {
     }
 
     fn declare_global(&mut self, v: &'a ast::VarDecl) {
+        if v.ty.name.name == "ConstantBuffer" {
+            return self.declare_constant_buffer(v);
+        }
         let Some(ty) = self.resolve_type(&v.ty) else {
             // Still define the names, so that uses do not report a second error.
             for d in &v.declarators {
@@ -499,6 +615,7 @@ impl<'a> Sema<'a> {
             if let ir::Type::Resource(rt) = &ty {
                 let rt = rt.clone();
                 let slot = self.alloc_slot();
+                self.record_register(slot, &d.register);
                 let g = ir::GlobalId(self.module.globals.len() as u32);
                 self.module.globals.push(ir::Global {
                     name: d.name.name.clone(),
@@ -509,14 +626,24 @@ impl<'a> Sema<'a> {
             }
             if is_static {
                 if !is_const {
-                    self.error(
-                        Diagnostic::error(
-                            "E0207",
-                            d.name.span,
-                            "mutable `static` globals are not supported yet",
-                        )
-                        .with_label("declare it `static const`, or move it into a function"),
-                    );
+                    // [policy] Each invocation has its own copy, initialised when its entry
+                    // point starts.
+                    let Some(ty) = self.array_type(ty.clone(), d) else {
+                        continue;
+                    };
+                    let offset = self.module.statics_size;
+                    self.module.statics_size += self.module.size_of(&ty).max(4);
+                    let g = ir::GlobalId(self.module.globals.len() as u32);
+                    self.module.globals.push(ir::Global {
+                        name: self.qualify(&d.name.name),
+                        kind: ir::GlobalKind::Static {
+                            offset,
+                            ty: ty.clone(),
+                        },
+                    });
+                    self.define_global(&d.name, GlobalName::Global(g, ty.clone()));
+                    self.static_inits
+                        .push((g, ty, d.init.as_ref(), d.span, self.cur_ns.clone()));
                     continue;
                 }
                 let Some(init) = &d.init else {
@@ -586,10 +713,25 @@ impl<'a> Sema<'a> {
         }
         let mut ok = ret.is_some();
         for p in &f.params {
-            let Some(ty) = self.resolve_type(&p.ty) else {
+            let Some(mut ty) = self.resolve_type(&p.ty) else {
                 ok = false;
                 continue;
             };
+            for dim in p.array.iter().rev() {
+                let Some(n) = dim.as_ref().and_then(|e| self.const_u32(e)) else {
+                    self.error(
+                        Diagnostic::error(
+                            "E0204",
+                            p.name.span,
+                            "array parameters need a constant size",
+                        )
+                        .with_label("unsized array"),
+                    );
+                    ok = false;
+                    break;
+                };
+                ty = ir::Type::Array(Box::new(ty), n);
+            }
             let kind = match p.dir {
                 ast::ParamDir::In => ir::ParamKind::In,
                 ast::ParamDir::Out => ir::ParamKind::Out,

@@ -55,6 +55,50 @@ impl Sema<'_> {
         self.module.functions[id.0 as usize] = func;
     }
 
+    /// Lowers the initializers of `static` globals into one function that every entry runs
+    /// first. Globals without an initializer stay zero.
+    pub(crate) fn lower_static_init(&mut self) {
+        let inits = std::mem::take(&mut self.static_inits);
+        if !inits.iter().any(|i| i.2.is_some()) {
+            return;
+        }
+        let id = ir::FuncId(self.module.functions.len() as u32);
+        self.module.functions.push(ir::Function {
+            name: "$static_init".into(),
+            params: vec![],
+            ret: Type::Void,
+            locals: vec![],
+            exprs: vec![],
+            body: vec![],
+            span: inits[0].3,
+        });
+        self.facts.push(crate::FunctionFacts::default());
+        let func = std::mem::replace(
+            &mut self.module.functions[id.0 as usize],
+            ir::Function {
+                name: String::new(),
+                params: vec![],
+                ret: Type::Void,
+                locals: vec![],
+                exprs: vec![],
+                body: vec![],
+                span: inits[0].3,
+            },
+        );
+        let mut cx = FnCx::new(id, func);
+        for (g, ty, init, _, ns) in &inits {
+            let Some(init) = init else { continue };
+            self.cur_ns = ns.clone();
+            let place = ir::Place::root(ir::PlaceRoot::Global(*g));
+            self.initialize(&mut cx, place, ty, init);
+        }
+        self.cur_ns.clear();
+        let mut func = cx.func;
+        func.body = cx.blocks.pop().unwrap_or_default();
+        self.module.functions[id.0 as usize] = func;
+        self.module.static_init = Some(id);
+    }
+
     fn block(&mut self, cx: &mut FnCx, stmts: &[ast::Stmt]) -> ir::Block {
         cx.blocks.push(Vec::new());
         cx.scopes.push(Default::default());
@@ -473,7 +517,7 @@ impl Sema<'_> {
             for item in items {
                 self.flatten_init(cx, item, &mut scalars);
             }
-            let leaves = leaves(&self.module, place.clone(), ty);
+            let leaves = leaves(&self.module, cx, place.clone(), ty);
             let total: usize = leaves.iter().map(|(_, t)| scalar_count(t) as usize).sum();
             if scalars.iter().any(|s| s.is_none()) {
                 return;
@@ -579,7 +623,7 @@ impl Sema<'_> {
                 (ir::Place::root(ir::PlaceRoot::Local(t)), ty)
             }
         };
-        for (leaf, lty) in leaves(&self.module, place, &ty) {
+        for (leaf, lty) in leaves(&self.module, cx, place, &ty) {
             let n = scalar_count(&lty);
             let k = lty.scalar_kind().unwrap_or(ir::ScalarKind::Float);
             for c in 0..n {
@@ -609,27 +653,47 @@ impl Sema<'_> {
     }
 }
 
-/// The scalar and vector leaves of a place, in memory order.
-fn leaves(m: &ir::Module, place: ir::Place, ty: &Type) -> Vec<(ir::Place, Type)> {
+/// The scalar, vector and matrix leaves of a place, in memory order (array elements get
+/// literal indices pushed into `cx`).
+pub(crate) fn leaves(
+    m: &ir::Module,
+    cx: &mut FnCx,
+    place: ir::Place,
+    ty: &Type,
+) -> Vec<(ir::Place, Type)> {
     let mut out = Vec::new();
-    fn walk(m: &ir::Module, place: ir::Place, ty: &Type, out: &mut Vec<(ir::Place, Type)>) {
+    fn walk(
+        m: &ir::Module,
+        cx: &mut FnCx,
+        place: ir::Place,
+        ty: &Type,
+        out: &mut Vec<(ir::Place, Type)>,
+    ) {
         match ty {
             Type::Struct(s) => {
                 for (i, (_, ft)) in m.struct_def(*s).fields.iter().enumerate() {
-                    let mut p = place.clone();
+                    let mut p = cx.clone_place(&place);
                     p.path.push(ir::PlaceElem::Field(i as u32));
-                    walk(m, p, ft, out);
+                    walk(m, cx, p, ft, out);
                 }
             }
-            Type::Array(..) => {
-                // Array leaves need index expressions, which only a function can hold; the
-                // caller reports arrays in initializer lists as unsupported through the count.
+            Type::Array(elem, n) => {
+                for i in 0..*n {
+                    let mut p = cx.clone_place(&place);
+                    let ix = cx.push(
+                        ExprKind::Literal(ir::Literal::Uint(i)),
+                        Type::UINT,
+                        Span::default(),
+                    );
+                    p.path.push(ir::PlaceElem::Index(ix));
+                    walk(m, cx, p, elem, out);
+                }
             }
             t if t.is_value() => out.push((place, t.clone())),
             _ => {}
         }
     }
-    walk(m, place, ty, &mut out);
+    walk(m, cx, place, ty, &mut out);
     out
 }
 

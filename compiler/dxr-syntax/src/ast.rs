@@ -213,6 +213,8 @@ pub struct Param {
     pub ty: TypeRef,
     /// The name.
     pub name: Ident,
+    /// Array dimensions (`float3 v[3]`).
+    pub array: Vec<Option<Expr>>,
     /// `: SV_RayPayload` and similar.
     pub semantic: Option<Ident>,
     /// `= default`

@@ -120,6 +120,9 @@ pub struct InvocationCtx {
     pub stage: u32,
     /// How many `TraceRay` calls are on the stack above this invocation (ray generation is 0).
     pub depth: u32,
+    /// The invocation's `static` globals; set by the entry point's prologue (the runtime passes
+    /// null), so that caller and callee never share them.
+    pub statics: *mut u8,
 }
 
 /// Byte offsets of [`InvocationCtx`] fields that generated code reads.
@@ -129,6 +132,8 @@ pub mod ctx_offsets {
     pub const HOST: i32 = offset_of!(InvocationCtx, host) as i32;
     /// `resources`
     pub const RESOURCES: i32 = offset_of!(InvocationCtx, resources) as i32;
+    /// `statics`
+    pub const STATICS: i32 = offset_of!(InvocationCtx, statics) as i32;
 }
 
 /// A scalar type in a host function signature.

@@ -405,6 +405,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         runtime: &child as *const Inv as *mut c_void,
         stage: stage as u32,
         depth: ctx.depth + 1,
+        statics: std::ptr::null_mut(),
     };
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
     unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
@@ -445,6 +446,7 @@ fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult 
                 runtime: &inv as *const Inv as *mut c_void,
                 stage: Stage::RayGeneration as u32,
                 depth: 0,
+                statics: std::ptr::null_mut(),
             };
             // SAFETY: the ray-generation entry has the EntryFn ABI and takes no payload.
             let status = unsafe {

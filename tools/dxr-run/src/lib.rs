@@ -579,9 +579,11 @@ fn address_mode(s: &str, key: &str) -> Result<dxr_runtime::AddressMode, RunError
         "clamp" => A::Clamp,
         "mirror" => A::Mirror,
         "border" => A::Border,
-        other => return Err(RunError::RunFile(format!(
+        other => {
+            return Err(RunError::RunFile(format!(
             "{key} address = \"{other}\": expected \"wrap\", \"clamp\", \"mirror\" or \"border\""
-        ))),
+        )))
+        }
     })
 }
 
