@@ -644,6 +644,32 @@ pub enum Stmt {
     /// `InterlockedAdd`-style atomics on a `uint`/`int` place in a RW buffer; the old value goes
     /// to the optional place.
     Atomic(AtomicOp, Place, ExprId, Option<Place>),
+    /// `IgnoreHit()`: ends the any-hit shader; never returns.
+    IgnoreHit,
+    /// `AcceptHitAndEndSearch()`: ends the any-hit shader and the search; never returns.
+    AcceptHitAndEndSearch,
+    /// `result = ReportHit(t, kind, attributes)`.
+    ReportHit {
+        /// THit
+        t: ExprId,
+        /// HitKind
+        kind: ExprId,
+        /// The attribute struct place.
+        attributes: Place,
+        /// Its type.
+        attr_type: StructId,
+        /// The bool local that receives the result.
+        result: LocalId,
+    },
+    /// `CallShader(index, param)`.
+    CallShader {
+        /// ShaderIndex
+        index: ExprId,
+        /// The parameter struct place (inout).
+        param: Place,
+        /// Its type.
+        param_type: StructId,
+    },
 }
 
 /// The `Interlocked*` operations.

@@ -208,6 +208,36 @@ impl Printer<'_> {
                     self.expr(*v)
                 );
             }
+            Stmt::IgnoreHit => {
+                let _ = writeln!(out, "{ind}ignore_hit");
+            }
+            Stmt::AcceptHitAndEndSearch => {
+                let _ = writeln!(out, "{ind}accept_hit_and_end_search");
+            }
+            Stmt::ReportHit {
+                t,
+                kind,
+                attributes,
+                result,
+                ..
+            } => {
+                let _ = writeln!(
+                    out,
+                    "{ind}l{} = report_hit t={} kind={} attributes={}",
+                    result.0,
+                    self.expr(*t),
+                    self.expr(*kind),
+                    self.place(attributes)
+                );
+            }
+            Stmt::CallShader { index, param, .. } => {
+                let _ = writeln!(
+                    out,
+                    "{ind}call_shader {} param={}",
+                    self.expr(*index),
+                    self.place(param)
+                );
+            }
             Stmt::TextureStore(g, c, v) => {
                 let _ = writeln!(
                     out,

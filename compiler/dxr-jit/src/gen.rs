@@ -937,6 +937,39 @@ impl Gen<'_, '_> {
             }
             ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
             ir::Stmt::TraceRay(t) => self.trace_ray(t),
+            // Both end the shader: the host returns a status that every caller passes up.
+            ir::Stmt::IgnoreHit => self.host_call(HostFn::IgnoreHit, &[]),
+            ir::Stmt::AcceptHitAndEndSearch => self.host_call(HostFn::AcceptHitAndEndSearch, &[]),
+            ir::Stmt::ReportHit {
+                t,
+                kind,
+                attributes,
+                attr_type,
+                result,
+            } => {
+                let tv = self.expr(*t)?;
+                let kv = self.expr(*kind)?;
+                let (a, o, _, _) = self.address(attributes)?;
+                let ptr = self.b.ins().iadd_imm_s(a, o as i64);
+                let size = self.iconst(self.m.size_of(&Type::Struct(*attr_type)) as i64);
+                let s = self.slot(4);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                self.host_call(HostFn::ReportHit, &[tv, kv, ptr, size, out])?;
+                let r = self.load_scalar(ScalarKind::Bool, out, 0);
+                self.write(&ir::Place::root(ir::PlaceRoot::Local(*result)), r)
+            }
+            ir::Stmt::CallShader {
+                index,
+                param,
+                param_type,
+            } => {
+                let iv = self.expr(*index)?;
+                let (a, o, _, _) = self.address(param)?;
+                let ptr = self.b.ins().iadd_imm_s(a, o as i64);
+                let size = self.iconst(self.m.size_of(&Type::Struct(*param_type)) as i64);
+                let id = self.iconst(self.m.layout_id(*param_type) as i64);
+                self.host_call(HostFn::CallShader, &[iv, ptr, size, id])
+            }
             ir::Stmt::RawStore(g, addr, value) => {
                 let vt = self.f.expr(*value).ty.clone();
                 let a = self.expr(*addr)?;

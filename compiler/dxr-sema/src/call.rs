@@ -214,6 +214,84 @@ impl Sema<'_> {
                 Val::Value(cx.push(ExprKind::SystemValue(idx), ty.clone(), span), ty)
             }
             _ if info.name == "TraceRay" => self.trace_ray(cx, name, args, span),
+            _ if matches!(info.name, "IgnoreHit" | "AcceptHitAndEndSearch") => {
+                if !self.arity(name, args, 0, span) {
+                    return Val::Poison;
+                }
+                let st = if info.name == "IgnoreHit" {
+                    ir::Stmt::IgnoreHit
+                } else {
+                    ir::Stmt::AcceptHitAndEndSearch
+                };
+                cx.emit(st, span);
+                Val::Void
+            }
+            _ if info.name == "ReportHit" => {
+                if !self.arity(name, args, 3, span) {
+                    return Val::Poison;
+                }
+                let t = self
+                    .value(cx, &args[0])
+                    .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[0].span));
+                let kind = self
+                    .value(cx, &args[1])
+                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[1].span));
+                let attrs = self.struct_arg(cx, &args[2], "the attributes of `ReportHit`");
+                let (Some(t), Some(kind), Some((attributes, attr_type))) = (t, kind, attrs) else {
+                    return Val::Poison;
+                };
+                let size = self.module.size_of(&Type::Struct(attr_type));
+                if size > crate::check::MAX_ATTRIBUTE_BYTES {
+                    self.error(
+                        Diagnostic::error(
+                            "E0306",
+                            args[2].span,
+                            format!(
+                                "attribute structs may hold at most {} bytes; this one has {size}",
+                                crate::check::MAX_ATTRIBUTE_BYTES
+                            ),
+                        )
+                        .with_label("too large"),
+                    );
+                    return Val::Poison;
+                }
+                let result = cx.temp(Type::BOOL);
+                cx.emit(
+                    ir::Stmt::ReportHit {
+                        t,
+                        kind,
+                        attributes,
+                        attr_type,
+                        result,
+                    },
+                    span,
+                );
+                Val::Place(ir::Place::root(ir::PlaceRoot::Local(result)), Type::BOOL)
+            }
+            _ if info.name == "CallShader" => {
+                if !self.arity(name, args, 2, span) {
+                    return Val::Poison;
+                }
+                let index = self
+                    .value(cx, &args[0])
+                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[0].span));
+                let param = self.struct_arg(cx, &args[1], "the parameter of `CallShader`");
+                let (Some(index), Some((param, param_type))) = (index, param) else {
+                    return Val::Poison;
+                };
+                if !self.writable(&param, args[1].span) {
+                    return Val::Poison;
+                }
+                cx.emit(
+                    ir::Stmt::CallShader {
+                        index,
+                        param,
+                        param_type,
+                    },
+                    span,
+                );
+                Val::Void
+            }
             _ => {
                 for a in args {
                     let _ = self.expr(cx, a);
@@ -227,6 +305,31 @@ impl Sema<'_> {
                     .with_label("not implemented"),
                 );
                 Val::Poison
+            }
+        }
+    }
+
+    /// A variable of a user struct type (payloads, attributes, callable parameters); the
+    /// built-in triangle attributes count as one.
+    fn struct_arg(
+        &mut self,
+        cx: &mut FnCx,
+        a: &ast::Expr,
+        what: &str,
+    ) -> Option<(ir::Place, ir::StructId)> {
+        match self.expr(cx, a) {
+            Val::Place(p, Type::Struct(s)) if s != crate::types::RAY_DESC => Some((p, s)),
+            Val::Poison => None,
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0235",
+                        a.span,
+                        format!("{what} must be a variable of a user-defined struct type"),
+                    )
+                    .with_label("not a struct variable"),
+                );
+                None
             }
         }
     }

@@ -164,21 +164,33 @@ pub enum HostFn {
     Math2 = 3,
     /// `sample(ctx, texture_slot, sampler_slot, u, v, lod, out: *mut f32x4) -> status`.
     Sample = 4,
+    /// `report_hit(ctx, t, hit_kind, attributes, attribute_size, accepted: *mut u32) -> status`.
+    ReportHit = 5,
+    /// `ignore_hit(ctx) -> status` (always [`Fault::IgnoreHit`] when allowed).
+    IgnoreHit = 6,
+    /// `accept_hit_and_end_search(ctx) -> status`.
+    AcceptHitAndEndSearch = 7,
+    /// `call_shader(ctx, index, param, param_size, param_type) -> status`.
+    CallShader = 8,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 5] = [
+    pub const ALL: [HostFn; 9] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
         HostFn::Math2,
         HostFn::Sample,
+        HostFn::ReportHit,
+        HostFn::IgnoreHit,
+        HostFn::AcceptHitAndEndSearch,
+        HostFn::CallShader,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
     pub fn is_runtime_call(self) -> bool {
-        matches!(self, HostFn::SysVal | HostFn::TraceRay | HostFn::Sample)
+        !matches!(self, HostFn::Math1 | HostFn::Math2)
     }
 
     /// The parameter types (after the leading context pointer, for runtime calls).
@@ -196,6 +208,15 @@ impl HostFn {
                 AbiType::F32,
                 AbiType::Ptr,
             ],
+            HostFn::ReportHit => &[
+                AbiType::F32,
+                AbiType::U32,
+                AbiType::Ptr,
+                AbiType::U32,
+                AbiType::Ptr,
+            ],
+            HostFn::IgnoreHit | HostFn::AcceptHitAndEndSearch => &[],
+            HostFn::CallShader => &[AbiType::U32, AbiType::Ptr, AbiType::U32, AbiType::U32],
         }
     }
 }
@@ -318,6 +339,15 @@ pub struct HostTable {
     pub math2: extern "C" fn(u32, f32, f32) -> f32,
     /// See [`HostFn::Sample`].
     pub sample: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, f32, f32, f32, *mut f32) -> u32,
+    /// See [`HostFn::ReportHit`].
+    pub report_hit:
+        unsafe extern "C" fn(*mut InvocationCtx, f32, u32, *const u8, u32, *mut u32) -> u32,
+    /// See [`HostFn::IgnoreHit`].
+    pub ignore_hit: unsafe extern "C" fn(*mut InvocationCtx) -> u32,
+    /// See [`HostFn::AcceptHitAndEndSearch`].
+    pub accept_hit_and_end_search: unsafe extern "C" fn(*mut InvocationCtx) -> u32,
+    /// See [`HostFn::CallShader`].
+    pub call_shader: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u8, u32, u32) -> u32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].
@@ -339,6 +369,12 @@ pub enum Fault {
     Runtime = 1,
     /// A host function was called from a stage that the intrinsic table does not allow.
     StageViolation = 2,
+    /// `IgnoreHit()` ended the any-hit shader (control flow, not an error).
+    IgnoreHit = 3,
+    /// `AcceptHitAndEndSearch()` ended the any-hit shader (control flow, not an error).
+    AcceptHitAndEndSearch = 4,
+    /// The search ended inside `ReportHit`, which ends the intersection shader (control flow).
+    EndSearch = 5,
 }
 
 /// Bytes of an `HitKind` front/back triangle value, for the runtime.

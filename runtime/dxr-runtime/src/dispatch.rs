@@ -5,7 +5,7 @@ use dxr_abi::{
     intrinsic_index, ray_flags, EntryPoint, Fault, HostTable, InvocationCtx, ResourceDesc, Stage,
     TraceRayArgs, INTRINSICS,
 };
-use dxr_scene::{RayInput, TriangleHit};
+use dxr_scene::{Decision, PreparedInstance, RayInput, Tlas};
 use rayon::prelude::*;
 use std::cell::RefCell;
 use std::ffi::c_void;
@@ -72,8 +72,39 @@ struct ThreadState {
 
 #[derive(Clone, Copy)]
 struct RayState {
+    /// The world-space ray as passed to TraceRay.
     ray: RayInput,
     flags: u32,
+}
+
+/// A hit being considered (any-hit, intersection) or committed (closest-hit).
+#[derive(Clone, Copy, Debug)]
+struct HitInfo {
+    t: f32,
+    instance: u32,
+    geometry: u32,
+    primitive: u32,
+    kind: u32,
+    hit_group: u32,
+    attrs: [u32; 8],
+}
+
+/// The running TraceRay, reachable from an intersection shader's ReportHit.
+struct TraceState<'a> {
+    args: &'a TraceRayArgs,
+    payload: *mut u8,
+    tlas: &'a Tlas,
+    ray: RayInput,
+    committed: Option<HitInfo>,
+    tmax: f32,
+    ended: bool,
+    /// The procedural candidate whose intersection shader is running.
+    candidate: Option<HitInfo>,
+    /// Its opacity and any-hit shader.
+    opaque: bool,
+    any_hit: Option<&'a EntryPoint>,
+    depth: u32,
+    resources: *const ResourceDesc,
 }
 
 /// One running shader invocation; `ctx.runtime` points at it.
@@ -82,8 +113,12 @@ struct Inv<'a> {
     thread: &'a RefCell<ThreadState>,
     index: [u32; 3],
     ray: Option<RayState>,
-    hit: Option<(TriangleHit, u32)>,
+    hit: Option<HitInfo>,
+    tlas: Option<&'a Tlas>,
+    /// Set while an intersection shader runs.
+    trace: *mut TraceState<'a>,
     shader: &'a str,
+    callable_depth: u32,
 }
 
 impl Inv<'_> {
@@ -95,6 +130,10 @@ impl Inv<'_> {
         Fault::Runtime as u32
     }
 }
+
+/// How deep CallShader may nest (it is not bounded by the recursion limit, but the native stack
+/// is; DXR says overflowing the pipeline stack removes the device).
+const MAX_CALLABLE_DEPTH: u32 = 64;
 
 extern "C" fn host_math1(op: u32, x: f32) -> f32 {
     dxr_abi::MathOp::eval1(op, x)
@@ -110,6 +149,10 @@ static HOST: HostTable = HostTable {
     math1: host_math1,
     math2: host_math2,
     sample: host_sample,
+    report_hit: host_report_hit,
+    ignore_hit: host_ignore_hit,
+    accept_hit_and_end_search: host_accept_hit_and_end_search,
+    call_shader: host_call_shader,
 };
 
 /// Applies an address mode to an integer texel coordinate; `None` is the border (black).
@@ -246,39 +289,57 @@ fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]>
     let ray = inv.ray;
     let hit = inv.hit;
     let put3 = |w: &mut [u32; 12], v: [u32; 3]| w[..3].copy_from_slice(&v);
+    let instance =
+        || -> Option<&PreparedInstance> { Some(&inv.tlas?.instances[hit?.instance as usize]) };
+    let put_matrix = |w: &mut [u32; 12], m: &[[f32; 4]; 3], transpose: bool| {
+        for r in 0..3 {
+            for c in 0..4 {
+                let i = if transpose { c * 3 + r } else { r * 4 + c };
+                w[i] = f(m[r][c]);
+            }
+        }
+    };
     match name {
         "DispatchRaysIndex" => put3(&mut w, inv.index),
         "DispatchRaysDimensions" => put3(&mut w, inv.shared.dims),
-        // One identity instance: object space is world space.
-        "WorldRayOrigin" | "ObjectRayOrigin" => put3(&mut w, ray?.ray.origin.map(f)),
-        "WorldRayDirection" | "ObjectRayDirection" => put3(&mut w, ray?.ray.direction.map(f)),
+        "WorldRayOrigin" => put3(&mut w, ray?.ray.origin.map(f)),
+        "WorldRayDirection" => put3(&mut w, ray?.ray.direction.map(f)),
+        "ObjectRayOrigin" | "ObjectRayDirection" => {
+            let o = inv.tlas?.object_ray(hit?.instance, &ray?.ray);
+            put3(
+                &mut w,
+                if name == "ObjectRayOrigin" {
+                    o.origin
+                } else {
+                    o.direction
+                }
+                .map(f),
+            );
+        }
         "RayTMin" => w[0] = f(ray?.ray.tmin),
         "RayTCurrent" => {
-            w[0] = match (stage, hit) {
-                (Stage::Miss, _) | (_, None) => f(ray?.ray.tmax),
-                (_, Some((h, _))) => f(h.t),
-            }
+            w[0] = f(match stage {
+                Stage::Miss => ray?.ray.tmax,
+                // The closest committed t so far (it changes as ReportHit commits).
+                // SAFETY: `trace` is set only while the TraceRay that owns it is running.
+                Stage::Intersection if !inv.trace.is_null() => unsafe { (*inv.trace).tmax },
+                _ => hit?.t,
+            })
         }
         "RayFlags" => w[0] = ray?.flags,
-        "InstanceIndex" | "InstanceID" | "GeometryIndex" => w[0] = 0,
-        "PrimitiveIndex" => w[0] = hit?.0.primitive,
-        "HitKind" => w[0] = hit?.1,
-        "ObjectToWorld3x4" | "WorldToObject3x4" | "ObjectToWorld" | "WorldToObject" => {
-            for (i, v) in [1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 0.]
-                .iter()
-                .enumerate()
-            {
-                w[i] = f(*v);
-            }
+        "InstanceIndex" => w[0] = hit?.instance,
+        "InstanceID" => w[0] = instance()?.desc.id & 0xFF_FFFF,
+        "GeometryIndex" => w[0] = hit?.geometry,
+        "PrimitiveIndex" => w[0] = hit?.primitive,
+        "HitKind" => w[0] = hit?.kind,
+        "ObjectToWorld3x4" | "ObjectToWorld" => {
+            put_matrix(&mut w, &instance()?.desc.transform, false)
         }
-        "ObjectToWorld4x3" | "WorldToObject4x3" => {
-            for (i, v) in [1., 0., 0., 0., 1., 0., 0., 0., 1., 0., 0., 0.]
-                .iter()
-                .enumerate()
-            {
-                w[i] = f(*v);
-            }
+        "ObjectToWorld4x3" => put_matrix(&mut w, &instance()?.desc.transform, true),
+        "WorldToObject3x4" | "WorldToObject" => {
+            put_matrix(&mut w, &instance()?.world_to_object, false)
         }
+        "WorldToObject4x3" => put_matrix(&mut w, &instance()?.world_to_object, true),
         _ => return None,
     }
     Some(w)
@@ -294,13 +355,154 @@ unsafe extern "C" fn host_trace_ray(
         let ctx = unsafe { &mut *ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
         let args = unsafe { &*args };
-        let trace_idx = intrinsic_index("TraceRay").unwrap_or(0);
-        if let Err(s) = stage_allowed(ctx, inv, trace_idx) {
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic_index("TraceRay").unwrap_or(0)) {
             return s;
         }
         trace_ray(ctx, inv, args, payload)
     }))
     .unwrap_or(Fault::Runtime as u32)
+}
+
+/// Instance flags (fact sheet §3.4).
+const INSTANCE_CULL_DISABLE: u32 = 0x1;
+const INSTANCE_FRONT_CCW: u32 = 0x2;
+const INSTANCE_FORCE_OPAQUE: u32 = 0x4;
+const INSTANCE_FORCE_NON_OPAQUE: u32 = 0x8;
+
+/// Opacity in the order of fact sheet §5.6: geometry, then instance, then ray flags.
+fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) -> bool {
+    let mut opaque = geometry_opaque;
+    // [policy] FORCE_OPAQUE wins over FORCE_NON_OPAQUE on one instance (as AMD's GPURT).
+    if instance_flags & INSTANCE_FORCE_OPAQUE != 0 {
+        opaque = true;
+    } else if instance_flags & INSTANCE_FORCE_NON_OPAQUE != 0 {
+        opaque = false;
+    }
+    if ray & ray_flags::FORCE_OPAQUE != 0 {
+        opaque = true;
+    } else if ray & ray_flags::FORCE_NON_OPAQUE != 0 {
+        opaque = false;
+    }
+    opaque
+}
+
+/// Runs one shader for the TraceRay (or CallShader) of `ctx`.
+#[allow(clippy::too_many_arguments)]
+fn invoke<'a>(
+    ctx: &InvocationCtx,
+    inv: &Inv<'a>,
+    entry: &'a EntryPoint,
+    stage: Stage,
+    depth: u32,
+    ray: Option<RayState>,
+    hit: Option<HitInfo>,
+    trace: *mut TraceState<'a>,
+    payload: *mut u8,
+    callable_depth: u32,
+) -> u32 {
+    let attrs: [u32; 8] = hit.map(|h| h.attrs).unwrap_or_default();
+    let child = Inv {
+        shared: inv.shared,
+        thread: inv.thread,
+        index: inv.index,
+        ray,
+        hit,
+        tlas: inv.tlas,
+        trace,
+        shader: &entry.name,
+        callable_depth,
+    };
+    let mut cctx = InvocationCtx {
+        host: &HOST,
+        resources: ctx.resources,
+        runtime: &child as *const Inv as *mut c_void,
+        stage: stage as u32,
+        depth,
+        statics: std::ptr::null_mut(),
+    };
+    // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
+    unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
+}
+
+fn check_payload(
+    inv: &Inv,
+    entry: &EntryPoint,
+    stage: Stage,
+    size: u32,
+    type_id: u32,
+    what: &str,
+) -> Result<(), u32> {
+    if let Some(p) = &entry.payload {
+        if p.type_id != type_id || p.size != size {
+            return Err(inv.fail(format!(
+                "{what} passes a {size}-byte {}, but {stage} shader `{}` takes `{}` ({} bytes): the types must match",
+                if what == "CallShader" { "parameter" } else { "payload" },
+                entry.name,
+                p.name,
+                p.size
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// What an any-hit shader decided.
+enum AnyHit {
+    Accept,
+    Ignore,
+    AcceptAndEnd,
+    Fault(u32),
+}
+
+fn run_any_hit<'a>(
+    ctx: &InvocationCtx,
+    inv: &Inv<'a>,
+    st: &TraceState<'a>,
+    ah: &'a EntryPoint,
+    hit: HitInfo,
+) -> AnyHit {
+    if let Err(s) = check_payload(
+        inv,
+        ah,
+        Stage::AnyHit,
+        st.args.payload_size,
+        st.args.payload_type,
+        "TraceRay",
+    ) {
+        return AnyHit::Fault(s);
+    }
+    let ray = Some(RayState {
+        ray: st.ray,
+        flags: st.args.ray_flags,
+    });
+    match invoke(
+        ctx,
+        inv,
+        ah,
+        Stage::AnyHit,
+        st.depth,
+        ray,
+        Some(hit),
+        std::ptr::null_mut(),
+        st.payload,
+        inv.callable_depth,
+    ) {
+        0 => AnyHit::Accept,
+        s if s == Fault::IgnoreHit as u32 => AnyHit::Ignore,
+        s if s == Fault::AcceptHitAndEndSearch as u32 => AnyHit::AcceptAndEnd,
+        s => AnyHit::Fault(s),
+    }
+}
+
+/// Commits a hit: it becomes the closest, and ACCEPT_FIRST_HIT_AND_END_SEARCH ends the search.
+fn commit(st: &mut TraceState, hit: HitInfo) -> Decision {
+    st.committed = Some(hit);
+    st.tmax = hit.t;
+    if st.args.ray_flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0 {
+        st.ended = true;
+        return Decision::End;
+    }
+    Decision::Commit(hit.t)
 }
 
 fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut u8) -> u32 {
@@ -321,94 +523,388 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         tmin: args.ray.tmin,
         tmax: args.ray.tmax,
     };
+    let flags = args.ray_flags;
     {
         let mut t = inv.thread.borrow_mut();
         t.rays += 1;
-        if ray_flags::invalid_combination(args.ray_flags).is_some() {
+        if ray_flags::invalid_combination(flags).is_some() {
             t.invalid_flags += 1;
         }
     }
-    let hit = if ray.is_valid() {
-        match shared.bindings.accel(args.accel_slot) {
-            Some(a) => a.blas.closest_hit(&ray),
-            // A null acceleration structure: a guaranteed miss.
-            None => None,
-        }
-    } else {
+    let accel = shared.bindings.accel(args.accel_slot);
+    let valid = ray.is_valid();
+    if !valid {
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
         inv.thread.borrow_mut().invalid_rays += 1;
-        None
-    };
-    let state = RayState {
-        ray,
-        flags: args.ray_flags,
-    };
-    let (entry, stage, hit_info): (Option<&EntryPoint>, Stage, Option<(TriangleHit, u32)>) =
-        match hit {
-            Some(h) => {
-                if args.ray_flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
-                    return 0;
-                }
-                // RayContribution + Multiplier × GeometryIndex + InstanceContribution (fact sheet §4),
-                // with one geometry (index 0) in one instance (contribution 0).
-                let index = (args.ray_contribution & 0xF) as usize;
-                let Some(group) = pipeline.hit_groups.get(index) else {
-                    return inv.fail(format!(
-                        "hit group index {index} is outside the hit group table ({} records)",
-                        pipeline.hit_groups.len()
-                    ));
-                };
-                let kind = if h.front_face {
-                    dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
-                } else {
-                    dxr_abi::hit_kind::TRIANGLE_BACK_FACE
-                };
-                (group.as_ref(), Stage::ClosestHit, Some((h, kind)))
-            }
-            None => {
-                let index = (args.miss_index & 0xFFFF) as usize;
-                let Some(miss) = pipeline.miss.get(index) else {
-                    return inv.fail(format!(
-                        "miss shader index {index} is outside the miss shader table ({} records)",
-                        pipeline.miss.len()
-                    ));
-                };
-                (miss.as_ref(), Stage::Miss, None)
-            }
+    }
+    let depth = ctx.depth + 1;
+    let mut fault: Option<u32> = None;
+    let mut committed = None;
+    if let (Some(accel), true) = (accel, valid) {
+        let tlas = &accel.tlas;
+        let mut st = TraceState {
+            args,
+            payload,
+            tlas,
+            ray,
+            committed: None,
+            tmax: ray.tmax,
+            ended: false,
+            candidate: None,
+            opaque: true,
+            any_hit: None,
+            depth,
+            resources: ctx.resources,
         };
+        let st_ptr: *mut TraceState = &mut st;
+        let inv_t = Inv {
+            shared: inv.shared,
+            thread: inv.thread,
+            index: inv.index,
+            ray: inv.ray,
+            hit: inv.hit,
+            tlas: Some(tlas),
+            trace: std::ptr::null_mut(),
+            shader: inv.shader,
+            callable_depth: inv.callable_depth,
+        };
+        let skip_tri = flags & ray_flags::SKIP_TRIANGLES != 0;
+        let skip_box = flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
+        tlas.traverse(
+            &ray,
+            args.instance_mask,
+            skip_tri,
+            skip_box,
+            &mut |c, _oray| {
+                if fault.is_some() {
+                    return Decision::End;
+                }
+                let inst = &tlas.instances[c.instance as usize].desc;
+                let Some(blas) = &inst.blas else {
+                    return Decision::Ignore;
+                };
+                let geom = &blas.geometries[c.geometry as usize];
+                // RayContribution + Multiplier × GeometryIndex + InstanceContribution (§4).
+                let hg = (args.ray_contribution & 0xF)
+                    + (args.geometry_multiplier & 0xF) * c.geometry
+                    + (inst.contribution & 0xFF_FFFF);
+                let Some(group) = pipeline.hit_groups.get(hg as usize) else {
+                    fault = Some(inv.fail(format!(
+                        "hit group index {hg} is outside the hit group table ({} records)",
+                        pipeline.hit_groups.len()
+                    )));
+                    return Decision::End;
+                };
+                let opaque = is_opaque(geom.opaque, inst.flags, flags);
+                if (opaque && flags & ray_flags::CULL_OPAQUE != 0)
+                    || (!opaque && flags & ray_flags::CULL_NON_OPAQUE != 0)
+                {
+                    return Decision::Ignore;
+                }
+                let mut hit = HitInfo {
+                    t: 0.0,
+                    instance: c.instance,
+                    geometry: c.geometry,
+                    primitive: c.primitive,
+                    kind: 0,
+                    hit_group: hg,
+                    attrs: [0; 8],
+                };
+                match c.triangle {
+                    Some((t, bary, front)) => {
+                        let front = front ^ (inst.flags & INSTANCE_FRONT_CCW != 0);
+                        if inst.flags & INSTANCE_CULL_DISABLE == 0
+                            && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
+                                || (front && flags & ray_flags::CULL_FRONT_FACING_TRIANGLES != 0))
+                        {
+                            return Decision::Ignore;
+                        }
+                        hit.t = t;
+                        hit.kind = if front {
+                            dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
+                        } else {
+                            dxr_abi::hit_kind::TRIANGLE_BACK_FACE
+                        };
+                        hit.attrs[0] = bary[0].to_bits();
+                        hit.attrs[1] = bary[1].to_bits();
+                        // A null hit group acts as opaque with no shaders.
+                        let ah = group.as_ref().and_then(|g| g.any_hit.as_ref());
+                        // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.
+                        let st = unsafe { &mut *st_ptr };
+                        match ah {
+                            Some(ah) if !opaque => match run_any_hit(ctx, &inv_t, st, ah, hit) {
+                                AnyHit::Accept => commit(st, hit),
+                                AnyHit::Ignore => Decision::Ignore,
+                                AnyHit::AcceptAndEnd => {
+                                    commit(st, hit);
+                                    st.ended = true;
+                                    Decision::End
+                                }
+                                AnyHit::Fault(s) => {
+                                    fault = Some(s);
+                                    Decision::End
+                                }
+                            },
+                            _ => commit(st, hit),
+                        }
+                    }
+                    None => {
+                        // A procedural primitive: its intersection shader decides (a null hit group
+                        // has none, so the box can never be hit).
+                        let Some(is) = group.as_ref().and_then(|g| g.intersection.as_ref()) else {
+                            return Decision::Ignore;
+                        };
+                        let before = {
+                            // SAFETY: as above; the reference ends before the shader runs.
+                            let st = unsafe { &mut *st_ptr };
+                            st.candidate = Some(hit);
+                            st.opaque = opaque;
+                            st.any_hit = group.as_ref().and_then(|g| g.any_hit.as_ref());
+                            hit.t = st.tmax;
+                            st.committed.map(|h| h.t)
+                        };
+                        let r = Some(RayState { ray, flags });
+                        let status = invoke(
+                            ctx,
+                            &inv_t,
+                            is,
+                            Stage::Intersection,
+                            depth,
+                            r,
+                            Some(hit),
+                            st_ptr,
+                            std::ptr::null_mut(),
+                            inv.callable_depth,
+                        );
+                        // SAFETY: the shader has returned; nothing else refers to `st`.
+                        let st = unsafe { &mut *st_ptr };
+                        st.candidate = None;
+                        if status != 0 && status != Fault::EndSearch as u32 {
+                            fault = Some(status);
+                            return Decision::End;
+                        }
+                        if st.ended {
+                            return Decision::End;
+                        }
+                        match st.committed {
+                            Some(h) if Some(h.t) != before || before.is_none() => {
+                                Decision::Commit(h.t)
+                            }
+                            _ => Decision::Ignore,
+                        }
+                    }
+                }
+            },
+        );
+        if let Some(f) = fault {
+            return f;
+        }
+        committed = st.committed;
+    }
+    let state = RayState { ray, flags };
+    let (entry, stage) = match committed {
+        Some(h) => {
+            if flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
+                return 0;
+            }
+            let ch = pipeline
+                .hit_groups
+                .get(h.hit_group as usize)
+                .and_then(|g| g.as_ref())
+                .and_then(|g| g.closest_hit.as_ref());
+            (ch, Stage::ClosestHit)
+        }
+        None => {
+            let index = (args.miss_index & 0xFFFF) as usize;
+            let Some(miss) = pipeline.miss.get(index) else {
+                return inv.fail(format!(
+                    "miss shader index {index} is outside the miss shader table ({} records)",
+                    pipeline.miss.len()
+                ));
+            };
+            (miss.as_ref(), Stage::Miss)
+        }
+    };
     let Some(entry) = entry else {
         return 0; // a null record: no shader runs
     };
-    if let Some(p) = &entry.payload {
-        if p.type_id != args.payload_type || p.size != args.payload_size {
-            return inv.fail(format!(
-                "TraceRay passes a {}-byte payload, but {stage} shader `{}` takes `{}` ({} bytes): payload types must match",
-                args.payload_size, entry.name, p.name, p.size
-            ));
-        }
+    if let Err(s) = check_payload(
+        inv,
+        entry,
+        stage,
+        args.payload_size,
+        args.payload_type,
+        "TraceRay",
+    ) {
+        return s;
     }
-    let attrs: [f32; 8] = match hit_info {
-        Some((h, _)) => [h.barycentrics[0], h.barycentrics[1], 0., 0., 0., 0., 0., 0.],
-        None => [0.0; 8],
-    };
-    let child = Inv {
-        shared,
+    let child_inv = Inv {
+        shared: inv.shared,
         thread: inv.thread,
         index: inv.index,
-        ray: Some(state),
-        hit: hit_info,
-        shader: &entry.name,
+        ray: inv.ray,
+        hit: inv.hit,
+        tlas: accel.map(|a| &a.tlas),
+        trace: std::ptr::null_mut(),
+        shader: inv.shader,
+        callable_depth: inv.callable_depth,
     };
-    let mut cctx = InvocationCtx {
-        host: &HOST,
-        resources: ctx.resources,
-        runtime: &child as *const Inv as *mut c_void,
-        stage: stage as u32,
-        depth: ctx.depth + 1,
-        statics: std::ptr::null_mut(),
-    };
-    // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
-    unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
+    invoke(
+        ctx,
+        &child_inv,
+        entry,
+        stage,
+        depth,
+        Some(state),
+        committed,
+        std::ptr::null_mut(),
+        payload,
+        inv.callable_depth,
+    )
+}
+
+unsafe extern "C" fn host_report_hit(
+    ctx: *mut InvocationCtx,
+    t: f32,
+    kind: u32,
+    attrs: *const u8,
+    attr_size: u32,
+    accepted: *mut u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx, an attribute struct of `attr_size` bytes and a
+        // result word.
+        let ctx = unsafe { &*ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic_index("ReportHit").unwrap_or(0)) {
+            return s;
+        }
+        unsafe { *accepted = 0 };
+        if inv.trace.is_null() {
+            return inv.fail("ReportHit outside of a TraceRay".into());
+        }
+        // SAFETY: set by the TraceRay that runs this intersection shader.
+        let st = unsafe { &mut *inv.trace };
+        let Some(mut hit) = st.candidate else {
+            return inv.fail("ReportHit without a procedural candidate".into());
+        };
+        if kind > 127 {
+            return inv.fail(format!(
+                "ReportHit with hit kind {kind}: user hit kinds are 0 to 127"
+            ));
+        }
+        // Procedural extents are inclusive (§5.5); out-of-range hits are rejected before any-hit.
+        if t < st.ray.tmin || t > st.tmax || t.is_nan() {
+            return 0;
+        }
+        hit.t = t;
+        hit.kind = kind;
+        let n = (attr_size as usize).min(32) / 4;
+        let src = unsafe { std::slice::from_raw_parts(attrs as *const u32, n) };
+        hit.attrs = [0; 8];
+        hit.attrs[..n].copy_from_slice(src);
+        let inv_t = Inv {
+            shared: inv.shared,
+            thread: inv.thread,
+            index: inv.index,
+            ray: inv.ray,
+            hit: inv.hit,
+            tlas: Some(st.tlas),
+            trace: std::ptr::null_mut(),
+            shader: inv.shader,
+            callable_depth: inv.callable_depth,
+        };
+        let tctx = InvocationCtx {
+            host: &HOST,
+            resources: st.resources,
+            runtime: std::ptr::null_mut(),
+            stage: ctx.stage,
+            depth: st.depth,
+            statics: std::ptr::null_mut(),
+        };
+        let decision = match st.any_hit {
+            Some(ah) if !st.opaque => match run_any_hit(&tctx, &inv_t, st, ah, hit) {
+                AnyHit::Accept => commit(st, hit),
+                AnyHit::Ignore => return 0,
+                AnyHit::AcceptAndEnd => {
+                    commit(st, hit);
+                    st.ended = true;
+                    Decision::End
+                }
+                AnyHit::Fault(s) => return s,
+            },
+            _ => commit(st, hit),
+        };
+        unsafe { *accepted = 1 };
+        if matches!(decision, Decision::End) {
+            // The search is over: end the intersection shader too (ReportHit never returns).
+            return Fault::EndSearch as u32;
+        }
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
+
+unsafe extern "C" fn host_ignore_hit(ctx: *mut InvocationCtx) -> u32 {
+    // SAFETY: generated code passes its ctx.
+    let ctx = unsafe { &*ctx };
+    let inv = unsafe { &*(ctx.runtime as *const Inv) };
+    match stage_allowed(ctx, inv, intrinsic_index("IgnoreHit").unwrap_or(0)) {
+        Ok(()) => Fault::IgnoreHit as u32,
+        Err(s) => s,
+    }
+}
+
+unsafe extern "C" fn host_accept_hit_and_end_search(ctx: *mut InvocationCtx) -> u32 {
+    // SAFETY: generated code passes its ctx.
+    let ctx = unsafe { &*ctx };
+    let inv = unsafe { &*(ctx.runtime as *const Inv) };
+    match stage_allowed(
+        ctx,
+        inv,
+        intrinsic_index("AcceptHitAndEndSearch").unwrap_or(0),
+    ) {
+        Ok(()) => Fault::AcceptHitAndEndSearch as u32,
+        Err(s) => s,
+    }
+}
+
+unsafe extern "C" fn host_call_shader(
+    ctx: *mut InvocationCtx,
+    index: u32,
+    param: *mut u8,
+    size: u32,
+    type_id: u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx and its parameter struct.
+        let ctx = unsafe { &*ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic_index("CallShader").unwrap_or(0)) {
+            return s;
+        }
+        let pipeline = inv.shared.pipeline;
+        let Some(slot) = pipeline.callables.get(index as usize) else {
+            return inv.fail(format!(
+                "callable shader index {index} is outside the callable shader table ({} records)",
+                pipeline.callables.len()
+            ));
+        };
+        let Some(entry) = slot else {
+            return 0;
+        };
+        if inv.callable_depth >= MAX_CALLABLE_DEPTH {
+            return inv.fail(format!(
+                "CallShader nested more than {MAX_CALLABLE_DEPTH} deep (the pipeline stack would overflow: device removed)"
+            ));
+        }
+        if let Err(s) = check_payload(inv, entry, Stage::Callable, size, type_id, "CallShader") {
+            return s;
+        }
+        // Callables do not count toward the TraceRay recursion depth.
+        invoke(ctx, inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1)
+    }))
+    .unwrap_or(Fault::Runtime as u32)
 }
 
 struct TileResult {
@@ -438,7 +934,10 @@ fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult 
                 index,
                 ray: None,
                 hit: None,
+                tlas: None,
+                trace: std::ptr::null_mut(),
                 shader: &shared.pipeline.raygen.name,
+                callable_depth: 0,
             };
             let mut ctx = InvocationCtx {
                 host: &HOST,

@@ -21,7 +21,7 @@ pub use dxr_abi::{ElemScalar, ElemType, Stage};
 pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};
 
 use dxr_abi::{EntryPoint, Reflection};
-use dxr_scene::{TriangleBlas, TriangleMesh};
+use dxr_scene::{Blas, BlasGeometry, Geometry, Instance, Tlas, TriangleBlas, TriangleMesh};
 use std::any::Any;
 use std::sync::Arc;
 
@@ -75,6 +75,18 @@ impl std::error::Error for RuntimeError {}
 pub struct HitGroupDesc {
     /// The closest-hit shader, if any.
     pub closest_hit: Option<String>,
+    /// The any-hit shader, if any.
+    pub any_hit: Option<String>,
+    /// The intersection shader (procedural hit groups).
+    pub intersection: Option<String>,
+}
+
+/// A hit group's entry points.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HitGroup {
+    pub closest_hit: Option<EntryPoint>,
+    pub any_hit: Option<EntryPoint>,
+    pub intersection: Option<EntryPoint>,
 }
 
 /// How shaders are arranged into a pipeline (the shader tables of `D3D12_DISPATCH_RAYS_DESC`).
@@ -84,8 +96,10 @@ pub struct PipelineDesc {
     pub raygen: String,
     /// Miss shaders by `MissShaderIndex`; `None` is a null record (no shader runs).
     pub miss: Vec<Option<String>>,
-    /// Hit groups by hit-group index.
-    pub hit_groups: Vec<HitGroupDesc>,
+    /// Hit groups by hit-group index; `None` is a null record.
+    pub hit_groups: Vec<Option<HitGroupDesc>>,
+    /// Callable shaders by `CallShader` index; `None` is a null record.
+    pub callables: Vec<Option<String>>,
     /// `MaxTraceRecursionDepth` (0 to 31).
     pub max_recursion_depth: u32,
 }
@@ -94,7 +108,8 @@ pub struct PipelineDesc {
 pub struct Pipeline {
     pub(crate) raygen: EntryPoint,
     pub(crate) miss: Vec<Option<EntryPoint>>,
-    pub(crate) hit_groups: Vec<Option<EntryPoint>>,
+    pub(crate) hit_groups: Vec<Option<HitGroup>>,
+    pub(crate) callables: Vec<Option<EntryPoint>>,
     pub(crate) max_recursion_depth: u32,
     pub(crate) reflection: Reflection,
     _code: Arc<dyn Any + Send + Sync>,
@@ -146,20 +161,32 @@ impl Pipeline {
             .iter()
             .map(|m| m.as_deref().map(|n| find(n, Stage::Miss)).transpose())
             .collect::<Result<Vec<_>, _>>()?;
+        let opt = |n: &Option<String>, s: Stage| n.as_deref().map(|n| find(n, s)).transpose();
         let hit_groups = desc
             .hit_groups
             .iter()
             .map(|h| {
-                h.closest_hit
-                    .as_deref()
-                    .map(|n| find(n, Stage::ClosestHit))
+                h.as_ref()
+                    .map(|h| {
+                        Ok::<_, RuntimeError>(HitGroup {
+                            closest_hit: opt(&h.closest_hit, Stage::ClosestHit)?,
+                            any_hit: opt(&h.any_hit, Stage::AnyHit)?,
+                            intersection: opt(&h.intersection, Stage::Intersection)?,
+                        })
+                    })
                     .transpose()
             })
+            .collect::<Result<Vec<_>, _>>()?;
+        let callables = desc
+            .callables
+            .iter()
+            .map(|c| opt(c, Stage::Callable))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Pipeline {
             raygen,
             miss,
             hit_groups,
+            callables,
             max_recursion_depth: desc.max_recursion_depth,
             reflection,
             _code: code,
@@ -172,27 +199,73 @@ impl Pipeline {
     }
 }
 
-/// An acceleration structure: for now one triangle geometry with an identity instance.
+/// A top-level acceleration structure (instances of bottom-level structures).
 #[derive(Debug)]
 pub struct AccelerationStructure {
-    pub(crate) blas: TriangleBlas,
+    pub(crate) tlas: Tlas,
+    build_time: std::time::Duration,
 }
 
 impl AccelerationStructure {
-    /// Builds the structure over a triangle mesh.
+    /// One identity instance (ID 0, mask 0xFF, no flags) of one triangle geometry (no flags).
     pub fn from_mesh(mesh: &TriangleMesh) -> Result<AccelerationStructure, dxr_scene::SceneError> {
-        Ok(AccelerationStructure {
-            blas: TriangleBlas::build(mesh)?,
-        })
+        let start = std::time::Instant::now();
+        let blas = Blas {
+            geometries: vec![BlasGeometry {
+                geometry: Geometry::Triangles(TriangleBlas::build(mesh)?),
+                opaque: false,
+                no_duplicate_anyhit: false,
+            }],
+        };
+        let mut a = AccelerationStructure::from_instances(vec![Instance {
+            transform: dxr_scene::IDENTITY,
+            id: 0,
+            mask: 0xFF,
+            contribution: 0,
+            flags: 0,
+            blas: Some(Arc::new(blas)),
+        }]);
+        a.build_time = start.elapsed();
+        Ok(a)
     }
 
-    /// How long the BVH build took.
+    /// A top-level structure over instances.
+    pub fn from_instances(instances: Vec<Instance>) -> AccelerationStructure {
+        let start = std::time::Instant::now();
+        let tlas = Tlas::build(instances);
+        AccelerationStructure {
+            tlas,
+            build_time: start.elapsed(),
+        }
+    }
+
+    /// How long the BVH builds took.
     pub fn build_time(&self) -> std::time::Duration {
-        self.blas.build_time
+        self.build_time
     }
 
-    /// The triangle BVH.
-    pub fn blas(&self) -> &TriangleBlas {
-        &self.blas
+    /// The top-level structure.
+    pub fn tlas(&self) -> &Tlas {
+        &self.tlas
+    }
+
+    /// The closest triangle hit along a world-space ray, ignoring shaders and flags (for tools
+    /// and reference renderers).
+    pub fn closest_hit(&self, ray: &dxr_scene::RayInput) -> Option<dxr_scene::TriangleHit> {
+        let mut best = None;
+        self.tlas
+            .traverse(ray, 0xFF, false, true, &mut |c, _| match c.triangle {
+                Some((t, b, front)) => {
+                    best = Some(dxr_scene::TriangleHit {
+                        t,
+                        barycentrics: b,
+                        primitive: c.primitive,
+                        front_face: front,
+                    });
+                    dxr_scene::Decision::Commit(t)
+                }
+                None => dxr_scene::Decision::Ignore,
+            });
+        best
     }
 }

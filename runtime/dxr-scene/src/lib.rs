@@ -279,6 +279,458 @@ impl TriangleBlas {
     }
 }
 
+/// A bottom-level structure over procedural AABBs (`D3D12_RAYTRACING_AABB`: min then max).
+pub struct AabbBlas {
+    bvh: Option<CwBvh>,
+    boxes: Vec<[f32; 6]>,
+    active: Vec<u32>,
+}
+
+impl std::fmt::Debug for AabbBlas {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AabbBlas")
+            .field("boxes", &self.boxes.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl AabbBlas {
+    /// Builds the BVH. A box with NaN `MinX` is inactive; an inverted box is a point at its
+    /// centre (fact sheet §6).
+    pub fn build(boxes: &[[f32; 6]]) -> AabbBlas {
+        let mut active = Vec::new();
+        let mut aabbs = Vec::new();
+        for (i, b) in boxes.iter().enumerate() {
+            if b[0].is_nan() || b.iter().any(|v| v.is_infinite() || v.is_nan()) {
+                continue;
+            }
+            let (lo, hi) = normalized_box(b);
+            active.push(i as u32);
+            aabbs.push(obvhs::aabb::Aabb::new(lo, hi));
+        }
+        let bvh = (!aabbs.is_empty()).then(|| {
+            let mut t = Duration::ZERO;
+            obvhs::cwbvh::builder::build_cwbvh(&aabbs, BvhBuildParams::medium_build(), &mut t)
+        });
+        AabbBlas {
+            bvh,
+            boxes: boxes.to_vec(),
+            active,
+        }
+    }
+
+    /// Every box the ray's segment `[tmin, tmax]` touches, in a fixed order, as `(index, t_enter)`.
+    /// `visit` returns the new `tmax` (or a negative value to stop).
+    pub fn candidates(&self, ray: &RayInput, mut visit: impl FnMut(u32, f32) -> f32) {
+        let Some(bvh) = &self.bvh else { return };
+        let origin = Vec3A::from_array(ray.origin);
+        let dir = Vec3A::from_array(ray.direction);
+        let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
+        let mut state = bvh.new_ray_traversal(r);
+        let mut hit = RayHit::none();
+        let mut stop = false;
+        let mut tmax = ray.tmax;
+        while !stop
+            && bvh.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
+                if stop {
+                    return f32::INFINITY;
+                }
+                let b = self.active[bvh.primitive_indices[id] as usize];
+                let (lo, hi) = normalized_box(&self.boxes[b as usize]);
+                if let Some(t) = slab(origin, dir, lo, hi, ray.tmin, tmax) {
+                    let nt = visit(b, t);
+                    if nt < 0.0 {
+                        stop = true;
+                    } else {
+                        tmax = nt;
+                    }
+                }
+                // Never shrink the BVH's own extent: procedural hits are decided by the shader.
+                f32::INFINITY
+            })
+        {}
+    }
+}
+
+fn normalized_box(b: &[f32; 6]) -> (Vec3A, Vec3A) {
+    let lo = Vec3A::new(b[0], b[1], b[2]);
+    let hi = Vec3A::new(b[3], b[4], b[5]);
+    let c = (lo + hi) * 0.5;
+    // An inverted axis collapses to the centre.
+    let fix = |l: f32, h: f32, c: f32| if l > h { (c, c) } else { (l, h) };
+    let (x0, x1) = fix(lo.x, hi.x, c.x);
+    let (y0, y1) = fix(lo.y, hi.y, c.y);
+    let (z0, z1) = fix(lo.z, hi.z, c.z);
+    (Vec3A::new(x0, y0, z0), Vec3A::new(x1, y1, z1))
+}
+
+/// Where the segment `[tmin, tmax]` of a ray enters a box (inclusive), if it touches it.
+fn slab(o: Vec3A, d: Vec3A, lo: Vec3A, hi: Vec3A, tmin: f32, tmax: f32) -> Option<f32> {
+    let mut t0 = tmin;
+    let mut t1 = tmax;
+    for a in 0..3 {
+        if d[a] == 0.0 {
+            if o[a] < lo[a] || o[a] > hi[a] {
+                return None;
+            }
+            continue;
+        }
+        let inv = 1.0 / d[a];
+        let (mut n, mut f) = ((lo[a] - o[a]) * inv, (hi[a] - o[a]) * inv);
+        if n > f {
+            std::mem::swap(&mut n, &mut f);
+        }
+        t0 = t0.max(n);
+        t1 = t1.min(f);
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some(t0)
+}
+
+/// The geometry of one entry of a bottom-level structure.
+#[derive(Debug)]
+pub enum Geometry {
+    /// Triangles.
+    Triangles(TriangleBlas),
+    /// Procedural boxes.
+    Aabbs(AabbBlas),
+}
+
+/// One geometry with its `D3D12_RAYTRACING_GEOMETRY_FLAGS`.
+#[derive(Debug)]
+pub struct BlasGeometry {
+    /// The primitives.
+    pub geometry: Geometry,
+    /// `OPAQUE`
+    pub opaque: bool,
+    /// `NO_DUPLICATE_ANYHIT_INVOCATION` (always honoured: every primitive is stored once).
+    pub no_duplicate_anyhit: bool,
+}
+
+/// A bottom-level acceleration structure: geometries in build order (their index is
+/// `GeometryIndex()`).
+#[derive(Debug, Default)]
+pub struct Blas {
+    /// The geometries.
+    pub geometries: Vec<BlasGeometry>,
+}
+
+impl Blas {
+    /// World-space bounds of the whole structure under a 3×4 transform, or `None` when empty.
+    fn bounds(&self, m: &[[f32; 4]; 3]) -> Option<(Vec3A, Vec3A)> {
+        let mut lo = Vec3A::splat(f32::INFINITY);
+        let mut hi = Vec3A::splat(f32::NEG_INFINITY);
+        let mut any = false;
+        let mut add = |p: Vec3A| {
+            let w = transform_point(m, p);
+            lo = lo.min(w);
+            hi = hi.max(w);
+            any = true;
+        };
+        for g in &self.geometries {
+            match &g.geometry {
+                Geometry::Triangles(t) => {
+                    for v in t.triangles.iter().flatten() {
+                        if v.is_finite() {
+                            add(*v);
+                        }
+                    }
+                }
+                Geometry::Aabbs(a) => {
+                    for b in &a.active {
+                        let (l, h) = normalized_box(&a.boxes[*b as usize]);
+                        for i in 0..8 {
+                            add(Vec3A::new(
+                                if i & 1 == 0 { l.x } else { h.x },
+                                if i & 2 == 0 { l.y } else { h.y },
+                                if i & 4 == 0 { l.z } else { h.z },
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        any.then_some((lo, hi))
+    }
+}
+
+/// `D3D12_RAYTRACING_INSTANCE_DESC` (fact sheet §7).
+#[derive(Clone, Debug)]
+pub struct Instance {
+    /// Row-major object → world transform.
+    pub transform: [[f32; 4]; 3],
+    /// `InstanceID` (24 bits).
+    pub id: u32,
+    /// `InstanceMask` (8 bits).
+    pub mask: u32,
+    /// `InstanceContributionToHitGroupIndex` (24 bits).
+    pub contribution: u32,
+    /// `D3D12_RAYTRACING_INSTANCE_FLAGS` (8 bits).
+    pub flags: u32,
+    /// The bottom-level structure; `None` is an inactive instance.
+    pub blas: Option<std::sync::Arc<Blas>>,
+}
+
+/// The identity transform.
+pub const IDENTITY: [[f32; 4]; 3] = [
+    [1.0, 0.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+];
+
+fn transform_point(m: &[[f32; 4]; 3], p: Vec3A) -> Vec3A {
+    Vec3A::new(
+        m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+        m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+        m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3],
+    )
+}
+
+fn transform_vector(m: &[[f32; 4]; 3], v: Vec3A) -> Vec3A {
+    Vec3A::new(
+        m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+        m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+        m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
+    )
+}
+
+/// The inverse of an affine 3×4 transform (computed in f64), or `None` when it is singular.
+pub fn invert_affine(m: &[[f32; 4]; 3]) -> Option<[[f32; 4]; 3]> {
+    let a = |r: usize, c: usize| m[r][c] as f64;
+    let det = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1))
+        - a(0, 1) * (a(1, 0) * a(2, 2) - a(1, 2) * a(2, 0))
+        + a(0, 2) * (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0));
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let mut r = [[0.0f64; 4]; 3];
+    r[0][0] = (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1)) * inv;
+    r[0][1] = (a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2)) * inv;
+    r[0][2] = (a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1)) * inv;
+    r[1][0] = (a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2)) * inv;
+    r[1][1] = (a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0)) * inv;
+    r[1][2] = (a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2)) * inv;
+    r[2][0] = (a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0)) * inv;
+    r[2][1] = (a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1)) * inv;
+    r[2][2] = (a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0)) * inv;
+    for i in 0..3 {
+        r[i][3] = -(r[i][0] * a(0, 3) + r[i][1] * a(1, 3) + r[i][2] * a(2, 3));
+    }
+    let mut out = [[0.0f32; 4]; 3];
+    for i in 0..3 {
+        for j in 0..4 {
+            out[i][j] = r[i][j] as f32;
+        }
+    }
+    Some(out)
+}
+
+/// What a traversal visitor decides about a candidate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Decision {
+    /// Not a hit; go on.
+    Ignore,
+    /// A committed hit at this `t`: later candidates must be closer.
+    Commit(f32),
+    /// Stop the whole traversal (the last commit stands).
+    End,
+}
+
+/// A candidate primitive found along the ray.
+#[derive(Clone, Copy, Debug)]
+pub struct Candidate {
+    /// Index of the instance in the top-level structure.
+    pub instance: u32,
+    /// Index of the geometry in its bottom-level structure.
+    pub geometry: u32,
+    /// Index of the primitive in its geometry.
+    pub primitive: u32,
+    /// For triangles: `(t, barycentrics, front_face)` (facing before instance flags); for boxes,
+    /// `None`.
+    pub triangle: Option<(f32, [f32; 2], bool)>,
+    /// For boxes: where the ray enters.
+    pub box_enter: f32,
+}
+
+/// A prepared instance: its inverse transform and world bounds.
+#[derive(Debug)]
+pub struct PreparedInstance {
+    /// The description.
+    pub desc: Instance,
+    /// World → object.
+    pub world_to_object: [[f32; 4]; 3],
+    bounds: Option<(Vec3A, Vec3A)>,
+}
+
+/// A top-level acceleration structure.
+#[derive(Debug, Default)]
+pub struct Tlas {
+    /// Instances in index order (`InstanceIndex()`).
+    pub instances: Vec<PreparedInstance>,
+}
+
+impl Tlas {
+    /// Prepares instances (inverse transforms and bounds). An instance with a singular transform
+    /// is inactive.
+    pub fn build(instances: Vec<Instance>) -> Tlas {
+        let instances = instances
+            .into_iter()
+            .map(|desc| {
+                let inv = invert_affine(&desc.transform);
+                let bounds = match (&desc.blas, inv) {
+                    (Some(b), Some(_)) => b.bounds(&desc.transform),
+                    _ => None,
+                };
+                PreparedInstance {
+                    world_to_object: inv.unwrap_or(IDENTITY),
+                    desc,
+                    bounds,
+                }
+            })
+            .collect();
+        Tlas { instances }
+    }
+
+    /// The object-space ray of `instance`.
+    pub fn object_ray(&self, instance: u32, ray: &RayInput) -> RayInput {
+        let m = &self.instances[instance as usize].world_to_object;
+        RayInput {
+            origin: transform_point(m, Vec3A::from_array(ray.origin)).to_array(),
+            direction: transform_vector(m, Vec3A::from_array(ray.direction)).to_array(),
+            tmin: ray.tmin,
+            tmax: ray.tmax,
+        }
+    }
+
+    /// Visits every candidate along `ray` in a fixed order: instances in index order (those whose
+    /// mask passes), geometries in build order, primitives in BVH order. Triangles are tested
+    /// watertight against the current extent (`tmin < t < tmax`); boxes are reported when the
+    /// segment touches them. The visitor shrinks the extent by committing.
+    pub fn traverse(
+        &self,
+        ray: &RayInput,
+        mask: u32,
+        skip_triangles: bool,
+        skip_boxes: bool,
+        visit: &mut dyn FnMut(&Candidate, &RayInput) -> Decision,
+    ) {
+        let mut tmax = ray.tmax;
+        for (ii, inst) in self.instances.iter().enumerate() {
+            if (inst.desc.mask & mask & 0xFF) == 0 {
+                continue;
+            }
+            let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
+                continue;
+            };
+            let o = Vec3A::from_array(ray.origin);
+            let d = Vec3A::from_array(ray.direction);
+            if slab(o, d, lo, hi, ray.tmin, tmax).is_none() {
+                continue;
+            }
+            let mut oray = self.object_ray(ii as u32, ray);
+            for (gi, g) in blas.geometries.iter().enumerate() {
+                oray.tmax = tmax;
+                let mut ended = false;
+                match &g.geometry {
+                    Geometry::Triangles(t) if !skip_triangles => {
+                        t.candidates(&oray, &mut |prim, th| {
+                            let c = Candidate {
+                                instance: ii as u32,
+                                geometry: gi as u32,
+                                primitive: prim,
+                                triangle: Some(th),
+                                box_enter: 0.0,
+                            };
+                            match visit(&c, &oray) {
+                                Decision::Ignore => Some(tmax),
+                                Decision::Commit(t) => {
+                                    tmax = t;
+                                    Some(t)
+                                }
+                                Decision::End => {
+                                    ended = true;
+                                    None
+                                }
+                            }
+                        });
+                    }
+                    Geometry::Aabbs(a) if !skip_boxes => {
+                        a.candidates(&oray, |prim, enter| {
+                            let c = Candidate {
+                                instance: ii as u32,
+                                geometry: gi as u32,
+                                primitive: prim,
+                                triangle: None,
+                                box_enter: enter,
+                            };
+                            match visit(&c, &oray) {
+                                Decision::Ignore => tmax,
+                                Decision::Commit(t) => {
+                                    tmax = t;
+                                    t
+                                }
+                                Decision::End => {
+                                    ended = true;
+                                    -1.0
+                                }
+                            }
+                        });
+                    }
+                    _ => {}
+                }
+                if ended {
+                    return;
+                }
+            }
+        }
+    }
+}
+
+impl TriangleBlas {
+    /// Every triangle hit within the extent, in BVH order. `visit` gets the triangle index and
+    /// `(t, barycentrics, front_face)` and returns the new `tmax`, or `None` to stop.
+    pub fn candidates(
+        &self,
+        ray: &RayInput,
+        visit: &mut dyn FnMut(u32, (f32, [f32; 2], bool)) -> Option<f32>,
+    ) {
+        let Some(bvh) = &self.bvh else { return };
+        let origin = Vec3A::from_array(ray.origin);
+        let dir = Vec3A::from_array(ray.direction);
+        let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
+        let mut state = bvh.new_ray_traversal(r);
+        let mut hit = RayHit::none();
+        let mut tmax = ray.tmax;
+        let mut stop = false;
+        while !stop
+            && bvh.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
+                if stop {
+                    return f32::INFINITY;
+                }
+                let tri = self.active[bvh.primitive_indices[id] as usize];
+                let v = self.triangles[tri as usize];
+                match intersect_triangle(origin, dir, ray.tmin, tmax, v) {
+                    Some(h) => match visit(tri, h) {
+                        Some(nt) => {
+                            tmax = nt;
+                            // The BVH may skip what lies beyond a committed hit.
+                            nt
+                        }
+                        None => {
+                            stop = true;
+                            f32::INFINITY
+                        }
+                    },
+                    None => f32::INFINITY,
+                }
+            })
+        {}
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -54,7 +54,7 @@ fn native(
                             tmin: 0.0,
                             tmax: 1e38,
                         };
-                        let color = match accel.blas().closest_hit(&ray) {
+                        let color = match accel.closest_hit(&ray) {
                             Some(_) => [1.0, 0.0, 0.0, 1.0],
                             None => [0.0, 0.0, 1.0, 1.0],
                         };

@@ -383,21 +383,51 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
     let hit_groups = match p.hit_groups {
         Some(h) => h
             .into_iter()
-            .map(|h| HitGroupDesc {
-                closest_hit: h.closest_hit,
+            .map(|h| {
+                Some(HitGroupDesc {
+                    closest_hit: h.closest_hit,
+                    any_hit: h.any_hit,
+                    intersection: h.intersection,
+                })
             })
             .collect(),
-        None => of(Stage::ClosestHit)
-            .into_iter()
-            .map(|n| HitGroupDesc {
-                closest_hit: Some(n),
-            })
-            .collect(),
+        None => {
+            let (ch, ah, is) = (
+                of(Stage::ClosestHit),
+                of(Stage::AnyHit),
+                of(Stage::Intersection),
+            );
+            if ch.len() <= 1 && ah.len() <= 1 && is.len() <= 1 {
+                // One of each at most: one hit group with all of them.
+                let g = HitGroupDesc {
+                    closest_hit: ch.into_iter().next(),
+                    any_hit: ah.into_iter().next(),
+                    intersection: is.into_iter().next(),
+                };
+                vec![Some(g)]
+            } else {
+                ch.into_iter()
+                    .map(|n| {
+                        Some(HitGroupDesc {
+                            closest_hit: Some(n),
+                            ..Default::default()
+                        })
+                    })
+                    .collect()
+            }
+        }
     };
+    let callables = p
+        .callables
+        .unwrap_or_else(|| of(Stage::Callable))
+        .into_iter()
+        .map(Some)
+        .collect();
     Ok(PipelineDesc {
         raygen,
         miss,
         hit_groups,
+        callables,
         max_recursion_depth: p.max_recursion_depth.unwrap_or(1),
     })
 }
@@ -415,6 +445,95 @@ pub fn scene_mesh(run: &Run) -> Result<TriangleMesh, RunError> {
             "[scene] needs either geometry = \"default\" or both `positions` and `indices`".into(),
         )),
     }
+}
+
+fn instance_flags(flags: &[String]) -> Result<u32, RunError> {
+    let mut out = 0;
+    for f in flags {
+        out |= match f.as_str() {
+            "cull_disable" => 0x1,
+            "front_ccw" => 0x2,
+            "force_opaque" => 0x4,
+            "force_non_opaque" => 0x8,
+            other => {
+                return Err(RunError::RunFile(format!(
+                    "[[scene.instance]] flags: unknown flag \"{other}\" (cull_disable, front_ccw, force_opaque, force_non_opaque)"
+                )))
+            }
+        };
+    }
+    Ok(out)
+}
+
+/// The acceleration structure a run describes: `[[scene.blas]]` and `[[scene.instance]]`, or the
+/// single mesh of [`scene_mesh`] as one identity instance.
+pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
+    let s = run.spec.scene.clone().unwrap_or_default();
+    if s.instance.is_empty() {
+        let mesh = scene_mesh(run)?;
+        return AccelerationStructure::from_mesh(&mesh)
+            .map_err(|e| RunError::RunFile(format!("scene: {e}")));
+    }
+    let mut blases = std::collections::HashMap::new();
+    for b in &s.blas {
+        let mut geometries = Vec::new();
+        for (gi, g) in b.geometry.iter().enumerate() {
+            let where_ = format!("[[scene.blas]] \"{}\" geometry {gi}", b.name);
+            let geometry = match (&g.positions, &g.indices, &g.aabbs, g.default) {
+                (Some(p), Some(i), None, false) => dxr_scene::Geometry::Triangles(
+                    dxr_scene::TriangleBlas::build(&TriangleMesh {
+                        positions: p.clone(),
+                        indices: i.clone(),
+                    })
+                    .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
+                ),
+                (None, None, None, true) => dxr_scene::Geometry::Triangles(
+                    dxr_scene::TriangleBlas::build(&default_scene())
+                        .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
+                ),
+                (None, None, Some(a), false) => {
+                    dxr_scene::Geometry::Aabbs(dxr_scene::AabbBlas::build(a))
+                }
+                _ => {
+                    return Err(RunError::RunFile(format!(
+                        "{where_}: give `positions` and `indices`, or `aabbs`, or `default = true`"
+                    )))
+                }
+            };
+            geometries.push(dxr_scene::BlasGeometry {
+                geometry,
+                opaque: g.opaque,
+                no_duplicate_anyhit: g.no_duplicate_anyhit,
+            });
+        }
+        blases.insert(b.name.clone(), Arc::new(dxr_scene::Blas { geometries }));
+    }
+    let mut instances = Vec::new();
+    for (i, inst) in s.instance.iter().enumerate() {
+        let blas = match inst.blas.as_deref() {
+            None => None,
+            Some(name) => Some(blases.get(name).cloned().ok_or_else(|| {
+                RunError::RunFile(format!(
+                    "[[scene.instance]] {i}: no [[scene.blas]] named \"{name}\""
+                ))
+            })?),
+        };
+        let mut transform = inst.transform.unwrap_or(dxr_scene::IDENTITY);
+        if let Some(t) = inst.translate {
+            for r in 0..3 {
+                transform[r][3] += t[r];
+            }
+        }
+        instances.push(dxr_scene::Instance {
+            transform,
+            id: inst.id.unwrap_or(i as u32) & 0xFF_FFFF,
+            mask: inst.mask.unwrap_or(0xFF) & 0xFF,
+            contribution: inst.contribution.unwrap_or(0) & 0xFF_FFFF,
+            flags: instance_flags(&inst.flags)?,
+            blas,
+        });
+    }
+    Ok(AccelerationStructure::from_instances(instances))
 }
 
 /// Compiles, builds the scene, binds everything and dispatches.
@@ -445,9 +564,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
 
     // Scene → the acceleration structure binding.
     let t_bvh = Instant::now();
-    let mesh = scene_mesh(run)?;
-    let accel = AccelerationStructure::from_mesh(&mesh)
-        .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+    let accel = scene_accel(run)?;
     let bvh_time = t_bvh.elapsed();
     let scene = run.spec.scene.clone().unwrap_or_default();
     let accel_name = scene

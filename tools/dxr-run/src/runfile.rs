@@ -90,6 +90,8 @@ pub struct PipelineSpec {
     pub hit_groups: Option<Vec<HitGroupSpec>>,
     /// MaxTraceRecursionDepth (default 1).
     pub max_recursion_depth: Option<u32>,
+    /// Callable entries by CallShader index.
+    pub callables: Option<Vec<String>>,
 }
 
 /// One hit group.
@@ -98,6 +100,10 @@ pub struct PipelineSpec {
 pub struct HitGroupSpec {
     /// The closest-hit entry.
     pub closest_hit: Option<String>,
+    /// The any-hit entry.
+    pub any_hit: Option<String>,
+    /// The intersection entry (procedural geometry).
+    pub intersection: Option<String>,
 }
 
 /// `[dispatch]`
@@ -124,6 +130,65 @@ pub struct SceneSpec {
     pub positions: Option<Vec<[f32; 3]>>,
     /// Inline triangles.
     pub indices: Option<Vec<[u32; 3]>>,
+    /// Bottom-level structures.
+    #[serde(default)]
+    pub blas: Vec<BlasSpec>,
+    /// Instances; when present they make up the scene.
+    #[serde(default)]
+    pub instance: Vec<InstanceSpec>,
+}
+
+/// `[[scene.blas]]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlasSpec {
+    /// The name instances refer to.
+    pub name: String,
+    /// Geometries in order (their index is GeometryIndex()).
+    #[serde(default)]
+    pub geometry: Vec<GeometrySpec>,
+}
+
+/// `[[scene.blas.geometry]]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometrySpec {
+    /// Triangle vertex positions.
+    pub positions: Option<Vec<[f32; 3]>>,
+    /// Triangles.
+    pub indices: Option<Vec<[u32; 3]>>,
+    /// Procedural boxes: min x, y, z, max x, y, z.
+    pub aabbs: Option<Vec<[f32; 6]>>,
+    /// The embedded default mesh.
+    #[serde(default)]
+    pub default: bool,
+    /// `D3D12_RAYTRACING_GEOMETRY_FLAG_OPAQUE`
+    #[serde(default)]
+    pub opaque: bool,
+    /// `D3D12_RAYTRACING_GEOMETRY_FLAG_NO_DUPLICATE_ANYHIT_INVOCATION`
+    #[serde(default)]
+    pub no_duplicate_anyhit: bool,
+}
+
+/// `[[scene.instance]]`
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InstanceSpec {
+    /// The bottom-level structure (none: an inactive instance).
+    pub blas: Option<String>,
+    /// Row-major 3×4 object → world transform (default identity).
+    pub transform: Option<[[f32; 4]; 3]>,
+    /// Added to the transform's translation.
+    pub translate: Option<[f32; 3]>,
+    /// InstanceID (default: the instance's index).
+    pub id: Option<u32>,
+    /// InstanceMask (default 0xFF).
+    pub mask: Option<u32>,
+    /// InstanceContributionToHitGroupIndex.
+    pub contribution: Option<u32>,
+    /// "cull_disable", "front_ccw", "force_opaque", "force_non_opaque".
+    #[serde(default)]
+    pub flags: Vec<String>,
 }
 
 /// `[camera]`
