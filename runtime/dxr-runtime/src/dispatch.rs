@@ -283,6 +283,7 @@ fn f(v: f32) -> u32 {
     v.to_bits()
 }
 
+#[allow(clippy::needless_range_loop)] // matrix index arithmetic
 fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]> {
     let mut w = [0u32; 12];
     let stage = stage_of(ctx);

@@ -255,7 +255,8 @@ impl TriangleBlas {
     pub fn closest_hit(&self, ray: &RayInput) -> Option<TriangleHit> {
         let bvh = self.bvh.as_ref()?;
         let origin = Vec3A::from_array(ray.origin);
-        let dir = Vec3A::from_array(ray.direction);
+        // -0.0 components confuse the BVH's octant logic; +0.0 is the same direction.
+        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
         let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
         let mut hit = RayHit::none();
         let mut best: Option<TriangleHit> = None;
@@ -324,7 +325,8 @@ impl AabbBlas {
     pub fn candidates(&self, ray: &RayInput, mut visit: impl FnMut(u32, f32) -> f32) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
-        let dir = Vec3A::from_array(ray.direction);
+        // -0.0 components confuse the BVH's octant logic; +0.0 is the same direction.
+        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
         let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
         let mut state = bvh.new_ray_traversal(r);
         let mut hit = RayHit::none();
@@ -497,6 +499,7 @@ fn transform_vector(m: &[[f32; 4]; 3], v: Vec3A) -> Vec3A {
 }
 
 /// The inverse of an affine 3×4 transform (computed in f64), or `None` when it is singular.
+#[allow(clippy::needless_range_loop)] // index arithmetic reads like the formula
 pub fn invert_affine(m: &[[f32; 4]; 3]) -> Option<[[f32; 4]; 3]> {
     let a = |r: usize, c: usize| m[r][c] as f64;
     let det = a(0, 0) * (a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1))
@@ -699,7 +702,8 @@ impl TriangleBlas {
     ) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
-        let dir = Vec3A::from_array(ray.direction);
+        // -0.0 components confuse the BVH's octant logic; +0.0 is the same direction.
+        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
         let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
         let mut state = bvh.new_ray_traversal(r);
         let mut hit = RayHit::none();
@@ -806,6 +810,21 @@ mod tests {
         r.tmax = 2.0;
         r.tmin = 1.0;
         assert!(blas.closest_hit(&r).is_none(), "t == tmin must miss");
+    }
+
+    #[test]
+    fn negative_zero_direction_components_still_hit() {
+        // A mirroring instance turns +0.0 into -0.0 in the object-space direction.
+        let blas = TriangleBlas::build(&quad()).unwrap();
+        let mut r = ray(0.0, 0.0);
+        r.direction = [-0.0, -0.0, 1.0];
+        assert!(blas.closest_hit(&r).is_some());
+        let mut n = 0;
+        blas.candidates(&r, &mut |_, h| {
+            n += 1;
+            Some(h.0)
+        });
+        assert!(n > 0);
     }
 
     #[test]

@@ -1,0 +1,165 @@
+//! The compiler and runtime used as libraries, without the CLI: compile, build an acceleration
+//! structure from Rust slices, bind resources from Rust values, dispatch, read results back.
+
+use dxr_compiler::{compile, Options};
+use dxr_diag::SourceMap;
+use dxr_runtime::{
+    dispatch, AccelerationStructure, Bindings, DispatchOptions, ElemScalar, ElemType, HitGroupDesc,
+    Pipeline, PipelineDesc, Resource, RuntimeError, Texture,
+};
+use dxr_scene::TriangleMesh;
+use std::sync::Arc;
+
+const SHADER: &str = r#"
+RWTexture2D<float4> Output;
+RaytracingAccelerationStructure Scene;
+cbuffer Params { float3 origin; float zoffset; };
+struct Payload { float4 color; };
+
+[shader("raygeneration")]
+void RG() {
+    uint2 p = DispatchRaysIndex().xy;
+    RayDesc r = { origin + float3(p.x, p.y, 0), 0.0, float3(0, 0, 1), 100.0 };
+    Payload pl = { float4(0, 0, 0, 0) };
+    TraceRay(Scene, RAY_FLAG_NONE, 0xFF, 0, 1, 0, r, pl);
+    Output[p] = pl.color;
+}
+
+[shader("closesthit")]
+void Hit(inout Payload pl, BuiltInTriangleIntersectionAttributes a) {
+    pl.color = float4(a.barycentrics, RayTCurrent(), PrimitiveIndex());
+}
+
+[shader("anyhit")]
+void Filter(inout Payload pl, BuiltInTriangleIntersectionAttributes a) { IgnoreHit(); }
+
+[shader("miss")]
+void Miss(inout Payload pl) { pl.color = float4(-1, -1, -1, -1); }
+"#;
+
+fn setup() -> (dxr_compiler::Library, Arc<AccelerationStructure>) {
+    let mut sources = SourceMap::new();
+    let file = sources.add("library.hlsl", SHADER);
+    let lib = compile(&mut sources, file, &Options::default()).expect("compiles");
+    // One triangle in the plane z = 5, covering (0,0)–(2,2) below the diagonal x = y.
+    let mesh = TriangleMesh {
+        positions: vec![[0.0, 0.0, 5.0], [2.0, 2.0, 5.0], [2.0, 0.0, 5.0]],
+        indices: vec![[0, 1, 2]],
+    };
+    let accel = Arc::new(AccelerationStructure::from_mesh(&mesh).expect("valid mesh"));
+    (lib, accel)
+}
+
+fn pipeline(lib: &dxr_compiler::Library, relabel: bool) -> Result<Pipeline, RuntimeError> {
+    let mut reflection = lib.reflection.clone();
+    if relabel {
+        // An any-hit shader presented as a closest-hit one: only possible through the library API.
+        let ah = reflection
+            .entries
+            .iter()
+            .find(|e| e.name == "Filter")
+            .unwrap()
+            .clone();
+        let ch = reflection
+            .entries
+            .iter_mut()
+            .find(|e| e.name == "Hit")
+            .unwrap();
+        ch.func = ah.func;
+    }
+    Pipeline::new(
+        reflection,
+        lib.code(),
+        &PipelineDesc {
+            raygen: "RG".into(),
+            miss: vec![Some("Miss".into())],
+            hit_groups: vec![Some(HitGroupDesc {
+                closest_hit: Some("Hit".into()),
+                ..Default::default()
+            })],
+            callables: vec![],
+            max_recursion_depth: 1,
+        },
+    )
+}
+
+fn bind(p: &Pipeline, accel: &Arc<AccelerationStructure>) -> Bindings {
+    let mut b = Bindings::new(p);
+    let f4 = ElemType {
+        scalar: ElemScalar::Float,
+        components: 4,
+    };
+    b.bind("Output", Resource::Texture2D(Texture::new(3, 2, f4)))
+        .unwrap();
+    b.bind("Scene", Resource::AccelerationStructure(accel.clone()))
+        .unwrap();
+    b.set_field_f32("origin", &[0.5, 0.25, 0.0]).unwrap();
+    b
+}
+
+#[test]
+fn compile_bind_dispatch_read_back() {
+    let (lib, accel) = setup();
+    let p = pipeline(&lib, false).unwrap();
+    let mut b = bind(&p, &accel);
+    let stats = dispatch(&p, &mut b, [3, 2, 1], &DispatchOptions::default()).expect("runs");
+    assert_eq!(stats.rays, 6);
+    let out = b.texture("Output").unwrap();
+    // Pixel (0,0): ray at (0.5, 0.25) hits at t = 5; p = v0 + b.x (v1 - v0) + b.y (v2 - v0).
+    let c = out.texel_f32(0, 0);
+    assert!(
+        (c[0] - 0.125).abs() < 1e-6 && (c[1] - 0.125).abs() < 1e-6,
+        "{c:?}"
+    );
+    assert_eq!(&c[2..], &[5.0, 0.0]);
+    // Pixel (0,1): (0.5, 1.25) is above the diagonal: a miss.
+    assert_eq!(out.texel_f32(0, 1), vec![-1.0; 4]);
+    // Pixel (2,0): (2.5, 0.25) is outside the triangle.
+    assert_eq!(out.texel_f32(2, 0), vec![-1.0; 4]);
+}
+
+#[test]
+fn binding_errors_are_values() {
+    let (lib, accel) = setup();
+    let p = pipeline(&lib, false).unwrap();
+    let mut b = Bindings::new(&p);
+    let f1 = ElemType {
+        scalar: ElemScalar::Float,
+        components: 1,
+    };
+    let e = b
+        .bind("Output", Resource::Texture2D(Texture::new(1, 1, f1)))
+        .unwrap_err();
+    assert!(e.to_string().contains("RWTexture2D<float4>"), "{e}");
+    assert!(b
+        .bind("Nope", Resource::AccelerationStructure(accel))
+        .is_err());
+    assert!(b.set_field_f32("origin", &[1.0]).is_err());
+    let e = Pipeline::new(
+        lib.reflection.clone(),
+        lib.code(),
+        &PipelineDesc {
+            raygen: "Miss".into(),
+            miss: vec![],
+            hit_groups: vec![],
+            callables: vec![],
+            max_recursion_depth: 1,
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("is a miss shader"), "{e}");
+}
+
+#[test]
+fn runtime_enforces_the_stage_table() {
+    let (lib, accel) = setup();
+    let p = pipeline(&lib, true).unwrap();
+    let mut b = bind(&p, &accel);
+    let e = dispatch(&p, &mut b, [3, 2, 1], &DispatchOptions::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("`IgnoreHit` was called from closesthit shader `Hit`"),
+        "{msg}"
+    );
+    assert!(msg.contains("DispatchRaysIndex (0, 0, 0)"), "{msg}");
+}
