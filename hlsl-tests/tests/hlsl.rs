@@ -77,3 +77,36 @@ fn ir() {
 fn run() {
     run_folder("run");
 }
+
+#[test]
+fn stage() {
+    run_folder("stage");
+}
+
+/// The stage cases are generated from the table; this keeps them from drifting apart.
+#[test]
+fn stage_cases_cover_every_unavailable_cell() {
+    let mut missing = Vec::new();
+    let mut cells = 0;
+    for i in dxr_abi::INTRINSICS {
+        if i.kind == dxr_abi::IntrinsicKind::RayQuery {
+            continue;
+        }
+        for s in dxr_abi::Stage::ALL {
+            if !i.stages.contains(s) {
+                cells += 1;
+                let f = root().join(format!("stage/{}-in-{}.hlsl", i.name, s));
+                if !f.is_file() {
+                    missing.push(f.display().to_string());
+                }
+            }
+        }
+    }
+    assert!(missing.is_empty(), "missing stage cases: {missing:?}");
+    let files = collect(&root().join("stage")).len();
+    assert_eq!(
+        files,
+        cells + 1,
+        "one case per unavailable cell plus all-allowed.hlsl"
+    );
+}

@@ -255,6 +255,18 @@ impl Sema<'_> {
                     );
                     return Val::Poison;
                 }
+                if let Some(k) = const_u32(cx, kind) {
+                    if k > 127 {
+                        self.error(
+                            Diagnostic::error(
+                                "E0402",
+                                args[1].span,
+                                format!("hit kind {k} is outside 0..127"),
+                            )
+                            .with_label("user hit kinds are 0 to 127; 128 to 255 are reserved"),
+                        );
+                    }
+                }
                 let result = cx.temp(Type::BOOL);
                 cx.emit(
                     ir::Stmt::ReportHit {
@@ -422,6 +434,18 @@ impl Sema<'_> {
         else {
             return Val::Poison;
         };
+        if let Some(v) = const_u32(cx, flags) {
+            if let Some(why) = dxr_abi::ray_flags::invalid_combination(v) {
+                self.error(
+                    Diagnostic::error(
+                        "E0401",
+                        args[1].span,
+                        format!("invalid ray flags 0x{v:03X}: {why}"),
+                    )
+                    .with_label("DXR leaves this combination undefined"),
+                );
+            }
+        }
         cx.emit(
             ir::Stmt::TraceRay(Box::new(ir::TraceRay {
                 accel,
@@ -1358,5 +1382,40 @@ impl Sema<'_> {
         };
         cx.emit(ir::Stmt::Atomic(op, p, v, old), span);
         Val::Void
+    }
+}
+
+/// The value of a constant `uint`/`int` expression (literals, conversions, bit operators).
+fn const_u32(cx: &FnCx, id: ir::ExprId) -> Option<u32> {
+    let e = &cx.func.exprs[id.0 as usize];
+    match &e.kind {
+        ExprKind::Literal(ir::Literal::Uint(v)) => Some(*v),
+        ExprKind::Literal(ir::Literal::Int(v)) => Some(*v as u32),
+        ExprKind::Literal(ir::Literal::Bool(b)) => Some(*b as u32),
+        ExprKind::Convert(a) if e.ty.scalar_kind().is_some_and(|k| k.is_integer()) => {
+            let inner = &cx.func.exprs[a.0 as usize];
+            if inner
+                .ty
+                .scalar_kind()
+                .is_some_and(|k| k.is_integer() || k == ScalarKind::Bool)
+            {
+                const_u32(cx, *a)
+            } else {
+                None
+            }
+        }
+        ExprKind::Unary(ir::UnaryOp::BitNot, a) => const_u32(cx, *a).map(|v| !v),
+        ExprKind::Binary(op, a, b) => {
+            let (x, y) = (const_u32(cx, *a)?, const_u32(cx, *b)?);
+            Some(match op {
+                ir::BinaryOp::Or => x | y,
+                ir::BinaryOp::And => x & y,
+                ir::BinaryOp::Xor => x ^ y,
+                ir::BinaryOp::Add => x.wrapping_add(y),
+                ir::BinaryOp::Shl => x.wrapping_shl(y & 31),
+                _ => return None,
+            })
+        }
+        _ => None,
     }
 }

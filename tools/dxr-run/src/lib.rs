@@ -3,6 +3,7 @@
 //!
 //! All file IO of the project lives here and in `main.rs`.
 
+pub mod report;
 pub mod runfile;
 
 use dxr_abi::BindingKind;
@@ -321,23 +322,24 @@ pub fn render_diagnostics(sources: &SourceMap, diags: &[Diagnostic]) -> String {
     for d in diags {
         out.push_str(&sources.render(d));
     }
+    out.push_str(&count_line(diags));
+    out
+}
+
+/// `error: 3 errors generated` (and warnings), or nothing when there is no error.
+pub fn count_line(diags: &[Diagnostic]) -> String {
     let errors = diags.iter().filter(|d| d.is_error()).count();
     let warnings = diags.len() - errors;
-    if errors > 0 {
-        out.push_str(&format!(
-            "error: {errors} error{}{} generated\n",
-            if errors == 1 { "" } else { "s" },
-            if warnings > 0 {
-                format!(
-                    " and {warnings} warning{}",
-                    if warnings == 1 { "" } else { "s" }
-                )
-            } else {
-                String::new()
-            }
-        ));
+    if errors == 0 {
+        return String::new();
     }
-    out
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    let w = if warnings > 0 {
+        format!(" and {warnings} warning{}", plural(warnings))
+    } else {
+        String::new()
+    };
+    format!("error: {errors} error{}{w} generated\n", plural(errors))
 }
 
 /// The pipeline a run describes, with defaults from the library: the only ray-generation entry,

@@ -28,6 +28,28 @@ enum DiagFormat {
     Human,
     /// One line per diagnostic: `file:line:col: severity: message [code]`.
     Gnu,
+    /// One line per diagnostic: `file(line,col): severity CODE: message`.
+    Msvc,
+    /// One JSON document on stdout (`"schema": 1`).
+    Json,
+    /// SARIF 2.1.0 on stdout, for GitHub code scanning.
+    Sarif,
+    /// GitHub Actions workflow commands on stdout.
+    Github,
+}
+
+impl DiagFormat {
+    fn report(self) -> dxr_run::report::Format {
+        use dxr_run::report::Format as F;
+        match self {
+            DiagFormat::Human => F::Human,
+            DiagFormat::Gnu => F::Gnu,
+            DiagFormat::Msvc => F::Msvc,
+            DiagFormat::Json => F::Json,
+            DiagFormat::Sarif => F::Sarif,
+            DiagFormat::Github => F::Github,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -69,9 +91,35 @@ enum Command {
         /// Define a macro: NAME or NAME=VALUE.
         #[arg(short = 'D', value_name = "NAME[=VALUE]")]
         define: Vec<String>,
+        /// Require an entry point of this name (DXC's -E).
+        #[arg(short = 'E', value_name = "NAME")]
+        entry: Option<String>,
+        /// Target profile (DXC's -T): lib_6_3 or later.
+        #[arg(short = 'T', value_name = "PROFILE")]
+        target: Option<String>,
+        /// HLSL language version (DXC's -HV); the rules are HLSL 2021's.
+        #[arg(long = "hlsl-version", value_name = "YEAR")]
+        hlsl_version: Option<String>,
+        /// Treat warnings as errors (DXC's -WX).
+        #[arg(long = "werror")]
+        werror: bool,
         /// How to print diagnostics.
         #[arg(long, value_enum, default_value = "human")]
         diagnostics_format: DiagFormat,
+    },
+    /// Print a shader's entry points, interface types and resource bindings.
+    Reflect {
+        /// The shader file.
+        file: PathBuf,
+        /// Print JSON (the only format).
+        #[arg(long)]
+        json: bool,
+        /// Add an include directory.
+        #[arg(short = 'I', value_name = "DIR")]
+        include: Vec<PathBuf>,
+        /// Define a macro: NAME or NAME=VALUE.
+        #[arg(short = 'D', value_name = "NAME[=VALUE]")]
+        define: Vec<String>,
     },
     /// Print the IR of a shader that compiles.
     Ir {
@@ -82,8 +130,24 @@ enum Command {
     StageTable,
 }
 
+/// DXC spells some long options with one dash (`-HV 2021`, `-WX`); clap cannot, so they are
+/// rewritten before parsing.
+fn dxc_args() -> Vec<String> {
+    std::env::args()
+        .map(|a| match a.as_str() {
+            "-HV" | "/HV" => "--hlsl-version".to_string(),
+            "-WX" | "/WX" => "--werror".to_string(),
+            "/T" => "-T".to_string(),
+            "/E" => "-E".to_string(),
+            "/I" => "-I".to_string(),
+            "/D" => "-D".to_string(),
+            _ => a,
+        })
+        .collect()
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::parse_from(dxc_args());
     let code = match cli.command {
         Command::Render {
             path,
@@ -99,8 +163,42 @@ fn main() -> ExitCode {
             files,
             include,
             define,
+            entry,
+            target,
+            hlsl_version,
+            werror,
             diagnostics_format,
-        } => check(&files, include, &define, diagnostics_format),
+        } => {
+            if let Some(t) = &target {
+                let ok = t
+                    .strip_prefix("lib_6_")
+                    .and_then(|m| m.parse::<u32>().ok())
+                    .is_some_and(|m| m >= 3);
+                if !ok {
+                    eprintln!("error: target `{t}` is not supported: ray-tracing shaders are libraries (lib_6_3 or later)");
+                    return ExitCode::from(2);
+                }
+            }
+            if let Some(v) = &hlsl_version {
+                if !matches!(v.as_str(), "2021" | "202x") {
+                    eprintln!("warning: -HV {v}: shaders are checked with HLSL 2021 rules");
+                }
+            }
+            check(
+                &files,
+                include,
+                &define,
+                entry.as_deref(),
+                werror,
+                diagnostics_format,
+            )
+        }
+        Command::Reflect {
+            file,
+            json: _,
+            include,
+            define,
+        } => reflect(&file, include, &define),
         Command::Ir { file } => ir(&file),
         Command::StageTable => {
             print!("{}", dxr_abi::stage_table_markdown());
@@ -191,14 +289,21 @@ fn render(
     }
 }
 
-fn check(files: &[PathBuf], include: Vec<PathBuf>, define: &[String], format: DiagFormat) -> i32 {
+fn check(
+    files: &[PathBuf],
+    include: Vec<PathBuf>,
+    define: &[String],
+    entry: Option<&str>,
+    werror: bool,
+    format: DiagFormat,
+) -> i32 {
     let opts = dxr_compiler::Options {
         defines: define.iter().map(|d| dxr_run::parse_define(d)).collect(),
         ..Default::default()
     };
     let mut includes = dxr_run::FsIncludes { dirs: include };
-    let mut any_error = false;
     let mut io_error = false;
+    let mut all = Vec::new();
     let stderr = std::io::stderr();
     let mut err = stderr.lock();
     for path in files {
@@ -213,28 +318,75 @@ fn check(files: &[PathBuf], include: Vec<PathBuf>, define: &[String], format: Di
         let mut sources = SourceMap::new();
         let file = sources.add(path.display().to_string(), text);
         let checked = dxr_compiler::check_with(&mut sources, file, &opts, &mut includes);
-        any_error |= checked.has_errors();
-        match format {
-            DiagFormat::Human => {
-                let _ = write!(
-                    err,
-                    "{}",
-                    dxr_run::render_diagnostics(&sources, &checked.diagnostics)
+        let mut diags = checked.diagnostics;
+        if let Some(e) = entry {
+            if !checked.module.entries.iter().any(|x| x.name == e) {
+                diags.push(
+                    dxr_diag::Diagnostic::error(
+                        "E0310",
+                        dxr_diag::Span::new(file, 0, 0),
+                        format!("no entry point named `{e}` (-E)"),
+                    )
+                    .with_label("in this file"),
                 );
             }
-            DiagFormat::Gnu => {
-                for d in &checked.diagnostics {
-                    let _ = writeln!(err, "{}", sources.render_short(d));
-                }
+        }
+        all.push((sources, diags));
+    }
+    let any_error = all.iter().any(|(_, d)| d.iter().any(|d| d.is_error()));
+    let any_warning = all.iter().any(|(_, d)| d.iter().any(|d| !d.is_error()));
+    let f = format.report();
+    match f {
+        dxr_run::report::Format::Json => println!("{:#}", dxr_run::report::json(&all)),
+        dxr_run::report::Format::Sarif => println!("{:#}", dxr_run::report::sarif(&all)),
+        dxr_run::report::Format::Github => {
+            for (s, d) in &all {
+                print!("{}", dxr_run::report::render_lines(f, s, d));
+            }
+        }
+        _ => {
+            for (s, d) in &all {
+                let _ = write!(err, "{}", dxr_run::report::render_lines(f, s, d));
             }
         }
     }
     if io_error {
         3
-    } else if any_error {
+    } else if any_error || (werror && any_warning) {
         1
     } else {
         0
+    }
+}
+
+fn reflect(path: &PathBuf, include: Vec<PathBuf>, define: &[String]) -> i32 {
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {}: {e}", path.display());
+            return 3;
+        }
+    };
+    let mut sources = SourceMap::new();
+    let name = path.display().to_string();
+    let file = sources.add(name.clone(), text);
+    let opts = dxr_compiler::Options {
+        defines: define.iter().map(|d| dxr_run::parse_define(d)).collect(),
+        ..Default::default()
+    };
+    let mut includes = dxr_run::FsIncludes { dirs: include };
+    match dxr_compiler::compile_with(&mut sources, file, &opts, &mut includes) {
+        Ok(lib) => {
+            println!(
+                "{:#}",
+                dxr_run::report::reflection_json(&name, &lib.reflection)
+            );
+            0
+        }
+        Err(d) => {
+            eprint!("{}", dxr_run::render_diagnostics(&sources, &d));
+            1
+        }
     }
 }
 

@@ -163,3 +163,130 @@ fn stage_table_spec_is_current() {
         "spec/stages.md is stale: run `cargo run -p dxr-run -- stage-table > spec/stages.md`"
     );
 }
+
+#[test]
+fn machine_readable_formats() {
+    let f = "hlsl-tests/sema/slide-typo-wsCamZ.hlsl";
+    let (code, _, err) = dxr_run(&["check", "--diagnostics-format", "msvc", f]);
+    assert_eq!(code, 1);
+    assert_eq!(err.trim(), "hlsl-tests/sema/slide-typo-wsCamZ.hlsl(6,46): error E0200: cannot find `wsCamZ` in this scope");
+
+    let (code, out, _) = dxr_run(&["check", "--diagnostics-format", "github", f]);
+    assert_eq!(code, 1);
+    assert!(out.starts_with("::error file=hlsl-tests/sema/slide-typo-wsCamZ.hlsl,line=6,col=46,endLine=6,endColumn=52,title=E0200::cannot find `wsCamZ`"), "{out}");
+
+    let (code, out, _) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "json",
+        f,
+        "samples/pinhole/pinhole.hlsl",
+    ]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["schema"], 1);
+    assert_eq!(v["errors"], 1);
+    assert_eq!(v["diagnostics"][0]["code"], "E0200");
+    assert_eq!(v["diagnostics"][0]["line"], 6);
+    assert_eq!(
+        v["diagnostics"][0]["notes"][0],
+        "help: did you mean `wsCamW`?"
+    );
+}
+
+#[test]
+fn sarif_has_the_required_structure() {
+    // The properties SARIF 2.1.0 requires for what dxr-run emits (version, runs, tool.driver.name,
+    // result.message.text, 1-based regions, known levels).
+    let (code, out, _) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "sarif",
+        "hlsl-tests/sema/slide-verbatim.hlsl",
+    ]);
+    assert_eq!(code, 1);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["version"], "2.1.0");
+    let run = &v["runs"][0];
+    assert_eq!(run["tool"]["driver"]["name"], "dxr-run");
+    let results = run["results"].as_array().unwrap();
+    assert_eq!(results.len(), 3);
+    let rules: Vec<&str> = run["tool"]["driver"]["rules"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["id"].as_str().unwrap())
+        .collect();
+    for r in results {
+        assert!(["error", "warning", "note", "none"].contains(&r["level"].as_str().unwrap()));
+        assert!(r["message"]["text"].as_str().is_some_and(|t| !t.is_empty()));
+        assert!(rules.contains(&r["ruleId"].as_str().unwrap()));
+        let region = &r["locations"][0]["physicalLocation"]["region"];
+        for k in ["startLine", "startColumn", "endLine", "endColumn"] {
+            assert!(
+                region[k].as_u64().is_some_and(|n| n >= 1),
+                "{k} in {region}"
+            );
+        }
+        assert!(
+            r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+                .as_str()
+                .unwrap()
+                .ends_with("slide-verbatim.hlsl")
+        );
+    }
+}
+
+#[test]
+fn dxc_style_flags() {
+    let ok = "samples/pinhole/pinhole.hlsl";
+    let (code, _, err) = dxr_run(&[
+        "check",
+        "-T",
+        "lib_6_3",
+        "-HV",
+        "2021",
+        "-E",
+        "PinholeCamera",
+        ok,
+    ]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = dxr_run(&["check", "-T", "cs_6_0", ok]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = dxr_run(&["check", "-E", "NoSuchEntry", ok]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no entry point named `NoSuchEntry`"), "{err}");
+    // A warning fails the check only with -WX.
+    let w = temp("warn.hlsl");
+    std::fs::write(&w, "float2 f(float3 v) { return v; }\n").unwrap();
+    let (code, _, err) = dxr_run(&["check", w.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("W0001"), "{err}");
+    let (code, _, _) = dxr_run(&["check", "-WX", w.to_str().unwrap()]);
+    assert_eq!(code, 1);
+}
+
+#[test]
+fn reflect_json() {
+    let (code, out, err) = dxr_run(&[
+        "reflect",
+        "--json",
+        "hlsl-tests/run/d3d12-sample-style.hlsl",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let entries = v["entry_points"].as_array().unwrap();
+    let ch = entries
+        .iter()
+        .find(|e| e["name"] == "MyClosestHitShader")
+        .unwrap();
+    assert_eq!(ch["stage"], "closesthit");
+    assert_eq!(ch["payload"]["name"], "RayPayload");
+    assert_eq!(ch["payload"]["size"], 16);
+    assert_eq!(ch["attributes"]["size"], 8);
+    let b = v["bindings"].as_array().unwrap();
+    let verts = b.iter().find(|b| b["name"] == "Vertices").unwrap();
+    assert_eq!(verts["register"]["class"], "t");
+    assert_eq!(verts["register"]["index"], 2);
+    assert_eq!(verts["stride"], 24);
+}

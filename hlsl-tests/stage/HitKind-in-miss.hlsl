@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `HitKind` is not available in miss shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("miss")]
+void Entry(inout P p) {
+    P q = (P)0;
+    uint v = HitKind();
+//           ^^^^^^^ error[E0400]: `HitKind` is not available in miss: Entry → HitKind
+//           = `HitKind` is available in: anyhit, closesthit
+}

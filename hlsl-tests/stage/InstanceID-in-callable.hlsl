@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `InstanceID` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    uint v = InstanceID();
+//           ^^^^^^^^^^ error[E0400]: `InstanceID` is not available in callable: Entry → InstanceID
+//           = `InstanceID` is available in: intersection, anyhit, closesthit
+}

@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `ObjectRayDirection` is not available in raygeneration shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("raygeneration")]
+void Entry() {
+    P q = (P)0;
+    float3 v = ObjectRayDirection();
+//             ^^^^^^^^^^^^^^^^^^ error[E0400]: `ObjectRayDirection` is not available in raygeneration: Entry → ObjectRayDirection
+//             = `ObjectRayDirection` is available in: intersection, anyhit, closesthit
+}

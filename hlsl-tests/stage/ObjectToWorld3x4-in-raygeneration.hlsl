@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `ObjectToWorld3x4` is not available in raygeneration shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("raygeneration")]
+void Entry() {
+    P q = (P)0;
+    float3x4 v = ObjectToWorld3x4();
+//               ^^^^^^^^^^^^^^^^ error[E0400]: `ObjectToWorld3x4` is not available in raygeneration: Entry → ObjectToWorld3x4
+//               = `ObjectToWorld3x4` is available in: intersection, anyhit, closesthit
+}

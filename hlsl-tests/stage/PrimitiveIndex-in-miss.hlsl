@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `PrimitiveIndex` is not available in miss shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("miss")]
+void Entry(inout P p) {
+    P q = (P)0;
+    uint v = PrimitiveIndex();
+//           ^^^^^^^^^^^^^^ error[E0400]: `PrimitiveIndex` is not available in miss: Entry → PrimitiveIndex
+//           = `PrimitiveIndex` is available in: intersection, anyhit, closesthit
+}

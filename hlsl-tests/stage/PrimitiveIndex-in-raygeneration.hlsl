@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `PrimitiveIndex` is not available in raygeneration shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("raygeneration")]
+void Entry() {
+    P q = (P)0;
+    uint v = PrimitiveIndex();
+//           ^^^^^^^^^^^^^^ error[E0400]: `PrimitiveIndex` is not available in raygeneration: Entry → PrimitiveIndex
+//           = `PrimitiveIndex` is available in: intersection, anyhit, closesthit
+}

@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `RayTMin` is not available in raygeneration shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("raygeneration")]
+void Entry() {
+    P q = (P)0;
+    float v = RayTMin();
+//            ^^^^^^^ error[E0400]: `RayTMin` is not available in raygeneration: Entry → RayTMin
+//            = `RayTMin` is available in: intersection, anyhit, closesthit, miss
+}

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `ReportHit` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    A ha = (A)0;
+    ReportHit(1.0, 0, ha);
+//  ^^^^^^^^^ error[E0400]: `ReportHit` is not available in callable: Entry → ReportHit
+//  = `ReportHit` is available in: intersection
+}

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `ReportHit` is not available in closesthit shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("closesthit")]
+void Entry(inout P p, in A a) {
+    P q = (P)0;
+    A ha = (A)0;
+    ReportHit(1.0, 0, ha);
+//  ^^^^^^^^^ error[E0400]: `ReportHit` is not available in closesthit: Entry → ReportHit
+//  = `ReportHit` is available in: intersection
+}

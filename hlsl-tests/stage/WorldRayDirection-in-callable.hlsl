@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `WorldRayDirection` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    float3 v = WorldRayDirection();
+//             ^^^^^^^^^^^^^^^^^ error[E0400]: `WorldRayDirection` is not available in callable: Entry → WorldRayDirection
+//             = `WorldRayDirection` is available in: intersection, anyhit, closesthit, miss
+}

@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `WorldToObject` is not available in miss shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("miss")]
+void Entry(inout P p) {
+    P q = (P)0;
+    float3x4 v = WorldToObject();
+//               ^^^^^^^^^^^^^ error[E0400]: `WorldToObject` is not available in miss: Entry → WorldToObject
+//               = `WorldToObject` is available in: intersection, anyhit, closesthit
+}

@@ -1,0 +1,13 @@
+//@ test: check
+// Generated from spec/stages.md: `WorldToObject4x3` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    float4x3 v = WorldToObject4x3();
+//               ^^^^^^^^^^^^^^^^ error[E0400]: `WorldToObject4x3` is not available in callable: Entry → WorldToObject4x3
+//               = `WorldToObject4x3` is available in: intersection, anyhit, closesthit
+}

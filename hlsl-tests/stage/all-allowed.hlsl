@@ -1,0 +1,120 @@
+//@ test: check
+// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed (RayQuery
+// is not supported yet). No diagnostics.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("raygeneration")]
+void Entry_raygeneration() {
+    P q = (P)0;
+    uint3 v0 = DispatchRaysIndex();
+    uint3 v1 = DispatchRaysDimensions();
+    RayDesc r2 = (RayDesc)0;
+    TraceRay(scene, 0, 0xFF, 0, 1, 0, r2, q);
+    CallShader(0, q);
+}
+
+[shader("intersection")]
+void Entry_intersection() {
+    P q = (P)0;
+    uint3 v0 = DispatchRaysIndex();
+    uint3 v1 = DispatchRaysDimensions();
+    float3 v2 = WorldRayOrigin();
+    float3 v3 = WorldRayDirection();
+    float v4 = RayTMin();
+    float v5 = RayTCurrent();
+    uint v6 = RayFlags();
+    uint v7 = InstanceIndex();
+    uint v8 = InstanceID();
+    uint v9 = GeometryIndex();
+    uint v10 = PrimitiveIndex();
+    float3 v11 = ObjectRayOrigin();
+    float3 v12 = ObjectRayDirection();
+    float3x4 v13 = ObjectToWorld3x4();
+    float4x3 v14 = ObjectToWorld4x3();
+    float3x4 v15 = WorldToObject3x4();
+    float4x3 v16 = WorldToObject4x3();
+    float3x4 v17 = ObjectToWorld();
+    float3x4 v18 = WorldToObject();
+    A ha19 = (A)0;
+    ReportHit(1.0, 0, ha19);
+}
+
+[shader("anyhit")]
+void Entry_anyhit(inout P p, in A a) {
+    P q = (P)0;
+    uint3 v0 = DispatchRaysIndex();
+    uint3 v1 = DispatchRaysDimensions();
+    float3 v2 = WorldRayOrigin();
+    float3 v3 = WorldRayDirection();
+    float v4 = RayTMin();
+    float v5 = RayTCurrent();
+    uint v6 = RayFlags();
+    uint v7 = InstanceIndex();
+    uint v8 = InstanceID();
+    uint v9 = GeometryIndex();
+    uint v10 = PrimitiveIndex();
+    float3 v11 = ObjectRayOrigin();
+    float3 v12 = ObjectRayDirection();
+    float3x4 v13 = ObjectToWorld3x4();
+    float4x3 v14 = ObjectToWorld4x3();
+    float3x4 v15 = WorldToObject3x4();
+    float4x3 v16 = WorldToObject4x3();
+    float3x4 v17 = ObjectToWorld();
+    float3x4 v18 = WorldToObject();
+    uint v19 = HitKind();
+    IgnoreHit();
+    AcceptHitAndEndSearch();
+}
+
+[shader("closesthit")]
+void Entry_closesthit(inout P p, in A a) {
+    P q = (P)0;
+    uint3 v0 = DispatchRaysIndex();
+    uint3 v1 = DispatchRaysDimensions();
+    float3 v2 = WorldRayOrigin();
+    float3 v3 = WorldRayDirection();
+    float v4 = RayTMin();
+    float v5 = RayTCurrent();
+    uint v6 = RayFlags();
+    uint v7 = InstanceIndex();
+    uint v8 = InstanceID();
+    uint v9 = GeometryIndex();
+    uint v10 = PrimitiveIndex();
+    float3 v11 = ObjectRayOrigin();
+    float3 v12 = ObjectRayDirection();
+    float3x4 v13 = ObjectToWorld3x4();
+    float4x3 v14 = ObjectToWorld4x3();
+    float3x4 v15 = WorldToObject3x4();
+    float4x3 v16 = WorldToObject4x3();
+    float3x4 v17 = ObjectToWorld();
+    float3x4 v18 = WorldToObject();
+    uint v19 = HitKind();
+    RayDesc r20 = (RayDesc)0;
+    TraceRay(scene, 0, 0xFF, 0, 1, 0, r20, q);
+    CallShader(0, q);
+}
+
+[shader("miss")]
+void Entry_miss(inout P p) {
+    P q = (P)0;
+    uint3 v0 = DispatchRaysIndex();
+    uint3 v1 = DispatchRaysDimensions();
+    float3 v2 = WorldRayOrigin();
+    float3 v3 = WorldRayDirection();
+    float v4 = RayTMin();
+    float v5 = RayTCurrent();
+    uint v6 = RayFlags();
+    RayDesc r7 = (RayDesc)0;
+    TraceRay(scene, 0, 0xFF, 0, 1, 0, r7, q);
+    CallShader(0, q);
+}
+
+[shader("callable")]
+void Entry_callable(inout P p) {
+    P q = (P)0;
+    uint3 v0 = DispatchRaysIndex();
+    uint3 v1 = DispatchRaysDimensions();
+    CallShader(0, q);
+}

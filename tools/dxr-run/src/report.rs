@@ -1,0 +1,256 @@
+//! Diagnostics in the formats CI tools read, and reflection as JSON.
+
+use dxr_abi::{BindingKind, Reflection};
+use dxr_diag::{Diagnostic, SourceMap};
+use serde_json::{json, Value};
+
+/// How `dxr-run check` prints diagnostics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// clang-style: location, source line and carets.
+    Human,
+    /// `file:line:col: severity: message [code]`
+    Gnu,
+    /// `file(line,col): severity CODE: message`
+    Msvc,
+    /// One JSON document with every diagnostic (`"schema": 1`).
+    Json,
+    /// SARIF 2.1.0, for GitHub code scanning.
+    Sarif,
+    /// GitHub Actions workflow commands (`::error file=…::message`).
+    Github,
+}
+
+/// The version of the JSON diagnostics and reflection formats.
+pub const JSON_SCHEMA: u32 = 1;
+
+/// A diagnostic with its resolved positions.
+struct Located<'a> {
+    file: &'a str,
+    line: u32,
+    column: u32,
+    end_line: u32,
+    end_column: u32,
+}
+
+fn locate<'a>(sources: &'a SourceMap, d: &'a Diagnostic) -> Located<'a> {
+    let s = sources.line_col(d.span.file, d.span.start);
+    let e = sources.line_col(d.span.file, d.span.end.max(d.span.start));
+    Located {
+        file: sources.name(d.span.file),
+        line: s.line,
+        column: s.column,
+        end_line: e.line,
+        end_column: e
+            .column
+            .max(s.column + if e.line == s.line { 1 } else { 0 }),
+    }
+}
+
+/// One file's diagnostics in a line-oriented format (human, gnu, msvc, github).
+pub fn render_lines(format: Format, sources: &SourceMap, diags: &[Diagnostic]) -> String {
+    let mut out = String::new();
+    for d in diags {
+        let l = locate(sources, d);
+        let sev = d.severity.as_str();
+        match format {
+            Format::Human => out.push_str(&sources.render(d)),
+            Format::Gnu => out.push_str(&format!("{}\n", sources.render_short(d))),
+            Format::Msvc => out.push_str(&format!(
+                "{}({},{}): {sev} {}: {}\n",
+                l.file, l.line, l.column, d.code, d.message
+            )),
+            Format::Github => {
+                let cmd = match d.severity {
+                    dxr_diag::Severity::Error => "error",
+                    dxr_diag::Severity::Warning => "warning",
+                    dxr_diag::Severity::Note => "notice",
+                };
+                let mut msg = d.message.clone();
+                for n in &d.notes {
+                    msg.push('\n');
+                    msg.push_str(n);
+                }
+                out.push_str(&format!(
+                    "::{cmd} file={},line={},col={},endLine={},endColumn={},title={}::{}\n",
+                    escape_property(l.file),
+                    l.line,
+                    l.column,
+                    l.end_line,
+                    l.end_column,
+                    escape_property(d.code),
+                    escape_data(&msg)
+                ));
+            }
+            Format::Json | Format::Sarif => {}
+        }
+    }
+    if format == Format::Human {
+        out.push_str(&crate::count_line(diags));
+    }
+    out
+}
+
+fn escape_data(s: &str) -> String {
+    s.replace('%', "%25")
+        .replace('\r', "%0D")
+        .replace('\n', "%0A")
+}
+
+fn escape_property(s: &str) -> String {
+    escape_data(s).replace(':', "%3A").replace(',', "%2C")
+}
+
+/// Every file's diagnostics as one JSON document.
+pub fn json(all: &[(SourceMap, Vec<Diagnostic>)]) -> Value {
+    let mut items = Vec::new();
+    for (sources, diags) in all {
+        for d in diags {
+            let l = locate(sources, d);
+            items.push(json!({
+                "file": l.file,
+                "line": l.line,
+                "column": l.column,
+                "end_line": l.end_line,
+                "end_column": l.end_column,
+                "severity": d.severity.as_str(),
+                "code": d.code,
+                "message": d.message,
+                "label": d.label,
+                "notes": d.notes,
+            }));
+        }
+    }
+    let errors = items.iter().filter(|i| i["severity"] == "error").count();
+    json!({
+        "schema": JSON_SCHEMA,
+        "tool": "dxr-run",
+        "version": env!("CARGO_PKG_VERSION"),
+        "errors": errors,
+        "warnings": items.len() - errors,
+        "diagnostics": items,
+    })
+}
+
+/// Every file's diagnostics as a SARIF 2.1.0 log.
+pub fn sarif(all: &[(SourceMap, Vec<Diagnostic>)]) -> Value {
+    let mut results = Vec::new();
+    let mut rules: Vec<&str> = Vec::new();
+    for (sources, diags) in all {
+        for d in diags {
+            let l = locate(sources, d);
+            if !rules.contains(&d.code) {
+                rules.push(d.code);
+            }
+            let level = match d.severity {
+                dxr_diag::Severity::Error => "error",
+                dxr_diag::Severity::Warning => "warning",
+                dxr_diag::Severity::Note => "note",
+            };
+            let mut text = d.message.clone();
+            for n in &d.notes {
+                text.push('\n');
+                text.push_str(n);
+            }
+            results.push(json!({
+                "ruleId": d.code,
+                "level": level,
+                "message": { "text": text },
+                "locations": [{
+                    "physicalLocation": {
+                        "artifactLocation": { "uri": l.file.replace('\\', "/") },
+                        "region": {
+                            "startLine": l.line,
+                            "startColumn": l.column,
+                            "endLine": l.end_line,
+                            "endColumn": l.end_column,
+                        }
+                    }
+                }],
+            }));
+        }
+    }
+    rules.sort();
+    let rules: Vec<Value> = rules
+        .iter()
+        .map(|r| {
+            json!({
+                "id": r,
+                "helpUri": format!("spec/diagnostics.md#{}", r.to_lowercase()),
+            })
+        })
+        .collect();
+    json!({
+        "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
+        "version": "2.1.0",
+        "runs": [{
+            "tool": {
+                "driver": {
+                    "name": "dxr-run",
+                    "version": env!("CARGO_PKG_VERSION"),
+                    "informationUri": "https://example.invalid/dxr-run",
+                    "rules": rules,
+                }
+            },
+            "results": results,
+        }]
+    })
+}
+
+fn struct_json(s: &Option<dxr_abi::StructLayoutInfo>) -> Value {
+    match s {
+        None => Value::Null,
+        Some(s) => json!({ "name": s.name, "size": s.size }),
+    }
+}
+
+/// Entry points, their interface types and the resource bindings, for `dxr-run reflect --json`.
+pub fn reflection_json(file: &str, r: &Reflection) -> Value {
+    let entries: Vec<Value> = r
+        .entries
+        .iter()
+        .map(|e| {
+            json!({
+                "name": e.name,
+                "stage": e.stage.attribute_name(),
+                "payload": struct_json(&e.payload),
+                "attributes": struct_json(&e.attributes),
+            })
+        })
+        .collect();
+    let bindings: Vec<Value> = r
+        .bindings
+        .iter()
+        .map(|b| {
+            let (kind, extra) = match &b.kind {
+                BindingKind::ConstantBuffer { size, fields } => (
+                    "cbuffer",
+                    json!({
+                        "size": size,
+                        "fields": fields.iter().map(|f| json!({"name": f.name, "offset": f.offset, "type": f.ty.hlsl()})).collect::<Vec<_>>(),
+                    }),
+                ),
+                BindingKind::AccelerationStructure => ("acceleration_structure", json!({})),
+                BindingKind::RwTexture2D { texel } => ("rwtexture2d", json!({ "texel": texel.hlsl() })),
+                BindingKind::Texture2D { texel } => ("texture2d", json!({ "texel": texel.hlsl() })),
+                BindingKind::Sampler => ("sampler", json!({})),
+                BindingKind::Buffer { stride, writable, hlsl, .. } => {
+                    ("buffer", json!({ "type": hlsl, "stride": stride, "writable": writable }))
+                }
+                BindingKind::ByteAddressBuffer { writable } => ("byte_address_buffer", json!({ "writable": writable })),
+            };
+            let register = b.register.map(|r| json!({ "class": r.class.to_string(), "index": r.index, "space": r.space }));
+            let mut v = json!({ "name": b.name, "slot": b.slot, "kind": kind, "register": register });
+            if let (Value::Object(m), Value::Object(e)) = (&mut v, extra) {
+                m.extend(e);
+            }
+            v
+        })
+        .collect();
+    json!({
+        "schema": JSON_SCHEMA,
+        "file": file,
+        "entry_points": entries,
+        "bindings": bindings,
+    })
+}

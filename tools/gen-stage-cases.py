@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+# Regenerates hlsl-tests/stage/ from spec/stages.md: one check case per intrinsic x stage cell
+# that the table marks unavailable, and all-allowed.hlsl using every intrinsic where it is
+# allowed. Run from the repository root: python3 tools/gen-stage-cases.py
+import re, os
+rows=[]
+for line in open('spec/stages.md'):
+    if not line.startswith('| `'): continue
+    cells=[c.strip() for c in line.strip().strip('|').split('|')]
+    name=cells[0].strip('`'); ret=cells[1].strip('`'); stages=cells[3:9]
+    rows.append((name, ret, stages))
+STAGES=['raygeneration','intersection','anyhit','closesthit','miss','callable']
+SIG={
+ 'raygeneration':'void Entry()',
+ 'intersection':'void Entry()',
+ 'anyhit':'void Entry(inout P p, in A a)',
+ 'closesthit':'void Entry(inout P p, in A a)',
+ 'miss':'void Entry(inout P p)',
+ 'callable':'void Entry(inout P p)',
+}
+def call_line(name, ret):
+    if name=='TraceRay':
+        pre='    RayDesc r = (RayDesc)0;\n'
+        line='    TraceRay(scene, 0, 0xFF, 0, 1, 0, r, q);'
+    elif name=='ReportHit':
+        pre='    A ha = (A)0;\n'
+        line='    ReportHit(1.0, 0, ha);'
+    elif name in ('IgnoreHit','AcceptHitAndEndSearch'):
+        pre=''; line='    %s();'%name
+    elif name=='CallShader':
+        pre=''; line='    CallShader(0, q);'
+    else:
+        pre=''; line='    %s v = %s();'%(ret, name)
+    col=line.index(name)+1
+    return pre, line, col
+count=0
+allowed_by_stage={s:[] for s in STAGES}
+for name, ret, stages in rows:
+    if name=='RayQuery': continue
+    allowed=[STAGES[i] for i in range(6) if stages[i]=='Y']
+    for i,s in enumerate(STAGES):
+        if stages[i]=='Y':
+            allowed_by_stage[s].append((name,ret)); continue
+        pre, line, col = call_line(name, ret)
+        carets=' '*(col-3)+'^'*len(name)
+        ann='//'+carets+' error[E0400]: `%s` is not available in %s: Entry → %s'%(name, s, name)
+        notes=['//'+' '*(col-3)+'= `%s` is available in: %s'%(name, ', '.join(allowed))]
+        if name=='HitKind' and s=='intersection':
+            notes.append('//'+' '*(col-3)+'= DXC accepts HitKind() in intersection shaders, but its value there is undefined')
+        body=f'''//@ test: check
+// Generated from spec/stages.md: `{name}` is not available in {s} shaders.
+RaytracingAccelerationStructure scene;
+struct P {{ float4 c; }};
+struct A {{ float2 b; }};
+
+[shader("{s}")]
+{SIG[s]} {{
+    P q = (P)0;
+{pre}{line}
+{ann}
+{chr(10).join(notes)}
+}}
+'''
+        open(f'hlsl-tests/stage/{name}-in-{s}.hlsl','w').write(body)
+        count+=1
+# the clean pipeline: every intrinsic where it is allowed
+parts=['//@ test: check','// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed (RayQuery','// is not supported yet). No diagnostics.','RaytracingAccelerationStructure scene;','struct P { float4 c; };','struct A { float2 b; };','']
+for s in STAGES:
+    parts.append(f'[shader("{s}")]')
+    parts.append(SIG[s].replace('Entry', 'Entry_'+s)+' {')
+    parts.append('    P q = (P)0;')
+    k=0
+    for name, ret in allowed_by_stage[s]:
+        pre, line, col = call_line(name, ret)
+        line=line.replace(' v = ', ' v%d = '%k).replace('(1.0, 0, ha)', '(1.0, 0, ha%d)'%k)
+        pre=pre.replace(' r = ', ' r%d = '%k).replace(' ha = ', ' ha%d = '%k)
+        line=line.replace(', r, ', ', r%d, '%k)
+        if pre: parts.append(pre.rstrip('\n'))
+        parts.append(line)
+        k+=1
+    parts.append('}')
+    parts.append('')
+open('hlsl-tests/stage/all-allowed.hlsl','w').write('\n'.join(parts))
+print(count)
