@@ -597,6 +597,20 @@ impl Tlas {
         Tlas { instances }
     }
 
+    /// World-space bounds of every active instance, as (min, max).
+    pub fn bounds(&self) -> Option<([f32; 3], [f32; 3])> {
+        let mut acc: Option<(Vec3A, Vec3A)> = None;
+        for i in &self.instances {
+            if let Some((lo, hi)) = i.bounds {
+                acc = Some(match acc {
+                    None => (lo, hi),
+                    Some((a, b)) => (a.min(lo), b.max(hi)),
+                });
+            }
+        }
+        acc.map(|(a, b)| (a.to_array(), b.to_array()))
+    }
+
     /// The object-space ray of `instance`.
     pub fn object_ray(&self, instance: u32, ray: &RayInput) -> RayInput {
         let m = &self.instances[instance as usize].world_to_object;

@@ -3,6 +3,7 @@
 //!
 //! All file IO of the project lives here and in `main.rs`.
 
+pub mod mesh;
 pub mod report;
 pub mod runfile;
 
@@ -226,6 +227,7 @@ pub fn default_camera() -> CameraSpec {
         up: [0.0, 1.0, 0.0],
         vfov: 45.0,
         fields: None,
+        auto: false,
     }
 }
 
@@ -437,6 +439,9 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
 /// The mesh a run's scene describes.
 pub fn scene_mesh(run: &Run) -> Result<TriangleMesh, RunError> {
     let s = run.spec.scene.clone().unwrap_or_default();
+    if let Some(f) = &s.file {
+        return mesh::load(&run.base_dir.join(f)).map_err(|e| RunError::RunFile(format!("[scene] file: {e}")));
+    }
     match (s.geometry.as_deref(), s.positions, s.indices) {
         (Some("default") | None, None, None) => Ok(default_scene()),
         (None, Some(positions), Some(indices)) => Ok(TriangleMesh { positions, indices }),
@@ -482,6 +487,13 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
         for (gi, g) in b.geometry.iter().enumerate() {
             let where_ = format!("[[scene.blas]] \"{}\" geometry {gi}", b.name);
             let geometry = match (&g.positions, &g.indices, &g.aabbs, g.default) {
+                _ if g.file.is_some() => {
+                    let f = g.file.as_deref().unwrap_or_default();
+                    let m = mesh::load(&run.base_dir.join(f)).map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?;
+                    dxr_scene::Geometry::Triangles(
+                        dxr_scene::TriangleBlas::build(&m).map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
+                    )
+                }
                 (Some(p), Some(i), None, false) => dxr_scene::Geometry::Triangles(
                     dxr_scene::TriangleBlas::build(&TriangleMesh {
                         positions: p.clone(),
@@ -566,7 +578,15 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
 
     // Scene → the acceleration structure binding.
     let t_bvh = Instant::now();
-    let accel = scene_accel(run)?;
+    let single = run.spec.scene.as_ref().is_none_or(|s| s.instance.is_empty());
+    let (accel, mesh) = if single {
+        let mesh = scene_mesh(run)?;
+        let a = AccelerationStructure::from_mesh(&mesh).map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+        (a, Some(mesh))
+    } else {
+        (scene_accel(run)?, None)
+    };
+    let bounds = accel.tlas().bounds();
     let bvh_time = t_bvh.elapsed();
     let scene = run.spec.scene.clone().unwrap_or_default();
     let accel_name = scene
@@ -602,7 +622,12 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         .map_err(RunError::Runtime)?;
 
     // Camera → named cbuffer fields.
-    let cam = run.spec.camera.clone().unwrap_or_else(default_camera);
+    let mut cam = run.spec.camera.clone().unwrap_or_else(default_camera);
+    if cam.auto {
+        if let Some((lo, hi)) = bounds {
+            frame(&mut cam, Vec3::from_array(lo), Vec3::from_array(hi), width as f32 / height as f32);
+        }
+    }
     let fields = cam.fields.clone().unwrap_or_default();
     let has_field = |n: &str| {
         layout.iter().any(|b| match &b.kind {
@@ -636,7 +661,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
     }
 
-    bind_resources(run, &mut bindings, &layout)?;
+    bind_resources(run, &mut bindings, &layout, mesh.as_ref())?;
 
     let stats = dxr_runtime::dispatch(
         &pipeline,
@@ -708,11 +733,24 @@ fn address_mode(s: &str, key: &str) -> Result<dxr_runtime::AddressMode, RunError
 
 /// Binds `[buffers]`, `[textures]` and `[samplers]` from the run file; other buffers the shader
 /// declares get one zero element and other samplers the default, so every resource exists.
+/// Moves the camera back along its view direction until a bounding box fills the view.
+fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
+    let center = (lo + hi) * 0.5;
+    let radius = ((hi - lo) * 0.5).length().max(1e-6);
+    let mut dir = Vec3::from_array(cam.position) - Vec3::from_array(cam.look_at);
+    if dir.length_squared() == 0.0 {
+        dir = Vec3::new(0.0, 0.0, -1.0);
+    }
+    let half = (cam.vfov.to_radians() * 0.5).tan().min((cam.vfov.to_radians() * 0.5).tan() * aspect).atan();
+    let dist = radius / half.sin().max(1e-6);
+    cam.look_at = center.to_array();
+    cam.position = (center + dir.normalize() * dist).to_array();
+}
+
 fn bind_resources(
     run: &Run,
     bindings: &mut Bindings,
-    layout: &[dxr_abi::Binding],
-) -> Result<(), RunError> {
+    layout: &[dxr_abi::Binding], mesh: Option<&TriangleMesh>) -> Result<(), RunError> {
     let spec = &run.spec;
     for name in spec
         .buffers
@@ -738,6 +776,8 @@ fn bind_resources(
         };
         if let Some((stride, kinds)) = buffer {
             let data = match spec.buffers.get(&b.name) {
+                Some(runfile::BufferSpec { scene: Some(what), .. }) => scene_words(what, mesh)
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 Some(s) => buffer_words(s, stride, &kinds)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 None => vec![0; (stride as usize).div_ceil(4)],
@@ -790,6 +830,16 @@ fn bind_resources(
         }
     }
     Ok(())
+}
+
+/// A scene mesh's positions (float3 words) or indices (uint3 words).
+fn scene_words(what: &str, mesh: Option<&TriangleMesh>) -> Result<Vec<u32>, String> {
+    let m = mesh.ok_or("`scene = …` needs a single-mesh scene ([scene] file, geometry or positions)")?;
+    match what {
+        "positions" => Ok(m.positions.iter().flatten().map(|v| v.to_bits()).collect()),
+        "indices" => Ok(m.indices.iter().flatten().copied().collect()),
+        other => Err(format!("scene = \"{other}\": expected \"positions\" or \"indices\"")),
+    }
 }
 
 fn buffer_words(

@@ -48,6 +48,8 @@ pub struct BufferSpec {
     pub data: Option<Vec<toml::Value>>,
     /// Or: this many zero-filled elements.
     pub count: Option<u32>,
+    /// Or: the scene mesh's `"positions"` (float3 each) or `"indices"` (uint3 each).
+    pub scene: Option<String>,
 }
 
 /// `[textures.NAME]`
@@ -126,6 +128,8 @@ pub struct SceneSpec {
     pub accel: Option<String>,
     /// `"default"`: the embedded scene.
     pub geometry: Option<String>,
+    /// A mesh file (.obj, .ply, optionally .gz), relative to the run file.
+    pub file: Option<String>,
     /// Inline vertex positions.
     pub positions: Option<Vec<[f32; 3]>>,
     /// Inline triangles.
@@ -159,6 +163,8 @@ pub struct GeometrySpec {
     pub indices: Option<Vec<[u32; 3]>>,
     /// Procedural boxes: min x, y, z, max x, y, z.
     pub aabbs: Option<Vec<[f32; 6]>>,
+    /// A mesh file (.obj, .ply, optionally .gz).
+    pub file: Option<String>,
     /// The embedded default mesh.
     #[serde(default)]
     pub default: bool,
@@ -203,6 +209,10 @@ pub struct CameraSpec {
     pub up: [f32; 3],
     /// Vertical field of view in degrees.
     pub vfov: f32,
+    /// Place the camera so that the scene's bounds fill the view (along `position − look_at`,
+    /// or −z when they are equal), keeping `up` and `vfov`.
+    #[serde(default)]
+    pub auto: bool,
     /// Which cbuffer fields receive the position and the U, V, W basis.
     pub fields: Option<CameraFields>,
 }

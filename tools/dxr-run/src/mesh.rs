@@ -1,0 +1,131 @@
+//! Mesh files: Wavefront OBJ (tobj) and PLY (ply-rs-bw), optionally gzip-compressed.
+
+use dxr_scene::TriangleMesh;
+use ply_rs_bw::{parser, ply};
+use std::io::{BufRead, BufReader, Read};
+use std::path::Path;
+
+/// Loads a triangle mesh. Polygons are split into fans; every OBJ object and group goes into
+/// the one mesh.
+pub fn load(path: &Path) -> Result<TriangleMesh, String> {
+    let name = path.to_string_lossy().to_lowercase();
+    let gz = name.ends_with(".gz");
+    let base = name.trim_end_matches(".gz");
+    let open = || std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()));
+    let reader: Box<dyn BufRead> = if gz {
+        Box::new(BufReader::new(flate2::read::GzDecoder::new(open()?)))
+    } else {
+        Box::new(BufReader::new(open()?))
+    };
+    if base.ends_with(".obj") {
+        obj(reader).map_err(|e| format!("{}: {e}", path.display()))
+    } else if base.ends_with(".ply") {
+        ply_mesh(reader).map_err(|e| format!("{}: {e}", path.display()))
+    } else {
+        Err(format!("{}: unknown mesh format (expected .obj or .ply, optionally .gz)", path.display()))
+    }
+}
+
+fn obj(mut r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    // Materials are not needed for geometry; missing .mtl files are not an error.
+    let (models, _) = tobj::load_obj_buf(&mut r, &opts, |_| Ok(Default::default())).map_err(|e| e.to_string())?;
+    let mut mesh = TriangleMesh::default();
+    for m in models {
+        let base = mesh.positions.len() as u32;
+        for p in m.mesh.positions.chunks_exact(3) {
+            mesh.positions.push([p[0], p[1], p[2]]);
+        }
+        for t in m.mesh.indices.chunks_exact(3) {
+            mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
+        }
+    }
+    Ok(mesh)
+}
+
+struct Vertex([f32; 3]);
+struct Face(Vec<u32>);
+
+fn scalar(p: &ply::Property) -> Option<f64> {
+    use ply::Property as P;
+    Some(match p {
+        P::Char(v) => *v as f64,
+        P::UChar(v) => *v as f64,
+        P::Short(v) => *v as f64,
+        P::UShort(v) => *v as f64,
+        P::Int(v) => *v as f64,
+        P::UInt(v) => *v as f64,
+        P::Float(v) => *v as f64,
+        P::Double(v) => *v,
+        _ => return None,
+    })
+}
+
+impl ply::PropertyAccess for Vertex {
+    fn new() -> Self {
+        Vertex([0.0; 3])
+    }
+    fn set_property(&mut self, key: &str, property: ply::Property) -> ply::PropertyAccessResult {
+        let i = match key {
+            "x" => 0,
+            "y" => 1,
+            "z" => 2,
+            _ => return ply::PropertyAccessResult::Set, // normals, colours: not needed
+        };
+        if let Some(v) = scalar(&property) {
+            self.0[i] = v as f32;
+        }
+        ply::PropertyAccessResult::Set
+    }
+}
+
+impl ply::PropertyAccess for Face {
+    fn new() -> Self {
+        Face(Vec::new())
+    }
+    fn set_property(&mut self, key: &str, property: ply::Property) -> ply::PropertyAccessResult {
+        use ply::Property as P;
+        if key == "vertex_indices" || key == "vertex_index" {
+            self.0 = match property {
+                P::ListInt(v) => v.into_iter().map(|i| i as u32).collect(),
+                P::ListUInt(v) => v,
+                P::ListUChar(v) => v.into_iter().map(|i| i as u32).collect(),
+                P::ListShort(v) => v.into_iter().map(|i| i as u32).collect(),
+                P::ListUShort(v) => v.into_iter().map(|i| i as u32).collect(),
+                P::ListChar(v) => v.into_iter().map(|i| i as u32).collect(),
+                _ => Vec::new(),
+            };
+        }
+        ply::PropertyAccessResult::Set
+    }
+}
+
+fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
+    let mut r = parser::Reader::new(BufReader::new(r.take(u64::MAX)));
+    let vp = parser::Parser::<Vertex>::new();
+    let fp = parser::Parser::<Face>::new();
+    let header = vp.read_header(&mut r).map_err(|e| e.to_string())?;
+    let mut mesh = TriangleMesh::default();
+    for (_, element) in &header.elements {
+        match element.name.as_str() {
+            "vertex" => {
+                let v = vp.read_payload_for_element(&mut r, element, &header).map_err(|e| e.to_string())?;
+                mesh.positions = v.into_iter().map(|v| v.0).collect();
+            }
+            "face" => {
+                let f = fp.read_payload_for_element(&mut r, element, &header).map_err(|e| e.to_string())?;
+                for face in f {
+                    for k in 1..face.0.len().saturating_sub(1) {
+                        mesh.indices.push([face.0[0], face.0[k], face.0[k + 1]]);
+                    }
+                }
+            }
+            other => return Err(format!("PLY element `{other}` is not supported (only vertex and face)")),
+        }
+    }
+    Ok(mesh)
+}
