@@ -43,7 +43,9 @@ pub struct Options {
 /// How long each phase took.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Timings {
-    /// Lexing and parsing.
+    /// The preprocessor (with lexing).
+    pub preprocess: Duration,
+    /// Parsing.
     pub parse: Duration,
     /// Name resolution, type checking, lowering and stage checks.
     pub check: Duration,
@@ -120,6 +122,7 @@ pub fn check_with(
         includes,
     );
     let mut diags = pp.diagnostics;
+    let t_pp = Instant::now();
     let (ast, parse_diags) = dxr_syntax::parse_tokens(file, pp.tokens);
     diags.extend(parse_diags);
     let t1 = Instant::now();
@@ -134,7 +137,8 @@ pub fn check_with(
         module: lowered.module,
         diagnostics: diags,
         timings: Timings {
-            parse: t1 - t0,
+            preprocess: t_pp - t0,
+            parse: t1 - t_pp,
             check: t1.elapsed(),
             jit: Duration::ZERO,
         },

@@ -109,6 +109,53 @@ pub struct Run {
     pub shader_text: String,
     /// Where relative paths in the run file are resolved.
     pub base_dir: PathBuf,
+    /// The run file's TOML text (for `--set` overrides).
+    pub source: String,
+}
+
+impl Run {
+    /// Applies `key=value` overrides (`dispatch.width=64`, `camera.vfov=30`,
+    /// `cbuffer.albedo=[1, 0, 0]`); values are TOML, or strings when they do not parse.
+    pub fn apply_sets(&mut self, sets: &[String]) -> Result<(), RunError> {
+        if sets.is_empty() {
+            return Ok(());
+        }
+        let mut table: toml::Table = self
+            .source
+            .parse()
+            .map_err(|e| RunError::RunFile(format!("run file: {e}")))?;
+        for s in sets {
+            let (key, value) = s
+                .split_once('=')
+                .ok_or_else(|| RunError::RunFile(format!("--set {s}: expected key=value")))?;
+            let value: toml::Value = match format!("v = {value}").parse::<toml::Table>() {
+                Ok(mut t) => t
+                    .remove("v")
+                    .unwrap_or(toml::Value::String(value.to_string())),
+                Err(_) => toml::Value::String(value.to_string()),
+            };
+            let parts: Vec<&str> = key.trim().split('.').collect();
+            let mut cur = &mut table;
+            for p in &parts[..parts.len() - 1] {
+                let entry = cur
+                    .entry(p.to_string())
+                    .or_insert_with(|| toml::Value::Table(Default::default()));
+                cur = match entry {
+                    toml::Value::Table(t) => t,
+                    _ => {
+                        return Err(RunError::RunFile(format!(
+                            "--set {s}: `{p}` is not a table"
+                        )))
+                    }
+                };
+            }
+            cur.insert(parts[parts.len() - 1].to_string(), value);
+        }
+        let text = toml::to_string(&table).map_err(|e| RunError::RunFile(format!("--set: {e}")))?;
+        self.spec = runfile::parse(&text).map_err(|e| RunError::RunFile(format!("--set: {e}")))?;
+        self.source = text;
+        Ok(())
+    }
 }
 
 fn read(path: &Path) -> Result<String, RunError> {
@@ -150,6 +197,7 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
             let shader_path = base_dir.join(&spec.shader);
             let shader_text = read(&shader_path)?;
             Ok(Run {
+                source: text,
                 spec,
                 shader_path,
                 shader_text,
@@ -163,19 +211,15 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
                 .map(|f| f.to_string_lossy().into_owned())
                 .unwrap_or_default();
             // A `/*@run … */` block in the shader is its run file.
-            let spec = match embedded_run(&shader_text) {
-                Some(toml) => {
-                    let with_shader = format!("shader = {name:?}\n{toml}");
-                    runfile::parse(&with_shader).map_err(|e| {
-                        RunError::RunFile(format!("{} (the /*@run*/ block): {e}", path.display()))
-                    })?
-                }
-                None => RunFile {
-                    shader: name,
-                    ..RunFile::default()
-                },
+            let source = match embedded_run(&shader_text) {
+                Some(toml) => format!("shader = {name:?}\n{toml}"),
+                None => format!("shader = {name:?}\n"),
             };
+            let spec = runfile::parse(&source).map_err(|e| {
+                RunError::RunFile(format!("{} (the /*@run*/ block): {e}", path.display()))
+            })?;
             Ok(Run {
+                source,
                 spec,
                 shader_path: path.to_path_buf(),
                 shader_text,
@@ -258,6 +302,10 @@ pub struct RenderOptions {
 /// Time per phase of a render.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct PhaseTimings {
+    /// Running the preprocessor.
+    pub preprocess: Duration,
+    /// Reading mesh files.
+    pub load: Duration,
     /// Lexing and parsing.
     pub parse: Duration,
     /// Semantic checks and lowering.
@@ -440,7 +488,8 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
 pub fn scene_mesh(run: &Run) -> Result<TriangleMesh, RunError> {
     let s = run.spec.scene.clone().unwrap_or_default();
     if let Some(f) = &s.file {
-        return mesh::load(&run.base_dir.join(f)).map_err(|e| RunError::RunFile(format!("[scene] file: {e}")));
+        return mesh::load(&run.base_dir.join(f))
+            .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")));
     }
     match (s.geometry.as_deref(), s.positions, s.indices) {
         (Some("default") | None, None, None) => Ok(default_scene()),
@@ -489,9 +538,11 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
             let geometry = match (&g.positions, &g.indices, &g.aabbs, g.default) {
                 _ if g.file.is_some() => {
                     let f = g.file.as_deref().unwrap_or_default();
-                    let m = mesh::load(&run.base_dir.join(f)).map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?;
+                    let m = mesh::load(&run.base_dir.join(f))
+                        .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?;
                     dxr_scene::Geometry::Triangles(
-                        dxr_scene::TriangleBlas::build(&m).map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
+                        dxr_scene::TriangleBlas::build(&m)
+                            .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
                     )
                 }
                 (Some(p), Some(i), None, false) => dxr_scene::Geometry::Triangles(
@@ -577,11 +628,20 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     };
 
     // Scene → the acceleration structure binding.
-    let t_bvh = Instant::now();
-    let single = run.spec.scene.as_ref().is_none_or(|s| s.instance.is_empty());
+    let t_load = Instant::now();
+    let single = run
+        .spec
+        .scene
+        .as_ref()
+        .is_none_or(|s| s.instance.is_empty());
+    let mut load_time = std::time::Duration::ZERO;
+    let mut t_bvh = Instant::now();
     let (accel, mesh) = if single {
         let mesh = scene_mesh(run)?;
-        let a = AccelerationStructure::from_mesh(&mesh).map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+        load_time = t_load.elapsed();
+        t_bvh = Instant::now();
+        let a = AccelerationStructure::from_mesh(&mesh)
+            .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
         (a, Some(mesh))
     } else {
         (scene_accel(run)?, None)
@@ -625,7 +685,12 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let mut cam = run.spec.camera.clone().unwrap_or_else(default_camera);
     if cam.auto {
         if let Some((lo, hi)) = bounds {
-            frame(&mut cam, Vec3::from_array(lo), Vec3::from_array(hi), width as f32 / height as f32);
+            frame(
+                &mut cam,
+                Vec3::from_array(lo),
+                Vec3::from_array(hi),
+                width as f32 / height as f32,
+            );
         }
     }
     let fields = cam.fields.clone().unwrap_or_default();
@@ -703,6 +768,8 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     Ok(Rendered {
         image,
         timings: PhaseTimings {
+            preprocess: lib.timings.preprocess,
+            load: load_time,
             parse: lib.timings.parse,
             check: lib.timings.check,
             jit: lib.timings.jit,
@@ -741,7 +808,10 @@ fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
     if dir.length_squared() == 0.0 {
         dir = Vec3::new(0.0, 0.0, -1.0);
     }
-    let half = (cam.vfov.to_radians() * 0.5).tan().min((cam.vfov.to_radians() * 0.5).tan() * aspect).atan();
+    let half = (cam.vfov.to_radians() * 0.5)
+        .tan()
+        .min((cam.vfov.to_radians() * 0.5).tan() * aspect)
+        .atan();
     let dist = radius / half.sin().max(1e-6);
     cam.look_at = center.to_array();
     cam.position = (center + dir.normalize() * dist).to_array();
@@ -750,7 +820,9 @@ fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
 fn bind_resources(
     run: &Run,
     bindings: &mut Bindings,
-    layout: &[dxr_abi::Binding], mesh: Option<&TriangleMesh>) -> Result<(), RunError> {
+    layout: &[dxr_abi::Binding],
+    mesh: Option<&TriangleMesh>,
+) -> Result<(), RunError> {
     let spec = &run.spec;
     for name in spec
         .buffers
@@ -776,7 +848,9 @@ fn bind_resources(
         };
         if let Some((stride, kinds)) = buffer {
             let data = match spec.buffers.get(&b.name) {
-                Some(runfile::BufferSpec { scene: Some(what), .. }) => scene_words(what, mesh)
+                Some(runfile::BufferSpec {
+                    scene: Some(what), ..
+                }) => scene_words(what, mesh)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 Some(s) => buffer_words(s, stride, &kinds)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
@@ -834,11 +908,14 @@ fn bind_resources(
 
 /// A scene mesh's positions (float3 words) or indices (uint3 words).
 fn scene_words(what: &str, mesh: Option<&TriangleMesh>) -> Result<Vec<u32>, String> {
-    let m = mesh.ok_or("`scene = …` needs a single-mesh scene ([scene] file, geometry or positions)")?;
+    let m =
+        mesh.ok_or("`scene = …` needs a single-mesh scene ([scene] file, geometry or positions)")?;
     match what {
         "positions" => Ok(m.positions.iter().flatten().map(|v| v.to_bits()).collect()),
         "indices" => Ok(m.indices.iter().flatten().copied().collect()),
-        other => Err(format!("scene = \"{other}\": expected \"positions\" or \"indices\"")),
+        other => Err(format!(
+            "scene = \"{other}\": expected \"positions\" or \"indices\""
+        )),
     }
 }
 
@@ -975,6 +1052,119 @@ pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
         }
     }
     img
+}
+
+/// Writes a float texture as linear RGBA32F OpenEXR.
+pub fn write_exr(t: &Texture, path: &Path) -> Result<(), RunError> {
+    let mut img = image::Rgba32FImage::new(t.width, t.height);
+    for y in 0..t.height {
+        for x in 0..t.width {
+            let c = t.texel_f32(x, y);
+            let g = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
+            let px = if c.len() == 1 {
+                [c[0], c[0], c[0], 1.0]
+            } else {
+                [g(0, 0.0), g(1, 0.0), g(2, 0.0), g(3, 1.0)]
+            };
+            img.put_pixel(x, y, image::Rgba(px));
+        }
+    }
+    img.save(path)
+        .map_err(|e| RunError::Io(path.to_path_buf(), std::io::Error::other(e.to_string())))
+}
+
+/// Writes the image in the format the extension names (.png or .exr).
+pub fn write_image(t: &Texture, path: &Path) -> Result<(), RunError> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("exr") => write_exr(t, path),
+        _ => write_png(t, path),
+    }
+}
+
+/// The result of comparing a render with a golden image.
+#[derive(Debug)]
+pub struct Comparison {
+    /// Pixels where some channel differs by more than the tolerance.
+    pub differing: u64,
+    /// The largest channel difference (0–255).
+    pub max_diff: u8,
+    /// Where it is.
+    pub at: (u32, u32),
+    /// The difference image (|a − b| × 8, alpha opaque).
+    pub diff: image::RgbaImage,
+}
+
+/// Compares the 8-bit sRGB encoding of a render with a golden PNG. `tolerance` is in 0–255
+/// steps per channel.
+pub fn compare(t: &Texture, golden: &Path, tolerance: u8) -> Result<Comparison, RunError> {
+    let ours = to_rgba8(t);
+    let theirs = image::open(golden)
+        .map_err(|e| RunError::Io(golden.to_path_buf(), std::io::Error::other(e.to_string())))?
+        .to_rgba8();
+    if ours.dimensions() != theirs.dimensions() {
+        return Err(RunError::RunFile(format!(
+            "{}: the golden image is {}×{}, the render {}×{}",
+            golden.display(),
+            theirs.width(),
+            theirs.height(),
+            ours.width(),
+            ours.height()
+        )));
+    }
+    let mut diff = image::RgbaImage::new(ours.width(), ours.height());
+    let (mut differing, mut max_diff, mut at) = (0u64, 0u8, (0, 0));
+    for (x, y, a) in ours.enumerate_pixels() {
+        let b = theirs.get_pixel(x, y);
+        let d: Vec<u8> = (0..4).map(|i| a.0[i].abs_diff(b.0[i])).collect();
+        let m = *d.iter().max().unwrap_or(&0);
+        if m > tolerance {
+            differing += 1;
+        }
+        if m > max_diff {
+            max_diff = m;
+            at = (x, y);
+        }
+        diff.put_pixel(
+            x,
+            y,
+            image::Rgba([
+                d[0].saturating_mul(8),
+                d[1].saturating_mul(8),
+                d[2].saturating_mul(8),
+                255,
+            ]),
+        );
+    }
+    Ok(Comparison {
+        differing,
+        max_diff,
+        at,
+        diff,
+    })
+}
+
+/// Buffer contents as JSON numbers (by the element's word kinds) or raw little-endian bytes.
+pub fn write_buffer(
+    words: &[u32],
+    kinds: &[dxr_runtime::ElemScalar],
+    path: &Path,
+) -> Result<(), RunError> {
+    let bytes = match path.extension().and_then(|e| e.to_str()) {
+        Some("json") => {
+            let vals: Vec<serde_json::Value> = words
+                .iter()
+                .enumerate()
+                .map(|(i, w)| match kinds.get(i % kinds.len().max(1)) {
+                    Some(dxr_runtime::ElemScalar::Float) => serde_json::json!(f32::from_bits(*w)),
+                    Some(dxr_runtime::ElemScalar::Int) => serde_json::json!(*w as i32),
+                    _ => serde_json::json!(*w),
+                })
+                .collect();
+            format!("{}\n", serde_json::Value::Array(vals)).into_bytes()
+        }
+        _ => words.iter().flat_map(|w| w.to_le_bytes()).collect(),
+    };
+    std::fs::write(path, bytes).map_err(|e| RunError::Io(path.to_path_buf(), e))
 }
 
 /// Writes a texture as an sRGB PNG.

@@ -79,6 +79,18 @@ enum Command {
         /// Disable Cranelift optimizations.
         #[arg(long)]
         no_opt: bool,
+        /// Override a run-file key: `dispatch.width=64`, `camera.vfov=30`, `cbuffer.x=[1,2,3]`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Compare with a golden PNG: exit 1 and write a difference image when it drifts.
+        #[arg(long, value_name = "GOLDEN")]
+        compare: Option<PathBuf>,
+        /// Allowed difference per channel in 8-bit steps for --compare.
+        #[arg(long, default_value = "0")]
+        tolerance: u8,
+        /// Write a writable buffer after the run: NAME=out.json (numbers) or NAME=out.bin (raw).
+        #[arg(long = "dump", value_name = "NAME=FILE")]
+        dump: Vec<String>,
     },
     /// Compile and report diagnostics without running. Exit 0 when clean, 1 on errors.
     Check {
@@ -158,7 +170,24 @@ fn main() -> ExitCode {
             timings,
             quiet,
             no_opt,
-        } => render(path, output, width, height, threads, timings, quiet, no_opt),
+            set,
+            compare,
+            tolerance,
+            dump,
+        } => render(RenderArgs {
+            path,
+            output,
+            width,
+            height,
+            threads,
+            timings,
+            quiet,
+            no_opt,
+            set,
+            compare,
+            tolerance,
+            dump,
+        }),
         Command::Check {
             files,
             include,
@@ -208,8 +237,7 @@ fn main() -> ExitCode {
     ExitCode::from(code as u8)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn render(
+struct RenderArgs {
     path: PathBuf,
     output: Option<PathBuf>,
     width: Option<u32>,
@@ -218,9 +246,31 @@ fn render(
     timings: bool,
     quiet: bool,
     no_opt: bool,
-) -> i32 {
+    set: Vec<String>,
+    compare: Option<PathBuf>,
+    tolerance: u8,
+    dump: Vec<String>,
+}
+
+fn render(a: RenderArgs) -> i32 {
+    let RenderArgs {
+        path,
+        output,
+        width,
+        height,
+        threads,
+        timings,
+        quiet,
+        no_opt,
+        set,
+        compare,
+        tolerance,
+        dump,
+    } = a;
+    let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
-        let run = dxr_run::load(&path)?;
+        let mut run = dxr_run::load(&path)?;
+        run.apply_sets(&set)?;
         let opts = RenderOptions {
             width,
             height,
@@ -238,7 +288,45 @@ fn render(
         let out = output
             .or(r.output_file.clone())
             .unwrap_or_else(|| PathBuf::from("out.png"));
-        dxr_run::write_png(&r.image, &out)?;
+        dxr_run::write_image(&r.image, &out)?;
+        for d in &dump {
+            let (name, file) = d
+                .split_once('=')
+                .ok_or_else(|| RunError::RunFile(format!("--dump {d}: expected NAME=FILE")))?;
+            let (_, words, kinds) =
+                r.buffers
+                    .iter()
+                    .find(|(n, _, _)| n == name)
+                    .ok_or_else(|| {
+                        RunError::RunFile(format!("--dump {name}: no writable buffer of that name"))
+                    })?;
+            dxr_run::write_buffer(words, kinds, std::path::Path::new(file))?;
+        }
+        if let Some(golden) = &compare {
+            let c = dxr_run::compare(&r.image, golden, tolerance)?;
+            if c.differing > 0 {
+                let diff_path = out.with_extension("diff.png");
+                c.diff.save(&diff_path).map_err(|e| {
+                    RunError::Io(diff_path.clone(), std::io::Error::other(e.to_string()))
+                })?;
+                eprintln!(
+                    "error: {} pixels differ from {} by more than {tolerance} (largest difference {} at ({}, {})); wrote {}",
+                    c.differing,
+                    golden.display(),
+                    c.max_diff,
+                    c.at.0,
+                    c.at.1,
+                    diff_path.display()
+                );
+                mismatch = true;
+            } else if !quiet {
+                eprintln!(
+                    "matches {} (largest difference {})",
+                    golden.display(),
+                    c.max_diff
+                );
+            }
+        }
         if r.stats.invalid_rays > 0 {
             eprintln!(
                 "warning: {} rays had NaN components or an invalid extent and were treated as misses",
@@ -267,10 +355,12 @@ fn render(
             let t = r.timings;
             let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3;
             eprintln!(
-                "timings: parse {:.2} ms, check {:.2} ms, jit {:.2} ms, bvh {:.2} ms, dispatch {:.2} ms",
+                "timings: preprocess {:.2} ms, parse {:.2} ms, check {:.2} ms, jit {:.2} ms, mesh load {:.2} ms, bvh {:.2} ms, dispatch {:.2} ms",
+                ms(t.preprocess),
                 ms(t.parse),
                 ms(t.check),
                 ms(t.jit),
+                ms(t.load),
                 ms(t.bvh),
                 ms(t.dispatch)
             );
@@ -278,6 +368,7 @@ fn render(
         Ok(())
     })();
     match result {
+        Ok(()) if mismatch => 1,
         Ok(()) => 0,
         Err(e) => {
             eprint!("{e}");

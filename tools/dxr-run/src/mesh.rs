@@ -22,7 +22,10 @@ pub fn load(path: &Path) -> Result<TriangleMesh, String> {
     } else if base.ends_with(".ply") {
         ply_mesh(reader).map_err(|e| format!("{}: {e}", path.display()))
     } else {
-        Err(format!("{}: unknown mesh format (expected .obj or .ply, optionally .gz)", path.display()))
+        Err(format!(
+            "{}: unknown mesh format (expected .obj or .ply, optionally .gz)",
+            path.display()
+        ))
     }
 }
 
@@ -33,7 +36,8 @@ fn obj(mut r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
         ..Default::default()
     };
     // Materials are not needed for geometry; missing .mtl files are not an error.
-    let (models, _) = tobj::load_obj_buf(&mut r, &opts, |_| Ok(Default::default())).map_err(|e| e.to_string())?;
+    let (models, _) =
+        tobj::load_obj_buf(&mut r, &opts, |_| Ok(Default::default())).map_err(|e| e.to_string())?;
     let mut mesh = TriangleMesh::default();
     for m in models {
         let base = mesh.positions.len() as u32;
@@ -113,18 +117,26 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
     for (_, element) in &header.elements {
         match element.name.as_str() {
             "vertex" => {
-                let v = vp.read_payload_for_element(&mut r, element, &header).map_err(|e| e.to_string())?;
+                let v = vp
+                    .read_payload_for_element(&mut r, element, &header)
+                    .map_err(|e| e.to_string())?;
                 mesh.positions = v.into_iter().map(|v| v.0).collect();
             }
             "face" => {
-                let f = fp.read_payload_for_element(&mut r, element, &header).map_err(|e| e.to_string())?;
+                let f = fp
+                    .read_payload_for_element(&mut r, element, &header)
+                    .map_err(|e| e.to_string())?;
                 for face in f {
                     for k in 1..face.0.len().saturating_sub(1) {
                         mesh.indices.push([face.0[0], face.0[k], face.0[k + 1]]);
                     }
                 }
             }
-            other => return Err(format!("PLY element `{other}` is not supported (only vertex and face)")),
+            other => {
+                return Err(format!(
+                    "PLY element `{other}` is not supported (only vertex and face)"
+                ))
+            }
         }
     }
     Ok(mesh)

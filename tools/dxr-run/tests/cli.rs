@@ -290,3 +290,96 @@ fn reflect_json() {
     assert_eq!(verts["register"]["index"], 2);
     assert_eq!(verts["stride"], 24);
 }
+
+#[test]
+fn compare_mode_catches_a_one_pixel_change() {
+    let golden = temp("golden.png");
+    let args = ["--width", "24", "--height", "16", "--quiet"];
+    let mut a = vec!["render", "samples/pinhole", "-o", golden.to_str().unwrap()];
+    a.extend(args);
+    assert_eq!(dxr_run(&a).0, 0);
+    // The same render matches.
+    let again = temp("again.png");
+    let mut b = vec![
+        "render",
+        "samples/pinhole",
+        "-o",
+        again.to_str().unwrap(),
+        "--compare",
+        golden.to_str().unwrap(),
+    ];
+    b.extend(args);
+    let (code, _, err) = dxr_run(&b);
+    assert_eq!((code, err.as_str()), (0, ""));
+    // One changed pixel fails, names the place and writes a difference image.
+    let mut img = image::open(&golden).unwrap().to_rgba8();
+    img.put_pixel(3, 2, image::Rgba([0, 255, 0, 255]));
+    let edited = temp("edited.png");
+    img.save(&edited).unwrap();
+    let mut c = vec![
+        "render",
+        "samples/pinhole",
+        "-o",
+        again.to_str().unwrap(),
+        "--compare",
+        edited.to_str().unwrap(),
+    ];
+    c.extend(args);
+    let (code, _, err) = dxr_run(&c);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("1 pixels differ") && err.contains("at (3, 2)"),
+        "{err}"
+    );
+    assert!(again.with_extension("diff.png").is_file());
+    // Within tolerance passes.
+    c.extend(["--tolerance", "255"]);
+    assert_eq!(dxr_run(&c).0, 0);
+}
+
+#[test]
+fn exr_output_set_overrides_and_buffer_dumps() {
+    let exr = temp("out.exr");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        exr.to_str().unwrap(),
+        "--set",
+        "dispatch.width=8",
+        "--set",
+        "dispatch.height=4",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let img = image::open(&exr).unwrap().to_rgba32f();
+    assert_eq!(img.dimensions(), (8, 4));
+    assert_eq!(img.get_pixel(0, 0).0, [0.0, 0.0, 1.0, 1.0]);
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        exr.to_str().unwrap(),
+        "--set",
+        "dispatch.widht=8",
+    ]);
+    assert_eq!(code, 3);
+    assert!(err.contains("widht"), "{err}");
+    let dump = temp("counter.json");
+    let png = temp("b.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "hlsl-tests/run/buffers-textures.hlsl",
+        "-o",
+        png.to_str().unwrap(),
+        "--dump",
+        &format!("Counter={}", dump.display()),
+        "--width",
+        "4",
+        "--height",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read_to_string(&dump).unwrap().trim(), "[10]");
+}

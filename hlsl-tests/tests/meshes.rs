@@ -1,0 +1,91 @@
+//! The real meshes in `../shared/data/meshes/` load and render with the Lambert sample. They are
+//! not part of the project: each test skips, saying why, when its file is absent.
+
+use std::path::{Path, PathBuf};
+
+fn shared_mesh(name: &str) -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../shared/data/meshes")
+        .join(name);
+    if p.is_file() {
+        Some(p)
+    } else {
+        println!(
+            "skipped: {} is not there (the shared test data sits beside the project)",
+            p.display()
+        );
+        None
+    }
+}
+
+/// Renders the Lambert sample with another mesh at 48×48 and returns (lit pixels, mesh size).
+fn render(mesh: &Path) -> (usize, usize) {
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../samples/lambert");
+    let mut run = dxr_run::load(&sample).expect("the sample loads");
+    run.apply_sets(&[format!("scene.file={:?}", mesh.display().to_string())])
+        .unwrap();
+    let triangles = dxr_run::scene_mesh(&run).unwrap().indices.len();
+    let r = dxr_run::render(
+        &run,
+        &dxr_run::RenderOptions {
+            width: Some(48),
+            height: Some(48),
+            ..Default::default()
+        },
+    )
+    .expect("renders");
+    let sky = [0.05, 0.06, 0.09, 1.0];
+    let mut lit = 0;
+    for y in 0..48 {
+        for x in 0..48 {
+            let c = r.image.texel_f32(x, y);
+            if c != sky {
+                lit += 1;
+                // Lambert with ambient 0.15 of an albedo of at most 0.85: within [0.15·a, a].
+                assert!(
+                    c[0] >= 0.85 * 0.15 - 1e-5 && c[0] <= 0.85 + 1e-5,
+                    "pixel ({x},{y}) = {c:?}"
+                );
+            }
+        }
+    }
+    (lit, triangles)
+}
+
+#[test]
+fn bunny_obj() {
+    let Some(m) = shared_mesh("stanford-bunny.obj") else {
+        return;
+    };
+    let (lit, tris) = render(&m);
+    assert_eq!(tris, 69_451, "triangle count of the bunny");
+    assert!(
+        lit > 48 * 48 / 5,
+        "the auto-framed bunny covers a good part of the view ({lit} px)"
+    );
+}
+
+#[test]
+fn dragon_ply_gz() {
+    let Some(m) = shared_mesh("dragon_vrip.ply.gz") else {
+        return;
+    };
+    let (lit, tris) = render(&m);
+    assert!(tris >= 871_000, "{tris} triangles");
+    assert!(lit > 48 * 48 / 6, "{lit} px");
+}
+
+#[test]
+fn kitchen_obj_loads() {
+    let Some(m) = shared_mesh("kitchen.obj") else {
+        return;
+    };
+    let mesh = dxr_run::mesh::load(&m).expect("loads");
+    assert!(
+        mesh.indices.len() >= 56_939,
+        "{} triangles",
+        mesh.indices.len()
+    );
+    let accel = dxr_runtime::AccelerationStructure::from_mesh(&mesh).expect("builds");
+    assert!(accel.tlas().bounds().is_some());
+}
