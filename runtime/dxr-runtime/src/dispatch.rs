@@ -19,6 +19,17 @@ pub struct DispatchOptions {
     pub threads: Option<usize>,
     /// Tile edge in threads; tiles are the unit of parallel work.
     pub tile: u32,
+    /// Counts finished tiles, for progress displays.
+    pub progress: Option<std::sync::Arc<Progress>>,
+}
+
+/// Progress of a running dispatch, readable from another thread.
+#[derive(Debug, Default)]
+pub struct Progress {
+    /// Tiles finished.
+    pub done: std::sync::atomic::AtomicU64,
+    /// Tiles in all (set when the dispatch starts).
+    pub total: std::sync::atomic::AtomicU64,
 }
 
 impl Default for DispatchOptions {
@@ -26,6 +37,7 @@ impl Default for DispatchOptions {
         DispatchOptions {
             threads: None,
             tile: 16,
+            progress: None,
         }
     }
 }
@@ -1018,10 +1030,19 @@ pub fn dispatch(
         .stack_size(WORKER_STACK)
         .build()
         .map_err(|e| RuntimeError::Pipeline(format!("cannot start worker threads: {e}")))?;
+    if let Some(p) = &opts.progress {
+        p.total.store(tiles.len() as u64, std::sync::atomic::Ordering::Relaxed);
+    }
     let results: Vec<TileResult> = pool.install(|| {
         tiles
             .par_iter()
-            .map(|&(x, y, z)| run_tile(&shared, x, y, z, tile))
+            .map(|&(x, y, z)| {
+                let r = run_tile(&shared, x, y, z, tile);
+                if let Some(p) = &opts.progress {
+                    p.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                }
+                r
+            })
             .collect()
     });
     drop(descs);

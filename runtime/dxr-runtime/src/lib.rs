@@ -16,7 +16,7 @@
 mod dispatch;
 mod resources;
 
-pub use dispatch::{dispatch, DispatchOptions, DispatchStats};
+pub use dispatch::{dispatch, DispatchOptions, DispatchStats, Progress};
 pub use dxr_abi::{ElemScalar, ElemType, Stage};
 pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};
 

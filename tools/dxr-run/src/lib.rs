@@ -297,6 +297,8 @@ pub struct RenderOptions {
     pub threads: Option<usize>,
     /// Cranelift optimization level.
     pub opt_level: OptLevel,
+    /// Counts finished dispatch tiles (for a progress bar).
+    pub progress: Option<Arc<dxr_runtime::Progress>>,
 }
 
 /// Time per phase of a render.
@@ -734,6 +736,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         [width, height, depth],
         &DispatchOptions {
             threads: opts.threads,
+            progress: opts.progress.clone(),
             ..Default::default()
         },
     )

@@ -237,6 +237,43 @@ fn main() -> ExitCode {
     ExitCode::from(code as u8)
 }
 
+/// Renders; a progress bar appears when the dispatch takes longer than a second, stderr is a
+/// terminal and `CI` is not set.
+fn render_with_progress(run: &dxr_run::Run, mut opts: RenderOptions, quiet: bool) -> Result<dxr_run::Rendered, RunError> {
+    use std::io::IsTerminal;
+    use std::sync::atomic::Ordering;
+    let show = !quiet && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    if !show {
+        return dxr_run::render(run, &opts);
+    }
+    let progress = std::sync::Arc::new(dxr_runtime::Progress::default());
+    opts.progress = Some(progress.clone());
+    std::thread::scope(|s| {
+        let job = s.spawn(|| dxr_run::render(run, &opts));
+        let start = std::time::Instant::now();
+        let mut bar: Option<indicatif::ProgressBar> = None;
+        while !job.is_finished() {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            let total = progress.total.load(Ordering::Relaxed);
+            if bar.is_none() && total > 0 && start.elapsed() > std::time::Duration::from_secs(1) {
+                let b = indicatif::ProgressBar::new(total);
+                b.set_style(
+                    indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} tiles {elapsed_precise} eta {eta}")
+                        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                );
+                bar = Some(b);
+            }
+            if let Some(b) = &bar {
+                b.set_position(progress.done.load(Ordering::Relaxed));
+            }
+        }
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        job.join().unwrap_or_else(|_| Err(RunError::RunFile("the render thread panicked".into())))
+    })
+}
+
 struct RenderArgs {
     path: PathBuf,
     output: Option<PathBuf>,
@@ -280,8 +317,9 @@ fn render(a: RenderArgs) -> i32 {
             } else {
                 OptLevel::Speed
             },
+            progress: None,
         };
-        let r = dxr_run::render(&run, &opts)?;
+        let r = render_with_progress(&run, opts, quiet)?;
         if !quiet && !r.warnings.is_empty() {
             eprint!("{}", r.warnings);
         }
