@@ -1031,7 +1031,8 @@ pub fn dispatch(
         .build()
         .map_err(|e| RuntimeError::Pipeline(format!("cannot start worker threads: {e}")))?;
     if let Some(p) = &opts.progress {
-        p.total.store(tiles.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        p.total
+            .store(tiles.len() as u64, std::sync::atomic::Ordering::Relaxed);
     }
     let results: Vec<TileResult> = pool.install(|| {
         tiles

@@ -631,11 +631,21 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
 
     // Scene → the acceleration structure binding.
     let t_load = Instant::now();
-    let single = run
+    let gltf = run
         .spec
         .scene
         .as_ref()
-        .is_none_or(|s| s.instance.is_empty());
+        .and_then(|s| s.file.as_deref())
+        .filter(|f| {
+            let f = f.to_lowercase();
+            f.ends_with(".gltf") || f.ends_with(".glb")
+        });
+    let single = gltf.is_none()
+        && run
+            .spec
+            .scene
+            .as_ref()
+            .is_none_or(|s| s.instance.is_empty());
     let mut load_time = std::time::Duration::ZERO;
     let mut t_bvh = Instant::now();
     let (accel, mesh) = if single {
@@ -645,6 +655,12 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         let a = AccelerationStructure::from_mesh(&mesh)
             .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
         (a, Some(mesh))
+    } else if let Some(f) = gltf {
+        let instances = mesh::load_gltf(&run.base_dir.join(f))
+            .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")))?;
+        load_time = t_load.elapsed();
+        t_bvh = Instant::now();
+        (AccelerationStructure::from_instances(instances), None)
     } else {
         (scene_accel(run)?, None)
     };

@@ -239,7 +239,11 @@ fn main() -> ExitCode {
 
 /// Renders; a progress bar appears when the dispatch takes longer than a second, stderr is a
 /// terminal and `CI` is not set.
-fn render_with_progress(run: &dxr_run::Run, mut opts: RenderOptions, quiet: bool) -> Result<dxr_run::Rendered, RunError> {
+fn render_with_progress(
+    run: &dxr_run::Run,
+    mut opts: RenderOptions,
+    quiet: bool,
+) -> Result<dxr_run::Rendered, RunError> {
     use std::io::IsTerminal;
     use std::sync::atomic::Ordering;
     let show = !quiet && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
@@ -258,8 +262,10 @@ fn render_with_progress(run: &dxr_run::Run, mut opts: RenderOptions, quiet: bool
             if bar.is_none() && total > 0 && start.elapsed() > std::time::Duration::from_secs(1) {
                 let b = indicatif::ProgressBar::new(total);
                 b.set_style(
-                    indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} tiles {elapsed_precise} eta {eta}")
-                        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+                    indicatif::ProgressStyle::with_template(
+                        "{bar:40} {pos}/{len} tiles {elapsed_precise} eta {eta}",
+                    )
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
                 bar = Some(b);
             }
@@ -270,7 +276,8 @@ fn render_with_progress(run: &dxr_run::Run, mut opts: RenderOptions, quiet: bool
         if let Some(b) = bar {
             b.finish_and_clear();
         }
-        job.join().unwrap_or_else(|_| Err(RunError::RunFile("the render thread panicked".into())))
+        job.join()
+            .unwrap_or_else(|_| Err(RunError::RunFile("the render thread panicked".into())))
     })
 }
 

@@ -141,3 +141,77 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
     }
     Ok(mesh)
 }
+
+/// A glTF 2.0 scene (.gltf or .glb) as a top-level structure: each mesh becomes a bottom-level
+/// structure with one geometry per triangle primitive (in order), and each node that has a mesh
+/// an instance with the node's world transform (InstanceID = the node index).
+pub fn load_gltf(path: &Path) -> Result<Vec<dxr_scene::Instance>, String> {
+    let (doc, buffers, _) = gltf::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut blases: Vec<Option<std::sync::Arc<dxr_scene::Blas>>> = Vec::new();
+    for mesh in doc.meshes() {
+        let mut geometries = Vec::new();
+        for prim in mesh.primitives() {
+            if prim.mode() != gltf::mesh::Mode::Triangles {
+                continue;
+            }
+            let reader = prim.reader(|b| Some(&buffers[b.index()]));
+            let Some(pos) = reader.read_positions() else {
+                continue;
+            };
+            let positions: Vec<[f32; 3]> = pos.collect();
+            let indices: Vec<u32> = match reader.read_indices() {
+                Some(i) => i.into_u32().collect(),
+                None => (0..positions.len() as u32).collect(),
+            };
+            let tri = TriangleMesh {
+                positions,
+                indices: indices
+                    .chunks_exact(3)
+                    .map(|t| [t[0], t[1], t[2]])
+                    .collect(),
+            };
+            let blas = dxr_scene::TriangleBlas::build(&tri)
+                .map_err(|e| format!("{}: mesh {}: {e}", path.display(), mesh.index()))?;
+            geometries.push(dxr_scene::BlasGeometry {
+                geometry: dxr_scene::Geometry::Triangles(blas),
+                opaque: false,
+                no_duplicate_anyhit: false,
+            });
+        }
+        blases.push(Some(std::sync::Arc::new(dxr_scene::Blas { geometries })));
+    }
+    let mut instances = Vec::new();
+    let scene = doc.default_scene().or_else(|| doc.scenes().next());
+    let Some(scene) = scene else {
+        return Ok(instances);
+    };
+    let mut stack: Vec<(gltf::Node, glam::Mat4)> =
+        scene.nodes().map(|n| (n, glam::Mat4::IDENTITY)).collect();
+    // Depth-first in document order, so instance indices are stable.
+    stack.reverse();
+    while let Some((node, parent)) = stack.pop() {
+        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
+        if let Some(mesh) = node.mesh() {
+            let c = world.to_cols_array_2d();
+            // glTF matrices are column-major; the instance transform is row-major 3×4.
+            let transform = [
+                [c[0][0], c[1][0], c[2][0], c[3][0]],
+                [c[0][1], c[1][1], c[2][1], c[3][1]],
+                [c[0][2], c[1][2], c[2][2], c[3][2]],
+            ];
+            instances.push(dxr_scene::Instance {
+                transform,
+                id: node.index() as u32 & 0xFF_FFFF,
+                mask: 0xFF,
+                contribution: 0,
+                flags: 0,
+                blas: blases.get(mesh.index()).cloned().flatten(),
+            });
+        }
+        let children: Vec<gltf::Node> = node.children().collect();
+        for ch in children.into_iter().rev() {
+            stack.push((ch, world));
+        }
+    }
+    Ok(instances)
+}
