@@ -120,6 +120,7 @@ pub(crate) fn check_entry_signature(
 
 pub(crate) fn check_module(s: &mut Sema) {
     check_recursion(s);
+    unread_payload_fields(s);
     let entries = s.module.entries.clone();
     for e in &entries {
         let mut reported = HashSet::new();
@@ -226,4 +227,115 @@ fn dfs(s: &mut Sema, f: usize, state: &mut [u8], stack: &mut Vec<usize>) {
     }
     stack.pop();
     state[f] = 2;
+}
+
+/// Marks the fields a place reads: the struct fields its path passes through, and every field of
+/// a struct it reads whole.
+fn mark_place(m: &ir::Module, f: &ir::Function, p: &ir::Place, read: &mut HashSet<(u32, u32)>) {
+    let mut ty = match p.root {
+        ir::PlaceRoot::Local(l) => f.locals[l.0 as usize].ty.clone(),
+        ir::PlaceRoot::Param(i) => f.params[i as usize].ty.clone(),
+        ir::PlaceRoot::Global(_) => return,
+    };
+    for e in &p.path {
+        match (e, &ty) {
+            (ir::PlaceElem::Field(i), Type::Struct(sid)) => {
+                read.insert((sid.0, *i));
+                ty = m.struct_def(*sid).fields[*i as usize].1.clone();
+            }
+            (ir::PlaceElem::Index(_), Type::Array(el, _)) => ty = (**el).clone(),
+            _ => return,
+        }
+    }
+    mark_whole(m, &ty, read);
+}
+
+fn mark_whole(m: &ir::Module, ty: &Type, read: &mut HashSet<(u32, u32)>) {
+    match ty {
+        Type::Struct(sid) => {
+            for (i, (_, ft)) in m.struct_def(*sid).fields.iter().enumerate() {
+                read.insert((sid.0, i as u32));
+                mark_whole(m, ft, read);
+            }
+        }
+        Type::Array(el, _) => mark_whole(m, el, read),
+        _ => {}
+    }
+}
+
+fn mark_block(m: &ir::Module, f: &ir::Function, b: &ir::Block, read: &mut HashSet<(u32, u32)>) {
+    for (st, _) in b {
+        match st {
+            ir::Stmt::Copy(_, src) => mark_place(m, f, src, read),
+            ir::Stmt::Call(_, args, _) => {
+                for a in args {
+                    if let ir::Arg::Aggregate(p) | ir::Arg::Ref(p) = a {
+                        mark_place(m, f, p, read);
+                    }
+                }
+            }
+            ir::Stmt::If(_, t, e) => {
+                mark_block(m, f, t, read);
+                mark_block(m, f, e, read);
+            }
+            ir::Stmt::Loop(b, c) => {
+                mark_block(m, f, b, read);
+                mark_block(m, f, c, read);
+            }
+            ir::Stmt::CallShader { param, .. } => mark_place(m, f, param, read),
+            _ => {}
+        }
+    }
+}
+
+/// W0003: payload fields no shader ever reads (a larger payload costs every ray).
+fn unread_payload_fields(s: &mut Sema) {
+    // On code with errors the IR is incomplete and the warning would be noise.
+    if s.diags.iter().any(|d| d.is_error()) {
+        return;
+    }
+    let m = &s.module;
+    let mut payloads: Vec<ir::StructId> = Vec::new();
+    for e in &m.entries {
+        if matches!(e.stage, Stage::AnyHit | Stage::ClosestHit | Stage::Miss) {
+            if let Some(Type::Struct(sid)) = m.function(e.func).params.first().map(|p| &p.ty) {
+                if !payloads.contains(sid) {
+                    payloads.push(*sid);
+                }
+            }
+        }
+    }
+    if payloads.is_empty() {
+        return;
+    }
+    let mut read = HashSet::new();
+    for f in &m.functions {
+        for e in &f.exprs {
+            if let ir::ExprKind::Load(p) = &e.kind {
+                mark_place(m, f, p, &mut read);
+            }
+        }
+        mark_block(m, f, &f.body, &mut read);
+    }
+    let mut warnings = Vec::new();
+    for sid in payloads {
+        let def = m.struct_def(sid);
+        for (i, (name, _)) in def.fields.iter().enumerate() {
+            if read.contains(&(sid.0, i as u32)) {
+                continue;
+            }
+            if let Some(span) = s.field_spans.get(&sid.0).and_then(|v| v.get(i)) {
+                warnings.push(
+                    Diagnostic::warning(
+                        "W0003",
+                        *span,
+                        format!("payload field `{}.{name}` is never read", def.name),
+                    )
+                    .with_label("written or carried, but no shader reads it")
+                    .with_note("every ray carries the whole payload: remove unused fields to keep it small"),
+                );
+            }
+        }
+    }
+    s.diags.extend(warnings);
 }

@@ -618,6 +618,19 @@ impl Sema<'_> {
             }
         }
         if kf != kt {
+            if !explicit && kf == ScalarKind::Float && kt.is_integer() {
+                self.error(
+                    Diagnostic::warning(
+                        "W0002",
+                        span,
+                        format!(
+                            "implicit conversion from `float` to `{}` may lose data",
+                            kt.name()
+                        ),
+                    )
+                    .with_label("the fraction is dropped; cast explicitly if that is intended"),
+                );
+            }
             cur = (
                 cx.push(ExprKind::Convert(cur.0), to.clone(), span),
                 to.clone(),

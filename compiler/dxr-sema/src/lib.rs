@@ -87,6 +87,8 @@ struct Sema<'a> {
     next_slot: u32,
     /// Constants being expanded, to catch `static const int a = a;`.
     expanding: Vec<usize>,
+    /// Where each user struct's fields are declared (for warnings).
+    field_spans: HashMap<u32, Vec<Span>>,
     /// `static` globals with their initializers, lowered into `Module::static_init`.
     static_inits: Vec<(ir::GlobalId, ir::Type, Option<&'a ast::Expr>, Span, String)>,
     /// Plain globals, which go to the implicit `$Globals` constant buffer.
@@ -120,6 +122,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         expanding: Vec::new(),
         implicit_globals: Vec::new(),
         static_inits: Vec::new(),
+        field_spans: HashMap::new(),
     };
     for (i, (name, fields)) in BUILTIN_STRUCTS.iter().enumerate() {
         s.module.structs.push(ir::StructDef {
@@ -347,6 +350,7 @@ impl<'a> Sema<'a> {
     }
 
     fn declare_struct(&mut self, st: &ast::StructDecl) {
+        let mut spans = Vec::new();
         let mut fields = Vec::new();
         for f in &st.fields {
             let Some(ty) = self.resolve_type(&f.ty) else {
@@ -364,6 +368,7 @@ impl<'a> Sema<'a> {
                     continue;
                 };
                 fields.push((d.name.name.clone(), ty));
+                spans.push(d.name.span);
             }
         }
         let qname = self.qualify(&st.name.name);
@@ -383,6 +388,7 @@ impl<'a> Sema<'a> {
             name: st.name.name.clone(),
             fields,
         });
+        self.field_spans.insert(id.0, spans);
         self.types.insert(qname, ir::Type::Struct(id));
     }
 

@@ -1,0 +1,29 @@
+//@ test: check
+// Warnings that cost performance or precision: a payload field no shader reads, implicit
+// float-to-int narrowing, implicit vector truncation. They do not fail a check without -WX.
+RaytracingAccelerationStructure scene;
+RWTexture2D<float4> outTex;
+struct Payload {
+    float3 color;
+    float unusedDistance;
+//        ^^^^^^^^^^^^^^ warning[W0003]: payload field `Payload.unusedDistance` is never read
+};
+
+[shader("raygeneration")]
+void RG() {
+    RayDesc r = { float3(0, 0, 0), 0, float3(0, 0, 1), 10 };
+    Payload p;
+    p.color = 0;
+    TraceRay(scene, 0, 0xFF, 0, 1, 0, r, p);
+    int level = p.color.x * 4;
+//              ^^^^^^^^^^^^^ warning[W0002]: implicit conversion from `float` to `int` may lose data
+    float2 rg = p.color;
+//              ^^^^^^^ warning[W0001]: implicit truncation of vector type
+    outTex[DispatchRaysIndex().xy] = float4(rg, level, 1);
+}
+
+[shader("closesthit")]
+void CH(inout Payload p, BuiltInTriangleIntersectionAttributes a) {
+    p.color = float3(a.barycentrics, 1);
+    p.unusedDistance = RayTCurrent();
+}
