@@ -155,6 +155,14 @@ extern "C" fn host_math2(op: u32, x: f32, y: f32) -> f32 {
     dxr_abi::MathOp::eval2(op, x, y)
 }
 
+/// The table index of an intrinsic, looked up once.
+macro_rules! intrinsic {
+    ($name:literal) => {{
+        static INDEX: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+        *INDEX.get_or_init(|| intrinsic_index($name).unwrap_or(u32::MAX))
+    }};
+}
+
 static HOST: HostTable = HostTable {
     sysval: host_sysval,
     trace_ray: host_trace_ray,
@@ -368,7 +376,7 @@ unsafe extern "C" fn host_trace_ray(
         let ctx = unsafe { &mut *ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
         let args = unsafe { &*args };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic_index("TraceRay").unwrap_or(0)) {
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("TraceRay")) {
             return s;
         }
         trace_ray(ctx, inv, args, payload)
@@ -789,7 +797,7 @@ unsafe extern "C" fn host_report_hit(
         // result word.
         let ctx = unsafe { &*ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic_index("ReportHit").unwrap_or(0)) {
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("ReportHit")) {
             return s;
         }
         unsafe { *accepted = 0 };
@@ -862,7 +870,7 @@ unsafe extern "C" fn host_ignore_hit(ctx: *mut InvocationCtx) -> u32 {
     // SAFETY: generated code passes its ctx.
     let ctx = unsafe { &*ctx };
     let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    match stage_allowed(ctx, inv, intrinsic_index("IgnoreHit").unwrap_or(0)) {
+    match stage_allowed(ctx, inv, intrinsic!("IgnoreHit")) {
         Ok(()) => Fault::IgnoreHit as u32,
         Err(s) => s,
     }
@@ -875,7 +883,7 @@ unsafe extern "C" fn host_accept_hit_and_end_search(ctx: *mut InvocationCtx) -> 
     match stage_allowed(
         ctx,
         inv,
-        intrinsic_index("AcceptHitAndEndSearch").unwrap_or(0),
+        intrinsic!("AcceptHitAndEndSearch"),
     ) {
         Ok(()) => Fault::AcceptHitAndEndSearch as u32,
         Err(s) => s,
@@ -893,7 +901,7 @@ unsafe extern "C" fn host_call_shader(
         // SAFETY: generated code passes its ctx and its parameter struct.
         let ctx = unsafe { &*ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic_index("CallShader").unwrap_or(0)) {
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("CallShader")) {
             return s;
         }
         let pipeline = inv.shared.pipeline;
