@@ -106,9 +106,10 @@ pub enum ResourceInfo {
 }
 
 /// A type.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Type {
     /// No value.
+    #[default]
     Void,
     /// A scalar.
     Scalar(ScalarKind),
@@ -704,7 +705,7 @@ impl AtomicOp {
 pub type Block = Vec<(Stmt, Span)>;
 
 /// A function.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct Function {
     /// The name.
     pub name: String,

@@ -2041,6 +2041,19 @@ impl Gen<'_, '_> {
         })
     }
 
+    /// A fresh r × c row-major matrix whose element (i, j) is element `src(i, j)` (an index into
+    /// the row-major elements) of the matrix at `m`.
+    fn rearrange(&mut self, m: Value, r: u8, c: u8, src: impl Fn(i32, i32) -> i32) -> Value {
+        let dst = self.mat_slot(r, c);
+        for i in 0..r as i32 {
+            for j in 0..c as i32 {
+                let v = self.b.ins().load(types::I32, flags(), m, src(i, j) * 4);
+                self.b.ins().store(flags(), v, dst, (i * c as i32 + j) * 4);
+            }
+        }
+        dst
+    }
+
     /// A fresh row-major matrix slot and its address.
     fn mat_slot(&mut self, r: u8, c: u8) -> Value {
         let s = self.slot(4 * r as u32 * c as u32);
@@ -2136,40 +2149,12 @@ impl Gen<'_, '_> {
                     return err("resize of a non-matrix");
                 };
                 let m = self.expr(*a)?;
-                let dst = self.mat_slot(r, c);
-                for i in 0..r {
-                    for j in 0..c {
-                        let v = self.b.ins().load(
-                            types::I32,
-                            flags(),
-                            m,
-                            (i as i32 * sc as i32 + j as i32) * 4,
-                        );
-                        self.b
-                            .ins()
-                            .store(flags(), v, dst, (i as i32 * c as i32 + j as i32) * 4);
-                    }
-                }
-                dst
+                self.rearrange(m, r, c, |i, j| i * sc as i32 + j)
             }
             ExprKind::Math(ir::MathFn::Transpose, args) => {
                 let m = self.expr(args[0])?;
-                let dst = self.mat_slot(r, c);
                 // The source is c × r.
-                for i in 0..r {
-                    for j in 0..c {
-                        let v = self.b.ins().load(
-                            types::I32,
-                            flags(),
-                            m,
-                            (j as i32 * r as i32 + i as i32) * 4,
-                        );
-                        self.b
-                            .ins()
-                            .store(flags(), v, dst, (i as i32 * c as i32 + j as i32) * 4);
-                    }
-                }
-                dst
+                self.rearrange(m, r, c, |i, j| j * r as i32 + i)
             }
             ExprKind::Math(ir::MathFn::Mul, args) => {
                 // Matrix × matrix: row i of the result is Σ_k A[i][k] · B[k].

@@ -13,18 +13,7 @@ impl Sema<'_> {
         f: &ast::FunctionDecl,
         this: Option<ir::StructId>,
     ) {
-        let func = std::mem::replace(
-            &mut self.module.functions[id.0 as usize],
-            ir::Function {
-                name: String::new(),
-                params: vec![],
-                ret: Type::Void,
-                locals: vec![],
-                exprs: vec![],
-                body: vec![],
-                span: f.span,
-            },
-        );
+        let func = std::mem::take(&mut self.module.functions[id.0 as usize]);
         let mut cx = FnCx::new(id, func);
         cx.this_struct = this;
         let errors_before = self.diags.iter().filter(|d| d.is_error()).count();
@@ -73,18 +62,7 @@ impl Sema<'_> {
             span: inits[0].3,
         });
         self.facts.push(crate::FunctionFacts::default());
-        let func = std::mem::replace(
-            &mut self.module.functions[id.0 as usize],
-            ir::Function {
-                name: String::new(),
-                params: vec![],
-                ret: Type::Void,
-                locals: vec![],
-                exprs: vec![],
-                body: vec![],
-                span: inits[0].3,
-            },
-        );
+        let func = std::mem::take(&mut self.module.functions[id.0 as usize]);
         let mut cx = FnCx::new(id, func);
         for (g, ty, init, _, ns) in &inits {
             let Some(init) = init else { continue };

@@ -880,11 +880,7 @@ unsafe extern "C" fn host_accept_hit_and_end_search(ctx: *mut InvocationCtx) -> 
     // SAFETY: generated code passes its ctx.
     let ctx = unsafe { &*ctx };
     let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    match stage_allowed(
-        ctx,
-        inv,
-        intrinsic!("AcceptHitAndEndSearch"),
-    ) {
+    match stage_allowed(ctx, inv, intrinsic!("AcceptHitAndEndSearch")) {
         Ok(()) => Fault::AcceptHitAndEndSearch as u32,
         Err(s) => s,
     }
