@@ -124,6 +124,9 @@ pub enum Type {
     Array(Box<Type>, u32),
     /// A resource (only in globals).
     Resource(ResourceType),
+    /// `RayQuery<FLAGS>`: a handle to a query owned by the invocation; assignment copies the
+    /// handle, so copies share one state (DXR's reference semantics).
+    RayQuery(u32),
 }
 
 impl Type {
@@ -162,9 +165,13 @@ impl Type {
         }
     }
 
-    /// Whether values of this type flow through expressions (scalars, vectors, matrices).
+    /// Whether values of this type flow through expressions (scalars, vectors, matrices,
+    /// RayQuery handles).
     pub fn is_value(&self) -> bool {
-        matches!(self, Type::Scalar(_) | Type::Vector(..) | Type::Matrix(..))
+        matches!(
+            self,
+            Type::Scalar(_) | Type::Vector(..) | Type::Matrix(..) | Type::RayQuery(_)
+        )
     }
 
     /// Rows and columns of a matrix.
@@ -662,6 +669,22 @@ pub enum Stmt {
         /// The bool local that receives the result.
         result: LocalId,
     },
+    /// A `RayQuery` operation: `op` indexes `dxr_abi::RAY_QUERY_METHODS` (`u32::MAX` allocates a
+    /// query with the template flags in `args[0]`).
+    RayQuery {
+        /// The query (`None` when allocating).
+        handle: Option<ExprId>,
+        /// The method.
+        op: u32,
+        /// 32-bit arguments in order.
+        args: Vec<ExprId>,
+        /// For TraceRayInline: the acceleration structure.
+        accel: Option<GlobalId>,
+        /// For TraceRayInline: the ray (a RayDesc place).
+        ray: Option<Place>,
+        /// Where the result goes.
+        result: Option<LocalId>,
+    },
     /// `CallShader(index, param)`.
     CallShader {
         /// ShaderIndex
@@ -798,6 +821,7 @@ impl Module {
             Type::Scalar(k) => k.name().into(),
             Type::Vector(k, n) => format!("{}{n}", k.name()),
             Type::Matrix(k, r, c) => format!("{}{r}x{c}", k.name()),
+            Type::RayQuery(f) => format!("RayQuery<0x{f:X}>"),
             Type::Struct(s) => self.struct_def(*s).name.clone(),
             Type::Array(t, n) => format!("{}[{n}]", self.type_name(t)),
             Type::Resource(ResourceType::AccelerationStructure) => {
@@ -838,6 +862,7 @@ impl Module {
             Type::Scalar(_) => 4,
             Type::Vector(_, n) => 4 * *n as u32,
             Type::Matrix(_, r, c) => 4 * *r as u32 * *c as u32,
+            Type::RayQuery(_) => 4,
             Type::Struct(s) => self
                 .struct_def(*s)
                 .fields

@@ -230,6 +230,29 @@ impl Printer<'_> {
                     self.place(attributes)
                 );
             }
+            Stmt::RayQuery {
+                handle,
+                op,
+                args,
+                accel,
+                ray,
+                result,
+            } => {
+                let name = dxr_abi::RAY_QUERY_METHODS
+                    .get(*op as usize)
+                    .map(|m| m.0)
+                    .unwrap_or("New");
+                let res = result.map(|l| format!("l{} = ", l.0)).unwrap_or_default();
+                let h = handle.map(|h| self.expr(h)).unwrap_or_else(|| "new".into());
+                let mut parts: Vec<String> = args.iter().map(|a| self.expr(*a)).collect();
+                if let Some(g) = accel {
+                    parts.insert(0, self.m.global(*g).name.clone());
+                }
+                if let Some(r) = ray {
+                    parts.push(self.place(r));
+                }
+                let _ = writeln!(out, "{ind}{res}ray_query.{name} {h}({})", parts.join(", "));
+            }
             Stmt::CallShader { index, param, .. } => {
                 let _ = writeln!(
                     out,

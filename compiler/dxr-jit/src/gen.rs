@@ -65,7 +65,7 @@ fn value_type(t: &Type) -> Option<cl::Type> {
     Some(match t {
         Type::Scalar(ScalarKind::Bool) => types::I8,
         Type::Scalar(ScalarKind::Float) => types::F32,
-        Type::Scalar(_) => types::I32,
+        Type::Scalar(_) | Type::RayQuery(_) => types::I32,
         Type::Vector(ScalarKind::Float, _) => types::F32X4,
         Type::Vector(..) => types::I32X4,
         _ => return None,
@@ -437,6 +437,11 @@ impl Gen<'_, '_> {
     }
 
     fn load_value(&mut self, t: &Type, addr: Value, off: i32) -> R<Value> {
+        let t = if let Type::RayQuery(_) = t {
+            &Type::UINT
+        } else {
+            t
+        };
         if let Type::Matrix(..) = t {
             // A matrix value is the address of its row-major elements: copy them out.
             let size = self.m.size_of(t);
@@ -455,6 +460,11 @@ impl Gen<'_, '_> {
     }
 
     fn store_value(&mut self, t: &Type, v: Value, addr: Value, off: i32) -> R<()> {
+        let t = if let Type::RayQuery(_) = t {
+            &Type::UINT
+        } else {
+            t
+        };
         if let Type::Matrix(..) = t {
             let size = self.m.size_of(t);
             self.copy_bytes(addr, off, v, 0, size);
@@ -970,6 +980,14 @@ impl Gen<'_, '_> {
                 let id = self.iconst(self.m.layout_id(*param_type) as i64);
                 self.host_call(HostFn::CallShader, &[iv, ptr, size, id])
             }
+            ir::Stmt::RayQuery {
+                handle,
+                op,
+                args,
+                accel,
+                ray,
+                result,
+            } => self.ray_query(*handle, *op, args, *accel, ray.as_ref(), *result),
             ir::Stmt::RawStore(g, addr, value) => {
                 let vt = self.f.expr(*value).ty.clone();
                 let a = self.expr(*addr)?;
@@ -1119,6 +1137,53 @@ impl Gen<'_, '_> {
         let (pa, po, _, _) = self.address(&t.payload)?;
         let payload = self.b.ins().iadd_imm_s(pa, po as i64);
         self.host_call(HostFn::TraceRay, &[args, payload])
+    }
+
+    /// A RayQuery method: 32-bit arguments (for TraceRayInline: accel slot, flags, mask and the
+    /// 8 ray words) go in a buffer, up to 12 result words come back in another.
+    fn ray_query(
+        &mut self,
+        handle: Option<ir::ExprId>,
+        op: u32,
+        args: &[ir::ExprId],
+        accel: Option<ir::GlobalId>,
+        ray: Option<&ir::Place>,
+        result: Option<ir::LocalId>,
+    ) -> R<()> {
+        let h = match handle {
+            Some(h) => self.expr(h)?,
+            None => self.iconst(-1),
+        };
+        let ss = self.slot(4 * 12);
+        let buf = self.b.ins().stack_addr(PTR, ss, 0);
+        let mut off = 0;
+        if let Some(g) = accel {
+            let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
+                return err("TraceRayInline on a non-resource");
+            };
+            let s = self.iconst(slot as i64);
+            self.b.ins().store(flags(), s, buf, 0);
+            off = 4;
+        }
+        for a in args {
+            let v = self.expr(*a)?;
+            self.b.ins().store(flags(), v, buf, off);
+            off += 4;
+        }
+        if let Some(r) = ray {
+            let (ra, ro, _, _) = self.address(r)?;
+            self.copy_bytes(buf, off, ra, ro, 32);
+        }
+        let os = self.slot(4 * 12);
+        let out = self.b.ins().stack_addr(PTR, os, 0);
+        let opv = self.iconst(op as i64);
+        self.host_call(HostFn::RayQuery, &[h, opv, buf, out])?;
+        if let Some(l) = result {
+            let ty = self.f.locals[l.0 as usize].ty.clone();
+            let v = self.load_value(&ty, out, 0)?;
+            self.write(&ir::Place::root(ir::PlaceRoot::Local(l)), v)?;
+        }
+        Ok(())
     }
 
     fn call(&mut self, fid: ir::FuncId, args: &[ir::Arg], result: Option<ir::LocalId>) -> R<()> {

@@ -103,6 +103,7 @@ fn value_type(v: ValueType) -> Option<Type> {
         ValueType::Uint => Type::UINT,
         ValueType::Float => Type::FLOAT,
         ValueType::Uint3 => Type::Vector(ScalarKind::Uint, 3),
+        ValueType::Float2 => Type::Vector(ScalarKind::Float, 2),
         ValueType::Float3 => Type::Vector(ScalarKind::Float, 3),
         ValueType::Float3x4 => Type::Matrix(ScalarKind::Float, 3, 4),
         ValueType::Float4x3 => Type::Matrix(ScalarKind::Float, 4, 3),
@@ -600,6 +601,9 @@ impl Sema<'_> {
         span: Span,
     ) -> Val {
         let recv = self.expr(cx, base);
+        if let Val::Place(_, Type::RayQuery(_)) | Val::Value(_, Type::RayQuery(_)) = &recv {
+            return self.ray_query_method(cx, recv, m, args, span);
+        }
         let (place, sid) = match recv {
             Val::Place(p, Type::Struct(sid)) => (p, sid),
             Val::Place(
@@ -1417,5 +1421,128 @@ fn const_u32(cx: &FnCx, id: ir::ExprId) -> Option<u32> {
             })
         }
         _ => None,
+    }
+}
+
+impl Sema<'_> {
+    fn ray_query_method(
+        &mut self,
+        cx: &mut FnCx,
+        recv: Val,
+        m: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let Some(op) = dxr_abi::ray_query_method(&m.name) else {
+            let names = dxr_abi::RAY_QUERY_METHODS.iter().map(|(n, _, _)| *n);
+            let hint = suggest(&m.name, names);
+            self.error(
+                Diagnostic::error(
+                    "E0223",
+                    m.span,
+                    format!("`RayQuery` has no method `{}`", m.name),
+                )
+                .with_label("unknown method")
+                .with_suggestion(hint),
+            );
+            return Val::Poison;
+        };
+        if let Some(i) = dxr_abi::intrinsic_index("RayQuery") {
+            self.facts[cx.id.0 as usize].intrinsics.push((i, m.span));
+        }
+        let Some((handle, _)) = self.use_value(cx, recv, span) else {
+            return Val::Poison;
+        };
+        let (_, ret, kind) = dxr_abi::RAY_QUERY_METHODS[op as usize];
+        let mut out_args = Vec::new();
+        let mut accel = None;
+        let mut ray = None;
+        match kind {
+            dxr_abi::RayQueryArgs::None => {
+                if !self.arity(m, args, 0, span) {
+                    return Val::Poison;
+                }
+            }
+            dxr_abi::RayQueryArgs::Float => {
+                if !self.arity(m, args, 1, span) {
+                    return Val::Poison;
+                }
+                let Some(t) = self
+                    .value(cx, &args[0])
+                    .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[0].span))
+                else {
+                    return Val::Poison;
+                };
+                out_args.push(t);
+            }
+            dxr_abi::RayQueryArgs::TraceRayInline => {
+                if !self.arity(m, args, 4, span) {
+                    return Val::Poison;
+                }
+                accel = match self.expr(cx, &args[0]) {
+                    Val::Place(
+                        ir::Place {
+                            root: ir::PlaceRoot::Global(g),
+                            ..
+                        },
+                        Type::Resource(ir::ResourceType::AccelerationStructure),
+                    ) => Some(g),
+                    Val::Poison => return Val::Poison,
+                    _ => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0235",
+                                args[0].span,
+                                "the first argument must be a `RaytracingAccelerationStructure`",
+                            )
+                            .with_label("not an acceleration structure"),
+                        );
+                        return Val::Poison;
+                    }
+                };
+                for a in &args[1..3] {
+                    let Some(v) = self
+                        .value(cx, a)
+                        .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span))
+                    else {
+                        return Val::Poison;
+                    };
+                    out_args.push(v);
+                }
+                ray = match self.expr(cx, &args[3]) {
+                    Val::Place(p, Type::Struct(s)) if s == crate::types::RAY_DESC => Some(p),
+                    Val::Poison => return Val::Poison,
+                    _ => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0235",
+                                args[3].span,
+                                "the ray must be a `RayDesc` variable",
+                            )
+                            .with_label("not a RayDesc"),
+                        );
+                        return Val::Poison;
+                    }
+                };
+            }
+        }
+        let result = value_type(ret)
+            .filter(|t| *t != Type::Void)
+            .map(|t| (cx.temp(t.clone()), t));
+        cx.emit(
+            ir::Stmt::RayQuery {
+                handle: Some(handle),
+                op,
+                args: out_args,
+                accel,
+                ray,
+                result: result.as_ref().map(|r| r.0),
+            },
+            span,
+        );
+        match result {
+            Some((l, t)) => Val::Place(ir::Place::root(ir::PlaceRoot::Local(l)), t),
+            None => Val::Void,
+        }
     }
 }

@@ -478,6 +478,28 @@ impl Sema<'_> {
             let local = cx.new_local(&decl.name.name, ty.clone());
             let place = ir::Place::root(ir::PlaceRoot::Local(local));
             match &decl.init {
+                None if matches!(ty, Type::RayQuery(_)) => {
+                    // Declaring a RayQuery creates its state; copies share it.
+                    let Type::RayQuery(flags) = ty else {
+                        unreachable!()
+                    };
+                    let f = cx.push(
+                        ExprKind::Literal(ir::Literal::Uint(flags)),
+                        Type::UINT,
+                        decl.span,
+                    );
+                    cx.emit(
+                        ir::Stmt::RayQuery {
+                            handle: None,
+                            op: u32::MAX,
+                            args: vec![f],
+                            accel: None,
+                            ray: None,
+                            result: Some(local),
+                        },
+                        decl.span,
+                    );
+                }
                 None => cx.emit(ir::Stmt::Zero(place), decl.span),
                 Some(init) => self.initialize(cx, place, &ty, init),
             }

@@ -153,6 +153,47 @@ impl Sema<'_> {
                     }
                 };
             }
+            "RayQuery" => {
+                let flags = match t.args.as_slice() {
+                    [ast::TemplateArg::Expr(f)]
+                    | [ast::TemplateArg::Expr(f), ast::TemplateArg::Expr(_)] => {
+                        self.const_u32(f)?
+                    }
+                    _ => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0210",
+                                t.span,
+                                "`RayQuery` takes constant ray flags: `RayQuery<RAY_FLAG_NONE>`",
+                            )
+                            .with_label("invalid RayQuery type"),
+                        );
+                        return None;
+                    }
+                };
+                if flags & dxr_abi::ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
+                    self.error(
+                        Diagnostic::error(
+                            "E0403",
+                            t.span,
+                            "RAY_FLAG_SKIP_CLOSEST_HIT_SHADER is not allowed in a RayQuery",
+                        )
+                        .with_label("inline ray tracing runs no closest-hit shader"),
+                    );
+                    return None;
+                }
+                if let Some(why) = dxr_abi::ray_flags::invalid_combination(flags) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0401",
+                            t.span,
+                            format!("invalid ray flags 0x{flags:03X}: {why}"),
+                        )
+                        .with_label("DXR leaves this combination undefined"),
+                    );
+                }
+                return Some(ir::Type::RayQuery(flags));
+            }
             "SamplerState" | "SamplerComparisonState" => {
                 return Some(ir::Type::Resource(ir::ResourceType::Sampler))
             }

@@ -37,6 +37,8 @@ pub enum ValueType {
     Float,
     /// `uint3`
     Uint3,
+    /// `float2`
+    Float2,
     /// `float3`
     Float3,
     /// `float3x4` (row-major, 12 floats)
@@ -54,6 +56,7 @@ impl ValueType {
             ValueType::Uint => "uint",
             ValueType::Float => "float",
             ValueType::Uint3 => "uint3",
+            ValueType::Float2 => "float2",
             ValueType::Float3 => "float3",
             ValueType::Float3x4 => "float3x4",
             ValueType::Float4x3 => "float4x3",
@@ -65,6 +68,7 @@ impl ValueType {
         match self {
             ValueType::Void => 0,
             ValueType::Bool | ValueType::Uint | ValueType::Float => 1,
+            ValueType::Float2 => 2,
             ValueType::Uint3 | ValueType::Float3 => 3,
             ValueType::Float3x4 | ValueType::Float4x3 => 12,
         }
@@ -326,4 +330,184 @@ pub fn stage_table_markdown() -> String {
         s.push_str(&format!(" {} |\n", i.note));
     }
     s
+}
+
+/// What a `RayQuery` method takes after the query itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RayQueryArgs {
+    /// Nothing.
+    None,
+    /// `(RaytracingAccelerationStructure, uint RayFlags, uint InstanceInclusionMask, RayDesc)`
+    TraceRayInline,
+    /// `(float t)`
+    Float,
+}
+
+/// The `RayQuery` methods (fact sheet §8); a method's index is its op code in
+/// [`crate::HostFn::RayQuery`]. Op `u32::MAX` allocates a new query.
+pub static RAY_QUERY_METHODS: &[(&str, ValueType, RayQueryArgs)] = &[
+    (
+        "TraceRayInline",
+        ValueType::Void,
+        RayQueryArgs::TraceRayInline,
+    ),
+    ("Proceed", ValueType::Bool, RayQueryArgs::None),
+    ("Abort", ValueType::Void, RayQueryArgs::None),
+    (
+        "CommitNonOpaqueTriangleHit",
+        ValueType::Void,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommitProceduralPrimitiveHit",
+        ValueType::Void,
+        RayQueryArgs::Float,
+    ),
+    ("CandidateType", ValueType::Uint, RayQueryArgs::None),
+    ("CommittedStatus", ValueType::Uint, RayQueryArgs::None),
+    ("RayFlags", ValueType::Uint, RayQueryArgs::None),
+    ("WorldRayOrigin", ValueType::Float3, RayQueryArgs::None),
+    ("WorldRayDirection", ValueType::Float3, RayQueryArgs::None),
+    ("RayTMin", ValueType::Float, RayQueryArgs::None),
+    (
+        "CandidateTriangleRayT",
+        ValueType::Float,
+        RayQueryArgs::None,
+    ),
+    ("CommittedRayT", ValueType::Float, RayQueryArgs::None),
+    (
+        "CandidateProceduralPrimitiveNonOpaque",
+        ValueType::Bool,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateInstanceIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    ("CandidateInstanceID", ValueType::Uint, RayQueryArgs::None),
+    (
+        "CandidateInstanceContributionToHitGroupIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateGeometryIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidatePrimitiveIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateObjectRayOrigin",
+        ValueType::Float3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateObjectRayDirection",
+        ValueType::Float3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateObjectToWorld3x4",
+        ValueType::Float3x4,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateObjectToWorld4x3",
+        ValueType::Float4x3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateWorldToObject3x4",
+        ValueType::Float3x4,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateWorldToObject4x3",
+        ValueType::Float4x3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateTriangleBarycentrics",
+        ValueType::Float2,
+        RayQueryArgs::None,
+    ),
+    (
+        "CandidateTriangleFrontFace",
+        ValueType::Bool,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedInstanceIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    ("CommittedInstanceID", ValueType::Uint, RayQueryArgs::None),
+    (
+        "CommittedInstanceContributionToHitGroupIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedGeometryIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedPrimitiveIndex",
+        ValueType::Uint,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedObjectRayOrigin",
+        ValueType::Float3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedObjectRayDirection",
+        ValueType::Float3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedObjectToWorld3x4",
+        ValueType::Float3x4,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedObjectToWorld4x3",
+        ValueType::Float4x3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedWorldToObject3x4",
+        ValueType::Float3x4,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedWorldToObject4x3",
+        ValueType::Float4x3,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedTriangleBarycentrics",
+        ValueType::Float2,
+        RayQueryArgs::None,
+    ),
+    (
+        "CommittedTriangleFrontFace",
+        ValueType::Bool,
+        RayQueryArgs::None,
+    ),
+];
+
+/// The op code of a `RayQuery` method.
+pub fn ray_query_method(name: &str) -> Option<u32> {
+    RAY_QUERY_METHODS
+        .iter()
+        .position(|(n, _, _)| *n == name)
+        .map(|i| i as u32)
 }

@@ -172,11 +172,14 @@ pub enum HostFn {
     AcceptHitAndEndSearch = 7,
     /// `call_shader(ctx, index, param, param_size, param_type) -> status`.
     CallShader = 8,
+    /// `ray_query(ctx, handle, op, args: *const u32, out: *mut u32) -> status`: every
+    /// [`crate::RAY_QUERY_METHODS`] entry; op `u32::MAX` allocates a query and writes its handle.
+    RayQuery = 9,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 9] = [
+    pub const ALL: [HostFn; 10] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -186,6 +189,7 @@ impl HostFn {
         HostFn::IgnoreHit,
         HostFn::AcceptHitAndEndSearch,
         HostFn::CallShader,
+        HostFn::RayQuery,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -217,6 +221,7 @@ impl HostFn {
             ],
             HostFn::IgnoreHit | HostFn::AcceptHitAndEndSearch => &[],
             HostFn::CallShader => &[AbiType::U32, AbiType::Ptr, AbiType::U32, AbiType::U32],
+            HostFn::RayQuery => &[AbiType::U32, AbiType::U32, AbiType::Ptr, AbiType::Ptr],
         }
     }
 }
@@ -348,6 +353,8 @@ pub struct HostTable {
     pub accept_hit_and_end_search: unsafe extern "C" fn(*mut InvocationCtx) -> u32,
     /// See [`HostFn::CallShader`].
     pub call_shader: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u8, u32, u32) -> u32,
+    /// See [`HostFn::RayQuery`].
+    pub ray_query: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, *const u32, *mut u32) -> u32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].

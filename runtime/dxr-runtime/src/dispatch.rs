@@ -63,9 +63,9 @@ const WORKER_STACK: usize = 64 << 20;
 /// The largest grid DXR allows (width × height × depth).
 const MAX_GRID: u64 = 1 << 30;
 
-struct Shared<'a> {
+pub(crate) struct Shared<'a> {
     pipeline: &'a Pipeline,
-    bindings: &'a Bindings,
+    pub(crate) bindings: &'a Bindings,
     descs: *const ResourceDesc,
     dims: [u32; 3],
 }
@@ -75,11 +75,13 @@ unsafe impl Sync for Shared<'_> {}
 
 /// Per ray-generation thread: the first error and counters.
 #[derive(Default)]
-struct ThreadState {
+pub(crate) struct ThreadState {
     error: Option<String>,
-    rays: u64,
-    invalid_rays: u64,
-    invalid_flags: u64,
+    pub(crate) rays: u64,
+    pub(crate) invalid_rays: u64,
+    pub(crate) invalid_flags: u64,
+    /// Inline ray queries, indexed by handle.
+    pub(crate) queries: Vec<crate::ray_query::Query>,
 }
 
 #[derive(Clone, Copy)]
@@ -120,9 +122,9 @@ struct TraceState<'a> {
 }
 
 /// One running shader invocation; `ctx.runtime` points at it.
-struct Inv<'a> {
-    shared: &'a Shared<'a>,
-    thread: &'a RefCell<ThreadState>,
+pub(crate) struct Inv<'a> {
+    pub(crate) shared: &'a Shared<'a>,
+    pub(crate) thread: &'a RefCell<ThreadState>,
     index: [u32; 3],
     ray: Option<RayState>,
     hit: Option<HitInfo>,
@@ -173,7 +175,36 @@ static HOST: HostTable = HostTable {
     ignore_hit: host_ignore_hit,
     accept_hit_and_end_search: host_accept_hit_and_end_search,
     call_shader: host_call_shader,
+    ray_query: host_ray_query,
 };
+
+unsafe extern "C" fn host_ray_query(
+    ctx: *mut InvocationCtx,
+    handle: u32,
+    op: u32,
+    args: *const u32,
+    out: *mut u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx and two 12-word buffers on its stack.
+        let ctx = unsafe { &mut *ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("RayQuery")) {
+            return s;
+        }
+        let args = unsafe { &*(args as *const [u32; 12]) };
+        let out = unsafe { &mut *(out as *mut [u32; 12]) };
+        match crate::ray_query::call(inv, handle, op, args, out) {
+            Ok(()) => 0,
+            Err(msg) => inv.fail(format!(
+                "in {} shader `{}`: {msg}",
+                stage_of(ctx),
+                inv.shader
+            )),
+        }
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
 
 /// Applies an address mode to an integer texel coordinate; `None` is the border (black).
 fn address(mode: u32, x: i64, n: i64) -> Option<i64> {
@@ -303,7 +334,17 @@ fn f(v: f32) -> u32 {
     v.to_bits()
 }
 
+/// Writes a 3×4 matrix as 12 words, row-major or (for the 4x3 forms) transposed.
 #[allow(clippy::needless_range_loop)] // matrix index arithmetic
+pub(crate) fn put_matrix(w: &mut [u32; 12], m: &[[f32; 4]; 3], transpose: bool) {
+    for r in 0..3 {
+        for c in 0..4 {
+            let i = if transpose { c * 3 + r } else { r * 4 + c };
+            w[i] = m[r][c].to_bits();
+        }
+    }
+}
+
 fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]> {
     let mut w = [0u32; 12];
     let stage = stage_of(ctx);
@@ -312,14 +353,6 @@ fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]>
     let put3 = |w: &mut [u32; 12], v: [u32; 3]| w[..3].copy_from_slice(&v);
     let instance =
         || -> Option<&PreparedInstance> { Some(&inv.tlas?.instances[hit?.instance as usize]) };
-    let put_matrix = |w: &mut [u32; 12], m: &[[f32; 4]; 3], transpose: bool| {
-        for r in 0..3 {
-            for c in 0..4 {
-                let i = if transpose { c * 3 + r } else { r * 4 + c };
-                w[i] = f(m[r][c]);
-            }
-        }
-    };
     match name {
         "DispatchRaysIndex" => put3(&mut w, inv.index),
         "DispatchRaysDimensions" => put3(&mut w, inv.shared.dims),
@@ -385,13 +418,13 @@ unsafe extern "C" fn host_trace_ray(
 }
 
 /// Instance flags (fact sheet §3.4).
-const INSTANCE_CULL_DISABLE: u32 = 0x1;
-const INSTANCE_FRONT_CCW: u32 = 0x2;
+pub(crate) const INSTANCE_CULL_DISABLE: u32 = 0x1;
+pub(crate) const INSTANCE_FRONT_CCW: u32 = 0x2;
 const INSTANCE_FORCE_OPAQUE: u32 = 0x4;
 const INSTANCE_FORCE_NON_OPAQUE: u32 = 0x8;
 
 /// Opacity in the order of fact sheet §5.6: geometry, then instance, then ray flags.
-fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) -> bool {
+pub(crate) fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) -> bool {
     let mut opaque = geometry_opaque;
     // [policy] FORCE_OPAQUE wins over FORCE_NON_OPAQUE on one instance (as AMD's GPURT).
     if instance_flags & INSTANCE_FORCE_OPAQUE != 0 {

@@ -14,6 +14,7 @@
 //! ```
 
 mod dispatch;
+mod ray_query;
 mod resources;
 
 pub use dispatch::{dispatch, DispatchOptions, DispatchStats, Progress};

@@ -1,0 +1,327 @@
+//! DXR 1.1 inline ray tracing: the `RayQuery` state machine (fact sheet §8).
+//!
+//! `TraceRayInline` collects every candidate along the ray at once (traversal with a visitor
+//! that never commits); `Proceed` then walks that list: opaque triangles commit themselves when
+//! they are closer than the committed hit, non-opaque triangles and procedural primitives are
+//! handed to the shader. No shader runs during traversal, so the state lives outside the JIT
+//! stack, indexed by the handle the generated code holds; copies of a handle share one state.
+
+use crate::dispatch::{is_opaque, Inv, INSTANCE_CULL_DISABLE, INSTANCE_FRONT_CCW};
+use dxr_abi::{ray_flags, RayDesc, RayQueryArgs, RAY_QUERY_METHODS};
+use dxr_scene::RayInput;
+
+/// Live queries per ray-generation thread; a shader that allocates more (a `RayQuery` declared in
+/// an unbounded loop) is stopped with an error instead of exhausting memory.
+const MAX_QUERIES: usize = 1 << 16;
+
+#[derive(Clone, Copy, Debug)]
+struct Hit {
+    t: f32,
+    instance: u32,
+    geometry: u32,
+    primitive: u32,
+    /// `(barycentrics, front face)` for triangles.
+    triangle: Option<([f32; 2], bool)>,
+    opaque: bool,
+}
+
+/// One query's state.
+#[derive(Debug, Default)]
+pub(crate) struct Query {
+    template_flags: u32,
+    traced: Option<Traced>,
+}
+
+#[derive(Debug)]
+struct Traced {
+    accel: u32,
+    flags: u32,
+    ray: RayInput,
+    candidates: Vec<Hit>,
+    next: usize,
+    /// The candidate Proceed returned last, while it is current.
+    candidate: Option<Hit>,
+    committed: Option<Hit>,
+    tmax: f32,
+    done: bool,
+}
+
+/// Status of a method call that cannot proceed: the message for the error report.
+type R<T> = Result<T, String>;
+
+/// Runs method `op` (or allocates a query when `op == u32::MAX`), writing its result words.
+pub(crate) fn call(
+    inv: &Inv,
+    handle: u32,
+    op: u32,
+    args: &[u32; 12],
+    out: &mut [u32; 12],
+) -> R<()> {
+    let mut thread = inv.thread.borrow_mut();
+    let queries = &mut thread.queries;
+    if op == u32::MAX {
+        if queries.len() >= MAX_QUERIES {
+            return Err(format!(
+                "more than {MAX_QUERIES} RayQuery objects were created by one ray-generation thread (is one declared inside an unbounded loop?)"
+            ));
+        }
+        out[0] = queries.len() as u32;
+        queries.push(Query {
+            template_flags: args[0],
+            traced: None,
+        });
+        return Ok(());
+    }
+    let (name, _, kind) = RAY_QUERY_METHODS
+        .get(op as usize)
+        .copied()
+        .ok_or_else(|| format!("unknown RayQuery operation {op}"))?;
+    let q = queries
+        .get_mut(handle as usize)
+        .ok_or_else(|| format!("RayQuery handle {handle} does not name a query"))?;
+    if kind == RayQueryArgs::TraceRayInline {
+        drop(thread);
+        return trace_ray_inline(inv, handle, args);
+    }
+    let Some(tr) = q.traced.as_mut() else {
+        return Err(format!(
+            "RayQuery.{name}() was called before TraceRayInline() (DXR leaves this undefined)"
+        ));
+    };
+    let f = |v: f32| v.to_bits();
+    let put3 = |out: &mut [u32; 12], v: [f32; 3]| {
+        for i in 0..3 {
+            out[i] = v[i].to_bits();
+        }
+    };
+    let shared = inv.shared;
+    let tlas = shared.bindings.accel(tr.accel).map(|a| &a.tlas);
+    match name {
+        "Proceed" => {
+            out[0] = proceed(tr) as u32;
+        }
+        "Abort" => {
+            tr.done = true;
+            tr.candidate = None;
+        }
+        "CommitNonOpaqueTriangleHit" => match tr.candidate {
+            // The candidate already passed TMin < t < CommittedRayT; committing it again is a no-op.
+            Some(h) if h.triangle.is_some() => commit(tr, h),
+            _ => return Err(no_candidate(name, "a non-opaque triangle candidate")),
+        },
+        "CommitProceduralPrimitiveHit" => match tr.candidate {
+            Some(mut h) if h.triangle.is_none() => {
+                // The shader guarantees TMin <= t <= CommittedRayT; the system does not check.
+                h.t = f32::from_bits(args[0]);
+                commit(tr, h);
+            }
+            _ => return Err(no_candidate(name, "a procedural primitive candidate")),
+        },
+        "CommittedStatus" => {
+            out[0] = match tr.committed {
+                None => 0,
+                Some(h) if h.triangle.is_some() => 1,
+                Some(_) => 2,
+            }
+        }
+        "RayFlags" => out[0] = tr.flags,
+        "WorldRayOrigin" => put3(out, tr.ray.origin),
+        "WorldRayDirection" => put3(out, tr.ray.direction),
+        "RayTMin" => out[0] = f(tr.ray.tmin),
+        "CommittedRayT" => out[0] = f(tr.tmax),
+        _ => {
+            let (hit, what) = if let Some(rest) = name.strip_prefix("Candidate") {
+                let Some(h) = tr.candidate else {
+                    return Err(no_candidate(name, "a candidate"));
+                };
+                (h, rest)
+            } else if let Some(rest) = name.strip_prefix("Committed") {
+                let Some(h) = tr.committed else {
+                    return Err(format!(
+                        "RayQuery.{name}() was called while CommittedStatus() is COMMITTED_NOTHING (DXR leaves this undefined)"
+                    ));
+                };
+                (h, rest)
+            } else {
+                return Err(format!("unknown RayQuery method {name}"));
+            };
+            let instance = || {
+                tlas.and_then(|t| t.instances.get(hit.instance as usize))
+                    .ok_or_else(|| "the query's acceleration structure is gone".to_string())
+            };
+            let put_matrix = crate::dispatch::put_matrix;
+            let triangle = || {
+                hit.triangle
+                    .ok_or_else(|| format!("RayQuery.{name}() is only defined for a triangle hit"))
+            };
+            match what {
+                "Type" => out[0] = hit.triangle.is_none() as u32,
+                "ProceduralPrimitiveNonOpaque" => out[0] = !hit.opaque as u32,
+                "TriangleRayT" => {
+                    triangle()?;
+                    out[0] = f(hit.t)
+                }
+                "InstanceIndex" => out[0] = hit.instance,
+                "InstanceID" => out[0] = instance()?.desc.id & 0xFF_FFFF,
+                "InstanceContributionToHitGroupIndex" => {
+                    out[0] = instance()?.desc.contribution & 0xFF_FFFF
+                }
+                "GeometryIndex" => out[0] = hit.geometry,
+                "PrimitiveIndex" => out[0] = hit.primitive,
+                "ObjectRayOrigin" | "ObjectRayDirection" => {
+                    let Some(tlas) = tlas else {
+                        return Err("the query's acceleration structure is gone".into());
+                    };
+                    let o = tlas.object_ray(hit.instance, &tr.ray);
+                    put3(
+                        out,
+                        if what == "ObjectRayOrigin" {
+                            o.origin
+                        } else {
+                            o.direction
+                        },
+                    );
+                }
+                "ObjectToWorld3x4" => put_matrix(out, &instance()?.desc.transform, false),
+                "ObjectToWorld4x3" => put_matrix(out, &instance()?.desc.transform, true),
+                "WorldToObject3x4" => put_matrix(out, &instance()?.world_to_object, false),
+                "WorldToObject4x3" => put_matrix(out, &instance()?.world_to_object, true),
+                "TriangleBarycentrics" => {
+                    let (b, _) = triangle()?;
+                    out[0] = f(b[0]);
+                    out[1] = f(b[1]);
+                }
+                "TriangleFrontFace" => out[0] = triangle()?.1 as u32,
+                _ => return Err(format!("unknown RayQuery method {name}")),
+            }
+        }
+    }
+    Ok(())
+}
+
+fn no_candidate(name: &str, what: &str) -> String {
+    format!(
+        "RayQuery.{name}() needs {what}, but the last Proceed() did not return one (DXR leaves this undefined)"
+    )
+}
+
+fn commit(tr: &mut Traced, h: Hit) {
+    tr.committed = Some(h);
+    tr.tmax = h.t;
+    if tr.flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0 {
+        tr.done = true;
+    }
+}
+
+/// Advances to the next candidate the shader must decide on; opaque triangles on the way commit
+/// themselves.
+fn proceed(tr: &mut Traced) -> bool {
+    tr.candidate = None;
+    while !tr.done && tr.next < tr.candidates.len() {
+        let h = tr.candidates[tr.next];
+        tr.next += 1;
+        if h.triangle.is_some() {
+            if !(h.t > tr.ray.tmin && h.t < tr.tmax) {
+                continue;
+            }
+            if h.opaque {
+                commit(tr, h);
+                continue;
+            }
+        }
+        tr.candidate = Some(h);
+        return true;
+    }
+    tr.done = true;
+    false
+}
+
+fn trace_ray_inline(inv: &Inv, handle: u32, args: &[u32; 12]) -> R<()> {
+    let accel = args[0];
+    let dynamic = args[1];
+    let mask = args[2];
+    // SAFETY: words 3..11 are the RayDesc the generated code copied in.
+    let rd: RayDesc = unsafe { std::ptr::read_unaligned(args[3..11].as_ptr() as *const RayDesc) };
+    let template = inv.thread.borrow().queries[handle as usize].template_flags;
+    let flags = template | dynamic;
+    if flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
+        return Err(
+            "RayQuery.TraceRayInline() was given RAY_FLAG_SKIP_CLOSEST_HIT_SHADER, which DXR forbids for inline ray tracing"
+                .into(),
+        );
+    }
+    let ray = RayInput {
+        origin: rd.origin,
+        direction: rd.direction,
+        tmin: rd.tmin,
+        tmax: rd.tmax,
+    };
+    {
+        let mut t = inv.thread.borrow_mut();
+        t.rays += 1;
+        if ray_flags::invalid_combination(flags).is_some() {
+            t.invalid_flags += 1;
+        }
+        if !ray.is_valid() {
+            // [policy] as for TraceRay: an invalid ray finds nothing.
+            t.invalid_rays += 1;
+        }
+    }
+    let mut candidates = Vec::new();
+    if let (Some(a), true) = (inv.shared.bindings.accel(accel), ray.is_valid()) {
+        let tlas = &a.tlas;
+        tlas.traverse(
+            &ray,
+            mask,
+            flags & ray_flags::SKIP_TRIANGLES != 0,
+            flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0,
+            &mut |c, _| {
+                let inst = &tlas.instances[c.instance as usize].desc;
+                let Some(blas) = &inst.blas else {
+                    return dxr_scene::Decision::Ignore;
+                };
+                let geom = &blas.geometries[c.geometry as usize];
+                let opaque = is_opaque(geom.opaque, inst.flags, flags);
+                if (opaque && flags & ray_flags::CULL_OPAQUE != 0)
+                    || (!opaque && flags & ray_flags::CULL_NON_OPAQUE != 0)
+                {
+                    return dxr_scene::Decision::Ignore;
+                }
+                let mut hit = Hit {
+                    t: 0.0,
+                    instance: c.instance,
+                    geometry: c.geometry,
+                    primitive: c.primitive,
+                    triangle: None,
+                    opaque,
+                };
+                if let Some((t, bary, front)) = c.triangle {
+                    let front = front ^ (inst.flags & INSTANCE_FRONT_CCW != 0);
+                    if inst.flags & INSTANCE_CULL_DISABLE == 0
+                        && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
+                            || (front && flags & ray_flags::CULL_FRONT_FACING_TRIANGLES != 0))
+                    {
+                        return dxr_scene::Decision::Ignore;
+                    }
+                    hit.t = t;
+                    hit.triangle = Some((bary, front));
+                }
+                candidates.push(hit);
+                dxr_scene::Decision::Ignore
+            },
+        );
+    }
+    let mut thread = inv.thread.borrow_mut();
+    thread.queries[handle as usize].traced = Some(Traced {
+        accel,
+        flags,
+        ray,
+        candidates,
+        next: 0,
+        candidate: None,
+        committed: None,
+        tmax: ray.tmax,
+        done: false,
+    });
+    Ok(())
+}
