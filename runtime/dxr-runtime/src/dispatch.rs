@@ -67,6 +67,8 @@ pub(crate) struct Shared<'a> {
     pipeline: &'a Pipeline,
     pub(crate) bindings: &'a Bindings,
     descs: *const ResourceDesc,
+    /// Per hit group with local root arguments: the descriptors its shaders see.
+    record_descs: &'a [Option<Vec<ResourceDesc>>],
     dims: [u32; 3],
 }
 
@@ -118,7 +120,6 @@ struct TraceState<'a> {
     opaque: bool,
     any_hit: Option<&'a EntryPoint>,
     depth: u32,
-    resources: *const ResourceDesc,
 }
 
 /// One running shader invocation; `ctx.runtime` points at it.
@@ -443,7 +444,6 @@ pub(crate) fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) ->
 /// Runs one shader for the TraceRay (or CallShader) of `ctx`.
 #[allow(clippy::too_many_arguments)]
 fn invoke<'a>(
-    ctx: &InvocationCtx,
     inv: &Inv<'a>,
     entry: &'a EntryPoint,
     stage: Stage,
@@ -455,6 +455,17 @@ fn invoke<'a>(
     callable_depth: u32,
 ) -> u32 {
     let attrs: [u32; 8] = hit.map(|h| h.attrs).unwrap_or_default();
+    // Hit-group shaders see their record's local constant buffers; miss and callable shaders
+    // (whose records carry none) and ray generation see the global bindings.
+    let resources = match (stage, hit) {
+        (Stage::AnyHit | Stage::ClosestHit | Stage::Intersection, Some(h)) => inv
+            .shared
+            .record_descs
+            .get(h.hit_group as usize)
+            .and_then(|d| d.as_ref())
+            .map_or(inv.shared.descs, |d| d.as_ptr()),
+        _ => inv.shared.descs,
+    };
     let child = Inv {
         shared: inv.shared,
         thread: inv.thread,
@@ -468,7 +479,7 @@ fn invoke<'a>(
     };
     let mut cctx = InvocationCtx {
         host: &HOST,
-        resources: ctx.resources,
+        resources,
         runtime: &child as *const Inv as *mut c_void,
         stage: stage as u32,
         depth,
@@ -508,13 +519,7 @@ enum AnyHit {
     Fault(u32),
 }
 
-fn run_any_hit<'a>(
-    ctx: &InvocationCtx,
-    inv: &Inv<'a>,
-    st: &TraceState<'a>,
-    ah: &'a EntryPoint,
-    hit: HitInfo,
-) -> AnyHit {
+fn run_any_hit<'a>(inv: &Inv<'a>, st: &TraceState<'a>, ah: &'a EntryPoint, hit: HitInfo) -> AnyHit {
     if let Err(s) = check_payload(
         inv,
         ah,
@@ -530,7 +535,6 @@ fn run_any_hit<'a>(
         flags: st.args.ray_flags,
     });
     match invoke(
-        ctx,
         inv,
         ah,
         Stage::AnyHit,
@@ -608,7 +612,6 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
             opaque: true,
             any_hit: None,
             depth,
-            resources: ctx.resources,
         };
         let st_ptr: *mut TraceState = &mut st;
         let inv_t = Inv {
@@ -686,7 +689,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                         // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.
                         let st = unsafe { &mut *st_ptr };
                         match ah {
-                            Some(ah) if !opaque => match run_any_hit(ctx, &inv_t, st, ah, hit) {
+                            Some(ah) if !opaque => match run_any_hit(&inv_t, st, ah, hit) {
                                 AnyHit::Accept => commit(st, hit),
                                 AnyHit::Ignore => Decision::Ignore,
                                 AnyHit::AcceptAndEnd => {
@@ -719,7 +722,6 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                         };
                         let r = Some(RayState { ray, flags });
                         let status = invoke(
-                            ctx,
                             &inv_t,
                             is,
                             Stage::Intersection,
@@ -804,7 +806,6 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         callable_depth: inv.callable_depth,
     };
     invoke(
-        ctx,
         &child_inv,
         entry,
         stage,
@@ -868,16 +869,8 @@ unsafe extern "C" fn host_report_hit(
             shader: inv.shader,
             callable_depth: inv.callable_depth,
         };
-        let tctx = InvocationCtx {
-            host: &HOST,
-            resources: st.resources,
-            runtime: std::ptr::null_mut(),
-            stage: ctx.stage,
-            depth: st.depth,
-            statics: std::ptr::null_mut(),
-        };
         let decision = match st.any_hit {
-            Some(ah) if !st.opaque => match run_any_hit(&tctx, &inv_t, st, ah, hit) {
+            Some(ah) if !st.opaque => match run_any_hit(&inv_t, st, ah, hit) {
                 AnyHit::Accept => commit(st, hit),
                 AnyHit::Ignore => return 0,
                 AnyHit::AcceptAndEnd => {
@@ -952,7 +945,7 @@ unsafe extern "C" fn host_call_shader(
             return s;
         }
         // Callables do not count toward the TraceRay recursion depth.
-        invoke(ctx, inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1)
+        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1)
     }))
     .unwrap_or(Fault::Runtime as u32)
 }
@@ -1039,9 +1032,27 @@ pub fn dispatch(
         )));
     }
     let descs = bindings.descriptors()?;
+    let record_descs: Vec<Option<Vec<ResourceDesc>>> = pipeline
+        .hit_groups
+        .iter()
+        .map(|g| {
+            let g = g.as_ref().filter(|g| !g.local.is_empty())?;
+            let mut d = descs.clone();
+            for (slot, bytes) in &g.local {
+                if let Some(e) = d.get_mut(*slot as usize) {
+                    e.len = bytes.len() as u64;
+                    // Constant buffers are never written by generated code.
+                    e.data = bytes.as_ptr() as *mut u8;
+                    e.kind = dxr_abi::ResourceKind::ConstantBuffer as u32;
+                }
+            }
+            Some(d)
+        })
+        .collect();
     let shared = Shared {
         pipeline,
         bindings,
+        record_descs: &record_descs,
         descs: descs.as_ptr(),
         dims,
     };

@@ -80,6 +80,10 @@ pub struct HitGroupDesc {
     pub any_hit: Option<String>,
     /// The intersection shader (procedural hit groups).
     pub intersection: Option<String>,
+    /// Local root arguments of the record: constant-buffer fields by name, as 32-bit words.
+    /// Every constant buffer one of them belongs to becomes local to this record: its shaders
+    /// read the record's copy (zero except for the fields given) instead of the global binding.
+    pub local: Vec<(String, Vec<u32>)>,
 }
 
 /// A hit group's entry points.
@@ -88,6 +92,8 @@ pub(crate) struct HitGroup {
     pub closest_hit: Option<EntryPoint>,
     pub any_hit: Option<EntryPoint>,
     pub intersection: Option<EntryPoint>,
+    /// Constant buffers local to the record: binding slot and contents.
+    pub local: Vec<(u32, Vec<u8>)>,
 }
 
 /// How shaders are arranged into a pipeline (the shader tables of `D3D12_DISPATCH_RAYS_DESC`).
@@ -173,6 +179,7 @@ impl Pipeline {
                             closest_hit: opt(&h.closest_hit, Stage::ClosestHit)?,
                             any_hit: opt(&h.any_hit, Stage::AnyHit)?,
                             intersection: opt(&h.intersection, Stage::Intersection)?,
+                            local: local_buffers(&reflection, &h.local)?,
                         })
                     })
                     .transpose()
@@ -269,4 +276,46 @@ impl AccelerationStructure {
             });
         best
     }
+}
+
+/// Resolves a record's local root arguments to whole constant buffers.
+fn local_buffers(
+    reflection: &Reflection,
+    fields: &[(String, Vec<u32>)],
+) -> Result<Vec<(u32, Vec<u8>)>, RuntimeError> {
+    let mut out: Vec<(u32, Vec<u8>)> = Vec::new();
+    for (name, words) in fields {
+        let found = reflection.bindings.iter().find_map(|b| match &b.kind {
+            dxr_abi::BindingKind::ConstantBuffer { size, fields } => fields
+                .iter()
+                .find(|f| &f.name == name)
+                .map(|f| (b.slot, *size, f.clone())),
+            _ => None,
+        });
+        let Some((slot, size, f)) = found else {
+            return Err(RuntimeError::Pipeline(format!(
+                "local root argument `{name}` is not a field of any constant buffer the shaders declare"
+            )));
+        };
+        if words.len() != f.ty.components as usize {
+            return Err(RuntimeError::Pipeline(format!(
+                "local root argument `{name}` is {}, which needs {} values, got {}",
+                f.ty.hlsl(),
+                f.ty.components,
+                words.len()
+            )));
+        }
+        let i = match out.iter().position(|(s, _)| *s == slot) {
+            Some(i) => i,
+            None => {
+                out.push((slot, vec![0; size as usize]));
+                out.len() - 1
+            }
+        };
+        for (k, w) in words.iter().enumerate() {
+            let o = f.offset as usize + 4 * k;
+            out[i].1[o..o + 4].copy_from_slice(&w.to_le_bytes());
+        }
+    }
+    Ok(out)
 }

@@ -437,14 +437,23 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
     let hit_groups = match p.hit_groups {
         Some(h) => h
             .into_iter()
-            .map(|h| {
-                Some(HitGroupDesc {
+            .enumerate()
+            .map(|(i, h)| {
+                let mut local = Vec::new();
+                for (name, v) in h.local.iter().flatten() {
+                    let words = runfile::value_words(v).map_err(|e| {
+                        RunError::RunFile(format!("[pipeline] hit_groups[{i}].local.{name}: {e}"))
+                    })?;
+                    local.push((name.clone(), words));
+                }
+                Ok(Some(HitGroupDesc {
                     closest_hit: h.closest_hit,
                     any_hit: h.any_hit,
                     intersection: h.intersection,
-                })
+                    local,
+                }))
             })
-            .collect(),
+            .collect::<Result<Vec<_>, RunError>>()?,
         None => {
             let (ch, ah, is) = (
                 of(Stage::ClosestHit),
@@ -457,6 +466,7 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
                     closest_hit: ch.into_iter().next(),
                     any_hit: ah.into_iter().next(),
                     intersection: is.into_iter().next(),
+                    ..Default::default()
                 };
                 vec![Some(g)]
             } else {

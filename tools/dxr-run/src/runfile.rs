@@ -106,6 +106,8 @@ pub struct HitGroupSpec {
     pub any_hit: Option<String>,
     /// The intersection entry (procedural geometry).
     pub intersection: Option<String>,
+    /// Local root arguments: constant-buffer fields by name (`{ tint = [1.0, 0.0, 0.0] }`).
+    pub local: Option<toml::Table>,
 }
 
 /// `[dispatch]`
