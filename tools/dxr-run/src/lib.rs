@@ -564,6 +564,23 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
                     })
                     .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
                 ),
+                // Non-indexed: consecutive position triples are triangles.
+                (Some(p), None, None, false) => {
+                    if p.len() % 3 != 0 {
+                        return Err(RunError::RunFile(format!(
+                            "{where_}: non-indexed `positions` need a multiple of 3 vertices, got {}",
+                            p.len()
+                        )));
+                    }
+                    let n = p.len() as u32 / 3;
+                    dxr_scene::Geometry::Triangles(
+                        dxr_scene::TriangleBlas::build(&TriangleMesh {
+                            positions: p.clone(),
+                            indices: (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect(),
+                        })
+                        .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
+                    )
+                }
                 (None, None, None, true) => dxr_scene::Geometry::Triangles(
                     dxr_scene::TriangleBlas::build(&default_scene())
                         .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
@@ -573,7 +590,7 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
                 }
                 _ => {
                     return Err(RunError::RunFile(format!(
-                        "{where_}: give `positions` and `indices`, or `aabbs`, or `default = true`"
+                        "{where_}: give `positions` (with `indices`, or non-indexed), or `aabbs`, or `default = true`"
                     )))
                 }
             };
