@@ -16,7 +16,7 @@
 miss = ["Miss0", "Miss1"]
 hit_groups = [
     { closest_hit = "CH", any_hit = "AH" },
-    { closest_hit = "CH", any_hit = "AH", intersection = "IS" },
+    { closest_hit = "BoxCH", any_hit = "BoxAH", intersection = "IS" },
 ]
 [[scene.blas]]
 name = "near"
@@ -44,7 +44,7 @@ contribution = 1
 RWTexture2D<float4> outTex;
 RaytracingAccelerationStructure scene;
 struct P { float t; float inst; float ah; float kind; float ahT; float isT; float missT; };
-struct A { float unused; };
+struct A { float isT; };
 
 [shader("raygeneration")]
 void RG() {
@@ -69,11 +69,18 @@ void IS() {
     ReportHit(5.0, 1, a);
 }
 
+[shader("anyhit")]
+void BoxAH(inout P p, A a) { p.ah++; p.ahT = RayTCurrent(); }
+
 [shader("closesthit")]
 void CH(inout P p, BuiltInTriangleIntersectionAttributes a) {
     p.t = RayTCurrent(); p.inst = InstanceIndex(); p.kind = HitKind();
-    // For the box the attributes are `A`; its first float is the intersection shader's RayTCurrent.
-    if (HitKind() == 1) p.isT = a.barycentrics.x;
+}
+
+[shader("closesthit")]
+void BoxCH(inout P p, A a) {
+    p.t = RayTCurrent(); p.inst = InstanceIndex(); p.kind = HitKind();
+    p.isT = a.isT;
 }
 
 [shader("miss")]

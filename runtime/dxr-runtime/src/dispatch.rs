@@ -852,6 +852,22 @@ unsafe extern "C" fn host_report_hit(
         if t < st.ray.tmin || t > st.tmax || t.is_nan() {
             return 0;
         }
+        // The hit group's shaders must take the struct the intersection shader reports.
+        let group = inv.shared.pipeline.hit_groups.get(hit.hit_group as usize);
+        let taker = group.and_then(|g| g.as_ref()).and_then(|g| {
+            [&g.closest_hit, &g.any_hit]
+                .into_iter()
+                .flatten()
+                .find_map(|e| e.attributes.as_ref().map(|a| (e, a)))
+        });
+        if let Some((e, a)) = taker {
+            if a.size != attr_size {
+                return inv.fail(format!(
+                    "intersection shader `{}` reports {attr_size}-byte attributes, but {} shader `{}` takes `{}` ({} bytes)",
+                    inv.shader, e.stage, e.name, a.name, a.size
+                ));
+            }
+        }
         hit.t = t;
         hit.kind = kind;
         let n = (attr_size as usize).min(32) / 4;

@@ -175,12 +175,14 @@ impl Pipeline {
             .map(|h| {
                 h.as_ref()
                     .map(|h| {
-                        Ok::<_, RuntimeError>(HitGroup {
+                        let g = HitGroup {
                             closest_hit: opt(&h.closest_hit, Stage::ClosestHit)?,
                             any_hit: opt(&h.any_hit, Stage::AnyHit)?,
                             intersection: opt(&h.intersection, Stage::Intersection)?,
                             local: local_buffers(&reflection, &h.local)?,
-                        })
+                        };
+                        check_attributes(&g)?;
+                        Ok::<_, RuntimeError>(g)
                     })
                     .transpose()
             })
@@ -318,4 +320,34 @@ fn local_buffers(
         }
     }
     Ok(out)
+}
+
+/// A hit group's shaders agree on one attribute struct, and a triangle hit group's is
+/// `BuiltInTriangleIntersectionAttributes` (8 bytes); DXR rejects such a state object.
+fn check_attributes(g: &HitGroup) -> Result<(), RuntimeError> {
+    let with = |e: &Option<EntryPoint>| {
+        e.as_ref()
+            .and_then(|e| e.attributes.as_ref().map(|a| (e.name.clone(), a.clone())))
+    };
+    let ch = with(&g.closest_hit);
+    let ah = with(&g.any_hit);
+    if let (Some((cn, ca)), Some((an, aa))) = (&ch, &ah) {
+        if ca.type_id != aa.type_id || ca.size != aa.size {
+            return Err(RuntimeError::Pipeline(format!(
+                "hit group shaders disagree on the attributes: closest-hit `{cn}` takes `{}`, any-hit `{an}` takes `{}`",
+                ca.name, aa.name
+            )));
+        }
+    }
+    if g.intersection.is_none() {
+        if let Some((n, a)) = ch.or(ah) {
+            if a.size != 8 {
+                return Err(RuntimeError::Pipeline(format!(
+                    "`{n}` takes `{}` ({} bytes), but a triangle hit group (no intersection shader) passes BuiltInTriangleIntersectionAttributes (8 bytes)",
+                    a.name, a.size
+                )));
+            }
+        }
+    }
+    Ok(())
 }
