@@ -176,7 +176,8 @@ pub fn sarif(all: &[(SourceMap, Vec<Diagnostic>)]) -> Value {
         .map(|r| {
             json!({
                 "id": r,
-                "helpUri": format!("spec/diagnostics.md#{}", r.to_lowercase()),
+                // helpUri must be an absolute URI; the catalogue is a file of the project.
+                "help": { "text": format!("{r} is described in spec/diagnostics.md of dxr-run.") },
             })
         })
         .collect();

@@ -383,3 +383,41 @@ fn exr_output_set_overrides_and_buffer_dumps() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(std::fs::read_to_string(&dump).unwrap().trim(), "[10]");
 }
+
+#[test]
+fn sarif_validates_against_the_official_schema() {
+    // The SARIF 2.1.0 JSON schema as published by OASIS (tests/data), checked with a JSON Schema
+    // validator, for a file with errors and notes and for a warnings-only file.
+    let schema_text = std::fs::read_to_string(
+        workspace().join("tools/dxr-run/tests/data/sarif-schema-2.1.0.json"),
+    )
+    .expect("schema file");
+    let schema: serde_json::Value = serde_json::from_str(&schema_text).unwrap();
+    let id = schema["$id"].as_str().unwrap().to_string();
+    let mut compiler = boon::Compiler::new();
+    compiler.add_resource(&id, schema).unwrap();
+    let mut schemas = boon::Schemas::new();
+    let index = compiler.compile(&id, &mut schemas).unwrap();
+    for (file, expect_code) in [
+        ("hlsl-tests/sema/slide-verbatim.hlsl", 1),
+        ("hlsl-tests/sema/warnings.hlsl", 0),
+        ("hlsl-tests/sema/recursion.hlsl", 1),
+    ] {
+        let (code, out, _) = dxr_run(&["check", "--diagnostics-format", "sarif", file]);
+        assert_eq!(code, expect_code, "{file}");
+        let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+        if let Err(e) = schemas.validate(&v, index) {
+            panic!("{file}: the SARIF output does not match the schema: {e:#}");
+        }
+    }
+    // And the validator does reject a broken log (so the check above can fail).
+    let (_, out, _) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "sarif",
+        "hlsl-tests/sema/slide-verbatim.hlsl",
+    ]);
+    let mut v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    v["runs"][0]["results"][0]["level"] = serde_json::Value::from("fatal");
+    assert!(schemas.validate(&v, index).is_err());
+}
