@@ -269,6 +269,9 @@ impl Sema<'_> {
                     }
                 }
                 let result = cx.temp(Type::BOOL);
+                self.facts[cx.id.0 as usize]
+                    .report_hits
+                    .push((attr_type, args[2].span));
                 cx.emit(
                     ir::Stmt::ReportHit {
                         t,

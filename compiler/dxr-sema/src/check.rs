@@ -122,6 +122,9 @@ pub(crate) fn check_module(s: &mut Sema) {
     check_recursion(s);
     unread_payload_fields(s);
     let entries = s.module.entries.clone();
+    for e in entries.iter().filter(|e| e.stage == Stage::Intersection) {
+        report_hit_types(s, e);
+    }
     for e in &entries {
         let mut reported = HashSet::new();
         let mut path = vec![(e.func, None::<Span>)];
@@ -186,6 +189,45 @@ fn walk_stage(
         path.push((callee, Some(span)));
         walk_stage(s, entry, path, reported);
         path.pop();
+    }
+}
+
+/// E0404: every `ReportHit` an intersection shader reaches passes one attribute struct (the hit
+/// group's shaders take exactly one).
+fn report_hit_types(s: &mut Sema, entry: &ir::EntryPoint) {
+    let mut seen = HashSet::new();
+    let mut stack = vec![entry.func];
+    let mut first: Option<(ir::StructId, Span)> = None;
+    while let Some(f) = stack.pop() {
+        if !seen.insert(f.0) {
+            continue;
+        }
+        let facts = s.facts[f.0 as usize].clone();
+        stack.extend(facts.calls.iter().map(|(c, _)| *c).rev());
+        for (ty, span) in facts.report_hits {
+            match first {
+                None => first = Some((ty, span)),
+                Some((t0, s0)) if t0 != ty => {
+                    let (a, b) = (
+                        s.module.struct_def(t0).name.clone(),
+                        s.module.struct_def(ty).name.clone(),
+                    );
+                    s.error(
+                        Diagnostic::error(
+                            "E0404",
+                            span,
+                            format!(
+                                "intersection shader `{}` reports `{b}` here but `{a}` elsewhere: every ReportHit of one intersection shader passes the same attribute struct",
+                                s.module.function(entry.func).name
+                            ),
+                        )
+                        .with_label(format!("`{b}`"))
+                        .with_secondary(s0, format!("`{a}` reported here")),
+                    );
+                }
+                _ => {}
+            }
+        }
     }
 }
 

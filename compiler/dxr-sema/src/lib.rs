@@ -58,6 +58,8 @@ pub struct FunctionFacts {
     pub intrinsics: Vec<(u32, Span)>,
     /// User functions called, with their call spans.
     pub calls: Vec<(ir::FuncId, Span)>,
+    /// The attribute struct of each `ReportHit`, with its argument's span.
+    pub report_hits: Vec<(ir::StructId, Span)>,
 }
 
 /// A function body to lower once every declaration is known.
