@@ -1,6 +1,7 @@
 //@ test: check
-// Warnings that cost performance or precision: a payload field no shader reads, implicit
-// float-to-int narrowing, implicit vector truncation. They do not fail a check without -WX.
+// Warnings that cost performance or precision: a payload field no shader reads, a TraceRay
+// whose payload is never read, implicit float-to-int narrowing, implicit vector truncation.
+// They do not fail a check without -WX.
 RaytracingAccelerationStructure scene;
 RWTexture2D<float4> outTex;
 struct Payload {
@@ -20,6 +21,11 @@ void RG() {
     float2 rg = p.color;
 //              ^^^^^^^ warning[W0001]: implicit truncation of vector type
     outTex[DispatchRaysIndex().xy] = float4(rg, level, 1);
+    // The result of this trace goes nowhere.
+    Payload lost;
+    lost.color = 0;
+    TraceRay(scene, 0, 0xFF, 0, 1, 0, r, lost);
+//  ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ warning[W0004]: the payload `lost` of this TraceRay is never read
 }
 
 [shader("closesthit")]

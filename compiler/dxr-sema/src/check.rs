@@ -130,6 +130,8 @@ pub(crate) fn check_module(s: &mut Sema) {
         let mut path = vec![(e.func, None::<Span>)];
         walk_stage(s, e, &mut path, &mut reported);
     }
+    // After the stage checks: on code with errors the warning would be noise.
+    unread_trace_payloads(s);
 }
 
 fn walk_stage(
@@ -380,4 +382,87 @@ fn unread_payload_fields(s: &mut Sema) {
         }
     }
     s.diags.extend(warnings);
+}
+
+/// W0004: a `TraceRay` into a local payload that the function never reads (the shaders' results
+/// are thrown away; usually a forgotten use or the wrong variable).
+fn unread_trace_payloads(s: &mut Sema) {
+    if s.diags.iter().any(|d| d.is_error()) {
+        return;
+    }
+    let mut warnings = Vec::new();
+    for f in &s.module.functions {
+        let mut traces = Vec::new();
+        collect_traces(&f.body, &mut traces);
+        if traces.is_empty() {
+            continue;
+        }
+        let mut read = HashSet::new();
+        let mut note = |p: &ir::Place| {
+            if let ir::PlaceRoot::Local(l) = p.root {
+                read.insert(l.0);
+            }
+        };
+        for e in &f.exprs {
+            if let ir::ExprKind::Load(p) = &e.kind {
+                note(p);
+            }
+        }
+        reads_in_block(&f.body, &mut note);
+        for (local, span) in traces {
+            if !read.contains(&local) {
+                let name = &f.locals[local as usize].name;
+                warnings.push(
+                    Diagnostic::warning(
+                        "W0004",
+                        span,
+                        format!("the payload `{name}` of this TraceRay is never read"),
+                    )
+                    .with_label("the shaders' results are discarded")
+                    .with_note("read the payload after the call, or pass the variable you meant"),
+                );
+            }
+        }
+    }
+    s.diags.extend(warnings);
+}
+
+fn collect_traces(b: &ir::Block, out: &mut Vec<(u32, Span)>) {
+    for (st, span) in b {
+        match st {
+            ir::Stmt::TraceRay(t) => {
+                if let ir::PlaceRoot::Local(l) = t.payload.root {
+                    out.push((l.0, *span));
+                }
+            }
+            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {
+                collect_traces(a, out);
+                collect_traces(b, out);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Places statements read from (besides expression loads).
+fn reads_in_block(b: &ir::Block, note: &mut dyn FnMut(&ir::Place)) {
+    for (st, _) in b {
+        match st {
+            ir::Stmt::Copy(_, src) => note(src),
+            ir::Stmt::Call(_, args, _) => {
+                for a in args {
+                    if let ir::Arg::Aggregate(p) | ir::Arg::Ref(p) = a {
+                        note(p);
+                    }
+                }
+            }
+            ir::Stmt::CallShader { param, .. } => note(param),
+            ir::Stmt::ReportHit { attributes, .. } => note(attributes),
+            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {
+                reads_in_block(a, note);
+                reads_in_block(b, note);
+            }
+            _ => {}
+        }
+    }
 }
