@@ -171,6 +171,25 @@ fn elem(ty: &ir::Type) -> Option<ElemType> {
     })
 }
 
+fn trace_payload_types(m: &ir::Module, b: &ir::Block, out: &mut Vec<StructLayoutInfo>) {
+    for (st, _) in b {
+        match st {
+            ir::Stmt::TraceRay(t) => {
+                if let Some(i) = struct_info(m, &ir::Type::Struct(t.payload_type)) {
+                    if !out.iter().any(|o| o.type_id == i.type_id) {
+                        out.push(i);
+                    }
+                }
+            }
+            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {
+                trace_payload_types(m, a, out);
+                trace_payload_types(m, b, out);
+            }
+            _ => {}
+        }
+    }
+}
+
 fn struct_info(m: &ir::Module, ty: &ir::Type) -> Option<StructLayoutInfo> {
     let ir::Type::Struct(s) = ty else {
         return None;
@@ -335,9 +354,14 @@ pub fn compile_with(
             }
         })
         .collect();
+    let mut trace_payloads: Vec<StructLayoutInfo> = Vec::new();
+    for f in &m.functions {
+        trace_payload_types(&m, &f.body, &mut trace_payloads);
+    }
     let reflection = Reflection {
         entries,
         bindings: bindings(&m),
+        trace_payloads,
     };
     let timings = Timings {
         jit: jit.compile_time,

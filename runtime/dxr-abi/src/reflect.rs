@@ -156,6 +156,8 @@ pub struct Reflection {
     pub entries: Vec<EntryPoint>,
     /// Resource bindings by slot.
     pub bindings: Vec<Binding>,
+    /// The payload types the library's TraceRay calls pass, each once.
+    pub trace_payloads: Vec<StructLayoutInfo>,
 }
 
 impl Reflection {

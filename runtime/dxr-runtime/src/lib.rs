@@ -187,6 +187,7 @@ impl Pipeline {
                     .transpose()
             })
             .collect::<Result<Vec<_>, _>>()?;
+        check_payloads(&reflection, &miss, &hit_groups)?;
         let callables = desc
             .callables
             .iter()
@@ -345,6 +346,35 @@ fn check_attributes(g: &HitGroup) -> Result<(), RuntimeError> {
                 return Err(RuntimeError::Pipeline(format!(
                     "`{n}` takes `{}` ({} bytes), but a triangle hit group (no intersection shader) passes BuiltInTriangleIntersectionAttributes (8 bytes)",
                     a.name, a.size
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// When every TraceRay of the library passes one payload type, each miss, closest-hit and any-hit
+/// shader in the tables must take it (with several types, the match is checked per ray).
+fn check_payloads(
+    reflection: &Reflection,
+    miss: &[Option<EntryPoint>],
+    hit_groups: &[Option<HitGroup>],
+) -> Result<(), RuntimeError> {
+    let [only] = reflection.trace_payloads.as_slice() else {
+        return Ok(());
+    };
+    let shaders = miss.iter().flatten().chain(
+        hit_groups
+            .iter()
+            .flatten()
+            .flat_map(|g| [&g.closest_hit, &g.any_hit].into_iter().flatten()),
+    );
+    for e in shaders {
+        if let Some(p) = &e.payload {
+            if p.type_id != only.type_id || p.size != only.size {
+                return Err(RuntimeError::Pipeline(format!(
+                    "{} shader `{}` takes payload `{}` ({} bytes), but every TraceRay in the library passes `{}` ({} bytes)",
+                    e.stage, e.name, p.name, p.size, only.name, only.size
                 )));
             }
         }

@@ -439,10 +439,64 @@ fn check(
     };
     let mut includes = dxr_run::FsIncludes { dirs: include };
     let mut io_error = false;
+    let mut compile_error = false;
     let mut all = Vec::new();
     let stderr = std::io::stderr();
     let mut err = stderr.lock();
     for path in files {
+        if path.is_dir() || path.extension().is_some_and(|e| e == "toml") {
+            // A run file: compile its shader, then build its pipeline, which checks the shader
+            // tables against the entry points (stages, payload and attribute types).
+            let run = match dxr_run::load(path) {
+                Ok(r) => r,
+                Err(e) => {
+                    let _ = writeln!(err, "error: {e}");
+                    io_error = true;
+                    continue;
+                }
+            };
+            match dxr_run::compile_run(&run, OptLevel::None) {
+                Ok((lib, mut sources)) => {
+                    let mut diags = lib.warnings.clone();
+                    let pipeline = dxr_run::pipeline_desc(&run, &lib).and_then(|d| {
+                        dxr_runtime::Pipeline::new(lib.reflection.clone(), lib.code(), &d)
+                            .map_err(dxr_run::RunError::Runtime)
+                    });
+                    if let Err(e) = pipeline {
+                        let msg = match e {
+                            dxr_run::RunError::Runtime(dxr_runtime::RuntimeError::Pipeline(m)) => m,
+                            e => e.to_string(),
+                        };
+                        // Point at the [pipeline] table when the run file has one.
+                        let at = run.source.find("[pipeline]").unwrap_or(0);
+                        let len = if run.source.contains("[pipeline]") {
+                            10
+                        } else {
+                            0
+                        };
+                        let file = sources.add(path.display().to_string(), run.source.clone());
+                        diags.push(
+                            dxr_diag::Diagnostic::error(
+                                "E0500",
+                                dxr_diag::Span::new(file, at, at + len),
+                                msg,
+                            )
+                            .with_label("the pipeline this run file describes"),
+                        );
+                    }
+                    all.push((sources, diags));
+                }
+                Err(dxr_run::RunError::Compile(text)) => {
+                    let _ = write!(err, "{text}");
+                    compile_error = true;
+                }
+                Err(e) => {
+                    let _ = writeln!(err, "error: {e}");
+                    io_error = true;
+                }
+            }
+            continue;
+        }
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
             Err(e) => {
@@ -488,7 +542,7 @@ fn check(
     }
     if io_error {
         3
-    } else if any_error || (werror && any_warning) {
+    } else if any_error || compile_error || (werror && any_warning) {
         1
     } else {
         0

@@ -421,3 +421,36 @@ fn sarif_validates_against_the_official_schema() {
     v["runs"][0]["results"][0]["level"] = serde_json::Value::from("fatal");
     assert!(schemas.validate(&v, index).is_err());
 }
+
+#[test]
+fn check_builds_the_pipeline_of_a_run_file() {
+    // A run file given to `check` has its shader tables checked too: here a miss shader whose
+    // payload differs from the one every TraceRay passes (E0500, exit 1).
+    let dir = temp("check-run");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::copy(
+        workspace().join("hlsl-tests/run/payload-type-mismatch.hlsl"),
+        dir.join("s.hlsl"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("run.toml"),
+        "shader = \"s.hlsl\"\n[pipeline]\nmiss = [\"Miss\"]\n",
+    )
+    .unwrap();
+    let run = dir.join("run.toml");
+    let (code, _, err) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "gnu",
+        run.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("run.toml:2:1: error: miss shader `Miss` takes payload `Other` (20 bytes), but every TraceRay in the library passes `Payload` (16 bytes) [E0500]"),
+        "{err}"
+    );
+    // The sample's run file is consistent.
+    let (code, _, err) = dxr_run(&["check", "samples/pinhole"]);
+    assert_eq!(code, 0, "{err}");
+}
