@@ -29,14 +29,16 @@ def call_line(name, ret):
         pre=''; line='    %s();'%name
     elif name=='CallShader':
         pre=''; line='    CallShader(0, q);'
+    elif name=='RayQuery':
+        pre='    RayDesc rq{k} = (RayDesc)0;\n    RayQuery<RAY_FLAG_NONE> query{k};\n'
+        line='    query{k}.TraceRayInline(scene, 0, 0xFF, rq{k});'
     else:
         pre=''; line='    %s v = %s();'%(ret, name)
-    col=line.index(name)+1
+    col=line.index(name)+1 if name in line else 1
     return pre, line, col
 count=0
 allowed_by_stage={s:[] for s in STAGES}
 for name, ret, stages in rows:
-    if name=='RayQuery': continue
     allowed=[STAGES[i] for i in range(6) if stages[i]=='Y']
     for i,s in enumerate(STAGES):
         if stages[i]=='Y':
@@ -64,7 +66,7 @@ struct A {{ float2 b; }};
         open(f'hlsl-tests/stage/{name}-in-{s}.hlsl','w').write(body)
         count+=1
 # the clean pipeline: every intrinsic where it is allowed
-parts=['//@ test: check','// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed (RayQuery','// is not supported yet). No diagnostics.','RaytracingAccelerationStructure scene;','struct P { float4 c; };','struct A { float2 b; };','']
+parts=['//@ test: check','// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed. No','// diagnostics.','RaytracingAccelerationStructure scene;','struct P { float4 c; };','struct A { float2 b; };','']
 for s in STAGES:
     parts.append(f'[shader("{s}")]')
     parts.append(SIG[s].replace('Entry', 'Entry_'+s)+' {')
@@ -74,7 +76,8 @@ for s in STAGES:
         pre, line, col = call_line(name, ret)
         line=line.replace(' v = ', ' v%d = '%k).replace('(1.0, 0, ha)', '(1.0, 0, ha%d)'%k)
         pre=pre.replace(' r = ', ' r%d = '%k).replace(' ha = ', ' ha%d = '%k)
-        line=line.replace(', r, ', ', r%d, '%k)
+        line=line.replace(', r, ', ', r%d, '%k).replace('{k}', str(k))
+        pre=pre.replace('{k}', str(k))
         if pre: parts.append(pre.rstrip('\n'))
         parts.append(line)
         k+=1

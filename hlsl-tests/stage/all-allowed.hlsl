@@ -1,6 +1,6 @@
 //@ test: check
-// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed (RayQuery
-// is not supported yet). No diagnostics.
+// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed. No
+// diagnostics.
 RaytracingAccelerationStructure scene;
 struct P { float4 c; };
 struct A { float2 b; };
@@ -13,6 +13,9 @@ void Entry_raygeneration() {
     RayDesc r2 = (RayDesc)0;
     TraceRay(scene, 0, 0xFF, 0, 1, 0, r2, q);
     CallShader(0, q);
+    RayDesc rq4 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query4;
+    query4.TraceRayInline(scene, 0, 0xFF, rq4);
 }
 
 [shader("intersection")]
@@ -39,6 +42,9 @@ void Entry_intersection() {
     float3x4 v18 = WorldToObject();
     A ha19 = (A)0;
     ReportHit(1.0, 0, ha19);
+    RayDesc rq20 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query20;
+    query20.TraceRayInline(scene, 0, 0xFF, rq20);
 }
 
 [shader("anyhit")]
@@ -66,6 +72,9 @@ void Entry_anyhit(inout P p, in A a) {
     uint v19 = HitKind();
     IgnoreHit();
     AcceptHitAndEndSearch();
+    RayDesc rq22 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query22;
+    query22.TraceRayInline(scene, 0, 0xFF, rq22);
 }
 
 [shader("closesthit")]
@@ -94,6 +103,9 @@ void Entry_closesthit(inout P p, in A a) {
     RayDesc r20 = (RayDesc)0;
     TraceRay(scene, 0, 0xFF, 0, 1, 0, r20, q);
     CallShader(0, q);
+    RayDesc rq22 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query22;
+    query22.TraceRayInline(scene, 0, 0xFF, rq22);
 }
 
 [shader("miss")]
@@ -109,6 +121,9 @@ void Entry_miss(inout P p) {
     RayDesc r7 = (RayDesc)0;
     TraceRay(scene, 0, 0xFF, 0, 1, 0, r7, q);
     CallShader(0, q);
+    RayDesc rq9 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query9;
+    query9.TraceRayInline(scene, 0, 0xFF, rq9);
 }
 
 [shader("callable")]
@@ -117,4 +132,7 @@ void Entry_callable(inout P p) {
     uint3 v0 = DispatchRaysIndex();
     uint3 v1 = DispatchRaysDimensions();
     CallShader(0, q);
+    RayDesc rq3 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query3;
+    query3.TraceRayInline(scene, 0, 0xFF, rq3);
 }
