@@ -79,6 +79,8 @@ fn pipeline(lib: &dxr_compiler::Library, relabel: bool) -> Result<Pipeline, Runt
             })],
             callables: vec![],
             max_recursion_depth: 1,
+            max_payload_size: None,
+            max_attribute_size: None,
         },
     )
 }
@@ -144,6 +146,8 @@ fn binding_errors_are_values() {
             hit_groups: vec![],
             callables: vec![],
             max_recursion_depth: 1,
+            max_payload_size: None,
+            max_attribute_size: None,
         },
     )
     .unwrap_err();

@@ -109,6 +109,11 @@ pub struct PipelineDesc {
     pub callables: Vec<Option<String>>,
     /// `MaxTraceRecursionDepth` (0 to 31).
     pub max_recursion_depth: u32,
+    /// `D3D12_RAYTRACING_SHADER_CONFIG`: the largest payload and attribute structs, in bytes
+    /// (`None`: no limit beyond DXR's 32-byte attribute maximum).
+    pub max_payload_size: Option<u32>,
+    /// See `max_payload_size`.
+    pub max_attribute_size: Option<u32>,
 }
 
 /// A compiled pipeline, ready to dispatch.
@@ -162,6 +167,12 @@ impl Pipeline {
                 desc.max_recursion_depth
             )));
         }
+        if desc.max_attribute_size.is_some_and(|n| n > 32) {
+            return Err(RuntimeError::Pipeline(format!(
+                "max_attribute_size is {}, but DXR allows at most 32 bytes",
+                desc.max_attribute_size.unwrap_or_default()
+            )));
+        }
         let raygen = find(&desc.raygen, Stage::RayGeneration)?;
         let miss = desc
             .miss
@@ -188,6 +199,7 @@ impl Pipeline {
             })
             .collect::<Result<Vec<_>, _>>()?;
         check_payloads(&reflection, &miss, &hit_groups)?;
+        check_sizes(desc, &reflection, &miss, &hit_groups)?;
         let callables = desc
             .callables
             .iter()
@@ -375,6 +387,58 @@ fn check_payloads(
                 return Err(RuntimeError::Pipeline(format!(
                     "{} shader `{}` takes payload `{}` ({} bytes), but every TraceRay in the library passes `{}` ({} bytes)",
                     e.stage, e.name, p.name, p.size, only.name, only.size
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The shader config's size limits against every payload and attribute struct in the pipeline.
+fn check_sizes(
+    desc: &PipelineDesc,
+    reflection: &Reflection,
+    miss: &[Option<EntryPoint>],
+    hit_groups: &[Option<HitGroup>],
+) -> Result<(), RuntimeError> {
+    let shaders: Vec<&EntryPoint> = miss
+        .iter()
+        .flatten()
+        .chain(hit_groups.iter().flatten().flat_map(|g| {
+            [&g.closest_hit, &g.any_hit, &g.intersection]
+                .into_iter()
+                .flatten()
+        }))
+        .collect();
+    if let Some(max) = desc.max_payload_size {
+        let payloads = shaders
+            .iter()
+            .filter_map(|e| {
+                e.payload
+                    .as_ref()
+                    .map(|p| (format!("{} shader `{}`", e.stage, e.name), p))
+            })
+            .chain(
+                reflection
+                    .trace_payloads
+                    .iter()
+                    .map(|p| ("a TraceRay".to_string(), p)),
+            );
+        for (who, p) in payloads {
+            if p.size > max {
+                return Err(RuntimeError::Pipeline(format!(
+                    "{who} uses payload `{}` of {} bytes, above max_payload_size {max}",
+                    p.name, p.size
+                )));
+            }
+        }
+    }
+    if let Some(max) = desc.max_attribute_size {
+        for e in &shaders {
+            if let Some(a) = e.attributes.as_ref().filter(|a| a.size > max) {
+                return Err(RuntimeError::Pipeline(format!(
+                    "{} shader `{}` takes attributes `{}` of {} bytes, above max_attribute_size {max}",
+                    e.stage, e.name, a.name, a.size
                 )));
             }
         }

@@ -60,6 +60,8 @@ pub fn render_triangle(width: u32, height: u32) -> Result<Vec<[f32; 4]>, String>
         })],
         callables: vec![],
         max_recursion_depth: 1,
+        max_payload_size: None,
+        max_attribute_size: None,
     };
     let pipeline =
         Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(|e| e.to_string())?;

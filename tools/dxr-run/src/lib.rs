@@ -493,6 +493,8 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
         hit_groups,
         callables,
         max_recursion_depth: p.max_recursion_depth.unwrap_or(1),
+        max_payload_size: p.max_payload_size,
+        max_attribute_size: p.max_attribute_size,
     })
 }
 

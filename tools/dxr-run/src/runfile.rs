@@ -92,6 +92,10 @@ pub struct PipelineSpec {
     pub hit_groups: Option<Vec<HitGroupSpec>>,
     /// MaxTraceRecursionDepth (default 1).
     pub max_recursion_depth: Option<u32>,
+    /// D3D12_RAYTRACING_SHADER_CONFIG::MaxPayloadSizeInBytes.
+    pub max_payload_size: Option<u32>,
+    /// D3D12_RAYTRACING_SHADER_CONFIG::MaxAttributeSizeInBytes (at most 32).
+    pub max_attribute_size: Option<u32>,
     /// Callable entries by CallShader index.
     pub callables: Option<Vec<String>>,
 }
