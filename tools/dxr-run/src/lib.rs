@@ -865,6 +865,46 @@ fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
     cam.position = (center + dir.normalize() * dist).to_array();
 }
 
+/// Whether a run-file key names `b` by its explicit register: `t0`, `t0, space1` or
+/// `register(u2, space1)` (space 0 when not written).
+fn names_register(key: &str, b: &dxr_abi::Binding) -> bool {
+    let Some(r) = &b.register else {
+        return false;
+    };
+    let k: String = key
+        .chars()
+        .filter(|c| !c.is_whitespace())
+        .collect::<String>()
+        .to_lowercase();
+    let k = k
+        .strip_prefix("register(")
+        .and_then(|k| k.strip_suffix(')'))
+        .unwrap_or(&k);
+    let (reg, space) = match k.split_once(',') {
+        Some((reg, sp)) => match sp.strip_prefix("space").and_then(|n| n.parse::<u32>().ok()) {
+            Some(n) => (reg, n),
+            None => return false,
+        },
+        None => (k, 0),
+    };
+    let mut chars = reg.chars();
+    let class = chars.next();
+    let index = chars.as_str().parse::<u32>().ok();
+    class == Some(r.class) && index == Some(r.index) && space == r.space
+}
+
+/// The run-file entry for a binding: by its HLSL name, else by its register.
+fn lookup<'a, T>(
+    map: &'a std::collections::BTreeMap<String, T>,
+    b: &dxr_abi::Binding,
+) -> Option<&'a T> {
+    map.get(&b.name).or_else(|| {
+        map.iter()
+            .find(|(k, _)| names_register(k, b))
+            .map(|(_, v)| v)
+    })
+}
+
 fn bind_resources(
     run: &Run,
     bindings: &mut Bindings,
@@ -878,10 +918,13 @@ fn bind_resources(
         .chain(spec.textures.keys())
         .chain(spec.samplers.keys())
     {
-        if !layout.iter().any(|b| &b.name == name) {
+        if !layout
+            .iter()
+            .any(|b| &b.name == name || names_register(name, b))
+        {
             let names: Vec<&str> = layout.iter().map(|b| b.name.as_str()).collect();
             return Err(RunError::RunFile(format!(
-                "the run file binds `{name}`, which the shader does not declare (it declares: {})",
+                "the run file binds `{name}`, which the shader does not declare (it declares: {}; a key may also be an explicit register such as \"t0, space1\")",
                 names.join(", ")
             )));
         }
@@ -895,7 +938,7 @@ fn bind_resources(
             _ => None,
         };
         if let Some((stride, kinds)) = buffer {
-            let data = match spec.buffers.get(&b.name) {
+            let data = match lookup(&spec.buffers, b) {
                 Some(runfile::BufferSpec {
                     scene: Some(what), ..
                 }) => scene_words(what, mesh)
@@ -911,7 +954,7 @@ fn bind_resources(
         }
         match &b.kind {
             BindingKind::Sampler => {
-                let s = spec.samplers.get(&b.name).cloned().unwrap_or_default();
+                let s = lookup(&spec.samplers, b).cloned().unwrap_or_default();
                 let filter = match s.filter.as_deref().unwrap_or("linear") {
                     "linear" => dxr_runtime::Filter::Linear,
                     "point" => dxr_runtime::Filter::Point,
@@ -939,7 +982,7 @@ fn bind_resources(
                     .map_err(RunError::Runtime)?;
             }
             BindingKind::Texture2D { texel } => {
-                let Some(t) = spec.textures.get(&b.name) else {
+                let Some(t) = lookup(&spec.textures, b) else {
                     continue;
                 };
                 let tex = load_texture(run, t, *texel)
