@@ -544,48 +544,35 @@ impl Gen<'_, '_> {
     fn place(&mut self, p: &ir::Place) -> R<(Loc, Type)> {
         let mut ty = self.root_type(p.root);
         let mut dyn_bound: Option<Value> = None;
-        let (mut addr, mut offset) = match p.root {
-            ir::PlaceRoot::Local(l) => match self.locals[l.0 as usize] {
-                Storage::Var(v) => {
-                    let comps = match p.path.as_slice() {
-                        [] => None,
-                        [ir::PlaceElem::Components(c)] => Some(c.clone()),
-                        _ => return err("path into a value variable"),
-                    };
-                    let var_ty = ty.clone();
-                    let rty = match &comps {
-                        Some(c) => Type::vec(
-                            var_ty.scalar_kind().unwrap_or(ScalarKind::Float),
-                            c.len() as u8,
-                        ),
-                        None => var_ty.clone(),
-                    };
-                    return Ok((Loc::Var(v, var_ty, comps), rty));
-                }
-                Storage::Mem(s) => (self.b.ins().stack_addr(PTR, s, 0), 0),
-                Storage::Ptr(v) => (v, 0),
-            },
-            ir::PlaceRoot::Param(i) => match self.params[i as usize] {
-                Storage::Var(v) => {
-                    let comps = match p.path.as_slice() {
-                        [] => None,
-                        [ir::PlaceElem::Components(c)] => Some(c.clone()),
-                        _ => return err("path into a value parameter"),
-                    };
-                    let var_ty = ty.clone();
-                    let rty = match &comps {
-                        Some(c) => Type::vec(
-                            var_ty.scalar_kind().unwrap_or(ScalarKind::Float),
-                            c.len() as u8,
-                        ),
-                        None => var_ty.clone(),
-                    };
-                    return Ok((Loc::Var(v, var_ty, comps), rty));
-                }
-                Storage::Ptr(v) => (v, 0),
-                Storage::Mem(s) => (self.b.ins().stack_addr(PTR, s, 0), 0),
-            },
-            ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
+        let storage = match p.root {
+            ir::PlaceRoot::Local(l) => Some(self.locals[l.0 as usize]),
+            ir::PlaceRoot::Param(i) => Some(self.params[i as usize]),
+            ir::PlaceRoot::Global(_) => None,
+        };
+        let (mut addr, mut offset) = match (storage, p.root) {
+            // Locals and parameters are stored alike.
+            (Some(Storage::Var(v)), _) => {
+                let comps = match p.path.as_slice() {
+                    [] => None,
+                    [ir::PlaceElem::Components(c)] => Some(c.clone()),
+                    _ => return err("path into a value variable"),
+                };
+                let var_ty = ty.clone();
+                let rty = match &comps {
+                    Some(c) => Type::vec(
+                        var_ty.scalar_kind().unwrap_or(ScalarKind::Float),
+                        c.len() as u8,
+                    ),
+                    None => var_ty.clone(),
+                };
+                return Ok((Loc::Var(v, var_ty, comps), rty));
+            }
+            (Some(Storage::Mem(s)), _) => (self.b.ins().stack_addr(PTR, s, 0), 0),
+            (Some(Storage::Ptr(v)), _) => (v, 0),
+            (None, ir::PlaceRoot::Local(_) | ir::PlaceRoot::Param(_)) => {
+                return err("a local or parameter without storage")
+            }
+            (None, ir::PlaceRoot::Global(g)) => match &self.m.global(g).kind {
                 ir::GlobalKind::CBufferField { slot, offset, .. } => {
                     let desc = self.resource_desc(*slot);
                     let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);

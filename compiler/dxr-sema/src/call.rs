@@ -165,19 +165,7 @@ impl Sema<'_> {
         if args.len() == want {
             return true;
         }
-        self.error(
-            Diagnostic::error(
-                "E0234",
-                span,
-                format!(
-                    "`{}` takes {want} argument{}, found {}",
-                    name.name,
-                    if want == 1 { "" } else { "s" },
-                    args.len()
-                ),
-            )
-            .with_label("wrong number of arguments"),
-        );
+        self.error(arity_error(name, want, args.len(), span));
         false
     }
 
@@ -877,18 +865,7 @@ impl Sema<'_> {
             let want = sig.params.len() - (given - args.len());
             let def = sig.span;
             self.error(
-                Diagnostic::error(
-                    "E0234",
-                    span,
-                    format!(
-                        "`{}` takes {want} argument{}, found {}",
-                        name.name,
-                        if want == 1 { "" } else { "s" },
-                        args.len()
-                    ),
-                )
-                .with_label("wrong number of arguments")
-                .with_secondary(def, "defined here"),
+                arity_error(name, want, args.len(), span).with_secondary(def, "defined here"),
             );
             return Val::Poison;
         };
@@ -1548,4 +1525,18 @@ impl Sema<'_> {
             None => Val::Void,
         }
     }
+}
+
+/// E0234 for a call with the wrong number of arguments.
+fn arity_error(name: &ast::Ident, want: usize, found: usize, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E0234",
+        span,
+        format!(
+            "`{}` takes {want} argument{}, found {found}",
+            name.name,
+            if want == 1 { "" } else { "s" },
+        ),
+    )
+    .with_label("wrong number of arguments")
 }

@@ -1143,20 +1143,25 @@ impl Sema<'_> {
         }
     }
 
+    /// The index of field `name` of struct `sid`, or E0223 with a suggestion.
+    fn field_index(&mut self, sid: ir::StructId, name: &ast::Ident) -> Option<usize> {
+        let def = self.module.struct_def(sid);
+        if let Some(i) = def.fields.iter().position(|(n, _)| *n == name.name) {
+            return Some(i);
+        }
+        let hint = suggest(&name.name, def.fields.iter().map(|(n, _)| n.as_str()));
+        let msg = format!("`{}` has no field `{}`", def.name, name.name);
+        self.error(
+            Diagnostic::error("E0223", name.span, msg)
+                .with_label("unknown field")
+                .with_suggestion(hint),
+        );
+        None
+    }
+
     fn member(&mut self, cx: &mut FnCx, base: Val, name: &ast::Ident, span: Span) -> Val {
         if let Val::View(cb, sid) = &base {
-            let def = self.module.struct_def(*sid).clone();
-            if !def.fields.iter().any(|(n, _)| *n == name.name) {
-                let hint = suggest(&name.name, def.fields.iter().map(|(n, _)| n.as_str()));
-                self.error(
-                    Diagnostic::error(
-                        "E0223",
-                        name.span,
-                        format!("`{}` has no field `{}`", def.name, name.name),
-                    )
-                    .with_label("unknown field")
-                    .with_suggestion(hint),
-                );
+            if self.field_index(*sid, name).is_none() {
                 return Val::Poison;
             }
             let field = ast::Ident {
@@ -1178,21 +1183,10 @@ impl Sema<'_> {
             }
         };
         if let Type::Struct(sid) = ty {
-            let def = self.module.struct_def(sid).clone();
-            let Some(idx) = def.fields.iter().position(|(n, _)| *n == name.name) else {
-                let hint = suggest(&name.name, def.fields.iter().map(|(n, _)| n.as_str()));
-                self.error(
-                    Diagnostic::error(
-                        "E0223",
-                        name.span,
-                        format!("`{}` has no field `{}`", def.name, name.name),
-                    )
-                    .with_label("unknown field")
-                    .with_suggestion(hint),
-                );
+            let Some(idx) = self.field_index(sid, name) else {
                 return Val::Poison;
             };
-            let fty = def.fields[idx].1.clone();
+            let fty = self.module.struct_def(sid).fields[idx].1.clone();
             return match base {
                 Val::Place(mut p, _) => {
                     p.path.push(ir::PlaceElem::Field(idx as u32));

@@ -419,13 +419,48 @@ unsafe extern "C" fn host_trace_ray(
 }
 
 /// Instance flags (fact sheet §3.4).
-pub(crate) const INSTANCE_CULL_DISABLE: u32 = 0x1;
-pub(crate) const INSTANCE_FRONT_CCW: u32 = 0x2;
+const INSTANCE_CULL_DISABLE: u32 = 0x1;
+const INSTANCE_FRONT_CCW: u32 = 0x2;
 const INSTANCE_FORCE_OPAQUE: u32 = 0x4;
 const INSTANCE_FORCE_NON_OPAQUE: u32 = 0x8;
 
+/// A candidate that the ray's flags do not cull: its opacity and, for a triangle, whether it
+/// faces the ray once the instance flags are applied (false for procedural primitives).
+pub(crate) struct Survivor {
+    pub opaque: bool,
+    pub front: bool,
+}
+
+/// Opacity and culling shared by TraceRay and RayQuery (fact sheet §5.6, §5.7); `facing` is a
+/// triangle's object-space front-face test, `None` for a procedural primitive.
+pub(crate) fn cull(
+    inst: &dxr_scene::Instance,
+    geometry_opaque: bool,
+    facing: Option<bool>,
+    flags: u32,
+) -> Option<Survivor> {
+    let opaque = is_opaque(geometry_opaque, inst.flags, flags);
+    if (opaque && flags & ray_flags::CULL_OPAQUE != 0)
+        || (!opaque && flags & ray_flags::CULL_NON_OPAQUE != 0)
+    {
+        return None;
+    }
+    let front = match facing {
+        Some(f) => f ^ (inst.flags & INSTANCE_FRONT_CCW != 0),
+        None => false,
+    };
+    if facing.is_some()
+        && inst.flags & INSTANCE_CULL_DISABLE == 0
+        && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
+            || (front && flags & ray_flags::CULL_FRONT_FACING_TRIANGLES != 0))
+    {
+        return None;
+    }
+    Some(Survivor { opaque, front })
+}
+
 /// Opacity in the order of fact sheet §5.6: geometry, then instance, then ray flags.
-pub(crate) fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) -> bool {
+fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) -> bool {
     let mut opaque = geometry_opaque;
     // [policy] FORCE_OPAQUE wins over FORCE_NON_OPAQUE on one instance (as AMD's GPURT).
     if instance_flags & INSTANCE_FORCE_OPAQUE != 0 {
@@ -652,12 +687,11 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                     )));
                     return Decision::End;
                 };
-                let opaque = is_opaque(geom.opaque, inst.flags, flags);
-                if (opaque && flags & ray_flags::CULL_OPAQUE != 0)
-                    || (!opaque && flags & ray_flags::CULL_NON_OPAQUE != 0)
-                {
+                let Some(Survivor { opaque, front }) =
+                    cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags)
+                else {
                     return Decision::Ignore;
-                }
+                };
                 let mut hit = HitInfo {
                     t: 0.0,
                     instance: c.instance,
@@ -668,14 +702,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                     attrs: [0; 8],
                 };
                 match c.triangle {
-                    Some((t, bary, front)) => {
-                        let front = front ^ (inst.flags & INSTANCE_FRONT_CCW != 0);
-                        if inst.flags & INSTANCE_CULL_DISABLE == 0
-                            && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
-                                || (front && flags & ray_flags::CULL_FRONT_FACING_TRIANGLES != 0))
-                        {
-                            return Decision::Ignore;
-                        }
+                    Some((t, bary, _)) => {
                         hit.t = t;
                         hit.kind = if front {
                             dxr_abi::hit_kind::TRIANGLE_FRONT_FACE

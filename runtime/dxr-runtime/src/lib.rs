@@ -365,6 +365,20 @@ fn check_attributes(g: &HitGroup) -> Result<(), RuntimeError> {
     Ok(())
 }
 
+/// Every shader a TraceRay can reach: the miss table and each hit group's shaders.
+fn table_shaders<'a>(
+    miss: &'a [Option<EntryPoint>],
+    hit_groups: &'a [Option<HitGroup>],
+) -> impl Iterator<Item = &'a EntryPoint> {
+    miss.iter()
+        .flatten()
+        .chain(hit_groups.iter().flatten().flat_map(|g| {
+            [&g.closest_hit, &g.any_hit, &g.intersection]
+                .into_iter()
+                .flatten()
+        }))
+}
+
 /// When every TraceRay of the library passes one payload type, each miss, closest-hit and any-hit
 /// shader in the tables must take it (with several types, the match is checked per ray).
 fn check_payloads(
@@ -375,13 +389,7 @@ fn check_payloads(
     let [only] = reflection.trace_payloads.as_slice() else {
         return Ok(());
     };
-    let shaders = miss.iter().flatten().chain(
-        hit_groups
-            .iter()
-            .flatten()
-            .flat_map(|g| [&g.closest_hit, &g.any_hit].into_iter().flatten()),
-    );
-    for e in shaders {
+    for e in table_shaders(miss, hit_groups) {
         if let Some(p) = &e.payload {
             if p.type_id != only.type_id || p.size != only.size {
                 return Err(RuntimeError::Pipeline(format!(
@@ -401,15 +409,7 @@ fn check_sizes(
     miss: &[Option<EntryPoint>],
     hit_groups: &[Option<HitGroup>],
 ) -> Result<(), RuntimeError> {
-    let shaders: Vec<&EntryPoint> = miss
-        .iter()
-        .flatten()
-        .chain(hit_groups.iter().flatten().flat_map(|g| {
-            [&g.closest_hit, &g.any_hit, &g.intersection]
-                .into_iter()
-                .flatten()
-        }))
-        .collect();
+    let shaders: Vec<&EntryPoint> = table_shaders(miss, hit_groups).collect();
     if let Some(max) = desc.max_payload_size {
         let payloads = shaders
             .iter()

@@ -6,7 +6,7 @@
 //! handed to the shader. No shader runs during traversal, so the state lives outside the JIT
 //! stack, indexed by the handle the generated code holds; copies of a handle share one state.
 
-use crate::dispatch::{is_opaque, Inv, INSTANCE_CULL_DISABLE, INSTANCE_FRONT_CCW};
+use crate::dispatch::{cull, Inv, Survivor};
 use dxr_abi::{ray_flags, RayDesc, RayQueryArgs, RAY_QUERY_METHODS};
 use dxr_scene::RayInput;
 
@@ -281,32 +281,19 @@ fn trace_ray_inline(inv: &Inv, handle: u32, args: &[u32; 12]) -> R<()> {
                     return dxr_scene::Decision::Ignore;
                 };
                 let geom = &blas.geometries[c.geometry as usize];
-                let opaque = is_opaque(geom.opaque, inst.flags, flags);
-                if (opaque && flags & ray_flags::CULL_OPAQUE != 0)
-                    || (!opaque && flags & ray_flags::CULL_NON_OPAQUE != 0)
-                {
+                let Some(Survivor { opaque, front }) =
+                    cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags)
+                else {
                     return dxr_scene::Decision::Ignore;
-                }
-                let mut hit = Hit {
-                    t: 0.0,
+                };
+                candidates.push(Hit {
+                    t: c.triangle.map_or(0.0, |t| t.0),
                     instance: c.instance,
                     geometry: c.geometry,
                     primitive: c.primitive,
-                    triangle: None,
+                    triangle: c.triangle.map(|(_, bary, _)| (bary, front)),
                     opaque,
-                };
-                if let Some((t, bary, front)) = c.triangle {
-                    let front = front ^ (inst.flags & INSTANCE_FRONT_CCW != 0);
-                    if inst.flags & INSTANCE_CULL_DISABLE == 0
-                        && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
-                            || (front && flags & ray_flags::CULL_FRONT_FACING_TRIANGLES != 0))
-                    {
-                        return dxr_scene::Decision::Ignore;
-                    }
-                    hit.t = t;
-                    hit.triangle = Some((bary, front));
-                }
-                candidates.push(hit);
+                });
                 dxr_scene::Decision::Ignore
             },
         );

@@ -55,43 +55,7 @@ impl DiagFormat {
 #[derive(Subcommand)]
 enum Command {
     /// Compile a shader, build the scene, dispatch, and write the output texture as PNG.
-    Render {
-        /// A sample folder, a run file (.toml) or an .hlsl file.
-        path: PathBuf,
-        /// Output PNG (default: the run file's [output] file, else out.png).
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// Override the dispatch width.
-        #[arg(long)]
-        width: Option<u32>,
-        /// Override the dispatch height.
-        #[arg(long)]
-        height: Option<u32>,
-        /// Worker threads (default: one per core).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Print the time of each phase.
-        #[arg(long)]
-        timings: bool,
-        /// Print nothing but errors.
-        #[arg(short, long)]
-        quiet: bool,
-        /// Disable Cranelift optimizations.
-        #[arg(long)]
-        no_opt: bool,
-        /// Override a run-file key: `dispatch.width=64`, `camera.vfov=30`, `cbuffer.x=[1,2,3]`.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Compare with a golden PNG: exit 1 and write a difference image when it drifts.
-        #[arg(long, value_name = "GOLDEN")]
-        compare: Option<PathBuf>,
-        /// Allowed difference per channel in 8-bit steps for --compare.
-        #[arg(long, default_value = "0")]
-        tolerance: u8,
-        /// Write a writable buffer after the run: NAME=out.json (numbers) or NAME=out.bin (raw).
-        #[arg(long = "dump", value_name = "NAME=FILE")]
-        dump: Vec<String>,
-    },
+    Render(RenderArgs),
     /// Compile and report diagnostics without running. Exit 0 when clean, 1 on errors.
     Check {
         /// Shader files.
@@ -161,33 +125,7 @@ fn dxc_args() -> Vec<String> {
 fn main() -> ExitCode {
     let cli = Cli::parse_from(dxc_args());
     let code = match cli.command {
-        Command::Render {
-            path,
-            output,
-            width,
-            height,
-            threads,
-            timings,
-            quiet,
-            no_opt,
-            set,
-            compare,
-            tolerance,
-            dump,
-        } => render(RenderArgs {
-            path,
-            output,
-            width,
-            height,
-            threads,
-            timings,
-            quiet,
-            no_opt,
-            set,
-            compare,
-            tolerance,
-            dump,
-        }),
+        Command::Render(a) => render(a),
         Command::Check {
             files,
             include,
@@ -281,18 +219,42 @@ fn render_with_progress(
     })
 }
 
+#[derive(clap::Args)]
 struct RenderArgs {
+    /// A sample folder, a run file (.toml) or an .hlsl file.
     path: PathBuf,
+    /// Output PNG (default: the run file's [output] file, else out.png).
+    #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Override the dispatch width.
+    #[arg(long)]
     width: Option<u32>,
+    /// Override the dispatch height.
+    #[arg(long)]
     height: Option<u32>,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
     threads: Option<usize>,
+    /// Print the time of each phase.
+    #[arg(long)]
     timings: bool,
+    /// Print nothing but errors.
+    #[arg(short, long)]
     quiet: bool,
+    /// Disable Cranelift optimizations.
+    #[arg(long)]
     no_opt: bool,
+    /// Override a run-file key: `dispatch.width=64`, `camera.vfov=30`, `cbuffer.x=[1,2,3]`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
+    /// Compare with a golden PNG: exit 1 and write a difference image when it drifts.
+    #[arg(long, value_name = "GOLDEN")]
     compare: Option<PathBuf>,
+    /// Allowed difference per channel in 8-bit steps for --compare.
+    #[arg(long, default_value = "0")]
     tolerance: u8,
+    /// Write a writable buffer after the run: NAME=out.json (numbers) or NAME=out.bin (raw).
+    #[arg(long = "dump", value_name = "NAME=FILE")]
     dump: Vec<String>,
 }
 
