@@ -7,9 +7,9 @@ rows=[]
 for line in open('spec/stages.md'):
     if not line.startswith('| `'): continue
     cells=[c.strip() for c in line.strip().strip('|').split('|')]
-    name=cells[0].strip('`'); ret=cells[1].strip('`'); stages=cells[3:9]
+    name=cells[0].strip('`'); ret=cells[1].strip('`'); stages=cells[3:10]
     rows.append((name, ret, stages))
-STAGES=['raygeneration','intersection','anyhit','closesthit','miss','callable']
+STAGES=['raygeneration','intersection','anyhit','closesthit','miss','callable','compute']
 SIG={
  'raygeneration':'void Entry()',
  'intersection':'void Entry()',
@@ -17,6 +17,7 @@ SIG={
  'closesthit':'void Entry(inout P p, in A a)',
  'miss':'void Entry(inout P p)',
  'callable':'void Entry(inout P p)',
+ 'compute':'[numthreads(1, 1, 1)]\nvoid Entry()',
 }
 def call_line(name, ret):
     if name=='TraceRay':
@@ -39,7 +40,7 @@ def call_line(name, ret):
 count=0
 allowed_by_stage={s:[] for s in STAGES}
 for name, ret, stages in rows:
-    allowed=[STAGES[i] for i in range(6) if stages[i]=='Y']
+    allowed=[STAGES[i] for i in range(len(STAGES)) if stages[i]=='Y']
     for i,s in enumerate(STAGES):
         if stages[i]=='Y':
             allowed_by_stage[s].append((name,ret)); continue

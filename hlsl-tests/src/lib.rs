@@ -81,8 +81,14 @@ pub struct TestFile {
     pub run_error: Option<String>,
     /// `//@ threads: N`
     pub threads: Option<usize>,
-    /// `//@ expect-buffer: NAME = v v v [~tol]`: the words of a writable buffer after the run.
+    /// `//@ expect-buffer: NAME = v v v [~tol]`: the words of a writable buffer after the run;
+    /// repeated lines for one buffer continue its list (the last tolerance counts).
     pub buffers: Vec<(String, Vec<f64>, f64)>,
+    /// `//@ dispatch: WxHxD`: run like `dxr-run render --dispatch` (empty scene unless the
+    /// run block has one; thread groups for a compute shader).
+    pub dispatch: Option<[u32; 3]>,
+    /// `//@ buffer: NAME = COUNT`: like `--buffer NAME=COUNT`.
+    pub buffer_counts: Vec<(String, u32)>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -115,7 +121,9 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut pixels = Vec::new();
     let mut run_error = None;
     let mut threads = None;
-    let mut buffers = Vec::new();
+    let mut buffers: Vec<(String, Vec<f64>, f64)> = Vec::new();
+    let mut dispatch = None;
+    let mut buffer_counts = Vec::new();
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -204,7 +212,40 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                         .split_whitespace()
                         .map(|v| v.parse().map_err(|_| format!("line {n}: bad value `{v}`")))
                         .collect::<Result<_, _>>()?;
-                    buffers.push((name.trim().to_string(), vals, tol));
+                    let name = name.trim().to_string();
+                    match buffers.iter_mut().find(|b| b.0 == name) {
+                        Some(b) => {
+                            b.1.extend(vals);
+                            b.2 = tol;
+                        }
+                        None => buffers.push((name, vals, tol)),
+                    }
+                }
+                "dispatch" => {
+                    let parts: Vec<u32> = value
+                        .split('x')
+                        .map(|v| {
+                            v.trim()
+                                .parse()
+                                .map_err(|_| format!("line {n}: dispatch is WxHxD"))
+                        })
+                        .collect::<Result<_, _>>()?;
+                    if parts.is_empty() || parts.len() > 3 {
+                        return Err(format!("line {n}: dispatch is WxHxD"));
+                    }
+                    let mut g = [1; 3];
+                    g[..parts.len()].copy_from_slice(&parts);
+                    dispatch = Some(g);
+                }
+                "buffer" => {
+                    let (name, count) = value
+                        .split_once('=')
+                        .ok_or_else(|| format!("line {n}: buffer: NAME = COUNT"))?;
+                    let count = count
+                        .trim()
+                        .parse()
+                        .map_err(|_| format!("line {n}: bad buffer count"))?;
+                    buffer_counts.push((name.trim().to_string(), count));
                 }
                 other => return Err(format!("line {n}: unknown directive `{other}`")),
             }
@@ -258,6 +299,8 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         run_error,
         threads,
         buffers,
+        dispatch,
+        buffer_counts,
     })
 }
 
@@ -350,6 +393,8 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         width: t.size.map(|s| s.0),
         height: t.size.map(|s| s.1),
         threads: t.threads,
+        dispatch: t.dispatch,
+        buffer_counts: t.buffer_counts.clone(),
         ..Default::default()
     };
     let r = match dxr_run::render(&run, &opts) {
@@ -375,19 +420,11 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         );
     }
     for (name, want, tol) in &t.buffers {
-        let Some((_, words, kinds)) = r.buffers.iter().find(|(n, _, _)| n == name) else {
+        let Some(b) = r.buffers.iter().find(|b| &b.name == name) else {
             problems.push(format!("no writable buffer `{name}` in the shader"));
             continue;
         };
-        let got: Vec<f64> = words
-            .iter()
-            .enumerate()
-            .map(|(i, w)| match kinds.get(i % kinds.len().max(1)) {
-                Some(dxr_runtime::ElemScalar::Float) => f32::from_bits(*w) as f64,
-                Some(dxr_runtime::ElemScalar::Int) => *w as i32 as f64,
-                _ => *w as f64,
-            })
-            .collect();
+        let got = b.numbers();
         let ok = got.len() == want.len()
             && got
                 .iter()
@@ -400,14 +437,18 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         }
     }
     for p in &t.pixels {
-        if p.x >= r.image.width || p.y >= r.image.height {
+        let Some(image) = &r.image else {
+            problems.push("pixel checks, but the shader declares no output texture".into());
+            break;
+        };
+        if p.x >= image.width || p.y >= image.height {
             problems.push(format!(
                 "pixel ({}, {}) is outside the {}×{} image",
-                p.x, p.y, r.image.width, r.image.height
+                p.x, p.y, image.width, image.height
             ));
             continue;
         }
-        let got = r.image.texel_f32(p.x, p.y);
+        let got = image.texel_f32(p.x, p.y);
         let ok = got.len() == p.value.len()
             && got
                 .iter()

@@ -136,3 +136,12 @@ void Entry_callable(inout P p) {
     RayQuery<RAY_FLAG_NONE> query3;
     query3.TraceRayInline(scene, 0, 0xFF, rq3);
 }
+
+[shader("compute")]
+[numthreads(1, 1, 1)]
+void Entry_compute() {
+    P q = (P)0;
+    RayDesc rq0 = (RayDesc)0;
+    RayQuery<RAY_FLAG_NONE> query0;
+    query0.TraceRayInline(scene, 0, 0xFF, rq0);
+}

@@ -34,11 +34,12 @@ fn render(mesh: &Path) -> (usize, usize) {
         },
     )
     .expect("renders");
+    let image = r.image.expect("an output texture");
     let sky = [0.05, 0.06, 0.09, 1.0];
     let mut lit = 0;
     for y in 0..48 {
         for x in 0..48 {
-            let c = r.image.texel_f32(x, y);
+            let c = image.texel_f32(x, y);
             if c != sky {
                 lit += 1;
                 // Lambert with ambient 0.15 of an albedo of at most 0.85: within [0.15·a, a].

@@ -18,7 +18,7 @@
 //! diagnostics, never a panic.
 
 use dxr_abi::{
-    Binding, BindingKind, CBufferField, ElemScalar, ElemType, EntryPoint, Reflection,
+    Binding, BindingKind, CBufferField, ElemScalar, ElemShape, ElemType, EntryPoint, Reflection,
     StructLayoutInfo,
 };
 use dxr_diag::{Diagnostic, FileId, SourceMap, Span};
@@ -206,6 +206,33 @@ const FLOAT4: ElemType = ElemType {
     components: 4,
 };
 
+fn elem_scalar(s: ir::ScalarKind) -> ElemScalar {
+    match s {
+        ir::ScalarKind::Float => ElemScalar::Float,
+        ir::ScalarKind::Int => ElemScalar::Int,
+        ir::ScalarKind::Uint => ElemScalar::Uint,
+        ir::ScalarKind::Bool => ElemScalar::Bool,
+    }
+}
+
+/// The structure of a buffer element type.
+fn shape(m: &ir::Module, t: &ir::Type) -> ElemShape {
+    match t {
+        ir::Type::Scalar(s) => ElemShape::Scalar(elem_scalar(*s)),
+        ir::Type::Vector(s, n) => ElemShape::Vector(elem_scalar(*s), *n as u32),
+        ir::Type::Matrix(s, r, c) => ElemShape::Matrix(elem_scalar(*s), *r as u32, *c as u32),
+        ir::Type::Array(e, n) => ElemShape::Array(Box::new(shape(m, e)), *n),
+        ir::Type::Struct(s) => ElemShape::Struct(
+            m.struct_def(*s)
+                .fields
+                .iter()
+                .map(|(n, f)| (n.clone(), shape(m, f)))
+                .collect(),
+        ),
+        _ => ElemShape::Struct(Vec::new()),
+    }
+}
+
 /// The scalar kind of each 4-byte word of a type in C-like layout.
 fn word_kinds(m: &ir::Module, t: &ir::Type, out: &mut Vec<ElemScalar>) {
     let k = |s: ir::ScalarKind| match s {
@@ -264,6 +291,7 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
                         words,
                         writable: *writable,
                         hlsl: m.type_name(&ir::Type::Resource(ty.clone())),
+                        shape: shape(m, elem),
                     }
                 }
             };
@@ -345,11 +373,21 @@ pub fn compile_with(
         .zip(&jit.entries)
         .map(|(e, c)| {
             let f = m.function(e.func);
+            let rt = e.stage != dxr_abi::Stage::Compute;
             EntryPoint {
                 name: e.name.clone(),
                 stage: e.stage,
-                payload: f.params.first().and_then(|p| struct_info(&m, &p.ty)),
-                attributes: f.params.get(1).and_then(|p| struct_info(&m, &p.ty)),
+                payload: f
+                    .params
+                    .first()
+                    .filter(|_| rt)
+                    .and_then(|p| struct_info(&m, &p.ty)),
+                attributes: f
+                    .params
+                    .get(1)
+                    .filter(|_| rt)
+                    .and_then(|p| struct_info(&m, &p.ty)),
+                numthreads: e.numthreads,
                 func: c.func,
             }
         })

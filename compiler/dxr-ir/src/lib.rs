@@ -762,6 +762,10 @@ pub struct EntryPoint {
     pub stage: dxr_abi::Stage,
     /// The function.
     pub func: FuncId,
+    /// `[numthreads(x, y, z)]` of a compute entry (`[1, 1, 1]` otherwise).
+    pub numthreads: [u32; 3],
+    /// For a compute entry: the system value each parameter receives, in parameter order.
+    pub compute_inputs: Vec<dxr_abi::ComputeInput>,
 }
 
 /// A constant buffer and its packed size.

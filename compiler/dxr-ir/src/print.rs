@@ -59,7 +59,17 @@ pub fn print_module(m: &Module) -> String {
         let _ = writeln!(out, "cbuffer {} slot {} size {}", c.name, c.slot, c.size);
     }
     for e in &m.entries {
-        let _ = writeln!(out, "entry {} {} = fn{}", e.stage, e.name, e.func.0);
+        let _ = write!(out, "entry {} {} = fn{}", e.stage, e.name, e.func.0);
+        if e.stage == dxr_abi::Stage::Compute {
+            let [x, y, z] = e.numthreads;
+            let inputs: Vec<&str> = e.compute_inputs.iter().map(|c| c.semantic()).collect();
+            let _ = write!(
+                out,
+                " numthreads({x}, {y}, {z}) inputs({})",
+                inputs.join(", ")
+            );
+        }
+        out.push('\n');
     }
     for (i, f) in m.functions.iter().enumerate() {
         out.push('\n');

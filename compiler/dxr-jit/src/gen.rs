@@ -139,7 +139,7 @@ pub(crate) fn generate(
     module: &mut JITModule,
     m: &ir::Module,
     fid: ir::FuncId,
-    entry: bool,
+    entry_point: Option<&ir::EntryPoint>,
     callee_ids: &[Option<cranelift_module::FuncId>],
     func: &mut cl::Function,
     fctx: &mut FunctionBuilderContext,
@@ -148,6 +148,7 @@ pub(crate) fn generate(
     let mut funcs = HashMap::new();
     let mut called = Vec::new();
     visit_calls(&f.body, &mut |id| called.push(id));
+    let entry = entry_point.is_some();
     if entry {
         called.extend(m.static_init);
     }
@@ -216,7 +217,17 @@ pub(crate) fn generate(
         host_sigs,
         callee_sigs,
     };
+    let compute = entry_point.filter(|e| e.stage == dxr_abi::Stage::Compute);
     for (i, p) in f.params.iter().enumerate() {
+        if let Some(e) = compute {
+            // Every compute input points into the `ComputeIds` passed as the payload.
+            let Some(input) = e.compute_inputs.get(i) else {
+                return err(format!("compute parameter {i} of {} has no input", f.name));
+            };
+            let ptr = g.b.ins().iadd_imm_s(args[1], input.offset() as i64);
+            g.params.push(Storage::Ptr(ptr));
+            continue;
+        }
         let v = args.get(next + i).copied();
         let Some(v) = v else {
             return err(format!("missing parameter {i} of {}", f.name));

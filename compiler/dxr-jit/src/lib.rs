@@ -161,11 +161,11 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
                       ctx: &mut cranelift_codegen::Context,
                       fid: ir::FuncId,
                       id: cranelift_module::FuncId,
-                      entry: bool,
+                      entry: Option<&ir::EntryPoint>,
                       label: String|
      -> Result<(), JitError> {
         module.clear_context(ctx);
-        ctx.func.signature = if entry {
+        ctx.func.signature = if entry.is_some() {
             gen::entry_signature(module)
         } else {
             gen::callee_signature(module, m, m.function(fid))
@@ -187,7 +187,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
                 &mut ctx,
                 f,
                 *id,
-                false,
+                None,
                 m.function(f).name.clone(),
             )?;
         }
@@ -198,7 +198,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
             &mut ctx,
             e.func,
             *id,
-            true,
+            Some(e),
             format!("entry {}", e.name),
         )?;
     }

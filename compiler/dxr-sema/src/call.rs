@@ -110,6 +110,48 @@ fn value_type(v: ValueType) -> Option<Type> {
     })
 }
 
+/// HLSL intrinsics the project recognises but does not implement, with the reason.
+fn unsupported_intrinsic(name: &str) -> Option<&'static str> {
+    const BARRIERS: &[&str] = &[
+        "GroupMemoryBarrier",
+        "GroupMemoryBarrierWithGroupSync",
+        "DeviceMemoryBarrier",
+        "DeviceMemoryBarrierWithGroupSync",
+        "AllMemoryBarrier",
+        "AllMemoryBarrierWithGroupSync",
+    ];
+    const DERIVATIVES: &[&str] = &[
+        "ddx",
+        "ddy",
+        "ddx_coarse",
+        "ddx_fine",
+        "ddy_coarse",
+        "ddy_fine",
+        "fwidth",
+        "clip",
+        "EvaluateAttributeAtSample",
+        "EvaluateAttributeCentroid",
+        "EvaluateAttributeSnapped",
+        "GetRenderTargetSampleCount",
+        "GetRenderTargetSamplePosition",
+    ];
+    if BARRIERS.contains(&name) {
+        return Some(
+            "the threads of a compute group run one after another and share no memory, so there is nothing to synchronise; barriers and `groupshared` may come later",
+        );
+    }
+    if DERIVATIVES.contains(&name) {
+        return Some("derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have");
+    }
+    if name.starts_with("Wave") || name.starts_with("QuadRead") {
+        return Some("wave intrinsics are not simulated: each invocation runs alone");
+    }
+    if matches!(name, "printf" | "errorf" | "abort") {
+        return Some("shader printing is not supported");
+    }
+    None
+}
+
 impl Sema<'_> {
     pub(crate) fn call(
         &mut self,
@@ -151,6 +193,21 @@ impl Sema<'_> {
                 is_method.then(|| (ir::Place::root(ir::PlaceRoot::Param(0)), Type::Struct(sid)))
             });
             return self.user_call(cx, &cands, name, args, span, receiver);
+        }
+        if let Some(why) = unsupported_intrinsic(&name.name) {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    name.span,
+                    format!("`{}` is not supported yet", name.name),
+                )
+                .with_label("HLSL intrinsic outside the supported subset")
+                .with_note(why),
+            );
+            for a in args {
+                let _ = self.expr(cx, a);
+            }
+            return Val::Poison;
         }
         let mut visible: Vec<String> = INTRINSICS.iter().map(|i| i.name.to_string()).collect();
         visible.extend(MathFn::ALL.iter().map(|f| f.name().to_string()));

@@ -2,9 +2,9 @@
 //! over each entry point's call graph.
 
 use crate::Sema;
-use dxr_abi::{Stage, INTRINSICS};
+use dxr_abi::{ComputeInput, Stage, INTRINSICS};
 use dxr_diag::{Diagnostic, Span};
-use dxr_ir::{self as ir, Type};
+use dxr_ir::{self as ir, ScalarKind, Type};
 use dxr_syntax::ast;
 use std::collections::HashSet;
 
@@ -45,14 +45,16 @@ pub(crate) fn check_entry_signature(
         );
     }
     let want: &[&str] = match stage {
-        Stage::RayGeneration | Stage::Intersection => &[],
+        Stage::RayGeneration | Stage::Intersection | Stage::Compute => &[],
         Stage::AnyHit | Stage::ClosestHit => &["payload", "attributes"],
         Stage::Miss => &["payload"],
         Stage::Callable => &["parameter"],
     };
     if f.params.len() != want.len() {
         let expected = match stage {
-            Stage::RayGeneration | Stage::Intersection => "no parameters".to_string(),
+            Stage::RayGeneration | Stage::Intersection | Stage::Compute => {
+                "no parameters".to_string()
+            }
             Stage::AnyHit | Stage::ClosestHit => {
                 "`(inout Payload payload, in Attributes attr)`".to_string()
             }
@@ -116,6 +118,77 @@ pub(crate) fn check_entry_signature(
             );
         }
     }
+}
+
+/// A compute entry returns `void` and each parameter is an `in` integer scalar or vector that
+/// carries one of the compute system values. Returns the inputs in parameter order.
+pub(crate) fn check_compute_signature(
+    s: &mut Sema,
+    id: ir::FuncId,
+    f: &ast::FunctionDecl,
+) -> Option<Vec<ComputeInput>> {
+    let sig = s.signatures[id.0 as usize].clone();
+    let mut ok = true;
+    if sig.ret != Type::Void {
+        ok = false;
+        s.error(
+            Diagnostic::error("E0301", f.ret.span, "a compute shader must return `void`")
+                .with_label(format!("returns `{}`", s.type_str(&sig.ret))),
+        );
+    }
+    let known: Vec<&str> = ComputeInput::ALL.iter().map(|c| c.semantic()).collect();
+    let mut inputs = Vec::new();
+    for (i, p) in f.params.iter().enumerate() {
+        let Some(input) = p
+            .semantic
+            .as_ref()
+            .and_then(|sem| ComputeInput::from_semantic(&sem.name))
+        else {
+            ok = false;
+            let span = p.semantic.as_ref().map_or(p.span, |s| s.span);
+            s.error(
+                Diagnostic::error(
+                    "E0309",
+                    span,
+                    format!(
+                        "compute shader parameter `{}` needs a compute system-value semantic",
+                        p.name.name
+                    ),
+                )
+                .with_label(match &p.semantic {
+                    Some(sem) => format!("`{}` is not a compute input", sem.name),
+                    None => "no semantic".to_string(),
+                })
+                .with_note(format!("the compute inputs are: {}", known.join(", "))),
+            );
+            continue;
+        };
+        let ty = &sig.params[i].ty;
+        let n = match ty {
+            Type::Scalar(ScalarKind::Uint | ScalarKind::Int) => Some(1),
+            Type::Vector(ScalarKind::Uint | ScalarKind::Int, n) => Some(*n as u32),
+            _ => None,
+        };
+        if n.is_none_or(|n| n > input.components()) || p.dir != ast::ParamDir::In {
+            ok = false;
+            let want = if input.components() == 1 {
+                "`uint`"
+            } else {
+                "`uint`, `uint2` or `uint3`"
+            };
+            s.error(
+                Diagnostic::error(
+                    "E0309",
+                    p.span,
+                    format!("`{}` is {want} (an `in` parameter)", input.semantic()),
+                )
+                .with_label(format!("declared `{}`", s.type_str(ty))),
+            );
+            continue;
+        }
+        inputs.push(input);
+    }
+    ok.then_some(inputs)
 }
 
 pub(crate) fn check_module(s: &mut Sema) {

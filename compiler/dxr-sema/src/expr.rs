@@ -289,6 +289,9 @@ impl Sema<'_> {
             }
             K::Ident(id) => self.ident(cx, id),
             K::Unary(op, a) => self.unary(cx, *op, a, e.span),
+            K::Binary(op @ (ast::BinOp::LogAnd | ast::BinOp::LogOr), a, b) => {
+                self.short_circuit(cx, *op == ast::BinOp::LogAnd, a, b, e.span)
+            }
             K::Binary(op, a, b) => {
                 let (Some(a), Some(b)) = (self.value(cx, a), self.value(cx, b)) else {
                     return Val::Poison;
@@ -301,8 +304,8 @@ impl Sema<'_> {
             K::Assign(op, a, b) => self.assign(cx, op.map(binop), a, b, e.span),
             K::Ternary(c, a, b) => {
                 let c = self.value(cx, c);
-                let a = self.value(cx, a);
-                let b = self.value(cx, b);
+                let (a, block_a) = self.value_in_block(cx, a);
+                let (b, block_b) = self.value_in_block(cx, b);
                 let (Some(c), Some(a), Some(b)) = (c, a, b) else {
                     return Val::Poison;
                 };
@@ -323,13 +326,29 @@ impl Sema<'_> {
                 let Some(ty) = self.unify(&a.1, &b.1, e.span) else {
                     return Val::Poison;
                 };
-                let (Some(a), Some(b)) = (
-                    self.coerce(cx, a, &ty, e.span),
-                    self.coerce(cx, b, &ty, e.span),
-                ) else {
-                    return Val::Poison;
+                if block_a.is_empty() && block_b.is_empty() {
+                    // Pure operands: one select, both sides evaluated (no observable difference).
+                    let (Some(a), Some(b)) = (
+                        self.coerce(cx, a, &ty, e.span),
+                        self.coerce(cx, b, &ty, e.span),
+                    ) else {
+                        return Val::Poison;
+                    };
+                    return Val::Value(cx.push(ExprKind::Select(c, a, b), ty.clone(), e.span), ty);
+                }
+                // HLSL 2021: only the chosen operand is evaluated.
+                let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(ty.clone())));
+                let arm = |s: &mut Self, cx: &mut FnCx, block: ir::Block, v| {
+                    cx.blocks.push(block);
+                    if let Some(v) = s.coerce(cx, v, &ty, e.span) {
+                        cx.emit(ir::Stmt::Store(t.clone(), v), e.span);
+                    }
+                    cx.blocks.pop().unwrap_or_default()
                 };
-                Val::Value(cx.push(ExprKind::Select(c, a, b), ty.clone(), e.span), ty)
+                let then = arm(self, cx, block_a, a);
+                let els = arm(self, cx, block_b, b);
+                cx.emit(ir::Stmt::If(c, then, els), e.span);
+                Val::Place(t, ty)
             }
             K::Call(callee, args) => self.call(cx, callee, args, e.span),
             K::Construct(t, args) => self.construct(cx, t, args, e.span),
@@ -459,6 +478,75 @@ impl Sema<'_> {
                 Val::Poison
             }
         }
+    }
+
+    /// Lowers `e` with the statements its evaluation needs collected in a block of their own
+    /// (for operands that HLSL 2021 evaluates only conditionally).
+    fn value_in_block(
+        &mut self,
+        cx: &mut FnCx,
+        e: &ast::Expr,
+    ) -> (Option<(ExprId, Type)>, ir::Block) {
+        cx.blocks.push(Vec::new());
+        let v = self.value(cx, e);
+        (v, cx.blocks.pop().unwrap_or_default())
+    }
+
+    /// `a && b` / `a || b`. When `b` needs statements (calls, side effects), it runs only when
+    /// `a` does not decide the result (HLSL 2021 short-circuit); a pure `b` stays one expression.
+    fn short_circuit(
+        &mut self,
+        cx: &mut FnCx,
+        and: bool,
+        a: &ast::Expr,
+        b: &ast::Expr,
+        span: Span,
+    ) -> Val {
+        let va = self.value(cx, a);
+        let (vb, block) = self.value_in_block(cx, b);
+        let (Some(va), Some(vb)) = (va, vb) else {
+            return Val::Poison;
+        };
+        let op = if and {
+            ir::BinaryOp::LogicalAnd
+        } else {
+            ir::BinaryOp::LogicalOr
+        };
+        if block.is_empty() {
+            return match self.binary(cx, op, va, vb, span) {
+                Some((id, ty)) => Val::Value(id, ty),
+                None => Val::Poison,
+            };
+        }
+        if va.1.components() != Some(1) || vb.1.components() != Some(1) {
+            self.error(
+                Diagnostic::error(
+                    "E0222",
+                    span,
+                    "`&&` and `||` need scalar operands (HLSL 2021); use `and()`/`or()` for vectors",
+                )
+                .with_label("vector operand"),
+            );
+            return Val::Poison;
+        }
+        let Some(ca) = self.coerce(cx, va, &Type::BOOL, span) else {
+            return Val::Poison;
+        };
+        let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(Type::BOOL)));
+        cx.emit(ir::Stmt::Store(t.clone(), ca), span);
+        cx.blocks.push(block);
+        if let Some(cb) = self.coerce(cx, vb, &Type::BOOL, span) {
+            cx.emit(ir::Stmt::Store(t.clone(), cb), span);
+        }
+        let block = cx.blocks.pop().unwrap_or_default();
+        let cond = cx.push(ExprKind::Load(t.clone()), Type::BOOL, span);
+        let stmt = if and {
+            ir::Stmt::If(cond, block, Vec::new())
+        } else {
+            ir::Stmt::If(cond, Vec::new(), block)
+        };
+        cx.emit(stmt, span);
+        Val::Place(t, Type::BOOL)
     }
 
     /// Lowers an expression that must produce a scalar or vector value.

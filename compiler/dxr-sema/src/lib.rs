@@ -617,6 +617,24 @@ impl<'a> Sema<'a> {
             }
             return;
         };
+        if let Some((_, span)) = v
+            .modifiers
+            .iter()
+            .find(|(m, _)| *m == ast::Modifier::GroupShared)
+        {
+            self.error(
+                Diagnostic::error("E0211", *span, "`groupshared` memory is not supported yet")
+                    .with_label("thread-group shared memory")
+                    .with_note("the threads of a compute group run one after another and share no memory; `groupshared` and barriers may come later"),
+            );
+            for d in &v.declarators {
+                self.globals.insert(
+                    self.qualify(&d.name.name),
+                    GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
+                );
+            }
+            return;
+        }
         let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
@@ -793,7 +811,12 @@ impl<'a> Sema<'a> {
     }
 
     fn declare_entry(&mut self, id: ir::FuncId, f: &ast::FunctionDecl, sig_ok: bool) {
+        let numthreads = f.attrs.iter().find(|a| a.name.name == "numthreads");
         let Some(attr) = f.attrs.iter().find(|a| a.name.name == "shader") else {
+            // A compute shader compiled on its own (`-T cs_6_x`) has no `[shader]` attribute.
+            if let Some(nt) = numthreads {
+                self.declare_compute_entry(id, f, nt, sig_ok);
+            }
             return;
         };
         let stage_name = match attr.args.as_slice() {
@@ -831,6 +854,30 @@ impl<'a> Sema<'a> {
             );
             return;
         };
+        if stage == dxr_abi::Stage::Compute {
+            match numthreads {
+                Some(nt) => self.declare_compute_entry(id, f, nt, sig_ok),
+                None => self.error(
+                    Diagnostic::error(
+                        "E0308",
+                        f.name.span,
+                        "a compute shader needs `[numthreads(x, y, z)]`",
+                    )
+                    .with_label("no thread-group size"),
+                ),
+            }
+            return;
+        }
+        if let Some(nt) = numthreads {
+            self.error(
+                Diagnostic::error(
+                    "E0308",
+                    nt.span,
+                    format!("`numthreads` applies to compute shaders, not to a {stage} shader"),
+                )
+                .with_label("remove this attribute"),
+            );
+        }
         if sig_ok {
             check::check_entry_signature(self, id, f, stage);
         }
@@ -838,7 +885,79 @@ impl<'a> Sema<'a> {
             name: f.name.name.clone(),
             stage,
             func: id,
+            numthreads: [1, 1, 1],
+            compute_inputs: Vec::new(),
         });
+    }
+
+    /// A `[numthreads(x, y, z)]` entry: the group size within D3D12's limits, and parameters
+    /// that each carry a compute system value.
+    fn declare_compute_entry(
+        &mut self,
+        id: ir::FuncId,
+        f: &ast::FunctionDecl,
+        nt: &ast::Attribute,
+        sig_ok: bool,
+    ) {
+        let mut size = [1u32; 3];
+        let mut ok = nt.args.len() == 3;
+        if ok {
+            for (i, a) in nt.args.iter().enumerate() {
+                match self.const_u32(a) {
+                    Some(v) => size[i] = v,
+                    None => ok = false,
+                }
+            }
+        } else {
+            self.error(
+                Diagnostic::error(
+                    "E0308",
+                    nt.span,
+                    "`numthreads` takes three constant integers",
+                )
+                .with_label("expected [numthreads(x, y, z)]"),
+            );
+        }
+        let max = dxr_abi::MAX_NUMTHREADS;
+        let total = size.iter().map(|v| *v as u64).product::<u64>();
+        if ok
+            && (size.contains(&0)
+                || (0..3).any(|i| size[i] > max[i])
+                || total > dxr_abi::MAX_GROUP_THREADS as u64)
+        {
+            ok = false;
+            self.error(
+                Diagnostic::error(
+                    "E0308",
+                    nt.span,
+                    format!(
+                        "numthreads({}, {}, {}) is outside D3D12's limits",
+                        size[0], size[1], size[2]
+                    ),
+                )
+                .with_label("invalid thread-group size")
+                .with_note(format!(
+                    "each size is at least 1, x and y at most {}, z at most {}, and x·y·z at most {}",
+                    max[0],
+                    max[2],
+                    dxr_abi::MAX_GROUP_THREADS
+                )),
+            );
+        }
+        let inputs = if sig_ok {
+            check::check_compute_signature(self, id, f)
+        } else {
+            None
+        };
+        if let (true, Some(compute_inputs)) = (ok, inputs) {
+            self.module.entries.push(ir::EntryPoint {
+                name: f.name.name.clone(),
+                stage: dxr_abi::Stage::Compute,
+                func: id,
+                numthreads: size,
+                compute_inputs,
+            });
+        }
     }
 
     /// Looks up a module-scope name, reporting "cannot find" with a suggestion.

@@ -153,6 +153,8 @@ pub enum Modifier {
     Uniform,
     /// `precise`
     Precise,
+    /// `groupshared` (rejected by sema until thread-group memory is simulated)
+    GroupShared,
     /// `inline`
     Inline,
     /// `row_major`

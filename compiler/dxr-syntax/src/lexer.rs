@@ -124,6 +124,8 @@ pub enum Tok {
     Uniform,
     #[token("precise")]
     Precise,
+    #[token("groupshared")]
+    GroupShared,
     #[token("inline")]
     Inline,
     #[token("in")]
@@ -290,6 +292,7 @@ pub fn token_text(t: &Tok) -> &'static str {
         Const => "const",
         Uniform => "uniform",
         Precise => "precise",
+        GroupShared => "groupshared",
         Inline => "inline",
         In => "in",
         Out => "out",

@@ -108,6 +108,7 @@ pub struct IntrinsicInfo {
 use Stage::*;
 
 const ALL: StageMask = StageMask::ALL;
+const RT: StageMask = StageMask::RAY_TRACING;
 const IS_AH_CH_MS: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit, Miss]);
 const IS_AH_CH: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit]);
 
@@ -130,8 +131,8 @@ macro_rules! sv {
 /// The order is part of the ABI: a system value's index in this table is the id passed to
 /// [`crate::HostFn::SysVal`].
 pub static INTRINSICS: &[IntrinsicInfo] = &[
-    sv!("DispatchRaysIndex", Uint3, ALL, Dxr1_0, "index of the ray-generation thread"),
-    sv!("DispatchRaysDimensions", Uint3, ALL, Dxr1_0, "width, height, depth of the dispatch"),
+    sv!("DispatchRaysIndex", Uint3, RT, Dxr1_0, "index of the ray-generation thread"),
+    sv!("DispatchRaysDimensions", Uint3, RT, Dxr1_0, "width, height, depth of the dispatch"),
     sv!("WorldRayOrigin", Float3, IS_AH_CH_MS, Dxr1_0, ""),
     sv!("WorldRayDirection", Float3, IS_AH_CH_MS, Dxr1_0, "not normalized"),
     sv!("RayTMin", Float, IS_AH_CH_MS, Dxr1_0, ""),
@@ -208,7 +209,7 @@ pub static INTRINSICS: &[IntrinsicInfo] = &[
         stages: ALL,
         tier: Tier::Dxr1_1,
         kind: IntrinsicKind::RayQuery,
-        note: "any stage",
+        note: "any stage, compute too",
     },
 ];
 
@@ -306,7 +307,7 @@ pub mod ray_flags {
 pub fn stage_table_markdown() -> String {
     let mut s = String::new();
     s.push_str("# Intrinsic availability per stage\n\n");
-    s.push_str("<!-- Generated from runtime/dxr-abi/src/intrinsics.rs by `cargo run -p dxr-run -- gen-spec`. Do not edit; a test fails when it is stale. -->\n\n");
+    s.push_str("<!-- Generated from runtime/dxr-abi/src/intrinsics.rs by `cargo run -p dxr-run -- stage-table > spec/stages.md`. Do not edit; a test fails when it is stale. -->\n\n");
     s.push_str("`Y` = allowed. The compiler checks this table over each entry point's call graph; the runtime checks it again on every host call.\n\n");
     s.push_str("| intrinsic | returns | tier |");
     for st in Stage::ALL {

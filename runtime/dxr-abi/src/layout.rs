@@ -105,6 +105,85 @@ pub mod resource_desc_offsets {
     pub const SIZE: i32 = std::mem::size_of::<ResourceDesc>() as i32;
 }
 
+/// A compute thread's system values, passed in the entry's payload pointer; each entry
+/// parameter with one of the semantics points at its field.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[repr(C)]
+pub struct ComputeIds {
+    /// `SV_DispatchThreadID` = group × numthreads + group thread
+    pub dispatch_thread_id: [u32; 3],
+    /// `SV_GroupID`
+    pub group_id: [u32; 3],
+    /// `SV_GroupThreadID`
+    pub group_thread_id: [u32; 3],
+    /// `SV_GroupIndex` = z·X·Y + y·X + x of the group thread
+    pub group_index: u32,
+}
+
+/// The system-value semantics a compute entry parameter may carry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ComputeInput {
+    /// `SV_DispatchThreadID` (uint, uint2 or uint3)
+    DispatchThreadId,
+    /// `SV_GroupID` (uint, uint2 or uint3)
+    GroupId,
+    /// `SV_GroupThreadID` (uint, uint2 or uint3)
+    GroupThreadId,
+    /// `SV_GroupIndex` (uint)
+    GroupIndex,
+}
+
+impl ComputeInput {
+    /// Every compute input.
+    pub const ALL: [ComputeInput; 4] = [
+        ComputeInput::DispatchThreadId,
+        ComputeInput::GroupId,
+        ComputeInput::GroupThreadId,
+        ComputeInput::GroupIndex,
+    ];
+
+    /// The semantic as written in HLSL (matched case-insensitively, as DXC does).
+    pub fn semantic(self) -> &'static str {
+        match self {
+            ComputeInput::DispatchThreadId => "SV_DispatchThreadID",
+            ComputeInput::GroupId => "SV_GroupID",
+            ComputeInput::GroupThreadId => "SV_GroupThreadID",
+            ComputeInput::GroupIndex => "SV_GroupIndex",
+        }
+    }
+
+    /// The input a semantic names.
+    pub fn from_semantic(s: &str) -> Option<ComputeInput> {
+        ComputeInput::ALL
+            .into_iter()
+            .find(|c| c.semantic().eq_ignore_ascii_case(s))
+    }
+
+    /// Components of the value (the parameter may take fewer).
+    pub fn components(self) -> u32 {
+        if self == ComputeInput::GroupIndex {
+            1
+        } else {
+            3
+        }
+    }
+
+    /// Byte offset of the value in [`ComputeIds`].
+    pub fn offset(self) -> i32 {
+        (match self {
+            ComputeInput::DispatchThreadId => offset_of!(ComputeIds, dispatch_thread_id),
+            ComputeInput::GroupId => offset_of!(ComputeIds, group_id),
+            ComputeInput::GroupThreadId => offset_of!(ComputeIds, group_thread_id),
+            ComputeInput::GroupIndex => offset_of!(ComputeIds, group_index),
+        }) as i32
+    }
+}
+
+/// D3D12's limits on `[numthreads(x, y, z)]`: x, y ≤ 1024, z ≤ 64, x·y·z ≤ 1024.
+pub const MAX_NUMTHREADS: [u32; 3] = [1024, 1024, 64];
+/// D3D12's limit on threads per group.
+pub const MAX_GROUP_THREADS: u32 = 1024;
+
 /// The per-invocation context. Generated code reads only the fields listed in [`ctx_offsets`];
 /// the rest belongs to the runtime.
 #[derive(Debug)]

@@ -17,7 +17,7 @@ pub use layout::*;
 pub use reflect::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
-pub const ABI_VERSION: u32 = 5;
+pub const ABI_VERSION: u32 = 6;
 
 /// A DXR shader stage, as named by `[shader("…")]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -35,17 +35,21 @@ pub enum Stage {
     Miss = 4,
     /// `callable`
     Callable = 5,
+    /// `compute` (`[numthreads(x, y, z)]`): not a ray-tracing stage, but inline ray tracing and
+    /// the math intrinsics are available in it.
+    Compute = 6,
 }
 
 impl Stage {
     /// Every stage, in table order.
-    pub const ALL: [Stage; 6] = [
+    pub const ALL: [Stage; 7] = [
         Stage::RayGeneration,
         Stage::Intersection,
         Stage::AnyHit,
         Stage::ClosestHit,
         Stage::Miss,
         Stage::Callable,
+        Stage::Compute,
     ];
 
     /// The string used in `[shader("…")]`.
@@ -57,6 +61,7 @@ impl Stage {
             Stage::ClosestHit => "closesthit",
             Stage::Miss => "miss",
             Stage::Callable => "callable",
+            Stage::Compute => "compute",
         }
     }
 
@@ -65,7 +70,7 @@ impl Stage {
         Stage::ALL.into_iter().find(|s| s.attribute_name() == name)
     }
 
-    /// The short abbreviation used in tables (RG, IS, AH, CH, MS, CL).
+    /// The short abbreviation used in tables (RG, IS, AH, CH, MS, CL, CS).
     pub fn abbreviation(self) -> &'static str {
         match self {
             Stage::RayGeneration => "RG",
@@ -74,6 +79,7 @@ impl Stage {
             Stage::ClosestHit => "CH",
             Stage::Miss => "MS",
             Stage::Callable => "CL",
+            Stage::Compute => "CS",
         }
     }
 
@@ -96,8 +102,10 @@ pub struct StageMask(pub u8);
 impl StageMask {
     /// No stage.
     pub const NONE: StageMask = StageMask(0);
-    /// Every ray-tracing stage.
-    pub const ALL: StageMask = StageMask(0b11_1111);
+    /// Every stage.
+    pub const ALL: StageMask = StageMask(0b111_1111);
+    /// The six ray-tracing stages (not compute).
+    pub const RAY_TRACING: StageMask = StageMask(0b11_1111);
 
     /// The mask holding exactly `stages`.
     pub const fn of(stages: &[Stage]) -> StageMask {

@@ -91,12 +91,42 @@ pub enum BindingKind {
         writable: bool,
         /// The HLSL type, for messages.
         hlsl: String,
+        /// The element's structure (for dumps that keep vectors and struct fields apart).
+        shape: ElemShape,
     },
     /// `ByteAddressBuffer` / `RWByteAddressBuffer`
     ByteAddressBuffer {
         /// Writable from shaders.
         writable: bool,
     },
+}
+
+/// The structure of a buffer element, laid out C-like in 4-byte words (no padding).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ElemShape {
+    /// One word.
+    Scalar(ElemScalar),
+    /// `n` words.
+    Vector(ElemScalar, u32),
+    /// `rows × columns` words, row by row.
+    Matrix(ElemScalar, u32, u32),
+    /// `n` elements.
+    Array(Box<ElemShape>, u32),
+    /// Named fields in order.
+    Struct(Vec<(String, ElemShape)>),
+}
+
+impl ElemShape {
+    /// Words of one element.
+    pub fn words(&self) -> usize {
+        match self {
+            ElemShape::Scalar(_) => 1,
+            ElemShape::Vector(_, n) => *n as usize,
+            ElemShape::Matrix(_, r, c) => (*r * *c) as usize,
+            ElemShape::Array(e, n) => e.words() * *n as usize,
+            ElemShape::Struct(f) => f.iter().map(|(_, s)| s.words()).sum(),
+        }
+    }
 }
 
 /// A `register(xN, spaceM)` assignment.
@@ -145,6 +175,8 @@ pub struct EntryPoint {
     pub payload: Option<StructLayoutInfo>,
     /// The attribute struct (AH/CH).
     pub attributes: Option<StructLayoutInfo>,
+    /// `[numthreads(x, y, z)]` of a compute entry (`[1, 1, 1]` for ray-tracing stages).
+    pub numthreads: [u32; 3],
     /// The native code.
     pub func: EntryFn,
 }

@@ -2,8 +2,8 @@
 
 use crate::{Bindings, Pipeline, RuntimeError};
 use dxr_abi::{
-    intrinsic_index, ray_flags, EntryPoint, Fault, HostTable, InvocationCtx, ResourceDesc, Stage,
-    TraceRayArgs, INTRINSICS,
+    intrinsic_index, ray_flags, ComputeIds, EntryPoint, Fault, HostTable, InvocationCtx,
+    ResourceDesc, Stage, TraceRayArgs, INTRINSICS,
 };
 use dxr_scene::{Decision, PreparedInstance, RayInput, Tlas};
 use rayon::prelude::*;
@@ -62,6 +62,9 @@ const WORKER_STACK: usize = 64 << 20;
 
 /// The largest grid DXR allows (width × height × depth).
 const MAX_GRID: u64 = 1 << 30;
+
+/// D3D12_CS_DISPATCH_MAX_THREAD_GROUPS_PER_DIMENSION.
+const MAX_GROUPS_PER_DIMENSION: u32 = 65535;
 
 pub(crate) struct Shared<'a> {
     pipeline: &'a Pipeline,
@@ -993,6 +996,7 @@ unsafe extern "C" fn host_call_shader(
     .unwrap_or(Fault::Runtime as u32)
 }
 
+#[derive(Default)]
 struct TileResult {
     rays: u64,
     invalid_rays: u64,
@@ -1001,62 +1005,118 @@ struct TileResult {
     first_error: Option<(u64, [u32; 3], String)>,
 }
 
-fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult {
-    let mut r = TileResult {
-        rays: 0,
-        invalid_rays: 0,
-        invalid_flags: 0,
-        failed: 0,
-        first_error: None,
+impl TileResult {
+    /// Adds one finished thread; `linear` orders threads for picking the error to report.
+    fn thread(&mut self, linear: u64, index: [u32; 3], status: u32, t: ThreadState) {
+        self.rays += t.rays;
+        self.invalid_rays += t.invalid_rays;
+        self.invalid_flags += t.invalid_flags;
+        if status != 0 || t.error.is_some() {
+            self.failed += 1;
+            if self
+                .first_error
+                .as_ref()
+                .is_none_or(|(l, _, _)| linear < *l)
+            {
+                let msg = t
+                    .error
+                    .unwrap_or_else(|| format!("the shader returned fault code {status}"));
+                self.first_error = Some((linear, index, msg));
+            }
+        }
+    }
+
+    fn merge(mut self, r: TileResult) -> TileResult {
+        self.rays += r.rays;
+        self.invalid_rays += r.invalid_rays;
+        self.invalid_flags += r.invalid_flags;
+        self.failed += r.failed;
+        if let Some(e) = r.first_error {
+            if self.first_error.as_ref().is_none_or(|f| e.0 < f.0) {
+                self.first_error = Some(e);
+            }
+        }
+        self
+    }
+}
+
+/// Runs the launch shader for one thread: ray generation at `index`, or a compute thread whose
+/// system values are `ids` (passed in the payload pointer).
+fn run_thread(
+    shared: &Shared,
+    index: [u32; 3],
+    ids: Option<&mut ComputeIds>,
+) -> (u32, ThreadState) {
+    let thread = RefCell::new(ThreadState::default());
+    let inv = Inv {
+        shared,
+        thread: &thread,
+        index,
+        ray: None,
+        hit: None,
+        tlas: None,
+        trace: std::ptr::null_mut(),
+        shader: &shared.pipeline.raygen.name,
+        callable_depth: 0,
     };
+    let mut ctx = InvocationCtx {
+        host: &HOST,
+        resources: shared.descs,
+        runtime: &inv as *const Inv as *mut c_void,
+        stage: shared.pipeline.raygen.stage as u32,
+        depth: 0,
+        statics: std::ptr::null_mut(),
+    };
+    let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
+    // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
+    // and a compute shader reads its `ComputeIds` through it.
+    let status = unsafe { (shared.pipeline.raygen.func)(&mut ctx, payload, std::ptr::null()) };
+    (status, thread.into_inner())
+}
+
+fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult {
+    let mut r = TileResult::default();
     let [w, h, _] = shared.dims;
     for y in y0..(y0 + tile).min(h) {
         for x in x0..(x0 + tile).min(w) {
-            let thread = RefCell::new(ThreadState::default());
             let index = [x, y, z];
-            let inv = Inv {
-                shared,
-                thread: &thread,
-                index,
-                ray: None,
-                hit: None,
-                tlas: None,
-                trace: std::ptr::null_mut(),
-                shader: &shared.pipeline.raygen.name,
-                callable_depth: 0,
-            };
-            let mut ctx = InvocationCtx {
-                host: &HOST,
-                resources: shared.descs,
-                runtime: &inv as *const Inv as *mut c_void,
-                stage: Stage::RayGeneration as u32,
-                depth: 0,
-                statics: std::ptr::null_mut(),
-            };
-            // SAFETY: the ray-generation entry has the EntryFn ABI and takes no payload.
-            let status = unsafe {
-                (shared.pipeline.raygen.func)(&mut ctx, std::ptr::null_mut(), std::ptr::null())
-            };
-            let t = thread.into_inner();
-            r.rays += t.rays;
-            r.invalid_rays += t.invalid_rays;
-            r.invalid_flags += t.invalid_flags;
-            if status != 0 || t.error.is_some() {
-                r.failed += 1;
-                let linear = (z as u64 * h as u64 + y as u64) * w as u64 + x as u64;
-                if r.first_error.as_ref().is_none_or(|(l, _, _)| linear < *l) {
-                    let msg = t
-                        .error
-                        .unwrap_or_else(|| format!("the shader returned fault code {status}"));
-                    r.first_error = Some((linear, index, msg));
-                }
+            let (status, t) = run_thread(shared, index, None);
+            let linear = (z as u64 * h as u64 + y as u64) * w as u64 + x as u64;
+            r.thread(linear, index, status, t);
+        }
+    }
+    r
+}
+
+/// Runs one thread group of a compute dispatch, its threads in `SV_GroupIndex` order.
+fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
+    let mut r = TileResult::default();
+    let n = shared.pipeline.raygen.numthreads;
+    let [gx, gy, _] = shared.dims;
+    let (tw, th) = (gx as u64 * n[0] as u64, gy as u64 * n[1] as u64);
+    for tz in 0..n[2] {
+        for ty in 0..n[1] {
+            for tx in 0..n[0] {
+                let t = [tx, ty, tz];
+                let d: [u32; 3] = std::array::from_fn(|i| group[i] * n[i] + t[i]);
+                let mut ids = ComputeIds {
+                    dispatch_thread_id: d,
+                    group_id: group,
+                    group_thread_id: t,
+                    group_index: (tz * n[1] + ty) * n[0] + tx,
+                };
+                let (status, ts) = run_thread(shared, d, Some(&mut ids));
+                let linear = (d[2] as u64 * th + d[1] as u64) * tw + d[0] as u64;
+                r.thread(linear, d, status, ts);
             }
         }
     }
     r
 }
 
-/// Runs the pipeline's ray-generation shader once per grid point, in parallel over tiles.
+/// Runs the pipeline's ray-generation shader once per grid point, in parallel over tiles; or,
+/// when the pipeline launches a compute shader, `dims` thread groups of its `numthreads`
+/// threads each, in parallel over groups.
 ///
 /// Every thread runs to completion; when shaders fault, the error of the thread with the lowest
 /// linear index is returned, so the report does not depend on scheduling.
@@ -1068,7 +1128,13 @@ pub fn dispatch(
 ) -> Result<DispatchStats, RuntimeError> {
     let start = Instant::now();
     let total = dims.iter().map(|d| *d as u64).product::<u64>();
-    if total > MAX_GRID {
+    if pipeline.raygen.stage == Stage::Compute {
+        if let Some(d) = dims.iter().find(|d| **d > MAX_GROUPS_PER_DIMENSION) {
+            return Err(RuntimeError::Pipeline(format!(
+                "the dispatch has {d} thread groups in one dimension; D3D12 allows at most {MAX_GROUPS_PER_DIMENSION}"
+            )));
+        }
+    } else if total > MAX_GRID {
         return Err(RuntimeError::Pipeline(format!(
             "the dispatch grid {}×{}×{} has {total} threads; DXR allows at most 2^30",
             dims[0], dims[1], dims[2]
@@ -1099,9 +1165,10 @@ pub fn dispatch(
         descs: descs.as_ptr(),
         dims,
     };
+    let compute = pipeline.raygen.stage == Stage::Compute;
     let tile = opts.tile.max(1);
     let mut tiles = Vec::new();
-    for z in 0..dims[2] {
+    for z in (0..dims[2]).filter(|_| !compute) {
         for ty in (0..dims[1]).step_by(tile as usize) {
             for tx in (0..dims[0]).step_by(tile as usize) {
                 tiles.push((tx, ty, z));
@@ -1121,46 +1188,59 @@ pub fn dispatch(
         .stack_size(WORKER_STACK)
         .build()
         .map_err(|e| RuntimeError::Pipeline(format!("cannot start worker threads: {e}")))?;
+    let groups = if compute { total } else { 0 };
     if let Some(p) = &opts.progress {
-        p.total
-            .store(tiles.len() as u64, std::sync::atomic::Ordering::Relaxed);
+        p.total.store(
+            if compute { groups } else { tiles.len() as u64 },
+            std::sync::atomic::Ordering::Relaxed,
+        );
     }
-    let results: Vec<TileResult> = pool.install(|| {
-        tiles
-            .par_iter()
-            .map(|&(x, y, z)| {
-                let r = run_tile(&shared, x, y, z, tile);
-                if let Some(p) = &opts.progress {
-                    p.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                }
-                r
-            })
-            .collect()
+    let done = || {
+        if let Some(p) = &opts.progress {
+            p.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    };
+    let result: TileResult = pool.install(|| {
+        if compute {
+            let [gx, gy, _] = dims;
+            (0..groups)
+                .into_par_iter()
+                .map(|g| {
+                    let group = [
+                        (g % gx as u64) as u32,
+                        (g / gx as u64 % gy as u64) as u32,
+                        (g / (gx as u64 * gy as u64)) as u32,
+                    ];
+                    let r = run_group(&shared, group);
+                    done();
+                    r
+                })
+                .reduce(TileResult::default, TileResult::merge)
+        } else {
+            tiles
+                .par_iter()
+                .map(|&(x, y, z)| {
+                    let r = run_tile(&shared, x, y, z, tile);
+                    done();
+                    r
+                })
+                .reduce(TileResult::default, TileResult::merge)
+        }
     });
     drop(descs);
-    let mut stats = DispatchStats {
+    let stats = DispatchStats {
         threads,
-        ..Default::default()
+        rays: result.rays,
+        invalid_rays: result.invalid_rays,
+        invalid_flag_rays: result.invalid_flags,
+        time: start.elapsed(),
     };
-    let mut failed = 0;
-    let mut first: Option<(u64, [u32; 3], String)> = None;
-    for r in results {
-        stats.rays += r.rays;
-        stats.invalid_rays += r.invalid_rays;
-        stats.invalid_flag_rays += r.invalid_flags;
-        failed += r.failed;
-        if let Some(e) = r.first_error {
-            if first.as_ref().is_none_or(|f| e.0 < f.0) {
-                first = Some(e);
-            }
-        }
-    }
-    stats.time = start.elapsed();
-    if let Some((_, pixel, message)) = first {
+    if let Some((_, pixel, message)) = result.first_error {
         return Err(RuntimeError::Shader {
             message,
             pixel,
-            failed_threads: failed,
+            failed_threads: result.failed,
+            compute,
         });
     }
     Ok(stats)

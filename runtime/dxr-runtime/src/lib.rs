@@ -34,14 +34,17 @@ pub enum RuntimeError {
     Pipeline(String),
     /// A binding is missing or does not match the shader's declaration.
     Binding(String),
-    /// A shader faulted. `pixel` is the dispatch index of the ray-generation thread.
+    /// A shader faulted. `pixel` is the dispatch index of the ray-generation thread (the
+    /// `SV_DispatchThreadID` of a compute thread).
     Shader {
         /// What happened.
         message: String,
-        /// The DispatchRaysIndex of the failing thread.
+        /// The DispatchRaysIndex (or SV_DispatchThreadID) of the failing thread.
         pixel: [u32; 3],
         /// How many threads failed in all.
         failed_threads: u64,
+        /// Whether the dispatch ran a compute shader.
+        compute: bool,
     },
 }
 
@@ -54,11 +57,19 @@ impl std::fmt::Display for RuntimeError {
                 message,
                 pixel,
                 failed_threads,
+                compute,
             } => {
                 write!(
                     f,
-                    "shader fault at DispatchRaysIndex ({}, {}, {}): {message}",
-                    pixel[0], pixel[1], pixel[2]
+                    "shader fault at {} ({}, {}, {}): {message}",
+                    if *compute {
+                        "SV_DispatchThreadID"
+                    } else {
+                        "DispatchRaysIndex"
+                    },
+                    pixel[0],
+                    pixel[1],
+                    pixel[2]
                 )?;
                 if *failed_threads > 1 {
                     write!(f, " ({} threads failed in all)", failed_threads)?;
@@ -99,7 +110,8 @@ pub(crate) struct HitGroup {
 /// How shaders are arranged into a pipeline (the shader tables of `D3D12_DISPATCH_RAYS_DESC`).
 #[derive(Clone, Debug)]
 pub struct PipelineDesc {
-    /// The ray-generation shader.
+    /// The ray-generation shader, or a compute shader: then [`crate::dispatch`] counts thread
+    /// groups (D3D12 `Dispatch`) and the shader tables are not used.
     pub raygen: String,
     /// Miss shaders by `MissShaderIndex`; `None` is a null record (no shader runs).
     pub miss: Vec<Option<String>>,
@@ -173,7 +185,10 @@ impl Pipeline {
                 desc.max_attribute_size.unwrap_or_default()
             )));
         }
-        let raygen = find(&desc.raygen, Stage::RayGeneration)?;
+        let raygen = match reflection.entry(&desc.raygen) {
+            Some(e) if e.stage == Stage::Compute => e.clone(),
+            _ => find(&desc.raygen, Stage::RayGeneration)?,
+        };
         let miss = desc
             .miss
             .iter()

@@ -102,7 +102,7 @@ fn main() {
     for _ in 0..RUNS {
         let r = render(&run, &opts).expect("renders");
         jit_times.push(r.timings.dispatch);
-        jit_image = Some(r.image);
+        jit_image = r.image;
     }
     let jit_image = jit_image.unwrap();
 

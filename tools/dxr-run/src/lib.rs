@@ -299,6 +299,11 @@ pub struct RenderOptions {
     pub opt_level: OptLevel,
     /// Counts finished dispatch tiles (for a progress bar).
     pub progress: Option<Arc<dxr_runtime::Progress>>,
+    /// `--dispatch W×H×D`: run over this grid (thread groups for a compute shader) with an
+    /// empty scene unless the run file describes one, and no output image required.
+    pub dispatch: Option<[u32; 3]>,
+    /// `--buffer NAME=COUNT`: element counts of writable buffers the run file does not fill.
+    pub buffer_counts: Vec<(String, u32)>,
 }
 
 /// Time per phase of a render.
@@ -322,8 +327,9 @@ pub struct PhaseTimings {
 
 /// The result of a render.
 pub struct Rendered {
-    /// The output texture.
-    pub image: Texture,
+    /// The output texture (`None` when the shader declares none, which only a `--dispatch`
+    /// or compute run allows).
+    pub image: Option<Texture>,
     /// Dispatch statistics.
     pub stats: DispatchStats,
     /// Phase timings.
@@ -332,9 +338,102 @@ pub struct Rendered {
     pub output_file: Option<PathBuf>,
     /// Rendered compiler warnings (may be empty).
     pub warnings: String,
-    /// The contents of every writable buffer after the dispatch, with the scalar kind of each
-    /// word of an element.
-    pub buffers: Vec<(String, Vec<u32>, Vec<dxr_runtime::ElemScalar>)>,
+    /// The contents of every writable buffer after the dispatch.
+    pub buffers: Vec<BufferDump>,
+}
+
+/// A writable buffer's contents after a dispatch.
+#[derive(Clone, Debug)]
+pub struct BufferDump {
+    /// The binding name.
+    pub name: String,
+    /// The words, element after element.
+    pub words: Vec<u32>,
+    /// The element's structure.
+    pub shape: dxr_abi::ElemShape,
+}
+
+impl BufferDump {
+    /// Every word as a number of its scalar kind (floats, signed or unsigned integers).
+    pub fn numbers(&self) -> Vec<f64> {
+        let mut kinds = Vec::new();
+        scalar_kinds(&self.shape, &mut kinds);
+        self.words
+            .iter()
+            .enumerate()
+            .map(|(i, w)| match kinds.get(i % kinds.len().max(1)) {
+                Some(dxr_runtime::ElemScalar::Float) => f32::from_bits(*w) as f64,
+                Some(dxr_runtime::ElemScalar::Int) => *w as i32 as f64,
+                _ => *w as f64,
+            })
+            .collect()
+    }
+
+    /// The buffer as JSON: an array of elements, each a number, an array (vectors, matrix
+    /// rows, arrays) or an object (structs).
+    pub fn to_json(&self) -> serde_json::Value {
+        let n = self.shape.words().max(1);
+        let elems = self
+            .words
+            .chunks(n)
+            .map(|c| {
+                let mut it = c.iter().copied();
+                json_value(&self.shape, &mut it)
+            })
+            .collect();
+        serde_json::Value::Array(elems)
+    }
+}
+
+fn scalar_kinds(s: &dxr_abi::ElemShape, out: &mut Vec<dxr_runtime::ElemScalar>) {
+    use dxr_abi::ElemShape as S;
+    match s {
+        S::Scalar(k) => out.push(*k),
+        S::Vector(k, n) => out.extend(std::iter::repeat_n(*k, *n as usize)),
+        S::Matrix(k, r, c) => out.extend(std::iter::repeat_n(*k, (*r * *c) as usize)),
+        S::Array(e, n) => {
+            for _ in 0..*n {
+                scalar_kinds(e, out);
+            }
+        }
+        S::Struct(f) => f.iter().for_each(|(_, s)| scalar_kinds(s, out)),
+    }
+}
+
+fn json_value(s: &dxr_abi::ElemShape, words: &mut impl Iterator<Item = u32>) -> serde_json::Value {
+    use dxr_abi::ElemShape as S;
+    let scalar = |k: dxr_runtime::ElemScalar, w: u32| match k {
+        dxr_runtime::ElemScalar::Float => {
+            let f = f32::from_bits(w);
+            // JSON has no NaN or infinity: those become strings.
+            if f.is_finite() {
+                serde_json::json!(f)
+            } else {
+                serde_json::json!(f.to_string())
+            }
+        }
+        dxr_runtime::ElemScalar::Int => serde_json::json!(w as i32),
+        dxr_runtime::ElemScalar::Bool => serde_json::json!(w != 0),
+        _ => serde_json::json!(w),
+    };
+    let mut next = || words.next().unwrap_or(0);
+    match s {
+        S::Scalar(k) => scalar(*k, next()),
+        S::Vector(k, n) => (0..*n).map(|_| scalar(*k, next())).collect(),
+        S::Matrix(k, r, c) => (0..*r)
+            .map(|_| {
+                (0..*c)
+                    .map(|_| scalar(*k, next()))
+                    .collect::<serde_json::Value>()
+            })
+            .collect(),
+        S::Array(e, n) => (0..*n).map(|_| json_value(e, words)).collect(),
+        S::Struct(f) => serde_json::Value::Object(
+            f.iter()
+                .map(|(name, s)| (name.clone(), json_value(s, words)))
+                .collect(),
+        ),
+    }
 }
 
 /// Compiles a run's shader, reporting diagnostics rendered against its source.
@@ -409,18 +508,21 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
     let raygen = match p.raygen {
         Some(r) => r,
         None => {
-            let rg = of(Stage::RayGeneration);
+            let mut rg = of(Stage::RayGeneration);
+            if rg.is_empty() {
+                rg = of(Stage::Compute);
+            }
             match rg.as_slice() {
                 [one] => one.clone(),
                 [] => {
                     return Err(RunError::RunFile(format!(
-                        "{}: no raygeneration shader to run",
+                        "{}: no raygeneration or compute shader to run",
                         run.shader_path.display()
                     )))
                 }
                 _ => {
                     return Err(RunError::RunFile(format!(
-                        "{}: several raygeneration shaders ({}); name one in [pipeline] raygen",
+                        "{}: several shaders could run ({}); name one in [pipeline] raygen",
                         run.shader_path.display(),
                         rg.join(", ")
                     )))
@@ -428,6 +530,22 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
             }
         }
     };
+    if lib
+        .reflection
+        .entry(&raygen)
+        .is_some_and(|e| e.stage == Stage::Compute)
+    {
+        // A compute dispatch has no shader tables.
+        return Ok(PipelineDesc {
+            raygen,
+            miss: Vec::new(),
+            hit_groups: Vec::new(),
+            callables: Vec::new(),
+            max_recursion_depth: 0,
+            max_payload_size: None,
+            max_attribute_size: None,
+        });
+    }
     let miss = p
         .miss
         .unwrap_or_else(|| of(Stage::Miss))
@@ -640,14 +758,31 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let pipeline =
         Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(RunError::Runtime)?;
     let d = run.spec.dispatch.clone().unwrap_or_default();
-    let width = opts.width.or(d.width).unwrap_or(512);
-    let height = opts.height.or(d.height).unwrap_or(512);
-    let depth = d.depth.unwrap_or(1);
-    if width == 0 || height == 0 {
+    let launch = lib.reflection.entry(&desc.raygen);
+    let compute = launch.is_some_and(|e| e.stage == Stage::Compute);
+    let numthreads = launch.map_or([1, 1, 1], |e| e.numthreads);
+    // A compute dispatch counts thread groups; one group unless told otherwise.
+    let fallback = if compute { 1 } else { 512 };
+    let [width, height, depth] = match opts.dispatch {
+        Some(g) => g,
+        None => [
+            opts.width.or(d.width).unwrap_or(fallback),
+            opts.height.or(d.height).unwrap_or(fallback),
+            d.depth.unwrap_or(1),
+        ],
+    };
+    if width == 0 || height == 0 || depth == 0 {
         return Err(RunError::RunFile(
-            "the dispatch size must be at least 1×1".into(),
+            "the dispatch size must be at least 1×1×1".into(),
         ));
     }
+    // The thread grid: what textures and default buffer sizes follow.
+    let grid = [
+        width as u64 * numthreads[0] as u64,
+        height as u64 * numthreads[1] as u64,
+        depth as u64 * numthreads[2] as u64,
+    ];
+    let threads_total = grid.iter().product::<u64>();
 
     let mut bindings = Bindings::new(&pipeline);
     let layout = bindings.layout().to_vec();
@@ -675,9 +810,13 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .scene
             .as_ref()
             .is_none_or(|s| s.instance.is_empty());
+    // `--dispatch` without a [scene]: an empty acceleration structure, every ray misses.
+    let empty = opts.dispatch.is_some() && run.spec.scene.is_none();
     let mut load_time = std::time::Duration::ZERO;
     let mut t_bvh = Instant::now();
-    let (accel, mesh) = if single {
+    let (accel, mesh) = if empty {
+        (AccelerationStructure::from_instances(Vec::new()), None)
+    } else if single {
         let mesh = scene_mesh(run)?;
         load_time = t_load.elapsed();
         t_bvh = Instant::now();
@@ -705,28 +844,32 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .map_err(|e| RunError::RunFile(format!("[scene] accel: {e}")))?;
     }
 
-    // Output texture.
+    // Output texture, as large as the thread grid.
     let out = run.spec.output.clone().unwrap_or_default();
     let tex_name = out
         .texture
-        .or_else(|| first_of(&|k| matches!(k, BindingKind::RwTexture2D { .. })))
-        .ok_or_else(|| {
-            RunError::RunFile("the shader declares no RWTexture2D to render into".into())
-        })?;
-    let texel = match layout.iter().find(|b| b.name == tex_name).map(|b| &b.kind) {
-        Some(BindingKind::RwTexture2D { texel }) => *texel,
-        _ => {
-            return Err(RunError::RunFile(format!(
-                "[output] texture = \"{tex_name}\": the shader declares no RWTexture2D of that name"
-            )))
-        }
-    };
-    bindings
-        .bind(
-            &tex_name,
-            Resource::Texture2D(Texture::new(width, height, texel)),
-        )
-        .map_err(RunError::Runtime)?;
+        .clone()
+        .or_else(|| first_of(&|k| matches!(k, BindingKind::RwTexture2D { .. })));
+    if tex_name.is_none() && opts.dispatch.is_none() && !compute {
+        return Err(RunError::RunFile(
+            "the shader declares no RWTexture2D to render into (use --dispatch to run it for its buffers)"
+                .into(),
+        ));
+    }
+    if let Some(tex_name) = &tex_name {
+        let texel = match layout.iter().find(|b| &b.name == tex_name).map(|b| &b.kind) {
+            Some(BindingKind::RwTexture2D { texel }) => *texel,
+            _ => {
+                return Err(RunError::RunFile(format!(
+                    "[output] texture = \"{tex_name}\": the shader declares no RWTexture2D of that name"
+                )))
+            }
+        };
+        let (tw, th) = (grid[0].min(1 << 16) as u32, grid[1].min(1 << 16) as u32);
+        bindings
+            .bind(tex_name, Resource::Texture2D(Texture::new(tw, th, texel)))
+            .map_err(RunError::Runtime)?;
+    }
 
     // Camera → named cbuffer fields.
     let mut cam = run.spec.camera.clone().unwrap_or_else(default_camera);
@@ -773,7 +916,28 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
     }
 
-    bind_resources(run, &mut bindings, &layout, mesh.as_ref())?;
+    for (name, _) in &opts.buffer_counts {
+        let writable = layout.iter().any(|b| {
+            &b.name == name
+                && matches!(
+                    b.kind,
+                    BindingKind::Buffer { writable: true, .. }
+                        | BindingKind::ByteAddressBuffer { writable: true }
+                )
+        });
+        if !writable {
+            return Err(RunError::RunFile(format!(
+                "--buffer {name}: the shader declares no writable buffer of that name"
+            )));
+        }
+    }
+    let rw_count = |name: &str| {
+        opts.buffer_counts
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(threads_total, |(_, c)| *c as u64)
+    };
+    bind_resources(run, &mut bindings, &layout, mesh.as_ref(), &rw_count)?;
 
     let stats = dxr_runtime::dispatch(
         &pipeline,
@@ -790,29 +954,31 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     for b in &layout {
         match &b.kind {
             BindingKind::Buffer {
-                words,
+                shape,
                 writable: true,
                 ..
             } => {
                 if let Some(w) = bindings.buffer(&b.name) {
-                    buffers.push((b.name.clone(), w.to_vec(), words.clone()));
+                    buffers.push(BufferDump {
+                        name: b.name.clone(),
+                        words: w.to_vec(),
+                        shape: shape.clone(),
+                    });
                 }
             }
             BindingKind::ByteAddressBuffer { writable: true } => {
                 if let Some(w) = bindings.buffer(&b.name) {
-                    buffers.push((
-                        b.name.clone(),
-                        w.to_vec(),
-                        vec![dxr_runtime::ElemScalar::Uint],
-                    ));
+                    buffers.push(BufferDump {
+                        name: b.name.clone(),
+                        words: w.to_vec(),
+                        shape: dxr_abi::ElemShape::Scalar(dxr_runtime::ElemScalar::Uint),
+                    });
                 }
             }
             _ => {}
         }
     }
-    let image = bindings
-        .take_texture(&tex_name)
-        .ok_or_else(|| RunError::RunFile("the output texture disappeared".into()))?;
+    let image = tex_name.as_ref().and_then(|n| bindings.take_texture(n));
     Ok(Rendered {
         image,
         timings: PhaseTimings {
@@ -910,6 +1076,7 @@ fn bind_resources(
     bindings: &mut Bindings,
     layout: &[dxr_abi::Binding],
     mesh: Option<&TriangleMesh>,
+    rw_count: &dyn Fn(&str) -> u64,
 ) -> Result<(), RunError> {
     let spec = &run.spec;
     for name in spec
@@ -932,10 +1099,15 @@ fn bind_resources(
     for b in layout {
         let key = |section: &str| format!("[{section}.{}]", b.name);
         let raw = (4, vec![dxr_runtime::ElemScalar::Uint]);
-        let buffer = match &b.kind {
-            BindingKind::Buffer { stride, words, .. } => Some((*stride, words.clone())),
-            BindingKind::ByteAddressBuffer { .. } => Some(raw),
-            _ => None,
+        let (buffer, writable) = match &b.kind {
+            BindingKind::Buffer {
+                stride,
+                words,
+                writable,
+                ..
+            } => (Some((*stride, words.clone())), *writable),
+            BindingKind::ByteAddressBuffer { writable } => (Some(raw), *writable),
+            _ => (None, false),
         };
         if let Some((stride, kinds)) = buffer {
             let data = match lookup(&spec.buffers, b) {
@@ -945,6 +1117,18 @@ fn bind_resources(
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 Some(s) => buffer_words(s, stride, &kinds)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
+                // Unfilled writable buffers: one element per thread (or `--buffer`'s count);
+                // read-only ones: one zero element.
+                None if writable => {
+                    let words = rw_count(&b.name) * (stride as u64).div_ceil(4);
+                    if words > 1 << 28 {
+                        return Err(RunError::RunFile(format!(
+                            "{}: {words} words is too large a default; give a size with --buffer {}=COUNT or [buffers.{}] count",
+                            key("buffers"), b.name, b.name
+                        )));
+                    }
+                    vec![0; words as usize]
+                }
                 None => vec![0; (stride as usize).div_ceil(4)],
             };
             bindings
@@ -1234,26 +1418,12 @@ pub fn compare(t: &Texture, golden: &Path, tolerance: u8) -> Result<Comparison, 
     })
 }
 
-/// Buffer contents as JSON numbers (by the element's word kinds) or raw little-endian bytes.
-pub fn write_buffer(
-    words: &[u32],
-    kinds: &[dxr_runtime::ElemScalar],
-    path: &Path,
-) -> Result<(), RunError> {
+/// Writes a buffer dump: `.json` as structured JSON ([`BufferDump::to_json`]), anything else
+/// as the raw little-endian words.
+pub fn write_buffer(b: &BufferDump, path: &Path) -> Result<(), RunError> {
     let bytes = match path.extension().and_then(|e| e.to_str()) {
-        Some("json") => {
-            let vals: Vec<serde_json::Value> = words
-                .iter()
-                .enumerate()
-                .map(|(i, w)| match kinds.get(i % kinds.len().max(1)) {
-                    Some(dxr_runtime::ElemScalar::Float) => serde_json::json!(f32::from_bits(*w)),
-                    Some(dxr_runtime::ElemScalar::Int) => serde_json::json!(*w as i32),
-                    _ => serde_json::json!(*w),
-                })
-                .collect();
-            format!("{}\n", serde_json::Value::Array(vals)).into_bytes()
-        }
-        _ => words.iter().flat_map(|w| w.to_le_bytes()).collect(),
+        Some("json") => format!("{}\n", b.to_json()).into_bytes(),
+        _ => b.words.iter().flat_map(|w| w.to_le_bytes()).collect(),
     };
     std::fs::write(path, bytes).map_err(|e| RunError::Io(path.to_path_buf(), e))
 }

@@ -256,6 +256,28 @@ struct RenderArgs {
     /// Write a writable buffer after the run: NAME=out.json (numbers) or NAME=out.bin (raw).
     #[arg(long = "dump", value_name = "NAME=FILE")]
     dump: Vec<String>,
+    /// Run over this grid (WxHxD, or WxH; thread groups for a compute shader) with an empty
+    /// scene unless the run file has one; the image is written only with -o.
+    #[arg(long, value_name = "WxHxD", conflicts_with_all = ["width", "height"])]
+    dispatch: Option<String>,
+    /// Element count of a writable buffer the run file does not fill (default: one element
+    /// per dispatch thread).
+    #[arg(long = "buffer", value_name = "NAME=COUNT")]
+    buffer: Vec<String>,
+}
+
+/// Parses `W`, `WxH` or `WxHxD`.
+fn parse_grid(s: &str) -> Result<[u32; 3], RunError> {
+    let bad = || RunError::RunFile(format!("--dispatch {s}: expected WxHxD, such as 64x1x1"));
+    let parts: Vec<&str> = s.split(['x', 'X', '×']).collect();
+    if parts.is_empty() || parts.len() > 3 {
+        return Err(bad());
+    }
+    let mut g = [1u32; 3];
+    for (i, p) in parts.iter().enumerate() {
+        g[i] = p.trim().parse().map_err(|_| bad())?;
+    }
+    Ok(g)
 }
 
 fn render(a: RenderArgs) -> i32 {
@@ -272,6 +294,8 @@ fn render(a: RenderArgs) -> i32 {
         compare,
         tolerance,
         dump,
+        dispatch,
+        buffer,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -287,30 +311,53 @@ fn render(a: RenderArgs) -> i32 {
                 OptLevel::Speed
             },
             progress: None,
+            dispatch: dispatch.as_deref().map(parse_grid).transpose()?,
+            buffer_counts: buffer
+                .iter()
+                .map(|b| {
+                    b.split_once('=')
+                        .and_then(|(n, c)| Some((n.to_string(), c.trim().parse().ok()?)))
+                        .ok_or_else(|| {
+                            RunError::RunFile(format!("--buffer {b}: expected NAME=COUNT"))
+                        })
+                })
+                .collect::<Result<_, _>>()?,
         };
+        let launch_only = opts.dispatch.is_some();
         let r = render_with_progress(&run, opts, quiet)?;
         if !quiet && !r.warnings.is_empty() {
             eprint!("{}", r.warnings);
         }
-        let out = output
-            .or(r.output_file.clone())
-            .unwrap_or_else(|| PathBuf::from("out.png"));
-        dxr_run::write_image(&r.image, &out)?;
+        // With --dispatch (or without an output texture) the image is written only when asked.
+        let out = output.or(r.output_file.clone());
+        let out = match (&r.image, out) {
+            (Some(img), Some(out)) => {
+                dxr_run::write_image(img, &out)?;
+                Some((out, img))
+            }
+            (Some(img), None) if !launch_only => {
+                let out = PathBuf::from("out.png");
+                dxr_run::write_image(img, &out)?;
+                Some((out, img))
+            }
+            _ => None,
+        };
         for d in &dump {
             let (name, file) = d
                 .split_once('=')
                 .ok_or_else(|| RunError::RunFile(format!("--dump {d}: expected NAME=FILE")))?;
-            let (_, words, kinds) =
-                r.buffers
-                    .iter()
-                    .find(|(n, _, _)| n == name)
-                    .ok_or_else(|| {
-                        RunError::RunFile(format!("--dump {name}: no writable buffer of that name"))
-                    })?;
-            dxr_run::write_buffer(words, kinds, std::path::Path::new(file))?;
+            let b = r.buffers.iter().find(|b| b.name == name).ok_or_else(|| {
+                RunError::RunFile(format!("--dump {name}: no writable buffer of that name"))
+            })?;
+            dxr_run::write_buffer(b, std::path::Path::new(file))?;
         }
         if let Some(golden) = &compare {
-            let c = dxr_run::compare(&r.image, golden, tolerance)?;
+            let Some((out, image)) = &out else {
+                return Err(RunError::RunFile(
+                    "--compare needs an output image (an RWTexture2D and -o)".into(),
+                ));
+            };
+            let c = dxr_run::compare(image, golden, tolerance)?;
             if c.differing > 0 {
                 let diff_path = out.with_extension("diff.png");
                 c.diff.save(&diff_path).map_err(|e| {
@@ -348,11 +395,14 @@ fn render(a: RenderArgs) -> i32 {
         }
         if !quiet {
             let secs = r.timings.dispatch.as_secs_f64();
+            let what = match &out {
+                Some((out, img)) => {
+                    format!("wrote {} ({}×{}, ", out.display(), img.width, img.height)
+                }
+                None => "ran (".to_string(),
+            };
             eprintln!(
-                "wrote {} ({}×{}, {} rays, {:.2} Mrays/s, {} threads)",
-                out.display(),
-                r.image.width,
-                r.image.height,
+                "{what}{} rays, {:.2} Mrays/s, {} threads)",
                 r.stats.rays,
                 r.stats.rays as f64 / secs.max(1e-9) / 1e6,
                 r.stats.threads

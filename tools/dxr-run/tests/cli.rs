@@ -454,3 +454,89 @@ fn check_builds_the_pipeline_of_a_run_file() {
     let (code, _, err) = dxr_run(&["check", "samples/pinhole"]);
     assert_eq!(code, 0, "{err}");
 }
+
+#[test]
+fn dispatch_mode_dumps_structured_json() {
+    // `render FILE --dispatch` runs a compute (or ray-generation) entry with no scene and dumps
+    // buffers as JSON: numbers, arrays for vectors, objects for structs.
+    let shader = temp("dump.hlsl");
+    std::fs::write(
+        &shader,
+        r#"
+struct Rec { uint id; float2 uv; int neg; };
+RWStructuredBuffer<Rec> Recs;
+RWStructuredBuffer<float3> Dirs;
+RaytracingAccelerationStructure scene;
+[numthreads(2, 1, 1)]
+void CS(uint3 id : SV_DispatchThreadID) {
+    Rec r;
+    r.id = id.x;
+    r.uv = float2(id.x * 0.5, 1);
+    r.neg = -(int)id.x;
+    Recs[id.x] = r;
+    RayQuery<RAY_FLAG_NONE> q;
+    RayDesc ray = (RayDesc)0;
+    ray.Direction = float3(0, 0, 1);
+    ray.TMax = 1e30;
+    q.TraceRayInline(scene, 0, 0xFF, ray);
+    q.Proceed();
+    // Every ray misses the empty scene.
+    Dirs[id.x] = float3(id.x, q.CommittedStatus(), -1);
+}
+"#,
+    )
+    .unwrap();
+    let recs = temp("recs.json");
+    let dirs = temp("dirs.json");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        shader.to_str().unwrap(),
+        "--dispatch",
+        "2x1x1",
+        "--buffer",
+        "Dirs=5",
+        "--dump",
+        &format!("Recs={}", recs.display()),
+        "--dump",
+        &format!("Dirs={}", dirs.display()),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let recs: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&recs).unwrap()).unwrap();
+    // Two groups of two threads: four records, the default of one element per thread.
+    assert_eq!(
+        recs,
+        serde_json::json!([
+            {"id": 0, "uv": [0.0, 1.0], "neg": 0},
+            {"id": 1, "uv": [0.5, 1.0], "neg": -1},
+            {"id": 2, "uv": [1.0, 1.0], "neg": -2},
+            {"id": 3, "uv": [1.5, 1.0], "neg": -3},
+        ])
+    );
+    let dirs: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&dirs).unwrap()).unwrap();
+    assert_eq!(
+        dirs,
+        serde_json::json!([
+            [0.0, 0.0, -1.0],
+            [1.0, 0.0, -1.0],
+            [2.0, 0.0, -1.0],
+            [3.0, 0.0, -1.0],
+            [0.0, 0.0, 0.0],
+        ])
+    );
+    // A bad grid and a --buffer naming nothing writable are exit 3 with the flag named.
+    let (code, _, err) = dxr_run(&["render", shader.to_str().unwrap(), "--dispatch", "2y1"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("--dispatch 2y1"), "{err}");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        shader.to_str().unwrap(),
+        "--dispatch",
+        "1",
+        "--buffer",
+        "Nope=3",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("--buffer Nope"), "{err}");
+}

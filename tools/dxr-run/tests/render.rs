@@ -18,7 +18,10 @@ fn output_does_not_depend_on_thread_count() {
             threads: Some(threads),
             ..Default::default()
         };
-        render(&run, &opts).expect("renders").image
+        render(&run, &opts)
+            .expect("renders")
+            .image
+            .expect("an image")
     };
     let one = at(1);
     assert_eq!(one, at(2));
@@ -43,7 +46,7 @@ fn sample_covers_a_plausible_area() {
     let mut red = 0;
     for y in 0..128 {
         for x in 0..128 {
-            let c = r.image.texel_f32(x, y);
+            let c = r.image.as_ref().expect("an image").texel_f32(x, y);
             assert!(
                 c == [1.0, 0.0, 0.0, 1.0] || c == [0.0, 0.0, 1.0, 1.0],
                 "pixel ({x},{y}) = {c:?}"

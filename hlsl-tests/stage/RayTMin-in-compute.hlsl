@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `RayTMin` is not available in compute shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("compute")]
+[numthreads(1, 1, 1)]
+void Entry() {
+    P q = (P)0;
+    float v = RayTMin();
+//            ^^^^^^^ error[E0400]: `RayTMin` is not available in compute: Entry → RayTMin
+//            = `RayTMin` is available in: intersection, anyhit, closesthit, miss
+}

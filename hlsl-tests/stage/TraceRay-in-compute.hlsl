@@ -1,0 +1,15 @@
+//@ test: check
+// Generated from spec/stages.md: `TraceRay` is not available in compute shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("compute")]
+[numthreads(1, 1, 1)]
+void Entry() {
+    P q = (P)0;
+    RayDesc r = (RayDesc)0;
+    TraceRay(scene, 0, 0xFF, 0, 1, 0, r, q);
+//  ^^^^^^^^ error[E0400]: `TraceRay` is not available in compute: Entry → TraceRay
+//  = `TraceRay` is available in: raygeneration, closesthit, miss
+}

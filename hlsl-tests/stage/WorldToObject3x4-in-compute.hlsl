@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `WorldToObject3x4` is not available in compute shaders.
+RaytracingAccelerationStructure scene;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("compute")]
+[numthreads(1, 1, 1)]
+void Entry() {
+    P q = (P)0;
+    float3x4 v = WorldToObject3x4();
+//               ^^^^^^^^^^^^^^^^ error[E0400]: `WorldToObject3x4` is not available in compute: Entry → WorldToObject3x4
+//               = `WorldToObject3x4` is available in: intersection, anyhit, closesthit
+}
