@@ -490,6 +490,16 @@ math_fns! {
     Mul = "mul",
     /// `transpose(m)`
     Transpose = "transpose",
+    /// `determinant(m)` of a square float matrix (Laplace expansion along the first row)
+    Determinant = "determinant",
+    /// `faceforward(n, i, ng)` = dot(i, ng) < 0 ? n : −n
+    Faceforward = "faceforward",
+    /// `ldexp(x, e)` = x · exp2(e)
+    Ldexp = "ldexp",
+    /// The mantissa of `frexp(x, out e)`: in [0.5, 1) with x's sign; 0 for 0 and denormals
+    Frexp = "frexp",
+    /// The exponent of `frexp` (internal: sema writes it to the out argument)
+    FrexpExponent = "$frexp_exponent",
 }
 
 /// Where a value lives.

@@ -1724,6 +1724,33 @@ impl Gen<'_, '_> {
         acc
     }
 
+    /// The determinant of a row-major n×n matrix by Laplace expansion along the first row.
+    fn determinant(&mut self, m: &[Value], n: usize) -> Value {
+        if n == 1 {
+            return m[0];
+        }
+        if n == 2 {
+            let a = self.b.ins().fmul(m[0], m[3]);
+            let b = self.b.ins().fmul(m[1], m[2]);
+            return self.b.ins().fsub(a, b);
+        }
+        let mut acc: Option<Value> = None;
+        for j in 0..n {
+            let minor: Vec<Value> = (1..n)
+                .flat_map(|r| (0..n).filter(move |c| *c != j).map(move |c| r * n + c))
+                .map(|i| m[i])
+                .collect();
+            let d = self.determinant(&minor, n - 1);
+            let t = self.b.ins().fmul(m[j], d);
+            acc = Some(match acc {
+                None => t,
+                Some(a) if j % 2 == 1 => self.b.ins().fsub(a, t),
+                Some(a) => self.b.ins().fadd(a, t),
+            });
+        }
+        acc.unwrap_or(m[0])
+    }
+
     fn frac(&mut self, x: Value) -> Value {
         let f = self.b.ins().floor(x);
         self.b.ins().fsub(x, f)
@@ -1754,6 +1781,64 @@ impl Gen<'_, '_> {
         let float = k == ScalarKind::Float;
         Ok(match f {
             M::Mul | M::Transpose => return err("matrix-valued math on the scalar path"),
+            M::Determinant => {
+                // `v[0]` points at the row-major matrix.
+                let Some((n, _)) = at.matrix_dims() else {
+                    return err("determinant of a non-matrix");
+                };
+                let n = n as usize;
+                let elems: Vec<Value> = (0..n * n)
+                    .map(|i| self.load_scalar(ScalarKind::Float, v[0], i as i32 * 4))
+                    .collect();
+                self.determinant(&elems, n)
+            }
+            M::Faceforward => {
+                // dot(i, ng) < 0 ? n : −n
+                let d = self.dot(v[1], v[2], &at);
+                let zero = self.b.ins().f32const(0.0);
+                let lt = self.b.ins().fcmp(FloatCC::LessThan, d, zero);
+                let neg = self.b.ins().fneg(v[0]);
+                let lanes: Vec<Value> = (0..at.components().unwrap_or(1))
+                    .map(|i| {
+                        let p = self.lane(v[0], &at, i);
+                        let q = self.lane(neg, &at, i);
+                        self.b.ins().select(lt, p, q)
+                    })
+                    .collect();
+                self.build(ScalarKind::Float, &lanes)
+            }
+            M::Ldexp => {
+                let e = self.map1(&at, ScalarKind::Float, v[1], &mut |g, x| {
+                    g.host_math(O::Exp2, x, None)
+                });
+                self.b.ins().fmul(v[0], e)
+            }
+            M::Frexp | M::FrexpExponent => {
+                // Bits: exponent field e8 = (u >> 23) & 0xFF. Zero and denormals (e8 = 0) give
+                // 0 and 0; otherwise the mantissa keeps the sign with the exponent field set to
+                // 126 (so it lies in [0.5, 1)) and the exponent is e8 − 126.
+                let lanes: Vec<Value> = (0..at.components().unwrap_or(1))
+                    .map(|i| {
+                        let x = self.lane(v[0], &at, i);
+                        let u = self.bitcast_to(x, types::I32);
+                        let e8 = self.b.ins().ushr_imm_u(u, 23);
+                        let e8 = self.b.ins().band_imm_u(e8, 0xFF);
+                        let zero_i = self.b.ins().iconst(types::I32, 0);
+                        let is_zero = self.b.ins().icmp_imm_u(IntCC::Equal, e8, 0);
+                        if f == M::FrexpExponent {
+                            let e = self.b.ins().iadd_imm_s(e8, -126);
+                            let e = self.b.ins().select(is_zero, zero_i, e);
+                            self.b.ins().fcvt_from_sint(types::F32, e)
+                        } else {
+                            let m = self.b.ins().band_imm_u(u, 0x807F_FFFF);
+                            let m = self.b.ins().bor_imm_u(m, 0x3F00_0000);
+                            let m = self.b.ins().select(is_zero, zero_i, m);
+                            self.bitcast_to(m, types::F32)
+                        }
+                    })
+                    .collect();
+                self.build(ScalarKind::Float, &lanes)
+            }
             M::Dot if float => self.dot(v[0], v[1], &at),
             M::Dot => self.int_dot(v[0], v[1], &at),
             M::Length => {

@@ -76,7 +76,10 @@ fn classify(f: MathFn) -> (Class, usize) {
         | M::Log2
         | M::Log10 => (Class::Float, 1),
         M::Reflect | M::Fmod | M::Step | M::Atan2 | M::Pow => (Class::Float, 2),
-        M::Lerp | M::Smoothstep => (Class::Float, 3),
+        M::Lerp | M::Smoothstep | M::Faceforward => (Class::Float, 3),
+        M::Ldexp => (Class::Float, 2),
+        // Lowered by `out_math` and `mul_transpose`, never classified.
+        M::Frexp | M::FrexpExponent | M::Determinant => (Class::Float, 1),
         M::Abs => (Class::Numeric, 1),
         M::Min | M::Max => (Class::Numeric, 2),
         M::Clamp | M::Mad => (Class::Numeric, 3),
@@ -93,7 +96,11 @@ fn classify(f: MathFn) -> (Class, usize) {
 }
 
 fn math_fn(name: &str) -> Option<MathFn> {
-    MathFn::ALL.iter().copied().find(|f| f.name() == name)
+    // Internal helpers (`$…`) cannot be named from HLSL.
+    MathFn::ALL
+        .iter()
+        .copied()
+        .find(|f| f.name() == name && !name.starts_with('$'))
 }
 
 fn value_type(v: ValueType) -> Option<Type> {
@@ -174,6 +181,20 @@ impl Sema<'_> {
         if let Some(idx) = dxr_abi::intrinsic_index(&name.name) {
             return self.dxr_intrinsic(cx, idx, name, args, span);
         }
+        if matches!(name.name.as_str(), "sincos" | "modf") {
+            return self.out_math(cx, name, args, span);
+        }
+        if name.name == "fma" {
+            self.error(
+                Diagnostic::error("E0211", name.span, "`fma` is not supported yet")
+                    .with_label("needs `double`")
+                    .with_note("HLSL defines `fma` for `double` only, and `double` is not supported yet; `mad` is the float form"),
+            );
+            for a in args {
+                let _ = self.expr(cx, a);
+            }
+            return Val::Poison;
+        }
         if let Some(f) = math_fn(&name.name) {
             return self.math(cx, f, name, args, span);
         }
@@ -210,7 +231,7 @@ impl Sema<'_> {
             return Val::Poison;
         }
         let mut visible: Vec<String> = INTRINSICS.iter().map(|i| i.name.to_string()).collect();
-        visible.extend(MathFn::ALL.iter().map(|f| f.name().to_string()));
+        visible.extend(math_intrinsics().map(str::to_string));
         self.unknown_name(name, visible);
         for a in args {
             let _ = self.expr(cx, a);
@@ -520,8 +541,11 @@ impl Sema<'_> {
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        if matches!(f, MathFn::Mul | MathFn::Transpose) {
+        if matches!(f, MathFn::Mul | MathFn::Transpose | MathFn::Determinant) {
             return self.mul_transpose(cx, f, name, args, span);
+        }
+        if matches!(f, MathFn::Frexp | MathFn::FrexpExponent) {
+            return self.out_math(cx, name, args, span);
         }
         let (class, arity) = classify(f);
         if !self.arity(name, args, arity, span) {
@@ -745,6 +769,29 @@ impl Sema<'_> {
             Type::Matrix(_, r, c) => Type::Matrix(kind, *r, *c),
             t => Type::vec(kind, t.components().unwrap_or(1)),
         };
+        if f == MathFn::Determinant {
+            let ty = vals[0].1.clone();
+            match ty.matrix_dims() {
+                Some((r, c)) if r == c && k(&ty) == ScalarKind::Float => {
+                    let v = vals.pop().expect("one argument");
+                    return Val::Value(
+                        cx.push(ExprKind::Math(f, vec![v.0]), Type::FLOAT, span),
+                        Type::FLOAT,
+                    );
+                }
+                _ => {
+                    self.error(
+                        Diagnostic::error(
+                            "E0236",
+                            span,
+                            "`determinant` needs a square float matrix",
+                        )
+                        .with_label(format!("found `{}`", self.type_str(&ty))),
+                    );
+                    return Val::Poison;
+                }
+            }
+        }
         if f == MathFn::Transpose {
             let Some((r, c)) = vals[0].1.matrix_dims() else {
                 self.error(
@@ -1008,7 +1055,11 @@ impl Sema<'_> {
 
 /// Names of the math intrinsics sema knows (for `spec/hlsl-subset.md`).
 pub fn math_intrinsics() -> impl Iterator<Item = &'static str> {
-    MathFn::ALL.iter().map(|f| f.name())
+    MathFn::ALL
+        .iter()
+        .map(|f| f.name())
+        .filter(|n| !n.starts_with('$'))
+        .chain(["sincos", "modf"])
 }
 
 /// The span of an argument (a written one, a default, or the receiver).
@@ -1032,7 +1083,88 @@ fn atomic_op(name: &str) -> Option<ir::AtomicOp> {
 
 impl Sema<'_> {
     /// Stores `value` (a uint) into the `out` argument `arg`.
+    /// `sincos(x, out s, out c)`, `modf(x, out ip)` and `frexp(x, out e)`: `x` is evaluated
+    /// once; the out arguments are written in order.
+    fn out_math(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let which = name.name.as_str();
+        let want = if which == "sincos" { 3 } else { 2 };
+        if !self.arity(name, args, want, span) {
+            return Val::Poison;
+        }
+        let Some(x) = self.value(cx, &args[0]) else {
+            return Val::Poison;
+        };
+        let Some(n) = x.1.components().filter(|_| x.1.matrix_dims().is_none()) else {
+            self.error(
+                Diagnostic::error(
+                    "E0220",
+                    args[0].span,
+                    format!("`{which}` takes a float scalar or vector"),
+                )
+                .with_label(format!("found `{}`", self.type_str(&x.1))),
+            );
+            return Val::Poison;
+        };
+        let ty = Type::vec(ScalarKind::Float, n);
+        let Some(x) = self.coerce(cx, x, &ty, args[0].span) else {
+            return Val::Poison;
+        };
+        let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(ty.clone())));
+        cx.emit(ir::Stmt::Store(t.clone(), x), span);
+        let math = |cx: &mut FnCx, f: MathFn| {
+            let l = cx.push(ExprKind::Load(t.clone()), ty.clone(), span);
+            cx.push(ExprKind::Math(f, vec![l]), ty.clone(), span)
+        };
+        match which {
+            "sincos" => {
+                let s = math(cx, MathFn::Sin);
+                if !self.store_out_value(cx, &args[1], (s, ty.clone()), span) {
+                    return Val::Poison;
+                }
+                let c = math(cx, MathFn::Cos);
+                if !self.store_out_value(cx, &args[2], (c, ty), span) {
+                    return Val::Poison;
+                }
+                Val::Void
+            }
+            "modf" => {
+                let ip = math(cx, MathFn::Trunc);
+                if !self.store_out_value(cx, &args[1], (ip, ty.clone()), span) {
+                    return Val::Poison;
+                }
+                let l = cx.push(ExprKind::Load(t.clone()), ty.clone(), span);
+                let tr = math(cx, MathFn::Trunc);
+                let r = cx.push(ExprKind::Binary(ir::BinaryOp::Sub, l, tr), ty.clone(), span);
+                Val::Value(r, ty)
+            }
+            _ => {
+                let e = math(cx, MathFn::FrexpExponent);
+                if !self.store_out_value(cx, &args[1], (e, ty.clone()), span) {
+                    return Val::Poison;
+                }
+                let m = math(cx, MathFn::Frexp);
+                Val::Value(m, ty)
+            }
+        }
+    }
+
     fn store_out(&mut self, cx: &mut FnCx, arg: &ast::Expr, value: ir::ExprId, span: Span) -> bool {
+        self.store_out_value(cx, arg, (value, Type::UINT), span)
+    }
+
+    fn store_out_value(
+        &mut self,
+        cx: &mut FnCx,
+        arg: &ast::Expr,
+        value: (ir::ExprId, Type),
+        span: Span,
+    ) -> bool {
         let Val::Place(p, ty) = self.expr(cx, arg) else {
             self.error(
                 Diagnostic::error(
@@ -1047,7 +1179,7 @@ impl Sema<'_> {
         if !self.writable(&p, arg.span) {
             return false;
         }
-        let Some(v) = self.coerce(cx, (value, Type::UINT), &ty, arg.span) else {
+        let Some(v) = self.coerce(cx, value, &ty, arg.span) else {
             return false;
         };
         cx.emit(ir::Stmt::Store(p, v), span);
