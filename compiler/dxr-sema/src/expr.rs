@@ -24,10 +24,19 @@ pub(crate) enum Val {
 }
 
 /// The function being lowered.
+/// What a block-scope name stands for.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum ScopeVar {
+    /// A local variable.
+    Local(ir::LocalId),
+    /// A `static` local: a per-invocation global with block scope.
+    Static(ir::GlobalId),
+}
+
 pub(crate) struct FnCx {
     pub id: ir::FuncId,
     pub func: ir::Function,
-    pub scopes: Vec<HashMap<String, ir::LocalId>>,
+    pub scopes: Vec<HashMap<String, ScopeVar>>,
     pub params: HashMap<String, u32>,
     /// Blocks being filled; statements go to the last one.
     pub blocks: Vec<ir::Block>,
@@ -37,6 +46,9 @@ pub(crate) struct FnCx {
     pub this_struct: Option<ir::StructId>,
     /// Enclosing breakable statements, innermost last: `true` for a switch, `false` for a loop.
     pub breakables: Vec<bool>,
+    /// Per enclosing switch, innermost last: the flag a `continue` inside it sets before
+    /// breaking out (created on first use), tested after the switch.
+    pub switch_continue: Vec<Option<ir::LocalId>>,
 }
 
 impl FnCx {
@@ -55,6 +67,7 @@ impl FnCx {
             blocks: vec![Vec::new()],
             global_only: 0,
             this_struct: None,
+            switch_continue: Vec::new(),
             breakables: Vec::new(),
         }
     }
@@ -86,7 +99,7 @@ impl FnCx {
         self.new_local(&format!("$t{n}"), ty)
     }
 
-    fn lookup_local(&self, name: &str) -> Option<ir::LocalId> {
+    fn lookup_local(&self, name: &str) -> Option<ScopeVar> {
         if self.global_only > 0 {
             return None;
         }
@@ -381,7 +394,13 @@ impl Sema<'_> {
     }
 
     fn ident(&mut self, cx: &mut FnCx, id: &ast::Ident) -> Val {
-        if let Some(l) = cx.lookup_local(&id.name) {
+        if let Some(ScopeVar::Static(g)) = cx.lookup_local(&id.name) {
+            let ir::GlobalKind::Static { ty, .. } = &self.module.global(g).kind else {
+                return Val::Poison;
+            };
+            return Val::Place(ir::Place::root(ir::PlaceRoot::Global(g)), ty.clone());
+        }
+        if let Some(ScopeVar::Local(l)) = cx.lookup_local(&id.name) {
             let ty = cx.func.locals[l.0 as usize].ty.clone();
             if ty == Type::Void {
                 // Declared with an unknown type, already reported.

@@ -1,6 +1,6 @@
 //! Function bodies: statements, local declarations and initializer lists.
 
-use crate::expr::{FnCx, Val};
+use crate::expr::{FnCx, ScopeVar, Val};
 use crate::Sema;
 use dxr_diag::{Diagnostic, Span};
 use dxr_ir::{self as ir, ExprKind, Type};
@@ -198,23 +198,11 @@ impl Sema<'_> {
                     );
                     return;
                 }
-                if !is_break && cx.breakables.last() == Some(&true) {
-                    self.error(
-                        Diagnostic::error(
-                            "E0211",
-                            s.span,
-                            "`continue` inside a `switch` is not supported yet",
-                        )
-                        .with_label("continue in switch"),
-                    );
-                    return;
-                }
-                let st = if matches!(s.kind, S::Break) {
-                    ir::Stmt::Break
+                if is_break {
+                    cx.emit(ir::Stmt::Break, s.span);
                 } else {
-                    ir::Stmt::Continue
-                };
-                cx.emit(st, s.span);
+                    emit_continue(cx, s.span);
+                }
             }
             S::Return(e) => {
                 let ret = cx.func.ret.clone();
@@ -384,6 +372,7 @@ impl Sema<'_> {
         }
         cx.emit(ir::Stmt::Store(place(any), any_expr), span);
         cx.breakables.push(true);
+        cx.switch_continue.push(None);
         for ((labels, stmts), c) in segments.iter().zip(conds) {
             // enter = !hit && (eq1 || eq2 || … || (has default && !any))
             let mut enter = cx.push(
@@ -423,24 +412,29 @@ impl Sema<'_> {
             cx.emit(ir::Stmt::If(h, body, vec![]), span);
         }
         cx.breakables.pop();
+        let flag = cx.switch_continue.pop().flatten();
         cx.emit(ir::Stmt::Break, span);
         let body = cx.blocks.pop().unwrap_or_default();
         cx.emit(ir::Stmt::Loop(body, vec![]), span);
+        if let Some(flag) = flag {
+            // A `continue` left the switch: clear the flag and continue the enclosing loop.
+            let set = cx.push(ExprKind::Load(place(flag)), Type::BOOL, span);
+            cx.blocks.push(Vec::new());
+            let f = cx.push(
+                ExprKind::Literal(ir::Literal::Bool(false)),
+                Type::BOOL,
+                span,
+            );
+            cx.emit(ir::Stmt::Store(place(flag), f), span);
+            emit_continue(cx, span);
+            let then = cx.blocks.pop().unwrap_or_default();
+            cx.emit(ir::Stmt::If(set, then, vec![]), span);
+        }
     }
 
     fn local_decl(&mut self, cx: &mut FnCx, d: &ast::VarDecl) {
-        if let Some((m, span)) = d
-            .modifiers
-            .iter()
-            .find(|(m, _)| *m == ast::Modifier::Static)
-        {
-            let _ = m;
-            self.error(
-                Diagnostic::error("E0207", *span, "`static` locals are not supported yet")
-                    .with_label("static local"),
-            );
-            return;
-        }
+        let is_static = d.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
+        let is_const = d.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         let Some(base) = self.resolve_type(&d.ty) else {
             // Declare the names anyway so that their uses do not report again.
             for decl in &d.declarators {
@@ -448,7 +442,7 @@ impl Sema<'_> {
                 cx.scopes
                     .last_mut()
                     .expect("scope")
-                    .insert(decl.name.name.clone(), l);
+                    .insert(decl.name.name.clone(), ScopeVar::Local(l));
             }
             return;
         };
@@ -474,6 +468,10 @@ impl Sema<'_> {
             let Some(ty) = self.array_type(base.clone(), decl) else {
                 continue;
             };
+            if is_static {
+                self.static_local(cx, decl, ty, is_const);
+                continue;
+            }
             // The initializer is evaluated before the name comes into scope.
             let local = cx.new_local(&decl.name.name, ty.clone());
             let place = ir::Place::root(ir::PlaceRoot::Local(local));
@@ -506,8 +504,67 @@ impl Sema<'_> {
             cx.scopes
                 .last_mut()
                 .expect("scope")
-                .insert(decl.name.name.clone(), local);
+                .insert(decl.name.name.clone(), ScopeVar::Local(local));
         }
+    }
+
+    /// `static T x = init;` in a function: one copy per invocation (like a `static` global,
+    /// zeroed when the entry starts), initialised the first time the declaration runs (C++
+    /// semantics), visible in its block only.
+    fn static_local(&mut self, cx: &mut FnCx, decl: &ast::Declarator, ty: Type, is_const: bool) {
+        if matches!(ty, Type::RayQuery(_)) {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    decl.name.span,
+                    "`static` RayQuery objects are not supported",
+                )
+                .with_label("static RayQuery"),
+            );
+            return;
+        }
+        let add = |s: &mut Self, name: String, ty: Type| {
+            let offset = s.module.statics_size;
+            s.module.statics_size += s.module.size_of(&ty).max(4);
+            let g = ir::GlobalId(s.module.globals.len() as u32);
+            s.module.globals.push(ir::Global {
+                name,
+                kind: ir::GlobalKind::Static { offset, ty },
+            });
+            g
+        };
+        let fname = cx.func.name.clone();
+        let g = add(self, format!("{fname}::{}", decl.name.name), ty.clone());
+        if let Some(init) = &decl.init {
+            // if (!guard) { guard = true; x = init; }
+            let guard = add(
+                self,
+                format!("{fname}::{}$init", decl.name.name),
+                Type::BOOL,
+            );
+            let gp = ir::Place::root(ir::PlaceRoot::Global(guard));
+            let span = decl.span;
+            let done = cx.push(ExprKind::Load(gp.clone()), Type::BOOL, span);
+            cx.blocks.push(Vec::new());
+            let t = cx.push(ExprKind::Literal(ir::Literal::Bool(true)), Type::BOOL, span);
+            cx.emit(ir::Stmt::Store(gp, t), span);
+            self.initialize(cx, ir::Place::root(ir::PlaceRoot::Global(g)), &ty, init);
+            let body = cx.blocks.pop().unwrap_or_default();
+            cx.emit(ir::Stmt::If(done, vec![], body), span);
+        } else if is_const {
+            self.error(
+                Diagnostic::error(
+                    "E0208",
+                    decl.name.span,
+                    format!("`static const {}` needs an initializer", decl.name.name),
+                )
+                .with_label("no value given"),
+            );
+        }
+        cx.scopes
+            .last_mut()
+            .expect("scope")
+            .insert(decl.name.name.clone(), ScopeVar::Static(g));
     }
 
     fn initialize(&mut self, cx: &mut FnCx, place: ir::Place, ty: &Type, init: &ast::Expr) {
@@ -728,4 +785,30 @@ fn scalar_count(t: &Type) -> u8 {
         Type::Matrix(_, r, c) => r * c,
         t => t.components().unwrap_or(1),
     }
+}
+
+/// `continue`: in a loop a jump to its continuing block; inside a `switch` (lowered as a loop of
+/// its own) it sets the switch's flag and breaks out, and the code after the switch continues
+/// the enclosing loop.
+fn emit_continue(cx: &mut FnCx, span: Span) {
+    if cx.breakables.last() != Some(&true) {
+        cx.emit(ir::Stmt::Continue, span);
+        return;
+    }
+    let flag = match cx.switch_continue.last().copied().flatten() {
+        Some(f) => f,
+        None => {
+            let f = cx.temp(Type::BOOL);
+            if let Some(last) = cx.switch_continue.last_mut() {
+                *last = Some(f);
+            }
+            f
+        }
+    };
+    let t = cx.push(ExprKind::Literal(ir::Literal::Bool(true)), Type::BOOL, span);
+    cx.emit(
+        ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(flag)), t),
+        span,
+    );
+    cx.emit(ir::Stmt::Break, span);
 }
