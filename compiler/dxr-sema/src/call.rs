@@ -170,6 +170,9 @@ impl Sema<'_> {
         let name = match &callee.kind {
             ast::ExprKind::Ident(name) => name,
             ast::ExprKind::Member(base, m) => return self.method_call(cx, base, m, args, span),
+            ast::ExprKind::TemplateMember(base, m, targs) => {
+                return self.template_method_call(cx, base, m, targs, args, span)
+            }
             _ => {
                 self.error(
                     Diagnostic::error("E0230", callee.span, "this expression cannot be called")
@@ -662,6 +665,149 @@ impl Sema<'_> {
             cx.push(ExprKind::Math(f, ids), result.clone(), span),
             result,
         )
+    }
+
+    /// `buf.Load<T>(address)` and `buf.Store<T>(address, value)` on byte-address buffers
+    /// (SM 6.2): T is read or written C-like (4-byte words, no padding) from that byte address.
+    fn template_method_call(
+        &mut self,
+        cx: &mut FnCx,
+        base: &ast::Expr,
+        m: &ast::Ident,
+        targs: &[ast::TemplateArg],
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let recv = self.expr(cx, base);
+        let unsupported = |s: &mut Self, what: String| {
+            s.error(
+                Diagnostic::error("E0211", m.span, format!("{what} is not supported yet"))
+                    .with_label("templated method"),
+            );
+            Val::Poison
+        };
+        let (g, writable) = match recv {
+            Val::Place(
+                ir::Place {
+                    root: ir::PlaceRoot::Global(g),
+                    ref path,
+                },
+                Type::Resource(ir::ResourceType::ByteAddress { writable }),
+            ) if path.is_empty() => (g, writable),
+            Val::Poison => return Val::Poison,
+            _ => {
+                return unsupported(
+                    self,
+                    format!("`.{}<…>()` outside (RW)ByteAddressBuffer", m.name),
+                )
+            }
+        };
+        let store = match m.name.as_str() {
+            "Load" => false,
+            "Store" => true,
+            other => return unsupported(self, format!("`.{other}<…>()`")),
+        };
+        let [ast::TemplateArg::Type(tr)] = targs else {
+            self.error(
+                Diagnostic::error("E0210", m.span, format!("`{}<T>` takes one type", m.name))
+                    .with_label("expected one type argument"),
+            );
+            return Val::Poison;
+        };
+        let Some(ty) = self.resolve_type(tr) else {
+            return Val::Poison;
+        };
+        if !self.arity(m, args, if store { 2 } else { 1 }, span) {
+            return Val::Poison;
+        }
+        let Some(addr) = self
+            .value(cx, &args[0])
+            .and_then(|v| self.coerce(cx, v, &Type::UINT, args[0].span))
+        else {
+            return Val::Poison;
+        };
+        if store && !writable {
+            let name = self.module.global(g).name.clone();
+            self.error(
+                Diagnostic::error(
+                    "E0206",
+                    m.span,
+                    format!("cannot write to `{name}`: a `ByteAddressBuffer` is read-only"),
+                )
+                .with_label("read-only; use RWByteAddressBuffer"),
+            );
+            return Val::Poison;
+        }
+        let raw_leaf =
+            |t: &Type| matches!(t, Type::Scalar(k) | Type::Vector(k, _) if *k != ScalarKind::Bool);
+        if raw_leaf(&ty) {
+            if !store {
+                return Val::Value(cx.push(ExprKind::RawLoad(g, addr), ty.clone(), span), ty);
+            }
+            let Some(v) = self
+                .value(cx, &args[1])
+                .and_then(|v| self.coerce(cx, v, &ty, args[1].span))
+            else {
+                return Val::Poison;
+            };
+            cx.emit(ir::Stmt::RawStore(g, addr, v), span);
+            return Val::Void;
+        }
+        if !matches!(ty, Type::Struct(_) | Type::Array(..)) {
+            let t = self.type_str(&ty);
+            return unsupported(self, format!("`{}<{t}>`", m.name));
+        }
+        // Aggregates: one raw access per leaf, at the running C-like offset.
+        let base_addr = ir::Place::root(ir::PlaceRoot::Local(cx.temp(Type::UINT)));
+        cx.emit(ir::Stmt::Store(base_addr.clone(), addr), span);
+        let target = if store {
+            match self.expr(cx, &args[1]) {
+                Val::Place(p, t) if t == ty => p,
+                Val::Poison => return Val::Poison,
+                _ => {
+                    let t = self.type_str(&ty);
+                    self.error(
+                        Diagnostic::error(
+                            "E0237",
+                            args[1].span,
+                            format!("`Store<{t}>` needs a variable of type `{t}`"),
+                        )
+                        .with_label("not a variable of that type"),
+                    );
+                    return Val::Poison;
+                }
+            }
+        } else {
+            ir::Place::root(ir::PlaceRoot::Local(cx.temp(ty.clone())))
+        };
+        let leaves = crate::stmt::leaves(&self.module, cx, target.clone(), &ty);
+        if let Some((_, t)) = leaves.iter().find(|(_, t)| !raw_leaf(t)) {
+            let t = self.type_str(t);
+            return unsupported(self, format!("`{}<T>` with a `{t}` member", m.name));
+        }
+        let mut offset = 0;
+        for (leaf, t) in leaves {
+            let b = cx.push(ExprKind::Load(base_addr.clone()), Type::UINT, span);
+            let o = cx.push(
+                ExprKind::Literal(ir::Literal::Uint(offset)),
+                Type::UINT,
+                span,
+            );
+            let a = cx.push(ExprKind::Binary(ir::BinaryOp::Add, b, o), Type::UINT, span);
+            if store {
+                let v = cx.push(ExprKind::Load(leaf), t.clone(), span);
+                cx.emit(ir::Stmt::RawStore(g, a, v), span);
+            } else {
+                let v = cx.push(ExprKind::RawLoad(g, a), t.clone(), span);
+                cx.emit(ir::Stmt::Store(leaf, v), span);
+            }
+            offset += self.module.size_of(&t);
+        }
+        if store {
+            Val::Void
+        } else {
+            Val::Place(target, ty)
+        }
     }
 
     fn method_call(
@@ -1276,17 +1422,6 @@ impl Sema<'_> {
                     "Load4" | "Store4" => (&method[..method.len() - 1], 4),
                     "GetDimensions" => {
                         return self.get_dimensions(cx, g, &[I::Bytes], m, args, span)
-                    }
-                    _ if method.starts_with("Load<") || method.starts_with("Store<") => {
-                        self.error(
-                            Diagnostic::error(
-                                "E0211",
-                                m.span,
-                                "templated `Load<T>`/`Store<T>` are not supported yet",
-                            )
-                            .with_label("use Load/Load2/Load3/Load4 and asfloat"),
-                        );
-                        return Val::Poison;
                     }
                     _ => {
                         return unknown(

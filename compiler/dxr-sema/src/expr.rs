@@ -203,6 +203,24 @@ fn matrix_element(name: &str) -> Option<(u8, u8)> {
     }
 }
 
+/// `_m00_m11…` or `_11_22…`: one to four elements in one numbering style.
+fn matrix_elements(name: &str) -> Option<Vec<(u8, u8)>> {
+    let zero_based = name.starts_with("_m");
+    let parts: Vec<&str> = name.split('_').skip(1).collect();
+    if parts.is_empty() || parts.len() > 4 || !name.starts_with('_') {
+        return None;
+    }
+    parts
+        .iter()
+        .map(|p| {
+            if p.starts_with('m') != zero_based {
+                return None;
+            }
+            matrix_element(&format!("_{p}"))
+        })
+        .collect()
+}
+
 fn swizzle_pattern(name: &str) -> Option<Vec<u8>> {
     if name.is_empty() || name.len() > 4 {
         return None;
@@ -366,6 +384,17 @@ impl Sema<'_> {
             K::Call(callee, args) => self.call(cx, callee, args, e.span),
             K::Construct(t, args) => self.construct(cx, t, args, e.span),
             K::Cast(t, a) => self.cast(cx, t, a, e.span),
+            K::TemplateMember(_, m, _) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0230",
+                        m.span,
+                        format!("`{}<…>` is a method: call it", m.name),
+                    )
+                    .with_label("not called"),
+                );
+                Val::Poison
+            }
             K::Member(base, name) => {
                 let base = self.expr(cx, base);
                 self.member(cx, base, name, e.span)
@@ -1303,8 +1332,44 @@ impl Sema<'_> {
             };
         }
         if let Type::Matrix(k, r, c) = ty {
-            let Some((row, col)) = matrix_element(&name.name).filter(|(i, j)| *i < r && *j < c)
-            else {
+            let elems = matrix_elements(&name.name)
+                .filter(|e| e.iter().all(|(i, j)| *i < r && *j < c))
+                .unwrap_or_default();
+            if elems.len() > 1 {
+                // A read of several elements: a vector built from each (writes through such a
+                // swizzle are not supported, so the result is a value).
+                let p = match base {
+                    Val::Place(p, _) => p,
+                    other => {
+                        let Some((v, _)) = self.use_value(cx, other, span) else {
+                            return Val::Poison;
+                        };
+                        let t = cx.temp(ty.clone());
+                        cx.emit(
+                            ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), v),
+                            span,
+                        );
+                        ir::Place::root(ir::PlaceRoot::Local(t))
+                    }
+                };
+                let mut parts = Vec::new();
+                for (row, col) in &elems {
+                    let mut q = cx.clone_place(&p);
+                    let ri = cx.push(
+                        ExprKind::Literal(ir::Literal::Uint(*row as u32)),
+                        Type::UINT,
+                        span,
+                    );
+                    q.path.push(ir::PlaceElem::Index(ri));
+                    if c > 1 {
+                        q.path.push(ir::PlaceElem::Components(vec![*col]));
+                    }
+                    parts.push(cx.push(ExprKind::Load(q), Type::Scalar(k), span));
+                }
+                let vt = Type::vec(k, elems.len() as u8);
+                return Val::Value(cx.push(ExprKind::Compose(parts), vt.clone(), span), vt);
+            }
+            let Some((row, col)) = elems.first().copied() else {
                 self.error(
                     Diagnostic::error(
                         "E0224",
@@ -1315,7 +1380,7 @@ impl Sema<'_> {
                             self.type_str(&ty)
                         ),
                     )
-                    .with_label("use one element: `_m01` (from 0) or `_12` (from 1)"),
+                    .with_label("use `_m01` (from 0) or `_12` (from 1), up to four: `_m00_m11`"),
                 );
                 return Val::Poison;
             };

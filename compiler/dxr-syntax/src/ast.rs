@@ -398,6 +398,8 @@ pub enum ExprKind {
     Cast(TypeRef, Box<Expr>),
     /// `e.name`
     Member(Box<Expr>, Ident),
+    /// `e.name<T…>`: a method with template arguments, only as a callee (`buf.Load<float4>`)
+    TemplateMember(Box<Expr>, Ident, Vec<TemplateArg>),
     /// `e[i]`
     Index(Box<Expr>, Box<Expr>),
     /// `{ a, b }`

@@ -142,6 +142,8 @@ pub enum Tok {
     #[regex("[A-Za-z_][A-Za-z0-9_]*", |lex| lex.slice().to_string())]
     Ident(String),
     TypeName(String),
+    /// A `<` opening the template arguments of a method (`buf.Load<float4>(…)`); pre-pass only.
+    MethodLt,
     #[regex("0[xX][0-9a-fA-F]+[uUlL]*", int_lit)]
     #[regex("[0-9]+[uUlL]*", int_lit)]
     Int(IntLit),
@@ -345,6 +347,7 @@ pub fn token_text(t: &Tok) -> &'static str {
         Shr => ">>",
         Hash => "#",
         HashHash => "##",
+        MethodLt => "<",
         Ident(_) | TypeName(_) | Int(_) | Float(_) | Str(_) | Error => "",
     }
 }
@@ -545,15 +548,17 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
     // Open template argument lists: a `<` directly after a type name opens one.
     let mut depth = 0usize;
-    for (l, t, r) in raw {
+    let is_type = |n: &str| {
+        is_builtin_type(n)
+            || user.contains(n)
+            || n.rsplit("::")
+                .next()
+                .is_some_and(|last| last != n && user.contains(last))
+    };
+    let mut it = raw.into_iter().peekable();
+    while let Some((l, t, r)) = it.next() {
         match t {
-            Tok::Ident(n)
-                if is_builtin_type(&n)
-                    || user.contains(&n)
-                    || n.rsplit("::")
-                        .next()
-                        .is_some_and(|last| last != n && user.contains(last)) =>
-            {
+            Tok::Ident(n) if is_type(&n) => {
                 // `struct X` keeps X an identifier: the declaration names it.
                 if matches!(
                     out.last(),
@@ -567,6 +572,16 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
             Tok::Lt if matches!(out.last(), Some((_, Tok::TypeName(_), _))) => {
                 depth += 1;
                 out.push((l, t, r));
+            }
+            // `. name <` followed by a type: a method's template argument list.
+            Tok::Lt
+                if out.len() >= 2
+                    && matches!(out[out.len() - 2], (_, Tok::Dot, _))
+                    && matches!(out.last(), Some((_, Tok::Ident(_), _)))
+                    && matches!(it.peek(), Some((_, Tok::Ident(n), _)) if is_type(n)) =>
+            {
+                depth += 1;
+                out.push((l, Tok::MethodLt, r));
             }
             Tok::Gt if depth > 0 => {
                 depth -= 1;
