@@ -167,3 +167,39 @@ fn runtime_enforces_the_stage_table() {
     );
     assert!(msg.contains("DispatchRaysIndex (0, 0, 0)"), "{msg}");
 }
+
+#[test]
+fn null_records_run_no_shader() {
+    // Null shader records (fact sheet §4): a null hit group commits the hit and runs nothing, a
+    // null miss record runs nothing, so the payload keeps its initial value in both cases.
+    let (lib, accel) = setup();
+    let mut desc = PipelineDesc {
+        raygen: "RG".into(),
+        miss: vec![None],
+        hit_groups: vec![None],
+        callables: vec![None],
+        max_recursion_depth: 1,
+        max_payload_size: None,
+        max_attribute_size: None,
+    };
+    let p = Pipeline::new(lib.reflection.clone(), lib.code(), &desc).unwrap();
+    let mut b = bind(&p, &accel);
+    let stats = dispatch(&p, &mut b, [3, 2, 1], &DispatchOptions::default()).expect("runs");
+    assert_eq!(stats.rays, 6);
+    let out = b.texture("Output").unwrap();
+    for (x, y) in [(0, 0), (0, 1), (2, 0)] {
+        assert_eq!(out.texel_f32(x, y), vec![0.0; 4], "pixel ({x}, {y})");
+    }
+    // The same tables with real records: the hit and the misses show (a control for the above).
+    desc.miss = vec![Some("Miss".into())];
+    desc.hit_groups = vec![Some(HitGroupDesc {
+        closest_hit: Some("Hit".into()),
+        ..Default::default()
+    })];
+    let p = Pipeline::new(lib.reflection.clone(), lib.code(), &desc).unwrap();
+    let mut b = bind(&p, &accel);
+    dispatch(&p, &mut b, [3, 2, 1], &DispatchOptions::default()).expect("runs");
+    let out = b.texture("Output").unwrap();
+    assert_eq!(out.texel_f32(0, 0)[2], 5.0);
+    assert_eq!(out.texel_f32(0, 1), vec![-1.0; 4]);
+}

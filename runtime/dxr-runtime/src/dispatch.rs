@@ -70,8 +70,11 @@ pub(crate) struct Shared<'a> {
     pipeline: &'a Pipeline,
     pub(crate) bindings: &'a Bindings,
     descs: *const ResourceDesc,
-    /// Per hit group with local root arguments: the descriptors its shaders see.
+    /// Per hit group, miss and callable record with local root arguments: the descriptors its
+    /// shaders see.
     record_descs: &'a [Option<Vec<ResourceDesc>>],
+    miss_descs: &'a [Option<Vec<ResourceDesc>>],
+    callable_descs: &'a [Option<Vec<ResourceDesc>>],
     dims: [u32; 3],
 }
 
@@ -491,19 +494,23 @@ fn invoke<'a>(
     trace: *mut TraceState<'a>,
     payload: *mut u8,
     callable_depth: u32,
+    record: u32,
 ) -> u32 {
     let attrs: [u32; 8] = hit.map(|h| h.attrs).unwrap_or_default();
-    // Hit-group shaders see their record's local constant buffers; miss and callable shaders
-    // (whose records carry none) and ray generation see the global bindings.
-    let resources = match (stage, hit) {
-        (Stage::AnyHit | Stage::ClosestHit | Stage::Intersection, Some(h)) => inv
-            .shared
-            .record_descs
-            .get(h.hit_group as usize)
-            .and_then(|d| d.as_ref())
-            .map_or(inv.shared.descs, |d| d.as_ptr()),
-        _ => inv.shared.descs,
+    // Shaders see their record's local constant buffers over the global bindings: hit-group
+    // shaders by the hit's group, miss and callable shaders by `record`, their table index.
+    let table = match (stage, hit) {
+        (Stage::AnyHit | Stage::ClosestHit | Stage::Intersection, Some(h)) => {
+            Some((inv.shared.record_descs, h.hit_group))
+        }
+        (Stage::Miss, _) => Some((inv.shared.miss_descs, record)),
+        (Stage::Callable, _) => Some((inv.shared.callable_descs, record)),
+        _ => None,
     };
+    let resources = table
+        .and_then(|(t, i)| t.get(i as usize))
+        .and_then(|d| d.as_ref())
+        .map_or(inv.shared.descs, |d| d.as_ptr());
     let child = Inv {
         shared: inv.shared,
         thread: inv.thread,
@@ -582,6 +589,7 @@ fn run_any_hit<'a>(inv: &Inv<'a>, st: &TraceState<'a>, ah: &'a EntryPoint, hit: 
         std::ptr::null_mut(),
         st.payload,
         inv.callable_depth,
+        hit.hit_group,
     ) {
         0 => AnyHit::Accept,
         s if s == Fault::IgnoreHit as u32 => AnyHit::Ignore,
@@ -761,6 +769,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                             st_ptr,
                             std::ptr::null_mut(),
                             inv.callable_depth,
+                            hit.hit_group,
                         );
                         // SAFETY: the shader has returned; nothing else refers to `st`.
                         let st = unsafe { &mut *st_ptr };
@@ -788,7 +797,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         committed = st.committed;
     }
     let state = RayState { ray, flags };
-    let (entry, stage) = match committed {
+    let (entry, stage, record) = match committed {
         Some(h) => {
             if flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
                 return 0;
@@ -798,7 +807,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                 .get(h.hit_group as usize)
                 .and_then(|g| g.as_ref())
                 .and_then(|g| g.closest_hit.as_ref());
-            (ch, Stage::ClosestHit)
+            (ch, Stage::ClosestHit, h.hit_group)
         }
         None => {
             let index = (args.miss_index & 0xFFFF) as usize;
@@ -808,7 +817,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                     pipeline.miss.len()
                 ));
             };
-            (miss.as_ref(), Stage::Miss)
+            (miss.as_ref().map(|r| &r.entry), Stage::Miss, index as u32)
         }
     };
     let Some(entry) = entry else {
@@ -845,6 +854,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         std::ptr::null_mut(),
         payload,
         inv.callable_depth,
+        record,
     )
 }
 
@@ -979,7 +989,7 @@ unsafe extern "C" fn host_call_shader(
                 pipeline.callables.len()
             ));
         };
-        let Some(entry) = slot else {
+        let Some(entry) = slot.as_ref().map(|r| &r.entry) else {
             return 0;
         };
         if inv.callable_depth >= MAX_CALLABLE_DEPTH {
@@ -991,7 +1001,7 @@ unsafe extern "C" fn host_call_shader(
             return s;
         }
         // Callables do not count toward the TraceRay recursion depth.
-        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1)
+        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
     }))
     .unwrap_or(Fault::Runtime as u32)
 }
@@ -1141,27 +1151,44 @@ pub fn dispatch(
         )));
     }
     let descs = bindings.descriptors()?;
+    // A record with local root arguments sees a copy of the descriptors with its own
+    // constant buffers in place of the global ones.
+    let with_local = |local: &[(u32, Vec<u8>)]| -> Option<Vec<ResourceDesc>> {
+        if local.is_empty() {
+            return None;
+        }
+        let mut d = descs.clone();
+        for (slot, bytes) in local {
+            if let Some(e) = d.get_mut(*slot as usize) {
+                e.len = bytes.len() as u64;
+                // Constant buffers are never written by generated code.
+                e.data = bytes.as_ptr() as *mut u8;
+                e.kind = dxr_abi::ResourceKind::ConstantBuffer as u32;
+            }
+        }
+        Some(d)
+    };
     let record_descs: Vec<Option<Vec<ResourceDesc>>> = pipeline
         .hit_groups
         .iter()
-        .map(|g| {
-            let g = g.as_ref().filter(|g| !g.local.is_empty())?;
-            let mut d = descs.clone();
-            for (slot, bytes) in &g.local {
-                if let Some(e) = d.get_mut(*slot as usize) {
-                    e.len = bytes.len() as u64;
-                    // Constant buffers are never written by generated code.
-                    e.data = bytes.as_ptr() as *mut u8;
-                    e.kind = dxr_abi::ResourceKind::ConstantBuffer as u32;
-                }
-            }
-            Some(d)
-        })
+        .map(|g| g.as_ref().and_then(|g| with_local(&g.local)))
+        .collect();
+    let miss_descs: Vec<Option<Vec<ResourceDesc>>> = pipeline
+        .miss
+        .iter()
+        .map(|r| r.as_ref().and_then(|r| with_local(&r.local)))
+        .collect();
+    let callable_descs: Vec<Option<Vec<ResourceDesc>>> = pipeline
+        .callables
+        .iter()
+        .map(|r| r.as_ref().and_then(|r| with_local(&r.local)))
         .collect();
     let shared = Shared {
         pipeline,
         bindings,
         record_descs: &record_descs,
+        miss_descs: &miss_descs,
+        callable_descs: &callable_descs,
         descs: descs.as_ptr(),
         dims,
     };

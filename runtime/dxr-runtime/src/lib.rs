@@ -97,6 +97,42 @@ pub struct HitGroupDesc {
     pub local: Vec<(String, Vec<u32>)>,
 }
 
+/// A miss or callable shader record: the shader and its local root arguments.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ShaderRecord {
+    /// The entry point.
+    pub shader: String,
+    /// Local root arguments: constant-buffer fields by name, as 32-bit words (as for
+    /// [`HitGroupDesc::local`]).
+    pub local: Vec<(String, Vec<u32>)>,
+}
+
+impl From<&str> for ShaderRecord {
+    fn from(shader: &str) -> ShaderRecord {
+        ShaderRecord {
+            shader: shader.to_string(),
+            local: Vec::new(),
+        }
+    }
+}
+
+impl From<String> for ShaderRecord {
+    fn from(shader: String) -> ShaderRecord {
+        ShaderRecord {
+            shader,
+            local: Vec::new(),
+        }
+    }
+}
+
+/// A miss or callable record after resolution.
+#[derive(Clone, Debug)]
+pub(crate) struct Record {
+    pub entry: EntryPoint,
+    /// Constant buffers local to the record: binding slot and contents.
+    pub local: Vec<(u32, Vec<u8>)>,
+}
+
 /// A hit group's entry points.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct HitGroup {
@@ -114,11 +150,11 @@ pub struct PipelineDesc {
     /// groups (D3D12 `Dispatch`) and the shader tables are not used.
     pub raygen: String,
     /// Miss shaders by `MissShaderIndex`; `None` is a null record (no shader runs).
-    pub miss: Vec<Option<String>>,
+    pub miss: Vec<Option<ShaderRecord>>,
     /// Hit groups by hit-group index; `None` is a null record.
     pub hit_groups: Vec<Option<HitGroupDesc>>,
     /// Callable shaders by `CallShader` index; `None` is a null record.
-    pub callables: Vec<Option<String>>,
+    pub callables: Vec<Option<ShaderRecord>>,
     /// `MaxTraceRecursionDepth` (0 to 31).
     pub max_recursion_depth: u32,
     /// `D3D12_RAYTRACING_SHADER_CONFIG`: the largest payload and attribute structs, in bytes
@@ -131,9 +167,9 @@ pub struct PipelineDesc {
 /// A compiled pipeline, ready to dispatch.
 pub struct Pipeline {
     pub(crate) raygen: EntryPoint,
-    pub(crate) miss: Vec<Option<EntryPoint>>,
+    pub(crate) miss: Vec<Option<Record>>,
     pub(crate) hit_groups: Vec<Option<HitGroup>>,
-    pub(crate) callables: Vec<Option<EntryPoint>>,
+    pub(crate) callables: Vec<Option<Record>>,
     pub(crate) max_recursion_depth: u32,
     pub(crate) reflection: Reflection,
     _code: Arc<dyn Any + Send + Sync>,
@@ -189,10 +225,20 @@ impl Pipeline {
             Some(e) if e.stage == Stage::Compute => e.clone(),
             _ => find(&desc.raygen, Stage::RayGeneration)?,
         };
+        let record = |r: &Option<ShaderRecord>, s: Stage| -> Result<Option<Record>, RuntimeError> {
+            r.as_ref()
+                .map(|r| {
+                    Ok(Record {
+                        entry: find(&r.shader, s)?,
+                        local: local_buffers(&reflection, &r.local)?,
+                    })
+                })
+                .transpose()
+        };
         let miss = desc
             .miss
             .iter()
-            .map(|m| m.as_deref().map(|n| find(n, Stage::Miss)).transpose())
+            .map(|m| record(m, Stage::Miss))
             .collect::<Result<Vec<_>, _>>()?;
         let opt = |n: &Option<String>, s: Stage| n.as_deref().map(|n| find(n, s)).transpose();
         let hit_groups = desc
@@ -218,7 +264,7 @@ impl Pipeline {
         let callables = desc
             .callables
             .iter()
-            .map(|c| opt(c, Stage::Callable))
+            .map(|c| record(c, Stage::Callable))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Pipeline {
             raygen,
@@ -382,11 +428,12 @@ fn check_attributes(g: &HitGroup) -> Result<(), RuntimeError> {
 
 /// Every shader a TraceRay can reach: the miss table and each hit group's shaders.
 fn table_shaders<'a>(
-    miss: &'a [Option<EntryPoint>],
+    miss: &'a [Option<Record>],
     hit_groups: &'a [Option<HitGroup>],
 ) -> impl Iterator<Item = &'a EntryPoint> {
     miss.iter()
         .flatten()
+        .map(|r| &r.entry)
         .chain(hit_groups.iter().flatten().flat_map(|g| {
             [&g.closest_hit, &g.any_hit, &g.intersection]
                 .into_iter()
@@ -398,7 +445,7 @@ fn table_shaders<'a>(
 /// shader in the tables must take it (with several types, the match is checked per ray).
 fn check_payloads(
     reflection: &Reflection,
-    miss: &[Option<EntryPoint>],
+    miss: &[Option<Record>],
     hit_groups: &[Option<HitGroup>],
 ) -> Result<(), RuntimeError> {
     let [only] = reflection.trace_payloads.as_slice() else {
@@ -421,7 +468,7 @@ fn check_payloads(
 fn check_sizes(
     desc: &PipelineDesc,
     reflection: &Reflection,
-    miss: &[Option<EntryPoint>],
+    miss: &[Option<Record>],
     hit_groups: &[Option<HitGroup>],
 ) -> Result<(), RuntimeError> {
     let shaders: Vec<&EntryPoint> = table_shaders(miss, hit_groups).collect();

@@ -546,12 +546,38 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
             max_attribute_size: None,
         });
     }
-    let miss = p
-        .miss
-        .unwrap_or_else(|| of(Stage::Miss))
-        .into_iter()
-        .map(Some)
-        .collect();
+    let records = |list: Option<Vec<runfile::RecordSpec>>, stage: Stage, key: &str| {
+        let list = list.unwrap_or_else(|| {
+            of(stage)
+                .into_iter()
+                .map(runfile::RecordSpec::Name)
+                .collect()
+        });
+        list.into_iter()
+            .enumerate()
+            .map(|(i, r)| {
+                Ok(Some(match r {
+                    runfile::RecordSpec::Name(n) => dxr_runtime::ShaderRecord::from(n),
+                    runfile::RecordSpec::Record(t) => {
+                        let mut local = Vec::new();
+                        for (name, v) in t.local.iter().flatten() {
+                            let words = runfile::value_words(v).map_err(|e| {
+                                RunError::RunFile(format!(
+                                    "[pipeline] {key}[{i}].local.{name}: {e}"
+                                ))
+                            })?;
+                            local.push((name.clone(), words));
+                        }
+                        dxr_runtime::ShaderRecord {
+                            shader: t.shader,
+                            local,
+                        }
+                    }
+                }))
+            })
+            .collect::<Result<Vec<_>, RunError>>()
+    };
+    let miss = records(p.miss, Stage::Miss, "miss")?;
     let hit_groups = match p.hit_groups {
         Some(h) => h
             .into_iter()
@@ -599,12 +625,7 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
             }
         }
     };
-    let callables = p
-        .callables
-        .unwrap_or_else(|| of(Stage::Callable))
-        .into_iter()
-        .map(Some)
-        .collect();
+    let callables = records(p.callables, Stage::Callable, "callables")?;
     Ok(PipelineDesc {
         raygen,
         miss,

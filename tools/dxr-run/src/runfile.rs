@@ -86,8 +86,8 @@ pub struct SamplerSpec {
 pub struct PipelineSpec {
     /// The ray-generation entry.
     pub raygen: Option<String>,
-    /// Miss entries by MissShaderIndex.
-    pub miss: Option<Vec<String>>,
+    /// Miss records by MissShaderIndex: entry names, or `{ shader, local }` tables.
+    pub miss: Option<Vec<RecordSpec>>,
     /// Hit groups by index.
     pub hit_groups: Option<Vec<HitGroupSpec>>,
     /// MaxTraceRecursionDepth (default 1).
@@ -96,8 +96,28 @@ pub struct PipelineSpec {
     pub max_payload_size: Option<u32>,
     /// D3D12_RAYTRACING_SHADER_CONFIG::MaxAttributeSizeInBytes (at most 32).
     pub max_attribute_size: Option<u32>,
-    /// Callable entries by CallShader index.
-    pub callables: Option<Vec<String>>,
+    /// Callable records by CallShader index: entry names, or `{ shader, local }` tables.
+    pub callables: Option<Vec<RecordSpec>>,
+}
+
+/// A miss or callable record: an entry name, or the entry with local root arguments.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum RecordSpec {
+    /// `"Miss"`
+    Name(String),
+    /// `{ shader = "Miss", local = { tint = [1.0, 0.0, 0.0] } }`
+    Record(RecordTable),
+}
+
+/// `{ shader = "…", local = { … } }`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordTable {
+    /// The entry point.
+    pub shader: String,
+    /// Local root arguments: constant-buffer fields by name.
+    pub local: Option<toml::Table>,
 }
 
 /// One hit group.
