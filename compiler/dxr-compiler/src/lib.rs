@@ -233,6 +233,62 @@ fn shape(m: &ir::Module, t: &ir::Type) -> ElemShape {
     }
 }
 
+/// A constant-buffer member as reflected fields: scalars, vectors and matrices as they are,
+/// arrays and structs as one field per element and member (`a[1]`, `s.x`).
+fn cbuffer_leaves(
+    m: &ir::Module,
+    name: &str,
+    ty: &ir::Type,
+    offset: u32,
+    row_major: bool,
+    out: &mut Vec<CBufferField>,
+) {
+    match ty {
+        ir::Type::Matrix(k, r, c) => out.push(CBufferField {
+            name: name.to_string(),
+            offset,
+            ty: ElemType {
+                scalar: elem_scalar(*k),
+                components: *c,
+            },
+            rows: *r as u32,
+            row_major,
+        }),
+        ir::Type::Array(e, n) => {
+            let stride = m
+                .cbuffer_size(e, row_major)
+                .map_or(16, |(s, _)| s.div_ceil(16) * 16);
+            for i in 0..*n {
+                cbuffer_leaves(
+                    m,
+                    &format!("{name}[{i}]"),
+                    e,
+                    offset + i * stride,
+                    row_major,
+                    out,
+                );
+            }
+        }
+        ir::Type::Struct(s) => {
+            let offsets = m.cbuffer_field_offsets(*s, row_major).unwrap_or_default();
+            for ((f, ft), o) in m.struct_def(*s).fields.iter().zip(offsets) {
+                cbuffer_leaves(m, &format!("{name}.{f}"), ft, offset + o, row_major, out);
+            }
+        }
+        t => {
+            if let Some(ty) = elem(t) {
+                out.push(CBufferField {
+                    name: name.to_string(),
+                    offset,
+                    ty,
+                    rows: 1,
+                    row_major,
+                });
+            }
+        }
+    }
+}
+
 /// The scalar kind of each 4-byte word of a type in C-like layout.
 fn word_kinds(m: &ir::Module, t: &ir::Type, out: &mut Vec<ElemScalar>) {
     let k = |s: ir::ScalarKind| match s {
@@ -304,21 +360,19 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
         }
     }
     for c in &m.cbuffers {
-        let fields = c
-            .fields
-            .iter()
-            .filter_map(|g| {
-                let gl = m.global(*g);
-                let ir::GlobalKind::CBufferField { offset, ty, .. } = &gl.kind else {
-                    return None;
-                };
-                Some(CBufferField {
-                    name: gl.name.clone(),
-                    offset: *offset,
-                    ty: elem(ty)?,
-                })
-            })
-            .collect();
+        let mut fields = Vec::new();
+        for g in &c.fields {
+            let gl = m.global(*g);
+            if let ir::GlobalKind::CBufferField {
+                offset,
+                ty,
+                row_major,
+                ..
+            } = &gl.kind
+            {
+                cbuffer_leaves(m, &gl.name, ty, *offset, *row_major, &mut fields);
+            }
+        }
         out.push(Binding {
             slot: c.slot,
             name: c.name.clone(),

@@ -887,12 +887,67 @@ impl Module {
         }
     }
 
+    /// Constant-buffer packing (FXC/DXC rules, fact sheet §9.1): the size of `ty` in a constant
+    /// buffer and whether it must start a new 16-byte register, or `None` for types that cannot
+    /// be constant-buffer members. Scalars and vectors never straddle a register; matrices take
+    /// one register per column (`column_major`) or row, the last not padded; arrays start a
+    /// register and give each element its own; structs start a register and pack their members
+    /// by the same rules. A following member may share the last register of an array or struct.
+    pub fn cbuffer_size(&self, ty: &Type, row_major: bool) -> Option<(u32, bool)> {
+        match ty {
+            Type::Scalar(_) => Some((4, false)),
+            Type::Vector(_, n) => Some((4 * *n as u32, false)),
+            Type::Matrix(_, r, c) => {
+                let (regs, len) = if row_major { (*r, *c) } else { (*c, *r) };
+                Some(((regs as u32 - 1) * 16 + 4 * len as u32, true))
+            }
+            Type::Array(e, n) => {
+                let (es, _) = self.cbuffer_size(e, row_major)?;
+                Some(((n.max(&1) - 1) * es.div_ceil(16) * 16 + es, true))
+            }
+            Type::Struct(s) => {
+                let offsets = self.cbuffer_field_offsets(*s, row_major)?;
+                let def = self.struct_def(*s);
+                let end = match (offsets.last(), def.fields.last()) {
+                    (Some(o), Some((_, t))) => o + self.cbuffer_size(t, row_major)?.0,
+                    _ => 0,
+                };
+                Some((end, true))
+            }
+            _ => None,
+        }
+    }
+
+    /// Offsets of a struct's fields inside a constant buffer, relative to the struct's start.
+    pub fn cbuffer_field_offsets(&self, id: StructId, row_major: bool) -> Option<Vec<u32>> {
+        let mut offset = 0;
+        let mut out = Vec::new();
+        for (_, t) in &self.struct_def(id).fields {
+            let (size, new_row) = self.cbuffer_size(t, row_major)?;
+            offset = cbuffer_place(offset, size, new_row);
+            out.push(offset);
+            offset += size;
+        }
+        Some(out)
+    }
+
     /// Byte offset of field `index` of struct `id` in private memory.
     pub fn field_offset(&self, id: StructId, index: u32) -> u32 {
         self.struct_def(id).fields[..index as usize]
             .iter()
             .map(|(_, t)| self.size_of(t))
             .sum()
+    }
+}
+
+/// Where a constant-buffer member of `size` bytes goes after `offset`: on a new 16-byte register
+/// when it must start one or would straddle one.
+pub fn cbuffer_place(offset: u32, size: u32, new_row: bool) -> u32 {
+    let row_used = offset % 16;
+    if new_row && row_used != 0 || row_used + size > 16 {
+        offset.div_ceil(16) * 16
+    } else {
+        offset
     }
 }
 

@@ -536,6 +536,86 @@ impl Gen<'_, '_> {
         }
     }
 
+    /// A whole constant-buffer field (no path) of aggregate type: its `row_major` and type.
+    fn cbuffer_field(&self, p: &ir::Place) -> Option<(bool, Type)> {
+        match (p.root, p.path.is_empty()) {
+            (ir::PlaceRoot::Global(g), true) => match &self.m.global(g).kind {
+                ir::GlobalKind::CBufferField { row_major, ty, .. }
+                    if matches!(ty, Type::Struct(_) | Type::Array(..)) =>
+                {
+                    Some((*row_major, ty.clone()))
+                }
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// Copies a value of type `ty` from constant-buffer layout at `src + so` to private layout at
+    /// `dst + doff` (the layouts of `ir::Module::cbuffer_size`).
+    fn cbuffer_copy(
+        &mut self,
+        ty: &Type,
+        src: Value,
+        so: i32,
+        dst: Value,
+        doff: i32,
+        row_major: bool,
+    ) -> R<()> {
+        let word = |g: &mut Self, s: i32, d: i32| {
+            let v = g.b.ins().load(types::I32, flags(), src, so + s);
+            g.b.ins().store(flags(), v, dst, doff + d);
+        };
+        match ty {
+            Type::Scalar(_) | Type::Vector(..) => {
+                for i in 0..ty.components().unwrap_or(1) as i32 {
+                    word(self, i * 4, i * 4);
+                }
+            }
+            Type::Matrix(_, r, c) => {
+                for i in 0..*r as i32 {
+                    for j in 0..*c as i32 {
+                        let s = if row_major {
+                            i * 16 + j * 4
+                        } else {
+                            j * 16 + i * 4
+                        };
+                        word(self, s, (i * *c as i32 + j) * 4);
+                    }
+                }
+            }
+            Type::Array(e, n) => {
+                let Some((es, _)) = self.m.cbuffer_size(e, row_major) else {
+                    return err("array element without constant-buffer layout");
+                };
+                let stride = es.div_ceil(16) * 16;
+                let ps = self.m.size_of(e);
+                for i in 0..*n {
+                    self.cbuffer_copy(
+                        e,
+                        src,
+                        so + (i * stride) as i32,
+                        dst,
+                        doff + (i * ps) as i32,
+                        row_major,
+                    )?;
+                }
+            }
+            Type::Struct(s) => {
+                let Some(offsets) = self.m.cbuffer_field_offsets(*s, row_major) else {
+                    return err("struct without constant-buffer layout");
+                };
+                let fields = self.m.struct_def(*s).fields.clone();
+                for (i, ((_, ft), co)) in fields.iter().zip(offsets).enumerate() {
+                    let po = self.m.field_offset(*s, i as u32);
+                    self.cbuffer_copy(ft, src, so + co as i32, dst, doff + po as i32, row_major)?;
+                }
+            }
+            _ => return err("constant-buffer copy of a non-numeric type"),
+        }
+        Ok(())
+    }
+
     // ---- places -----------------------------------------------------------------------------
 
     fn root_type(&self, r: ir::PlaceRoot) -> Type {
@@ -843,6 +923,15 @@ impl Gen<'_, '_> {
             ir::Stmt::Store(p, v) => {
                 let v = self.expr(*v)?;
                 self.write(p, v)
+            }
+            ir::Stmt::Copy(d, s) if self.cbuffer_field(s).is_some() => {
+                // From constant-buffer packing into private (C-like) layout.
+                let Some((row_major, ty)) = self.cbuffer_field(s) else {
+                    return err("constant-buffer copy");
+                };
+                let (sa, so, _, _) = self.address(s)?;
+                let (da, doff, dv, _) = self.address(d)?;
+                self.guarded(dv, |g| g.cbuffer_copy(&ty, sa, so, da, doff, row_major))
             }
             ir::Stmt::Copy(d, s) => {
                 let (sa, so, sv, ty) = self.address(s)?;

@@ -468,6 +468,13 @@ impl Sema<'_> {
                     // Constant-buffer matrices have their own packing: read them whole.
                     return Val::Value(cx.push(ExprKind::Load(place), ty.clone(), id.span), ty);
                 }
+                if in_cbuffer && matches!(ty, Type::Struct(_) | Type::Array(..)) {
+                    // Aggregates too: copied out of the constant-buffer layout into private
+                    // memory, where indexing, members and calls work as for any variable.
+                    let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(ty.clone())));
+                    cx.emit(ir::Stmt::Copy(t.clone(), place), id.span);
+                    return Val::Place(t, ty);
+                }
                 Val::Place(place, ty)
             }
             Some(GlobalName::View(sid)) => Val::View(id.name.clone(), sid),

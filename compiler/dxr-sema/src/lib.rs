@@ -94,7 +94,7 @@ struct Sema<'a> {
     /// `static` globals with their initializers, lowered into `Module::static_init`.
     static_inits: Vec<(ir::GlobalId, ir::Type, Option<&'a ast::Expr>, Span, String)>,
     /// Plain globals, which go to the implicit `$Globals` constant buffer.
-    implicit_globals: Vec<(ast::Ident, ir::Type, Span, bool)>,
+    implicit_globals: Vec<(ast::Ident, ir::Type, Span, bool, Option<(u32, Span)>)>,
 }
 
 /// The result of lowering one file.
@@ -437,7 +437,11 @@ impl<'a> Sema<'a> {
                 .iter()
                 .any(|(m, _)| *m == ast::Modifier::RowMajor);
             for d in &f.declarators {
-                members.push((d.name.clone(), ty.clone(), f.ty.span, row_major));
+                let Some(ty) = self.array_type(ty.clone(), d) else {
+                    continue;
+                };
+                let pack = d.packoffset.as_ref().and_then(|p| self.packoffset(p));
+                members.push((d.name.clone(), ty, f.ty.span, row_major, pack));
             }
         }
         let slot = self.add_cbuffer(cb.name.name.clone(), members);
@@ -486,7 +490,7 @@ impl<'a> Sema<'a> {
                         name: format!("{}.{n}", d.name.name),
                         span: d.name.span,
                     };
-                    (ident, t.clone(), v.ty.span, false)
+                    (ident, t.clone(), v.ty.span, false, None)
                 })
                 .collect();
             let slot = self.add_cbuffer(d.name.name.clone(), members);
@@ -495,22 +499,50 @@ impl<'a> Sema<'a> {
         }
     }
 
+    /// `packoffset(cN.comp)` → a byte offset.
+    fn packoffset(&mut self, p: &ast::PackOffsetSpec) -> Option<(u32, Span)> {
+        let reg = p
+            .register
+            .name
+            .strip_prefix(['c', 'C'])
+            .and_then(|n| n.parse::<u32>().ok());
+        let comp = match p.component.as_ref().map(|c| c.name.as_str()) {
+            None => Some(0),
+            Some(c) => ["x", "y", "z", "w"]
+                .iter()
+                .position(|x| *x == c)
+                .or_else(|| ["r", "g", "b", "a"].iter().position(|x| *x == c))
+                .map(|i| i as u32 * 4),
+        };
+        match (reg, comp) {
+            (Some(r), Some(c)) => Some((r * 16 + c, p.span)),
+            _ => {
+                self.error(
+                    Diagnostic::error("E0245", p.span, "malformed `packoffset`")
+                        .with_label("expected packoffset(cN) or packoffset(cN.x|y|z|w)"),
+                );
+                None
+            }
+        }
+    }
+
     fn add_cbuffer(
         &mut self,
         name: String,
-        members: Vec<(ast::Ident, ir::Type, Span, bool)>,
+        members: Vec<(ast::Ident, ir::Type, Span, bool, Option<(u32, Span)>)>,
     ) -> u32 {
         let slot = self.alloc_slot();
         let mut offset = 0u32;
         let mut fields = Vec::new();
-        for (ident, ty, tspan, row_major) in members {
-            let Some((size, align_row)) = types::cbuffer_member(&ty, row_major) else {
+        let mut taken: Vec<(u32, u32, String)> = Vec::new();
+        for (ident, ty, tspan, row_major, pack) in members {
+            let Some((size, align_row)) = self.module.cbuffer_size(&ty, row_major) else {
                 self.error(
                     Diagnostic::error(
                         "E0205",
                         tspan,
                         format!(
-                            "`{}` cannot be a constant buffer member yet: only scalars and vectors are supported",
+                            "`{}` cannot be a constant buffer member: only numeric scalars, vectors, matrices, and arrays and structs of them",
                             self.module.type_name(&ty)
                         ),
                     )
@@ -518,7 +550,39 @@ impl<'a> Sema<'a> {
                 );
                 continue;
             };
-            offset = types::cbuffer_place(offset, size, align_row);
+            offset = match pack {
+                Some((o, span)) => {
+                    if (o % 16 != 0 && align_row) || (!align_row && o % 16 + size > 16) {
+                        self.error(
+                            Diagnostic::error(
+                                "E0245",
+                                span,
+                                format!(
+                                    "`{}` does not fit at this packoffset: it would straddle a 16-byte register",
+                                    ident.name
+                                ),
+                            )
+                            .with_label("misaligned"),
+                        );
+                    }
+                    o
+                }
+                None => ir::cbuffer_place(offset, size, align_row),
+            };
+            if let Some((_, _, other)) = taken
+                .iter()
+                .find(|(o, s, _)| offset < o + s && *o < offset + size)
+            {
+                self.error(
+                    Diagnostic::error(
+                        "E0245",
+                        ident.span,
+                        format!("`{}` overlaps `{other}` in the constant buffer", ident.name),
+                    )
+                    .with_label("overlapping packoffset"),
+                );
+            }
+            taken.push((offset, size, ident.name.clone()));
             let g = ir::GlobalId(self.module.globals.len() as u32);
             self.module.globals.push(ir::Global {
                 name: ident.name.clone(),
@@ -533,10 +597,11 @@ impl<'a> Sema<'a> {
             fields.push(g);
             offset += size;
         }
+        let end = taken.iter().map(|(o, s, _)| o + s).max().unwrap_or(0);
         self.module.cbuffers.push(ir::CBuffer {
             name,
             slot,
-            size: offset.div_ceil(16) * 16,
+            size: end.div_ceil(16) * 16,
             fields,
         });
         slot
@@ -708,8 +773,12 @@ impl<'a> Sema<'a> {
                 .modifiers
                 .iter()
                 .any(|(m, _)| *m == ast::Modifier::RowMajor);
+            let Some(ty) = self.array_type(ty.clone(), d) else {
+                continue;
+            };
+            let pack = d.packoffset.as_ref().and_then(|p| self.packoffset(p));
             self.implicit_globals
-                .push((d.name.clone(), ty.clone(), v.ty.span, row_major));
+                .push((d.name.clone(), ty, v.ty.span, row_major, pack));
         }
     }
 

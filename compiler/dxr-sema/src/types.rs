@@ -323,41 +323,16 @@ impl Sema<'_> {
     }
 }
 
-/// Size and whether a constant-buffer member must start a new 16-byte row, or `None` for a type
-/// that cannot be a member yet.
-pub(crate) fn cbuffer_member(ty: &ir::Type, row_major: bool) -> Option<(u32, bool)> {
-    match ty {
-        ir::Type::Scalar(_) => Some((4, false)),
-        ir::Type::Vector(_, n) => Some((4 * *n as u32, false)),
-        // Each column (column_major) or row (row_major) takes its own 16-byte register; the
-        // last one is not padded.
-        ir::Type::Matrix(_, r, c) => {
-            let (regs, len) = if row_major { (*r, *c) } else { (*c, *r) };
-            Some(((regs as u32 - 1) * 16 + 4 * len as u32, true))
-        }
-        _ => None,
-    }
-}
-
-/// The offset of a member of `size` bytes placed after `offset` under the cbuffer packing rules:
-/// a member never straddles a 16-byte row.
-pub(crate) fn cbuffer_place(offset: u32, size: u32, new_row: bool) -> u32 {
-    let row_used = offset % 16;
-    if new_row && row_used != 0 || row_used + size > 16 {
-        offset.div_ceil(16) * 16
-    } else {
-        offset
-    }
-}
-
 /// Offsets of scalar/vector members laid out in one cbuffer, for tools that build cbuffer data.
 pub fn cbuffer_layout(members: &[ir::Type]) -> Vec<u32> {
     let mut offset = 0;
     members
         .iter()
         .map(|t| {
-            let (size, row) = cbuffer_member(t, false).unwrap_or((16, true));
-            offset = cbuffer_place(offset, size, row);
+            let (size, row) = ir::Module::default()
+                .cbuffer_size(t, false)
+                .unwrap_or((16, true));
+            offset = ir::cbuffer_place(offset, size, row);
             let o = offset;
             offset += size;
             o

@@ -142,6 +142,28 @@ pub struct RegisterSpec {
     pub span: Span,
 }
 
+/// `packoffset(c1.y)`
+#[derive(Clone, Debug)]
+pub struct PackOffsetSpec {
+    /// `c1`
+    pub register: Ident,
+    /// `y`
+    pub component: Option<Ident>,
+    /// The whole clause.
+    pub span: Span,
+}
+
+/// What follows a declarator's name after `:`.
+#[derive(Clone, Debug)]
+pub enum Post {
+    /// A semantic.
+    Semantic(Ident),
+    /// `register(…)`
+    Register(RegisterSpec),
+    /// `packoffset(…)`
+    PackOffset(PackOffsetSpec),
+}
+
 /// A storage or type modifier keyword.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Modifier {
@@ -187,6 +209,8 @@ pub struct Declarator {
     pub semantic: Option<Ident>,
     /// `: register(…)`
     pub register: Option<RegisterSpec>,
+    /// `: packoffset(c1.y)` (constant-buffer members)
+    pub packoffset: Option<PackOffsetSpec>,
     /// `= init`
     pub init: Option<Expr>,
     /// The declarator.

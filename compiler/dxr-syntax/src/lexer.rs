@@ -78,6 +78,8 @@ pub enum Tok {
     Typedef,
     #[token("register")]
     Register,
+    #[token("packoffset")]
+    PackOffset,
     #[token("if")]
     If,
     #[token("else")]
@@ -271,6 +273,7 @@ pub fn token_text(t: &Tok) -> &'static str {
         CBuffer => "cbuffer",
         Typedef => "typedef",
         Register => "register",
+        PackOffset => "packoffset",
         If => "if",
         Else => "else",
         For => "for",

@@ -49,12 +49,61 @@ impl ElemType {
 /// One field of a constant buffer, at its packed offset.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CBufferField {
-    /// The field name (a global name in HLSL).
+    /// The field name (a global name in HLSL); members of arrays and structs appear as their
+    /// own fields: `lights[1].color`.
     pub name: String,
     /// Byte offset under the cbuffer packing rules.
     pub offset: u32,
-    /// The field's type.
+    /// The scalar kind and the components of one row (for a matrix: its columns).
     pub ty: ElemType,
+    /// Rows: 1 for scalars and vectors.
+    pub rows: u32,
+    /// A matrix stored `row_major` (one register per row) instead of `column_major`.
+    pub row_major: bool,
+}
+
+impl CBufferField {
+    /// Values the field takes, in HLSL order (a matrix row by row).
+    pub fn words(&self) -> usize {
+        (self.rows * self.ty.components as u32) as usize
+    }
+
+    /// The byte offset of each of its values, in HLSL order.
+    pub fn word_offsets(&self) -> Vec<u32> {
+        if self.rows == 1 {
+            return (0..self.ty.components as u32)
+                .map(|i| self.offset + 4 * i)
+                .collect();
+        }
+        let mut out = Vec::new();
+        for i in 0..self.rows {
+            for j in 0..self.ty.components as u32 {
+                out.push(
+                    self.offset
+                        + if self.row_major {
+                            i * 16 + j * 4
+                        } else {
+                            j * 16 + i * 4
+                        },
+                );
+            }
+        }
+        out
+    }
+
+    /// The HLSL type.
+    pub fn hlsl(&self) -> String {
+        if self.rows == 1 {
+            self.ty.hlsl()
+        } else {
+            let s = ElemType {
+                components: 1,
+                ..self.ty
+            }
+            .hlsl();
+            format!("{s}{}x{}", self.rows, self.ty.components)
+        }
+    }
 }
 
 /// What a binding slot holds.

@@ -373,11 +373,11 @@ fn local_buffers(
                 "local root argument `{name}` is not a field of any constant buffer the shaders declare"
             )));
         };
-        if words.len() != f.ty.components as usize {
+        if words.len() != f.words() {
             return Err(RuntimeError::Pipeline(format!(
                 "local root argument `{name}` is {}, which needs {} values, got {}",
-                f.ty.hlsl(),
-                f.ty.components,
+                f.hlsl(),
+                f.words(),
                 words.len()
             )));
         }
@@ -388,8 +388,8 @@ fn local_buffers(
                 out.len() - 1
             }
         };
-        for (k, w) in words.iter().enumerate() {
-            let o = f.offset as usize + 4 * k;
+        for (w, o) in words.iter().zip(f.word_offsets()) {
+            let o = o as usize;
             out[i].1[o..o + 4].copy_from_slice(&w.to_le_bytes());
         }
     }

@@ -205,11 +205,11 @@ impl Bindings {
             let Some(f) = fields.iter().find(|f| f.name == field) else {
                 continue;
             };
-            if words.len() != f.ty.components as usize {
+            if words.len() != f.words() {
                 return Err(RuntimeError::Binding(format!(
                     "`{field}` is {}, which needs {} values, got {}",
-                    f.ty.hlsl(),
-                    f.ty.components,
+                    f.hlsl(),
+                    f.words(),
                     words.len()
                 )));
             }
@@ -219,8 +219,8 @@ impl Bindings {
                     b.name
                 )));
             };
-            for (i, w) in words.iter().enumerate() {
-                let o = f.offset as usize + 4 * i;
+            for (w, o) in words.iter().zip(f.word_offsets()) {
+                let o = o as usize;
                 bytes[o..o + 4].copy_from_slice(&w.to_le_bytes());
             }
             return Ok(());

@@ -283,13 +283,11 @@ pub fn value_words(v: &toml::Value) -> Result<Vec<u32>, String> {
             Ok(vec![*i as u32])
         }
         toml::Value::Boolean(b) => Ok(vec![*b as u32]),
+        // Matrices are written as arrays of rows: flattened row by row.
         toml::Value::Array(a) => {
             let mut out = Vec::new();
             for x in a {
-                match x {
-                    toml::Value::Array(_) => return Err("nested arrays are not supported".into()),
-                    _ => out.extend(value_words(x)?),
-                }
+                out.extend(value_words(x)?);
             }
             Ok(out)
         }
