@@ -72,6 +72,17 @@ struct Body<'a> {
     this: Option<ir::StructId>,
 }
 
+/// A constant-buffer member being laid out.
+struct CBufferMember {
+    name: ast::Ident,
+    ty: ir::Type,
+    /// The type's span, for errors.
+    span: Span,
+    row_major: bool,
+    /// `packoffset`: byte offset and its span.
+    pack: Option<(u32, Span)>,
+}
+
 struct Sema<'a> {
     /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
     cur_ns: String,
@@ -94,7 +105,7 @@ struct Sema<'a> {
     /// `static` globals with their initializers, lowered into `Module::static_init`.
     static_inits: Vec<(ir::GlobalId, ir::Type, Option<&'a ast::Expr>, Span, String)>,
     /// Plain globals, which go to the implicit `$Globals` constant buffer.
-    implicit_globals: Vec<(ast::Ident, ir::Type, Span, bool, Option<(u32, Span)>)>,
+    implicit_globals: Vec<CBufferMember>,
 }
 
 /// The result of lowering one file.
@@ -441,7 +452,13 @@ impl<'a> Sema<'a> {
                     continue;
                 };
                 let pack = d.packoffset.as_ref().and_then(|p| self.packoffset(p));
-                members.push((d.name.clone(), ty, f.ty.span, row_major, pack));
+                members.push(CBufferMember {
+                    name: d.name.clone(),
+                    ty,
+                    span: f.ty.span,
+                    row_major,
+                    pack,
+                });
             }
         }
         let slot = self.add_cbuffer(cb.name.name.clone(), members);
@@ -490,7 +507,13 @@ impl<'a> Sema<'a> {
                         name: format!("{}.{n}", d.name.name),
                         span: d.name.span,
                     };
-                    (ident, t.clone(), v.ty.span, false, None)
+                    CBufferMember {
+                        name: ident,
+                        ty: t.clone(),
+                        span: v.ty.span,
+                        row_major: false,
+                        pack: None,
+                    }
                 })
                 .collect();
             let slot = self.add_cbuffer(d.name.name.clone(), members);
@@ -526,16 +549,19 @@ impl<'a> Sema<'a> {
         }
     }
 
-    fn add_cbuffer(
-        &mut self,
-        name: String,
-        members: Vec<(ast::Ident, ir::Type, Span, bool, Option<(u32, Span)>)>,
-    ) -> u32 {
+    fn add_cbuffer(&mut self, name: String, members: Vec<CBufferMember>) -> u32 {
         let slot = self.alloc_slot();
         let mut offset = 0u32;
         let mut fields = Vec::new();
         let mut taken: Vec<(u32, u32, String)> = Vec::new();
-        for (ident, ty, tspan, row_major, pack) in members {
+        for CBufferMember {
+            name: ident,
+            ty,
+            span: tspan,
+            row_major,
+            pack,
+        } in members
+        {
             let Some((size, align_row)) = self.module.cbuffer_size(&ty, row_major) else {
                 self.error(
                     Diagnostic::error(
@@ -777,8 +803,13 @@ impl<'a> Sema<'a> {
                 continue;
             };
             let pack = d.packoffset.as_ref().and_then(|p| self.packoffset(p));
-            self.implicit_globals
-                .push((d.name.clone(), ty, v.ty.span, row_major, pack));
+            self.implicit_globals.push(CBufferMember {
+                name: d.name.clone(),
+                ty,
+                span: v.ty.span,
+                row_major,
+                pack,
+            });
         }
     }
 
