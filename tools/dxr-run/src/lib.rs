@@ -6,6 +6,7 @@
 pub mod mesh;
 pub mod report;
 pub mod runfile;
+pub mod scene_data;
 
 use dxr_abi::BindingKind;
 use dxr_compiler::{Library, OptLevel, Options};
@@ -17,6 +18,7 @@ use dxr_runtime::{
 use dxr_scene::TriangleMesh;
 use glam::Vec3;
 use runfile::{CameraSpec, RunFile};
+use scene_data::{MeshAttributes, SceneData};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -266,6 +268,8 @@ pub fn default_scene() -> TriangleMesh {
 /// The embedded default camera: 3 units in front of the origin, looking at it.
 pub fn default_camera() -> CameraSpec {
     CameraSpec {
+        near: None,
+        far: None,
         position: [0.0, 0.6, -3.2],
         look_at: [0.0, 0.0, 0.0],
         up: [0.0, 1.0, 0.0],
@@ -284,6 +288,25 @@ pub fn camera_basis(c: &CameraSpec, aspect: f32) -> (Vec3, Vec3, Vec3) {
     let v = w.cross(u);
     let h = (c.vfov.to_radians() * 0.5).tan();
     (u * h * aspect, v * h, w)
+}
+
+/// The inverse of the camera's view-projection matrix (D3D conventions: left-handed view,
+/// NDC y up and z in [0, 1]), in HLSL element order for the row-vector convention of
+/// DirectXMath and the D3D12 samples: `mul(float4(ndc, z, 1), M)` is the homogeneous world
+/// point. Its rays agree with [`camera_basis`]'s.
+pub fn inverse_view_projection(c: &CameraSpec, aspect: f32) -> [f32; 16] {
+    // In f64: the inverse of a projection with a near plane of 0.01 loses digits in f32.
+    let d = |v: [f32; 3]| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+    let view = glam::dcamera::lh::view::look_at_mat4(d(c.position), d(c.look_at), d(c.up));
+    let proj = glam::dcamera::lh::proj::directx::perspective(
+        (c.vfov as f64).to_radians(),
+        aspect as f64,
+        c.near.unwrap_or(0.01) as f64,
+        c.far.unwrap_or(1000.0) as f64,
+    );
+    // glam multiplies column vectors; the row-vector matrix is the transpose, whose rows are
+    // glam's columns.
+    (proj * view).inverse().to_cols_array().map(|x| x as f32)
 }
 
 /// Options from the command line that override the run file.
@@ -639,11 +662,21 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
 
 /// The mesh a run's scene describes.
 pub fn scene_mesh(run: &Run) -> Result<TriangleMesh, RunError> {
+    scene_mesh_full(run).map(|(m, _)| m)
+}
+
+/// The mesh a run's scene describes, with its attributes and materials.
+pub fn scene_mesh_full(run: &Run) -> Result<(TriangleMesh, MeshAttributes), RunError> {
     let s = run.spec.scene.clone().unwrap_or_default();
     if let Some(f) = &s.file {
-        return mesh::load(&run.base_dir.join(f))
+        return mesh::load_full(&run.base_dir.join(f))
             .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")));
     }
+    scene_inline_mesh(&s).map(|m| (m, MeshAttributes::default()))
+}
+
+fn scene_inline_mesh(s: &runfile::SceneSpec) -> Result<TriangleMesh, RunError> {
+    let s = s.clone();
     match (s.geometry.as_deref(), s.positions, s.indices) {
         (Some("default") | None, None, None) => Ok(default_scene()),
         (None, Some(positions), Some(indices)) => Ok(TriangleMesh { positions, indices }),
@@ -677,34 +710,47 @@ fn instance_flags(flags: &[String]) -> Result<u32, RunError> {
 /// The acceleration structure a run describes: `[[scene.blas]]` and `[[scene.instance]]`, or the
 /// single mesh of [`scene_mesh`] as one identity instance.
 pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
+    scene_accel_full(run).map(|(a, _)| a)
+}
+
+/// [`scene_accel`] with the scene data shaders can read (`scene = "…"` buffers).
+pub fn scene_accel_full(run: &Run) -> Result<(AccelerationStructure, SceneData), RunError> {
     let s = run.spec.scene.clone().unwrap_or_default();
+    let mut data = SceneData::default();
     if s.instance.is_empty() {
-        let mesh = scene_mesh(run)?;
-        return AccelerationStructure::from_mesh(&mesh)
-            .map_err(|e| RunError::RunFile(format!("scene: {e}")));
+        let (mesh, attrs) = scene_mesh_full(run)?;
+        data.add_triangles(&mesh, &attrs);
+        data.instance_geometry.push(0);
+        let a = AccelerationStructure::from_mesh(&mesh)
+            .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+        return Ok((a, data));
     }
     let mut blases = std::collections::HashMap::new();
     for b in &s.blas {
         let mut geometries = Vec::new();
+        let first_record = data.geometries.len() as u32;
         for (gi, g) in b.geometry.iter().enumerate() {
             let where_ = format!("[[scene.blas]] \"{}\" geometry {gi}", b.name);
+            let mut tri = |m: TriangleMesh, attrs: MeshAttributes| {
+                data.add_triangles(&m, &attrs);
+                dxr_scene::TriangleBlas::build(&m)
+                    .map(dxr_scene::Geometry::Triangles)
+                    .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))
+            };
             let geometry = match (&g.positions, &g.indices, &g.aabbs, g.default) {
                 _ if g.file.is_some() => {
                     let f = g.file.as_deref().unwrap_or_default();
-                    let m = mesh::load(&run.base_dir.join(f))
+                    let (m, attrs) = mesh::load_full(&run.base_dir.join(f))
                         .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?;
-                    dxr_scene::Geometry::Triangles(
-                        dxr_scene::TriangleBlas::build(&m)
-                            .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
-                    )
+                    tri(m, attrs)?
                 }
-                (Some(p), Some(i), None, false) => dxr_scene::Geometry::Triangles(
-                    dxr_scene::TriangleBlas::build(&TriangleMesh {
+                (Some(p), Some(i), None, false) => tri(
+                    TriangleMesh {
                         positions: p.clone(),
                         indices: i.clone(),
-                    })
-                    .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
-                ),
+                    },
+                    MeshAttributes::default(),
+                )?,
                 // Non-indexed: consecutive position triples are triangles.
                 (Some(p), None, None, false) => {
                     if p.len() % 3 != 0 {
@@ -714,19 +760,17 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
                         )));
                     }
                     let n = p.len() as u32 / 3;
-                    dxr_scene::Geometry::Triangles(
-                        dxr_scene::TriangleBlas::build(&TriangleMesh {
+                    tri(
+                        TriangleMesh {
                             positions: p.clone(),
                             indices: (0..n).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect(),
-                        })
-                        .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
-                    )
+                        },
+                        MeshAttributes::default(),
+                    )?
                 }
-                (None, None, None, true) => dxr_scene::Geometry::Triangles(
-                    dxr_scene::TriangleBlas::build(&default_scene())
-                        .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
-                ),
+                (None, None, None, true) => tri(default_scene(), MeshAttributes::default())?,
                 (None, None, Some(a), false) => {
+                    data.add_procedural();
                     dxr_scene::Geometry::Aabbs(dxr_scene::AabbBlas::build(a))
                 }
                 _ => {
@@ -741,18 +785,25 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
                 no_duplicate_anyhit: g.no_duplicate_anyhit,
             });
         }
-        blases.insert(b.name.clone(), Arc::new(dxr_scene::Blas { geometries }));
+        blases.insert(
+            b.name.clone(),
+            (Arc::new(dxr_scene::Blas { geometries }), first_record),
+        );
     }
     let mut instances = Vec::new();
     for (i, inst) in s.instance.iter().enumerate() {
-        let blas = match inst.blas.as_deref() {
-            None => None,
-            Some(name) => Some(blases.get(name).cloned().ok_or_else(|| {
-                RunError::RunFile(format!(
-                    "[[scene.instance]] {i}: no [[scene.blas]] named \"{name}\""
-                ))
-            })?),
+        let (blas, record) = match inst.blas.as_deref() {
+            None => (None, u32::MAX),
+            Some(name) => {
+                let (b, r) = blases.get(name).cloned().ok_or_else(|| {
+                    RunError::RunFile(format!(
+                        "[[scene.instance]] {i}: no [[scene.blas]] named \"{name}\""
+                    ))
+                })?;
+                (Some(b), r)
+            }
         };
+        data.instance_geometry.push(record);
         let mut transform = inst.transform.unwrap_or(dxr_scene::IDENTITY);
         if let Some(t) = inst.translate {
             for r in 0..3 {
@@ -768,7 +819,11 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
             blas,
         });
     }
-    Ok(AccelerationStructure::from_instances(instances))
+    Ok((AccelerationStructure::from_instances(instances), data))
+}
+
+fn wants_scene_data(run: &Run) -> bool {
+    run.spec.buffers.values().any(|b| b.scene.is_some())
 }
 
 /// Compiles, builds the scene, binds everything and dispatches.
@@ -835,23 +890,32 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let empty = opts.dispatch.is_some() && run.spec.scene.is_none();
     let mut load_time = std::time::Duration::ZERO;
     let mut t_bvh = Instant::now();
-    let (accel, mesh) = if empty {
-        (AccelerationStructure::from_instances(Vec::new()), None)
+    let (accel, scene_data) = if empty {
+        (
+            AccelerationStructure::from_instances(Vec::new()),
+            SceneData::default(),
+        )
     } else if single {
-        let mesh = scene_mesh(run)?;
+        let (mesh, attrs) = scene_mesh_full(run)?;
         load_time = t_load.elapsed();
         t_bvh = Instant::now();
         let a = AccelerationStructure::from_mesh(&mesh)
             .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
-        (a, Some(mesh))
+        // Scene buffers only when a shader binding asks for them (they copy every vertex).
+        let mut data = SceneData::default();
+        if wants_scene_data(run) {
+            data.add_triangles(&mesh, &attrs);
+            data.instance_geometry.push(0);
+        }
+        (a, data)
     } else if let Some(f) = gltf {
-        let instances = mesh::load_gltf(&run.base_dir.join(f))
+        let (instances, data) = mesh::load_gltf(&run.base_dir.join(f))
             .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")))?;
         load_time = t_load.elapsed();
         t_bvh = Instant::now();
-        (AccelerationStructure::from_instances(instances), None)
+        (AccelerationStructure::from_instances(instances), data)
     } else {
-        (scene_accel(run)?, None)
+        scene_accel_full(run)?
     };
     let bounds = accel.tlas().bounds();
     let bvh_time = t_bvh.elapsed();
@@ -911,20 +975,49 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             _ => false,
         })
     };
-    let (u, v, w) = camera_basis(&cam, width as f32 / height as f32);
-    let explicit = cam.fields.is_some();
-    for (field, value) in [
-        (
-            fields.position.as_deref().unwrap_or("wsCamPos"),
-            Vec3::from_array(cam.position),
-        ),
-        (fields.u.as_deref().unwrap_or("wsCamU"), u),
-        (fields.v.as_deref().unwrap_or("wsCamV"), v),
-        (fields.w.as_deref().unwrap_or("wsCamW"), w),
+    let aspect = width as f32 / height as f32;
+    let (near, far) = (cam.near.unwrap_or(0.01), cam.far.unwrap_or(1000.0));
+    if !(cam.vfov > 0.0 && cam.vfov < 180.0 && near > 0.0 && far > near) {
+        return Err(RunError::RunFile(format!(
+            "[camera]: vfov must lie in (0, 180) degrees and 0 < near < far (vfov {}, near {near}, far {far})",
+            cam.vfov
+        )));
+    }
+    let (u, v, w) = camera_basis(&cam, aspect);
+    let field_words = |n: &str| {
+        layout.iter().find_map(|b| match &b.kind {
+            BindingKind::ConstantBuffer { fields, .. } => {
+                fields.iter().find(|f| f.name == n).map(|f| f.words())
+            }
+            _ => None,
+        })
+    };
+    let p = cam.position;
+    // A float4 position gets w = 1.
+    let position = if fields
+        .position
+        .as_deref()
+        .or(Some("wsCamPos"))
+        .and_then(field_words)
+        == Some(4)
+    {
+        vec![p[0], p[1], p[2], 1.0]
+    } else {
+        p.to_vec()
+    };
+    let ivp = inverse_view_projection(&cam, aspect).to_vec();
+    // A field named in [camera] fields must exist; the default names are filled when declared.
+    for (named, default, value) in [
+        (&fields.position, "wsCamPos", position),
+        (&fields.u, "wsCamU", u.to_array().to_vec()),
+        (&fields.v, "wsCamV", v.to_array().to_vec()),
+        (&fields.w, "wsCamW", w.to_array().to_vec()),
+        (&fields.inverse_view_projection, "projectionToWorld", ivp),
     ] {
-        if explicit || has_field(field) {
+        let field = named.as_deref().unwrap_or(default);
+        if named.is_some() || has_field(field) {
             bindings
-                .set_field_f32(field, &value.to_array())
+                .set_field_f32(field, &value)
                 .map_err(|e| RunError::RunFile(format!("[camera] fields: {e}")))?;
         }
     }
@@ -958,7 +1051,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .find(|(n, _)| n == name)
             .map_or(threads_total, |(_, c)| *c as u64)
     };
-    bind_resources(run, &mut bindings, &layout, mesh.as_ref(), &rw_count)?;
+    bind_resources(run, &mut bindings, &layout, &scene_data, &rw_count)?;
 
     let stats = dxr_runtime::dispatch(
         &pipeline,
@@ -1096,7 +1189,7 @@ fn bind_resources(
     run: &Run,
     bindings: &mut Bindings,
     layout: &[dxr_abi::Binding],
-    mesh: Option<&TriangleMesh>,
+    scene: &SceneData,
     rw_count: &dyn Fn(&str) -> u64,
 ) -> Result<(), RunError> {
     let spec = &run.spec;
@@ -1134,8 +1227,17 @@ fn bind_resources(
             let data = match lookup(&spec.buffers, b) {
                 Some(runfile::BufferSpec {
                     scene: Some(what), ..
-                }) => scene_words(what, mesh)
-                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
+                }) => scene_words(
+                    what,
+                    scene,
+                    // Byte-address buffers take any layout.
+                    if matches!(b.kind, BindingKind::ByteAddressBuffer { .. }) {
+                        0
+                    } else {
+                        stride
+                    },
+                )
+                .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 Some(s) => buffer_words(s, stride, &kinds)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 // Unfilled writable buffers: one element per thread (or `--buffer`'s count);
@@ -1203,16 +1305,15 @@ fn bind_resources(
 }
 
 /// A scene mesh's positions (float3 words) or indices (uint3 words).
-fn scene_words(what: &str, mesh: Option<&TriangleMesh>) -> Result<Vec<u32>, String> {
-    let m =
-        mesh.ok_or("`scene = …` needs a single-mesh scene ([scene] file, geometry or positions)")?;
-    match what {
-        "positions" => Ok(m.positions.iter().flatten().map(|v| v.to_bits()).collect()),
-        "indices" => Ok(m.indices.iter().flatten().copied().collect()),
-        other => Err(format!(
-            "scene = \"{other}\": expected \"positions\" or \"indices\""
-        )),
+fn scene_words(what: &str, scene: &SceneData, stride: u32) -> Result<Vec<u32>, String> {
+    let (words, per) = scene.words(what)?;
+    if stride != 0 && stride != per * 4 {
+        return Err(format!(
+            "scene = \"{what}\" has {}-byte elements, but the shader's have {stride} bytes",
+            per * 4
+        ));
     }
+    Ok(words)
 }
 
 fn buffer_words(

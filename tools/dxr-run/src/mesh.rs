@@ -1,5 +1,6 @@
 //! Mesh files: Wavefront OBJ (tobj) and PLY (ply-rs-bw), optionally gzip-compressed.
 
+use crate::scene_data::{Material, MeshAttributes, SceneData};
 use dxr_scene::TriangleMesh;
 use ply_rs_bw::{parser, ply};
 use std::io::{BufRead, BufReader, Read};
@@ -8,6 +9,13 @@ use std::path::Path;
 /// Loads a triangle mesh. Polygons are split into fans; every OBJ object and group goes into
 /// the one mesh.
 pub fn load(path: &Path) -> Result<TriangleMesh, String> {
+    load_full(path).map(|(m, _)| m)
+}
+
+/// Loads a triangle mesh with its vertex attributes and materials: OBJ normals, texture
+/// coordinates and `usemtl` materials from the `mtllib` file next to it (a missing .mtl file
+/// leaves the default material); PLY positions only.
+pub fn load_full(path: &Path) -> Result<(TriangleMesh, MeshAttributes), String> {
     let name = path.to_string_lossy().to_lowercase();
     let gz = name.ends_with(".gz");
     let base = name.trim_end_matches(".gz");
@@ -18,9 +26,12 @@ pub fn load(path: &Path) -> Result<TriangleMesh, String> {
         Box::new(BufReader::new(open()?))
     };
     if base.ends_with(".obj") {
-        obj(reader).map_err(|e| format!("{}: {e}", path.display()))
+        let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+        obj(reader, &dir).map_err(|e| format!("{}: {e}", path.display()))
     } else if base.ends_with(".ply") {
-        ply_mesh(reader).map_err(|e| format!("{}: {e}", path.display()))
+        ply_mesh(reader)
+            .map(|m| (m, MeshAttributes::default()))
+            .map_err(|e| format!("{}: {e}", path.display()))
     } else {
         Err(format!(
             "{}: unknown mesh format (expected .obj or .ply, optionally .gz)",
@@ -29,26 +40,65 @@ pub fn load(path: &Path) -> Result<TriangleMesh, String> {
     }
 }
 
-fn obj(mut r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
+fn obj(mut r: Box<dyn BufRead>, dir: &Path) -> Result<(TriangleMesh, MeshAttributes), String> {
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ..Default::default()
     };
-    // Materials are not needed for geometry; missing .mtl files are not an error.
-    let (models, _) =
-        tobj::load_obj_buf(&mut r, &opts, |_| Ok(Default::default())).map_err(|e| e.to_string())?;
+    // A missing or broken .mtl file is not an error: the default material stands in.
+    let (models, materials) = tobj::load_obj_buf(&mut r, &opts, |p| {
+        Ok(tobj::load_mtl(dir.join(p)).unwrap_or_default())
+    })
+    .map_err(|e| e.to_string())?;
+    let materials = materials.unwrap_or_default();
     let mut mesh = TriangleMesh::default();
+    let mut normals = Vec::new();
+    let mut uvs = Vec::new();
+    let (mut all_normals, mut all_uvs) = (true, true);
+    let mut triangle_materials = Vec::new();
     for m in models {
         let base = mesh.positions.len() as u32;
+        let nv = m.mesh.positions.len() / 3;
         for p in m.mesh.positions.chunks_exact(3) {
             mesh.positions.push([p[0], p[1], p[2]]);
         }
+        if m.mesh.normals.len() == nv * 3 {
+            normals.extend(m.mesh.normals.chunks_exact(3).map(|n| [n[0], n[1], n[2]]));
+        } else {
+            all_normals = false;
+        }
+        if m.mesh.texcoords.len() == nv * 2 {
+            uvs.extend(m.mesh.texcoords.chunks_exact(2).map(|t| [t[0], t[1]]));
+        } else {
+            all_uvs = false;
+            uvs.extend(std::iter::repeat_n([0.0; 2], nv));
+        }
+        // Material 0 is the default; the file's materials follow.
+        let mat = m.mesh.material_id.map_or(0, |i| i as u32 + 1);
         for t in m.mesh.indices.chunks_exact(3) {
             mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
+            triangle_materials.push(mat);
         }
     }
-    Ok(mesh)
+    let mut mats = vec![Material::default()];
+    for m in &materials {
+        let kd = m.diffuse.unwrap_or([1.0; 3]);
+        let ke = m.emissive.unwrap_or([0.0; 3]);
+        mats.push(Material {
+            base_color: [kd[0], kd[1], kd[2], m.dissolve.unwrap_or(1.0)],
+            emissive: ke,
+            roughness: m.shininess.map_or(1.0, |ns| (2.0 / (ns + 2.0)).sqrt()),
+            ..Material::default()
+        });
+    }
+    let attrs = MeshAttributes {
+        normals: all_normals.then_some(normals),
+        uvs: all_uvs.then_some(uvs),
+        triangle_materials,
+        materials: mats,
+    };
+    Ok((mesh, attrs))
 }
 
 struct Vertex([f32; 3]);
@@ -144,12 +194,37 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
 
 /// A glTF 2.0 scene (.gltf or .glb) as a top-level structure: each mesh becomes a bottom-level
 /// structure with one geometry per triangle primitive (in order), and each node that has a mesh
-/// an instance with the node's world transform (InstanceID = the node index).
-pub fn load_gltf(path: &Path) -> Result<Vec<dxr_scene::Instance>, String> {
+/// an instance with the node's world transform (InstanceID = the node index). The scene data
+/// holds every primitive's normals, texture coordinates (set 0) and material, the document's
+/// materials in order followed by a default one for primitives without.
+pub fn load_gltf(path: &Path) -> Result<(Vec<dxr_scene::Instance>, SceneData), String> {
     let (doc, buffers, _) = gltf::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut blases: Vec<Option<std::sync::Arc<dxr_scene::Blas>>> = Vec::new();
+    let mut data = SceneData::default();
+    let mut materials: Vec<Material> = doc
+        .materials()
+        .map(|m| {
+            let pbr = m.pbr_metallic_roughness();
+            Material {
+                base_color: pbr.base_color_factor(),
+                emissive: m.emissive_factor(),
+                metallic: pbr.metallic_factor(),
+                roughness: pbr.roughness_factor(),
+                alpha_cutoff: match m.alpha_mode() {
+                    gltf::material::AlphaMode::Mask => m.alpha_cutoff().unwrap_or(0.5),
+                    _ => -1.0,
+                },
+                double_sided: m.double_sided(),
+            }
+        })
+        .collect();
+    let default_material = materials.len() as u32;
+    materials.push(Material::default());
+    // Each mesh's first geometry record, for the instances.
+    let mut first_record = Vec::new();
     for mesh in doc.meshes() {
         let mut geometries = Vec::new();
+        first_record.push(data.geometries.len() as u32);
         for prim in mesh.primitives() {
             if prim.mode() != gltf::mesh::Mode::Triangles {
                 continue;
@@ -163,6 +238,10 @@ pub fn load_gltf(path: &Path) -> Result<Vec<dxr_scene::Instance>, String> {
                 Some(i) => i.into_u32().collect(),
                 None => (0..positions.len() as u32).collect(),
             };
+            let nv = positions.len();
+            let normals: Option<Vec<[f32; 3]>> = reader.read_normals().map(|n| n.collect());
+            let uvs: Option<Vec<[f32; 2]>> =
+                reader.read_tex_coords(0).map(|t| t.into_f32().collect());
             let tri = TriangleMesh {
                 positions,
                 indices: indices
@@ -170,6 +249,23 @@ pub fn load_gltf(path: &Path) -> Result<Vec<dxr_scene::Instance>, String> {
                     .map(|t| [t[0], t[1], t[2]])
                     .collect(),
             };
+            if tri.indices.iter().flatten().any(|i| *i as usize >= nv) {
+                return Err(format!(
+                    "{}: mesh {}: an index is out of range",
+                    path.display(),
+                    mesh.index()
+                ));
+            }
+            let material = prim
+                .material()
+                .index()
+                .map_or(default_material, |i| i as u32);
+            let attrs = MeshAttributes {
+                normals,
+                uvs,
+                ..Default::default()
+            };
+            data.add_triangles_with(&tri, &attrs, material);
             let blas = dxr_scene::TriangleBlas::build(&tri)
                 .map_err(|e| format!("{}: mesh {}: {e}", path.display(), mesh.index()))?;
             geometries.push(dxr_scene::BlasGeometry {
@@ -180,10 +276,11 @@ pub fn load_gltf(path: &Path) -> Result<Vec<dxr_scene::Instance>, String> {
         }
         blases.push(Some(std::sync::Arc::new(dxr_scene::Blas { geometries })));
     }
+    data.materials = materials;
     let mut instances = Vec::new();
     let scene = doc.default_scene().or_else(|| doc.scenes().next());
     let Some(scene) = scene else {
-        return Ok(instances);
+        return Ok((instances, data));
     };
     let mut stack: Vec<(gltf::Node, glam::Mat4)> =
         scene.nodes().map(|n| (n, glam::Mat4::IDENTITY)).collect();
@@ -207,11 +304,13 @@ pub fn load_gltf(path: &Path) -> Result<Vec<dxr_scene::Instance>, String> {
                 flags: 0,
                 blas: blases.get(mesh.index()).cloned().flatten(),
             });
+            data.instance_geometry
+                .push(first_record.get(mesh.index()).copied().unwrap_or(u32::MAX));
         }
         let children: Vec<gltf::Node> = node.children().collect();
         for ch in children.into_iter().rev() {
             stack.push((ch, world));
         }
     }
-    Ok(instances)
+    Ok((instances, data))
 }

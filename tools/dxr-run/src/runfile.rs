@@ -239,8 +239,13 @@ pub struct CameraSpec {
     /// or −z when they are equal), keeping `up` and `vfov`.
     #[serde(default)]
     pub auto: bool,
-    /// Which cbuffer fields receive the position and the U, V, W basis.
+    /// Which cbuffer fields receive the position, the U, V, W basis and the inverse
+    /// view-projection matrix.
     pub fields: Option<CameraFields>,
+    /// Near plane distance of the projection (default 0.01).
+    pub near: Option<f32>,
+    /// Far plane distance of the projection (default 1000).
+    pub far: Option<f32>,
 }
 
 /// Names of the cbuffer fields a camera fills.
@@ -255,6 +260,8 @@ pub struct CameraFields {
     pub v: Option<String>,
     /// float3 forward vector (default `wsCamW`).
     pub w: Option<String>,
+    /// float4x4 inverse view-projection, row-vector convention (default `projectionToWorld`).
+    pub inverse_view_projection: Option<String>,
 }
 
 /// `[output]`
