@@ -203,3 +203,36 @@ fn null_records_run_no_shader() {
     assert_eq!(out.texel_f32(0, 0)[2], 5.0);
     assert_eq!(out.texel_f32(0, 1), vec![-1.0; 4]);
 }
+
+#[test]
+fn several_sources_make_one_library() {
+    // Two sources compiled together: the second uses the first one's payload type, and an
+    // error in the second names its own file.
+    let mut sources = SourceMap::new();
+    let a = sources.add("rg.hlsl", SHADER);
+    let b = sources.add(
+        "extra.hlsl",
+        "[shader(\"closesthit\")]\nvoid Hit2(inout Payload p, BuiltInTriangleIntersectionAttributes a) { p.color = 2; }\n",
+    );
+    let lib = dxr_compiler::compile_files_with(
+        &mut sources,
+        &[a, b],
+        &Options::default(),
+        &mut dxr_compiler::NoIncludes,
+    )
+    .expect("compiles");
+    assert!(lib.reflection.entry("Hit2").is_some());
+    assert!(lib.reflection.entry("RG").is_some());
+    let c = sources.add("bad.hlsl", "void f() { undefinedThing = 1; }\n");
+    let diags = dxr_compiler::compile_files_with(
+        &mut sources,
+        &[a, c],
+        &Options::default(),
+        &mut dxr_compiler::NoIncludes,
+    )
+    .unwrap_err();
+    assert!(
+        diags.iter().any(|d| d.span.file == c && d.code == "E0200"),
+        "{diags:?}"
+    );
+}

@@ -112,24 +112,45 @@ pub fn check_with(
     opts: &Options,
     includes: &mut dyn IncludeHandler,
 ) -> Checked {
+    check_files_with(sources, &[file], opts, includes)
+}
+
+/// Checks several files as one library, like the DXIL libraries of one state object: each file
+/// is preprocessed on its own (its own macros), then their declarations form one module in the
+/// order given, so entry points of one file may use types and resources of an earlier one.
+pub fn check_files_with(
+    sources: &mut SourceMap,
+    files: &[FileId],
+    opts: &Options,
+    includes: &mut dyn IncludeHandler,
+) -> Checked {
     let t0 = Instant::now();
-    let pp = dxr_syntax::preprocess(
-        sources,
-        file,
-        &dxr_syntax::PreprocessOptions {
-            defines: opts.defines.clone(),
-        },
-        includes,
-    );
-    let mut diags = pp.diagnostics;
+    let mut diags = Vec::new();
+    let mut tokens = Vec::new();
+    let mut expansions = Vec::new();
+    for &file in files {
+        let pp = dxr_syntax::preprocess(
+            sources,
+            file,
+            &dxr_syntax::PreprocessOptions {
+                defines: opts.defines.clone(),
+            },
+            includes,
+        );
+        diags.extend(pp.diagnostics);
+        // Token positions carry their file, so the streams can simply follow each other.
+        tokens.extend(pp.tokens);
+        expansions.extend(pp.expansions);
+    }
     let t_pp = Instant::now();
-    let (ast, parse_diags) = dxr_syntax::parse_tokens(file, pp.tokens);
+    let first = files.first().copied().unwrap_or(FileId(0));
+    let (ast, parse_diags) = dxr_syntax::parse_tokens(first, tokens);
     diags.extend(parse_diags);
     let t1 = Instant::now();
     let lowered = dxr_sema::lower(&ast);
     diags.extend(lowered.diagnostics);
     for d in &mut diags {
-        add_expansion_notes(d, &pp.expansions);
+        add_expansion_notes(d, &expansions);
     }
     // Source order, errors before warnings at the same place: stable output for tests and CI.
     diags.sort_by_key(|d| (d.span.file, d.span.start, std::cmp::Reverse(d.severity)));
@@ -403,7 +424,18 @@ pub fn compile_with(
     opts: &Options,
     includes: &mut dyn IncludeHandler,
 ) -> Result<Library, Vec<Diagnostic>> {
-    let checked = check_with(sources, file, opts, includes);
+    compile_files_with(sources, &[file], opts, includes)
+}
+
+/// Compiles several files into one library ([`check_files_with`] says how they combine).
+pub fn compile_files_with(
+    sources: &mut SourceMap,
+    files: &[FileId],
+    opts: &Options,
+    includes: &mut dyn IncludeHandler,
+) -> Result<Library, Vec<Diagnostic>> {
+    let file = files.first().copied().unwrap_or(FileId(0));
+    let checked = check_files_with(sources, files, opts, includes);
     if checked.has_errors() {
         return Err(checked.diagnostics);
     }

@@ -109,6 +109,8 @@ pub struct Run {
     pub shader_path: PathBuf,
     /// The shader text.
     pub shader_text: String,
+    /// Further shader files of the library (`shader = [...]`), with their text.
+    pub more_shaders: Vec<(PathBuf, String)>,
     /// Where relative paths in the run file are resolved.
     pub base_dir: PathBuf,
     /// The run file's TOML text (for `--set` overrides).
@@ -196,13 +198,27 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
             let text = read(path)?;
             let spec = runfile::parse(&text)
                 .map_err(|e| RunError::RunFile(format!("{}: {e}", path.display())))?;
-            let shader_path = base_dir.join(&spec.shader);
+            let files = spec.shader.files();
+            let Some(first) = files.first() else {
+                return Err(RunError::RunFile(format!(
+                    "{}: `shader` names no file",
+                    path.display()
+                )));
+            };
+            let shader_path = base_dir.join(first);
             let shader_text = read(&shader_path)?;
+            let mut more_shaders = Vec::new();
+            for f in &files[1..] {
+                let p = base_dir.join(f);
+                let t = read(&p)?;
+                more_shaders.push((p, t));
+            }
             Ok(Run {
                 source: text,
                 spec,
                 shader_path,
                 shader_text,
+                more_shaders,
                 base_dir,
             })
         }
@@ -225,6 +241,7 @@ pub fn load(path: &Path) -> Result<Run, RunError> {
                 spec,
                 shader_path: path.to_path_buf(),
                 shader_text,
+                more_shaders: Vec::new(),
                 base_dir,
             })
         }
@@ -462,10 +479,13 @@ fn json_value(s: &dxr_abi::ElemShape, words: &mut impl Iterator<Item = u32>) -> 
 /// Compiles a run's shader, reporting diagnostics rendered against its source.
 pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), RunError> {
     let mut sources = SourceMap::new();
-    let file = sources.add(
+    let mut files = vec![sources.add(
         run.shader_path.display().to_string(),
         run.shader_text.clone(),
-    );
+    )];
+    for (p, t) in &run.more_shaders {
+        files.push(sources.add(p.display().to_string(), t.clone()));
+    }
     let opts = Options {
         opt_level: opt,
         keep_clif: false,
@@ -484,7 +504,7 @@ pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), Run
             .map(|d| run.base_dir.join(d))
             .collect(),
     };
-    match dxr_compiler::compile_with(&mut sources, file, &opts, &mut includes) {
+    match dxr_compiler::compile_files_with(&mut sources, &files, &opts, &mut includes) {
         Ok(lib) => Ok((lib, sources)),
         Err(diags) => Err(RunError::Compile(render_diagnostics(&sources, &diags))),
     }

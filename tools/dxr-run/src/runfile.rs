@@ -8,8 +8,8 @@ use std::collections::BTreeMap;
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunFile {
-    /// The shader file, relative to the run file.
-    pub shader: String,
+    /// The shader file, relative to the run file; or several, compiled into one library.
+    pub shader: ShaderFiles,
     /// Preprocessor definitions.
     #[serde(default)]
     pub defines: BTreeMap<String, String>,
@@ -38,6 +38,32 @@ pub struct RunFile {
     /// Samplers by binding name.
     #[serde(default)]
     pub samplers: BTreeMap<String, SamplerSpec>,
+}
+
+/// `shader = "a.hlsl"` or `shader = ["raygen.hlsl", "hits.hlsl"]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum ShaderFiles {
+    /// One file.
+    One(String),
+    /// Several files, one library.
+    Many(Vec<String>),
+}
+
+impl Default for ShaderFiles {
+    fn default() -> ShaderFiles {
+        ShaderFiles::One(String::new())
+    }
+}
+
+impl ShaderFiles {
+    /// The files in order.
+    pub fn files(&self) -> Vec<&str> {
+        match self {
+            ShaderFiles::One(f) => vec![f.as_str()],
+            ShaderFiles::Many(v) => v.iter().map(String::as_str).collect(),
+        }
+    }
 }
 
 /// `[buffers.NAME]`
