@@ -1244,7 +1244,22 @@ fn bind_resources(
             _ => (None, false),
         };
         if let Some((stride, kinds)) = buffer {
-            let data = match lookup(&spec.buffers, b) {
+            let spec_b = lookup(&spec.buffers, b);
+            if let Some(s) = spec_b {
+                let given = [
+                    s.data.is_some(),
+                    s.count.is_some(),
+                    s.scene.is_some(),
+                    s.file.is_some(),
+                ];
+                if given.iter().filter(|g| **g).count() > 1 {
+                    return Err(RunError::RunFile(format!(
+                        "{}: give one of `data`, `count`, `scene` and `file`",
+                        key("buffers")
+                    )));
+                }
+            }
+            let data = match spec_b {
                 Some(runfile::BufferSpec {
                     scene: Some(what), ..
                 }) => scene_words(
@@ -1258,6 +1273,13 @@ fn bind_resources(
                     },
                 )
                 .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
+                Some(runfile::BufferSpec {
+                    file: Some(f),
+                    data: None,
+                    count: None,
+                    ..
+                }) => buffer_file(&run.base_dir.join(f), stride, &kinds)
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 Some(s) => buffer_words(s, stride, &kinds)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
                 // Unfilled writable buffers: one element per thread (or `--buffer`'s count);
@@ -1331,6 +1353,72 @@ fn scene_words(what: &str, scene: &SceneData, stride: u32) -> Result<Vec<u32>, S
         return Err(format!(
             "scene = \"{what}\" has {}-byte elements, but the shader's have {stride} bytes",
             per * 4
+        ));
+    }
+    Ok(words)
+}
+
+/// A buffer's contents from a file: JSON numbers (nested arrays flattened) or raw words.
+fn buffer_file(
+    path: &Path,
+    stride: u32,
+    kinds: &[dxr_runtime::ElemScalar],
+) -> Result<Vec<u32>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("file = \"{}\": {e}", path.display()))?;
+    let words: Vec<u32> = if path.extension().is_some_and(|e| e == "json") {
+        let v: serde_json::Value = serde_json::from_slice(&bytes)
+            .map_err(|e| format!("file = \"{}\": {e}", path.display()))?;
+        let mut flat = Vec::new();
+        fn walk(v: &serde_json::Value, out: &mut Vec<serde_json::Number>) -> Result<(), String> {
+            match v {
+                serde_json::Value::Number(n) => out.push(n.clone()),
+                serde_json::Value::Array(a) => {
+                    for x in a {
+                        walk(x, out)?;
+                    }
+                }
+                serde_json::Value::Bool(b) => out.push((*b as u32).into()),
+                other => {
+                    return Err(format!(
+                        "expected numbers or arrays of numbers, found {other}"
+                    ))
+                }
+            }
+            Ok(())
+        }
+        walk(&v, &mut flat)?;
+        let mut out = Vec::with_capacity(flat.len());
+        for (i, n) in flat.iter().enumerate() {
+            let kind = kinds
+                .get(i % kinds.len().max(1))
+                .copied()
+                .unwrap_or(dxr_runtime::ElemScalar::Uint);
+            out.push(match (kind, n.as_i64()) {
+                (dxr_runtime::ElemScalar::Float, _) => (n.as_f64().unwrap_or(0.0) as f32).to_bits(),
+                (_, Some(i)) if i >= i32::MIN as i64 && i <= u32::MAX as i64 => i as u32,
+                _ => return Err(format!("value {i} ({n}) is not a 32-bit integer")),
+            });
+        }
+        out
+    } else {
+        if bytes.len() % 4 != 0 {
+            return Err(format!(
+                "file = \"{}\": {} bytes is not a whole number of 32-bit words",
+                path.display(),
+                bytes.len()
+            ));
+        }
+        bytes
+            .chunks_exact(4)
+            .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect()
+    };
+    let per = (stride as usize).div_ceil(4).max(1);
+    if words.len() % per != 0 {
+        return Err(format!(
+            "file = \"{}\" holds {} words, not a whole number of {stride}-byte elements",
+            path.display(),
+            words.len()
         ));
     }
     Ok(words)

@@ -74,8 +74,11 @@ pub struct BufferSpec {
     pub data: Option<Vec<toml::Value>>,
     /// Or: this many zero-filled elements.
     pub count: Option<u32>,
-    /// Or: the scene mesh's `"positions"` (float3 each) or `"indices"` (uint3 each).
+    /// Or: scene data (`spec/run-files.md`, "Scene buffers").
     pub scene: Option<String>,
+    /// Or: a file, relative to the run file: `.json` (an array of numbers or of arrays of
+    /// numbers, converted to the element's scalar kinds), anything else raw little-endian words.
+    pub file: Option<String>,
 }
 
 /// `[textures.NAME]`

@@ -540,3 +540,19 @@ void CS(uint3 id : SV_DispatchThreadID) {
     assert_eq!(code, 3, "{err}");
     assert!(err.contains("--buffer Nope"), "{err}");
 }
+
+#[test]
+fn a_missing_buffer_file_is_exit_3_naming_key_and_file() {
+    let shader = temp("missing-buffer.hlsl");
+    std::fs::write(
+        &shader,
+        "/*@run\n[buffers.Data]\nfile = \"nowhere.bin\"\n*/\nStructuredBuffer<uint> Data;\nRWStructuredBuffer<uint> Out;\n[numthreads(1, 1, 1)]\nvoid CS() { Out[0] = Data[0]; }\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&["render", shader.to_str().unwrap(), "--dispatch", "1"]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("[buffers.Data]") && err.contains("nowhere.bin"),
+        "{err}"
+    );
+}
