@@ -1401,7 +1401,7 @@ fn buffer_file(
         }
         out
     } else {
-        if bytes.len() % 4 != 0 {
+        if !bytes.len().is_multiple_of(4) {
             return Err(format!(
                 "file = \"{}\": {} bytes is not a whole number of 32-bit words",
                 path.display(),
@@ -1414,7 +1414,7 @@ fn buffer_file(
             .collect()
     };
     let per = (stride as usize).div_ceil(4).max(1);
-    if words.len() % per != 0 {
+    if !words.len().is_multiple_of(per) {
         return Err(format!(
             "file = \"{}\" holds {} words, not a whole number of {stride}-byte elements",
             path.display(),
