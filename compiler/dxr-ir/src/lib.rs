@@ -651,6 +651,8 @@ pub enum Stmt {
     Continue,
     /// Returns, with a value for non-void functions.
     Return(Option<ExprId>),
+    /// Returns a struct or array: copies the place into the caller's return slot.
+    ReturnAggregate(Place),
     /// Calls a user function; the result (if any) is stored into the local.
     Call(FuncId, Vec<Arg>, Option<LocalId>),
     /// `TraceRay(…)`

@@ -155,6 +155,9 @@ impl Printer<'_> {
             Stmt::Continue => {
                 let _ = writeln!(out, "{ind}continue");
             }
+            Stmt::ReturnAggregate(p) => {
+                let _ = writeln!(out, "{ind}return copy {}", self.place(p));
+            }
             Stmt::Return(v) => match v {
                 Some(v) => {
                     let _ = writeln!(out, "{ind}return {}", self.expr(*v));

@@ -1032,6 +1032,23 @@ impl Gen<'_, '_> {
                 self.b.ins().return_(&[z]);
                 Ok(())
             }
+            ir::Stmt::ReturnAggregate(p) => {
+                let Some(rp) = self.ret_ptr else {
+                    return err("aggregate return without a return slot");
+                };
+                let (sa, so, sv, ty) = self.address(p)?;
+                let size = self.m.size_of(&ty);
+                if sv.is_some() {
+                    self.zero_bytes(rp, 0, size);
+                }
+                self.guarded(sv, |g| {
+                    g.copy_bytes(rp, 0, sa, so, size);
+                    Ok(())
+                })?;
+                let z = self.iconst(0);
+                self.b.ins().return_(&[z]);
+                Ok(())
+            }
             ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
             ir::Stmt::TraceRay(t) => self.trace_ray(t),
             // Both end the shader: the host returns a status that every caller passes up.

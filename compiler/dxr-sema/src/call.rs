@@ -117,6 +117,16 @@ fn value_type(v: ValueType) -> Option<Type> {
     })
 }
 
+impl Sema<'_> {
+    /// Whether `name` (as written, resolved from the current namespace) names a template.
+    fn is_template_name(&self, name: &str) -> bool {
+        let name = name.trim_start_matches("::");
+        self.scoped_names(name)
+            .iter()
+            .any(|n| self.template_names.contains(n))
+    }
+}
+
 /// HLSL intrinsics the project recognises but does not implement, with the reason.
 fn unsupported_intrinsic(name: &str) -> Option<&'static str> {
     const BARRIERS: &[&str] = &[
@@ -168,6 +178,32 @@ impl Sema<'_> {
         span: Span,
     ) -> Val {
         let name = match &callee.kind {
+            ast::ExprKind::Ident(name) if self.is_template_name(&name.name) => {
+                // A call of an unsupported template, already reported at its declaration.
+                for a in args {
+                    let _ = self.expr(cx, a);
+                }
+                return Val::Poison;
+            }
+            ast::ExprKind::TemplateName(name, _) => {
+                if !self.is_template_name(&name.name) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0211",
+                            name.span,
+                            format!(
+                                "explicit template arguments on `{}` are not supported yet",
+                                name.name
+                            ),
+                        )
+                        .with_label("template arguments"),
+                    );
+                }
+                for a in args {
+                    let _ = self.expr(cx, a);
+                }
+                return Val::Poison;
+            }
             ast::ExprKind::Ident(name) => name,
             ast::ExprKind::Member(base, m) => return self.method_call(cx, base, m, args, span),
             ast::ExprKind::TemplateMember(base, m, targs) => {

@@ -383,7 +383,7 @@ fn mark_whole(m: &ir::Module, ty: &Type, read: &mut HashSet<(u32, u32)>) {
 fn mark_block(m: &ir::Module, f: &ir::Function, b: &ir::Block, read: &mut HashSet<(u32, u32)>) {
     for (st, _) in b {
         match st {
-            ir::Stmt::Copy(_, src) => mark_place(m, f, src, read),
+            ir::Stmt::Copy(_, src) | ir::Stmt::ReturnAggregate(src) => mark_place(m, f, src, read),
             ir::Stmt::Call(_, args, _) => {
                 for a in args {
                     if let ir::Arg::Aggregate(p) | ir::Arg::Ref(p) = a {
@@ -521,7 +521,7 @@ fn collect_traces(b: &ir::Block, out: &mut Vec<(u32, Span)>) {
 fn reads_in_block(b: &ir::Block, note: &mut dyn FnMut(&ir::Place)) {
     for (st, _) in b {
         match st {
-            ir::Stmt::Copy(_, src) => note(src),
+            ir::Stmt::Copy(_, src) | ir::Stmt::ReturnAggregate(src) => note(src),
             ir::Stmt::Call(_, args, _) => {
                 for a in args {
                     if let ir::Arg::Aggregate(p) | ir::Arg::Ref(p) = a {

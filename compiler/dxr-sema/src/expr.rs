@@ -384,7 +384,7 @@ impl Sema<'_> {
             K::Call(callee, args) => self.call(cx, callee, args, e.span),
             K::Construct(t, args) => self.construct(cx, t, args, e.span),
             K::Cast(t, a) => self.cast(cx, t, a, e.span),
-            K::TemplateMember(_, m, _) => {
+            K::TemplateName(m, _) | K::TemplateMember(_, m, _) => {
                 self.error(
                     Diagnostic::error(
                         "E0230",

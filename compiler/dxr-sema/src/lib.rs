@@ -14,7 +14,7 @@ mod types;
 use dxr_diag::{suggest, Diagnostic, Span};
 use dxr_ir as ir;
 use dxr_syntax::ast;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 pub use call::math_intrinsics;
 pub use types::{cbuffer_layout, BUILTIN_STRUCTS};
@@ -92,6 +92,8 @@ struct Sema<'a> {
     diags: Vec<Diagnostic>,
     /// Named types: user structs and typedefs.
     types: HashMap<String, ir::Type>,
+    /// Names declared by (unsupported) templates: uses are not reported again.
+    template_names: HashSet<String>,
     globals: HashMap<String, GlobalName>,
     consts: Vec<ConstDecl<'a>>,
     functions: HashMap<String, Vec<ir::FuncId>>,
@@ -126,6 +128,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         module: ir::Module::default(),
         diags: Vec::new(),
         types: HashMap::new(),
+        template_names: HashSet::new(),
         globals: HashMap::new(),
         consts: Vec::new(),
         functions: HashMap::new(),
@@ -214,6 +217,32 @@ impl<'a> Sema<'a> {
                     self.cur_ns = saved;
                 }
                 ast::Item::Enum(e) => self.declare_enum(e),
+                ast::Item::Template(params, inner, span) => {
+                    let what = match &**inner {
+                        ast::Item::Function(f) => Some(("function", &f.name)),
+                        ast::Item::Struct(s) => Some(("struct", &s.name)),
+                        _ => None,
+                    };
+                    let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+                    let mut d = Diagnostic::error(
+                        "E0211",
+                        *span,
+                        match what {
+                            Some((kind, name)) => {
+                                format!("{kind} templates are not supported yet: `{}`", name.name)
+                            }
+                            None => "templates are not supported yet".to_string(),
+                        },
+                    )
+                    .with_label(format!("template <{}>", names.join(", ")));
+                    d = d.with_note(
+                        "write the function or struct once per type it is used with; its uses are not reported again",
+                    );
+                    self.error(d);
+                    if let Some((_, name)) = what {
+                        self.template_names.insert(self.qualify(&name.name));
+                    }
+                }
                 ast::Item::Error(_) => {}
             }
         }

@@ -236,16 +236,29 @@ impl Sema<'_> {
                             cx.emit(ir::Stmt::Return(Some(v)), s.span);
                         }
                     }
-                    (Some(e), _) => {
-                        self.error(
-                            Diagnostic::error(
-                                "E0211",
-                                e.span,
-                                "functions returning structs or arrays are not supported yet",
-                            )
-                            .with_label("aggregate return"),
-                        );
-                    }
+                    (Some(e), _) => match self.expr(cx, e) {
+                        Val::Place(p, t) if t == ret => {
+                            cx.emit(ir::Stmt::ReturnAggregate(p), s.span)
+                        }
+                        Val::Poison => {}
+                        other => {
+                            let found = match other {
+                                Val::Place(_, t) | Val::Value(_, t) => self.type_str(&t),
+                                _ => "no value".to_string(),
+                            };
+                            self.error(
+                                Diagnostic::error(
+                                    "E0220",
+                                    e.span,
+                                    format!(
+                                        "this function returns `{}`, found `{found}`",
+                                        self.type_str(&ret)
+                                    ),
+                                )
+                                .with_label("wrong return type"),
+                            );
+                        }
+                    },
                 }
             }
             S::Discard => {
@@ -756,7 +769,7 @@ pub(crate) fn leaves(
 
 fn ends_in_return(b: &ir::Block) -> bool {
     match b.last() {
-        Some((ir::Stmt::Return(_), _)) => true,
+        Some((ir::Stmt::Return(_) | ir::Stmt::ReturnAggregate(_), _)) => true,
         Some((ir::Stmt::If(_, t, e), _)) => ends_in_return(t) && ends_in_return(e),
         _ => false,
     }

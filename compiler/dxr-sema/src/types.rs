@@ -29,6 +29,29 @@ pub const RAY_DESC: ir::StructId = ir::StructId(0);
 
 /// Parses a scalar, vector or matrix type name: `(kind, rows, cols)` with rows = 0 for
 /// scalars and vectors.
+impl Sema<'_> {
+    fn is_template_type(&self, name: &str) -> bool {
+        self.scoped_names(name.trim_start_matches("::"))
+            .iter()
+            .any(|n| self.template_names.contains(n))
+    }
+}
+
+/// Why a scalar type family (with its vector and matrix forms) is rejected.
+fn unsupported_scalar(name: &str) -> Option<&'static str> {
+    // `double3`, `int64_t2x2`: the scalar name without vector or matrix dimensions.
+    let base = name.trim_end_matches(|c: char| c.is_ascii_digit() || c == 'x');
+    match base {
+        "double" | "float64_t" | "int64_t" | "uint64_t" => {
+            Some("64-bit types are not implemented yet; use float, int or uint")
+        }
+        "float16_t" | "int16_t" | "uint16_t" => Some(
+            "explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types",
+        ),
+        _ => None,
+    }
+}
+
 fn numeric_type(name: &str) -> Option<(ScalarKind, u8, u8)> {
     const SCALARS: &[(&str, ScalarKind)] = &[
         ("bool", ScalarKind::Bool),
@@ -85,6 +108,18 @@ impl Sema<'_> {
                 return Some(ir::Type::Matrix(kind, rows, cols));
             }
             return Some(ir::Type::vec(kind, cols));
+        }
+        if let Some(why) = unsupported_scalar(name) {
+            self.error(
+                Diagnostic::error("E0211", t.span, format!("`{name}` is not supported yet"))
+                    .with_label("type outside the supported subset")
+                    .with_note(why),
+            );
+            return None;
+        }
+        if self.is_template_type(name) {
+            // A template declaration, already reported.
+            return None;
         }
         match name {
             "void" => return Some(ir::Type::Void),
@@ -315,7 +350,7 @@ impl Sema<'_> {
 
     fn unsupported(&mut self, t: &ast::TypeRef, what: &str) -> Option<ir::Type> {
         self.error(
-            Diagnostic::error("E0211", t.span, format!("{what} are not supported yet"))
+            Diagnostic::error("E0211", t.span, format!("{what} is not supported yet"))
                 .with_label("unsupported type")
                 .with_note("spec/hlsl-subset.md lists what is supported"),
         );

@@ -35,6 +35,8 @@ pub enum Item {
     Namespace(Ident, Vec<Item>, Span),
     /// `enum E { … };` or `enum class E { … };`
     Enum(EnumDecl),
+    /// `template <typename T> …` (recognised so that it can be reported, not supported yet)
+    Template(Vec<Ident>, Box<Item>, Span),
     /// What remained of a declaration after a syntax error.
     Error(Span),
 }
@@ -424,6 +426,8 @@ pub enum ExprKind {
     Member(Box<Expr>, Ident),
     /// `e.name<T…>`: a method with template arguments, only as a callee (`buf.Load<float4>`)
     TemplateMember(Box<Expr>, Ident, Vec<TemplateArg>),
+    /// `f<T…>`: a function template with explicit arguments, only as a callee
+    TemplateName(Ident, Vec<TemplateArg>),
     /// `e[i]`
     Index(Box<Expr>, Box<Expr>),
     /// `{ a, b }`

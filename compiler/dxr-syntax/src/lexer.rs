@@ -108,6 +108,10 @@ pub enum Tok {
     Enum,
     #[token("class")]
     Class,
+    #[token("template")]
+    Template,
+    #[token("typename")]
+    Typename,
     #[token("namespace")]
     Namespace,
     #[token("using")]
@@ -288,6 +292,8 @@ pub fn token_text(t: &Tok) -> &'static str {
         Default => "default",
         Enum => "enum",
         Class => "class",
+        Template => "template",
+        Typename => "typename",
         Namespace => "namespace",
         Using => "using",
         ColonColon => "::",
@@ -506,6 +512,22 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
                     names.insert(n.clone());
                 }
             }
+            // `template <typename T, class U>`: the parameters name types in what follows.
+            Tok::Template => {
+                let mut j = i + 1;
+                while let Some((_, t, _)) = toks.get(j) {
+                    match t {
+                        Tok::Typename | Tok::Class => {
+                            if let Some((_, Tok::Ident(n), _)) = toks.get(j + 1) {
+                                names.insert(n.clone());
+                            }
+                        }
+                        Tok::Gt | Tok::LBrace | Tok::Semi => break,
+                        _ => {}
+                    }
+                    j += 1;
+                }
+            }
             Tok::Enum => {
                 let next = match toks.get(i + 1) {
                     Some((_, Tok::Class, _)) => toks.get(i + 2),
@@ -544,10 +566,37 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
     names
 }
 
+/// Names of functions declared after `template <…>`: `name<T>(…)` calls them with arguments.
+fn template_function_names(toks: &[Spanned]) -> HashSet<String> {
+    let mut names = HashSet::new();
+    for (i, (_, t, _)) in toks.iter().enumerate() {
+        if !matches!(t, Tok::Template) {
+            continue;
+        }
+        // The function's name is the identifier right before the first `(` after the header.
+        let mut j = i + 1;
+        while let Some((_, t, _)) = toks.get(j) {
+            match t {
+                Tok::LParen => {
+                    if let Some((_, Tok::Ident(n), _)) = toks.get(j - 1) {
+                        names.insert(n.clone());
+                    }
+                    break;
+                }
+                Tok::LBrace | Tok::Semi => break,
+                _ => {}
+            }
+            j += 1;
+        }
+    }
+    names
+}
+
 /// Reclassifies type names and splits `>>` in template argument lists (see the module docs).
 pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let raw = merge_qualified(raw);
     let user = user_type_names(&raw);
+    let template_fns = template_function_names(&raw);
     let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
     // Open template argument lists: a `<` directly after a type name opens one.
     let mut depth = 0usize;
@@ -576,12 +625,17 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 depth += 1;
                 out.push((l, t, r));
             }
-            // `. name <` followed by a type: a method's template argument list.
+            // `. name <` or `template_function <` followed by a type: template arguments.
             Tok::Lt
-                if out.len() >= 2
-                    && matches!(out[out.len() - 2], (_, Tok::Dot, _))
-                    && matches!(out.last(), Some((_, Tok::Ident(_), _)))
-                    && matches!(it.peek(), Some((_, Tok::Ident(n), _)) if is_type(n)) =>
+                if matches!(it.peek(), Some((_, Tok::Ident(n), _)) if is_type(n))
+                    && match out.last() {
+                        Some((_, Tok::Ident(f), _)) => {
+                            template_fns.contains(f)
+                                || (out.len() >= 2
+                                    && matches!(out[out.len() - 2], (_, Tok::Dot, _)))
+                        }
+                        _ => false,
+                    } =>
             {
                 depth += 1;
                 out.push((l, Tok::MethodLt, r));

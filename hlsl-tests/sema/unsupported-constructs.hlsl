@@ -1,0 +1,35 @@
+//@ test: check
+// Constructs outside the subset get an explicit error naming them (never a generic syntax
+// error), once: uses of an unsupported template are not reported again.
+template<typename T> T Twice(T x) { T y = x; return y + x; }
+//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: function templates are not supported yet: `Twice`
+//= write the function or struct once per type it is used with; its uses are not reported again
+template<typename T> struct Pair { T a; T b; };
+//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: struct templates are not supported yet: `Pair`
+//= write the function or struct once per type it is used with; its uses are not reported again
+RWStructuredBuffer<float> Out;
+groupshared float cache[16];
+//^^^^^^^^^^^ error[E0211]: `groupshared` memory is not supported yet
+//= the threads of a compute group run one after another and share no memory; `groupshared` and barriers may come later
+
+[numthreads(1, 1, 1)]
+void CS() {
+    double d = 1.0;
+//  ^^^^^^ error[E0211]: `double` is not supported yet
+//  = 64-bit types are not implemented yet; use float, int or uint
+    uint64_t2 u = 1;
+//  ^^^^^^^^^ error[E0211]: `uint64_t2` is not supported yet
+//  = 64-bit types are not implemented yet; use float, int or uint
+    float16_t h = 1;
+//  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
+//  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types
+    Out[0] = Twice<float>(1.0) + Twice(2.0);
+    Pair<float> p;
+    p.a = 1;
+    float w = WaveActiveSum(1.0);
+//            ^^^^^^^^^^^^^ error[E0211]: `WaveActiveSum` is not supported yet
+//            = wave intrinsics are not simulated: each invocation runs alone
+    float dx = ddx(w);
+//             ^^^ error[E0211]: `ddx` is not supported yet
+//             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have
+}
