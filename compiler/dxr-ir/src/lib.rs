@@ -522,6 +522,9 @@ pub enum PlaceElem {
     Index(ExprId),
     /// Vector components: a read swizzle, or a write mask with distinct components.
     Components(Vec<u8>),
+    /// A texel of a `RWTexture2D` by its `uint2` coordinate (first step from the texture;
+    /// atomics only, bounds-checked like other accesses).
+    Texel(ExprId),
 }
 
 /// An lvalue path.

@@ -322,6 +322,12 @@ impl Printer<'_> {
                     s.push('.');
                     s.extend(c.iter().map(|c| COMPONENTS[*c as usize]));
                 }
+                PlaceElem::Texel(c) => {
+                    let _ = write!(s, "[texel {}]", self.expr(*c));
+                    if let Type::Resource(ResourceType::RwTexture2D(k, n)) = ty {
+                        ty = Type::vec(k, n);
+                    }
+                }
             }
         }
         s

@@ -635,6 +635,7 @@ impl Gen<'_, '_> {
     fn place(&mut self, p: &ir::Place) -> R<(Loc, Type)> {
         let mut ty = self.root_type(p.root);
         let mut dyn_bound: Option<Value> = None;
+        let mut texel_valid: Option<Value> = None;
         let storage = match p.root {
             ir::PlaceRoot::Local(l) => Some(self.locals[l.0 as usize]),
             ir::PlaceRoot::Param(i) => Some(self.params[i as usize]),
@@ -687,13 +688,27 @@ impl Gen<'_, '_> {
                         .load(PTR, flags(), self.ctx, ctx_offsets::STATICS);
                     (base, *offset as i32)
                 }
+                ir::GlobalKind::Resource {
+                    slot,
+                    ty: ir::ResourceType::RwTexture2D(k, n),
+                } => {
+                    let Some(ir::PlaceElem::Texel(c)) = p.path.first() else {
+                        return err("a texture used as a memory place without a texel");
+                    };
+                    let c = self.expr(*c)?;
+                    let (addr, inb) = self.texel_address(*slot, c, *n)?;
+                    texel_valid = Some(inb);
+                    ty = Type::vec(*k, *n);
+                    (addr, 0)
+                }
                 ir::GlobalKind::Resource { .. } => return err("a resource used as a memory place"),
             },
         };
-        let mut valid: Option<Value> = None;
+        let mut valid: Option<Value> = texel_valid;
         let mut comps = None;
         for e in &p.path {
             match e {
+                ir::PlaceElem::Texel(_) => {}
                 ir::PlaceElem::Field(i) => {
                     let Type::Struct(s) = ty else {
                         return err("field of a non-struct");

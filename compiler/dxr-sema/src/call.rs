@@ -1673,6 +1673,20 @@ impl Sema<'_> {
             {
                 (p, ty)
             }
+            // A texel of a one-component integer RWTexture2D.
+            Val::Texel(g, coord, ty @ Type::Scalar(ScalarKind::Uint | ScalarKind::Int))
+                if matches!(
+                    self.module.global(g).kind,
+                    ir::GlobalKind::Resource {
+                        ty: ir::ResourceType::RwTexture2D(..),
+                        ..
+                    }
+                ) =>
+            {
+                let mut p = ir::Place::root(ir::PlaceRoot::Global(g));
+                p.path.push(ir::PlaceElem::Texel(coord));
+                (p, ty)
+            }
             Val::Poison => return Val::Poison,
             _ => {
                 self.error(
@@ -1680,7 +1694,7 @@ impl Sema<'_> {
                         "E0235",
                         args[0].span,
                         format!(
-                            "`{}` needs a `uint` or `int` element of a RW buffer",
+                            "`{}` needs a `uint` or `int` element of a RW buffer or RWTexture2D",
                             name.name
                         ),
                     )

@@ -167,6 +167,7 @@ impl FnCx {
                 .iter()
                 .map(|e| match e {
                     ir::PlaceElem::Index(i) => ir::PlaceElem::Index(self.clone_expr(*i)),
+                    ir::PlaceElem::Texel(i) => ir::PlaceElem::Texel(self.clone_expr(*i)),
                     other => other.clone(),
                 })
                 .collect(),
@@ -1088,6 +1089,10 @@ impl Sema<'_> {
                     ty: ir::ResourceType::Buffer { writable: true, .. },
                     ..
                 } => None,
+                ir::GlobalKind::Resource {
+                    ty: ir::ResourceType::RwTexture2D(..),
+                    ..
+                } if matches!(p.path.first(), Some(ir::PlaceElem::Texel(_))) => None,
                 ir::GlobalKind::Resource { ty, .. } => Some(format!(
                     "cannot write to `{}`: a `{}` is read-only",
                     gl.name,
