@@ -1515,7 +1515,8 @@ impl Sema<'_> {
                 let sampled = matches!(rt, R::Texture2D(..));
                 match method {
                     "Load" => {
-                        if !self.arity(m, args, 1, span) {
+                        // Texture2D.Load(int3 location, int2 offset) takes a texel offset.
+                        if !(sampled && args.len() == 2) && !self.arity(m, args, 1, span) {
                             return Val::Poison;
                         }
                         let Some(c) = self.value(cx, &args[0]) else {
@@ -1528,11 +1529,17 @@ impl Sema<'_> {
                         else {
                             return Val::Poison;
                         };
-                        let xy = cx.push(
-                            ExprKind::Swizzle(c, vec![0, 1]),
-                            Type::vec(ScalarKind::Int, 2),
-                            span,
-                        );
+                        let i2 = Type::vec(ScalarKind::Int, 2);
+                        let mut xy = cx.push(ExprKind::Swizzle(c, vec![0, 1]), i2.clone(), span);
+                        if let Some(off) = args.get(1) {
+                            let Some(o) = self
+                                .value(cx, off)
+                                .and_then(|v| self.coerce(cx, v, &i2, off.span))
+                            else {
+                                return Val::Poison;
+                            };
+                            xy = cx.push(ExprKind::Binary(ir::BinaryOp::Add, xy, o), i2, span);
+                        }
                         let xy =
                             cx.push(ExprKind::Convert(xy), Type::vec(ScalarKind::Uint, 2), span);
                         let t = Type::vec(*k, *n);
@@ -1547,17 +1554,7 @@ impl Sema<'_> {
                             self.arity(m, args, want, span);
                             return Val::Poison;
                         }
-                        if args.len() == want + 1 {
-                            self.error(
-                                Diagnostic::error(
-                                    "E0211",
-                                    args[want].span,
-                                    "texel offsets are not supported yet",
-                                )
-                                .with_label("offset argument"),
-                            );
-                            return Val::Poison;
-                        }
+
                         let sampler = match self.expr(cx, &args[0]) {
                             Val::Place(
                                 ir::Place {
@@ -1579,11 +1576,37 @@ impl Sema<'_> {
                                 return Val::Poison;
                             }
                         };
-                        let Some(uv) = self.value(cx, &args[1]).and_then(|v| {
-                            self.coerce(cx, v, &Type::vec(ScalarKind::Float, 2), args[1].span)
-                        }) else {
+                        let f2 = Type::vec(ScalarKind::Float, 2);
+                        let Some(mut uv) = self
+                            .value(cx, &args[1])
+                            .and_then(|v| self.coerce(cx, v, &f2, args[1].span))
+                        else {
                             return Val::Poison;
                         };
+                        if let Some(off) = args.get(want) {
+                            // A texel offset moves the sample point by whole texels:
+                            // uv + offset / (width, height).
+                            let Some(o) = self.value(cx, off).and_then(|v| {
+                                self.coerce(cx, v, &Type::vec(ScalarKind::Int, 2), off.span)
+                            }) else {
+                                return Val::Poison;
+                            };
+                            let o = cx.push(ExprKind::Convert(o), f2.clone(), span);
+                            let w = cx.push(ExprKind::ResourceInfo(g, I::Width), Type::UINT, span);
+                            let h = cx.push(ExprKind::ResourceInfo(g, I::Height), Type::UINT, span);
+                            let size = cx.push(
+                                ExprKind::Compose(vec![w, h]),
+                                Type::vec(ScalarKind::Uint, 2),
+                                span,
+                            );
+                            let size = cx.push(ExprKind::Convert(size), f2.clone(), span);
+                            let d = cx.push(
+                                ExprKind::Binary(ir::BinaryOp::Div, o, size),
+                                f2.clone(),
+                                span,
+                            );
+                            uv = cx.push(ExprKind::Binary(ir::BinaryOp::Add, uv, d), f2, span);
+                        }
                         // [policy] Textures have one mip level, so SampleGrad samples level 0.
                         let lod = if method == "SampleLevel" {
                             let Some(l) = self
@@ -1594,7 +1617,7 @@ impl Sema<'_> {
                             };
                             l
                         } else {
-                            for a in &args[2..] {
+                            for a in &args[2..want] {
                                 let _ = self.value(cx, a);
                             }
                             cx.push(
