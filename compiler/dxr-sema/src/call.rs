@@ -1516,7 +1516,8 @@ impl Sema<'_> {
                 match method {
                     "Load" => {
                         // Texture2D.Load(int3 location, int2 offset) takes a texel offset.
-                        if !(sampled && args.len() == 2) && !self.arity(m, args, 1, span) {
+                        let with_offset = sampled && args.len() == 2;
+                        if !with_offset && !self.arity(m, args, 1, span) {
                             return Val::Poison;
                         }
                         let Some(c) = self.value(cx, &args[0]) else {
