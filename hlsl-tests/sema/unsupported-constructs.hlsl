@@ -1,12 +1,9 @@
 //@ test: check
 // Constructs outside the subset get an explicit error naming them (never a generic syntax
-// error), once: uses of an unsupported template are not reported again.
-template<typename T> T Twice(T x) { T y = x; return y + x; }
-//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: function templates are not supported yet: `Twice`
-//= write the function or struct once per type it is used with; its uses are not reported again
+// error), once: uses of an unsupported (struct) template are not reported again.
 template<typename T> struct Pair { T a; T b; };
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: struct templates are not supported yet: `Pair`
-//= write the function or struct once per type it is used with; its uses are not reported again
+//= write the struct once per type it is used with (function templates are supported); its uses are not reported again
 RWStructuredBuffer<float> Out;
 groupshared float cache[16];
 //^^^^^^^^^^^ error[E0211]: `groupshared` memory is not supported yet
@@ -23,7 +20,6 @@ void CS() {
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types
-    Out[0] = Twice<float>(1.0) + Twice(2.0);
     Pair<float> p;
     p.a = 1;
     float w = WaveActiveSum(1.0);

@@ -185,6 +185,11 @@ impl Sema<'_> {
                 }
                 return Val::Poison;
             }
+            ast::ExprKind::TemplateName(name, targs)
+                if self.lookup_fn_templates(&name.name).is_some() =>
+            {
+                return self.template_call(cx, name, targs, args, span);
+            }
             ast::ExprKind::TemplateName(name, _) => {
                 if !self.is_template_name(&name.name) {
                     self.error(
@@ -242,6 +247,11 @@ impl Sema<'_> {
         }
         if matches!(name.name.as_str(), "select" | "and" | "or") {
             return self.select_and_or(cx, name, args, span);
+        }
+        if self.lookup_functions(&name.name).is_none()
+            && self.lookup_fn_templates(&name.name).is_some()
+        {
+            return self.template_call(cx, name, &[], args, span);
         }
         if let Some(cands) = self.lookup_functions(&name.name) {
             // Inside a method, a sibling method is called on `this`.
@@ -1096,6 +1106,121 @@ impl Sema<'_> {
         )
     }
 
+    /// A call of a function template: explicit arguments first, the rest deduced from the
+    /// arguments passed for parameters declared as a bare template parameter; then the
+    /// instance for those types is called like any function.
+    fn template_call(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        targs: &[ast::TemplateArg],
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let Some((qname, templates)) = self.lookup_fn_templates(&name.name) else {
+            return Val::Poison;
+        };
+        let mut vals = Vec::new();
+        let mut spans = Vec::new();
+        for a in args {
+            vals.push(self.expr(cx, a));
+            spans.push(a.span);
+        }
+        if vals.iter().any(|v| matches!(v, Val::Poison)) {
+            return Val::Poison;
+        }
+        let mut explicit = Vec::new();
+        for t in targs {
+            match t {
+                ast::TemplateArg::Type(tr) => match self.resolve_type(tr) {
+                    Some(t) => explicit.push(t),
+                    None => return Val::Poison,
+                },
+                ast::TemplateArg::Expr(e) => {
+                    self.error(
+                        Diagnostic::error(
+                            "E0246",
+                            e.span,
+                            "template arguments must be types (constant template parameters are not supported yet)",
+                        )
+                        .with_label("not a type"),
+                    );
+                    return Val::Poison;
+                }
+            }
+        }
+        let arg_ty = |v: &Val| match v {
+            Val::Value(_, t) | Val::Place(_, t) | Val::Texel(_, _, t) => Some(t.clone()),
+            _ => None,
+        };
+        let mut last_error = None;
+        for t in &templates {
+            if explicit.len() > t.params.len() {
+                last_error = Some(format!(
+                    "`{}` takes {} template argument{}, found {}",
+                    name.name,
+                    t.params.len(),
+                    if t.params.len() == 1 { "" } else { "s" },
+                    explicit.len()
+                ));
+                continue;
+            }
+            let mut bound: Vec<Option<Type>> = t.params.iter().map(|_| None).collect();
+            for (i, e) in explicit.iter().enumerate() {
+                bound[i] = Some(e.clone());
+            }
+            let mut conflict = None;
+            for (p, v) in t.decl.params.iter().zip(&vals) {
+                let Some(i) = t
+                    .params
+                    .iter()
+                    .position(|n| *n == p.ty.name.name && p.ty.args.is_empty())
+                else {
+                    continue;
+                };
+                let Some(at) = arg_ty(v) else { continue };
+                match &bound[i] {
+                    None => bound[i] = Some(at),
+                    Some(b) if *b != at && i >= explicit.len() => {
+                        conflict = Some(format!(
+                            "template parameter `{}` of `{}` is deduced as both `{}` and `{}`",
+                            t.params[i],
+                            name.name,
+                            self.type_str(b),
+                            self.type_str(&at)
+                        ));
+                    }
+                    Some(_) => {}
+                }
+            }
+            if let Some(c) = conflict {
+                last_error = Some(c);
+                continue;
+            }
+            if let Some(i) = bound.iter().position(|b| b.is_none()) {
+                last_error = Some(format!(
+                    "cannot deduce template parameter `{}` of `{}`: give it as `{}<…>(…)`",
+                    t.params[i], name.name, name.name
+                ));
+                continue;
+            }
+            let types: Vec<Type> = bound.into_iter().flatten().collect();
+            let Some(fid) = self.instantiate(&qname, t, types) else {
+                return Val::Poison;
+            };
+            return self.call_with_vals(cx, &[fid], name, vals, spans, args.len(), span);
+        }
+        self.error(
+            Diagnostic::error(
+                "E0246",
+                name.span,
+                last_error.unwrap_or_else(|| format!("no instance of `{}` fits", name.name)),
+            )
+            .with_label("template call"),
+        );
+        Val::Poison
+    }
+
     fn user_call(
         &mut self,
         cx: &mut FnCx,
@@ -1119,6 +1244,21 @@ impl Sema<'_> {
         if vals.iter().any(|v| matches!(v, Val::Poison)) {
             return Val::Poison;
         }
+        self.call_with_vals(cx, cands, name, vals, spans, args.len(), span)
+    }
+
+    /// A user call whose arguments are evaluated: picks the overload and emits the call.
+    #[allow(clippy::too_many_arguments)]
+    fn call_with_vals(
+        &mut self,
+        cx: &mut FnCx,
+        cands: &[ir::FuncId],
+        name: &ast::Ident,
+        mut vals: Vec<Val>,
+        mut spans: Vec<Span>,
+        nargs: usize,
+        span: Span,
+    ) -> Val {
         let given = vals.len();
         let required = |s: &crate::Signature| {
             s.defaults
@@ -1148,11 +1288,9 @@ impl Sema<'_> {
             .copied();
         let Some(fid) = best else {
             let sig = &self.signatures[cands[0].0 as usize];
-            let want = sig.params.len() - (given - args.len());
+            let want = sig.params.len() - (given - nargs);
             let def = sig.span;
-            self.error(
-                arity_error(name, want, args.len(), span).with_secondary(def, "defined here"),
-            );
+            self.error(arity_error(name, want, nargs, span).with_secondary(def, "defined here"));
             return Val::Poison;
         };
         let sig = self.signatures[fid.0 as usize].clone();

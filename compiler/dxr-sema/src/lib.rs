@@ -70,6 +70,16 @@ struct Body<'a> {
     ns: String,
     /// For methods: the struct `this` refers to.
     this: Option<ir::StructId>,
+    /// For template instances: the template parameters' types.
+    bindings: Vec<(String, ir::Type)>,
+}
+
+/// A function template: instantiated per set of template arguments at its calls.
+#[derive(Clone)]
+struct FnTemplate<'a> {
+    params: Vec<String>,
+    decl: &'a ast::FunctionDecl,
+    ns: String,
 }
 
 /// A constant-buffer member being laid out.
@@ -92,8 +102,14 @@ struct Sema<'a> {
     diags: Vec<Diagnostic>,
     /// Named types: user structs and typedefs.
     types: HashMap<String, ir::Type>,
-    /// Names declared by (unsupported) templates: uses are not reported again.
+    /// Names declared by (unsupported) struct templates: uses are not reported again.
     template_names: HashSet<String>,
+    /// Function templates by qualified name.
+    fn_templates: HashMap<String, Vec<FnTemplate<'a>>>,
+    /// Instances by template name and argument types.
+    instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
+    /// Instance bodies still to lower.
+    pending: Vec<Body<'a>>,
     globals: HashMap<String, GlobalName>,
     consts: Vec<ConstDecl<'a>>,
     functions: HashMap<String, Vec<ir::FuncId>>,
@@ -129,6 +145,9 @@ pub fn lower(file: &ast::File) -> Lowered {
         diags: Vec::new(),
         types: HashMap::new(),
         template_names: HashSet::new(),
+        fn_templates: HashMap::new(),
+        instances: HashMap::new(),
+        pending: Vec::new(),
         globals: HashMap::new(),
         consts: Vec::new(),
         functions: HashMap::new(),
@@ -163,6 +182,13 @@ pub fn lower(file: &ast::File) -> Lowered {
     for b in bodies {
         s.cur_ns = b.ns;
         s.lower_function(b.id, b.decl, b.this);
+    }
+    // Template instances, including those other instances ask for.
+    while let Some(b) = s.pending.pop() {
+        s.cur_ns = b.ns;
+        let saved = s.bind_types(&b.bindings);
+        s.lower_function(b.id, b.decl, b.this);
+        s.unbind_types(saved);
     }
     s.cur_ns.clear();
     // Every entry runs the static initializers first: check them in each entry's stage.
@@ -207,6 +233,7 @@ impl<'a> Sema<'a> {
                             decl: f,
                             ns: self.cur_ns.clone(),
                             this: None,
+                            bindings: Vec::new(),
                         });
                     }
                 }
@@ -217,9 +244,24 @@ impl<'a> Sema<'a> {
                     self.cur_ns = saved;
                 }
                 ast::Item::Enum(e) => self.declare_enum(e),
+                ast::Item::Template(params, inner, _)
+                    if matches!(&**inner, ast::Item::Function(_)) =>
+                {
+                    let ast::Item::Function(f) = &**inner else {
+                        continue;
+                    };
+                    // Instantiated at its calls (its body is checked per instance).
+                    self.fn_templates
+                        .entry(self.qualify(&f.name.name))
+                        .or_default()
+                        .push(FnTemplate {
+                            params: params.iter().map(|p| p.name.clone()).collect(),
+                            decl: f,
+                            ns: self.cur_ns.clone(),
+                        });
+                }
                 ast::Item::Template(params, inner, span) => {
                     let what = match &**inner {
-                        ast::Item::Function(f) => Some(("function", &f.name)),
                         ast::Item::Struct(s) => Some(("struct", &s.name)),
                         _ => None,
                     };
@@ -236,7 +278,7 @@ impl<'a> Sema<'a> {
                     )
                     .with_label(format!("template <{}>", names.join(", ")));
                     d = d.with_note(
-                        "write the function or struct once per type it is used with; its uses are not reported again",
+                        "write the struct once per type it is used with (function templates are supported); its uses are not reported again",
                     );
                     self.error(d);
                     if let Some((_, name)) = what {
@@ -246,6 +288,70 @@ impl<'a> Sema<'a> {
                 ast::Item::Error(_) => {}
             }
         }
+    }
+
+    /// Makes template parameters name types; returns what they shadowed.
+    fn bind_types(&mut self, bindings: &[(String, ir::Type)]) -> Vec<(String, Option<ir::Type>)> {
+        bindings
+            .iter()
+            .map(|(n, t)| (n.clone(), self.types.insert(n.clone(), t.clone())))
+            .collect()
+    }
+
+    fn unbind_types(&mut self, saved: Vec<(String, Option<ir::Type>)>) {
+        for (n, old) in saved.into_iter().rev() {
+            match old {
+                Some(t) => self.types.insert(n, t),
+                None => self.types.remove(&n),
+            };
+        }
+    }
+
+    /// The function templates `name` may stand for, with their qualified name.
+    fn lookup_fn_templates(&self, name: &str) -> Option<(String, Vec<FnTemplate<'a>>)> {
+        self.scoped_names(name.trim_start_matches("::"))
+            .into_iter()
+            .find_map(|n| self.fn_templates.get(&n).map(|t| (n.clone(), t.clone())))
+    }
+
+    /// The instance of template `t` (named `qname`) for `args`, declared on first use; its body
+    /// is lowered after the current function.
+    fn instantiate(
+        &mut self,
+        qname: &str,
+        t: &FnTemplate<'a>,
+        args: Vec<ir::Type>,
+    ) -> Option<ir::FuncId> {
+        let key = (qname.to_string(), args.clone());
+        if let Some(id) = self.instances.get(&key) {
+            return Some(*id);
+        }
+        let bindings: Vec<(String, ir::Type)> =
+            t.params.iter().cloned().zip(args.clone()).collect();
+        let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
+        let saved = self.bind_types(&bindings);
+        let id = self.declare_function(t.decl, None);
+        self.unbind_types(saved);
+        self.cur_ns = saved_ns;
+        let id = id?;
+        // An instance is not an overload of the plain name: calls go through the template.
+        if let Some(v) = self.functions.get_mut(qname) {
+            v.retain(|f| *f != id);
+            if v.is_empty() {
+                self.functions.remove(qname);
+            }
+        }
+        let shown: Vec<String> = args.iter().map(|a| self.module.type_name(a)).collect();
+        self.module.functions[id.0 as usize].name = format!("{qname}<{}>", shown.join(", "));
+        self.instances.insert(key, id);
+        self.pending.push(Body {
+            id,
+            decl: t.decl,
+            ns: t.ns.clone(),
+            this: None,
+            bindings,
+        });
+        Some(id)
     }
 
     /// `name` in the current namespace.
@@ -329,6 +435,7 @@ impl<'a> Sema<'a> {
                     decl: m,
                     ns: self.cur_ns.clone(),
                     this: Some(sid),
+                    bindings: Vec::new(),
                 });
             }
         }

@@ -627,15 +627,16 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
             }
             // `. name <` or `template_function <` followed by a type: template arguments.
             Tok::Lt
-                if matches!(it.peek(), Some((_, Tok::Ident(n), _)) if is_type(n))
-                    && match out.last() {
-                        Some((_, Tok::Ident(f), _)) => {
-                            template_fns.contains(f)
-                                || (out.len() >= 2
-                                    && matches!(out[out.len() - 2], (_, Tok::Dot, _)))
-                        }
-                        _ => false,
-                    } =>
+                if match out.last() {
+                    // A template function's name is never compared, so `<` always opens.
+                    Some((_, Tok::Ident(f), _)) if template_fns.contains(f) => true,
+                    Some((_, Tok::Ident(_), _)) => {
+                        out.len() >= 2
+                            && matches!(out[out.len() - 2], (_, Tok::Dot, _))
+                            && matches!(it.peek(), Some((_, Tok::Ident(n), _)) if is_type(n))
+                    }
+                    _ => false,
+                } =>
             {
                 depth += 1;
                 out.push((l, Tok::MethodLt, r));

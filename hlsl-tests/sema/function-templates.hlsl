@@ -1,0 +1,18 @@
+//@ test: check
+// Function template errors: conflicting deductions, a parameter nothing deduces, too many
+// template arguments, and constant template arguments (not supported yet).
+template<typename T> T Pick(bool c, T a, T b) { return c ? a : b; }
+template<typename T> T Zero() { return (T)0; }
+RWStructuredBuffer<float> Out;
+
+[numthreads(1, 1, 1)]
+void CS() {
+    Out[0] = Pick(true, 1, 2.0);
+//           ^^^^ error[E0246]: template parameter `T` of `Pick` is deduced as both `int` and `float`
+    Out[1] = Zero();
+//           ^^^^ error[E0246]: cannot deduce template parameter `T` of `Zero`: give it as `Zero<…>(…)`
+    Out[2] = Zero<float, int>();
+//           ^^^^ error[E0246]: `Zero` takes 1 template argument, found 2
+    Out[3] = Zero<4>();
+//                ^ error[E0246]: template arguments must be types (constant template parameters are not supported yet)
+}
