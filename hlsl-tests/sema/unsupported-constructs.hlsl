@@ -1,9 +1,6 @@
 //@ test: check
-// Constructs outside the subset get an explicit error naming them (never a generic syntax
-// error), once: uses of an unsupported (struct) template are not reported again.
-template<typename T> struct Pair { T a; T b; };
-//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: struct templates are not supported yet: `Pair`
-//= write the struct once per type it is used with (function templates are supported); its uses are not reported again
+// Constructs outside the subset get an explicit error naming them, never a generic syntax
+// error.
 RWStructuredBuffer<float> Out;
 groupshared float cache[16];
 //^^^^^^^^^^^ error[E0211]: `groupshared` memory is not supported yet
@@ -20,8 +17,6 @@ void CS() {
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types
-    Pair<float> p;
-    p.a = 1;
     float w = WaveActiveSum(1.0);
 //            ^^^^^^^^^^^^^ error[E0211]: `WaveActiveSum` is not supported yet
 //            = wave intrinsics are not simulated: each invocation runs alone

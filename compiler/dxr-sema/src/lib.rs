@@ -82,6 +82,14 @@ struct FnTemplate<'a> {
     ns: String,
 }
 
+/// A struct template: instantiated per set of template arguments where a type names it.
+#[derive(Clone)]
+struct StructTemplate<'a> {
+    params: Vec<String>,
+    decl: &'a ast::StructDecl,
+    ns: String,
+}
+
 /// A constant-buffer member being laid out.
 struct CBufferMember {
     name: ast::Ident,
@@ -108,6 +116,10 @@ struct Sema<'a> {
     fn_templates: HashMap<String, Vec<FnTemplate<'a>>>,
     /// Instances by template name and argument types.
     instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
+    /// Struct templates by qualified name.
+    struct_templates: HashMap<String, StructTemplate<'a>>,
+    /// Struct instances by template name and argument types.
+    struct_instances: HashMap<(String, Vec<ir::Type>), ir::Type>,
     /// Instance bodies still to lower.
     pending: Vec<Body<'a>>,
     globals: HashMap<String, GlobalName>,
@@ -147,6 +159,8 @@ pub fn lower(file: &ast::File) -> Lowered {
         template_names: HashSet::new(),
         fn_templates: HashMap::new(),
         instances: HashMap::new(),
+        struct_templates: HashMap::new(),
+        struct_instances: HashMap::new(),
         pending: Vec::new(),
         globals: HashMap::new(),
         consts: Vec::new(),
@@ -259,6 +273,21 @@ impl<'a> Sema<'a> {
                             decl: f,
                             ns: self.cur_ns.clone(),
                         });
+                }
+                ast::Item::Template(params, inner, _)
+                    if matches!(&**inner, ast::Item::Struct(_)) =>
+                {
+                    let ast::Item::Struct(st) = &**inner else {
+                        continue;
+                    };
+                    self.struct_templates.insert(
+                        self.qualify(&st.name.name),
+                        StructTemplate {
+                            params: params.iter().map(|p| p.name.clone()).collect(),
+                            decl: st,
+                            ns: self.cur_ns.clone(),
+                        },
+                    );
                 }
                 ast::Item::Template(params, inner, span) => {
                     let what = match &**inner {
@@ -422,8 +451,18 @@ impl<'a> Sema<'a> {
         let Some(ir::Type::Struct(sid)) = self.lookup_type(&st.name.name) else {
             return;
         };
-        let saved = self.cur_ns.clone();
-        self.cur_ns = self.qualify(&st.name.name);
+        let ns = self.qualify(&st.name.name);
+        self.declare_methods_of(st, sid, ns, bodies);
+    }
+
+    fn declare_methods_of(
+        &mut self,
+        st: &'a ast::StructDecl,
+        sid: ir::StructId,
+        ns: String,
+        bodies: &mut Vec<Body<'a>>,
+    ) {
+        let saved = std::mem::replace(&mut self.cur_ns, ns);
         for m in &st.methods {
             if let Some(id) = self.declare_function(m, Some(sid)) {
                 self.methods
@@ -499,6 +538,16 @@ impl<'a> Sema<'a> {
     }
 
     fn declare_struct(&mut self, st: &ast::StructDecl) {
+        let qname = self.qualify(&st.name.name);
+        self.declare_struct_named(st, qname, st.name.name.clone());
+    }
+
+    fn declare_struct_named(
+        &mut self,
+        st: &ast::StructDecl,
+        qname: String,
+        display: String,
+    ) -> Option<ir::StructId> {
         let mut spans = Vec::new();
         let mut fields = Vec::new();
         for f in &st.fields {
@@ -520,7 +569,6 @@ impl<'a> Sema<'a> {
                 spans.push(d.name.span);
             }
         }
-        let qname = self.qualify(&st.name.name);
         if self.types.contains_key(&qname) {
             self.error(
                 Diagnostic::error(
@@ -530,15 +578,61 @@ impl<'a> Sema<'a> {
                 )
                 .with_label("redefined here"),
             );
-            return;
+            return None;
         }
         let id = ir::StructId(self.module.structs.len() as u32);
         self.module.structs.push(ir::StructDef {
-            name: st.name.name.clone(),
+            name: display,
             fields,
         });
         self.field_spans.insert(id.0, spans);
         self.types.insert(qname, ir::Type::Struct(id));
+        Some(id)
+    }
+
+    /// The struct template `name` may stand for, with its qualified name.
+    fn lookup_struct_template(&self, name: &str) -> Option<(String, StructTemplate<'a>)> {
+        self.scoped_names(name.trim_start_matches("::"))
+            .into_iter()
+            .find_map(|n| {
+                self.struct_templates
+                    .get(&n)
+                    .map(|t| (n.clone(), t.clone()))
+            })
+    }
+
+    /// `Pair<float>`: the instance of a struct template, declared on first use with its
+    /// methods (whose bodies are lowered later, like function template instances).
+    fn instantiate_struct(
+        &mut self,
+        qname: &str,
+        t: &StructTemplate<'a>,
+        args: Vec<ir::Type>,
+    ) -> Option<ir::Type> {
+        let key = (qname.to_string(), args.clone());
+        if let Some(ty) = self.struct_instances.get(&key) {
+            return Some(ty.clone());
+        }
+        let shown: Vec<String> = args.iter().map(|a| self.module.type_name(a)).collect();
+        let display = format!("{}<{}>", t.decl.name.name, shown.join(", "));
+        let bindings: Vec<(String, ir::Type)> = t.params.iter().cloned().zip(args).collect();
+        let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
+        let saved = self.bind_types(&bindings);
+        let inst_qname = self.qualify(&display);
+        let id = self.declare_struct_named(t.decl, inst_qname.clone(), display);
+        if let Some(sid) = id {
+            let ty = ir::Type::Struct(sid);
+            self.struct_instances.insert(key, ty.clone());
+            let mut bodies = Vec::new();
+            self.declare_methods_of(t.decl, sid, inst_qname, &mut bodies);
+            for mut b in bodies {
+                b.bindings = bindings.clone();
+                self.pending.push(b);
+            }
+        }
+        self.unbind_types(saved);
+        self.cur_ns = saved_ns;
+        id.map(ir::Type::Struct)
     }
 
     /// Applies a declarator's array dimensions to `ty`.

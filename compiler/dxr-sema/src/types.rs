@@ -323,6 +323,42 @@ impl Sema<'_> {
             }
             _ => {}
         }
+        if let Some((qname, tmpl)) = self.lookup_struct_template(name) {
+            let mut args = Vec::new();
+            for a in &t.args {
+                match a {
+                    ast::TemplateArg::Type(tr) => args.push(self.resolve_type(tr)?),
+                    ast::TemplateArg::Expr(e) => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0246",
+                                e.span,
+                                "template arguments must be types (constant template parameters are not supported yet)",
+                            )
+                            .with_label("not a type"),
+                        );
+                        return None;
+                    }
+                }
+            }
+            if args.len() != tmpl.params.len() {
+                self.error(
+                    Diagnostic::error(
+                        "E0246",
+                        t.span,
+                        format!(
+                            "`{name}` takes {} template argument{}, found {}",
+                            tmpl.params.len(),
+                            if tmpl.params.len() == 1 { "" } else { "s" },
+                            args.len()
+                        ),
+                    )
+                    .with_label("template arguments"),
+                );
+                return None;
+            }
+            return self.instantiate_struct(&qname, &tmpl, args);
+        }
         if let Some(ty) = self.lookup_type(name) {
             return Some(ty);
         }

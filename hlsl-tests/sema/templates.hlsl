@@ -1,8 +1,10 @@
 //@ test: check
 // Function template errors: conflicting deductions, a parameter nothing deduces, too many
-// template arguments, and constant template arguments (not supported yet).
+// template arguments, and constant template arguments (not supported yet); a struct template
+// with the wrong number of arguments.
 template<typename T> T Pick(bool c, T a, T b) { return c ? a : b; }
 template<typename T> T Zero() { return (T)0; }
+template<typename T> struct Box { T v; };
 RWStructuredBuffer<float> Out;
 
 [numthreads(1, 1, 1)]
@@ -15,4 +17,9 @@ void CS() {
 //           ^^^^ error[E0246]: `Zero` takes 1 template argument, found 2
     Out[3] = Zero<4>();
 //                ^ error[E0246]: template arguments must be types (constant template parameters are not supported yet)
+    Box<float, int> b;
+//  ^^^^^^^^^^^^^^^ error[E0246]: `Box` takes 1 template argument, found 2
+    Box<float> c;
+    c.v = 1;
+    Out[4] = c.v;
 }
