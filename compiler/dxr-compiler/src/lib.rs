@@ -486,6 +486,7 @@ pub fn compile_files_with(
         entries,
         bindings: bindings(&m),
         trace_payloads,
+        subobjects: m.subobjects.clone(),
     };
     let timings = Timings {
         jit: jit.compile_time,

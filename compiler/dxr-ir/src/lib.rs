@@ -815,6 +815,8 @@ pub struct Module {
     pub static_init: Option<FuncId>,
     /// Explicit `register(…)` assignments, by binding slot.
     pub registers: Vec<(u32, dxr_abi::Register)>,
+    /// DXR state-object subobjects declared in the library, in source order.
+    pub subobjects: Vec<dxr_abi::Subobject>,
 }
 
 impl Module {

@@ -191,8 +191,47 @@ pub(crate) fn check_compute_signature(
     ok.then_some(inputs)
 }
 
+/// Hit-group subobjects name shaders of the library in the right stages (DXR rejects the state
+/// object otherwise).
+fn check_hit_group_subobjects(s: &mut Sema) {
+    let subobjects = s.module.subobjects.clone();
+    for so in &subobjects {
+        let stages: &[Stage] = match so.kind.as_str() {
+            "TriangleHitGroup" => &[Stage::AnyHit, Stage::ClosestHit],
+            "ProceduralPrimitiveHitGroup" => {
+                &[Stage::AnyHit, Stage::ClosestHit, Stage::Intersection]
+            }
+            _ => continue,
+        };
+        for (arg, stage) in so.args.iter().zip(stages) {
+            let dxr_abi::SubobjectArg::Str(name) = arg else {
+                continue;
+            };
+            if name.is_empty() {
+                continue;
+            }
+            let found = s.module.entries.iter().find(|e| &e.name == name);
+            if found.is_none_or(|e| e.stage != *stage) {
+                let span = s.subobject_spans.get(&so.name).copied().unwrap_or_default();
+                s.error(
+                    Diagnostic::error(
+                        "E0247",
+                        span,
+                        format!(
+                            "hit group `{}` names `{name}` as its {stage} shader, but the library has no {stage} shader of that name",
+                            so.name
+                        ),
+                    )
+                    .with_label("in this hit group"),
+                );
+            }
+        }
+    }
+}
+
 pub(crate) fn check_module(s: &mut Sema) {
     check_recursion(s);
+    check_hit_group_subobjects(s);
     unread_payload_fields(s);
     let entries = s.module.entries.clone();
     for e in entries.iter().filter(|e| e.stage == Stage::Intersection) {

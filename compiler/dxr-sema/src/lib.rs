@@ -116,6 +116,8 @@ struct Sema<'a> {
     fn_templates: HashMap<String, Vec<FnTemplate<'a>>>,
     /// Instances by template name and argument types.
     instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
+    /// Where each subobject is declared, for diagnostics.
+    subobject_spans: HashMap<String, Span>,
     /// Struct templates by qualified name.
     struct_templates: HashMap<String, StructTemplate<'a>>,
     /// Struct instances by template name and argument types.
@@ -160,6 +162,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         fn_templates: HashMap::new(),
         instances: HashMap::new(),
         struct_templates: HashMap::new(),
+        subobject_spans: HashMap::new(),
         struct_instances: HashMap::new(),
         pending: Vec::new(),
         globals: HashMap::new(),
@@ -695,6 +698,67 @@ impl<'a> Sema<'a> {
         self.record_register(slot, &cb.register);
     }
 
+    /// `TriangleHitGroup G = { "AnyHit", "ClosestHit" };` and the other DXR subobjects:
+    /// recorded for the pipeline (hit groups, shader and pipeline configs), their shape checked.
+    fn declare_subobject(&mut self, v: &ast::VarDecl) {
+        let kind = v.ty.name.name.clone();
+        for d in &v.declarators {
+            let mut args = Vec::new();
+            let items: Vec<&ast::Expr> = match &d.init {
+                Some(ast::Expr {
+                    kind: ast::ExprKind::InitList(items),
+                    ..
+                }) => items.iter().collect(),
+                Some(e) => vec![e],
+                None => Vec::new(),
+            };
+            let mut ok = true;
+            for e in items {
+                match &e.kind {
+                    ast::ExprKind::Str(s) => args.push(dxr_abi::SubobjectArg::Str(s.clone())),
+                    _ => match self.const_i64(e) {
+                        Some(i) => args.push(dxr_abi::SubobjectArg::Int(i)),
+                        None => ok = false,
+                    },
+                }
+            }
+            let strs = args
+                .iter()
+                .filter(|a| matches!(a, dxr_abi::SubobjectArg::Str(_)))
+                .count();
+            let want: Option<(usize, bool)> = match kind.as_str() {
+                "TriangleHitGroup" => Some((2, true)),
+                "ProceduralPrimitiveHitGroup" => Some((3, true)),
+                "RaytracingShaderConfig" => Some((2, false)),
+                "RaytracingPipelineConfig" => Some((1, false)),
+                "RaytracingPipelineConfig1" => Some((2, false)),
+                _ => None,
+            };
+            if let (true, Some((n, strings))) = (ok, want) {
+                if args.len() != n || (strings && strs != n) || (!strings && strs != 0) {
+                    let what = match (strings, n) {
+                        (true, _) => "strings",
+                        (false, 1) => "integer",
+                        (false, _) => "integers",
+                    };
+                    self.error(
+                        Diagnostic::error("E0247", d.span, format!("a `{kind}` takes {n} {what}"))
+                            .with_label(format!("{} given", args.len())),
+                    );
+                    ok = false;
+                }
+            }
+            if ok {
+                self.subobject_spans.insert(d.name.name.clone(), d.span);
+                self.module.subobjects.push(dxr_abi::Subobject {
+                    kind: kind.clone(),
+                    name: d.name.name.clone(),
+                    args,
+                });
+            }
+        }
+    }
+
     /// `ConstantBuffer<S> cb;`: a constant buffer whose members are read as `cb.member`.
     fn declare_constant_buffer(&mut self, v: &'a ast::VarDecl) {
         let sty = match v.ty.args.as_slice() {
@@ -927,6 +991,9 @@ impl<'a> Sema<'a> {
     fn declare_global(&mut self, v: &'a ast::VarDecl) {
         if v.ty.name.name == "ConstantBuffer" {
             return self.declare_constant_buffer(v);
+        }
+        if dxr_abi::SUBOBJECT_TYPES.contains(&v.ty.name.name.as_str()) {
+            return self.declare_subobject(v);
         }
         let Some(ty) = self.resolve_type(&v.ty) else {
             // Still define the names, so that uses do not report a second error.

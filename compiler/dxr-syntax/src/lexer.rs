@@ -610,6 +610,13 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let mut it = raw.into_iter().peekable();
     while let Some((l, t, r)) = it.next() {
         match t {
+            // Adjacent string literals are one string, as in C (root signatures are written so).
+            Tok::Str(s) if matches!(out.last(), Some((_, Tok::Str(_), _))) => {
+                if let Some((_, Tok::Str(prev), end)) = out.last_mut() {
+                    prev.push_str(&s);
+                    *end = r;
+                }
+            }
             Tok::Ident(n) if is_type(&n) => {
                 // `struct X` keeps X an identifier: the declaration names it.
                 if matches!(

@@ -178,6 +178,40 @@ impl ElemShape {
     }
 }
 
+/// A DXR state-object subobject declared at library scope
+/// (`TriangleHitGroup MyHitGroup = { "", "MyClosestHit" };`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Subobject {
+    /// The subobject type: `TriangleHitGroup`, `RaytracingShaderConfig`, …
+    pub kind: String,
+    /// The declared name.
+    pub name: String,
+    /// The initializer's strings and numbers, in order.
+    pub args: Vec<SubobjectArg>,
+}
+
+/// One value of a subobject initializer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SubobjectArg {
+    /// A string (adjacent literals joined).
+    Str(String),
+    /// An integer.
+    Int(i64),
+}
+
+/// The subobject types DXR defines (HLSL subobject declarations in DXIL libraries).
+pub const SUBOBJECT_TYPES: &[&str] = &[
+    "StateObjectConfig",
+    "GlobalRootSignature",
+    "LocalRootSignature",
+    "SubobjectToExportsAssociation",
+    "RaytracingShaderConfig",
+    "RaytracingPipelineConfig",
+    "RaytracingPipelineConfig1",
+    "TriangleHitGroup",
+    "ProceduralPrimitiveHitGroup",
+];
+
 /// A `register(xN, spaceM)` assignment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Register {
@@ -239,6 +273,8 @@ pub struct Reflection {
     pub bindings: Vec<Binding>,
     /// The payload types the library's TraceRay calls pass, each once.
     pub trace_payloads: Vec<StructLayoutInfo>,
+    /// State-object subobjects the library declares.
+    pub subobjects: Vec<Subobject>,
 }
 
 impl Reflection {

@@ -641,6 +641,31 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
                 }))
             })
             .collect::<Result<Vec<_>, RunError>>()?,
+        // Hit-group subobjects of the library, in declaration order.
+        None if lib
+            .reflection
+            .subobjects
+            .iter()
+            .any(|s| s.kind.ends_with("HitGroup")) =>
+        {
+            let name = |s: &dxr_abi::Subobject, i: usize| match s.args.get(i) {
+                Some(dxr_abi::SubobjectArg::Str(n)) if !n.is_empty() => Some(n.clone()),
+                _ => None,
+            };
+            lib.reflection
+                .subobjects
+                .iter()
+                .filter(|s| s.kind.ends_with("HitGroup"))
+                .map(|s| {
+                    Some(HitGroupDesc {
+                        any_hit: name(s, 0),
+                        closest_hit: name(s, 1),
+                        intersection: name(s, 2),
+                        ..Default::default()
+                    })
+                })
+                .collect()
+        }
         None => {
             let (ch, ah, is) = (
                 of(Stage::ClosestHit),
@@ -669,14 +694,30 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
         }
     };
     let callables = records(p.callables, Stage::Callable, "callables")?;
+    // The library's own subobjects give the configs the run file leaves out.
+    let subobject = |kind: &str| lib.reflection.subobjects.iter().find(|s| s.kind == kind);
+    let int = |s: &dxr_abi::Subobject, i: usize| match s.args.get(i) {
+        Some(dxr_abi::SubobjectArg::Int(v)) => u32::try_from(*v).ok(),
+        _ => None,
+    };
+    let shader_config = subobject("RaytracingShaderConfig");
+    let pipeline_config =
+        subobject("RaytracingPipelineConfig").or_else(|| subobject("RaytracingPipelineConfig1"));
     Ok(PipelineDesc {
         raygen,
         miss,
         hit_groups,
         callables,
-        max_recursion_depth: p.max_recursion_depth.unwrap_or(1),
-        max_payload_size: p.max_payload_size,
-        max_attribute_size: p.max_attribute_size,
+        max_recursion_depth: p
+            .max_recursion_depth
+            .or_else(|| pipeline_config.and_then(|s| int(s, 0)))
+            .unwrap_or(1),
+        max_payload_size: p
+            .max_payload_size
+            .or_else(|| shader_config.and_then(|s| int(s, 0))),
+        max_attribute_size: p
+            .max_attribute_size
+            .or_else(|| shader_config.and_then(|s| int(s, 1))),
     })
 }
 
