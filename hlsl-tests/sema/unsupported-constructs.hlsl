@@ -1,7 +1,12 @@
 //@ test: check
 // Constructs outside the subset get an explicit error naming them, never a generic syntax
-// error.
+// error. (`class` itself is accepted: HLSL classes are structs.)
 RWStructuredBuffer<float> Out;
+interface IShape { float Area(); };
+//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: interfaces (`IShape`) are not supported yet
+class Circle { float r; float Area() { return 3.14 * r * r; } };
+struct V { float x; V operator+(V o) { V v; v.x = x + o.x; return v; } };
+//                    ^^^^^^^^^ error[E0211]: operator overloading (`operator+`) is not supported yet
 groupshared float cache[16];
 //^^^^^^^^^^^ error[E0211]: `groupshared` memory is not supported yet
 //= the threads of a compute group run one after another and share no memory; `groupshared` and barriers may come later
@@ -23,4 +28,7 @@ void CS() {
     float dx = ddx(w);
 //             ^^^ error[E0211]: `ddx` is not supported yet
 //             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have
+    Circle c;
+    c.r = 2;
+    Out[1] = c.Area();                  // HLSL classes are structs
 }

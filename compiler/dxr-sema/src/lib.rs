@@ -317,6 +317,12 @@ impl<'a> Sema<'a> {
                         self.template_names.insert(self.qualify(&name.name));
                     }
                 }
+                ast::Item::Unsupported(what, span) => {
+                    self.error(
+                        Diagnostic::error("E0211", *span, format!("{what} are not supported yet"))
+                            .with_label("outside the supported subset"),
+                    );
+                }
                 ast::Item::Error(_) => {}
             }
         }
@@ -1122,6 +1128,22 @@ impl<'a> Sema<'a> {
         f: &'a ast::FunctionDecl,
         this: Option<ir::StructId>,
     ) -> Option<ir::FuncId> {
+        if f.name.name.starts_with("operator")
+            && !f.name.name[8..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
+        {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    f.name.span,
+                    format!(
+                        "operator overloading (`{}`) is not supported yet",
+                        f.name.name
+                    ),
+                )
+                .with_label("user-defined operator"),
+            );
+            return None;
+        }
         let ret = self.resolve_type(&f.ret);
         let mut params = Vec::new();
         let mut defaults = Vec::new();

@@ -37,6 +37,8 @@ pub enum Item {
     Enum(EnumDecl),
     /// `template <typename T> …` (recognised so that it can be reported, not supported yet)
     Template(Vec<Ident>, Box<Item>, Span),
+    /// A recognised construct outside the subset (interfaces), to be reported.
+    Unsupported(String, Span),
     /// What remained of a declaration after a syntax error.
     Error(Span),
 }

@@ -110,6 +110,10 @@ pub enum Tok {
     Class,
     #[token("template")]
     Template,
+    #[token("operator")]
+    Operator,
+    #[token("interface")]
+    Interface,
     #[token("typename")]
     Typename,
     #[token("namespace")]
@@ -293,6 +297,8 @@ pub fn token_text(t: &Tok) -> &'static str {
         Enum => "enum",
         Class => "class",
         Template => "template",
+        Operator => "operator",
+        Interface => "interface",
         Typename => "typename",
         Namespace => "namespace",
         Using => "using",
@@ -507,7 +513,9 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
     let mut names = HashSet::new();
     for (i, (_, t, _)) in toks.iter().enumerate() {
         match t {
-            Tok::Struct => {
+            // `class X` outside `enum class` declares a struct type (or names a template
+            // parameter, which is a type too).
+            Tok::Struct | Tok::Class => {
                 if let Some((_, Tok::Ident(n), _)) = toks.get(i + 1) {
                     names.insert(n.clone());
                 }
