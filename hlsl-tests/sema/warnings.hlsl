@@ -21,6 +21,10 @@ void RG() {
     float2 rg = p.color;
 //              ^^^^^^^ warning[W0001]: implicit truncation of vector type
     outTex[DispatchRaysIndex().xy] = float4(rg, level, 1);
+    // One warning, although both the division and the assignment meet the truncation.
+    float2 lerpValues = (float2)DispatchRaysIndex() / DispatchRaysDimensions();
+//                      ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ warning[W0001]: implicit truncation of vector type
+    outTex[uint2(1, 0)] = float4(lerpValues, 0, 1);
     // The result of this trace goes nowhere.
     Payload lost;
     lost.color = 0;

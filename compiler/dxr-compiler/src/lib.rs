@@ -154,6 +154,9 @@ pub fn check_files_with(
     }
     // Source order, errors before warnings at the same place: stable output for tests and CI.
     diags.sort_by_key(|d| (d.span.file, d.span.start, std::cmp::Reverse(d.severity)));
+    // One report per finding: lowering can meet the same conversion twice (an operand and its
+    // assignment), and DXC says it once.
+    diags.dedup_by(|a, b| a.code == b.code && a.span == b.span && a.message == b.message);
     Checked {
         module: lowered.module,
         diagnostics: diags,
