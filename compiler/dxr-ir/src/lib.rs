@@ -73,6 +73,8 @@ pub enum ResourceType {
     RwTexture2D(ScalarKind, u8),
     /// `Texture2D<T>` (read-only, sampled).
     Texture2D(ScalarKind, u8),
+    /// `Texture1D`, `Texture2DArray`, `Texture3D`, `TextureCube` (read-only, sampled).
+    Texture(dxr_abi::TextureShape, ScalarKind, u8),
     /// `SamplerState`
     Sampler,
     /// `StructuredBuffer<T>`, `RWStructuredBuffer<T>`, `Buffer<T>`, `RWBuffer<T>`: an array of
@@ -99,6 +101,8 @@ pub enum ResourceInfo {
     Width,
     /// Height in texels.
     Height,
+    /// Layers (array slices, 3D depth, cube faces).
+    Depth,
     /// Bytes per element.
     Stride,
     /// Size in bytes.
@@ -850,6 +854,9 @@ impl Module {
             }
             Type::Resource(ResourceType::RwTexture2D(k, n)) => {
                 format!("RWTexture2D<{}>", self.type_name(&Type::vec(*k, *n)))
+            }
+            Type::Resource(ResourceType::Texture(shape, k, n)) => {
+                format!("{}<{}>", shape.hlsl(), self.type_name(&Type::vec(*k, *n)))
             }
             Type::Resource(ResourceType::Texture2D(k, n)) => {
                 format!("Texture2D<{}>", self.type_name(&Type::vec(*k, *n)))

@@ -1214,6 +1214,33 @@ impl Gen<'_, '_> {
         Ok((addr, inb))
     }
 
+    /// [`Self::texel_address`] for a texture of layers: `coord` is (x, y, layer).
+    fn layered_texel_address(&mut self, slot: u32, coord: Value, n: u8) -> R<(Value, Value)> {
+        let desc = self.resource_desc(slot);
+        let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
+        let w = self.b.ins().load(types::I32, flags(), desc, rd::WIDTH);
+        let h = self.b.ins().load(types::I32, flags(), desc, rd::HEIGHT);
+        let d = self.b.ins().load(types::I32, flags(), desc, rd::DEPTH);
+        let x = self.b.ins().extractlane(coord, 0);
+        let y = self.b.ins().extractlane(coord, 1);
+        let z = self.b.ins().extractlane(coord, 2);
+        let inx = self.b.ins().icmp(IntCC::UnsignedLessThan, x, w);
+        let iny = self.b.ins().icmp(IntCC::UnsignedLessThan, y, h);
+        let inz = self.b.ins().icmp(IntCC::UnsignedLessThan, z, d);
+        let inb = self.b.ins().band(inx, iny);
+        let inb = self.b.ins().band(inb, inz);
+        let [x64, y64, z64, w64, h64] = [x, y, z, w, h].map(|v| self.b.ins().uextend(PTR, v));
+        let layer = self.b.ins().imul(z64, h64);
+        let row = self.b.ins().iadd(layer, y64);
+        let row = self.b.ins().imul(row, w64);
+        let idx = self.b.ins().iadd(row, x64);
+        let bytes = self.b.ins().imul_imm_s(idx, 4 * n as i64);
+        let zero = self.b.ins().iconst(PTR, 0);
+        let bytes = self.b.ins().select(inb, bytes, zero);
+        let addr = self.b.ins().iadd(data, bytes);
+        Ok((addr, inb))
+    }
+
     fn trace_ray(&mut self, t: &ir::TraceRay) -> R<()> {
         use dxr_abi::TraceRayArgs as A;
         let ir::GlobalKind::Resource { slot, .. } = self.m.global(t.accel).kind else {
@@ -1508,6 +1535,9 @@ impl Gen<'_, '_> {
                     ir::ResourceInfo::Height => {
                         self.b.ins().load(types::I32, flags(), desc, rd::HEIGHT)
                     }
+                    ir::ResourceInfo::Depth => {
+                        self.b.ins().load(types::I32, flags(), desc, rd::DEPTH)
+                    }
                     ir::ResourceInfo::Stride => {
                         self.b.ins().load(types::I32, flags(), desc, rd::STRIDE)
                     }
@@ -1551,6 +1581,23 @@ impl Gen<'_, '_> {
                 let uvt = self.f.expr(*uv).ty.clone();
                 let uvv = self.expr(*uv)?;
                 let l = self.expr(*lod)?;
+                if let ir::GlobalKind::Resource {
+                    ty: ir::ResourceType::Texture(shape, ..),
+                    ..
+                } = self.m.global(*texture).kind
+                {
+                    // Layered shapes: the (u, v, w) vector goes by pointer.
+                    let cs = self.slot(16);
+                    let cp = self.b.ins().stack_addr(PTR, cs, 0);
+                    self.store_value(&Type::vec(ScalarKind::Float, 4), uvv, cp, 0)?;
+                    let s = self.slot(16);
+                    let out = self.b.ins().stack_addr(PTR, s, 0);
+                    let tsv = self.iconst(ts as i64);
+                    let ssv = self.iconst(ss as i64);
+                    let shv = self.iconst(shape as i64);
+                    self.host_call(HostFn::SampleLayers, &[tsv, ssv, shv, cp, l, out])?;
+                    return self.load_value(&ty, out, 0);
+                }
                 let u = self.lane(uvv, &uvt, 0);
                 let v = self.lane(uvv, &uvt, 1);
                 let s = self.slot(16);
@@ -1561,15 +1608,23 @@ impl Gen<'_, '_> {
                 self.load_value(&ty, out, 0)
             }
             ExprKind::TextureLoad(g, coord) => {
-                let ir::GlobalKind::Resource {
-                    slot,
-                    ty: ir::ResourceType::RwTexture2D(_, n) | ir::ResourceType::Texture2D(_, n),
-                } = self.m.global(*g).kind
-                else {
-                    return err("texture load from a non-texture");
+                let (slot, n, layered) = match self.m.global(*g).kind {
+                    ir::GlobalKind::Resource {
+                        slot,
+                        ty: ir::ResourceType::RwTexture2D(_, n) | ir::ResourceType::Texture2D(_, n),
+                    } => (slot, n, false),
+                    ir::GlobalKind::Resource {
+                        slot,
+                        ty: ir::ResourceType::Texture(_, _, n),
+                    } => (slot, n, true),
+                    _ => return err("texture load from a non-texture"),
                 };
                 let c = self.expr(*coord)?;
-                let (addr, inb) = self.texel_address(slot, c, n)?;
+                let (addr, inb) = if layered {
+                    self.layered_texel_address(slot, c, n)?
+                } else {
+                    self.texel_address(slot, c, n)?
+                };
                 let done = self.b.create_block();
                 let vt = value_type(&ty).unwrap_or(types::F32X4);
                 self.b.append_block_param(done, vt);

@@ -1539,6 +1539,208 @@ impl Sema<'_> {
         Val::Void
     }
 
+    /// Methods of `Texture1D`, `Texture2DArray`, `Texture3D` and `TextureCube`: texels are
+    /// addressed as (x, y, layer).
+    #[allow(clippy::too_many_arguments)]
+    fn layered_texture_method(
+        &mut self,
+        cx: &mut FnCx,
+        g: ir::GlobalId,
+        shape: dxr_abi::TextureShape,
+        k: ScalarKind,
+        n: u8,
+        m: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        use dxr_abi::TextureShape as S;
+        use ir::ResourceInfo as I;
+        let method = m.name.as_str();
+        let lit = |cx: &mut FnCx, v: u32| {
+            cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, span)
+        };
+        let u3 = Type::vec(ScalarKind::Uint, 3);
+        match method {
+            "Load" if shape != S::Cube => {
+                if !self.arity(m, args, 1, span) {
+                    return Val::Poison;
+                }
+                // 1D: int2 (x, mip); arrays and 3D: int4 (x, y, layer, mip). Only mip 0 exists.
+                let want = if shape == S::Tex1D { 2 } else { 4 };
+                let Some(c) = self.value(cx, &args[0]).and_then(|v| {
+                    self.coerce(cx, v, &Type::vec(ScalarKind::Int, want), args[0].span)
+                }) else {
+                    return Val::Poison;
+                };
+                let c = cx.push(
+                    ExprKind::Convert(c),
+                    Type::vec(ScalarKind::Uint, want),
+                    span,
+                );
+                let xyz = if shape == S::Tex1D {
+                    let x = cx.push(ExprKind::Swizzle(c, vec![0]), Type::UINT, span);
+                    let (y, z) = (lit(cx, 0), lit(cx, 0));
+                    cx.push(ExprKind::Compose(vec![x, y, z]), u3.clone(), span)
+                } else {
+                    cx.push(ExprKind::Swizzle(c, vec![0, 1, 2]), u3.clone(), span)
+                };
+                let t = Type::vec(k, n);
+                Val::Value(cx.push(ExprKind::TextureLoad(g, xyz), t.clone(), span), t)
+            }
+            "GetDimensions" => {
+                let what: &[ir::ResourceInfo] = match shape {
+                    S::Tex1D => &[I::Width],
+                    S::Cube => &[I::Width, I::Height],
+                    S::Tex2DArray | S::Tex3D => &[I::Width, I::Height, I::Depth],
+                };
+                self.get_dimensions(cx, g, what, m, args, span)
+            }
+            "SampleLevel" | "SampleGrad" => {
+                let want = if method == "SampleLevel" { 3 } else { 4 };
+                if args.len() != want {
+                    if args.len() == want + 1 {
+                        self.error(
+                            Diagnostic::error(
+                                "E0211",
+                                args[want].span,
+                                format!(
+                                    "texel offsets on `{}` are not supported yet",
+                                    shape.hlsl()
+                                ),
+                            )
+                            .with_label("offset argument"),
+                        );
+                    } else {
+                        self.arity(m, args, want, span);
+                    }
+                    return Val::Poison;
+                }
+                let sampler = match self.expr(cx, &args[0]) {
+                    Val::Place(
+                        ir::Place {
+                            root: ir::PlaceRoot::Global(s),
+                            ..
+                        },
+                        Type::Resource(ir::ResourceType::Sampler),
+                    ) => s,
+                    Val::Poison => return Val::Poison,
+                    _ => {
+                        self.error(
+                            Diagnostic::error(
+                                "E0235",
+                                args[0].span,
+                                "the first argument must be a `SamplerState`",
+                            )
+                            .with_label("not a sampler"),
+                        );
+                        return Val::Poison;
+                    }
+                };
+                // Coordinates as float3: 1D takes u, the others (u, v, layer) or a direction.
+                let f3 = Type::vec(ScalarKind::Float, 3);
+                let uv = if shape == S::Tex1D {
+                    let Some(u) = self
+                        .value(cx, &args[1])
+                        .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[1].span))
+                    else {
+                        return Val::Poison;
+                    };
+                    let z = cx.push(
+                        ExprKind::Literal(ir::Literal::Float(0.0)),
+                        Type::FLOAT,
+                        span,
+                    );
+                    let z2 = cx.push(
+                        ExprKind::Literal(ir::Literal::Float(0.0)),
+                        Type::FLOAT,
+                        span,
+                    );
+                    cx.push(ExprKind::Compose(vec![u, z, z2]), f3.clone(), span)
+                } else {
+                    let Some(c) = self
+                        .value(cx, &args[1])
+                        .and_then(|v| self.coerce(cx, v, &f3, args[1].span))
+                    else {
+                        return Val::Poison;
+                    };
+                    c
+                };
+                let lod = if method == "SampleLevel" {
+                    let Some(l) = self
+                        .value(cx, &args[2])
+                        .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
+                    else {
+                        return Val::Poison;
+                    };
+                    l
+                } else {
+                    for a in &args[2..] {
+                        let _ = self.value(cx, a);
+                    }
+                    cx.push(
+                        ExprKind::Literal(ir::Literal::Float(0.0)),
+                        Type::FLOAT,
+                        span,
+                    )
+                };
+                let f4 = Type::vec(ScalarKind::Float, 4);
+                let s = cx.push(
+                    ExprKind::Sample {
+                        texture: g,
+                        sampler,
+                        uv,
+                        lod,
+                    },
+                    f4,
+                    span,
+                );
+                let t = Type::vec(ScalarKind::Float, n);
+                let s = if n < 4 {
+                    cx.push(ExprKind::Swizzle(s, (0..n).collect()), t.clone(), span)
+                } else {
+                    s
+                };
+                let rt = Type::vec(k, n);
+                let s = if k != ScalarKind::Float {
+                    cx.push(ExprKind::Convert(s), rt.clone(), span)
+                } else {
+                    s
+                };
+                Val::Value(s, rt)
+            }
+            "Sample" | "SampleBias" | "SampleCmp" => {
+                self.error(
+                    Diagnostic::error(
+                        "E0243",
+                        m.span,
+                        format!("`{method}` needs screen-space derivatives, which ray-tracing stages do not have"),
+                    )
+                    .with_label("not available in ray-tracing shaders")
+                    .with_note("use SampleLevel (or SampleGrad) with an explicit level"),
+                );
+                Val::Poison
+            }
+            _ => {
+                let names: &[&str] = if shape == S::Cube {
+                    &["SampleLevel", "SampleGrad", "GetDimensions"]
+                } else {
+                    &["Load", "SampleLevel", "SampleGrad", "GetDimensions"]
+                };
+                let hint = suggest(method, names.iter().copied());
+                self.error(
+                    Diagnostic::error(
+                        "E0223",
+                        m.span,
+                        format!("`{}` has no method `{method}`", shape.hlsl()),
+                    )
+                    .with_label("unknown method")
+                    .with_suggestion(hint),
+                );
+                Val::Poison
+            }
+        }
+    }
+
     fn resource_method(
         &mut self,
         cx: &mut FnCx,
@@ -1648,6 +1850,9 @@ impl Sema<'_> {
                 };
                 cx.emit(ir::Stmt::RawStore(g, addr, v), span);
                 Val::Void
+            }
+            R::Texture(shape, k, n) => {
+                self.layered_texture_method(cx, g, *shape, *k, *n, m, args, span)
             }
             R::Texture2D(k, n) | R::RwTexture2D(k, n) => {
                 let sampled = matches!(rt, R::Texture2D(..));

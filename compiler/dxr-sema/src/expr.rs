@@ -1241,16 +1241,17 @@ impl Sema<'_> {
             }
             Val::Texel(g, coord, ty) => {
                 if let ir::GlobalKind::Resource {
-                    ty: ir::ResourceType::Texture2D(..),
+                    ty: rt @ (ir::ResourceType::Texture2D(..) | ir::ResourceType::Texture(..)),
                     ..
-                } = self.module.global(g).kind
+                } = &self.module.global(g).kind
                 {
                     let name = self.module.global(g).name.clone();
+                    let t = self.type_str(&Type::Resource(rt.clone()));
                     self.error(
                         Diagnostic::error(
                             "E0206",
                             lhs.span,
-                            format!("cannot write to `{name}`: a `Texture2D` is read-only"),
+                            format!("cannot write to `{name}`: a `{t}` is read-only"),
                         )
                         .with_label("read-only; use RWTexture2D"),
                     );
@@ -1507,6 +1508,29 @@ impl Sema<'_> {
                 let Some(c) = self.coerce(cx, iv, &Type::vec(ScalarKind::Uint, 2), index.span)
                 else {
                     return Val::Poison;
+                };
+                Val::Texel(g, c, Type::vec(k, n))
+            }
+            Val::Place(p, Type::Resource(ir::ResourceType::Texture(shape, k, n)))
+                if shape != dxr_abi::TextureShape::Cube =>
+            {
+                // Texel (x, y, layer): 1D textures take one coordinate.
+                let ir::PlaceRoot::Global(g) = p.root else {
+                    return Val::Poison;
+                };
+                let u3 = Type::vec(ScalarKind::Uint, 3);
+                let c = if shape == dxr_abi::TextureShape::Tex1D {
+                    let Some(x) = self.coerce(cx, iv, &Type::UINT, index.span) else {
+                        return Val::Poison;
+                    };
+                    let z = cx.push(ExprKind::Literal(ir::Literal::Uint(0)), Type::UINT, span);
+                    let z2 = cx.push(ExprKind::Literal(ir::Literal::Uint(0)), Type::UINT, span);
+                    cx.push(ExprKind::Compose(vec![x, z, z2]), u3, span)
+                } else {
+                    let Some(c) = self.coerce(cx, iv, &u3, index.span) else {
+                        return Val::Poison;
+                    };
+                    c
                 };
                 Val::Texel(g, c, Type::vec(k, n))
             }

@@ -283,7 +283,8 @@ impl Sema<'_> {
                     structured,
                 }));
             }
-            "RWTexture2D" | "Texture2D" => {
+            "RWTexture2D" | "Texture2D" | "Texture1D" | "Texture2DArray" | "Texture3D"
+            | "TextureCube" => {
                 let texel = match t.args.as_slice() {
                     [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
                     [] => ir::Type::vec(ScalarKind::Float, 4),
@@ -292,7 +293,7 @@ impl Sema<'_> {
                             Diagnostic::error(
                                 "E0210",
                                 t.span,
-                                "`RWTexture2D` takes one texel type",
+                                format!("`{name}` takes one texel type"),
                             )
                             .with_label("invalid texture type"),
                         );
@@ -302,10 +303,13 @@ impl Sema<'_> {
                 return match texel {
                     ir::Type::Scalar(k) | ir::Type::Vector(k, _) if k != ScalarKind::Bool => {
                         let n = texel.components().unwrap_or(1);
-                        Some(ir::Type::Resource(if name == "Texture2D" {
-                            ir::ResourceType::Texture2D(k, n)
-                        } else {
-                            ir::ResourceType::RwTexture2D(k, n)
+                        let shape = dxr_abi::TextureShape::ALL
+                            .into_iter()
+                            .find(|s| s.hlsl() == name);
+                        Some(ir::Type::Resource(match (name, shape) {
+                            (_, Some(shape)) => ir::ResourceType::Texture(shape, k, n),
+                            ("Texture2D", _) => ir::ResourceType::Texture2D(k, n),
+                            _ => ir::ResourceType::RwTexture2D(k, n),
                         }))
                     }
                     _ => {

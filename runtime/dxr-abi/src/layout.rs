@@ -101,6 +101,8 @@ pub mod resource_desc_offsets {
     pub const STRIDE: i32 = offset_of!(ResourceDesc, stride) as i32;
     /// `height`
     pub const HEIGHT: i32 = offset_of!(ResourceDesc, height) as i32;
+    /// `depth`
+    pub const DEPTH: i32 = offset_of!(ResourceDesc, depth) as i32;
     /// Size of one descriptor.
     pub const SIZE: i32 = std::mem::size_of::<ResourceDesc>() as i32;
 }
@@ -254,11 +256,14 @@ pub enum HostFn {
     /// `ray_query(ctx, handle, op, args: *const u32, out: *mut u32) -> status`: every
     /// [`crate::RAY_QUERY_METHODS`] entry; op `u32::MAX` allocates a query and writes its handle.
     RayQuery = 9,
+    /// `sample_layers(ctx, texture_slot, sampler_slot, shape, coords: *const f32x4, lod,
+    /// out: *mut f32x4) -> status`: `SampleLevel` on a [`crate::TextureShape`] texture.
+    SampleLayers = 10,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 10] = [
+    pub const ALL: [HostFn; 11] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -269,6 +274,7 @@ impl HostFn {
         HostFn::AcceptHitAndEndSearch,
         HostFn::CallShader,
         HostFn::RayQuery,
+        HostFn::SampleLayers,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -301,6 +307,14 @@ impl HostFn {
             HostFn::IgnoreHit | HostFn::AcceptHitAndEndSearch => &[],
             HostFn::CallShader => &[AbiType::U32, AbiType::Ptr, AbiType::U32, AbiType::U32],
             HostFn::RayQuery => &[AbiType::U32, AbiType::U32, AbiType::Ptr, AbiType::Ptr],
+            HostFn::SampleLayers => &[
+                AbiType::U32,
+                AbiType::U32,
+                AbiType::U32,
+                AbiType::Ptr,
+                AbiType::F32,
+                AbiType::Ptr,
+            ],
         }
     }
 }
@@ -434,6 +448,9 @@ pub struct HostTable {
     pub call_shader: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u8, u32, u32) -> u32,
     /// See [`HostFn::RayQuery`].
     pub ray_query: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, *const u32, *mut u32) -> u32,
+    /// See [`HostFn::SampleLayers`].
+    pub sample_layers:
+        unsafe extern "C" fn(*mut InvocationCtx, u32, u32, u32, *const f32, f32, *mut f32) -> u32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].

@@ -130,6 +130,14 @@ pub enum BindingKind {
     },
     /// `SamplerState`
     Sampler,
+    /// `Texture1D<T>`, `Texture2DArray<T>`, `Texture3D<T>` or `TextureCube<T>` (read-only,
+    /// sampled): a texture of `depth` layers (array slices, 3D slices, 6 cube faces).
+    Texture {
+        /// Which kind.
+        shape: TextureShape,
+        /// The texel type.
+        texel: ElemType,
+    },
     /// `StructuredBuffer<T>`, `Buffer<T>` and their `RW` forms.
     Buffer {
         /// Bytes per element.
@@ -211,6 +219,39 @@ pub const SUBOBJECT_TYPES: &[&str] = &[
     "TriangleHitGroup",
     "ProceduralPrimitiveHitGroup",
 ];
+
+/// Texture kinds beyond `Texture2D`, all stored as layers of 2D images.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TextureShape {
+    /// `Texture1D`: height 1, one layer.
+    Tex1D,
+    /// `Texture2DArray`: one layer per array slice.
+    Tex2DArray,
+    /// `Texture3D`: one layer per depth slice.
+    Tex3D,
+    /// `TextureCube`: six square faces in the order +X, −X, +Y, −Y, +Z, −Z.
+    Cube,
+}
+
+impl TextureShape {
+    /// The HLSL type name.
+    pub fn hlsl(self) -> &'static str {
+        match self {
+            TextureShape::Tex1D => "Texture1D",
+            TextureShape::Tex2DArray => "Texture2DArray",
+            TextureShape::Tex3D => "Texture3D",
+            TextureShape::Cube => "TextureCube",
+        }
+    }
+
+    /// Every shape.
+    pub const ALL: [TextureShape; 4] = [
+        TextureShape::Tex1D,
+        TextureShape::Tex2DArray,
+        TextureShape::Tex3D,
+        TextureShape::Cube,
+    ];
+}
 
 /// A `register(xN, spaceM)` assignment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -4,27 +4,42 @@ use crate::{AccelerationStructure, Pipeline, RuntimeError};
 use dxr_abi::{Binding, BindingKind, ElemScalar, ElemType, ResourceDesc, ResourceKind};
 use std::sync::Arc;
 
-/// A 2D texture of 32-bit components, rows tightly packed.
+/// A texture of 32-bit components: `layers` 2D images (array slices, 3D slices or cube
+/// faces; 1 for a 2D texture), rows tightly packed, layer after layer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
     /// Width in texels.
     pub width: u32,
     /// Height in texels.
     pub height: u32,
+    /// Layers.
+    pub layers: u32,
     /// The texel type.
     pub texel: ElemType,
-    /// `width × height × components` words (f32, i32 or u32 bits).
+    /// `width × height × layers × components` words (f32, i32 or u32 bits).
     pub data: Vec<u32>,
 }
 
 impl Texture {
-    /// A zero-filled texture.
+    /// A zero-filled 2D texture.
     pub fn new(width: u32, height: u32, texel: ElemType) -> Texture {
+        Texture::with_layers(width, height, 1, texel)
+    }
+
+    /// A zero-filled texture of `layers` images.
+    pub fn with_layers(width: u32, height: u32, layers: u32, texel: ElemType) -> Texture {
         Texture {
             width,
             height,
+            layers,
             texel,
-            data: vec![0; width as usize * height as usize * texel.components as usize],
+            data: vec![
+                0;
+                width as usize
+                    * height as usize
+                    * layers as usize
+                    * texel.components as usize
+            ],
         }
     }
 
@@ -171,6 +186,34 @@ impl Bindings {
                 if t.texel != *texel {
                     return Err(RuntimeError::Binding(format!(
                         "`{name}` is Texture2D<{}>, but the bound texture holds {}",
+                        texel.hlsl(),
+                        t.texel.hlsl()
+                    )));
+                }
+            }
+            (BindingKind::Texture { shape, texel }, Resource::Texture2D(t)) => {
+                let why = match shape {
+                    dxr_abi::TextureShape::Tex1D if t.height != 1 || t.layers != 1 => {
+                        Some("one row and one layer")
+                    }
+                    dxr_abi::TextureShape::Cube if t.layers != 6 || t.width != t.height => {
+                        Some("six square faces")
+                    }
+                    _ => None,
+                };
+                if let Some(why) = why {
+                    return Err(RuntimeError::Binding(format!(
+                        "`{name}` is a {}, which needs {why}; the bound texture is {}×{} with {} layers",
+                        shape.hlsl(),
+                        t.width,
+                        t.height,
+                        t.layers
+                    )));
+                }
+                if t.texel != *texel {
+                    return Err(RuntimeError::Binding(format!(
+                        "`{name}` is {}<{}>, but the bound texture holds {}",
+                        shape.hlsl(),
                         texel.hlsl(),
                         t.texel.hlsl()
                     )));
@@ -339,7 +382,7 @@ impl Bindings {
                     len: 4 * t.data.len() as u64,
                     width: t.width,
                     height: t.height,
-                    depth: 1,
+                    depth: t.layers,
                     stride: t.texel.size(),
                     kind: ResourceKind::RwTexture2D as u32,
                     _pad: 0,
@@ -365,6 +408,7 @@ fn kind_name(k: &BindingKind) -> &'static str {
         BindingKind::AccelerationStructure => "RaytracingAccelerationStructure",
         BindingKind::RwTexture2D { .. } => "RWTexture2D",
         BindingKind::Texture2D { .. } => "Texture2D",
+        BindingKind::Texture { shape, .. } => shape.hlsl(),
         BindingKind::Sampler => "SamplerState",
         BindingKind::Buffer { .. } => "buffer",
         BindingKind::ByteAddressBuffer { .. } => "ByteAddressBuffer",

@@ -1371,7 +1371,7 @@ fn bind_resources(
                     .bind(&b.name, Resource::Sampler(sampler))
                     .map_err(RunError::Runtime)?;
             }
-            BindingKind::Texture2D { texel } => {
+            BindingKind::Texture2D { texel } | BindingKind::Texture { texel, .. } => {
                 let Some(t) = lookup(&spec.textures, b) else {
                     continue;
                 };
@@ -1525,36 +1525,59 @@ fn load_texture(
     texel: dxr_runtime::ElemType,
 ) -> Result<Texture, String> {
     let n = texel.components as usize;
-    if let Some(file) = &t.file {
-        let path = run.base_dir.join(file);
-        let img = image::open(&path)
-            .map_err(|e| format!("{}: {e}", path.display()))?
-            .to_rgba8();
-        let mut tex = Texture::new(img.width(), img.height(), texel);
-        for (i, p) in img.pixels().enumerate() {
-            for c in 0..n {
-                // Colour is sRGB-encoded in the file; alpha is linear.
-                let v = if c < 3 {
-                    srgb_decode(p.0[c])
-                } else {
-                    p.0[3] as f32 / 255.0
-                };
-                tex.data[i * n + c] = v.to_bits();
+    let files: Vec<&String> = match (&t.file, &t.files) {
+        (Some(f), None) => vec![f],
+        (None, Some(fs)) => fs.iter().collect(),
+        (Some(_), Some(_)) => return Err("give `file` or `files`, not both".into()),
+        (None, None) => Vec::new(),
+    };
+    if !files.is_empty() {
+        let mut tex: Option<Texture> = None;
+        for (layer, file) in files.iter().enumerate() {
+            let path = run.base_dir.join(file);
+            let img = image::open(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?
+                .to_rgba8();
+            let t = tex.get_or_insert_with(|| {
+                Texture::with_layers(img.width(), img.height(), files.len() as u32, texel)
+            });
+            if (img.width(), img.height()) != (t.width, t.height) {
+                return Err(format!(
+                    "{}: {}×{}, but the first layer is {}×{}",
+                    path.display(),
+                    img.width(),
+                    img.height(),
+                    t.width,
+                    t.height
+                ));
+            }
+            let base = layer * (t.width * t.height) as usize;
+            for (i, p) in img.pixels().enumerate() {
+                for c in 0..n {
+                    // Colour is sRGB-encoded in the file; alpha is linear.
+                    let v = if c < 3 {
+                        srgb_decode(p.0[c])
+                    } else {
+                        p.0[3] as f32 / 255.0
+                    };
+                    t.data[(base + i) * n + c] = v.to_bits();
+                }
             }
         }
-        return Ok(tex);
+        return tex.ok_or_else(|| "`files` is empty".to_string());
     }
     let (Some(w), Some(h), Some(data)) = (t.width, t.height, &t.data) else {
-        return Err("give either `file` or `width`, `height` and `data`".into());
+        return Err("give either `file`, `files` or `width`, `height` and `data`".into());
     };
-    if data.len() != (w * h) as usize * n {
+    let layers = t.layers.unwrap_or(1).max(1);
+    if data.len() != (w * h * layers) as usize * n {
         return Err(format!(
-            "{w}×{h} texels of {n} components need {} values, got {}",
-            w * h * n as u32,
+            "{w}×{h}×{layers} texels of {n} components need {} values, got {}",
+            w * h * layers * n as u32,
             data.len()
         ));
     }
-    let mut tex = Texture::new(w, h, texel);
+    let mut tex = Texture::with_layers(w, h, layers, texel);
     for (d, v) in tex.data.iter_mut().zip(data) {
         *d = v.to_bits();
     }

@@ -91,8 +91,12 @@ pub struct TextureSpec {
     pub width: Option<u32>,
     /// Inline height.
     pub height: Option<u32>,
-    /// Inline texel values, row by row.
+    /// Inline texel values, row by row (and layer by layer).
     pub data: Option<Vec<f32>>,
+    /// Inline: layers (array slices, 3D slices, 6 cube faces +X −X +Y −Y +Z −Z; default 1).
+    pub layers: Option<u32>,
+    /// Or: one image file per layer, in order.
+    pub files: Option<Vec<String>>,
 }
 
 /// `[samplers.NAME]`
