@@ -10,7 +10,7 @@ RWStructuredBuffer<float4> Out;
 [numthreads(1, 1, 1)]
 void CS() {
     Out[0] = Sky.Load(int3(0, 0, 0));
-//               ^^^^ error[E0223]: `TextureCube` has no method `Load`
+//               ^^^^ error[E0223]: `TextureCube<float4>` has no method `Load`
     Volume[uint3(0, 0, 0)] = 1;
 //  ^^^^^^^^^^^^^^^^^^^^^^ error[E0206]: cannot write to `Volume`: a `Texture3D<float>` is read-only
     Out[1] = Layers.SampleLevel(S, float3(0, 0, 0), 0, int2(1, 0));

@@ -356,9 +356,10 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
                 ir::ResourceType::RwTexture2D(k, n) => BindingKind::RwTexture2D {
                     texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(FLOAT4),
                 },
-                ir::ResourceType::Texture(shape, k, n) => BindingKind::Texture {
+                ir::ResourceType::Texture(shape, k, n, rw) => BindingKind::Texture {
                     shape: *shape,
                     texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(FLOAT4),
+                    writable: *rw,
                 },
                 ir::ResourceType::Texture2D(k, n) => BindingKind::Texture2D {
                     texel: elem(&ir::Type::vec(*k, *n)).unwrap_or(FLOAT4),

@@ -73,8 +73,9 @@ pub enum ResourceType {
     RwTexture2D(ScalarKind, u8),
     /// `Texture2D<T>` (read-only, sampled).
     Texture2D(ScalarKind, u8),
-    /// `Texture1D`, `Texture2DArray`, `Texture3D`, `TextureCube` (read-only, sampled).
-    Texture(dxr_abi::TextureShape, ScalarKind, u8),
+    /// `Texture1D`, `Texture2DArray`, `Texture3D`, `TextureCube` (read-only, sampled), and
+    /// with `true` the writable `RWTexture1D`, `RWTexture2DArray`, `RWTexture3D`.
+    Texture(dxr_abi::TextureShape, ScalarKind, u8, bool),
     /// `SamplerState`
     Sampler,
     /// `StructuredBuffer<T>`, `RWStructuredBuffer<T>`, `Buffer<T>`, `RWBuffer<T>`: an array of
@@ -855,9 +856,12 @@ impl Module {
             Type::Resource(ResourceType::RwTexture2D(k, n)) => {
                 format!("RWTexture2D<{}>", self.type_name(&Type::vec(*k, *n)))
             }
-            Type::Resource(ResourceType::Texture(shape, k, n)) => {
-                format!("{}<{}>", shape.hlsl(), self.type_name(&Type::vec(*k, *n)))
-            }
+            Type::Resource(ResourceType::Texture(shape, k, n, rw)) => format!(
+                "{}{}<{}>",
+                if *rw { "RW" } else { "" },
+                shape.hlsl(),
+                self.type_name(&Type::vec(*k, *n))
+            ),
             Type::Resource(ResourceType::Texture2D(k, n)) => {
                 format!("Texture2D<{}>", self.type_name(&Type::vec(*k, *n)))
             }

@@ -690,13 +690,19 @@ impl Gen<'_, '_> {
                 }
                 ir::GlobalKind::Resource {
                     slot,
-                    ty: ir::ResourceType::RwTexture2D(k, n),
+                    ty:
+                        rt @ (ir::ResourceType::RwTexture2D(k, n)
+                        | ir::ResourceType::Texture(_, k, n, true)),
                 } => {
                     let Some(ir::PlaceElem::Texel(c)) = p.path.first() else {
                         return err("a texture used as a memory place without a texel");
                     };
                     let c = self.expr(*c)?;
-                    let (addr, inb) = self.texel_address(*slot, c, *n)?;
+                    let (addr, inb) = if matches!(rt, ir::ResourceType::Texture(..)) {
+                        self.layered_texel_address(*slot, c, *n)?
+                    } else {
+                        self.texel_address(*slot, c, *n)?
+                    };
                     texel_valid = Some(inb);
                     ty = Type::vec(*k, *n);
                     (addr, 0)
@@ -1157,16 +1163,24 @@ impl Gen<'_, '_> {
                 Ok(())
             }
             ir::Stmt::TextureStore(g, coord, value) => {
-                let ir::GlobalKind::Resource {
-                    slot,
-                    ty: ir::ResourceType::RwTexture2D(k, n),
-                } = self.m.global(*g).kind
-                else {
-                    return err("texture store to a non-texture");
+                let (slot, k, n, layered) = match self.m.global(*g).kind {
+                    ir::GlobalKind::Resource {
+                        slot,
+                        ty: ir::ResourceType::RwTexture2D(k, n),
+                    } => (slot, k, n, false),
+                    ir::GlobalKind::Resource {
+                        slot,
+                        ty: ir::ResourceType::Texture(_, k, n, true),
+                    } => (slot, k, n, true),
+                    _ => return err("texture store to a non-texture"),
                 };
                 let c = self.expr(*coord)?;
                 let v = self.expr(*value)?;
-                let (addr, inb) = self.texel_address(slot, c, n)?;
+                let (addr, inb) = if layered {
+                    self.layered_texel_address(slot, c, n)?
+                } else {
+                    self.texel_address(slot, c, n)?
+                };
                 let vt = Type::vec(k, n);
                 self.guarded(Some(inb), |g| g.store_value(&vt, v, addr, 0))
             }
@@ -1615,7 +1629,7 @@ impl Gen<'_, '_> {
                     } => (slot, n, false),
                     ir::GlobalKind::Resource {
                         slot,
-                        ty: ir::ResourceType::Texture(_, _, n),
+                        ty: ir::ResourceType::Texture(_, _, n, _),
                     } => (slot, n, true),
                     _ => return err("texture load from a non-texture"),
                 };

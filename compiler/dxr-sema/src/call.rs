@@ -1546,7 +1546,7 @@ impl Sema<'_> {
         &mut self,
         cx: &mut FnCx,
         g: ir::GlobalId,
-        shape: dxr_abi::TextureShape,
+        (shape, rw): (dxr_abi::TextureShape, bool),
         k: ScalarKind,
         n: u8,
         m: &ast::Ident,
@@ -1565,8 +1565,14 @@ impl Sema<'_> {
                 if !self.arity(m, args, 1, span) {
                     return Val::Poison;
                 }
-                // 1D: int2 (x, mip); arrays and 3D: int4 (x, y, layer, mip). Only mip 0 exists.
-                let want = if shape == S::Tex1D { 2 } else { 4 };
+                // 1D: int2 (x, mip); arrays and 3D: int4 (x, y, layer, mip); only mip 0 exists.
+                // RW textures have no mip: int and int3.
+                let want = match (shape == S::Tex1D, rw) {
+                    (true, false) => 2,
+                    (true, true) => 1,
+                    (false, false) => 4,
+                    (false, true) => 3,
+                };
                 let Some(c) = self.value(cx, &args[0]).and_then(|v| {
                     self.coerce(cx, v, &Type::vec(ScalarKind::Int, want), args[0].span)
                 }) else {
@@ -1578,7 +1584,11 @@ impl Sema<'_> {
                     span,
                 );
                 let xyz = if shape == S::Tex1D {
-                    let x = cx.push(ExprKind::Swizzle(c, vec![0]), Type::UINT, span);
+                    let x = if want == 1 {
+                        c
+                    } else {
+                        cx.push(ExprKind::Swizzle(c, vec![0]), Type::UINT, span)
+                    };
                     let (y, z) = (lit(cx, 0), lit(cx, 0));
                     cx.push(ExprKind::Compose(vec![x, y, z]), u3.clone(), span)
                 } else {
@@ -1595,7 +1605,7 @@ impl Sema<'_> {
                 };
                 self.get_dimensions(cx, g, what, m, args, span)
             }
-            "SampleLevel" | "SampleGrad" => {
+            "SampleLevel" | "SampleGrad" if !rw => {
                 let want = if method == "SampleLevel" { 3 } else { 4 };
                 if args.len() != want {
                     if args.len() == want + 1 {
@@ -1708,7 +1718,7 @@ impl Sema<'_> {
                 };
                 Val::Value(s, rt)
             }
-            "Sample" | "SampleBias" | "SampleCmp" => {
+            "Sample" | "SampleBias" | "SampleCmp" if !rw => {
                 self.error(
                     Diagnostic::error(
                         "E0243",
@@ -1723,18 +1733,17 @@ impl Sema<'_> {
             _ => {
                 let names: &[&str] = if shape == S::Cube {
                     &["SampleLevel", "SampleGrad", "GetDimensions"]
+                } else if rw {
+                    &["Load", "GetDimensions"]
                 } else {
                     &["Load", "SampleLevel", "SampleGrad", "GetDimensions"]
                 };
                 let hint = suggest(method, names.iter().copied());
+                let t = self.type_str(&Type::Resource(ir::ResourceType::Texture(shape, k, n, rw)));
                 self.error(
-                    Diagnostic::error(
-                        "E0223",
-                        m.span,
-                        format!("`{}` has no method `{method}`", shape.hlsl()),
-                    )
-                    .with_label("unknown method")
-                    .with_suggestion(hint),
+                    Diagnostic::error("E0223", m.span, format!("`{t}` has no method `{method}`"))
+                        .with_label("unknown method")
+                        .with_suggestion(hint),
                 );
                 Val::Poison
             }
@@ -1851,8 +1860,8 @@ impl Sema<'_> {
                 cx.emit(ir::Stmt::RawStore(g, addr, v), span);
                 Val::Void
             }
-            R::Texture(shape, k, n) => {
-                self.layered_texture_method(cx, g, *shape, *k, *n, m, args, span)
+            R::Texture(shape, k, n, rw) => {
+                self.layered_texture_method(cx, g, (*shape, *rw), *k, *n, m, args, span)
             }
             R::Texture2D(k, n) | R::RwTexture2D(k, n) => {
                 let sampled = matches!(rt, R::Texture2D(..));
@@ -2045,7 +2054,8 @@ impl Sema<'_> {
                 if matches!(
                     self.module.global(g).kind,
                     ir::GlobalKind::Resource {
-                        ty: ir::ResourceType::RwTexture2D(..),
+                        ty: ir::ResourceType::RwTexture2D(..)
+                            | ir::ResourceType::Texture(_, _, _, true),
                         ..
                     }
                 ) =>

@@ -1090,7 +1090,7 @@ impl Sema<'_> {
                     ..
                 } => None,
                 ir::GlobalKind::Resource {
-                    ty: ir::ResourceType::RwTexture2D(..),
+                    ty: ir::ResourceType::RwTexture2D(..) | ir::ResourceType::Texture(_, _, _, true),
                     ..
                 } if matches!(p.path.first(), Some(ir::PlaceElem::Texel(_))) => None,
                 ir::GlobalKind::Resource { ty, .. } => Some(format!(
@@ -1241,7 +1241,9 @@ impl Sema<'_> {
             }
             Val::Texel(g, coord, ty) => {
                 if let ir::GlobalKind::Resource {
-                    ty: rt @ (ir::ResourceType::Texture2D(..) | ir::ResourceType::Texture(..)),
+                    ty:
+                        rt @ (ir::ResourceType::Texture2D(..)
+                        | ir::ResourceType::Texture(_, _, _, false)),
                     ..
                 } = &self.module.global(g).kind
                 {
@@ -1511,7 +1513,7 @@ impl Sema<'_> {
                 };
                 Val::Texel(g, c, Type::vec(k, n))
             }
-            Val::Place(p, Type::Resource(ir::ResourceType::Texture(shape, k, n)))
+            Val::Place(p, Type::Resource(ir::ResourceType::Texture(shape, k, n, _)))
                 if shape != dxr_abi::TextureShape::Cube =>
             {
                 // Texel (x, y, layer): 1D textures take one coordinate.

@@ -284,7 +284,7 @@ impl Sema<'_> {
                 }));
             }
             "RWTexture2D" | "Texture2D" | "Texture1D" | "Texture2DArray" | "Texture3D"
-            | "TextureCube" => {
+            | "TextureCube" | "RWTexture1D" | "RWTexture2DArray" | "RWTexture3D" => {
                 let texel = match t.args.as_slice() {
                     [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
                     [] => ir::Type::vec(ScalarKind::Float, 4),
@@ -303,11 +303,12 @@ impl Sema<'_> {
                 return match texel {
                     ir::Type::Scalar(k) | ir::Type::Vector(k, _) if k != ScalarKind::Bool => {
                         let n = texel.components().unwrap_or(1);
+                        let rw = name.starts_with("RW");
                         let shape = dxr_abi::TextureShape::ALL
                             .into_iter()
-                            .find(|s| s.hlsl() == name);
+                            .find(|s| s.hlsl() == name.trim_start_matches("RW"));
                         Some(ir::Type::Resource(match (name, shape) {
-                            (_, Some(shape)) => ir::ResourceType::Texture(shape, k, n),
+                            (_, Some(shape)) => ir::ResourceType::Texture(shape, k, n, rw),
                             ("Texture2D", _) => ir::ResourceType::Texture2D(k, n),
                             _ => ir::ResourceType::RwTexture2D(k, n),
                         }))

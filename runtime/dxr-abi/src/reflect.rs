@@ -137,6 +137,8 @@ pub enum BindingKind {
         shape: TextureShape,
         /// The texel type.
         texel: ElemType,
+        /// `RWTexture1D`, `RWTexture2DArray`, `RWTexture3D`.
+        writable: bool,
     },
     /// `StructuredBuffer<T>`, `Buffer<T>` and their `RW` forms.
     Buffer {

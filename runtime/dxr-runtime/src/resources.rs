@@ -191,7 +191,7 @@ impl Bindings {
                     )));
                 }
             }
-            (BindingKind::Texture { shape, texel }, Resource::Texture2D(t)) => {
+            (BindingKind::Texture { shape, texel, .. }, Resource::Texture2D(t)) => {
                 let why = match shape {
                     dxr_abi::TextureShape::Tex1D if t.height != 1 || t.layers != 1 => {
                         Some("one row and one layer")

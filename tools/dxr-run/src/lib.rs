@@ -1371,6 +1371,16 @@ fn bind_resources(
                     .bind(&b.name, Resource::Sampler(sampler))
                     .map_err(RunError::Runtime)?;
             }
+            BindingKind::Texture {
+                texel,
+                writable: true,
+                ..
+            } if lookup(&spec.textures, b).is_none() => {
+                // A writable texture the run file does not size: one zero texel.
+                bindings
+                    .bind(&b.name, Resource::Texture2D(Texture::new(1, 1, *texel)))
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("textures"))))?;
+            }
             BindingKind::Texture2D { texel } | BindingKind::Texture { texel, .. } => {
                 let Some(t) = lookup(&spec.textures, b) else {
                     continue;
@@ -1566,10 +1576,19 @@ fn load_texture(
         }
         return tex.ok_or_else(|| "`files` is empty".to_string());
     }
-    let (Some(w), Some(h), Some(data)) = (t.width, t.height, &t.data) else {
+    let (Some(w), Some(h)) = (t.width, t.height) else {
         return Err("give either `file`, `files` or `width`, `height` and `data`".into());
     };
     let layers = t.layers.unwrap_or(1).max(1);
+    // Without `data`: zero texels (for textures the shaders write).
+    let zeros;
+    let data = match &t.data {
+        Some(d) => d,
+        None => {
+            zeros = vec![0.0; (w * h * layers) as usize * n];
+            &zeros
+        }
+    };
     if data.len() != (w * h * layers) as usize * n {
         return Err(format!(
             "{w}×{h}×{layers} texels of {n} components need {} values, got {}",

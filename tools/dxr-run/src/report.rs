@@ -234,7 +234,7 @@ pub fn reflection_json(file: &str, r: &Reflection) -> Value {
                 BindingKind::AccelerationStructure => ("acceleration_structure", json!({})),
                 BindingKind::RwTexture2D { texel } => ("rwtexture2d", json!({ "texel": texel.hlsl() })),
                 BindingKind::Texture2D { texel } => ("texture2d", json!({ "texel": texel.hlsl() })),
-                BindingKind::Texture { shape, texel } => (shape.hlsl(), json!({ "texel": texel.hlsl() })),
+                BindingKind::Texture { shape, texel, writable } => (shape.hlsl(), json!({ "texel": texel.hlsl(), "writable": writable })),
                 BindingKind::Sampler => ("sampler", json!({})),
                 BindingKind::Buffer { stride, writable, hlsl, .. } => {
                     ("buffer", json!({ "type": hlsl, "stride": stride, "writable": writable }))
