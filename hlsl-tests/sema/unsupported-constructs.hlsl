@@ -2,6 +2,13 @@
 // Constructs outside the subset get an explicit error naming them, never a generic syntax
 // error. (`class` itself is accepted: HLSL classes are structs.)
 RWStructuredBuffer<float> Out;
+Texture2D<float4> textures[4] : register(t0);
+//                ^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: resource arrays are not supported yet: `textures`
+//                = declare one resource per binding; uses of this array are not reported again
+TextureCubeArray<float4> cubes;
+//^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `TextureCubeArray` is not supported yet
+//= spec/hlsl-subset.md lists what is supported
+SamplerState S;
 interface IShape { float Area(); };
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: interfaces (`IShape`) are not supported yet
 class Circle { float r; float Area() { return 3.14 * r * r; } };
@@ -28,6 +35,7 @@ void CS() {
     float dx = ddx(w);
 //             ^^^ error[E0211]: `ddx` is not supported yet
 //             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have
+    Out[2] = textures[1].SampleLevel(S, float2(0, 0), 0).x;
     Circle c;
     c.r = 2;
     Out[1] = c.Area();                  // HLSL classes are structs

@@ -1032,6 +1032,22 @@ impl<'a> Sema<'a> {
         let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
+            if let (ir::Type::Resource(_), false) = (&ty, d.array.is_empty()) {
+                self.error(
+                    Diagnostic::error(
+                        "E0211",
+                        d.span,
+                        format!("resource arrays are not supported yet: `{}`", d.name.name),
+                    )
+                    .with_label("array of resources")
+                    .with_note("declare one resource per binding; uses of this array are not reported again"),
+                );
+                self.globals.insert(
+                    self.qualify(&d.name.name),
+                    GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
+                );
+                continue;
+            }
             if let ir::Type::Resource(rt) = &ty {
                 let rt = rt.clone();
                 let slot = self.alloc_slot();
