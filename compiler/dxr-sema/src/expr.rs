@@ -1131,6 +1131,116 @@ impl Sema<'_> {
         true
     }
 
+    /// `m._m00_m11 = v` (and `op=`): one store per named element, from a vector of as many
+    /// components.
+    #[allow(clippy::too_many_arguments)]
+    fn assign_matrix_elements(
+        &mut self,
+        cx: &mut FnCx,
+        op: Option<ir::BinaryOp>,
+        base: &ast::Expr,
+        name: &ast::Ident,
+        elems: Vec<(u8, u8)>,
+        lhs: &ast::Expr,
+        rhs: &ast::Expr,
+        span: Span,
+    ) -> Val {
+        let Val::Place(p, Type::Matrix(k, r, c)) = self.expr(cx, base) else {
+            let _ = self.expr(cx, rhs);
+            self.error(
+                Diagnostic::error(
+                    "E0226",
+                    lhs.span,
+                    format!(
+                        "`{}` writes matrix elements: the left side must be a matrix variable",
+                        name.name
+                    ),
+                )
+                .with_label("not a matrix variable"),
+            );
+            return Val::Poison;
+        };
+        if elems.iter().any(|(i, j)| *i >= r || *j >= c) {
+            let _ = self.expr(cx, rhs);
+            self.error(
+                Diagnostic::error(
+                    "E0224",
+                    name.span,
+                    format!("invalid matrix member `{}`", name.name),
+                )
+                .with_label("element outside the matrix"),
+            );
+            return Val::Poison;
+        }
+        let mut seen = std::collections::HashSet::new();
+        if !elems.iter().all(|e| seen.insert(*e)) {
+            let _ = self.expr(cx, rhs);
+            self.error(
+                Diagnostic::error(
+                    "E0225",
+                    name.span,
+                    "a write mask may name each component only once",
+                )
+                .with_label("repeated element"),
+            );
+            return Val::Poison;
+        }
+        if !self.writable(&p, lhs.span) {
+            let _ = self.expr(cx, rhs);
+            return Val::Poison;
+        }
+        let vt = Type::vec(k, elems.len() as u8);
+        let element = |cx: &mut FnCx, p: &ir::Place, (row, col): (u8, u8)| {
+            let mut q = cx.clone_place(p);
+            let ri = cx.push(
+                ExprKind::Literal(ir::Literal::Uint(row as u32)),
+                Type::UINT,
+                span,
+            );
+            q.path.push(ir::PlaceElem::Index(ri));
+            if c > 1 {
+                q.path.push(ir::PlaceElem::Components(vec![col]));
+            }
+            q
+        };
+        let Some(v) = self
+            .value(cx, rhs)
+            .and_then(|v| self.coerce(cx, v, &vt, rhs.span))
+        else {
+            return Val::Poison;
+        };
+        let v = match op {
+            None => v,
+            Some(op) => {
+                let parts: Vec<ExprId> = elems
+                    .iter()
+                    .map(|e| {
+                        let q = element(cx, &p, *e);
+                        cx.push(ExprKind::Load(q), Type::Scalar(k), span)
+                    })
+                    .collect();
+                let cur = cx.push(ExprKind::Compose(parts), vt.clone(), span);
+                match self.binary(cx, op, (cur, vt.clone()), (v, vt.clone()), span) {
+                    Some((r, rt)) => match self.coerce(cx, (r, rt), &vt, span) {
+                        Some(r) => r,
+                        None => return Val::Poison,
+                    },
+                    None => return Val::Poison,
+                }
+            }
+        };
+        // The value once, then each element from it.
+        let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(vt.clone())));
+        cx.emit(ir::Stmt::Store(t.clone(), v), span);
+        for (i, e) in elems.iter().enumerate() {
+            let q = element(cx, &p, *e);
+            let l = cx.push(ExprKind::Load(t.clone()), vt.clone(), span);
+            let lane = cx.push(ExprKind::Swizzle(l, vec![i as u8]), Type::Scalar(k), span);
+            cx.emit(ir::Stmt::Store(q, lane), span);
+        }
+        Val::Place(t, vt)
+    }
+
     pub(crate) fn assign(
         &mut self,
         cx: &mut FnCx,
@@ -1139,6 +1249,11 @@ impl Sema<'_> {
         rhs: &ast::Expr,
         span: Span,
     ) -> Val {
+        if let ast::ExprKind::Member(base, name) = &lhs.kind {
+            if let Some(elems) = matrix_elements(&name.name).filter(|e| e.len() > 1) {
+                return self.assign_matrix_elements(cx, op, base, name, elems, lhs, rhs, span);
+            }
+        }
         let target = self.expr(cx, lhs);
         if let Val::View(..) = target {
             let _ = self.expr(cx, rhs);
