@@ -1,8 +1,9 @@
 //@ test: run
 //@ dispatch: 1
-//@ buffer: Out = 16
-// Texture1D, Texture2DArray, Texture3D and TextureCube from inline run-file data (`layers`:
-// array slices, 3D slices, cube faces +X −X +Y −Y +Z −Z): Load, indexing, SampleLevel with
+//@ buffer: Out = 22
+// Texture1D, Texture1DArray, Texture2DArray, Texture3D, TextureCube and TextureCubeArray from
+// inline run-file data (`layers`: array slices, 3D slices, cube faces +X −X +Y −Y +Z −Z, cube
+// after cube): Load, indexing, SampleLevel with
 // point and linear filtering, GetDimensions. Array slices are round(w); 3D textures filter
 // between slices; a cube direction picks its face by the major axis.
 /*@run
@@ -25,6 +26,16 @@ width = 1
 height = 1
 layers = 6
 data = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+[textures.Lines]
+width = 2
+height = 1
+layers = 2
+data = [0.0, 1.0, 10.0, 11.0]
+[textures.Skies]
+width = 1
+height = 1
+layers = 12
+data = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 11.0, 12.0, 13.0, 14.0, 15.0, 16.0]
 [samplers.Nearest]
 filter = "point"
 address = "clamp"
@@ -36,6 +47,8 @@ Texture1D<float> Line;
 Texture2DArray<float> Layers;
 Texture3D<float> Volume;
 TextureCube<float> Sky;
+Texture1DArray<float> Lines;
+TextureCubeArray<float> Skies;
 SamplerState Nearest;
 SamplerState Smooth;
 RWStructuredBuffer<float> Out;
@@ -62,5 +75,13 @@ void CS() {
     Out[14] = Sky.SampleLevel(Nearest, float3(0, 0, 1), 0) * 10 + Sky.SampleLevel(Nearest, float3(0.3, 0, -1), 0);  // +Z, -Z: 56
     Sky.GetDimensions(w, h);
     Out[15] = w + h;                                                       // 2
+    Out[16] = Lines.Load(int3(1, 1, 0));                                   // 11
+    Out[17] = Lines[uint2(0, 1)];                                          // 10
+    Out[18] = Lines.SampleLevel(Nearest, float2(0.7, 0.9), 0);             // slice 1, texel 1: 11
+    Lines.GetDimensions(w, e);
+    Out[19] = w * 10 + e;                                                  // 22
+    Out[20] = Skies.SampleLevel(Nearest, float4(0, -1, 0, 1), 0);          // cube 1, -Y: 14
+    Skies.GetDimensions(w, h, e);
+    Out[21] = w * 100 + h * 10 + e;                                        // 112
 }
-//@ expect-buffer: Out = 2 3 2 4  21 10 11 213  5 11 1 2  3 4 56 2
+//@ expect-buffer: Out = 2 3 2 4  21 10 11 213  5 11 1 2  3 4 56 2  11 10 11 22  14 112

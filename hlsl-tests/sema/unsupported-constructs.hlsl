@@ -5,8 +5,9 @@ RWStructuredBuffer<float> Out;
 Texture2D<float4> textures[4] : register(t0);
 //                ^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: resource arrays are not supported yet: `textures`
 //                = declare one resource per binding; uses of this array are not reported again
-TextureCubeArray<float4> cubes;
-//^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `TextureCubeArray` is not supported yet
+SamplerComparisonState shadowSampler;
+AppendStructuredBuffer<float> appended;
+//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `AppendStructuredBuffer` is not supported yet
 //= spec/hlsl-subset.md lists what is supported
 SamplerState S;
 interface IShape { float Area(); };

@@ -104,6 +104,8 @@ pub enum ResourceInfo {
     Height,
     /// Layers (array slices, 3D depth, cube faces).
     Depth,
+    /// Cubes of a cube array (layers / 6).
+    Cubes,
     /// Bytes per element.
     Stride,
     /// Size in bytes.

@@ -1552,6 +1552,10 @@ impl Gen<'_, '_> {
                     ir::ResourceInfo::Depth => {
                         self.b.ins().load(types::I32, flags(), desc, rd::DEPTH)
                     }
+                    ir::ResourceInfo::Cubes => {
+                        let d = self.b.ins().load(types::I32, flags(), desc, rd::DEPTH);
+                        self.b.ins().udiv_imm_u(d, 6)
+                    }
                     ir::ResourceInfo::Stride => {
                         self.b.ins().load(types::I32, flags(), desc, rd::STRIDE)
                     }

@@ -1561,17 +1561,20 @@ impl Sema<'_> {
         };
         let u3 = Type::vec(ScalarKind::Uint, 3);
         match method {
-            "Load" if shape != S::Cube => {
+            "Load" if !shape.cube() => {
                 if !self.arity(m, args, 1, span) {
                     return Val::Poison;
                 }
                 // 1D: int2 (x, mip); arrays and 3D: int4 (x, y, layer, mip); only mip 0 exists.
                 // RW textures have no mip: int and int3.
-                let want = match (shape == S::Tex1D, rw) {
-                    (true, false) => 2,
-                    (true, true) => 1,
-                    (false, false) => 4,
-                    (false, true) => 3,
+                let want = match (shape, rw) {
+                    (S::Tex1D, false) => 2,
+                    (S::Tex1D, true) => 1,
+                    // (x, slice[, mip])
+                    (S::Tex1DArray, false) => 3,
+                    (S::Tex1DArray, true) => 2,
+                    (_, false) => 4,
+                    (_, true) => 3,
                 };
                 let Some(c) = self.value(cx, &args[0]).and_then(|v| {
                     self.coerce(cx, v, &Type::vec(ScalarKind::Int, want), args[0].span)
@@ -1591,6 +1594,12 @@ impl Sema<'_> {
                     };
                     let (y, z) = (lit(cx, 0), lit(cx, 0));
                     cx.push(ExprKind::Compose(vec![x, y, z]), u3.clone(), span)
+                } else if shape == S::Tex1DArray {
+                    let c2 = cx.clone_expr(c);
+                    let x = cx.push(ExprKind::Swizzle(c, vec![0]), Type::UINT, span);
+                    let sl = cx.push(ExprKind::Swizzle(c2, vec![1]), Type::UINT, span);
+                    let y = lit(cx, 0);
+                    cx.push(ExprKind::Compose(vec![x, y, sl]), u3.clone(), span)
                 } else {
                     cx.push(ExprKind::Swizzle(c, vec![0, 1, 2]), u3.clone(), span)
                 };
@@ -1600,8 +1609,10 @@ impl Sema<'_> {
             "GetDimensions" => {
                 let what: &[ir::ResourceInfo] = match shape {
                     S::Tex1D => &[I::Width],
+                    S::Tex1DArray => &[I::Width, I::Depth],
                     S::Cube => &[I::Width, I::Height],
                     S::Tex2DArray | S::Tex3D => &[I::Width, I::Height, I::Depth],
+                    S::CubeArray => &[I::Width, I::Height, I::Cubes],
                 };
                 self.get_dimensions(cx, g, what, m, args, span)
             }
@@ -1646,35 +1657,34 @@ impl Sema<'_> {
                         return Val::Poison;
                     }
                 };
-                // Coordinates as float3: 1D takes u, the others (u, v, layer) or a direction.
-                let f3 = Type::vec(ScalarKind::Float, 3);
-                let uv = if shape == S::Tex1D {
-                    let Some(u) = self
-                        .value(cx, &args[1])
-                        .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[1].span))
-                    else {
-                        return Val::Poison;
-                    };
-                    let z = cx.push(
-                        ExprKind::Literal(ir::Literal::Float(0.0)),
-                        Type::FLOAT,
-                        span,
-                    );
-                    let z2 = cx.push(
-                        ExprKind::Literal(ir::Literal::Float(0.0)),
-                        Type::FLOAT,
-                        span,
-                    );
-                    cx.push(ExprKind::Compose(vec![u, z, z2]), f3.clone(), span)
-                } else {
-                    let Some(c) = self
-                        .value(cx, &args[1])
-                        .and_then(|v| self.coerce(cx, v, &f3, args[1].span))
-                    else {
-                        return Val::Poison;
-                    };
-                    c
+                // Coordinates as float4 lanes: 1D takes u, 1D arrays (u, slice), the others
+                // (u, v, layer) or a direction, cube arrays (direction, cube).
+                let f4 = Type::vec(ScalarKind::Float, 4);
+                let width = match shape {
+                    S::Tex1D => 1,
+                    S::Tex1DArray => 2,
+                    S::CubeArray => 4,
+                    _ => 3,
                 };
+                let Some(c) = self.value(cx, &args[1]).and_then(|v| {
+                    let t = if width == 1 {
+                        Type::FLOAT
+                    } else {
+                        Type::vec(ScalarKind::Float, width)
+                    };
+                    self.coerce(cx, v, &t, args[1].span)
+                }) else {
+                    return Val::Poison;
+                };
+                let mut parts = vec![c];
+                for _ in width..4 {
+                    parts.push(cx.push(
+                        ExprKind::Literal(ir::Literal::Float(0.0)),
+                        Type::FLOAT,
+                        span,
+                    ));
+                }
+                let uv = cx.push(ExprKind::Compose(parts), f4, span);
                 let lod = if method == "SampleLevel" {
                     let Some(l) = self
                         .value(cx, &args[2])

@@ -1629,7 +1629,7 @@ impl Sema<'_> {
                 Val::Texel(g, c, Type::vec(k, n))
             }
             Val::Place(p, Type::Resource(ir::ResourceType::Texture(shape, k, n, _)))
-                if shape != dxr_abi::TextureShape::Cube =>
+                if !shape.cube() =>
             {
                 // Texel (x, y, layer): 1D textures take one coordinate.
                 let ir::PlaceRoot::Global(g) = p.root else {
@@ -1643,6 +1643,17 @@ impl Sema<'_> {
                     let z = cx.push(ExprKind::Literal(ir::Literal::Uint(0)), Type::UINT, span);
                     let z2 = cx.push(ExprKind::Literal(ir::Literal::Uint(0)), Type::UINT, span);
                     cx.push(ExprKind::Compose(vec![x, z, z2]), u3, span)
+                } else if shape == dxr_abi::TextureShape::Tex1DArray {
+                    // (x, slice) → (x, 0, slice)
+                    let u2 = Type::vec(ScalarKind::Uint, 2);
+                    let Some(xs) = self.coerce(cx, iv, &u2, index.span) else {
+                        return Val::Poison;
+                    };
+                    let xs2 = cx.clone_expr(xs);
+                    let x = cx.push(ExprKind::Swizzle(xs, vec![0]), Type::UINT, span);
+                    let sl = cx.push(ExprKind::Swizzle(xs2, vec![1]), Type::UINT, span);
+                    let z = cx.push(ExprKind::Literal(ir::Literal::Uint(0)), Type::UINT, span);
+                    cx.push(ExprKind::Compose(vec![x, z, sl]), u3, span)
                 } else {
                     let Some(c) = self.coerce(cx, iv, &u3, index.span) else {
                         return Val::Poison;

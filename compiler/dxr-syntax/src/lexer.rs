@@ -422,6 +422,13 @@ pub const OBJECT_TYPES: &[&str] = &[
     "ByteAddressBuffer",
     "RWByteAddressBuffer",
     "ConstantBuffer",
+    // Recognised so that they are reported as not supported (not as unknown types).
+    "AppendStructuredBuffer",
+    "ConsumeStructuredBuffer",
+    "Texture2DMS",
+    "Texture2DMSArray",
+    "RasterizerOrderedTexture2D",
+    "RasterizerOrderedBuffer",
 ];
 
 /// Whether `name` is a built-in type name: a scalar, `scalarN`, `scalarRxC`, or an object type.

@@ -233,6 +233,10 @@ pub enum TextureShape {
     Tex3D,
     /// `TextureCube`: six square faces in the order +X, −X, +Y, −Y, +Z, −Z.
     Cube,
+    /// `Texture1DArray`: height 1, one layer per slice.
+    Tex1DArray,
+    /// `TextureCubeArray`: six faces per cube, cube after cube.
+    CubeArray,
 }
 
 impl TextureShape {
@@ -243,16 +247,30 @@ impl TextureShape {
             TextureShape::Tex2DArray => "Texture2DArray",
             TextureShape::Tex3D => "Texture3D",
             TextureShape::Cube => "TextureCube",
+            TextureShape::Tex1DArray => "Texture1DArray",
+            TextureShape::CubeArray => "TextureCubeArray",
         }
     }
 
     /// Every shape.
-    pub const ALL: [TextureShape; 4] = [
+    pub const ALL: [TextureShape; 6] = [
         TextureShape::Tex1D,
         TextureShape::Tex2DArray,
         TextureShape::Tex3D,
         TextureShape::Cube,
+        TextureShape::Tex1DArray,
+        TextureShape::CubeArray,
     ];
+
+    /// Whether texels are addressed along x only (1D kinds).
+    pub fn one_dimensional(self) -> bool {
+        matches!(self, TextureShape::Tex1D | TextureShape::Tex1DArray)
+    }
+
+    /// Whether it is a cube kind (sampled by direction, no `Load`).
+    pub fn cube(self) -> bool {
+        matches!(self, TextureShape::Cube | TextureShape::CubeArray)
+    }
 }
 
 /// A `register(xN, spaceM)` assignment.

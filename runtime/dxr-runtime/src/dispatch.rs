@@ -381,9 +381,20 @@ unsafe extern "C" fn host_sample_layers(
                     std::array::from_fn(|i| lo[i] + a * (hi[i] - lo[i]))
                 }
             }
+            4 => {
+                let layer = (c[1].round() as i64).clamp(0, t.depth.max(1) as i64 - 1);
+                sample_layer(t, linear, modes, layer, c[0], 0.5)
+            }
             _ => {
+                // A cube, or cube `round(c[3])` of an array.
+                let cubes = (t.depth / 6).max(1) as i64;
+                let cube = if shape == 5 {
+                    (c[3].round() as i64).clamp(0, cubes - 1)
+                } else {
+                    0
+                };
                 let (face, u, v) = cube_face([c[0], c[1], c[2]]);
-                sample_layer(t, linear, (1, 1), face, u, v)
+                sample_layer(t, linear, (1, 1), cube * 6 + face, u, v)
             }
         };
         out.copy_from_slice(&r);

@@ -199,6 +199,12 @@ impl Bindings {
                     dxr_abi::TextureShape::Cube if t.layers != 6 || t.width != t.height => {
                         Some("six square faces")
                     }
+                    dxr_abi::TextureShape::Tex1DArray if t.height != 1 => Some("one row"),
+                    dxr_abi::TextureShape::CubeArray
+                        if t.layers == 0 || t.layers % 6 != 0 || t.width != t.height =>
+                    {
+                        Some("six square faces per cube")
+                    }
                     _ => None,
                 };
                 if let Some(why) = why {
