@@ -2,9 +2,9 @@
 // Constructs outside the subset get an explicit error naming them, never a generic syntax
 // error. (`class` itself is accepted: HLSL classes are structs.)
 RWStructuredBuffer<float> Out;
-Texture2D<float4> textures[4] : register(t0);
-//                ^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: resource arrays are not supported yet: `textures`
-//                = declare one resource per binding; uses of this array are not reported again
+Texture2D<float4> textures[] : register(t0);
+//                ^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: unbounded resource arrays are not supported yet: `textures`
+//                = give the array a size (its elements are indexed with constants), or declare one resource per binding; uses of this array are not reported again
 SamplerComparisonState shadowSampler;
 AppendStructuredBuffer<float> appended;
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `AppendStructuredBuffer` is not supported yet

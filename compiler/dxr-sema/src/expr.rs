@@ -401,6 +401,11 @@ impl Sema<'_> {
                 self.member(cx, base, name, e.span)
             }
             K::Index(base, index) => {
+                if let ast::ExprKind::Ident(id) = &base.kind {
+                    if let Some(GlobalName::ResourceArray(ids, ty)) = self.lookup_global(&id.name) {
+                        return self.resource_element(cx, id, &ids, ty, index);
+                    }
+                }
                 let base = self.expr(cx, base);
                 self.index(cx, base, index, e.span)
             }
@@ -479,6 +484,17 @@ impl Sema<'_> {
                 Val::Place(place, ty)
             }
             Some(GlobalName::View(sid)) => Val::View(id.name.clone(), sid),
+            Some(GlobalName::ResourceArray(..)) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0211",
+                        id.span,
+                        format!("the resource array `{}` is used whole; pass or use one element (`{}[0]`)", id.name, id.name),
+                    )
+                    .with_label("resource array"),
+                );
+                Val::Poison
+            }
             Some(GlobalName::Enum(v)) => Val::Value(
                 cx.push(ExprKind::Literal(ir::Literal::Int(v)), Type::INT, id.span),
                 Type::INT,
@@ -1594,6 +1610,57 @@ impl Sema<'_> {
             .with_label("unknown member"),
         );
         Val::Poison
+    }
+
+    /// `textures[2]`: the element's own binding. The index must be a constant: dynamic indexing
+    /// would need descriptor indexing, which is not supported yet.
+    fn resource_element(
+        &mut self,
+        _cx: &mut FnCx,
+        id: &ast::Ident,
+        ids: &[ir::GlobalId],
+        ty: Type,
+        index: &ast::Expr,
+    ) -> Val {
+        let errors = self.diags.len();
+        let i = self.const_i64(index);
+        let Some(i) = i else {
+            // Replace the generic "expected a constant" with what is missing.
+            self.diags.truncate(errors);
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    index.span,
+                    format!(
+                        "dynamic indexing of the resource array `{}` is not supported yet",
+                        id.name
+                    ),
+                )
+                .with_label("not a constant index")
+                .with_note(
+                    "resource array elements are separate bindings here: index them with constants",
+                ),
+            );
+            return Val::Poison;
+        };
+        match usize::try_from(i).ok().and_then(|i| ids.get(i)) {
+            Some(g) => Val::Place(ir::Place::root(ir::PlaceRoot::Global(*g)), ty),
+            None => {
+                self.error(
+                    Diagnostic::error(
+                        "E0231",
+                        index.span,
+                        format!(
+                            "index {i} is outside `{}` ({} elements)",
+                            id.name,
+                            ids.len()
+                        ),
+                    )
+                    .with_label("out of range"),
+                );
+                Val::Poison
+            }
+        }
     }
 
     fn index(&mut self, cx: &mut FnCx, base: Val, index: &ast::Expr, span: Span) -> Val {

@@ -32,6 +32,9 @@ enum GlobalName {
     Enum(i32),
     /// A `ConstantBuffer<S>`: its members are the globals named `name.member`.
     View(ir::StructId),
+    /// A fixed-size array of resources: one global (and binding slot) per element, indexed
+    /// with constants.
+    ResourceArray(Vec<ir::GlobalId>, ir::Type),
 }
 
 #[derive(Clone, Debug)]
@@ -1032,15 +1035,55 @@ impl<'a> Sema<'a> {
         let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
+            // `Texture2D t[4]`: four bindings `t[0]` … `t[3]`, indexed with constants.
+            let fixed = match d.array.as_slice() {
+                [Some(n)] => self.const_u32(n).filter(|n| (1..=4096).contains(n)),
+                _ => None,
+            };
+            if let (ir::Type::Resource(rt), Some(n)) = (&ty, fixed) {
+                let mut ids = Vec::new();
+                for i in 0..n {
+                    let slot = self.alloc_slot();
+                    if i == 0 {
+                        self.record_register(slot, &d.register);
+                    } else if let Some(r) = self
+                        .module
+                        .registers
+                        .iter()
+                        .find(|(s, _)| *s == slot - i)
+                        .map(|(_, r)| *r)
+                    {
+                        // Elements take consecutive registers.
+                        self.module.registers.push((
+                            slot,
+                            dxr_abi::Register {
+                                index: r.index + i,
+                                ..r
+                            },
+                        ));
+                    }
+                    let g = ir::GlobalId(self.module.globals.len() as u32);
+                    self.module.globals.push(ir::Global {
+                        name: format!("{}[{i}]", d.name.name),
+                        kind: ir::GlobalKind::Resource {
+                            slot,
+                            ty: rt.clone(),
+                        },
+                    });
+                    ids.push(g);
+                }
+                self.define_global(&d.name, GlobalName::ResourceArray(ids, ty.clone()));
+                continue;
+            }
             if let (ir::Type::Resource(_), false) = (&ty, d.array.is_empty()) {
                 self.error(
                     Diagnostic::error(
                         "E0211",
                         d.span,
-                        format!("resource arrays are not supported yet: `{}`", d.name.name),
+                        format!("unbounded resource arrays are not supported yet: `{}`", d.name.name),
                     )
                     .with_label("array of resources")
-                    .with_note("declare one resource per binding; uses of this array are not reported again"),
+                    .with_note("give the array a size (its elements are indexed with constants), or declare one resource per binding; uses of this array are not reported again"),
                 );
                 self.globals.insert(
                     self.qualify(&d.name.name),
