@@ -253,6 +253,11 @@ impl Sema<'_> {
         {
             return self.template_call(cx, name, &[], args, span);
         }
+        if self.lookup_functions(&name.name).is_none()
+            && self.lookup_resource_fns(&name.name).is_some()
+        {
+            return self.resource_fn_call(cx, name, args, span);
+        }
         if let Some(cands) = self.lookup_functions(&name.name) {
             // Inside a method, a sibling method is called on `this`.
             let receiver = cx.this_struct.and_then(|sid| {
@@ -1217,6 +1222,78 @@ impl Sema<'_> {
                 last_error.unwrap_or_else(|| format!("no instance of `{}` fits", name.name)),
             )
             .with_label("template call"),
+        );
+        Val::Poison
+    }
+
+    /// A call of a function with resource parameters: the instance for the resources passed
+    /// (each a binding, so the callee reads it directly); the other arguments go as usual.
+    fn resource_fn_call(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let Some((qname, fns)) = self.lookup_resource_fns(&name.name) else {
+            return Val::Poison;
+        };
+        let mut vals = Vec::new();
+        let mut spans = Vec::new();
+        for a in args {
+            vals.push(self.expr(cx, a));
+            spans.push(a.span);
+        }
+        if vals.iter().any(|v| matches!(v, Val::Poison)) {
+            return Val::Poison;
+        }
+        // The overload whose parameter count fits and whose resource parameters get resources.
+        for f in &fns {
+            if f.decl.params.len() != vals.len() {
+                continue;
+            }
+            let mut bound = Vec::new();
+            let mut rest = Vec::new();
+            let mut rest_spans = Vec::new();
+            let mut fits = true;
+            for ((p, v), s) in f.decl.params.iter().zip(&vals).zip(&spans) {
+                match (crate::is_resource_type_name(&p.ty.name.name), v) {
+                    (
+                        true,
+                        Val::Place(
+                            ir::Place {
+                                root: ir::PlaceRoot::Global(g),
+                                path,
+                            },
+                            Type::Resource(_),
+                        ),
+                    ) if path.is_empty() => bound.push((p.name.name.clone(), *g)),
+                    (true, _) => fits = false,
+                    (false, v) => {
+                        rest.push(v.clone());
+                        rest_spans.push(*s);
+                    }
+                }
+            }
+            if !fits {
+                continue;
+            }
+            let Some(fid) = self.instantiate_with_resources(&qname, f, bound) else {
+                return Val::Poison;
+            };
+            let n = rest.len();
+            return self.call_with_vals(cx, &[fid], name, rest, rest_spans, n, span);
+        }
+        self.error(
+            Diagnostic::error(
+                "E0235",
+                name.span,
+                format!(
+                    "no `{}` takes these arguments: resource parameters need a resource (a global binding) of the declared kind",
+                    name.name
+                ),
+            )
+            .with_label("resource argument expected"),
         );
         Val::Poison
     }

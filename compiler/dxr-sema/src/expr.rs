@@ -46,6 +46,8 @@ pub(crate) struct FnCx {
     pub this_struct: Option<ir::StructId>,
     /// Enclosing breakable statements, innermost last: `true` for a switch, `false` for a loop.
     pub breakables: Vec<bool>,
+    /// Resource parameters of this function instance: name, the resource it stands for.
+    pub resource_aliases: Vec<(String, ir::GlobalId, Type)>,
     /// Per enclosing switch, innermost last: the flag a `continue` inside it sets before
     /// breaking out (created on first use), tested after the switch.
     pub switch_continue: Vec<Option<ir::LocalId>>,
@@ -68,6 +70,7 @@ impl FnCx {
             global_only: 0,
             this_struct: None,
             switch_continue: Vec::new(),
+            resource_aliases: Vec::new(),
             breakables: Vec::new(),
         }
     }
@@ -444,8 +447,15 @@ impl Sema<'_> {
             return Val::Place(ir::Place::root(ir::PlaceRoot::Local(l)), ty);
         }
         if cx.global_only == 0 {
+            if let Some((_, g, ty)) = cx.resource_aliases.iter().find(|(n, _, _)| *n == id.name) {
+                return Val::Place(ir::Place::root(ir::PlaceRoot::Global(*g)), ty.clone());
+            }
             if let Some(p) = cx.params.get(&id.name) {
                 let ty = cx.func.params[*p as usize].ty.clone();
+                if ty == Type::Void {
+                    // A parameter whose declaration was rejected, already reported.
+                    return Val::Poison;
+                }
                 return Val::Place(ir::Place::root(ir::PlaceRoot::Param(*p)), ty);
             }
         }

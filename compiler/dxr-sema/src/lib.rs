@@ -75,6 +75,8 @@ struct Body<'a> {
     this: Option<ir::StructId>,
     /// For template instances: the template parameters' types.
     bindings: Vec<(String, ir::Type)>,
+    /// For instances of functions with resource parameters: each such parameter's resource.
+    aliases: Vec<(String, ir::GlobalId, ir::Type)>,
 }
 
 /// A function template: instantiated per set of template arguments at its calls.
@@ -83,6 +85,27 @@ struct FnTemplate<'a> {
     params: Vec<String>,
     decl: &'a ast::FunctionDecl,
     ns: String,
+}
+
+/// Whether a written type names a resource (resources are built-in object types).
+pub(crate) fn is_resource_type_name(n: &str) -> bool {
+    const VALUE_TYPES: &[&str] = &[
+        "void",
+        "vector",
+        "matrix",
+        "RayDesc",
+        "BuiltInTriangleIntersectionAttributes",
+        "RayQuery",
+        "ConstantBuffer",
+    ];
+    dxr_syntax::OBJECT_TYPES.contains(&n) && !VALUE_TYPES.contains(&n)
+}
+
+/// Whether a function takes a resource.
+fn has_resource_params(f: &ast::FunctionDecl) -> bool {
+    f.params
+        .iter()
+        .any(|p| is_resource_type_name(&p.ty.name.name))
 }
 
 /// A struct template: instantiated per set of template arguments where a type names it.
@@ -117,6 +140,14 @@ struct Sema<'a> {
     template_names: HashSet<String>,
     /// Function templates by qualified name.
     fn_templates: HashMap<String, Vec<FnTemplate<'a>>>,
+    /// Functions with resource parameters (instantiated per resource argument), by name.
+    resource_fns: HashMap<String, Vec<FnTemplate<'a>>>,
+    /// Their instances by name and resource arguments.
+    resource_instances: HashMap<(String, Vec<ir::GlobalId>), ir::FuncId>,
+    /// While declaring such an instance: its resource parameters' globals, by name.
+    resource_params: Vec<(String, ir::GlobalId)>,
+    /// While lowering such an instance: the aliases its body sees.
+    current_aliases: Vec<(String, ir::GlobalId, ir::Type)>,
     /// Instances by template name and argument types.
     instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
     /// Where each subobject is declared, for diagnostics.
@@ -163,6 +194,10 @@ pub fn lower(file: &ast::File) -> Lowered {
         types: HashMap::new(),
         template_names: HashSet::new(),
         fn_templates: HashMap::new(),
+        resource_fns: HashMap::new(),
+        resource_instances: HashMap::new(),
+        resource_params: Vec::new(),
+        current_aliases: Vec::new(),
         instances: HashMap::new(),
         struct_templates: HashMap::new(),
         subobject_spans: HashMap::new(),
@@ -207,7 +242,9 @@ pub fn lower(file: &ast::File) -> Lowered {
     while let Some(b) = s.pending.pop() {
         s.cur_ns = b.ns;
         let saved = s.bind_types(&b.bindings);
+        s.current_aliases = b.aliases;
         s.lower_function(b.id, b.decl, b.this);
+        s.current_aliases.clear();
         s.unbind_types(saved);
     }
     s.cur_ns.clear();
@@ -246,6 +283,26 @@ impl<'a> Sema<'a> {
                 }
                 ast::Item::CBuffer(cb) => self.declare_cbuffer(cb),
                 ast::Item::Var(v) => self.declare_global(v),
+                ast::Item::Function(f)
+                    if has_resource_params(f)
+                        && !f
+                            .attrs
+                            .iter()
+                            .any(|a| matches!(a.name.name.as_str(), "shader" | "numthreads")) =>
+                {
+                    // Instantiated per resource argument at its calls (resources are bindings,
+                    // not values).
+                    if f.body.is_some() {
+                        self.resource_fns
+                            .entry(self.qualify(&f.name.name))
+                            .or_default()
+                            .push(FnTemplate {
+                                params: Vec::new(),
+                                decl: f,
+                                ns: self.cur_ns.clone(),
+                            });
+                    }
+                }
                 ast::Item::Function(f) => {
                     if let Some(id) = self.declare_function(f, None) {
                         bodies.push(Body {
@@ -254,6 +311,7 @@ impl<'a> Sema<'a> {
                             ns: self.cur_ns.clone(),
                             this: None,
                             bindings: Vec::new(),
+                            aliases: Vec::new(),
                         });
                     }
                 }
@@ -355,6 +413,67 @@ impl<'a> Sema<'a> {
             .find_map(|n| self.fn_templates.get(&n).map(|t| (n.clone(), t.clone())))
     }
 
+    /// The instance of a function with resource parameters for the resources `args` names
+    /// (parameter name → global), declared on first use like a template instance.
+    fn instantiate_with_resources(
+        &mut self,
+        qname: &str,
+        t: &FnTemplate<'a>,
+        args: Vec<(String, ir::GlobalId)>,
+    ) -> Option<ir::FuncId> {
+        let key = (
+            qname.to_string(),
+            args.iter().map(|(_, g)| *g).collect::<Vec<_>>(),
+        );
+        if let Some(id) = self.resource_instances.get(&key) {
+            return Some(*id);
+        }
+        let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
+        self.resource_params = args.clone();
+        let id = self.declare_function(t.decl, None);
+        self.resource_params.clear();
+        self.cur_ns = saved_ns;
+        let id = id?;
+        if let Some(v) = self.functions.get_mut(qname) {
+            v.retain(|f| *f != id);
+            if v.is_empty() {
+                self.functions.remove(qname);
+            }
+        }
+        let shown: Vec<String> = args
+            .iter()
+            .map(|(_, g)| self.module.global(*g).name.clone())
+            .collect();
+        self.module.functions[id.0 as usize].name = format!("{qname}[{}]", shown.join(", "));
+        let aliases = args
+            .iter()
+            .map(|(n, g)| {
+                let ty = match &self.module.global(*g).kind {
+                    ir::GlobalKind::Resource { ty, .. } => ir::Type::Resource(ty.clone()),
+                    _ => ir::Type::Void,
+                };
+                (n.clone(), *g, ty)
+            })
+            .collect();
+        self.resource_instances.insert(key, id);
+        self.pending.push(Body {
+            id,
+            decl: t.decl,
+            ns: t.ns.clone(),
+            this: None,
+            bindings: Vec::new(),
+            aliases,
+        });
+        Some(id)
+    }
+
+    /// The functions with resource parameters `name` may stand for.
+    fn lookup_resource_fns(&self, name: &str) -> Option<(String, Vec<FnTemplate<'a>>)> {
+        self.scoped_names(name.trim_start_matches("::"))
+            .into_iter()
+            .find_map(|n| self.resource_fns.get(&n).map(|t| (n.clone(), t.clone())))
+    }
+
     /// The instance of template `t` (named `qname`) for `args`, declared on first use; its body
     /// is lowered after the current function.
     fn instantiate(
@@ -391,6 +510,7 @@ impl<'a> Sema<'a> {
             ns: t.ns.clone(),
             this: None,
             bindings,
+            aliases: Vec::new(),
         });
         Some(id)
     }
@@ -487,6 +607,7 @@ impl<'a> Sema<'a> {
                     ns: self.cur_ns.clone(),
                     this: Some(sid),
                     bindings: Vec::new(),
+                    aliases: Vec::new(),
                 });
             }
         }
@@ -1242,15 +1363,26 @@ impl<'a> Sema<'a> {
                 ast::ParamDir::InOut => ir::ParamKind::InOut,
             };
             if matches!(ty, ir::Type::Resource(_)) {
+                if self.resource_params.iter().any(|(n, _)| *n == p.name.name) {
+                    // Bound to its argument's resource in this instance.
+                    continue;
+                }
                 self.error(
                     Diagnostic::error(
                         "E0202",
                         p.ty.span,
-                        "resources cannot be passed as parameters yet",
+                        "resources can be parameters of functions only, not of entry points or methods",
                     )
                     .with_label("resource parameter"),
                 );
                 ok = false;
+                // Still a name in the body, of no type: its uses are not reported again.
+                params.push(ir::Param {
+                    name: p.name.name.clone(),
+                    ty: ir::Type::Void,
+                    kind,
+                });
+                defaults.push(p.default.as_ref());
                 continue;
             }
             params.push(ir::Param {

@@ -16,6 +16,7 @@ impl Sema<'_> {
         let func = std::mem::take(&mut self.module.functions[id.0 as usize]);
         let mut cx = FnCx::new(id, func);
         cx.this_struct = this;
+        cx.resource_aliases = std::mem::take(&mut self.current_aliases);
         let errors_before = self.diags.iter().filter(|d| d.is_error()).count();
         if let Some(body) = &f.body {
             for s in &body.stmts {
@@ -27,7 +28,8 @@ impl Sema<'_> {
         // A body that already failed (or lost statements to a syntax error) says nothing reliable
         // about its returns.
         let clean = self.diags.iter().filter(|d| d.is_error()).count() == errors_before
-            && !f.body.as_ref().is_some_and(|b| has_error_stmt(&b.stmts));
+            && !f.body.as_ref().is_some_and(|b| has_error_stmt(&b.stmts))
+            && !func.params.iter().any(|p| p.ty == Type::Void);
         if clean && func.ret != Type::Void && !ends_in_return(&func.body) {
             self.error(
                 Diagnostic::error(
