@@ -1,9 +1,9 @@
 //@ test: run
 //@ dispatch: 1
-//@ buffer: Out = 22
+//@ buffer: Out = 23
 // Texture1D, Texture1DArray, Texture2DArray, Texture3D, TextureCube and TextureCubeArray from
 // inline run-file data (`layers`: array slices, 3D slices, cube faces +X −X +Y −Y +Z −Z, cube
-// after cube): Load, indexing, SampleLevel with
+// after cube; inline values of int textures are stored as ints): Load, indexing, SampleLevel with
 // point and linear filtering, GetDimensions. Array slices are round(w); 3D textures filter
 // between slices; a cube direction picks its face by the major axis.
 /*@run
@@ -36,6 +36,11 @@ width = 1
 height = 1
 layers = 12
 data = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 11.0, 12.0, 13.0, 14.0, 15.0, 16.0]
+[textures.Ids]
+width = 2
+height = 1
+layers = 1
+data = [7.0, -3.0]
 [samplers.Nearest]
 filter = "point"
 address = "clamp"
@@ -49,6 +54,7 @@ Texture3D<float> Volume;
 TextureCube<float> Sky;
 Texture1DArray<float> Lines;
 TextureCubeArray<float> Skies;
+Texture2DArray<int> Ids;
 SamplerState Nearest;
 SamplerState Smooth;
 RWStructuredBuffer<float> Out;
@@ -83,5 +89,6 @@ void CS() {
     Out[20] = Skies.SampleLevel(Nearest, float4(0, -1, 0, 1), 0);          // cube 1, -Y: 14
     Skies.GetDimensions(w, h, e);
     Out[21] = w * 100 + h * 10 + e;                                        // 112
+    Out[22] = Ids.Load(int4(0, 0, 0, 0)) * 10 + Ids[uint3(1, 0, 0)];      // int texels: 67
 }
-//@ expect-buffer: Out = 2 3 2 4  21 10 11 213  5 11 1 2  3 4 56 2  11 10 11 22  14 112
+//@ expect-buffer: Out = 2 3 2 4  21 10 11 213  5 11 1 2  3 4 56 2  11 10 11 22  14 112 67

@@ -1598,7 +1598,12 @@ fn load_texture(
     }
     let mut tex = Texture::with_layers(w, h, layers, texel);
     for (d, v) in tex.data.iter_mut().zip(data) {
-        *d = v.to_bits();
+        // Values are numbers; integer texels store them as integers.
+        *d = match texel.scalar {
+            dxr_runtime::ElemScalar::Float => v.to_bits(),
+            dxr_runtime::ElemScalar::Int => *v as i32 as u32,
+            _ => *v as u32,
+        };
     }
     Ok(tex)
 }
