@@ -1,10 +1,10 @@
 //@ test: check
-// Resource arrays: elements are separate bindings indexed with constants; a dynamic index, an
-// index past the end, unbounded arrays and using the array whole are errors.
+// Resource arrays: a constant index past the end, unbounded arrays and using the array whole
+// are errors (run-time indices are fine: run/resource-arrays.hlsl).
 Texture2D<float4> Layers[4];
 StructuredBuffer<float> Bindless[] : register(t0, space1);
 //                      ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: unbounded resource arrays are not supported yet: `Bindless`
-//                      = give the array a size (its elements are indexed with constants), or declare one resource per binding; uses of this array are not reported again
+//                      = give the array a size (one binding per element); uses of this array are not reported again
 RWStructuredBuffer<float4> Out;
 
 float4 First(Texture2D<float4> t) { return t.Load(int3(0, 0, 0)); }
@@ -12,8 +12,6 @@ float4 First(Texture2D<float4> t) { return t.Load(int3(0, 0, 0)); }
 [numthreads(4, 1, 1)]
 void CS(uint3 id : SV_DispatchThreadID) {
     Out[0] = Layers[id.x].Load(int3(0, 0, 0));
-//                  ^^^^ error[E0211]: dynamic indexing of the resource array `Layers` is not supported yet
-//                  = resource array elements are separate bindings here: index them with constants
     Out[1] = Layers[4].Load(int3(0, 0, 0));
 //                  ^ error[E0231]: index 4 is outside `Layers` (4 elements)
     Out[2] = Bindless[id.x][0];

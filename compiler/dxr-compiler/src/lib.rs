@@ -351,6 +351,10 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
     let mut out = Vec::new();
     for g in &m.globals {
         if let ir::GlobalKind::Resource { slot, ty } = &g.kind {
+            if slot & dxr_abi::RESOURCE_ALIAS_BIT != 0 {
+                // An element chosen at run time, not a binding.
+                continue;
+            }
             let kind = match ty {
                 ir::ResourceType::AccelerationStructure => BindingKind::AccelerationStructure,
                 ir::ResourceType::RwTexture2D(k, n) => BindingKind::RwTexture2D {

@@ -663,6 +663,19 @@ pub enum Stmt {
     Return(Option<ExprId>),
     /// Returns a struct or array: copies the place into the caller's return slot.
     ReturnAggregate(Place),
+    /// Points a resource alias (a global whose slot has `dxr_abi::RESOURCE_ALIAS_BIT`) at
+    /// element `index` of the resource array in slots `first .. first + count`; an index out
+    /// of range selects the null descriptor.
+    BindResource {
+        /// The alias's slot.
+        alias: u32,
+        /// The array's first slot.
+        first: u32,
+        /// Its elements.
+        count: u32,
+        /// The element (uint).
+        index: ExprId,
+    },
     /// Calls a user function; the result (if any) is stored into the local.
     Call(FuncId, Vec<Arg>, Option<LocalId>),
     /// `TraceRay(…)`

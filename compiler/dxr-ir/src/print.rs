@@ -155,6 +155,19 @@ impl Printer<'_> {
             Stmt::Continue => {
                 let _ = writeln!(out, "{ind}continue");
             }
+            Stmt::BindResource {
+                alias,
+                first,
+                count,
+                index,
+            } => {
+                let _ = writeln!(
+                    out,
+                    "{ind}bind alias{} = slots[{first} + {}] of {count}",
+                    alias & !dxr_abi::RESOURCE_ALIAS_BIT,
+                    self.expr(*index)
+                );
+            }
             Stmt::ReturnAggregate(p) => {
                 let _ = writeln!(out, "{ind}return copy {}", self.place(p));
             }

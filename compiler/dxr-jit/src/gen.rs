@@ -133,6 +133,10 @@ struct Gen<'a, 'b> {
     funcs: HashMap<u32, cl::FuncRef>,
     host_sigs: HashMap<u32, cl::SigRef>,
     callee_sigs: HashMap<u32, cl::SigRef>,
+    /// Resource aliases (`textures[i]`) by slot: the variable holding their descriptor.
+    aliases: HashMap<u32, Variable>,
+    /// And the variable holding their element's slot (for host calls).
+    alias_slots: HashMap<u32, Variable>,
 }
 
 pub(crate) fn generate(
@@ -216,6 +220,8 @@ pub(crate) fn generate(
         funcs,
         host_sigs,
         callee_sigs,
+        aliases: HashMap::new(),
+        alias_slots: HashMap::new(),
     };
     let compute = entry_point.filter(|e| e.stage == dxr_abi::Stage::Compute);
     for (i, p) in f.params.iter().enumerate() {
@@ -275,6 +281,7 @@ pub(crate) fn generate(
             g.check_status(status);
         }
     }
+    g.init_aliases(&f.body);
     g.block(&f.body)?;
     if !g.terminated() {
         let z = g.b.ins().iconst(types::I32, 0);
@@ -369,6 +376,11 @@ impl Gen<'_, '_> {
     }
 
     fn resource_desc(&mut self, slot: u32) -> Value {
+        if slot & dxr_abi::RESOURCE_ALIAS_BIT != 0 {
+            // An element chosen at run time: bound by the BindResource before its use.
+            let var = self.alias_var(slot);
+            return self.b.use_var(var);
+        }
         let table = self
             .b
             .ins()
@@ -1053,6 +1065,12 @@ impl Gen<'_, '_> {
                 self.b.ins().return_(&[z]);
                 Ok(())
             }
+            ir::Stmt::BindResource {
+                alias,
+                first,
+                count,
+                index,
+            } => self.bind_resource(*alias, *first, *count, *index),
             ir::Stmt::ReturnAggregate(p) => {
                 let Some(rp) = self.ret_ptr else {
                     return err("aggregate return without a return slot");
@@ -1255,6 +1273,84 @@ impl Gen<'_, '_> {
         Ok((addr, inb))
     }
 
+    /// A binding slot as an i32 for host calls: constant, or an alias's element slot (−1 when
+    /// its index was out of range).
+    fn slot_value(&mut self, slot: u32) -> Value {
+        if slot & dxr_abi::RESOURCE_ALIAS_BIT == 0 {
+            return self.iconst(slot as i64);
+        }
+        let var = self.alias_slot_var(slot);
+        self.b.use_var(var)
+    }
+
+    fn alias_slot_var(&mut self, slot: u32) -> Variable {
+        if let Some(v) = self.alias_slots.get(&slot) {
+            return *v;
+        }
+        let v = self.b.declare_var(types::I32);
+        self.alias_slots.insert(slot, v);
+        v
+    }
+
+    fn alias_var(&mut self, slot: u32) -> Variable {
+        if let Some(v) = self.aliases.get(&slot) {
+            return *v;
+        }
+        let v = self.b.declare_var(PTR);
+        self.aliases.insert(slot, v);
+        v
+    }
+
+    /// Starts every resource alias of the function at the null descriptor, so each path has a
+    /// value (BindResource then points it at an element).
+    fn init_aliases(&mut self, b: &ir::Block) {
+        for (st, _) in b {
+            match st {
+                ir::Stmt::BindResource { alias, .. } if !self.aliases.contains_key(alias) => {
+                    let table = self
+                        .b
+                        .ins()
+                        .load(PTR, flags(), self.ctx, ctx_offsets::RESOURCES);
+                    let null = self.b.ins().iadd_imm_s(table, -(rd::SIZE as i64));
+                    let var = self.alias_var(*alias);
+                    self.b.def_var(var, null);
+                    let minus_one = self.iconst(-1);
+                    let svar = self.alias_slot_var(*alias);
+                    self.b.def_var(svar, minus_one);
+                }
+                ir::Stmt::If(_, t, e) | ir::Stmt::Loop(t, e) => {
+                    self.init_aliases(t);
+                    self.init_aliases(e);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn bind_resource(&mut self, alias: u32, first: u32, count: u32, index: ir::ExprId) -> R<()> {
+        let i = self.expr(index)?;
+        let inb = self
+            .b
+            .ins()
+            .icmp_imm_s(IntCC::UnsignedLessThan, i, count as i64);
+        let i64v = self.b.ins().uextend(types::I64, i);
+        let slot = self.b.ins().iadd_imm_s(i64v, first as i64);
+        let null = self.b.ins().iconst(types::I64, -1);
+        let slot = self.b.ins().select(inb, slot, null);
+        let table = self
+            .b
+            .ins()
+            .load(PTR, flags(), self.ctx, ctx_offsets::RESOURCES);
+        let off = self.b.ins().imul_imm_s(slot, rd::SIZE as i64);
+        let desc = self.b.ins().iadd(table, off);
+        let var = self.alias_var(alias);
+        self.b.def_var(var, desc);
+        let slot32 = self.b.ins().ireduce(types::I32, slot);
+        let svar = self.alias_slot_var(alias);
+        self.b.def_var(svar, slot32);
+        Ok(())
+    }
+
     fn trace_ray(&mut self, t: &ir::TraceRay) -> R<()> {
         use dxr_abi::TraceRayArgs as A;
         let ir::GlobalKind::Resource { slot, .. } = self.m.global(t.accel).kind else {
@@ -1269,7 +1365,7 @@ impl Gen<'_, '_> {
         ];
         let ss = self.slot(std::mem::size_of::<A>() as u32);
         let args = self.b.ins().stack_addr(PTR, ss, 0);
-        let accel = self.iconst(slot as i64);
+        let accel = self.slot_value(slot);
         self.b
             .ins()
             .store(flags(), accel, args, offset_of!(A, accel_slot) as i32);
@@ -1321,7 +1417,7 @@ impl Gen<'_, '_> {
             let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
                 return err("TraceRayInline on a non-resource");
             };
-            let s = self.iconst(slot as i64);
+            let s = self.slot_value(slot);
             self.b.ins().store(flags(), s, buf, 0);
             off = 4;
         }
@@ -1610,8 +1706,8 @@ impl Gen<'_, '_> {
                     self.store_value(&Type::vec(ScalarKind::Float, 4), uvv, cp, 0)?;
                     let s = self.slot(16);
                     let out = self.b.ins().stack_addr(PTR, s, 0);
-                    let tsv = self.iconst(ts as i64);
-                    let ssv = self.iconst(ss as i64);
+                    let tsv = self.slot_value(ts);
+                    let ssv = self.slot_value(ss);
                     let shv = self.iconst(shape as i64);
                     self.host_call(HostFn::SampleLayers, &[tsv, ssv, shv, cp, l, out])?;
                     return self.load_value(&ty, out, 0);
@@ -1620,8 +1716,8 @@ impl Gen<'_, '_> {
                 let v = self.lane(uvv, &uvt, 1);
                 let s = self.slot(16);
                 let out = self.b.ins().stack_addr(PTR, s, 0);
-                let tsv = self.iconst(ts as i64);
-                let ssv = self.iconst(ss as i64);
+                let tsv = self.slot_value(ts);
+                let ssv = self.slot_value(ss);
                 self.host_call(HostFn::Sample, &[tsv, ssv, u, v, l, out])?;
                 self.load_value(&ty, out, 0)
             }

@@ -1267,7 +1267,15 @@ impl Sema<'_> {
                             },
                             Type::Resource(_),
                         ),
-                    ) if path.is_empty() => bound.push((p.name.name.clone(), *g)),
+                    ) if path.is_empty()
+                        && !matches!(
+                            self.module.global(*g).kind,
+                            ir::GlobalKind::Resource { slot, .. }
+                                if slot & dxr_abi::RESOURCE_ALIAS_BIT != 0
+                        ) =>
+                    {
+                        bound.push((p.name.name.clone(), *g))
+                    }
                     (true, _) => fits = false,
                     (false, v) => {
                         rest.push(v.clone());

@@ -1626,7 +1626,7 @@ impl Sema<'_> {
     /// would need descriptor indexing, which is not supported yet.
     fn resource_element(
         &mut self,
-        _cx: &mut FnCx,
+        cx: &mut FnCx,
         id: &ast::Ident,
         ids: &[ir::GlobalId],
         ty: Type,
@@ -1635,23 +1635,42 @@ impl Sema<'_> {
         let errors = self.diags.len();
         let i = self.const_i64(index);
         let Some(i) = i else {
-            // Replace the generic "expected a constant" with what is missing.
+            // A run-time index: an alias global that a BindResource points at the element
+            // (out of range: the null descriptor, so reads give 0 and writes are dropped).
             self.diags.truncate(errors);
-            self.error(
-                Diagnostic::error(
-                    "E0211",
-                    index.span,
-                    format!(
-                        "dynamic indexing of the resource array `{}` is not supported yet",
-                        id.name
-                    ),
-                )
-                .with_label("not a constant index")
-                .with_note(
-                    "resource array elements are separate bindings here: index them with constants",
-                ),
+            let Some(iv) = self
+                .value(cx, index)
+                .and_then(|v| self.coerce(cx, v, &Type::UINT, index.span))
+            else {
+                return Val::Poison;
+            };
+            let first = match self.module.global(ids[0]).kind {
+                ir::GlobalKind::Resource { slot, .. } => slot,
+                _ => return Val::Poison,
+            };
+            let Type::Resource(rt) = &ty else {
+                return Val::Poison;
+            };
+            let alias = dxr_abi::RESOURCE_ALIAS_BIT | self.next_alias;
+            self.next_alias += 1;
+            let g = ir::GlobalId(self.module.globals.len() as u32);
+            self.module.globals.push(ir::Global {
+                name: format!("{}[…]", id.name),
+                kind: ir::GlobalKind::Resource {
+                    slot: alias,
+                    ty: rt.clone(),
+                },
+            });
+            cx.emit(
+                ir::Stmt::BindResource {
+                    alias,
+                    first,
+                    count: ids.len() as u32,
+                    index: iv,
+                },
+                index.span,
             );
-            return Val::Poison;
+            return Val::Place(ir::Place::root(ir::PlaceRoot::Global(g)), ty);
         };
         match usize::try_from(i).ok().and_then(|i| ids.get(i)) {
             Some(g) => Val::Place(ir::Place::root(ir::PlaceRoot::Global(*g)), ty),

@@ -148,6 +148,8 @@ struct Sema<'a> {
     resource_params: Vec<(String, ir::GlobalId)>,
     /// While lowering such an instance: the aliases its body sees.
     current_aliases: Vec<(String, ir::GlobalId, ir::Type)>,
+    /// The next resource-array alias number (`textures[i]` with a run-time `i`).
+    next_alias: u32,
     /// Instances by template name and argument types.
     instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
     /// Where each subobject is declared, for diagnostics.
@@ -198,6 +200,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         resource_instances: HashMap::new(),
         resource_params: Vec::new(),
         current_aliases: Vec::new(),
+        next_alias: 0,
         instances: HashMap::new(),
         struct_templates: HashMap::new(),
         subobject_spans: HashMap::new(),
@@ -1204,7 +1207,7 @@ impl<'a> Sema<'a> {
                         format!("unbounded resource arrays are not supported yet: `{}`", d.name.name),
                     )
                     .with_label("array of resources")
-                    .with_note("give the array a size (its elements are indexed with constants), or declare one resource per binding; uses of this array are not reported again"),
+                    .with_note("give the array a size (one binding per element); uses of this array are not reported again"),
                 );
                 self.globals.insert(
                     self.qualify(&d.name.name),

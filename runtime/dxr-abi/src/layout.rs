@@ -181,6 +181,10 @@ impl ComputeInput {
     }
 }
 
+/// Binding slots with this bit set are not bindings but resource-array elements chosen at run
+/// time (`textures[i]`): generated code keeps their descriptor in a variable.
+pub const RESOURCE_ALIAS_BIT: u32 = 1 << 31;
+
 /// D3D12's limits on `[numthreads(x, y, z)]`: x, y ≤ 1024, z ≤ 64, x·y·z ≤ 1024.
 pub const MAX_NUMTHREADS: [u32; 3] = [1024, 1024, 64];
 /// D3D12's limit on threads per group.
@@ -193,7 +197,8 @@ pub const MAX_GROUP_THREADS: u32 = 1024;
 pub struct InvocationCtx {
     /// The host function table.
     pub host: *const HostTable,
-    /// The bound resources, indexed by binding slot.
+    /// The bound resources, indexed by binding slot; `resources[-1]` is always a null
+    /// descriptor (what an out-of-range resource-array index selects).
     pub resources: *const ResourceDesc,
     /// Runtime-owned state for this invocation (ray, hit, dispatch); opaque to generated code.
     pub runtime: *mut c_void,

@@ -297,8 +297,9 @@ unsafe extern "C" fn host_sample(
         let ctx = unsafe { &*ctx };
         let (t, s) = unsafe {
             (
-                &*ctx.resources.add(tex as usize),
-                &*ctx.resources.add(sampler as usize),
+                // Slot −1 (a resource-array index out of range) is the null descriptor.
+                &*ctx.resources.offset(tex as i32 as isize),
+                &*ctx.resources.offset(sampler as i32 as isize),
             )
         };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
@@ -352,8 +353,9 @@ unsafe extern "C" fn host_sample_layers(
         let ctx = unsafe { &*ctx };
         let (t, s) = unsafe {
             (
-                &*ctx.resources.add(tex as usize),
-                &*ctx.resources.add(sampler as usize),
+                // Slot −1 (a resource-array index out of range) is the null descriptor.
+                &*ctx.resources.offset(tex as i32 as isize),
+                &*ctx.resources.offset(sampler as i32 as isize),
             )
         };
         let c = unsafe { std::slice::from_raw_parts(coords, 4) };
@@ -619,7 +621,7 @@ fn invoke<'a>(
     let resources = table
         .and_then(|(t, i)| t.get(i as usize))
         .and_then(|d| d.as_ref())
-        .map_or(inv.shared.descs, |d| d.as_ptr());
+        .map_or(inv.shared.descs, |d| d[1..].as_ptr());
     let child = Inv {
         shared: inv.shared,
         thread: inv.thread,
@@ -1268,7 +1270,8 @@ pub fn dispatch(
         }
         let mut d = descs.clone();
         for (slot, bytes) in local {
-            if let Some(e) = d.get_mut(*slot as usize) {
+            // Entry 0 is the null descriptor.
+            if let Some(e) = d.get_mut(*slot as usize + 1) {
                 e.len = bytes.len() as u64;
                 // Constant buffers are never written by generated code.
                 e.data = bytes.as_ptr() as *mut u8;
@@ -1298,7 +1301,7 @@ pub fn dispatch(
         record_descs: &record_descs,
         miss_descs: &miss_descs,
         callable_descs: &callable_descs,
-        descs: descs.as_ptr(),
+        descs: descs[1..].as_ptr(),
         dims,
     };
     let compute = pipeline.raygen.stage == Stage::Compute;

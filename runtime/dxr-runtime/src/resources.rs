@@ -326,8 +326,21 @@ impl Bindings {
 
     /// Builds the descriptor array generated code reads (unbound slots are null descriptors).
     /// The descriptors point into `self`, which must stay borrowed while they are used.
+    /// The descriptor array: a null descriptor, then one per slot (generated code addresses
+    /// slot `s` at `resources + s` and may use `resources[-1]` as a null descriptor, for
+    /// resource-array indices out of range).
     pub(crate) fn descriptors(&mut self) -> Result<Vec<ResourceDesc>, RuntimeError> {
-        let mut out = Vec::with_capacity(self.slots.len());
+        let mut out = Vec::with_capacity(self.slots.len() + 1);
+        out.push(ResourceDesc {
+            data: std::ptr::null_mut(),
+            len: 0,
+            width: 0,
+            height: 0,
+            depth: 0,
+            stride: 0,
+            kind: 0,
+            _pad: 0,
+        });
         for (i, s) in self.slots.iter_mut().enumerate() {
             let binding_kind = self
                 .layout
