@@ -184,6 +184,9 @@ pub fn suggest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
 pub struct SourceMap {
     files: SimpleFiles<String, String>,
     count: u32,
+    /// `#line` marks: file, first physical line (0-based) they apply to, the line number it
+    /// presents as, and the file name it presents (if given).
+    line_marks: Vec<(FileId, u32, u32, Option<String>)>,
 }
 
 /// A resolved position: 1-based line and column.
@@ -234,7 +237,43 @@ impl SourceMap {
             .unwrap_or("<unknown>")
     }
 
-    /// Line and column of a byte offset.
+    /// Records `#line N ["name"]`: from the physical line holding `offset` on, lines present
+    /// as N, N + 1, … of `name` (or of the name an earlier mark gave).
+    pub fn add_line_mark(&mut self, file: FileId, offset: u32, line: u32, name: Option<String>) {
+        use files::Files;
+        let idx = self
+            .files
+            .line_index(file.0 as usize, offset as usize)
+            .unwrap_or(0) as u32;
+        self.line_marks.push((file, idx, line, name));
+    }
+
+    /// The presumed location of a byte offset: its file name and line as `#line` directives
+    /// present them (the physical ones without any), and its column.
+    pub fn presumed(&self, file: FileId, offset: u32) -> (String, LineCol) {
+        let lc = self.line_col(file, offset);
+        let physical = lc.line - 1;
+        let mut name = self.name(file).to_string();
+        let mut line = lc.line;
+        for (f, at, n, nm) in &self.line_marks {
+            if *f == file && *at <= physical {
+                line = n + (physical - at);
+                if let Some(nm) = nm {
+                    name = nm.clone();
+                }
+            }
+        }
+        (
+            name,
+            LineCol {
+                line,
+                column: lc.column,
+            },
+        )
+    }
+
+    /// Line and column of a byte offset (physical: `#line` does not change them; see
+    /// [`SourceMap::presumed`]).
     pub fn line_col(&self, file: FileId, offset: u32) -> LineCol {
         use files::Files;
         let idx = file.0 as usize;
@@ -267,11 +306,21 @@ impl SourceMap {
                     .with_message(m.clone()),
             );
         }
+        let mut notes = d.notes.clone();
+        let (pname, plc) = self.presumed(d.span.file, d.span.start);
+        let real = self.line_col(d.span.file, d.span.start);
+        if pname != self.name(d.span.file) || plc.line != real.line {
+            // The snippet shows the real text; `#line` says where it claims to come from.
+            notes.push(format!(
+                "presumed location (#line): {pname}:{}:{}",
+                plc.line, plc.column
+            ));
+        }
         let diag = cs::Diagnostic::new(sev)
             .with_code(d.code)
             .with_message(d.message.clone())
             .with_labels(labels)
-            .with_notes(d.notes.clone());
+            .with_notes(notes);
         let config = term::Config {
             start_context_lines: 0,
             end_context_lines: 0,
@@ -283,10 +332,10 @@ impl SourceMap {
 
     /// One line per diagnostic: `file:line:col: severity: message [code]`.
     pub fn render_short(&self, d: &Diagnostic) -> String {
-        let lc = self.line_col(d.span.file, d.span.start);
+        let (name, lc) = self.presumed(d.span.file, d.span.start);
         format!(
             "{}:{}:{}: {}: {} [{}]",
-            self.name(d.span.file),
+            name,
             lc.line,
             lc.column,
             d.severity.as_str(),

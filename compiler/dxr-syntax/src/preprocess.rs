@@ -3,8 +3,8 @@
 //! Supported: `#include "…"` and `<…>` through an [`IncludeHandler`], object-like and
 //! function-like macros with `#`, `##` and `__VA_ARGS__`, `#if`/`#ifdef`/`#ifndef`/`#elif`/
 //! `#else`/`#endif` with `defined` and integer expressions, `#undef`, `#pragma once` (other
-//! pragmas are ignored with a warning), `#error`, `#line` (accepted; locations keep pointing at
-//! the real file), and `-D` definitions.
+//! pragmas are ignored with a warning), `#error`, `#line` (recorded in the source map as
+//! presumed locations; spans keep pointing at the real file), and `-D` definitions.
 //!
 //! Tokens produced by a macro expansion carry the span of the invocation, and each expansion is
 //! recorded, so diagnostics can say "in expansion of macro X".
@@ -377,7 +377,22 @@ impl Pp<'_> {
                 );
             }
             "line" => {
-                // Locations always point at the real file; `#line` is accepted for compatibility.
+                // `#line N ["file"]`: the next line presents as line N (of "file").
+                let a = args.trim();
+                let (num, rest) = a.split_at(a.find(char::is_whitespace).unwrap_or(a.len()));
+                let name = rest.trim();
+                let name = (name.len() >= 2 && name.starts_with('"') && name.ends_with('"'))
+                    .then(|| name[1..name.len() - 1].to_string());
+                match num.parse::<u32>() {
+                    Ok(n) if name.is_some() || rest.trim().is_empty() => {
+                        let next = (base + text.len()) as u32;
+                        self.sources.add_line_mark(file, next, n, name);
+                    }
+                    _ => self.diags.push(
+                        Diagnostic::error("E0012", dspan, "malformed `#line`")
+                            .with_label("expected `#line N` or `#line N \"file\"`"),
+                    ),
+                }
             }
             "" => {}
             other => {

@@ -25,19 +25,20 @@ pub enum Format {
 pub const JSON_SCHEMA: u32 = 1;
 
 /// A diagnostic with its resolved positions.
-struct Located<'a> {
-    file: &'a str,
+struct Located {
+    file: String,
     line: u32,
     column: u32,
     end_line: u32,
     end_column: u32,
 }
 
-fn locate<'a>(sources: &'a SourceMap, d: &'a Diagnostic) -> Located<'a> {
-    let s = sources.line_col(d.span.file, d.span.start);
-    let e = sources.line_col(d.span.file, d.span.end.max(d.span.start));
+/// Positions as `#line` presents them (machine formats report where the code claims to be).
+fn locate(sources: &SourceMap, d: &Diagnostic) -> Located {
+    let (file, s) = sources.presumed(d.span.file, d.span.start);
+    let (_, e) = sources.presumed(d.span.file, d.span.end.max(d.span.start));
     Located {
-        file: sources.name(d.span.file),
+        file,
         line: s.line,
         column: s.column,
         end_line: e.line,
@@ -73,7 +74,7 @@ pub fn render_lines(format: Format, sources: &SourceMap, diags: &[Diagnostic]) -
                 }
                 out.push_str(&format!(
                     "::{cmd} file={},line={},col={},endLine={},endColumn={},title={}::{}\n",
-                    escape_property(l.file),
+                    escape_property(&l.file),
                     l.line,
                     l.column,
                     l.end_line,

@@ -556,3 +556,51 @@ fn a_missing_buffer_file_is_exit_3_naming_key_and_file() {
         "{err}"
     );
 }
+
+#[test]
+fn line_directives_set_presumed_locations() {
+    // `#line N "file"` makes the following lines present as N, N + 1, … of "file" in every
+    // format; a later `#line N` keeps the name. The human format shows the real snippet with
+    // the presumed location as a note.
+    let shader = temp("line.hlsl");
+    std::fs::write(
+        &shader,
+        "[shader(\"raygeneration\")] void RG() {\n#line 100 \"generated.hlsl\"\n    float b = undefinedName;\n#line 7\n    float c = alsoUndefined;\n}\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "gnu",
+        shader.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("generated.hlsl:100:15: error: cannot find `undefinedName`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("generated.hlsl:7:15: error: cannot find `alsoUndefined`"),
+        "{err}"
+    );
+    let (_, out, _) = dxr_run(&[
+        "check",
+        "--diagnostics-format",
+        "json",
+        shader.to_str().unwrap(),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["diagnostics"][0]["file"], "generated.hlsl");
+    assert_eq!(v["diagnostics"][0]["line"], 100);
+    let (_, _, human) = dxr_run(&["check", shader.to_str().unwrap()]);
+    assert!(human.contains("line.hlsl:3:15"), "{human}");
+    assert!(
+        human.contains("presumed location (#line): generated.hlsl:100:15"),
+        "{human}"
+    );
+    let bad = temp("badline.hlsl");
+    std::fs::write(&bad, "#line banana\n").unwrap();
+    let (code, _, err) = dxr_run(&["check", bad.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("malformed `#line`"), "{err}");
+}
