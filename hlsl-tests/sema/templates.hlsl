@@ -1,10 +1,15 @@
 //@ test: check
 // Function template errors: conflicting deductions, a parameter nothing deduces, too many
 // template arguments, and constant template arguments (not supported yet); a struct template
-// with the wrong number of arguments.
+// with the wrong number of arguments; a struct template containing itself; a recursive template
+// (HLSL forbids recursion).
 template<typename T> T Pick(bool c, T a, T b) { return c ? a : b; }
 template<typename T> T Zero() { return (T)0; }
 template<typename T> struct Box { T v; };
+template<typename T> struct Chain { Chain<T> next; T v; };
+//                          ^^^^^ error[E0203]: `Chain<float>` contains itself
+template<typename T> T Forever(T x) { return Forever(x); }
+//                                           ^^^^^^^ error[E0307]: recursion is not allowed in HLSL: Forever<float> → Forever<float>
 RWStructuredBuffer<float> Out;
 
 [numthreads(1, 1, 1)]
@@ -22,4 +27,6 @@ void CS() {
     Box<float> c;
     c.v = 1;
     Out[4] = c.v;
+    Chain<float> loop;
+    Out[5] = Forever(1.0);
 }

@@ -158,6 +158,8 @@ struct Sema<'a> {
     struct_templates: HashMap<String, StructTemplate<'a>>,
     /// Struct instances by template name and argument types.
     struct_instances: HashMap<(String, Vec<ir::Type>), ir::Type>,
+    /// Struct instances being declared (to catch a struct that contains itself).
+    instantiating_structs: Vec<(String, Vec<ir::Type>)>,
     /// Instance bodies still to lower.
     pending: Vec<Body<'a>>,
     globals: HashMap<String, GlobalName>,
@@ -205,6 +207,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         struct_templates: HashMap::new(),
         subobject_spans: HashMap::new(),
         struct_instances: HashMap::new(),
+        instantiating_structs: Vec::new(),
         pending: Vec::new(),
         globals: HashMap::new(),
         consts: Vec::new(),
@@ -751,6 +754,19 @@ impl<'a> Sema<'a> {
         }
         let shown: Vec<String> = args.iter().map(|a| self.module.type_name(a)).collect();
         let display = format!("{}<{}>", t.decl.name.name, shown.join(", "));
+        if self.instantiating_structs.contains(&key) {
+            // `template<typename T> struct A { A<T> x; }`: a struct cannot hold itself.
+            self.error(
+                Diagnostic::error(
+                    "E0203",
+                    t.decl.name.span,
+                    format!("`{display}` contains itself"),
+                )
+                .with_label("recursive struct"),
+            );
+            return None;
+        }
+        self.instantiating_structs.push(key.clone());
         let bindings: Vec<(String, ir::Type)> = t.params.iter().cloned().zip(args).collect();
         let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
         let saved = self.bind_types(&bindings);
@@ -758,7 +774,7 @@ impl<'a> Sema<'a> {
         let id = self.declare_struct_named(t.decl, inst_qname.clone(), display);
         if let Some(sid) = id {
             let ty = ir::Type::Struct(sid);
-            self.struct_instances.insert(key, ty.clone());
+            self.struct_instances.insert(key.clone(), ty.clone());
             let mut bodies = Vec::new();
             self.declare_methods_of(t.decl, sid, inst_qname, &mut bodies);
             for mut b in bodies {
@@ -768,6 +784,7 @@ impl<'a> Sema<'a> {
         }
         self.unbind_types(saved);
         self.cur_ns = saved_ns;
+        self.instantiating_structs.retain(|k| *k != key);
         id.map(ir::Type::Struct)
     }
 
