@@ -2,7 +2,7 @@
 // Function template errors: conflicting deductions, a parameter nothing deduces, too many
 // template arguments, and constant template arguments (not supported yet); a struct template
 // with the wrong number of arguments; a struct template containing itself; a recursive template
-// (HLSL forbids recursion).
+// (HLSL forbids recursion); one whose instances keep asking for bigger ones.
 template<typename T> T Pick(bool c, T a, T b) { return c ? a : b; }
 template<typename T> T Zero() { return (T)0; }
 template<typename T> struct Box { T v; };
@@ -10,6 +10,8 @@ template<typename T> struct Chain { Chain<T> next; T v; };
 //                          ^^^^^ error[E0203]: `Chain<float>` contains itself
 template<typename T> T Forever(T x) { return Forever(x); }
 //                                           ^^^^^^^ error[E0307]: recursion is not allowed in HLSL: Forever<float> → Forever<float>
+template<typename T> void Grow(T x) { Box<T> b; b.v = x; Grow(b); }
+//                        ^^^^ error[E0246]: instantiating `Grow` nests more than 64 templates deep
 RWStructuredBuffer<float> Out;
 
 [numthreads(1, 1, 1)]
@@ -29,4 +31,5 @@ void CS() {
     Out[4] = c.v;
     Chain<float> loop;
     Out[5] = Forever(1.0);
+    Grow(1.0);
 }

@@ -77,6 +77,8 @@ struct Body<'a> {
     bindings: Vec<(String, ir::Type)>,
     /// For instances of functions with resource parameters: each such parameter's resource.
     aliases: Vec<(String, ir::GlobalId, ir::Type)>,
+    /// How many instantiations led here (0 for written functions).
+    depth: u32,
 }
 
 /// A function template: instantiated per set of template arguments at its calls.
@@ -107,6 +109,10 @@ fn has_resource_params(f: &ast::FunctionDecl) -> bool {
         .iter()
         .any(|p| is_resource_type_name(&p.ty.name.name))
 }
+
+/// How deep template instances may ask for further instances (a template that always needs a
+/// bigger type would never stop).
+const MAX_INSTANTIATION_DEPTH: u32 = 64;
 
 /// A struct template: instantiated per set of template arguments where a type names it.
 #[derive(Clone)]
@@ -150,6 +156,8 @@ struct Sema<'a> {
     current_aliases: Vec<(String, ir::GlobalId, ir::Type)>,
     /// The next resource-array alias number (`textures[i]` with a run-time `i`).
     next_alias: u32,
+    /// The instantiation depth of the body being lowered.
+    instance_depth: u32,
     /// Instances by template name and argument types.
     instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
     /// Where each subobject is declared, for diagnostics.
@@ -203,6 +211,7 @@ pub fn lower(file: &ast::File) -> Lowered {
         resource_params: Vec::new(),
         current_aliases: Vec::new(),
         next_alias: 0,
+        instance_depth: 0,
         instances: HashMap::new(),
         struct_templates: HashMap::new(),
         subobject_spans: HashMap::new(),
@@ -249,7 +258,9 @@ pub fn lower(file: &ast::File) -> Lowered {
         s.cur_ns = b.ns;
         let saved = s.bind_types(&b.bindings);
         s.current_aliases = b.aliases;
+        s.instance_depth = b.depth;
         s.lower_function(b.id, b.decl, b.this);
+        s.instance_depth = 0;
         s.current_aliases.clear();
         s.unbind_types(saved);
     }
@@ -318,6 +329,7 @@ impl<'a> Sema<'a> {
                             this: None,
                             bindings: Vec::new(),
                             aliases: Vec::new(),
+                            depth: 0,
                         });
                     }
                 }
@@ -469,6 +481,7 @@ impl<'a> Sema<'a> {
             this: None,
             bindings: Vec::new(),
             aliases,
+            depth: self.instance_depth + 1,
         });
         Some(id)
     }
@@ -491,6 +504,19 @@ impl<'a> Sema<'a> {
         let key = (qname.to_string(), args.clone());
         if let Some(id) = self.instances.get(&key) {
             return Some(*id);
+        }
+        if self.instance_depth >= MAX_INSTANTIATION_DEPTH {
+            self.error(
+                Diagnostic::error(
+                    "E0246",
+                    t.decl.name.span,
+                    format!(
+                        "instantiating `{qname}` nests more than {MAX_INSTANTIATION_DEPTH} templates deep"
+                    ),
+                )
+                .with_label("each instance asks for a new one"),
+            );
+            return None;
         }
         let bindings: Vec<(String, ir::Type)> =
             t.params.iter().cloned().zip(args.clone()).collect();
@@ -517,6 +543,7 @@ impl<'a> Sema<'a> {
             this: None,
             bindings,
             aliases: Vec::new(),
+            depth: self.instance_depth + 1,
         });
         Some(id)
     }
@@ -614,6 +641,7 @@ impl<'a> Sema<'a> {
                     this: Some(sid),
                     bindings: Vec::new(),
                     aliases: Vec::new(),
+                    depth: 0,
                 });
             }
         }
@@ -779,6 +807,7 @@ impl<'a> Sema<'a> {
             self.declare_methods_of(t.decl, sid, inst_qname, &mut bodies);
             for mut b in bodies {
                 b.bindings = bindings.clone();
+                b.depth = self.instance_depth + 1;
                 self.pending.push(b);
             }
         }
