@@ -32,6 +32,17 @@ void CS(uint3 id : SV_DispatchThreadID) {
     // Nested: the inner `&&` is skipped with the outer `||` decided.
     bool f = (zero == 0) || (Bump(true) && Bump(true));
     Out[4] = calls * 10 + (int)f;
+    // Loop conditions re-run their lazy operands each iteration.
+    calls = 0;
+    int i = zero;
+    while (i < 3 && Bump(true)) { i++; }
+    Out[5] = calls;                          // 3
+    int j = 0;
+    for (; j < 5 && Bump(j < 2); j++) { }
+    Out[6] = calls * 10 + j;                 // 6 calls, j = 2
+    int k = 0;
+    do { k++; } while (k < 2 || Bump(false));
+    Out[7] = calls;                          // 7: only k = 2 calls
 }
-//@ buffer: Out = 5
-//@ expect-buffer: Out = 2 12 7 6 121
+//@ buffer: Out = 8
+//@ expect-buffer: Out = 2 12 7 6 121 3 62 7
