@@ -212,12 +212,16 @@ pub fn reflection_json(file: &str, r: &Reflection) -> Value {
         .entries
         .iter()
         .map(|e| {
-            json!({
+            let mut v = json!({
                 "name": e.name,
                 "stage": e.stage.attribute_name(),
                 "payload": struct_json(&e.payload),
                 "attributes": struct_json(&e.attributes),
-            })
+            });
+            if e.stage == dxr_abi::Stage::Compute {
+                v["numthreads"] = json!(e.numthreads);
+            }
+            v
         })
         .collect();
     let bindings: Vec<Value> = r
@@ -250,10 +254,26 @@ pub fn reflection_json(file: &str, r: &Reflection) -> Value {
             v
         })
         .collect();
+    let subobjects: Vec<Value> = r
+        .subobjects
+        .iter()
+        .map(|s| {
+            let args: Vec<Value> = s
+                .args
+                .iter()
+                .map(|a| match a {
+                    dxr_abi::SubobjectArg::Str(t) => json!(t),
+                    dxr_abi::SubobjectArg::Int(i) => json!(i),
+                })
+                .collect();
+            json!({ "kind": s.kind, "name": s.name, "args": args })
+        })
+        .collect();
     json!({
         "schema": JSON_SCHEMA,
         "file": file,
         "entry_points": entries,
         "bindings": bindings,
+        "subobjects": subobjects,
     })
 }

@@ -289,6 +289,26 @@ fn reflect_json() {
     assert_eq!(verts["register"]["class"], "t");
     assert_eq!(verts["register"]["index"], 2);
     assert_eq!(verts["stride"], 24);
+    // Subobjects and compute group sizes are reflected too.
+    let (_, out, _) = dxr_run(&["reflect", "--json", "hlsl-tests/run/subobjects.hlsl"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let hg = v["subobjects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["kind"] == "TriangleHitGroup")
+        .unwrap();
+    assert_eq!(hg["args"], serde_json::json!(["AH", "CH"]));
+    let (_, out, _) = dxr_run(&[
+        "reflect",
+        "--json",
+        "hlsl-tests/run/compute-system-values.hlsl",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(
+        v["entry_points"][0]["numthreads"],
+        serde_json::json!([2, 2, 1])
+    );
 }
 
 #[test]
