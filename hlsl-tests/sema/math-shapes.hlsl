@@ -1,5 +1,5 @@
 //@ test: check
-// Shape rules of the matrix and out-parameter intrinsics, and `fma` (double only in HLSL).
+// Shape rules of the matrix and out-parameter intrinsics, and `fma`/`asuint`/`asdouble` on 64-bit values.
 RWStructuredBuffer<float> Out;
 
 [numthreads(1, 1, 1)]
@@ -13,6 +13,10 @@ void CS() {
     Out[1] = modf(1.5, 2.0);
 //                     ^^^ error[E0237]: this argument is `out`: it must be a variable
     Out[2] = fma(1.0, 2.0, 3.0);
-//           ^^^ error[E0211]: `fma` is not supported yet
-//           = HLSL defines `fma` for `double` only, and `double` is not supported yet; `mad` is the float form
+//           ^^^^^^^^^^^^^^^^^^ warning[W0002]: implicit conversion from `double` to `float` may lose data
+    Out[3] = fma(float2(1, 2), 2.0, 3.0).x;
+//               ^^^^^^^^^^^^ error[E0211]: `fma` on vectors is not supported yet
+    uint word = asuint(1.0l);
+//              ^^^^^^^^^^^^ error[E0211]: `asuint` on 64-bit operands is not supported yet
+//              = `asuint(d, out lo, out hi)` splits a double and `asdouble(lo, hi)` joins one
 }

@@ -10,6 +10,12 @@ AppendStructuredBuffer<float> appended;
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `AppendStructuredBuffer` is not supported yet
 //= spec/hlsl-subset.md lists what is supported
 SamplerState S;
+StructuredBuffer<double> doubles;
+//^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: 64-bit elements in `StructuredBuffer` are not supported yet
+//= 64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only
+cbuffer Wide { uint64_t seed; };
+//             ^^^^^^^^ error[E0211]: `uint64_t`: 64-bit constant buffer members are not supported yet
+//             = 64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only
 interface IShape { float Area(); };
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: interfaces (`IShape`) are not supported yet
 class Circle { float r; float Area() { return 3.14 * r * r; } };
@@ -22,11 +28,11 @@ groupshared float cache[16];
 [numthreads(1, 1, 1)]
 void CS() {
     double d = 1.0;
-//  ^^^^^^ error[E0211]: `double` is not supported yet
-//  = 64-bit types are not implemented yet; use float, int or uint
     uint64_t2 u = 1;
-//  ^^^^^^^^^ error[E0211]: `uint64_t2` is not supported yet
-//  = 64-bit types are not implemented yet; use float, int or uint
+//  ^^^^^^^^^ error[E0211]: `uint64_t2`: vectors and matrices of 64-bit types are not supported yet
+//  = scalar double, int64_t and uint64_t are supported; use one scalar per component
+    float3 scaled = (float3)(float3(1, 2, 3) * d);
+//                           ^^^^^^^^^^^^^^^^^^^ error[E0211]: this expression has type `double3`: vectors and matrices of 64-bit types are not supported yet
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types

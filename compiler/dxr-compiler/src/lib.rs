@@ -183,12 +183,7 @@ fn add_expansion_notes(d: &mut Diagnostic, expansions: &[dxr_syntax::Expansion])
 }
 
 fn elem(ty: &ir::Type) -> Option<ElemType> {
-    let scalar = match ty.scalar_kind()? {
-        ir::ScalarKind::Float => ElemScalar::Float,
-        ir::ScalarKind::Int => ElemScalar::Int,
-        ir::ScalarKind::Uint => ElemScalar::Uint,
-        ir::ScalarKind::Bool => ElemScalar::Bool,
-    };
+    let scalar = elem_scalar(ty.scalar_kind()?);
     Some(ElemType {
         scalar,
         components: ty.components()?,
@@ -230,11 +225,14 @@ const FLOAT4: ElemType = ElemType {
     components: 4,
 };
 
+/// Reflection describes resource memory, which holds 32-bit kinds only: sema rejects 64-bit
+/// types in buffers, textures and constant buffers (E0211), so the 64-bit arms are never taken.
 fn elem_scalar(s: ir::ScalarKind) -> ElemScalar {
+    debug_assert!(!s.is_64bit(), "64-bit type in resource memory");
     match s {
-        ir::ScalarKind::Float => ElemScalar::Float,
-        ir::ScalarKind::Int => ElemScalar::Int,
-        ir::ScalarKind::Uint => ElemScalar::Uint,
+        ir::ScalarKind::Float | ir::ScalarKind::Double => ElemScalar::Float,
+        ir::ScalarKind::Int | ir::ScalarKind::Int64 => ElemScalar::Int,
+        ir::ScalarKind::Uint | ir::ScalarKind::Uint64 => ElemScalar::Uint,
         ir::ScalarKind::Bool => ElemScalar::Bool,
     }
 }
@@ -315,12 +313,7 @@ fn cbuffer_leaves(
 
 /// The scalar kind of each 4-byte word of a type in C-like layout.
 fn word_kinds(m: &ir::Module, t: &ir::Type, out: &mut Vec<ElemScalar>) {
-    let k = |s: ir::ScalarKind| match s {
-        ir::ScalarKind::Float => ElemScalar::Float,
-        ir::ScalarKind::Int => ElemScalar::Int,
-        ir::ScalarKind::Uint => ElemScalar::Uint,
-        ir::ScalarKind::Bool => ElemScalar::Bool,
-    };
+    let k = elem_scalar;
     match t {
         ir::Type::Scalar(s) => out.push(k(*s)),
         ir::Type::Vector(s, n) => out.extend(std::iter::repeat_n(k(*s), *n as usize)),

@@ -29,6 +29,12 @@ pub enum ScalarKind {
     Uint,
     /// `float` (IEEE binary32)
     Float,
+    /// `int64_t` (64-bit, two's complement)
+    Int64,
+    /// `uint64_t` (64-bit)
+    Uint64,
+    /// `double` (IEEE binary64)
+    Double,
 }
 
 impl ScalarKind {
@@ -39,12 +45,45 @@ impl ScalarKind {
             ScalarKind::Int => "int",
             ScalarKind::Uint => "uint",
             ScalarKind::Float => "float",
+            ScalarKind::Int64 => "int64_t",
+            ScalarKind::Uint64 => "uint64_t",
+            ScalarKind::Double => "double",
         }
     }
 
-    /// Whether this is `int` or `uint`.
+    /// Whether this is an integer kind of either width.
     pub fn is_integer(self) -> bool {
-        matches!(self, ScalarKind::Int | ScalarKind::Uint)
+        matches!(
+            self,
+            ScalarKind::Int | ScalarKind::Uint | ScalarKind::Int64 | ScalarKind::Uint64
+        )
+    }
+
+    /// Whether this is a signed integer kind.
+    pub fn is_signed(self) -> bool {
+        matches!(self, ScalarKind::Int | ScalarKind::Int64)
+    }
+
+    /// Whether this is `float` or `double`.
+    pub fn is_float(self) -> bool {
+        matches!(self, ScalarKind::Float | ScalarKind::Double)
+    }
+
+    /// Whether this is one of the 64-bit kinds.
+    pub fn is_64bit(self) -> bool {
+        matches!(
+            self,
+            ScalarKind::Int64 | ScalarKind::Uint64 | ScalarKind::Double
+        )
+    }
+
+    /// Bytes in memory.
+    pub fn size(self) -> u32 {
+        if self.is_64bit() {
+            8
+        } else {
+            4
+        }
     }
 }
 
@@ -282,6 +321,12 @@ pub enum Literal {
     Uint(u32),
     /// `float`
     Float(f32),
+    /// `int64_t`
+    Int64(i64),
+    /// `uint64_t`
+    Uint64(u64),
+    /// `double`
+    Double(f64),
 }
 
 /// Unary operators.
@@ -424,6 +469,8 @@ math_fns! {
     Lerp = "lerp",
     /// `mad(a, b, c)` = a·b + c (not fused)
     Mad = "mad",
+    /// `fma(a, b, c)` = a·b + c rounded once (`double` only)
+    Fma = "fma",
     /// `step(y, x)` = x < y ? 0 : 1
     Step = "step",
     /// `smoothstep(a, b, x)`
@@ -901,14 +948,14 @@ impl Module {
         }
     }
 
-    /// Size in bytes of a type in private memory (locals, payloads, attributes): every scalar
-    /// takes 4 bytes and there is no padding, which is how DXR counts payload and attribute sizes.
+    /// Size in bytes of a type in private memory (locals, payloads, attributes): a 32-bit scalar
+    /// takes 4 bytes, a 64-bit one 8, and there is no padding ([policy] spec/hlsl-subset.md).
     pub fn size_of(&self, ty: &Type) -> u32 {
         match ty {
             Type::Void | Type::Resource(_) => 0,
-            Type::Scalar(_) => 4,
-            Type::Vector(_, n) => 4 * *n as u32,
-            Type::Matrix(_, r, c) => 4 * *r as u32 * *c as u32,
+            Type::Scalar(k) => k.size(),
+            Type::Vector(k, n) => k.size() * *n as u32,
+            Type::Matrix(k, r, c) => k.size() * *r as u32 * *c as u32,
             Type::RayQuery(_) => 4,
             Type::Struct(s) => self
                 .struct_def(*s)
@@ -962,6 +1009,20 @@ impl Module {
             offset += size;
         }
         Some(out)
+    }
+
+    /// Whether a type holds a 64-bit scalar anywhere (in a field, element or component).
+    pub fn contains_64bit(&self, ty: &Type) -> bool {
+        match ty {
+            Type::Scalar(k) | Type::Vector(k, _) | Type::Matrix(k, _, _) => k.is_64bit(),
+            Type::Array(t, _) => self.contains_64bit(t),
+            Type::Struct(s) => self
+                .struct_def(*s)
+                .fields
+                .iter()
+                .any(|(_, t)| self.contains_64bit(t)),
+            _ => false,
+        }
     }
 
     /// Byte offset of field `index` of struct `id` in private memory.

@@ -65,6 +65,8 @@ fn value_type(t: &Type) -> Option<cl::Type> {
     Some(match t {
         Type::Scalar(ScalarKind::Bool) => types::I8,
         Type::Scalar(ScalarKind::Float) => types::F32,
+        Type::Scalar(ScalarKind::Double) => types::F64,
+        Type::Scalar(ScalarKind::Int64 | ScalarKind::Uint64) => types::I64,
         Type::Scalar(_) | Type::RayQuery(_) => types::I32,
         Type::Vector(ScalarKind::Float, _) => types::F32X4,
         Type::Vector(..) => types::I32X4,
@@ -322,6 +324,8 @@ impl Gen<'_, '_> {
             Some(types::I8) => self.b.ins().iconst(types::I8, 0),
             Some(types::I32) => self.iconst(0),
             Some(types::F32) => self.b.ins().f32const(0.0),
+            Some(types::I64) => self.b.ins().iconst(types::I64, 0),
+            Some(types::F64) => self.b.ins().f64const(0.0),
             Some(types::F32X4) => {
                 let z = self.b.ins().f32const(0.0);
                 self.b.ins().splat(types::F32X4, z)
@@ -393,10 +397,11 @@ impl Gen<'_, '_> {
     // ---- memory -----------------------------------------------------------------------------
 
     fn mem_scalar(k: ScalarKind) -> cl::Type {
-        if k == ScalarKind::Float {
-            types::F32
-        } else {
-            types::I32
+        match k {
+            ScalarKind::Float => types::F32,
+            ScalarKind::Double => types::F64,
+            ScalarKind::Int64 | ScalarKind::Uint64 => types::I64,
+            _ => types::I32,
         }
     }
 
@@ -1542,6 +1547,9 @@ impl Gen<'_, '_> {
                 ir::Literal::Int(i) => self.iconst(*i as i64),
                 ir::Literal::Uint(u) => self.iconst(*u as i32 as i64),
                 ir::Literal::Float(f) => self.b.ins().f32const(*f),
+                ir::Literal::Int64(i) => self.b.ins().iconst(types::I64, *i),
+                ir::Literal::Uint64(u) => self.b.ins().iconst(types::I64, *u as i64),
+                ir::Literal::Double(d) => self.b.ins().f64const(*d),
             }),
             ExprKind::Load(p) => self.read(p),
             ExprKind::Compose(parts) => {
@@ -1572,7 +1580,7 @@ impl Gen<'_, '_> {
                 let x = self.expr(*v)?;
                 let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
                 Ok(match op {
-                    ir::UnaryOp::Neg if k == ScalarKind::Float => self.b.ins().fneg(x),
+                    ir::UnaryOp::Neg if k.is_float() => self.b.ins().fneg(x),
                     ir::UnaryOp::Neg => self.b.ins().ineg(x),
                     ir::UnaryOp::BitNot => self.b.ins().bnot(x),
                     ir::UnaryOp::Not => {
@@ -1784,7 +1792,7 @@ impl Gen<'_, '_> {
         let k = t.scalar_kind().unwrap_or(ScalarKind::Float);
         let vector = t.components() != Some(1);
         if op.is_comparison() {
-            let v = if k == ScalarKind::Float {
+            let v = if k.is_float() {
                 let cc = match op {
                     B::Eq => FloatCC::Equal,
                     B::Ne => FloatCC::NotEqual,
@@ -1795,7 +1803,7 @@ impl Gen<'_, '_> {
                 };
                 self.b.ins().fcmp(cc, x, y)
             } else {
-                let signed = k == ScalarKind::Int;
+                let signed = k.is_signed();
                 let cc = match (op, signed) {
                     (B::Eq, _) => IntCC::Equal,
                     (B::Ne, _) => IntCC::NotEqual,
@@ -1825,12 +1833,13 @@ impl Gen<'_, '_> {
             }
             return Ok(v);
         }
+        let float = k.is_float();
         Ok(match (op, k) {
-            (B::Add, ScalarKind::Float) => self.b.ins().fadd(x, y),
-            (B::Sub, ScalarKind::Float) => self.b.ins().fsub(x, y),
-            (B::Mul, ScalarKind::Float) => self.b.ins().fmul(x, y),
-            (B::Div, ScalarKind::Float) => self.b.ins().fdiv(x, y),
-            (B::Rem, ScalarKind::Float) => {
+            (B::Add, _) if float => self.b.ins().fadd(x, y),
+            (B::Sub, _) if float => self.b.ins().fsub(x, y),
+            (B::Mul, _) if float => self.b.ins().fmul(x, y),
+            (B::Div, _) if float => self.b.ins().fdiv(x, y),
+            (B::Rem, _) if float => {
                 // fmod-style: x - y * trunc(x / y), the sign of x.
                 let q = self.b.ins().fdiv(x, y);
                 let t = self.b.ins().trunc(q);
@@ -1841,16 +1850,17 @@ impl Gen<'_, '_> {
             (B::Sub, _) => self.b.ins().isub(x, y),
             (B::Mul, _) => self.b.ins().imul(x, y),
             (B::Div | B::Rem, _) => {
-                let signed = k == ScalarKind::Int;
+                let signed = k.is_signed();
                 let rem = op == B::Rem;
                 self.per_lane(t, k, x, y, &mut |g, a, b| g.guarded_div(a, b, signed, rem))
             }
             (B::Shl | B::Shr, _) => {
-                let signed = k == ScalarKind::Int;
+                let signed = k.is_signed();
                 let left = op == B::Shl;
+                let mask = k.size() as i64 * 8 - 1;
                 self.per_lane(t, k, x, y, &mut |g, a, b| {
                     // Shift counts are masked to the operand width (DXC).
-                    let s = g.b.ins().band_imm_s(b, 31);
+                    let s = g.b.ins().band_imm_s(b, mask);
                     if left {
                         g.b.ins().ishl(a, s)
                     } else if signed {
@@ -1870,11 +1880,17 @@ impl Gen<'_, '_> {
     /// Integer division without traps: x / 0 gives 0xFFFFFFFF (D3D's unsigned rule, also used for
     /// signed as our policy), and INT_MIN / -1 wraps.
     fn guarded_div(&mut self, a: Value, b: Value, signed: bool, rem: bool) -> Value {
+        let ty = self.b.func.dfg.value_type(a);
         let is_zero = self.b.ins().icmp_imm_s(IntCC::Equal, b, 0);
-        let one = self.iconst(1);
+        let one = self.b.ins().iconst(ty, 1);
         let mut safe = self.b.ins().select(is_zero, one, b);
         if signed {
-            let min = self.b.ins().icmp_imm_s(IntCC::Equal, a, i32::MIN as i64);
+            let int_min = if ty == types::I64 {
+                i64::MIN
+            } else {
+                i32::MIN as i64
+            };
+            let min = self.b.ins().icmp_imm_s(IntCC::Equal, a, int_min);
             let neg1 = self.b.ins().icmp_imm_s(IntCC::Equal, b, -1);
             let both = self.b.ins().band(min, neg1);
             safe = self.b.ins().select(both, one, safe);
@@ -1885,7 +1901,7 @@ impl Gen<'_, '_> {
             (false, false) => self.b.ins().udiv(a, safe),
             (false, true) => self.b.ins().urem(a, safe),
         };
-        let all = self.iconst(-1);
+        let all = self.b.ins().iconst(ty, -1);
         self.b.ins().select(is_zero, all, r)
     }
 
@@ -1905,25 +1921,56 @@ impl Gen<'_, '_> {
 
     fn convert_scalar(&mut self, x: Value, from: ScalarKind, to: ScalarKind) -> Value {
         use ScalarKind::*;
+        let tt = Self::mem_scalar(to);
         match (from, to) {
             _ if from == to => x,
-            (Int, Uint) | (Uint, Int) => x,
-            (Float, Int) => self.b.ins().fcvt_to_sint_sat(types::I32, x),
-            (Float, Uint) => self.b.ins().fcvt_to_uint_sat(types::I32, x),
-            (Int, Float) => self.b.ins().fcvt_from_sint(types::F32, x),
-            (Uint, Float) => self.b.ins().fcvt_from_uint(types::F32, x),
-            (Bool, Int | Uint) => self.b.ins().uextend(types::I32, x),
-            (Bool, Float) => {
+            (Bool, Float | Double) => {
                 let i = self.b.ins().uextend(types::I32, x);
-                self.b.ins().fcvt_from_uint(types::F32, i)
+                self.b.ins().fcvt_from_uint(tt, i)
             }
-            (Float, Bool) => {
-                let z = self.b.ins().f32const(0.0);
+            (Bool, _) => self.b.ins().uextend(tt, x),
+            (Float | Double, Bool) => {
+                let z = self.fzero(from);
                 self.b.ins().fcmp(FloatCC::NotEqual, x, z)
             }
             (_, Bool) => self.b.ins().icmp_imm_s(IntCC::NotEqual, x, 0),
-            _ => x,
+            (Float, Double) => self.b.ins().fpromote(types::F64, x),
+            (Double, Float) => self.demote(x),
+            (Float | Double, _) if to.is_signed() => self.b.ins().fcvt_to_sint_sat(tt, x),
+            (Float | Double, _) => self.b.ins().fcvt_to_uint_sat(tt, x),
+            (_, Float | Double) if from.is_signed() => self.b.ins().fcvt_from_sint(tt, x),
+            (_, Float | Double) => self.b.ins().fcvt_from_uint(tt, x),
+            // Integer to integer: same width keeps the bits; narrower wraps; wider extends by
+            // the source's signedness.
+            _ if from.size() == to.size() => x,
+            _ if from.size() > to.size() => self.b.ins().ireduce(tt, x),
+            _ if from.is_signed() => self.b.ins().sextend(tt, x),
+            _ => self.b.ins().uextend(tt, x),
         }
+    }
+
+    /// `0.0` of a float kind.
+    fn fzero(&mut self, k: ScalarKind) -> Value {
+        if k == ScalarKind::Double {
+            self.b.ins().f64const(0.0)
+        } else {
+            self.b.ins().f32const(0.0)
+        }
+    }
+
+    /// `double` → `float` rounding toward zero, a finite overflow giving the largest finite
+    /// float (fact sheet §9.3): round to nearest, then step one ulp toward zero when that went
+    /// away from zero. INF and NaN pass through.
+    fn demote(&mut self, x: Value) -> Value {
+        let f = self.b.ins().fdemote(types::F32, x);
+        let back = self.b.ins().fpromote(types::F64, f);
+        let ab = self.b.ins().fabs(back);
+        let ax = self.b.ins().fabs(x);
+        let away = self.b.ins().fcmp(FloatCC::GreaterThan, ab, ax);
+        let bits = self.bitcast_to(f, types::I32);
+        let down = self.b.ins().iadd_imm_s(bits, -1);
+        let bits = self.b.ins().select(away, down, bits);
+        self.bitcast_to(bits, types::F32)
     }
 
     /// IEEE minNum/maxNum: the non-NaN operand wins (Cranelift's fmin/fmax propagate NaN).
@@ -2068,7 +2115,7 @@ impl Gen<'_, '_> {
         }
         let k = at.scalar_kind().unwrap_or(ScalarKind::Float);
         let vector = at.components() != Some(1);
-        let float = k == ScalarKind::Float;
+        let float = k.is_float();
         Ok(match f {
             M::Mul | M::Transpose => return err("matrix-valued math on the scalar path"),
             M::Determinant => {
@@ -2220,8 +2267,8 @@ impl Gen<'_, '_> {
             M::Round => self.b.ins().nearest(v[0]),
             M::Frac => self.frac(v[0]),
             M::Abs => match k {
-                ScalarKind::Float => self.b.ins().fabs(v[0]),
-                ScalarKind::Int => self.b.ins().iabs(v[0]),
+                ScalarKind::Float | ScalarKind::Double => self.b.ins().fabs(v[0]),
+                ScalarKind::Int | ScalarKind::Int64 => self.b.ins().iabs(v[0]),
                 _ => v[0],
             },
             M::Min | M::Max => {
@@ -2251,6 +2298,7 @@ impl Gen<'_, '_> {
                 let m = self.b.ins().imul(v[0], v[1]);
                 self.b.ins().iadd(m, v[2])
             }
+            M::Fma => self.b.ins().fma(v[0], v[1], v[2]),
             M::Fmod => {
                 // q = x/y; f = frac(|q|), negated when q < 0; result f·y (DXC's lowering).
                 let (x, y) = (v[0], v[1]);
@@ -2389,14 +2437,14 @@ impl Gen<'_, '_> {
             }
             M::Sign => self.map1(&at, ScalarKind::Int, v[0], &mut |g, x| {
                 let (gt, lt) = match k {
-                    ScalarKind::Float => {
-                        let z = g.b.ins().f32const(0.0);
+                    ScalarKind::Float | ScalarKind::Double => {
+                        let z = g.fzero(k);
                         (
                             g.b.ins().fcmp(FloatCC::GreaterThan, x, z),
                             g.b.ins().fcmp(FloatCC::LessThan, x, z),
                         )
                     }
-                    ScalarKind::Int => (
+                    ScalarKind::Int | ScalarKind::Int64 => (
                         g.b.ins().icmp_imm_s(IntCC::SignedGreaterThan, x, 0),
                         g.b.ins().icmp_imm_s(IntCC::SignedLessThan, x, 0),
                     ),
@@ -2683,9 +2731,9 @@ impl Gen<'_, '_> {
 
     fn min_max(&mut self, k: ScalarKind, x: Value, y: Value, max: bool, vector: bool) -> Value {
         match k {
-            ScalarKind::Float => self.min_max_float(x, y, max, vector),
-            ScalarKind::Int if max => self.b.ins().smax(x, y),
-            ScalarKind::Int => self.b.ins().smin(x, y),
+            ScalarKind::Float | ScalarKind::Double => self.min_max_float(x, y, max, vector),
+            _ if k.is_signed() && max => self.b.ins().smax(x, y),
+            _ if k.is_signed() => self.b.ins().smin(x, y),
             _ if max => self.b.ins().umax(x, y),
             _ => self.b.ins().umin(x, y),
         }

@@ -83,6 +83,8 @@ fn classify(f: MathFn) -> (Class, usize) {
         M::Abs => (Class::Numeric, 1),
         M::Min | M::Max => (Class::Numeric, 2),
         M::Clamp | M::Mad => (Class::Numeric, 3),
+        // Lowered by `double_math`, never classified.
+        M::Fma => (Class::Numeric, 3),
         M::Sign => (Class::Sign, 1),
         M::IsNan | M::IsInf | M::IsFinite => (Class::Test, 1),
         M::Any | M::All => (Class::Reduce, 1),
@@ -228,16 +230,11 @@ impl Sema<'_> {
         if matches!(name.name.as_str(), "sincos" | "modf") {
             return self.out_math(cx, name, args, span);
         }
-        if name.name == "fma" {
-            self.error(
-                Diagnostic::error("E0211", name.span, "`fma` is not supported yet")
-                    .with_label("needs `double`")
-                    .with_note("HLSL defines `fma` for `double` only, and `double` is not supported yet; `mad` is the float form"),
-            );
-            for a in args {
-                let _ = self.expr(cx, a);
-            }
-            return Val::Poison;
+        if name.name == "fma"
+            || name.name == "asdouble"
+            || (name.name == "asuint" && args.len() == 3)
+        {
+            return self.double_math(cx, name, args, span);
         }
         if let Some(f) = math_fn(&name.name) {
             return self.math(cx, f, name, args, span);
@@ -628,13 +625,7 @@ impl Sema<'_> {
             ) else {
                 return Val::Poison;
             };
-            let k = if ka == ScalarKind::Float || kb == ScalarKind::Float {
-                ScalarKind::Float
-            } else if ka == ScalarKind::Uint || kb == ScalarKind::Uint {
-                ScalarKind::Uint
-            } else {
-                ScalarKind::Int
-            };
+            let k = crate::expr::common_kind(ka, kb);
             let n = if na == 1 {
                 nb
             } else if nb == 1 {
@@ -651,6 +642,27 @@ impl Sema<'_> {
         } else {
             k
         };
+        if k.is_64bit()
+            && matches!(
+                class,
+                Class::Dot | Class::Bits | Class::As(_) | Class::ToHalf | Class::FromHalf
+            )
+        {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    span,
+                    format!("`{}` on 64-bit operands is not supported yet", f.name()),
+                )
+                .with_label(format!("found `{}`", self.type_str(&ty)))
+                .with_note(if matches!(class, Class::As(_)) {
+                    "`asuint(d, out lo, out hi)` splits a double and `asdouble(lo, hi)` joins one"
+                } else {
+                    "convert to a 32-bit type first"
+                }),
+            );
+            return Val::Poison;
+        }
         let (operand, result) = match class {
             Class::Float | Class::Length | Class::Cross | Class::Refract => {
                 let t = Type::vec(ScalarKind::Float, n);
@@ -955,13 +967,10 @@ impl Sema<'_> {
             }
         }
         let k = |t: &Type| t.scalar_kind().unwrap_or(ScalarKind::Float);
-        let kind = if vals.iter().any(|v| k(&v.1) == ScalarKind::Float) {
-            ScalarKind::Float
-        } else if vals.iter().any(|v| k(&v.1) == ScalarKind::Uint) {
-            ScalarKind::Uint
-        } else {
-            ScalarKind::Int
-        };
+        let kind = vals
+            .iter()
+            .map(|v| k(&v.1))
+            .fold(ScalarKind::Int, crate::expr::common_kind);
         let re = |t: &Type| match t {
             Type::Matrix(_, r, c) => Type::Matrix(kind, *r, *c),
             t => Type::vec(kind, t.components().unwrap_or(1)),
@@ -1079,8 +1088,7 @@ impl Sema<'_> {
             let (c, a, b) = (vals[0].clone(), vals[1].clone(), vals[2].clone());
             let kind = match (a.1.scalar_kind(), b.1.scalar_kind()) {
                 (Some(x), Some(y)) if x == y => x,
-                (Some(ScalarKind::Float), _) | (_, Some(ScalarKind::Float)) => ScalarKind::Float,
-                (Some(ScalarKind::Uint), _) | (_, Some(ScalarKind::Uint)) => ScalarKind::Uint,
+                (Some(x), Some(y)) => crate::expr::common_kind(x, y),
                 _ => ScalarKind::Int,
             };
             let t = Type::vec(kind, n);
@@ -1561,6 +1569,108 @@ impl Sema<'_> {
 
     fn store_out(&mut self, cx: &mut FnCx, arg: &ast::Expr, value: ir::ExprId, span: Span) -> bool {
         self.store_out_value(cx, arg, (value, Type::UINT), span)
+    }
+
+    /// `fma(a, b, c)` (double only), `asdouble(lo, hi)` and `asuint(d, out lo, out hi)`.
+    fn double_math(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let which = name.name.as_str();
+        let want = if which == "asdouble" { 2 } else { 3 };
+        if !self.arity(name, args, want, span) {
+            return Val::Poison;
+        }
+        let double = Type::Scalar(ScalarKind::Double);
+        let u64t = Type::Scalar(ScalarKind::Uint64);
+        let scalar = |s: &mut Self, cx: &mut FnCx, a: &ast::Expr, to: &Type| {
+            let v = s.value(cx, a)?;
+            if v.1.components() != Some(1) || v.1.matrix_dims().is_some() {
+                s.error(
+                    Diagnostic::error(
+                        "E0211",
+                        a.span,
+                        format!("`{which}` on vectors is not supported yet"),
+                    )
+                    .with_label(format!("found `{}`", s.type_str(&v.1)))
+                    .with_note("vectors of 64-bit types are not supported; call it per component"),
+                );
+                return None;
+            }
+            s.coerce(cx, v, to, a.span)
+        };
+        match which {
+            "fma" => {
+                let mut ids = Vec::new();
+                for a in args {
+                    match scalar(self, cx, a, &double) {
+                        Some(id) => ids.push(id),
+                        None => return Val::Poison,
+                    }
+                }
+                Val::Value(
+                    cx.push(ExprKind::Math(MathFn::Fma, ids), double.clone(), span),
+                    double,
+                )
+            }
+            "asdouble" => {
+                let (Some(lo), Some(hi)) = (
+                    scalar(self, cx, &args[0], &Type::UINT),
+                    scalar(self, cx, &args[1], &Type::UINT),
+                ) else {
+                    return Val::Poison;
+                };
+                let lo = cx.push(ExprKind::Convert(lo), u64t.clone(), span);
+                let hi = cx.push(ExprKind::Convert(hi), u64t.clone(), span);
+                let k32 = cx.push(
+                    ExprKind::Literal(ir::Literal::Uint64(32)),
+                    u64t.clone(),
+                    span,
+                );
+                let hi = cx.push(
+                    ExprKind::Binary(ir::BinaryOp::Shl, hi, k32),
+                    u64t.clone(),
+                    span,
+                );
+                let bits = cx.push(ExprKind::Binary(ir::BinaryOp::Or, hi, lo), u64t, span);
+                Val::Value(
+                    cx.push(
+                        ExprKind::Math(MathFn::Asfloat, vec![bits]),
+                        double.clone(),
+                        span,
+                    ),
+                    double,
+                )
+            }
+            _ => {
+                let Some(d) = scalar(self, cx, &args[0], &double) else {
+                    return Val::Poison;
+                };
+                let bits = cx.push(ExprKind::Math(MathFn::Asuint, vec![d]), u64t.clone(), span);
+                let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(u64t.clone())));
+                cx.emit(ir::Stmt::Store(t.clone(), bits), span);
+                let b = cx.push(ExprKind::Load(t.clone()), u64t.clone(), span);
+                let lo = cx.push(ExprKind::Convert(b), Type::UINT, span);
+                if !self.store_out_value(cx, &args[1], (lo, Type::UINT), span) {
+                    return Val::Poison;
+                }
+                let b = cx.push(ExprKind::Load(t), u64t.clone(), span);
+                let k32 = cx.push(
+                    ExprKind::Literal(ir::Literal::Uint64(32)),
+                    u64t.clone(),
+                    span,
+                );
+                let hi = cx.push(ExprKind::Binary(ir::BinaryOp::Shr, b, k32), u64t, span);
+                let hi = cx.push(ExprKind::Convert(hi), Type::UINT, span);
+                if !self.store_out_value(cx, &args[2], (hi, Type::UINT), span) {
+                    return Val::Poison;
+                }
+                Val::Void
+            }
+        }
     }
 
     fn store_out_value(

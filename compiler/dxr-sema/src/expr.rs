@@ -51,6 +51,9 @@ pub(crate) struct FnCx {
     /// Per enclosing switch, innermost last: the flag a `continue` inside it sets before
     /// breaking out (created on first use), tested after the switch.
     pub switch_continue: Vec<Option<ir::LocalId>>,
+    /// Float literals (and their negations) at the precision they were written in: converting
+    /// one to `double` uses this value, as DXC folds literals at higher precision.
+    pub wide_literals: HashMap<ExprId, f64>,
 }
 
 impl FnCx {
@@ -72,6 +75,7 @@ impl FnCx {
             switch_continue: Vec::new(),
             resource_aliases: Vec::new(),
             breakables: Vec::new(),
+            wide_literals: HashMap::new(),
         }
     }
 
@@ -182,12 +186,16 @@ fn rank(k: ScalarKind) -> u8 {
     match k {
         ScalarKind::Bool | ScalarKind::Int => 1,
         ScalarKind::Uint => 2,
-        ScalarKind::Float => 3,
+        ScalarKind::Int64 => 3,
+        ScalarKind::Uint64 => 4,
+        ScalarKind::Float => 5,
+        ScalarKind::Double => 6,
     }
 }
 
-/// The usual arithmetic conversions: bool and int → int, with uint → uint, with float → float.
-fn common_kind(a: ScalarKind, b: ScalarKind) -> ScalarKind {
+/// The usual arithmetic conversions of C: bool and int → int, with uint → uint, then int64_t,
+/// uint64_t, float, double.
+pub(crate) fn common_kind(a: ScalarKind, b: ScalarKind) -> ScalarKind {
     let k = if rank(a) >= rank(b) { a } else { b };
     if k == ScalarKind::Bool {
         ScalarKind::Int
@@ -275,40 +283,39 @@ impl Sema<'_> {
         use ast::ExprKind as K;
         match &e.kind {
             K::Int(i) => {
-                let (lit, ty) = if i.unsigned || i.value > i32::MAX as u64 {
-                    (ir::Literal::Uint(i.value as u32), Type::UINT)
+                // C's rule: the first of int, uint, int64_t, uint64_t that holds the value
+                // (`u` skips the signed ones, `l` the 32-bit ones).
+                let v = i.value;
+                let (lit, ty) = if !i.long && !i.unsigned && v <= i32::MAX as u64 {
+                    (ir::Literal::Int(v as i32), Type::INT)
+                } else if !i.long && v <= u32::MAX as u64 {
+                    (ir::Literal::Uint(v as u32), Type::UINT)
+                } else if !i.unsigned && v <= i64::MAX as u64 {
+                    (
+                        ir::Literal::Int64(v as i64),
+                        Type::Scalar(ScalarKind::Int64),
+                    )
                 } else {
-                    (ir::Literal::Int(i.value as i32), Type::INT)
+                    (ir::Literal::Uint64(v), Type::Scalar(ScalarKind::Uint64))
                 };
-                if i.value > u32::MAX as u64 || i.long {
-                    self.error(
-                        Diagnostic::error(
-                            "E0211",
-                            e.span,
-                            "64-bit integer literals are not supported yet",
-                        )
-                        .with_label("does not fit in 32 bits"),
-                    );
-                    return Val::Poison;
-                }
                 Val::Value(cx.push(ExprKind::Literal(lit), ty.clone(), e.span), ty)
             }
             K::Float(f) => {
                 if f.suffix == Some('l') {
-                    self.error(
-                        Diagnostic::error(
-                            "E0211",
-                            e.span,
-                            "`double` literals are not supported yet",
-                        )
-                        .with_label("`l` suffix"),
+                    let ty = Type::Scalar(ScalarKind::Double);
+                    let id = cx.push(
+                        ExprKind::Literal(ir::Literal::Double(f.value)),
+                        ty.clone(),
+                        e.span,
                     );
+                    return Val::Value(id, ty);
                 }
                 let id = cx.push(
                     ExprKind::Literal(ir::Literal::Float(f.value as f32)),
                     Type::FLOAT,
                     e.span,
                 );
+                cx.wide_literals.insert(id, f.value);
                 Val::Value(id, Type::FLOAT)
             }
             K::Bool(b) => Val::Value(
@@ -788,7 +795,41 @@ impl Sema<'_> {
             }
         }
         if kf != kt {
-            if !explicit && kf == ScalarKind::Float && kt.is_integer() {
+            if kt == ScalarKind::Double {
+                if let Some(v) = cx.wide_literals.get(&cur.0).copied() {
+                    let lit = cx.push(
+                        ExprKind::Literal(ir::Literal::Double(v)),
+                        Type::Scalar(kt),
+                        span,
+                    );
+                    cur = if nt == 1 {
+                        (lit, to.clone())
+                    } else {
+                        (cx.push(ExprKind::Splat(lit), to.clone(), span), to.clone())
+                    };
+                    return Some(cur.0);
+                }
+            }
+            if !explicit
+                && kf.size() > kt.size()
+                && kf.is_float() == kt.is_float()
+                && kt != ScalarKind::Bool
+            {
+                self.error(
+                    Diagnostic::warning(
+                        "W0002",
+                        span,
+                        format!(
+                            "implicit conversion from `{}` to `{}` may lose data",
+                            kf.name(),
+                            kt.name()
+                        ),
+                    )
+                    .with_label(
+                        "a conversion from a larger type; cast explicitly if that is intended",
+                    ),
+                );
+            } else if !explicit && kf.is_float() && kt.is_integer() {
                 self.error(
                     Diagnostic::warning(
                         "W0002",
@@ -881,6 +922,9 @@ impl Sema<'_> {
                 let one = match k {
                     ScalarKind::Float => ir::Literal::Float(1.0),
                     ScalarKind::Uint => ir::Literal::Uint(1),
+                    ScalarKind::Int64 => ir::Literal::Int64(1),
+                    ScalarKind::Uint64 => ir::Literal::Uint64(1),
+                    ScalarKind::Double => ir::Literal::Double(1.0),
                     _ => ir::Literal::Int(1),
                 };
                 let one_ty = Type::Scalar(if k == ScalarKind::Bool {
@@ -953,7 +997,7 @@ impl Sema<'_> {
                     ),
                     U::Not => (ir::UnaryOp::Not, Type::vec(ScalarKind::Bool, n)),
                     _ => {
-                        if k == ScalarKind::Float {
+                        if k.is_float() {
                             self.error(
                                 Diagnostic::error("E0221", span, "`~` needs an integer operand")
                                     .with_label(format!("found `{}`", self.type_str(&ty))),
@@ -976,7 +1020,12 @@ impl Sema<'_> {
                 let Some(v) = self.coerce(cx, (v, ty), &rt, span) else {
                     return Val::Poison;
                 };
-                Val::Value(cx.push(ExprKind::Unary(op, v), rt.clone(), span), rt)
+                let wide = cx.wide_literals.get(&v).copied();
+                let id = cx.push(ExprKind::Unary(op, v), rt.clone(), span);
+                if let (Some(w), ir::UnaryOp::Neg) = (wide, op) {
+                    cx.wide_literals.insert(id, -w);
+                }
+                Val::Value(id, rt)
             }
         }
     }
@@ -1075,7 +1124,7 @@ impl Sema<'_> {
                 (common_kind(ka, kb), ScalarKind::Bool)
             }
             B::And | B::Or | B::Xor | B::Shl | B::Shr => {
-                if ka == ScalarKind::Float || kb == ScalarKind::Float {
+                if ka.is_float() || kb.is_float() {
                     self.error(
                         Diagnostic::error(
                             "E0221",

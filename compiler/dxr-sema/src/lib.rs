@@ -1035,6 +1035,21 @@ impl<'a> Sema<'a> {
             pack,
         } in members
         {
+            if self.module.contains_64bit(&ty) {
+                self.error(
+                    Diagnostic::error(
+                        "E0211",
+                        tspan,
+                        format!(
+                            "`{}`: 64-bit constant buffer members are not supported yet",
+                            self.module.type_name(&ty)
+                        ),
+                    )
+                    .with_label("64-bit member")
+                    .with_note("64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only"),
+                );
+                continue;
+            }
             let Some((size, align_row)) = self.module.cbuffer_size(&ty, row_major) else {
                 self.error(
                     Diagnostic::error(

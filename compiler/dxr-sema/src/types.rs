@@ -42,9 +42,6 @@ fn unsupported_scalar(name: &str) -> Option<&'static str> {
     // `double3`, `int64_t2x2`: the scalar name without vector or matrix dimensions.
     let base = name.trim_end_matches(|c: char| c.is_ascii_digit() || c == 'x');
     match base {
-        "double" | "float64_t" | "int64_t" | "uint64_t" => {
-            Some("64-bit types are not implemented yet; use float, int or uint")
-        }
         "float16_t" | "int16_t" | "uint16_t" => Some(
             "explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types",
         ),
@@ -69,6 +66,10 @@ fn numeric_type(name: &str) -> Option<(ScalarKind, u8, u8)> {
         ("half", ScalarKind::Float),
         ("min16float", ScalarKind::Float),
         ("min10float", ScalarKind::Float),
+        ("double", ScalarKind::Double),
+        ("float64_t", ScalarKind::Double),
+        ("int64_t", ScalarKind::Int64),
+        ("uint64_t", ScalarKind::Uint64),
     ];
     // Longest prefix first, so that `uint` is not read as `u` + `int`.
     let mut best: Option<(&str, ScalarKind)> = None;
@@ -104,6 +105,9 @@ impl Sema<'_> {
                 );
                 return None;
             }
+            if kind.is_64bit() && (rows > 0 || cols > 1) {
+                return self.unsupported_64bit_shape(name, t.span);
+            }
             if rows > 0 {
                 return Some(ir::Type::Matrix(kind, rows, cols));
             }
@@ -131,6 +135,9 @@ impl Sema<'_> {
                         let r = self.const_u32(r)?;
                         let c = self.const_u32(c)?;
                         match inner {
+                            ir::Type::Scalar(k) if k.is_64bit() => {
+                                self.unsupported_64bit_shape("matrix<…>", t.span)
+                            }
                             ir::Type::Scalar(k) if (1..=4).contains(&r) && (1..=4).contains(&c) => {
                                 Some(ir::Type::Matrix(k, r as u8, c as u8))
                             }
@@ -165,6 +172,9 @@ impl Sema<'_> {
                         let inner = self.resolve_type(inner)?;
                         let n = self.const_u32(n)?;
                         match (inner, n) {
+                            (ir::Type::Scalar(k), 2..=4) if k.is_64bit() => {
+                                self.unsupported_64bit_shape("vector<…>", t.span)
+                            }
                             (ir::Type::Scalar(k), 1..=4) => Some(ir::Type::vec(k, n as u8)),
                             _ => {
                                 self.error(
@@ -254,6 +264,18 @@ impl Sema<'_> {
                         return None;
                     }
                 };
+                if self.module.contains_64bit(&elem) {
+                    self.error(
+                        Diagnostic::error(
+                            "E0211",
+                            t.span,
+                            format!("64-bit elements in `{name}` are not supported yet"),
+                        )
+                        .with_label("element type with a 64-bit member")
+                        .with_note("64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only"),
+                    );
+                    return None;
+                }
                 let ok = if structured {
                     elem.is_value() || self.is_numeric_aggregate(&elem)
                 } else {
@@ -302,7 +324,9 @@ impl Sema<'_> {
                     }
                 };
                 return match texel {
-                    ir::Type::Scalar(k) | ir::Type::Vector(k, _) if k != ScalarKind::Bool => {
+                    ir::Type::Scalar(k) | ir::Type::Vector(k, _)
+                        if k != ScalarKind::Bool && !k.is_64bit() =>
+                    {
                         let n = texel.components().unwrap_or(1);
                         let rw = name.starts_with("RW");
                         let shape = dxr_abi::TextureShape::ALL
@@ -395,6 +419,23 @@ impl Sema<'_> {
             Diagnostic::error("E0211", t.span, format!("{what} is not supported yet"))
                 .with_label("unsupported type")
                 .with_note("spec/hlsl-subset.md lists what is supported"),
+        );
+        None
+    }
+}
+
+impl Sema<'_> {
+    fn unsupported_64bit_shape(&mut self, name: &str, span: dxr_diag::Span) -> Option<ir::Type> {
+        self.error(
+            Diagnostic::error(
+                "E0211",
+                span,
+                format!("`{name}`: vectors and matrices of 64-bit types are not supported yet"),
+            )
+            .with_label("64-bit vector or matrix")
+            .with_note(
+                "scalar double, int64_t and uint64_t are supported; use one scalar per component",
+            ),
         );
         None
     }
