@@ -3,8 +3,6 @@
 // error. (`class` itself is accepted: HLSL classes are structs.)
 RWStructuredBuffer<float> Out;
 Texture2D<float4> textures[] : register(t0);
-//                ^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: unbounded resource arrays are not supported yet: `textures`
-//                = give the array a size (one binding per element); uses of this array are not reported again
 SamplerComparisonState shadowSampler;
 AppendStructuredBuffer<float> appended;
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `AppendStructuredBuffer` is not supported yet

@@ -38,6 +38,10 @@ pub struct Options {
     pub keep_clif: bool,
     /// `-D NAME=VALUE` preprocessor definitions.
     pub defines: Vec<(String, String)>,
+    /// Descriptor counts of unbounded resource arrays (`Texture2D textures[]`), by name: the
+    /// array gets one binding per descriptor (`textures[0]` …); an array not named has none,
+    /// so every element reads as unbound (0) and writes to it are dropped.
+    pub array_sizes: Vec<(String, u32)>,
 }
 
 /// How long each phase took.
@@ -147,7 +151,12 @@ pub fn check_files_with(
     let (ast, parse_diags) = dxr_syntax::parse_tokens(first, tokens);
     diags.extend(parse_diags);
     let t1 = Instant::now();
-    let lowered = dxr_sema::lower(&ast);
+    let lowered = dxr_sema::lower_with(
+        &ast,
+        &dxr_sema::LowerOptions {
+            array_sizes: opts.array_sizes.iter().cloned().collect(),
+        },
+    );
     diags.extend(lowered.diagnostics);
     for d in &mut diags {
         add_expansion_notes(d, &expansions);

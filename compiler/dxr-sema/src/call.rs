@@ -230,6 +230,19 @@ impl Sema<'_> {
         if matches!(name.name.as_str(), "sincos" | "modf") {
             return self.out_math(cx, name, args, span);
         }
+        if name.name == "NonUniformResourceIndex" {
+            // A hint that the index differs between GPU lanes; each invocation runs alone here.
+            if !self.arity(name, args, 1, span) {
+                return Val::Poison;
+            }
+            let Some(v) = self.value(cx, &args[0]) else {
+                return Val::Poison;
+            };
+            return match self.coerce(cx, v, &Type::UINT, args[0].span) {
+                Some(id) => Val::Value(id, Type::UINT),
+                None => Val::Poison,
+            };
+        }
         if name.name == "fma"
             || name.name == "asdouble"
             || (name.name == "asuint" && args.len() == 3)

@@ -412,8 +412,10 @@ impl Sema<'_> {
             }
             K::Index(base, index) => {
                 if let ast::ExprKind::Ident(id) = &base.kind {
-                    if let Some(GlobalName::ResourceArray(ids, ty)) = self.lookup_global(&id.name) {
-                        return self.resource_element(cx, id, &ids, ty, index);
+                    if let Some(GlobalName::ResourceArray(ids, ty, unbounded)) =
+                        self.lookup_global(&id.name)
+                    {
+                        return self.resource_element(cx, id, &ids, ty, unbounded, index);
                     }
                 }
                 let base = self.expr(cx, base);
@@ -1671,18 +1673,22 @@ impl Sema<'_> {
         Val::Poison
     }
 
-    /// `textures[2]`: the element's own binding. The index must be a constant: dynamic indexing
-    /// would need descriptor indexing, which is not supported yet.
+    /// `textures[2]`: the element's own binding; `textures[i]`: an alias bound at run time.
+    /// An unbounded array's size comes from the run, so a constant index past it is not an
+    /// error there: it selects the null descriptor like a run-time one.
     fn resource_element(
         &mut self,
         cx: &mut FnCx,
         id: &ast::Ident,
         ids: &[ir::GlobalId],
         ty: Type,
+        unbounded: bool,
         index: &ast::Expr,
     ) -> Val {
         let errors = self.diags.len();
-        let i = self.const_i64(index);
+        let i = self
+            .const_i64(index)
+            .filter(|i| !unbounded || usize::try_from(*i).is_ok_and(|i| i < ids.len()));
         let Some(i) = i else {
             // A run-time index: an alias global that a BindResource points at the element
             // (out of range: the null descriptor, so reads give 0 and writes are dropped).
@@ -1693,8 +1699,10 @@ impl Sema<'_> {
             else {
                 return Val::Poison;
             };
-            let first = match self.module.global(ids[0]).kind {
-                ir::GlobalKind::Resource { slot, .. } => slot,
+            let first = match ids.first().map(|g| &self.module.global(*g).kind) {
+                Some(ir::GlobalKind::Resource { slot, .. }) => *slot,
+                // An unbounded array with no descriptors: every index is out of range.
+                None => 0,
                 _ => return Val::Poison,
             };
             let Type::Resource(rt) = &ty else {

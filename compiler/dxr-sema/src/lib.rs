@@ -32,9 +32,9 @@ enum GlobalName {
     Enum(i32),
     /// A `ConstantBuffer<S>`: its members are the globals named `name.member`.
     View(ir::StructId),
-    /// A fixed-size array of resources: one global (and binding slot) per element, indexed
-    /// with constants.
-    ResourceArray(Vec<ir::GlobalId>, ir::Type),
+    /// An array of resources: one global (and binding slot) per element. `true` for an
+    /// unbounded array (`T name[]`), whose size the run gives ([`LowerOptions::array_sizes`]).
+    ResourceArray(Vec<ir::GlobalId>, ir::Type, bool),
 }
 
 #[derive(Clone, Debug)]
@@ -134,6 +134,8 @@ struct CBufferMember {
 }
 
 struct Sema<'a> {
+    /// Descriptor counts of unbounded resource arrays, by name.
+    array_sizes: HashMap<String, u32>,
     /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
     cur_ns: String,
     /// Methods by struct: (name, function).
@@ -196,9 +198,23 @@ pub struct Lowered {
     pub facts: Vec<FunctionFacts>,
 }
 
+/// What lowering needs to know beyond the source.
+#[derive(Clone, Debug, Default)]
+pub struct LowerOptions {
+    /// Descriptor counts of unbounded resource arrays (`Texture2D t[]`) by name; an array not
+    /// named here has none, so every element reads as unbound.
+    pub array_sizes: HashMap<String, u32>,
+}
+
 /// Lowers a parsed file to IR.
 pub fn lower(file: &ast::File) -> Lowered {
+    lower_with(file, &LowerOptions::default())
+}
+
+/// Lowers a parsed file to IR with options.
+pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
+        array_sizes: opts.array_sizes.clone(),
         cur_ns: String::new(),
         methods: HashMap::new(),
         module: ir::Module::default(),
@@ -1221,8 +1237,33 @@ impl<'a> Sema<'a> {
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
             // `Texture2D t[4]`: four bindings `t[0]` … `t[3]`, indexed with constants.
+            // `Texture2D t[]`: as many bindings as the run declares (`LowerOptions`).
+            let unbounded = matches!(d.array.as_slice(), [None]);
             let fixed = match d.array.as_slice() {
                 [Some(n)] => self.const_u32(n).filter(|n| (1..=4096).contains(n)),
+                [None] if matches!(ty, ir::Type::Resource(_)) => {
+                    let n = self
+                        .array_sizes
+                        .get(&self.qualify(&d.name.name))
+                        .or_else(|| self.array_sizes.get(&d.name.name))
+                        .copied()
+                        .unwrap_or(0);
+                    if n > 65536 {
+                        self.error(
+                            Diagnostic::error(
+                                "E0211",
+                                d.span,
+                                format!(
+                                    "`{}` is given {n} descriptors; at most 65536 are supported",
+                                    d.name.name
+                                ),
+                            )
+                            .with_label("unbounded resource array"),
+                        );
+                        continue;
+                    }
+                    Some(n)
+                }
                 _ => None,
             };
             if let (ir::Type::Resource(rt), Some(n)) = (&ty, fixed) {
@@ -1257,7 +1298,10 @@ impl<'a> Sema<'a> {
                     });
                     ids.push(g);
                 }
-                self.define_global(&d.name, GlobalName::ResourceArray(ids, ty.clone()));
+                self.define_global(
+                    &d.name,
+                    GlobalName::ResourceArray(ids, ty.clone(), unbounded),
+                );
                 continue;
             }
             if let (ir::Type::Resource(_), false) = (&ty, d.array.is_empty()) {
@@ -1265,10 +1309,10 @@ impl<'a> Sema<'a> {
                     Diagnostic::error(
                         "E0211",
                         d.span,
-                        format!("unbounded resource arrays are not supported yet: `{}`", d.name.name),
+                        format!("multi-dimensional resource arrays are not supported yet: `{}`", d.name.name),
                     )
                     .with_label("array of resources")
-                    .with_note("give the array a size (one binding per element); uses of this array are not reported again"),
+                    .with_note("use one dimension (one binding per element); uses of this array are not reported again"),
                 );
                 self.globals.insert(
                     self.qualify(&d.name.name),

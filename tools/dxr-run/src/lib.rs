@@ -495,6 +495,7 @@ pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), Run
             .iter()
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect(),
+        array_sizes: run.spec.array_sizes(),
     };
     let mut includes = FsIncludes {
         dirs: run

@@ -38,6 +38,36 @@ pub struct RunFile {
     /// Samplers by binding name.
     #[serde(default)]
     pub samplers: BTreeMap<String, SamplerSpec>,
+    /// Descriptor counts of unbounded resource arrays (`Texture2D t[]`) by name. An array not
+    /// named here gets one more than the highest element index the bindings above use.
+    #[serde(default)]
+    pub resource_arrays: BTreeMap<String, u32>,
+}
+
+impl RunFile {
+    /// The descriptor count of each unbounded array the run can mean: the explicit ones, and for
+    /// every other `name[i]` binding key, the highest `i` + 1.
+    pub fn array_sizes(&self) -> Vec<(String, u32)> {
+        let mut sizes = self.resource_arrays.clone();
+        let keys = self
+            .buffers
+            .keys()
+            .chain(self.textures.keys())
+            .chain(self.samplers.keys());
+        for k in keys {
+            let Some((name, rest)) = k.split_once('[') else {
+                continue;
+            };
+            let Some(Ok(i)) = rest.strip_suffix(']').map(str::parse::<u32>) else {
+                continue;
+            };
+            if !self.resource_arrays.contains_key(name) {
+                let e = sizes.entry(name.to_string()).or_insert(0);
+                *e = (*e).max(i.saturating_add(1));
+            }
+        }
+        sizes.into_iter().collect()
+    }
 }
 
 /// `shader = "a.hlsl"` or `shader = ["raygen.hlsl", "hits.hlsl"]`.
