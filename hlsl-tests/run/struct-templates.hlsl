@@ -3,7 +3,7 @@
 //@ buffer: Out = 5
 // Struct templates: one struct per set of template arguments (`Pair<float>`, `Pair<int2>`,
 // `Entry<uint, float3>`), with methods instantiated along, usable as parameters of function
-// templates (given explicitly: deduction looks only at bare template-parameter types).
+// templates (given explicitly, or deduced: `First(r)` with `r` a `Pair<float>` makes T float).
 RWStructuredBuffer<float> Out;
 template<typename T> struct Pair {
     T a;
@@ -27,6 +27,6 @@ void CS() {
     e.key = 7; e.value = float3(0, 1, 2);
     Out[3] = e.key + e.value.z;
     Pair<float> r = { 5, 6 };
-    Out[4] = First<float>(r);
+    Out[4] = First<float>(r) + First(r) * 10;   // 5 + 50
 }
-//@ expect-buffer: Out = 3.5 2 6 9 5
+//@ expect-buffer: Out = 3.5 2 6 9 55

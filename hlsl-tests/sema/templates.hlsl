@@ -1,10 +1,12 @@
 //@ test: check
 // Function template errors: conflicting deductions, a parameter nothing deduces, too many
-// template arguments, and constant template arguments (not supported yet); a struct template
+// template arguments, a constant where a type belongs and a type where a constant belongs; a
+// struct template
 // with the wrong number of arguments; a struct template containing itself; a recursive template
 // (HLSL forbids recursion); one whose instances keep asking for bigger ones.
 template<typename T> T Pick(bool c, T a, T b) { return c ? a : b; }
 template<typename T> T Zero() { return (T)0; }
+template<uint N> float Scaled(float x) { return x * N; }
 template<typename T> struct Box { T v; };
 template<typename T> struct Chain { Chain<T> next; T v; };
 //                          ^^^^^ error[E0203]: `Chain<float>` contains itself
@@ -23,7 +25,9 @@ void CS() {
     Out[2] = Zero<float, int>();
 //           ^^^^ error[E0246]: `Zero` takes 1 template argument, found 2
     Out[3] = Zero<4>();
-//                ^ error[E0246]: template arguments must be types (constant template parameters are not supported yet)
+//                ^ error[E0246]: this template parameter is a type: give a type
+    Out[6] = Scaled<float>(2.0);
+//                  ^^^^^ error[E0246]: this template parameter is a constant: give a constant integer
     Box<float, int> b;
 //  ^^^^^^^^^^^^^^^ error[E0246]: `Box` takes 1 template argument, found 2
     Box<float> c;

@@ -2,7 +2,7 @@
 
 use crate::expr::{FnCx, Val};
 use crate::types::RAY_DESC;
-use crate::Sema;
+use crate::{Sema, TArg};
 use dxr_abi::{IntrinsicKind, ValueType, INTRINSICS};
 use dxr_diag::{suggest, Diagnostic, Span};
 use dxr_ir::{self as ir, ExprKind, MathFn, ScalarKind, Type};
@@ -1155,95 +1155,125 @@ impl Sema<'_> {
         if vals.iter().any(|v| matches!(v, Val::Poison)) {
             return Val::Poison;
         }
-        let mut explicit = Vec::new();
-        for t in targs {
-            match t {
-                ast::TemplateArg::Type(tr) => match self.resolve_type(tr) {
-                    Some(t) => explicit.push(t),
-                    None => return Val::Poison,
-                },
-                ast::TemplateArg::Expr(e) => {
-                    self.error(
-                        Diagnostic::error(
-                            "E0246",
-                            e.span,
-                            "template arguments must be types (constant template parameters are not supported yet)",
-                        )
-                        .with_label("not a type"),
-                    );
-                    return Val::Poison;
-                }
-            }
-        }
         let arg_ty = |v: &Val| match v {
             Val::Value(_, t) | Val::Place(_, t) | Val::Texel(_, _, t) => Some(t.clone()),
             _ => None,
         };
         let mut last_error = None;
         for t in &templates {
-            if explicit.len() > t.params.len() {
-                last_error = Some(format!(
-                    "`{}` takes {} template argument{}, found {}",
-                    name.name,
-                    t.params.len(),
-                    if t.params.len() == 1 { "" } else { "s" },
-                    explicit.len()
+            if targs.len() > t.params.len() {
+                last_error = Some((
+                    name.span,
+                    format!(
+                        "`{}` takes {} template argument{}, found {}",
+                        name.name,
+                        t.params.len(),
+                        if t.params.len() == 1 { "" } else { "s" },
+                        targs.len()
+                    ),
                 ));
                 continue;
             }
-            let mut bound: Vec<Option<Type>> = t.params.iter().map(|_| None).collect();
-            for (i, e) in explicit.iter().enumerate() {
-                bound[i] = Some(e.clone());
+            let mut bound: Vec<Option<TArg>> = t.params.iter().map(|_| None).collect();
+            let before = self.diags.len();
+            let mut bad_explicit = false;
+            for (i, a) in targs.iter().enumerate() {
+                match self.template_arg(a, t.consts[i]) {
+                    Some(v) => bound[i] = Some(v),
+                    None => bad_explicit = true,
+                }
+            }
+            if bad_explicit {
+                // Another overload may take these arguments; report this one's reason only if
+                // none does.
+                let first = self.diags.drain(before..).next();
+                last_error = first.map(|d| (d.span, d.message));
+                continue;
             }
             let mut conflict = None;
-            for (p, v) in t.decl.params.iter().zip(&vals) {
-                let Some(i) = t
-                    .params
-                    .iter()
-                    .position(|n| *n == p.ty.name.name && p.ty.args.is_empty())
-                else {
-                    continue;
-                };
-                let Some(at) = arg_ty(v) else { continue };
-                match &bound[i] {
+            let mut bind =
+                |bound: &mut Vec<Option<TArg>>, i: usize, at: TArg, s: &Self| match &bound[i] {
                     None => bound[i] = Some(at),
-                    Some(b) if *b != at && i >= explicit.len() => {
+                    Some(b) if *b != at && i >= targs.len() => {
                         conflict = Some(format!(
                             "template parameter `{}` of `{}` is deduced as both `{}` and `{}`",
                             t.params[i],
                             name.name,
-                            self.type_str(b),
-                            self.type_str(&at)
+                            s.show_targs(std::slice::from_ref(b)),
+                            s.show_targs(std::slice::from_ref(&at))
                         ));
                     }
                     Some(_) => {}
+                };
+            for (p, v) in t.decl.params.iter().zip(&vals) {
+                let Some(at) = arg_ty(v) else { continue };
+                let param_index = |n: &str, is_const: bool| {
+                    t.params
+                        .iter()
+                        .zip(&t.consts)
+                        .position(|(p, c)| p == n && *c == is_const)
+                };
+                if p.ty.args.is_empty() {
+                    if let Some(i) = param_index(&p.ty.name.name, false) {
+                        bind(&mut bound, i, TArg::Type(at), self);
+                    }
+                    continue;
+                }
+                // `Pair<T>` given a `Pair<float>`: T is what that instance was made with.
+                let Type::Struct(sid) = at else { continue };
+                let Some((sq, _)) = self.lookup_struct_template(&p.ty.name.name) else {
+                    continue;
+                };
+                let Some(made_with) = self
+                    .struct_instances
+                    .iter()
+                    .find(|((n, _), ty)| *n == sq && **ty == Type::Struct(sid))
+                    .map(|((_, a), _)| a.clone())
+                else {
+                    continue;
+                };
+                for (written, value) in p.ty.args.iter().zip(made_with) {
+                    let n = match written {
+                        ast::TemplateArg::Type(tr) if tr.args.is_empty() => &tr.name.name,
+                        ast::TemplateArg::Expr(ast::Expr {
+                            kind: ast::ExprKind::Ident(id),
+                            ..
+                        }) => &id.name,
+                        _ => continue,
+                    };
+                    if let Some(i) = param_index(n, matches!(value, TArg::Const(_))) {
+                        bind(&mut bound, i, value, self);
+                    }
                 }
             }
             if let Some(c) = conflict {
-                last_error = Some(c);
+                last_error = Some((name.span, c));
                 continue;
             }
             if let Some(i) = bound.iter().position(|b| b.is_none()) {
-                last_error = Some(format!(
-                    "cannot deduce template parameter `{}` of `{}`: give it as `{}<…>(…)`",
-                    t.params[i], name.name, name.name
+                last_error = Some((
+                    name.span,
+                    format!(
+                        "cannot deduce template parameter `{}` of `{}`: give it as `{}<…>(…)`",
+                        t.params[i], name.name, name.name
+                    ),
                 ));
                 continue;
             }
-            let types: Vec<Type> = bound.into_iter().flatten().collect();
-            let Some(fid) = self.instantiate(&qname, t, types) else {
+            let targs: Vec<TArg> = bound.into_iter().flatten().collect();
+            let Some(fid) = self.instantiate(&qname, t, targs) else {
                 return Val::Poison;
             };
             return self.call_with_vals(cx, &[fid], name, vals, spans, args.len(), span);
         }
-        self.error(
-            Diagnostic::error(
-                "E0246",
-                name.span,
-                last_error.unwrap_or_else(|| format!("no instance of `{}` fits", name.name)),
-            )
-            .with_label("template call"),
-        );
+        let (at, msg) = last_error
+            .unwrap_or_else(|| (name.span, format!("no instance of `{}` fits", name.name)));
+        let label = if at == name.span {
+            "template call"
+        } else {
+            "template argument"
+        };
+        self.error(Diagnostic::error("E0246", at, msg).with_label(label));
         Val::Poison
     }
 

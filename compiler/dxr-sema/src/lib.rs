@@ -73,8 +73,8 @@ struct Body<'a> {
     ns: String,
     /// For methods: the struct `this` refers to.
     this: Option<ir::StructId>,
-    /// For template instances: the template parameters' types.
-    bindings: Vec<(String, ir::Type)>,
+    /// For template instances: the template parameters' arguments.
+    bindings: Vec<(String, TArg)>,
     /// For instances of functions with resource parameters: each such parameter's resource.
     aliases: Vec<(String, ir::GlobalId, ir::Type)>,
     /// How many instantiations led here (0 for written functions).
@@ -85,6 +85,8 @@ struct Body<'a> {
 #[derive(Clone)]
 struct FnTemplate<'a> {
     params: Vec<String>,
+    /// Per parameter: whether it is a constant (`uint N`) rather than a type.
+    consts: Vec<bool>,
     decl: &'a ast::FunctionDecl,
     ns: String,
 }
@@ -118,8 +120,23 @@ const MAX_INSTANTIATION_DEPTH: u32 = 64;
 #[derive(Clone)]
 struct StructTemplate<'a> {
     params: Vec<String>,
+    /// Per parameter: whether it is a constant (`uint N`) rather than a type.
+    consts: Vec<bool>,
     decl: &'a ast::StructDecl,
     ns: String,
+}
+
+/// What binding template parameters shadowed, restored afterwards.
+enum Shadowed {
+    Type(String, Option<ir::Type>),
+    Global(String, Option<GlobalName>),
+}
+
+/// A template argument: a type, or the value of a constant parameter.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum TArg {
+    Type(ir::Type),
+    Const(i32),
 }
 
 /// A constant-buffer member being laid out.
@@ -161,15 +178,15 @@ struct Sema<'a> {
     /// The instantiation depth of the body being lowered.
     instance_depth: u32,
     /// Instances by template name and argument types.
-    instances: HashMap<(String, Vec<ir::Type>), ir::FuncId>,
+    instances: HashMap<(String, Vec<TArg>), ir::FuncId>,
     /// Where each subobject is declared, for diagnostics.
     subobject_spans: HashMap<String, Span>,
     /// Struct templates by qualified name.
     struct_templates: HashMap<String, StructTemplate<'a>>,
     /// Struct instances by template name and argument types.
-    struct_instances: HashMap<(String, Vec<ir::Type>), ir::Type>,
+    struct_instances: HashMap<(String, Vec<TArg>), ir::Type>,
     /// Struct instances being declared (to catch a struct that contains itself).
-    instantiating_structs: Vec<(String, Vec<ir::Type>)>,
+    instantiating_structs: Vec<(String, Vec<TArg>)>,
     /// Instance bodies still to lower.
     pending: Vec<Body<'a>>,
     globals: HashMap<String, GlobalName>,
@@ -331,6 +348,7 @@ impl<'a> Sema<'a> {
                             .or_default()
                             .push(FnTemplate {
                                 params: Vec::new(),
+                                consts: Vec::new(),
                                 decl: f,
                                 ns: self.cur_ns.clone(),
                             });
@@ -367,7 +385,8 @@ impl<'a> Sema<'a> {
                         .entry(self.qualify(&f.name.name))
                         .or_default()
                         .push(FnTemplate {
-                            params: params.iter().map(|p| p.name.clone()).collect(),
+                            params: params.iter().map(|p| p.name.name.clone()).collect(),
+                            consts: params.iter().map(|p| p.constant.is_some()).collect(),
                             decl: f,
                             ns: self.cur_ns.clone(),
                         });
@@ -381,7 +400,8 @@ impl<'a> Sema<'a> {
                     self.struct_templates.insert(
                         self.qualify(&st.name.name),
                         StructTemplate {
-                            params: params.iter().map(|p| p.name.clone()).collect(),
+                            params: params.iter().map(|p| p.name.name.clone()).collect(),
+                            consts: params.iter().map(|p| p.constant.is_some()).collect(),
                             decl: st,
                             ns: self.cur_ns.clone(),
                         },
@@ -392,7 +412,7 @@ impl<'a> Sema<'a> {
                         ast::Item::Struct(s) => Some(("struct", &s.name)),
                         _ => None,
                     };
-                    let names: Vec<&str> = params.iter().map(|p| p.name.as_str()).collect();
+                    let names: Vec<&str> = params.iter().map(|p| p.name.name.as_str()).collect();
                     let mut d = Diagnostic::error(
                         "E0211",
                         *span,
@@ -424,20 +444,100 @@ impl<'a> Sema<'a> {
     }
 
     /// Makes template parameters name types; returns what they shadowed.
-    fn bind_types(&mut self, bindings: &[(String, ir::Type)]) -> Vec<(String, Option<ir::Type>)> {
+    /// Constant parameters become constants of the current namespace (like enumerators).
+    fn bind_types(&mut self, bindings: &[(String, TArg)]) -> Vec<Shadowed> {
         bindings
             .iter()
-            .map(|(n, t)| (n.clone(), self.types.insert(n.clone(), t.clone())))
+            .map(|(n, a)| match a {
+                TArg::Type(t) => Shadowed::Type(n.clone(), self.types.insert(n.clone(), t.clone())),
+                TArg::Const(v) => {
+                    let q = self.qualify(n);
+                    let old = self.globals.insert(q.clone(), GlobalName::Enum(*v));
+                    Shadowed::Global(q, old)
+                }
+            })
             .collect()
     }
 
-    fn unbind_types(&mut self, saved: Vec<(String, Option<ir::Type>)>) {
-        for (n, old) in saved.into_iter().rev() {
-            match old {
-                Some(t) => self.types.insert(n, t),
-                None => self.types.remove(&n),
-            };
+    fn unbind_types(&mut self, saved: Vec<Shadowed>) {
+        for s in saved.into_iter().rev() {
+            match s {
+                Shadowed::Type(n, Some(t)) => {
+                    self.types.insert(n, t);
+                }
+                Shadowed::Type(n, None) => {
+                    self.types.remove(&n);
+                }
+                Shadowed::Global(n, Some(g)) => {
+                    self.globals.insert(n, g);
+                }
+                Shadowed::Global(n, None) => {
+                    self.globals.remove(&n);
+                }
+            }
         }
+    }
+
+    /// A written template argument for a parameter that is a constant (`is_const`) or a type:
+    /// a type, or a constant integer in the range of `int`. Reports a mismatch.
+    pub(crate) fn template_arg(&mut self, a: &ast::TemplateArg, is_const: bool) -> Option<TArg> {
+        match (a, is_const) {
+            (ast::TemplateArg::Type(tr), false) => self.resolve_type(tr).map(TArg::Type),
+            (ast::TemplateArg::Expr(e), true) => {
+                let v = self.const_i64(e)?;
+                match i32::try_from(v).or_else(|_| u32::try_from(v).map(|u| u as i32)) {
+                    Ok(v) => Some(TArg::Const(v)),
+                    Err(_) => {
+                        self.error(
+                            Diagnostic::error("E0209", e.span, format!("{v} is out of range here"))
+                                .with_label("a constant template argument is a 32-bit integer"),
+                        );
+                        None
+                    }
+                }
+            }
+            (ast::TemplateArg::Type(tr), true) => {
+                // An identifier the parser took for a type may still name a constant.
+                if tr.args.is_empty() && self.lookup_global(&tr.name.name).is_some() {
+                    let e = ast::Expr {
+                        kind: ast::ExprKind::Ident(tr.name.clone()),
+                        span: tr.span,
+                    };
+                    return self.template_arg(&ast::TemplateArg::Expr(e), true);
+                }
+                self.error(
+                    Diagnostic::error(
+                        "E0246",
+                        tr.span,
+                        "this template parameter is a constant: give a constant integer",
+                    )
+                    .with_label("a type"),
+                );
+                None
+            }
+            (ast::TemplateArg::Expr(e), false) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0246",
+                        e.span,
+                        "this template parameter is a type: give a type",
+                    )
+                    .with_label("not a type"),
+                );
+                None
+            }
+        }
+    }
+
+    /// How template arguments are shown in instance names: `float, 3`.
+    pub(crate) fn show_targs(&self, args: &[TArg]) -> String {
+        args.iter()
+            .map(|a| match a {
+                TArg::Type(t) => self.module.type_name(t),
+                TArg::Const(v) => v.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 
     /// The function templates `name` may stand for, with their qualified name.
@@ -515,7 +615,7 @@ impl<'a> Sema<'a> {
         &mut self,
         qname: &str,
         t: &FnTemplate<'a>,
-        args: Vec<ir::Type>,
+        args: Vec<TArg>,
     ) -> Option<ir::FuncId> {
         let key = (qname.to_string(), args.clone());
         if let Some(id) = self.instances.get(&key) {
@@ -534,8 +634,7 @@ impl<'a> Sema<'a> {
             );
             return None;
         }
-        let bindings: Vec<(String, ir::Type)> =
-            t.params.iter().cloned().zip(args.clone()).collect();
+        let bindings: Vec<(String, TArg)> = t.params.iter().cloned().zip(args.clone()).collect();
         let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
         let saved = self.bind_types(&bindings);
         let id = self.declare_function(t.decl, None);
@@ -549,8 +648,7 @@ impl<'a> Sema<'a> {
                 self.functions.remove(qname);
             }
         }
-        let shown: Vec<String> = args.iter().map(|a| self.module.type_name(a)).collect();
-        self.module.functions[id.0 as usize].name = format!("{qname}<{}>", shown.join(", "));
+        self.module.functions[id.0 as usize].name = format!("{qname}<{}>", self.show_targs(&args));
         self.instances.insert(key, id);
         self.pending.push(Body {
             id,
@@ -790,14 +888,13 @@ impl<'a> Sema<'a> {
         &mut self,
         qname: &str,
         t: &StructTemplate<'a>,
-        args: Vec<ir::Type>,
+        args: Vec<TArg>,
     ) -> Option<ir::Type> {
         let key = (qname.to_string(), args.clone());
         if let Some(ty) = self.struct_instances.get(&key) {
             return Some(ty.clone());
         }
-        let shown: Vec<String> = args.iter().map(|a| self.module.type_name(a)).collect();
-        let display = format!("{}<{}>", t.decl.name.name, shown.join(", "));
+        let display = format!("{}<{}>", t.decl.name.name, self.show_targs(&args));
         if self.instantiating_structs.contains(&key) {
             // `template<typename T> struct A { A<T> x; }`: a struct cannot hold itself.
             self.error(
@@ -811,7 +908,7 @@ impl<'a> Sema<'a> {
             return None;
         }
         self.instantiating_structs.push(key.clone());
-        let bindings: Vec<(String, ir::Type)> = t.params.iter().cloned().zip(args).collect();
+        let bindings: Vec<(String, TArg)> = t.params.iter().cloned().zip(args).collect();
         let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
         let saved = self.bind_types(&bindings);
         let inst_qname = self.qualify(&display);

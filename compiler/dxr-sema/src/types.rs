@@ -354,24 +354,7 @@ impl Sema<'_> {
             _ => {}
         }
         if let Some((qname, tmpl)) = self.lookup_struct_template(name) {
-            let mut args = Vec::new();
-            for a in &t.args {
-                match a {
-                    ast::TemplateArg::Type(tr) => args.push(self.resolve_type(tr)?),
-                    ast::TemplateArg::Expr(e) => {
-                        self.error(
-                            Diagnostic::error(
-                                "E0246",
-                                e.span,
-                                "template arguments must be types (constant template parameters are not supported yet)",
-                            )
-                            .with_label("not a type"),
-                        );
-                        return None;
-                    }
-                }
-            }
-            if args.len() != tmpl.params.len() {
+            if t.args.len() != tmpl.params.len() {
                 self.error(
                     Diagnostic::error(
                         "E0246",
@@ -380,12 +363,16 @@ impl Sema<'_> {
                             "`{name}` takes {} template argument{}, found {}",
                             tmpl.params.len(),
                             if tmpl.params.len() == 1 { "" } else { "s" },
-                            args.len()
+                            t.args.len()
                         ),
                     )
                     .with_label("template arguments"),
                 );
                 return None;
+            }
+            let mut args = Vec::new();
+            for (a, is_const) in t.args.iter().zip(&tmpl.consts) {
+                args.push(self.template_arg(a, *is_const)?);
             }
             return self.instantiate_struct(&qname, &tmpl, args);
         }

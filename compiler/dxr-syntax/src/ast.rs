@@ -35,8 +35,8 @@ pub enum Item {
     Namespace(Ident, Vec<Item>, Span),
     /// `enum E { … };` or `enum class E { … };`
     Enum(EnumDecl),
-    /// `template <typename T> …` (recognised so that it can be reported, not supported yet)
-    Template(Vec<Ident>, Box<Item>, Span),
+    /// `template <typename T, uint N> …` before a function or struct
+    Template(Vec<TemplateParam>, Box<Item>, Span),
     /// A recognised construct outside the subset (interfaces), to be reported.
     Unsupported(String, Span),
     /// What remained of a declaration after a syntax error.
@@ -63,6 +63,15 @@ pub struct TypeRef {
     pub args: Vec<TemplateArg>,
     /// The whole type.
     pub span: Span,
+}
+
+/// One template parameter: `typename T` / `class T`, or a constant `uint N`.
+#[derive(Clone, Debug)]
+pub struct TemplateParam {
+    /// The name.
+    pub name: Ident,
+    /// The type of a constant parameter; `None` for a type parameter.
+    pub constant: Option<TypeRef>,
 }
 
 /// One template argument.
