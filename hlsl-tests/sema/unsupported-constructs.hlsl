@@ -14,8 +14,6 @@ StructuredBuffer<double> doubles;
 cbuffer Wide { uint64_t seed; };
 //             ^^^^^^^^ error[E0211]: `uint64_t`: 64-bit constant buffer members are not supported yet
 //             = 64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only
-interface IShape { float Area(); };
-//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: interfaces (`IShape`) are not supported yet
 class Circle { float r; float Area() { return 3.14 * r * r; } };
 struct V { float x; V operator+(V o) { V v; v.x = x + o.x; return v; } };
 //                    ^^^^^^^^^ error[E0211]: operator overloading (`operator+`) is not supported yet

@@ -579,6 +579,9 @@ pub enum PlaceElem {
     /// A texel of a `RWTexture2D` by its `uint2` coordinate (first step from the texture;
     /// atomics only, bounds-checked like other accesses).
     Texel(ExprId),
+    /// The struct viewed as its base struct (`struct D : B`): the same memory, since a derived
+    /// struct starts with its base's fields.
+    Base(StructId),
 }
 
 /// An lvalue path.

@@ -325,6 +325,10 @@ impl Printer<'_> {
                         let _ = write!(s, ".f{i}");
                     }
                 }
+                PlaceElem::Base(b) => {
+                    let _ = write!(s, ".({})", self.m.struct_def(*b).name);
+                    ty = Type::Struct(*b);
+                }
                 PlaceElem::Index(i) => {
                     let _ = write!(s, "[{}]", self.expr(*i));
                     if let Type::Array(t, _) = ty {

@@ -732,6 +732,7 @@ impl Gen<'_, '_> {
         for e in &p.path {
             match e {
                 ir::PlaceElem::Texel(_) => {}
+                ir::PlaceElem::Base(b) => ty = Type::Struct(*b),
                 ir::PlaceElem::Field(i) => {
                     let Type::Struct(s) = ty else {
                         return err("field of a non-struct");

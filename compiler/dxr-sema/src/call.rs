@@ -268,6 +268,28 @@ impl Sema<'_> {
         {
             return self.resource_fn_call(cx, name, args, span);
         }
+        // Inside a method, an inherited method the struct does not define itself is called on
+        // `this` viewed as the base that defines it.
+        if let Some(sid) = cx.this_struct {
+            let own = self
+                .methods
+                .get(&sid)
+                .is_some_and(|ms| ms.iter().any(|(n, _)| *n == name.name));
+            if !own {
+                if let Some((b, inherited)) = self.base_methods(sid, &name.name) {
+                    let mut this = ir::Place::root(ir::PlaceRoot::Param(0));
+                    this.path.push(ir::PlaceElem::Base(b));
+                    return self.user_call(
+                        cx,
+                        &inherited,
+                        name,
+                        args,
+                        span,
+                        Some((this, Type::Struct(b))),
+                    );
+                }
+            }
+        }
         if let Some(cands) = self.lookup_functions(&name.name) {
             // Inside a method, a sibling method is called on `this`.
             let receiver = cx.this_struct.and_then(|sid| {
@@ -938,6 +960,18 @@ impl Sema<'_> {
             })
             .unwrap_or_default();
         if cands.is_empty() {
+            if let Some((b, inherited)) = self.base_methods(sid, &m.name) {
+                let mut place = place;
+                place.path.push(ir::PlaceElem::Base(b));
+                return self.user_call(
+                    cx,
+                    &inherited,
+                    m,
+                    args,
+                    span,
+                    Some((place, Type::Struct(b))),
+                );
+            }
             let def = self.module.struct_def(sid).clone();
             let names: Vec<&str> = self
                 .methods

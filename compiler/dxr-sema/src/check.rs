@@ -400,6 +400,7 @@ fn mark_place(m: &ir::Module, f: &ir::Function, p: &ir::Place, read: &mut HashSe
                 ty = m.struct_def(*sid).fields[*i as usize].1.clone();
             }
             (ir::PlaceElem::Index(_), Type::Array(el, _)) => ty = (**el).clone(),
+            (ir::PlaceElem::Base(b), _) => ty = Type::Struct(*b),
             _ => return,
         }
     }

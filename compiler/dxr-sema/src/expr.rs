@@ -1934,7 +1934,8 @@ impl Sema<'_> {
             };
             let c = vt.components().unwrap_or(1);
             count = count.saturating_add(c);
-            match self.coerce(cx, (v, vt), &Type::vec(k, c), a.span) {
+            // A constructor names its type: its conversions are explicit (no W0002), as DXC.
+            match self.convert(cx, (v, vt), &Type::vec(k, c), a.span, true) {
                 Some(v) => parts.push(v),
                 None => ok = false,
             }

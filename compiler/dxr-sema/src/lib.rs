@@ -151,6 +151,13 @@ struct CBufferMember {
 }
 
 struct Sema<'a> {
+    /// Interfaces by qualified name.
+    interfaces: HashMap<String, &'a ast::StructDecl>,
+    /// Each derived struct's base struct.
+    base_of: HashMap<ir::StructId, ir::StructId>,
+    /// Every method a struct has, inherited ones first (overridden ones left out), for the
+    /// structs that derive from it.
+    struct_methods: HashMap<ir::StructId, Vec<&'a ast::FunctionDecl>>,
     /// Descriptor counts of unbounded resource arrays, by name.
     array_sizes: HashMap<String, u32>,
     /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
@@ -232,6 +239,9 @@ pub fn lower(file: &ast::File) -> Lowered {
 pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
+        interfaces: HashMap::new(),
+        base_of: HashMap::new(),
+        struct_methods: HashMap::new(),
         cur_ns: String::new(),
         methods: HashMap::new(),
         module: ir::Module::default(),
@@ -324,6 +334,19 @@ impl<'a> Sema<'a> {
                 ast::Item::Struct(st) => {
                     self.declare_struct(st);
                     self.declare_methods(st, bodies);
+                }
+                ast::Item::Interface(i) => {
+                    if let Some(f) = i.fields.first() {
+                        self.error(
+                            Diagnostic::error(
+                                "E0248",
+                                f.span,
+                                format!("interface `{}` declares a field", i.name.name),
+                            )
+                            .with_label("interfaces declare methods only"),
+                        );
+                    }
+                    self.interfaces.insert(self.qualify(&i.name.name), i);
                 }
                 ast::Item::Typedef(td) => {
                     if let Some(t) = self.resolve_type(&td.ty) {
@@ -734,6 +757,47 @@ impl<'a> Sema<'a> {
         self.declare_methods_of(st, sid, ns, bodies);
     }
 
+    /// The methods named `name` that `sid` inherits: from its nearest base that has any, with
+    /// that base.
+    pub(crate) fn base_methods(
+        &self,
+        sid: ir::StructId,
+        name: &str,
+    ) -> Option<(ir::StructId, Vec<ir::FuncId>)> {
+        let mut cur = sid;
+        while let Some(&b) = self.base_of.get(&cur) {
+            let c: Vec<ir::FuncId> = self
+                .methods
+                .get(&b)
+                .map(|ms| {
+                    ms.iter()
+                        .filter(|(n, _)| n == name)
+                        .map(|(_, f)| *f)
+                        .collect()
+                })
+                .unwrap_or_default();
+            if !c.is_empty() {
+                return Some((b, c));
+            }
+            cur = b;
+        }
+        None
+    }
+
+    /// The base struct of `st`, if it names one (bases that are interfaces are not).
+    fn base_struct(&self, st: &ast::StructDecl) -> Option<ir::StructId> {
+        st.bases
+            .iter()
+            .find_map(|b| match self.lookup_type(&b.name) {
+                Some(ir::Type::Struct(id)) => Some(id),
+                _ => None,
+            })
+    }
+
+    /// Declares a struct's own methods (inherited ones stay the base's: a call finds them
+    /// through [`Sema::base_methods`] and passes the object viewed as its base, so calls inside
+    /// them bind to the base's methods as in C++ and DXC). Then checks that the struct, with
+    /// what it inherits, defines every method its interfaces declare.
     fn declare_methods_of(
         &mut self,
         st: &'a ast::StructDecl,
@@ -741,6 +805,62 @@ impl<'a> Sema<'a> {
         ns: String,
         bodies: &mut Vec<Body<'a>>,
     ) {
+        let own = |m: &ast::FunctionDecl| {
+            st.methods
+                .iter()
+                .any(|o| o.name.name == m.name.name && o.params.len() == m.params.len())
+        };
+        let mut all: Vec<&'a ast::FunctionDecl> = self
+            .base_struct(st)
+            .and_then(|b| self.struct_methods.get(&b))
+            .map(|v| v.iter().copied().filter(|m| !own(m)).collect())
+            .unwrap_or_default();
+        all.extend(st.methods.iter());
+        self.struct_methods.insert(sid, all.clone());
+        for b in &st.bases {
+            let iface = self
+                .scoped_names(&b.name)
+                .into_iter()
+                .find_map(|n| self.interfaces.get(&n).copied());
+            match (iface, self.lookup_type(&b.name)) {
+                (Some(i), _) => {
+                    for m in &i.methods {
+                        let found = all.iter().any(|o| {
+                            o.name.name == m.name.name && o.params.len() == m.params.len()
+                        });
+                        if !found {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0248",
+                                    st.name.span,
+                                    format!(
+                                        "`{}` does not define `{}` of interface `{}` ({} parameter{})",
+                                        st.name.name,
+                                        m.name.name,
+                                        i.name.name,
+                                        m.params.len(),
+                                        if m.params.len() == 1 { "" } else { "s" }
+                                    ),
+                                )
+                                .with_label("missing method")
+                                .with_secondary(m.name.span, "declared here"),
+                            );
+                        }
+                    }
+                }
+                (None, Some(ir::Type::Struct(_))) => {}
+                (None, _) => {
+                    self.error(
+                        Diagnostic::error(
+                            "E0201",
+                            b.span,
+                            format!("unknown base `{}`: not a struct or interface", b.name),
+                        )
+                        .with_label("base here"),
+                    );
+                }
+            }
+        }
         let saved = std::mem::replace(&mut self.cur_ns, ns);
         for m in &st.methods {
             if let Some(id) = self.declare_function(m, Some(sid)) {
@@ -831,6 +951,12 @@ impl<'a> Sema<'a> {
     ) -> Option<ir::StructId> {
         let mut spans = Vec::new();
         let mut fields = Vec::new();
+        // A derived struct starts with its base's fields (C++ layout, as DXC).
+        let base = self.base_struct(st);
+        if let Some(b) = base {
+            fields = self.module.struct_def(b).fields.clone();
+            spans = self.field_spans.get(&b.0).cloned().unwrap_or_default();
+        }
         for f in &st.fields {
             let Some(ty) = self.resolve_type(&f.ty) else {
                 continue;
@@ -868,6 +994,9 @@ impl<'a> Sema<'a> {
         });
         self.field_spans.insert(id.0, spans);
         self.types.insert(qname, ir::Type::Struct(id));
+        if let Some(b) = base {
+            self.base_of.insert(id, b);
+        }
         Some(id)
     }
 

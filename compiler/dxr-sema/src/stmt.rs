@@ -503,6 +503,27 @@ impl Sema<'_> {
             return;
         }
         for decl in &d.declarators {
+            // `float3 n[] = { a, b, c };`: the initializer gives the length.
+            if matches!(decl.array.first(), Some(None)) && !is_static {
+                let Some((ty, scalars)) = self.unsized_array(cx, &base, decl) else {
+                    let l = cx.new_local(&decl.name.name, Type::Void);
+                    cx.scopes
+                        .last_mut()
+                        .expect("scope")
+                        .insert(decl.name.name.clone(), ScopeVar::Local(l));
+                    continue;
+                };
+                let local = cx.new_local(&decl.name.name, ty.clone());
+                let place = ir::Place::root(ir::PlaceRoot::Local(local));
+                if let Some(init) = &decl.init {
+                    self.initialize_flat(cx, place, &ty, scalars, init);
+                }
+                cx.scopes
+                    .last_mut()
+                    .expect("scope")
+                    .insert(decl.name.name.clone(), ScopeVar::Local(local));
+                continue;
+            }
             let Some(ty) = self.array_type(base.clone(), decl) else {
                 continue;
             };
@@ -612,6 +633,93 @@ impl Sema<'_> {
             for item in items {
                 self.flatten_init(cx, item, &mut scalars);
             }
+            self.initialize_flat(cx, place, ty, scalars, init);
+            return;
+        }
+        if ty.is_value() {
+            if let Some(v) = self
+                .value(cx, init)
+                .and_then(|v| self.coerce(cx, v, ty, init.span))
+            {
+                cx.emit(ir::Stmt::Store(place, v), init.span);
+            }
+            return;
+        }
+        match self.expr(cx, init) {
+            Val::Place(src, sty) if &sty == ty => cx.emit(ir::Stmt::Copy(place, src), init.span),
+            Val::Poison => {}
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0220",
+                        init.span,
+                        format!("mismatched types: expected `{}`", self.type_str(ty)),
+                    )
+                    .with_label("use a value of the same type or an initializer list"),
+                );
+            }
+        }
+    }
+
+    /// `T name[] = { … }`: the array type whose length the initializer list gives (its
+    /// scalars divided by those of one element), with the list's scalars, already lowered.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn unsized_array(
+        &mut self,
+        cx: &mut FnCx,
+        base: &Type,
+        decl: &ast::Declarator,
+    ) -> Option<(Type, Vec<Option<(ir::ExprId, Type, Span)>>)> {
+        let Some(ast::ExprKind::InitList(items)) = decl.init.as_ref().map(|i| &i.kind) else {
+            self.error(
+                Diagnostic::error("E0204", decl.name.span, "array size is required here")
+                    .with_label("unsized array without an initializer list"),
+            );
+            return None;
+        };
+        let inner = ast::Declarator {
+            array: decl.array[1..].to_vec(),
+            ..decl.clone()
+        };
+        let elem = self.array_type(base.clone(), &inner)?;
+        let mut scalars = Vec::new();
+        for item in items {
+            self.flatten_init(cx, item, &mut scalars);
+        }
+        if scalars.iter().any(|s| s.is_none()) {
+            return None;
+        }
+        let per = scalars_in(&self.module, &elem);
+        if per == 0 || scalars.is_empty() || scalars.len() % per != 0 {
+            self.error(
+                Diagnostic::error(
+                    "E0233",
+                    decl.init.as_ref().map_or(decl.span, |i| i.span),
+                    format!(
+                        "{} initializer values do not make whole `{}` elements ({per} values each)",
+                        scalars.len(),
+                        self.type_str(&elem)
+                    ),
+                )
+                .with_label("wrong number of values"),
+            );
+            return None;
+        }
+        let n = (scalars.len() / per) as u32;
+        Some((Type::Array(Box::new(elem), n), scalars))
+    }
+
+    /// Stores flattened initializer scalars into the leaves of `place`.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn initialize_flat(
+        &mut self,
+        cx: &mut FnCx,
+        place: ir::Place,
+        ty: &Type,
+        scalars: Vec<Option<(ir::ExprId, Type, Span)>>,
+        init: &ast::Expr,
+    ) {
+        {
             let leaves = leaves(&self.module, cx, place.clone(), ty);
             let total: usize = leaves.iter().map(|(_, t)| scalar_count(t) as usize).sum();
             if scalars.iter().any(|s| s.is_none()) {
@@ -651,30 +759,6 @@ impl Sema<'_> {
                     cx.push(ExprKind::Compose(parts), lty.clone(), init.span)
                 };
                 cx.emit(ir::Stmt::Store(leaf, v), init.span);
-            }
-            return;
-        }
-        if ty.is_value() {
-            if let Some(v) = self
-                .value(cx, init)
-                .and_then(|v| self.coerce(cx, v, ty, init.span))
-            {
-                cx.emit(ir::Stmt::Store(place, v), init.span);
-            }
-            return;
-        }
-        match self.expr(cx, init) {
-            Val::Place(src, sty) if &sty == ty => cx.emit(ir::Stmt::Copy(place, src), init.span),
-            Val::Poison => {}
-            _ => {
-                self.error(
-                    Diagnostic::error(
-                        "E0220",
-                        init.span,
-                        format!("mismatched types: expected `{}`", self.type_str(ty)),
-                    )
-                    .with_label("use a value of the same type or an initializer list"),
-                );
             }
         }
     }
@@ -796,8 +880,20 @@ fn ends_in_return(b: &ir::Block) -> bool {
     match b.last() {
         Some((ir::Stmt::Return(_) | ir::Stmt::ReturnAggregate(_), _)) => true,
         Some((ir::Stmt::If(_, t, e), _)) => ends_in_return(t) && ends_in_return(e),
+        // `for (;;) { … return v; }`: a loop nothing breaks out of never reaches its end.
+        Some((ir::Stmt::Loop(body, cont), _)) => !breaks(body) && !breaks(cont),
         _ => false,
     }
+}
+
+/// Whether a block breaks out of the loop it belongs to (breaks of nested loops and switches,
+/// which are loops too, do not count).
+fn breaks(b: &ir::Block) -> bool {
+    b.iter().any(|(s, _)| match s {
+        ir::Stmt::Break => true,
+        ir::Stmt::If(_, t, e) => breaks(t) || breaks(e),
+        _ => false,
+    })
 }
 
 fn has_error_stmt(stmts: &[ast::Stmt]) -> bool {
@@ -815,6 +911,20 @@ fn has_error_stmt(stmts: &[ast::Stmt]) -> bool {
         }
         _ => false,
     })
+}
+
+/// Scalars in any type (struct fields and array elements counted).
+fn scalars_in(m: &ir::Module, t: &Type) -> usize {
+    match t {
+        Type::Struct(s) => m
+            .struct_def(*s)
+            .fields
+            .iter()
+            .map(|(_, f)| scalars_in(m, f))
+            .sum(),
+        Type::Array(e, n) => scalars_in(m, e) * *n as usize,
+        t => scalar_count(t) as usize,
+    }
 }
 
 /// Scalars in a scalar, vector or matrix.

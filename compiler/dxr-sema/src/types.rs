@@ -379,6 +379,24 @@ impl Sema<'_> {
         if let Some(ty) = self.lookup_type(name) {
             return Some(ty);
         }
+        if self
+            .scoped_names(name.trim_start_matches("::"))
+            .iter()
+            .any(|n| self.interfaces.contains_key(n))
+        {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    t.span,
+                    format!("values of interface type `{name}` are not supported yet"),
+                )
+                .with_label("interface type")
+                .with_note(
+                    "an interface constrains the structs that derive from it; use the struct type",
+                ),
+            );
+            return None;
+        }
         if dxr_syntax::OBJECT_TYPES.contains(&name) {
             return self.unsupported(t, &format!("`{name}`"));
         }

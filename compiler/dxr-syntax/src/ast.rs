@@ -35,6 +35,8 @@ pub enum Item {
     Namespace(Ident, Vec<Item>, Span),
     /// `enum E { … };` or `enum class E { … };`
     Enum(EnumDecl),
+    /// `interface I { float Area(); };`: method prototypes (fields are reported)
+    Interface(StructDecl),
     /// `template <typename T, uint N> …` before a function or struct
     Template(Vec<TemplateParam>, Box<Item>, Span),
     /// A recognised construct outside the subset (interfaces), to be reported.
@@ -88,6 +90,8 @@ pub enum TemplateArg {
 pub struct StructDecl {
     /// The struct's name.
     pub name: Ident,
+    /// `struct D : B, I`: the base struct and interfaces, in order.
+    pub bases: Vec<Ident>,
     /// Its fields.
     pub fields: Vec<VarDecl>,
     /// Its member functions.
@@ -462,5 +466,29 @@ pub fn stmt(_file: dxr_diag::FileId, l: usize, r: usize, kind: StmtKind) -> Stmt
     Stmt {
         kind,
         span: crate::span(l, r),
+    }
+}
+
+/// A struct, class or interface declaration from its members (fields and methods mixed).
+pub fn struct_decl(
+    name: Ident,
+    bases: Vec<Ident>,
+    members: Vec<Result<VarDecl, FunctionDecl>>,
+    span: Span,
+) -> StructDecl {
+    let mut fields = Vec::new();
+    let mut methods = Vec::new();
+    for m in members {
+        match m {
+            Ok(f) => fields.push(f),
+            Err(f) => methods.push(f),
+        }
+    }
+    StructDecl {
+        name,
+        bases,
+        fields,
+        methods,
+        span,
     }
 }

@@ -522,7 +522,7 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
         match t {
             // `class X` outside `enum class` declares a struct type (or names a template
             // parameter, which is a type too).
-            Tok::Struct | Tok::Class => {
+            Tok::Struct | Tok::Class | Tok::Interface => {
                 if let Some((_, Tok::Ident(n), _)) = toks.get(i + 1) {
                     names.insert(n.clone());
                 }
@@ -633,11 +633,33 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 }
             }
             Tok::Ident(n) if is_type(&n) => {
+                // A member or variable may be named like a type (`Vertex Vertex;`, then
+                // `hit.Vertex.Position` and, inside a method, `Vertex.Normal`): a name after
+                // `.` or before `.`, or right after a type name and before what ends a
+                // declarator, is an identifier.
+                let next = it.peek().map(|(_, t, _)| t);
+                let member =
+                    matches!(out.last(), Some((_, Tok::Dot, _))) || matches!(next, Some(Tok::Dot));
+                let declarator = matches!(out.last(), Some((_, Tok::TypeName(_), _)))
+                    && matches!(
+                        next,
+                        Some(
+                            Tok::Semi
+                                | Tok::Comma
+                                | Tok::Assign
+                                | Tok::LBracket
+                                | Tok::RParen
+                                | Tok::Colon
+                        )
+                    );
                 // `struct X` keeps X an identifier: the declaration names it.
-                if matches!(
-                    out.last(),
-                    Some((_, Tok::Struct | Tok::Enum | Tok::Class, _))
-                ) {
+                if member
+                    || declarator
+                    || matches!(
+                        out.last(),
+                        Some((_, Tok::Struct | Tok::Enum | Tok::Class | Tok::Interface, _))
+                    )
+                {
                     out.push((l, Tok::Ident(n), r));
                 } else {
                     out.push((l, Tok::TypeName(n), r));
