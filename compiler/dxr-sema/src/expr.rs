@@ -1179,6 +1179,10 @@ impl Sema<'_> {
                     "cannot assign to `{}`: constant-buffer members are read-only",
                     gl.name
                 )),
+                ir::GlobalKind::Static { .. } if self.const_statics.contains(&g) => Some(format!(
+                    "cannot assign to `{}`: it is `static const`",
+                    gl.name
+                )),
                 ir::GlobalKind::Static { .. } => None,
             };
             if let Some(msg) = msg {

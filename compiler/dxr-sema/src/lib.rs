@@ -151,6 +151,8 @@ struct CBufferMember {
 }
 
 struct Sema<'a> {
+    /// `static const` aggregates: statics that may not be written.
+    const_statics: HashSet<ir::GlobalId>,
     /// Interfaces by qualified name.
     interfaces: HashMap<String, &'a ast::StructDecl>,
     /// Each derived struct's base struct.
@@ -240,6 +242,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
         interfaces: HashMap::new(),
+        const_statics: HashSet::new(),
         base_of: HashMap::new(),
         struct_methods: HashMap::new(),
         cur_ns: String::new(),
@@ -1559,12 +1562,36 @@ impl<'a> Sema<'a> {
                 continue;
             }
             if is_static {
-                if !is_const {
+                // Aggregates and initializer lists live in static memory even when `const`
+                // (then read-only): only scalar and vector constants are expanded at their uses.
+                let in_memory = !is_const
+                    || !d.array.is_empty()
+                    || !ty.is_value()
+                    || matches!(
+                        d.init.as_ref().map(|i| &i.kind),
+                        Some(ast::ExprKind::InitList(_))
+                    );
+                if in_memory {
                     // [policy] Each invocation has its own copy, initialised when its entry
                     // point starts.
-                    let Some(ty) = self.array_type(ty.clone(), d) else {
+                    let sized = if matches!(d.array.first(), Some(None)) {
+                        self.unsized_static(&ty, d)
+                    } else {
+                        self.array_type(ty.clone(), d)
+                    };
+                    let Some(ty) = sized else {
                         continue;
                     };
+                    if is_const && d.init.is_none() {
+                        self.error(
+                            Diagnostic::error(
+                                "E0208",
+                                d.name.span,
+                                format!("`static const {}` needs an initializer", d.name.name),
+                            )
+                            .with_label("no value given"),
+                        );
+                    }
                     let offset = self.module.statics_size;
                     self.module.statics_size += self.module.size_of(&ty).max(4);
                     let g = ir::GlobalId(self.module.globals.len() as u32);
@@ -1576,6 +1603,9 @@ impl<'a> Sema<'a> {
                         },
                     });
                     self.define_global(&d.name, GlobalName::Global(g, ty.clone()));
+                    if is_const {
+                        self.const_statics.insert(g);
+                    }
                     self.static_inits
                         .push((g, ty, d.init.as_ref(), d.span, self.cur_ns.clone()));
                     continue;
@@ -1921,6 +1951,29 @@ impl<'a> Sema<'a> {
             .with_label("not declared")
             .with_suggestion(hint),
         );
+    }
+
+    /// `static const float w[] = { … };`: the array type its initializer list sizes. The list is
+    /// lowered once in a scratch function just to count its values (diagnostics come from the
+    /// real initialization in `$static_init`).
+    fn unsized_static(&mut self, base: &ir::Type, d: &ast::Declarator) -> Option<ir::Type> {
+        let scratch = ir::Function {
+            name: "$size".into(),
+            params: vec![],
+            ret: ir::Type::Void,
+            locals: vec![],
+            exprs: vec![],
+            body: vec![],
+            span: d.span,
+        };
+        let mut cx = expr::FnCx::new(ir::FuncId(u32::MAX), scratch);
+        cx.global_only = 1;
+        let before = self.diags.len();
+        let r = self.unsized_array(&mut cx, base, d).map(|(t, _)| t);
+        if r.is_some() {
+            self.diags.truncate(before);
+        }
+        r
     }
 
     /// Evaluates a constant integer expression (array sizes, enum values, template arguments).
