@@ -24,11 +24,11 @@ groupshared float cache[16];
 [numthreads(1, 1, 1)]
 void CS() {
     double d = 1.0;
-    uint64_t2 u = 1;
-//  ^^^^^^^^^ error[E0211]: `uint64_t2`: vectors and matrices of 64-bit types are not supported yet
-//  = scalar double, int64_t and uint64_t are supported; use one scalar per component
-    float3 scaled = (float3)(float3(1, 2, 3) * d);
-//                           ^^^^^^^^^^^^^^^^^^^ error[E0211]: this expression has type `double3`: vectors and matrices of 64-bit types are not supported yet
+    double2x2 u = 1;
+//  ^^^^^^^^^ error[E0211]: `double2x2`: matrices of 64-bit types are not supported yet
+//  = 64-bit scalars and vectors are supported; use an array of vectors
+    float3x3 scaled = (float3x3)(float3x3(1, 0, 0, 0, 1, 0, 0, 0, 1) * d);
+//                               ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: this expression has type `double3x3`: matrices of 64-bit types are not supported yet
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types

@@ -582,6 +582,9 @@ pub enum PlaceElem {
     /// The struct viewed as its base struct (`struct D : B`): the same memory, since a derived
     /// struct starts with its base's fields.
     Base(StructId),
+    /// A vector component chosen at run time (`v[i]`; last in a path; out of range: reads give
+    /// 0, writes are dropped).
+    Lane(ExprId),
 }
 
 /// An lvalue path.

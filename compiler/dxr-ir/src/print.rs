@@ -325,6 +325,12 @@ impl Printer<'_> {
                         let _ = write!(s, ".f{i}");
                     }
                 }
+                PlaceElem::Lane(i) => {
+                    let _ = write!(s, "[lane {}]", self.expr(*i));
+                    if let Type::Vector(k, _) = ty {
+                        ty = Type::Scalar(k);
+                    }
+                }
                 PlaceElem::Base(b) => {
                     let _ = write!(s, ".({})", self.m.struct_def(*b).name);
                     ty = Type::Struct(*b);

@@ -61,7 +61,16 @@ pub(crate) fn entry_signature(module: &JITModule) -> cl::Signature {
     sig
 }
 
+/// Vectors of 64-bit kinds do not fit a 128-bit register: their values are, like matrices, the
+/// address of a stack copy of their lanes (8 bytes each).
+fn is_wide(t: &Type) -> bool {
+    matches!(t, Type::Vector(k, _) if k.is_64bit())
+}
+
 fn value_type(t: &Type) -> Option<cl::Type> {
+    if is_wide(t) {
+        return None;
+    }
     Some(match t {
         Type::Scalar(ScalarKind::Bool) => types::I8,
         Type::Scalar(ScalarKind::Float) => types::F32,
@@ -113,6 +122,8 @@ enum Storage {
 enum Loc {
     /// An SSA variable of `var_ty`, optionally through a component selection.
     Var(Variable, Type, Option<Vec<u8>>),
+    /// One component of an SSA vector variable, chosen by a run-time index.
+    VarLane(Variable, Type, Value),
     /// Memory at `addr + offset`; `valid` (i8) is false when an array index was out of range.
     Mem {
         addr: Value,
@@ -320,6 +331,13 @@ impl Gen<'_, '_> {
     }
 
     fn zero(&mut self, t: &Type) -> R<Value> {
+        if is_wide(t) {
+            let size = self.m.size_of(t);
+            let s = self.slot(size);
+            let dst = self.b.ins().stack_addr(PTR, s, 0);
+            self.zero_bytes(dst, 0, size);
+            return Ok(dst);
+        }
         Ok(match value_type(t) {
             Some(types::I8) => self.b.ins().iconst(types::I8, 0),
             Some(types::I32) => self.iconst(0),
@@ -426,6 +444,7 @@ impl Gen<'_, '_> {
     /// Lane `i` of a value of type `t`, as a scalar of the element kind.
     fn lane(&mut self, v: Value, t: &Type, i: u8) -> Value {
         match t {
+            Type::Vector(k, _) if k.is_64bit() => self.load_scalar(*k, v, 8 * i as i32),
             Type::Vector(k, _) => {
                 let x = self.b.ins().extractlane(v, i);
                 if *k == ScalarKind::Bool {
@@ -442,6 +461,14 @@ impl Gen<'_, '_> {
     fn build(&mut self, k: ScalarKind, lanes: &[Value]) -> Value {
         if lanes.len() == 1 {
             return lanes[0];
+        }
+        if k.is_64bit() {
+            let s = self.slot(8 * lanes.len() as u32);
+            let dst = self.b.ins().stack_addr(PTR, s, 0);
+            for (i, l) in lanes.iter().enumerate() {
+                self.store_scalar(k, *l, dst, 8 * i as i32);
+            }
+            return dst;
         }
         let widen = |g: &mut Self, v: Value| {
             if k == ScalarKind::Bool {
@@ -470,7 +497,7 @@ impl Gen<'_, '_> {
         } else {
             t
         };
-        if let Type::Matrix(..) = t {
+        if matches!(t, Type::Matrix(..)) || is_wide(t) {
             // A matrix value is the address of its row-major elements: copy them out.
             let size = self.m.size_of(t);
             let s = self.slot(size);
@@ -493,7 +520,7 @@ impl Gen<'_, '_> {
         } else {
             t
         };
-        if let Type::Matrix(..) = t {
+        if matches!(t, Type::Matrix(..)) || is_wide(t) {
             let size = self.m.size_of(t);
             self.copy_bytes(addr, off, v, 0, size);
             return Ok(());
@@ -664,6 +691,11 @@ impl Gen<'_, '_> {
                 let comps = match p.path.as_slice() {
                     [] => None,
                     [ir::PlaceElem::Components(c)] => Some(c.clone()),
+                    [ir::PlaceElem::Lane(ix)] => {
+                        let i = self.expr(*ix)?;
+                        let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                        return Ok((Loc::VarLane(v, ty.clone(), i), Type::Scalar(k)));
+                    }
                     _ => return err("path into a value variable"),
                 };
                 let var_ty = ty.clone();
@@ -740,11 +772,13 @@ impl Gen<'_, '_> {
                     offset += self.m.field_offset(s, *i) as i32;
                     ty = self.m.struct_def(s).fields[*i as usize].1.clone();
                 }
-                ir::PlaceElem::Index(ix) => {
-                    // A matrix in private memory is an array of its rows.
+                ir::PlaceElem::Index(ix) | ir::PlaceElem::Lane(ix) => {
+                    // A matrix in private memory is an array of its rows, a vector one of its
+                    // components.
                     let (elem, n) = match ty {
                         Type::Array(elem, n) => (elem, n),
                         Type::Matrix(k, r, c) => (Box::new(Type::vec(k, c)), r as u32),
+                        Type::Vector(k, n) => (Box::new(Type::Scalar(k)), n as u32),
                         Type::Resource(ir::ResourceType::Buffer { elem, .. }) => (elem, 0),
                         _ => return err("index of a non-array"),
                     };
@@ -846,6 +880,17 @@ impl Gen<'_, '_> {
                     Some(c) => Ok(self.swizzle(val, &var_ty, &c)),
                 }
             }
+            Loc::VarLane(v, var_ty, i) => {
+                // Past the last component: 0.
+                let val = self.b.use_var(v);
+                let mut r = self.zero(&ty)?;
+                for j in 0..var_ty.components().unwrap_or(1) {
+                    let l = self.lane(val, &var_ty, j);
+                    let hit = self.b.ins().icmp_imm_s(IntCC::Equal, i, j as i64);
+                    r = self.b.ins().select(hit, l, r);
+                }
+                Ok(r)
+            }
             Loc::Mem {
                 addr,
                 offset,
@@ -856,9 +901,10 @@ impl Gen<'_, '_> {
                     None => self.load_value(&ty, addr, offset)?,
                     Some(c) => {
                         let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                        let w = k.size() as i32;
                         let lanes: Vec<Value> = c
                             .iter()
-                            .map(|i| self.load_scalar(k, addr, offset + 4 * *i as i32))
+                            .map(|i| self.load_scalar(k, addr, offset + w * *i as i32))
                             .collect();
                         self.build(k, &lanes)
                     }
@@ -894,6 +940,23 @@ impl Gen<'_, '_> {
             });
         }
         match loc {
+            Loc::VarLane(var, var_ty, i) => {
+                // Past the last component: dropped.
+                let mut cur = self.b.use_var(var);
+                let k = var_ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                let l = if k == ScalarKind::Bool {
+                    self.b.ins().uextend(types::I32, v)
+                } else {
+                    v
+                };
+                for j in 0..var_ty.components().unwrap_or(1) {
+                    let ins = self.b.ins().insertlane(cur, l, j);
+                    let hit = self.b.ins().icmp_imm_s(IntCC::Equal, i, j as i64);
+                    cur = self.b.ins().select(hit, ins, cur);
+                }
+                self.b.def_var(var, cur);
+                Ok(())
+            }
             Loc::Var(var, var_ty, comps) => {
                 match comps {
                     None => self.b.def_var(var, v),
@@ -921,9 +984,10 @@ impl Gen<'_, '_> {
                 None => g.store_value(&ty, v, addr, offset),
                 Some(c) => {
                     let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                    let w = k.size() as i32;
                     for (j, ci) in c.iter().enumerate() {
                         let l = g.lane(v, &ty, j as u8);
-                        g.store_scalar(k, l, addr, offset + 4 * *ci as i32);
+                        g.store_scalar(k, l, addr, offset + w * *ci as i32);
                     }
                     Ok(())
                 }
@@ -1542,6 +1606,11 @@ impl Gen<'_, '_> {
                 return Ok(v);
             }
         }
+        if let (Type::Vector(k, n), true) = (&ty, is_wide(&ty)) {
+            if let Some(v) = self.wide_expr(&e.kind, *k, *n)? {
+                return Ok(v);
+            }
+        }
         match &e.kind {
             ExprKind::Literal(l) => Ok(match l {
                 ir::Literal::Bool(b) => self.b.ins().iconst(types::I8, *b as i64),
@@ -1791,6 +1860,20 @@ impl Gen<'_, '_> {
     fn binary(&mut self, op: ir::BinaryOp, t: &Type, x: Value, y: Value) -> R<Value> {
         use ir::BinaryOp as B;
         let k = t.scalar_kind().unwrap_or(ScalarKind::Float);
+        if let (Type::Vector(_, n), true) = (t, is_wide(t)) {
+            let mut lanes = Vec::new();
+            for i in 0..*n {
+                let a = self.lane(x, t, i);
+                let b = self.lane(y, t, i);
+                lanes.push(self.binary(op, &Type::Scalar(k), a, b)?);
+            }
+            let rk = if op.is_comparison() {
+                ScalarKind::Bool
+            } else {
+                k
+            };
+            return Ok(self.build(rk, &lanes));
+        }
         let vector = t.components() != Some(1);
         if op.is_comparison() {
             let v = if k.is_float() {
@@ -2564,6 +2647,85 @@ impl Gen<'_, '_> {
 
     /// Matrix-valued expressions produce the address of a fresh row-major slot. `None` means
     /// the generic path handles it (loads, system values, calls' results).
+    /// Expressions with a 64-bit vector result, lane by lane (`None`: the generic path, which
+    /// goes through `lane` and `build`, handles it).
+    fn wide_expr(&mut self, kind: &ExprKind, k: ScalarKind, n: u8) -> R<Option<Value>> {
+        let t = Type::Vector(k, n);
+        Ok(Some(match kind {
+            ExprKind::Unary(op, a) => {
+                let x = self.expr(*a)?;
+                let mut lanes = Vec::new();
+                for i in 0..n {
+                    let l = self.lane(x, &t, i);
+                    lanes.push(match op {
+                        ir::UnaryOp::Neg if k.is_float() => self.b.ins().fneg(l),
+                        ir::UnaryOp::Neg => self.b.ins().ineg(l),
+                        ir::UnaryOp::BitNot => self.b.ins().bnot(l),
+                        ir::UnaryOp::Not => return err("`!` with a 64-bit result"),
+                    });
+                }
+                self.build(k, &lanes)
+            }
+            ExprKind::Select(c, a, b) => {
+                let ct = self.f.expr(*c).ty.clone();
+                let cv = self.expr(*c)?;
+                let x = self.expr(*a)?;
+                let y = self.expr(*b)?;
+                let mut lanes = Vec::new();
+                for i in 0..n {
+                    let ci = self.lane(cv, &ct, i.min(ct.components().unwrap_or(1) - 1));
+                    let xl = self.lane(x, &t, i);
+                    let yl = self.lane(y, &t, i);
+                    lanes.push(self.b.ins().select(ci, xl, yl));
+                }
+                self.build(k, &lanes)
+            }
+            ExprKind::Math(f, args) => {
+                let ats: Vec<Type> = args.iter().map(|a| self.f.expr(*a).ty.clone()).collect();
+                let mut vals = Vec::new();
+                for a in args {
+                    vals.push(self.expr(*a)?);
+                }
+                let mut lanes = Vec::new();
+                for i in 0..n {
+                    let ls: Vec<Value> = vals
+                        .iter()
+                        .zip(&ats)
+                        .map(|(v, at)| self.lane(*v, at, i))
+                        .collect();
+                    lanes.push(self.scalar_math64(*f, k, &ls)?);
+                }
+                self.build(k, &lanes)
+            }
+            _ => return Ok(None),
+        }))
+    }
+
+    /// The math intrinsics defined on 64-bit scalars, on one lane.
+    fn scalar_math64(&mut self, f: ir::MathFn, k: ScalarKind, v: &[Value]) -> R<Value> {
+        use ir::MathFn as M;
+        Ok(match f {
+            M::Abs if k.is_float() => self.b.ins().fabs(v[0]),
+            M::Abs if k.is_signed() => self.b.ins().iabs(v[0]),
+            M::Abs => v[0],
+            M::Min | M::Max => self.min_max(k, v[0], v[1], f == M::Max, false),
+            M::Clamp => {
+                let lo = self.min_max(k, v[0], v[1], true, false);
+                self.min_max(k, lo, v[2], false, false)
+            }
+            M::Mad if k.is_float() => {
+                let m = self.b.ins().fmul(v[0], v[1]);
+                self.b.ins().fadd(m, v[2])
+            }
+            M::Mad => {
+                let m = self.b.ins().imul(v[0], v[1]);
+                self.b.ins().iadd(m, v[2])
+            }
+            M::Fma => self.b.ins().fma(v[0], v[1], v[2]),
+            _ => return err(format!("`{}` on 64-bit vectors", f.name())),
+        })
+    }
+
     fn matrix_expr(&mut self, kind: &ExprKind, k: ScalarKind, r: u8, c: u8) -> R<Option<Value>> {
         Ok(Some(match kind {
             ExprKind::Compose(parts) => {

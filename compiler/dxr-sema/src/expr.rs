@@ -174,6 +174,7 @@ impl FnCx {
                 .iter()
                 .map(|e| match e {
                     ir::PlaceElem::Index(i) => ir::PlaceElem::Index(self.clone_expr(*i)),
+                    ir::PlaceElem::Lane(i) => ir::PlaceElem::Lane(self.clone_expr(*i)),
                     ir::PlaceElem::Texel(i) => ir::PlaceElem::Texel(self.clone_expr(*i)),
                     other => other.clone(),
                 })
@@ -1855,35 +1856,17 @@ impl Sema<'_> {
                 p.path.push(ir::PlaceElem::Index(i));
                 Val::Place(p, *elem)
             }
-            Val::Place(mut p, Type::Vector(k, n)) => {
-                let ExprKind::Literal(lit) = cx.func.exprs[iv.0 .0 as usize].kind else {
-                    self.error(
-                        Diagnostic::error(
-                            "E0211",
-                            index.span,
-                            "dynamic vector indexing is not supported yet",
-                        )
-                        .with_label("use a constant index"),
-                    );
-                    return Val::Poison;
-                };
-                let i = match lit {
-                    ir::Literal::Int(i) if (0..n as i32).contains(&i) => i as u8,
-                    ir::Literal::Uint(i) if i < n as u32 => i as u8,
-                    _ => {
-                        self.error(
-                            Diagnostic::error("E0231", index.span, "vector index out of range")
-                                .with_label(format!(
-                                    "`{}` has {n} components",
-                                    self.type_str(&Type::Vector(k, n))
-                                )),
-                        );
-                        return Val::Poison;
-                    }
-                };
-                p.path.push(ir::PlaceElem::Components(vec![i]));
-                Val::Place(p, Type::Scalar(k))
+            Val::Value(v, ty @ Type::Vector(..)) => {
+                // `f()[i]`: index a temporary.
+                let t = cx.temp(ty.clone());
+                cx.emit(
+                    ir::Stmt::Store(ir::Place::root(ir::PlaceRoot::Local(t)), v),
+                    span,
+                );
+                let p = ir::Place::root(ir::PlaceRoot::Local(t));
+                self.index_vector(cx, p, ty, iv, index)
             }
+            Val::Place(p, ty @ Type::Vector(..)) => self.index_vector(cx, p, ty, iv, index),
             Val::Poison => Val::Poison,
             Val::Place(_, t) | Val::Value(_, t) | Val::Texel(_, _, t) => {
                 self.error(
@@ -1898,6 +1881,44 @@ impl Sema<'_> {
             }
             Val::Void => Val::Poison,
         }
+    }
+
+    /// `v[i]`: a component; with a run-time index, a `Lane` place step.
+    fn index_vector(
+        &mut self,
+        cx: &mut FnCx,
+        mut p: ir::Place,
+        ty: Type,
+        iv: (ExprId, Type),
+        index: &ast::Expr,
+    ) -> Val {
+        let Type::Vector(k, n) = ty else {
+            return Val::Poison;
+        };
+        let ExprKind::Literal(lit) = cx.func.exprs[iv.0 .0 as usize].kind else {
+            let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {
+                return Val::Poison;
+            };
+            p.path.push(ir::PlaceElem::Lane(i));
+            return Val::Place(p, Type::Scalar(k));
+        };
+        let i = match lit {
+            ir::Literal::Int(i) if (0..n as i32).contains(&i) => i as u8,
+            ir::Literal::Uint(i) if i < n as u32 => i as u8,
+            _ => {
+                self.error(
+                    Diagnostic::error("E0231", index.span, "vector index out of range").with_label(
+                        format!(
+                            "`{}` has {n} components",
+                            self.type_str(&Type::Vector(k, n))
+                        ),
+                    ),
+                );
+                return Val::Poison;
+            }
+        };
+        p.path.push(ir::PlaceElem::Components(vec![i]));
+        Val::Place(p, Type::Scalar(k))
     }
 
     fn construct(

@@ -81,22 +81,22 @@ impl Sema<'_> {
         self.module.static_init = Some(id);
     }
 
-    /// Vectors and matrices of 64-bit kinds cannot be written as types (E0211 there), but mixing
-    /// a `double` with a vector would produce one: report the first such expression.
+    /// Matrices of 64-bit kinds cannot be written as types (E0211 there), but mixing a `double`
+    /// with a matrix would produce one: report the first such expression.
     fn reject_64bit_vectors(&mut self, func: &ir::Function) {
         let bad = func
             .exprs
             .iter()
-            .find(|e| matches!(e.ty, Type::Vector(k, _) | Type::Matrix(k, _, _) if k.is_64bit()));
+            .find(|e| matches!(e.ty, Type::Matrix(k, _, _) if k.is_64bit()));
         if let Some(e) = bad {
             let t = self.module.type_name(&e.ty);
             self.error(
                 Diagnostic::error(
                     "E0211",
                     e.span,
-                    format!("this expression has type `{t}`: vectors and matrices of 64-bit types are not supported yet"),
+                    format!("this expression has type `{t}`: matrices of 64-bit types are not supported yet"),
                 )
-                .with_label("a 64-bit scalar mixed with a vector")
+                .with_label("a 64-bit scalar mixed with a matrix")
                 .with_note("convert the 64-bit operand to a 32-bit type, or compute per component"),
             );
         }

@@ -105,7 +105,7 @@ impl Sema<'_> {
                 );
                 return None;
             }
-            if kind.is_64bit() && (rows > 0 || cols > 1) {
+            if kind.is_64bit() && rows > 0 {
                 return self.unsupported_64bit_shape(name, t.span);
             }
             if rows > 0 {
@@ -172,9 +172,6 @@ impl Sema<'_> {
                         let inner = self.resolve_type(inner)?;
                         let n = self.const_u32(n)?;
                         match (inner, n) {
-                            (ir::Type::Scalar(k), 2..=4) if k.is_64bit() => {
-                                self.unsupported_64bit_shape("vector<…>", t.span)
-                            }
                             (ir::Type::Scalar(k), 1..=4) => Some(ir::Type::vec(k, n as u8)),
                             _ => {
                                 self.error(
@@ -435,12 +432,10 @@ impl Sema<'_> {
             Diagnostic::error(
                 "E0211",
                 span,
-                format!("`{name}`: vectors and matrices of 64-bit types are not supported yet"),
+                format!("`{name}`: matrices of 64-bit types are not supported yet"),
             )
-            .with_label("64-bit vector or matrix")
-            .with_note(
-                "scalar double, int64_t and uint64_t are supported; use one scalar per component",
-            ),
+            .with_label("64-bit matrix")
+            .with_note("64-bit scalars and vectors are supported; use an array of vectors"),
         );
         None
     }
