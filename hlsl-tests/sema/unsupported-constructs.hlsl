@@ -25,10 +25,9 @@ groupshared float cache[16];
 void CS() {
     double d = 1.0;
     double2x2 u = 1;
-//  ^^^^^^^^^ error[E0211]: `double2x2`: matrices of 64-bit types are not supported yet
-//  = 64-bit scalars and vectors are supported; use an array of vectors
-    float3x3 scaled = (float3x3)(float3x3(1, 0, 0, 0, 1, 0, 0, 0, 1) * d);
-//                               ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: this expression has type `double3x3`: matrices of 64-bit types are not supported yet
+    double2 w = mul(u, double2(1, 2));
+//              ^^^ error[E0211]: `mul` on 64-bit vectors and matrices is not supported yet
+//              = convert the operands to 32-bit types, or multiply componentwise
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types

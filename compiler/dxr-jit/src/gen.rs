@@ -839,7 +839,7 @@ impl Gen<'_, '_> {
                 },
                 _ => None,
             };
-            let size = 4 * r as u32 * c as u32;
+            let size = k.size() * r as u32 * c as u32;
             let s = self.slot(size);
             let dst = self.b.ins().stack_addr(PTR, s, 0);
             if let Some(row_major) = row_major {
@@ -2613,35 +2613,65 @@ impl Gen<'_, '_> {
 
     /// A fresh r × c row-major matrix whose element (i, j) is element `src(i, j)` (an index into
     /// the row-major elements) of the matrix at `m`.
-    fn rearrange(&mut self, m: Value, r: u8, c: u8, src: impl Fn(i32, i32) -> i32) -> Value {
-        let dst = self.mat_slot(r, c);
+    fn rearrange(
+        &mut self,
+        m: Value,
+        k: ScalarKind,
+        r: u8,
+        c: u8,
+        src: impl Fn(i32, i32) -> i32,
+    ) -> Value {
+        let dst = self.mat_slot(k, r, c);
+        let w = k.size() as i32;
+        let t = Self::mem_scalar(k);
         for i in 0..r as i32 {
             for j in 0..c as i32 {
-                let v = self.b.ins().load(types::I32, flags(), m, src(i, j) * 4);
-                self.b.ins().store(flags(), v, dst, (i * c as i32 + j) * 4);
+                let v = self.b.ins().load(t, flags(), m, src(i, j) * w);
+                self.b.ins().store(flags(), v, dst, (i * c as i32 + j) * w);
             }
         }
         dst
     }
 
+    /// `-v` (64-bit vectors lane by lane).
+    fn negate(&mut self, v: Value, t: &Type) -> Value {
+        let k = t.scalar_kind().unwrap_or(ScalarKind::Float);
+        if is_wide(t) {
+            return self.map1(t, k, v, &mut |g, l| {
+                if k.is_float() {
+                    g.b.ins().fneg(l)
+                } else {
+                    g.b.ins().ineg(l)
+                }
+            });
+        }
+        if k.is_float() {
+            self.b.ins().fneg(v)
+        } else {
+            self.b.ins().ineg(v)
+        }
+    }
+
     /// A fresh row-major matrix slot and its address.
-    fn mat_slot(&mut self, r: u8, c: u8) -> Value {
-        let s = self.slot(4 * r as u32 * c as u32);
+    fn mat_slot(&mut self, k: ScalarKind, r: u8, c: u8) -> Value {
+        let s = self.slot(k.size() * r as u32 * c as u32);
         self.b.ins().stack_addr(PTR, s, 0)
     }
 
     fn mat_row(&mut self, m: Value, k: ScalarKind, c: u8, i: u8) -> Value {
+        let w = k.size() as i32;
         let lanes: Vec<Value> = (0..c)
-            .map(|j| self.load_scalar(k, m, (i as i32 * c as i32 + j as i32) * 4))
+            .map(|j| self.load_scalar(k, m, (i as i32 * c as i32 + j as i32) * w))
             .collect();
         self.build(k, &lanes)
     }
 
     fn mat_store_row(&mut self, m: Value, k: ScalarKind, c: u8, i: u8, row: Value) {
         let t = Type::vec(k, c);
+        let w = k.size() as i32;
         for j in 0..c {
             let l = self.lane(row, &t, j);
-            self.store_scalar(k, l, m, (i as i32 * c as i32 + j as i32) * 4);
+            self.store_scalar(k, l, m, (i as i32 * c as i32 + j as i32) * w);
         }
     }
 
@@ -2727,16 +2757,17 @@ impl Gen<'_, '_> {
     }
 
     fn matrix_expr(&mut self, kind: &ExprKind, k: ScalarKind, r: u8, c: u8) -> R<Option<Value>> {
+        let w = k.size() as i32;
         Ok(Some(match kind {
             ExprKind::Compose(parts) => {
-                let dst = self.mat_slot(r, c);
+                let dst = self.mat_slot(k, r, c);
                 let mut idx = 0i32;
                 for p in parts {
                     let pt = self.f.expr(*p).ty.clone();
                     let v = self.expr(*p)?;
                     for i in 0..pt.components().unwrap_or(1) {
                         let l = self.lane(v, &pt, i);
-                        self.store_scalar(k, l, dst, idx * 4);
+                        self.store_scalar(k, l, dst, idx * w);
                         idx += 1;
                     }
                 }
@@ -2744,22 +2775,18 @@ impl Gen<'_, '_> {
             }
             ExprKind::Splat(s) => {
                 let v = self.expr(*s)?;
-                let dst = self.mat_slot(r, c);
+                let dst = self.mat_slot(k, r, c);
                 for i in 0..(r as i32 * c as i32) {
-                    self.store_scalar(k, v, dst, i * 4);
+                    self.store_scalar(k, v, dst, i * w);
                 }
                 dst
             }
             ExprKind::Unary(_, a) => {
                 let m = self.expr(*a)?;
-                let dst = self.mat_slot(r, c);
+                let dst = self.mat_slot(k, r, c);
                 for i in 0..r {
                     let row = self.mat_row(m, k, c, i);
-                    let neg = if k == ScalarKind::Float {
-                        self.b.ins().fneg(row)
-                    } else {
-                        self.b.ins().ineg(row)
-                    };
+                    let neg = self.negate(row, &Type::vec(k, c));
                     self.mat_store_row(dst, k, c, i, neg);
                 }
                 dst
@@ -2767,7 +2794,7 @@ impl Gen<'_, '_> {
             ExprKind::Binary(op, a, b) => {
                 let x = self.expr(*a)?;
                 let y = self.expr(*b)?;
-                let dst = self.mat_slot(r, c);
+                let dst = self.mat_slot(k, r, c);
                 let rt = Type::vec(k, c);
                 for i in 0..r {
                     let xr = self.mat_row(x, k, c, i);
@@ -2785,11 +2812,11 @@ impl Gen<'_, '_> {
                     .scalar_kind()
                     .unwrap_or(ScalarKind::Float);
                 let m = self.expr(*a)?;
-                let dst = self.mat_slot(r, c);
+                let dst = self.mat_slot(k, r, c);
                 for i in 0..(r as i32 * c as i32) {
-                    let v = self.load_scalar(from, m, i * 4);
+                    let v = self.load_scalar(from, m, i * from.size() as i32);
                     let v = self.convert_scalar(v, from, k);
-                    self.store_scalar(k, v, dst, i * 4);
+                    self.store_scalar(k, v, dst, i * w);
                 }
                 dst
             }
@@ -2798,12 +2825,12 @@ impl Gen<'_, '_> {
                     return err("resize of a non-matrix");
                 };
                 let m = self.expr(*a)?;
-                self.rearrange(m, r, c, |i, j| i * sc as i32 + j)
+                self.rearrange(m, k, r, c, |i, j| i * sc as i32 + j)
             }
             ExprKind::Math(ir::MathFn::Transpose, args) => {
                 let m = self.expr(args[0])?;
                 // The source is c × r.
-                self.rearrange(m, r, c, |i, j| j * r as i32 + i)
+                self.rearrange(m, k, r, c, |i, j| j * r as i32 + i)
             }
             ExprKind::Math(ir::MathFn::Mul, args) => {
                 // Matrix × matrix: row i of the result is Σ_k A[i][k] · B[k].
@@ -2812,7 +2839,7 @@ impl Gen<'_, '_> {
                 };
                 let a = self.expr(args[0])?;
                 let b = self.expr(args[1])?;
-                let dst = self.mat_slot(r, c);
+                let dst = self.mat_slot(k, r, c);
                 for i in 0..r {
                     let mut acc: Option<Value> = None;
                     for kk in 0..inner {

@@ -25,7 +25,6 @@ impl Sema<'_> {
         }
         let mut func = cx.func;
         func.body = cx.blocks.pop().unwrap_or_default();
-        self.reject_64bit_vectors(&func);
         // A body that already failed (or lost statements to a syntax error) says nothing reliable
         // about its returns.
         let clean = self.diags.iter().filter(|d| d.is_error()).count() == errors_before
@@ -76,30 +75,8 @@ impl Sema<'_> {
         self.cur_ns.clear();
         let mut func = cx.func;
         func.body = cx.blocks.pop().unwrap_or_default();
-        self.reject_64bit_vectors(&func);
         self.module.functions[id.0 as usize] = func;
         self.module.static_init = Some(id);
-    }
-
-    /// Matrices of 64-bit kinds cannot be written as types (E0211 there), but mixing a `double`
-    /// with a matrix would produce one: report the first such expression.
-    fn reject_64bit_vectors(&mut self, func: &ir::Function) {
-        let bad = func
-            .exprs
-            .iter()
-            .find(|e| matches!(e.ty, Type::Matrix(k, _, _) if k.is_64bit()));
-        if let Some(e) = bad {
-            let t = self.module.type_name(&e.ty);
-            self.error(
-                Diagnostic::error(
-                    "E0211",
-                    e.span,
-                    format!("this expression has type `{t}`: matrices of 64-bit types are not supported yet"),
-                )
-                .with_label("a 64-bit scalar mixed with a matrix")
-                .with_note("convert the 64-bit operand to a 32-bit type, or compute per component"),
-            );
-        }
     }
 
     fn block(&mut self, cx: &mut FnCx, stmts: &[ast::Stmt]) -> ir::Block {

@@ -105,9 +105,6 @@ impl Sema<'_> {
                 );
                 return None;
             }
-            if kind.is_64bit() && rows > 0 {
-                return self.unsupported_64bit_shape(name, t.span);
-            }
             if rows > 0 {
                 return Some(ir::Type::Matrix(kind, rows, cols));
             }
@@ -135,9 +132,6 @@ impl Sema<'_> {
                         let r = self.const_u32(r)?;
                         let c = self.const_u32(c)?;
                         match inner {
-                            ir::Type::Scalar(k) if k.is_64bit() => {
-                                self.unsupported_64bit_shape("matrix<…>", t.span)
-                            }
                             ir::Type::Scalar(k) if (1..=4).contains(&r) && (1..=4).contains(&c) => {
                                 Some(ir::Type::Matrix(k, r as u8, c as u8))
                             }
@@ -421,21 +415,6 @@ impl Sema<'_> {
             Diagnostic::error("E0211", t.span, format!("{what} is not supported yet"))
                 .with_label("unsupported type")
                 .with_note("spec/hlsl-subset.md lists what is supported"),
-        );
-        None
-    }
-}
-
-impl Sema<'_> {
-    fn unsupported_64bit_shape(&mut self, name: &str, span: dxr_diag::Span) -> Option<ir::Type> {
-        self.error(
-            Diagnostic::error(
-                "E0211",
-                span,
-                format!("`{name}`: matrices of 64-bit types are not supported yet"),
-            )
-            .with_label("64-bit matrix")
-            .with_note("64-bit scalars and vectors are supported; use an array of vectors"),
         );
         None
     }
