@@ -1,8 +1,8 @@
 //@ test: run
 //@ dispatch: 2x1x1
 // 64-bit fields in a ray payload travel through TraceRay by pointer like any other: 8 bytes
-// each, no padding (spec/hlsl-subset.md), so this payload is 8 + 4 + 8 = 20 bytes. The miss
-// shader writes a double and a uint64_t that do not fit in 32 bits.
+// each, aligned to 8 as in DXC (spec/hlsl-subset.md), so this payload is 8 + 4 (+ 4 padding)
+// + 8 = 24 bytes. The miss shader writes a double and a uint64_t that do not fit in 32 bits.
 RaytracingAccelerationStructure scene;
 RWStructuredBuffer<uint> Out;
 

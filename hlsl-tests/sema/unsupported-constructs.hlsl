@@ -8,12 +8,12 @@ AppendStructuredBuffer<float> appended;
 //^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `AppendStructuredBuffer` is not supported yet
 //= spec/hlsl-subset.md lists what is supported
 SamplerState S;
-StructuredBuffer<double> doubles;
-//^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: 64-bit elements in `StructuredBuffer` are not supported yet
-//= 64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only
-cbuffer Wide { uint64_t seed; };
-//             ^^^^^^^^ error[E0211]: `uint64_t`: 64-bit constant buffer members are not supported yet
-//             = 64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only
+Buffer<double> doubles;
+//^^^^^^^^^^^^^^ error[E0211]: 64-bit elements in `Buffer` are not supported yet
+//= typed buffers hold 32-bit formats here; a StructuredBuffer takes 64-bit elements
+cbuffer Wide { double2x2 basis; };
+//             ^^^^^^^^^ error[E0211]: `double2x2`: 64-bit matrices in constant buffers are not supported yet
+//             = 64-bit scalars and vectors are supported here; use an array of vectors
 class Circle { float r; float Area() { return 3.14 * r * r; } };
 struct V { float x; V operator+(V o) { V v; v.x = x + o.x; return v; } };
 //                    ^^^^^^^^^ error[E0211]: operator overloading (`operator+`) is not supported yet

@@ -234,15 +234,15 @@ const FLOAT4: ElemType = ElemType {
     components: 4,
 };
 
-/// Reflection describes resource memory, which holds 32-bit kinds only: sema rejects 64-bit
-/// types in buffers, textures and constant buffers (E0211), so the 64-bit arms are never taken.
 fn elem_scalar(s: ir::ScalarKind) -> ElemScalar {
-    debug_assert!(!s.is_64bit(), "64-bit type in resource memory");
     match s {
-        ir::ScalarKind::Float | ir::ScalarKind::Double => ElemScalar::Float,
-        ir::ScalarKind::Int | ir::ScalarKind::Int64 => ElemScalar::Int,
-        ir::ScalarKind::Uint | ir::ScalarKind::Uint64 => ElemScalar::Uint,
+        ir::ScalarKind::Float => ElemScalar::Float,
+        ir::ScalarKind::Int => ElemScalar::Int,
+        ir::ScalarKind::Uint => ElemScalar::Uint,
         ir::ScalarKind::Bool => ElemScalar::Bool,
+        ir::ScalarKind::Double => ElemScalar::Double,
+        ir::ScalarKind::Int64 => ElemScalar::Int64,
+        ir::ScalarKind::Uint64 => ElemScalar::Uint64,
     }
 }
 
@@ -253,13 +253,25 @@ fn shape(m: &ir::Module, t: &ir::Type) -> ElemShape {
         ir::Type::Vector(s, n) => ElemShape::Vector(elem_scalar(*s), *n as u32),
         ir::Type::Matrix(s, r, c) => ElemShape::Matrix(elem_scalar(*s), *r as u32, *c as u32),
         ir::Type::Array(e, n) => ElemShape::Array(Box::new(shape(m, e)), *n),
-        ir::Type::Struct(s) => ElemShape::Struct(
-            m.struct_def(*s)
-                .fields
-                .iter()
-                .map(|(n, f)| (n.clone(), shape(m, f)))
-                .collect(),
-        ),
+        ir::Type::Struct(s) => {
+            // Fields at their offsets, with the padding between them (and at the end) that
+            // 64-bit members need.
+            let mut out = Vec::new();
+            let mut at = 0;
+            let pad = |out: &mut Vec<(String, ElemShape)>, bytes: u32| {
+                if bytes > 0 {
+                    out.push((String::new(), ElemShape::Pad(bytes / 4)));
+                }
+            };
+            for (i, (n, f)) in m.struct_def(*s).fields.iter().enumerate() {
+                let o = m.field_offset(*s, i as u32);
+                pad(&mut out, o - at);
+                out.push((n.clone(), shape(m, f)));
+                at = o + m.size_of(f);
+            }
+            pad(&mut out, m.size_of(t) - at);
+            ElemShape::Struct(out)
+        }
         _ => ElemShape::Struct(Vec::new()),
     }
 }
@@ -320,27 +332,6 @@ fn cbuffer_leaves(
     }
 }
 
-/// The scalar kind of each 4-byte word of a type in C-like layout.
-fn word_kinds(m: &ir::Module, t: &ir::Type, out: &mut Vec<ElemScalar>) {
-    let k = elem_scalar;
-    match t {
-        ir::Type::Scalar(s) => out.push(k(*s)),
-        ir::Type::Vector(s, n) => out.extend(std::iter::repeat_n(k(*s), *n as usize)),
-        ir::Type::Matrix(s, r, c) => out.extend(std::iter::repeat_n(k(*s), (*r * *c) as usize)),
-        ir::Type::Array(e, n) => {
-            for _ in 0..*n {
-                word_kinds(m, e, out);
-            }
-        }
-        ir::Type::Struct(s) => {
-            for (_, f) in &m.struct_def(*s).fields {
-                word_kinds(m, f, out);
-            }
-        }
-        _ => {}
-    }
-}
-
 fn register(m: &ir::Module, slot: u32) -> Option<dxr_abi::Register> {
     m.registers
         .iter()
@@ -375,14 +366,13 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
                     writable: *writable,
                 },
                 ir::ResourceType::Buffer { elem, writable, .. } => {
-                    let mut words = Vec::new();
-                    word_kinds(m, elem, &mut words);
+                    let shape = shape(m, elem);
                     BindingKind::Buffer {
                         stride: m.size_of(elem),
-                        words,
+                        words: shape.word_kinds(),
                         writable: *writable,
                         hlsl: m.type_name(&ir::Type::Resource(ty.clone())),
-                        shape: shape(m, elem),
+                        shape,
                     }
                 }
             };

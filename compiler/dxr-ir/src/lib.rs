@@ -954,8 +954,10 @@ impl Module {
         }
     }
 
-    /// Size in bytes of a type in private memory (locals, payloads, attributes): a 32-bit scalar
-    /// takes 4 bytes, a 64-bit one 8, and there is no padding ([policy] spec/hlsl-subset.md).
+    /// Size in bytes of a type in memory, private or in a structured buffer (DXC's layout,
+    /// C-like with natural alignment: a scalar, and a vector or matrix of it, aligns to the
+    /// scalar's size, a struct to its most aligned field and its size rounds up to that; with
+    /// only 32-bit members this is 4 bytes a scalar with no padding).
     pub fn size_of(&self, ty: &Type) -> u32 {
         match ty {
             Type::Void | Type::Resource(_) => 0,
@@ -963,13 +965,34 @@ impl Module {
             Type::Vector(k, n) => k.size() * *n as u32,
             Type::Matrix(k, r, c) => k.size() * *r as u32 * *c as u32,
             Type::RayQuery(_) => 4,
+            Type::Struct(s) => {
+                let def = self.struct_def(*s);
+                let end = match def.fields.last() {
+                    Some((_, t)) => {
+                        self.field_offset(*s, def.fields.len() as u32 - 1) + self.size_of(t)
+                    }
+                    None => 0,
+                };
+                end.next_multiple_of(self.align_of(ty))
+            }
+            Type::Array(t, n) => self.size_of(t) * n,
+        }
+    }
+
+    /// Alignment in bytes of a type in memory (see [`Module::size_of`]).
+    pub fn align_of(&self, ty: &Type) -> u32 {
+        match ty {
+            Type::Scalar(k) | Type::Vector(k, _) | Type::Matrix(k, _, _) => k.size(),
+            Type::Array(t, _) => self.align_of(t),
             Type::Struct(s) => self
                 .struct_def(*s)
                 .fields
                 .iter()
-                .map(|(_, t)| self.size_of(t))
-                .sum(),
-            Type::Array(t, n) => self.size_of(t) * n,
+                .map(|(_, t)| self.align_of(t))
+                .max()
+                .unwrap_or(4)
+                .max(4),
+            _ => 4,
         }
     }
 
@@ -981,8 +1004,8 @@ impl Module {
     /// by the same rules. A following member may share the last register of an array or struct.
     pub fn cbuffer_size(&self, ty: &Type, row_major: bool) -> Option<(u32, bool)> {
         match ty {
-            Type::Scalar(_) => Some((4, false)),
-            Type::Vector(_, n) => Some((4 * *n as u32, false)),
+            Type::Scalar(k) => Some((k.size(), false)),
+            Type::Vector(k, n) => Some((k.size() * *n as u32, false)),
             Type::Matrix(_, r, c) => {
                 let (regs, len) = if row_major { (*r, *c) } else { (*c, *r) };
                 Some(((regs as u32 - 1) * 16 + 4 * len as u32, true))
@@ -1006,11 +1029,11 @@ impl Module {
 
     /// Offsets of a struct's fields inside a constant buffer, relative to the struct's start.
     pub fn cbuffer_field_offsets(&self, id: StructId, row_major: bool) -> Option<Vec<u32>> {
-        let mut offset = 0;
+        let mut offset: u32 = 0;
         let mut out = Vec::new();
         for (_, t) in &self.struct_def(id).fields {
             let (size, new_row) = self.cbuffer_size(t, row_major)?;
-            offset = cbuffer_place(offset, size, new_row);
+            offset = cbuffer_place(offset.next_multiple_of(cbuffer_align(t)), size, new_row);
             out.push(offset);
             offset += size;
         }
@@ -1031,12 +1054,41 @@ impl Module {
         }
     }
 
-    /// Byte offset of field `index` of struct `id` in private memory.
+    /// Whether a type holds a matrix of a 64-bit kind anywhere.
+    pub fn contains_64bit_matrix(&self, ty: &Type) -> bool {
+        match ty {
+            Type::Matrix(k, _, _) => k.is_64bit(),
+            Type::Array(t, _) => self.contains_64bit_matrix(t),
+            Type::Struct(s) => self
+                .struct_def(*s)
+                .fields
+                .iter()
+                .any(|(_, t)| self.contains_64bit_matrix(t)),
+            _ => false,
+        }
+    }
+
+    /// Byte offset of field `index` of struct `id` in memory (see [`Module::size_of`]).
     pub fn field_offset(&self, id: StructId, index: u32) -> u32 {
-        self.struct_def(id).fields[..index as usize]
-            .iter()
-            .map(|(_, t)| self.size_of(t))
-            .sum()
+        let fields = &self.struct_def(id).fields;
+        let mut offset: u32 = 0;
+        for (i, (_, t)) in fields.iter().enumerate() {
+            offset = offset.next_multiple_of(self.align_of(t));
+            if i == index as usize {
+                break;
+            }
+            offset += self.size_of(t);
+        }
+        offset
+    }
+}
+
+/// The alignment of a constant-buffer member within its register: 8 bytes for 64-bit scalars
+/// and vectors, else 4 (aggregates and matrices start a register anyway).
+pub fn cbuffer_align(ty: &Type) -> u32 {
+    match ty {
+        Type::Scalar(k) | Type::Vector(k, _) => k.size(),
+        _ => 4,
     }
 }
 

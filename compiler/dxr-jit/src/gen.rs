@@ -612,7 +612,7 @@ impl Gen<'_, '_> {
         };
         match ty {
             Type::Scalar(_) | Type::Vector(..) => {
-                for i in 0..ty.components().unwrap_or(1) as i32 {
+                for i in 0..(self.m.size_of(ty) / 4) as i32 {
                     word(self, i * 4, i * 4);
                 }
             }

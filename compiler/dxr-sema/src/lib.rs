@@ -1280,18 +1280,20 @@ impl<'a> Sema<'a> {
             pack,
         } in members
         {
-            if self.module.contains_64bit(&ty) {
+            if self.module.contains_64bit_matrix(&ty) {
                 self.error(
                     Diagnostic::error(
                         "E0211",
                         tspan,
                         format!(
-                            "`{}`: 64-bit constant buffer members are not supported yet",
+                            "`{}`: 64-bit matrices in constant buffers are not supported yet",
                             self.module.type_name(&ty)
                         ),
                     )
-                    .with_label("64-bit member")
-                    .with_note("64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only"),
+                    .with_label("64-bit matrix member")
+                    .with_note(
+                        "64-bit scalars and vectors are supported here; use an array of vectors",
+                    ),
                 );
                 continue;
             }
@@ -1326,7 +1328,11 @@ impl<'a> Sema<'a> {
                     }
                     o
                 }
-                None => ir::cbuffer_place(offset, size, align_row),
+                None => ir::cbuffer_place(
+                    offset.next_multiple_of(ir::cbuffer_align(&ty)),
+                    size,
+                    align_row,
+                ),
             };
             if let Some((_, _, other)) = taken
                 .iter()

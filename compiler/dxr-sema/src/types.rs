@@ -255,15 +255,15 @@ impl Sema<'_> {
                         return None;
                     }
                 };
-                if self.module.contains_64bit(&elem) {
+                if !structured && self.module.contains_64bit(&elem) {
                     self.error(
                         Diagnostic::error(
                             "E0211",
                             t.span,
                             format!("64-bit elements in `{name}` are not supported yet"),
                         )
-                        .with_label("element type with a 64-bit member")
-                        .with_note("64-bit types work in private memory (locals, statics, payloads); buffers and constant buffers hold 32-bit types only"),
+                        .with_label("64-bit element type")
+                        .with_note("typed buffers hold 32-bit formats here; a StructuredBuffer takes 64-bit elements"),
                     );
                     return None;
                 }
@@ -422,14 +422,14 @@ impl Sema<'_> {
 
 /// Offsets of scalar/vector members laid out in one cbuffer, for tools that build cbuffer data.
 pub fn cbuffer_layout(members: &[ir::Type]) -> Vec<u32> {
-    let mut offset = 0;
+    let mut offset: u32 = 0;
     members
         .iter()
         .map(|t| {
             let (size, row) = ir::Module::default()
                 .cbuffer_size(t, false)
                 .unwrap_or((16, true));
-            offset = ir::cbuffer_place(offset, size, row);
+            offset = ir::cbuffer_place(offset.next_multiple_of(ir::cbuffer_align(t)), size, row);
             let o = offset;
             offset += size;
             o

@@ -2,7 +2,8 @@
 
 use crate::{EntryFn, Stage};
 
-/// A scalar element type as stored in memory.
+/// A scalar element type as stored in memory. In a list of the 32-bit words of an element,
+/// a 64-bit scalar is its kind (the low word) followed by [`ElemScalar::High`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ElemScalar {
     /// `float`
@@ -13,6 +14,60 @@ pub enum ElemScalar {
     Uint,
     /// `bool` (4 bytes)
     Bool,
+    /// `int64_t` (8 bytes)
+    Int64,
+    /// `uint64_t` (8 bytes)
+    Uint64,
+    /// `double` (8 bytes)
+    Double,
+    /// The high word of the 64-bit scalar before it (word lists only).
+    High,
+    /// A padding word that holds no value (word lists only).
+    Pad,
+}
+
+impl ElemScalar {
+    /// 32-bit words one scalar takes (`High` and `Pad` are one word each of another scalar or
+    /// of padding).
+    pub fn words(self) -> u32 {
+        match self {
+            ElemScalar::Int64 | ElemScalar::Uint64 | ElemScalar::Double => 2,
+            _ => 1,
+        }
+    }
+
+    /// The HLSL spelling.
+    pub fn hlsl(self) -> &'static str {
+        match self {
+            ElemScalar::Float => "float",
+            ElemScalar::Int => "int",
+            ElemScalar::Uint => "uint",
+            ElemScalar::Bool => "bool",
+            ElemScalar::Int64 => "int64_t",
+            ElemScalar::Uint64 => "uint64_t",
+            ElemScalar::Double => "double",
+            ElemScalar::High | ElemScalar::Pad => "(padding)",
+        }
+    }
+
+    /// The words of one value of this kind: its bits from a number given as f64 (floats) or
+    /// i128 (integers, exact up to 64 bits). `None` when the number does not fit.
+    pub fn encode(self, float: f64, int: Option<i128>) -> Option<Vec<u32>> {
+        let fits = |lo: i128, hi: i128| int.filter(|i| (lo..=hi).contains(i));
+        Some(match self {
+            ElemScalar::Float => vec![(float as f32).to_bits()],
+            ElemScalar::Double => {
+                let b = float.to_bits();
+                vec![b as u32, (b >> 32) as u32]
+            }
+            ElemScalar::Int64 | ElemScalar::Uint64 => {
+                let i = fits(i64::MIN as i128, u64::MAX as i128)? as u64;
+                vec![i as u32, (i >> 32) as u32]
+            }
+            ElemScalar::High | ElemScalar::Pad => vec![],
+            _ => vec![fits(i32::MIN as i128, u32::MAX as i128)? as u32],
+        })
+    }
 }
 
 /// A scalar or vector element: `float4`, `uint`, …
@@ -25,19 +80,14 @@ pub struct ElemType {
 }
 
 impl ElemType {
-    /// Bytes in memory (4 per component).
+    /// Bytes in memory (4 per component, 8 for 64-bit kinds).
     pub fn size(self) -> u32 {
-        4 * self.components as u32
+        4 * self.scalar.words() * self.components as u32
     }
 
     /// The HLSL spelling.
     pub fn hlsl(self) -> String {
-        let s = match self.scalar {
-            ElemScalar::Float => "float",
-            ElemScalar::Int => "int",
-            ElemScalar::Uint => "uint",
-            ElemScalar::Bool => "bool",
-        };
+        let s = self.scalar.hlsl();
         if self.components == 1 {
             s.to_string()
         } else {
@@ -64,14 +114,19 @@ pub struct CBufferField {
 
 impl CBufferField {
     /// Values the field takes, in HLSL order (a matrix row by row).
-    pub fn words(&self) -> usize {
+    pub fn values(&self) -> usize {
         (self.rows * self.ty.components as u32) as usize
     }
 
-    /// The byte offset of each of its values, in HLSL order.
+    /// 32-bit words the field takes (two a value for 64-bit kinds).
+    pub fn words(&self) -> usize {
+        self.values() * self.ty.scalar.words() as usize
+    }
+
+    /// The byte offset of each of its 32-bit words, in HLSL order.
     pub fn word_offsets(&self) -> Vec<u32> {
         if self.rows == 1 {
-            return (0..self.ty.components as u32)
+            return (0..self.ty.components as u32 * self.ty.scalar.words())
                 .map(|i| self.offset + 4 * i)
                 .collect();
         }
@@ -160,32 +215,102 @@ pub enum BindingKind {
     },
 }
 
-/// The structure of a buffer element, laid out C-like in 4-byte words (no padding).
+/// The structure of a buffer element, laid out C-like in 4-byte words with natural alignment
+/// (padding only where 64-bit members need it).
 #[derive(Clone, Debug, PartialEq)]
 pub enum ElemShape {
-    /// One word.
+    /// One value.
     Scalar(ElemScalar),
-    /// `n` words.
+    /// `n` values.
     Vector(ElemScalar, u32),
-    /// `rows × columns` words, row by row.
+    /// `rows × columns` values, row by row.
     Matrix(ElemScalar, u32, u32),
     /// `n` elements.
     Array(Box<ElemShape>, u32),
-    /// Named fields in order.
+    /// Named fields in order; padding appears as fields named "" of shape [`ElemShape::Pad`].
     Struct(Vec<(String, ElemShape)>),
+    /// Words of padding.
+    Pad(u32),
 }
 
 impl ElemShape {
     /// Words of one element.
     pub fn words(&self) -> usize {
+        let w = |k: &ElemScalar| k.words() as usize;
         match self {
-            ElemShape::Scalar(_) => 1,
-            ElemShape::Vector(_, n) => *n as usize,
-            ElemShape::Matrix(_, r, c) => (*r * *c) as usize,
+            ElemShape::Scalar(k) => w(k),
+            ElemShape::Vector(k, n) => w(k) * *n as usize,
+            ElemShape::Matrix(k, r, c) => w(k) * (*r * *c) as usize,
             ElemShape::Array(e, n) => e.words() * *n as usize,
             ElemShape::Struct(f) => f.iter().map(|(_, s)| s.words()).sum(),
+            ElemShape::Pad(n) => *n as usize,
         }
     }
+
+    /// The kind of each word of one element, in memory order (64-bit scalars as their kind and
+    /// [`ElemScalar::High`], padding as [`ElemScalar::Pad`]).
+    pub fn word_kinds(&self) -> Vec<ElemScalar> {
+        let mut out = Vec::new();
+        self.push_word_kinds(&mut out);
+        out
+    }
+
+    fn push_word_kinds(&self, out: &mut Vec<ElemScalar>) {
+        let scalar = |k: ElemScalar, out: &mut Vec<ElemScalar>| {
+            out.push(k);
+            if k.words() == 2 {
+                out.push(ElemScalar::High);
+            }
+        };
+        match self {
+            ElemShape::Scalar(k) => scalar(*k, out),
+            ElemShape::Vector(k, n) => (0..*n).for_each(|_| scalar(*k, out)),
+            ElemShape::Matrix(k, r, c) => (0..*r * *c).for_each(|_| scalar(*k, out)),
+            ElemShape::Array(e, n) => (0..*n).for_each(|_| e.push_word_kinds(out)),
+            ElemShape::Struct(f) => f.iter().for_each(|(_, s)| s.push_word_kinds(out)),
+            ElemShape::Pad(n) => out.extend(std::iter::repeat_n(ElemScalar::Pad, *n as usize)),
+        }
+    }
+}
+
+/// Encodes numbers as the words of elements whose word kinds are `kinds`, one number per
+/// value: padding words become 0 and take no number, a 64-bit value takes two words. Each
+/// number comes as (f64, exact integer if it is one). The numbers must fill whole elements.
+pub fn encode_elements(
+    kinds: &[ElemScalar],
+    numbers: &[(f64, Option<i128>)],
+) -> Result<Vec<u32>, String> {
+    let per_elem = kinds
+        .iter()
+        .filter(|k| !matches!(k, ElemScalar::High | ElemScalar::Pad))
+        .count();
+    if per_elem == 0 {
+        return Ok(Vec::new());
+    }
+    if !numbers.len().is_multiple_of(per_elem) {
+        return Err(format!(
+            "{} values do not make whole elements ({per_elem} values each)",
+            numbers.len()
+        ));
+    }
+    let mut out = Vec::new();
+    let mut it = numbers.iter().enumerate();
+    for _ in 0..numbers.len() / per_elem {
+        for k in kinds {
+            match k {
+                ElemScalar::High => {}
+                ElemScalar::Pad => out.push(0),
+                k => {
+                    let (i, (f, n)) = it.next().ok_or("values ran out")?;
+                    let w = k
+                        .encode(*f, *n)
+                        .ok_or_else(|| format!("value {i} ({f}) does not fit a {}", k.hlsl()))?;
+                    out.extend(w);
+                }
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// A DXR state-object subobject declared at library scope

@@ -52,7 +52,8 @@ impl Texture {
             .map(|w| match self.texel.scalar {
                 ElemScalar::Float => f32::from_bits(*w),
                 ElemScalar::Int => *w as i32 as f32,
-                ElemScalar::Uint | ElemScalar::Bool => *w as f32,
+                // Textures hold 32-bit texels only (sema rejects 64-bit texel types).
+                _ => *w as f32,
             })
             .collect()
     }

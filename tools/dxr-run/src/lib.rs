@@ -394,19 +394,29 @@ pub struct BufferDump {
 }
 
 impl BufferDump {
-    /// Every word as a number of its scalar kind (floats, signed or unsigned integers).
+    /// Every value as a number of its scalar kind (floats, signed or unsigned integers; a
+    /// 64-bit value from its two words; padding left out).
     pub fn numbers(&self) -> Vec<f64> {
-        let mut kinds = Vec::new();
-        scalar_kinds(&self.shape, &mut kinds);
-        self.words
-            .iter()
-            .enumerate()
-            .map(|(i, w)| match kinds.get(i % kinds.len().max(1)) {
-                Some(dxr_runtime::ElemScalar::Float) => f32::from_bits(*w) as f64,
-                Some(dxr_runtime::ElemScalar::Int) => *w as i32 as f64,
+        use dxr_runtime::ElemScalar as K;
+        let kinds = self.shape.word_kinds();
+        let n = kinds.len().max(1);
+        let mut out = Vec::new();
+        for (i, w) in self.words.iter().enumerate() {
+            let wide = || {
+                let hi = self.words.get(i + 1).copied().unwrap_or(0) as u64;
+                (hi << 32) | *w as u64
+            };
+            out.push(match kinds.get(i % n) {
+                Some(K::Float) => f32::from_bits(*w) as f64,
+                Some(K::Int) => *w as i32 as f64,
+                Some(K::Double) => f64::from_bits(wide()),
+                Some(K::Int64) => wide() as i64 as f64,
+                Some(K::Uint64) => wide() as f64,
+                Some(K::High | K::Pad) => continue,
                 _ => *w as f64,
-            })
-            .collect()
+            });
+        }
+        out
     }
 
     /// The buffer as JSON: an array of elements, each a number, an array (vectors, matrix
@@ -425,54 +435,69 @@ impl BufferDump {
     }
 }
 
-fn scalar_kinds(s: &dxr_abi::ElemShape, out: &mut Vec<dxr_runtime::ElemScalar>) {
-    use dxr_abi::ElemShape as S;
-    match s {
-        S::Scalar(k) => out.push(*k),
-        S::Vector(k, n) => out.extend(std::iter::repeat_n(*k, *n as usize)),
-        S::Matrix(k, r, c) => out.extend(std::iter::repeat_n(*k, (*r * *c) as usize)),
-        S::Array(e, n) => {
-            for _ in 0..*n {
-                scalar_kinds(e, out);
-            }
+/// One value of kind `k` from the next word (two for 64-bit kinds).
+fn json_scalar(
+    k: dxr_runtime::ElemScalar,
+    words: &mut impl Iterator<Item = u32>,
+) -> serde_json::Value {
+    use dxr_runtime::ElemScalar as K;
+    let lo = words.next().unwrap_or(0);
+    let mut wide = || ((words.next().unwrap_or(0) as u64) << 32) | lo as u64;
+    // JSON has no NaN or infinity: those become strings.
+    let float = |f: f64| {
+        if f.is_finite() {
+            serde_json::json!(f)
+        } else {
+            serde_json::json!(f.to_string())
         }
-        S::Struct(f) => f.iter().for_each(|(_, s)| scalar_kinds(s, out)),
-    }
-}
-
-fn json_value(s: &dxr_abi::ElemShape, words: &mut impl Iterator<Item = u32>) -> serde_json::Value {
-    use dxr_abi::ElemShape as S;
-    let scalar = |k: dxr_runtime::ElemScalar, w: u32| match k {
-        dxr_runtime::ElemScalar::Float => {
-            let f = f32::from_bits(w);
-            // JSON has no NaN or infinity: those become strings.
+    };
+    match k {
+        K::Float => {
+            let f = f32::from_bits(lo);
             if f.is_finite() {
                 serde_json::json!(f)
             } else {
                 serde_json::json!(f.to_string())
             }
         }
-        dxr_runtime::ElemScalar::Int => serde_json::json!(w as i32),
-        dxr_runtime::ElemScalar::Bool => serde_json::json!(w != 0),
-        _ => serde_json::json!(w),
-    };
-    let mut next = || words.next().unwrap_or(0);
+        K::Int => serde_json::json!(lo as i32),
+        K::Bool => serde_json::json!(lo != 0),
+        K::Double => float(f64::from_bits(wide())),
+        K::Int64 => serde_json::json!(wide() as i64),
+        K::Uint64 => serde_json::json!(wide()),
+        _ => serde_json::json!(lo),
+    }
+}
+
+fn json_value(s: &dxr_abi::ElemShape, words: &mut impl Iterator<Item = u32>) -> serde_json::Value {
+    use dxr_abi::ElemShape as S;
     match s {
-        S::Scalar(k) => scalar(*k, next()),
-        S::Vector(k, n) => (0..*n).map(|_| scalar(*k, next())).collect(),
+        S::Scalar(k) => json_scalar(*k, words),
+        S::Vector(k, n) => (0..*n).map(|_| json_scalar(*k, words)).collect(),
         S::Matrix(k, r, c) => (0..*r)
             .map(|_| {
                 (0..*c)
-                    .map(|_| scalar(*k, next()))
+                    .map(|_| json_scalar(*k, words))
                     .collect::<serde_json::Value>()
             })
             .collect(),
         S::Array(e, n) => (0..*n).map(|_| json_value(e, words)).collect(),
-        S::Struct(f) => serde_json::Value::Object(
-            f.iter()
-                .map(|(name, s)| (name.clone(), json_value(s, words)))
-                .collect(),
-        ),
+        S::Struct(f) => {
+            let mut obj = serde_json::Map::new();
+            for (name, s) in f {
+                let v = json_value(s, words);
+                if !matches!(s, S::Pad(_)) {
+                    obj.insert(name.clone(), v);
+                }
+            }
+            serde_json::Value::Object(obj)
+        }
+        S::Pad(n) => {
+            for _ in 0..*n {
+                words.next();
+            }
+            serde_json::Value::Null
+        }
     }
 }
 
@@ -1085,8 +1110,20 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     }
     // Other cbuffer values.
     for (name, value) in &run.spec.cbuffer {
-        let words = runfile::value_words(value)
-            .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
+        let scalar = layout.iter().find_map(|b| match &b.kind {
+            BindingKind::ConstantBuffer { fields, .. } => {
+                fields.iter().find(|f| &f.name == name).map(|f| f.ty.scalar)
+            }
+            _ => None,
+        });
+        let words = match scalar {
+            // 64-bit fields: two words a value.
+            Some(k) if k.words() == 2 => runfile::value_numbers(value).and_then(|nums| {
+                dxr_abi::encode_elements(&[k, dxr_runtime::ElemScalar::High], &nums)
+            }),
+            _ => runfile::value_words(value),
+        }
+        .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
         bindings
             .set_field(name, &words)
             .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
@@ -1439,19 +1476,17 @@ fn buffer_file(
             Ok(())
         }
         walk(&v, &mut flat)?;
-        let mut out = Vec::with_capacity(flat.len());
-        for (i, n) in flat.iter().enumerate() {
-            let kind = kinds
-                .get(i % kinds.len().max(1))
-                .copied()
-                .unwrap_or(dxr_runtime::ElemScalar::Uint);
-            out.push(match (kind, n.as_i64()) {
-                (dxr_runtime::ElemScalar::Float, _) => (n.as_f64().unwrap_or(0.0) as f32).to_bits(),
-                (_, Some(i)) if i >= i32::MIN as i64 && i <= u32::MAX as i64 => i as u32,
-                _ => return Err(format!("value {i} ({n}) is not a 32-bit integer")),
-            });
-        }
-        out
+        let nums: Vec<(f64, Option<i128>)> = flat
+            .iter()
+            .map(|n| {
+                let int = n
+                    .as_i64()
+                    .map(|i| i as i128)
+                    .or_else(|| n.as_u64().map(|u| u as i128));
+                (n.as_f64().unwrap_or(0.0), int)
+            })
+            .collect();
+        element_words(kinds, &nums)?
     } else {
         if !bytes.len().is_multiple_of(4) {
             return Err(format!(
@@ -1476,6 +1511,27 @@ fn buffer_file(
     Ok(words)
 }
 
+/// Numbers as element words: by the element's word kinds (padding filled with 0, 64-bit values
+/// in two words); with no kinds, one 32-bit word each.
+fn element_words(
+    kinds: &[dxr_runtime::ElemScalar],
+    nums: &[(f64, Option<i128>)],
+) -> Result<Vec<u32>, String> {
+    if kinds.is_empty() {
+        // Untyped words: integers as u32/i32 bits, other numbers as f32 bits.
+        return nums
+            .iter()
+            .enumerate()
+            .map(|(i, (f, n))| match n {
+                Some(n) if *n >= i32::MIN as i128 && *n <= u32::MAX as i128 => Ok(*n as u32),
+                Some(_) => Err(format!("value {i} ({f}) does not fit in 32 bits")),
+                None => Ok((*f as f32).to_bits()),
+            })
+            .collect();
+    }
+    dxr_abi::encode_elements(kinds, nums)
+}
+
 fn buffer_words(
     s: &runfile::BufferSpec,
     stride: u32,
@@ -1483,35 +1539,15 @@ fn buffer_words(
 ) -> Result<Vec<u32>, String> {
     match (&s.data, s.count) {
         (Some(values), None) => {
-            let mut out = Vec::with_capacity(values.len());
-            for (i, v) in values.iter().enumerate() {
-                let kind = kinds
-                    .get(i % kinds.len().max(1))
-                    .copied()
-                    .unwrap_or(dxr_runtime::ElemScalar::Uint);
-                let w = match (kind, v) {
-                    (dxr_runtime::ElemScalar::Float, toml::Value::Float(f)) => {
-                        (*f as f32).to_bits()
-                    }
-                    (dxr_runtime::ElemScalar::Float, toml::Value::Integer(n)) => {
-                        (*n as f32).to_bits()
-                    }
-                    (_, toml::Value::Integer(n))
-                        if *n >= i32::MIN as i64 && *n <= u32::MAX as i64 =>
-                    {
-                        *n as u32
-                    }
-                    (_, toml::Value::Boolean(b)) => *b as u32,
-                    (k, other) => {
-                        return Err(format!("value {i} ({other}) does not fit a {k:?} word"))
-                    }
-                };
-                out.push(w);
+            let mut nums = Vec::with_capacity(values.len());
+            for v in values {
+                nums.extend(runfile::value_numbers(v)?);
             }
+            let out = element_words(kinds, &nums)?;
             if (out.len() * 4) % stride.max(1) as usize != 0 {
                 return Err(format!(
                     "{} values do not make whole {stride}-byte elements",
-                    out.len()
+                    nums.len()
                 ));
             }
             Ok(out)

@@ -342,6 +342,27 @@ pub fn parse(text: &str) -> Result<RunFile, String> {
     toml::from_str(text).map_err(|e| e.to_string())
 }
 
+/// The numbers of a value (arrays flattened, matrices row by row), each as a float and, when
+/// it is one, an exact integer (booleans are 0 and 1).
+pub fn value_numbers(v: &toml::Value) -> Result<Vec<(f64, Option<i128>)>, String> {
+    match v {
+        toml::Value::Float(f) => Ok(vec![(*f, None)]),
+        toml::Value::Integer(i) => Ok(vec![(*i as f64, Some(*i as i128))]),
+        toml::Value::Boolean(b) => Ok(vec![(*b as u8 as f64, Some(*b as i128))]),
+        toml::Value::Array(a) => {
+            let mut out = Vec::new();
+            for x in a {
+                out.extend(value_numbers(x)?);
+            }
+            Ok(out)
+        }
+        other => Err(format!(
+            "expected a number or an array of numbers, found {}",
+            other.type_str()
+        )),
+    }
+}
+
 /// The 32-bit words of a cbuffer value: floats become f32 bits, integers u32 (or i32) bits.
 pub fn value_words(v: &toml::Value) -> Result<Vec<u32>, String> {
     match v {
