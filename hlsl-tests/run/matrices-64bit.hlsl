@@ -1,10 +1,10 @@
 //@ test: run
 //@ dispatch: 1
-//@ buffer: Out = 10
+//@ buffer: Out = 14
 // Matrices of 64-bit kinds (double2x3, int64_t2x2 …): constructors, rows and elements (also
 // at run-time indices), element swizzles, componentwise arithmetic and negation, transpose,
-// truncating casts and conversions to float matrices, parameters and returns. `mul` on them is
-// E0211 (sema/unsupported-constructs.hlsl).
+// truncating casts and conversions to float matrices, parameters and returns, and `mul` in its
+// matrix × vector, vector × matrix, matrix × matrix and dot forms (summed in order, in double).
 RWStructuredBuffer<uint> Out;
 double2x3 Flip(double2x3 m) { return -m; }
 
@@ -29,5 +29,14 @@ void CS(uint3 id : SV_DispatchThreadID) {
     Out[8] = (uint)(small[1][1] + small[0][0]);   // 5 + 7
     m._m10_m11 = double2(-1, -2);
     Out[9] = (uint)(int)(m[1].x + m[1].y);    // −3
+    double2x3 a = double2x3(1, 2, 3, 4, 5, 6);
+    double3 v = double3(1, 0.1l, 0.01l);
+    double2 mv = mul(a, v);                   // (1.23, 4.56)
+    Out[10] = (uint)((mv.y - 4.56l) * 1e15 + 1000) + (uint)(mv.x * 100) * 10000;   // exact: 1000 + 1230000
+    Out[11] = (uint)dot((float3)mul(double2(1, 2), a), float3(1, 1, 1));   // 9 + 12 + 15
+    double2x2 p = mul(a, transpose(a));       // [[14, 32], [32, 77]]
+    Out[12] = (uint)(p[0][1] + p[1][1]);      // 109
+    int64_t2 b = mul(int64_t2x2(1, 2, 3, 4), int64_t2(5000000000, 1));
+    Out[13] = (uint)(b.y / 1000000);          // 15000000004 / 10^6
 }
-//@ expect-buffer: Out = 65 52 9 96 4294967292 10 20000 5 12 4294967293
+//@ expect-buffer: Out = 65 52 9 96 4294967292 10 20000 5 12 4294967293 1231000 36 109 15000

@@ -25,9 +25,6 @@ groupshared float cache[16];
 void CS() {
     double d = 1.0;
     double2x2 u = 1;
-    double2 w = mul(u, double2(1, 2));
-//              ^^^ error[E0211]: `mul` on 64-bit vectors and matrices is not supported yet
-//              = convert the operands to 32-bit types, or multiply componentwise
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types

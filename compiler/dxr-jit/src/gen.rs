@@ -2710,6 +2710,7 @@ impl Gen<'_, '_> {
                 }
                 self.build(k, &lanes)
             }
+            ExprKind::Math(ir::MathFn::Mul, args) => self.mul_vector(args, &t)?,
             ExprKind::Math(f, args) => {
                 let ats: Vec<Type> = args.iter().map(|a| self.f.expr(*a).ty.clone()).collect();
                 let mut vals = Vec::new();
@@ -2843,18 +2844,14 @@ impl Gen<'_, '_> {
                 for i in 0..r {
                     let mut acc: Option<Value> = None;
                     for kk in 0..inner {
-                        let s = self.load_scalar(k, a, (i as i32 * inner as i32 + kk as i32) * 4);
+                        let s = self.load_scalar(k, a, (i as i32 * inner as i32 + kk as i32) * w);
                         let row = self.mat_row(b, k, c, kk);
                         let sv = self.build(k, &vec![s; c as usize]);
-                        let p = if k == ScalarKind::Float {
-                            self.b.ins().fmul(sv, row)
-                        } else {
-                            self.b.ins().imul(sv, row)
-                        };
+                        let rt = Type::vec(k, c);
+                        let p = self.binary(ir::BinaryOp::Mul, &rt, sv, row)?;
                         acc = Some(match acc {
                             None => p,
-                            Some(x) if k == ScalarKind::Float => self.b.ins().fadd(x, p),
-                            Some(x) => self.b.ins().iadd(x, p),
+                            Some(x) => self.binary(ir::BinaryOp::Add, &rt, x, p)?,
                         });
                     }
                     let row = acc.ok_or_else(|| JitError("empty matrix product".into()))?;
@@ -2873,50 +2870,60 @@ impl Gen<'_, '_> {
         let a = self.expr(args[0])?;
         let b = self.expr(args[1])?;
         let k = rty.scalar_kind().unwrap_or(ScalarKind::Float);
-        let float = k == ScalarKind::Float;
         match (&ta, &tb) {
-            (Type::Vector(..), Type::Vector(..)) => Ok(if float {
-                self.dot(a, b, &ta)
-            } else {
-                self.int_dot(a, b, &ta)
-            }),
+            (Type::Vector(..), Type::Vector(..)) => self.dot_any(a, b, &ta),
             (Type::Matrix(_, r, c), _) => {
                 // M × v: r[i] = Σ_j M[i][j]·v[j], one dot product per row.
-                let lanes: Vec<Value> = (0..*r)
-                    .map(|i| {
-                        let row = self.mat_row(a, k, *c, i);
-                        let rt = Type::vec(k, *c);
-                        if float {
-                            self.dot(row, b, &rt)
-                        } else {
-                            self.int_dot(row, b, &rt)
-                        }
-                    })
-                    .collect();
+                let mut lanes = Vec::new();
+                for i in 0..*r {
+                    let row = self.mat_row(a, k, *c, i);
+                    let rt = Type::vec(k, *c);
+                    lanes.push(self.dot_any(row, b, &rt)?);
+                }
                 Ok(self.build(k, &lanes))
             }
             (_, Type::Matrix(_, r, c)) => {
                 // v × M: Σ_i v[i]·M[i], accumulated row by row in order.
+                let rt = Type::vec(k, *c);
                 let mut acc: Option<Value> = None;
                 for i in 0..*r {
                     let s = self.lane(a, &ta, i);
                     let row = self.mat_row(b, k, *c, i);
                     let sv = self.build(k, &vec![s; *c as usize]);
-                    let p = if float {
-                        self.b.ins().fmul(sv, row)
-                    } else {
-                        self.b.ins().imul(sv, row)
-                    };
+                    let p = self.binary(ir::BinaryOp::Mul, &rt, sv, row)?;
                     acc = Some(match acc {
                         None => p,
-                        Some(x) if float => self.b.ins().fadd(x, p),
-                        Some(x) => self.b.ins().iadd(x, p),
+                        Some(x) => self.binary(ir::BinaryOp::Add, &rt, x, p)?,
                     });
                 }
                 acc.ok_or_else(|| JitError("empty vector-matrix product".into()))
             }
             _ => err("mul with unexpected shapes"),
         }
+    }
+
+    /// `dot` of any kind and width: products summed in lane order.
+    fn dot_any(&mut self, x: Value, y: Value, t: &Type) -> R<Value> {
+        let k = t.scalar_kind().unwrap_or(ScalarKind::Float);
+        if !is_wide(t) {
+            return Ok(if k == ScalarKind::Float {
+                self.dot(x, y, t)
+            } else {
+                self.int_dot(x, y, t)
+            });
+        }
+        let st = Type::Scalar(k);
+        let mut acc: Option<Value> = None;
+        for i in 0..t.components().unwrap_or(1) {
+            let a = self.lane(x, t, i);
+            let b = self.lane(y, t, i);
+            let p = self.binary(ir::BinaryOp::Mul, &st, a, b)?;
+            acc = Some(match acc {
+                None => p,
+                Some(s) => self.binary(ir::BinaryOp::Add, &st, s, p)?,
+            });
+        }
+        acc.ok_or_else(|| JitError("empty dot product".into()))
     }
 
     fn min_max(&mut self, k: ScalarKind, x: Value, y: Value, max: bool, vector: bool) -> Value {

@@ -1022,18 +1022,6 @@ impl Sema<'_> {
             Type::Matrix(_, r, c) => Type::Matrix(kind, *r, *c),
             t => Type::vec(kind, t.components().unwrap_or(1)),
         };
-        if kind.is_64bit() && f == MathFn::Mul && vals.iter().any(|v| v.1.components() != Some(1)) {
-            self.error(
-                Diagnostic::error(
-                    "E0211",
-                    name.span,
-                    "`mul` on 64-bit vectors and matrices is not supported yet",
-                )
-                .with_label("64-bit operands")
-                .with_note("convert the operands to 32-bit types, or multiply componentwise"),
-            );
-            return Val::Poison;
-        }
         if f == MathFn::Determinant {
             let ty = vals[0].1.clone();
             match ty.matrix_dims() {
