@@ -2260,8 +2260,7 @@ impl Gen<'_, '_> {
                     .collect();
                 self.build(ScalarKind::Float, &lanes)
             }
-            M::Dot if float => self.dot(v[0], v[1], &at),
-            M::Dot => self.int_dot(v[0], v[1], &at),
+            M::Dot => self.dot_any(v[0], v[1], &at)?,
             M::Length => {
                 let d = self.dot(v[0], v[0], &at);
                 self.b.ins().sqrt(d)
@@ -2570,19 +2569,30 @@ impl Gen<'_, '_> {
                 }
                 acc.unwrap_or_else(|| self.b.ins().iconst(types::I8, 0))
             }
-            M::Countbits => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| g.b.ins().popcnt(x)),
+            // Bit positions and counts are `uint` for 64-bit operands too.
+            M::Countbits => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| {
+                let c = g.b.ins().popcnt(x);
+                g.narrow_to_i32(c)
+            }),
             M::Reversebits => {
-                self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| g.b.ins().bitrev(x))
+                let out = if k.is_64bit() {
+                    ScalarKind::Uint64
+                } else {
+                    ScalarKind::Uint
+                };
+                self.map1(&at, out, v[0], &mut |g, x| g.b.ins().bitrev(x))
             }
             M::Firstbitlow => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| {
                 let tz = g.b.ins().ctz(x);
+                let tz = g.narrow_to_i32(tz);
                 let none = g.iconst(-1);
                 let zero = g.b.ins().icmp_imm_s(IntCC::Equal, x, 0);
                 g.b.ins().select(zero, none, tz)
             }),
             M::Firstbithigh => self.map1(&at, ScalarKind::Uint, v[0], &mut |g, x| {
-                // For int, the first bit that differs from the sign: search ~x when x < 0.
-                let x = if k == ScalarKind::Int {
+                // For signed kinds, the first bit that differs from the sign: search ~x when
+                // x < 0.
+                let x = if k.is_signed() {
                     let neg = g.b.ins().icmp_imm_s(IntCC::SignedLessThan, x, 0);
                     let inv = g.b.ins().bnot(x);
                     g.b.ins().select(neg, inv, x)
@@ -2590,8 +2600,9 @@ impl Gen<'_, '_> {
                     x
                 };
                 let lz = g.b.ins().clz(x);
-                let thirty_one = g.iconst(31);
-                let idx = g.b.ins().isub(thirty_one, lz);
+                let lz = g.narrow_to_i32(lz);
+                let top = g.iconst(k.size() as i64 * 8 - 1);
+                let idx = g.b.ins().isub(top, lz);
                 let none = g.iconst(-1);
                 let zero = g.b.ins().icmp_imm_s(IntCC::Equal, x, 0);
                 g.b.ins().select(zero, none, idx)
@@ -2631,6 +2642,15 @@ impl Gen<'_, '_> {
             }
         }
         dst
+    }
+
+    /// A 64-bit integer result of a bit count as `uint`.
+    fn narrow_to_i32(&mut self, v: Value) -> Value {
+        if self.b.func.dfg.value_type(v) == types::I64 {
+            self.b.ins().ireduce(types::I32, v)
+        } else {
+            v
+        }
     }
 
     /// `-v` (64-bit vectors lane by lane).

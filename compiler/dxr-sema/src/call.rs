@@ -677,12 +677,7 @@ impl Sema<'_> {
         } else {
             k
         };
-        if k.is_64bit()
-            && matches!(
-                class,
-                Class::Dot | Class::Bits | Class::As(_) | Class::ToHalf | Class::FromHalf
-            )
-        {
+        if k.is_64bit() && matches!(class, Class::As(_) | Class::ToHalf | Class::FromHalf) {
             self.error(
                 Diagnostic::error(
                     "E0211",
@@ -728,7 +723,13 @@ impl Sema<'_> {
                     );
                     return Val::Poison;
                 }
-                (Type::vec(int_k, n), Type::vec(ScalarKind::Uint, n))
+                // `reversebits` keeps a 64-bit operand's width; counts and positions are uint.
+                let out = if f == MathFn::Reversebits && k.is_64bit() {
+                    ScalarKind::Uint64
+                } else {
+                    ScalarKind::Uint
+                };
+                (Type::vec(int_k, n), Type::vec(out, n))
             }
             Class::As(to) => (ty.clone(), Type::vec(to, n)),
             Class::ToHalf => (
