@@ -151,6 +151,8 @@ struct CBufferMember {
 }
 
 struct Sema<'a> {
+    /// The default matrix packing `#pragma pack_matrix` set (`column_major` until one does).
+    pack_row_major: bool,
     /// `static const` aggregates: statics that may not be written.
     const_statics: HashSet<ir::GlobalId>,
     /// Interfaces by qualified name.
@@ -242,6 +244,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
         interfaces: HashMap::new(),
+        pack_row_major: false,
         const_statics: HashSet::new(),
         base_of: HashMap::new(),
         struct_methods: HashMap::new(),
@@ -338,6 +341,7 @@ impl<'a> Sema<'a> {
                     self.declare_struct(st);
                     self.declare_methods(st, bodies);
                 }
+                ast::Item::PackMatrix(row_major, _) => self.pack_row_major = *row_major,
                 ast::Item::Interface(i) => {
                     if let Some(f) = i.fields.first() {
                         self.error(
@@ -1100,10 +1104,7 @@ impl<'a> Sema<'a> {
             let Some(ty) = self.resolve_type(&f.ty) else {
                 continue;
             };
-            let row_major = f
-                .modifiers
-                .iter()
-                .any(|(m, _)| *m == ast::Modifier::RowMajor);
+            let row_major = self.row_major(&f.modifiers);
             for d in &f.declarators {
                 let Some(ty) = self.array_type(ty.clone(), d) else {
                     continue;
@@ -1229,7 +1230,7 @@ impl<'a> Sema<'a> {
                         name: ident,
                         ty: t.clone(),
                         span: v.ty.span,
-                        row_major: false,
+                        row_major: self.pack_row_major,
                         pack: None,
                     }
                 })
@@ -1648,10 +1649,7 @@ impl<'a> Sema<'a> {
                 continue;
             }
             // A plain global is a uniform in the implicit `$Globals` constant buffer.
-            let row_major = v
-                .modifiers
-                .iter()
-                .any(|(m, _)| *m == ast::Modifier::RowMajor);
+            let row_major = self.row_major(&v.modifiers);
             let Some(ty) = self.array_type(ty.clone(), d) else {
                 continue;
             };
@@ -1938,6 +1936,13 @@ impl<'a> Sema<'a> {
                 compute_inputs,
             });
         }
+    }
+
+    /// Whether a matrix member is `row_major`: by its own modifier, else by the current
+    /// `#pragma pack_matrix`.
+    fn row_major(&self, modifiers: &[(ast::Modifier, Span)]) -> bool {
+        let has = |m: ast::Modifier| modifiers.iter().any(|(x, _)| *x == m);
+        has(ast::Modifier::RowMajor) || (self.pack_row_major && !has(ast::Modifier::ColumnMajor))
     }
 
     /// Looks up a module-scope name, reporting "cannot find" with a suggestion.

@@ -39,6 +39,9 @@ pub enum Item {
     Interface(StructDecl),
     /// `template <typename T, uint N> …` before a function or struct
     Template(Vec<TemplateParam>, Box<Item>, Span),
+    /// `#pragma pack_matrix(row_major)` (`true`) or `(column_major)`: the default packing of
+    /// the matrices declared after it.
+    PackMatrix(bool, Span),
     /// A recognised construct outside the subset (interfaces), to be reported.
     Unsupported(String, Span),
     /// What remained of a declaration after a syntax error.

@@ -114,6 +114,9 @@ pub enum Tok {
     Operator,
     #[token("interface")]
     Interface,
+    /// `#pragma pack_matrix(row_major)` (`true`) or `(column_major)`, placed by the
+    /// preprocessor where the directive was.
+    PackMatrix(bool),
     #[token("typename")]
     Typename,
     #[token("namespace")]
@@ -299,6 +302,7 @@ pub fn token_text(t: &Tok) -> &'static str {
         Template => "template",
         Operator => "operator",
         Interface => "interface",
+        PackMatrix(_) => "#pragma pack_matrix",
         Typename => "typename",
         Namespace => "namespace",
         Using => "using",

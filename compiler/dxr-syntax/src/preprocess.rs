@@ -361,9 +361,32 @@ impl Pp<'_> {
             "include" => self.include(file, args.trim(), dspan),
             "pragma" => {
                 let p = args.trim();
+                let packing = p.strip_prefix("pack_matrix").map(|a| {
+                    a.trim()
+                        .trim_start_matches('(')
+                        .trim_end_matches(')')
+                        .trim()
+                });
                 if p == "once" {
                     self.once.insert(self.sources.name(file).to_string());
-                } else if !p.starts_with("pack_matrix") && !p.starts_with("warning") {
+                } else if let Some(which) = packing {
+                    // The default matrix packing of what follows: a token the parser sees.
+                    match which {
+                        "row_major" | "column_major" => self.out.push((
+                            crate::loc(file, dspan.start as usize),
+                            Tok::PackMatrix(which == "row_major"),
+                            crate::loc(file, dspan.end as usize),
+                        )),
+                        _ => self.diags.push(
+                            Diagnostic::error(
+                                "E0012",
+                                dspan,
+                                format!("`#pragma pack_matrix({which})`: expected row_major or column_major"),
+                            )
+                            .with_label("malformed pragma"),
+                        ),
+                    }
+                } else if !p.starts_with("warning") {
                     self.diags.push(
                         Diagnostic::warning("W0010", dspan, format!("`#pragma {p}` is ignored"))
                             .with_label("unknown pragma"),

@@ -309,6 +309,39 @@ fn reflect_json() {
         v["entry_points"][0]["numthreads"],
         serde_json::json!([2, 2, 1])
     );
+    // Constant-buffer offsets follow `#pragma pack_matrix` and DXC's 64-bit rules.
+    let field_offset = |v: &serde_json::Value, cb: &str, f: &str| {
+        v["bindings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["name"] == cb)
+            .and_then(|b| b["fields"].as_array())
+            .and_then(|fs| fs.iter().find(|x| x["name"] == f))
+            .map(|x| x["offset"].clone())
+            .unwrap_or_default()
+    };
+    let (_, out, _) = dxr_run(&["reflect", "--json", "hlsl-tests/run/pack-matrix.hlsl"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(field_offset(&v, "Before", "afterA"), 40);
+    assert_eq!(field_offset(&v, "After", "afterB"), 28);
+    assert_eq!(field_offset(&v, "After", "C"), 32);
+    let (_, out, _) = dxr_run(&[
+        "reflect",
+        "--json",
+        "hlsl-tests/run/buffers-cbuffers-64bit.hlsl",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(field_offset(&v, "Constants", "y"), 8);
+    assert_eq!(field_offset(&v, "Constants", "z"), 16);
+    assert_eq!(field_offset(&v, "Constants", "w"), 40);
+    let items = v["bindings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|b| b["name"] == "Items")
+        .unwrap();
+    assert_eq!(items["stride"], 32);
 }
 
 #[test]
