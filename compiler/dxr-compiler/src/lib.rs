@@ -246,13 +246,19 @@ fn elem_scalar(s: ir::ScalarKind) -> ElemScalar {
     }
 }
 
-/// The structure of a buffer element type.
-fn shape(m: &ir::Module, t: &ir::Type) -> ElemShape {
+/// The structure of a buffer element type; its matrices are stored column by column unless
+/// their field is `row_major` (`row_major` says whether the enclosing field is).
+fn shape(m: &ir::Module, t: &ir::Type, row_major: bool) -> ElemShape {
     match t {
         ir::Type::Scalar(s) => ElemShape::Scalar(elem_scalar(*s)),
         ir::Type::Vector(s, n) => ElemShape::Vector(elem_scalar(*s), *n as u32),
-        ir::Type::Matrix(s, r, c) => ElemShape::Matrix(elem_scalar(*s), *r as u32, *c as u32),
-        ir::Type::Array(e, n) => ElemShape::Array(Box::new(shape(m, e)), *n),
+        ir::Type::Matrix(s, r, c) if row_major => {
+            ElemShape::Matrix(elem_scalar(*s), *r as u32, *c as u32)
+        }
+        ir::Type::Matrix(s, r, c) => {
+            ElemShape::MatrixColumns(elem_scalar(*s), *r as u32, *c as u32)
+        }
+        ir::Type::Array(e, n) => ElemShape::Array(Box::new(shape(m, e, row_major)), *n),
         ir::Type::Struct(s) => {
             // Fields at their offsets, with the padding between them (and at the end) that
             // 64-bit members need.
@@ -266,7 +272,8 @@ fn shape(m: &ir::Module, t: &ir::Type) -> ElemShape {
             for (i, (n, f)) in m.struct_def(*s).fields.iter().enumerate() {
                 let o = m.field_offset(*s, i as u32);
                 pad(&mut out, o - at);
-                out.push((n.clone(), shape(m, f)));
+                let rm = m.row_major_fields.contains(&(s.0, i as u32));
+                out.push((n.clone(), shape(m, f, rm)));
                 at = o + m.size_of(f);
             }
             pad(&mut out, m.size_of(t) - at);
@@ -366,7 +373,7 @@ fn bindings(m: &ir::Module) -> Vec<Binding> {
                     writable: *writable,
                 },
                 ir::ResourceType::Buffer { elem, writable, .. } => {
-                    let shape = shape(m, elem);
+                    let shape = shape(m, elem, false);
                     BindingKind::Buffer {
                         stride: m.size_of(elem),
                         words: shape.word_kinds(),

@@ -890,6 +890,11 @@ pub struct Module {
     pub registers: Vec<(u32, dxr_abi::Register)>,
     /// DXR state-object subobjects declared in the library, in source order.
     pub subobjects: Vec<dxr_abi::Subobject>,
+    /// Struct fields (struct, field index) declared `row_major` (or under
+    /// `#pragma pack_matrix(row_major)`): in buffer memory their matrices are stored row by row;
+    /// other matrices there are stored column by column, DXC's default (a bare
+    /// `StructuredBuffer<float4x4>` element always is, as in DXC).
+    pub row_major_fields: std::collections::HashSet<(u32, u32)>,
 }
 
 impl Module {

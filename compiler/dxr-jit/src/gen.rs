@@ -118,6 +118,17 @@ enum Storage {
     Ptr(Value),
 }
 
+/// The layout of a matrix or vector in memory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Layout {
+    /// Row by row, lanes contiguous (private memory, constant buffers' own rules aside).
+    Plain,
+    /// A matrix in buffer memory stored column by column (DXC's default there).
+    Columns,
+    /// A row of such a matrix: its lanes `stride` bytes apart.
+    Strided(i32),
+}
+
 /// Where a place resolved to.
 enum Loc {
     /// An SSA variable of `var_ty`, optionally through a component selection.
@@ -130,6 +141,8 @@ enum Loc {
         offset: i32,
         valid: Option<Value>,
         comps: Option<Vec<u8>>,
+        /// How a matrix or vector there is laid out (see [`Layout`]).
+        layout: Layout,
     },
 }
 
@@ -535,6 +548,94 @@ impl Gen<'_, '_> {
         Ok(())
     }
 
+    /// Copies an r×c matrix between row-major memory and buffer memory stored column by
+    /// column: `to_columns` writes `dst` column-major from a row-major `src`, else the reverse.
+    #[allow(clippy::too_many_arguments)]
+    fn transpose_copy(
+        &mut self,
+        dst: Value,
+        doff: i32,
+        src: Value,
+        soff: i32,
+        k: ScalarKind,
+        r: u8,
+        c: u8,
+        to_columns: bool,
+    ) {
+        let w = k.size() as i32;
+        let t = Self::mem_scalar(k);
+        for i in 0..r as i32 {
+            for j in 0..c as i32 {
+                let (row, col) = ((i * c as i32 + j) * w, (j * r as i32 + i) * w);
+                let (so, d) = if to_columns { (row, col) } else { (col, row) };
+                let v = self.b.ins().load(t, flags(), src, soff + so);
+                self.b.ins().store(flags(), v, dst, doff + d);
+            }
+        }
+    }
+
+    /// Whether a place is in buffer memory (a structured or typed buffer's elements).
+    fn in_buffer(&self, p: &ir::Place) -> bool {
+        matches!(p.root, ir::PlaceRoot::Global(g) if matches!(
+            self.m.global(g).kind,
+            ir::GlobalKind::Resource { ty: ir::ResourceType::Buffer { .. }, .. }
+        ))
+    }
+
+    fn has_matrix(&self, t: &Type) -> bool {
+        match t {
+            Type::Matrix(..) => true,
+            Type::Array(e, _) => self.has_matrix(e),
+            Type::Struct(s) => self
+                .m
+                .struct_def(*s)
+                .fields
+                .iter()
+                .any(|(_, f)| self.has_matrix(f)),
+            _ => false,
+        }
+    }
+
+    /// Copies an aggregate between buffer memory (`*_buf`) and private memory, converting the
+    /// matrices inside that the buffer stores column by column (those not `row_major`).
+    #[allow(clippy::too_many_arguments)]
+    fn copy_typed(
+        &mut self,
+        dst: Value,
+        doff: i32,
+        dst_buf: bool,
+        src: Value,
+        soff: i32,
+        src_buf: bool,
+        ty: &Type,
+        row_major: bool,
+    ) {
+        match ty {
+            Type::Struct(s) => {
+                let fields = self.m.struct_def(*s).fields.clone();
+                for (i, (_, ft)) in fields.iter().enumerate() {
+                    let o = self.m.field_offset(*s, i as u32) as i32;
+                    let rm = self.m.row_major_fields.contains(&(s.0, i as u32));
+                    self.copy_typed(dst, doff + o, dst_buf, src, soff + o, src_buf, ft, rm);
+                }
+            }
+            Type::Array(e, n) if self.has_matrix(e) => {
+                let stride = self.m.size_of(e) as i32;
+                for i in 0..*n as i32 {
+                    let o = i * stride;
+                    self.copy_typed(dst, doff + o, dst_buf, src, soff + o, src_buf, e, row_major);
+                }
+            }
+            Type::Matrix(k, r, c) if !row_major && src_buf != dst_buf => {
+                self.transpose_copy(dst, doff, src, soff, *k, *r, *c, dst_buf);
+            }
+            t => {
+                let size = self.m.size_of(t);
+                self.copy_bytes(dst, doff, src, soff, size);
+            }
+        }
+    }
+
     fn copy_bytes(&mut self, dst: Value, doff: i32, src: Value, soff: i32, size: u32) {
         let mut o = 0i32;
         while o + 8 <= size as i32 {
@@ -678,6 +779,10 @@ impl Gen<'_, '_> {
     /// Resolves a place to its storage and the type it denotes.
     fn place(&mut self, p: &ir::Place) -> R<(Loc, Type)> {
         let mut ty = self.root_type(p.root);
+        // In buffer memory: whether the innermost struct field passed is `row_major`.
+        let mut in_buffer = false;
+        let mut field_row_major = false;
+        let mut layout = Layout::Plain;
         let mut dyn_bound: Option<Value> = None;
         let mut texel_valid: Option<Value> = None;
         let storage = match p.root {
@@ -770,11 +875,49 @@ impl Gen<'_, '_> {
                         return err("field of a non-struct");
                     };
                     offset += self.m.field_offset(s, *i) as i32;
+                    field_row_major = self.m.row_major_fields.contains(&(s.0, *i));
                     ty = self.m.struct_def(s).fields[*i as usize].1.clone();
+                }
+                ir::PlaceElem::Index(ix) | ir::PlaceElem::Lane(ix) if layout != Layout::Plain => {
+                    // A row of a column-major matrix, or a lane of such a row.
+                    let (elem, n, step) = match (&ty, layout) {
+                        (Type::Matrix(k, r, c), Layout::Columns) => {
+                            (Type::vec(*k, *c), *r as u32, k.size() as i64)
+                        }
+                        (Type::Vector(k, n), Layout::Strided(st)) => {
+                            (Type::Scalar(*k), *n as u32, st as i64)
+                        }
+                        _ => return err("index into a column-major matrix"),
+                    };
+                    let i = self.expr(*ix)?;
+                    let inb = self
+                        .b
+                        .ins()
+                        .icmp_imm_s(IntCC::UnsignedLessThan, i, n as i64);
+                    let zero = self.iconst(0);
+                    let safe = self.b.ins().select(inb, i, zero);
+                    let wide = self.b.ins().uextend(PTR, safe);
+                    let scaled = self.b.ins().imul_imm_s(wide, step);
+                    addr = self.b.ins().iadd(addr, scaled);
+                    valid = Some(match valid {
+                        Some(v) => self.b.ins().band(v, inb),
+                        None => inb,
+                    });
+                    layout = match (&ty, layout) {
+                        (Type::Matrix(k, r, _), Layout::Columns) => {
+                            Layout::Strided(k.size() as i32 * *r as i32)
+                        }
+                        _ => Layout::Plain,
+                    };
+                    ty = elem;
+                    continue;
                 }
                 ir::PlaceElem::Index(ix) | ir::PlaceElem::Lane(ix) => {
                     // A matrix in private memory is an array of its rows, a vector one of its
                     // components.
+                    if matches!(ty, Type::Resource(ir::ResourceType::Buffer { .. })) {
+                        in_buffer = true;
+                    }
                     let (elem, n) = match ty {
                         Type::Array(elem, n) => (elem, n),
                         Type::Matrix(k, r, c) => (Box::new(Type::vec(k, c)), r as u32),
@@ -807,6 +950,13 @@ impl Gen<'_, '_> {
                     ty = Type::vec(k, c.len() as u8);
                 }
             }
+            // A matrix reached in buffer memory is column-major unless its field says
+            // `row_major`.
+            if in_buffer && layout == Layout::Plain && !field_row_major {
+                if let Type::Matrix(..) = ty {
+                    layout = Layout::Columns;
+                }
+            }
         }
         Ok((
             Loc::Mem {
@@ -814,6 +964,7 @@ impl Gen<'_, '_> {
                 offset,
                 valid,
                 comps,
+                layout,
             },
             ty,
         ))
@@ -821,6 +972,29 @@ impl Gen<'_, '_> {
 
     fn read(&mut self, p: &ir::Place) -> R<Value> {
         let (loc, ty) = self.place(p)?;
+        if let (
+            Type::Matrix(k, r, c),
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                layout: Layout::Columns,
+                ..
+            },
+        ) = (&ty, &loc)
+        {
+            // Column-major in the buffer, row-major as a value.
+            let (k, r, c, a, o, v) = (*k, *r, *c, *addr, *offset, *valid);
+            let dst = self.mat_slot(k, r, c);
+            if v.is_some() {
+                self.zero_bytes(dst, 0, k.size() * r as u32 * c as u32);
+            }
+            self.guarded(v, |g| {
+                g.transpose_copy(dst, 0, a, o, k, r, c, false);
+                Ok(())
+            })?;
+            return Ok(dst);
+        }
         if let (
             Type::Matrix(k, r, c),
             Loc::Mem {
@@ -896,10 +1070,24 @@ impl Gen<'_, '_> {
                 offset,
                 valid,
                 comps,
+                layout,
             } => {
-                let val = match comps {
-                    None => self.load_value(&ty, addr, offset)?,
-                    Some(c) => {
+                let val = match (comps, layout) {
+                    (comps, Layout::Strided(st)) => {
+                        // A row of a column-major matrix: lanes `st` apart.
+                        let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                        let idx: Vec<u8> = match comps {
+                            Some(c) => c,
+                            None => (0..ty.components().unwrap_or(1)).collect(),
+                        };
+                        let lanes: Vec<Value> = idx
+                            .iter()
+                            .map(|i| self.load_scalar(k, addr, offset + st * *i as i32))
+                            .collect();
+                        self.build(k, &lanes)
+                    }
+                    (None, _) => self.load_value(&ty, addr, offset)?,
+                    (Some(c), _) => {
                         let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
                         let w = k.size() as i32;
                         let lanes: Vec<Value> = c
@@ -922,6 +1110,23 @@ impl Gen<'_, '_> {
 
     fn write(&mut self, p: &ir::Place, v: Value) -> R<()> {
         let (loc, ty) = self.place(p)?;
+        if let (
+            Type::Matrix(k, r, c),
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                layout: Layout::Columns,
+                ..
+            },
+        ) = (&ty, &loc)
+        {
+            let (k, r, c, a, o) = (*k, *r, *c, *addr, *offset);
+            return self.guarded(*valid, |g| {
+                g.transpose_copy(a, o, v, 0, k, r, c, true);
+                Ok(())
+            });
+        }
         if let (
             Type::Matrix(..),
             Loc::Mem {
@@ -980,6 +1185,25 @@ impl Gen<'_, '_> {
                 offset,
                 valid,
                 comps,
+                layout: Layout::Strided(st),
+            } => self.guarded(valid, |g| {
+                let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
+                let idx: Vec<u8> = match comps {
+                    Some(c) => c,
+                    None => (0..ty.components().unwrap_or(1)).collect(),
+                };
+                for (j, ci) in idx.iter().enumerate() {
+                    let l = g.lane(v, &ty, j as u8);
+                    g.store_scalar(k, l, addr, offset + st * *ci as i32);
+                }
+                Ok(())
+            }),
+            Loc::Mem {
+                addr,
+                offset,
+                valid,
+                comps,
+                ..
             } => self.guarded(valid, |g| match comps {
                 None => g.store_value(&ty, v, addr, offset),
                 Some(c) => {
@@ -1004,6 +1228,7 @@ impl Gen<'_, '_> {
                 offset,
                 valid,
                 comps: None,
+                ..
             } => Ok((addr, offset, valid, ty)),
             _ => err("address of a value place"),
         }
@@ -1044,8 +1269,14 @@ impl Gen<'_, '_> {
                     (Some(a), Some(b)) => Some(self.b.ins().band(a, b)),
                     (a, b) => a.or(b),
                 };
+                let (sb, db) = (self.in_buffer(s), self.in_buffer(d));
                 self.guarded(valid, |g| {
-                    g.copy_bytes(da, doff, sa, so, size);
+                    if (sb || db) && g.has_matrix(&ty) {
+                        // Matrices inside change between buffer and private layout.
+                        g.copy_typed(da, doff, db, sa, so, sb, &ty, false);
+                    } else {
+                        g.copy_bytes(da, doff, sa, so, size);
+                    }
                     Ok(())
                 })
             }
@@ -1062,6 +1293,7 @@ impl Gen<'_, '_> {
                         offset,
                         valid,
                         comps: None,
+                        ..
                     } => {
                         let size = self.m.size_of(&ty);
                         self.guarded(valid, |g| {
@@ -1216,6 +1448,7 @@ impl Gen<'_, '_> {
                     offset,
                     valid,
                     comps: None,
+                    ..
                 } = loc
                 else {
                     return err("atomic on a non-memory place");

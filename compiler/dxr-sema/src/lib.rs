@@ -960,9 +960,13 @@ impl<'a> Sema<'a> {
         let mut fields = Vec::new();
         // A derived struct starts with its base's fields (C++ layout, as DXC).
         let base = self.base_struct(st);
+        let mut row_major = Vec::new();
         if let Some(b) = base {
             fields = self.module.struct_def(b).fields.clone();
             spans = self.field_spans.get(&b.0).cloned().unwrap_or_default();
+            row_major = (0..fields.len() as u32)
+                .map(|i| self.module.row_major_fields.contains(&(b.0, i)))
+                .collect();
         }
         for f in &st.fields {
             let Some(ty) = self.resolve_type(&f.ty) else {
@@ -975,12 +979,14 @@ impl<'a> Sema<'a> {
                 );
                 continue;
             }
+            let rm = self.row_major(&f.modifiers);
             for d in &f.declarators {
                 let Some(ty) = self.array_type(ty.clone(), d) else {
                     continue;
                 };
                 fields.push((d.name.name.clone(), ty));
                 spans.push(d.name.span);
+                row_major.push(rm);
             }
         }
         if self.types.contains_key(&qname) {
@@ -1000,6 +1006,11 @@ impl<'a> Sema<'a> {
             fields,
         });
         self.field_spans.insert(id.0, spans);
+        for (i, rm) in row_major.into_iter().enumerate() {
+            if rm {
+                self.module.row_major_fields.insert((id.0, i as u32));
+            }
+        }
         self.types.insert(qname, ir::Type::Struct(id));
         if let Some(b) = base {
             self.base_of.insert(id, b);

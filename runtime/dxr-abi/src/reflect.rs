@@ -225,6 +225,9 @@ pub enum ElemShape {
     Vector(ElemScalar, u32),
     /// `rows × columns` values, row by row.
     Matrix(ElemScalar, u32, u32),
+    /// `rows × columns` values stored column by column (a buffer's default, as in DXC); values
+    /// are still given and shown row by row.
+    MatrixColumns(ElemScalar, u32, u32),
     /// `n` elements.
     Array(Box<ElemShape>, u32),
     /// Named fields in order; padding appears as fields named "" of shape [`ElemShape::Pad`].
@@ -240,7 +243,9 @@ impl ElemShape {
         match self {
             ElemShape::Scalar(k) => w(k),
             ElemShape::Vector(k, n) => w(k) * *n as usize,
-            ElemShape::Matrix(k, r, c) => w(k) * (*r * *c) as usize,
+            ElemShape::Matrix(k, r, c) | ElemShape::MatrixColumns(k, r, c) => {
+                w(k) * (*r * *c) as usize
+            }
             ElemShape::Array(e, n) => e.words() * *n as usize,
             ElemShape::Struct(f) => f.iter().map(|(_, s)| s.words()).sum(),
             ElemShape::Pad(n) => *n as usize,
@@ -265,10 +270,61 @@ impl ElemShape {
         match self {
             ElemShape::Scalar(k) => scalar(*k, out),
             ElemShape::Vector(k, n) => (0..*n).for_each(|_| scalar(*k, out)),
-            ElemShape::Matrix(k, r, c) => (0..*r * *c).for_each(|_| scalar(*k, out)),
+            ElemShape::Matrix(k, r, c) | ElemShape::MatrixColumns(k, r, c) => {
+                (0..*r * *c).for_each(|_| scalar(*k, out))
+            }
             ElemShape::Array(e, n) => (0..*n).for_each(|_| e.push_word_kinds(out)),
             ElemShape::Struct(f) => f.iter().for_each(|(_, s)| s.push_word_kinds(out)),
             ElemShape::Pad(n) => out.extend(std::iter::repeat_n(ElemScalar::Pad, *n as usize)),
+        }
+    }
+}
+
+impl ElemShape {
+    /// Values of one element (padding left out).
+    pub fn values(&self) -> usize {
+        match self {
+            ElemShape::Scalar(_) => 1,
+            ElemShape::Vector(_, n) => *n as usize,
+            ElemShape::Matrix(_, r, c) | ElemShape::MatrixColumns(_, r, c) => (*r * *c) as usize,
+            ElemShape::Array(e, n) => e.values() * *n as usize,
+            ElemShape::Struct(f) => f.iter().map(|(_, s)| s.values()).sum(),
+            ElemShape::Pad(_) => 0,
+        }
+    }
+
+    /// For each value in memory order, its index in HLSL order (they differ in column-major
+    /// matrices only).
+    pub fn memory_order(&self) -> Vec<usize> {
+        let mut out = Vec::new();
+        self.push_order(0, &mut out);
+        out
+    }
+
+    fn push_order(&self, base: usize, out: &mut Vec<usize>) {
+        match self {
+            ElemShape::MatrixColumns(_, r, c) => {
+                let (r, c) = (*r as usize, *c as usize);
+                for j in 0..c {
+                    for i in 0..r {
+                        out.push(base + i * c + j);
+                    }
+                }
+            }
+            ElemShape::Array(e, n) => {
+                let per = e.values();
+                for i in 0..*n as usize {
+                    e.push_order(base + i * per, out);
+                }
+            }
+            ElemShape::Struct(f) => {
+                let mut b = base;
+                for (_, s) in f {
+                    s.push_order(b, out);
+                    b += s.values();
+                }
+            }
+            s => out.extend(base..base + s.values()),
         }
     }
 }

@@ -416,6 +416,18 @@ impl BufferDump {
                 _ => *w as f64,
             });
         }
+        // Column-major matrices: back to HLSL (row-by-row) order.
+        let order = self.shape.memory_order();
+        if order.iter().enumerate().any(|(i, o)| i != *o) && !order.is_empty() {
+            for chunk in out.chunks_mut(order.len()) {
+                if chunk.len() == order.len() {
+                    let mem = chunk.to_vec();
+                    for (p, o) in order.iter().enumerate() {
+                        chunk[*o] = mem[p];
+                    }
+                }
+            }
+        }
         out
     }
 
@@ -481,6 +493,18 @@ fn json_value(s: &dxr_abi::ElemShape, words: &mut impl Iterator<Item = u32>) -> 
                     .collect::<serde_json::Value>()
             })
             .collect(),
+        S::MatrixColumns(k, r, c) => {
+            // Stored column by column, shown row by row.
+            let (r, c) = (*r as usize, *c as usize);
+            let cols: Vec<serde_json::Value> = (0..r * c).map(|_| json_scalar(*k, words)).collect();
+            (0..r)
+                .map(|i| {
+                    (0..c)
+                        .map(|j| cols[j * r + i].clone())
+                        .collect::<serde_json::Value>()
+                })
+                .collect()
+        }
         S::Array(e, n) => (0..*n).map(|_| json_value(e, words)).collect(),
         S::Struct(f) => {
             let mut obj = serde_json::Map::new();
@@ -1311,18 +1335,26 @@ fn bind_resources(
     }
     for b in layout {
         let key = |section: &str| format!("[{section}.{}]", b.name);
-        let raw = (4, vec![dxr_runtime::ElemScalar::Uint]);
+        let raw = (4, (vec![dxr_runtime::ElemScalar::Uint], vec![0]));
         let (buffer, writable) = match &b.kind {
             BindingKind::Buffer {
                 stride,
                 words,
                 writable,
+                shape,
                 ..
-            } => (Some((*stride, words.clone())), *writable),
+            } => (
+                Some((*stride, (words.clone(), shape.memory_order()))),
+                *writable,
+            ),
             BindingKind::ByteAddressBuffer { writable } => (Some(raw), *writable),
             _ => (None, false),
         };
-        if let Some((stride, kinds)) = buffer {
+        if let Some((stride, (kinds, order))) = buffer {
+            let kinds = Kinds {
+                words: kinds,
+                order,
+            };
             let spec_b = lookup(&spec.buffers, b);
             if let Some(s) = spec_b {
                 let given = [
@@ -1448,11 +1480,7 @@ fn scene_words(what: &str, scene: &SceneData, stride: u32) -> Result<Vec<u32>, S
 }
 
 /// A buffer's contents from a file: JSON numbers (nested arrays flattened) or raw words.
-fn buffer_file(
-    path: &Path,
-    stride: u32,
-    kinds: &[dxr_runtime::ElemScalar],
-) -> Result<Vec<u32>, String> {
+fn buffer_file(path: &Path, stride: u32, kinds: &Kinds) -> Result<Vec<u32>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("file = \"{}\": {e}", path.display()))?;
     let words: Vec<u32> = if path.extension().is_some_and(|e| e == "json") {
         let v: serde_json::Value = serde_json::from_slice(&bytes)
@@ -1513,10 +1541,9 @@ fn buffer_file(
 
 /// Numbers as element words: by the element's word kinds (padding filled with 0, 64-bit values
 /// in two words); with no kinds, one 32-bit word each.
-fn element_words(
-    kinds: &[dxr_runtime::ElemScalar],
-    nums: &[(f64, Option<i128>)],
-) -> Result<Vec<u32>, String> {
+fn element_words(kinds: &Kinds, nums: &[(f64, Option<i128>)]) -> Result<Vec<u32>, String> {
+    let order = &kinds.order;
+    let kinds = &kinds.words[..];
     if kinds.is_empty() {
         // Untyped words: integers as u32/i32 bits, other numbers as f32 bits.
         return nums
@@ -1529,14 +1556,28 @@ fn element_words(
             })
             .collect();
     }
-    dxr_abi::encode_elements(kinds, nums)
+    // Values come in HLSL order; column-major matrices store them in another.
+    if order.iter().enumerate().all(|(i, o)| i == *o) || order.is_empty() {
+        return dxr_abi::encode_elements(kinds, nums);
+    }
+    let mut mem = nums.to_vec();
+    for (e, chunk) in nums.chunks(order.len()).enumerate() {
+        if chunk.len() == order.len() {
+            for (p, o) in order.iter().enumerate() {
+                mem[e * order.len() + p] = chunk[*o];
+            }
+        }
+    }
+    dxr_abi::encode_elements(kinds, &mem)
 }
 
-fn buffer_words(
-    s: &runfile::BufferSpec,
-    stride: u32,
-    kinds: &[dxr_runtime::ElemScalar],
-) -> Result<Vec<u32>, String> {
+/// A buffer element's word kinds and the HLSL-order index of each value in memory order.
+struct Kinds {
+    words: Vec<dxr_runtime::ElemScalar>,
+    order: Vec<usize>,
+}
+
+fn buffer_words(s: &runfile::BufferSpec, stride: u32, kinds: &Kinds) -> Result<Vec<u32>, String> {
     match (&s.data, s.count) {
         (Some(values), None) => {
             let mut nums = Vec::with_capacity(values.len());

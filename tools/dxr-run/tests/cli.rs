@@ -657,3 +657,37 @@ fn line_directives_set_presumed_locations() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("malformed `#line`"), "{err}");
 }
+
+#[test]
+fn buffer_matrices_are_column_major_in_memory_and_row_by_row_in_dumps() {
+    // DXC stores buffer matrices column by column: the raw dump shows that order, the JSON
+    // dump rows.
+    let bin = temp("written.bin");
+    let json = temp("written.json");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "hlsl-tests/run/buffer-matrix-layout.hlsl",
+        "--dispatch",
+        "1",
+        "--buffer",
+        "Out=10",
+        "--buffer",
+        "Written=1",
+        "--buffer",
+        "Records=1",
+        "--dump",
+        &format!("Written={}", bin.display()),
+        "--dump",
+        &format!("Written={}", json.display()),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&bin).unwrap();
+    let words: Vec<f32> = bytes
+        .chunks_exact(4)
+        .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .collect();
+    assert_eq!(words, vec![1.0, 4.0, 2.0, 50.0, 3.0, 6.0]);
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(v, serde_json::json!([[[1.0, 2.0, 3.0], [4.0, 50.0, 6.0]]]));
+}
