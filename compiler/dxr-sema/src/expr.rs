@@ -437,6 +437,35 @@ impl Sema<'_> {
                 let _ = self.expr(cx, a);
                 self.expr(cx, b)
             }
+            K::SizeOf(t) => {
+                // A type, or a variable's type (`sizeof(x)`): bytes in memory (DXC's layout).
+                let before = self.diags.len();
+                let ty = match self.resolve_type(t) {
+                    Some(ty) => Some(ty),
+                    None if t.args.is_empty() => {
+                        self.diags.truncate(before);
+                        let id = ast::Expr {
+                            kind: ast::ExprKind::Ident(t.name.clone()),
+                            span: t.span,
+                        };
+                        match self.expr(cx, &id) {
+                            Val::Value(_, ty) | Val::Place(_, ty) | Val::Texel(_, _, ty) => {
+                                Some(ty)
+                            }
+                            _ => None,
+                        }
+                    }
+                    None => None,
+                };
+                let Some(ty) = ty else {
+                    return Val::Poison;
+                };
+                let n = self.module.size_of(&ty);
+                Val::Value(
+                    cx.push(ExprKind::Literal(ir::Literal::Uint(n)), Type::UINT, e.span),
+                    Type::UINT,
+                )
+            }
             K::Error => Val::Poison,
         }
     }

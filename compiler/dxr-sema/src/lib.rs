@@ -151,6 +151,8 @@ struct CBufferMember {
 }
 
 struct Sema<'a> {
+    /// Namespaces named by `using namespace N;`, searched after the enclosing ones.
+    using_namespaces: Vec<String>,
     /// The default matrix packing `#pragma pack_matrix` set (`column_major` until one does).
     pack_row_major: bool,
     /// `static const` aggregates: statics that may not be written.
@@ -244,6 +246,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
         interfaces: HashMap::new(),
+        using_namespaces: Vec::new(),
         pack_row_major: false,
         const_statics: HashSet::new(),
         base_of: HashMap::new(),
@@ -342,6 +345,10 @@ impl<'a> Sema<'a> {
                     self.declare_methods(st, bodies);
                 }
                 ast::Item::PackMatrix(row_major, _) => self.pack_row_major = *row_major,
+                ast::Item::UsingNamespace(n, _) => {
+                    let q = self.qualify(n.name.trim_start_matches("::"));
+                    self.using_namespaces.push(q);
+                }
                 ast::Item::Interface(i) => {
                     if let Some(f) = i.fields.first() {
                         self.error(
@@ -708,6 +715,9 @@ impl<'a> Sema<'a> {
         loop {
             if ns.is_empty() {
                 out.push(name.to_string());
+                for u in &self.using_namespaces {
+                    out.push(format!("{u}::{name}"));
+                }
                 return out;
             }
             out.push(format!("{ns}::{name}"));
@@ -981,6 +991,7 @@ impl<'a> Sema<'a> {
             }
             let rm = self.row_major(&f.modifiers);
             for d in &f.declarators {
+                self.no_bitfield(d);
                 let Some(ty) = self.array_type(ty.clone(), d) else {
                     continue;
                 };
@@ -1112,6 +1123,9 @@ impl<'a> Sema<'a> {
     fn declare_cbuffer(&mut self, cb: &ast::CBufferDecl) {
         let mut members = Vec::new();
         for f in &cb.fields {
+            for d in &f.declarators {
+                self.no_bitfield(d);
+            }
             let Some(ty) = self.resolve_type(&f.ty) else {
                 continue;
             };
@@ -1483,6 +1497,7 @@ impl<'a> Sema<'a> {
         let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
+            self.no_bitfield(d);
             // `Texture2D t[4]`: four bindings `t[0]` … `t[3]`, indexed with constants.
             // `Texture2D t[]`: as many bindings as the run declares (`LowerOptions`).
             let unbounded = matches!(d.array.as_slice(), [None]);
@@ -1946,6 +1961,21 @@ impl<'a> Sema<'a> {
                 numthreads: size,
                 compute_inputs,
             });
+        }
+    }
+
+    /// Bitfields (`uint a : 4;`, HLSL 2021) are reported, wherever they appear.
+    pub(crate) fn no_bitfield(&mut self, d: &ast::Declarator) {
+        if let Some(span) = d.bitfield {
+            self.error(
+                Diagnostic::error(
+                    "E0211",
+                    span,
+                    format!("bitfields are not supported yet: `{}`", d.name.name),
+                )
+                .with_label("bitfield width")
+                .with_note("use a whole integer field and shifts and masks"),
+            );
         }
     }
 

@@ -480,6 +480,7 @@ impl Sema<'_> {
             return;
         }
         for decl in &d.declarators {
+            self.no_bitfield(decl);
             // `float3 n[] = { a, b, c };`: the initializer gives the length.
             if matches!(decl.array.first(), Some(None)) && !is_static {
                 let Some((ty, scalars)) = self.unsized_array(cx, &base, decl) else {

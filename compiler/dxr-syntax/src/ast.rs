@@ -37,6 +37,8 @@ pub enum Item {
     Enum(EnumDecl),
     /// `interface I { float Area(); };`: method prototypes (fields are reported)
     Interface(StructDecl),
+    /// `using namespace N;`
+    UsingNamespace(Ident, Span),
     /// `template <typename T, uint N> …` before a function or struct
     Template(Vec<TemplateParam>, Box<Item>, Span),
     /// `#pragma pack_matrix(row_major)` (`true`) or `(column_major)`: the default packing of
@@ -182,6 +184,8 @@ pub enum Post {
     Register(RegisterSpec),
     /// `packoffset(…)`
     PackOffset(PackOffsetSpec),
+    /// `: 4`, a bitfield width (reported: not supported yet)
+    BitField(Span),
 }
 
 /// A storage or type modifier keyword.
@@ -203,6 +207,10 @@ pub enum Modifier {
     RowMajor,
     /// `column_major`
     ColumnMajor,
+    /// `globallycoherent` (meaningless on the CPU: every access is coherent)
+    GloballyCoherent,
+    /// `export` on library functions (every function of a library is visible here)
+    Export,
 }
 
 /// A variable declaration with one or more declarators: `static const float a = 1, b = 2;`
@@ -231,6 +239,8 @@ pub struct Declarator {
     pub register: Option<RegisterSpec>,
     /// `: packoffset(c1.y)` (constant-buffer members)
     pub packoffset: Option<PackOffsetSpec>,
+    /// `: 4`: a bitfield (HLSL 2021), reported as not supported
+    pub bitfield: Option<Span>,
     /// `= init`
     pub init: Option<Expr>,
     /// The declarator.
@@ -452,6 +462,8 @@ pub enum ExprKind {
     InitList(Vec<Expr>),
     /// `a, b`
     Comma(Box<Expr>, Box<Expr>),
+    /// `sizeof(T)` (or `sizeof(variable)`)
+    SizeOf(TypeRef),
     /// What remained after a syntax error.
     Error,
 }

@@ -137,6 +137,12 @@ pub enum Tok {
     Uniform,
     #[token("precise")]
     Precise,
+    #[token("globallycoherent")]
+    GloballyCoherent,
+    #[token("export")]
+    Export,
+    #[token("sizeof")]
+    Sizeof,
     #[token("groupshared")]
     GroupShared,
     #[token("inline")]
@@ -313,6 +319,9 @@ pub fn token_text(t: &Tok) -> &'static str {
         Const => "const",
         Uniform => "uniform",
         Precise => "precise",
+        GloballyCoherent => "globallycoherent",
+        Export => "export",
+        Sizeof => "sizeof",
         GroupShared => "groupshared",
         Inline => "inline",
         In => "in",
