@@ -345,10 +345,54 @@ impl Sema<'_> {
                 }
             }
             K::Assign(op, a, b) => self.assign(cx, op.map(binop), a, b, e.span),
-            K::Ternary(c, a, b) => {
+            K::Ternary(c, a_expr, b_expr) => {
                 let c = self.value(cx, c);
-                let (a, block_a) = self.value_in_block(cx, a);
-                let (b, block_b) = self.value_in_block(cx, b);
+                // Each operand in its own block: only the chosen one runs.
+                let arm = |s: &mut Self, cx: &mut FnCx, x: &ast::Expr| {
+                    cx.blocks.push(Vec::new());
+                    let v = s.expr(cx, x);
+                    (v, cx.blocks.pop().unwrap_or_default())
+                };
+                let (va, mut block_a) = arm(self, cx, a_expr);
+                let (vb, mut block_b) = arm(self, cx, b_expr);
+                if let (
+                    Val::Place(pa, ta @ (Type::Struct(_) | Type::Array(..))),
+                    Val::Place(pb, tb),
+                ) = (&va, &vb)
+                {
+                    // `c ? s1 : s2` on structs or arrays: the chosen operand is copied.
+                    let Some(c) = c.and_then(|c| self.coerce(cx, c, &Type::BOOL, e.span)) else {
+                        return Val::Poison;
+                    };
+                    if ta != tb {
+                        self.error(
+                            Diagnostic::error(
+                                "E0220",
+                                e.span,
+                                format!(
+                                    "the operands of `?:` differ: `{}` and `{}`",
+                                    self.type_str(ta),
+                                    self.type_str(tb)
+                                ),
+                            )
+                            .with_label("mismatched operands"),
+                        );
+                        return Val::Poison;
+                    }
+                    let t = ir::Place::root(ir::PlaceRoot::Local(cx.temp(ta.clone())));
+                    block_a.push((ir::Stmt::Copy(t.clone(), pa.clone()), e.span));
+                    block_b.push((ir::Stmt::Copy(t.clone(), pb.clone()), e.span));
+                    cx.emit(ir::Stmt::If(c, block_a, block_b), e.span);
+                    return Val::Place(t, ta.clone());
+                }
+                let as_value =
+                    |s: &mut Self, cx: &mut FnCx, v: Val, block: ir::Block, x: &ast::Expr| {
+                        cx.blocks.push(block);
+                        let v = s.use_value(cx, v, x.span);
+                        (v, cx.blocks.pop().unwrap_or_default())
+                    };
+                let (a, block_a) = as_value(self, cx, va, block_a, a_expr);
+                let (b, block_b) = as_value(self, cx, vb, block_b, b_expr);
                 let (Some(c), Some(a), Some(b)) = (c, a, b) else {
                     return Val::Poison;
                 };

@@ -966,6 +966,28 @@ impl<'a> Sema<'a> {
         qname: String,
         display: String,
     ) -> Option<ir::StructId> {
+        // Nested definitions first, as `Outer::Inner`; the fields resolve inside `Outer`, so
+        // they may name them unqualified.
+        let inner_ns = match qname.rsplit_once("::") {
+            Some((ns, _)) => format!("{ns}::{}", st.name.name),
+            None => st.name.name.clone(),
+        };
+        let saved_ns = std::mem::replace(&mut self.cur_ns, inner_ns);
+        for n in &st.nested {
+            let q = self.qualify(&n.name.name);
+            self.declare_struct_named(n, q, n.name.name.clone());
+        }
+        let id = self.declare_struct_fields(st, qname, display);
+        self.cur_ns = saved_ns;
+        id
+    }
+
+    fn declare_struct_fields(
+        &mut self,
+        st: &ast::StructDecl,
+        qname: String,
+        display: String,
+    ) -> Option<ir::StructId> {
         let mut spans = Vec::new();
         let mut fields = Vec::new();
         // A derived struct starts with its base's fields (C++ layout, as DXC).

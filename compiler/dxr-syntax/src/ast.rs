@@ -101,6 +101,9 @@ pub struct StructDecl {
     pub fields: Vec<VarDecl>,
     /// Its member functions.
     pub methods: Vec<FunctionDecl>,
+    /// Structs defined inside it (`struct Outer { struct Inner { … } inner; }`), named
+    /// `Outer::Inner`.
+    pub nested: Vec<StructDecl>,
     /// The whole declaration.
     pub span: Span,
 }
@@ -484,19 +487,32 @@ pub fn stmt(_file: dxr_diag::FileId, l: usize, r: usize, kind: StmtKind) -> Stmt
     }
 }
 
+/// One member of a struct body.
+#[derive(Clone, Debug)]
+pub enum Member {
+    /// A field declaration.
+    Field(VarDecl),
+    /// A method.
+    Method(FunctionDecl),
+    /// A nested struct definition.
+    Nested(StructDecl),
+}
+
 /// A struct, class or interface declaration from its members (fields and methods mixed).
 pub fn struct_decl(
     name: Ident,
     bases: Vec<Ident>,
-    members: Vec<Result<VarDecl, FunctionDecl>>,
+    members: Vec<Vec<Member>>,
     span: Span,
 ) -> StructDecl {
     let mut fields = Vec::new();
     let mut methods = Vec::new();
-    for m in members {
+    let mut nested = Vec::new();
+    for m in members.into_iter().flatten() {
         match m {
-            Ok(f) => fields.push(f),
-            Err(f) => methods.push(f),
+            Member::Field(f) => fields.push(f),
+            Member::Method(f) => methods.push(f),
+            Member::Nested(s) => nested.push(s),
         }
     }
     StructDecl {
@@ -504,6 +520,21 @@ pub fn struct_decl(
         bases,
         fields,
         methods,
+        nested,
+        span,
+    }
+}
+
+/// `struct S { … } a, b;`: the declaration of variables of a struct defined in place.
+pub fn struct_vars(s: &StructDecl, declarators: Vec<Declarator>, span: Span) -> VarDecl {
+    VarDecl {
+        modifiers: Vec::new(),
+        ty: TypeRef {
+            name: s.name.clone(),
+            args: Vec::new(),
+            span: s.name.span,
+        },
+        declarators,
         span,
     }
 }

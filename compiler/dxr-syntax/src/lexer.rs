@@ -573,13 +573,17 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
                 }
             }
             Tok::Typedef => {
-                // The declared name is the last identifier before the `;`.
+                // The declared name is the last identifier before the `;` (outside the body
+                // of a `typedef struct { … } Name;`).
                 let mut j = i + 1;
                 let mut last = None;
+                let mut depth = 0usize;
                 while let Some((_, t, _)) = toks.get(j) {
                     match t {
-                        Tok::Semi => break,
-                        Tok::Ident(n) => last = Some(n.clone()),
+                        Tok::LBrace => depth += 1,
+                        Tok::RBrace => depth = depth.saturating_sub(1),
+                        Tok::Semi if depth == 0 => break,
+                        Tok::Ident(n) if depth == 0 => last = Some(n.clone()),
                         _ => {}
                     }
                     j += 1;

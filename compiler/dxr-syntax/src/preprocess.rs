@@ -622,7 +622,22 @@ impl Pp<'_> {
                 }
             };
             let Some(m) = self.macros.get(&name).cloned() else {
-                out.push(t.clone());
+                // `__LINE__` and `__FILE__`: where the use is (through `#line` too).
+                let sp = span(t.lo, t.hi);
+                let tok = match name.as_str() {
+                    "__LINE__" => Some(Tok::Int(crate::lexer::IntLit {
+                        value: self.sources.presumed(sp.file, sp.start).1.line as u64,
+                        unsigned: false,
+                        long: false,
+                    })),
+                    "__FILE__" => Some(Tok::Str(self.sources.presumed(sp.file, sp.start).0)),
+                    _ => None,
+                };
+                let mut t = t.clone();
+                if let Some(tok) = tok {
+                    t.tok = tok;
+                }
+                out.push(t);
                 i += 1;
                 continue;
             };
