@@ -585,6 +585,9 @@ pub enum PlaceElem {
     /// A vector component chosen at run time (`v[i]`; last in a path; out of range: reads give
     /// 0, writes are dropped).
     Lane(ExprId),
+    /// The 32-bit word at a byte offset of a byte-address buffer (first step from it; atomics
+    /// only, bounds-checked).
+    Byte(ExprId),
 }
 
 /// An lvalue path.
@@ -740,6 +743,9 @@ pub enum Stmt {
     /// `InterlockedAdd`-style atomics on a `uint`/`int` place in a RW buffer; the old value goes
     /// to the optional place.
     Atomic(AtomicOp, Place, ExprId, Option<Place>),
+    /// `InterlockedCompareExchange`/`CompareStore`: `place` becomes the second value when it
+    /// equals the first; the original goes to the optional place.
+    AtomicCompareExchange(Place, ExprId, ExprId, Option<Place>),
     /// `IgnoreHit()`: ends the any-hit shader; never returns.
     IgnoreHit,
     /// `AcceptHitAndEndSearch()`: ends the any-hit shader and the search; never returns.

@@ -234,6 +234,19 @@ impl Printer<'_> {
                     self.expr(*v)
                 );
             }
+            Stmt::AtomicCompareExchange(p, c, v, old) => {
+                let old = old
+                    .as_ref()
+                    .map(|o| format!(" -> {}", self.place(o)))
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    out,
+                    "{ind}atomic_compare_exchange {} {} {}{old}",
+                    self.place(p),
+                    self.expr(*c),
+                    self.expr(*v)
+                );
+            }
             Stmt::IgnoreHit => {
                 let _ = writeln!(out, "{ind}ignore_hit");
             }
@@ -324,6 +337,10 @@ impl Printer<'_> {
                     } else {
                         let _ = write!(s, ".f{i}");
                     }
+                }
+                PlaceElem::Byte(i) => {
+                    let _ = write!(s, "[byte {}]", self.expr(*i));
+                    ty = Type::UINT;
                 }
                 PlaceElem::Lane(i) => {
                     let _ = write!(s, "[lane {}]", self.expr(*i));

@@ -843,6 +843,20 @@ impl Gen<'_, '_> {
                     (base, *offset as i32)
                 }
                 ir::GlobalKind::Resource {
+                    ty: ir::ResourceType::ByteAddress { .. },
+                    ..
+                } => {
+                    // A word of a byte-address buffer (atomics), bounds-checked.
+                    let Some(ir::PlaceElem::Byte(o)) = p.path.first() else {
+                        return err("a byte-address buffer used as a memory place");
+                    };
+                    let o = self.expr(*o)?;
+                    let (ptr, ok) = self.raw_address(g, o, 4)?;
+                    texel_valid = Some(ok);
+                    ty = Type::UINT;
+                    (ptr, 0)
+                }
+                ir::GlobalKind::Resource {
                     slot,
                     ty:
                         rt @ (ir::ResourceType::RwTexture2D(k, n)
@@ -868,7 +882,7 @@ impl Gen<'_, '_> {
         let mut comps = None;
         for e in &p.path {
             match e {
-                ir::PlaceElem::Texel(_) => {}
+                ir::PlaceElem::Texel(_) | ir::PlaceElem::Byte(_) => {}
                 ir::PlaceElem::Base(b) => ty = Type::Struct(*b),
                 ir::PlaceElem::Field(i) => {
                     let Type::Struct(s) = ty else {
@@ -1474,6 +1488,37 @@ impl Gen<'_, '_> {
                 self.guarded(valid, |g| {
                     let p = g.b.ins().iadd_imm_s(addr, offset as i64);
                     let r = g.b.ins().atomic_rmw(types::I32, flags(), rmw, p, v);
+                    g.b.ins().store(flags(), r, old_addr, 0);
+                    Ok(())
+                })?;
+                if let Some(o) = old {
+                    let r = self.b.ins().load(types::I32, flags(), old_addr, 0);
+                    self.write(o, r)?;
+                }
+                Ok(())
+            }
+            ir::Stmt::AtomicCompareExchange(place, compare, value, old) => {
+                let c = self.expr(*compare)?;
+                let v = self.expr(*value)?;
+                let (loc, _) = self.place(place)?;
+                let Loc::Mem {
+                    addr,
+                    offset,
+                    valid,
+                    comps: None,
+                    ..
+                } = loc
+                else {
+                    return err("compare-exchange on a non-memory place");
+                };
+                // Out of range: nothing happens and the original reads as 0.
+                let s = self.slot(4);
+                let old_addr = self.b.ins().stack_addr(PTR, s, 0);
+                let zero = self.iconst(0);
+                self.b.ins().store(flags(), zero, old_addr, 0);
+                self.guarded(valid, |g| {
+                    let p = g.b.ins().iadd_imm_s(addr, offset as i64);
+                    let r = g.b.ins().atomic_cas(flags(), p, c, v);
                     g.b.ins().store(flags(), r, old_addr, 0);
                     Ok(())
                 })?;

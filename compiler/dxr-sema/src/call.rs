@@ -255,6 +255,12 @@ impl Sema<'_> {
         if let Some(op) = name.name.strip_prefix("Interlocked").and_then(atomic_op) {
             return self.interlocked(cx, op, name, args, span);
         }
+        if matches!(
+            name.name.as_str(),
+            "InterlockedCompareExchange" | "InterlockedCompareStore"
+        ) {
+            return self.interlocked_compare(cx, name, args, span);
+        }
         if matches!(name.name.as_str(), "select" | "and" | "or") {
             return self.select_and_or(cx, name, args, span);
         }
@@ -1558,6 +1564,49 @@ struct DummySpan {
     span: Span,
 }
 
+/// Resource methods of HLSL outside the subset: named in an E0211 error, not "unknown".
+const UNSUPPORTED_METHODS: &[&str] = &[
+    "Gather",
+    "GatherRed",
+    "GatherGreen",
+    "GatherBlue",
+    "GatherAlpha",
+    "GatherCmp",
+    "GatherCmpRed",
+    "GatherCmpGreen",
+    "GatherCmpBlue",
+    "GatherCmpAlpha",
+    "SampleCmpLevelZero",
+    "SampleCmpLevel",
+    "CalculateLevelOfDetail",
+    "CalculateLevelOfDetailUnclamped",
+    "GetSamplePosition",
+    "IncrementCounter",
+    "DecrementCounter",
+    "Append",
+    "Consume",
+    "InterlockedAdd64",
+    "InterlockedCompareExchange64",
+    "InterlockedExchange64",
+    "InterlockedCompareExchangeFloatBitwise",
+    "InterlockedExchangeFloat",
+];
+
+impl Sema<'_> {
+    fn unsupported_method(&mut self, m: &ast::Ident) -> Val {
+        self.error(
+            Diagnostic::error(
+                "E0211",
+                m.span,
+                format!("`{}` is not supported yet", m.name),
+            )
+            .with_label("resource method outside the supported subset")
+            .with_note("spec/hlsl-subset.md lists the resource methods that are supported"),
+        );
+        Val::Poison
+    }
+}
+
 fn atomic_op(name: &str) -> Option<ir::AtomicOp> {
     use ir::AtomicOp as A;
     Some(match name {
@@ -2021,6 +2070,9 @@ impl Sema<'_> {
                 } else {
                     &["Load", "SampleLevel", "SampleGrad", "GetDimensions"]
                 };
+                if UNSUPPORTED_METHODS.contains(&method) {
+                    return self.unsupported_method(m);
+                }
                 let hint = suggest(method, names.iter().copied());
                 let t = self.type_str(&Type::Resource(ir::ResourceType::Texture(shape, k, n, rw)));
                 self.error(
@@ -2047,6 +2099,9 @@ impl Sema<'_> {
         let method = m.name.as_str();
         let place = || ir::Place::root(ir::PlaceRoot::Global(g));
         let unknown = |s: &mut Self, names: &[&str]| {
+            if UNSUPPORTED_METHODS.contains(&method) {
+                return s.unsupported_method(m);
+            }
             let hint = suggest(method, names.iter().copied());
             let t = s.type_str(&Type::Resource(rt.clone()));
             s.error(
@@ -2082,6 +2137,71 @@ impl Sema<'_> {
                 ),
                 _ => unknown(self, &["Load", "GetDimensions"]),
             },
+            R::ByteAddress { writable } if method.starts_with("Interlocked") => {
+                // `buf.InterlockedAdd(offset, value[, out original])` and the compare forms:
+                // on the 32-bit word at a byte offset.
+                if !*writable {
+                    let t = self.type_str(&Type::Resource(rt.clone()));
+                    self.error(
+                        Diagnostic::error(
+                            "E0206",
+                            m.span,
+                            format!("`{method}` needs a writable buffer; `{t}` is read-only"),
+                        )
+                        .with_label("read-only buffer"),
+                    );
+                    return Val::Poison;
+                }
+                let op = method.strip_prefix("Interlocked").and_then(atomic_op);
+                let compare = matches!(
+                    method,
+                    "InterlockedCompareExchange" | "InterlockedCompareStore"
+                );
+                if op.is_none() && !compare {
+                    return unknown(self, &["InterlockedAdd", "InterlockedCompareExchange"]);
+                }
+                let want = match (op, method) {
+                    (Some(_), _) => 3,
+                    (None, "InterlockedCompareExchange") => 4,
+                    _ => 3,
+                };
+                if args.len() != want && !(op.is_some() && args.len() == 2) {
+                    self.arity(m, args, want, span);
+                    return Val::Poison;
+                }
+                let Some(off) = self
+                    .value(cx, &args[0])
+                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[0].span))
+                else {
+                    return Val::Poison;
+                };
+                let mut p = place();
+                p.path.push(ir::PlaceElem::Byte(off));
+                if compare {
+                    return self.compare_exchange(
+                        cx,
+                        p,
+                        Type::UINT,
+                        &args[1..],
+                        method.ends_with("Exchange"),
+                        span,
+                    );
+                }
+                let Some(v) = self
+                    .value(cx, &args[1])
+                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[1].span))
+                else {
+                    return Val::Poison;
+                };
+                let Some(old) = self.atomic_original(cx, args.get(2), &Type::UINT) else {
+                    return Val::Poison;
+                };
+                cx.emit(
+                    ir::Stmt::Atomic(op.unwrap_or(ir::AtomicOp::Add), p, v, old),
+                    span,
+                );
+                Val::Void
+            }
             R::ByteAddress { writable } => {
                 let (base, n) = match method {
                     "Load" | "Store" => (method, 1),
@@ -2325,6 +2445,86 @@ impl Sema<'_> {
             self.arity(name, args, 3, span);
             return Val::Poison;
         }
+        let Some((p, ty)) = self.atomic_dest(cx, name, args) else {
+            return Val::Poison;
+        };
+        let Some(v) = self
+            .value(cx, &args[1])
+            .and_then(|v| self.coerce(cx, v, &ty, args[1].span))
+        else {
+            return Val::Poison;
+        };
+        let Some(old) = self.atomic_original(cx, args.get(2), &ty) else {
+            return Val::Poison;
+        };
+        cx.emit(ir::Stmt::Atomic(op, p, v, old), span);
+        Val::Void
+    }
+
+    /// `InterlockedCompareExchange(dest, compare, value, out original)` and
+    /// `InterlockedCompareStore(dest, compare, value)`: `dest` becomes `value` when it equals
+    /// `compare`.
+    fn interlocked_compare(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let exchange = name.name.ends_with("Exchange");
+        if !self.arity(name, args, if exchange { 4 } else { 3 }, span) {
+            return Val::Poison;
+        }
+        let Some((p, ty)) = self.atomic_dest(cx, name, args) else {
+            return Val::Poison;
+        };
+        self.compare_exchange(cx, p, ty, &args[1..], exchange, span)
+    }
+
+    /// The compare, value and (for an exchange) original arguments of a compare-exchange on
+    /// `p`.
+    fn compare_exchange(
+        &mut self,
+        cx: &mut FnCx,
+        p: ir::Place,
+        ty: Type,
+        args: &[ast::Expr],
+        exchange: bool,
+        span: Span,
+    ) -> Val {
+        let mut vals = Vec::new();
+        for a in &args[..2] {
+            match self
+                .value(cx, a)
+                .and_then(|v| self.coerce(cx, v, &ty, a.span))
+            {
+                Some(v) => vals.push(v),
+                None => return Val::Poison,
+            }
+        }
+        let old = if exchange {
+            match self.atomic_original(cx, args.get(2), &ty) {
+                Some(o) => o,
+                None => return Val::Poison,
+            }
+        } else {
+            None
+        };
+        cx.emit(
+            ir::Stmt::AtomicCompareExchange(p, vals[0], vals[1], old),
+            span,
+        );
+        Val::Void
+    }
+
+    /// The destination of an `Interlocked*` function: a `uint`/`int` element of a RW buffer or
+    /// a texel of an integer RW texture.
+    fn atomic_dest(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+    ) -> Option<(ir::Place, Type)> {
         let dest = self.expr(cx, &args[0]);
         let (p, ty) = match dest {
             Val::Place(p, ty @ Type::Scalar(ScalarKind::Uint | ScalarKind::Int))
@@ -2347,7 +2547,7 @@ impl Sema<'_> {
                 p.path.push(ir::PlaceElem::Texel(coord));
                 (p, ty)
             }
-            Val::Poison => return Val::Poison,
+            Val::Poison => return None,
             _ => {
                 self.error(
                     Diagnostic::error(
@@ -2360,28 +2560,32 @@ impl Sema<'_> {
                     )
                     .with_label("not a buffer element"),
                 );
-                return Val::Poison;
+                return None;
             }
         };
         if !self.writable(&p, args[0].span) {
-            return Val::Poison;
+            return None;
         }
-        let Some(v) = self
-            .value(cx, &args[1])
-            .and_then(|v| self.coerce(cx, v, &ty, args[1].span))
-        else {
-            return Val::Poison;
-        };
-        let old = match args.get(2) {
+        Some((p, ty))
+    }
+
+    /// The `out` argument that receives an atomic's original value.
+    fn atomic_original(
+        &mut self,
+        cx: &mut FnCx,
+        arg: Option<&ast::Expr>,
+        ty: &Type,
+    ) -> Option<Option<ir::Place>> {
+        let old = match arg {
             None => None,
             Some(a) => match self.expr(cx, a) {
-                Val::Place(o, oty) if oty == ty => {
+                Val::Place(o, oty) if &oty == ty => {
                     if !self.writable(&o, a.span) {
-                        return Val::Poison;
+                        return None;
                     }
                     Some(o)
                 }
-                Val::Poison => return Val::Poison,
+                Val::Poison => return None,
                 _ => {
                     self.error(
                         Diagnostic::error(
@@ -2394,12 +2598,11 @@ impl Sema<'_> {
                         )
                         .with_label("not a variable of the element type"),
                     );
-                    return Val::Poison;
+                    return None;
                 }
             },
         };
-        cx.emit(ir::Stmt::Atomic(op, p, v, old), span);
-        Val::Void
+        Some(old)
     }
 }
 

@@ -175,6 +175,7 @@ impl FnCx {
                 .map(|e| match e {
                     ir::PlaceElem::Index(i) => ir::PlaceElem::Index(self.clone_expr(*i)),
                     ir::PlaceElem::Lane(i) => ir::PlaceElem::Lane(self.clone_expr(*i)),
+                    ir::PlaceElem::Byte(i) => ir::PlaceElem::Byte(self.clone_expr(*i)),
                     ir::PlaceElem::Texel(i) => ir::PlaceElem::Texel(self.clone_expr(*i)),
                     other => other.clone(),
                 })
