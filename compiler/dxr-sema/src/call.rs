@@ -2593,7 +2593,7 @@ impl Sema<'_> {
                             a.span,
                             format!(
                                 "the original value goes to a `{}` variable",
-                                self.type_str(&ty)
+                                self.type_str(ty)
                             ),
                         )
                         .with_label("not a variable of the element type"),
