@@ -151,6 +151,9 @@ struct CBufferMember {
 }
 
 struct Sema<'a> {
+    /// `const` integer locals of the function being lowered with constant initializers, for
+    /// constant expressions (`const uint N = 4; float a[N];`).
+    local_consts: HashMap<String, i64>,
     /// Namespaces named by `using namespace N;`, searched after the enclosing ones.
     using_namespaces: Vec<String>,
     /// The default matrix packing `#pragma pack_matrix` set (`column_major` until one does).
@@ -246,6 +249,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
         interfaces: HashMap::new(),
+        local_consts: HashMap::new(),
         using_namespaces: Vec::new(),
         pack_row_major: false,
         const_statics: HashSet::new(),
@@ -2074,6 +2078,9 @@ impl<'a> Sema<'a> {
         match &e.kind {
             ast::ExprKind::Int(i) => Some(i.value as i64),
             ast::ExprKind::Bool(b) => Some(*b as i64),
+            ast::ExprKind::Ident(id) if self.local_consts.contains_key(&id.name) => {
+                self.local_consts.get(&id.name).copied()
+            }
             ast::ExprKind::Ident(id) => match self.lookup_global(&id.name) {
                 Some(GlobalName::Builtin(i)) => Some(dxr_abi::CONSTANTS[i as usize].1 as i64),
                 Some(GlobalName::Enum(v)) => Some(v as i64),

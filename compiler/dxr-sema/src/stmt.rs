@@ -15,6 +15,7 @@ impl Sema<'_> {
     ) {
         let func = std::mem::take(&mut self.module.functions[id.0 as usize]);
         let mut cx = FnCx::new(id, func);
+        self.local_consts.clear();
         cx.this_struct = this;
         cx.resource_aliases = std::mem::take(&mut self.current_aliases);
         let errors_before = self.diags.iter().filter(|d| d.is_error()).count();
@@ -505,6 +506,26 @@ impl Sema<'_> {
             let Some(ty) = self.array_type(base.clone(), decl) else {
                 continue;
             };
+            // A `const` integer with a constant initializer can size arrays later on.
+            if is_const
+                && ty.scalar_kind().is_some_and(|k| k.is_integer())
+                && ty.components() == Some(1)
+            {
+                if let Some(init) = &decl.init {
+                    let before = self.diags.len();
+                    match self.const_i64(init) {
+                        Some(v) => {
+                            self.local_consts.insert(decl.name.name.clone(), v);
+                        }
+                        None => {
+                            self.diags.truncate(before);
+                            self.local_consts.remove(&decl.name.name);
+                        }
+                    }
+                }
+            } else {
+                self.local_consts.remove(&decl.name.name);
+            }
             if is_static {
                 self.static_local(cx, decl, ty, is_const);
                 continue;

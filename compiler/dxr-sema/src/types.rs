@@ -124,6 +124,10 @@ impl Sema<'_> {
         }
         match name {
             "void" => return Some(ir::Type::Void),
+            "matrix" if t.args.is_empty() => {
+                return Some(ir::Type::Matrix(ScalarKind::Float, 4, 4));
+            }
+            "vector" if t.args.is_empty() => return Some(ir::Type::vec(ScalarKind::Float, 4)),
             "matrix" => {
                 return match t.args.as_slice() {
                     [ast::TemplateArg::Type(inner), ast::TemplateArg::Expr(r), ast::TemplateArg::Expr(c)] =>

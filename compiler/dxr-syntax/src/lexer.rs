@@ -649,6 +649,11 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                     *end = r;
                 }
             }
+            // `RWTexture2D<unorm float4>`: the format qualifiers say how a GPU stores texels;
+            // texels here are 32-bit floats, so they are dropped.
+            Tok::Ident(n)
+                if (n == "unorm" || n == "snorm")
+                    && matches!(it.peek(), Some((_, Tok::Ident(t), _)) if is_type(t)) => {}
             Tok::Ident(n) if is_type(&n) => {
                 // A member or variable may be named like a type (`Vertex Vertex;`, then
                 // `hit.Vertex.Position` and, inside a method, `Vertex.Normal`): a name after
