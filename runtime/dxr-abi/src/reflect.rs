@@ -49,25 +49,6 @@ impl ElemScalar {
             ElemScalar::High | ElemScalar::Pad => "(padding)",
         }
     }
-
-    /// The words of one value of this kind: its bits from a number given as f64 (floats) or
-    /// i128 (integers, exact up to 64 bits). `None` when the number does not fit.
-    pub fn encode(self, float: f64, int: Option<i128>) -> Option<Vec<u32>> {
-        let fits = |lo: i128, hi: i128| int.filter(|i| (lo..=hi).contains(i));
-        Some(match self {
-            ElemScalar::Float => vec![(float as f32).to_bits()],
-            ElemScalar::Double => {
-                let b = float.to_bits();
-                vec![b as u32, (b >> 32) as u32]
-            }
-            ElemScalar::Int64 | ElemScalar::Uint64 => {
-                let i = fits(i64::MIN as i128, u64::MAX as i128)? as u64;
-                vec![i as u32, (i >> 32) as u32]
-            }
-            ElemScalar::High | ElemScalar::Pad => vec![],
-            _ => vec![fits(i32::MIN as i128, u32::MAX as i128)? as u32],
-        })
-    }
 }
 
 /// A scalar or vector element: `float4`, `uint`, …
@@ -327,46 +308,6 @@ impl ElemShape {
             s => out.extend(base..base + s.values()),
         }
     }
-}
-
-/// Encodes numbers as the words of elements whose word kinds are `kinds`, one number per
-/// value: padding words become 0 and take no number, a 64-bit value takes two words. Each
-/// number comes as (f64, exact integer if it is one). The numbers must fill whole elements.
-pub fn encode_elements(
-    kinds: &[ElemScalar],
-    numbers: &[(f64, Option<i128>)],
-) -> Result<Vec<u32>, String> {
-    let per_elem = kinds
-        .iter()
-        .filter(|k| !matches!(k, ElemScalar::High | ElemScalar::Pad))
-        .count();
-    if per_elem == 0 {
-        return Ok(Vec::new());
-    }
-    if !numbers.len().is_multiple_of(per_elem) {
-        return Err(format!(
-            "{} values do not make whole elements ({per_elem} values each)",
-            numbers.len()
-        ));
-    }
-    let mut out = Vec::new();
-    let mut it = numbers.iter().enumerate();
-    for _ in 0..numbers.len() / per_elem {
-        for k in kinds {
-            match k {
-                ElemScalar::High => {}
-                ElemScalar::Pad => out.push(0),
-                k => {
-                    let (i, (f, n)) = it.next().ok_or("values ran out")?;
-                    let w = k
-                        .encode(*f, *n)
-                        .ok_or_else(|| format!("value {i} ({f}) does not fit a {}", k.hlsl()))?;
-                    out.extend(w);
-                }
-            }
-        }
-    }
-    Ok(out)
 }
 
 /// A DXR state-object subobject declared at library scope

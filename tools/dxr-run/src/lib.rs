@@ -1142,9 +1142,8 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         });
         let words = match scalar {
             // 64-bit fields: two words a value.
-            Some(k) if k.words() == 2 => runfile::value_numbers(value).and_then(|nums| {
-                dxr_abi::encode_elements(&[k, dxr_runtime::ElemScalar::High], &nums)
-            }),
+            Some(k) if k.words() == 2 => runfile::value_numbers(value)
+                .and_then(|nums| encode_elements(&[k, dxr_runtime::ElemScalar::High], &nums)),
             _ => runfile::value_words(value),
         }
         .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
@@ -1558,7 +1557,7 @@ fn element_words(kinds: &Kinds, nums: &[(f64, Option<i128>)]) -> Result<Vec<u32>
     }
     // Values come in HLSL order; column-major matrices store them in another.
     if order.iter().enumerate().all(|(i, o)| i == *o) || order.is_empty() {
-        return dxr_abi::encode_elements(kinds, nums);
+        return encode_elements(kinds, nums);
     }
     let mut mem = nums.to_vec();
     for (e, chunk) in nums.chunks(order.len()).enumerate() {
@@ -1568,7 +1567,70 @@ fn element_words(kinds: &Kinds, nums: &[(f64, Option<i128>)]) -> Result<Vec<u32>
             }
         }
     }
-    dxr_abi::encode_elements(kinds, &mem)
+    encode_elements(kinds, &mem)
+}
+
+/// The words of one value of this kind: its bits from a number given as f64 (floats) or
+/// i128 (integers, exact up to 64 bits). `None` when the number does not fit.
+fn encode_value(k: dxr_runtime::ElemScalar, float: f64, int: Option<i128>) -> Option<Vec<u32>> {
+    let fits = |lo: i128, hi: i128| int.filter(|i| (lo..=hi).contains(i));
+    Some(match k {
+        dxr_runtime::ElemScalar::Float => vec![(float as f32).to_bits()],
+        dxr_runtime::ElemScalar::Double => {
+            let b = float.to_bits();
+            vec![b as u32, (b >> 32) as u32]
+        }
+        dxr_runtime::ElemScalar::Int64 | dxr_runtime::ElemScalar::Uint64 => {
+            let i = fits(i64::MIN as i128, u64::MAX as i128)? as u64;
+            vec![i as u32, (i >> 32) as u32]
+        }
+        dxr_runtime::ElemScalar::High | dxr_runtime::ElemScalar::Pad => vec![],
+        _ => vec![fits(i32::MIN as i128, u32::MAX as i128)? as u32],
+    })
+}
+
+/// Encodes numbers as the words of elements whose word kinds are `kinds`, one number per
+/// value: padding words become 0 and take no number, a 64-bit value takes two words. Each
+/// number comes as (f64, exact integer if it is one). The numbers must fill whole elements.
+fn encode_elements(
+    kinds: &[dxr_runtime::ElemScalar],
+    numbers: &[(f64, Option<i128>)],
+) -> Result<Vec<u32>, String> {
+    let per_elem = kinds
+        .iter()
+        .filter(|k| {
+            !matches!(
+                k,
+                dxr_runtime::ElemScalar::High | dxr_runtime::ElemScalar::Pad
+            )
+        })
+        .count();
+    if per_elem == 0 {
+        return Ok(Vec::new());
+    }
+    if !numbers.len().is_multiple_of(per_elem) {
+        return Err(format!(
+            "{} values do not make whole elements ({per_elem} values each)",
+            numbers.len()
+        ));
+    }
+    let mut out = Vec::new();
+    let mut it = numbers.iter().enumerate();
+    for _ in 0..numbers.len() / per_elem {
+        for k in kinds {
+            match k {
+                dxr_runtime::ElemScalar::High => {}
+                dxr_runtime::ElemScalar::Pad => out.push(0),
+                k => {
+                    let (i, (f, n)) = it.next().ok_or("values ran out")?;
+                    let w = encode_value(*k, *f, *n)
+                        .ok_or_else(|| format!("value {i} ({f}) does not fit a {}", k.hlsl()))?;
+                    out.extend(w);
+                }
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// A buffer element's word kinds and the HLSL-order index of each value in memory order.
