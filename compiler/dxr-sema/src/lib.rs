@@ -1642,17 +1642,13 @@ impl<'a> Sema<'a> {
                         continue;
                     };
                     if is_const && d.init.is_none() {
-                        self.error(
-                            Diagnostic::error(
-                                "E0208",
-                                d.name.span,
-                                format!("`static const {}` needs an initializer", d.name.name),
-                            )
-                            .with_label("no value given"),
-                        );
+                        self.missing_const_init(d);
                     }
-                    let offset = self.module.statics_size;
-                    self.module.statics_size += self.module.size_of(&ty).max(4);
+                    let offset = self
+                        .module
+                        .statics_size
+                        .next_multiple_of(self.module.align_of(&ty));
+                    self.module.statics_size = offset + self.module.size_of(&ty).max(4);
                     let g = ir::GlobalId(self.module.globals.len() as u32);
                     self.module.globals.push(ir::Global {
                         name: self.qualify(&d.name.name),
@@ -1670,14 +1666,7 @@ impl<'a> Sema<'a> {
                     continue;
                 }
                 let Some(init) = &d.init else {
-                    self.error(
-                        Diagnostic::error(
-                            "E0208",
-                            d.name.span,
-                            format!("`static const {}` needs an initializer", d.name.name),
-                        )
-                        .with_label("no value given"),
-                    );
+                    self.missing_const_init(d);
                     continue;
                 };
                 if !ty.is_value() {
@@ -1988,6 +1977,17 @@ impl<'a> Sema<'a> {
                 compute_inputs,
             });
         }
+    }
+
+    fn missing_const_init(&mut self, d: &ast::Declarator) {
+        self.error(
+            Diagnostic::error(
+                "E0208",
+                d.name.span,
+                format!("`static const {}` needs an initializer", d.name.name),
+            )
+            .with_label("no value given"),
+        );
     }
 
     /// Bitfields (`uint a : 4;`, HLSL 2021) are reported, wherever they appear.

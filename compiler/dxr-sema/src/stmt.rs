@@ -582,8 +582,11 @@ impl Sema<'_> {
             return;
         }
         let add = |s: &mut Self, name: String, ty: Type| {
-            let offset = s.module.statics_size;
-            s.module.statics_size += s.module.size_of(&ty).max(4);
+            let offset = s
+                .module
+                .statics_size
+                .next_multiple_of(s.module.align_of(&ty));
+            s.module.statics_size = offset + s.module.size_of(&ty).max(4);
             let g = ir::GlobalId(s.module.globals.len() as u32);
             s.module.globals.push(ir::Global {
                 name,
