@@ -884,6 +884,21 @@ impl<'a> Sema<'a> {
         }
         let saved = std::mem::replace(&mut self.cur_ns, ns);
         for m in &st.methods {
+            // A `static` member function has no `this`: a function named `S::f`.
+            if m.modifiers.iter().any(|(x, _)| *x == ast::Modifier::Static) {
+                if let Some(id) = self.declare_function(m, None) {
+                    bodies.push(Body {
+                        id,
+                        decl: m,
+                        ns: self.cur_ns.clone(),
+                        this: None,
+                        bindings: Vec::new(),
+                        aliases: Vec::new(),
+                        depth: 0,
+                    });
+                }
+                continue;
+            }
             if let Some(id) = self.declare_function(m, Some(sid)) {
                 self.methods
                     .entry(sid)
