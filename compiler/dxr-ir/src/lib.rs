@@ -637,6 +637,9 @@ pub enum ExprKind {
     MatrixResize(ExprId),
     /// A field of a resource's descriptor (for `GetDimensions`), as `uint`.
     ResourceInfo(GlobalId, ResourceInfo),
+    /// A resource as a value in memory (a struct field or local of resource type): its binding
+    /// slot + 1, as `uint` (0 is the null descriptor).
+    ResourceSlot(GlobalId),
     /// Reads the expression's type from a byte-address buffer at a byte address; out of range
     /// reads 0.
     RawLoad(GlobalId, ExprId),
@@ -971,7 +974,9 @@ impl Module {
     /// only 32-bit members this is 4 bytes a scalar with no padding).
     pub fn size_of(&self, ty: &Type) -> u32 {
         match ty {
-            Type::Void | Type::Resource(_) => 0,
+            Type::Void => 0,
+            // A resource in memory is a descriptor slot + 1 (`ExprKind::ResourceSlot`).
+            Type::Resource(_) => 4,
             Type::Scalar(k) => k.size(),
             Type::Vector(k, n) => k.size() * *n as u32,
             Type::Matrix(k, r, c) => k.size() * *r as u32 * *c as u32,

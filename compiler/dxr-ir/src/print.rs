@@ -416,6 +416,7 @@ impl Printer<'_> {
                 format!("sysval.{ty}({})", dxr_abi::INTRINSICS[*i as usize].name)
             }
             ExprKind::MatrixResize(m) => format!("resize.{ty}({})", self.expr(*m)),
+            ExprKind::ResourceSlot(g) => format!("resource_slot({})", self.m.global(*g).name),
             ExprKind::ResourceInfo(g, what) => {
                 format!("resource_info.{ty}({}, {what:?})", self.m.global(*g).name)
             }

@@ -505,7 +505,8 @@ impl Gen<'_, '_> {
     }
 
     fn load_value(&mut self, t: &Type, addr: Value, off: i32) -> R<Value> {
-        let t = if let Type::RayQuery(_) = t {
+        // RayQuery handles and resources in memory (slot + 1) are `uint`s.
+        let t = if let Type::RayQuery(_) | Type::Resource(_) = t {
             &Type::UINT
         } else {
             t
@@ -528,7 +529,7 @@ impl Gen<'_, '_> {
     }
 
     fn store_value(&mut self, t: &Type, v: Value, addr: Value, off: i32) -> R<()> {
-        let t = if let Type::RayQuery(_) = t {
+        let t = if let Type::RayQuery(_) | Type::Resource(_) = t {
             &Type::UINT
         } else {
             t
@@ -1989,6 +1990,13 @@ impl Gen<'_, '_> {
                 }
             }
             ExprKind::MatrixResize(_) => err("matrix resize with a non-matrix result"),
+            ExprKind::ResourceSlot(g) => {
+                let ir::GlobalKind::Resource { slot, .. } = self.m.global(*g).kind else {
+                    return err("resource slot of a non-resource");
+                };
+                let s = self.slot_value(slot);
+                Ok(self.b.ins().iadd_imm_s(s, 1))
+            }
             ExprKind::ResourceInfo(g, what) => {
                 let ir::GlobalKind::Resource { slot, .. } = self.m.global(*g).kind else {
                     return err("resource info of a non-resource");

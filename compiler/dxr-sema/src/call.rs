@@ -936,6 +936,14 @@ impl Sema<'_> {
                 },
                 Type::Resource(rt),
             ) if path.is_empty() => return self.resource_method(cx, g, rt, m, args, span),
+            // A resource held in a struct field or local: through an alias bound to it.
+            Val::Place(p, Type::Resource(rt)) => {
+                let q = self.materialize_resource(cx, p, &rt, base.span);
+                let ir::PlaceRoot::Global(g) = q.root else {
+                    return Val::Poison;
+                };
+                return self.resource_method(cx, g, rt, m, args, span);
+            }
             Val::Poison => return Val::Poison,
             other => {
                 let t = match other {

@@ -146,7 +146,7 @@ impl FnCx {
             }
             ExprKind::TextureLoad(g, c) => ExprKind::TextureLoad(g, self.clone_expr(c)),
             ExprKind::MatrixResize(m) => ExprKind::MatrixResize(self.clone_expr(m)),
-            ExprKind::ResourceInfo(..) => e.kind,
+            ExprKind::ResourceInfo(..) | ExprKind::ResourceSlot(_) => e.kind,
             ExprKind::RawLoad(g, a) => ExprKind::RawLoad(g, self.clone_expr(a)),
             ExprKind::Sample {
                 texture,
@@ -648,6 +648,99 @@ impl Sema<'_> {
 
     /// Lowers `e` with the statements its evaluation needs collected in a block of their own
     /// (for operands that HLSL 2021 evaluates only conditionally).
+    /// `place = value` for a place of resource type (a struct field or local): stores which
+    /// binding `value` is (`ResourceSlot`), or copies another such place.
+    pub(crate) fn store_resource(
+        &mut self,
+        cx: &mut FnCx,
+        place: ir::Place,
+        ty: &Type,
+        value: &ast::Expr,
+    ) -> Val {
+        let v = self.expr(cx, value);
+        let (q, vt) = match v {
+            Val::Place(q, vt @ Type::Resource(_)) => (q, vt),
+            Val::Poison => return Val::Poison,
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0220",
+                        value.span,
+                        format!("expected a `{}` resource", self.type_str(ty)),
+                    )
+                    .with_label("not a resource"),
+                );
+                return Val::Poison;
+            }
+        };
+        if &vt != ty {
+            self.error(
+                Diagnostic::error(
+                    "E0220",
+                    value.span,
+                    format!(
+                        "mismatched types: expected `{}`, found `{}`",
+                        self.type_str(ty),
+                        self.type_str(&vt)
+                    ),
+                )
+                .with_label(format!("expected `{}`", self.type_str(ty))),
+            );
+            return Val::Poison;
+        }
+        let slot = match (q.root, q.path.is_empty()) {
+            (ir::PlaceRoot::Global(g), true) => {
+                cx.push(ExprKind::ResourceSlot(g), Type::UINT, value.span)
+            }
+            _ => cx.push(ExprKind::Load(q), Type::UINT, value.span),
+        };
+        let pc = cx.clone_place(&place);
+        cx.emit(ir::Stmt::Store(place, slot), value.span);
+        Val::Place(pc, ty.clone())
+    }
+
+    /// A resource held in memory (a struct field or local) as a resource global: an alias that
+    /// a `BindResource` points at the binding it names (null when it names none). Bindings
+    /// themselves pass through.
+    pub(crate) fn materialize_resource(
+        &mut self,
+        cx: &mut FnCx,
+        p: ir::Place,
+        rt: &ir::ResourceType,
+        span: Span,
+    ) -> ir::Place {
+        if matches!(p.root, ir::PlaceRoot::Global(_)) && p.path.is_empty() {
+            return p;
+        }
+        let stored = cx.push(ExprKind::Load(p), Type::UINT, span);
+        let one = cx.push(ExprKind::Literal(ir::Literal::Uint(1)), Type::UINT, span);
+        let index = cx.push(
+            ExprKind::Binary(ir::BinaryOp::Sub, stored, one),
+            Type::UINT,
+            span,
+        );
+        let alias = dxr_abi::RESOURCE_ALIAS_BIT | self.next_alias;
+        self.next_alias += 1;
+        let g = ir::GlobalId(self.module.globals.len() as u32);
+        self.module.globals.push(ir::Global {
+            name: "(resource in memory)".into(),
+            kind: ir::GlobalKind::Resource {
+                slot: alias,
+                ty: rt.clone(),
+            },
+        });
+        cx.emit(
+            ir::Stmt::BindResource {
+                alias,
+                first: 0,
+                count: self.binding_slots(),
+                index,
+            },
+            span,
+        );
+        ir::Place::root(ir::PlaceRoot::Global(g))
+    }
+
     fn value_in_block(
         &mut self,
         cx: &mut FnCx,
@@ -1421,6 +1514,21 @@ impl Sema<'_> {
         }
         match target {
             Val::View(..) => Val::Poison,
+            Val::Place(p, ty @ Type::Resource(_)) => {
+                // A resource local or field takes the binding the right side names.
+                if op.is_some() || (matches!(p.root, ir::PlaceRoot::Global(_)) && p.path.is_empty())
+                {
+                    let _ = self.expr(cx, rhs);
+                    self.error(
+                        Diagnostic::error("E0226", lhs.span, "cannot assign to a resource binding")
+                            .with_label(
+                                "a binding; assign to a local or struct field of resource type",
+                            ),
+                    );
+                    return Val::Poison;
+                }
+                self.store_resource(cx, p, &ty, rhs)
+            }
             Val::Place(p, ty) => {
                 if !self.writable(&p, lhs.span) {
                     let _ = self.expr(cx, rhs);
@@ -1829,6 +1937,16 @@ impl Sema<'_> {
     }
 
     fn index(&mut self, cx: &mut FnCx, base: Val, index: &ast::Expr, span: Span) -> Val {
+        // A buffer or texture held in a struct field or local: through an alias bound to it.
+        let base = match base {
+            Val::Place(p, Type::Resource(rt))
+                if !(matches!(p.root, ir::PlaceRoot::Global(_)) && p.path.is_empty()) =>
+            {
+                let q = self.materialize_resource(cx, p, &rt, span);
+                Val::Place(q, Type::Resource(rt))
+            }
+            b => b,
+        };
         let Some(iv) = self.value(cx, index) else {
             return Val::Poison;
         };

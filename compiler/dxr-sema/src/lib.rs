@@ -1023,10 +1023,19 @@ impl<'a> Sema<'a> {
             let Some(ty) = self.resolve_type(&f.ty) else {
                 continue;
             };
-            if matches!(ty, ir::Type::Resource(_)) {
+            // A resource field holds which binding it refers to (HLSL 2021 resources in
+            // structs): such structs live in private memory only.
+            if matches!(
+                ty,
+                ir::Type::Resource(ir::ResourceType::AccelerationStructure)
+            ) {
                 self.error(
-                    Diagnostic::error("E0202", f.ty.span, "resources cannot be struct fields")
-                        .with_label("resource type here"),
+                    Diagnostic::error(
+                        "E0202",
+                        f.ty.span,
+                        "acceleration structures cannot be struct fields",
+                    )
+                    .with_label("resource type here"),
                 );
                 continue;
             }
@@ -2003,6 +2012,11 @@ impl<'a> Sema<'a> {
             )
             .with_label("no value given"),
         );
+    }
+
+    /// How many binding slots the module has (all declared before any body is lowered).
+    pub(crate) fn binding_slots(&self) -> u32 {
+        self.next_slot
     }
 
     /// Bitfields (`uint a : 4;`, HLSL 2021) are reported, wherever they appear.

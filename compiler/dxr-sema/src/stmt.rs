@@ -462,12 +462,20 @@ impl Sema<'_> {
             }
             return;
         };
-        if matches!(base, Type::Resource(_)) {
+        // A local resource refers to a binding chosen at run time (`Texture2D t = texs[i];`);
+        // `static` ones and acceleration structures stay at file scope.
+        if matches!(base, Type::Resource(_))
+            && (is_static
+                || matches!(
+                    base,
+                    Type::Resource(ir::ResourceType::AccelerationStructure)
+                ))
+        {
             self.error(
                 Diagnostic::error(
                     "E0202",
                     d.ty.span,
-                    "resources can only be declared at file scope",
+                    "this resource can only be declared at file scope",
                 )
                 .with_label("local resource"),
             );
@@ -629,6 +637,10 @@ impl Sema<'_> {
     }
 
     fn initialize(&mut self, cx: &mut FnCx, place: ir::Place, ty: &Type, init: &ast::Expr) {
+        if let Type::Resource(_) = ty {
+            self.store_resource(cx, place, ty, init);
+            return;
+        }
         if let ast::ExprKind::InitList(items) = &init.kind {
             // Initializer lists are flattened to scalars and matched to the leaves in order.
             let mut scalars = Vec::new();
