@@ -1042,6 +1042,7 @@ impl<'a> Sema<'a> {
             let rm = self.row_major(&f.modifiers);
             for d in &f.declarators {
                 self.no_bitfield(d);
+                self.check_access_qualifiers(d, true);
                 let Some(ty) = self.array_type(ty.clone(), d) else {
                     continue;
                 };
@@ -1548,6 +1549,7 @@ impl<'a> Sema<'a> {
         let is_const = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Const);
         for d in &v.declarators {
             self.no_bitfield(d);
+            self.check_access_qualifiers(d, false);
             // `Texture2D t[4]`: four bindings `t[0]` … `t[3]`, indexed with constants.
             // `Texture2D t[]`: as many bindings as the run declares (`LowerOptions`).
             let unbounded = matches!(d.array.as_slice(), [None]);
@@ -2012,6 +2014,65 @@ impl<'a> Sema<'a> {
             )
             .with_label("no value given"),
         );
+    }
+
+    /// Payload access qualifiers (`: read(caller) : write(closesthit, miss)`): on struct fields
+    /// only, one `read` and one `write` list each, of the stages anyhit, closesthit, miss and
+    /// caller ([policy] fact sheet §3: then every payload is copied whole).
+    pub(crate) fn check_access_qualifiers(&mut self, d: &ast::Declarator, field: bool) {
+        if d.access.is_empty() {
+            return;
+        }
+        let bad = |s: &mut Self, span: Span, msg: String| {
+            s.error(
+                Diagnostic::error("E0249", span, msg)
+                    .with_label("payload access qualifier")
+                    .with_note("`field : read(stages) : write(stages)`, stages from anyhit, closesthit, miss and caller"),
+            );
+        };
+        if !field {
+            let (q, _) = &d.access[0];
+            bad(
+                self,
+                q.span,
+                format!("`{}(…)` qualifies payload struct fields only", q.name),
+            );
+            return;
+        }
+        for (q, stages) in &d.access {
+            if q.name != "read" && q.name != "write" {
+                bad(
+                    self,
+                    q.span,
+                    format!("unknown payload access qualifier `{}`", q.name),
+                );
+            }
+            for st in stages {
+                if !matches!(
+                    st.name.as_str(),
+                    "anyhit" | "closesthit" | "miss" | "caller"
+                ) {
+                    bad(
+                        self,
+                        st.span,
+                        format!("`{}` is not a payload stage", st.name),
+                    );
+                }
+            }
+        }
+        for which in ["read", "write"] {
+            let n = d.access.iter().filter(|(q, _)| q.name == which).count();
+            if n != 1 {
+                bad(
+                    self,
+                    d.name.span,
+                    format!(
+                        "field `{}` needs one `{which}(…)` qualifier, found {n}",
+                        d.name.name
+                    ),
+                );
+            }
+        }
     }
 
     /// How many binding slots the module has (all declared before any body is lowered).

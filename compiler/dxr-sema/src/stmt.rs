@@ -490,6 +490,7 @@ impl Sema<'_> {
         }
         for decl in &d.declarators {
             self.no_bitfield(decl);
+            self.check_access_qualifiers(decl, false);
             // `float3 n[] = { a, b, c };`: the initializer gives the length.
             if matches!(decl.array.first(), Some(None)) && !is_static {
                 let Some((ty, scalars)) = self.unsized_array(cx, &base, decl) else {

@@ -189,6 +189,8 @@ pub enum Post {
     PackOffset(PackOffsetSpec),
     /// `: 4`, a bitfield width (reported: not supported yet)
     BitField(Span),
+    /// `: read(caller, …)` / `: write(…)`, a payload access qualifier
+    Access(Ident, Vec<Ident>),
 }
 
 /// A storage or type modifier keyword.
@@ -244,6 +246,9 @@ pub struct Declarator {
     pub packoffset: Option<PackOffsetSpec>,
     /// `: 4`: a bitfield (HLSL 2021), reported as not supported
     pub bitfield: Option<Span>,
+    /// Payload access qualifiers (`read(caller) : write(miss)`): checked, then payloads are
+    /// copied whole ([policy] fact sheet §3).
+    pub access: Vec<(Ident, Vec<Ident>)>,
     /// `= init`
     pub init: Option<Expr>,
     /// The declarator.

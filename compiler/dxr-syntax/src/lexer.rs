@@ -536,7 +536,17 @@ fn user_type_names(toks: &[Spanned]) -> HashSet<String> {
             // `class X` outside `enum class` declares a struct type (or names a template
             // parameter, which is a type too).
             Tok::Struct | Tok::Class | Tok::Interface => {
-                if let Some((_, Tok::Ident(n), _)) = toks.get(i + 1) {
+                // `struct [raypayload] P`: the name follows the attribute.
+                let mut j = i + 1;
+                if matches!(toks.get(j), Some((_, Tok::LBracket, _))) {
+                    while let Some((_, t, _)) = toks.get(j) {
+                        j += 1;
+                        if matches!(t, Tok::RBracket) {
+                            break;
+                        }
+                    }
+                }
+                if let Some((_, Tok::Ident(n), _)) = toks.get(j) {
                     names.insert(n.clone());
                 }
             }
@@ -642,6 +652,16 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let mut it = raw.into_iter().peekable();
     while let Some((l, t, r)) = it.next() {
         match t {
+            // `struct [raypayload] P`: the attribute only marks a payload type, which every
+            // payload is here (payload access qualifiers are checked, then every payload is
+            // copied whole): it is dropped.
+            Tok::LBracket if matches!(out.last(), Some((_, Tok::Struct, _))) => {
+                for (_, t, _) in it.by_ref() {
+                    if matches!(t, Tok::RBracket) {
+                        break;
+                    }
+                }
+            }
             // Adjacent string literals are one string, as in C (root signatures are written so).
             Tok::Str(s) if matches!(out.last(), Some((_, Tok::Str(_), _))) => {
                 if let Some((_, Tok::Str(prev), end)) = out.last_mut() {
