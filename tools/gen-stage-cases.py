@@ -30,13 +30,18 @@ def call_line(name, ret):
         pre=''; line='    %s();'%name
     elif name=='CallShader':
         pre=''; line='    CallShader(0, q);'
+    elif name=='groupshared':
+        pre=''; line='    uint v = gs;'
+        return pre, line, line.index('gs')+1, 2
+    elif name.endswith('Barrier') or name.endswith('WithGroupSync'):
+        pre=''; line='    %s();'%name
     elif name=='RayQuery':
         pre='    RayDesc rq{k} = (RayDesc)0;\n    RayQuery<RAY_FLAG_NONE> query{k};\n'
         line='    query{k}.TraceRayInline(scene, 0, 0xFF, rq{k});'
     else:
         pre=''; line='    %s v = %s();'%(ret, name)
     col=line.index(name)+1 if name in line else 1
-    return pre, line, col
+    return pre, line, col, len(name)
 count=0
 allowed_by_stage={s:[] for s in STAGES}
 for name, ret, stages in rows:
@@ -44,8 +49,8 @@ for name, ret, stages in rows:
     for i,s in enumerate(STAGES):
         if stages[i]=='Y':
             allowed_by_stage[s].append((name,ret)); continue
-        pre, line, col = call_line(name, ret)
-        carets=' '*(col-3)+'^'*len(name)
+        pre, line, col, width = call_line(name, ret)
+        carets=' '*(col-3)+'^'*width
         ann='//'+carets+' error[E0400]: `%s` is not available in %s: Entry → %s'%(name, s, name)
         notes=['//'+' '*(col-3)+'= `%s` is available in: %s'%(name, ', '.join(allowed))]
         if name=='HitKind' and s=='intersection':
@@ -53,6 +58,7 @@ for name, ret, stages in rows:
         body=f'''//@ test: check
 // Generated from spec/stages.md: `{name}` is not available in {s} shaders.
 RaytracingAccelerationStructure scene;
+groupshared uint gs;
 struct P {{ float4 c; }};
 struct A {{ float2 b; }};
 
@@ -67,14 +73,14 @@ struct A {{ float2 b; }};
         open(f'hlsl-tests/stage/{name}-in-{s}.hlsl','w').write(body)
         count+=1
 # the clean pipeline: every intrinsic where it is allowed
-parts=['//@ test: check','// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed. No','// diagnostics.','RaytracingAccelerationStructure scene;','struct P { float4 c; };','struct A { float2 b; };','']
+parts=['//@ test: check','// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed. No','// diagnostics.','RaytracingAccelerationStructure scene;','groupshared uint gs;','struct P { float4 c; };','struct A { float2 b; };','']
 for s in STAGES:
     parts.append(f'[shader("{s}")]')
     parts.append(SIG[s].replace('Entry', 'Entry_'+s)+' {')
     parts.append('    P q = (P)0;')
     k=0
     for name, ret in allowed_by_stage[s]:
-        pre, line, col = call_line(name, ret)
+        pre, line, col, _ = call_line(name, ret)
         line=line.replace(' v = ', ' v%d = '%k).replace('(1.0, 0, ha)', '(1.0, 0, ha%d)'%k)
         pre=pre.replace(' r = ', ' r%d = '%k).replace(' ha = ', ' ha%d = '%k)
         line=line.replace(', r, ', ', r%d, '%k).replace('{k}', str(k))

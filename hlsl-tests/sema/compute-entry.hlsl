@@ -36,14 +36,10 @@ void RG() {
 }
 
 groupshared float tile[64];
-//^^^^^^^^^^^ error[E0211]: `groupshared` memory is not supported yet
-//= the threads of a compute group run one after another and share no memory; `groupshared` and barriers may come later
 
 [numthreads(64, 1, 1)]
 void Shared(uint i : SV_GroupIndex) {
     tile[i] = i;
     GroupMemoryBarrierWithGroupSync();
-//  ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `GroupMemoryBarrierWithGroupSync` is not supported yet
-//  = the threads of a compute group run one after another and share no memory, so there is nothing to synchronise; barriers and `groupshared` may come later
     Out[i] = (uint)tile[63 - i];
 }

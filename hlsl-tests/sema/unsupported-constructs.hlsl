@@ -20,9 +20,6 @@ struct Packed { uint lo : 4; uint hi; };
 class Circle { float r; float Area() { return 3.14 * r * r; } };
 struct V { float x; V operator+(V o) { V v; v.x = x + o.x; return v; } };
 //                    ^^^^^^^^^ error[E0211]: operator overloading (`operator+`) is not supported yet
-groupshared float cache[16];
-//^^^^^^^^^^^ error[E0211]: `groupshared` memory is not supported yet
-//= the threads of a compute group run one after another and share no memory; `groupshared` and barriers may come later
 
 [numthreads(1, 1, 1)]
 void CS() {

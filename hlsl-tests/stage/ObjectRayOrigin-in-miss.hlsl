@@ -1,6 +1,7 @@
 //@ test: check
 // Generated from spec/stages.md: `ObjectRayOrigin` is not available in miss shaders.
 RaytracingAccelerationStructure scene;
+groupshared uint gs;
 struct P { float4 c; };
 struct A { float2 b; };
 

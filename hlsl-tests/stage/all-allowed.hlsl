@@ -2,6 +2,7 @@
 // Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed. No
 // diagnostics.
 RaytracingAccelerationStructure scene;
+groupshared uint gs;
 struct P { float4 c; };
 struct A { float2 b; };
 
@@ -144,4 +145,11 @@ void Entry_compute() {
     RayDesc rq0 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query0;
     query0.TraceRayInline(scene, 0, 0xFF, rq0);
+    uint v1 = gs;
+    GroupMemoryBarrier();
+    GroupMemoryBarrierWithGroupSync();
+    DeviceMemoryBarrier();
+    DeviceMemoryBarrierWithGroupSync();
+    AllMemoryBarrier();
+    AllMemoryBarrierWithGroupSync();
 }

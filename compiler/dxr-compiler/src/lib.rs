@@ -199,6 +199,23 @@ fn elem(ty: &ir::Type) -> Option<ElemType> {
     })
 }
 
+/// Whether `f` or a function it calls has a `…WithGroupSync` barrier.
+fn syncs_group(m: &ir::Module, f: ir::FuncId, seen: &mut Vec<ir::FuncId>) -> bool {
+    fn block(m: &ir::Module, b: &ir::Block, seen: &mut Vec<ir::FuncId>) -> bool {
+        b.iter().any(|(st, _)| match st {
+            ir::Stmt::Barrier { sync } => *sync,
+            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => block(m, a, seen) || block(m, b, seen),
+            ir::Stmt::Call(callee, ..) => syncs_group(m, *callee, seen),
+            _ => false,
+        })
+    }
+    if seen.contains(&f) {
+        return false;
+    }
+    seen.push(f);
+    block(m, &m.function(f).body, seen)
+}
+
 fn trace_payload_types(m: &ir::Module, b: &ir::Block, out: &mut Vec<StructLayoutInfo>) {
     for (st, _) in b {
         match st {
@@ -485,6 +502,10 @@ pub fn compile_files_with(
                     .filter(|_| rt)
                     .and_then(|p| struct_info(&m, &p.ty)),
                 numthreads: e.numthreads,
+                // The block is module-wide: an entry that never touches it still gets it
+                // zeroed when another entry of the library declares groupshared memory.
+                groupshared_size: if rt { 0 } else { m.groupshared_size },
+                group_sync: !rt && m.group_sync && syncs_group(&m, e.func, &mut Vec::new()),
                 func: c.func,
             }
         })

@@ -268,6 +268,14 @@ pub enum GlobalKind {
         /// The type.
         ty: Type,
     },
+    /// A `groupshared` global of a compute shader: one copy per thread group, at `offset` in
+    /// the group's block (private layout), zeroed when the group starts.
+    GroupShared {
+        /// Byte offset in the group-shared block.
+        offset: u32,
+        /// The type.
+        ty: Type,
+    },
 }
 
 /// A module-scope variable.
@@ -749,6 +757,12 @@ pub enum Stmt {
     /// `InterlockedCompareExchange`/`CompareStore`: `place` becomes the second value when it
     /// equals the first; the original goes to the optional place.
     AtomicCompareExchange(Place, ExprId, ExprId, Option<Place>),
+    /// `GroupMemoryBarrier()` and the other barriers: orders memory accesses; with `sync`
+    /// (`…WithGroupSync`) it also waits until every thread of the group has reached it.
+    Barrier {
+        /// Whether the group's threads wait for each other.
+        sync: bool,
+    },
     /// `IgnoreHit()`: ends the any-hit shader; never returns.
     IgnoreHit,
     /// `AcceptHitAndEndSearch()`: ends the any-hit shader and the search; never returns.
@@ -895,6 +909,10 @@ pub struct Module {
     pub statics_size: u32,
     /// The function that initialises the `static` globals, run at the start of every entry.
     pub static_init: Option<FuncId>,
+    /// Bytes of `groupshared` globals per thread group.
+    pub groupshared_size: u32,
+    /// Whether any function synchronises its thread group (a `…WithGroupSync` barrier).
+    pub group_sync: bool,
     /// Explicit `register(…)` assignments, by binding slot.
     pub registers: Vec<(u32, dxr_abi::Register)>,
     /// DXR state-object subobjects declared in the library, in source order.

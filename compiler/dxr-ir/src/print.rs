@@ -39,18 +39,21 @@ pub fn print_module(m: &Module) -> String {
                     m.type_name(ty)
                 );
             }
-            GlobalKind::Static { .. } => {}
+            GlobalKind::Static { .. } | GlobalKind::GroupShared { .. } => {}
         }
     }
     for (i, g) in m.globals.iter().enumerate() {
-        if let GlobalKind::Static { offset, ty } = &g.kind {
-            let _ = writeln!(
-                out,
-                "global g{i} {}: {} static offset {offset}",
-                g.name,
-                m.type_name(ty)
-            );
-        }
+        let (what, offset, ty) = match &g.kind {
+            GlobalKind::Static { offset, ty } => ("static", offset, ty),
+            GlobalKind::GroupShared { offset, ty } => ("groupshared", offset, ty),
+            _ => continue,
+        };
+        let _ = writeln!(
+            out,
+            "global g{i} {}: {} {what} offset {offset}",
+            g.name,
+            m.type_name(ty)
+        );
     }
     if let Some(f) = m.static_init {
         let _ = writeln!(out, "static_init fn{}", f.0);
@@ -247,6 +250,13 @@ impl Printer<'_> {
                     self.expr(*v)
                 );
             }
+            Stmt::Barrier { sync } => {
+                let _ = writeln!(
+                    out,
+                    "{ind}barrier{}",
+                    if *sync { " group_sync" } else { "" }
+                );
+            }
             Stmt::IgnoreHit => {
                 let _ = writeln!(out, "{ind}ignore_hit");
             }
@@ -319,9 +329,9 @@ impl Printer<'_> {
             PlaceRoot::Global(g) => {
                 let gl = self.m.global(g);
                 let ty = match &gl.kind {
-                    GlobalKind::CBufferField { ty, .. } | GlobalKind::Static { ty, .. } => {
-                        ty.clone()
-                    }
+                    GlobalKind::CBufferField { ty, .. }
+                    | GlobalKind::Static { ty, .. }
+                    | GlobalKind::GroupShared { ty, .. } => ty.clone(),
                     GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
                 };
                 (gl.name.clone(), ty)

@@ -769,9 +769,9 @@ impl Gen<'_, '_> {
             ir::PlaceRoot::Local(l) => self.f.locals[l.0 as usize].ty.clone(),
             ir::PlaceRoot::Param(i) => self.f.params[i as usize].ty.clone(),
             ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
-                ir::GlobalKind::CBufferField { ty, .. } | ir::GlobalKind::Static { ty, .. } => {
-                    ty.clone()
-                }
+                ir::GlobalKind::CBufferField { ty, .. }
+                | ir::GlobalKind::Static { ty, .. }
+                | ir::GlobalKind::GroupShared { ty, .. } => ty.clone(),
                 ir::GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
             },
         }
@@ -841,6 +841,13 @@ impl Gen<'_, '_> {
                         .b
                         .ins()
                         .load(PTR, flags(), self.ctx, ctx_offsets::STATICS);
+                    (base, *offset as i32)
+                }
+                ir::GlobalKind::GroupShared { offset, .. } => {
+                    let base = self
+                        .b
+                        .ins()
+                        .load(PTR, flags(), self.ctx, ctx_offsets::GROUPSHARED);
                     (base, *offset as i32)
                 }
                 ir::GlobalKind::Resource {
@@ -1408,6 +1415,10 @@ impl Gen<'_, '_> {
             ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
             ir::Stmt::TraceRay(t) => self.trace_ray(t),
             // Both end the shader: the host returns a status that every caller passes up.
+            ir::Stmt::Barrier { sync } => {
+                let sync = self.iconst(*sync as i64);
+                self.host_call(HostFn::Barrier, &[sync])
+            }
             ir::Stmt::IgnoreHit => self.host_call(HostFn::IgnoreHit, &[]),
             ir::Stmt::AcceptHitAndEndSearch => self.host_call(HostFn::AcceptHitAndEndSearch, &[]),
             ir::Stmt::ReportHit {

@@ -131,14 +131,6 @@ impl Sema<'_> {
 
 /// HLSL intrinsics the project recognises but does not implement, with the reason.
 fn unsupported_intrinsic(name: &str) -> Option<&'static str> {
-    const BARRIERS: &[&str] = &[
-        "GroupMemoryBarrier",
-        "GroupMemoryBarrierWithGroupSync",
-        "DeviceMemoryBarrier",
-        "DeviceMemoryBarrierWithGroupSync",
-        "AllMemoryBarrier",
-        "AllMemoryBarrierWithGroupSync",
-    ];
     const DERIVATIVES: &[&str] = &[
         "ddx",
         "ddy",
@@ -154,11 +146,6 @@ fn unsupported_intrinsic(name: &str) -> Option<&'static str> {
         "GetRenderTargetSampleCount",
         "GetRenderTargetSamplePosition",
     ];
-    if BARRIERS.contains(&name) {
-        return Some(
-            "the threads of a compute group run one after another and share no memory, so there is nothing to synchronise; barriers and `groupshared` may come later",
-        );
-    }
     if DERIVATIVES.contains(&name) {
         return Some("derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have");
     }
@@ -373,6 +360,15 @@ impl Sema<'_> {
                 Val::Value(cx.push(ExprKind::SystemValue(idx), ty.clone(), span), ty)
             }
             _ if info.name == "TraceRay" => self.trace_ray(cx, name, args, span),
+            IntrinsicKind::GroupMemory => {
+                if !self.arity(name, args, 0, span) {
+                    return Val::Poison;
+                }
+                let sync = info.name.ends_with("WithGroupSync");
+                self.module.group_sync |= sync;
+                cx.emit(ir::Stmt::Barrier { sync }, span);
+                Val::Void
+            }
             _ if matches!(info.name, "IgnoreHit" | "AcceptHitAndEndSearch") => {
                 if !self.arity(name, args, 0, span) {
                     return Val::Poison;
@@ -2536,7 +2532,8 @@ impl Sema<'_> {
         let dest = self.expr(cx, &args[0]);
         let (p, ty) = match dest {
             Val::Place(p, ty @ Type::Scalar(ScalarKind::Uint | ScalarKind::Int))
-                if matches!(p.root, ir::PlaceRoot::Global(_)) =>
+                if matches!(p.root, ir::PlaceRoot::Global(g)
+                    if !matches!(self.module.global(g).kind, ir::GlobalKind::Static { .. })) =>
             {
                 (p, ty)
             }
@@ -2562,7 +2559,7 @@ impl Sema<'_> {
                         "E0235",
                         args[0].span,
                         format!(
-                            "`{}` needs a `uint` or `int` element of a RW buffer or RWTexture2D",
+                            "`{}` needs a `uint` or `int` in a RW buffer, an integer RW texture or `groupshared` memory",
                             name.name
                         ),
                     )

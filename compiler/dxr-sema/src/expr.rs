@@ -560,6 +560,12 @@ impl Sema<'_> {
                     return Val::Poison;
                 }
                 let place = ir::Place::root(ir::PlaceRoot::Global(g));
+                if let ir::GlobalKind::GroupShared { .. } = self.module.global(g).kind {
+                    // Thread-group memory is a row of the stage table: compute only.
+                    if let Some(i) = dxr_abi::intrinsic_index("groupshared") {
+                        self.facts[cx.id.0 as usize].intrinsics.push((i, id.span));
+                    }
+                }
                 let in_cbuffer = matches!(
                     self.module.global(g).kind,
                     ir::GlobalKind::CBufferField { .. }
@@ -1351,7 +1357,7 @@ impl Sema<'_> {
                     "cannot assign to `{}`: it is `static const`",
                     gl.name
                 )),
-                ir::GlobalKind::Static { .. } => None,
+                ir::GlobalKind::Static { .. } | ir::GlobalKind::GroupShared { .. } => None,
             };
             if let Some(msg) = msg {
                 self.error(Diagnostic::error("E0206", span, msg).with_label("read-only"));

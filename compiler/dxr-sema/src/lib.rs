@@ -1527,22 +1527,11 @@ impl<'a> Sema<'a> {
             }
             return;
         };
-        if let Some((_, span)) = v
-            .modifiers
+        if v.modifiers
             .iter()
-            .find(|(m, _)| *m == ast::Modifier::GroupShared)
+            .any(|(m, _)| *m == ast::Modifier::GroupShared)
         {
-            self.error(
-                Diagnostic::error("E0211", *span, "`groupshared` memory is not supported yet")
-                    .with_label("thread-group shared memory")
-                    .with_note("the threads of a compute group run one after another and share no memory; `groupshared` and barriers may come later"),
-            );
-            for d in &v.declarators {
-                self.globals.insert(
-                    self.qualify(&d.name.name),
-                    GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
-                );
-            }
+            self.groupshared_global(v, &ty);
             return;
         }
         let is_static = v.modifiers.iter().any(|(m, _)| *m == ast::Modifier::Static);
@@ -2215,6 +2204,83 @@ impl<'a> Sema<'a> {
             }
             ast::ExprKind::Cast(_, a) => self.const_i64(a),
             _ => not_const(self),
+        }
+    }
+}
+
+impl Sema<'_> {
+    /// `groupshared T name[N];`: one copy per thread group, in the group's block.
+    fn groupshared_global(&mut self, v: &ast::VarDecl, ty: &ir::Type) {
+        for d in &v.declarators {
+            self.no_bitfield(d);
+            let poison = |s: &mut Self| {
+                s.globals.insert(
+                    s.qualify(&d.name.name),
+                    GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
+                );
+            };
+            let Some(ty) = self.array_type(ty.clone(), d) else {
+                poison(self);
+                continue;
+            };
+            if !self.is_numeric_aggregate(&ty) {
+                self.error(
+                    Diagnostic::error(
+                        "E0250",
+                        d.span,
+                        format!(
+                            "`groupshared` variables hold numbers: `{}` is a `{}`",
+                            d.name.name,
+                            self.type_str(&ty)
+                        ),
+                    )
+                    .with_label("not numeric data"),
+                );
+                poison(self);
+                continue;
+            }
+            if let Some(init) = &d.init {
+                // DXC ignores the initializer too (with a warning).
+                self.error(
+                    Diagnostic::warning(
+                        "W0005",
+                        init.span,
+                        "the initializer of a `groupshared` variable is ignored",
+                    )
+                    .with_label("ignored")
+                    .with_note("groupshared memory is zeroed when a group starts here; on a GPU it starts undefined: write it from the group's threads, then `GroupMemoryBarrierWithGroupSync()`"),
+                );
+            }
+            let offset = self
+                .module
+                .groupshared_size
+                .next_multiple_of(self.module.align_of(&ty));
+            let end = offset + self.module.size_of(&ty).max(4);
+            if end > dxr_abi::MAX_GROUPSHARED_BYTES {
+                self.error(
+                    Diagnostic::error(
+                        "E0250",
+                        d.span,
+                        format!(
+                            "`groupshared` memory would take {end} bytes; D3D12 allows {} per thread group",
+                            dxr_abi::MAX_GROUPSHARED_BYTES
+                        ),
+                    )
+                    .with_label("over the limit"),
+                );
+                poison(self);
+                continue;
+            }
+            self.module.groupshared_size = end;
+            let g = ir::GlobalId(self.module.globals.len() as u32);
+            self.module.globals.push(ir::Global {
+                name: self.qualify(&d.name.name),
+                kind: ir::GlobalKind::GroupShared {
+                    offset,
+                    ty: ty.clone(),
+                },
+            });
+            self.define_global(&d.name, GlobalName::Global(g, ty));
         }
     }
 }

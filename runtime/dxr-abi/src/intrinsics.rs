@@ -84,6 +84,9 @@ pub enum IntrinsicKind {
     Call,
     /// Inline ray tracing (`RayQuery` objects and methods).
     RayQuery,
+    /// Thread-group memory and barriers (compute shaders): `groupshared` variables and the
+    /// barrier intrinsics, through [`crate::HostFn::Barrier`].
+    GroupMemory,
 }
 
 /// One row of the intrinsic table.
@@ -121,6 +124,21 @@ macro_rules! sv {
             stages: $stages,
             tier: Tier::$tier,
             kind: IntrinsicKind::SystemValue,
+            note: $note,
+        }
+    };
+}
+
+/// A compute-only row: ray-tracing stages have no thread groups (fact sheet §2).
+macro_rules! group_memory {
+    ($name:literal, $sig:literal, $note:literal) => {
+        IntrinsicInfo {
+            name: $name,
+            signature: $sig,
+            returns: ValueType::Void,
+            stages: StageMask::of(&[Compute]),
+            tier: Tier::Dxr1_0,
+            kind: IntrinsicKind::GroupMemory,
             note: $note,
         }
     };
@@ -211,6 +229,13 @@ pub static INTRINSICS: &[IntrinsicInfo] = &[
         kind: IntrinsicKind::RayQuery,
         note: "any stage, compute too",
     },
+    group_memory!("groupshared", "groupshared T name", "a variable shared by a thread group; zeroed when the group starts"),
+    group_memory!("GroupMemoryBarrier", "void GroupMemoryBarrier()", "orders groupshared accesses; does not wait"),
+    group_memory!("GroupMemoryBarrierWithGroupSync", "void GroupMemoryBarrierWithGroupSync()", "waits for the whole group"),
+    group_memory!("DeviceMemoryBarrier", "void DeviceMemoryBarrier()", "orders buffer and texture accesses; does not wait"),
+    group_memory!("DeviceMemoryBarrierWithGroupSync", "void DeviceMemoryBarrierWithGroupSync()", "waits for the whole group"),
+    group_memory!("AllMemoryBarrier", "void AllMemoryBarrier()", "orders all accesses; does not wait"),
+    group_memory!("AllMemoryBarrierWithGroupSync", "void AllMemoryBarrierWithGroupSync()", "waits for the whole group"),
 ];
 
 /// The index of `name` in [`INTRINSICS`].

@@ -189,6 +189,8 @@ pub const RESOURCE_ALIAS_BIT: u32 = 1 << 31;
 pub const MAX_NUMTHREADS: [u32; 3] = [1024, 1024, 64];
 /// D3D12's limit on threads per group.
 pub const MAX_GROUP_THREADS: u32 = 1024;
+/// D3D12's limit on `groupshared` memory per group (D3D12_CS_TGSM_REGISTER_COUNT × 4 bytes).
+pub const MAX_GROUPSHARED_BYTES: u32 = 32768;
 
 /// The per-invocation context. Generated code reads only the fields listed in [`ctx_offsets`];
 /// the rest belongs to the runtime.
@@ -209,6 +211,8 @@ pub struct InvocationCtx {
     /// The invocation's `static` globals; set by the entry point's prologue (the runtime passes
     /// null), so that caller and callee never share them.
     pub statics: *mut u8,
+    /// The thread group's `groupshared` memory (compute shaders; null elsewhere).
+    pub groupshared: *mut u8,
 }
 
 /// Byte offsets of [`InvocationCtx`] fields that generated code reads.
@@ -220,6 +224,8 @@ pub mod ctx_offsets {
     pub const RESOURCES: i32 = offset_of!(InvocationCtx, resources) as i32;
     /// `statics`
     pub const STATICS: i32 = offset_of!(InvocationCtx, statics) as i32;
+    /// `groupshared`
+    pub const GROUPSHARED: i32 = offset_of!(InvocationCtx, groupshared) as i32;
 }
 
 /// A scalar type in a host function signature.
@@ -264,11 +270,14 @@ pub enum HostFn {
     /// `sample_layers(ctx, texture_slot, sampler_slot, shape, coords: *const f32x4, lod,
     /// out: *mut f32x4) -> status`: `SampleLevel` on a [`crate::TextureShape`] texture.
     SampleLayers = 10,
+    /// `barrier(ctx, sync) -> status`: a memory barrier; with `sync` non-zero the thread waits
+    /// until every thread of its group has reached a synchronising barrier.
+    Barrier = 11,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 11] = [
+    pub const ALL: [HostFn; 12] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -280,6 +289,7 @@ impl HostFn {
         HostFn::CallShader,
         HostFn::RayQuery,
         HostFn::SampleLayers,
+        HostFn::Barrier,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -320,6 +330,7 @@ impl HostFn {
                 AbiType::F32,
                 AbiType::Ptr,
             ],
+            HostFn::Barrier => &[AbiType::U32],
         }
     }
 }
@@ -456,6 +467,8 @@ pub struct HostTable {
     /// See [`HostFn::SampleLayers`].
     pub sample_layers:
         unsafe extern "C" fn(*mut InvocationCtx, u32, u32, u32, *const f32, f32, *mut f32) -> u32,
+    /// See [`HostFn::Barrier`].
+    pub barrier: unsafe extern "C" fn(*mut InvocationCtx, u32) -> u32,
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].
@@ -483,6 +496,9 @@ pub enum Fault {
     AcceptHitAndEndSearch = 4,
     /// The search ended inside `ReportHit`, which ends the intersection shader (control flow).
     EndSearch = 5,
+    /// Another thread of the group faulted while this one waited at a barrier: the group is
+    /// being stopped (control flow; the other thread's fault is the one reported).
+    GroupAborted = 6,
 }
 
 /// Bytes of an `HitKind` front/back triangle value, for the runtime.

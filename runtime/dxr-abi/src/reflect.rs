@@ -443,6 +443,11 @@ pub struct EntryPoint {
     pub attributes: Option<StructLayoutInfo>,
     /// `[numthreads(x, y, z)]` of a compute entry (`[1, 1, 1]` for ray-tracing stages).
     pub numthreads: [u32; 3],
+    /// Bytes of `groupshared` memory each thread group of a compute entry gets (0 otherwise).
+    pub groupshared_size: u32,
+    /// Whether the threads of a group must run as coroutines that meet at
+    /// `…WithGroupSync` barriers; without such barriers they run one after another.
+    pub group_sync: bool,
     /// The native code.
     pub func: EntryFn,
 }

@@ -1,13 +1,15 @@
 //! `DispatchRays` and the host functions generated code calls.
 
 use crate::{Bindings, Pipeline, RuntimeError};
+use corosensei::stack::DefaultStack;
+use corosensei::{Coroutine, CoroutineResult, Yielder};
 use dxr_abi::{
     intrinsic_index, ray_flags, ComputeIds, EntryPoint, Fault, HostTable, InvocationCtx,
     ResourceDesc, Stage, TraceRayArgs, INTRINSICS,
 };
 use dxr_scene::{Decision, PreparedInstance, RayInput, Tlas};
 use rayon::prelude::*;
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::{Duration, Instant};
@@ -140,6 +142,17 @@ pub(crate) struct Inv<'a> {
     trace: *mut TraceState<'a>,
     shader: &'a str,
     callable_depth: u32,
+    /// For a compute thread that runs as a coroutine of its group: how it meets the others at
+    /// synchronising barriers (null otherwise).
+    group: *const GroupLink<'a>,
+}
+
+/// A compute thread's part in its group's synchronisation (see [`run_group_synchronised`]).
+pub(crate) struct GroupLink<'a> {
+    /// Suspends the thread until every other thread of the group has reached a barrier too.
+    yielder: &'a Yielder<(), ()>,
+    /// Set when the group is being stopped: a waiting thread then returns at once.
+    aborted: &'a Cell<bool>,
 }
 
 impl Inv<'_> {
@@ -184,7 +197,34 @@ static HOST: HostTable = HostTable {
     call_shader: host_call_shader,
     ray_query: host_ray_query,
     sample_layers: host_sample_layers,
+    barrier: host_barrier,
 };
+
+unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, sync: u32) -> u32 {
+    // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
+    let ctx = unsafe { &*ctx };
+    let inv = unsafe { &*(ctx.runtime as *const Inv) };
+    // All barrier rows allow the same stages.
+    if let Err(s) = stage_allowed(ctx, inv, intrinsic!("GroupMemoryBarrierWithGroupSync")) {
+        return s;
+    }
+    // Groups run in parallel on worker threads: order this thread's buffer accesses.
+    std::sync::atomic::fence(std::sync::atomic::Ordering::SeqCst);
+    if sync == 0 {
+        return 0;
+    }
+    // SAFETY: `group` is null or points at the link of the coroutine running this thread.
+    let Some(link) = (unsafe { inv.group.as_ref() }) else {
+        return inv.fail(
+            "a `…WithGroupSync` barrier ran in a thread group that was not started for synchronisation (the entry point's `group_sync` is false)".into(),
+        );
+    };
+    link.yielder.suspend(());
+    if link.aborted.get() {
+        return Fault::GroupAborted as u32;
+    }
+    0
+}
 
 unsafe extern "C" fn host_ray_query(
     ctx: *mut InvocationCtx,
@@ -623,6 +663,7 @@ fn invoke<'a>(
         .and_then(|d| d.as_ref())
         .map_or(inv.shared.descs, |d| d[1..].as_ptr());
     let child = Inv {
+        group: std::ptr::null(),
         shared: inv.shared,
         thread: inv.thread,
         index: inv.index,
@@ -640,6 +681,7 @@ fn invoke<'a>(
         stage: stage as u32,
         depth,
         statics: std::ptr::null_mut(),
+        groupshared: std::ptr::null_mut(),
     };
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
     unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
@@ -772,6 +814,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         };
         let st_ptr: *mut TraceState = &mut st;
         let inv_t = Inv {
+            group: std::ptr::null(),
             shared: inv.shared,
             thread: inv.thread,
             index: inv.index,
@@ -945,6 +988,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         return s;
     }
     let child_inv = Inv {
+        group: std::ptr::null(),
         shared: inv.shared,
         thread: inv.thread,
         index: inv.index,
@@ -1026,6 +1070,7 @@ unsafe extern "C" fn host_report_hit(
         hit.attrs = [0; 8];
         hit.attrs[..n].copy_from_slice(src);
         let inv_t = Inv {
+            group: std::ptr::null(),
             shared: inv.shared,
             thread: inv.thread,
             index: inv.index,
@@ -1163,13 +1208,16 @@ impl TileResult {
 
 /// Runs the launch shader for one thread: ray generation at `index`, or a compute thread whose
 /// system values are `ids` (passed in the payload pointer).
-fn run_thread(
-    shared: &Shared,
+fn run_thread<'a>(
+    shared: &'a Shared<'a>,
     index: [u32; 3],
     ids: Option<&mut ComputeIds>,
+    groupshared: *mut u8,
+    group: Option<&GroupLink<'a>>,
 ) -> (u32, ThreadState) {
     let thread = RefCell::new(ThreadState::default());
     let inv = Inv {
+        group: group.map_or(std::ptr::null(), |g| g as *const GroupLink),
         shared,
         thread: &thread,
         index,
@@ -1187,6 +1235,7 @@ fn run_thread(
         stage: shared.pipeline.raygen.stage as u32,
         depth: 0,
         statics: std::ptr::null_mut(),
+        groupshared,
     };
     let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
     // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
@@ -1201,7 +1250,7 @@ fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult 
     for y in y0..(y0 + tile).min(h) {
         for x in x0..(x0 + tile).min(w) {
             let index = [x, y, z];
-            let (status, t) = run_thread(shared, index, None);
+            let (status, t) = run_thread(shared, index, None, std::ptr::null_mut(), None);
             let linear = (z as u64 * h as u64 + y as u64) * w as u64 + x as u64;
             r.thread(linear, index, status, t);
         }
@@ -1209,30 +1258,160 @@ fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult 
     r
 }
 
-/// Runs one thread group of a compute dispatch, its threads in `SV_GroupIndex` order.
+/// Runs one thread group of a compute dispatch with its own zeroed `groupshared` memory: its
+/// threads one after another in `SV_GroupIndex` order, or, when the entry synchronises at
+/// barriers, as coroutines that meet at each barrier.
 fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
     let mut r = TileResult::default();
-    let n = shared.pipeline.raygen.numthreads;
+    let entry = &shared.pipeline.raygen;
+    let n = entry.numthreads;
     let [gx, gy, _] = shared.dims;
     let (tw, th) = (gx as u64 * n[0] as u64, gy as u64 * n[1] as u64);
+    let linear = |d: [u32; 3]| (d[2] as u64 * th + d[1] as u64) * tw + d[0] as u64;
+    let mut threads = Vec::with_capacity((n[0] * n[1] * n[2]) as usize);
     for tz in 0..n[2] {
         for ty in 0..n[1] {
             for tx in 0..n[0] {
                 let t = [tx, ty, tz];
-                let d: [u32; 3] = std::array::from_fn(|i| group[i] * n[i] + t[i]);
-                let mut ids = ComputeIds {
-                    dispatch_thread_id: d,
+                threads.push(ComputeIds {
+                    dispatch_thread_id: std::array::from_fn(|i| group[i] * n[i] + t[i]),
                     group_id: group,
                     group_thread_id: t,
                     group_index: (tz * n[1] + ty) * n[0] + tx,
-                };
-                let (status, ts) = run_thread(shared, d, Some(&mut ids));
-                let linear = (d[2] as u64 * th + d[1] as u64) * tw + d[0] as u64;
-                r.thread(linear, d, status, ts);
+                });
             }
         }
     }
+    // u64 words: every groupshared type is at most 8-byte aligned.
+    let mut memory = vec![0u64; (entry.groupshared_size as usize).div_ceil(8)];
+    let gs = if memory.is_empty() {
+        std::ptr::null_mut()
+    } else {
+        memory.as_mut_ptr() as *mut u8
+    };
+    if entry.group_sync {
+        run_group_synchronised(shared, &mut threads, gs, &mut r, linear);
+        return r;
+    }
+    for ids in &mut threads {
+        let d = ids.dispatch_thread_id;
+        let (status, ts) = run_thread(shared, d, Some(ids), gs, None);
+        r.thread(linear(d), d, status, ts);
+    }
     r
+}
+
+/// Stack of one compute thread running as a coroutine: shaders keep their locals on it and
+/// compute shaders make no TraceRay calls, so it is far smaller than a worker's.
+const COROUTINE_STACK: usize = 1 << 20;
+
+thread_local! {
+    /// Coroutine stacks kept for the next group run on this worker thread.
+    static STACKS: RefCell<Vec<DefaultStack>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs a group's threads as coroutines: each runs until it reaches a `…WithGroupSync` barrier
+/// or returns; when every thread waits, all go on. A group whose threads do not all reach the
+/// barrier (one returned while others wait) is stopped with an error, as is a group in which
+/// a thread faults: the waiting threads then return at once, and every coroutine is run to its
+/// end before this function returns.
+fn run_group_synchronised(
+    shared: &Shared,
+    threads: &mut [ComputeIds],
+    gs: *mut u8,
+    r: &mut TileResult,
+    linear: impl Fn([u32; 3]) -> u64,
+) {
+    type Thread = Coroutine<(), (), (u32, ThreadState), DefaultStack>;
+    let aborted = Cell::new(false);
+    // Read while the coroutines hold the threads' ids.
+    let group_thread_ids: Vec<[u32; 3]> = threads.iter().map(|t| t.group_thread_id).collect();
+    let mut coroutines: Vec<Thread> = Vec::with_capacity(threads.len());
+    for ids in threads.iter_mut() {
+        let stack = match STACKS.with(|s| s.borrow_mut().pop()) {
+            Some(s) => s,
+            None => match DefaultStack::new(COROUTINE_STACK) {
+                Ok(s) => s,
+                Err(e) => {
+                    let d = ids.dispatch_thread_id;
+                    let t = ThreadState {
+                        error: Some(format!("cannot allocate a thread stack for the group: {e}")),
+                        ..ThreadState::default()
+                    };
+                    r.thread(linear(d), d, Fault::Runtime as u32, t);
+                    aborted.set(true);
+                    break;
+                }
+            },
+        };
+        let aborted = &aborted;
+        let body = move |y: &Yielder<(), ()>, ()| {
+            let link = GroupLink {
+                yielder: y,
+                aborted,
+            };
+            let d = ids.dispatch_thread_id;
+            run_thread(shared, d, Some(ids), gs, Some(&link))
+        };
+        // SAFETY: the body borrows `shared`, `ids` and `aborted`, which outlive every
+        // coroutine: each is run to completion below and dropped before this function returns.
+        coroutines.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
+    }
+    let mut results: Vec<Option<(u32, ThreadState)>> =
+        (0..coroutines.len()).map(|_| None).collect();
+    let mut live: Vec<usize> = (0..coroutines.len()).collect();
+    let mut returned: Option<usize> = None;
+    let mut diverged: Option<(usize, String)> = None;
+    while !live.is_empty() {
+        let mut waiting = Vec::new();
+        let mut returned_now = false;
+        for &i in &live {
+            match coroutines[i].resume(()) {
+                CoroutineResult::Yield(()) => waiting.push(i),
+                CoroutineResult::Return((status, t)) => {
+                    if status != 0 && status != Fault::GroupAborted as u32 {
+                        aborted.set(true);
+                    }
+                    returned_now = true;
+                    returned.get_or_insert(i);
+                    results[i] = Some((status, t));
+                }
+            }
+        }
+        if returned_now && !waiting.is_empty() && !aborted.get() {
+            // A thread returned while others wait at a barrier it will never reach.
+            let (w, gone) = (waiting[0], returned.unwrap_or(0));
+            let (wt, gt) = (group_thread_ids[w], group_thread_ids[gone]);
+            let msg = format!(
+                "thread ({}, {}, {}) of its group waits at a `GroupMemoryBarrierWithGroupSync`-style barrier that thread ({}, {}, {}) never reaches: it has returned; every thread of a group must reach each synchronising barrier", wt[0], wt[1], wt[2], gt[0], gt[1], gt[2]
+            );
+            aborted.set(true);
+            // Reported on the waiting thread (which then returns with GroupAborted).
+            diverged = Some((w, msg));
+        }
+        live = waiting;
+    }
+    for c in coroutines {
+        let stack = c.into_stack();
+        STACKS.with(|s| s.borrow_mut().push(stack));
+    }
+    if let Some((w, msg)) = diverged {
+        if let Some((s, t)) = &mut results[w] {
+            *s = Fault::Runtime as u32;
+            t.error = Some(msg);
+        }
+    }
+    for (ids, res) in threads.iter().zip(results) {
+        let d = ids.dispatch_thread_id;
+        match res {
+            // Stopped because another thread of the group failed: that one is reported.
+            Some((s, t)) if s == Fault::GroupAborted as u32 && t.error.is_none() => {
+                r.thread(linear(d), d, 0, t)
+            }
+            Some((s, t)) => r.thread(linear(d), d, s, t),
+            None => {}
+        }
+    }
 }
 
 /// Runs the pipeline's ray-generation shader once per grid point, in parallel over tiles; or,

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `AllMemoryBarrierWithGroupSync` is not available in intersection shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("intersection")]
+void Entry() {
+    P q = (P)0;
+    AllMemoryBarrierWithGroupSync();
+//  ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0400]: `AllMemoryBarrierWithGroupSync` is not available in intersection: Entry → AllMemoryBarrierWithGroupSync
+//  = `AllMemoryBarrierWithGroupSync` is available in: compute
+}
