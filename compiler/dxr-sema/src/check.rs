@@ -231,6 +231,7 @@ fn check_hit_group_subobjects(s: &mut Sema) {
 
 pub(crate) fn check_module(s: &mut Sema) {
     check_recursion(s);
+    check_private_memory(s);
     check_hit_group_subobjects(s);
     unread_payload_fields(s);
     let entries = s.module.entries.clone();
@@ -342,6 +343,74 @@ fn report_hit_types(s: &mut Sema, entry: &ir::EntryPoint) {
                 _ => {}
             }
         }
+    }
+}
+
+/// [policy] The private memory (locals, parameters and `static` globals) one entry point may
+/// need along its deepest call chain. Shaders run on native stacks: 32 nested TraceRay levels
+/// of this size fit the 64 MiB worker stacks, and a compute thread's 1 MiB coroutine stack
+/// keeps half for host calls. GPUs spill far smaller arrays to scratch memory.
+pub(crate) const MAX_PRIVATE_BYTES: u64 = 512 * 1024;
+
+fn check_private_memory(s: &mut Sema) {
+    // Per function: the bytes along its deepest chain and the callee that chain goes through.
+    fn need(s: &Sema, f: usize, memo: &mut [Option<(u64, Option<usize>)>]) -> u64 {
+        if let Some((n, _)) = memo[f] {
+            return n;
+        }
+        // Recursion is reported elsewhere; a cycle counts once.
+        memo[f] = Some((0, None));
+        let func = &s.module.functions[f];
+        let own: u64 = func
+            .locals
+            .iter()
+            .map(|l| s.module.size_of(&l.ty) as u64)
+            .chain(func.params.iter().map(|p| s.module.size_of(&p.ty) as u64))
+            .sum();
+        let mut deepest = (0, None);
+        for (callee, _) in &s.facts[f].calls {
+            let c = callee.0 as usize;
+            let n = need(s, c, memo);
+            if n > deepest.0 {
+                deepest = (n, Some(c));
+            }
+        }
+        let total = own + deepest.0;
+        memo[f] = Some((total, deepest.1));
+        total
+    }
+    let mut memo = vec![None; s.module.functions.len()];
+    let entries = s.module.entries.clone();
+    for e in &entries {
+        let total = need(s, e.func.0 as usize, &mut memo) + s.module.statics_size as u64;
+        if total <= MAX_PRIVATE_BYTES {
+            continue;
+        }
+        let mut chain = vec![s.module.function(e.func).name.clone()];
+        let mut at = memo[e.func.0 as usize].and_then(|(_, c)| c);
+        while let Some(c) = at.filter(|_| chain.len() < 64) {
+            chain.push(s.module.functions[c].name.clone());
+            at = memo[c].and_then(|(_, c)| c);
+        }
+        let span = s
+            .signatures
+            .get(e.func.0 as usize)
+            .map(|sig| sig.span)
+            .unwrap_or_default();
+        s.error(
+            Diagnostic::error(
+                "E0251",
+                span,
+                format!(
+                    "{} shader `{}` needs {total} bytes of private memory along {}; at most {MAX_PRIVATE_BYTES} are supported",
+                    e.stage,
+                    e.name,
+                    chain.join(" → ")
+                ),
+            )
+            .with_label("too much private memory")
+            .with_note("locals, parameters and `static` globals live on the native stack; keep large tables in buffers (or `groupshared` memory in compute shaders)"),
+        );
     }
 }
 
