@@ -203,7 +203,7 @@ fn elem(ty: &ir::Type) -> Option<ElemType> {
 fn syncs_group(m: &ir::Module, f: ir::FuncId, seen: &mut Vec<ir::FuncId>) -> bool {
     fn block(m: &ir::Module, b: &ir::Block, seen: &mut Vec<ir::FuncId>) -> bool {
         b.iter().any(|(st, _)| match st {
-            ir::Stmt::Barrier { sync } => *sync,
+            ir::Stmt::Barrier { sync, .. } => *sync,
             ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => block(m, a, seen) || block(m, b, seen),
             ir::Stmt::Call(callee, ..) => syncs_group(m, *callee, seen),
             _ => false,

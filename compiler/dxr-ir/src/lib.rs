@@ -762,6 +762,9 @@ pub enum Stmt {
     Barrier {
         /// Whether the group's threads wait for each other.
         sync: bool,
+        /// Whether buffer and texture accesses are ordered too (`Device…`, `All…`), not only
+        /// `groupshared` ones.
+        device: bool,
     },
     /// `IgnoreHit()`: ends the any-hit shader; never returns.
     IgnoreHit,

@@ -250,10 +250,11 @@ impl Printer<'_> {
                     self.expr(*v)
                 );
             }
-            Stmt::Barrier { sync } => {
+            Stmt::Barrier { sync, device } => {
                 let _ = writeln!(
                     out,
-                    "{ind}barrier{}",
+                    "{ind}barrier{}{}",
+                    if *device { " device" } else { "" },
                     if *sync { " group_sync" } else { "" }
                 );
             }

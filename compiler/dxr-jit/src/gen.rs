@@ -1415,9 +1415,12 @@ impl Gen<'_, '_> {
             ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
             ir::Stmt::TraceRay(t) => self.trace_ray(t),
             // Both end the shader: the host returns a status that every caller passes up.
-            ir::Stmt::Barrier { sync } => {
-                let sync = self.iconst(*sync as i64);
-                self.host_call(HostFn::Barrier, &[sync])
+            ir::Stmt::Barrier { sync, device } => {
+                let mode = self.iconst(
+                    (*sync as i64 * dxr_abi::barrier::SYNC as i64)
+                        | (*device as i64 * dxr_abi::barrier::DEVICE as i64),
+                );
+                self.host_call(HostFn::Barrier, &[mode])
             }
             ir::Stmt::IgnoreHit => self.host_call(HostFn::IgnoreHit, &[]),
             ir::Stmt::AcceptHitAndEndSearch => self.host_call(HostFn::AcceptHitAndEndSearch, &[]),

@@ -366,7 +366,8 @@ impl Sema<'_> {
                 }
                 let sync = info.name.ends_with("WithGroupSync");
                 self.module.group_sync |= sync;
-                cx.emit(ir::Stmt::Barrier { sync }, span);
+                let device = !info.name.starts_with("Group");
+                cx.emit(ir::Stmt::Barrier { sync, device }, span);
                 Val::Void
             }
             _ if matches!(info.name, "IgnoreHit" | "AcceptHitAndEndSearch") => {

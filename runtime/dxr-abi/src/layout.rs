@@ -270,8 +270,9 @@ pub enum HostFn {
     /// `sample_layers(ctx, texture_slot, sampler_slot, shape, coords: *const f32x4, lod,
     /// out: *mut f32x4) -> status`: `SampleLevel` on a [`crate::TextureShape`] texture.
     SampleLayers = 10,
-    /// `barrier(ctx, sync) -> status`: a memory barrier; with `sync` non-zero the thread waits
-    /// until every thread of its group has reached a synchronising barrier.
+    /// `barrier(ctx, mode) -> status`: a memory barrier ([`barrier`] bits); with
+    /// [`barrier::SYNC`] the thread waits until every thread of its group has reached a
+    /// synchronising barrier.
     Barrier = 11,
 }
 
@@ -469,6 +470,14 @@ pub struct HostTable {
         unsafe extern "C" fn(*mut InvocationCtx, u32, u32, u32, *const f32, f32, *mut f32) -> u32,
     /// See [`HostFn::Barrier`].
     pub barrier: unsafe extern "C" fn(*mut InvocationCtx, u32) -> u32,
+}
+
+/// The `mode` bits of [`HostFn::Barrier`].
+pub mod barrier {
+    /// Wait for the whole thread group (`…WithGroupSync`).
+    pub const SYNC: u32 = 1;
+    /// Order buffer and texture accesses too (`Device…`, `All…`).
+    pub const DEVICE: u32 = 2;
 }
 
 /// Byte offset of a host function's pointer in [`HostTable`].

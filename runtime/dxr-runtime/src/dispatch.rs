@@ -200,7 +200,7 @@ static HOST: HostTable = HostTable {
     barrier: host_barrier,
 };
 
-unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, sync: u32) -> u32 {
+unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, mode: u32) -> u32 {
     // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
     let ctx = unsafe { &*ctx };
     let inv = unsafe { &*(ctx.runtime as *const Inv) };
@@ -208,9 +208,12 @@ unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, sync: u32) -> u32 {
     if let Err(s) = stage_allowed(ctx, inv, intrinsic!("GroupMemoryBarrierWithGroupSync")) {
         return s;
     }
-    // Groups run in parallel on worker threads: order this thread's buffer accesses.
-    std::sync::atomic::fence(std::sync::atomic::Ordering::SeqCst);
-    if sync == 0 {
+    // A group's threads share one worker thread, so groupshared accesses need no fence; other
+    // groups run in parallel on other workers, so buffer and texture accesses do.
+    if mode & dxr_abi::barrier::DEVICE != 0 {
+        std::sync::atomic::fence(std::sync::atomic::Ordering::SeqCst);
+    }
+    if mode & dxr_abi::barrier::SYNC == 0 {
         return 0;
     }
     // SAFETY: `group` is null or points at the link of the coroutine running this thread.

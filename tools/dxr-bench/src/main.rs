@@ -2,6 +2,11 @@
 //! in the same run, with a hand-written Rust version of the same three shaders over the same
 //! obvhs BVH, the same tiles and the same thread count. Prints Mrays/s for both, their ratio and
 //! the JIT compile time. Each figure is the median of several runs.
+//!
+//! Then the cost of thread-group synchronisation: a 256-thread groupshared tree reduction over
+//! 4096 groups, once with `GroupMemoryBarrierWithGroupSync` (threads run as coroutines that meet
+//! at each of the 9 barriers) and once with `GroupMemoryBarrier` (no sync: threads run one
+//! after another; its sums are wrong, it is the baseline), in the same run.
 
 use dxr_run::{camera_basis, load, render, RenderOptions};
 use dxr_scene::RayInput;
@@ -72,6 +77,59 @@ fn native(
         }
     }
     (out, t)
+}
+
+const GROUP_SHADER: &str = r#"
+RWStructuredBuffer<uint> Sum;
+groupshared uint partial[256];
+[numthreads(256, 1, 1)]
+void CS(uint3 dtid : SV_DispatchThreadID, uint3 gid : SV_GroupID, uint gi : SV_GroupIndex) {
+    partial[gi] = dtid.x;
+    BARRIER();
+    for (uint s = 128; s > 0; s >>= 1) {
+        if (gi < s) {
+            partial[gi] += partial[gi + s];
+        }
+        BARRIER();
+    }
+    if (gi == 0) {
+        Sum[gid.x] = partial[0];
+    }
+}
+"#;
+const GROUPS: u32 = 4096;
+
+/// Median dispatch time of the reduction with `barrier`, and whether every group's sum is right.
+fn group_reduction(barrier: &str, threads: usize) -> (Duration, bool) {
+    let dir = std::env::temp_dir().join(format!("dxr-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let path = dir.join(format!("{barrier}.hlsl"));
+    std::fs::write(&path, GROUP_SHADER.replace("BARRIER", barrier)).expect("writes");
+    let run = load(&path).expect("the reduction loads");
+    let opts = RenderOptions {
+        threads: Some(threads),
+        dispatch: Some([GROUPS, 1, 1]),
+        buffer_counts: vec![("Sum".into(), GROUPS)],
+        ..Default::default()
+    };
+    let mut times = Vec::new();
+    let mut right = false;
+    for _ in 0..RUNS {
+        let r = render(&run, &opts).expect("dispatches");
+        times.push(r.timings.dispatch);
+        let sums = &r
+            .buffers
+            .iter()
+            .find(|b| b.name == "Sum")
+            .expect("Sum")
+            .words;
+        right = sums.iter().enumerate().all(|(g, s)| {
+            let g = g as u32;
+            *s == (0..256).map(|t| g * 256 + t).fold(0u32, u32::wrapping_add)
+        });
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    (median(times), right)
 }
 
 fn main() {
@@ -155,5 +213,24 @@ fn main() {
         "  images  : {} of {} pixels differ",
         mismatches,
         SIZE * SIZE
+    );
+
+    let (synced, synced_right) = group_reduction("GroupMemoryBarrierWithGroupSync", threads);
+    let (plain, _) = group_reduction("GroupMemoryBarrier", threads);
+    let waits = GROUPS as f64 * 256.0 * 9.0;
+    println!("dxr-bench: groupshared reduction, {GROUPS} groups of 256 threads, 9 barriers each, {threads} threads, median of {RUNS}");
+    println!(
+        "  sync    : {:8.2} ms (GroupMemoryBarrierWithGroupSync, coroutines; sums {})",
+        synced.as_secs_f64() * 1e3,
+        if synced_right { "right" } else { "WRONG" }
+    );
+    println!(
+        "  no sync : {:8.2} ms (GroupMemoryBarrier, threads one after another; baseline)",
+        plain.as_secs_f64() * 1e3
+    );
+    println!(
+        "  ratio   : {:8.3} (sync / no sync time); {:.1} ns per thread and barrier",
+        synced.as_secs_f64() / plain.as_secs_f64(),
+        (synced.as_secs_f64() - plain.as_secs_f64()) / waits * 1e9 * threads as f64
     );
 }
