@@ -268,6 +268,15 @@ pub enum GlobalKind {
         /// The type.
         ty: Type,
     },
+    /// A `static const` aggregate whose initializer is a constant expression: one read-only copy
+    /// per compiled library at `offset` in its constant block, computed once at compile time by
+    /// [`Module::const_init`].
+    Constant {
+        /// Byte offset in the constant block.
+        offset: u32,
+        /// The type.
+        ty: Type,
+    },
     /// A `groupshared` global of a compute shader: one copy per thread group, at `offset` in
     /// the group's block (private layout), zeroed when the group starts.
     GroupShared {
@@ -912,6 +921,11 @@ pub struct Module {
     pub statics_size: u32,
     /// The function that initialises the `static` globals, run at the start of every entry.
     pub static_init: Option<FuncId>,
+    /// Bytes of the constant block ([`GlobalKind::Constant`] globals).
+    pub constants_size: u32,
+    /// The function that computes the constant block, run once when the library is compiled
+    /// (it reads nothing but literals and other constants).
+    pub const_init: Option<FuncId>,
     /// Bytes of `groupshared` globals per thread group.
     pub groupshared_size: u32,
     /// Whether any function synchronises its thread group (a `…WithGroupSync` barrier).

@@ -39,12 +39,15 @@ pub fn print_module(m: &Module) -> String {
                     m.type_name(ty)
                 );
             }
-            GlobalKind::Static { .. } | GlobalKind::GroupShared { .. } => {}
+            GlobalKind::Static { .. }
+            | GlobalKind::Constant { .. }
+            | GlobalKind::GroupShared { .. } => {}
         }
     }
     for (i, g) in m.globals.iter().enumerate() {
         let (what, offset, ty) = match &g.kind {
             GlobalKind::Static { offset, ty } => ("static", offset, ty),
+            GlobalKind::Constant { offset, ty } => ("constant", offset, ty),
             GlobalKind::GroupShared { offset, ty } => ("groupshared", offset, ty),
             _ => continue,
         };
@@ -57,6 +60,9 @@ pub fn print_module(m: &Module) -> String {
     }
     if let Some(f) = m.static_init {
         let _ = writeln!(out, "static_init fn{}", f.0);
+    }
+    if let Some(f) = m.const_init {
+        let _ = writeln!(out, "const_init fn{}", f.0);
     }
     for c in &m.cbuffers {
         let _ = writeln!(out, "cbuffer {} slot {} size {}", c.name, c.slot, c.size);
@@ -332,6 +338,7 @@ impl Printer<'_> {
                 let ty = match &gl.kind {
                     GlobalKind::CBufferField { ty, .. }
                     | GlobalKind::Static { ty, .. }
+                    | GlobalKind::Constant { ty, .. }
                     | GlobalKind::GroupShared { ty, .. } => ty.clone(),
                     GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
                 };

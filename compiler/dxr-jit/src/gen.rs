@@ -163,6 +163,16 @@ struct Gen<'a, 'b> {
     aliases: HashMap<u32, Variable>,
     /// And the variable holding their element's slot (for host calls).
     alias_slots: HashMap<u32, Variable>,
+    /// The library's constant block (a data object), when it has one.
+    constants: Option<cl::GlobalValue>,
+}
+
+/// The module-level symbols generated code refers to.
+pub(crate) struct Symbols<'a> {
+    /// Each IR function's declaration, when something calls it.
+    pub callees: &'a [Option<cranelift_module::FuncId>],
+    /// The constant block, when the library has constants.
+    pub constants: Option<cranelift_module::DataId>,
 }
 
 pub(crate) fn generate(
@@ -170,11 +180,15 @@ pub(crate) fn generate(
     m: &ir::Module,
     fid: ir::FuncId,
     entry_point: Option<&ir::EntryPoint>,
-    callee_ids: &[Option<cranelift_module::FuncId>],
+    symbols: &Symbols,
     func: &mut cl::Function,
     fctx: &mut FunctionBuilderContext,
 ) -> R<()> {
     let f = m.function(fid);
+    let callee_ids = symbols.callees;
+    let constants = symbols
+        .constants
+        .map(|d| module.declare_data_in_func(d, func));
     let mut funcs = HashMap::new();
     let mut called = Vec::new();
     visit_calls(&f.body, &mut |id| called.push(id));
@@ -248,6 +262,7 @@ pub(crate) fn generate(
         callee_sigs,
         aliases: HashMap::new(),
         alias_slots: HashMap::new(),
+        constants,
     };
     let compute = entry_point.filter(|e| e.stage == dxr_abi::Stage::Compute);
     for (i, p) in f.params.iter().enumerate() {
@@ -771,6 +786,7 @@ impl Gen<'_, '_> {
             ir::PlaceRoot::Global(g) => match &self.m.global(g).kind {
                 ir::GlobalKind::CBufferField { ty, .. }
                 | ir::GlobalKind::Static { ty, .. }
+                | ir::GlobalKind::Constant { ty, .. }
                 | ir::GlobalKind::GroupShared { ty, .. } => ty.clone(),
                 ir::GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
             },
@@ -841,6 +857,13 @@ impl Gen<'_, '_> {
                         .b
                         .ins()
                         .load(PTR, flags(), self.ctx, ctx_offsets::STATICS);
+                    (base, *offset as i32)
+                }
+                ir::GlobalKind::Constant { offset, .. } => {
+                    let Some(gv) = self.constants else {
+                        return err("a constant without a constant block");
+                    };
+                    let base = self.b.ins().symbol_value(PTR, gv);
                     (base, *offset as i32)
                 }
                 ir::GlobalKind::GroupShared { offset, .. } => {

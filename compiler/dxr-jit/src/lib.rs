@@ -4,7 +4,9 @@
 //! [`dxr_abi::Fault`] code propagated from a host call). Generated code reaches the runtime only
 //! through the [`dxr_abi::InvocationCtx`] it is given: resource descriptors through
 //! `ctx.resources`, host functions through the `ctx.host` table with `call_indirect`. No absolute
-//! address is embedded, and no Cranelift trap instruction is ever emitted for a shader fault:
+//! address is embedded but that of the library's own constant block (a Cranelift data object
+//! holding the `static const` tables, computed once by [`ir::Module::const_init`] right after
+//! the code is finalized, read-only afterwards), and no Cranelift trap instruction is ever emitted for a shader fault:
 //! integer division is guarded, float→int conversions saturate, and out-of-range accesses are
 //! masked (reads give 0, writes are dropped).
 //!
@@ -101,6 +103,112 @@ fn jit_err(e: impl std::fmt::Display) -> JitError {
     JitError(e.to_string())
 }
 
+type ConstInitFn = unsafe extern "C" fn(*mut dxr_abi::InvocationCtx) -> u32;
+
+/// Runs the constant initializer. It computes from literals and other constants only (sema
+/// checks), so of the host functions it may reach only the math ones; the others refuse.
+fn run_const_init(init: ConstInitFn) -> u32 {
+    use dxr_abi::{Fault, HostTable, InvocationCtx, TraceRayArgs};
+    const NO: u32 = Fault::StageViolation as u32;
+    unsafe extern "C" fn sysval(_: *mut InvocationCtx, _: u32, _: *mut u32) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn trace_ray(
+        _: *mut InvocationCtx,
+        _: *const TraceRayArgs,
+        _: *mut u8,
+    ) -> u32 {
+        NO
+    }
+    extern "C" fn math1(op: u32, x: f32) -> f32 {
+        dxr_abi::MathOp::eval1(op, x)
+    }
+    extern "C" fn math2(op: u32, x: f32, y: f32) -> f32 {
+        dxr_abi::MathOp::eval2(op, x, y)
+    }
+    unsafe extern "C" fn sample(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: f32,
+        _: f32,
+        _: f32,
+        _: *mut f32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn report_hit(
+        _: *mut InvocationCtx,
+        _: f32,
+        _: u32,
+        _: *const u8,
+        _: u32,
+        _: *mut u32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn no_args(_: *mut InvocationCtx) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn call_shader(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: *mut u8,
+        _: u32,
+        _: u32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn ray_query(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: *const u32,
+        _: *mut u32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn sample_layers(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: u32,
+        _: *const f32,
+        _: f32,
+        _: *mut f32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn barrier(_: *mut InvocationCtx, _: u32) -> u32 {
+        NO
+    }
+    static HOST: HostTable = HostTable {
+        sysval,
+        trace_ray,
+        math1,
+        math2,
+        sample,
+        report_hit,
+        ignore_hit: no_args,
+        accept_hit_and_end_search: no_args,
+        call_shader,
+        ray_query,
+        sample_layers,
+        barrier,
+    };
+    let mut ctx = InvocationCtx {
+        host: &HOST,
+        resources: std::ptr::null(),
+        runtime: std::ptr::null_mut(),
+        stage: 0,
+        depth: 0,
+        statics: std::ptr::null_mut(),
+        groupshared: std::ptr::null_mut(),
+    };
+    // SAFETY: the function reads and writes only the constant block and its own stack.
+    unsafe { init(&mut ctx) }
+}
+
 /// Compiles every function of `m` and returns its entry points.
 pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitError> {
     let start = Instant::now();
@@ -128,10 +236,22 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         for f in &m.functions {
             gen::visit_calls(&f.body, &mut |id| c[id.0 as usize] = true);
         }
-        if let Some(init) = m.static_init {
+        for init in m.static_init.iter().chain(&m.const_init) {
             c[init.0 as usize] = true;
         }
         c
+    };
+    let constants = if m.constants_size > 0 {
+        let id = module
+            .declare_data("$constants", Linkage::Local, true, false)
+            .map_err(jit_err)?;
+        let mut d = cranelift_module::DataDescription::new();
+        d.define_zeroinit(m.constants_size as usize);
+        d.set_align(16);
+        module.define_data(id, &d).map_err(jit_err)?;
+        Some(id)
+    } else {
+        None
     };
     let mut callee_ids = Vec::new();
     for (i, f) in m.functions.iter().enumerate() {
@@ -170,7 +290,11 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         } else {
             gen::callee_signature(module, m, m.function(fid))
         };
-        gen::generate(module, m, fid, entry, &callee_ids, &mut ctx.func, &mut fctx)?;
+        let symbols = gen::Symbols {
+            callees: &callee_ids,
+            constants,
+        };
+        gen::generate(module, m, fid, entry, &symbols, &mut ctx.func, &mut fctx)?;
         if opts.keep_clif {
             clif.push((label, ctx.func.display().to_string()));
         }
@@ -203,6 +327,18 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         )?;
     }
     module.finalize_definitions().map_err(jit_err)?;
+    if let Some(Some(id)) = m.const_init.map(|f| callee_ids[f.0 as usize]) {
+        let ptr = module.get_finalized_function(id);
+        // SAFETY: `const_init` was generated with `callee_signature` for a function without
+        // parameters or result: the context pointer in, a u32 status out, the C convention.
+        let init = unsafe { std::mem::transmute::<*const u8, ConstInitFn>(ptr) };
+        let status = run_const_init(init);
+        if status != 0 {
+            return Err(JitError(format!(
+                "computing the `static const` tables failed with status {status}"
+            )));
+        }
+    }
     let entries = m
         .entries
         .iter()

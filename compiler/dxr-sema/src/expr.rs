@@ -517,7 +517,9 @@ impl Sema<'_> {
 
     fn ident(&mut self, cx: &mut FnCx, id: &ast::Ident) -> Val {
         if let Some(ScopeVar::Static(g)) = cx.lookup_local(&id.name) {
-            let ir::GlobalKind::Static { ty, .. } = &self.module.global(g).kind else {
+            let (ir::GlobalKind::Static { ty, .. } | ir::GlobalKind::Constant { ty, .. }) =
+                &self.module.global(g).kind
+            else {
                 return Val::Poison;
             };
             return Val::Place(ir::Place::root(ir::PlaceRoot::Global(g)), ty.clone());
@@ -1351,6 +1353,10 @@ impl Sema<'_> {
                 )),
                 ir::GlobalKind::CBufferField { .. } => Some(format!(
                     "cannot assign to `{}`: constant-buffer members are read-only",
+                    gl.name
+                )),
+                ir::GlobalKind::Constant { .. } => Some(format!(
+                    "cannot assign to `{}`: it is `static const`",
                     gl.name
                 )),
                 ir::GlobalKind::Static { .. } if self.const_statics.contains(&g) => Some(format!(

@@ -48,36 +48,101 @@ impl Sema<'_> {
     }
 
     /// Lowers the initializers of `static` globals into one function that every entry runs
-    /// first. Globals without an initializer stay zero.
+    /// first. Globals without an initializer stay zero. A `static const` aggregate whose
+    /// initializer computes constants only (literals, arithmetic, math, other constants) goes
+    /// into the constant block instead, computed once when the library is compiled: a lookup
+    /// table then costs nothing per invocation.
     pub(crate) fn lower_static_init(&mut self) {
         let inits = std::mem::take(&mut self.static_inits);
-        if !inits.iter().any(|i| i.2.is_some()) {
-            return;
+        if inits.iter().any(|i| i.2.is_some()) {
+            let (mut consts, mut statics) = (
+                self.init_function("$const_init", inits[0].3),
+                self.init_function("$static_init", inits[0].3),
+            );
+            let (mut any_const, mut any_static) = (false, false);
+            for (g, ty, init, _, ns) in &inits {
+                let Some(init) = init else { continue };
+                self.cur_ns = ns.clone();
+                let place = ir::Place::root(ir::PlaceRoot::Global(*g));
+                if self.const_statics.contains(g) {
+                    // Lowered into the constant initializer first; kept there if it is pure.
+                    let (stmts, diags) = (consts.blocks[0].len(), self.diags.len());
+                    self.initialize(&mut consts, place.clone(), ty, init);
+                    let errors = self.diags[diags..].iter().any(|d| d.is_error());
+                    let pure =
+                        constant_stmts(&self.module, &consts.func, *g, &consts.blocks[0][stmts..]);
+                    if pure || errors {
+                        let offset = self
+                            .module
+                            .constants_size
+                            .next_multiple_of(self.module.align_of(ty));
+                        self.module.constants_size = offset + self.module.size_of(ty).max(4);
+                        self.module.globals[g.0 as usize].kind = ir::GlobalKind::Constant {
+                            offset,
+                            ty: ty.clone(),
+                        };
+                        any_const = true;
+                        continue;
+                    }
+                    consts.blocks[0].truncate(stmts);
+                    self.diags.truncate(diags);
+                }
+                self.initialize(&mut statics, place, ty, init);
+                any_static = true;
+            }
+            self.cur_ns.clear();
+            // Both functions were appended last (constants, then statics); an unused one is
+            // removed again, the statics function taking its place when it is the constants'.
+            if !any_static {
+                self.module.functions.pop();
+                self.facts.pop();
+            }
+            if any_const {
+                self.module.const_init = Some(self.finish_init_function(consts));
+            } else {
+                let at = consts.id.0 as usize;
+                self.module.functions.swap_remove(at);
+                self.facts.swap_remove(at);
+                statics.id = consts.id;
+            }
+            if any_static {
+                self.module.static_init = Some(self.finish_init_function(statics));
+            }
         }
+        // The statics block keeps only what each invocation owns.
+        let mut size = 0u32;
+        for i in 0..self.module.globals.len() {
+            if let ir::GlobalKind::Static { ty, .. } = &self.module.globals[i].kind {
+                let ty = ty.clone();
+                let offset = size.next_multiple_of(self.module.align_of(&ty));
+                size = offset + self.module.size_of(&ty).max(4);
+                self.module.globals[i].kind = ir::GlobalKind::Static { offset, ty };
+            }
+        }
+        self.module.statics_size = size;
+    }
+
+    fn init_function(&mut self, name: &str, span: Span) -> FnCx {
         let id = ir::FuncId(self.module.functions.len() as u32);
         self.module.functions.push(ir::Function {
-            name: "$static_init".into(),
+            name: name.into(),
             params: vec![],
             ret: Type::Void,
             locals: vec![],
             exprs: vec![],
             body: vec![],
-            span: inits[0].3,
+            span,
         });
         self.facts.push(crate::FunctionFacts::default());
         let func = std::mem::take(&mut self.module.functions[id.0 as usize]);
-        let mut cx = FnCx::new(id, func);
-        for (g, ty, init, _, ns) in &inits {
-            let Some(init) = init else { continue };
-            self.cur_ns = ns.clone();
-            let place = ir::Place::root(ir::PlaceRoot::Global(*g));
-            self.initialize(&mut cx, place, ty, init);
-        }
-        self.cur_ns.clear();
-        let mut func = cx.func;
+        FnCx::new(id, func)
+    }
+
+    fn finish_init_function(&mut self, mut cx: FnCx) -> ir::FuncId {
+        let mut func = std::mem::take(&mut cx.func);
         func.body = cx.blocks.pop().unwrap_or_default();
-        self.module.functions[id.0 as usize] = func;
-        self.module.static_init = Some(id);
+        self.module.functions[cx.id.0 as usize] = func;
+        cx.id
     }
 
     fn block(&mut self, cx: &mut FnCx, stmts: &[ast::Stmt]) -> ir::Block {
@@ -974,4 +1039,62 @@ fn emit_continue(cx: &mut FnCx, span: Span) {
         span,
     );
     cx.emit(ir::Stmt::Break, span);
+}
+
+/// Whether an initializer's statements compute constants only: literals, arithmetic, math and
+/// reads of temporaries, of `target` and of globals already in the constant block.
+fn constant_stmts(
+    m: &ir::Module,
+    f: &ir::Function,
+    target: ir::GlobalId,
+    stmts: &[(ir::Stmt, Span)],
+) -> bool {
+    let place = |p: &ir::Place| -> bool {
+        let root = match p.root {
+            ir::PlaceRoot::Local(_) => true,
+            ir::PlaceRoot::Param(_) => false,
+            ir::PlaceRoot::Global(g) => {
+                g == target || matches!(m.global(g).kind, ir::GlobalKind::Constant { .. })
+            }
+        };
+        root && p.path.iter().all(|e| match e {
+            ir::PlaceElem::Field(_) | ir::PlaceElem::Components(_) | ir::PlaceElem::Base(_) => true,
+            ir::PlaceElem::Index(i) | ir::PlaceElem::Lane(i) => constant_expr(m, f, target, *i),
+            ir::PlaceElem::Texel(_) | ir::PlaceElem::Byte(_) => false,
+        })
+    };
+    stmts.iter().all(|(s, _)| match s {
+        ir::Stmt::Store(p, e) => place(p) && constant_expr(m, f, target, *e),
+        ir::Stmt::Copy(a, b) => place(a) && place(b),
+        ir::Stmt::Zero(p) => place(p),
+        ir::Stmt::If(c, a, b) => {
+            constant_expr(m, f, target, *c)
+                && constant_stmts(m, f, target, a)
+                && constant_stmts(m, f, target, b)
+        }
+        ir::Stmt::Loop(a, b) => constant_stmts(m, f, target, a) && constant_stmts(m, f, target, b),
+        ir::Stmt::Break | ir::Stmt::Continue => true,
+        _ => false,
+    })
+}
+
+fn constant_expr(m: &ir::Module, f: &ir::Function, target: ir::GlobalId, e: ir::ExprId) -> bool {
+    use ir::ExprKind as K;
+    let all = |v: &[ir::ExprId]| v.iter().all(|e| constant_expr(m, f, target, *e));
+    match &f.expr(e).kind {
+        K::Literal(_) => true,
+        K::Load(p) => constant_stmts(
+            m,
+            f,
+            target,
+            &[(ir::Stmt::Zero(p.clone()), Span::default())],
+        ),
+        K::Compose(v) | K::Math(_, v) => all(v),
+        K::Splat(a) | K::Swizzle(a, _) | K::Unary(_, a) | K::Convert(a) | K::MatrixResize(a) => {
+            constant_expr(m, f, target, *a)
+        }
+        K::Binary(_, a, b) => all(&[*a, *b]),
+        K::Select(a, b, c) => all(&[*a, *b, *c]),
+        _ => false,
+    }
 }

@@ -6,7 +6,8 @@
 //! Then the cost of thread-group synchronisation: a 256-thread groupshared tree reduction over
 //! 4096 groups, once with `GroupMemoryBarrierWithGroupSync` (threads run as coroutines that meet
 //! at each of the 9 barriers) and once with `GroupMemoryBarrier` (no sync: threads run one
-//! after another; its sums are wrong, it is the baseline), in the same run.
+//! after another; its sums are wrong, it is the baseline), in the same run. And what a
+//! 1024-entry `static const` lookup table costs against computing the same values.
 
 use dxr_run::{camera_basis, load, render, RenderOptions};
 use dxr_scene::RayInput;
@@ -99,37 +100,78 @@ void CS(uint3 dtid : SV_DispatchThreadID, uint3 gid : SV_GroupID, uint gi : SV_G
 "#;
 const GROUPS: u32 = 4096;
 
-/// Median dispatch time of the reduction with `barrier`, and whether every group's sum is right.
-fn group_reduction(barrier: &str, threads: usize) -> (Duration, bool) {
+/// Compiles `src` (written to a temporary file) and dispatches it `RUNS` times; the median
+/// dispatch time and the words of buffer `out` after the last run.
+fn dispatch_file(
+    name: &str,
+    src: &str,
+    dims: [u32; 3],
+    out: (&str, u32),
+    threads: usize,
+) -> (Duration, Vec<u32>) {
     let dir = std::env::temp_dir().join(format!("dxr-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary directory");
-    let path = dir.join(format!("{barrier}.hlsl"));
-    std::fs::write(&path, GROUP_SHADER.replace("BARRIER", barrier)).expect("writes");
-    let run = load(&path).expect("the reduction loads");
+    let path = dir.join(format!("{name}.hlsl"));
+    std::fs::write(&path, src).expect("writes");
+    let run = load(&path).expect("the shader loads");
     let opts = RenderOptions {
         threads: Some(threads),
-        dispatch: Some([GROUPS, 1, 1]),
-        buffer_counts: vec![("Sum".into(), GROUPS)],
+        dispatch: Some(dims),
+        buffer_counts: vec![(out.0.into(), out.1)],
         ..Default::default()
     };
     let mut times = Vec::new();
-    let mut right = false;
+    let mut words = Vec::new();
     for _ in 0..RUNS {
         let r = render(&run, &opts).expect("dispatches");
         times.push(r.timings.dispatch);
-        let sums = &r
+        words = r
             .buffers
             .iter()
-            .find(|b| b.name == "Sum")
-            .expect("Sum")
-            .words;
-        right = sums.iter().enumerate().all(|(g, s)| {
-            let g = g as u32;
-            *s == (0..256).map(|t| g * 256 + t).fold(0u32, u32::wrapping_add)
-        });
+            .find(|b| b.name == out.0)
+            .expect("the buffer")
+            .words
+            .clone();
     }
     let _ = std::fs::remove_dir_all(&dir);
-    (median(times), right)
+    (median(times), words)
+}
+
+/// Median dispatch time of the reduction with `barrier`, and whether every group's sum is right.
+fn group_reduction(barrier: &str, threads: usize) -> (Duration, bool) {
+    let src = GROUP_SHADER.replace("BARRIER", barrier);
+    let (t, sums) = dispatch_file(barrier, &src, [GROUPS, 1, 1], ("Sum", GROUPS), threads);
+    let right = sums.iter().enumerate().all(|(g, s)| {
+        let g = g as u32;
+        *s == (0..256).map(|t| g * 256 + t).fold(0u32, u32::wrapping_add)
+    });
+    (t, right)
+}
+
+/// A ray-generation shader that reads a 1024-entry `static const` table, against the same
+/// shader computing the entry: the table is in the constant block, so it should cost nothing.
+fn table_lookup(threads: usize) -> (Duration, Duration, bool) {
+    let values: Vec<String> = (0..1024).map(|i| format!("{i}.5")).collect();
+    let src = format!(
+        "RWStructuredBuffer<float> Out;\nstatic const float table[1024] = {{ {} }};\n[shader(\"raygeneration\")]\nvoid RG() {{\n    uint2 i = DispatchRaysIndex().xy;\n    uint k = i.y * 1024 + i.x;\n    Out[k] = LOOKUP;\n}}\n",
+        values.join(", ")
+    );
+    let n = 1024 * 1024;
+    let (table, a) = dispatch_file(
+        "table",
+        &src.replace("LOOKUP", "table[k & 1023]"),
+        [1024, 1024, 1],
+        ("Out", n),
+        threads,
+    );
+    let (computed, b) = dispatch_file(
+        "computed",
+        &src.replace("LOOKUP", "(float)(k & 1023) + 0.5"),
+        [1024, 1024, 1],
+        ("Out", n),
+        threads,
+    );
+    (table, computed, a == b)
 }
 
 fn main() {
@@ -213,6 +255,22 @@ fn main() {
         "  images  : {} of {} pixels differ",
         mismatches,
         SIZE * SIZE
+    );
+
+    let (table, computed, same) = table_lookup(threads);
+    println!("dxr-bench: 1024-entry static const table, 1024x1024 ray-generation threads, {threads} threads, median of {RUNS}");
+    println!(
+        "  table   : {:8.2} ms (lookup in the constant block; buffers {})",
+        table.as_secs_f64() * 1e3,
+        if same { "identical" } else { "DIFFER" }
+    );
+    println!(
+        "  computed: {:8.2} ms (the same values computed; baseline)",
+        computed.as_secs_f64() * 1e3
+    );
+    println!(
+        "  ratio   : {:8.3} (table / computed time)",
+        table.as_secs_f64() / computed.as_secs_f64()
     );
 
     let (synced, synced_right) = group_reduction("GroupMemoryBarrierWithGroupSync", threads);

@@ -1140,11 +1140,13 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             }
             _ => None,
         });
+        // Each value is converted to the field's scalar type (`scale = 3` into a float field is
+        // 3.0); 64-bit fields take two words a value.
         let words = match scalar {
-            // 64-bit fields: two words a value.
             Some(k) if k.words() == 2 => runfile::value_numbers(value)
                 .and_then(|nums| encode_elements(&[k, dxr_runtime::ElemScalar::High], &nums)),
-            _ => runfile::value_words(value),
+            Some(k) => runfile::value_numbers(value).and_then(|nums| encode_elements(&[k], &nums)),
+            None => runfile::value_words(value),
         }
         .map_err(|e| RunError::RunFile(format!("[cbuffer] {name}: {e}")))?;
         bindings
