@@ -30,6 +30,8 @@ def call_line(name, ret):
         pre=''; line='    %s();'%name
     elif name=='CallShader':
         pre=''; line='    CallShader(0, q);'
+    elif name=='printf':
+        pre=''; line='    printf("%d", 1);'
     elif name=='groupshared':
         pre=''; line='    uint v = gs;'
         return pre, line, line.index('gs')+1, 2

@@ -89,6 +89,13 @@ pub struct TestFile {
     pub dispatch: Option<[u32; 3]>,
     /// `//@ buffer: NAME = COUNT`: like `--buffer NAME=COUNT`.
     pub buffer_counts: Vec<(String, u32)>,
+    /// `//@ expect-print: [x, y, z] Entry: text`: the whole `printf` log, line by line, as
+    /// `dxr-run render` prints it (also checked when the run fails as expected).
+    pub prints: Vec<String>,
+    /// `//@ printf-limit: N`
+    pub print_limit: Option<usize>,
+    /// `//@ printf-at: X,Y[,Z]`
+    pub print_filter: Option<[u32; 3]>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -124,6 +131,9 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut buffers: Vec<(String, Vec<f64>, f64)> = Vec::new();
     let mut dispatch = None;
     let mut buffer_counts = Vec::new();
+    let mut prints = Vec::new();
+    let mut print_limit = None;
+    let mut print_filter = None;
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -247,6 +257,25 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                         .map_err(|_| format!("line {n}: bad buffer count"))?;
                     buffer_counts.push((name.trim().to_string(), count));
                 }
+                "expect-print" => prints.push(value.to_string()),
+                "printf-limit" => {
+                    print_limit = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: printf-limit: N"))?,
+                    )
+                }
+                "printf-at" => {
+                    let v: Vec<u32> = value
+                        .split(',')
+                        .map(|p| p.trim().parse())
+                        .collect::<Result<_, _>>()
+                        .map_err(|_| format!("line {n}: printf-at: X,Y[,Z]"))?;
+                    if !(2..=3).contains(&v.len()) {
+                        return Err(format!("line {n}: printf-at: X,Y[,Z]"));
+                    }
+                    print_filter = Some([v[0], v[1], v.get(2).copied().unwrap_or(0)]);
+                }
                 other => return Err(format!("line {n}: unknown directive `{other}`")),
             }
             continue;
@@ -301,7 +330,22 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         buffers,
         dispatch,
         buffer_counts,
+        prints,
+        print_limit,
+        print_filter,
     })
+}
+
+/// Compares a run's `printf` log with the `expect-print` lines.
+fn check_prints(t: &TestFile, log: &dxr_runtime::PrintLog, problems: &mut Vec<String>) {
+    let got = dxr_run::print_lines(log);
+    if !t.prints.is_empty() && got != t.prints {
+        problems.push(format!(
+            "printf log is\n  {}\nexpected\n  {}",
+            got.join("\n  "),
+            t.prints.join("\n  ")
+        ));
+    }
 }
 
 /// Compares diagnostics with annotations; returns the problems.
@@ -395,17 +439,26 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         threads: t.threads,
         dispatch: t.dispatch,
         buffer_counts: t.buffer_counts.clone(),
+        print_limit: t.print_limit,
+        print_filter: t.print_filter,
         ..Default::default()
     };
     let r = match dxr_run::render(&run, &opts) {
         Ok(r) => r,
         Err(e) => {
             let msg = e.to_string();
-            return match &t.run_error {
+            let mut problems = match &t.run_error {
                 Some(want) if msg.contains(want.as_str()) => Vec::new(),
                 Some(want) => vec![format!("run error `{msg}` does not contain `{want}`")],
                 None => vec![format!("render failed: {msg}")],
             };
+            if let dxr_run::RunError::Runtime(dxr_runtime::RuntimeError::Shader {
+                prints, ..
+            }) = &e
+            {
+                check_prints(t, prints, &mut problems);
+            }
+            return problems;
         }
     };
     if let Some(want) = &t.run_error {
@@ -414,11 +467,12 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         )];
     }
     let mut problems = Vec::new();
-    if t.pixels.is_empty() && t.buffers.is_empty() {
+    if t.pixels.is_empty() && t.buffers.is_empty() && t.prints.is_empty() {
         problems.push(
-            "a run test needs at least one `//@ expect-pixel:` or `//@ expect-buffer:`".to_string(),
+            "a run test needs at least one `//@ expect-pixel:`, `//@ expect-buffer:` or `//@ expect-print:`".to_string(),
         );
     }
+    check_prints(t, &r.stats.prints, &mut problems);
     for (name, want, tol) in &t.buffers {
         let Some(b) = r.buffers.iter().find(|b| &b.name == name) else {
             problems.push(format!("no writable buffer `{name}` in the shader"));

@@ -17,6 +17,7 @@ void Entry_raygeneration() {
     RayDesc rq4 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query4;
     query4.TraceRayInline(scene, 0, 0xFF, rq4);
+    printf("%d", 1);
 }
 
 [shader("intersection")]
@@ -46,6 +47,7 @@ void Entry_intersection() {
     RayDesc rq20 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query20;
     query20.TraceRayInline(scene, 0, 0xFF, rq20);
+    printf("%d", 1);
 }
 
 [shader("anyhit")]
@@ -76,6 +78,7 @@ void Entry_anyhit(inout P p, in A a) {
     RayDesc rq22 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query22;
     query22.TraceRayInline(scene, 0, 0xFF, rq22);
+    printf("%d", 1);
 }
 
 [shader("closesthit")]
@@ -107,6 +110,7 @@ void Entry_closesthit(inout P p, in A a) {
     RayDesc rq22 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query22;
     query22.TraceRayInline(scene, 0, 0xFF, rq22);
+    printf("%d", 1);
 }
 
 [shader("miss")]
@@ -125,6 +129,7 @@ void Entry_miss(inout P p) {
     RayDesc rq9 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query9;
     query9.TraceRayInline(scene, 0, 0xFF, rq9);
+    printf("%d", 1);
 }
 
 [shader("callable")]
@@ -136,6 +141,7 @@ void Entry_callable(inout P p) {
     RayDesc rq3 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query3;
     query3.TraceRayInline(scene, 0, 0xFF, rq3);
+    printf("%d", 1);
 }
 
 [shader("compute")]
@@ -145,7 +151,8 @@ void Entry_compute() {
     RayDesc rq0 = (RayDesc)0;
     RayQuery<RAY_FLAG_NONE> query0;
     query0.TraceRayInline(scene, 0, 0xFF, rq0);
-    uint v1 = gs;
+    printf("%d", 1);
+    uint v2 = gs;
     GroupMemoryBarrier();
     GroupMemoryBarrierWithGroupSync();
     DeviceMemoryBarrier();

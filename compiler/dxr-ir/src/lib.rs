@@ -775,6 +775,14 @@ pub enum Stmt {
         /// `groupshared` ones.
         device: bool,
     },
+    /// `printf(format, args…)`: a line of the invocation's log. Each argument is one 64-bit
+    /// scalar lane (`int64_t`, `uint64_t` or `double`, as [`dxr_abi::printf`] expects).
+    Printf {
+        /// Index into [`Module::strings`].
+        format: u32,
+        /// The lanes, in order.
+        args: Vec<ExprId>,
+    },
     /// `IgnoreHit()`: ends the any-hit shader; never returns.
     IgnoreHit,
     /// `AcceptHitAndEndSearch()`: ends the any-hit shader and the search; never returns.
@@ -926,6 +934,8 @@ pub struct Module {
     /// The function that computes the constant block, run once when the library is compiled
     /// (it reads nothing but literals and other constants).
     pub const_init: Option<FuncId>,
+    /// String literals that code refers to by index (`printf` formats).
+    pub strings: Vec<String>,
     /// Bytes of `groupshared` globals per thread group.
     pub groupshared_size: u32,
     /// Whether any function synchronises its thread group (a `…WithGroupSync` barrier).

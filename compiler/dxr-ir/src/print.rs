@@ -256,6 +256,20 @@ impl Printer<'_> {
                     self.expr(*v)
                 );
             }
+            Stmt::Printf { format, args } => {
+                let args: Vec<String> = args.iter().map(|a| self.expr(*a)).collect();
+                let f = self
+                    .m
+                    .strings
+                    .get(*format as usize)
+                    .map_or("", |s| s.as_str());
+                let _ = writeln!(
+                    out,
+                    "{ind}printf {f:?}{}{}",
+                    if args.is_empty() { "" } else { " " },
+                    args.join(" ")
+                );
+            }
             Stmt::Barrier { sync, device } => {
                 let _ = writeln!(
                     out,

@@ -165,6 +165,8 @@ struct Gen<'a, 'b> {
     alias_slots: HashMap<u32, Variable>,
     /// The library's constant block (a data object), when it has one.
     constants: Option<cl::GlobalValue>,
+    /// The module's strings (data objects).
+    strings: Vec<cl::GlobalValue>,
 }
 
 /// The module-level symbols generated code refers to.
@@ -173,6 +175,8 @@ pub(crate) struct Symbols<'a> {
     pub callees: &'a [Option<cranelift_module::FuncId>],
     /// The constant block, when the library has constants.
     pub constants: Option<cranelift_module::DataId>,
+    /// Each of [`ir::Module::strings`] as a data object.
+    pub strings: &'a [cranelift_module::DataId],
 }
 
 pub(crate) fn generate(
@@ -189,6 +193,11 @@ pub(crate) fn generate(
     let constants = symbols
         .constants
         .map(|d| module.declare_data_in_func(d, func));
+    let strings = symbols
+        .strings
+        .iter()
+        .map(|d| module.declare_data_in_func(*d, func))
+        .collect();
     let mut funcs = HashMap::new();
     let mut called = Vec::new();
     visit_calls(&f.body, &mut |id| called.push(id));
@@ -263,6 +272,7 @@ pub(crate) fn generate(
         aliases: HashMap::new(),
         alias_slots: HashMap::new(),
         constants,
+        strings,
     };
     let compute = entry_point.filter(|e| e.stage == dxr_abi::Stage::Compute);
     for (i, p) in f.params.iter().enumerate() {
@@ -1444,6 +1454,25 @@ impl Gen<'_, '_> {
                         | (*device as i64 * dxr_abi::barrier::DEVICE as i64),
                 );
                 self.host_call(HostFn::Barrier, &[mode])
+            }
+            ir::Stmt::Printf { format, args } => {
+                // One 64-bit word a lane, in a stack buffer.
+                let s = self.slot((args.len() * 8) as u32);
+                let buf = self.b.ins().stack_addr(PTR, s, 0);
+                for (i, a) in args.iter().enumerate() {
+                    let v = self.expr(*a)?;
+                    self.b.ins().store(flags(), v, buf, (i * 8) as i32);
+                }
+                let (Some(&gv), Some(text)) = (
+                    self.strings.get(*format as usize),
+                    self.m.strings.get(*format as usize),
+                ) else {
+                    return err("printf format string missing");
+                };
+                let fmt = self.b.ins().symbol_value(PTR, gv);
+                let len = self.iconst(text.len() as i64);
+                let count = self.iconst(args.len() as i64);
+                self.host_call(HostFn::Printf, &[fmt, len, buf, count])
             }
             ir::Stmt::IgnoreHit => self.host_call(HostFn::IgnoreHit, &[]),
             ir::Stmt::AcceptHitAndEndSearch => self.host_call(HostFn::AcceptHitAndEndSearch, &[]),

@@ -182,6 +182,15 @@ fn run_const_init(init: ConstInitFn) -> u32 {
     unsafe extern "C" fn barrier(_: *mut InvocationCtx, _: u32) -> u32 {
         NO
     }
+    unsafe extern "C" fn printf(
+        _: *mut InvocationCtx,
+        _: *const u8,
+        _: u32,
+        _: *const u64,
+        _: u32,
+    ) -> u32 {
+        NO
+    }
     static HOST: HostTable = HostTable {
         sysval,
         trace_ray,
@@ -195,6 +204,7 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         ray_query,
         sample_layers,
         barrier,
+        printf,
     };
     let mut ctx = InvocationCtx {
         host: &HOST,
@@ -253,6 +263,21 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
     } else {
         None
     };
+    let mut strings = Vec::new();
+    for (i, text) in m.strings.iter().enumerate() {
+        let id = module
+            .declare_data(&format!("$string{i}"), Linkage::Local, false, false)
+            .map_err(jit_err)?;
+        let mut d = cranelift_module::DataDescription::new();
+        // An empty format still needs a byte to point at; its length is passed separately.
+        let mut bytes = text.as_bytes().to_vec();
+        if bytes.is_empty() {
+            bytes.push(0);
+        }
+        d.define(bytes.into_boxed_slice());
+        module.define_data(id, &d).map_err(jit_err)?;
+        strings.push(id);
+    }
     let mut callee_ids = Vec::new();
     for (i, f) in m.functions.iter().enumerate() {
         if called[i] {
@@ -293,6 +318,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         let symbols = gen::Symbols {
             callees: &callee_ids,
             constants,
+            strings: &strings,
         };
         gen::generate(module, m, fid, entry, &symbols, &mut ctx.func, &mut fctx)?;
         if opts.keep_clif {

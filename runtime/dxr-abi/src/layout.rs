@@ -274,11 +274,14 @@ pub enum HostFn {
     /// [`barrier::SYNC`] the thread waits until every thread of its group has reached a
     /// synchronising barrier.
     Barrier = 11,
+    /// `printf(ctx, format: *const u8, format_len, args: *const u64, arg_count) -> status`:
+    /// prints a line of the invocation's log ([`crate::printf`] describes the words).
+    Printf = 12,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 12] = [
+    pub const ALL: [HostFn; 13] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -291,6 +294,7 @@ impl HostFn {
         HostFn::RayQuery,
         HostFn::SampleLayers,
         HostFn::Barrier,
+        HostFn::Printf,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -332,6 +336,7 @@ impl HostFn {
                 AbiType::Ptr,
             ],
             HostFn::Barrier => &[AbiType::U32],
+            HostFn::Printf => &[AbiType::Ptr, AbiType::U32, AbiType::Ptr, AbiType::U32],
         }
     }
 }
@@ -470,6 +475,8 @@ pub struct HostTable {
         unsafe extern "C" fn(*mut InvocationCtx, u32, u32, u32, *const f32, f32, *mut f32) -> u32,
     /// See [`HostFn::Barrier`].
     pub barrier: unsafe extern "C" fn(*mut InvocationCtx, u32) -> u32,
+    /// See [`HostFn::Printf`].
+    pub printf: unsafe extern "C" fn(*mut InvocationCtx, *const u8, u32, *const u64, u32) -> u32,
 }
 
 /// The `mode` bits of [`HostFn::Barrier`].

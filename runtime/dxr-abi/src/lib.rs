@@ -4,12 +4,14 @@
 //! stages that may call them, the `#[repr(C)]` structures JIT code reads and writes, and the host
 //! function table through which JIT code calls back into the runtime. Both the compiler (for static
 //! stage checks and code generation) and the runtime (for dynamic enforcement and for filling the
-//! host table) read it, so the two halves cannot disagree about a layout or a rule.
+//! host table) read it, so the two halves cannot disagree about a layout or a rule. The one
+//! piece of logic beyond tables is [`printf`]'s format parser, for the same reason.
 
 #![deny(missing_docs)]
 
 mod intrinsics;
 mod layout;
+pub mod printf;
 mod reflect;
 
 pub use intrinsics::*;
@@ -17,7 +19,7 @@ pub use layout::*;
 pub use reflect::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
-pub const ABI_VERSION: u32 = 9;
+pub const ABI_VERSION: u32 = 10;
 
 /// A DXR shader stage, as named by `[shader("…")]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -23,6 +23,32 @@ pub struct DispatchOptions {
     pub tile: u32,
     /// Counts finished tiles, for progress displays.
     pub progress: Option<std::sync::Arc<Progress>>,
+    /// How many `printf` lines the dispatch keeps: those of the lowest thread indices (in each
+    /// thread, its first ones), so the log does not depend on scheduling.
+    pub print_limit: usize,
+    /// Keep only the `printf` lines of the thread at this dispatch index (`DispatchRaysIndex`,
+    /// or `SV_DispatchThreadID`).
+    pub print_filter: Option<[u32; 3]>,
+}
+
+/// One `printf` of a shader invocation.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PrintLine {
+    /// The dispatch index of the thread (`DispatchRaysIndex` or `SV_DispatchThreadID`).
+    pub index: [u32; 3],
+    /// The entry point that printed it.
+    pub shader: String,
+    /// What it printed.
+    pub text: String,
+}
+
+/// The `printf` log of a dispatch, ordered by thread index and then by print order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PrintLog {
+    /// The lines kept.
+    pub lines: Vec<PrintLine>,
+    /// Lines past [`DispatchOptions::print_limit`], counted but not kept.
+    pub dropped: u64,
 }
 
 /// Progress of a running dispatch, readable from another thread.
@@ -40,6 +66,8 @@ impl Default for DispatchOptions {
             threads: None,
             tile: 16,
             progress: None,
+            print_limit: 1000,
+            print_filter: None,
         }
     }
 }
@@ -55,6 +83,8 @@ pub struct DispatchStats {
     pub invalid_flag_rays: u64,
     /// Wall time of the dispatch.
     pub time: Duration,
+    /// What the shaders printed.
+    pub prints: PrintLog,
     /// Worker threads used.
     pub threads: usize,
 }
@@ -78,6 +108,8 @@ pub(crate) struct Shared<'a> {
     miss_descs: &'a [Option<Vec<ResourceDesc>>],
     callable_descs: &'a [Option<Vec<ResourceDesc>>],
     dims: [u32; 3],
+    print_limit: usize,
+    print_filter: Option<[u32; 3]>,
 }
 
 // SAFETY: `descs` points at a descriptor array that outlives the dispatch and is only read.
@@ -92,6 +124,10 @@ pub(crate) struct ThreadState {
     pub(crate) invalid_flags: u64,
     /// Inline ray queries, indexed by handle.
     pub(crate) queries: Vec<crate::ray_query::Query>,
+    /// `printf` output: (shader, text), at most the dispatch's limit.
+    prints: Vec<(String, String)>,
+    /// Prints past the limit.
+    dropped_prints: u64,
 }
 
 #[derive(Clone, Copy)]
@@ -198,7 +234,48 @@ static HOST: HostTable = HostTable {
     ray_query: host_ray_query,
     sample_layers: host_sample_layers,
     barrier: host_barrier,
+    printf: host_printf,
 };
+
+unsafe extern "C" fn host_printf(
+    ctx: *mut InvocationCtx,
+    format: *const u8,
+    format_len: u32,
+    args: *const u64,
+    count: u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx, its format string (a data object of the
+        // library) and a stack buffer of `count` words.
+        let ctx = unsafe { &*ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("printf")) {
+            return s;
+        }
+        if inv.shared.print_filter.is_some_and(|f| f != inv.index) {
+            return 0;
+        }
+        let mut t = inv.thread.borrow_mut();
+        if t.prints.len() >= inv.shared.print_limit {
+            t.dropped_prints += 1;
+            return 0;
+        }
+        let (format, args) = unsafe {
+            (
+                std::slice::from_raw_parts(format, format_len as usize),
+                std::slice::from_raw_parts(args, count as usize),
+            )
+        };
+        // The compiler checked the format; it parses the same way here.
+        let text = match std::str::from_utf8(format).map(dxr_abi::printf::parse) {
+            Ok(Ok(pieces)) => dxr_abi::printf::format(&pieces, args),
+            _ => String::from_utf8_lossy(format).into_owned(),
+        };
+        t.prints.push((inv.shader.to_string(), text));
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
 
 unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, mode: u32) -> u32 {
     // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
@@ -1172,11 +1249,27 @@ struct TileResult {
     invalid_flags: u64,
     failed: u64,
     first_error: Option<(u64, [u32; 3], String)>,
+    /// (thread linear index, print order, line); trimmed to the limit on merge.
+    prints: Vec<(u64, u32, PrintLine)>,
+    dropped_prints: u64,
+    print_limit: usize,
 }
 
 impl TileResult {
     /// Adds one finished thread; `linear` orders threads for picking the error to report.
-    fn thread(&mut self, linear: u64, index: [u32; 3], status: u32, t: ThreadState) {
+    fn thread(&mut self, linear: u64, index: [u32; 3], status: u32, mut t: ThreadState) {
+        self.dropped_prints += t.dropped_prints;
+        for (i, (shader, text)) in t.prints.drain(..).enumerate() {
+            self.prints.push((
+                linear,
+                i as u32,
+                PrintLine {
+                    index,
+                    shader,
+                    text,
+                },
+            ));
+        }
         self.rays += t.rays;
         self.invalid_rays += t.invalid_rays;
         self.invalid_flags += t.invalid_flags;
@@ -1200,12 +1293,25 @@ impl TileResult {
         self.invalid_rays += r.invalid_rays;
         self.invalid_flags += r.invalid_flags;
         self.failed += r.failed;
+        self.prints.extend(r.prints);
+        self.dropped_prints += r.dropped_prints;
+        self.print_limit = self.print_limit.max(r.print_limit);
+        self.trim_prints();
         if let Some(e) = r.first_error {
             if self.first_error.as_ref().is_none_or(|f| e.0 < f.0) {
                 self.first_error = Some(e);
             }
         }
         self
+    }
+
+    /// Keeps the `print_limit` lines of the lowest threads, in order.
+    fn trim_prints(&mut self) {
+        if self.prints.len() > self.print_limit {
+            self.prints.sort_by_key(|(l, i, _)| (*l, *i));
+            self.dropped_prints += (self.prints.len() - self.print_limit) as u64;
+            self.prints.truncate(self.print_limit);
+        }
     }
 }
 
@@ -1248,7 +1354,10 @@ fn run_thread<'a>(
 }
 
 fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult {
-    let mut r = TileResult::default();
+    let mut r = TileResult {
+        print_limit: shared.print_limit,
+        ..TileResult::default()
+    };
     let [w, h, _] = shared.dims;
     for y in y0..(y0 + tile).min(h) {
         for x in x0..(x0 + tile).min(w) {
@@ -1265,7 +1374,10 @@ fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult 
 /// threads one after another in `SV_GroupIndex` order, or, when the entry synchronises at
 /// barriers, as coroutines that meet at each barrier.
 fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
-    let mut r = TileResult::default();
+    let mut r = TileResult {
+        print_limit: shared.print_limit,
+        ..TileResult::default()
+    };
     let entry = &shared.pipeline.raygen;
     let n = entry.numthreads;
     let [gx, gy, _] = shared.dims;
@@ -1485,6 +1597,8 @@ pub fn dispatch(
         callable_descs: &callable_descs,
         descs: descs[1..].as_ptr(),
         dims,
+        print_limit: opts.print_limit,
+        print_filter: opts.print_filter,
     };
     let compute = pipeline.raygen.stage == Stage::Compute;
     let tile = opts.tile.max(1);
@@ -1549,12 +1663,13 @@ pub fn dispatch(
         }
     });
     drop(descs);
-    let stats = DispatchStats {
-        threads,
-        rays: result.rays,
-        invalid_rays: result.invalid_rays,
-        invalid_flag_rays: result.invalid_flags,
-        time: start.elapsed(),
+    let mut result = result;
+    result.print_limit = opts.print_limit;
+    result.trim_prints();
+    result.prints.sort_by_key(|(l, i, _)| (*l, *i));
+    let prints = PrintLog {
+        lines: result.prints.into_iter().map(|(_, _, p)| p).collect(),
+        dropped: result.dropped_prints,
     };
     if let Some((_, pixel, message)) = result.first_error {
         return Err(RuntimeError::Shader {
@@ -1562,7 +1677,15 @@ pub fn dispatch(
             pixel,
             failed_threads: result.failed,
             compute,
+            prints,
         });
     }
-    Ok(stats)
+    Ok(DispatchStats {
+        threads,
+        rays: result.rays,
+        invalid_rays: result.invalid_rays,
+        invalid_flag_rays: result.invalid_flags,
+        time: start.elapsed(),
+        prints,
+    })
 }

@@ -17,7 +17,7 @@ mod dispatch;
 mod ray_query;
 mod resources;
 
-pub use dispatch::{dispatch, DispatchOptions, DispatchStats, Progress};
+pub use dispatch::{dispatch, DispatchOptions, DispatchStats, PrintLine, PrintLog, Progress};
 pub use dxr_abi::{ElemScalar, ElemType, Stage};
 pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};
 
@@ -45,6 +45,8 @@ pub enum RuntimeError {
         failed_threads: u64,
         /// Whether the dispatch ran a compute shader.
         compute: bool,
+        /// What the shaders printed before and while the dispatch failed.
+        prints: PrintLog,
     },
 }
 
@@ -58,6 +60,7 @@ impl std::fmt::Display for RuntimeError {
                 pixel,
                 failed_threads,
                 compute,
+                ..
             } => {
                 write!(
                     f,

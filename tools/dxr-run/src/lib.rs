@@ -344,6 +344,30 @@ pub struct RenderOptions {
     pub dispatch: Option<[u32; 3]>,
     /// `--buffer NAME=COUNT`: element counts of writable buffers the run file does not fill.
     pub buffer_counts: Vec<(String, u32)>,
+    /// `printf` lines to keep (the lowest threads' first ones); `None`: the runtime's default.
+    pub print_limit: Option<usize>,
+    /// Keep only the `printf` lines of the thread at this dispatch index.
+    pub print_filter: Option<[u32; 3]>,
+}
+
+/// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
+/// then how many lines the limit dropped.
+pub fn print_lines(log: &dxr_runtime::PrintLog) -> Vec<String> {
+    let mut out = Vec::new();
+    for p in &log.lines {
+        let [x, y, z] = p.index;
+        let text = p.text.strip_suffix('\n').unwrap_or(&p.text);
+        for line in text.split('\n') {
+            out.push(format!("[{x}, {y}, {z}] {}: {line}", p.shader));
+        }
+    }
+    if log.dropped > 0 {
+        out.push(format!(
+            "… {} more printf lines not kept (--printf-limit)",
+            log.dropped
+        ));
+    }
+    out
 }
 
 /// Time per phase of a render.
@@ -1184,6 +1208,10 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         &DispatchOptions {
             threads: opts.threads,
             progress: opts.progress.clone(),
+            print_limit: opts
+                .print_limit
+                .unwrap_or(DispatchOptions::default().print_limit),
+            print_filter: opts.print_filter,
             ..Default::default()
         },
     )

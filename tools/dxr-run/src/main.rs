@@ -264,6 +264,27 @@ struct RenderArgs {
     /// per dispatch thread).
     #[arg(long = "buffer", value_name = "NAME=COUNT")]
     buffer: Vec<String>,
+    /// Keep at most this many `printf` lines (those of the lowest thread indices), printed to
+    /// standard output as `[x, y, z] Entry: text`.
+    #[arg(long, value_name = "N", default_value = "1000")]
+    printf_limit: usize,
+    /// Keep only the `printf` lines of the thread at this dispatch index (X,Y or X,Y,Z).
+    #[arg(long, value_name = "X,Y[,Z]")]
+    printf_at: Option<String>,
+}
+
+/// Parses `X,Y` or `X,Y,Z` (a dispatch index).
+fn parse_index(s: &str) -> Result<[u32; 3], RunError> {
+    let bad = || RunError::RunFile(format!("--printf-at {s}: expected X,Y or X,Y,Z"));
+    let parts: Vec<&str> = s.split(',').collect();
+    if !(2..=3).contains(&parts.len()) {
+        return Err(bad());
+    }
+    let mut g = [0u32; 3];
+    for (i, p) in parts.iter().enumerate() {
+        g[i] = p.trim().parse().map_err(|_| bad())?;
+    }
+    Ok(g)
 }
 
 /// Parses `W`, `WxH` or `WxHxD`.
@@ -296,6 +317,8 @@ fn render(a: RenderArgs) -> i32 {
         dump,
         dispatch,
         buffer,
+        printf_limit,
+        printf_at,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -322,9 +345,25 @@ fn render(a: RenderArgs) -> i32 {
                         })
                 })
                 .collect::<Result<_, _>>()?,
+            print_limit: Some(printf_limit),
+            print_filter: printf_at.as_deref().map(parse_index).transpose()?,
         };
         let launch_only = opts.dispatch.is_some();
-        let r = render_with_progress(&run, opts, quiet)?;
+        let r = match render_with_progress(&run, opts, quiet) {
+            Ok(r) => r,
+            Err(e) => {
+                // What the shaders printed before a fault is often what explains it.
+                if let RunError::Runtime(dxr_runtime::RuntimeError::Shader { prints, .. }) = &e {
+                    for l in dxr_run::print_lines(prints) {
+                        println!("{l}");
+                    }
+                }
+                return Err(e);
+            }
+        };
+        for l in dxr_run::print_lines(&r.stats.prints) {
+            println!("{l}");
+        }
         if !quiet && !r.warnings.is_empty() {
             eprint!("{}", r.warnings);
         }

@@ -691,3 +691,35 @@ fn buffer_matrices_are_column_major_in_memory_and_row_by_row_in_dumps() {
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
     assert_eq!(v, serde_json::json!([[[1.0, 2.0, 3.0], [4.0, 50.0, 6.0]]]));
 }
+
+#[test]
+fn printf_goes_to_stdout_also_when_a_shader_faults() {
+    // The log is on standard output, the status on standard error; a fault (exit 4) still
+    // prints what the shaders printed before it, and --printf-at keeps one thread's lines.
+    let shader = temp("printf-fault.hlsl");
+    std::fs::write(
+        &shader,
+        "RWStructuredBuffer<uint> Out;\n[numthreads(1, 1, 1)]\nvoid CS(uint3 id : SV_DispatchThreadID) {\n    printf(\"thread %u of %d\\n\", id.x, 3);\n    Out[id.x] = 10 / (2 - id.x);\n    RayQuery<RAY_FLAG_NONE> q;\n    if (id.x == 2) { Out[0] = q.CandidateTriangleRayT(); }\n}\n",
+    )
+    .unwrap();
+    let path = shader.to_str().unwrap();
+    let (code, out, err) = dxr_run(&["render", path, "--dispatch", "3", "--buffer", "Out=3"]);
+    assert_eq!(code, 4, "{err}");
+    assert_eq!(
+        out,
+        "[0, 0, 0] CS: thread 0 of 3\n[1, 0, 0] CS: thread 1 of 3\n[2, 0, 0] CS: thread 2 of 3\n",
+        "{err}"
+    );
+    assert!(err.contains("SV_DispatchThreadID (2, 0, 0)"), "{err}");
+    let (_, out, _) = dxr_run(&[
+        "render",
+        path,
+        "--dispatch",
+        "3",
+        "--buffer",
+        "Out=3",
+        "--printf-at",
+        "1,0",
+    ]);
+    assert_eq!(out, "[1, 0, 0] CS: thread 1 of 3\n");
+}
