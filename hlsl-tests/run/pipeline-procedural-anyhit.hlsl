@@ -1,5 +1,6 @@
 //@ test: run
 //@ size: 3x1
+//@ trace: 1,0
 // Procedural hits with an any-hit shader (fact sheet §5.1 step 6, §5.2): the intersection
 // shader reports three hits in one call; the any-hit shader ignores the first and accepts the
 // rest, counting its calls. Pixel 1 ends the search in the any-hit shader with
@@ -74,3 +75,15 @@ void Miss(inout P p) { p.t = 0; }
 //@ expect-pixel: 0 0 = 4.5 3 2 3
 //@ expect-pixel: 1 0 = 5 2 1 2
 //@ expect-pixel: 2 0 = 20 0 0 254
+// The pipeline trace of pixel 1 (`--trace 1,0`): AcceptHitAndEndSearch ends the
+// intersection shader after its second ReportHit.
+//@ expect-print: [1, 0, 0] trace: TraceRay from raygeneration `RG` (depth 1): origin (0, 0, 0) direction (0, 0, 1) t [0, 100] flags 0x0 mask 0x01 hit groups 0 + 1×geometry + instance, miss 0
+//@ expect-print: [1, 0, 0] trace:   candidate: instance 0 geometry 0 primitive 0: procedural box: non-opaque, hit group 0
+//@ expect-print: [1, 0, 0] trace:     intersection `BoxIS`
+//@ expect-print: [1, 0, 0] trace:     ReportHit(t=5.5, kind 1)
+//@ expect-print: [1, 0, 0] trace:       any-hit `BoxAH`: IgnoreHit
+//@ expect-print: [1, 0, 0] trace:     ReportHit(t=5, kind 2)
+//@ expect-print: [1, 0, 0] trace:       any-hit `BoxAH`: AcceptHitAndEndSearch
+//@ expect-print: [1, 0, 0] trace:   closest hit: instance 0 geometry 0 primitive 0 t=5 hit kind 2 hit group 0
+//@ expect-print: [1, 0, 0] trace:   closesthit `BoxHit` (record 0)
+//@ expect-print: [1, 0, 0] trace:   payload after closesthit: 5 (0x40a00000), 2 (0x40000000), 1 (0x3f800000), 2 (0x40000000)

@@ -1,5 +1,6 @@
 //@ test: run
 //@ size: 4x1
+//@ trace: 0,0
 // Intersection shaders, callable shaders and shader-table indexing: a BLAS with two geometries
 // (a triangle quad, GeometryIndex 0, and a box around a unit sphere, GeometryIndex 1) under an
 // instance scaled by 2 and moved to z = 10, with InstanceContributionToHitGroupIndex 1 and
@@ -87,3 +88,12 @@ void Miss(inout P p) { p.v = float4(0, 0, 0, 0); }
 //@ expect-pixel: 1 0 = 12 0 254 0 ~1e-5
 //@ expect-pixel: 2 0 = 0 0 0 0
 //@ expect-pixel: 3 0 = 16.535898 -0.8660254 5 1 ~1e-4
+// The pipeline trace of pixel 0 (`--trace 0,0`): the sphere's ReportHit, its closest-hit shader and the CallShader it makes.
+//@ expect-print: [0, 0, 0] trace: TraceRay from raygeneration `RG` (depth 1): origin (0, 0, 0) direction (0, 0, 1) t [0, 100] flags 0x0 mask 0xff hit groups 0 + 1×geometry + instance, miss 0
+//@ expect-print: [0, 0, 0] trace:   candidate: instance 0 geometry 1 primitive 0: procedural box: non-opaque, hit group 2
+//@ expect-print: [0, 0, 0] trace:     intersection `SphereIS`
+//@ expect-print: [0, 0, 0] trace:     ReportHit(t=8, kind 5)
+//@ expect-print: [0, 0, 0] trace:   closest hit: instance 0 geometry 1 primitive 0 t=8 hit kind 5 hit group 2
+//@ expect-print: [0, 0, 0] trace:   closesthit `SphereHit` (record 2)
+//@ expect-print: [0, 0, 0] trace:   CallShader(0) from `SphereHit`: callable `Double`
+//@ expect-print: [0, 0, 0] trace:   payload after closesthit: 16 (0x41800000), -1 (0xbf800000), 5 (0x40a00000), 1 (0x3f800000)

@@ -1,5 +1,6 @@
 //@ test: run
 //@ size: 8x2
+//@ trace: 7,0
 // Each ray flag changes what it should (fact sheet §3.1, §5.4–§5.7). Along +z lie an opaque
 // quad at z = 1 (instance 0), a quad without the opaque flag at z = 2 (instance 1) and a
 // procedural box 4 ≤ z ≤ 6 (instance 2) whose intersection shader reports t = 5 with hit kind 1.
@@ -102,3 +103,7 @@ void Miss1(inout P p) { p.missT = RayTCurrent(); p.kind = 200; }
 //@ expect-pixel: 4 1 = 1 0 0 0
 //@ expect-pixel: 6 1 = 5 100 0 0
 //@ expect-pixel: 7 1 = 0 0 100 0
+// The pipeline trace of pixel (7, 0) (`--trace 7,0`): MissShaderIndex 1 picks Miss1.
+//@ expect-print: [7, 0, 0] trace: TraceRay from raygeneration `RG` (depth 1): origin (0.25, -0.5, 0) direction (0, 0, -1) t [0, 100] flags 0x0 mask 0xff hit groups 0 + 0×geometry + instance, miss 1
+//@ expect-print: [7, 0, 0] trace:   miss `Miss1` (record 1)
+//@ expect-print: [7, 0, 0] trace:   payload after miss: -1 (0xbf800000), -1 (0xbf800000), 0 (0x00000000), 200 (0x43480000), 0 (0x00000000), 0 (0x00000000), 100 (0x42c80000)

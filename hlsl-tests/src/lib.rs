@@ -96,6 +96,8 @@ pub struct TestFile {
     pub print_limit: Option<usize>,
     /// `//@ printf-at: X,Y[,Z]`
     pub print_filter: Option<[u32; 3]>,
+    /// `//@ trace: X,Y[,Z]`
+    pub trace: Option<[u32; 3]>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -134,6 +136,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut prints = Vec::new();
     let mut print_limit = None;
     let mut print_filter = None;
+    let mut trace = None;
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -265,16 +268,21 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                             .map_err(|_| format!("line {n}: printf-limit: N"))?,
                     )
                 }
-                "printf-at" => {
+                "printf-at" | "trace" => {
                     let v: Vec<u32> = value
                         .split(',')
                         .map(|p| p.trim().parse())
                         .collect::<Result<_, _>>()
-                        .map_err(|_| format!("line {n}: printf-at: X,Y[,Z]"))?;
+                        .map_err(|_| format!("line {n}: {}: X,Y[,Z]", key.trim()))?;
                     if !(2..=3).contains(&v.len()) {
-                        return Err(format!("line {n}: printf-at: X,Y[,Z]"));
+                        return Err(format!("line {n}: {}: X,Y[,Z]", key.trim()));
                     }
-                    print_filter = Some([v[0], v[1], v.get(2).copied().unwrap_or(0)]);
+                    let at = Some([v[0], v[1], v.get(2).copied().unwrap_or(0)]);
+                    if key.trim() == "trace" {
+                        trace = at;
+                    } else {
+                        print_filter = at;
+                    }
                 }
                 other => return Err(format!("line {n}: unknown directive `{other}`")),
             }
@@ -333,6 +341,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         prints,
         print_limit,
         print_filter,
+        trace,
     })
 }
 
@@ -440,7 +449,8 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         dispatch: t.dispatch,
         buffer_counts: t.buffer_counts.clone(),
         print_limit: t.print_limit,
-        print_filter: t.print_filter,
+        print_filter: t.print_filter.or(t.trace),
+        trace: t.trace,
         ..Default::default()
     };
     let r = match dxr_run::render(&run, &opts) {

@@ -29,6 +29,10 @@ pub struct DispatchOptions {
     /// Keep only the `printf` lines of the thread at this dispatch index (`DispatchRaysIndex`,
     /// or `SV_DispatchThreadID`).
     pub print_filter: Option<[u32; 3]>,
+    /// Log what the pipeline does for the thread at this dispatch index (each TraceRay, every
+    /// candidate and what decided it, ReportHit, the shader that ran, the payload after it,
+    /// CallShader) as `trace` lines of the print log, between its `printf` lines.
+    pub trace: Option<[u32; 3]>,
 }
 
 /// One `printf` of a shader invocation.
@@ -68,6 +72,7 @@ impl Default for DispatchOptions {
             progress: None,
             print_limit: 1000,
             print_filter: None,
+            trace: None,
         }
     }
 }
@@ -110,6 +115,7 @@ pub(crate) struct Shared<'a> {
     dims: [u32; 3],
     print_limit: usize,
     print_filter: Option<[u32; 3]>,
+    trace: Option<[u32; 3]>,
 }
 
 // SAFETY: `descs` points at a descriptor array that outlives the dispatch and is only read.
@@ -192,6 +198,24 @@ pub(crate) struct GroupLink<'a> {
 }
 
 impl Inv<'_> {
+    /// Whether this thread's pipeline events are logged (`DispatchOptions::trace`).
+    fn traced(&self) -> bool {
+        self.shared.trace == Some(self.index)
+    }
+
+    /// Adds a `trace` line, indented by TraceRay depth.
+    fn trace_line(&self, depth: u32, text: String) {
+        let mut t = self.thread.borrow_mut();
+        if t.prints.len() >= self.shared.print_limit {
+            t.dropped_prints += 1;
+            return;
+        }
+        t.prints.push((
+            "trace".into(),
+            format!("{}{text}", "  ".repeat(depth as usize)),
+        ));
+    }
+
     fn fail(&self, msg: String) -> u32 {
         let mut t = self.thread.borrow_mut();
         if t.error.is_none() {
@@ -797,6 +821,17 @@ enum AnyHit {
     Fault(u32),
 }
 
+impl AnyHit {
+    fn describe(&self) -> &'static str {
+        match self {
+            AnyHit::Accept => "accepted",
+            AnyHit::Ignore => "IgnoreHit",
+            AnyHit::AcceptAndEnd => "AcceptHitAndEndSearch",
+            AnyHit::Fault(_) => "faulted",
+        }
+    }
+}
+
 fn run_any_hit<'a>(inv: &Inv<'a>, st: &TraceState<'a>, ah: &'a EntryPoint, hit: HitInfo) -> AnyHit {
     if let Err(s) = check_payload(
         inv,
@@ -875,6 +910,31 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         inv.thread.borrow_mut().invalid_rays += 1;
     }
     let depth = ctx.depth + 1;
+    let traced = inv.traced();
+    if traced {
+        let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
+        inv.trace_line(
+            depth - 1,
+            format!(
+                "TraceRay from {} `{}` (depth {depth}): origin {} direction {} t [{}, {}] flags {flags:#x} mask {:#04x} hit groups {} + {}×geometry + instance, miss {}",
+                stage_of(ctx),
+                inv.shader,
+                v(ray.origin),
+                v(ray.direction),
+                ray.tmin,
+                ray.tmax,
+                args.instance_mask & 0xFF,
+                args.ray_contribution & 0xF,
+                args.geometry_multiplier & 0xF,
+                args.miss_index & 0xFFFF
+            ),
+        );
+        if !valid {
+            inv.trace_line(depth, "invalid ray (NaN or bad extent): a miss".into());
+        } else if accel.is_none() {
+            inv.trace_line(depth, "no acceleration structure bound: a miss".into());
+        }
+    }
     let mut fault: Option<u32> = None;
     let mut committed = None;
     if let (Some(accel), true) = (accel, valid) {
@@ -932,9 +992,39 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                     )));
                     return Decision::End;
                 };
-                let Some(Survivor { opaque, front }) =
-                    cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags)
-                else {
+                let survivor = cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags);
+                if traced {
+                    let what = match c.triangle {
+                        Some((t, bary, _)) => {
+                            format!("triangle t={t} barycentrics ({}, {})", bary[0], bary[1])
+                        }
+                        None => "procedural box".into(),
+                    };
+                    let fate = match &survivor {
+                        None => "culled by the flags".to_string(),
+                        Some(s) => format!(
+                            "{}{}, hit group {hg}",
+                            if c.triangle.is_some() {
+                                if s.front {
+                                    "front-facing, "
+                                } else {
+                                    "back-facing, "
+                                }
+                            } else {
+                                ""
+                            },
+                            if s.opaque { "opaque" } else { "non-opaque" }
+                        ),
+                    };
+                    inv.trace_line(
+                        depth,
+                        format!(
+                            "candidate: instance {} geometry {} primitive {}: {what}: {fate}",
+                            c.instance, c.geometry, c.primitive
+                        ),
+                    );
+                }
+                let Some(Survivor { opaque, front }) = survivor else {
                     return Decision::Ignore;
                 };
                 let mut hit = HitInfo {
@@ -961,28 +1051,51 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
                         // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.
                         let st = unsafe { &mut *st_ptr };
                         match ah {
-                            Some(ah) if !opaque => match run_any_hit(&inv_t, st, ah, hit) {
-                                AnyHit::Accept => commit(st, hit),
-                                AnyHit::Ignore => Decision::Ignore,
-                                AnyHit::AcceptAndEnd => {
-                                    commit(st, hit);
-                                    st.ended = true;
-                                    Decision::End
+                            Some(ah) if !opaque => {
+                                let r = run_any_hit(&inv_t, st, ah, hit);
+                                if traced {
+                                    inv.trace_line(
+                                        depth + 1,
+                                        format!("any-hit `{}`: {}", ah.name, r.describe()),
+                                    );
                                 }
-                                AnyHit::Fault(s) => {
-                                    fault = Some(s);
-                                    Decision::End
+                                match r {
+                                    AnyHit::Accept => commit(st, hit),
+                                    AnyHit::Ignore => Decision::Ignore,
+                                    AnyHit::AcceptAndEnd => {
+                                        commit(st, hit);
+                                        st.ended = true;
+                                        Decision::End
+                                    }
+                                    AnyHit::Fault(s) => {
+                                        fault = Some(s);
+                                        Decision::End
+                                    }
                                 }
-                            },
-                            _ => commit(st, hit),
+                            }
+                            _ => {
+                                if traced {
+                                    inv.trace_line(depth + 1, "committed".into());
+                                }
+                                commit(st, hit)
+                            }
                         }
                     }
                     None => {
                         // A procedural primitive: its intersection shader decides (a null hit group
                         // has none, so the box can never be hit).
                         let Some(is) = group.as_ref().and_then(|g| g.intersection.as_ref()) else {
+                            if traced {
+                                inv.trace_line(
+                                    depth + 1,
+                                    "no intersection shader: never hit".into(),
+                                );
+                            }
                             return Decision::Ignore;
                         };
+                        if traced {
+                            inv.trace_line(depth + 1, format!("intersection `{}`", is.name));
+                        }
                         let before = {
                             // SAFETY: as above; the reference ends before the shader runs.
                             let st = unsafe { &mut *st_ptr };
@@ -1033,7 +1146,22 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
     let state = RayState { ray, flags };
     let (entry, stage, record) = match committed {
         Some(h) => {
+            if traced {
+                inv.trace_line(
+                    depth,
+                    format!(
+                        "closest hit: instance {} geometry {} primitive {} t={} hit kind {} hit group {}",
+                        h.instance, h.geometry, h.primitive, h.t, h.kind, h.hit_group
+                    ),
+                );
+            }
             if flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
+                if traced {
+                    inv.trace_line(
+                        depth,
+                        "SKIP_CLOSEST_HIT_SHADER: no closest-hit shader runs".into(),
+                    );
+                }
                 return 0;
             }
             let ch = pipeline
@@ -1055,8 +1183,17 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         }
     };
     let Some(entry) = entry else {
+        if traced {
+            inv.trace_line(
+                depth,
+                format!("{stage} record {record} is null: no shader runs"),
+            );
+        }
         return 0; // a null record: no shader runs
     };
+    if traced {
+        inv.trace_line(depth, format!("{stage} `{}` (record {record})", entry.name));
+    }
     if let Err(s) = check_payload(
         inv,
         entry,
@@ -1079,7 +1216,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         shader: inv.shader,
         callable_depth: inv.callable_depth,
     };
-    invoke(
+    let status = invoke(
         &child_inv,
         entry,
         stage,
@@ -1090,7 +1227,39 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         payload,
         inv.callable_depth,
         record,
-    )
+    );
+    if traced && status == 0 {
+        // SAFETY: the payload is the caller's `payload_size`-byte struct.
+        let words = unsafe {
+            std::slice::from_raw_parts(payload as *const u32, args.payload_size as usize / 4)
+        };
+        inv.trace_line(
+            depth,
+            format!("payload after {stage}: {}", describe_words(words)),
+        );
+    }
+    status
+}
+
+/// Payload words for the trace (it does not know the struct's fields): each in hex, after the
+/// float it is when its exponent is a normal float's, else the integer; at most 16.
+fn describe_words(words: &[u32]) -> String {
+    let mut s: Vec<String> = words
+        .iter()
+        .take(16)
+        .map(|&w| {
+            let exponent = (w >> 23) & 0xFF;
+            if (1..255).contains(&exponent) {
+                format!("{} ({w:#010x})", f32::from_bits(w))
+            } else {
+                format!("{w} ({w:#010x})")
+            }
+        })
+        .collect();
+    if words.len() > 16 {
+        s.push(format!("… {} more words", words.len() - 16));
+    }
+    s.join(", ")
 }
 
 unsafe extern "C" fn host_report_hit(
@@ -1124,8 +1293,15 @@ unsafe extern "C" fn host_report_hit(
             ));
         }
         // Procedural extents are inclusive (§5.5); out-of-range hits are rejected before any-hit.
+        let traced = inv.traced();
         if t < st.ray.tmin || t > st.tmax || t.is_nan() {
+            if traced {
+                inv.trace_line(st.depth + 1, format!("ReportHit(t={t}, kind {kind}): outside [{}, {}], rejected", st.ray.tmin, st.tmax));
+            }
             return 0;
+        }
+        if traced {
+            inv.trace_line(st.depth + 1, format!("ReportHit(t={t}, kind {kind})"));
         }
         // The hit group's shaders must take the struct the intersection shader reports.
         let group = inv.shared.pipeline.hit_groups.get(hit.hit_group as usize);
@@ -1161,8 +1337,21 @@ unsafe extern "C" fn host_report_hit(
             shader: inv.shader,
             callable_depth: inv.callable_depth,
         };
-        let decision = match st.any_hit {
-            Some(ah) if !st.opaque => match run_any_hit(&inv_t, st, ah, hit) {
+        let any_hit = match st.any_hit {
+            Some(ah) if !st.opaque => {
+                let r = run_any_hit(&inv_t, st, ah, hit);
+                if traced {
+                    inv.trace_line(
+                        st.depth + 2,
+                        format!("any-hit `{}`: {}", ah.name, r.describe()),
+                    );
+                }
+                Some(r)
+            }
+            _ => None,
+        };
+        let decision = match any_hit {
+            Some(r) => match r {
                 AnyHit::Accept => commit(st, hit),
                 AnyHit::Ignore => return 0,
                 AnyHit::AcceptAndEnd => {
@@ -1172,7 +1361,7 @@ unsafe extern "C" fn host_report_hit(
                 }
                 AnyHit::Fault(s) => return s,
             },
-            _ => commit(st, hit),
+            None => commit(st, hit),
         };
         unsafe { *accepted = 1 };
         if matches!(decision, Decision::End) {
@@ -1235,6 +1424,9 @@ unsafe extern "C" fn host_call_shader(
         }
         if let Err(s) = check_payload(inv, entry, Stage::Callable, size, type_id, "CallShader") {
             return s;
+        }
+        if inv.traced() {
+            inv.trace_line(ctx.depth, format!("CallShader({index}) from `{}`: callable `{}`", inv.shader, entry.name));
         }
         // Callables do not count toward the TraceRay recursion depth.
         invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
@@ -1599,6 +1791,7 @@ pub fn dispatch(
         dims,
         print_limit: opts.print_limit,
         print_filter: opts.print_filter,
+        trace: opts.trace,
     };
     let compute = pipeline.raygen.stage == Stage::Compute;
     let tile = opts.tile.max(1);

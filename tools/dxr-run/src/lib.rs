@@ -348,6 +348,8 @@ pub struct RenderOptions {
     pub print_limit: Option<usize>,
     /// Keep only the `printf` lines of the thread at this dispatch index.
     pub print_filter: Option<[u32; 3]>,
+    /// Log the pipeline's events for the thread at this dispatch index (`--trace`).
+    pub trace: Option<[u32; 3]>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -1212,6 +1214,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                 .print_limit
                 .unwrap_or(DispatchOptions::default().print_limit),
             print_filter: opts.print_filter,
+            trace: opts.trace,
             ..Default::default()
         },
     )

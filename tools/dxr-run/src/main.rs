@@ -271,11 +271,16 @@ struct RenderArgs {
     /// Keep only the `printf` lines of the thread at this dispatch index (X,Y or X,Y,Z).
     #[arg(long, value_name = "X,Y[,Z]")]
     printf_at: Option<String>,
+    /// Log what the pipeline does for the thread at this dispatch index — each TraceRay, every
+    /// candidate and what decided it, the shader that ran and the payload after it — between
+    /// its printf lines (other threads' printf lines are skipped unless --printf-at says).
+    #[arg(long, value_name = "X,Y[,Z]")]
+    trace: Option<String>,
 }
 
 /// Parses `X,Y` or `X,Y,Z` (a dispatch index).
-fn parse_index(s: &str) -> Result<[u32; 3], RunError> {
-    let bad = || RunError::RunFile(format!("--printf-at {s}: expected X,Y or X,Y,Z"));
+fn parse_index(s: &str, flag: &str) -> Result<[u32; 3], RunError> {
+    let bad = || RunError::RunFile(format!("{flag} {s}: expected X,Y or X,Y,Z"));
     let parts: Vec<&str> = s.split(',').collect();
     if !(2..=3).contains(&parts.len()) {
         return Err(bad());
@@ -319,6 +324,7 @@ fn render(a: RenderArgs) -> i32 {
         buffer,
         printf_limit,
         printf_at,
+        trace,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -346,7 +352,15 @@ fn render(a: RenderArgs) -> i32 {
                 })
                 .collect::<Result<_, _>>()?,
             print_limit: Some(printf_limit),
-            print_filter: printf_at.as_deref().map(parse_index).transpose()?,
+            print_filter: match (&printf_at, &trace) {
+                (Some(at), _) => Some(parse_index(at, "--printf-at")?),
+                (None, Some(t)) => Some(parse_index(t, "--trace")?),
+                (None, None) => None,
+            },
+            trace: trace
+                .as_deref()
+                .map(|t| parse_index(t, "--trace"))
+                .transpose()?,
         };
         let launch_only = opts.dispatch.is_some();
         let r = match render_with_progress(&run, opts, quiet) {

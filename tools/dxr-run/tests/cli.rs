@@ -723,3 +723,31 @@ fn printf_goes_to_stdout_also_when_a_shader_faults() {
     ]);
     assert_eq!(out, "[1, 0, 0] CS: thread 1 of 3\n");
 }
+
+#[test]
+fn trace_logs_one_pixel_and_only_its_printf_lines() {
+    let shader = workspace().join("hlsl-tests/run/trace-one-pixel.hlsl");
+    let out_png = temp("trace.png");
+    let (code, out, err) = dxr_run(&[
+        "render",
+        shader.to_str().unwrap(),
+        "--width",
+        "2",
+        "--height",
+        "1",
+        "--trace",
+        "1,0",
+        "-o",
+        out_png.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("[1, 0, 0] trace:     any-hit `Cutout`: IgnoreHit\n"),
+        "{out}"
+    );
+    assert!(
+        out.contains("[1, 0, 0] RG: tracing from pixel 1\n"),
+        "{out}"
+    );
+    assert!(!out.contains("pixel 0"), "{out}");
+}
