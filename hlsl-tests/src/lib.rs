@@ -98,6 +98,8 @@ pub struct TestFile {
     pub print_filter: Option<[u32; 3]>,
     /// `//@ trace: X,Y[,Z]`
     pub trace: Option<[u32; 3]>,
+    /// `//@ loop-limit: N`
+    pub loop_limit: Option<u64>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -137,6 +139,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut print_limit = None;
     let mut print_filter = None;
     let mut trace = None;
+    let mut loop_limit = None;
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -261,6 +264,13 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                     buffer_counts.push((name.trim().to_string(), count));
                 }
                 "expect-print" => prints.push(value.to_string()),
+                "loop-limit" => {
+                    loop_limit = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: loop-limit: N"))?,
+                    )
+                }
                 "printf-limit" => {
                     print_limit = Some(
                         value
@@ -342,6 +352,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         print_limit,
         print_filter,
         trace,
+        loop_limit,
     })
 }
 
@@ -451,6 +462,7 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         print_limit: t.print_limit,
         print_filter: t.print_filter.or(t.trace),
         trace: t.trace,
+        loop_limit: t.loop_limit,
         ..Default::default()
     };
     let r = match dxr_run::render(&run, &opts) {

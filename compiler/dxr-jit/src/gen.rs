@@ -167,6 +167,13 @@ struct Gen<'a, 'b> {
     constants: Option<cl::GlobalValue>,
     /// The module's strings (data objects).
     strings: Vec<cl::GlobalValue>,
+    /// The span of the statement being generated.
+    span: ir::Span,
+    /// Loop iterations this call may still run (see `loop_tick`).
+    budget: Variable,
+    /// Where an exhausted budget goes: a block outside every loop that reports the loop site
+    /// (its params) and leaves with the fault; created by the first loop.
+    limit_exit: Option<Block>,
 }
 
 /// The module-level symbols generated code refers to.
@@ -273,7 +280,16 @@ pub(crate) fn generate(
         alias_slots: HashMap::new(),
         constants,
         strings,
+        span: f.span,
+        budget: Variable::from_u32(0),
+        limit_exit: None,
     };
+    // Each call counts its loop iterations down from the context's limit, in a register.
+    g.budget = g.b.declare_var(types::I64);
+    let limit =
+        g.b.ins()
+            .load(types::I64, flags(), ctx, ctx_offsets::LOOP_LIMIT);
+    g.b.def_var(g.budget, limit);
     let compute = entry_point.filter(|e| e.stage == dxr_abi::Stage::Compute);
     for (i, p) in f.params.iter().enumerate() {
         if let Some(e) = compute {
@@ -338,6 +354,18 @@ pub(crate) fn generate(
         let z = g.b.ins().iconst(types::I32, 0);
         g.b.ins().return_(&[z]);
     }
+    if let Some(exit) = g.limit_exit {
+        g.b.switch_to_block(exit);
+        let site = g.b.block_params(exit).to_vec();
+        let table = g.b.ins().load(PTR, flags(), ctx, ctx_offsets::HOST);
+        let fptr =
+            g.b.ins()
+                .load(PTR, flags(), table, host_fn_offset(HostFn::LoopLimit));
+        let sig = g.host_sigs[&(HostFn::LoopLimit as u32)];
+        let call = g.b.ins().call_indirect(sig, fptr, &[ctx, site[0], site[1]]);
+        let status = g.b.inst_results(call)[0];
+        g.b.ins().jump(fault, &[BlockArg::Value(status)]);
+    }
     g.b.switch_to_block(fault);
     let status = g.b.block_params(fault)[0];
     g.b.ins().return_(&[status]);
@@ -395,16 +423,51 @@ impl Gen<'_, '_> {
     }
 
     fn block(&mut self, b: &ir::Block) -> R<()> {
-        for (s, _) in b {
+        for (s, span) in b {
             if self.terminated() {
                 self.after_terminator();
             }
+            self.span = *span;
             self.stmt(s)?;
         }
         Ok(())
     }
 
     // ---- host calls -------------------------------------------------------------------------
+
+    /// Counts one loop iteration against this call's budget; at zero the runtime stops the
+    /// thread, naming the loop at `site`. A register decrement and a branch: a memory counter
+    /// made tight loops three times slower.
+    fn loop_tick(&mut self, site: ir::Span) -> R<()> {
+        let n = self.b.use_var(self.budget);
+        let n = self.b.ins().iadd_imm_s(n, -1);
+        self.b.def_var(self.budget, n);
+        // The host call sits outside the loop, so no loop value lives across a call (that
+        // made the register allocator spill float accumulators in every iteration).
+        let exit = match self.limit_exit {
+            Some(b) => b,
+            None => {
+                let b = self.b.create_block();
+                self.b.append_block_param(b, types::I32);
+                self.b.append_block_param(b, types::I32);
+                self.b.set_cold_block(b);
+                self.limit_exit = Some(b);
+                b
+            }
+        };
+        let file = self.iconst(site.file.0 as i64);
+        let offset = self.iconst(site.start as i64);
+        let go_on = self.b.create_block();
+        self.b.ins().brif(
+            n,
+            go_on,
+            &[],
+            exit,
+            &[BlockArg::Value(file), BlockArg::Value(offset)],
+        );
+        self.b.switch_to_block(go_on);
+        Ok(())
+    }
 
     fn host_call(&mut self, h: HostFn, args: &[Value]) -> R<()> {
         let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::HOST);
@@ -1382,11 +1445,13 @@ impl Gen<'_, '_> {
                 Ok(())
             }
             ir::Stmt::Loop(body, cont) => {
+                let site = self.span;
                 let head = self.b.create_block();
                 let cblock = self.b.create_block();
                 let exit = self.b.create_block();
                 self.b.ins().jump(head, &[]);
                 self.b.switch_to_block(head);
+                self.loop_tick(site)?;
                 self.loops.push((cblock, exit));
                 self.block(body)?;
                 if !self.terminated() {

@@ -191,6 +191,9 @@ fn run_const_init(init: ConstInitFn) -> u32 {
     ) -> u32 {
         NO
     }
+    unsafe extern "C" fn loop_limit(_: *mut InvocationCtx, _: u32, _: u32) -> u32 {
+        NO
+    }
     static HOST: HostTable = HostTable {
         sysval,
         trace_ray,
@@ -205,7 +208,9 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         sample_layers,
         barrier,
         printf,
+        loop_limit,
     };
+
     let mut ctx = InvocationCtx {
         host: &HOST,
         resources: std::ptr::null(),
@@ -214,6 +219,8 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         depth: 0,
         statics: std::ptr::null_mut(),
         groupshared: std::ptr::null_mut(),
+        // Constant initializers loop over constant bounds only, however long.
+        loop_limit: u64::MAX,
     };
     // SAFETY: the function reads and writes only the constant block and its own stack.
     unsafe { init(&mut ctx) }

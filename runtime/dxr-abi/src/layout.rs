@@ -213,6 +213,10 @@ pub struct InvocationCtx {
     pub statics: *mut u8,
     /// The thread group's `groupshared` memory (compute shaders; null elsewhere).
     pub groupshared: *mut u8,
+    /// How many loop iterations one function call may run: generated code counts each call's
+    /// iterations down from it (in a register) and calls [`HostFn::LoopLimit`] at zero, a
+    /// watchdog against endless loops.
+    pub loop_limit: u64,
 }
 
 /// Byte offsets of [`InvocationCtx`] fields that generated code reads.
@@ -226,6 +230,8 @@ pub mod ctx_offsets {
     pub const STATICS: i32 = offset_of!(InvocationCtx, statics) as i32;
     /// `groupshared`
     pub const GROUPSHARED: i32 = offset_of!(InvocationCtx, groupshared) as i32;
+    /// `loop_limit`
+    pub const LOOP_LIMIT: i32 = offset_of!(InvocationCtx, loop_limit) as i32;
 }
 
 /// A scalar type in a host function signature.
@@ -277,11 +283,14 @@ pub enum HostFn {
     /// `printf(ctx, format: *const u8, format_len, args: *const u64, arg_count) -> status`:
     /// prints a line of the invocation's log ([`crate::printf`] describes the words).
     Printf = 12,
+    /// `loop_limit(ctx, file, offset) -> status`: a function call's loops ran out of budget at
+    /// the loop that starts at byte `offset` of source file `file` (always a fault).
+    LoopLimit = 13,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 13] = [
+    pub const ALL: [HostFn; 14] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -295,6 +304,7 @@ impl HostFn {
         HostFn::SampleLayers,
         HostFn::Barrier,
         HostFn::Printf,
+        HostFn::LoopLimit,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -337,6 +347,7 @@ impl HostFn {
             ],
             HostFn::Barrier => &[AbiType::U32],
             HostFn::Printf => &[AbiType::Ptr, AbiType::U32, AbiType::Ptr, AbiType::U32],
+            HostFn::LoopLimit => &[AbiType::U32, AbiType::U32],
         }
     }
 }
@@ -477,6 +488,8 @@ pub struct HostTable {
     pub barrier: unsafe extern "C" fn(*mut InvocationCtx, u32) -> u32,
     /// See [`HostFn::Printf`].
     pub printf: unsafe extern "C" fn(*mut InvocationCtx, *const u8, u32, *const u64, u32) -> u32,
+    /// See [`HostFn::LoopLimit`].
+    pub loop_limit: unsafe extern "C" fn(*mut InvocationCtx, u32, u32) -> u32,
 }
 
 /// The `mode` bits of [`HostFn::Barrier`].

@@ -1,6 +1,6 @@
 //! `DispatchRays` and the host functions generated code calls.
 
-use crate::{Bindings, Pipeline, RuntimeError};
+use crate::{Bindings, Pipeline, RuntimeError, SourceOffset};
 use corosensei::stack::DefaultStack;
 use corosensei::{Coroutine, CoroutineResult, Yielder};
 use dxr_abi::{
@@ -29,6 +29,9 @@ pub struct DispatchOptions {
     /// Keep only the `printf` lines of the thread at this dispatch index (`DispatchRaysIndex`,
     /// or `SV_DispatchThreadID`).
     pub print_filter: Option<[u32; 3]>,
+    /// Loop iterations one function call may run before its thread is stopped as an endless
+    /// loop; the dispatch then skips the threads not yet started.
+    pub loop_limit: u64,
     /// Log what the pipeline does for the thread at this dispatch index (each TraceRay, every
     /// candidate and what decided it, ReportHit, the shader that ran, the payload after it,
     /// CallShader) as `trace` lines of the print log, between its `printf` lines.
@@ -73,6 +76,7 @@ impl Default for DispatchOptions {
             print_limit: 1000,
             print_filter: None,
             trace: None,
+            loop_limit: 1 << 30,
         }
     }
 }
@@ -116,6 +120,9 @@ pub(crate) struct Shared<'a> {
     print_limit: usize,
     print_filter: Option<[u32; 3]>,
     trace: Option<[u32; 3]>,
+    loop_limit: u64,
+    /// Set when a thread ran out of loop budget: threads not yet started are skipped.
+    stop: std::sync::atomic::AtomicBool,
 }
 
 // SAFETY: `descs` points at a descriptor array that outlives the dispatch and is only read.
@@ -125,6 +132,8 @@ unsafe impl Sync for Shared<'_> {}
 #[derive(Default)]
 pub(crate) struct ThreadState {
     error: Option<String>,
+    /// Where in the source the error happened, when the runtime knows.
+    error_at: Option<SourceOffset>,
     pub(crate) rays: u64,
     pub(crate) invalid_rays: u64,
     pub(crate) invalid_flags: u64,
@@ -259,7 +268,28 @@ static HOST: HostTable = HostTable {
     sample_layers: host_sample_layers,
     barrier: host_barrier,
     printf: host_printf,
+    loop_limit: host_loop_limit,
 };
+
+unsafe extern "C" fn host_loop_limit(ctx: *mut InvocationCtx, file: u32, offset: u32) -> u32 {
+    // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
+    let ctx = unsafe { &*ctx };
+    let inv = unsafe { &*(ctx.runtime as *const Inv) };
+    inv.shared
+        .stop
+        .store(true, std::sync::atomic::Ordering::Relaxed);
+    let mut t = inv.thread.borrow_mut();
+    if t.error.is_none() {
+        t.error = Some(format!(
+            "{} shader `{}`: a loop ran more than {} iterations in one call: an endless loop? (the limit is --loop-limit; the threads not yet started were skipped)",
+            stage_of(ctx),
+            inv.shader,
+            inv.shared.loop_limit
+        ));
+        t.error_at = Some(SourceOffset { file, offset });
+    }
+    Fault::Runtime as u32
+}
 
 unsafe extern "C" fn host_printf(
     ctx: *mut InvocationCtx,
@@ -786,6 +816,7 @@ fn invoke<'a>(
         depth,
         statics: std::ptr::null_mut(),
         groupshared: std::ptr::null_mut(),
+        loop_limit: inv.shared.loop_limit,
     };
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
     unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
@@ -1327,7 +1358,7 @@ unsafe extern "C" fn host_report_hit(
         hit.attrs[..n].copy_from_slice(src);
         let inv_t = Inv {
             group: std::ptr::null(),
-            shared: inv.shared,
+                shared: inv.shared,
             thread: inv.thread,
             index: inv.index,
             ray: inv.ray,
@@ -1440,7 +1471,7 @@ struct TileResult {
     invalid_rays: u64,
     invalid_flags: u64,
     failed: u64,
-    first_error: Option<(u64, [u32; 3], String)>,
+    first_error: Option<(u64, [u32; 3], String, Option<SourceOffset>)>,
     /// (thread linear index, print order, line); trimmed to the limit on merge.
     prints: Vec<(u64, u32, PrintLine)>,
     dropped_prints: u64,
@@ -1467,15 +1498,11 @@ impl TileResult {
         self.invalid_flags += t.invalid_flags;
         if status != 0 || t.error.is_some() {
             self.failed += 1;
-            if self
-                .first_error
-                .as_ref()
-                .is_none_or(|(l, _, _)| linear < *l)
-            {
+            if self.first_error.as_ref().is_none_or(|(l, ..)| linear < *l) {
                 let msg = t
                     .error
                     .unwrap_or_else(|| format!("the shader returned fault code {status}"));
-                self.first_error = Some((linear, index, msg));
+                self.first_error = Some((linear, index, msg, t.error_at));
             }
         }
     }
@@ -1537,6 +1564,7 @@ fn run_thread<'a>(
         depth: 0,
         statics: std::ptr::null_mut(),
         groupshared,
+        loop_limit: inv.shared.loop_limit,
     };
     let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
     // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
@@ -1553,6 +1581,9 @@ fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult 
     let [w, h, _] = shared.dims;
     for y in y0..(y0 + tile).min(h) {
         for x in x0..(x0 + tile).min(w) {
+            if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return r;
+            }
             let index = [x, y, z];
             let (status, t) = run_thread(shared, index, None, std::ptr::null_mut(), None);
             let linear = (z as u64 * h as u64 + y as u64) * w as u64 + x as u64;
@@ -1570,6 +1601,9 @@ fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
         print_limit: shared.print_limit,
         ..TileResult::default()
     };
+    if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
+        return r;
+    }
     let entry = &shared.pipeline.raygen;
     let n = entry.numthreads;
     let [gx, gy, _] = shared.dims;
@@ -1792,6 +1826,8 @@ pub fn dispatch(
         print_limit: opts.print_limit,
         print_filter: opts.print_filter,
         trace: opts.trace,
+        loop_limit: opts.loop_limit.max(1),
+        stop: std::sync::atomic::AtomicBool::new(false),
     };
     let compute = pipeline.raygen.stage == Stage::Compute;
     let tile = opts.tile.max(1);
@@ -1864,9 +1900,10 @@ pub fn dispatch(
         lines: result.prints.into_iter().map(|(_, _, p)| p).collect(),
         dropped: result.dropped_prints,
     };
-    if let Some((_, pixel, message)) = result.first_error {
+    if let Some((_, pixel, message, source)) = result.first_error {
         return Err(RuntimeError::Shader {
             message,
+            source,
             pixel,
             failed_threads: result.failed,
             compute,

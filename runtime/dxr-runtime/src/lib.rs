@@ -39,6 +39,9 @@ pub enum RuntimeError {
     Shader {
         /// What happened.
         message: String,
+        /// Where in the shader source, when the runtime knows (the loop that ran out of
+        /// budget); the compiler's source map turns it into a file and line.
+        source: Option<SourceOffset>,
         /// The DispatchRaysIndex (or SV_DispatchThreadID) of the failing thread.
         pixel: [u32; 3],
         /// How many threads failed in all.
@@ -48,6 +51,15 @@ pub enum RuntimeError {
         /// What the shaders printed before and while the dispatch failed.
         prints: PrintLog,
     },
+}
+
+/// A byte offset in one of the compiled source files, as the compiler numbered them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SourceOffset {
+    /// The file's number in the compiler's source map.
+    pub file: u32,
+    /// The byte offset in it.
+    pub offset: u32,
 }
 
 impl std::fmt::Display for RuntimeError {

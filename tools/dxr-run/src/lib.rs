@@ -350,6 +350,9 @@ pub struct RenderOptions {
     pub print_filter: Option<[u32; 3]>,
     /// Log the pipeline's events for the thread at this dispatch index (`--trace`).
     pub trace: Option<[u32; 3]>,
+    /// Loop iterations a dispatch thread may run (`--loop-limit`); `None`: the runtime's
+    /// default.
+    pub loop_limit: Option<u64>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -1215,10 +1218,27 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                 .unwrap_or(DispatchOptions::default().print_limit),
             print_filter: opts.print_filter,
             trace: opts.trace,
+            loop_limit: opts
+                .loop_limit
+                .unwrap_or(DispatchOptions::default().loop_limit),
             ..Default::default()
         },
     )
-    .map_err(RunError::Runtime)?;
+    .map_err(|mut e| {
+        // A fault the runtime can place in the source: name the file and line.
+        if let dxr_runtime::RuntimeError::Shader {
+            message,
+            source: Some(at),
+            ..
+        } = &mut e
+        {
+            if (at.file as usize) < sources.len() {
+                let (name, lc) = sources.presumed(dxr_diag::FileId(at.file), at.offset);
+                *message = format!("{message}\n  --> {name}:{}:{}", lc.line, lc.column);
+            }
+        }
+        RunError::Runtime(e)
+    })?;
     let mut buffers = Vec::new();
     for b in &layout {
         match &b.kind {

@@ -276,6 +276,10 @@ struct RenderArgs {
     /// its printf lines (other threads' printf lines are skipped unless --printf-at says).
     #[arg(long, value_name = "X,Y[,Z]")]
     trace: Option<String>,
+    /// Stop a dispatch thread (and skip the threads not yet started) after this many loop
+    /// iterations over all its invocations: a watchdog against endless loops.
+    #[arg(long, value_name = "N", default_value = "1073741824")]
+    loop_limit: u64,
 }
 
 /// Parses `X,Y` or `X,Y,Z` (a dispatch index).
@@ -325,6 +329,7 @@ fn render(a: RenderArgs) -> i32 {
         printf_limit,
         printf_at,
         trace,
+        loop_limit,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -361,6 +366,7 @@ fn render(a: RenderArgs) -> i32 {
                 .as_deref()
                 .map(|t| parse_index(t, "--trace"))
                 .transpose()?,
+            loop_limit: Some(loop_limit),
         };
         let launch_only = opts.dispatch.is_some();
         let r = match render_with_progress(&run, opts, quiet) {

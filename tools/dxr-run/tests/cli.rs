@@ -751,3 +751,22 @@ fn trace_logs_one_pixel_and_only_its_printf_lines() {
     );
     assert!(!out.contains("pixel 0"), "{out}");
 }
+
+#[test]
+fn an_endless_loop_stops_with_its_location() {
+    let shader = workspace().join("hlsl-tests/run/endless-loop.hlsl");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        shader.to_str().unwrap(),
+        "--dispatch",
+        "2",
+        "--loop-limit",
+        "100000",
+    ]);
+    assert_eq!(code, 4, "{err}");
+    assert!(
+        err.contains("a loop ran more than 100000 iterations"),
+        "{err}"
+    );
+    assert!(err.contains("endless-loop.hlsl:12:5"), "{err}");
+}
