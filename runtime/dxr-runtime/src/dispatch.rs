@@ -909,6 +909,20 @@ fn commit(st: &mut TraceState, hit: HitInfo) -> Decision {
 }
 
 fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut u8) -> u32 {
+    // Two instances, so that the untraced one (every thread but one) carries no trace code.
+    if inv.traced() {
+        trace_ray_as::<true>(ctx, inv, args, payload)
+    } else {
+        trace_ray_as::<false>(ctx, inv, args, payload)
+    }
+}
+
+fn trace_ray_as<const TRACED: bool>(
+    ctx: &InvocationCtx,
+    inv: &Inv,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+) -> u32 {
     let shared = inv.shared;
     let pipeline = shared.pipeline;
     if ctx.depth >= pipeline.max_recursion_depth {
@@ -941,7 +955,7 @@ fn trace_ray(ctx: &InvocationCtx, inv: &Inv, args: &TraceRayArgs, payload: *mut 
         inv.thread.borrow_mut().invalid_rays += 1;
     }
     let depth = ctx.depth + 1;
-    let traced = inv.traced();
+    let traced = TRACED;
     if traced {
         let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
         inv.trace_line(
