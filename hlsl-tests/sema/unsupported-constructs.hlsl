@@ -18,8 +18,6 @@ struct Packed { uint lo : 4; uint hi; };
 //                        ^ error[E0211]: bitfields are not supported yet: `lo`
 //                        = use a whole integer field and shifts and masks
 class Circle { float r; float Area() { return 3.14 * r * r; } };
-struct V { float x; V operator+(V o) { V v; v.x = x + o.x; return v; } };
-//                    ^^^^^^^^^ error[E0211]: operator overloading (`operator+`) is not supported yet
 
 [numthreads(1, 1, 1)]
 void CS() {

@@ -2981,3 +2981,52 @@ fn unescape(s: &str) -> Result<String, String> {
     }
     Ok(out)
 }
+
+impl Sema<'_> {
+    /// A member operator of HLSL 2021 (`a + b` as `a.operator+(b)`, `-a`, `a[i]`) when `recv`
+    /// is a struct; `None` leaves the built-in operator to apply.
+    pub(crate) fn struct_operator(
+        &mut self,
+        cx: &mut FnCx,
+        recv: &Val,
+        op: &str,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Option<Val> {
+        let Val::Place(place, Type::Struct(sid)) = recv else {
+            return None;
+        };
+        let name = ast::Ident {
+            name: format!("operator{op}"),
+            span,
+        };
+        let own: Vec<ir::FuncId> = self
+            .methods
+            .get(sid)
+            .map(|ms| {
+                ms.iter()
+                    .filter(|(n, _)| *n == name.name)
+                    .map(|(_, f)| *f)
+                    .collect()
+            })
+            .unwrap_or_default();
+        let (cands, place, ty) = if !own.is_empty() {
+            (own, place.clone(), Type::Struct(*sid))
+        } else if let Some((b, inherited)) = self.base_methods(*sid, &name.name) {
+            let mut p = place.clone();
+            p.path.push(ir::PlaceElem::Base(b));
+            (inherited, p, Type::Struct(b))
+        } else {
+            let s = self.module.struct_def(*sid).name.clone();
+            for a in args {
+                let _ = self.expr(cx, a);
+            }
+            self.error(
+                Diagnostic::error("E0221", span, format!("`{s}` defines no `operator{op}`"))
+                    .with_label(format!("`{op}` on a `{s}`")),
+            );
+            return Some(Val::Poison);
+        };
+        Some(self.user_call(cx, &cands, &name, args, span, Some((place, ty))))
+    }
+}

@@ -337,7 +337,13 @@ impl Sema<'_> {
                 self.short_circuit(cx, *op == ast::BinOp::LogAnd, a, b, e.span)
             }
             K::Binary(op, a, b) => {
-                let (Some(a), Some(b)) = (self.value(cx, a), self.value(cx, b)) else {
+                let va = self.expr(cx, a);
+                if let Some(v) =
+                    self.struct_operator(cx, &va, op.symbol(), std::slice::from_ref(b), e.span)
+                {
+                    return v;
+                }
+                let (Some(a), Some(b)) = (self.use_value(cx, va, a.span), self.value(cx, b)) else {
                     return Val::Poison;
                 };
                 match self.binary(cx, binop(*op), a, b, e.span) {
@@ -465,6 +471,11 @@ impl Sema<'_> {
                     }
                 }
                 let base = self.expr(cx, base);
+                if let Some(v) =
+                    self.struct_operator(cx, &base, "[]", std::slice::from_ref(index), e.span)
+                {
+                    return v;
+                }
                 self.index(cx, base, index, e.span)
             }
             K::InitList(_) => {
@@ -1143,7 +1154,16 @@ impl Sema<'_> {
             }
             U::Plus => self.expr(cx, a),
             U::Neg | U::Not | U::BitNot => {
-                let Some((v, ty)) = self.value(cx, a) else {
+                let va = self.expr(cx, a);
+                let symbol = match op {
+                    U::Neg => "-",
+                    U::Not => "!",
+                    _ => "~",
+                };
+                if let Some(v) = self.struct_operator(cx, &va, symbol, &[], span) {
+                    return v;
+                }
+                let Some((v, ty)) = self.use_value(cx, va, a.span) else {
                     return Val::Poison;
                 };
                 let k = ty.scalar_kind().unwrap_or(ScalarKind::Int);

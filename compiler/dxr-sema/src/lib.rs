@@ -1735,18 +1735,25 @@ impl<'a> Sema<'a> {
         if f.name.name.starts_with("operator")
             && !f.name.name[8..].starts_with(|c: char| c.is_alphanumeric() || c == '_')
         {
-            self.error(
-                Diagnostic::error(
-                    "E0211",
-                    f.name.span,
-                    format!(
-                        "operator overloading (`{}`) is not supported yet",
-                        f.name.name
-                    ),
-                )
-                .with_label("user-defined operator"),
-            );
-            return None;
+            // HLSL 2021 overloads member operators only, and not `&&`, `||`, `=` or `()`.
+            let why = match &f.name.name[8..] {
+                "&&" | "||" => Some("HLSL does not allow overloading `&&` and `||`"),
+                "=" => Some("HLSL does not allow overloading assignment"),
+                "()" => Some("`operator()` is not supported yet"),
+                _ if this.is_none() => Some("HLSL 2021 overloads operators as struct members only"),
+                _ => None,
+            };
+            if let Some(why) = why {
+                self.error(
+                    Diagnostic::error(
+                        "E0211",
+                        f.name.span,
+                        format!("`{}` cannot be declared: {why}", f.name.name),
+                    )
+                    .with_label("user-defined operator"),
+                );
+                return None;
+            }
         }
         let ret = self.resolve_type(&f.ret);
         let mut params = Vec::new();
