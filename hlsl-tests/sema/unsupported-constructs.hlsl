@@ -33,8 +33,8 @@ void CS() {
 //             ^^^ error[E0211]: `ddx` is not supported yet
 //             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have
     Out[2] = textures[1].SampleLevel(S, float2(0, 0), 0).x;
-    Out[3] = textures[0].Gather(S, float2(0, 0)).x;
-//                       ^^^^^^ error[E0211]: `Gather` is not supported yet
+    Out[3] = textures[0].CalculateLevelOfDetail(S, float2(0, 0));
+//                       ^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `CalculateLevelOfDetail` is not supported yet
 //                       = spec/hlsl-subset.md lists the resource methods that are supported
     Circle c;
     c.r = 2;

@@ -660,6 +660,19 @@ pub enum ExprKind {
     /// Reads the expression's type from a byte-address buffer at a byte address; out of range
     /// reads 0.
     RawLoad(GlobalId, ExprId),
+    /// `tex.Gather*(sampler, uv)`: one channel (0–3 for red–alpha) of the four texels that
+    /// bilinear filtering at `uv` would blend, in D3D's order: (u0, v1), (u1, v1), (u1, v0),
+    /// (u0, v0).
+    Gather {
+        /// The Texture2D.
+        texture: GlobalId,
+        /// The SamplerState (its address modes count; its filter does not).
+        sampler: GlobalId,
+        /// float2 texture coordinates.
+        uv: ExprId,
+        /// The channel.
+        channel: u8,
+    },
     /// `tex.SampleLevel(sampler, uv, lod)`: float4 (or the texel type widened to 4).
     Sample {
         /// The Texture2D.

@@ -457,6 +457,18 @@ impl Printer<'_> {
                 self.m.global(*g).name,
                 self.expr(*a)
             ),
+            ExprKind::Gather {
+                texture,
+                sampler,
+                uv,
+                channel,
+            } => format!(
+                "gather.{ty}({}, {}, {}, {})",
+                self.m.global(*texture).name,
+                self.m.global(*sampler).name,
+                self.expr(*uv),
+                ["r", "g", "b", "a"][*channel as usize & 3]
+            ),
             ExprKind::Sample {
                 texture,
                 sampler,

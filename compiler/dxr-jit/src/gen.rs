@@ -2173,6 +2173,32 @@ impl Gen<'_, '_> {
                 self.b.switch_to_block(done);
                 Ok(self.b.block_params(done)[0])
             }
+            ExprKind::Gather {
+                texture,
+                sampler,
+                uv,
+                channel,
+            } => {
+                let (
+                    ir::GlobalKind::Resource { slot: ts, .. },
+                    ir::GlobalKind::Resource { slot: ss, .. },
+                ) = (&self.m.global(*texture).kind, &self.m.global(*sampler).kind)
+                else {
+                    return err("gather from a non-resource");
+                };
+                let (ts, ss) = (*ts, *ss);
+                let uvt = self.f.expr(*uv).ty.clone();
+                let uvv = self.expr(*uv)?;
+                let u = self.lane(uvv, &uvt, 0);
+                let v = self.lane(uvv, &uvt, 1);
+                let s = self.slot(16);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                let tsv = self.slot_value(ts);
+                let ssv = self.slot_value(ss);
+                let c = self.iconst(*channel as i64);
+                self.host_call(HostFn::Gather, &[tsv, ssv, u, v, c, out])?;
+                self.load_value(&ty, out, 0)
+            }
             ExprKind::Sample {
                 texture,
                 sampler,

@@ -194,6 +194,17 @@ fn run_const_init(init: ConstInitFn) -> u32 {
     unsafe extern "C" fn loop_limit(_: *mut InvocationCtx, _: u32, _: u32) -> u32 {
         NO
     }
+    unsafe extern "C" fn gather(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: f32,
+        _: f32,
+        _: u32,
+        _: *mut u32,
+    ) -> u32 {
+        NO
+    }
     static HOST: HostTable = HostTable {
         sysval,
         trace_ray,
@@ -209,6 +220,7 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         barrier,
         printf,
         loop_limit,
+        gather,
     };
 
     let mut ctx = InvocationCtx {

@@ -2310,6 +2310,33 @@ impl Sema<'_> {
                     "GetDimensions" => {
                         self.get_dimensions(cx, g, &[I::Width, I::Height], m, args, span)
                     }
+                    "Gather" | "GatherRed" | "GatherGreen" | "GatherBlue" | "GatherAlpha"
+                        if sampled =>
+                    {
+                        if args.len() != 2 && args.len() != 3 {
+                            self.arity(m, args, 2, span);
+                            return Val::Poison;
+                        }
+                        let Some((sampler, uv)) =
+                            self.sampler_and_uv(cx, g, &args[0], &args[1], args.get(2), span)
+                        else {
+                            return Val::Poison;
+                        };
+                        let channel = match method {
+                            "GatherGreen" => 1,
+                            "GatherBlue" => 2,
+                            "GatherAlpha" => 3,
+                            _ => 0,
+                        };
+                        let t = Type::vec(*k, 4);
+                        let e = ExprKind::Gather {
+                            texture: g,
+                            sampler,
+                            uv,
+                            channel,
+                        };
+                        Val::Value(cx.push(e, t.clone(), span), t)
+                    }
                     "SampleLevel" | "SampleGrad" if sampled => {
                         let want = if method == "SampleLevel" { 3 } else { 4 };
                         if args.len() != want && args.len() != want + 1 {
@@ -2317,58 +2344,11 @@ impl Sema<'_> {
                             return Val::Poison;
                         }
 
-                        let sampler = match self.expr(cx, &args[0]) {
-                            Val::Place(
-                                ir::Place {
-                                    root: ir::PlaceRoot::Global(s),
-                                    ..
-                                },
-                                Type::Resource(R::Sampler),
-                            ) => s,
-                            Val::Poison => return Val::Poison,
-                            _ => {
-                                self.error(
-                                    Diagnostic::error(
-                                        "E0235",
-                                        args[0].span,
-                                        "the first argument must be a `SamplerState`",
-                                    )
-                                    .with_label("not a sampler"),
-                                );
-                                return Val::Poison;
-                            }
-                        };
-                        let f2 = Type::vec(ScalarKind::Float, 2);
-                        let Some(mut uv) = self
-                            .value(cx, &args[1])
-                            .and_then(|v| self.coerce(cx, v, &f2, args[1].span))
+                        let Some((sampler, uv)) =
+                            self.sampler_and_uv(cx, g, &args[0], &args[1], args.get(want), span)
                         else {
                             return Val::Poison;
                         };
-                        if let Some(off) = args.get(want) {
-                            // A texel offset moves the sample point by whole texels:
-                            // uv + offset / (width, height).
-                            let Some(o) = self.value(cx, off).and_then(|v| {
-                                self.coerce(cx, v, &Type::vec(ScalarKind::Int, 2), off.span)
-                            }) else {
-                                return Val::Poison;
-                            };
-                            let o = cx.push(ExprKind::Convert(o), f2.clone(), span);
-                            let w = cx.push(ExprKind::ResourceInfo(g, I::Width), Type::UINT, span);
-                            let h = cx.push(ExprKind::ResourceInfo(g, I::Height), Type::UINT, span);
-                            let size = cx.push(
-                                ExprKind::Compose(vec![w, h]),
-                                Type::vec(ScalarKind::Uint, 2),
-                                span,
-                            );
-                            let size = cx.push(ExprKind::Convert(size), f2.clone(), span);
-                            let d = cx.push(
-                                ExprKind::Binary(ir::BinaryOp::Div, o, size),
-                                f2.clone(),
-                                span,
-                            );
-                            uv = cx.push(ExprKind::Binary(ir::BinaryOp::Add, uv, d), f2, span);
-                        }
                         // [policy] Textures have one mip level, so SampleGrad samples level 0.
                         let lod = if method == "SampleLevel" {
                             let Some(l) = self
@@ -3028,5 +3008,67 @@ impl Sema<'_> {
             return Some(Val::Poison);
         };
         Some(self.user_call(cx, &cands, &name, args, span, Some((place, ty))))
+    }
+}
+
+impl Sema<'_> {
+    /// The `SamplerState` and float2 coordinates of a Texture2D sampling method, moved by the
+    /// optional texel offset: uv + offset / (width, height).
+    fn sampler_and_uv(
+        &mut self,
+        cx: &mut FnCx,
+        texture: ir::GlobalId,
+        sampler: &ast::Expr,
+        uv: &ast::Expr,
+        offset: Option<&ast::Expr>,
+        span: Span,
+    ) -> Option<(ir::GlobalId, ir::ExprId)> {
+        use ir::ResourceInfo as I;
+        let s = match self.expr(cx, sampler) {
+            Val::Place(
+                ir::Place {
+                    root: ir::PlaceRoot::Global(s),
+                    ..
+                },
+                Type::Resource(ir::ResourceType::Sampler),
+            ) => s,
+            Val::Poison => return None,
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0235",
+                        sampler.span,
+                        "the first argument must be a `SamplerState`",
+                    )
+                    .with_label("not a sampler"),
+                );
+                return None;
+            }
+        };
+        let f2 = Type::vec(ScalarKind::Float, 2);
+        let mut uv = self
+            .value(cx, uv)
+            .and_then(|v| self.coerce(cx, v, &f2, uv.span))?;
+        if let Some(off) = offset {
+            let o = self
+                .value(cx, off)
+                .and_then(|v| self.coerce(cx, v, &Type::vec(ScalarKind::Int, 2), off.span))?;
+            let o = cx.push(ExprKind::Convert(o), f2.clone(), span);
+            let w = cx.push(ExprKind::ResourceInfo(texture, I::Width), Type::UINT, span);
+            let h = cx.push(ExprKind::ResourceInfo(texture, I::Height), Type::UINT, span);
+            let size = cx.push(
+                ExprKind::Compose(vec![w, h]),
+                Type::vec(ScalarKind::Uint, 2),
+                span,
+            );
+            let size = cx.push(ExprKind::Convert(size), f2.clone(), span);
+            let d = cx.push(
+                ExprKind::Binary(ir::BinaryOp::Div, o, size),
+                f2.clone(),
+                span,
+            );
+            uv = cx.push(ExprKind::Binary(ir::BinaryOp::Add, uv, d), f2, span);
+        }
+        Some((s, uv))
     }
 }

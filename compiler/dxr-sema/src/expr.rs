@@ -148,6 +148,17 @@ impl FnCx {
             ExprKind::MatrixResize(m) => ExprKind::MatrixResize(self.clone_expr(m)),
             ExprKind::ResourceInfo(..) | ExprKind::ResourceSlot(_) => e.kind,
             ExprKind::RawLoad(g, a) => ExprKind::RawLoad(g, self.clone_expr(a)),
+            ExprKind::Gather {
+                texture,
+                sampler,
+                uv,
+                channel,
+            } => ExprKind::Gather {
+                texture,
+                sampler,
+                uv: self.clone_expr(uv),
+                channel,
+            },
             ExprKind::Sample {
                 texture,
                 sampler,

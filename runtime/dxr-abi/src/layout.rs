@@ -286,11 +286,14 @@ pub enum HostFn {
     /// `loop_limit(ctx, file, offset) -> status`: a function call's loops ran out of budget at
     /// the loop that starts at byte `offset` of source file `file` (always a fault).
     LoopLimit = 13,
+    /// `gather(ctx, texture_slot, sampler_slot, u, v, channel, out: *mut u32x4) -> status`:
+    /// `Texture2D.Gather*` — one channel of the four texels bilinear filtering would blend.
+    Gather = 14,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 14] = [
+    pub const ALL: [HostFn; 15] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -305,6 +308,7 @@ impl HostFn {
         HostFn::Barrier,
         HostFn::Printf,
         HostFn::LoopLimit,
+        HostFn::Gather,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -348,6 +352,14 @@ impl HostFn {
             HostFn::Barrier => &[AbiType::U32],
             HostFn::Printf => &[AbiType::Ptr, AbiType::U32, AbiType::Ptr, AbiType::U32],
             HostFn::LoopLimit => &[AbiType::U32, AbiType::U32],
+            HostFn::Gather => &[
+                AbiType::U32,
+                AbiType::U32,
+                AbiType::F32,
+                AbiType::F32,
+                AbiType::U32,
+                AbiType::Ptr,
+            ],
         }
     }
 }
@@ -490,6 +502,8 @@ pub struct HostTable {
     pub printf: unsafe extern "C" fn(*mut InvocationCtx, *const u8, u32, *const u64, u32) -> u32,
     /// See [`HostFn::LoopLimit`].
     pub loop_limit: unsafe extern "C" fn(*mut InvocationCtx, u32, u32) -> u32,
+    /// See [`HostFn::Gather`].
+    pub gather: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, f32, f32, u32, *mut u32) -> u32,
 }
 
 /// The `mode` bits of [`HostFn::Barrier`].

@@ -269,7 +269,60 @@ static HOST: HostTable = HostTable {
     barrier: host_barrier,
     printf: host_printf,
     loop_limit: host_loop_limit,
+    gather: host_gather,
 };
+
+/// `Texture2D.Gather*`: `channel` of the 2×2 texels bilinear filtering at (u, v) would blend
+/// (level 0, the sampler's address modes; border texels read 0), in D3D's order (u0, v1),
+/// (u1, v1), (u1, v0), (u0, v0). Missing components read 0, alpha 1.
+unsafe extern "C" fn host_gather(
+    ctx: *mut InvocationCtx,
+    tex: u32,
+    sampler: u32,
+    u: f32,
+    v: f32,
+    channel: u32,
+    out: *mut u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as in host_sample; `out` has room for four words.
+        let ctx = unsafe { &*ctx };
+        let (t, s) = unsafe {
+            (
+                &*ctx.resources.offset(tex as i32 as isize),
+                &*ctx.resources.offset(sampler as i32 as isize),
+            )
+        };
+        let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
+        let (w, h) = (t.width as i64, t.height as i64);
+        let comps = (t.stride / 4).clamp(1, 4) as usize;
+        let c = (channel as usize).min(3);
+        if w == 0 || h == 0 || t.data.is_null() {
+            out.copy_from_slice(&[0; 4]);
+            return 0;
+        }
+        // SAFETY: the texture holds width × height texels of `comps` words on level 0.
+        let words =
+            unsafe { std::slice::from_raw_parts(t.data as *const u32, (w * h) as usize * comps) };
+        let fetch = |x: i64, y: i64| -> u32 {
+            match (address(s.height, x, w), address(s.depth, y, h)) {
+                (Some(x), Some(y)) if c < comps => words[(y * w + x) as usize * comps + c],
+                (Some(_), Some(_)) if c == 3 => 1.0f32.to_bits(),
+                _ => 0,
+            }
+        };
+        let x0 = (u * w as f32 - 0.5).floor() as i64;
+        let y0 = (v * h as f32 - 0.5).floor() as i64;
+        out.copy_from_slice(&[
+            fetch(x0, y0 + 1),
+            fetch(x0 + 1, y0 + 1),
+            fetch(x0 + 1, y0),
+            fetch(x0, y0),
+        ]);
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
 
 unsafe extern "C" fn host_loop_limit(ctx: *mut InvocationCtx, file: u32, offset: u32) -> u32 {
     // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
