@@ -1964,26 +1964,8 @@ impl Sema<'_> {
                     }
                     return Val::Poison;
                 }
-                let sampler = match self.expr(cx, &args[0]) {
-                    Val::Place(
-                        ir::Place {
-                            root: ir::PlaceRoot::Global(s),
-                            ..
-                        },
-                        Type::Resource(ir::ResourceType::Sampler),
-                    ) => s,
-                    Val::Poison => return Val::Poison,
-                    _ => {
-                        self.error(
-                            Diagnostic::error(
-                                "E0235",
-                                args[0].span,
-                                "the first argument must be a `SamplerState`",
-                            )
-                            .with_label("not a sampler"),
-                        );
-                        return Val::Poison;
-                    }
+                let Some(sampler) = self.sampler_arg(cx, &args[0]) else {
+                    return Val::Poison;
                 };
                 // Coordinates as float4 lanes: 1D takes u, 1D arrays (u, slice), the others
                 // (u, v, layer) or a direction, cube arrays (direction, cube).
@@ -3012,6 +2994,31 @@ impl Sema<'_> {
 }
 
 impl Sema<'_> {
+    /// A sampling method's `SamplerState` argument.
+    fn sampler_arg(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<ir::GlobalId> {
+        match self.expr(cx, e) {
+            Val::Place(
+                ir::Place {
+                    root: ir::PlaceRoot::Global(s),
+                    ..
+                },
+                Type::Resource(ir::ResourceType::Sampler),
+            ) => Some(s),
+            Val::Poison => None,
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0235",
+                        e.span,
+                        "the first argument must be a `SamplerState`",
+                    )
+                    .with_label("not a sampler"),
+                );
+                None
+            }
+        }
+    }
+
     /// The `SamplerState` and float2 coordinates of a Texture2D sampling method, moved by the
     /// optional texel offset: uv + offset / (width, height).
     fn sampler_and_uv(
@@ -3024,27 +3031,7 @@ impl Sema<'_> {
         span: Span,
     ) -> Option<(ir::GlobalId, ir::ExprId)> {
         use ir::ResourceInfo as I;
-        let s = match self.expr(cx, sampler) {
-            Val::Place(
-                ir::Place {
-                    root: ir::PlaceRoot::Global(s),
-                    ..
-                },
-                Type::Resource(ir::ResourceType::Sampler),
-            ) => s,
-            Val::Poison => return None,
-            _ => {
-                self.error(
-                    Diagnostic::error(
-                        "E0235",
-                        sampler.span,
-                        "the first argument must be a `SamplerState`",
-                    )
-                    .with_label("not a sampler"),
-                );
-                return None;
-            }
-        };
+        let s = self.sampler_arg(cx, sampler)?;
         let f2 = Type::vec(ScalarKind::Float, 2);
         let mut uv = self
             .value(cx, uv)
