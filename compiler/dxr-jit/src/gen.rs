@@ -1755,6 +1755,17 @@ impl Gen<'_, '_> {
 
     /// A binding slot as an i32 for host calls: constant, or an alias's element slot (−1 when
     /// its index was out of range).
+    /// The binding slots of a sampling expression's texture and sampler.
+    fn texture_sampler_slots(&self, texture: ir::GlobalId, sampler: ir::GlobalId) -> R<(u32, u32)> {
+        match (&self.m.global(texture).kind, &self.m.global(sampler).kind) {
+            (
+                ir::GlobalKind::Resource { slot: ts, .. },
+                ir::GlobalKind::Resource { slot: ss, .. },
+            ) => Ok((*ts, *ss)),
+            _ => err("sampling from a non-resource"),
+        }
+    }
+
     fn slot_value(&mut self, slot: u32) -> Value {
         if slot & dxr_abi::RESOURCE_ALIAS_BIT == 0 {
             return self.iconst(slot as i64);
@@ -2179,14 +2190,7 @@ impl Gen<'_, '_> {
                 uv,
                 channel,
             } => {
-                let (
-                    ir::GlobalKind::Resource { slot: ts, .. },
-                    ir::GlobalKind::Resource { slot: ss, .. },
-                ) = (&self.m.global(*texture).kind, &self.m.global(*sampler).kind)
-                else {
-                    return err("gather from a non-resource");
-                };
-                let (ts, ss) = (*ts, *ss);
+                let (ts, ss) = self.texture_sampler_slots(*texture, *sampler)?;
                 let uvt = self.f.expr(*uv).ty.clone();
                 let uvv = self.expr(*uv)?;
                 let u = self.lane(uvv, &uvt, 0);
@@ -2205,14 +2209,7 @@ impl Gen<'_, '_> {
                 uv,
                 lod,
             } => {
-                let (
-                    ir::GlobalKind::Resource { slot: ts, .. },
-                    ir::GlobalKind::Resource { slot: ss, .. },
-                ) = (&self.m.global(*texture).kind, &self.m.global(*sampler).kind)
-                else {
-                    return err("sample from a non-resource");
-                };
-                let (ts, ss) = (*ts, *ss);
+                let (ts, ss) = self.texture_sampler_slots(*texture, *sampler)?;
                 let uvt = self.f.expr(*uv).ty.clone();
                 let uvv = self.expr(*uv)?;
                 let l = self.expr(*lod)?;

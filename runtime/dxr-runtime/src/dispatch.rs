@@ -272,6 +272,24 @@ static HOST: HostTable = HostTable {
     gather: host_gather,
 };
 
+/// The descriptors of a texture and a sampler slot.
+///
+/// # Safety
+/// `ctx.resources` must cover both slots; slot −1 (a resource-array index out of range) is the
+/// null descriptor in front of the array.
+unsafe fn texture_and_sampler(
+    ctx: &InvocationCtx,
+    tex: u32,
+    sampler: u32,
+) -> (&ResourceDesc, &ResourceDesc) {
+    unsafe {
+        (
+            &*ctx.resources.offset(tex as i32 as isize),
+            &*ctx.resources.offset(sampler as i32 as isize),
+        )
+    }
+}
+
 /// `Texture2D.Gather*`: `channel` of the 2×2 texels bilinear filtering at (u, v) would blend
 /// (level 0, the sampler's address modes; border texels read 0), in D3D's order (u0, v1),
 /// (u1, v1), (u1, v0), (u0, v0). Missing components read 0, alpha 1.
@@ -287,12 +305,8 @@ unsafe extern "C" fn host_gather(
     catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: as in host_sample; `out` has room for four words.
         let ctx = unsafe { &*ctx };
-        let (t, s) = unsafe {
-            (
-                &*ctx.resources.offset(tex as i32 as isize),
-                &*ctx.resources.offset(sampler as i32 as isize),
-            )
-        };
+        // SAFETY: the slots are the library's own.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
         let (w, h) = (t.width as i64, t.height as i64);
         let comps = (t.stride / 4).clamp(1, 4) as usize;
@@ -522,13 +536,8 @@ unsafe extern "C" fn host_sample(
         // SAFETY: generated code passes its ctx, whose descriptor array covers every slot the
         // library declares, and room for four floats.
         let ctx = unsafe { &*ctx };
-        let (t, s) = unsafe {
-            (
-                // Slot −1 (a resource-array index out of range) is the null descriptor.
-                &*ctx.resources.offset(tex as i32 as isize),
-                &*ctx.resources.offset(sampler as i32 as isize),
-            )
-        };
+        // SAFETY: the slots are the library's own.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
         out.copy_from_slice(&sample_layer(t, s.width != 0, (s.height, s.depth), 0, u, v));
         0
@@ -578,13 +587,8 @@ unsafe extern "C" fn host_sample_layers(
     catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: as for `host_sample`; `coords` points at four floats.
         let ctx = unsafe { &*ctx };
-        let (t, s) = unsafe {
-            (
-                // Slot −1 (a resource-array index out of range) is the null descriptor.
-                &*ctx.resources.offset(tex as i32 as isize),
-                &*ctx.resources.offset(sampler as i32 as isize),
-            )
-        };
+        // SAFETY: the slots are the library's own.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let c = unsafe { std::slice::from_raw_parts(coords, 4) };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
         let linear = s.width != 0;
