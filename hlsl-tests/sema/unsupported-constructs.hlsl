@@ -4,8 +4,8 @@
 RWStructuredBuffer<float> Out;
 Texture2D<float4> textures[] : register(t0);
 SamplerComparisonState shadowSampler;
-AppendStructuredBuffer<float> appended;
-//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `AppendStructuredBuffer` is not supported yet
+RasterizerOrderedBuffer<float> ordered;
+//^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `RasterizerOrderedBuffer` is not supported yet
 //= spec/hlsl-subset.md lists what is supported
 SamplerState S;
 Buffer<double> doubles;

@@ -100,6 +100,8 @@ pub struct TestFile {
     pub trace: Option<[u32; 3]>,
     /// `//@ loop-limit: N`
     pub loop_limit: Option<u64>,
+    /// `//@ expect-counter: NAME = N`: a structured buffer's hidden counter after the run.
+    pub counters: Vec<(String, u32)>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -140,6 +142,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut print_filter = None;
     let mut trace = None;
     let mut loop_limit = None;
+    let mut counters = Vec::new();
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -264,6 +267,16 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                     buffer_counts.push((name.trim().to_string(), count));
                 }
                 "expect-print" => prints.push(value.to_string()),
+                "expect-counter" => {
+                    let (name, v) = value
+                        .split_once('=')
+                        .ok_or_else(|| format!("line {n}: expect-counter: NAME = N"))?;
+                    let v = v
+                        .trim()
+                        .parse()
+                        .map_err(|_| format!("line {n}: expect-counter: NAME = N"))?;
+                    counters.push((name.trim().to_string(), v));
+                }
                 "loop-limit" => {
                     loop_limit = Some(
                         value
@@ -353,6 +366,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         print_filter,
         trace,
         loop_limit,
+        counters,
     })
 }
 
@@ -489,12 +503,21 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         )];
     }
     let mut problems = Vec::new();
-    if t.pixels.is_empty() && t.buffers.is_empty() && t.prints.is_empty() {
+    if t.pixels.is_empty() && t.buffers.is_empty() && t.prints.is_empty() && t.counters.is_empty() {
         problems.push(
             "a run test needs at least one `//@ expect-pixel:`, `//@ expect-buffer:` or `//@ expect-print:`".to_string(),
         );
     }
     check_prints(t, &r.stats.prints, &mut problems);
+    for (name, want) in &t.counters {
+        match r.counters.iter().find(|(n, _)| n == name) {
+            Some((_, got)) if got == want => {}
+            Some((_, got)) => {
+                problems.push(format!("counter of `{name}` is {got}, expected {want}"))
+            }
+            None => problems.push(format!("no writable structured buffer `{name}`")),
+        }
+    }
     for (name, want, tol) in &t.buffers {
         let Some(b) = r.buffers.iter().find(|b| &b.name == name) else {
             problems.push(format!("no writable buffer `{name}` in the shader"));

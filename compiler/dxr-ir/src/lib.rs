@@ -126,12 +126,27 @@ pub enum ResourceType {
         writable: bool,
         /// `StructuredBuffer` (as opposed to a typed `Buffer`).
         structured: bool,
+        /// `AppendStructuredBuffer` / `ConsumeStructuredBuffer` (written, read through the
+        /// hidden counter only).
+        stream: Stream,
     },
     /// `ByteAddressBuffer` / `RWByteAddressBuffer`: bytes addressed in multiples of 4.
     ByteAddress {
         /// `RWByteAddressBuffer`
         writable: bool,
     },
+}
+
+/// What kind of structured buffer a stream of elements is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Stream {
+    /// Indexed by element (`StructuredBuffer`, `RWStructuredBuffer`, typed buffers).
+    #[default]
+    Indexed,
+    /// `AppendStructuredBuffer<T>`: `Append(value)` only.
+    Append,
+    /// `ConsumeStructuredBuffer<T>`: `Consume()` only.
+    Consume,
 }
 
 /// What `ExprKind::ResourceInfo` reads from a resource descriptor.
@@ -796,6 +811,16 @@ pub enum Stmt {
         /// The lanes, in order.
         args: Vec<ExprId>,
     },
+    /// `old = counter; counter += delta` on a structured buffer's hidden counter, atomically
+    /// (`IncrementCounter`, `DecrementCounter`, `Append`, `Consume`).
+    CounterAdd {
+        /// The buffer.
+        buffer: GlobalId,
+        /// +1 or −1.
+        delta: i32,
+        /// Receives the counter's value before the change (`uint`).
+        old: LocalId,
+    },
     /// `IgnoreHit()`: ends the any-hit shader; never returns.
     IgnoreHit,
     /// `AcceptHitAndEndSearch()`: ends the any-hit shader and the search; never returns.
@@ -1008,8 +1033,19 @@ impl Module {
             Type::Resource(ResourceType::Sampler) => "SamplerState".into(),
             Type::Resource(ResourceType::Buffer {
                 elem,
+                stream: Stream::Append,
+                ..
+            }) => format!("AppendStructuredBuffer<{}>", self.type_name(elem)),
+            Type::Resource(ResourceType::Buffer {
+                elem,
+                stream: Stream::Consume,
+                ..
+            }) => format!("ConsumeStructuredBuffer<{}>", self.type_name(elem)),
+            Type::Resource(ResourceType::Buffer {
+                elem,
                 writable,
                 structured,
+                ..
             }) => format!(
                 "{}{}<{}>",
                 if *writable { "RW" } else { "" },

@@ -256,6 +256,14 @@ impl Printer<'_> {
                     self.expr(*v)
                 );
             }
+            Stmt::CounterAdd { buffer, delta, old } => {
+                let _ = writeln!(
+                    out,
+                    "{ind}l{} = counter_add {} {delta:+}",
+                    old.0,
+                    self.m.global(*buffer).name
+                );
+            }
             Stmt::Printf { format, args } => {
                 let args: Vec<String> = args.iter().map(|a| self.expr(*a)).collect();
                 let f = self

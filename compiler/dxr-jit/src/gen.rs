@@ -1520,6 +1520,19 @@ impl Gen<'_, '_> {
                 );
                 self.host_call(HostFn::Barrier, &[mode])
             }
+            ir::Stmt::CounterAdd { buffer, delta, old } => {
+                let ir::GlobalKind::Resource { slot, .. } = self.m.global(*buffer).kind else {
+                    return err("a counter on a non-resource");
+                };
+                let s = self.slot(4);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                let sv = self.slot_value(slot);
+                let d = self.iconst(*delta as i64);
+                self.host_call(HostFn::CounterAdd, &[sv, d, out])?;
+                let v = self.b.ins().load(types::I32, flags(), out, 0);
+                let p = ir::Place::root(ir::PlaceRoot::Local(*old));
+                self.write(&p, v)
+            }
             ir::Stmt::Printf { format, args } => {
                 // One 64-bit word a lane, in a stack buffer.
                 let s = self.slot((args.len() * 8) as u32);

@@ -194,6 +194,9 @@ fn run_const_init(init: ConstInitFn) -> u32 {
     unsafe extern "C" fn loop_limit(_: *mut InvocationCtx, _: u32, _: u32) -> u32 {
         NO
     }
+    unsafe extern "C" fn counter_add(_: *mut InvocationCtx, _: u32, _: u32, _: *mut u32) -> u32 {
+        NO
+    }
     unsafe extern "C" fn gather(
         _: *mut InvocationCtx,
         _: u32,
@@ -221,6 +224,7 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         printf,
         loop_limit,
         gather,
+        counter_add,
     };
 
     let mut ctx = InvocationCtx {

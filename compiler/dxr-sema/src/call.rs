@@ -1587,10 +1587,6 @@ const UNSUPPORTED_METHODS: &[&str] = &[
     "CalculateLevelOfDetail",
     "CalculateLevelOfDetailUnclamped",
     "GetSamplePosition",
-    "IncrementCounter",
-    "DecrementCounter",
-    "Append",
-    "Consume",
     "InterlockedAdd64",
     "InterlockedCompareExchange64",
     "InterlockedExchange64",
@@ -2100,8 +2096,79 @@ impl Sema<'_> {
             Val::Poison
         };
         match &rt {
-            R::Buffer { elem, .. } => match method {
-                "Load" => {
+            R::Buffer {
+                elem,
+                stream,
+                writable,
+                structured,
+            } => match method {
+                "IncrementCounter" | "DecrementCounter" | "Append" | "Consume" => {
+                    let allowed = match method {
+                        "Append" => *stream == ir::Stream::Append,
+                        "Consume" => *stream == ir::Stream::Consume,
+                        _ => *stream == ir::Stream::Indexed && *writable && *structured,
+                    };
+                    if !allowed {
+                        let t = self.type_str(&Type::Resource(rt.clone()));
+                        self.error(
+                            Diagnostic::error(
+                                "E0223",
+                                m.span,
+                                format!("`{t}` has no method `{method}`"),
+                            )
+                            .with_label("wrong buffer kind")
+                            .with_note("`IncrementCounter`/`DecrementCounter` are RWStructuredBuffer's, `Append` AppendStructuredBuffer's, `Consume` ConsumeStructuredBuffer's"),
+                        );
+                        return Val::Poison;
+                    }
+                    let want = usize::from(method == "Append");
+                    if !self.arity(m, args, want, span) {
+                        return Val::Poison;
+                    }
+                    let delta = if matches!(method, "Append" | "IncrementCounter") {
+                        1
+                    } else {
+                        -1
+                    };
+                    let old = cx.temp(Type::UINT);
+                    cx.emit(
+                        ir::Stmt::CounterAdd {
+                            buffer: g,
+                            delta,
+                            old,
+                        },
+                        span,
+                    );
+                    let old = cx.push(
+                        ExprKind::Load(ir::Place::root(ir::PlaceRoot::Local(old))),
+                        Type::UINT,
+                        span,
+                    );
+                    // DecrementCounter and Consume see the counter after the decrement.
+                    let index = if delta < 0 {
+                        let one =
+                            cx.push(ExprKind::Literal(ir::Literal::Uint(1)), Type::UINT, span);
+                        cx.push(
+                            ExprKind::Binary(ir::BinaryOp::Sub, old, one),
+                            Type::UINT,
+                            span,
+                        )
+                    } else {
+                        old
+                    };
+                    let mut p = place();
+                    p.path.push(ir::PlaceElem::Index(index));
+                    match method {
+                        "Append" => {
+                            // Past the buffer's end the element is dropped, as any such write.
+                            self.initialize(cx, p, elem, &args[0]);
+                            Val::Void
+                        }
+                        "Consume" => Val::Place(p, (**elem).clone()),
+                        _ => Val::Value(index, Type::UINT),
+                    }
+                }
+                "Load" if *stream == ir::Stream::Indexed => {
                     if !self.arity(m, args, 1, span) {
                         return Val::Poison;
                     }

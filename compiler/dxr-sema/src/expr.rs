@@ -2055,6 +2055,28 @@ impl Sema<'_> {
                 };
                 Val::Texel(g, c, Type::vec(k, n))
             }
+            Val::Place(
+                _,
+                Type::Resource(
+                    ref rt @ ir::ResourceType::Buffer {
+                        stream: ir::Stream::Append | ir::Stream::Consume,
+                        ..
+                    },
+                ),
+            ) => {
+                let t = self.type_str(&Type::Resource(rt.clone()));
+                self.error(
+                    Diagnostic::error(
+                        "E0231",
+                        span,
+                        format!(
+                            "`{t}` is not indexed: its elements go through `Append` and `Consume`"
+                        ),
+                    )
+                    .with_label("indexing a stream buffer"),
+                );
+                Val::Poison
+            }
             Val::Place(mut p, Type::Resource(ir::ResourceType::Buffer { elem, .. })) => {
                 // An element of a buffer; bounds-checked against the bound element count.
                 let Some(i) = self.coerce(cx, iv, &Type::UINT, index.span) else {

@@ -929,6 +929,8 @@ impl<'a> Sema<'a> {
             "BuiltInTriangleIntersectionAttributes",
             "StructuredBuffer",
             "RWStructuredBuffer",
+            "AppendStructuredBuffer",
+            "ConsumeStructuredBuffer",
             "ByteAddressBuffer",
             "RWByteAddressBuffer",
             "SamplerState",

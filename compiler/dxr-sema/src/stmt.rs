@@ -702,7 +702,13 @@ impl Sema<'_> {
             .insert(decl.name.name.clone(), ScopeVar::Static(g));
     }
 
-    fn initialize(&mut self, cx: &mut FnCx, place: ir::Place, ty: &Type, init: &ast::Expr) {
+    pub(crate) fn initialize(
+        &mut self,
+        cx: &mut FnCx,
+        place: ir::Place,
+        ty: &Type,
+        init: &ast::Expr,
+    ) {
         if let Type::Resource(_) = ty {
             self.store_resource(cx, place, ty, init);
             return;

@@ -242,8 +242,18 @@ impl Sema<'_> {
                     writable: name.starts_with("RW"),
                 }))
             }
-            "StructuredBuffer" | "RWStructuredBuffer" | "Buffer" | "RWBuffer" => {
+            "StructuredBuffer"
+            | "RWStructuredBuffer"
+            | "Buffer"
+            | "RWBuffer"
+            | "AppendStructuredBuffer"
+            | "ConsumeStructuredBuffer" => {
                 let structured = name.contains("Structured");
+                let stream = match name {
+                    "AppendStructuredBuffer" => ir::Stream::Append,
+                    "ConsumeStructuredBuffer" => ir::Stream::Consume,
+                    _ => ir::Stream::Indexed,
+                };
                 let elem = match t.args.as_slice() {
                     [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
                     [] if !structured => ir::Type::vec(ScalarKind::Float, 4),
@@ -296,8 +306,10 @@ impl Sema<'_> {
                 }
                 return Some(ir::Type::Resource(ir::ResourceType::Buffer {
                     elem: Box::new(elem),
-                    writable: name.starts_with("RW"),
+                    // Both stream kinds write (their counter, and Append its elements).
+                    writable: name.starts_with("RW") || stream != ir::Stream::Indexed,
                     structured,
+                    stream,
                 }));
             }
             "RWTexture2D" | "Texture2D" | "Texture1D" | "Texture2DArray" | "Texture3D"

@@ -435,9 +435,9 @@ pub const OBJECT_TYPES: &[&str] = &[
     "ByteAddressBuffer",
     "RWByteAddressBuffer",
     "ConstantBuffer",
-    // Recognised so that they are reported as not supported (not as unknown types).
     "AppendStructuredBuffer",
     "ConsumeStructuredBuffer",
+    // Recognised so that they are reported as not supported (not as unknown types).
     "Texture2DMS",
     "Texture2DMSArray",
     "RasterizerOrderedTexture2D",

@@ -289,11 +289,14 @@ pub enum HostFn {
     /// `gather(ctx, texture_slot, sampler_slot, u, v, channel, out: *mut u32x4) -> status`:
     /// `Texture2D.Gather*` — one channel of the four texels bilinear filtering would blend.
     Gather = 14,
+    /// `counter_add(ctx, buffer_slot, delta, old: *mut u32) -> status`: atomically adds `delta`
+    /// (+1 or −1 as `u32`) to a structured buffer's hidden counter, writing its old value.
+    CounterAdd = 15,
 }
 
 impl HostFn {
     /// Every host function, in table order.
-    pub const ALL: [HostFn; 15] = [
+    pub const ALL: [HostFn; 16] = [
         HostFn::SysVal,
         HostFn::TraceRay,
         HostFn::Math1,
@@ -309,6 +312,7 @@ impl HostFn {
         HostFn::Printf,
         HostFn::LoopLimit,
         HostFn::Gather,
+        HostFn::CounterAdd,
     ];
 
     /// Whether the first argument is the invocation context and the result a status.
@@ -352,6 +356,7 @@ impl HostFn {
             HostFn::Barrier => &[AbiType::U32],
             HostFn::Printf => &[AbiType::Ptr, AbiType::U32, AbiType::Ptr, AbiType::U32],
             HostFn::LoopLimit => &[AbiType::U32, AbiType::U32],
+            HostFn::CounterAdd => &[AbiType::U32, AbiType::U32, AbiType::Ptr],
             HostFn::Gather => &[
                 AbiType::U32,
                 AbiType::U32,
@@ -504,6 +509,8 @@ pub struct HostTable {
     pub loop_limit: unsafe extern "C" fn(*mut InvocationCtx, u32, u32) -> u32,
     /// See [`HostFn::Gather`].
     pub gather: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, f32, f32, u32, *mut u32) -> u32,
+    /// See [`HostFn::CounterAdd`].
+    pub counter_add: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, *mut u32) -> u32,
 }
 
 /// The `mode` bits of [`HostFn::Barrier`].

@@ -123,6 +123,8 @@ pub(crate) struct Shared<'a> {
     loop_limit: u64,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     stop: std::sync::atomic::AtomicBool,
+    /// The structured buffers' hidden counters, by slot (copied back into the bindings).
+    counters: Vec<std::sync::atomic::AtomicU32>,
 }
 
 // SAFETY: `descs` points at a descriptor array that outlives the dispatch and is only read.
@@ -270,7 +272,25 @@ static HOST: HostTable = HostTable {
     printf: host_printf,
     loop_limit: host_loop_limit,
     gather: host_gather,
+    counter_add: host_counter_add,
 };
+
+unsafe extern "C" fn host_counter_add(
+    ctx: *mut InvocationCtx,
+    slot: u32,
+    delta: u32,
+    old: *mut u32,
+) -> u32 {
+    // SAFETY: generated code passes its ctx and a result word.
+    let ctx = unsafe { &*ctx };
+    let inv = unsafe { &*(ctx.runtime as *const Inv) };
+    // Slot −1 (a resource-array index out of range) has no counter: nothing happens.
+    let v = inv.shared.counters.get(slot as usize).map_or(0, |c| {
+        c.fetch_add(delta, std::sync::atomic::Ordering::SeqCst)
+    });
+    unsafe { *old = v };
+    0
+}
 
 /// The descriptors of a texture and a sampler slot.
 ///
@@ -1899,6 +1919,11 @@ pub fn dispatch(
         trace: opts.trace,
         loop_limit: opts.loop_limit.max(1),
         stop: std::sync::atomic::AtomicBool::new(false),
+        counters: bindings
+            .counters
+            .iter()
+            .map(|c| std::sync::atomic::AtomicU32::new(*c))
+            .collect(),
     };
     let compute = pipeline.raygen.stage == Stage::Compute;
     let tile = opts.tile.max(1);
@@ -1963,6 +1988,12 @@ pub fn dispatch(
         }
     });
     drop(descs);
+    let counters: Vec<u32> = shared
+        .counters
+        .iter()
+        .map(|c| c.load(std::sync::atomic::Ordering::SeqCst))
+        .collect();
+    bindings.counters = counters;
     let mut result = result;
     result.print_limit = opts.print_limit;
     result.trim_prints();

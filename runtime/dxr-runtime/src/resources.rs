@@ -123,6 +123,9 @@ pub enum Resource {
 pub struct Bindings {
     layout: Vec<Binding>,
     slots: Vec<Option<Resource>>,
+    /// The hidden counter of each slot's structured buffer (`IncrementCounter`, `Append`,
+    /// `Consume`): set before a dispatch, updated by it.
+    pub(crate) counters: Vec<u32>,
 }
 
 impl Bindings {
@@ -146,8 +149,24 @@ impl Bindings {
         }
         Bindings {
             layout: layout.to_vec(),
+            counters: vec![0; slots.len()],
             slots,
         }
+    }
+
+    /// Sets the hidden counter of the structured buffer `name` (a ConsumeStructuredBuffer's
+    /// count of elements to consume, say).
+    pub fn set_counter(&mut self, name: &str, value: u32) -> Result<(), RuntimeError> {
+        let slot = self.binding(name)?.slot as usize;
+        self.counters[slot] = value;
+        Ok(())
+    }
+
+    /// The hidden counter of the structured buffer `name` (after a dispatch: how many elements
+    /// an AppendStructuredBuffer received).
+    pub fn counter(&self, name: &str) -> Option<u32> {
+        let b = self.layout.iter().find(|b| b.name == name)?;
+        self.counters.get(b.slot as usize).copied()
     }
 
     fn binding(&self, name: &str) -> Result<&Binding, RuntimeError> {

@@ -409,6 +409,8 @@ pub struct Rendered {
     pub warnings: String,
     /// The contents of every writable buffer after the dispatch.
     pub buffers: Vec<BufferDump>,
+    /// The hidden counter of every writable buffer after the dispatch.
+    pub counters: Vec<(String, u32)>,
 }
 
 /// A writable buffer's contents after a dispatch.
@@ -1239,6 +1241,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         }
         RunError::Runtime(e)
     })?;
+    let mut counters = Vec::new();
     let mut buffers = Vec::new();
     for b in &layout {
         match &b.kind {
@@ -1253,6 +1256,9 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                         words: w.to_vec(),
                         shape: shape.clone(),
                     });
+                }
+                if let Some(c) = bindings.counter(&b.name) {
+                    counters.push((b.name.clone(), c));
                 }
             }
             BindingKind::ByteAddressBuffer { writable: true } => {
@@ -1283,6 +1289,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         output_file: out.file.map(|f| run.base_dir.join(f)),
         warnings,
         buffers,
+        counters,
     })
 }
 
@@ -1462,6 +1469,11 @@ fn bind_resources(
             bindings
                 .bind(&b.name, Resource::Buffer(data))
                 .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?;
+            if let Some(c) = spec_b.and_then(|s| s.counter) {
+                bindings
+                    .set_counter(&b.name, c)
+                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?;
+            }
             continue;
         }
         match &b.kind {

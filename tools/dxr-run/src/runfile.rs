@@ -109,6 +109,9 @@ pub struct BufferSpec {
     /// Or: a file, relative to the run file: `.json` (an array of numbers or of arrays of
     /// numbers, converted to the element's scalar kinds), anything else raw little-endian words.
     pub file: Option<String>,
+    /// The hidden counter's initial value (structured buffers: `IncrementCounter`, `Append`,
+    /// `Consume`; a ConsumeStructuredBuffer's count of elements to consume).
+    pub counter: Option<u32>,
 }
 
 /// `[textures.NAME]`
