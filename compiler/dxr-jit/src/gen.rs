@@ -2134,6 +2134,37 @@ impl Gen<'_, '_> {
             ExprKind::Math(f, args) => self.math(*f, args, &ty),
             ExprKind::SystemValue(idx) => {
                 let info = &INTRINSICS[*idx as usize];
+                let field = match info.name {
+                    "DispatchRaysIndex" => Some(ctx_offsets::DISPATCH_INDEX),
+                    "DispatchRaysDimensions" => Some(ctx_offsets::DISPATCH_DIMS),
+                    _ => None,
+                };
+                if let Some(offset) = field {
+                    // Read from the context (two host calls per ray were a tenth of a simple
+                    // shader's time); a stage the table does not allow still goes to the host,
+                    // which reports it.
+                    let stage =
+                        self.b
+                            .ins()
+                            .load(types::I32, flags(), self.ctx, ctx_offsets::STAGE);
+                    let bad = self.b.ins().icmp_imm_s(
+                        IntCC::Equal,
+                        stage,
+                        dxr_abi::Stage::Compute as i64,
+                    );
+                    let refuse = self.b.create_block();
+                    let go_on = self.b.create_block();
+                    self.b.ins().brif(bad, refuse, &[], go_on, &[]);
+                    self.b.set_cold_block(refuse);
+                    self.b.switch_to_block(refuse);
+                    let ss = self.slot(16);
+                    let out = self.b.ins().stack_addr(PTR, ss, 0);
+                    let i = self.iconst(*idx as i64);
+                    self.host_call(HostFn::SysVal, &[i, out])?;
+                    self.b.ins().jump(go_on, &[]);
+                    self.b.switch_to_block(go_on);
+                    return self.load_value(&ty, self.ctx, offset);
+                }
                 let words = info.returns.words() as u32;
                 let ss = self.slot(4 * words.max(1));
                 let out = self.b.ins().stack_addr(PTR, ss, 0);

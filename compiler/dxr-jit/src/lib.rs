@@ -237,6 +237,8 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         groupshared: std::ptr::null_mut(),
         // Constant initializers loop over constant bounds only, however long.
         loop_limit: u64::MAX,
+        dispatch_index: [0; 4],
+        dispatch_dims: [0; 4],
     };
     // SAFETY: the function reads and writes only the constant block and its own stack.
     unsafe { init(&mut ctx) }

@@ -217,6 +217,11 @@ pub struct InvocationCtx {
     /// iterations down from it (in a register) and calls [`HostFn::LoopLimit`] at zero, a
     /// watchdog against endless loops.
     pub loop_limit: u64,
+    /// `DispatchRaysIndex()` of the ray-generation thread this invocation serves (the fourth
+    /// word pads), read by generated code without a host call.
+    pub dispatch_index: [u32; 4],
+    /// `DispatchRaysDimensions()`, likewise.
+    pub dispatch_dims: [u32; 4],
 }
 
 /// Byte offsets of [`InvocationCtx`] fields that generated code reads.
@@ -226,12 +231,18 @@ pub mod ctx_offsets {
     pub const HOST: i32 = offset_of!(InvocationCtx, host) as i32;
     /// `resources`
     pub const RESOURCES: i32 = offset_of!(InvocationCtx, resources) as i32;
+    /// `stage`
+    pub const STAGE: i32 = offset_of!(InvocationCtx, stage) as i32;
     /// `statics`
     pub const STATICS: i32 = offset_of!(InvocationCtx, statics) as i32;
     /// `groupshared`
     pub const GROUPSHARED: i32 = offset_of!(InvocationCtx, groupshared) as i32;
     /// `loop_limit`
     pub const LOOP_LIMIT: i32 = offset_of!(InvocationCtx, loop_limit) as i32;
+    /// `dispatch_index`
+    pub const DISPATCH_INDEX: i32 = offset_of!(InvocationCtx, dispatch_index) as i32;
+    /// `dispatch_dims`
+    pub const DISPATCH_DIMS: i32 = offset_of!(InvocationCtx, dispatch_dims) as i32;
 }
 
 /// A scalar type in a host function signature.

@@ -19,7 +19,7 @@ pub use layout::*;
 pub use reflect::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
-pub const ABI_VERSION: u32 = 13;
+pub const ABI_VERSION: u32 = 14;
 
 /// A DXR shader stage, as named by `[shader("…")]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

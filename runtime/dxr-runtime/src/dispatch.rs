@@ -894,6 +894,13 @@ fn invoke<'a>(
         statics: std::ptr::null_mut(),
         groupshared: std::ptr::null_mut(),
         loop_limit: inv.shared.loop_limit,
+        dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
+        dispatch_dims: [
+            inv.shared.dims[0],
+            inv.shared.dims[1],
+            inv.shared.dims[2],
+            0,
+        ],
     };
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
     unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
@@ -1656,6 +1663,13 @@ fn run_thread<'a>(
         statics: std::ptr::null_mut(),
         groupshared,
         loop_limit: inv.shared.loop_limit,
+        dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
+        dispatch_dims: [
+            inv.shared.dims[0],
+            inv.shared.dims[1],
+            inv.shared.dims[2],
+            0,
+        ],
     };
     let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
     // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
