@@ -14,9 +14,6 @@ Buffer<double> doubles;
 cbuffer Wide { double2x2 basis; };
 //             ^^^^^^^^^ error[E0211]: `double2x2`: 64-bit matrices in constant buffers are not supported yet
 //             = 64-bit scalars and vectors are supported here; use an array of vectors
-struct Packed { uint lo : 4; uint hi; };
-//                        ^ error[E0211]: bitfields are not supported yet: `lo`
-//                        = use a whole integer field and shifts and masks
 class Circle { float r; float Area() { return 3.14 * r * r; } };
 
 [numthreads(1, 1, 1)]

@@ -15,6 +15,8 @@ pub(crate) enum Val {
     Place(ir::Place, Type),
     /// `tex[coord]`: a texel of a RWTexture2D.
     Texel(ir::GlobalId, ExprId, Type),
+    /// A bitfield: its bits in the `uint`/`int` storage field at the place.
+    Bits(ir::Place, crate::BitField),
     /// The result of a `void` call.
     Void,
     /// A `ConstantBuffer<S>` named by the string: only `.member` may follow.
@@ -569,6 +571,11 @@ impl Sema<'_> {
         }
         if let Some(this) = cx.this_struct {
             if cx.global_only == 0 {
+                if let Some(b) = self.bitfields.get(&(this.0, id.name.clone())).copied() {
+                    let mut p = ir::Place::root(ir::PlaceRoot::Param(0));
+                    p.path.push(ir::PlaceElem::Field(b.storage));
+                    return Val::Bits(p, b);
+                }
                 let def = self.module.struct_def(this);
                 if let Some(i) = def.fields.iter().position(|(n, _)| *n == id.name) {
                     let ty = def.fields[i].1.clone();
@@ -884,6 +891,7 @@ impl Sema<'_> {
                 cx.push(ExprKind::TextureLoad(g, coord), ty.clone(), span),
                 ty,
             )),
+            Val::Bits(p, b) => Some(self.read_bits(cx, p, b, span)),
             Val::Void => {
                 self.error(
                     Diagnostic::error("E0220", span, "this call returns nothing (`void`)")
@@ -1102,6 +1110,30 @@ impl Sema<'_> {
             U::PreInc | U::PreDec | U::PostInc | U::PostDec => {
                 let add = matches!(op, U::PreInc | U::PostInc);
                 let target = self.expr(cx, a);
+                if let Val::Bits(p, b) = target {
+                    // `flags.count++`: read, add one, write back; the value as for a variable.
+                    let pc = cx.clone_place(&p);
+                    let (old, ty) = self.read_bits(cx, pc, b, span);
+                    let one = cx.push(ExprKind::Literal(ir::Literal::Int(1)), Type::INT, span);
+                    let bop = if add {
+                        ir::BinaryOp::Add
+                    } else {
+                        ir::BinaryOp::Sub
+                    };
+                    let Some(new) = self.binary(cx, bop, (old, ty.clone()), (one, Type::INT), span)
+                    else {
+                        return Val::Poison;
+                    };
+                    let Some(newu) = self.coerce(cx, new, &Type::UINT, span) else {
+                        return Val::Poison;
+                    };
+                    let pc = cx.clone_place(&p);
+                    self.write_bits(cx, pc, b, newu, span);
+                    if matches!(op, U::PostInc | U::PostDec) {
+                        return Val::Value(old, ty);
+                    }
+                    return Val::Bits(p, b);
+                }
                 let Val::Place(p, ty) = target else {
                     if !matches!(target, Val::Poison) {
                         self.error(
@@ -1610,6 +1642,17 @@ impl Sema<'_> {
                             Val::Place(pc, ty)
                         }
                         Val::Poison => Val::Poison,
+                        Val::Bits(..) => {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0220",
+                                    rhs.span,
+                                    "a bitfield is not an aggregate",
+                                )
+                                .with_label("a bitfield"),
+                            );
+                            Val::Poison
+                        }
                         Val::Place(_, sty) | Val::Value(_, sty) | Val::Texel(_, _, sty) => {
                             self.error(
                                 Diagnostic::error(
@@ -1660,6 +1703,32 @@ impl Sema<'_> {
                 let pc = cx.clone_place(&p);
                 cx.emit(ir::Stmt::Store(p, v), span);
                 Val::Place(pc, ty)
+            }
+            Val::Bits(p, b) => {
+                if !self.writable(&p, lhs.span) {
+                    let _ = self.expr(cx, rhs);
+                    return Val::Poison;
+                }
+                let Some(v) = self.value(cx, rhs) else {
+                    return Val::Poison;
+                };
+                let v = match op {
+                    Some(op) => {
+                        let pc = cx.clone_place(&p);
+                        let old = self.read_bits(cx, pc, b, span);
+                        match self.binary(cx, op, old, v, span) {
+                            Some(v) => v,
+                            None => return Val::Poison,
+                        }
+                    }
+                    None => v,
+                };
+                let Some(v) = self.coerce(cx, v, &Type::UINT, rhs.span) else {
+                    return Val::Poison;
+                };
+                let pc = cx.clone_place(&p);
+                self.write_bits(cx, pc, b, v, span);
+                Val::Bits(p, b)
             }
             Val::Texel(g, coord, ty) => {
                 if let ir::GlobalKind::Resource {
@@ -1746,6 +1815,13 @@ impl Sema<'_> {
         let ty = match &base {
             Val::View(..) => return Val::Poison,
             Val::Place(_, t) | Val::Value(_, t) | Val::Texel(_, _, t) => t.clone(),
+            Val::Bits(_, b) => {
+                if b.signed {
+                    Type::INT
+                } else {
+                    Type::UINT
+                }
+            }
             Val::Poison => return Val::Poison,
             Val::Void => {
                 self.error(
@@ -1756,6 +1832,15 @@ impl Sema<'_> {
             }
         };
         if let Type::Struct(sid) = ty {
+            if let Some(b) = self.bitfields.get(&(sid.0, name.name.clone())).copied() {
+                return match base {
+                    Val::Place(mut p, _) => {
+                        p.path.push(ir::PlaceElem::Field(b.storage));
+                        Val::Bits(p, b)
+                    }
+                    _ => Val::Poison,
+                };
+            }
             let Some(idx) = self.field_index(sid, name) else {
                 return Val::Poison;
             };
@@ -2004,8 +2089,16 @@ impl Sema<'_> {
             );
             return Val::Poison;
         }
+        // A bitfield is a scalar: indexing it is indexing its value.
+        let base = match base {
+            Val::Bits(p, b) => match self.use_value(cx, Val::Bits(p, b), span) {
+                Some((v, t)) => Val::Value(v, t),
+                None => Val::Poison,
+            },
+            other => other,
+        };
         match base {
-            Val::View(..) => Val::Poison,
+            Val::View(..) | Val::Bits(..) => Val::Poison,
             Val::Place(
                 p,
                 Type::Resource(
@@ -2282,5 +2375,102 @@ impl Sema<'_> {
             Some(id) => Val::Value(id, ty),
             None => Val::Poison,
         }
+    }
+}
+
+impl Sema<'_> {
+    /// A bitfield's value: its bits of the storage word, sign-extended for `int` fields.
+    pub(crate) fn read_bits(
+        &mut self,
+        cx: &mut FnCx,
+        p: ir::Place,
+        b: crate::BitField,
+        span: Span,
+    ) -> (ExprId, Type) {
+        let word = if b.signed {
+            let w = cx.push(ExprKind::Load(p), Type::INT, span);
+            cx.push(ExprKind::Convert(w), Type::UINT, span)
+        } else {
+            cx.push(ExprKind::Load(p), Type::UINT, span)
+        };
+        let lit = |cx: &mut FnCx, v: u32| {
+            cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, span)
+        };
+        // Up to the field's top bit, then down to its bottom (arithmetic for `int`).
+        let up = lit(cx, 32 - b.shift - b.width);
+        let high = cx.push(
+            ExprKind::Binary(ir::BinaryOp::Shl, word, up),
+            Type::UINT,
+            span,
+        );
+        let ty = if b.signed { Type::INT } else { Type::UINT };
+        let high = if b.signed {
+            cx.push(ExprKind::Convert(high), Type::INT, span)
+        } else {
+            high
+        };
+        let down = lit(cx, 32 - b.width);
+        let v = cx.push(
+            ExprKind::Binary(ir::BinaryOp::Shr, high, down),
+            ty.clone(),
+            span,
+        );
+        (v, ty)
+    }
+
+    /// Stores `v`'s low bits into a bitfield, keeping the storage word's other bits.
+    pub(crate) fn write_bits(
+        &mut self,
+        cx: &mut FnCx,
+        p: ir::Place,
+        b: crate::BitField,
+        v: ExprId,
+        span: Span,
+    ) {
+        let lit = |cx: &mut FnCx, v: u32| {
+            cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, span)
+        };
+        let mask = if b.width == 32 {
+            u32::MAX
+        } else {
+            ((1u32 << b.width) - 1) << b.shift
+        };
+        let pc = cx.clone_place(&p);
+        let word = if b.signed {
+            let w = cx.push(ExprKind::Load(pc), Type::INT, span);
+            cx.push(ExprKind::Convert(w), Type::UINT, span)
+        } else {
+            cx.push(ExprKind::Load(pc), Type::UINT, span)
+        };
+        let keep = lit(cx, !mask);
+        let kept = cx.push(
+            ExprKind::Binary(ir::BinaryOp::And, word, keep),
+            Type::UINT,
+            span,
+        );
+        let shift = lit(cx, b.shift);
+        let moved = cx.push(
+            ExprKind::Binary(ir::BinaryOp::Shl, v, shift),
+            Type::UINT,
+            span,
+        );
+        let m = lit(cx, mask);
+        let moved = cx.push(
+            ExprKind::Binary(ir::BinaryOp::And, moved, m),
+            Type::UINT,
+            span,
+        );
+        let new = cx.push(
+            ExprKind::Binary(ir::BinaryOp::Or, kept, moved),
+            Type::UINT,
+            span,
+        );
+        // The storage word of an `int` bitfield group is an `int`: same bits.
+        let new = if b.signed {
+            cx.push(ExprKind::Convert(new), Type::INT, span)
+        } else {
+            new
+        };
+        cx.emit(ir::Stmt::Store(p, new), span);
     }
 }

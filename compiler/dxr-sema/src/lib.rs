@@ -215,6 +215,8 @@ struct Sema<'a> {
     expanding: Vec<usize>,
     /// Where each user struct's fields are declared (for warnings).
     field_spans: HashMap<u32, Vec<Span>>,
+    /// Bitfields by (struct, name): where their bits live.
+    pub(crate) bitfields: HashMap<(u32, String), BitField>,
     /// `static` globals with their initializers, lowered into `Module::static_init`.
     static_inits: Vec<(ir::GlobalId, ir::Type, Option<&'a ast::Expr>, Span, String)>,
     /// Plain globals, which go to the implicit `$Globals` constant buffer.
@@ -284,6 +286,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         implicit_globals: Vec::new(),
         static_inits: Vec::new(),
         field_spans: HashMap::new(),
+        bitfields: HashMap::new(),
     };
     for (i, (name, fields)) in BUILTIN_STRUCTS.iter().enumerate() {
         s.module.structs.push(ir::StructDef {
@@ -1014,7 +1017,16 @@ impl<'a> Sema<'a> {
         // A derived struct starts with its base's fields (C++ layout, as DXC).
         let base = self.base_struct(st);
         let mut row_major = Vec::new();
+        let mut bits: Vec<(String, BitField)> = Vec::new();
+        // The storage unit bitfields are filling: (field index, bits used, its kind).
+        let mut unit: Option<(u32, u32, ir::ScalarKind)> = None;
         if let Some(b) = base {
+            bits = self
+                .bitfields
+                .iter()
+                .filter(|((s, _), _)| *s == b.0)
+                .map(|((_, n), f)| (n.clone(), *f))
+                .collect();
             fields = self.module.struct_def(b).fields.clone();
             spans = self.field_spans.get(&b.0).cloned().unwrap_or_default();
             row_major = (0..fields.len() as u32)
@@ -1043,7 +1055,64 @@ impl<'a> Sema<'a> {
             }
             let rm = self.row_major(&f.modifiers);
             for d in &f.declarators {
-                self.no_bitfield(d);
+                if let Some((width, span)) = d.bitfield {
+                    // C's packing: consecutive bitfields of one type share a 32-bit unit, from
+                    // its low bits; a field that does not fit, or `: 0`, starts the next.
+                    let kind = match ty {
+                        ir::Type::Scalar(k @ (ir::ScalarKind::Uint | ir::ScalarKind::Int)) => k,
+                        _ => {
+                            self.error(
+                                Diagnostic::error(
+                                    "E0210",
+                                    d.span,
+                                    format!(
+                                        "bitfield `{}` must be a 32-bit `uint` or `int`",
+                                        d.name.name
+                                    ),
+                                )
+                                .with_label("not a 32-bit integer"),
+                            );
+                            continue;
+                        }
+                    };
+                    if width > 32 || (width == 0 && !d.name.name.is_empty()) {
+                        self.error(
+                            Diagnostic::error(
+                                "E0210",
+                                span,
+                                format!(
+                                    "bitfield `{}` has {width} bits; a 32-bit field takes 1 to 32",
+                                    d.name.name
+                                ),
+                            )
+                            .with_label("bitfield width"),
+                        );
+                        continue;
+                    }
+                    let width = width as u32;
+                    let (storage, shift) = match unit {
+                        Some((i, used, k)) if k == kind && used + width <= 32 => (i, used),
+                        _ => {
+                            let i = fields.len() as u32;
+                            fields.push((format!("$bits{i}"), ty.clone()));
+                            spans.push(d.name.span);
+                            row_major.push(false);
+                            (i, 0)
+                        }
+                    };
+                    unit = Some((storage, shift + width, kind));
+                    bits.push((
+                        d.name.name.clone(),
+                        BitField {
+                            storage,
+                            shift,
+                            width,
+                            signed: kind == ir::ScalarKind::Int,
+                        },
+                    ));
+                    continue;
+                }
+                unit = None;
                 self.check_access_qualifiers(d, true);
                 let Some(ty) = self.array_type(ty.clone(), d) else {
                     continue;
@@ -1070,6 +1139,9 @@ impl<'a> Sema<'a> {
             fields,
         });
         self.field_spans.insert(id.0, spans);
+        for (n, b) in bits {
+            self.bitfields.insert((id.0, n), b);
+        }
         for (i, rm) in row_major.into_iter().enumerate() {
             if rm {
                 self.module.row_major_fields.insert((id.0, i as u32));
@@ -2080,15 +2152,15 @@ impl<'a> Sema<'a> {
 
     /// Bitfields (`uint a : 4;`, HLSL 2021) are reported, wherever they appear.
     pub(crate) fn no_bitfield(&mut self, d: &ast::Declarator) {
-        if let Some(span) = d.bitfield {
+        if let Some((_, span)) = d.bitfield {
             self.error(
                 Diagnostic::error(
                     "E0211",
                     span,
-                    format!("bitfields are not supported yet: `{}`", d.name.name),
+                    format!("a bitfield outside a struct: `{}`", d.name.name),
                 )
                 .with_label("bitfield width")
-                .with_note("use a whole integer field and shifts and masks"),
+                .with_note("bitfields are struct fields (HLSL 2021)"),
             );
         }
     }
@@ -2292,4 +2364,14 @@ impl Sema<'_> {
             self.define_global(&d.name, GlobalName::Global(g, ty));
         }
     }
+}
+
+/// Where a bitfield's bits live: `width` bits from bit `shift` of struct field `storage` (a
+/// hidden `uint`/`int` the packing added).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct BitField {
+    pub storage: u32,
+    pub shift: u32,
+    pub width: u32,
+    pub signed: bool,
 }

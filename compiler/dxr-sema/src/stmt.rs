@@ -714,6 +714,21 @@ impl Sema<'_> {
             return;
         }
         if let ast::ExprKind::InitList(items) = &init.kind {
+            if self.has_bitfields(ty) {
+                self.error(
+                    Diagnostic::error(
+                        "E0211",
+                        init.span,
+                        format!(
+                            "initializer lists for `{}`, which has bitfields, are not supported yet",
+                            self.type_str(ty)
+                        ),
+                    )
+                    .with_label("initializer list")
+                    .with_note("zero it with `(T)0` and assign the fields"),
+                );
+                return;
+            }
             // Initializer lists are flattened to scalars and matched to the leaves in order.
             let mut scalars = Vec::new();
             for item in items {
@@ -1102,5 +1117,24 @@ fn constant_expr(m: &ir::Module, f: &ir::Function, target: ir::GlobalId, e: ir::
         K::Binary(_, a, b) => all(&[*a, *b]),
         K::Select(a, b, c) => all(&[*a, *b, *c]),
         _ => false,
+    }
+}
+
+impl Sema<'_> {
+    /// Whether a struct in `ty` has bitfields (their storage words are not leaves of their own).
+    fn has_bitfields(&self, ty: &Type) -> bool {
+        match ty {
+            Type::Struct(sid) => {
+                self.bitfields.keys().any(|(s, _)| *s == sid.0)
+                    || self
+                        .module
+                        .struct_def(*sid)
+                        .fields
+                        .iter()
+                        .any(|(_, f)| self.has_bitfields(f))
+            }
+            Type::Array(e, _) => self.has_bitfields(e),
+            _ => false,
+        }
     }
 }

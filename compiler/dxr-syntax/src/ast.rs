@@ -187,8 +187,8 @@ pub enum Post {
     Register(RegisterSpec),
     /// `packoffset(…)`
     PackOffset(PackOffsetSpec),
-    /// `: 4`, a bitfield width (reported: not supported yet)
-    BitField(Span),
+    /// `: 4`, a bitfield width
+    BitField(u64, Span),
     /// `: read(caller, …)` / `: write(…)`, a payload access qualifier
     Access(Ident, Vec<Ident>),
 }
@@ -244,8 +244,8 @@ pub struct Declarator {
     pub register: Option<RegisterSpec>,
     /// `: packoffset(c1.y)` (constant-buffer members)
     pub packoffset: Option<PackOffsetSpec>,
-    /// `: 4`: a bitfield (HLSL 2021), reported as not supported
-    pub bitfield: Option<Span>,
+    /// `: 4`: a bitfield (HLSL 2021) of that many bits
+    pub bitfield: Option<(u64, Span)>,
     /// Payload access qualifiers (`read(caller) : write(miss)`): checked, then payloads are
     /// copied whole ([policy] fact sheet §3).
     pub access: Vec<(Ident, Vec<Ident>)>,
