@@ -1,5 +1,6 @@
 //@ test: run
 //@ size: 4x1
+//@ trace: 1,0
 // Inline ray tracing (fact sheet §8). Along the ray lie an opaque quad (t = 10), a non-opaque
 // quad (t = 8) and a procedural box (4 ≤ z ≤ 6). Opaque triangles commit themselves during
 // Proceed; the shader decides on the rest. Pixel 0 commits every candidate (the box at t = 5),
@@ -74,3 +75,9 @@ void RG() {
 //@ expect-pixel: 1 0 = 1 8 1 104.5
 //@ expect-pixel: 2 0 = 1 10 0 2
 //@ expect-pixel: 3 0 = 1 10 640 0
+// The trace of pixel 1 (`--trace 1,0`): the query's candidates and decisions.
+//@ expect-print: [1, 0, 0] trace: RayQuery 0: TraceRayInline: origin (0.25, -0.5, 0) direction (0, 0, 1) t [0, 100] flags 0x0 mask 0xff: 3 candidates after culling
+//@ expect-print: [1, 0, 0] trace: RayQuery 0: Proceed() = true: candidate instance 1 geometry 0 primitive 1: triangle t=8 barycentrics (0.25, 0.375) front-facing, non-opaque
+//@ expect-print: [1, 0, 0] trace: RayQuery 0: CommitNonOpaqueTriangleHit() at t=8
+//@ expect-print: [1, 0, 0] trace: RayQuery 0: Proceed() = true: candidate instance 2 geometry 0 primitive 0: procedural primitive
+//@ expect-print: [1, 0, 0] trace: RayQuery 0: Proceed() = false: committed instance 1 geometry 0 primitive 1: triangle t=8 barycentrics (0.25, 0.375) front-facing, non-opaque

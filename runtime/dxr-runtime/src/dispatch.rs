@@ -117,7 +117,7 @@ pub(crate) struct Shared<'a> {
     miss_descs: &'a [Option<Vec<ResourceDesc>>],
     callable_descs: &'a [Option<Vec<ResourceDesc>>],
     dims: [u32; 3],
-    print_limit: usize,
+    pub(crate) print_limit: usize,
     print_filter: Option<[u32; 3]>,
     trace: Option<[u32; 3]>,
     loop_limit: u64,
@@ -145,6 +145,20 @@ pub(crate) struct ThreadState {
     prints: Vec<(String, String)>,
     /// Prints past the limit.
     dropped_prints: u64,
+}
+
+impl ThreadState {
+    /// A `trace` line of the thread's log (see [`DispatchOptions::trace`]).
+    pub(crate) fn trace(&mut self, limit: usize, depth: u32, text: String) {
+        if self.prints.len() >= limit {
+            self.dropped_prints += 1;
+            return;
+        }
+        self.prints.push((
+            "trace".into(),
+            format!("{}{text}", "  ".repeat(depth as usize)),
+        ));
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -210,21 +224,15 @@ pub(crate) struct GroupLink<'a> {
 
 impl Inv<'_> {
     /// Whether this thread's pipeline events are logged (`DispatchOptions::trace`).
-    fn traced(&self) -> bool {
+    pub(crate) fn traced(&self) -> bool {
         self.shared.trace == Some(self.index)
     }
 
     /// Adds a `trace` line, indented by TraceRay depth.
-    fn trace_line(&self, depth: u32, text: String) {
-        let mut t = self.thread.borrow_mut();
-        if t.prints.len() >= self.shared.print_limit {
-            t.dropped_prints += 1;
-            return;
-        }
-        t.prints.push((
-            "trace".into(),
-            format!("{}{text}", "  ".repeat(depth as usize)),
-        ));
+    pub(crate) fn trace_line(&self, depth: u32, text: String) {
+        self.thread
+            .borrow_mut()
+            .trace(self.shared.print_limit, depth, text);
     }
 
     fn fail(&self, msg: String) -> u32 {
@@ -463,7 +471,7 @@ unsafe extern "C" fn host_ray_query(
         }
         let args = unsafe { &*(args as *const [u32; 12]) };
         let out = unsafe { &mut *(out as *mut [u32; 12]) };
-        match crate::ray_query::call(inv, handle, op, args, out) {
+        match crate::ray_query::call(inv, ctx.depth, handle, op, args, out) {
             Ok(()) => 0,
             Err(msg) => inv.fail(format!(
                 "in {} shader `{}`: {msg}",

@@ -52,6 +52,7 @@ type R<T> = Result<T, String>;
 /// Runs method `op` (or allocates a query when `op == u32::MAX`), writing its result words.
 pub(crate) fn call(
     inv: &Inv,
+    depth: u32,
     handle: u32,
     op: u32,
     args: &[u32; 12],
@@ -81,7 +82,7 @@ pub(crate) fn call(
         .ok_or_else(|| format!("RayQuery handle {handle} does not name a query"))?;
     if kind == RayQueryArgs::TraceRayInline {
         drop(thread);
-        return trace_ray_inline(inv, handle, args);
+        return trace_ray_inline(inv, depth, handle, args);
     }
     let Some(tr) = q.traced.as_mut() else {
         return Err(format!(
@@ -98,15 +99,46 @@ pub(crate) fn call(
     let tlas = shared.bindings.accel(tr.accel).map(|a| &a.tlas);
     match name {
         "Proceed" => {
-            out[0] = proceed(tr) as u32;
+            let more = proceed(tr);
+            out[0] = more as u32;
+            if inv.traced() {
+                let text = match (more, tr.candidate, tr.committed) {
+                    (true, Some(h), _) => format!(
+                        "RayQuery {handle}: Proceed() = true: candidate {}",
+                        describe(&h, false)
+                    ),
+                    (_, _, Some(h)) => format!(
+                        "RayQuery {handle}: Proceed() = false: committed {}",
+                        describe(&h, true)
+                    ),
+                    _ => format!("RayQuery {handle}: Proceed() = false: nothing committed"),
+                };
+                thread.trace(shared.print_limit, depth, text);
+            }
         }
         "Abort" => {
             tr.done = true;
             tr.candidate = None;
+            if inv.traced() {
+                thread.trace(
+                    shared.print_limit,
+                    depth,
+                    format!("RayQuery {handle}: Abort()"),
+                );
+            }
         }
         "CommitNonOpaqueTriangleHit" => match tr.candidate {
             // The candidate already passed TMin < t < CommittedRayT; committing it again is a no-op.
-            Some(h) if h.triangle.is_some() => commit(tr, h),
+            Some(h) if h.triangle.is_some() => {
+                commit(tr, h);
+                if inv.traced() {
+                    let text = format!(
+                        "RayQuery {handle}: CommitNonOpaqueTriangleHit() at t={}",
+                        h.t
+                    );
+                    thread.trace(shared.print_limit, depth, text);
+                }
+            }
             _ => return Err(no_candidate(name, "a non-opaque triangle candidate")),
         },
         "CommitProceduralPrimitiveHit" => match tr.candidate {
@@ -114,6 +146,10 @@ pub(crate) fn call(
                 // The shader guarantees TMin <= t <= CommittedRayT; the system does not check.
                 h.t = f32::from_bits(args[0]);
                 commit(tr, h);
+                if inv.traced() {
+                    let text = format!("RayQuery {handle}: CommitProceduralPrimitiveHit({})", h.t);
+                    thread.trace(shared.print_limit, depth, text);
+                }
             }
             _ => return Err(no_candidate(name, "a procedural primitive candidate")),
         },
@@ -236,7 +272,7 @@ fn proceed(tr: &mut Traced) -> bool {
     false
 }
 
-fn trace_ray_inline(inv: &Inv, handle: u32, args: &[u32; 12]) -> R<()> {
+fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<()> {
     let accel = args[0];
     let dynamic = args[1];
     let mask = args[2];
@@ -299,6 +335,19 @@ fn trace_ray_inline(inv: &Inv, handle: u32, args: &[u32; 12]) -> R<()> {
         );
     }
     let mut thread = inv.thread.borrow_mut();
+    if inv.traced() {
+        let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
+        let text = format!(
+            "RayQuery {handle}: TraceRayInline: origin {} direction {} t [{}, {}] flags {flags:#x} mask {:#04x}: {} candidates after culling",
+            v(ray.origin),
+            v(ray.direction),
+            ray.tmin,
+            ray.tmax,
+            mask & 0xFF,
+            candidates.len()
+        );
+        thread.trace(inv.shared.print_limit, depth, text);
+    }
     thread.queries[handle as usize].traced = Some(Traced {
         accel,
         flags,
@@ -311,4 +360,24 @@ fn trace_ray_inline(inv: &Inv, handle: u32, args: &[u32; 12]) -> R<()> {
         done: false,
     });
     Ok(())
+}
+
+/// A hit for the trace log (a procedural candidate has no t until it is committed).
+fn describe(h: &Hit, committed: bool) -> String {
+    let what = match h.triangle {
+        Some((bary, front)) => format!(
+            "triangle t={} barycentrics ({}, {}) {}{}",
+            h.t,
+            bary[0],
+            bary[1],
+            if front { "front-facing" } else { "back-facing" },
+            if h.opaque { ", opaque" } else { ", non-opaque" }
+        ),
+        None if committed => format!("procedural primitive t={}", h.t),
+        None => "procedural primitive".into(),
+    };
+    format!(
+        "instance {} geometry {} primitive {}: {what}",
+        h.instance, h.geometry, h.primitive
+    )
 }
