@@ -505,7 +505,7 @@ pub fn compile_files_with(
                 // The block is module-wide: an entry that never touches it still gets it
                 // zeroed when another entry of the library declares groupshared memory.
                 groupshared_size: if rt { 0 } else { m.groupshared_size },
-                group_sync: !rt && m.group_sync && syncs_group(&m, e.func, &mut Vec::new()),
+                group_sync: !rt && syncs_group(&m, e.func, &mut Vec::new()),
                 func: c.func,
             }
         })

@@ -976,8 +976,6 @@ pub struct Module {
     pub strings: Vec<String>,
     /// Bytes of `groupshared` globals per thread group.
     pub groupshared_size: u32,
-    /// Whether any function synchronises its thread group (a `…WithGroupSync` barrier).
-    pub group_sync: bool,
     /// Explicit `register(…)` assignments, by binding slot.
     pub registers: Vec<(u32, dxr_abi::Register)>,
     /// DXR state-object subobjects declared in the library, in source order.

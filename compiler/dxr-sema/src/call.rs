@@ -366,7 +366,6 @@ impl Sema<'_> {
                     return Val::Poison;
                 }
                 let sync = info.name.ends_with("WithGroupSync");
-                self.module.group_sync |= sync;
                 let device = !info.name.starts_with("Group");
                 cx.emit(ir::Stmt::Barrier { sync, device }, span);
                 Val::Void
@@ -641,13 +640,9 @@ impl Sema<'_> {
         if !self.arity(name, args, arity, span) {
             return Val::Poison;
         }
-        let mut vals = Vec::new();
-        for a in args {
-            match self.value(cx, a) {
-                Some(v) => vals.push(v),
-                None => return Val::Poison,
-            }
-        }
+        let Some(vals) = self.values(cx, args) else {
+            return Val::Poison;
+        };
         // The common shape and kind of the operands (refract's eta is a scalar on its own).
         let shaped = if class == Class::Refract {
             &vals[..2]
@@ -1019,13 +1014,9 @@ impl Sema<'_> {
         if !self.arity(name, args, want, span) {
             return Val::Poison;
         }
-        let mut vals = Vec::new();
-        for a in args {
-            match self.value(cx, a) {
-                Some(v) => vals.push(v),
-                None => return Val::Poison,
-            }
-        }
+        let Some(mut vals) = self.values(cx, args) else {
+            return Val::Poison;
+        };
         let k = |t: &Type| t.scalar_kind().unwrap_or(ScalarKind::Float);
         let kind = vals
             .iter()
@@ -1131,13 +1122,9 @@ impl Sema<'_> {
         if !self.arity(name, args, want, span) {
             return Val::Poison;
         }
-        let mut vals = Vec::new();
-        for a in args {
-            match self.value(cx, a) {
-                Some(v) => vals.push(v),
-                None => return Val::Poison,
-            }
-        }
+        let Some(vals) = self.values(cx, args) else {
+            return Val::Poison;
+        };
         let n = vals
             .iter()
             .filter_map(|v| v.1.components())
@@ -1193,15 +1180,9 @@ impl Sema<'_> {
         let Some((qname, templates)) = self.lookup_fn_templates(&name.name) else {
             return Val::Poison;
         };
-        let mut vals = Vec::new();
-        let mut spans = Vec::new();
-        for a in args {
-            vals.push(self.expr(cx, a));
-            spans.push(a.span);
-        }
-        if vals.iter().any(|v| matches!(v, Val::Poison)) {
+        let Some((vals, spans)) = self.args_evaluated(cx, args, Vec::new(), Vec::new()) else {
             return Val::Poison;
-        }
+        };
         let arg_ty = |v: &Val| match v {
             Val::Value(_, t) | Val::Place(_, t) | Val::Texel(_, _, t) => Some(t.clone()),
             _ => None,
@@ -1336,15 +1317,9 @@ impl Sema<'_> {
         let Some((qname, fns)) = self.lookup_resource_fns(&name.name) else {
             return Val::Poison;
         };
-        let mut vals = Vec::new();
-        let mut spans = Vec::new();
-        for a in args {
-            vals.push(self.expr(cx, a));
-            spans.push(a.span);
-        }
-        if vals.iter().any(|v| matches!(v, Val::Poison)) {
+        let Some((vals, spans)) = self.args_evaluated(cx, args, Vec::new(), Vec::new()) else {
             return Val::Poison;
-        }
+        };
         // The overload whose parameter count fits and whose resource parameters get resources.
         for f in &fns {
             if f.decl.params.len() != vals.len() {
@@ -1414,19 +1389,13 @@ impl Sema<'_> {
         receiver: Option<(ir::Place, Type)>,
     ) -> Val {
         // The receiver of a method call is the hidden first argument.
-        let mut vals = Vec::new();
-        let mut spans = Vec::new();
-        if let Some((p, t)) = receiver {
-            vals.push(Val::Place(p, t));
-            spans.push(name.span);
-        }
-        for a in args {
-            vals.push(self.expr(cx, a));
-            spans.push(a.span);
-        }
-        if vals.iter().any(|v| matches!(v, Val::Poison)) {
+        let (vals, spans) = match receiver {
+            Some((p, t)) => (vec![Val::Place(p, t)], vec![name.span]),
+            None => (Vec::new(), Vec::new()),
+        };
+        let Some((vals, spans)) = self.args_evaluated(cx, args, vals, spans) else {
             return Val::Poison;
-        }
+        };
         self.call_with_vals(cx, cands, name, vals, spans, args.len(), span)
     }
 
@@ -3124,5 +3093,28 @@ impl Sema<'_> {
             uv = cx.push(ExprKind::Binary(ir::BinaryOp::Add, uv, d), f2, span);
         }
         Some((s, uv))
+    }
+}
+
+impl Sema<'_> {
+    /// The arguments' values, in order; `None` at the first that is not a value (reported).
+    fn values(&mut self, cx: &mut FnCx, args: &[ast::Expr]) -> Option<Vec<(ir::ExprId, Type)>> {
+        args.iter().map(|a| self.value(cx, a)).collect()
+    }
+
+    /// Every argument evaluated after `vals` (what a call passes ahead of them, such as a
+    /// method's receiver), with its span; `None` when one of them already failed.
+    fn args_evaluated(
+        &mut self,
+        cx: &mut FnCx,
+        args: &[ast::Expr],
+        mut vals: Vec<Val>,
+        mut spans: Vec<Span>,
+    ) -> Option<(Vec<Val>, Vec<Span>)> {
+        for a in args {
+            vals.push(self.expr(cx, a));
+            spans.push(a.span);
+        }
+        (!vals.iter().any(|v| matches!(v, Val::Poison))).then_some((vals, spans))
     }
 }

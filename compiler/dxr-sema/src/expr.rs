@@ -756,11 +756,34 @@ impl Sema<'_> {
             Type::UINT,
             span,
         );
+        let count = self.binding_slots();
+        let g = self.bind_alias(
+            cx,
+            "(resource in memory)".into(),
+            rt,
+            (0, count),
+            index,
+            span,
+        );
+        ir::Place::root(ir::PlaceRoot::Global(g))
+    }
+
+    /// A resource global whose binding slot is chosen at run time: `first + index` among
+    /// `count` slots (out of range: the null descriptor), bound when the statement runs.
+    fn bind_alias(
+        &mut self,
+        cx: &mut FnCx,
+        name: String,
+        rt: &ir::ResourceType,
+        (first, count): (u32, u32),
+        index: ExprId,
+        span: Span,
+    ) -> ir::GlobalId {
         let alias = dxr_abi::RESOURCE_ALIAS_BIT | self.next_alias;
         self.next_alias += 1;
         let g = ir::GlobalId(self.module.globals.len() as u32);
         self.module.globals.push(ir::Global {
-            name: "(resource in memory)".into(),
+            name,
             kind: ir::GlobalKind::Resource {
                 slot: alias,
                 ty: rt.clone(),
@@ -769,13 +792,13 @@ impl Sema<'_> {
         cx.emit(
             ir::Stmt::BindResource {
                 alias,
-                first: 0,
-                count: self.binding_slots(),
+                first,
+                count,
                 index,
             },
             span,
         );
-        ir::Place::root(ir::PlaceRoot::Global(g))
+        g
     }
 
     fn value_in_block(
@@ -2023,25 +2046,9 @@ impl Sema<'_> {
             let Type::Resource(rt) = &ty else {
                 return Val::Poison;
             };
-            let alias = dxr_abi::RESOURCE_ALIAS_BIT | self.next_alias;
-            self.next_alias += 1;
-            let g = ir::GlobalId(self.module.globals.len() as u32);
-            self.module.globals.push(ir::Global {
-                name: format!("{}[…]", id.name),
-                kind: ir::GlobalKind::Resource {
-                    slot: alias,
-                    ty: rt.clone(),
-                },
-            });
-            cx.emit(
-                ir::Stmt::BindResource {
-                    alias,
-                    first,
-                    count: ids.len() as u32,
-                    index: iv,
-                },
-                index.span,
-            );
+            let name = format!("{}[…]", id.name);
+            let count = ids.len() as u32;
+            let g = self.bind_alias(cx, name, rt, (first, count), iv, index.span);
             return Val::Place(ir::Place::root(ir::PlaceRoot::Global(g)), ty);
         };
         match usize::try_from(i).ok().and_then(|i| ids.get(i)) {

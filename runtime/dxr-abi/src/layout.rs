@@ -88,6 +88,20 @@ pub struct ResourceDesc {
     pub _pad: u32,
 }
 
+impl ResourceDesc {
+    /// No resource: what an unbound slot or an out-of-range array index reads (zeros).
+    pub const NULL: ResourceDesc = ResourceDesc {
+        data: std::ptr::null_mut(),
+        len: 0,
+        width: 0,
+        height: 0,
+        depth: 0,
+        stride: 0,
+        kind: 0,
+        _pad: 0,
+    };
+}
+
 /// Byte offsets of [`ResourceDesc`] fields that generated code reads.
 pub mod resource_desc_offsets {
     use super::*;

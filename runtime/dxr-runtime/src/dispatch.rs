@@ -344,14 +344,10 @@ unsafe extern "C" fn host_gather(
             return 0;
         }
         // SAFETY: the texture holds width × height texels of `comps` words on level 0.
-        let words =
-            unsafe { std::slice::from_raw_parts(t.data as *const u32, (w * h) as usize * comps) };
-        let fetch = |x: i64, y: i64| -> u32 {
-            match (address(s.height, x, w), address(s.depth, y, h)) {
-                (Some(x), Some(y)) if c < comps => words[(y * w + x) as usize * comps + c],
-                (Some(_), Some(_)) if c == 3 => 1.0f32.to_bits(),
-                _ => 0,
-            }
+        let texels =
+            unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
+        let fetch = |x: i64, y: i64| {
+            texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[c].to_bits()
         };
         let x0 = (u * w as f32 - 0.5).floor() as i64;
         let y0 = (v * h as f32 - 0.5).floor() as i64;
@@ -496,6 +492,29 @@ fn address(mode: u32, x: i64, n: i64) -> Option<i64> {
     }
 }
 
+/// Texel (x, y) of the layer starting at texel `base`, through the address modes: missing
+/// components read (0, 0, 0, 1), border texels all 0. Words are copied as they are, so integer
+/// texels keep their bits.
+fn texel(
+    texels: &[f32],
+    comps: usize,
+    base: usize,
+    (w, h): (i64, i64),
+    (mode_u, mode_v): (u32, u32),
+    x: i64,
+    y: i64,
+) -> [f32; 4] {
+    match (address(mode_u, x, w), address(mode_v, y, h)) {
+        (Some(x), Some(y)) => {
+            let mut c = [0.0, 0.0, 0.0, 1.0];
+            let i = (base + (y * w + x) as usize) * comps;
+            c[..comps].copy_from_slice(&texels[i..i + comps]);
+            c
+        }
+        _ => [0.0; 4],
+    }
+}
+
 /// Samples layer `layer` of a texture at `(u, v)` on level 0 (D3D11 §7.18.7: point picks
 /// `floor(u·W)`, linear blends `floor(u·W − 0.5)` and its neighbour by the fraction), with the
 /// sampler's filter and the given address modes. Missing components read (0, 0, 0, 1).
@@ -516,17 +535,7 @@ fn sample_layer(
     let texels =
         unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h * d) as usize * comps) };
     let base = (layer * w * h) as usize;
-    let fetch = |x: i64, y: i64| -> [f32; 4] {
-        let mut c = [0.0, 0.0, 0.0, 1.0];
-        match (address(mode_u, x, w), address(mode_v, y, h)) {
-            (Some(x), Some(y)) => {
-                let i = (base + (y * w + x) as usize) * comps;
-                c[..comps].copy_from_slice(&texels[i..i + comps]);
-            }
-            _ => c = [0.0; 4],
-        }
-        c
-    };
+    let fetch = |x: i64, y: i64| texel(texels, comps, base, (w, h), (mode_u, mode_v), x, y);
     let (fu, fv) = (u * w as f32, v * h as f32);
     if !linear {
         return fetch(fu.floor() as i64, fv.floor() as i64);
@@ -955,7 +964,27 @@ impl AnyHit {
     }
 }
 
-fn run_any_hit<'a>(inv: &Inv<'a>, st: &TraceState<'a>, ah: &'a EntryPoint, hit: HitInfo) -> AnyHit {
+/// Runs the any-hit shader on `hit`; its decision goes to the trace at `indent`.
+fn run_any_hit<'a>(
+    inv: &Inv<'a>,
+    st: &TraceState<'a>,
+    ah: &'a EntryPoint,
+    hit: HitInfo,
+    indent: u32,
+) -> AnyHit {
+    let r = any_hit_decision(inv, st, ah, hit);
+    if inv.traced() {
+        inv.trace_line(indent, format!("any-hit `{}`: {}", ah.name, r.describe()));
+    }
+    r
+}
+
+fn any_hit_decision<'a>(
+    inv: &Inv<'a>,
+    st: &TraceState<'a>,
+    ah: &'a EntryPoint,
+    hit: HitInfo,
+) -> AnyHit {
     if let Err(s) = check_payload(
         inv,
         ah,
@@ -1189,14 +1218,7 @@ fn trace_ray_as<const TRACED: bool>(
                         let st = unsafe { &mut *st_ptr };
                         match ah {
                             Some(ah) if !opaque => {
-                                let r = run_any_hit(&inv_t, st, ah, hit);
-                                if traced {
-                                    inv.trace_line(
-                                        depth + 1,
-                                        format!("any-hit `{}`: {}", ah.name, r.describe()),
-                                    );
-                                }
-                                match r {
+                                match run_any_hit(&inv_t, st, ah, hit, depth + 1) {
                                     AnyHit::Accept => commit(st, hit),
                                     AnyHit::Ignore => Decision::Ignore,
                                     AnyHit::AcceptAndEnd => {
@@ -1474,21 +1496,8 @@ unsafe extern "C" fn host_report_hit(
             shader: inv.shader,
             callable_depth: inv.callable_depth,
         };
-        let any_hit = match st.any_hit {
-            Some(ah) if !st.opaque => {
-                let r = run_any_hit(&inv_t, st, ah, hit);
-                if traced {
-                    inv.trace_line(
-                        st.depth + 2,
-                        format!("any-hit `{}`: {}", ah.name, r.describe()),
-                    );
-                }
-                Some(r)
-            }
-            _ => None,
-        };
-        let decision = match any_hit {
-            Some(r) => match r {
+        let decision = match st.any_hit {
+            Some(ah) if !st.opaque => match run_any_hit(&inv_t, st, ah, hit, st.depth + 2) {
                 AnyHit::Accept => commit(st, hit),
                 AnyHit::Ignore => return 0,
                 AnyHit::AcceptAndEnd => {
@@ -1498,7 +1507,7 @@ unsafe extern "C" fn host_report_hit(
                 }
                 AnyHit::Fault(s) => return s,
             },
-            None => commit(st, hit),
+            _ => commit(st, hit),
         };
         unsafe { *accepted = 1 };
         if matches!(decision, Decision::End) {

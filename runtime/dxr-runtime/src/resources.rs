@@ -351,32 +351,14 @@ impl Bindings {
     /// resource-array indices out of range).
     pub(crate) fn descriptors(&mut self) -> Result<Vec<ResourceDesc>, RuntimeError> {
         let mut out = Vec::with_capacity(self.slots.len() + 1);
-        out.push(ResourceDesc {
-            data: std::ptr::null_mut(),
-            len: 0,
-            width: 0,
-            height: 0,
-            depth: 0,
-            stride: 0,
-            kind: 0,
-            _pad: 0,
-        });
+        out.push(ResourceDesc::NULL);
         for (i, s) in self.slots.iter_mut().enumerate() {
             let binding_kind = self
                 .layout
                 .iter()
                 .find(|b| b.slot as usize == i)
                 .map(|b| b.kind.clone());
-            let empty = ResourceDesc {
-                data: std::ptr::null_mut(),
-                len: 0,
-                width: 0,
-                height: 0,
-                depth: 0,
-                stride: 0,
-                kind: 0,
-                _pad: 0,
-            };
+            let empty = ResourceDesc::NULL;
             let d = match s {
                 // An unbound slot acts as a null descriptor: reads give 0, writes are dropped,
                 // and a null acceleration structure makes every ray miss.
