@@ -661,8 +661,8 @@ pub enum ExprKind {
     Select(ExprId, ExprId, ExprId),
     /// A math intrinsic.
     Math(MathFn, Vec<ExprId>),
-    /// A DXR system value: the index of its row in `dxr_abi::INTRINSICS`.
-    SystemValue(u32),
+    /// A DXR system value (an intrinsic of kind `SystemValue`).
+    SystemValue(dxr_abi::Intrinsic),
     /// Reads a texel; out-of-range coordinates read 0.
     TextureLoad(GlobalId, ExprId),
     /// The top-left block of a matrix (`(float3x3)m`).
@@ -838,13 +838,13 @@ pub enum Stmt {
         /// The bool local that receives the result.
         result: LocalId,
     },
-    /// A `RayQuery` operation: `op` indexes `dxr_abi::RAY_QUERY_METHODS` (`u32::MAX` allocates a
-    /// query with the template flags in `args[0]`).
+    /// A `RayQuery` operation: a method, or (`op: None`) allocating a query with the template
+    /// flags in `args[0]`.
     RayQuery {
         /// The query (`None` when allocating).
         handle: Option<ExprId>,
-        /// The method.
-        op: u32,
+        /// The method; `None` allocates.
+        op: Option<dxr_abi::RayQueryOp>,
         /// 32-bit arguments in order.
         args: Vec<ExprId>,
         /// For TraceRayInline: the acceleration structure.

@@ -316,10 +316,7 @@ impl Printer<'_> {
                 ray,
                 result,
             } => {
-                let name = dxr_abi::RAY_QUERY_METHODS
-                    .get(*op as usize)
-                    .map(|m| m.0)
-                    .unwrap_or("New");
+                let name = op.map_or("New", |o| o.name());
                 let res = result.map(|l| format!("l{} = ", l.0)).unwrap_or_default();
                 let h = handle.map(|h| self.expr(h)).unwrap_or_else(|| "new".into());
                 let mut parts: Vec<String> = args.iter().map(|a| self.expr(*a)).collect();
@@ -453,7 +450,7 @@ impl Printer<'_> {
             ),
             ExprKind::Math(f, args) => format!("{}.{ty}({})", f.name(), self.list(args)),
             ExprKind::SystemValue(i) => {
-                format!("sysval.{ty}({})", dxr_abi::INTRINSICS[*i as usize].name)
+                format!("sysval.{ty}({})", i.name())
             }
             ExprKind::MatrixResize(m) => format!("resize.{ty}({})", self.expr(*m)),
             ExprKind::ResourceSlot(g) => format!("resource_slot({})", self.m.global(*g).name),

@@ -15,7 +15,7 @@ use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext, Variable};
 use cranelift_jit::JITModule;
 use cranelift_module::Module as _;
 use dxr_abi::{
-    ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, ValueType, INTRINSICS,
+    ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, Intrinsic, ValueType,
 };
 use dxr_ir::{self as ir, ExprKind, ScalarKind, Type};
 use std::collections::HashMap;
@@ -157,7 +157,7 @@ struct Gen<'a, 'b> {
     fault: Block,
     loops: Vec<(Block, Block)>,
     funcs: HashMap<u32, cl::FuncRef>,
-    host_sigs: HashMap<u32, cl::SigRef>,
+    host_sigs: HashMap<HostFn, cl::SigRef>,
     callee_sigs: HashMap<u32, cl::SigRef>,
     /// Resource aliases (`textures[i]`) by slot: the variable holding their descriptor.
     aliases: HashMap<u32, Variable>,
@@ -219,24 +219,21 @@ pub(crate) fn generate(
         }
     }
     let mut host_sigs = HashMap::new();
-    for h in HostFn::ALL {
+    let abi = |t: dxr_abi::AbiType| match t {
+        dxr_abi::AbiType::Ptr => PTR,
+        dxr_abi::AbiType::U32 => types::I32,
+        dxr_abi::AbiType::F32 => types::F32,
+    };
+    for &h in HostFn::ALL {
         let mut sig = module.make_signature();
         if h.is_runtime_call() {
             sig.params.push(AbiParam::new(PTR));
         }
         for p in h.params() {
-            sig.params.push(AbiParam::new(match p {
-                dxr_abi::AbiType::Ptr => PTR,
-                dxr_abi::AbiType::U32 => types::I32,
-                dxr_abi::AbiType::F32 => types::F32,
-            }));
+            sig.params.push(AbiParam::new(abi(*p)));
         }
-        sig.returns.push(AbiParam::new(if h.is_runtime_call() {
-            types::I32
-        } else {
-            types::F32
-        }));
-        host_sigs.insert(h as u32, func.import_signature(sig));
+        sig.returns.push(AbiParam::new(abi(h.returns())));
+        host_sigs.insert(h, func.import_signature(sig));
     }
     let mut callee_sigs = HashMap::new();
     for (i, id) in callee_ids.iter().enumerate() {
@@ -361,7 +358,7 @@ pub(crate) fn generate(
         let fptr =
             g.b.ins()
                 .load(PTR, flags(), table, host_fn_offset(HostFn::LoopLimit));
-        let sig = g.host_sigs[&(HostFn::LoopLimit as u32)];
+        let sig = g.host_sigs[&HostFn::LoopLimit];
         let call = g.b.ins().call_indirect(sig, fptr, &[ctx, site[0], site[1]]);
         let status = g.b.inst_results(call)[0];
         g.b.ins().jump(fault, &[BlockArg::Value(status)]);
@@ -472,7 +469,7 @@ impl Gen<'_, '_> {
     fn host_call(&mut self, h: HostFn, args: &[Value]) -> R<()> {
         let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::HOST);
         let fptr = self.b.ins().load(PTR, flags(), table, host_fn_offset(h));
-        let sig = self.host_sigs[&(h as u32)];
+        let sig = self.host_sigs[&h];
         let mut all = vec![self.ctx];
         all.extend_from_slice(args);
         let call = self.b.ins().call_indirect(sig, fptr, &all);
@@ -1904,7 +1901,7 @@ impl Gen<'_, '_> {
     fn ray_query(
         &mut self,
         handle: Option<ir::ExprId>,
-        op: u32,
+        op: Option<dxr_abi::RayQueryOp>,
         args: &[ir::ExprId],
         accel: Option<ir::GlobalId>,
         ray: Option<&ir::Place>,
@@ -1936,7 +1933,8 @@ impl Gen<'_, '_> {
         }
         let os = self.slot(4 * 12);
         let out = self.b.ins().stack_addr(PTR, os, 0);
-        let opv = self.iconst(op as i64);
+        // u32::MAX allocates a query.
+        let opv = self.iconst(op.map_or(-1, |o| o as i64));
         self.host_call(HostFn::RayQuery, &[h, opv, buf, out])?;
         if let Some(l) = result {
             let ty = self.f.locals[l.0 as usize].ty.clone();
@@ -2132,11 +2130,11 @@ impl Gen<'_, '_> {
                 }
             }
             ExprKind::Math(f, args) => self.math(*f, args, &ty),
-            ExprKind::SystemValue(idx) => {
-                let info = &INTRINSICS[*idx as usize];
-                let field = match info.name {
-                    "DispatchRaysIndex" => Some(ctx_offsets::DISPATCH_INDEX),
-                    "DispatchRaysDimensions" => Some(ctx_offsets::DISPATCH_DIMS),
+            ExprKind::SystemValue(sv) => {
+                let info = sv.info();
+                let field = match sv {
+                    Intrinsic::DispatchRaysIndex => Some(ctx_offsets::DISPATCH_INDEX),
+                    Intrinsic::DispatchRaysDimensions => Some(ctx_offsets::DISPATCH_DIMS),
                     _ => None,
                 };
                 if let Some(offset) = field {
@@ -2147,19 +2145,17 @@ impl Gen<'_, '_> {
                         self.b
                             .ins()
                             .load(types::I32, flags(), self.ctx, ctx_offsets::STAGE);
-                    let bad = self.b.ins().icmp_imm_s(
-                        IntCC::Equal,
-                        stage,
-                        dxr_abi::Stage::Compute as i64,
-                    );
+                    let one = self.iconst(1);
+                    let bit = self.b.ins().ishl(one, stage);
+                    let allowed = self.b.ins().band_imm_u(bit, info.stages.0 as i64);
                     let refuse = self.b.create_block();
                     let go_on = self.b.create_block();
-                    self.b.ins().brif(bad, refuse, &[], go_on, &[]);
+                    self.b.ins().brif(allowed, go_on, &[], refuse, &[]);
                     self.b.set_cold_block(refuse);
                     self.b.switch_to_block(refuse);
                     let ss = self.slot(16);
                     let out = self.b.ins().stack_addr(PTR, ss, 0);
-                    let i = self.iconst(*idx as i64);
+                    let i = self.iconst(*sv as i64);
                     self.host_call(HostFn::SysVal, &[i, out])?;
                     self.b.ins().jump(go_on, &[]);
                     self.b.switch_to_block(go_on);
@@ -2168,7 +2164,7 @@ impl Gen<'_, '_> {
                 let words = info.returns.words() as u32;
                 let ss = self.slot(4 * words.max(1));
                 let out = self.b.ins().stack_addr(PTR, ss, 0);
-                let i = self.iconst(*idx as i64);
+                let i = self.iconst(*sv as i64);
                 self.host_call(HostFn::SysVal, &[i, out])?;
                 match info.returns {
                     ValueType::Bool => Ok(self.load_scalar(ScalarKind::Bool, out, 0)),
@@ -2583,7 +2579,7 @@ impl Gen<'_, '_> {
             HostFn::Math1
         };
         let fptr = self.b.ins().load(PTR, flags(), table, host_fn_offset(h));
-        let sig = self.host_sigs[&(h as u32)];
+        let sig = self.host_sigs[&h];
         let opv = self.iconst(op as i64);
         let mut args = vec![opv, x];
         args.extend(y);

@@ -3,7 +3,7 @@
 use crate::expr::{FnCx, Val};
 use crate::types::RAY_DESC;
 use crate::{Sema, TArg};
-use dxr_abi::{IntrinsicKind, ValueType, INTRINSICS};
+use dxr_abi::{Intrinsic, IntrinsicKind, ValueType, INTRINSICS};
 use dxr_diag::{suggest, Diagnostic, Span};
 use dxr_ir::{self as ir, ExprKind, MathFn, ScalarKind, Type};
 use dxr_syntax::ast;
@@ -211,8 +211,8 @@ impl Sema<'_> {
                 return Val::Poison;
             }
         };
-        if let Some(idx) = dxr_abi::intrinsic_index(&name.name) {
-            return self.dxr_intrinsic(cx, idx, name, args, span);
+        if let Some(intrinsic) = Intrinsic::from_name(&name.name) {
+            return self.dxr_intrinsic(cx, intrinsic, name, args, span);
         }
         if matches!(name.name.as_str(), "sincos" | "modf") {
             return self.out_math(cx, name, args, span);
@@ -329,17 +329,38 @@ impl Sema<'_> {
     fn dxr_intrinsic(
         &mut self,
         cx: &mut FnCx,
-        idx: u32,
+        intrinsic: Intrinsic,
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        let info = &INTRINSICS[idx as usize];
+        use Intrinsic as I;
+        let info = intrinsic.info();
         self.facts[cx.id.0 as usize]
             .intrinsics
-            .push((idx, name.span));
-        match info.kind {
-            IntrinsicKind::SystemValue => {
+            .push((intrinsic, name.span));
+        match intrinsic {
+            I::DispatchRaysIndex
+            | I::DispatchRaysDimensions
+            | I::WorldRayOrigin
+            | I::WorldRayDirection
+            | I::RayTMin
+            | I::RayTCurrent
+            | I::RayFlags
+            | I::InstanceIndex
+            | I::InstanceID
+            | I::GeometryIndex
+            | I::PrimitiveIndex
+            | I::ObjectRayOrigin
+            | I::ObjectRayDirection
+            | I::ObjectToWorld3x4
+            | I::ObjectToWorld4x3
+            | I::WorldToObject3x4
+            | I::WorldToObject4x3
+            | I::ObjectToWorld
+            | I::WorldToObject
+            | I::HitKind => {
+                debug_assert_eq!(info.kind, IntrinsicKind::SystemValue);
                 if !self.arity(name, args, 0, span) {
                     return Val::Poison;
                 }
@@ -357,24 +378,31 @@ impl Sema<'_> {
                     );
                     return Val::Poison;
                 };
-                Val::Value(cx.push(ExprKind::SystemValue(idx), ty.clone(), span), ty)
+                Val::Value(
+                    cx.push(ExprKind::SystemValue(intrinsic), ty.clone(), span),
+                    ty,
+                )
             }
-            _ if info.name == "TraceRay" => self.trace_ray(cx, name, args, span),
-            _ if info.name == "printf" => self.printf(cx, name, args, span),
-            IntrinsicKind::GroupMemory => {
+            I::TraceRay => self.trace_ray(cx, name, args, span),
+            I::Printf => self.printf(cx, name, args, span),
+            I::GroupMemoryBarrier
+            | I::GroupMemoryBarrierWithGroupSync
+            | I::DeviceMemoryBarrier
+            | I::DeviceMemoryBarrierWithGroupSync
+            | I::AllMemoryBarrier
+            | I::AllMemoryBarrierWithGroupSync => {
                 if !self.arity(name, args, 0, span) {
                     return Val::Poison;
                 }
-                let sync = info.name.ends_with("WithGroupSync");
-                let device = !info.name.starts_with("Group");
+                let (sync, device) = intrinsic.barrier_mode().unwrap_or_default();
                 cx.emit(ir::Stmt::Barrier { sync, device }, span);
                 Val::Void
             }
-            _ if matches!(info.name, "IgnoreHit" | "AcceptHitAndEndSearch") => {
+            I::IgnoreHit | I::AcceptHitAndEndSearch => {
                 if !self.arity(name, args, 0, span) {
                     return Val::Poison;
                 }
-                let st = if info.name == "IgnoreHit" {
+                let st = if intrinsic == I::IgnoreHit {
                     ir::Stmt::IgnoreHit
                 } else {
                     ir::Stmt::AcceptHitAndEndSearch
@@ -382,7 +410,7 @@ impl Sema<'_> {
                 cx.emit(st, span);
                 Val::Void
             }
-            _ if info.name == "ReportHit" => {
+            I::ReportHit => {
                 if !self.arity(name, args, 3, span) {
                     return Val::Poison;
                 }
@@ -439,7 +467,7 @@ impl Sema<'_> {
                 );
                 Val::Place(ir::Place::root(ir::PlaceRoot::Local(result)), Type::BOOL)
             }
-            _ if info.name == "CallShader" => {
+            I::CallShader => {
                 if !self.arity(name, args, 2, span) {
                     return Val::Poison;
                 }
@@ -463,7 +491,8 @@ impl Sema<'_> {
                 );
                 Val::Void
             }
-            _ => {
+            // Not functions: a type and a storage class.
+            I::RayQuery | I::Groupshared => {
                 for a in args {
                     let _ = self.expr(cx, a);
                 }
@@ -2655,8 +2684,8 @@ impl Sema<'_> {
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        let Some(op) = dxr_abi::ray_query_method(&m.name) else {
-            let names = dxr_abi::RAY_QUERY_METHODS.iter().map(|(n, _, _)| *n);
+        let Some(op) = dxr_abi::RayQueryOp::from_name(&m.name) else {
+            let names = dxr_abi::RayQueryOp::ALL.iter().map(|o| o.name());
             let hint = suggest(&m.name, names);
             self.error(
                 Diagnostic::error(
@@ -2669,13 +2698,13 @@ impl Sema<'_> {
             );
             return Val::Poison;
         };
-        if let Some(i) = dxr_abi::intrinsic_index("RayQuery") {
-            self.facts[cx.id.0 as usize].intrinsics.push((i, m.span));
-        }
+        self.facts[cx.id.0 as usize]
+            .intrinsics
+            .push((Intrinsic::RayQuery, m.span));
         let Some((handle, _)) = self.use_value(cx, recv, span) else {
             return Val::Poison;
         };
-        let (_, ret, kind) = dxr_abi::RAY_QUERY_METHODS[op as usize];
+        let (ret, kind) = (op.returns(), op.args());
         let mut out_args = Vec::new();
         let mut accel = None;
         let mut ray = None;
@@ -2754,7 +2783,7 @@ impl Sema<'_> {
         cx.emit(
             ir::Stmt::RayQuery {
                 handle: Some(handle),
-                op,
+                op: Some(op),
                 args: out_args,
                 accel,
                 ray,

@@ -2,7 +2,7 @@
 //! over each entry point's call graph.
 
 use crate::Sema;
-use dxr_abi::{ComputeInput, Stage, INTRINSICS};
+use dxr_abi::{ComputeInput, Intrinsic, Stage};
 use dxr_diag::{Diagnostic, Span};
 use dxr_ir::{self as ir, ScalarKind, Type};
 use dxr_syntax::ast;
@@ -251,13 +251,13 @@ fn walk_stage(
     s: &mut Sema,
     entry: &ir::EntryPoint,
     path: &mut Vec<(ir::FuncId, Option<Span>)>,
-    reported: &mut HashSet<(u32, Span)>,
+    reported: &mut HashSet<(Intrinsic, Span)>,
 ) {
     let (func, _) = *path.last().expect("non-empty path");
     let facts = s.facts[func.0 as usize].clone();
-    for (idx, span) in facts.intrinsics {
-        let info = &INTRINSICS[idx as usize];
-        if info.stages.contains(entry.stage) || !reported.insert((idx, span)) {
+    for (intrinsic, span) in facts.intrinsics {
+        let info = intrinsic.info();
+        if info.stages.contains(entry.stage) || !reported.insert((intrinsic, span)) {
             continue;
         }
         let mut chain: Vec<String> = path

@@ -593,9 +593,9 @@ impl Sema<'_> {
                 let place = ir::Place::root(ir::PlaceRoot::Global(g));
                 if let ir::GlobalKind::GroupShared { .. } = self.module.global(g).kind {
                     // Thread-group memory is a row of the stage table: compute only.
-                    if let Some(i) = dxr_abi::intrinsic_index("groupshared") {
-                        self.facts[cx.id.0 as usize].intrinsics.push((i, id.span));
-                    }
+                    self.facts[cx.id.0 as usize]
+                        .intrinsics
+                        .push((dxr_abi::Intrinsic::Groupshared, id.span));
                 }
                 let in_cbuffer = matches!(
                     self.module.global(g).kind,

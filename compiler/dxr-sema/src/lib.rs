@@ -58,7 +58,7 @@ struct Signature<'a> {
 #[derive(Clone, Debug, Default)]
 pub struct FunctionFacts {
     /// Intrinsics used directly, with their call spans.
-    pub intrinsics: Vec<(u32, Span)>,
+    pub intrinsics: Vec<(dxr_abi::Intrinsic, Span)>,
     /// User functions called, with their call spans.
     pub calls: Vec<(ir::FuncId, Span)>,
     /// The attribute struct of each `ReportHit`, with its argument's span.

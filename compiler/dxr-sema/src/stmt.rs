@@ -621,7 +621,7 @@ impl Sema<'_> {
                     cx.emit(
                         ir::Stmt::RayQuery {
                             handle: None,
-                            op: u32::MAX,
+                            op: None,
                             args: vec![f],
                             accel: None,
                             ray: None,

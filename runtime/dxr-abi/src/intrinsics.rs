@@ -115,11 +115,22 @@ const RT: StageMask = StageMask::RAY_TRACING;
 const IS_AH_CH_MS: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit, Miss]);
 const IS_AH_CH: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit]);
 
-macro_rules! sv {
-    ($name:literal, $ret:ident, $stages:expr, $tier:ident, $note:literal) => {
+/// `stringify!` of a variant, or the HLSL spelling given for it.
+macro_rules! name_or {
+    ($v:ident) => {
+        stringify!($v)
+    };
+    ($v:ident, $name:literal) => {
+        $name
+    };
+}
+
+/// One [`IntrinsicInfo`] row, by the kind of intrinsic.
+macro_rules! row {
+    (sv, ($($n:tt)*), $ret:ident, $stages:expr, $tier:ident, $note:literal) => {
         IntrinsicInfo {
-            name: $name,
-            signature: concat!($name, "()"),
+            name: name_or!($($n)*),
+            signature: concat!(name_or!($($n)*), "()"),
             returns: ValueType::$ret,
             stages: $stages,
             tier: Tier::$tier,
@@ -127,13 +138,32 @@ macro_rules! sv {
             note: $note,
         }
     };
-}
-
-/// A compute-only row: ray-tracing stages have no thread groups (fact sheet §2).
-macro_rules! group_memory {
-    ($name:literal, $sig:literal, $note:literal) => {
+    (call, ($($n:tt)*), $sig:literal, $ret:ident, $stages:expr, $tier:ident, $note:literal) => {
         IntrinsicInfo {
-            name: $name,
+            name: name_or!($($n)*),
+            signature: $sig,
+            returns: ValueType::$ret,
+            stages: $stages,
+            tier: Tier::$tier,
+            kind: IntrinsicKind::Call,
+            note: $note,
+        }
+    };
+    (ray_query, ($($n:tt)*), $sig:literal, $stages:expr, $note:literal) => {
+        IntrinsicInfo {
+            name: name_or!($($n)*),
+            signature: $sig,
+            returns: ValueType::Void,
+            stages: $stages,
+            tier: Tier::Dxr1_1,
+            kind: IntrinsicKind::RayQuery,
+            note: $note,
+        }
+    };
+    // A compute-only row: ray-tracing stages have no thread groups (fact sheet §2).
+    (group_memory, ($($n:tt)*), $sig:literal, $note:literal) => {
+        IntrinsicInfo {
+            name: name_or!($($n)*),
             signature: $sig,
             returns: ValueType::Void,
             stages: StageMask::of(&[Compute]),
@@ -144,120 +174,144 @@ macro_rules! group_memory {
     };
 }
 
-/// Every DXR intrinsic with the stages that may call it.
-///
-/// The order is part of the ABI: a system value's index in this table is the id passed to
-/// [`crate::HostFn::SysVal`].
-pub static INTRINSICS: &[IntrinsicInfo] = &[
-    sv!("DispatchRaysIndex", Uint3, RT, Dxr1_0, "index of the ray-generation thread"),
-    sv!("DispatchRaysDimensions", Uint3, RT, Dxr1_0, "width, height, depth of the dispatch"),
-    sv!("WorldRayOrigin", Float3, IS_AH_CH_MS, Dxr1_0, ""),
-    sv!("WorldRayDirection", Float3, IS_AH_CH_MS, Dxr1_0, "not normalized"),
-    sv!("RayTMin", Float, IS_AH_CH_MS, Dxr1_0, ""),
-    sv!("RayTCurrent", Float, IS_AH_CH_MS, Dxr1_0, "see fact sheet §5.4"),
-    sv!("RayFlags", Uint, IS_AH_CH_MS, Dxr1_0, "pipeline flags not included"),
-    sv!("InstanceIndex", Uint, IS_AH_CH, Dxr1_0, ""),
-    sv!("InstanceID", Uint, IS_AH_CH, Dxr1_0, "24-bit user value"),
-    sv!("GeometryIndex", Uint, IS_AH_CH, Dxr1_1, ""),
-    sv!("PrimitiveIndex", Uint, IS_AH_CH, Dxr1_0, ""),
-    sv!("ObjectRayOrigin", Float3, IS_AH_CH, Dxr1_0, ""),
-    sv!("ObjectRayDirection", Float3, IS_AH_CH, Dxr1_0, "not normalized"),
-    sv!("ObjectToWorld3x4", Float3x4, IS_AH_CH, Dxr1_0, ""),
-    sv!("ObjectToWorld4x3", Float4x3, IS_AH_CH, Dxr1_0, ""),
-    sv!("WorldToObject3x4", Float3x4, IS_AH_CH, Dxr1_0, ""),
-    sv!("WorldToObject4x3", Float4x3, IS_AH_CH, Dxr1_0, ""),
-    sv!("ObjectToWorld", Float3x4, IS_AH_CH, Dxr1_0, "alias of ObjectToWorld3x4 (DXC, not in the spec)"),
-    sv!("WorldToObject", Float3x4, IS_AH_CH, Dxr1_0, "alias of WorldToObject3x4 (DXC, not in the spec)"),
-    sv!(
-        "HitKind",
+/// Generates [`Intrinsic`] and [`INTRINSICS`] from one list, so that an intrinsic is a variant
+/// the compiler and runtime match exhaustively, never a name looked up at run time.
+macro_rules! intrinsics {
+    ($( $v:ident $(= $name:literal)? : $kind:ident ( $($arg:tt)* ) ),* $(,)?) => {
+        /// A DXR intrinsic (a row of [`INTRINSICS`]); its discriminant is its row index, the id
+        /// passed to [`crate::HostFn::SysVal`].
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        #[repr(u32)]
+        pub enum Intrinsic {
+            $(
+                #[doc = concat!("`", name_or!($v $(, $name)?), "`")]
+                $v,
+            )*
+        }
+
+        impl Intrinsic {
+            /// Every intrinsic, in table order.
+            pub const ALL: &'static [Intrinsic] = &[$(Intrinsic::$v),*];
+        }
+
+        /// Every DXR intrinsic with the stages that may call it.
+        ///
+        /// The order is part of the ABI: a row's index is its [`Intrinsic`] discriminant.
+        pub static INTRINSICS: &[IntrinsicInfo] = &[
+            $( row!($kind, ($v $(, $name)?), $($arg)*) ),*
+        ];
+    };
+}
+
+intrinsics! {
+    DispatchRaysIndex: sv(Uint3, RT, Dxr1_0, "index of the ray-generation thread"),
+    DispatchRaysDimensions: sv(Uint3, RT, Dxr1_0, "width, height, depth of the dispatch"),
+    WorldRayOrigin: sv(Float3, IS_AH_CH_MS, Dxr1_0, ""),
+    WorldRayDirection: sv(Float3, IS_AH_CH_MS, Dxr1_0, "not normalized"),
+    RayTMin: sv(Float, IS_AH_CH_MS, Dxr1_0, ""),
+    RayTCurrent: sv(Float, IS_AH_CH_MS, Dxr1_0, "see fact sheet §5.4"),
+    RayFlags: sv(Uint, IS_AH_CH_MS, Dxr1_0, "pipeline flags not included"),
+    InstanceIndex: sv(Uint, IS_AH_CH, Dxr1_0, ""),
+    InstanceID: sv(Uint, IS_AH_CH, Dxr1_0, "24-bit user value"),
+    GeometryIndex: sv(Uint, IS_AH_CH, Dxr1_1, ""),
+    PrimitiveIndex: sv(Uint, IS_AH_CH, Dxr1_0, ""),
+    ObjectRayOrigin: sv(Float3, IS_AH_CH, Dxr1_0, ""),
+    ObjectRayDirection: sv(Float3, IS_AH_CH, Dxr1_0, "not normalized"),
+    ObjectToWorld3x4: sv(Float3x4, IS_AH_CH, Dxr1_0, ""),
+    ObjectToWorld4x3: sv(Float4x3, IS_AH_CH, Dxr1_0, ""),
+    WorldToObject3x4: sv(Float3x4, IS_AH_CH, Dxr1_0, ""),
+    WorldToObject4x3: sv(Float4x3, IS_AH_CH, Dxr1_0, ""),
+    ObjectToWorld: sv(Float3x4, IS_AH_CH, Dxr1_0, "alias of ObjectToWorld3x4 (DXC, not in the spec)"),
+    WorldToObject: sv(Float3x4, IS_AH_CH, Dxr1_0, "alias of WorldToObject3x4 (DXC, not in the spec)"),
+    HitKind: sv(
         Uint,
         StageMask::of(&[AnyHit, ClosestHit]),
         Dxr1_0,
         "[policy] not in intersection: DXC accepts it there, but its value is undefined"
     ),
-    IntrinsicInfo {
-        name: "TraceRay",
-        signature: "void TraceRay(RaytracingAccelerationStructure, uint RayFlags, uint InstanceInclusionMask, uint RayContributionToHitGroupIndex, uint MultiplierForGeometryContributionToHitGroupIndex, uint MissShaderIndex, RayDesc Ray, inout payload_t Payload)",
-        returns: ValueType::Void,
-        stages: StageMask::of(&[RayGeneration, ClosestHit, Miss]),
-        tier: Tier::Dxr1_0,
-        kind: IntrinsicKind::Call,
-        note: "recursion-limited",
-    },
-    IntrinsicInfo {
-        name: "ReportHit",
-        signature: "bool ReportHit(float THit, uint HitKind, attr_t Attributes)",
-        returns: ValueType::Bool,
-        stages: StageMask::of(&[Intersection]),
-        tier: Tier::Dxr1_0,
-        kind: IntrinsicKind::Call,
-        note: "",
-    },
-    IntrinsicInfo {
-        name: "IgnoreHit",
-        signature: "void IgnoreHit()",
-        returns: ValueType::Void,
-        stages: StageMask::of(&[AnyHit]),
-        tier: Tier::Dxr1_0,
-        kind: IntrinsicKind::Call,
-        note: "ends the any-hit shader",
-    },
-    IntrinsicInfo {
-        name: "AcceptHitAndEndSearch",
-        signature: "void AcceptHitAndEndSearch()",
-        returns: ValueType::Void,
-        stages: StageMask::of(&[AnyHit]),
-        tier: Tier::Dxr1_0,
-        kind: IntrinsicKind::Call,
-        note: "ends the any-hit shader and any running intersection shader",
-    },
-    IntrinsicInfo {
-        name: "CallShader",
-        signature: "void CallShader(uint ShaderIndex, inout param_t Parameter)",
-        returns: ValueType::Void,
-        stages: StageMask::of(&[RayGeneration, ClosestHit, Miss, Callable]),
-        tier: Tier::Dxr1_0,
-        kind: IntrinsicKind::Call,
-        note: "not bounded by the recursion limit",
-    },
-    IntrinsicInfo {
-        name: "RayQuery",
-        signature: "RayQuery<RAY_FLAGS> and its methods",
-        returns: ValueType::Void,
-        stages: ALL,
-        tier: Tier::Dxr1_1,
-        kind: IntrinsicKind::RayQuery,
-        note: "any stage, compute too",
-    },
-    IntrinsicInfo {
-        name: "printf",
-        signature: "void printf(string format, ...)",
-        returns: ValueType::Void,
-        stages: ALL,
-        tier: Tier::Dxr1_0,
-        kind: IntrinsicKind::Call,
-        note: "a line of the invocation's log (not in DXIL: DXC accepts it for SPIR-V only)",
-    },
-    group_memory!("groupshared", "groupshared T name", "a variable shared by a thread group; zeroed when the group starts"),
-    group_memory!("GroupMemoryBarrier", "void GroupMemoryBarrier()", "orders groupshared accesses; does not wait"),
-    group_memory!("GroupMemoryBarrierWithGroupSync", "void GroupMemoryBarrierWithGroupSync()", "waits for the whole group"),
-    group_memory!("DeviceMemoryBarrier", "void DeviceMemoryBarrier()", "orders buffer and texture accesses; does not wait"),
-    group_memory!("DeviceMemoryBarrierWithGroupSync", "void DeviceMemoryBarrierWithGroupSync()", "waits for the whole group"),
-    group_memory!("AllMemoryBarrier", "void AllMemoryBarrier()", "orders all accesses; does not wait"),
-    group_memory!("AllMemoryBarrierWithGroupSync", "void AllMemoryBarrierWithGroupSync()", "waits for the whole group"),
-];
-
-/// The index of `name` in [`INTRINSICS`].
-pub fn intrinsic_index(name: &str) -> Option<u32> {
-    INTRINSICS
-        .iter()
-        .position(|i| i.name == name)
-        .map(|i| i as u32)
+    TraceRay: call(
+        "void TraceRay(RaytracingAccelerationStructure, uint RayFlags, uint InstanceInclusionMask, uint RayContributionToHitGroupIndex, uint MultiplierForGeometryContributionToHitGroupIndex, uint MissShaderIndex, RayDesc Ray, inout payload_t Payload)",
+        Void,
+        StageMask::of(&[RayGeneration, ClosestHit, Miss]),
+        Dxr1_0,
+        "recursion-limited"
+    ),
+    ReportHit: call(
+        "bool ReportHit(float THit, uint HitKind, attr_t Attributes)",
+        Bool,
+        StageMask::of(&[Intersection]),
+        Dxr1_0,
+        ""
+    ),
+    IgnoreHit: call("void IgnoreHit()", Void, StageMask::of(&[AnyHit]), Dxr1_0, "ends the any-hit shader"),
+    AcceptHitAndEndSearch: call(
+        "void AcceptHitAndEndSearch()",
+        Void,
+        StageMask::of(&[AnyHit]),
+        Dxr1_0,
+        "ends the any-hit shader and any running intersection shader"
+    ),
+    CallShader: call(
+        "void CallShader(uint ShaderIndex, inout param_t Parameter)",
+        Void,
+        StageMask::of(&[RayGeneration, ClosestHit, Miss, Callable]),
+        Dxr1_0,
+        "not bounded by the recursion limit"
+    ),
+    RayQuery: ray_query("RayQuery<RAY_FLAGS> and its methods", ALL, "any stage, compute too"),
+    Printf = "printf": call(
+        "void printf(string format, ...)",
+        Void,
+        ALL,
+        Dxr1_0,
+        "a line of the invocation's log (not in DXIL: DXC accepts it for SPIR-V only)"
+    ),
+    Groupshared = "groupshared": group_memory(
+        "groupshared T name",
+        "a variable shared by a thread group; zeroed when the group starts"
+    ),
+    GroupMemoryBarrier: group_memory("void GroupMemoryBarrier()", "orders groupshared accesses; does not wait"),
+    GroupMemoryBarrierWithGroupSync: group_memory("void GroupMemoryBarrierWithGroupSync()", "waits for the whole group"),
+    DeviceMemoryBarrier: group_memory("void DeviceMemoryBarrier()", "orders buffer and texture accesses; does not wait"),
+    DeviceMemoryBarrierWithGroupSync: group_memory("void DeviceMemoryBarrierWithGroupSync()", "waits for the whole group"),
+    AllMemoryBarrier: group_memory("void AllMemoryBarrier()", "orders all accesses; does not wait"),
+    AllMemoryBarrierWithGroupSync: group_memory("void AllMemoryBarrierWithGroupSync()", "waits for the whole group"),
 }
 
-/// The row for `name`.
-pub fn intrinsic(name: &str) -> Option<&'static IntrinsicInfo> {
-    INTRINSICS.iter().find(|i| i.name == name)
+impl Intrinsic {
+    /// Its row of [`INTRINSICS`].
+    pub fn info(self) -> &'static IntrinsicInfo {
+        &INTRINSICS[self as usize]
+    }
+
+    /// The HLSL name.
+    pub fn name(self) -> &'static str {
+        self.info().name
+    }
+
+    /// The intrinsic HLSL calls `name` (exact, as HLSL is case-sensitive).
+    pub fn from_name(name: &str) -> Option<Intrinsic> {
+        Intrinsic::ALL.iter().copied().find(|i| i.name() == name)
+    }
+
+    /// The intrinsic with row index `index` (the id JIT code passes to the host).
+    pub fn from_u32(index: u32) -> Option<Intrinsic> {
+        Intrinsic::ALL.get(index as usize).copied()
+    }
+
+    /// For a barrier: `(waits for the group, orders device memory)`.
+    pub fn barrier_mode(self) -> Option<(bool, bool)> {
+        use Intrinsic as I;
+        match self {
+            I::GroupMemoryBarrier => Some((false, false)),
+            I::GroupMemoryBarrierWithGroupSync => Some((true, false)),
+            I::DeviceMemoryBarrier | I::AllMemoryBarrier => Some((false, true)),
+            I::DeviceMemoryBarrierWithGroupSync | I::AllMemoryBarrierWithGroupSync => {
+                Some((true, true))
+            }
+            _ => None,
+        }
+    }
 }
 
 /// Named constants HLSL predefines for ray tracing (fact sheet §3).
@@ -378,171 +432,99 @@ pub enum RayQueryArgs {
     Float,
 }
 
-/// The `RayQuery` methods (fact sheet §8); a method's index is its op code in
-/// [`crate::HostFn::RayQuery`]. Op `u32::MAX` allocates a new query.
-pub static RAY_QUERY_METHODS: &[(&str, ValueType, RayQueryArgs)] = &[
-    (
-        "TraceRayInline",
-        ValueType::Void,
-        RayQueryArgs::TraceRayInline,
-    ),
-    ("Proceed", ValueType::Bool, RayQueryArgs::None),
-    ("Abort", ValueType::Void, RayQueryArgs::None),
-    (
-        "CommitNonOpaqueTriangleHit",
-        ValueType::Void,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommitProceduralPrimitiveHit",
-        ValueType::Void,
-        RayQueryArgs::Float,
-    ),
-    ("CandidateType", ValueType::Uint, RayQueryArgs::None),
-    ("CommittedStatus", ValueType::Uint, RayQueryArgs::None),
-    ("RayFlags", ValueType::Uint, RayQueryArgs::None),
-    ("WorldRayOrigin", ValueType::Float3, RayQueryArgs::None),
-    ("WorldRayDirection", ValueType::Float3, RayQueryArgs::None),
-    ("RayTMin", ValueType::Float, RayQueryArgs::None),
-    (
-        "CandidateTriangleRayT",
-        ValueType::Float,
-        RayQueryArgs::None,
-    ),
-    ("CommittedRayT", ValueType::Float, RayQueryArgs::None),
-    (
-        "CandidateProceduralPrimitiveNonOpaque",
-        ValueType::Bool,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateInstanceIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    ("CandidateInstanceID", ValueType::Uint, RayQueryArgs::None),
-    (
-        "CandidateInstanceContributionToHitGroupIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateGeometryIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidatePrimitiveIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateObjectRayOrigin",
-        ValueType::Float3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateObjectRayDirection",
-        ValueType::Float3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateObjectToWorld3x4",
-        ValueType::Float3x4,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateObjectToWorld4x3",
-        ValueType::Float4x3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateWorldToObject3x4",
-        ValueType::Float3x4,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateWorldToObject4x3",
-        ValueType::Float4x3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateTriangleBarycentrics",
-        ValueType::Float2,
-        RayQueryArgs::None,
-    ),
-    (
-        "CandidateTriangleFrontFace",
-        ValueType::Bool,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedInstanceIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    ("CommittedInstanceID", ValueType::Uint, RayQueryArgs::None),
-    (
-        "CommittedInstanceContributionToHitGroupIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedGeometryIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedPrimitiveIndex",
-        ValueType::Uint,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedObjectRayOrigin",
-        ValueType::Float3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedObjectRayDirection",
-        ValueType::Float3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedObjectToWorld3x4",
-        ValueType::Float3x4,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedObjectToWorld4x3",
-        ValueType::Float4x3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedWorldToObject3x4",
-        ValueType::Float3x4,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedWorldToObject4x3",
-        ValueType::Float4x3,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedTriangleBarycentrics",
-        ValueType::Float2,
-        RayQueryArgs::None,
-    ),
-    (
-        "CommittedTriangleFrontFace",
-        ValueType::Bool,
-        RayQueryArgs::None,
-    ),
-];
+/// Generates [`RayQueryOp`] and its table from one list.
+macro_rules! ray_query_ops {
+    ($( $v:ident: $ret:ident, $args:ident; )*) => {
+        /// A `RayQuery` method (fact sheet §8); its discriminant is its op code in
+        /// [`crate::HostFn::RayQuery`]. Op `u32::MAX` allocates a new query.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        pub enum RayQueryOp {
+            $(
+                #[doc = concat!("`", stringify!($v), "`")]
+                $v,
+            )*
+        }
 
-/// The op code of a `RayQuery` method.
-pub fn ray_query_method(name: &str) -> Option<u32> {
-    RAY_QUERY_METHODS
-        .iter()
-        .position(|(n, _, _)| *n == name)
-        .map(|i| i as u32)
+        impl RayQueryOp {
+            /// Every method, in op-code order.
+            pub const ALL: &'static [RayQueryOp] = &[$(RayQueryOp::$v),*];
+
+            /// The method's HLSL name.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(RayQueryOp::$v => stringify!($v),)*
+                }
+            }
+
+            /// What it returns.
+            pub fn returns(self) -> ValueType {
+                match self {
+                    $(RayQueryOp::$v => ValueType::$ret,)*
+                }
+            }
+
+            /// What it takes.
+            pub fn args(self) -> RayQueryArgs {
+                match self {
+                    $(RayQueryOp::$v => RayQueryArgs::$args,)*
+                }
+            }
+        }
+    };
+}
+
+ray_query_ops! {
+    TraceRayInline: Void, TraceRayInline;
+    Proceed: Bool, None;
+    Abort: Void, None;
+    CommitNonOpaqueTriangleHit: Void, None;
+    CommitProceduralPrimitiveHit: Void, Float;
+    CandidateType: Uint, None;
+    CommittedStatus: Uint, None;
+    RayFlags: Uint, None;
+    WorldRayOrigin: Float3, None;
+    WorldRayDirection: Float3, None;
+    RayTMin: Float, None;
+    CandidateTriangleRayT: Float, None;
+    CommittedRayT: Float, None;
+    CandidateProceduralPrimitiveNonOpaque: Bool, None;
+    CandidateInstanceIndex: Uint, None;
+    CandidateInstanceID: Uint, None;
+    CandidateInstanceContributionToHitGroupIndex: Uint, None;
+    CandidateGeometryIndex: Uint, None;
+    CandidatePrimitiveIndex: Uint, None;
+    CandidateObjectRayOrigin: Float3, None;
+    CandidateObjectRayDirection: Float3, None;
+    CandidateObjectToWorld3x4: Float3x4, None;
+    CandidateObjectToWorld4x3: Float4x3, None;
+    CandidateWorldToObject3x4: Float3x4, None;
+    CandidateWorldToObject4x3: Float4x3, None;
+    CandidateTriangleBarycentrics: Float2, None;
+    CandidateTriangleFrontFace: Bool, None;
+    CommittedInstanceIndex: Uint, None;
+    CommittedInstanceID: Uint, None;
+    CommittedInstanceContributionToHitGroupIndex: Uint, None;
+    CommittedGeometryIndex: Uint, None;
+    CommittedPrimitiveIndex: Uint, None;
+    CommittedObjectRayOrigin: Float3, None;
+    CommittedObjectRayDirection: Float3, None;
+    CommittedObjectToWorld3x4: Float3x4, None;
+    CommittedObjectToWorld4x3: Float4x3, None;
+    CommittedWorldToObject3x4: Float3x4, None;
+    CommittedWorldToObject4x3: Float4x3, None;
+    CommittedTriangleBarycentrics: Float2, None;
+    CommittedTriangleFrontFace: Bool, None;
+}
+
+impl RayQueryOp {
+    /// The method HLSL calls `name`.
+    pub fn from_name(name: &str) -> Option<RayQueryOp> {
+        RayQueryOp::ALL.iter().copied().find(|o| o.name() == name)
+    }
+
+    /// The method with op code `op`.
+    pub fn from_u32(op: u32) -> Option<RayQueryOp> {
+        RayQueryOp::ALL.get(op as usize).copied()
+    }
 }

@@ -270,128 +270,152 @@ pub enum AbiType {
     F32,
 }
 
-/// The functions generated code may call, in host-table order.
-///
-/// Every host function returns a `u32` status: 0 to continue, anything else a [`Fault`] code,
-/// after which generated code returns that code at once (shader faults are values, never traps).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u32)]
-pub enum HostFn {
-    /// `sysval(ctx, intrinsic_index, out: *mut u32) -> status`: writes the system value's words.
-    SysVal = 0,
+/// The Rust types a host function may take or return, with their [`AbiType`]: the JIT's
+/// Cranelift signature is derived from the same Rust types the runtime's functions have.
+pub trait AbiValue {
+    /// How the value is passed.
+    const TYPE: AbiType;
+}
+
+impl AbiValue for u32 {
+    const TYPE: AbiType = AbiType::U32;
+}
+
+impl AbiValue for f32 {
+    const TYPE: AbiType = AbiType::F32;
+}
+
+impl<T> AbiValue for *const T {
+    const TYPE: AbiType = AbiType::Ptr;
+}
+
+impl<T> AbiValue for *mut T {
+    const TYPE: AbiType = AbiType::Ptr;
+}
+
+/// The function-pointer type of a host function: a runtime call takes the context first and
+/// returns a status; a pure function takes and returns plain values.
+macro_rules! host_fn_type {
+    (ctx ($($arg:ty),*) -> $ret:ty) => {
+        unsafe extern "C" fn(*mut InvocationCtx $(, $arg)*) -> $ret
+    };
+    (pure ($($arg:ty),*) -> $ret:ty) => {
+        extern "C" fn($($arg),*) -> $ret
+    };
+}
+
+/// Generates [`HostFn`], [`HostTable`] and the signatures from one list, so the JIT's call and
+/// the runtime's function cannot disagree: both come from the same Rust types.
+macro_rules! host_functions {
+    ($(
+        $(#[doc = $doc:literal])*
+        $variant:ident = $field:ident : $kind:ident ($($arg:ty),*) -> $ret:ty;
+    )*) => {
+        /// The functions generated code may call, in host-table order.
+        ///
+        /// Every runtime call returns a `u32` status: 0 to continue, anything else a [`Fault`]
+        /// code, after which generated code returns that code at once (shader faults are
+        /// values, never traps).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        pub enum HostFn {
+            $( $(#[doc = $doc])* $variant, )*
+        }
+
+        impl HostFn {
+            /// Every host function, in table order.
+            pub const ALL: &'static [HostFn] = &[$(HostFn::$variant),*];
+
+            /// Whether the first argument is the invocation context and the result a status.
+            pub fn is_runtime_call(self) -> bool {
+                match self {
+                    $(HostFn::$variant => stringify!($kind) == "ctx",)*
+                }
+            }
+
+            /// The parameter types (after the leading context pointer, for runtime calls).
+            pub fn params(self) -> &'static [AbiType] {
+                match self {
+                    $(HostFn::$variant => &[$(<$arg as AbiValue>::TYPE),*],)*
+                }
+            }
+
+            /// The result type.
+            pub fn returns(self) -> AbiType {
+                match self {
+                    $(HostFn::$variant => <$ret as AbiValue>::TYPE,)*
+                }
+            }
+
+            /// The name of its [`HostTable`] field, for messages.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(HostFn::$variant => stringify!($field),)*
+                }
+            }
+        }
+
+        /// The host function table: one C function pointer per [`HostFn`], in order.
+        #[derive(Debug)]
+        #[repr(C)]
+        pub struct HostTable {
+            $(
+                #[doc = concat!("See [`HostFn::", stringify!($variant), "`].")]
+                pub $field: host_fn_type!($kind ($($arg),*) -> $ret),
+            )*
+        }
+
+        /// Byte offset of a host function's pointer in [`HostTable`].
+        pub fn host_fn_offset(f: HostFn) -> i32 {
+            (match f {
+                $(HostFn::$variant => offset_of!(HostTable, $field),)*
+            }) as i32
+        }
+    };
+}
+
+host_functions! {
+    /// `sysval(ctx, intrinsic, out: *mut u32) -> status`: writes the system value's words
+    /// (`intrinsic` is an [`crate::Intrinsic`] as `u32`).
+    SysVal = sysval: ctx(u32, *mut u32) -> u32;
     /// `trace_ray(ctx, args: *const TraceRayArgs, payload: *mut u8) -> status`.
-    TraceRay = 1,
+    TraceRay = trace_ray: ctx(*const TraceRayArgs, *mut u8) -> u32;
     /// `math1(op, x) -> f32`: a pure one-argument float function ([`MathOp`]); no ctx, no status.
-    Math1 = 2,
+    Math1 = math1: pure(u32, f32) -> f32;
     /// `math2(op, x, y) -> f32`: a pure two-argument float function; no ctx, no status.
-    Math2 = 3,
+    Math2 = math2: pure(u32, f32, f32) -> f32;
     /// `sample(ctx, texture_slot, sampler_slot, u, v, lod, out: *mut f32x4) -> status`.
-    Sample = 4,
+    Sample = sample: ctx(u32, u32, f32, f32, f32, *mut f32) -> u32;
     /// `report_hit(ctx, t, hit_kind, attributes, attribute_size, accepted: *mut u32) -> status`.
-    ReportHit = 5,
+    ReportHit = report_hit: ctx(f32, u32, *const u8, u32, *mut u32) -> u32;
     /// `ignore_hit(ctx) -> status` (always [`Fault::IgnoreHit`] when allowed).
-    IgnoreHit = 6,
+    IgnoreHit = ignore_hit: ctx() -> u32;
     /// `accept_hit_and_end_search(ctx) -> status`.
-    AcceptHitAndEndSearch = 7,
+    AcceptHitAndEndSearch = accept_hit_and_end_search: ctx() -> u32;
     /// `call_shader(ctx, index, param, param_size, param_type) -> status`.
-    CallShader = 8,
+    CallShader = call_shader: ctx(u32, *mut u8, u32, u32) -> u32;
     /// `ray_query(ctx, handle, op, args: *const u32, out: *mut u32) -> status`: every
-    /// [`crate::RAY_QUERY_METHODS`] entry; op `u32::MAX` allocates a query and writes its handle.
-    RayQuery = 9,
+    /// [`crate::RayQueryOp`]; op `u32::MAX` allocates a query and writes its handle.
+    RayQuery = ray_query: ctx(u32, u32, *const u32, *mut u32) -> u32;
     /// `sample_layers(ctx, texture_slot, sampler_slot, shape, coords: *const f32x4, lod,
     /// out: *mut f32x4) -> status`: `SampleLevel` on a [`crate::TextureShape`] texture.
-    SampleLayers = 10,
+    SampleLayers = sample_layers: ctx(u32, u32, u32, *const f32, f32, *mut f32) -> u32;
     /// `barrier(ctx, mode) -> status`: a memory barrier ([`barrier`] bits); with
     /// [`barrier::SYNC`] the thread waits until every thread of its group has reached a
     /// synchronising barrier.
-    Barrier = 11,
+    Barrier = barrier: ctx(u32) -> u32;
     /// `printf(ctx, format: *const u8, format_len, args: *const u64, arg_count) -> status`:
     /// prints a line of the invocation's log ([`crate::printf`] describes the words).
-    Printf = 12,
+    Printf = printf: ctx(*const u8, u32, *const u64, u32) -> u32;
     /// `loop_limit(ctx, file, offset) -> status`: a function call's loops ran out of budget at
     /// the loop that starts at byte `offset` of source file `file` (always a fault).
-    LoopLimit = 13,
+    LoopLimit = loop_limit: ctx(u32, u32) -> u32;
     /// `gather(ctx, texture_slot, sampler_slot, u, v, channel, out: *mut u32x4) -> status`:
     /// `Texture2D.Gather*` — one channel of the four texels bilinear filtering would blend.
-    Gather = 14,
+    Gather = gather: ctx(u32, u32, f32, f32, u32, *mut u32) -> u32;
     /// `counter_add(ctx, buffer_slot, delta, old: *mut u32) -> status`: atomically adds `delta`
     /// (+1 or −1 as `u32`) to a structured buffer's hidden counter, writing its old value.
-    CounterAdd = 15,
-}
-
-impl HostFn {
-    /// Every host function, in table order.
-    pub const ALL: [HostFn; 16] = [
-        HostFn::SysVal,
-        HostFn::TraceRay,
-        HostFn::Math1,
-        HostFn::Math2,
-        HostFn::Sample,
-        HostFn::ReportHit,
-        HostFn::IgnoreHit,
-        HostFn::AcceptHitAndEndSearch,
-        HostFn::CallShader,
-        HostFn::RayQuery,
-        HostFn::SampleLayers,
-        HostFn::Barrier,
-        HostFn::Printf,
-        HostFn::LoopLimit,
-        HostFn::Gather,
-        HostFn::CounterAdd,
-    ];
-
-    /// Whether the first argument is the invocation context and the result a status.
-    pub fn is_runtime_call(self) -> bool {
-        !matches!(self, HostFn::Math1 | HostFn::Math2)
-    }
-
-    /// The parameter types (after the leading context pointer, for runtime calls).
-    pub fn params(self) -> &'static [AbiType] {
-        match self {
-            HostFn::SysVal => &[AbiType::U32, AbiType::Ptr],
-            HostFn::TraceRay => &[AbiType::Ptr, AbiType::Ptr],
-            HostFn::Math1 => &[AbiType::U32, AbiType::F32],
-            HostFn::Math2 => &[AbiType::U32, AbiType::F32, AbiType::F32],
-            HostFn::Sample => &[
-                AbiType::U32,
-                AbiType::U32,
-                AbiType::F32,
-                AbiType::F32,
-                AbiType::F32,
-                AbiType::Ptr,
-            ],
-            HostFn::ReportHit => &[
-                AbiType::F32,
-                AbiType::U32,
-                AbiType::Ptr,
-                AbiType::U32,
-                AbiType::Ptr,
-            ],
-            HostFn::IgnoreHit | HostFn::AcceptHitAndEndSearch => &[],
-            HostFn::CallShader => &[AbiType::U32, AbiType::Ptr, AbiType::U32, AbiType::U32],
-            HostFn::RayQuery => &[AbiType::U32, AbiType::U32, AbiType::Ptr, AbiType::Ptr],
-            HostFn::SampleLayers => &[
-                AbiType::U32,
-                AbiType::U32,
-                AbiType::U32,
-                AbiType::Ptr,
-                AbiType::F32,
-                AbiType::Ptr,
-            ],
-            HostFn::Barrier => &[AbiType::U32],
-            HostFn::Printf => &[AbiType::Ptr, AbiType::U32, AbiType::Ptr, AbiType::U32],
-            HostFn::LoopLimit => &[AbiType::U32, AbiType::U32],
-            HostFn::CounterAdd => &[AbiType::U32, AbiType::U32, AbiType::Ptr],
-            HostFn::Gather => &[
-                AbiType::U32,
-                AbiType::U32,
-                AbiType::F32,
-                AbiType::F32,
-                AbiType::U32,
-                AbiType::Ptr,
-            ],
-        }
-    }
+    CounterAdd = counter_add: ctx(u32, u32, *mut u32) -> u32;
 }
 
 /// The float functions behind [`HostFn::Math1`] and [`HostFn::Math2`] (Cranelift has no
@@ -498,57 +522,12 @@ pub fn f16_bits_to_f32(h: u16) -> f32 {
     f32::from_bits(bits)
 }
 
-/// The host function table: one C function pointer per [`HostFn`], in order.
-#[derive(Debug)]
-#[repr(C)]
-pub struct HostTable {
-    /// See [`HostFn::SysVal`].
-    pub sysval: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u32) -> u32,
-    /// See [`HostFn::TraceRay`].
-    pub trace_ray: unsafe extern "C" fn(*mut InvocationCtx, *const TraceRayArgs, *mut u8) -> u32,
-    /// See [`HostFn::Math1`].
-    pub math1: extern "C" fn(u32, f32) -> f32,
-    /// See [`HostFn::Math2`].
-    pub math2: extern "C" fn(u32, f32, f32) -> f32,
-    /// See [`HostFn::Sample`].
-    pub sample: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, f32, f32, f32, *mut f32) -> u32,
-    /// See [`HostFn::ReportHit`].
-    pub report_hit:
-        unsafe extern "C" fn(*mut InvocationCtx, f32, u32, *const u8, u32, *mut u32) -> u32,
-    /// See [`HostFn::IgnoreHit`].
-    pub ignore_hit: unsafe extern "C" fn(*mut InvocationCtx) -> u32,
-    /// See [`HostFn::AcceptHitAndEndSearch`].
-    pub accept_hit_and_end_search: unsafe extern "C" fn(*mut InvocationCtx) -> u32,
-    /// See [`HostFn::CallShader`].
-    pub call_shader: unsafe extern "C" fn(*mut InvocationCtx, u32, *mut u8, u32, u32) -> u32,
-    /// See [`HostFn::RayQuery`].
-    pub ray_query: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, *const u32, *mut u32) -> u32,
-    /// See [`HostFn::SampleLayers`].
-    pub sample_layers:
-        unsafe extern "C" fn(*mut InvocationCtx, u32, u32, u32, *const f32, f32, *mut f32) -> u32,
-    /// See [`HostFn::Barrier`].
-    pub barrier: unsafe extern "C" fn(*mut InvocationCtx, u32) -> u32,
-    /// See [`HostFn::Printf`].
-    pub printf: unsafe extern "C" fn(*mut InvocationCtx, *const u8, u32, *const u64, u32) -> u32,
-    /// See [`HostFn::LoopLimit`].
-    pub loop_limit: unsafe extern "C" fn(*mut InvocationCtx, u32, u32) -> u32,
-    /// See [`HostFn::Gather`].
-    pub gather: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, f32, f32, u32, *mut u32) -> u32,
-    /// See [`HostFn::CounterAdd`].
-    pub counter_add: unsafe extern "C" fn(*mut InvocationCtx, u32, u32, *mut u32) -> u32,
-}
-
 /// The `mode` bits of [`HostFn::Barrier`].
 pub mod barrier {
     /// Wait for the whole thread group (`…WithGroupSync`).
     pub const SYNC: u32 = 1;
     /// Order buffer and texture accesses too (`Device…`, `All…`).
     pub const DEVICE: u32 = 2;
-}
-
-/// Byte offset of a host function's pointer in [`HostTable`].
-pub fn host_fn_offset(f: HostFn) -> i32 {
-    (f as usize * std::mem::size_of::<usize>()) as i32
 }
 
 /// The signature of every compiled entry point:
@@ -588,3 +567,6 @@ const _: () = assert!(std::mem::size_of::<RayDesc>() == 32);
 const _: () = assert!(std::mem::size_of::<ResourceDesc>() == 40);
 const _: () = assert!(offset_of!(HostTable, trace_ray) == 8);
 const _: () = assert!(offset_of!(HostTable, math2) == 24);
+// One pointer per host function, in `HostFn` order, no padding.
+const _: () =
+    assert!(std::mem::size_of::<HostTable>() == HostFn::ALL.len() * std::mem::size_of::<usize>());

@@ -4,8 +4,8 @@ use crate::{Bindings, Pipeline, RuntimeError, SourceOffset};
 use corosensei::stack::DefaultStack;
 use corosensei::{Coroutine, CoroutineResult, Yielder};
 use dxr_abi::{
-    intrinsic_index, ray_flags, ComputeIds, EntryPoint, Fault, HostTable, InvocationCtx,
-    ResourceDesc, Stage, TraceRayArgs, INTRINSICS,
+    ray_flags, ComputeIds, EntryPoint, Fault, HostTable, Intrinsic, InvocationCtx, ResourceDesc,
+    Stage, TraceRayArgs,
 };
 use dxr_scene::{Decision, PreparedInstance, RayInput, Tlas};
 use rayon::prelude::*;
@@ -256,14 +256,6 @@ extern "C" fn host_math2(op: u32, x: f32, y: f32) -> f32 {
     dxr_abi::MathOp::eval2(op, x, y)
 }
 
-/// The table index of an intrinsic, looked up once.
-macro_rules! intrinsic {
-    ($name:literal) => {{
-        static INDEX: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
-        *INDEX.get_or_init(|| intrinsic_index($name).unwrap_or(u32::MAX))
-    }};
-}
-
 static HOST: HostTable = HostTable {
     sysval: host_sysval,
     trace_ray: host_trace_ray,
@@ -394,7 +386,7 @@ unsafe extern "C" fn host_printf(
         // library) and a stack buffer of `count` words.
         let ctx = unsafe { &*ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("printf")) {
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::Printf) {
             return s;
         }
         if inv.shared.print_filter.is_some_and(|f| f != inv.index) {
@@ -427,7 +419,7 @@ unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, mode: u32) -> u32 {
     let ctx = unsafe { &*ctx };
     let inv = unsafe { &*(ctx.runtime as *const Inv) };
     // All barrier rows allow the same stages.
-    if let Err(s) = stage_allowed(ctx, inv, intrinsic!("GroupMemoryBarrierWithGroupSync")) {
+    if let Err(s) = stage_allowed(ctx, inv, Intrinsic::GroupMemoryBarrierWithGroupSync) {
         return s;
     }
     // A group's threads share one worker thread, so groupshared accesses need no fence; other
@@ -462,7 +454,7 @@ unsafe extern "C" fn host_ray_query(
         // SAFETY: generated code passes its ctx and two 12-word buffers on its stack.
         let ctx = unsafe { &mut *ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("RayQuery")) {
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::RayQuery) {
             return s;
         }
         let args = unsafe { &*(args as *const [u32; 12]) };
@@ -678,11 +670,9 @@ fn stage_of(ctx: &InvocationCtx) -> Stage {
 }
 
 /// Checks the intrinsic table for a call from `ctx`'s stage (the runtime half of the stage rules).
-fn stage_allowed(ctx: &InvocationCtx, inv: &Inv, idx: u32) -> Result<(), u32> {
+fn stage_allowed(ctx: &InvocationCtx, inv: &Inv, intrinsic: Intrinsic) -> Result<(), u32> {
     let stage = stage_of(ctx);
-    let Some(info) = INTRINSICS.get(idx as usize) else {
-        return Err(inv.fail(format!("unknown intrinsic #{idx}")));
-    };
+    let info = intrinsic.info();
     if info.stages.contains(stage) {
         return Ok(());
     }
@@ -698,11 +688,14 @@ unsafe extern "C" fn host_sysval(ctx: *mut InvocationCtx, idx: u32, out: *mut u3
         // SAFETY: generated code passes the ctx it was given, whose `runtime` is an `Inv`.
         let ctx = unsafe { &mut *ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, idx) {
+        let Some(intrinsic) = Intrinsic::from_u32(idx) else {
+            return inv.fail(format!("the shader asked for system value #{idx}, which the intrinsic table does not have (a compiler bug)"));
+        };
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic) {
             return s;
         }
-        let info = &INTRINSICS[idx as usize];
-        let words = sysval_words(ctx, inv, info.name);
+        let info = intrinsic.info();
+        let words = sysval_words(ctx, inv, intrinsic);
         match words {
             Some(w) => {
                 // SAFETY: generated code provides room for `info.returns.words()` words.
@@ -731,7 +724,8 @@ pub(crate) fn put_matrix(w: &mut [u32; 12], m: &[[f32; 4]; 3], transpose: bool) 
     }
 }
 
-fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]> {
+fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Option<[u32; 12]> {
+    use Intrinsic as I;
     let mut w = [0u32; 12];
     let stage = stage_of(ctx);
     let ray = inv.ray;
@@ -739,16 +733,16 @@ fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]>
     let put3 = |w: &mut [u32; 12], v: [u32; 3]| w[..3].copy_from_slice(&v);
     let instance =
         || -> Option<&PreparedInstance> { Some(&inv.tlas?.instances[hit?.instance as usize]) };
-    match name {
-        "DispatchRaysIndex" => put3(&mut w, inv.index),
-        "DispatchRaysDimensions" => put3(&mut w, inv.shared.dims),
-        "WorldRayOrigin" => put3(&mut w, ray?.ray.origin.map(f)),
-        "WorldRayDirection" => put3(&mut w, ray?.ray.direction.map(f)),
-        "ObjectRayOrigin" | "ObjectRayDirection" => {
+    match sv {
+        I::DispatchRaysIndex => put3(&mut w, inv.index),
+        I::DispatchRaysDimensions => put3(&mut w, inv.shared.dims),
+        I::WorldRayOrigin => put3(&mut w, ray?.ray.origin.map(f)),
+        I::WorldRayDirection => put3(&mut w, ray?.ray.direction.map(f)),
+        I::ObjectRayOrigin | I::ObjectRayDirection => {
             let o = inv.tlas?.object_ray(hit?.instance, &ray?.ray);
             put3(
                 &mut w,
-                if name == "ObjectRayOrigin" {
+                if sv == I::ObjectRayOrigin {
                     o.origin
                 } else {
                     o.direction
@@ -756,8 +750,8 @@ fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]>
                 .map(f),
             );
         }
-        "RayTMin" => w[0] = f(ray?.ray.tmin),
-        "RayTCurrent" => {
+        I::RayTMin => w[0] = f(ray?.ray.tmin),
+        I::RayTCurrent => {
             w[0] = f(match stage {
                 Stage::Miss => ray?.ray.tmax,
                 // The closest committed t so far (it changes as ReportHit commits).
@@ -766,21 +760,35 @@ fn sysval_words(ctx: &InvocationCtx, inv: &Inv, name: &str) -> Option<[u32; 12]>
                 _ => hit?.t,
             })
         }
-        "RayFlags" => w[0] = ray?.flags,
-        "InstanceIndex" => w[0] = hit?.instance,
-        "InstanceID" => w[0] = instance()?.desc.id & 0xFF_FFFF,
-        "GeometryIndex" => w[0] = hit?.geometry,
-        "PrimitiveIndex" => w[0] = hit?.primitive,
-        "HitKind" => w[0] = hit?.kind,
-        "ObjectToWorld3x4" | "ObjectToWorld" => {
+        I::RayFlags => w[0] = ray?.flags,
+        I::InstanceIndex => w[0] = hit?.instance,
+        I::InstanceID => w[0] = instance()?.desc.id & 0xFF_FFFF,
+        I::GeometryIndex => w[0] = hit?.geometry,
+        I::PrimitiveIndex => w[0] = hit?.primitive,
+        I::HitKind => w[0] = hit?.kind,
+        I::ObjectToWorld3x4 | I::ObjectToWorld => {
             put_matrix(&mut w, &instance()?.desc.transform, false)
         }
-        "ObjectToWorld4x3" => put_matrix(&mut w, &instance()?.desc.transform, true),
-        "WorldToObject3x4" | "WorldToObject" => {
+        I::ObjectToWorld4x3 => put_matrix(&mut w, &instance()?.desc.transform, true),
+        I::WorldToObject3x4 | I::WorldToObject => {
             put_matrix(&mut w, &instance()?.world_to_object, false)
         }
-        "WorldToObject4x3" => put_matrix(&mut w, &instance()?.world_to_object, true),
-        _ => return None,
+        I::WorldToObject4x3 => put_matrix(&mut w, &instance()?.world_to_object, true),
+        // Not system values: they have host functions of their own.
+        I::TraceRay
+        | I::ReportHit
+        | I::IgnoreHit
+        | I::AcceptHitAndEndSearch
+        | I::CallShader
+        | I::RayQuery
+        | I::Printf
+        | I::Groupshared
+        | I::GroupMemoryBarrier
+        | I::GroupMemoryBarrierWithGroupSync
+        | I::DeviceMemoryBarrier
+        | I::DeviceMemoryBarrierWithGroupSync
+        | I::AllMemoryBarrier
+        | I::AllMemoryBarrierWithGroupSync => return None,
     }
     Some(w)
 }
@@ -795,7 +803,7 @@ unsafe extern "C" fn host_trace_ray(
         let ctx = unsafe { &mut *ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
         let args = unsafe { &*args };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("TraceRay")) {
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::TraceRay) {
             return s;
         }
         trace_ray(ctx, inv, args, payload)
@@ -1434,7 +1442,7 @@ unsafe extern "C" fn host_report_hit(
         // result word.
         let ctx = unsafe { &*ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("ReportHit")) {
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::ReportHit) {
             return s;
         }
         unsafe { *accepted = 0 };
@@ -1523,7 +1531,7 @@ unsafe extern "C" fn host_ignore_hit(ctx: *mut InvocationCtx) -> u32 {
     // SAFETY: generated code passes its ctx.
     let ctx = unsafe { &*ctx };
     let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    match stage_allowed(ctx, inv, intrinsic!("IgnoreHit")) {
+    match stage_allowed(ctx, inv, Intrinsic::IgnoreHit) {
         Ok(()) => Fault::IgnoreHit as u32,
         Err(s) => s,
     }
@@ -1533,7 +1541,7 @@ unsafe extern "C" fn host_accept_hit_and_end_search(ctx: *mut InvocationCtx) -> 
     // SAFETY: generated code passes its ctx.
     let ctx = unsafe { &*ctx };
     let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    match stage_allowed(ctx, inv, intrinsic!("AcceptHitAndEndSearch")) {
+    match stage_allowed(ctx, inv, Intrinsic::AcceptHitAndEndSearch) {
         Ok(()) => Fault::AcceptHitAndEndSearch as u32,
         Err(s) => s,
     }
@@ -1550,7 +1558,7 @@ unsafe extern "C" fn host_call_shader(
         // SAFETY: generated code passes its ctx and its parameter struct.
         let ctx = unsafe { &*ctx };
         let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, intrinsic!("CallShader")) {
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::CallShader) {
             return s;
         }
         let pipeline = inv.shared.pipeline;

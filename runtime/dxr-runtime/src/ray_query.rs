@@ -7,7 +7,7 @@
 //! stack, indexed by the handle the generated code holds; copies of a handle share one state.
 
 use crate::dispatch::{cull, Inv, Survivor};
-use dxr_abi::{ray_flags, RayDesc, RayQueryArgs, RAY_QUERY_METHODS};
+use dxr_abi::{ray_flags, RayDesc, RayQueryOp};
 use dxr_scene::RayInput;
 
 /// Live queries per ray-generation thread; a shader that allocates more (a `RayQuery` declared in
@@ -73,14 +73,13 @@ pub(crate) fn call(
         });
         return Ok(());
     }
-    let (name, _, kind) = RAY_QUERY_METHODS
-        .get(op as usize)
-        .copied()
-        .ok_or_else(|| format!("unknown RayQuery operation {op}"))?;
+    let op = RayQueryOp::from_u32(op)
+        .ok_or_else(|| format!("unknown RayQuery operation {op} (a compiler bug)"))?;
+    let name = op.name();
     let q = queries
         .get_mut(handle as usize)
         .ok_or_else(|| format!("RayQuery handle {handle} does not name a query"))?;
-    if kind == RayQueryArgs::TraceRayInline {
+    if op == RayQueryOp::TraceRayInline {
         drop(thread);
         return trace_ray_inline(inv, depth, handle, args);
     }
@@ -97,8 +96,10 @@ pub(crate) fn call(
     };
     let shared = inv.shared;
     let tlas = shared.bindings.accel(tr.accel).map(|a| &a.tlas);
-    match name {
-        "Proceed" => {
+    use RayQueryOp as Op;
+    match op {
+        Op::TraceRayInline => unreachable!("handled above"),
+        Op::Proceed => {
             let more = proceed(tr);
             out[0] = more as u32;
             if inv.traced() {
@@ -116,7 +117,7 @@ pub(crate) fn call(
                 thread.trace(shared.print_limit, depth, text);
             }
         }
-        "Abort" => {
+        Op::Abort => {
             tr.done = true;
             tr.candidate = None;
             if inv.traced() {
@@ -127,7 +128,7 @@ pub(crate) fn call(
                 );
             }
         }
-        "CommitNonOpaqueTriangleHit" => match tr.candidate {
+        Op::CommitNonOpaqueTriangleHit => match tr.candidate {
             // The candidate already passed TMin < t < CommittedRayT; committing it again is a no-op.
             Some(h) if h.triangle.is_some() => {
                 commit(tr, h);
@@ -141,7 +142,7 @@ pub(crate) fn call(
             }
             _ => return Err(no_candidate(name, "a non-opaque triangle candidate")),
         },
-        "CommitProceduralPrimitiveHit" => match tr.candidate {
+        Op::CommitProceduralPrimitiveHit => match tr.candidate {
             Some(mut h) if h.triangle.is_none() => {
                 // The shader guarantees TMin <= t <= CommittedRayT; the system does not check.
                 h.t = f32::from_bits(args[0]);
@@ -153,33 +154,32 @@ pub(crate) fn call(
             }
             _ => return Err(no_candidate(name, "a procedural primitive candidate")),
         },
-        "CommittedStatus" => {
+        Op::CommittedStatus => {
             out[0] = match tr.committed {
                 None => 0,
                 Some(h) if h.triangle.is_some() => 1,
                 Some(_) => 2,
             }
         }
-        "RayFlags" => out[0] = tr.flags,
-        "WorldRayOrigin" => put3(out, tr.ray.origin),
-        "WorldRayDirection" => put3(out, tr.ray.direction),
-        "RayTMin" => out[0] = f(tr.ray.tmin),
-        "CommittedRayT" => out[0] = f(tr.tmax),
-        _ => {
-            let (hit, what) = if let Some(rest) = name.strip_prefix("Candidate") {
+        Op::RayFlags => out[0] = tr.flags,
+        Op::WorldRayOrigin => put3(out, tr.ray.origin),
+        Op::WorldRayDirection => put3(out, tr.ray.direction),
+        Op::RayTMin => out[0] = f(tr.ray.tmin),
+        Op::CommittedRayT => out[0] = f(tr.tmax),
+        getter => {
+            let (candidate, what) = hit_getter(getter);
+            let hit = if candidate {
                 let Some(h) = tr.candidate else {
                     return Err(no_candidate(name, "a candidate"));
                 };
-                (h, rest)
-            } else if let Some(rest) = name.strip_prefix("Committed") {
+                h
+            } else {
                 let Some(h) = tr.committed else {
                     return Err(format!(
                         "RayQuery.{name}() was called while CommittedStatus() is COMMITTED_NOTHING (DXR leaves this undefined)"
                     ));
                 };
-                (h, rest)
-            } else {
-                return Err(format!("unknown RayQuery method {name}"));
+                h
             };
             let instance = || {
                 tlas.and_then(|t| t.instances.get(hit.instance as usize))
@@ -191,48 +191,114 @@ pub(crate) fn call(
                     .ok_or_else(|| format!("RayQuery.{name}() is only defined for a triangle hit"))
             };
             match what {
-                "Type" => out[0] = hit.triangle.is_none() as u32,
-                "ProceduralPrimitiveNonOpaque" => out[0] = !hit.opaque as u32,
-                "TriangleRayT" => {
+                G::Type => out[0] = hit.triangle.is_none() as u32,
+                G::ProceduralNonOpaque => out[0] = !hit.opaque as u32,
+                G::TriangleRayT => {
                     triangle()?;
                     out[0] = f(hit.t)
                 }
-                "InstanceIndex" => out[0] = hit.instance,
-                "InstanceID" => out[0] = instance()?.desc.id & 0xFF_FFFF,
-                "InstanceContributionToHitGroupIndex" => {
-                    out[0] = instance()?.desc.contribution & 0xFF_FFFF
-                }
-                "GeometryIndex" => out[0] = hit.geometry,
-                "PrimitiveIndex" => out[0] = hit.primitive,
-                "ObjectRayOrigin" | "ObjectRayDirection" => {
+                G::InstanceIndex => out[0] = hit.instance,
+                G::InstanceId => out[0] = instance()?.desc.id & 0xFF_FFFF,
+                G::InstanceContribution => out[0] = instance()?.desc.contribution & 0xFF_FFFF,
+                G::GeometryIndex => out[0] = hit.geometry,
+                G::PrimitiveIndex => out[0] = hit.primitive,
+                G::ObjectRayOrigin | G::ObjectRayDirection => {
                     let Some(tlas) = tlas else {
                         return Err("the query's acceleration structure is gone".into());
                     };
                     let o = tlas.object_ray(hit.instance, &tr.ray);
                     put3(
                         out,
-                        if what == "ObjectRayOrigin" {
+                        if what == G::ObjectRayOrigin {
                             o.origin
                         } else {
                             o.direction
                         },
                     );
                 }
-                "ObjectToWorld3x4" => put_matrix(out, &instance()?.desc.transform, false),
-                "ObjectToWorld4x3" => put_matrix(out, &instance()?.desc.transform, true),
-                "WorldToObject3x4" => put_matrix(out, &instance()?.world_to_object, false),
-                "WorldToObject4x3" => put_matrix(out, &instance()?.world_to_object, true),
-                "TriangleBarycentrics" => {
+                G::ObjectToWorld3x4 => put_matrix(out, &instance()?.desc.transform, false),
+                G::ObjectToWorld4x3 => put_matrix(out, &instance()?.desc.transform, true),
+                G::WorldToObject3x4 => put_matrix(out, &instance()?.world_to_object, false),
+                G::WorldToObject4x3 => put_matrix(out, &instance()?.world_to_object, true),
+                G::Barycentrics => {
                     let (b, _) = triangle()?;
                     out[0] = f(b[0]);
                     out[1] = f(b[1]);
                 }
-                "TriangleFrontFace" => out[0] = triangle()?.1 as u32,
-                _ => return Err(format!("unknown RayQuery method {name}")),
+                G::FrontFace => out[0] = triangle()?.1 as u32,
             }
         }
     }
     Ok(())
+}
+
+/// What a `Candidate*`/`Committed*` getter reads of its hit.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum G {
+    Type,
+    ProceduralNonOpaque,
+    TriangleRayT,
+    InstanceIndex,
+    InstanceId,
+    InstanceContribution,
+    GeometryIndex,
+    PrimitiveIndex,
+    ObjectRayOrigin,
+    ObjectRayDirection,
+    ObjectToWorld3x4,
+    ObjectToWorld4x3,
+    WorldToObject3x4,
+    WorldToObject4x3,
+    Barycentrics,
+    FrontFace,
+}
+
+/// A hit getter: whether it reads the candidate (else the committed hit), and what.
+fn hit_getter(op: RayQueryOp) -> (bool, G) {
+    use RayQueryOp as Op;
+    match op {
+        Op::CandidateType => (true, G::Type),
+        Op::CandidateProceduralPrimitiveNonOpaque => (true, G::ProceduralNonOpaque),
+        Op::CandidateTriangleRayT => (true, G::TriangleRayT),
+        Op::CandidateInstanceIndex => (true, G::InstanceIndex),
+        Op::CandidateInstanceID => (true, G::InstanceId),
+        Op::CandidateInstanceContributionToHitGroupIndex => (true, G::InstanceContribution),
+        Op::CandidateGeometryIndex => (true, G::GeometryIndex),
+        Op::CandidatePrimitiveIndex => (true, G::PrimitiveIndex),
+        Op::CandidateObjectRayOrigin => (true, G::ObjectRayOrigin),
+        Op::CandidateObjectRayDirection => (true, G::ObjectRayDirection),
+        Op::CandidateObjectToWorld3x4 => (true, G::ObjectToWorld3x4),
+        Op::CandidateObjectToWorld4x3 => (true, G::ObjectToWorld4x3),
+        Op::CandidateWorldToObject3x4 => (true, G::WorldToObject3x4),
+        Op::CandidateWorldToObject4x3 => (true, G::WorldToObject4x3),
+        Op::CandidateTriangleBarycentrics => (true, G::Barycentrics),
+        Op::CandidateTriangleFrontFace => (true, G::FrontFace),
+        Op::CommittedInstanceIndex => (false, G::InstanceIndex),
+        Op::CommittedInstanceID => (false, G::InstanceId),
+        Op::CommittedInstanceContributionToHitGroupIndex => (false, G::InstanceContribution),
+        Op::CommittedGeometryIndex => (false, G::GeometryIndex),
+        Op::CommittedPrimitiveIndex => (false, G::PrimitiveIndex),
+        Op::CommittedObjectRayOrigin => (false, G::ObjectRayOrigin),
+        Op::CommittedObjectRayDirection => (false, G::ObjectRayDirection),
+        Op::CommittedObjectToWorld3x4 => (false, G::ObjectToWorld3x4),
+        Op::CommittedObjectToWorld4x3 => (false, G::ObjectToWorld4x3),
+        Op::CommittedWorldToObject3x4 => (false, G::WorldToObject3x4),
+        Op::CommittedWorldToObject4x3 => (false, G::WorldToObject4x3),
+        Op::CommittedTriangleBarycentrics => (false, G::Barycentrics),
+        Op::CommittedTriangleFrontFace => (false, G::FrontFace),
+        // The rest are not getters of a hit; `call` handles them before.
+        Op::TraceRayInline
+        | Op::Proceed
+        | Op::Abort
+        | Op::CommitNonOpaqueTriangleHit
+        | Op::CommitProceduralPrimitiveHit
+        | Op::CommittedStatus
+        | Op::RayFlags
+        | Op::WorldRayOrigin
+        | Op::WorldRayDirection
+        | Op::RayTMin
+        | Op::CommittedRayT => unreachable!("{op:?} is not a hit getter"),
+    }
 }
 
 fn no_candidate(name: &str, what: &str) -> String {
