@@ -14,8 +14,13 @@
 //! ```
 
 mod dispatch;
+mod group;
+mod host;
 mod ray_query;
 mod resources;
+mod sampling;
+mod sysval;
+mod trace;
 
 pub use dispatch::{dispatch, DispatchOptions, DispatchStats, PrintLine, PrintLog, Progress};
 pub use dxr_abi::{ElemScalar, ElemType, Stage};

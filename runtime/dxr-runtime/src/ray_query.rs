@@ -6,7 +6,9 @@
 //! handed to the shader. No shader runs during traversal, so the state lives outside the JIT
 //! stack, indexed by the handle the generated code holds; copies of a handle share one state.
 
-use crate::dispatch::{cull, Inv, Survivor};
+use crate::host::Inv;
+use crate::sysval::put_matrix;
+use crate::trace::{cull, Survivor};
 use dxr_abi::{ray_flags, RayDesc, RayQueryOp};
 use dxr_scene::RayInput;
 
@@ -185,7 +187,7 @@ pub(crate) fn call(
                 tlas.and_then(|t| t.instances.get(hit.instance as usize))
                     .ok_or_else(|| "the query's acceleration structure is gone".to_string())
             };
-            let put_matrix = crate::dispatch::put_matrix;
+
             let triangle = || {
                 hit.triangle
                     .ok_or_else(|| format!("RayQuery.{name}() is only defined for a triangle hit"))

@@ -1,0 +1,260 @@
+//! Texture sampling and `Gather`: address modes, filtering, cube faces.
+
+use dxr_abi::{Fault, InvocationCtx, ResourceDesc};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// The descriptors of a texture and a sampler slot.
+///
+/// # Safety
+/// `ctx.resources` must cover both slots; slot −1 (a resource-array index out of range) is the
+/// null descriptor in front of the array.
+pub(crate) unsafe fn texture_and_sampler(
+    ctx: &InvocationCtx,
+    tex: u32,
+    sampler: u32,
+) -> (&ResourceDesc, &ResourceDesc) {
+    unsafe {
+        (
+            &*ctx.resources.offset(tex as i32 as isize),
+            &*ctx.resources.offset(sampler as i32 as isize),
+        )
+    }
+}
+
+/// `Texture2D.Gather*`: `channel` of the 2×2 texels bilinear filtering at (u, v) would blend
+/// (level 0, the sampler's address modes; border texels read 0), in D3D's order (u0, v1),
+/// (u1, v1), (u1, v0), (u0, v0). Missing components read 0, alpha 1.
+pub(crate) unsafe extern "C" fn host_gather(
+    ctx: *mut InvocationCtx,
+    tex: u32,
+    sampler: u32,
+    u: f32,
+    v: f32,
+    channel: u32,
+    out: *mut u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as in host_sample; `out` has room for four words.
+        let ctx = unsafe { &*ctx };
+        // SAFETY: the slots are the library's own.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
+        let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
+        let (w, h) = (t.width as i64, t.height as i64);
+        let comps = (t.stride / 4).clamp(1, 4) as usize;
+        let c = (channel as usize).min(3);
+        if w == 0 || h == 0 || t.data.is_null() {
+            out.copy_from_slice(&[0; 4]);
+            return 0;
+        }
+        // SAFETY: the texture holds width × height texels of `comps` words on level 0.
+        let texels =
+            unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
+        let fetch = |x: i64, y: i64| {
+            texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[c].to_bits()
+        };
+        let x0 = (u * w as f32 - 0.5).floor() as i64;
+        let y0 = (v * h as f32 - 0.5).floor() as i64;
+        out.copy_from_slice(&[
+            fetch(x0, y0 + 1),
+            fetch(x0 + 1, y0 + 1),
+            fetch(x0 + 1, y0),
+            fetch(x0, y0),
+        ]);
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
+
+/// Applies an address mode to an integer texel coordinate; `None` is the border (black).
+pub(crate) fn address(mode: u32, x: i64, n: i64) -> Option<i64> {
+    match mode {
+        0 => Some(x.rem_euclid(n)),
+        1 => Some(x.clamp(0, n - 1)),
+        2 => {
+            let m = x.rem_euclid(2 * n);
+            Some(if m >= n { 2 * n - 1 - m } else { m })
+        }
+        _ => (0..n).contains(&x).then_some(x),
+    }
+}
+
+/// Texel (x, y) of the layer starting at texel `base`, through the address modes: missing
+/// components read (0, 0, 0, 1), border texels all 0. Words are copied as they are, so integer
+/// texels keep their bits.
+pub(crate) fn texel(
+    texels: &[f32],
+    comps: usize,
+    base: usize,
+    (w, h): (i64, i64),
+    (mode_u, mode_v): (u32, u32),
+    x: i64,
+    y: i64,
+) -> [f32; 4] {
+    match (address(mode_u, x, w), address(mode_v, y, h)) {
+        (Some(x), Some(y)) => {
+            let mut c = [0.0, 0.0, 0.0, 1.0];
+            let i = (base + (y * w + x) as usize) * comps;
+            c[..comps].copy_from_slice(&texels[i..i + comps]);
+            c
+        }
+        _ => [0.0; 4],
+    }
+}
+
+/// Samples layer `layer` of a texture at `(u, v)` on level 0 (D3D11 §7.18.7: point picks
+/// `floor(u·W)`, linear blends `floor(u·W − 0.5)` and its neighbour by the fraction), with the
+/// sampler's filter and the given address modes. Missing components read (0, 0, 0, 1).
+pub(crate) fn sample_layer(
+    t: &ResourceDesc,
+    linear: bool,
+    (mode_u, mode_v): (u32, u32),
+    layer: i64,
+    u: f32,
+    v: f32,
+) -> [f32; 4] {
+    let (w, h, d) = (t.width as i64, t.height as i64, t.depth.max(1) as i64);
+    let comps = (t.stride / 4).clamp(1, 4) as usize;
+    if w == 0 || h == 0 || t.data.is_null() || !(0..d).contains(&layer) {
+        return [0.0, 0.0, 0.0, 1.0];
+    }
+    // SAFETY: the texture holds width × height × depth texels of `comps` words.
+    let texels =
+        unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h * d) as usize * comps) };
+    let base = (layer * w * h) as usize;
+    let fetch = |x: i64, y: i64| texel(texels, comps, base, (w, h), (mode_u, mode_v), x, y);
+    let (fu, fv) = (u * w as f32, v * h as f32);
+    if !linear {
+        return fetch(fu.floor() as i64, fv.floor() as i64);
+    }
+    let (x, y) = (fu - 0.5, fv - 0.5);
+    let (x0, y0) = (x.floor(), y.floor());
+    let (ax, ay) = (x - x0, y - y0);
+    let (x0, y0) = (x0 as i64, y0 as i64);
+    let (c00, c10, c01, c11) = (
+        fetch(x0, y0),
+        fetch(x0 + 1, y0),
+        fetch(x0, y0 + 1),
+        fetch(x0 + 1, y0 + 1),
+    );
+    let mut out = [0.0; 4];
+    for i in 0..4 {
+        let top = c00[i] + ax * (c10[i] - c00[i]);
+        let bottom = c01[i] + ax * (c11[i] - c01[i]);
+        out[i] = top + ay * (bottom - top);
+    }
+    out
+}
+
+/// `Texture2D.SampleLevel` on level 0.
+pub(crate) unsafe extern "C" fn host_sample(
+    ctx: *mut InvocationCtx,
+    tex: u32,
+    sampler: u32,
+    u: f32,
+    v: f32,
+    _lod: f32,
+    out: *mut f32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx, whose descriptor array covers every slot the
+        // library declares, and room for four floats.
+        let ctx = unsafe { &*ctx };
+        // SAFETY: the slots are the library's own.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
+        let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
+        out.copy_from_slice(&sample_layer(t, s.width != 0, (s.height, s.depth), 0, u, v));
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
+
+/// The face of a cube map a direction points at, and its (u, v) there (D3D's cube layout:
+/// faces +X, −X, +Y, −Y, +Z, −Z).
+pub(crate) fn cube_face(d: [f32; 3]) -> (i64, f32, f32) {
+    let [x, y, z] = d;
+    let (ax, ay, az) = (x.abs(), y.abs(), z.abs());
+    let (face, sc, tc, ma) = if ax >= ay && ax >= az {
+        if x >= 0.0 {
+            (0, -z, -y, ax)
+        } else {
+            (1, z, -y, ax)
+        }
+    } else if ay >= az {
+        if y >= 0.0 {
+            (2, x, z, ay)
+        } else {
+            (3, x, -z, ay)
+        }
+    } else if z >= 0.0 {
+        (4, x, -y, az)
+    } else {
+        (5, -x, -y, az)
+    };
+    let ma = if ma > 0.0 { ma } else { 1.0 };
+    (face, (sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5)
+}
+
+/// `SampleLevel` on a 1D, 2D-array, 3D or cube texture ([`dxr_abi::TextureShape`] as `u32`),
+/// level 0. Array slices are `round(w)` clamped to the array; 3D textures filter between
+/// slices too, with the u address mode ([policy]: samplers have no w mode); cube faces are
+/// sampled with clamped edges ([policy]: no filtering across faces).
+pub(crate) unsafe extern "C" fn host_sample_layers(
+    ctx: *mut InvocationCtx,
+    tex: u32,
+    sampler: u32,
+    shape: u32,
+    coords: *const f32,
+    _lod: f32,
+    out: *mut f32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as for `host_sample`; `coords` points at four floats.
+        let ctx = unsafe { &*ctx };
+        // SAFETY: the slots are the library's own.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
+        let c = unsafe { std::slice::from_raw_parts(coords, 4) };
+        let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
+        let linear = s.width != 0;
+        let modes = (s.height, s.depth);
+        let r = match shape {
+            0 => sample_layer(t, linear, modes, 0, c[0], 0.5),
+            1 => {
+                let layer = (c[2].round() as i64).clamp(0, t.depth.max(1) as i64 - 1);
+                sample_layer(t, linear, modes, layer, c[0], c[1])
+            }
+            2 => {
+                let d = t.depth.max(1) as i64;
+                let fz = c[2] * d as f32;
+                let slice = |z: i64| address(s.height, z, d).unwrap_or(-1);
+                if !linear {
+                    sample_layer(t, false, modes, slice(fz.floor() as i64), c[0], c[1])
+                } else {
+                    let z = fz - 0.5;
+                    let z0 = z.floor();
+                    let a = z - z0;
+                    let lo = sample_layer(t, true, modes, slice(z0 as i64), c[0], c[1]);
+                    let hi = sample_layer(t, true, modes, slice(z0 as i64 + 1), c[0], c[1]);
+                    std::array::from_fn(|i| lo[i] + a * (hi[i] - lo[i]))
+                }
+            }
+            4 => {
+                let layer = (c[1].round() as i64).clamp(0, t.depth.max(1) as i64 - 1);
+                sample_layer(t, linear, modes, layer, c[0], 0.5)
+            }
+            _ => {
+                // A cube, or cube `round(c[3])` of an array.
+                let cubes = (t.depth / 6).max(1) as i64;
+                let cube = if shape == 5 {
+                    (c[3].round() as i64).clamp(0, cubes - 1)
+                } else {
+                    0
+                };
+                let (face, u, v) = cube_face([c[0], c[1], c[2]]);
+                sample_layer(t, linear, (1, 1), cube * 6 + face, u, v)
+            }
+        };
+        out.copy_from_slice(&r);
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}

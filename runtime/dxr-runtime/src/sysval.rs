@@ -1,0 +1,120 @@
+//! System values (`DispatchRaysIndex()`, `WorldRayOrigin()`, …) read through `HostFn::SysVal`.
+
+use crate::host::{stage_allowed, stage_of, Inv};
+use dxr_abi::{Fault, Intrinsic, InvocationCtx, Stage};
+use dxr_scene::PreparedInstance;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+pub(crate) unsafe extern "C" fn host_sysval(
+    ctx: *mut InvocationCtx,
+    idx: u32,
+    out: *mut u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes the ctx it was given, whose `runtime` is an `Inv`.
+        let ctx = unsafe { &mut *ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        let Some(intrinsic) = Intrinsic::from_u32(idx) else {
+            return inv.fail(format!("the shader asked for system value #{idx}, which the intrinsic table does not have (a compiler bug)"));
+        };
+        if let Err(s) = stage_allowed(ctx, inv, intrinsic) {
+            return s;
+        }
+        let info = intrinsic.info();
+        let words = sysval_words(ctx, inv, intrinsic);
+        match words {
+            Some(w) => {
+                // SAFETY: generated code provides room for `info.returns.words()` words.
+                let out = unsafe { std::slice::from_raw_parts_mut(out, info.returns.words()) };
+                out.copy_from_slice(&w[..info.returns.words()]);
+                0
+            }
+            None => inv.fail(format!("`{}` has no value in this invocation", info.name)),
+        }
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
+
+pub(crate) fn f(v: f32) -> u32 {
+    v.to_bits()
+}
+
+/// Writes a 3×4 matrix as 12 words, row-major or (for the 4x3 forms) transposed.
+#[allow(clippy::needless_range_loop)] // matrix index arithmetic
+pub(crate) fn put_matrix(w: &mut [u32; 12], m: &[[f32; 4]; 3], transpose: bool) {
+    for r in 0..3 {
+        for c in 0..4 {
+            let i = if transpose { c * 3 + r } else { r * 4 + c };
+            w[i] = m[r][c].to_bits();
+        }
+    }
+}
+
+pub(crate) fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Option<[u32; 12]> {
+    use Intrinsic as I;
+    let mut w = [0u32; 12];
+    let stage = stage_of(ctx);
+    let ray = inv.ray;
+    let hit = inv.hit;
+    let put3 = |w: &mut [u32; 12], v: [u32; 3]| w[..3].copy_from_slice(&v);
+    let instance =
+        || -> Option<&PreparedInstance> { Some(&inv.tlas?.instances[hit?.instance as usize]) };
+    match sv {
+        I::DispatchRaysIndex => put3(&mut w, inv.index),
+        I::DispatchRaysDimensions => put3(&mut w, inv.shared.dims),
+        I::WorldRayOrigin => put3(&mut w, ray?.ray.origin.map(f)),
+        I::WorldRayDirection => put3(&mut w, ray?.ray.direction.map(f)),
+        I::ObjectRayOrigin | I::ObjectRayDirection => {
+            let o = inv.tlas?.object_ray(hit?.instance, &ray?.ray);
+            put3(
+                &mut w,
+                if sv == I::ObjectRayOrigin {
+                    o.origin
+                } else {
+                    o.direction
+                }
+                .map(f),
+            );
+        }
+        I::RayTMin => w[0] = f(ray?.ray.tmin),
+        I::RayTCurrent => {
+            w[0] = f(match stage {
+                Stage::Miss => ray?.ray.tmax,
+                // The closest committed t so far (it changes as ReportHit commits).
+                // SAFETY: `trace` is set only while the TraceRay that owns it is running.
+                Stage::Intersection if !inv.trace.is_null() => unsafe { (*inv.trace).tmax },
+                _ => hit?.t,
+            })
+        }
+        I::RayFlags => w[0] = ray?.flags,
+        I::InstanceIndex => w[0] = hit?.instance,
+        I::InstanceID => w[0] = instance()?.desc.id & 0xFF_FFFF,
+        I::GeometryIndex => w[0] = hit?.geometry,
+        I::PrimitiveIndex => w[0] = hit?.primitive,
+        I::HitKind => w[0] = hit?.kind,
+        I::ObjectToWorld3x4 | I::ObjectToWorld => {
+            put_matrix(&mut w, &instance()?.desc.transform, false)
+        }
+        I::ObjectToWorld4x3 => put_matrix(&mut w, &instance()?.desc.transform, true),
+        I::WorldToObject3x4 | I::WorldToObject => {
+            put_matrix(&mut w, &instance()?.world_to_object, false)
+        }
+        I::WorldToObject4x3 => put_matrix(&mut w, &instance()?.world_to_object, true),
+        // Not system values: they have host functions of their own.
+        I::TraceRay
+        | I::ReportHit
+        | I::IgnoreHit
+        | I::AcceptHitAndEndSearch
+        | I::CallShader
+        | I::RayQuery
+        | I::Printf
+        | I::Groupshared
+        | I::GroupMemoryBarrier
+        | I::GroupMemoryBarrierWithGroupSync
+        | I::DeviceMemoryBarrier
+        | I::DeviceMemoryBarrierWithGroupSync
+        | I::AllMemoryBarrier
+        | I::AllMemoryBarrierWithGroupSync => return None,
+    }
+    Some(w)
+}

@@ -1,0 +1,831 @@
+//! `TraceRay` and what runs inside it: opacity and culling, any-hit, intersection and
+//! `ReportHit`, closest-hit and miss; `CallShader`.
+
+use crate::host::{stage_allowed, stage_of, Inv, HOST};
+use dxr_abi::{ray_flags, EntryPoint, Fault, Intrinsic, InvocationCtx, Stage, TraceRayArgs};
+use dxr_scene::{Decision, RayInput, Tlas};
+use std::ffi::c_void;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+#[derive(Clone, Copy)]
+pub(crate) struct RayState {
+    /// The world-space ray as passed to TraceRay.
+    pub(crate) ray: RayInput,
+    pub(crate) flags: u32,
+}
+
+/// A hit being considered (any-hit, intersection) or committed (closest-hit).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct HitInfo {
+    pub(crate) t: f32,
+    pub(crate) instance: u32,
+    pub(crate) geometry: u32,
+    pub(crate) primitive: u32,
+    pub(crate) kind: u32,
+    pub(crate) hit_group: u32,
+    pub(crate) attrs: [u32; 8],
+}
+
+/// The running TraceRay, reachable from an intersection shader's ReportHit.
+pub(crate) struct TraceState<'a> {
+    pub(crate) args: &'a TraceRayArgs,
+    pub(crate) payload: *mut u8,
+    pub(crate) tlas: &'a Tlas,
+    pub(crate) ray: RayInput,
+    pub(crate) committed: Option<HitInfo>,
+    pub(crate) tmax: f32,
+    pub(crate) ended: bool,
+    /// The procedural candidate whose intersection shader is running.
+    pub(crate) candidate: Option<HitInfo>,
+    /// Its opacity and any-hit shader.
+    pub(crate) opaque: bool,
+    pub(crate) any_hit: Option<&'a EntryPoint>,
+    pub(crate) depth: u32,
+}
+
+/// How deep CallShader may nest (it is not bounded by the recursion limit, but the native stack
+/// is; DXR says overflowing the pipeline stack removes the device).
+pub(crate) const MAX_CALLABLE_DEPTH: u32 = 64;
+
+pub(crate) unsafe extern "C" fn host_trace_ray(
+    ctx: *mut InvocationCtx,
+    args: *const TraceRayArgs,
+    payload: *mut u8,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx and a TraceRayArgs it wrote on its stack.
+        let ctx = unsafe { &mut *ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        let args = unsafe { &*args };
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::TraceRay) {
+            return s;
+        }
+        trace_ray(ctx, inv, args, payload)
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
+
+/// Instance flags (fact sheet §3.4).
+pub(crate) const INSTANCE_CULL_DISABLE: u32 = 0x1;
+
+pub(crate) const INSTANCE_FRONT_CCW: u32 = 0x2;
+
+pub(crate) const INSTANCE_FORCE_OPAQUE: u32 = 0x4;
+
+pub(crate) const INSTANCE_FORCE_NON_OPAQUE: u32 = 0x8;
+
+/// A candidate that the ray's flags do not cull: its opacity and, for a triangle, whether it
+/// faces the ray once the instance flags are applied (false for procedural primitives).
+pub(crate) struct Survivor {
+    pub opaque: bool,
+    pub front: bool,
+}
+
+/// Opacity and culling shared by TraceRay and RayQuery (fact sheet §5.6, §5.7); `facing` is a
+/// triangle's object-space front-face test, `None` for a procedural primitive.
+pub(crate) fn cull(
+    inst: &dxr_scene::Instance,
+    geometry_opaque: bool,
+    facing: Option<bool>,
+    flags: u32,
+) -> Option<Survivor> {
+    let opaque = is_opaque(geometry_opaque, inst.flags, flags);
+    if (opaque && flags & ray_flags::CULL_OPAQUE != 0)
+        || (!opaque && flags & ray_flags::CULL_NON_OPAQUE != 0)
+    {
+        return None;
+    }
+    let front = match facing {
+        Some(f) => f ^ (inst.flags & INSTANCE_FRONT_CCW != 0),
+        None => false,
+    };
+    if facing.is_some()
+        && inst.flags & INSTANCE_CULL_DISABLE == 0
+        && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
+            || (front && flags & ray_flags::CULL_FRONT_FACING_TRIANGLES != 0))
+    {
+        return None;
+    }
+    Some(Survivor { opaque, front })
+}
+
+/// Opacity in the order of fact sheet §5.6: geometry, then instance, then ray flags.
+pub(crate) fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) -> bool {
+    let mut opaque = geometry_opaque;
+    // [policy] FORCE_OPAQUE wins over FORCE_NON_OPAQUE on one instance (as AMD's GPURT).
+    if instance_flags & INSTANCE_FORCE_OPAQUE != 0 {
+        opaque = true;
+    } else if instance_flags & INSTANCE_FORCE_NON_OPAQUE != 0 {
+        opaque = false;
+    }
+    if ray & ray_flags::FORCE_OPAQUE != 0 {
+        opaque = true;
+    } else if ray & ray_flags::FORCE_NON_OPAQUE != 0 {
+        opaque = false;
+    }
+    opaque
+}
+
+/// Runs one shader for the TraceRay (or CallShader) of `ctx`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn invoke<'a>(
+    inv: &Inv<'a>,
+    entry: &'a EntryPoint,
+    stage: Stage,
+    depth: u32,
+    ray: Option<RayState>,
+    hit: Option<HitInfo>,
+    trace: *mut TraceState<'a>,
+    payload: *mut u8,
+    callable_depth: u32,
+    record: u32,
+) -> u32 {
+    let attrs: [u32; 8] = hit.map(|h| h.attrs).unwrap_or_default();
+    // Shaders see their record's local constant buffers over the global bindings: hit-group
+    // shaders by the hit's group, miss and callable shaders by `record`, their table index.
+    let table = match (stage, hit) {
+        (Stage::AnyHit | Stage::ClosestHit | Stage::Intersection, Some(h)) => {
+            Some((inv.shared.record_descs, h.hit_group))
+        }
+        (Stage::Miss, _) => Some((inv.shared.miss_descs, record)),
+        (Stage::Callable, _) => Some((inv.shared.callable_descs, record)),
+        _ => None,
+    };
+    let resources = table
+        .and_then(|(t, i)| t.get(i as usize))
+        .and_then(|d| d.as_ref())
+        .map_or(inv.shared.descs, |d| d[1..].as_ptr());
+    let child = Inv {
+        group: std::ptr::null(),
+        shared: inv.shared,
+        thread: inv.thread,
+        index: inv.index,
+        ray,
+        hit,
+        tlas: inv.tlas,
+        trace,
+        shader: &entry.name,
+        callable_depth,
+    };
+    let mut cctx = InvocationCtx {
+        host: &HOST,
+        resources,
+        runtime: &child as *const Inv as *mut c_void,
+        stage: stage as u32,
+        depth,
+        statics: std::ptr::null_mut(),
+        groupshared: std::ptr::null_mut(),
+        loop_limit: inv.shared.loop_limit,
+        dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
+        dispatch_dims: [
+            inv.shared.dims[0],
+            inv.shared.dims[1],
+            inv.shared.dims[2],
+            0,
+        ],
+    };
+    // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
+    unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
+}
+
+pub(crate) fn check_payload(
+    inv: &Inv,
+    entry: &EntryPoint,
+    stage: Stage,
+    size: u32,
+    type_id: u32,
+    what: &str,
+) -> Result<(), u32> {
+    if let Some(p) = &entry.payload {
+        if p.type_id != type_id || p.size != size {
+            return Err(inv.fail(format!(
+                "{what} passes a {size}-byte {}, but {stage} shader `{}` takes `{}` ({} bytes): the types must match",
+                if what == "CallShader" { "parameter" } else { "payload" },
+                entry.name,
+                p.name,
+                p.size
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// What an any-hit shader decided.
+pub(crate) enum AnyHit {
+    Accept,
+    Ignore,
+    AcceptAndEnd,
+    Fault(u32),
+}
+
+impl AnyHit {
+    pub(crate) fn describe(&self) -> &'static str {
+        match self {
+            AnyHit::Accept => "accepted",
+            AnyHit::Ignore => "IgnoreHit",
+            AnyHit::AcceptAndEnd => "AcceptHitAndEndSearch",
+            AnyHit::Fault(_) => "faulted",
+        }
+    }
+}
+
+/// Runs the any-hit shader on `hit`; its decision goes to the trace at `indent`.
+pub(crate) fn run_any_hit<'a>(
+    inv: &Inv<'a>,
+    st: &TraceState<'a>,
+    ah: &'a EntryPoint,
+    hit: HitInfo,
+    indent: u32,
+) -> AnyHit {
+    let r = any_hit_decision(inv, st, ah, hit);
+    if inv.traced() {
+        inv.trace_line(indent, format!("any-hit `{}`: {}", ah.name, r.describe()));
+    }
+    r
+}
+
+pub(crate) fn any_hit_decision<'a>(
+    inv: &Inv<'a>,
+    st: &TraceState<'a>,
+    ah: &'a EntryPoint,
+    hit: HitInfo,
+) -> AnyHit {
+    if let Err(s) = check_payload(
+        inv,
+        ah,
+        Stage::AnyHit,
+        st.args.payload_size,
+        st.args.payload_type,
+        "TraceRay",
+    ) {
+        return AnyHit::Fault(s);
+    }
+    let ray = Some(RayState {
+        ray: st.ray,
+        flags: st.args.ray_flags,
+    });
+    match invoke(
+        inv,
+        ah,
+        Stage::AnyHit,
+        st.depth,
+        ray,
+        Some(hit),
+        std::ptr::null_mut(),
+        st.payload,
+        inv.callable_depth,
+        hit.hit_group,
+    ) {
+        0 => AnyHit::Accept,
+        s if s == Fault::IgnoreHit as u32 => AnyHit::Ignore,
+        s if s == Fault::AcceptHitAndEndSearch as u32 => AnyHit::AcceptAndEnd,
+        s => AnyHit::Fault(s),
+    }
+}
+
+/// Commits a hit: it becomes the closest, and ACCEPT_FIRST_HIT_AND_END_SEARCH ends the search.
+pub(crate) fn commit(st: &mut TraceState, hit: HitInfo) -> Decision {
+    st.committed = Some(hit);
+    st.tmax = hit.t;
+    if st.args.ray_flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0 {
+        st.ended = true;
+        return Decision::End;
+    }
+    Decision::Commit(hit.t)
+}
+
+pub(crate) fn trace_ray(
+    ctx: &InvocationCtx,
+    inv: &Inv,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+) -> u32 {
+    // Two instances, so that the untraced one (every thread but one) carries no trace code.
+    if inv.traced() {
+        trace_ray_as::<true>(ctx, inv, args, payload)
+    } else {
+        trace_ray_as::<false>(ctx, inv, args, payload)
+    }
+}
+
+pub(crate) fn trace_ray_as<const TRACED: bool>(
+    ctx: &InvocationCtx,
+    inv: &Inv,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+) -> u32 {
+    let shared = inv.shared;
+    let pipeline = shared.pipeline;
+    if ctx.depth >= pipeline.max_recursion_depth {
+        return inv.fail(format!(
+            "TraceRay from {} shader `{}` at recursion depth {} exceeds the pipeline's MaxTraceRecursionDepth of {} (device removed)",
+            stage_of(ctx),
+            inv.shader,
+            ctx.depth,
+            pipeline.max_recursion_depth
+        ));
+    }
+    let ray = RayInput {
+        origin: args.ray.origin,
+        direction: args.ray.direction,
+        tmin: args.ray.tmin,
+        tmax: args.ray.tmax,
+    };
+    let flags = args.ray_flags;
+    {
+        let mut t = inv.thread.borrow_mut();
+        t.rays += 1;
+        if ray_flags::invalid_combination(flags).is_some() {
+            t.invalid_flags += 1;
+        }
+    }
+    let accel = shared.bindings.accel(args.accel_slot);
+    let valid = ray.is_valid();
+    if !valid {
+        // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
+        inv.thread.borrow_mut().invalid_rays += 1;
+    }
+    let depth = ctx.depth + 1;
+    let traced = TRACED;
+    if traced {
+        let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
+        inv.trace_line(
+            depth - 1,
+            format!(
+                "TraceRay from {} `{}` (depth {depth}): origin {} direction {} t [{}, {}] flags {flags:#x} mask {:#04x} hit groups {} + {}×geometry + instance, miss {}",
+                stage_of(ctx),
+                inv.shader,
+                v(ray.origin),
+                v(ray.direction),
+                ray.tmin,
+                ray.tmax,
+                args.instance_mask & 0xFF,
+                args.ray_contribution & 0xF,
+                args.geometry_multiplier & 0xF,
+                args.miss_index & 0xFFFF
+            ),
+        );
+        if !valid {
+            inv.trace_line(depth, "invalid ray (NaN or bad extent): a miss".into());
+        } else if accel.is_none() {
+            inv.trace_line(depth, "no acceleration structure bound: a miss".into());
+        }
+    }
+    let mut fault: Option<u32> = None;
+    let mut committed = None;
+    if let (Some(accel), true) = (accel, valid) {
+        let tlas = &accel.tlas;
+        let mut st = TraceState {
+            args,
+            payload,
+            tlas,
+            ray,
+            committed: None,
+            tmax: ray.tmax,
+            ended: false,
+            candidate: None,
+            opaque: true,
+            any_hit: None,
+            depth,
+        };
+        let st_ptr: *mut TraceState = &mut st;
+        let inv_t = Inv {
+            group: std::ptr::null(),
+            shared: inv.shared,
+            thread: inv.thread,
+            index: inv.index,
+            ray: inv.ray,
+            hit: inv.hit,
+            tlas: Some(tlas),
+            trace: std::ptr::null_mut(),
+            shader: inv.shader,
+            callable_depth: inv.callable_depth,
+        };
+        let skip_tri = flags & ray_flags::SKIP_TRIANGLES != 0;
+        let skip_box = flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
+        tlas.traverse(
+            &ray,
+            args.instance_mask,
+            skip_tri,
+            skip_box,
+            &mut |c, _oray| {
+                if fault.is_some() {
+                    return Decision::End;
+                }
+                let inst = &tlas.instances[c.instance as usize].desc;
+                let Some(blas) = &inst.blas else {
+                    return Decision::Ignore;
+                };
+                let geom = &blas.geometries[c.geometry as usize];
+                // RayContribution + Multiplier × GeometryIndex + InstanceContribution (§4).
+                let hg = (args.ray_contribution & 0xF)
+                    + (args.geometry_multiplier & 0xF) * c.geometry
+                    + (inst.contribution & 0xFF_FFFF);
+                let Some(group) = pipeline.hit_groups.get(hg as usize) else {
+                    fault = Some(inv.fail(format!(
+                        "hit group index {hg} is outside the hit group table ({} records)",
+                        pipeline.hit_groups.len()
+                    )));
+                    return Decision::End;
+                };
+                let survivor = cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags);
+                if traced {
+                    let what = match c.triangle {
+                        Some((t, bary, _)) => {
+                            format!("triangle t={t} barycentrics ({}, {})", bary[0], bary[1])
+                        }
+                        None => "procedural box".into(),
+                    };
+                    let fate = match &survivor {
+                        None => "culled by the flags".to_string(),
+                        Some(s) => format!(
+                            "{}{}, hit group {hg}",
+                            if c.triangle.is_some() {
+                                if s.front {
+                                    "front-facing, "
+                                } else {
+                                    "back-facing, "
+                                }
+                            } else {
+                                ""
+                            },
+                            if s.opaque { "opaque" } else { "non-opaque" }
+                        ),
+                    };
+                    inv.trace_line(
+                        depth,
+                        format!(
+                            "candidate: instance {} geometry {} primitive {}: {what}: {fate}",
+                            c.instance, c.geometry, c.primitive
+                        ),
+                    );
+                }
+                let Some(Survivor { opaque, front }) = survivor else {
+                    return Decision::Ignore;
+                };
+                let mut hit = HitInfo {
+                    t: 0.0,
+                    instance: c.instance,
+                    geometry: c.geometry,
+                    primitive: c.primitive,
+                    kind: 0,
+                    hit_group: hg,
+                    attrs: [0; 8],
+                };
+                match c.triangle {
+                    Some((t, bary, _)) => {
+                        hit.t = t;
+                        hit.kind = if front {
+                            dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
+                        } else {
+                            dxr_abi::hit_kind::TRIANGLE_BACK_FACE
+                        };
+                        hit.attrs[0] = bary[0].to_bits();
+                        hit.attrs[1] = bary[1].to_bits();
+                        // A null hit group acts as opaque with no shaders.
+                        let ah = group.as_ref().and_then(|g| g.any_hit.as_ref());
+                        // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.
+                        let st = unsafe { &mut *st_ptr };
+                        match ah {
+                            Some(ah) if !opaque => {
+                                match run_any_hit(&inv_t, st, ah, hit, depth + 1) {
+                                    AnyHit::Accept => commit(st, hit),
+                                    AnyHit::Ignore => Decision::Ignore,
+                                    AnyHit::AcceptAndEnd => {
+                                        commit(st, hit);
+                                        st.ended = true;
+                                        Decision::End
+                                    }
+                                    AnyHit::Fault(s) => {
+                                        fault = Some(s);
+                                        Decision::End
+                                    }
+                                }
+                            }
+                            _ => {
+                                if traced {
+                                    inv.trace_line(depth + 1, "committed".into());
+                                }
+                                commit(st, hit)
+                            }
+                        }
+                    }
+                    None => {
+                        // A procedural primitive: its intersection shader decides (a null hit group
+                        // has none, so the box can never be hit).
+                        let Some(is) = group.as_ref().and_then(|g| g.intersection.as_ref()) else {
+                            if traced {
+                                inv.trace_line(
+                                    depth + 1,
+                                    "no intersection shader: never hit".into(),
+                                );
+                            }
+                            return Decision::Ignore;
+                        };
+                        if traced {
+                            inv.trace_line(depth + 1, format!("intersection `{}`", is.name));
+                        }
+                        let before = {
+                            // SAFETY: as above; the reference ends before the shader runs.
+                            let st = unsafe { &mut *st_ptr };
+                            st.candidate = Some(hit);
+                            st.opaque = opaque;
+                            st.any_hit = group.as_ref().and_then(|g| g.any_hit.as_ref());
+                            hit.t = st.tmax;
+                            st.committed.map(|h| h.t)
+                        };
+                        let r = Some(RayState { ray, flags });
+                        let status = invoke(
+                            &inv_t,
+                            is,
+                            Stage::Intersection,
+                            depth,
+                            r,
+                            Some(hit),
+                            st_ptr,
+                            std::ptr::null_mut(),
+                            inv.callable_depth,
+                            hit.hit_group,
+                        );
+                        // SAFETY: the shader has returned; nothing else refers to `st`.
+                        let st = unsafe { &mut *st_ptr };
+                        st.candidate = None;
+                        if status != 0 && status != Fault::EndSearch as u32 {
+                            fault = Some(status);
+                            return Decision::End;
+                        }
+                        if st.ended {
+                            return Decision::End;
+                        }
+                        match st.committed {
+                            Some(h) if Some(h.t) != before || before.is_none() => {
+                                Decision::Commit(h.t)
+                            }
+                            _ => Decision::Ignore,
+                        }
+                    }
+                }
+            },
+        );
+        if let Some(f) = fault {
+            return f;
+        }
+        committed = st.committed;
+    }
+    let state = RayState { ray, flags };
+    let (entry, stage, record) = match committed {
+        Some(h) => {
+            if traced {
+                inv.trace_line(
+                    depth,
+                    format!(
+                        "closest hit: instance {} geometry {} primitive {} t={} hit kind {} hit group {}",
+                        h.instance, h.geometry, h.primitive, h.t, h.kind, h.hit_group
+                    ),
+                );
+            }
+            if flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
+                if traced {
+                    inv.trace_line(
+                        depth,
+                        "SKIP_CLOSEST_HIT_SHADER: no closest-hit shader runs".into(),
+                    );
+                }
+                return 0;
+            }
+            let ch = pipeline
+                .hit_groups
+                .get(h.hit_group as usize)
+                .and_then(|g| g.as_ref())
+                .and_then(|g| g.closest_hit.as_ref());
+            (ch, Stage::ClosestHit, h.hit_group)
+        }
+        None => {
+            let index = (args.miss_index & 0xFFFF) as usize;
+            let Some(miss) = pipeline.miss.get(index) else {
+                return inv.fail(format!(
+                    "miss shader index {index} is outside the miss shader table ({} records)",
+                    pipeline.miss.len()
+                ));
+            };
+            (miss.as_ref().map(|r| &r.entry), Stage::Miss, index as u32)
+        }
+    };
+    let Some(entry) = entry else {
+        if traced {
+            inv.trace_line(
+                depth,
+                format!("{stage} record {record} is null: no shader runs"),
+            );
+        }
+        return 0; // a null record: no shader runs
+    };
+    if traced {
+        inv.trace_line(depth, format!("{stage} `{}` (record {record})", entry.name));
+    }
+    if let Err(s) = check_payload(
+        inv,
+        entry,
+        stage,
+        args.payload_size,
+        args.payload_type,
+        "TraceRay",
+    ) {
+        return s;
+    }
+    let child_inv = Inv {
+        group: std::ptr::null(),
+        shared: inv.shared,
+        thread: inv.thread,
+        index: inv.index,
+        ray: inv.ray,
+        hit: inv.hit,
+        tlas: accel.map(|a| &a.tlas),
+        trace: std::ptr::null_mut(),
+        shader: inv.shader,
+        callable_depth: inv.callable_depth,
+    };
+    let status = invoke(
+        &child_inv,
+        entry,
+        stage,
+        depth,
+        Some(state),
+        committed,
+        std::ptr::null_mut(),
+        payload,
+        inv.callable_depth,
+        record,
+    );
+    if traced && status == 0 {
+        // SAFETY: the payload is the caller's `payload_size`-byte struct.
+        let words = unsafe {
+            std::slice::from_raw_parts(payload as *const u32, args.payload_size as usize / 4)
+        };
+        inv.trace_line(
+            depth,
+            format!("payload after {stage}: {}", describe_words(words)),
+        );
+    }
+    status
+}
+
+/// Payload words for the trace (it does not know the struct's fields): each in hex, after the
+/// float it is when its exponent is a normal float's, else the integer; at most 16.
+pub(crate) fn describe_words(words: &[u32]) -> String {
+    let mut s: Vec<String> = words
+        .iter()
+        .take(16)
+        .map(|&w| {
+            let exponent = (w >> 23) & 0xFF;
+            if (1..255).contains(&exponent) {
+                format!("{} ({w:#010x})", f32::from_bits(w))
+            } else {
+                format!("{w} ({w:#010x})")
+            }
+        })
+        .collect();
+    if words.len() > 16 {
+        s.push(format!("… {} more words", words.len() - 16));
+    }
+    s.join(", ")
+}
+
+pub(crate) unsafe extern "C" fn host_report_hit(
+    ctx: *mut InvocationCtx,
+    t: f32,
+    kind: u32,
+    attrs: *const u8,
+    attr_size: u32,
+    accepted: *mut u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx, an attribute struct of `attr_size` bytes and a
+        // result word.
+        let ctx = unsafe { &*ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::ReportHit) {
+            return s;
+        }
+        unsafe { *accepted = 0 };
+        if inv.trace.is_null() {
+            return inv.fail("ReportHit outside of a TraceRay".into());
+        }
+        // SAFETY: set by the TraceRay that runs this intersection shader.
+        let st = unsafe { &mut *inv.trace };
+        let Some(mut hit) = st.candidate else {
+            return inv.fail("ReportHit without a procedural candidate".into());
+        };
+        if kind > 127 {
+            return inv.fail(format!(
+                "ReportHit with hit kind {kind}: user hit kinds are 0 to 127"
+            ));
+        }
+        // Procedural extents are inclusive (§5.5); out-of-range hits are rejected before any-hit.
+        let traced = inv.traced();
+        if t < st.ray.tmin || t > st.tmax || t.is_nan() {
+            if traced {
+                inv.trace_line(st.depth + 1, format!("ReportHit(t={t}, kind {kind}): outside [{}, {}], rejected", st.ray.tmin, st.tmax));
+            }
+            return 0;
+        }
+        if traced {
+            inv.trace_line(st.depth + 1, format!("ReportHit(t={t}, kind {kind})"));
+        }
+        // The hit group's shaders must take the struct the intersection shader reports.
+        let group = inv.shared.pipeline.hit_groups.get(hit.hit_group as usize);
+        let taker = group.and_then(|g| g.as_ref()).and_then(|g| {
+            [&g.closest_hit, &g.any_hit]
+                .into_iter()
+                .flatten()
+                .find_map(|e| e.attributes.as_ref().map(|a| (e, a)))
+        });
+        if let Some((e, a)) = taker {
+            if a.size != attr_size {
+                return inv.fail(format!(
+                    "intersection shader `{}` reports {attr_size}-byte attributes, but {} shader `{}` takes `{}` ({} bytes)",
+                    inv.shader, e.stage, e.name, a.name, a.size
+                ));
+            }
+        }
+        hit.t = t;
+        hit.kind = kind;
+        let n = (attr_size as usize).min(32) / 4;
+        let src = unsafe { std::slice::from_raw_parts(attrs as *const u32, n) };
+        hit.attrs = [0; 8];
+        hit.attrs[..n].copy_from_slice(src);
+        let inv_t = Inv {
+            group: std::ptr::null(),
+                shared: inv.shared,
+            thread: inv.thread,
+            index: inv.index,
+            ray: inv.ray,
+            hit: inv.hit,
+            tlas: Some(st.tlas),
+            trace: std::ptr::null_mut(),
+            shader: inv.shader,
+            callable_depth: inv.callable_depth,
+        };
+        let decision = match st.any_hit {
+            Some(ah) if !st.opaque => match run_any_hit(&inv_t, st, ah, hit, st.depth + 2) {
+                AnyHit::Accept => commit(st, hit),
+                AnyHit::Ignore => return 0,
+                AnyHit::AcceptAndEnd => {
+                    commit(st, hit);
+                    st.ended = true;
+                    Decision::End
+                }
+                AnyHit::Fault(s) => return s,
+            },
+            _ => commit(st, hit),
+        };
+        unsafe { *accepted = 1 };
+        if matches!(decision, Decision::End) {
+            // The search is over: end the intersection shader too (ReportHit never returns).
+            return Fault::EndSearch as u32;
+        }
+        0
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
+
+pub(crate) unsafe extern "C" fn host_call_shader(
+    ctx: *mut InvocationCtx,
+    index: u32,
+    param: *mut u8,
+    size: u32,
+    type_id: u32,
+) -> u32 {
+    catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: generated code passes its ctx and its parameter struct.
+        let ctx = unsafe { &*ctx };
+        let inv = unsafe { &*(ctx.runtime as *const Inv) };
+        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::CallShader) {
+            return s;
+        }
+        let pipeline = inv.shared.pipeline;
+        let Some(slot) = pipeline.callables.get(index as usize) else {
+            return inv.fail(format!(
+                "callable shader index {index} is outside the callable shader table ({} records)",
+                pipeline.callables.len()
+            ));
+        };
+        let Some(entry) = slot.as_ref().map(|r| &r.entry) else {
+            return 0;
+        };
+        if inv.callable_depth >= MAX_CALLABLE_DEPTH {
+            return inv.fail(format!(
+                "CallShader nested more than {MAX_CALLABLE_DEPTH} deep (the pipeline stack would overflow: device removed)"
+            ));
+        }
+        if let Err(s) = check_payload(inv, entry, Stage::Callable, size, type_id, "CallShader") {
+            return s;
+        }
+        if inv.traced() {
+            inv.trace_line(ctx.depth, format!("CallShader({index}) from `{}`: callable `{}`", inv.shader, entry.name));
+        }
+        // Callables do not count toward the TraceRay recursion depth.
+        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
+    }))
+    .unwrap_or(Fault::Runtime as u32)
+}
