@@ -236,3 +236,42 @@ fn several_sources_make_one_library() {
         "{diags:?}"
     );
 }
+
+/// A panic inside a host function must not unwind into JIT code (that aborts the process): it
+/// becomes the thread's error, naming the host function, the stage and the shader.
+#[test]
+fn a_panicking_host_function_is_a_runtime_error() {
+    let (lib, accel) = setup();
+    let p = pipeline(&lib, false).unwrap();
+    for (host, stage, shader, failing) in [
+        // Every thread traces a ray.
+        (dxr_abi::HostFn::TraceRay, "raygeneration", "RG", 6..=6),
+        // Only the closest-hit shader asks for a system value by host call (RayTCurrent), so
+        // the threads that miss succeed.
+        (dxr_abi::HostFn::SysVal, "closesthit", "Hit", 1..=5),
+    ] {
+        let mut b = bind(&p, &accel);
+        let opts = DispatchOptions {
+            panic_in: Some(host),
+            threads: Some(2),
+            ..DispatchOptions::default()
+        };
+        match dispatch(&p, &mut b, [3, 2, 1], &opts) {
+            Err(RuntimeError::Shader {
+                message,
+                pixel,
+                failed_threads,
+                ..
+            }) => {
+                assert_eq!(pixel, [0, 0, 0], "{message}");
+                assert!(failing.contains(&failed_threads), "{failed_threads} failed");
+                let want = format!(
+                    "internal error: the runtime's `{}` host function panicked (a panic injected for testing (DispatchOptions::panic_in)) in {stage} shader `{shader}`",
+                    host.name()
+                );
+                assert!(message.starts_with(&want), "{message}");
+            }
+            other => panic!("expected a shader error, got {other:?}"),
+        }
+    }
+}

@@ -32,6 +32,10 @@ pub struct DispatchOptions {
     /// candidate and what decided it, ReportHit, the shader that ran, the payload after it,
     /// CallShader) as `trace` lines of the print log, between its `printf` lines.
     pub trace: Option<[u32; 3]>,
+    /// A testing aid: this host function panics whenever it is called, to check that a panic
+    /// in the runtime stops the dispatch with an error instead of aborting the process.
+    #[doc(hidden)]
+    pub panic_in: Option<dxr_abi::HostFn>,
 }
 
 /// One `printf` of a shader invocation.
@@ -73,6 +77,7 @@ impl Default for DispatchOptions {
             print_filter: None,
             trace: None,
             loop_limit: 1 << 30,
+            panic_in: None,
         }
     }
 }
@@ -117,6 +122,8 @@ pub(crate) struct Shared<'a> {
     pub(crate) print_filter: Option<[u32; 3]>,
     pub(crate) trace: Option<[u32; 3]>,
     pub(crate) loop_limit: u64,
+    /// See [`DispatchOptions::panic_in`].
+    pub(crate) panic_in: Option<dxr_abi::HostFn>,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     pub(crate) stop: std::sync::atomic::AtomicBool,
     /// The structured buffers' hidden counters, by slot (copied back into the bindings).
@@ -413,6 +420,7 @@ pub fn dispatch(
         print_filter: opts.print_filter,
         trace: opts.trace,
         loop_limit: opts.loop_limit.max(1),
+        panic_in: opts.panic_in,
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings
             .counters

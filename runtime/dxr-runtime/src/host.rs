@@ -8,7 +8,7 @@ use crate::sysval::host_sysval;
 use crate::trace::{host_call_shader, host_report_hit, host_trace_ray};
 use crate::trace::{HitInfo, RayState, TraceState};
 use crate::SourceOffset;
-use dxr_abi::{Fault, HostTable, Intrinsic, InvocationCtx, Stage};
+use dxr_abi::{Fault, HostFn, HostTable, Intrinsic, InvocationCtx, Stage};
 use dxr_scene::Tlas;
 use std::cell::RefCell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -79,142 +79,80 @@ pub(crate) static HOST: HostTable = HostTable {
     counter_add: host_counter_add,
 };
 
-pub(crate) unsafe extern "C" fn host_counter_add(
-    ctx: *mut InvocationCtx,
-    slot: u32,
-    delta: u32,
-    old: *mut u32,
-) -> u32 {
-    // SAFETY: generated code passes its ctx and a result word.
-    let ctx = unsafe { &*ctx };
-    let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    // Slot −1 (a resource-array index out of range) has no counter: nothing happens.
-    let v = inv.shared.counters.get(slot as usize).map_or(0, |c| {
-        c.fetch_add(delta, std::sync::atomic::Ordering::SeqCst)
-    });
-    unsafe { *old = v };
-    0
-}
-
-pub(crate) unsafe extern "C" fn host_loop_limit(
-    ctx: *mut InvocationCtx,
-    file: u32,
-    offset: u32,
-) -> u32 {
-    // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
-    let ctx = unsafe { &*ctx };
-    let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    inv.shared
-        .stop
-        .store(true, std::sync::atomic::Ordering::Relaxed);
-    let mut t = inv.thread.borrow_mut();
-    if t.error.is_none() {
-        t.error = Some(format!(
-            "{} shader `{}`: a loop ran more than {} iterations in one call: an endless loop? (the limit is --loop-limit; the threads not yet started were skipped)",
-            stage_of(ctx),
-            inv.shader,
-            inv.shared.loop_limit
-        ));
-        t.error_at = Some(SourceOffset { file, offset });
-    }
-    Fault::Runtime as u32
-}
-
-pub(crate) unsafe extern "C" fn host_printf(
-    ctx: *mut InvocationCtx,
-    format: *const u8,
-    format_len: u32,
-    args: *const u64,
-    count: u32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: generated code passes its ctx, its format string (a data object of the
-        // library) and a stack buffer of `count` words.
-        let ctx = unsafe { &*ctx };
-        let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::Printf) {
-            return s;
-        }
-        if inv.shared.print_filter.is_some_and(|f| f != inv.index) {
-            return 0;
-        }
-        let mut t = inv.thread.borrow_mut();
-        if t.prints.len() >= inv.shared.print_limit {
-            t.dropped_prints += 1;
-            return 0;
-        }
-        let (format, args) = unsafe {
-            (
-                std::slice::from_raw_parts(format, format_len as usize),
-                std::slice::from_raw_parts(args, count as usize),
-            )
-        };
-        // The compiler checked the format; it parses the same way here.
-        let text = match std::str::from_utf8(format).map(dxr_abi::printf::parse) {
-            Ok(Ok(pieces)) => dxr_abi::printf::format(&pieces, args),
-            _ => String::from_utf8_lossy(format).into_owned(),
-        };
-        t.prints.push((inv.shader.to_string(), text));
-        0
-    }))
-    .unwrap_or(Fault::Runtime as u32)
-}
-
-pub(crate) unsafe extern "C" fn host_barrier(ctx: *mut InvocationCtx, mode: u32) -> u32 {
-    // SAFETY: generated code passes its ctx, whose `runtime` is an `Inv`.
-    let ctx = unsafe { &*ctx };
-    let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    // All barrier rows allow the same stages.
-    if let Err(s) = stage_allowed(ctx, inv, Intrinsic::GroupMemoryBarrierWithGroupSync) {
-        return s;
-    }
-    // A group's threads share one worker thread, so groupshared accesses need no fence; other
-    // groups run in parallel on other workers, so buffer and texture accesses do.
-    if mode & dxr_abi::barrier::DEVICE != 0 {
-        std::sync::atomic::fence(std::sync::atomic::Ordering::SeqCst);
-    }
-    if mode & dxr_abi::barrier::SYNC == 0 {
-        return 0;
-    }
-    // SAFETY: `group` is null or points at the link of the coroutine running this thread.
-    let Some(link) = (unsafe { inv.group.as_ref() }) else {
-        return inv.fail(
-            "a `…WithGroupSync` barrier ran in a thread group that was not started for synchronisation (the entry point's `group_sync` is false)".into(),
-        );
+/// Defines host functions. Each unpacks the context, catches panics (a panic must not unwind
+/// into JIT code; it becomes the invocation's error, see [`guard`]), checks the stage table
+/// when a row is named, then runs its body with `ctx: &InvocationCtx` and `inv: &Inv`; the
+/// body returns the status.
+macro_rules! host_fns {
+    ($(
+        $(#[doc = $doc:literal])*
+        fn $name:ident($ctx:ident, $inv:ident $(, $arg:ident: $ty:ty)* $(,)?)
+            for $hf:ident $(if $row:ident)? $body:block
+    )*) => {
+        $(
+            $(#[doc = $doc])*
+            pub(crate) unsafe extern "C" fn $name(
+                ctx: *mut dxr_abi::InvocationCtx
+                $(, $arg: $ty)*
+            ) -> u32 {
+                $crate::host::guard(ctx, dxr_abi::HostFn::$hf, |$ctx, $inv| {
+                    $(
+                        if let Err(s) =
+                            $crate::host::stage_allowed($ctx, $inv, dxr_abi::Intrinsic::$row)
+                        {
+                            return s;
+                        }
+                    )?
+                    $body
+                })
+            }
+        )*
     };
-    link.yielder.suspend(());
-    if link.aborted.get() {
-        return Fault::GroupAborted as u32;
-    }
-    0
 }
+pub(crate) use host_fns;
 
-pub(crate) unsafe extern "C" fn host_ray_query(
+/// The frame of every host function: the running invocation from `ctx`, and a panic turned
+/// into a [`RuntimeError`](crate::RuntimeError) of the thread instead of unwinding into JIT
+/// code (which would abort the process).
+pub(crate) fn guard(
     ctx: *mut InvocationCtx,
-    handle: u32,
-    op: u32,
-    args: *const u32,
-    out: *mut u32,
+    f: HostFn,
+    body: impl FnOnce(&InvocationCtx, &Inv) -> u32,
 ) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: generated code passes its ctx and two 12-word buffers on its stack.
-        let ctx = unsafe { &mut *ctx };
-        let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::RayQuery) {
-            return s;
+    // SAFETY: generated code passes the context it was given, whose `runtime` is the `Inv` of
+    // the running invocation; both outlive the call.
+    let ctx = unsafe { &*ctx };
+    let inv = unsafe { &*(ctx.runtime as *const Inv) };
+    let run = AssertUnwindSafe(|| {
+        if inv.shared.panic_in == Some(f) {
+            panic!("a panic injected for testing (DispatchOptions::panic_in)");
         }
-        let args = unsafe { &*(args as *const [u32; 12]) };
-        let out = unsafe { &mut *(out as *mut [u32; 12]) };
-        match crate::ray_query::call(inv, ctx.depth, handle, op, args, out) {
-            Ok(()) => 0,
-            Err(msg) => inv.fail(format!(
-                "in {} shader `{}`: {msg}",
+        body(ctx, inv)
+    });
+    match catch_unwind(run) {
+        Ok(status) => status,
+        Err(payload) => {
+            let why = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into());
+            let msg = format!(
+                "internal error: the runtime's `{}` host function panicked ({why}) in {} shader `{}`; this is a bug in dxr-run",
+                f.name(),
                 stage_of(ctx),
                 inv.shader
-            )),
+            );
+            // The unwinding dropped every borrow the body held; should one remain, the
+            // thread still fails, with the status alone.
+            if let Ok(mut t) = inv.thread.try_borrow_mut() {
+                if t.error.is_none() {
+                    t.error = Some(msg);
+                }
+            }
+            Fault::Runtime as u32
         }
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
 
 pub(crate) fn stage_of(ctx: &InvocationCtx) -> Stage {
@@ -239,22 +177,115 @@ pub(crate) fn stage_allowed(
     Err(Fault::StageViolation as u32)
 }
 
-pub(crate) unsafe extern "C" fn host_ignore_hit(ctx: *mut InvocationCtx) -> u32 {
-    // SAFETY: generated code passes its ctx.
-    let ctx = unsafe { &*ctx };
-    let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    match stage_allowed(ctx, inv, Intrinsic::IgnoreHit) {
-        Ok(()) => Fault::IgnoreHit as u32,
-        Err(s) => s,
+host_fns! {
+    /// `IncrementCounter`/`DecrementCounter`/`Append`/`Consume`: the hidden counter of a
+    /// structured buffer.
+    fn host_counter_add(_ctx, inv, slot: u32, delta: u32, old: *mut u32) for CounterAdd {
+        // Slot −1 (a resource-array index out of range) has no counter: nothing happens.
+        let v = inv.shared.counters.get(slot as usize).map_or(0, |c| {
+            c.fetch_add(delta, std::sync::atomic::Ordering::SeqCst)
+        });
+        // SAFETY: generated code passes a result word.
+        unsafe { *old = v };
+        0
     }
-}
 
-pub(crate) unsafe extern "C" fn host_accept_hit_and_end_search(ctx: *mut InvocationCtx) -> u32 {
-    // SAFETY: generated code passes its ctx.
-    let ctx = unsafe { &*ctx };
-    let inv = unsafe { &*(ctx.runtime as *const Inv) };
-    match stage_allowed(ctx, inv, Intrinsic::AcceptHitAndEndSearch) {
-        Ok(()) => Fault::AcceptHitAndEndSearch as u32,
-        Err(s) => s,
+    /// The loop watchdog fired: stops the thread and skips the threads not yet started.
+    fn host_loop_limit(ctx, inv, file: u32, offset: u32) for LoopLimit {
+        inv.shared
+            .stop
+            .store(true, std::sync::atomic::Ordering::Relaxed);
+        let mut t = inv.thread.borrow_mut();
+        if t.error.is_none() {
+            t.error = Some(format!(
+                "{} shader `{}`: a loop ran more than {} iterations in one call: an endless loop? (the limit is --loop-limit; the threads not yet started were skipped)",
+                stage_of(ctx),
+                inv.shader,
+                inv.shared.loop_limit
+            ));
+            t.error_at = Some(SourceOffset { file, offset });
+        }
+        Fault::Runtime as u32
+    }
+
+    /// `printf`: a line of the thread's log.
+    fn host_printf(_ctx, inv, format: *const u8, format_len: u32, args: *const u64, count: u32)
+        for Printf if Printf
+    {
+        if inv.shared.print_filter.is_some_and(|f| f != inv.index) {
+            return 0;
+        }
+        let mut t = inv.thread.borrow_mut();
+        if t.prints.len() >= inv.shared.print_limit {
+            t.dropped_prints += 1;
+            return 0;
+        }
+        // SAFETY: generated code passes its format string (a data object of the library) and
+        // a stack buffer of `count` words.
+        let (format, args) = unsafe {
+            (
+                std::slice::from_raw_parts(format, format_len as usize),
+                std::slice::from_raw_parts(args, count as usize),
+            )
+        };
+        // The compiler checked the format; it parses the same way here.
+        let text = match std::str::from_utf8(format).map(dxr_abi::printf::parse) {
+            Ok(Ok(pieces)) => dxr_abi::printf::format(&pieces, args),
+            _ => String::from_utf8_lossy(format).into_owned(),
+        };
+        t.prints.push((inv.shader.to_string(), text));
+        0
+    }
+
+    /// The six barriers (all rows allow the same stages).
+    fn host_barrier(_ctx, inv, mode: u32) for Barrier if GroupMemoryBarrierWithGroupSync {
+        // A group's threads share one worker thread, so groupshared accesses need no fence;
+        // other groups run in parallel on other workers, so buffer and texture accesses do.
+        if mode & dxr_abi::barrier::DEVICE != 0 {
+            std::sync::atomic::fence(std::sync::atomic::Ordering::SeqCst);
+        }
+        if mode & dxr_abi::barrier::SYNC == 0 {
+            return 0;
+        }
+        // SAFETY: `group` is null or points at the link of the coroutine running this thread.
+        let Some(link) = (unsafe { inv.group.as_ref() }) else {
+            return inv.fail(
+                "a `…WithGroupSync` barrier ran in a thread group that was not started for synchronisation (the entry point's `group_sync` is false)".into(),
+            );
+        };
+        link.yielder.suspend(());
+        if link.aborted.get() {
+            return Fault::GroupAborted as u32;
+        }
+        0
+    }
+
+    /// Every `RayQuery` method.
+    fn host_ray_query(ctx, inv, handle: u32, op: u32, args: *const u32, out: *mut u32)
+        for RayQuery if RayQuery
+    {
+        // SAFETY: generated code passes two 12-word buffers on its stack.
+        let args = unsafe { &*(args as *const [u32; 12]) };
+        let out = unsafe { &mut *(out as *mut [u32; 12]) };
+        match crate::ray_query::call(inv, ctx.depth, handle, op, args, out) {
+            Ok(()) => 0,
+            Err(msg) => inv.fail(format!(
+                "in {} shader `{}`: {msg}",
+                stage_of(ctx),
+                inv.shader
+            )),
+        }
+    }
+
+    /// `IgnoreHit()` ends the any-hit shader.
+    fn host_ignore_hit(_ctx, _inv) for IgnoreHit if IgnoreHit {
+        Fault::IgnoreHit as u32
+    }
+
+    /// `AcceptHitAndEndSearch()` ends the any-hit shader and the search.
+    fn host_accept_hit_and_end_search(_ctx, _inv)
+        for AcceptHitAndEndSearch if AcceptHitAndEndSearch
+    {
+        Fault::AcceptHitAndEndSearch as u32
     }
 }

@@ -1,7 +1,7 @@
 //! Texture sampling and `Gather`: address modes, filtering, cube faces.
 
-use dxr_abi::{Fault, InvocationCtx, ResourceDesc};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use crate::host::host_fns;
+use dxr_abi::{InvocationCtx, ResourceDesc};
 
 /// The descriptors of a texture and a sampler slot.
 ///
@@ -21,21 +21,14 @@ pub(crate) unsafe fn texture_and_sampler(
     }
 }
 
-/// `Texture2D.Gather*`: `channel` of the 2×2 texels bilinear filtering at (u, v) would blend
-/// (level 0, the sampler's address modes; border texels read 0), in D3D's order (u0, v1),
-/// (u1, v1), (u1, v0), (u0, v0). Missing components read 0, alpha 1.
-pub(crate) unsafe extern "C" fn host_gather(
-    ctx: *mut InvocationCtx,
-    tex: u32,
-    sampler: u32,
-    u: f32,
-    v: f32,
-    channel: u32,
-    out: *mut u32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    /// `Texture2D.Gather*`: `channel` of the 2×2 texels bilinear filtering at (u, v) would blend
+    /// (level 0, the sampler's address modes; border texels read 0), in D3D's order (u0, v1),
+    /// (u1, v1), (u1, v0), (u0, v0). Missing components read 0, alpha 1.
+    fn host_gather(ctx, _inv, tex: u32, sampler: u32, u: f32, v: f32, channel: u32, out: *mut u32)
+        for Gather
+    {
         // SAFETY: as in host_sample; `out` has room for four words.
-        let ctx = unsafe { &*ctx };
         // SAFETY: the slots are the library's own.
         let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
@@ -61,8 +54,7 @@ pub(crate) unsafe extern "C" fn host_gather(
             fetch(x0, y0),
         ]);
         0
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
 
 /// Applies an address mode to an integer texel coordinate; `None` is the border (black).
@@ -145,27 +137,19 @@ pub(crate) fn sample_layer(
     out
 }
 
-/// `Texture2D.SampleLevel` on level 0.
-pub(crate) unsafe extern "C" fn host_sample(
-    ctx: *mut InvocationCtx,
-    tex: u32,
-    sampler: u32,
-    u: f32,
-    v: f32,
-    _lod: f32,
-    out: *mut f32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    /// `Texture2D.SampleLevel` on level 0.
+    fn host_sample(ctx, _inv, tex: u32, sampler: u32, u: f32, v: f32, _lod: f32, out: *mut f32)
+        for Sample
+    {
         // SAFETY: generated code passes its ctx, whose descriptor array covers every slot the
         // library declares, and room for four floats.
-        let ctx = unsafe { &*ctx };
         // SAFETY: the slots are the library's own.
         let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
         out.copy_from_slice(&sample_layer(t, s.width != 0, (s.height, s.depth), 0, u, v));
         0
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
 
 /// The face of a cube map a direction points at, and its (u, v) there (D3D's cube layout:
@@ -194,22 +178,15 @@ pub(crate) fn cube_face(d: [f32; 3]) -> (i64, f32, f32) {
     (face, (sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5)
 }
 
-/// `SampleLevel` on a 1D, 2D-array, 3D or cube texture ([`dxr_abi::TextureShape`] as `u32`),
-/// level 0. Array slices are `round(w)` clamped to the array; 3D textures filter between
-/// slices too, with the u address mode ([policy]: samplers have no w mode); cube faces are
-/// sampled with clamped edges ([policy]: no filtering across faces).
-pub(crate) unsafe extern "C" fn host_sample_layers(
-    ctx: *mut InvocationCtx,
-    tex: u32,
-    sampler: u32,
-    shape: u32,
-    coords: *const f32,
-    _lod: f32,
-    out: *mut f32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    /// `SampleLevel` on a 1D, 2D-array, 3D or cube texture ([`dxr_abi::TextureShape`] as `u32`),
+    /// level 0. Array slices are `round(w)` clamped to the array; 3D textures filter between
+    /// slices too, with the u address mode ([policy]: samplers have no w mode); cube faces are
+    /// sampled with clamped edges ([policy]: no filtering across faces).
+    fn host_sample_layers(ctx, _inv, tex: u32, sampler: u32, shape: u32, coords: *const f32, _lod: f32, out: *mut f32)
+        for SampleLayers
+    {
         // SAFETY: as for `host_sample`; `coords` points at four floats.
-        let ctx = unsafe { &*ctx };
         // SAFETY: the slots are the library's own.
         let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let c = unsafe { std::slice::from_raw_parts(coords, 4) };
@@ -255,6 +232,5 @@ pub(crate) unsafe extern "C" fn host_sample_layers(
         };
         out.copy_from_slice(&r);
         0
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }

@@ -1,19 +1,14 @@
 //! System values (`DispatchRaysIndex()`, `WorldRayOrigin()`, …) read through `HostFn::SysVal`.
 
-use crate::host::{stage_allowed, stage_of, Inv};
-use dxr_abi::{Fault, Intrinsic, InvocationCtx, Stage};
+use crate::host::{host_fns, stage_allowed, stage_of, Inv};
+use dxr_abi::{Intrinsic, InvocationCtx, Stage};
 use dxr_scene::PreparedInstance;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
-pub(crate) unsafe extern "C" fn host_sysval(
-    ctx: *mut InvocationCtx,
-    idx: u32,
-    out: *mut u32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    fn host_sysval(ctx, inv, idx: u32, out: *mut u32)
+        for SysVal
+    {
         // SAFETY: generated code passes the ctx it was given, whose `runtime` is an `Inv`.
-        let ctx = unsafe { &mut *ctx };
-        let inv = unsafe { &*(ctx.runtime as *const Inv) };
         let Some(intrinsic) = Intrinsic::from_u32(idx) else {
             return inv.fail(format!("the shader asked for system value #{idx}, which the intrinsic table does not have (a compiler bug)"));
         };
@@ -31,8 +26,7 @@ pub(crate) unsafe extern "C" fn host_sysval(
             }
             None => inv.fail(format!("`{}` has no value in this invocation", info.name)),
         }
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
 
 pub(crate) fn f(v: f32) -> u32 {

@@ -1,11 +1,10 @@
 //! `TraceRay` and what runs inside it: opacity and culling, any-hit, intersection and
 //! `ReportHit`, closest-hit and miss; `CallShader`.
 
-use crate::host::{stage_allowed, stage_of, Inv, HOST};
-use dxr_abi::{ray_flags, EntryPoint, Fault, Intrinsic, InvocationCtx, Stage, TraceRayArgs};
+use crate::host::{host_fns, stage_of, Inv, HOST};
+use dxr_abi::{ray_flags, EntryPoint, Fault, InvocationCtx, Stage, TraceRayArgs};
 use dxr_scene::{Decision, RayInput, Tlas};
 use std::ffi::c_void;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 #[derive(Clone, Copy)]
 pub(crate) struct RayState {
@@ -47,22 +46,14 @@ pub(crate) struct TraceState<'a> {
 /// is; DXR says overflowing the pipeline stack removes the device).
 pub(crate) const MAX_CALLABLE_DEPTH: u32 = 64;
 
-pub(crate) unsafe extern "C" fn host_trace_ray(
-    ctx: *mut InvocationCtx,
-    args: *const TraceRayArgs,
-    payload: *mut u8,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    fn host_trace_ray(ctx, inv, args: *const TraceRayArgs, payload: *mut u8)
+        for TraceRay if TraceRay
+    {
         // SAFETY: generated code passes its ctx and a TraceRayArgs it wrote on its stack.
-        let ctx = unsafe { &mut *ctx };
-        let inv = unsafe { &*(ctx.runtime as *const Inv) };
         let args = unsafe { &*args };
-        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::TraceRay) {
-            return s;
-        }
         trace_ray(ctx, inv, args, payload)
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
 
 /// Instance flags (fact sheet §3.4).
@@ -691,22 +682,12 @@ pub(crate) fn describe_words(words: &[u32]) -> String {
     s.join(", ")
 }
 
-pub(crate) unsafe extern "C" fn host_report_hit(
-    ctx: *mut InvocationCtx,
-    t: f32,
-    kind: u32,
-    attrs: *const u8,
-    attr_size: u32,
-    accepted: *mut u32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    fn host_report_hit(ctx, inv, t: f32, kind: u32, attrs: *const u8, attr_size: u32, accepted: *mut u32)
+        for ReportHit if ReportHit
+    {
         // SAFETY: generated code passes its ctx, an attribute struct of `attr_size` bytes and a
         // result word.
-        let ctx = unsafe { &*ctx };
-        let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::ReportHit) {
-            return s;
-        }
         unsafe { *accepted = 0 };
         if inv.trace.is_null() {
             return inv.fail("ReportHit outside of a TraceRay".into());
@@ -785,24 +766,14 @@ pub(crate) unsafe extern "C" fn host_report_hit(
             return Fault::EndSearch as u32;
         }
         0
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
 
-pub(crate) unsafe extern "C" fn host_call_shader(
-    ctx: *mut InvocationCtx,
-    index: u32,
-    param: *mut u8,
-    size: u32,
-    type_id: u32,
-) -> u32 {
-    catch_unwind(AssertUnwindSafe(|| {
+host_fns! {
+    fn host_call_shader(ctx, inv, index: u32, param: *mut u8, size: u32, type_id: u32)
+        for CallShader if CallShader
+    {
         // SAFETY: generated code passes its ctx and its parameter struct.
-        let ctx = unsafe { &*ctx };
-        let inv = unsafe { &*(ctx.runtime as *const Inv) };
-        if let Err(s) = stage_allowed(ctx, inv, Intrinsic::CallShader) {
-            return s;
-        }
         let pipeline = inv.shared.pipeline;
         let Some(slot) = pipeline.callables.get(index as usize) else {
             return inv.fail(format!(
@@ -826,6 +797,5 @@ pub(crate) unsafe extern "C" fn host_call_shader(
         }
         // Callables do not count toward the TraceRay recursion depth.
         invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
-    }))
-    .unwrap_or(Fault::Runtime as u32)
+    }
 }
