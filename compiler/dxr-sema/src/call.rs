@@ -1569,28 +1569,100 @@ struct DummySpan {
 }
 
 /// Resource methods of HLSL outside the subset: named in an E0211 error, not "unknown".
-const UNSUPPORTED_METHODS: &[&str] = &[
-    "Gather",
-    "GatherRed",
-    "GatherGreen",
-    "GatherBlue",
-    "GatherAlpha",
-    "GatherCmp",
-    "GatherCmpRed",
-    "GatherCmpGreen",
-    "GatherCmpBlue",
-    "GatherCmpAlpha",
-    "SampleCmpLevelZero",
-    "SampleCmpLevel",
-    "CalculateLevelOfDetail",
-    "CalculateLevelOfDetailUnclamped",
-    "GetSamplePosition",
-    "InterlockedAdd64",
-    "InterlockedCompareExchange64",
-    "InterlockedExchange64",
-    "InterlockedCompareExchangeFloatBitwise",
-    "InterlockedExchangeFloat",
-];
+/// The method-table class of a resource type.
+fn resource_class(rt: &ir::ResourceType) -> dxr_abi::ResourceClasses {
+    use dxr_abi::ResourceClasses as C;
+    use ir::ResourceType as R;
+    match rt {
+        R::Buffer {
+            stream: ir::Stream::Append,
+            ..
+        } => C::APPEND,
+        R::Buffer {
+            stream: ir::Stream::Consume,
+            ..
+        } => C::CONSUME,
+        R::Buffer {
+            writable: true,
+            structured: true,
+            ..
+        } => C(C::BUFFER.0 | C::RW_STRUCTURED.0),
+        R::Buffer { .. } => C::BUFFER,
+        R::ByteAddress { writable: false } => C::BYTE_ADDRESS,
+        R::ByteAddress { writable: true } => C::RW_BYTE_ADDRESS,
+        R::Texture2D(..) => C::TEXTURE_2D,
+        R::RwTexture2D(..) | R::Texture(_, _, _, true) => C::RW_TEXTURE,
+        R::Texture(shape, _, _, false) if shape.cube() => C::TEXTURE_CUBE,
+        R::Texture(..) => C::TEXTURE_LAYERED,
+        R::Sampler | R::AccelerationStructure => C::NONE,
+    }
+}
+
+/// The atomic operation of an `Interlocked*` byte-address method.
+fn atomic_method(m: dxr_abi::ResourceMethod) -> Option<ir::AtomicOp> {
+    use dxr_abi::ResourceMethod as M;
+    use ir::AtomicOp as A;
+    Some(match m {
+        M::InterlockedAdd => A::Add,
+        M::InterlockedMin => A::Min,
+        M::InterlockedMax => A::Max,
+        M::InterlockedAnd => A::And,
+        M::InterlockedOr => A::Or,
+        M::InterlockedXor => A::Xor,
+        M::InterlockedExchange => A::Exchange,
+        _ => return None,
+    })
+}
+
+impl Sema<'_> {
+    /// Whether a method of the table can be lowered on a resource of class `class`; if not,
+    /// reports why: a method outside the subset (E0211) or one that needs derivatives (E0243).
+    fn method_usable(
+        &mut self,
+        m: &ast::Ident,
+        meth: dxr_abi::ResourceMethod,
+        class: dxr_abi::ResourceClasses,
+    ) -> bool {
+        use dxr_abi::MethodSupport as S;
+        match meth.support() {
+            S::Unsupported => {
+                self.unsupported_method(m);
+                false
+            }
+            S::NeedsDerivatives if meth.on(class) => {
+                self.error(
+                    Diagnostic::error(
+                        "E0243",
+                        m.span,
+                        format!("`{}` needs screen-space derivatives, which ray-tracing stages do not have", m.name),
+                    )
+                    .with_label("not available in ray-tracing shaders")
+                    .with_note("use SampleLevel (or SampleGrad) with an explicit level"),
+                );
+                false
+            }
+            _ => true,
+        }
+    }
+
+    /// E0223 for a method the resource does not have, with the nearest of its methods.
+    fn unknown_method(
+        &mut self,
+        rt: &ir::ResourceType,
+        m: &ast::Ident,
+        class: dxr_abi::ResourceClasses,
+    ) -> Val {
+        let names = dxr_abi::ResourceMethod::supported_on(class).map(|m| m.name());
+        let hint = suggest(&m.name, names);
+        let t = self.type_str(&Type::Resource(rt.clone()));
+        self.error(
+            Diagnostic::error("E0223", m.span, format!("`{t}` has no method `{}`", m.name))
+                .with_label("unknown method")
+                .with_suggestion(hint),
+        );
+        Val::Poison
+    }
+}
 
 impl Sema<'_> {
     fn unsupported_method(&mut self, m: &ast::Ident) -> Val {
@@ -1871,19 +1943,19 @@ impl Sema<'_> {
         (shape, rw): (dxr_abi::TextureShape, bool),
         k: ScalarKind,
         n: u8,
-        m: &ast::Ident,
+        (m, meth): (&ast::Ident, dxr_abi::ResourceMethod),
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
+        use dxr_abi::ResourceMethod as M;
         use dxr_abi::TextureShape as S;
         use ir::ResourceInfo as I;
-        let method = m.name.as_str();
         let lit = |cx: &mut FnCx, v: u32| {
             cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, span)
         };
         let u3 = Type::vec(ScalarKind::Uint, 3);
-        match method {
-            "Load" if !shape.cube() => {
+        match meth {
+            M::Load => {
                 if !self.arity(m, args, 1, span) {
                     return Val::Poison;
                 }
@@ -1928,7 +2000,7 @@ impl Sema<'_> {
                 let t = Type::vec(k, n);
                 Val::Value(cx.push(ExprKind::TextureLoad(g, xyz), t.clone(), span), t)
             }
-            "GetDimensions" => {
+            M::GetDimensions => {
                 let what: &[ir::ResourceInfo] = match shape {
                     S::Tex1D => &[I::Width],
                     S::Tex1DArray => &[I::Width, I::Depth],
@@ -1938,8 +2010,8 @@ impl Sema<'_> {
                 };
                 self.get_dimensions(cx, g, what, m, args, span)
             }
-            "SampleLevel" | "SampleGrad" if !rw => {
-                let want = if method == "SampleLevel" { 3 } else { 4 };
+            M::SampleLevel | M::SampleGrad => {
+                let want = if meth == M::SampleLevel { 3 } else { 4 };
                 if args.len() != want {
                     if args.len() == want + 1 {
                         self.error(
@@ -1989,7 +2061,7 @@ impl Sema<'_> {
                     ));
                 }
                 let uv = cx.push(ExprKind::Compose(parts), f4, span);
-                let lod = if method == "SampleLevel" {
+                let lod = if meth == M::SampleLevel {
                     let Some(l) = self
                         .value(cx, &args[2])
                         .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
@@ -2032,37 +2104,14 @@ impl Sema<'_> {
                 };
                 Val::Value(s, rt)
             }
-            "Sample" | "SampleBias" | "SampleCmp" if !rw => {
-                self.error(
-                    Diagnostic::error(
-                        "E0243",
-                        m.span,
-                        format!("`{method}` needs screen-space derivatives, which ray-tracing stages do not have"),
-                    )
-                    .with_label("not available in ray-tracing shaders")
-                    .with_note("use SampleLevel (or SampleGrad) with an explicit level"),
-                );
-                Val::Poison
+            // [policy] Gather reads one 2D level; arrays and cubes are outside the subset.
+            M::Gather | M::GatherRed | M::GatherGreen | M::GatherBlue | M::GatherAlpha => {
+                self.unsupported_method(m)
             }
             _ => {
-                let names: &[&str] = if shape == S::Cube {
-                    &["SampleLevel", "SampleGrad", "GetDimensions"]
-                } else if rw {
-                    &["Load", "GetDimensions"]
-                } else {
-                    &["Load", "SampleLevel", "SampleGrad", "GetDimensions"]
-                };
-                if UNSUPPORTED_METHODS.contains(&method) {
-                    return self.unsupported_method(m);
-                }
-                let hint = suggest(method, names.iter().copied());
-                let t = self.type_str(&Type::Resource(ir::ResourceType::Texture(shape, k, n, rw)));
-                self.error(
-                    Diagnostic::error("E0223", m.span, format!("`{t}` has no method `{method}`"))
-                        .with_label("unknown method")
-                        .with_suggestion(hint),
-                );
-                Val::Poison
+                let rt = ir::ResourceType::Texture(shape, k, n, rw);
+                let class = resource_class(&rt);
+                self.unknown_method(&rt, m, class)
             }
         }
     }
@@ -2080,33 +2129,19 @@ impl Sema<'_> {
         use ir::ResourceType as R;
         let method = m.name.as_str();
         let place = || ir::Place::root(ir::PlaceRoot::Global(g));
-        let unknown = |s: &mut Self, names: &[&str]| {
-            if UNSUPPORTED_METHODS.contains(&method) {
-                return s.unsupported_method(m);
-            }
-            let hint = suggest(method, names.iter().copied());
-            let t = s.type_str(&Type::Resource(rt.clone()));
-            s.error(
-                Diagnostic::error("E0223", m.span, format!("`{t}` has no method `{method}`"))
-                    .with_label("unknown method")
-                    .with_suggestion(hint),
-            );
-            Val::Poison
+        let class = resource_class(&rt);
+        let unknown = |s: &mut Self| s.unknown_method(&rt, m, class);
+        let Some(meth) = dxr_abi::ResourceMethod::from_name(method) else {
+            return unknown(self);
         };
+        if !self.method_usable(m, meth, class) {
+            return Val::Poison;
+        }
+        use dxr_abi::ResourceMethod as M;
         match &rt {
-            R::Buffer {
-                elem,
-                stream,
-                writable,
-                structured,
-            } => match method {
-                "IncrementCounter" | "DecrementCounter" | "Append" | "Consume" => {
-                    let allowed = match method {
-                        "Append" => *stream == ir::Stream::Append,
-                        "Consume" => *stream == ir::Stream::Consume,
-                        _ => *stream == ir::Stream::Indexed && *writable && *structured,
-                    };
-                    if !allowed {
+            R::Buffer { elem, .. } => match meth {
+                M::IncrementCounter | M::DecrementCounter | M::Append | M::Consume => {
+                    if !meth.on(class) {
                         let t = self.type_str(&Type::Resource(rt.clone()));
                         self.error(
                             Diagnostic::error(
@@ -2119,11 +2154,11 @@ impl Sema<'_> {
                         );
                         return Val::Poison;
                     }
-                    let want = usize::from(method == "Append");
+                    let want = usize::from(meth == M::Append);
                     if !self.arity(m, args, want, span) {
                         return Val::Poison;
                     }
-                    let delta = if matches!(method, "Append" | "IncrementCounter") {
+                    let delta = if matches!(meth, M::Append | M::IncrementCounter) {
                         1
                     } else {
                         -1
@@ -2156,17 +2191,18 @@ impl Sema<'_> {
                     };
                     let mut p = place();
                     p.path.push(ir::PlaceElem::Index(index));
-                    match method {
-                        "Append" => {
+                    match meth {
+                        M::Append => {
                             // Past the buffer's end the element is dropped, as any such write.
                             self.initialize(cx, p, elem, &args[0]);
                             Val::Void
                         }
-                        "Consume" => Val::Place(p, (**elem).clone()),
+                        M::Consume => Val::Place(p, (**elem).clone()),
                         _ => Val::Value(index, Type::UINT),
                     }
                 }
-                "Load" if *stream == ir::Stream::Indexed => {
+                _ if !meth.on(class) => unknown(self),
+                M::Load => {
                     if !self.arity(m, args, 1, span) {
                         return Val::Poison;
                     }
@@ -2180,7 +2216,7 @@ impl Sema<'_> {
                     p.path.push(ir::PlaceElem::Index(i));
                     Val::Place(p, (**elem).clone())
                 }
-                "GetDimensions" => self.get_dimensions(
+                M::GetDimensions => self.get_dimensions(
                     cx,
                     g,
                     &[I::Width, I::Stride][..if args.len() == 1 { 1 } else { 2 }],
@@ -2188,9 +2224,16 @@ impl Sema<'_> {
                     args,
                     span,
                 ),
-                _ => unknown(self, &["Load", "GetDimensions"]),
+                _ => unknown(self),
             },
-            R::ByteAddress { writable } if method.starts_with("Interlocked") => {
+            _ if !meth.on(class) => unknown(self),
+            R::ByteAddress { writable }
+                if atomic_method(meth).is_some()
+                    || matches!(
+                        meth,
+                        M::InterlockedCompareExchange | M::InterlockedCompareStore
+                    ) =>
+            {
                 // `buf.InterlockedAdd(offset, value[, out original])` and the compare forms:
                 // on the 32-bit word at a byte offset.
                 if !*writable {
@@ -2205,17 +2248,17 @@ impl Sema<'_> {
                     );
                     return Val::Poison;
                 }
-                let op = method.strip_prefix("Interlocked").and_then(atomic_op);
+                let op = atomic_method(meth);
                 let compare = matches!(
-                    method,
-                    "InterlockedCompareExchange" | "InterlockedCompareStore"
+                    meth,
+                    M::InterlockedCompareExchange | M::InterlockedCompareStore
                 );
                 if op.is_none() && !compare {
-                    return unknown(self, &["InterlockedAdd", "InterlockedCompareExchange"]);
+                    return unknown(self);
                 }
-                let want = match (op, method) {
+                let want = match (op, meth) {
                     (Some(_), _) => 3,
-                    (None, "InterlockedCompareExchange") => 4,
+                    (None, M::InterlockedCompareExchange) => 4,
                     _ => 3,
                 };
                 if args.len() != want && !(op.is_some() && args.len() == 2) {
@@ -2236,7 +2279,7 @@ impl Sema<'_> {
                         p,
                         Type::UINT,
                         &args[1..],
-                        method.ends_with("Exchange"),
+                        meth == M::InterlockedCompareExchange,
                         span,
                     );
                 }
@@ -2256,33 +2299,21 @@ impl Sema<'_> {
                 Val::Void
             }
             R::ByteAddress { writable } => {
-                let (base, n) = match method {
-                    "Load" | "Store" => (method, 1),
-                    "Load2" | "Store2" => (&method[..method.len() - 1], 2),
-                    "Load3" | "Store3" => (&method[..method.len() - 1], 3),
-                    "Load4" | "Store4" => (&method[..method.len() - 1], 4),
-                    "GetDimensions" => {
+                let (store, n) = match meth {
+                    M::Load => (false, 1),
+                    M::Load2 => (false, 2),
+                    M::Load3 => (false, 3),
+                    M::Load4 => (false, 4),
+                    M::Store => (true, 1),
+                    M::Store2 => (true, 2),
+                    M::Store3 => (true, 3),
+                    M::Store4 => (true, 4),
+                    M::GetDimensions => {
                         return self.get_dimensions(cx, g, &[I::Bytes], m, args, span)
                     }
-                    _ => {
-                        return unknown(
-                            self,
-                            &[
-                                "Load",
-                                "Load2",
-                                "Load3",
-                                "Load4",
-                                "Store",
-                                "Store2",
-                                "Store3",
-                                "Store4",
-                                "GetDimensions",
-                            ],
-                        )
-                    }
+                    _ => return unknown(self),
                 };
                 let ty = Type::vec(ScalarKind::Uint, n);
-                let store = base == "Store";
                 if !self.arity(m, args, if store { 2 } else { 1 }, span) {
                     return Val::Poison;
                 }
@@ -2317,12 +2348,12 @@ impl Sema<'_> {
                 Val::Void
             }
             R::Texture(shape, k, n, rw) => {
-                self.layered_texture_method(cx, g, (*shape, *rw), *k, *n, m, args, span)
+                self.layered_texture_method(cx, g, (*shape, *rw), *k, *n, (m, meth), args, span)
             }
             R::Texture2D(k, n) | R::RwTexture2D(k, n) => {
                 let sampled = matches!(rt, R::Texture2D(..));
-                match method {
-                    "Load" => {
+                match meth {
+                    M::Load => {
                         // Texture2D.Load(int3 location, int2 offset) takes a texel offset.
                         let with_offset = sampled && args.len() == 2;
                         if !with_offset && !self.arity(m, args, 1, span) {
@@ -2354,12 +2385,10 @@ impl Sema<'_> {
                         let t = Type::vec(*k, *n);
                         Val::Value(cx.push(ExprKind::TextureLoad(g, xy), t.clone(), span), t)
                     }
-                    "GetDimensions" => {
+                    M::GetDimensions => {
                         self.get_dimensions(cx, g, &[I::Width, I::Height], m, args, span)
                     }
-                    "Gather" | "GatherRed" | "GatherGreen" | "GatherBlue" | "GatherAlpha"
-                        if sampled =>
-                    {
+                    M::Gather | M::GatherRed | M::GatherGreen | M::GatherBlue | M::GatherAlpha => {
                         if args.len() != 2 && args.len() != 3 {
                             self.arity(m, args, 2, span);
                             return Val::Poison;
@@ -2369,10 +2398,10 @@ impl Sema<'_> {
                         else {
                             return Val::Poison;
                         };
-                        let channel = match method {
-                            "GatherGreen" => 1,
-                            "GatherBlue" => 2,
-                            "GatherAlpha" => 3,
+                        let channel = match meth {
+                            M::GatherGreen => 1,
+                            M::GatherBlue => 2,
+                            M::GatherAlpha => 3,
                             _ => 0,
                         };
                         let t = Type::vec(*k, 4);
@@ -2384,8 +2413,8 @@ impl Sema<'_> {
                         };
                         Val::Value(cx.push(e, t.clone(), span), t)
                     }
-                    "SampleLevel" | "SampleGrad" if sampled => {
-                        let want = if method == "SampleLevel" { 3 } else { 4 };
+                    M::SampleLevel | M::SampleGrad => {
+                        let want = if meth == M::SampleLevel { 3 } else { 4 };
                         if args.len() != want && args.len() != want + 1 {
                             self.arity(m, args, want, span);
                             return Val::Poison;
@@ -2397,7 +2426,7 @@ impl Sema<'_> {
                             return Val::Poison;
                         };
                         // [policy] Textures have one mip level, so SampleGrad samples level 0.
-                        let lod = if method == "SampleLevel" {
+                        let lod = if meth == M::SampleLevel {
                             let Some(l) = self
                                 .value(cx, &args[2])
                                 .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
@@ -2440,29 +2469,10 @@ impl Sema<'_> {
                         };
                         Val::Value(s, rt)
                     }
-                    "Sample" | "SampleBias" | "SampleCmp" if sampled => {
-                        self.error(
-                            Diagnostic::error(
-                                "E0243",
-                                m.span,
-                                format!("`{method}` needs screen-space derivatives, which ray-tracing stages do not have"),
-                            )
-                            .with_label("not available in ray-tracing shaders")
-                            .with_note("use SampleLevel (or SampleGrad) with an explicit level"),
-                        );
-                        Val::Poison
-                    }
-                    _ => unknown(
-                        self,
-                        if sampled {
-                            &["Load", "SampleLevel", "SampleGrad", "GetDimensions"]
-                        } else {
-                            &["Load", "GetDimensions"]
-                        },
-                    ),
+                    _ => unknown(self),
                 }
             }
-            R::Sampler | R::AccelerationStructure => unknown(self, &[]),
+            R::Sampler | R::AccelerationStructure => unknown(self),
         }
     }
 

@@ -11,11 +11,13 @@
 
 mod intrinsics;
 mod layout;
+mod methods;
 pub mod printf;
 mod reflect;
 
 pub use intrinsics::*;
 pub use layout::*;
+pub use methods::*;
 pub use reflect::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
