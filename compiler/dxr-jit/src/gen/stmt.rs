@@ -1,0 +1,428 @@
+//! Statements, and calls of user functions.
+
+use super::*;
+
+impl Gen<'_, '_> {
+    pub(super) fn stmt(&mut self, s: &ir::Stmt) -> R<()> {
+        match s {
+            ir::Stmt::Store(p, v) => {
+                let v = self.expr(*v)?;
+                self.write(p, v)
+            }
+            ir::Stmt::Copy(d, s) if self.cbuffer_field(s).is_some() => {
+                // From constant-buffer packing into private (C-like) layout.
+                let Some((row_major, ty)) = self.cbuffer_field(s) else {
+                    return err("constant-buffer copy");
+                };
+                let (sa, so, _, _) = self.address(s)?;
+                let (da, doff, dv, _) = self.address(d)?;
+                self.guarded(dv, |g| g.cbuffer_copy(&ty, sa, so, da, doff, row_major))
+            }
+            ir::Stmt::Copy(d, s) => {
+                let (sa, so, sv, ty) = self.address(s)?;
+                let (da, doff, dv, _) = self.address(d)?;
+                let size = self.m.size_of(&ty);
+                let valid = match (sv, dv) {
+                    (Some(a), Some(b)) => Some(self.b.ins().band(a, b)),
+                    (a, b) => a.or(b),
+                };
+                let (sb, db) = (self.in_buffer(s), self.in_buffer(d));
+                self.guarded(valid, |g| {
+                    if (sb || db) && g.has_matrix(&ty) {
+                        // Matrices inside change between buffer and private layout.
+                        g.copy_typed(da, doff, db, sa, so, sb, &ty, false);
+                    } else {
+                        g.copy_bytes(da, doff, sa, so, size);
+                    }
+                    Ok(())
+                })
+            }
+            ir::Stmt::Zero(p) => {
+                let (loc, ty) = self.place(p)?;
+                match loc {
+                    Loc::Var(var, vt, None) => {
+                        let z = self.zero(&vt)?;
+                        self.b.def_var(var, z);
+                        Ok(())
+                    }
+                    Loc::Mem {
+                        addr,
+                        offset,
+                        valid,
+                        comps: None,
+                        ..
+                    } => {
+                        let size = self.m.size_of(&ty);
+                        self.guarded(valid, |g| {
+                            g.zero_bytes(addr, offset, size);
+                            Ok(())
+                        })
+                    }
+                    _ => {
+                        let z = self.zero(&ty)?;
+                        self.write(p, z)
+                    }
+                }
+            }
+            ir::Stmt::If(c, t, e) => {
+                let c = self.expr(*c)?;
+                let then = self.b.create_block();
+                let els = self.b.create_block();
+                let done = self.b.create_block();
+                self.b.ins().brif(c, then, &[], els, &[]);
+                self.b.switch_to_block(then);
+                self.block(t)?;
+                if !self.terminated() {
+                    self.b.ins().jump(done, &[]);
+                }
+                self.b.switch_to_block(els);
+                self.block(e)?;
+                if !self.terminated() {
+                    self.b.ins().jump(done, &[]);
+                }
+                self.b.switch_to_block(done);
+                Ok(())
+            }
+            ir::Stmt::Loop(body, cont) => {
+                let site = self.span;
+                let head = self.b.create_block();
+                let cblock = self.b.create_block();
+                let exit = self.b.create_block();
+                self.b.ins().jump(head, &[]);
+                self.b.switch_to_block(head);
+                self.loop_tick(site)?;
+                self.loops.push((cblock, exit));
+                self.block(body)?;
+                if !self.terminated() {
+                    self.b.ins().jump(cblock, &[]);
+                }
+                self.b.switch_to_block(cblock);
+                self.block(cont)?;
+                if !self.terminated() {
+                    self.b.ins().jump(head, &[]);
+                }
+                self.loops.pop();
+                self.b.switch_to_block(exit);
+                Ok(())
+            }
+            ir::Stmt::Break | ir::Stmt::Continue => {
+                let Some((c, e)) = self.loops.last().copied() else {
+                    return err("break outside a loop");
+                };
+                let target = if matches!(s, ir::Stmt::Break) { e } else { c };
+                self.b.ins().jump(target, &[]);
+                Ok(())
+            }
+            ir::Stmt::Return(v) => {
+                if let Some(v) = v {
+                    let ty = self.f.expr(*v).ty.clone();
+                    let val = self.expr(*v)?;
+                    let Some(rp) = self.ret_ptr else {
+                        return err("return value without a return slot");
+                    };
+                    self.store_value(&ty, val, rp, 0)?;
+                }
+                let z = self.iconst(0);
+                self.b.ins().return_(&[z]);
+                Ok(())
+            }
+            ir::Stmt::BindResource {
+                alias,
+                first,
+                count,
+                index,
+            } => self.bind_resource(*alias, *first, *count, *index),
+            ir::Stmt::ReturnAggregate(p) => {
+                let Some(rp) = self.ret_ptr else {
+                    return err("aggregate return without a return slot");
+                };
+                let (sa, so, sv, ty) = self.address(p)?;
+                let size = self.m.size_of(&ty);
+                if sv.is_some() {
+                    self.zero_bytes(rp, 0, size);
+                }
+                self.guarded(sv, |g| {
+                    g.copy_bytes(rp, 0, sa, so, size);
+                    Ok(())
+                })?;
+                let z = self.iconst(0);
+                self.b.ins().return_(&[z]);
+                Ok(())
+            }
+            ir::Stmt::Call(fid, args, result) => self.call(*fid, args, *result),
+            ir::Stmt::TraceRay(t) => self.trace_ray(t),
+            // Both end the shader: the host returns a status that every caller passes up.
+            ir::Stmt::Barrier { sync, device } => {
+                let mode = self.iconst(
+                    (*sync as i64 * dxr_abi::barrier::SYNC as i64)
+                        | (*device as i64 * dxr_abi::barrier::DEVICE as i64),
+                );
+                self.host_call(HostFn::Barrier, &[mode])
+            }
+            ir::Stmt::CounterAdd { buffer, delta, old } => {
+                let ir::GlobalKind::Resource { slot, .. } = self.m.global(*buffer).kind else {
+                    return err("a counter on a non-resource");
+                };
+                let s = self.slot(4);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                let sv = self.slot_value(slot);
+                let d = self.iconst(*delta as i64);
+                self.host_call(HostFn::CounterAdd, &[sv, d, out])?;
+                let v = self.b.ins().load(types::I32, flags(), out, 0);
+                let p = ir::Place::root(ir::PlaceRoot::Local(*old));
+                self.write(&p, v)
+            }
+            ir::Stmt::Printf { format, args } => {
+                // One 64-bit word a lane, in a stack buffer.
+                let s = self.slot((args.len() * 8) as u32);
+                let buf = self.b.ins().stack_addr(PTR, s, 0);
+                for (i, a) in args.iter().enumerate() {
+                    let v = self.expr(*a)?;
+                    self.b.ins().store(flags(), v, buf, (i * 8) as i32);
+                }
+                let (Some(&gv), Some(text)) = (
+                    self.strings.get(*format as usize),
+                    self.m.strings.get(*format as usize),
+                ) else {
+                    return err("printf format string missing");
+                };
+                let fmt = self.b.ins().symbol_value(PTR, gv);
+                let len = self.iconst(text.len() as i64);
+                let count = self.iconst(args.len() as i64);
+                self.host_call(HostFn::Printf, &[fmt, len, buf, count])
+            }
+            ir::Stmt::IgnoreHit => self.host_call(HostFn::IgnoreHit, &[]),
+            ir::Stmt::AcceptHitAndEndSearch => self.host_call(HostFn::AcceptHitAndEndSearch, &[]),
+            ir::Stmt::ReportHit {
+                t,
+                kind,
+                attributes,
+                attr_type,
+                result,
+            } => {
+                let tv = self.expr(*t)?;
+                let kv = self.expr(*kind)?;
+                let (a, o, _, _) = self.address(attributes)?;
+                let ptr = self.b.ins().iadd_imm_s(a, o as i64);
+                let size = self.iconst(self.m.size_of(&Type::Struct(*attr_type)) as i64);
+                let s = self.slot(4);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                self.host_call(HostFn::ReportHit, &[tv, kv, ptr, size, out])?;
+                let r = self.load_scalar(ScalarKind::Bool, out, 0);
+                self.write(&ir::Place::root(ir::PlaceRoot::Local(*result)), r)
+            }
+            ir::Stmt::CallShader {
+                index,
+                param,
+                param_type,
+            } => {
+                let iv = self.expr(*index)?;
+                let (a, o, _, _) = self.address(param)?;
+                let ptr = self.b.ins().iadd_imm_s(a, o as i64);
+                let size = self.iconst(self.m.size_of(&Type::Struct(*param_type)) as i64);
+                let id = self.iconst(self.m.layout_id(*param_type) as i64);
+                self.host_call(HostFn::CallShader, &[iv, ptr, size, id])
+            }
+            ir::Stmt::RayQuery {
+                handle,
+                op,
+                args,
+                accel,
+                ray,
+                result,
+            } => self.ray_query(*handle, *op, args, *accel, ray.as_ref(), *result),
+            ir::Stmt::RawStore(g, addr, value) => {
+                let vt = self.f.expr(*value).ty.clone();
+                let a = self.expr(*addr)?;
+                let v = self.expr(*value)?;
+                let (ptr, ok) = self.raw_address(*g, a, self.m.size_of(&vt))?;
+                self.guarded(Some(ok), |g| g.store_value(&vt, v, ptr, 0))
+            }
+            ir::Stmt::Atomic(op, place, value, old) => {
+                let v = self.expr(*value)?;
+                let (loc, ty) = self.place(place)?;
+                let Loc::Mem {
+                    addr,
+                    offset,
+                    valid,
+                    comps: None,
+                    ..
+                } = loc
+                else {
+                    return err("atomic on a non-memory place");
+                };
+                let signed = ty.scalar_kind() == Some(ScalarKind::Int);
+                use cranelift_codegen::ir::AtomicRmwOp as A;
+                let rmw = match op {
+                    ir::AtomicOp::Add => A::Add,
+                    ir::AtomicOp::Min if signed => A::Smin,
+                    ir::AtomicOp::Min => A::Umin,
+                    ir::AtomicOp::Max if signed => A::Smax,
+                    ir::AtomicOp::Max => A::Umax,
+                    ir::AtomicOp::And => A::And,
+                    ir::AtomicOp::Or => A::Or,
+                    ir::AtomicOp::Xor => A::Xor,
+                    ir::AtomicOp::Exchange => A::Xchg,
+                };
+                // Out-of-range atomics do nothing and return 0.
+                let s = self.slot(4);
+                let old_addr = self.b.ins().stack_addr(PTR, s, 0);
+                let zero = self.iconst(0);
+                self.b.ins().store(flags(), zero, old_addr, 0);
+                self.guarded(valid, |g| {
+                    let p = g.b.ins().iadd_imm_s(addr, offset as i64);
+                    let r = g.b.ins().atomic_rmw(types::I32, flags(), rmw, p, v);
+                    g.b.ins().store(flags(), r, old_addr, 0);
+                    Ok(())
+                })?;
+                if let Some(o) = old {
+                    let r = self.b.ins().load(types::I32, flags(), old_addr, 0);
+                    self.write(o, r)?;
+                }
+                Ok(())
+            }
+            ir::Stmt::AtomicCompareExchange(place, compare, value, old) => {
+                let c = self.expr(*compare)?;
+                let v = self.expr(*value)?;
+                let (loc, _) = self.place(place)?;
+                let Loc::Mem {
+                    addr,
+                    offset,
+                    valid,
+                    comps: None,
+                    ..
+                } = loc
+                else {
+                    return err("compare-exchange on a non-memory place");
+                };
+                // Out of range: nothing happens and the original reads as 0.
+                let s = self.slot(4);
+                let old_addr = self.b.ins().stack_addr(PTR, s, 0);
+                let zero = self.iconst(0);
+                self.b.ins().store(flags(), zero, old_addr, 0);
+                self.guarded(valid, |g| {
+                    let p = g.b.ins().iadd_imm_s(addr, offset as i64);
+                    let r = g.b.ins().atomic_cas(flags(), p, c, v);
+                    g.b.ins().store(flags(), r, old_addr, 0);
+                    Ok(())
+                })?;
+                if let Some(o) = old {
+                    let r = self.b.ins().load(types::I32, flags(), old_addr, 0);
+                    self.write(o, r)?;
+                }
+                Ok(())
+            }
+            ir::Stmt::TextureStore(g, coord, value) => {
+                let (slot, k, n, layered) = match self.m.global(*g).kind {
+                    ir::GlobalKind::Resource {
+                        slot,
+                        ty: ir::ResourceType::RwTexture2D(k, n),
+                    } => (slot, k, n, false),
+                    ir::GlobalKind::Resource {
+                        slot,
+                        ty: ir::ResourceType::Texture(_, k, n, true),
+                    } => (slot, k, n, true),
+                    _ => return err("texture store to a non-texture"),
+                };
+                let c = self.expr(*coord)?;
+                let v = self.expr(*value)?;
+                let (addr, inb) = if layered {
+                    self.layered_texel_address(slot, c, n)?
+                } else {
+                    self.texel_address(slot, c, n)?
+                };
+                let vt = Type::vec(k, n);
+                self.guarded(Some(inb), |g| g.store_value(&vt, v, addr, 0))
+            }
+        }
+    }
+
+    pub(super) fn call(
+        &mut self,
+        fid: ir::FuncId,
+        args: &[ir::Arg],
+        result: Option<ir::LocalId>,
+    ) -> R<()> {
+        let callee = self.m.function(fid);
+        let Some(fref) = self.funcs.get(&fid.0).copied() else {
+            return err("call to an undeclared function");
+        };
+        let _ = self.callee_sigs.get(&fid.0);
+        let mut vals = vec![self.ctx];
+        let ret_slot = if callee.ret != Type::Void {
+            let s = self.slot(self.m.size_of(&callee.ret));
+            let a = self.b.ins().stack_addr(PTR, s, 0);
+            vals.push(a);
+            Some(s)
+        } else {
+            None
+        };
+        // Out and inout arguments go through temporaries and are copied back after the call,
+        // in parameter order.
+        let mut copy_back = Vec::new();
+        for (p, a) in callee.params.iter().zip(args) {
+            match a {
+                ir::Arg::Value(e) => {
+                    let v = self.expr(*e)?;
+                    // Matrices go by pointer; the callee gets its own copy.
+                    let v = if let Type::Matrix(..) = p.ty {
+                        self.load_value(&p.ty, v, 0)?
+                    } else {
+                        v
+                    };
+                    vals.push(v);
+                }
+                ir::Arg::Aggregate(place) | ir::Arg::Ref(place) => {
+                    let size = self.m.size_of(&p.ty);
+                    let s = self.slot(size);
+                    let tmp = self.b.ins().stack_addr(PTR, s, 0);
+                    let copy_in =
+                        matches!(a, ir::Arg::Aggregate(_)) || p.kind == ir::ParamKind::InOut;
+                    if p.ty.is_value() {
+                        if copy_in {
+                            let v = self.read(place)?;
+                            self.store_value(&p.ty, v, tmp, 0)?;
+                        } else {
+                            self.zero_bytes(tmp, 0, size);
+                        }
+                    } else if copy_in {
+                        let (sa, so, _, _) = self.address(place)?;
+                        self.copy_bytes(tmp, 0, sa, so, size);
+                    } else {
+                        self.zero_bytes(tmp, 0, size);
+                    }
+                    if matches!(a, ir::Arg::Ref(_)) {
+                        copy_back.push((place.clone(), p.ty.clone(), tmp));
+                    }
+                    vals.push(tmp);
+                }
+            }
+        }
+        let call = self.b.ins().call(fref, &vals);
+        let status = self.b.inst_results(call)[0];
+        self.check_status(status);
+        for (place, ty, tmp) in copy_back {
+            if ty.is_value() {
+                let v = self.load_value(&ty, tmp, 0)?;
+                self.write(&place, v)?;
+            } else {
+                let (da, doff, _, _) = self.address(&place)?;
+                let size = self.m.size_of(&ty);
+                self.copy_bytes(da, doff, tmp, 0, size);
+            }
+        }
+        if let (Some(l), Some(s)) = (result, ret_slot) {
+            let a = self.b.ins().stack_addr(PTR, s, 0);
+            let ty = callee.ret.clone();
+            let place = ir::Place::root(ir::PlaceRoot::Local(l));
+            if ty.is_value() {
+                let v = self.load_value(&ty, a, 0)?;
+                self.write(&place, v)?;
+            } else {
+                let (da, doff, _, _) = self.address(&place)?;
+                self.copy_bytes(da, doff, a, 0, self.m.size_of(&ty));
+            }
+        }
+        Ok(())
+    }
+}
