@@ -372,7 +372,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
 
 /// Compares a run's `printf` log with the `expect-print` lines.
 fn check_prints(t: &TestFile, log: &dxr_runtime::PrintLog, problems: &mut Vec<String>) {
-    let got = dxr_run::print_lines(log);
+    let got = dxr_driver::print_lines(log);
     if !t.prints.is_empty() && got != t.prints {
         problems.push(format!(
             "printf log is\n  {}\nexpected\n  {}",
@@ -428,7 +428,7 @@ pub fn run_check(t: &TestFile) -> Vec<String> {
     let mut sources = SourceMap::new();
     let file = sources.add(t.path.display().to_string(), t.text.clone());
     let opts = dxr_compiler::Options::default();
-    let mut includes = dxr_run::FsIncludes {
+    let mut includes = dxr_driver::FsIncludes {
         dirs: t
             .path
             .parent()
@@ -463,11 +463,11 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         Some(p) => t.path.parent().unwrap_or(Path::new(".")).join(p),
         None => t.path.clone(),
     };
-    let run = match dxr_run::load(&target) {
+    let run = match dxr_driver::load(&target) {
         Ok(r) => r,
         Err(e) => return vec![format!("cannot load {}: {e}", target.display())],
     };
-    let opts = dxr_run::RenderOptions {
+    let opts = dxr_driver::RenderOptions {
         width: t.size.map(|s| s.0),
         height: t.size.map(|s| s.1),
         threads: t.threads,
@@ -479,7 +479,7 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         loop_limit: t.loop_limit,
         ..Default::default()
     };
-    let r = match dxr_run::render(&run, &opts) {
+    let r = match dxr_driver::render(&run, &opts) {
         Ok(r) => r,
         Err(e) => {
             let msg = e.to_string();
@@ -488,7 +488,7 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
                 Some(want) => vec![format!("run error `{msg}` does not contain `{want}`")],
                 None => vec![format!("render failed: {msg}")],
             };
-            if let dxr_run::RunError::Runtime(dxr_runtime::RuntimeError::Shader {
+            if let dxr_driver::RunError::Runtime(dxr_runtime::RuntimeError::Shader {
                 prints, ..
             }) = &e
             {

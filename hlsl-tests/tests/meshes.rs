@@ -21,13 +21,13 @@ fn shared_mesh(name: &str) -> Option<PathBuf> {
 /// Renders the Lambert sample with another mesh at 48×48 and returns (lit pixels, mesh size).
 fn render(mesh: &Path) -> (usize, usize) {
     let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../samples/lambert");
-    let mut run = dxr_run::load(&sample).expect("the sample loads");
+    let mut run = dxr_driver::load(&sample).expect("the sample loads");
     run.apply_sets(&[format!("scene.file={:?}", mesh.display().to_string())])
         .unwrap();
-    let triangles = dxr_run::scene_mesh(&run).unwrap().indices.len();
-    let r = dxr_run::render(
+    let triangles = dxr_driver::scene_mesh(&run).unwrap().indices.len();
+    let r = dxr_driver::render(
         &run,
-        &dxr_run::RenderOptions {
+        &dxr_driver::RenderOptions {
             width: Some(48),
             height: Some(48),
             ..Default::default()
@@ -81,7 +81,7 @@ fn kitchen_obj_loads() {
     let Some(m) = shared_mesh("kitchen.obj") else {
         return;
     };
-    let mesh = dxr_run::mesh::load(&m).expect("loads");
+    let mesh = dxr_driver::mesh::load(&m).expect("loads");
     assert!(
         mesh.indices.len() >= 56_939,
         "{} triangles",

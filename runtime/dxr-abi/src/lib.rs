@@ -14,11 +14,13 @@ mod layout;
 mod methods;
 pub mod printf;
 mod reflect;
+mod values;
 
 pub use intrinsics::*;
 pub use layout::*;
 pub use methods::*;
 pub use reflect::*;
+pub use values::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
 pub const ABI_VERSION: u32 = 14;

@@ -9,7 +9,7 @@
 //! after another; its sums are wrong, it is the baseline), in the same run. And what a
 //! 1024-entry `static const` lookup table costs against computing the same values.
 
-use dxr_run::{camera_basis, load, render, RenderOptions};
+use dxr_driver::{camera_basis, load, render, RenderOptions};
 use dxr_scene::RayInput;
 use glam::{Vec2, Vec3};
 use rayon::prelude::*;
@@ -28,7 +28,7 @@ fn median(mut v: Vec<Duration>) -> Duration {
 /// The sample's three shaders, written in Rust: PinholeCamera, RayMiss, RayClosestHit.
 fn native(
     accel: &dxr_runtime::AccelerationStructure,
-    cam: &dxr_run::runfile::CameraSpec,
+    cam: &dxr_driver::runfile::CameraSpec,
     threads: usize,
 ) -> (Vec<[f32; 4]>, Duration) {
     let (u, v, w) = camera_basis(cam, 1.0);
@@ -192,7 +192,8 @@ fn main() {
     let mut jit_only = Vec::new();
     for _ in 0..RUNS {
         let t = Instant::now();
-        let (lib, _) = dxr_run::compile_run(&run, dxr_compiler::OptLevel::Speed).expect("compiles");
+        let (lib, _) =
+            dxr_driver::compile_run(&run, dxr_compiler::OptLevel::Speed).expect("compiles");
         compile.push(t.elapsed());
         jit_only.push(lib.timings.jit);
     }
@@ -206,13 +207,13 @@ fn main() {
     }
     let jit_image = jit_image.unwrap();
 
-    let mesh = dxr_run::scene_mesh(&run).unwrap();
+    let mesh = dxr_driver::scene_mesh(&run).unwrap();
     let accel = dxr_runtime::AccelerationStructure::from_mesh(&mesh).unwrap();
     let cam = run
         .spec
         .camera
         .clone()
-        .unwrap_or_else(dxr_run::default_camera);
+        .unwrap_or_else(dxr_driver::default_camera);
     let mut native_times = Vec::new();
     let mut native_image = Vec::new();
     for _ in 0..RUNS {

@@ -6,7 +6,7 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use dxr_compiler::OptLevel;
 use dxr_diag::SourceMap;
-use dxr_run::{RenderOptions, RunError};
+use dxr_driver::{RenderOptions, RunError};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -39,8 +39,8 @@ enum DiagFormat {
 }
 
 impl DiagFormat {
-    fn report(self) -> dxr_run::report::Format {
-        use dxr_run::report::Format as F;
+    fn report(self) -> dxr_driver::report::Format {
+        use dxr_driver::report::Format as F;
         match self {
             DiagFormat::Human => F::Human,
             DiagFormat::Gnu => F::Gnu,
@@ -178,20 +178,20 @@ fn main() -> ExitCode {
 /// Renders; a progress bar appears when the dispatch takes longer than a second, stderr is a
 /// terminal and `CI` is not set.
 fn render_with_progress(
-    run: &dxr_run::Run,
+    run: &dxr_driver::Run,
     mut opts: RenderOptions,
     quiet: bool,
-) -> Result<dxr_run::Rendered, RunError> {
+) -> Result<dxr_driver::Rendered, RunError> {
     use std::io::IsTerminal;
     use std::sync::atomic::Ordering;
     let show = !quiet && std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
     if !show {
-        return dxr_run::render(run, &opts);
+        return dxr_driver::render(run, &opts);
     }
     let progress = std::sync::Arc::new(dxr_runtime::Progress::default());
     opts.progress = Some(progress.clone());
     std::thread::scope(|s| {
-        let job = s.spawn(|| dxr_run::render(run, &opts));
+        let job = s.spawn(|| dxr_driver::render(run, &opts));
         let start = std::time::Instant::now();
         let mut bar: Option<indicatif::ProgressBar> = None;
         while !job.is_finished() {
@@ -333,7 +333,7 @@ fn render(a: RenderArgs) -> i32 {
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
-        let mut run = dxr_run::load(&path)?;
+        let mut run = dxr_driver::load(&path)?;
         run.apply_sets(&set)?;
         let opts = RenderOptions {
             width,
@@ -374,14 +374,14 @@ fn render(a: RenderArgs) -> i32 {
             Err(e) => {
                 // What the shaders printed before a fault is often what explains it.
                 if let RunError::Runtime(dxr_runtime::RuntimeError::Shader { prints, .. }) = &e {
-                    for l in dxr_run::print_lines(prints) {
+                    for l in dxr_driver::print_lines(prints) {
                         println!("{l}");
                     }
                 }
                 return Err(e);
             }
         };
-        for l in dxr_run::print_lines(&r.stats.prints) {
+        for l in dxr_driver::print_lines(&r.stats.prints) {
             println!("{l}");
         }
         if !quiet && !r.warnings.is_empty() {
@@ -391,12 +391,12 @@ fn render(a: RenderArgs) -> i32 {
         let out = output.or(r.output_file.clone());
         let out = match (&r.image, out) {
             (Some(img), Some(out)) => {
-                dxr_run::write_image(img, &out)?;
+                dxr_driver::write_image(img, &out)?;
                 Some((out, img))
             }
             (Some(img), None) if !launch_only => {
                 let out = PathBuf::from("out.png");
-                dxr_run::write_image(img, &out)?;
+                dxr_driver::write_image(img, &out)?;
                 Some((out, img))
             }
             _ => None,
@@ -408,7 +408,7 @@ fn render(a: RenderArgs) -> i32 {
             let b = r.buffers.iter().find(|b| b.name == name).ok_or_else(|| {
                 RunError::RunFile(format!("--dump {name}: no writable buffer of that name"))
             })?;
-            dxr_run::write_buffer(b, std::path::Path::new(file))?;
+            dxr_driver::write_buffer(b, std::path::Path::new(file))?;
         }
         if let Some(golden) = &compare {
             let Some((out, image)) = &out else {
@@ -416,7 +416,7 @@ fn render(a: RenderArgs) -> i32 {
                     "--compare needs an output image (an RWTexture2D and -o)".into(),
                 ));
             };
-            let c = dxr_run::compare(image, golden, tolerance)?;
+            let c = dxr_driver::compare(image, golden, tolerance)?;
             if c.differing > 0 {
                 let diff_path = out.with_extension("diff.png");
                 c.diff.save(&diff_path).map_err(|e| {
@@ -505,10 +505,10 @@ fn check(
     format: DiagFormat,
 ) -> i32 {
     let opts = dxr_compiler::Options {
-        defines: define.iter().map(|d| dxr_run::parse_define(d)).collect(),
+        defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
         ..Default::default()
     };
-    let mut includes = dxr_run::FsIncludes { dirs: include };
+    let mut includes = dxr_driver::FsIncludes { dirs: include };
     let mut io_error = false;
     let mut compile_error = false;
     let mut all = Vec::new();
@@ -518,7 +518,7 @@ fn check(
         if path.is_dir() || path.extension().is_some_and(|e| e == "toml") {
             // A run file: compile its shader, then build its pipeline, which checks the shader
             // tables against the entry points (stages, payload and attribute types).
-            let run = match dxr_run::load(path) {
+            let run = match dxr_driver::load(path) {
                 Ok(r) => r,
                 Err(e) => {
                     let _ = writeln!(err, "error: {e}");
@@ -526,16 +526,18 @@ fn check(
                     continue;
                 }
             };
-            match dxr_run::compile_run(&run, OptLevel::None) {
+            match dxr_driver::compile_run(&run, OptLevel::None) {
                 Ok((lib, mut sources)) => {
                     let mut diags = lib.warnings.clone();
-                    let pipeline = dxr_run::pipeline_desc(&run, &lib).and_then(|d| {
+                    let pipeline = dxr_driver::pipeline_desc(&run, &lib).and_then(|d| {
                         dxr_runtime::Pipeline::new(lib.reflection.clone(), lib.code(), &d)
-                            .map_err(dxr_run::RunError::Runtime)
+                            .map_err(dxr_driver::RunError::Runtime)
                     });
                     if let Err(e) = pipeline {
                         let msg = match e {
-                            dxr_run::RunError::Runtime(dxr_runtime::RuntimeError::Pipeline(m)) => m,
+                            dxr_driver::RunError::Runtime(dxr_runtime::RuntimeError::Pipeline(
+                                m,
+                            )) => m,
                             e => e.to_string(),
                         };
                         // Point at the [pipeline] table when the run file has one.
@@ -557,7 +559,7 @@ fn check(
                     }
                     all.push((sources, diags));
                 }
-                Err(dxr_run::RunError::Compile(text)) => {
+                Err(dxr_driver::RunError::Compile(text)) => {
                     let _ = write!(err, "{text}");
                     compile_error = true;
                 }
@@ -598,16 +600,16 @@ fn check(
     let any_warning = all.iter().any(|(_, d)| d.iter().any(|d| !d.is_error()));
     let f = format.report();
     match f {
-        dxr_run::report::Format::Json => println!("{:#}", dxr_run::report::json(&all)),
-        dxr_run::report::Format::Sarif => println!("{:#}", dxr_run::report::sarif(&all)),
-        dxr_run::report::Format::Github => {
+        dxr_driver::report::Format::Json => println!("{:#}", dxr_driver::report::json(&all)),
+        dxr_driver::report::Format::Sarif => println!("{:#}", dxr_driver::report::sarif(&all)),
+        dxr_driver::report::Format::Github => {
             for (s, d) in &all {
-                print!("{}", dxr_run::report::render_lines(f, s, d));
+                print!("{}", dxr_driver::report::render_lines(f, s, d));
             }
         }
         _ => {
             for (s, d) in &all {
-                let _ = write!(err, "{}", dxr_run::report::render_lines(f, s, d));
+                let _ = write!(err, "{}", dxr_driver::report::render_lines(f, s, d));
             }
         }
     }
@@ -632,20 +634,20 @@ fn reflect(path: &PathBuf, include: Vec<PathBuf>, define: &[String]) -> i32 {
     let name = path.display().to_string();
     let file = sources.add(name.clone(), text);
     let opts = dxr_compiler::Options {
-        defines: define.iter().map(|d| dxr_run::parse_define(d)).collect(),
+        defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
         ..Default::default()
     };
-    let mut includes = dxr_run::FsIncludes { dirs: include };
+    let mut includes = dxr_driver::FsIncludes { dirs: include };
     match dxr_compiler::compile_with(&mut sources, file, &opts, &mut includes) {
         Ok(lib) => {
             println!(
                 "{:#}",
-                dxr_run::report::reflection_json(&name, &lib.reflection)
+                dxr_driver::report::reflection_json(&name, &lib.reflection)
             );
             0
         }
         Err(d) => {
-            eprint!("{}", dxr_run::render_diagnostics(&sources, &d));
+            eprint!("{}", dxr_driver::render_diagnostics(&sources, &d));
             1
         }
     }
@@ -667,7 +669,7 @@ fn ir(path: &PathBuf) -> i32 {
             0
         }
         Err(d) => {
-            eprint!("{}", dxr_run::render_diagnostics(&sources, &d));
+            eprint!("{}", dxr_driver::render_diagnostics(&sources, &d));
             1
         }
     }

@@ -1,9 +1,9 @@
 //! Rendering through the library path that `dxr-run render` uses.
 
-use dxr_run::{load, render, RenderOptions};
+use dxr_driver::{load, render, RenderOptions};
 use std::path::Path;
 
-fn sample() -> dxr_run::Run {
+fn sample() -> dxr_driver::Run {
     load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole"))
         .expect("the sample loads")
 }

@@ -1,0 +1,330 @@
+//! Loading a run: run files, sample folders and bare shaders (with the embedded default scene and camera), `--set` overrides, includes and defines, compiling.
+
+use super::*;
+
+/// Finds `#include`d files on disk: `"…"` first next to the including file, then in the
+/// include directories in order; `<…>` only in the include directories.
+pub struct FsIncludes {
+    /// `-I` directories, in search order.
+    pub dirs: Vec<PathBuf>,
+}
+
+impl dxr_compiler::IncludeHandler for FsIncludes {
+    fn include(
+        &mut self,
+        path: &str,
+        angled: bool,
+        includer: &str,
+    ) -> Result<(String, String), String> {
+        let mut candidates = Vec::new();
+        if !angled {
+            let base = Path::new(includer).parent().unwrap_or(Path::new(""));
+            candidates.push(base.join(path));
+        }
+        candidates.extend(self.dirs.iter().map(|d| d.join(path)));
+        for c in &candidates {
+            if c.is_file() {
+                return std::fs::read_to_string(c)
+                    .map(|t| (c.display().to_string(), t))
+                    .map_err(|e| format!("{}: {e}", c.display()));
+            }
+        }
+        let searched: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
+        Err(format!("not found (searched: {})", searched.join(", ")))
+    }
+}
+
+/// Parses `NAME` or `NAME=VALUE`.
+pub fn parse_define(d: &str) -> (String, String) {
+    match d.split_once('=') {
+        Some((n, v)) => (n.to_string(), v.to_string()),
+        None => (d.to_string(), String::new()),
+    }
+}
+
+/// A loaded run: the resolved run file and the shader source.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The run description (defaults filled in later, from the shader's reflection).
+    pub spec: RunFile,
+    /// The shader file.
+    pub shader_path: PathBuf,
+    /// The shader text.
+    pub shader_text: String,
+    /// Further shader files of the library (`shader = [...]`), with their text.
+    pub more_shaders: Vec<(PathBuf, String)>,
+    /// Where relative paths in the run file are resolved.
+    pub base_dir: PathBuf,
+    /// The run file's TOML text (for `--set` overrides).
+    pub source: String,
+}
+
+impl Run {
+    /// Applies `key=value` overrides (`dispatch.width=64`, `camera.vfov=30`,
+    /// `cbuffer.albedo=[1, 0, 0]`); values are TOML, or strings when they do not parse.
+    pub fn apply_sets(&mut self, sets: &[String]) -> Result<(), RunError> {
+        if sets.is_empty() {
+            return Ok(());
+        }
+        let mut table: toml::Table = self
+            .source
+            .parse()
+            .map_err(|e| RunError::RunFile(format!("run file: {e}")))?;
+        for s in sets {
+            let (key, value) = s
+                .split_once('=')
+                .ok_or_else(|| RunError::RunFile(format!("--set {s}: expected key=value")))?;
+            let value: toml::Value = match format!("v = {value}").parse::<toml::Table>() {
+                Ok(mut t) => t
+                    .remove("v")
+                    .unwrap_or(toml::Value::String(value.to_string())),
+                Err(_) => toml::Value::String(value.to_string()),
+            };
+            let parts: Vec<&str> = key.trim().split('.').collect();
+            let mut cur = &mut table;
+            for p in &parts[..parts.len() - 1] {
+                let entry = cur
+                    .entry(p.to_string())
+                    .or_insert_with(|| toml::Value::Table(Default::default()));
+                cur = match entry {
+                    toml::Value::Table(t) => t,
+                    _ => {
+                        return Err(RunError::RunFile(format!(
+                            "--set {s}: `{p}` is not a table"
+                        )))
+                    }
+                };
+            }
+            cur.insert(parts[parts.len() - 1].to_string(), value);
+        }
+        let text = toml::to_string(&table).map_err(|e| RunError::RunFile(format!("--set: {e}")))?;
+        self.spec = runfile::parse(&text).map_err(|e| RunError::RunFile(format!("--set: {e}")))?;
+        self.source = text;
+        Ok(())
+    }
+}
+
+pub(super) fn read(path: &Path) -> Result<String, RunError> {
+    std::fs::read_to_string(path).map_err(|e| RunError::Io(path.to_path_buf(), e))
+}
+
+/// Loads a run from a sample folder (its `run.toml`, or its only `.hlsl` file), a run file, or an
+/// `.hlsl` file (which then runs with the embedded default scene and camera).
+pub fn load(path: &Path) -> Result<Run, RunError> {
+    if path.is_dir() {
+        let toml = path.join("run.toml");
+        if toml.is_file() {
+            return load(&toml);
+        }
+        let mut hlsl: Vec<PathBuf> = std::fs::read_dir(path)
+            .map_err(|e| RunError::Io(path.to_path_buf(), e))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "hlsl"))
+            .collect();
+        hlsl.sort();
+        return match hlsl.as_slice() {
+            [one] => load(one),
+            [] => Err(RunError::RunFile(format!(
+                "{}: no run.toml and no .hlsl file in this folder",
+                path.display()
+            ))),
+            _ => Err(RunError::RunFile(format!(
+                "{}: several .hlsl files and no run.toml to say which one runs",
+                path.display()
+            ))),
+        };
+    }
+    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("toml") => {
+            let text = read(path)?;
+            let spec = runfile::parse(&text)
+                .map_err(|e| RunError::RunFile(format!("{}: {e}", path.display())))?;
+            let files = spec.shader.files();
+            let Some(first) = files.first() else {
+                return Err(RunError::RunFile(format!(
+                    "{}: `shader` names no file",
+                    path.display()
+                )));
+            };
+            let shader_path = base_dir.join(first);
+            let shader_text = read(&shader_path)?;
+            let mut more_shaders = Vec::new();
+            for f in &files[1..] {
+                let p = base_dir.join(f);
+                let t = read(&p)?;
+                more_shaders.push((p, t));
+            }
+            Ok(Run {
+                source: text,
+                spec,
+                shader_path,
+                shader_text,
+                more_shaders,
+                base_dir,
+            })
+        }
+        Some("hlsl") | Some("hlsli") => {
+            let shader_text = read(path)?;
+            let name = path
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            // A `/*@run … */` block in the shader is its run file.
+            let source = match embedded_run(&shader_text) {
+                Some(toml) => format!("shader = {name:?}\n{toml}"),
+                None => format!("shader = {name:?}\n"),
+            };
+            let spec = runfile::parse(&source).map_err(|e| {
+                RunError::RunFile(format!("{} (the /*@run*/ block): {e}", path.display()))
+            })?;
+            Ok(Run {
+                source,
+                spec,
+                shader_path: path.to_path_buf(),
+                shader_text,
+                more_shaders: Vec::new(),
+                base_dir,
+            })
+        }
+        _ => Err(RunError::RunFile(format!(
+            "{}: expected a sample folder, a .toml run file or an .hlsl file",
+            path.display()
+        ))),
+    }
+}
+
+/// The text of a `/*@run … */` block, if the shader has one.
+pub fn embedded_run(text: &str) -> Option<&str> {
+    let start = text.find("/*@run")? + "/*@run".len();
+    let end = text[start..].find("*/")? + start;
+    Some(&text[start..end])
+}
+
+/// The embedded default scene: an octahedron of radius 1 around the origin.
+pub fn default_scene() -> TriangleMesh {
+    let positions = vec![
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
+    let indices = vec![
+        [2, 4, 0],
+        [2, 1, 4],
+        [2, 5, 1],
+        [2, 0, 5],
+        [3, 0, 4],
+        [3, 4, 1],
+        [3, 1, 5],
+        [3, 5, 0],
+    ];
+    TriangleMesh { positions, indices }
+}
+
+/// The embedded default camera: 3 units in front of the origin, looking at it.
+pub fn default_camera() -> CameraSpec {
+    CameraSpec {
+        near: None,
+        far: None,
+        position: [0.0, 0.6, -3.2],
+        look_at: [0.0, 0.0, 0.0],
+        up: [0.0, 1.0, 0.0],
+        vfov: 45.0,
+        fields: None,
+        auto: false,
+    }
+}
+
+/// The pinhole basis for a camera: `(U, V, W)` such that the ray through normalized device
+/// coordinates `(x, y)` has direction `x·U + y·V + W` (D3D's left-handed convention).
+pub fn camera_basis(c: &CameraSpec, aspect: f32) -> (Vec3, Vec3, Vec3) {
+    let pos = Vec3::from_array(c.position);
+    let w = (Vec3::from_array(c.look_at) - pos).normalize();
+    let u = Vec3::from_array(c.up).cross(w).normalize();
+    let v = w.cross(u);
+    let h = (c.vfov.to_radians() * 0.5).tan();
+    (u * h * aspect, v * h, w)
+}
+
+/// The inverse of the camera's view-projection matrix (D3D conventions: left-handed view,
+/// NDC y up and z in [0, 1]), in HLSL element order for the row-vector convention of
+/// DirectXMath and the D3D12 samples: `mul(float4(ndc, z, 1), M)` is the homogeneous world
+/// point. Its rays agree with [`camera_basis`]'s.
+pub fn inverse_view_projection(c: &CameraSpec, aspect: f32) -> [f32; 16] {
+    // In f64: the inverse of a projection with a near plane of 0.01 loses digits in f32.
+    let d = |v: [f32; 3]| glam::DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+    let view = glam::dcamera::lh::view::look_at_mat4(d(c.position), d(c.look_at), d(c.up));
+    let proj = glam::dcamera::lh::proj::directx::perspective(
+        (c.vfov as f64).to_radians(),
+        aspect as f64,
+        c.near.unwrap_or(0.01) as f64,
+        c.far.unwrap_or(1000.0) as f64,
+    );
+    // glam multiplies column vectors; the row-vector matrix is the transpose, whose rows are
+    // glam's columns.
+    (proj * view).inverse().to_cols_array().map(|x| x as f32)
+}
+
+/// Compiles a run's shader, reporting diagnostics rendered against its source.
+pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), RunError> {
+    let mut sources = SourceMap::new();
+    let mut files = vec![sources.add(
+        run.shader_path.display().to_string(),
+        run.shader_text.clone(),
+    )];
+    for (p, t) in &run.more_shaders {
+        files.push(sources.add(p.display().to_string(), t.clone()));
+    }
+    let opts = Options {
+        opt_level: opt,
+        keep_clif: false,
+        defines: run
+            .spec
+            .defines
+            .iter()
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect(),
+        array_sizes: run.spec.array_sizes(),
+    };
+    let mut includes = FsIncludes {
+        dirs: run
+            .spec
+            .include_dirs
+            .iter()
+            .map(|d| run.base_dir.join(d))
+            .collect(),
+    };
+    match dxr_compiler::compile_files_with(&mut sources, &files, &opts, &mut includes) {
+        Ok(lib) => Ok((lib, sources)),
+        Err(diags) => Err(RunError::Compile(render_diagnostics(&sources, &diags))),
+    }
+}
+
+/// Renders diagnostics clang-style, followed by a count line.
+pub fn render_diagnostics(sources: &SourceMap, diags: &[Diagnostic]) -> String {
+    let mut out = String::new();
+    for d in diags {
+        out.push_str(&sources.render(d));
+    }
+    out.push_str(&count_line(diags));
+    out
+}
+
+/// `error: 3 errors generated` (and warnings), or nothing when there is no error.
+pub fn count_line(diags: &[Diagnostic]) -> String {
+    let errors = diags.iter().filter(|d| d.is_error()).count();
+    let warnings = diags.len() - errors;
+    if errors == 0 {
+        return String::new();
+    }
+    let plural = |n: usize| if n == 1 { "" } else { "s" };
+    let w = if warnings > 0 {
+        format!(" and {warnings} warning{}", plural(warnings))
+    } else {
+        String::new()
+    };
+    format!("error: {errors} error{}{w} generated\n", plural(errors))
+}

@@ -1,0 +1,268 @@
+//! Outputs: images (PNG, EXR), buffer dumps (JSON, binary), golden-image comparison.
+
+use super::*;
+
+/// A writable buffer's contents after a dispatch.
+#[derive(Clone, Debug)]
+pub struct BufferDump {
+    /// The binding name.
+    pub name: String,
+    /// The words, element after element.
+    pub words: Vec<u32>,
+    /// The element's structure.
+    pub shape: dxr_abi::ElemShape,
+}
+
+impl BufferDump {
+    /// Every value as a number of its scalar kind (floats, signed or unsigned integers; a
+    /// 64-bit value from its two words; padding left out).
+    pub fn numbers(&self) -> Vec<f64> {
+        dxr_abi::decode_numbers(&self.shape, &self.words)
+    }
+
+    /// The buffer as JSON: an array of elements, each a number, an array (vectors, matrix
+    /// rows, arrays) or an object (structs).
+    pub fn to_json(&self) -> serde_json::Value {
+        let n = self.shape.words().max(1);
+        let elems = self
+            .words
+            .chunks(n)
+            .map(|c| {
+                let mut it = c.iter().copied();
+                json_value(&self.shape, &mut it)
+            })
+            .collect();
+        serde_json::Value::Array(elems)
+    }
+}
+
+/// One value of kind `k` from the next word (two for 64-bit kinds).
+pub(super) fn json_scalar(
+    k: dxr_runtime::ElemScalar,
+    words: &mut impl Iterator<Item = u32>,
+) -> serde_json::Value {
+    use dxr_runtime::ElemScalar as K;
+    let lo = words.next().unwrap_or(0);
+    let mut wide = || ((words.next().unwrap_or(0) as u64) << 32) | lo as u64;
+    // JSON has no NaN or infinity: those become strings.
+    let float = |f: f64| {
+        if f.is_finite() {
+            serde_json::json!(f)
+        } else {
+            serde_json::json!(f.to_string())
+        }
+    };
+    match k {
+        K::Float => {
+            let f = f32::from_bits(lo);
+            if f.is_finite() {
+                serde_json::json!(f)
+            } else {
+                serde_json::json!(f.to_string())
+            }
+        }
+        K::Int => serde_json::json!(lo as i32),
+        K::Bool => serde_json::json!(lo != 0),
+        K::Double => float(f64::from_bits(wide())),
+        K::Int64 => serde_json::json!(wide() as i64),
+        K::Uint64 => serde_json::json!(wide()),
+        _ => serde_json::json!(lo),
+    }
+}
+
+pub(super) fn json_value(
+    s: &dxr_abi::ElemShape,
+    words: &mut impl Iterator<Item = u32>,
+) -> serde_json::Value {
+    use dxr_abi::ElemShape as S;
+    match s {
+        S::Scalar(k) => json_scalar(*k, words),
+        S::Vector(k, n) => (0..*n).map(|_| json_scalar(*k, words)).collect(),
+        S::Matrix(k, r, c) => (0..*r)
+            .map(|_| {
+                (0..*c)
+                    .map(|_| json_scalar(*k, words))
+                    .collect::<serde_json::Value>()
+            })
+            .collect(),
+        S::MatrixColumns(k, r, c) => {
+            // Stored column by column, shown row by row.
+            let (r, c) = (*r as usize, *c as usize);
+            let cols: Vec<serde_json::Value> = (0..r * c).map(|_| json_scalar(*k, words)).collect();
+            (0..r)
+                .map(|i| {
+                    (0..c)
+                        .map(|j| cols[j * r + i].clone())
+                        .collect::<serde_json::Value>()
+                })
+                .collect()
+        }
+        S::Array(e, n) => (0..*n).map(|_| json_value(e, words)).collect(),
+        S::Struct(f) => {
+            let mut obj = serde_json::Map::new();
+            for (name, s) in f {
+                let v = json_value(s, words);
+                if !matches!(s, S::Pad(_)) {
+                    obj.insert(name.clone(), v);
+                }
+            }
+            serde_json::Value::Object(obj)
+        }
+        S::Pad(n) => {
+            for _ in 0..*n {
+                words.next();
+            }
+            serde_json::Value::Null
+        }
+    }
+}
+
+/// The sRGB transfer function for a linear value in [0, 1].
+pub fn srgb_encode(x: f32) -> u8 {
+    let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+    let s = if x <= 0.003_130_8 {
+        12.92 * x
+    } else {
+        1.055 * x.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
+}
+
+/// Converts a float texture (1 to 4 components of linear colour) to 8-bit sRGB RGBA.
+pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
+    let mut img = image::RgbaImage::new(t.width, t.height);
+    for y in 0..t.height {
+        for x in 0..t.width {
+            let c = t.texel_f32(x, y);
+            let get = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
+            let (r, g, b) = if c.len() == 1 {
+                (c[0], c[0], c[0])
+            } else {
+                (get(0, 0.0), get(1, 0.0), get(2, 0.0))
+            };
+            let a = get(3, 1.0);
+            img.put_pixel(
+                x,
+                y,
+                image::Rgba([
+                    srgb_encode(r),
+                    srgb_encode(g),
+                    srgb_encode(b),
+                    (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+                ]),
+            );
+        }
+    }
+    img
+}
+
+/// Writes a float texture as linear RGBA32F OpenEXR.
+pub fn write_exr(t: &Texture, path: &Path) -> Result<(), RunError> {
+    let mut img = image::Rgba32FImage::new(t.width, t.height);
+    for y in 0..t.height {
+        for x in 0..t.width {
+            let c = t.texel_f32(x, y);
+            let g = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
+            let px = if c.len() == 1 {
+                [c[0], c[0], c[0], 1.0]
+            } else {
+                [g(0, 0.0), g(1, 0.0), g(2, 0.0), g(3, 1.0)]
+            };
+            img.put_pixel(x, y, image::Rgba(px));
+        }
+    }
+    img.save(path)
+        .map_err(|e| RunError::Io(path.to_path_buf(), std::io::Error::other(e.to_string())))
+}
+
+/// Writes the image in the format the extension names (.png or .exr).
+pub fn write_image(t: &Texture, path: &Path) -> Result<(), RunError> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("exr") => write_exr(t, path),
+        _ => write_png(t, path),
+    }
+}
+
+/// The result of comparing a render with a golden image.
+#[derive(Debug)]
+pub struct Comparison {
+    /// Pixels where some channel differs by more than the tolerance.
+    pub differing: u64,
+    /// The largest channel difference (0–255).
+    pub max_diff: u8,
+    /// Where it is.
+    pub at: (u32, u32),
+    /// The difference image (|a − b| × 8, alpha opaque).
+    pub diff: image::RgbaImage,
+}
+
+/// Compares the 8-bit sRGB encoding of a render with a golden PNG. `tolerance` is in 0–255
+/// steps per channel.
+pub fn compare(t: &Texture, golden: &Path, tolerance: u8) -> Result<Comparison, RunError> {
+    let ours = to_rgba8(t);
+    let theirs = image::open(golden)
+        .map_err(|e| RunError::Io(golden.to_path_buf(), std::io::Error::other(e.to_string())))?
+        .to_rgba8();
+    if ours.dimensions() != theirs.dimensions() {
+        return Err(RunError::RunFile(format!(
+            "{}: the golden image is {}×{}, the render {}×{}",
+            golden.display(),
+            theirs.width(),
+            theirs.height(),
+            ours.width(),
+            ours.height()
+        )));
+    }
+    let mut diff = image::RgbaImage::new(ours.width(), ours.height());
+    let (mut differing, mut max_diff, mut at) = (0u64, 0u8, (0, 0));
+    for (x, y, a) in ours.enumerate_pixels() {
+        let b = theirs.get_pixel(x, y);
+        let d: Vec<u8> = (0..4).map(|i| a.0[i].abs_diff(b.0[i])).collect();
+        let m = *d.iter().max().unwrap_or(&0);
+        if m > tolerance {
+            differing += 1;
+        }
+        if m > max_diff {
+            max_diff = m;
+            at = (x, y);
+        }
+        diff.put_pixel(
+            x,
+            y,
+            image::Rgba([
+                d[0].saturating_mul(8),
+                d[1].saturating_mul(8),
+                d[2].saturating_mul(8),
+                255,
+            ]),
+        );
+    }
+    Ok(Comparison {
+        differing,
+        max_diff,
+        at,
+        diff,
+    })
+}
+
+/// Writes a buffer dump: `.json` as structured JSON ([`BufferDump::to_json`]), anything else
+/// as the raw little-endian words.
+pub fn write_buffer(b: &BufferDump, path: &Path) -> Result<(), RunError> {
+    let bytes = match path.extension().and_then(|e| e.to_str()) {
+        Some("json") => format!("{}\n", b.to_json()).into_bytes(),
+        _ => b.words.iter().flat_map(|w| w.to_le_bytes()).collect(),
+    };
+    std::fs::write(path, bytes).map_err(|e| RunError::Io(path.to_path_buf(), e))
+}
+
+/// Writes a texture as an sRGB PNG.
+pub fn write_png(t: &Texture, path: &Path) -> Result<(), RunError> {
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(|e| RunError::Io(dir.to_path_buf(), e))?;
+        }
+    }
+    to_rgba8(t)
+        .save(path)
+        .map_err(|e| RunError::Io(path.to_path_buf(), std::io::Error::other(e.to_string())))
+}
