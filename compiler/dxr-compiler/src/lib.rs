@@ -21,7 +21,7 @@ use dxr_abi::{
     Binding, BindingKind, CBufferField, ElemScalar, ElemShape, ElemType, EntryPoint, Reflection,
     StructLayoutInfo,
 };
-use dxr_diag::{Diagnostic, FileId, SourceMap, Span};
+use dxr_diag::{Diagnostic, FileId, Severity, SourceMap, Span};
 use dxr_ir as ir;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -158,6 +158,21 @@ pub fn check_files_with(
         },
     );
     diags.extend(lowered.diagnostics);
+    // Debug builds (every test) check what sema promises code generation; a violation is a
+    // compiler bug, reported rather than left to crash or miscompile.
+    if cfg!(debug_assertions) && !diags.iter().any(|d| d.severity == Severity::Error) {
+        for e in dxr_ir::verify(&lowered.module) {
+            let span = e.span.unwrap_or(Span::new(first, 0, 0));
+            diags.push(
+                Diagnostic::error(
+                    "E9001",
+                    span,
+                    format!("internal error: the IR breaks an invariant: {e}"),
+                )
+                .with_note("this is a compiler bug: please report it with the shader"),
+            );
+        }
+    }
     for d in &mut diags {
         add_expansion_notes(d, &expansions);
     }

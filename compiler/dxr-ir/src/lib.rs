@@ -14,9 +14,11 @@
 //!   type (comparisons: the operand type, result bool), so codegen needs no conversion rules.
 
 mod print;
+mod verify;
 
 pub use dxr_diag::Span;
 pub use print::print_module;
+pub use verify::{verify, VerifyError};
 
 /// A scalar kind.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

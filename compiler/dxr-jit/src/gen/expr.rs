@@ -144,17 +144,17 @@ impl Gen<'_, '_> {
                     _ => self.load_value(&ty, out, 0),
                 }
             }
-            ExprKind::MatrixResize(_) => err("matrix resize with a non-matrix result"),
+            ExprKind::MatrixResize(_) => invariant("matrix resize with a non-matrix result"),
             ExprKind::ResourceSlot(g) => {
                 let ir::GlobalKind::Resource { slot, .. } = self.m.global(*g).kind else {
-                    return err("resource slot of a non-resource");
+                    return invariant("resource slot of a non-resource");
                 };
                 let s = self.slot_value(slot);
                 Ok(self.b.ins().iadd_imm_s(s, 1))
             }
             ExprKind::ResourceInfo(g, what) => {
                 let ir::GlobalKind::Resource { slot, .. } = self.m.global(*g).kind else {
-                    return err("resource info of a non-resource");
+                    return invariant("resource info of a non-resource");
                 };
                 let desc = self.resource_desc(slot);
                 Ok(match what {
@@ -262,7 +262,7 @@ impl Gen<'_, '_> {
                         slot,
                         ty: ir::ResourceType::Texture(_, _, n, _),
                     } => (slot, n, true),
-                    _ => return err("texture load from a non-texture"),
+                    _ => return invariant("texture load from a non-texture"),
                 };
                 let c = self.expr(*coord)?;
                 let (addr, inb) = if layered {
@@ -410,7 +410,7 @@ impl Gen<'_, '_> {
             (B::And | B::LogicalAnd, _) => self.b.ins().band(x, y),
             (B::Or | B::LogicalOr, _) => self.b.ins().bor(x, y),
             (B::Xor, _) => self.b.ins().bxor(x, y),
-            _ => return err(format!("binary {} on {:?}", op.name(), k)),
+            _ => return invariant(format!("binary {} on {:?}", op.name(), k)),
         })
     }
 
@@ -444,7 +444,7 @@ impl Gen<'_, '_> {
 
     pub(super) fn convert(&mut self, x: Value, from: &Type, to: &Type) -> R<Value> {
         let (Some(kf), Some(kt)) = (from.scalar_kind(), to.scalar_kind()) else {
-            return err("conversion of a non-value");
+            return invariant("conversion of a non-value");
         };
         let n = to.components().unwrap_or(1);
         let lanes: Vec<Value> = (0..n)

@@ -121,11 +121,11 @@ impl Gen<'_, '_> {
         let vector = at.components() != Some(1);
         let float = k.is_float();
         Ok(match f {
-            M::Mul | M::Transpose => return err("matrix-valued math on the scalar path"),
+            M::Mul | M::Transpose => return invariant("matrix-valued math on the scalar path"),
             M::Determinant => {
                 // `v[0]` points at the row-major matrix.
                 let Some((n, _)) = at.matrix_dims() else {
-                    return err("determinant of a non-matrix");
+                    return invariant("determinant of a non-matrix");
                 };
                 let n = n as usize;
                 let elems: Vec<Value> = (0..n * n)
@@ -563,7 +563,7 @@ impl Gen<'_, '_> {
                 self.b.ins().iadd(m, v[2])
             }
             M::Fma => self.b.ins().fma(v[0], v[1], v[2]),
-            _ => return err(format!("`{}` on 64-bit vectors", f.name())),
+            _ => return invariant(format!("`{}` on 64-bit vectors", f.name())),
         })
     }
 
@@ -602,7 +602,7 @@ impl Gen<'_, '_> {
                 }
                 acc.ok_or_else(|| JitError("empty vector-matrix product".into()))
             }
-            _ => err("mul with unexpected shapes"),
+            _ => invariant("mul with unexpected shapes"),
         }
     }
 

@@ -104,7 +104,7 @@ impl Gen<'_, '_> {
             return Ok(dst);
         }
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
-            return err("load of a non-value type");
+            return invariant("load of a non-value type");
         };
         let lanes: Vec<Value> = (0..n)
             .map(|i| self.load_scalar(k, addr, off + 4 * i as i32))
@@ -124,7 +124,7 @@ impl Gen<'_, '_> {
             return Ok(());
         }
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
-            return err("store of a non-value type");
+            return invariant("store of a non-value type");
         };
         for i in 0..n {
             let l = self.lane(v, t, i);
@@ -320,7 +320,7 @@ impl Gen<'_, '_> {
             }
             Type::Array(e, n) => {
                 let Some((es, _)) = self.m.cbuffer_size(e, row_major) else {
-                    return err("array element without constant-buffer layout");
+                    return invariant("array element without constant-buffer layout");
                 };
                 let stride = es.div_ceil(16) * 16;
                 let ps = self.m.size_of(e);
@@ -337,7 +337,7 @@ impl Gen<'_, '_> {
             }
             Type::Struct(s) => {
                 let Some(offsets) = self.m.cbuffer_field_offsets(*s, row_major) else {
-                    return err("struct without constant-buffer layout");
+                    return invariant("struct without constant-buffer layout");
                 };
                 let fields = self.m.struct_def(*s).fields.clone();
                 for (i, ((_, ft), co)) in fields.iter().zip(offsets).enumerate() {
@@ -345,7 +345,7 @@ impl Gen<'_, '_> {
                     self.cbuffer_copy(ft, src, so + co as i32, dst, doff + po as i32, row_major)?;
                 }
             }
-            _ => return err("constant-buffer copy of a non-numeric type"),
+            _ => return invariant("constant-buffer copy of a non-numeric type"),
         }
         Ok(())
     }

@@ -33,7 +33,10 @@ use std::mem::offset_of;
 
 type R<T> = Result<T, JitError>;
 
-fn err<T>(msg: impl Into<String>) -> R<T> {
+/// An IR invariant does not hold. Sema's output is well formed by the rules of
+/// `dxr_ir::verify`, which debug builds check before code generation; reaching one of these
+/// means a rule is missing there. Reported as E9000, never a panic.
+fn invariant<T>(msg: impl Into<String>) -> R<T> {
     Err(JitError(msg.into()))
 }
 
@@ -302,7 +305,7 @@ pub(crate) fn generate(
         if let Some(e) = compute {
             // Every compute input points into the `ComputeIds` passed as the payload.
             let Some(input) = e.compute_inputs.get(i) else {
-                return err(format!("compute parameter {i} of {} has no input", f.name));
+                return invariant(format!("compute parameter {i} of {} has no input", f.name));
             };
             let ptr = g.b.ins().iadd_imm_s(args[1], input.offset() as i64);
             g.params.push(Storage::Ptr(ptr));
@@ -310,7 +313,7 @@ pub(crate) fn generate(
         }
         let v = args.get(next + i).copied();
         let Some(v) = v else {
-            return err(format!("missing parameter {i} of {}", f.name));
+            return invariant(format!("missing parameter {i} of {}", f.name));
         };
         if entry || by_pointer(p) {
             g.params.push(Storage::Ptr(v));
@@ -348,7 +351,7 @@ pub(crate) fn generate(
         g.b.ins().store(flags(), addr, ctx, ctx_offsets::STATICS);
         if let Some(init) = m.static_init {
             let Some(fref) = g.funcs.get(&init.0).copied() else {
-                return err("static initializer not declared");
+                return invariant("static initializer not declared");
             };
             let call = g.b.ins().call(fref, &[ctx]);
             let status = g.b.inst_results(call)[0];
@@ -425,7 +428,7 @@ impl Gen<'_, '_> {
                 let z = self.iconst(0);
                 self.b.ins().splat(types::I32X4, z)
             }
-            _ => return err("zero of a non-value type"),
+            _ => return invariant("zero of a non-value type"),
         })
     }
 

@@ -42,7 +42,7 @@ impl Gen<'_, '_> {
                         let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
                         return Ok((Loc::VarLane(v, ty.clone(), i), Type::Scalar(k)));
                     }
-                    _ => return err("path into a value variable"),
+                    _ => return invariant("path into a value variable"),
                 };
                 let var_ty = ty.clone();
                 let rty = match &comps {
@@ -57,7 +57,7 @@ impl Gen<'_, '_> {
             (Some(Storage::Mem(s)), _) => (self.b.ins().stack_addr(PTR, s, 0), 0),
             (Some(Storage::Ptr(v)), _) => (v, 0),
             (None, ir::PlaceRoot::Local(_) | ir::PlaceRoot::Param(_)) => {
-                return err("a local or parameter without storage")
+                return invariant("a local or parameter without storage")
             }
             (None, ir::PlaceRoot::Global(g)) => match &self.m.global(g).kind {
                 ir::GlobalKind::CBufferField { slot, offset, .. } => {
@@ -85,7 +85,7 @@ impl Gen<'_, '_> {
                 }
                 ir::GlobalKind::Constant { offset, .. } => {
                     let Some(gv) = self.constants else {
-                        return err("a constant without a constant block");
+                        return invariant("a constant without a constant block");
                     };
                     let base = self.b.ins().symbol_value(PTR, gv);
                     (base, *offset as i32)
@@ -103,7 +103,7 @@ impl Gen<'_, '_> {
                 } => {
                     // A word of a byte-address buffer (atomics), bounds-checked.
                     let Some(ir::PlaceElem::Byte(o)) = p.path.first() else {
-                        return err("a byte-address buffer used as a memory place");
+                        return invariant("a byte-address buffer used as a memory place");
                     };
                     let o = self.expr(*o)?;
                     let (ptr, ok) = self.raw_address(g, o, 4)?;
@@ -118,7 +118,7 @@ impl Gen<'_, '_> {
                         | ir::ResourceType::Texture(_, k, n, true)),
                 } => {
                     let Some(ir::PlaceElem::Texel(c)) = p.path.first() else {
-                        return err("a texture used as a memory place without a texel");
+                        return invariant("a texture used as a memory place without a texel");
                     };
                     let c = self.expr(*c)?;
                     let (addr, inb) = if matches!(rt, ir::ResourceType::Texture(..)) {
@@ -130,7 +130,9 @@ impl Gen<'_, '_> {
                     ty = Type::vec(*k, *n);
                     (addr, 0)
                 }
-                ir::GlobalKind::Resource { .. } => return err("a resource used as a memory place"),
+                ir::GlobalKind::Resource { .. } => {
+                    return invariant("a resource used as a memory place")
+                }
             },
         };
         let mut valid: Option<Value> = texel_valid;
@@ -141,7 +143,7 @@ impl Gen<'_, '_> {
                 ir::PlaceElem::Base(b) => ty = Type::Struct(*b),
                 ir::PlaceElem::Field(i) => {
                     let Type::Struct(s) = ty else {
-                        return err("field of a non-struct");
+                        return invariant("field of a non-struct");
                     };
                     offset += self.m.field_offset(s, *i) as i32;
                     field_row_major = self.m.row_major_fields.contains(&(s.0, *i));
@@ -156,7 +158,7 @@ impl Gen<'_, '_> {
                         (Type::Vector(k, n), Layout::Strided(st)) => {
                             (Type::Scalar(*k), *n as u32, st as i64)
                         }
-                        _ => return err("index into a column-major matrix"),
+                        _ => return invariant("index into a column-major matrix"),
                     };
                     let i = self.expr(*ix)?;
                     let inb = self
@@ -192,7 +194,7 @@ impl Gen<'_, '_> {
                         Type::Matrix(k, r, c) => (Box::new(Type::vec(k, c)), r as u32),
                         Type::Vector(k, n) => (Box::new(Type::Scalar(k)), n as u32),
                         Type::Resource(ir::ResourceType::Buffer { elem, .. }) => (elem, 0),
-                        _ => return err("index of a non-array"),
+                        _ => return invariant("index of a non-array"),
                     };
                     let i = self.expr(*ix)?;
                     let inb = match dyn_bound.take() {
@@ -499,7 +501,7 @@ impl Gen<'_, '_> {
                 comps: None,
                 ..
             } => Ok((addr, offset, valid, ty)),
-            _ => err("address of a value place"),
+            _ => invariant("address of a value place"),
         }
     }
 

@@ -6,7 +6,7 @@ impl Gen<'_, '_> {
     pub(super) fn trace_ray(&mut self, t: &ir::TraceRay) -> R<()> {
         use dxr_abi::TraceRayArgs as A;
         let ir::GlobalKind::Resource { slot, .. } = self.m.global(t.accel).kind else {
-            return err("TraceRay on a non-resource");
+            return invariant("TraceRay on a non-resource");
         };
         let vals = [
             self.expr(t.flags)?,
@@ -67,7 +67,7 @@ impl Gen<'_, '_> {
         let mut off = 0;
         if let Some(g) = accel {
             let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
-                return err("TraceRayInline on a non-resource");
+                return invariant("TraceRayInline on a non-resource");
             };
             let s = self.slot_value(slot);
             self.b.ins().store(flags(), s, buf, 0);

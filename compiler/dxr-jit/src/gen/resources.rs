@@ -27,7 +27,7 @@ impl Gen<'_, '_> {
         size: u32,
     ) -> R<(Value, Value)> {
         let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
-            return err("raw access to a non-resource");
+            return invariant("raw access to a non-resource");
         };
         let desc = self.resource_desc(slot);
         let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
@@ -109,7 +109,7 @@ impl Gen<'_, '_> {
                 ir::GlobalKind::Resource { slot: ts, .. },
                 ir::GlobalKind::Resource { slot: ss, .. },
             ) => Ok((*ts, *ss)),
-            _ => err("sampling from a non-resource"),
+            _ => invariant("sampling from a non-resource"),
         }
     }
 

@@ -12,7 +12,7 @@ impl Gen<'_, '_> {
             ir::Stmt::Copy(d, s) if self.cbuffer_field(s).is_some() => {
                 // From constant-buffer packing into private (C-like) layout.
                 let Some((row_major, ty)) = self.cbuffer_field(s) else {
-                    return err("constant-buffer copy");
+                    return invariant("constant-buffer copy");
                 };
                 let (sa, so, _, _) = self.address(s)?;
                 let (da, doff, dv, _) = self.address(d)?;
@@ -107,7 +107,7 @@ impl Gen<'_, '_> {
             }
             ir::Stmt::Break | ir::Stmt::Continue => {
                 let Some((c, e)) = self.loops.last().copied() else {
-                    return err("break outside a loop");
+                    return invariant("break outside a loop");
                 };
                 let target = if matches!(s, ir::Stmt::Break) { e } else { c };
                 self.b.ins().jump(target, &[]);
@@ -118,7 +118,7 @@ impl Gen<'_, '_> {
                     let ty = self.f.expr(*v).ty.clone();
                     let val = self.expr(*v)?;
                     let Some(rp) = self.ret_ptr else {
-                        return err("return value without a return slot");
+                        return invariant("return value without a return slot");
                     };
                     self.store_value(&ty, val, rp, 0)?;
                 }
@@ -134,7 +134,7 @@ impl Gen<'_, '_> {
             } => self.bind_resource(*alias, *first, *count, *index),
             ir::Stmt::ReturnAggregate(p) => {
                 let Some(rp) = self.ret_ptr else {
-                    return err("aggregate return without a return slot");
+                    return invariant("aggregate return without a return slot");
                 };
                 let (sa, so, sv, ty) = self.address(p)?;
                 let size = self.m.size_of(&ty);
@@ -161,7 +161,7 @@ impl Gen<'_, '_> {
             }
             ir::Stmt::CounterAdd { buffer, delta, old } => {
                 let ir::GlobalKind::Resource { slot, .. } = self.m.global(*buffer).kind else {
-                    return err("a counter on a non-resource");
+                    return invariant("a counter on a non-resource");
                 };
                 let s = self.slot(4);
                 let out = self.b.ins().stack_addr(PTR, s, 0);
@@ -184,7 +184,7 @@ impl Gen<'_, '_> {
                     self.strings.get(*format as usize),
                     self.m.strings.get(*format as usize),
                 ) else {
-                    return err("printf format string missing");
+                    return invariant("printf format string missing");
                 };
                 let fmt = self.b.ins().symbol_value(PTR, gv);
                 let len = self.iconst(text.len() as i64);
@@ -249,7 +249,7 @@ impl Gen<'_, '_> {
                     ..
                 } = loc
                 else {
-                    return err("atomic on a non-memory place");
+                    return invariant("atomic on a non-memory place");
                 };
                 let signed = ty.scalar_kind() == Some(ScalarKind::Int);
                 use cranelift_codegen::ir::AtomicRmwOp as A;
@@ -293,7 +293,7 @@ impl Gen<'_, '_> {
                     ..
                 } = loc
                 else {
-                    return err("compare-exchange on a non-memory place");
+                    return invariant("compare-exchange on a non-memory place");
                 };
                 // Out of range: nothing happens and the original reads as 0.
                 let s = self.slot(4);
@@ -322,7 +322,7 @@ impl Gen<'_, '_> {
                         slot,
                         ty: ir::ResourceType::Texture(_, k, n, true),
                     } => (slot, k, n, true),
-                    _ => return err("texture store to a non-texture"),
+                    _ => return invariant("texture store to a non-texture"),
                 };
                 let c = self.expr(*coord)?;
                 let v = self.expr(*value)?;
@@ -345,7 +345,7 @@ impl Gen<'_, '_> {
     ) -> R<()> {
         let callee = self.m.function(fid);
         let Some(fref) = self.funcs.get(&fid.0).copied() else {
-            return err("call to an undeclared function");
+            return invariant("call to an undeclared function");
         };
         let _ = self.callee_sigs.get(&fid.0);
         let mut vals = vec![self.ctx];

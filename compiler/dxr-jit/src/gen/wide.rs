@@ -42,7 +42,7 @@ impl Gen<'_, '_> {
                         ir::UnaryOp::Neg if k.is_float() => self.b.ins().fneg(l),
                         ir::UnaryOp::Neg => self.b.ins().ineg(l),
                         ir::UnaryOp::BitNot => self.b.ins().bnot(l),
-                        ir::UnaryOp::Not => return err("`!` with a 64-bit result"),
+                        ir::UnaryOp::Not => return invariant("`!` with a 64-bit result"),
                     });
                 }
                 self.build(k, &lanes)
@@ -155,7 +155,7 @@ impl Gen<'_, '_> {
             }
             ExprKind::MatrixResize(a) => {
                 let Some((_, sc)) = self.f.expr(*a).ty.matrix_dims() else {
-                    return err("resize of a non-matrix");
+                    return invariant("resize of a non-matrix");
                 };
                 let m = self.expr(*a)?;
                 self.rearrange(m, k, r, c, |i, j| i * sc as i32 + j)
@@ -168,7 +168,7 @@ impl Gen<'_, '_> {
             ExprKind::Math(ir::MathFn::Mul, args) => {
                 // Matrix × matrix: row i of the result is Σ_k A[i][k] · B[k].
                 let Some((_, inner)) = self.f.expr(args[0]).ty.matrix_dims() else {
-                    return err("matrix product of a non-matrix");
+                    return invariant("matrix product of a non-matrix");
                 };
                 let a = self.expr(args[0])?;
                 let b = self.expr(args[1])?;

@@ -135,6 +135,8 @@ impl Sema<'_> {
                 let mut lane = if n == 1 {
                     v
                 } else {
+                    // Expressions are trees: each lane reads its own copy of the vector.
+                    let v = if i + 1 < n { cx.clone_expr(v) } else { v };
                     cx.push(ExprKind::Swizzle(v, vec![i]), Type::Scalar(k), a.span)
                 };
                 // Only 32-bit integers of the other signedness: `%u` of an int, `%d` of a uint.
