@@ -2,7 +2,7 @@
 //! `ReportHit`, closest-hit and miss; `CallShader`.
 
 use crate::host::{host_fns, stage_of, Inv, HOST};
-use dxr_abi::{ray_flags, EntryPoint, Fault, InvocationCtx, Stage, TraceRayArgs};
+use dxr_abi::{ray_flags, EntryPoint, Fault, Intrinsic, InvocationCtx, Stage, TraceRayArgs};
 use dxr_scene::{Decision, RayInput, Tlas};
 use std::ffi::c_void;
 
@@ -185,13 +185,14 @@ pub(crate) fn check_payload(
     stage: Stage,
     size: u32,
     type_id: u32,
-    what: &str,
+    caller: Intrinsic,
 ) -> Result<(), u32> {
     if let Some(p) = &entry.payload {
         if p.type_id != type_id || p.size != size {
             return Err(inv.fail(format!(
-                "{what} passes a {size}-byte {}, but {stage} shader `{}` takes `{}` ({} bytes): the types must match",
-                if what == "CallShader" { "parameter" } else { "payload" },
+                "{} passes a {size}-byte {}, but {stage} shader `{}` takes `{}` ({} bytes): the types must match",
+                caller.name(),
+                if caller == Intrinsic::CallShader { "parameter" } else { "payload" },
                 entry.name,
                 p.name,
                 p.size
@@ -247,7 +248,7 @@ pub(crate) fn any_hit_decision<'a>(
         Stage::AnyHit,
         st.args.payload_size,
         st.args.payload_type,
-        "TraceRay",
+        Intrinsic::TraceRay,
     ) {
         return AnyHit::Fault(s);
     }
@@ -620,7 +621,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
         stage,
         args.payload_size,
         args.payload_type,
-        "TraceRay",
+        Intrinsic::TraceRay,
     ) {
         return s;
     }
@@ -789,7 +790,7 @@ host_fns! {
                 "CallShader nested more than {MAX_CALLABLE_DEPTH} deep (the pipeline stack would overflow: device removed)"
             ));
         }
-        if let Err(s) = check_payload(inv, entry, Stage::Callable, size, type_id, "CallShader") {
+        if let Err(s) = check_payload(inv, entry, Stage::Callable, size, type_id, Intrinsic::CallShader) {
             return s;
         }
         if inv.traced() {

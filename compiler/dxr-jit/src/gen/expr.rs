@@ -253,23 +253,8 @@ impl Gen<'_, '_> {
                 self.load_value(&ty, out, 0)
             }
             ExprKind::TextureLoad(g, coord) => {
-                let (slot, n, layered) = match self.m.global(*g).kind {
-                    ir::GlobalKind::Resource {
-                        slot,
-                        ty: ir::ResourceType::RwTexture2D(_, n) | ir::ResourceType::Texture2D(_, n),
-                    } => (slot, n, false),
-                    ir::GlobalKind::Resource {
-                        slot,
-                        ty: ir::ResourceType::Texture(_, _, n, _),
-                    } => (slot, n, true),
-                    _ => return invariant("texture load from a non-texture"),
-                };
                 let c = self.expr(*coord)?;
-                let (addr, inb) = if layered {
-                    self.layered_texel_address(slot, c, n)?
-                } else {
-                    self.texel_address(slot, c, n)?
-                };
+                let (addr, inb, _) = self.texel(*g, c)?;
                 let done = self.b.create_block();
                 let vt = value_type(&ty).unwrap_or(types::F32X4);
                 self.b.append_block_param(done, vt);

@@ -112,22 +112,16 @@ impl Gen<'_, '_> {
                     (ptr, 0)
                 }
                 ir::GlobalKind::Resource {
-                    slot,
-                    ty:
-                        rt @ (ir::ResourceType::RwTexture2D(k, n)
-                        | ir::ResourceType::Texture(_, k, n, true)),
+                    ty: ir::ResourceType::RwTexture2D(..) | ir::ResourceType::Texture(_, _, _, true),
+                    ..
                 } => {
                     let Some(ir::PlaceElem::Texel(c)) = p.path.first() else {
                         return invariant("a texture used as a memory place without a texel");
                     };
                     let c = self.expr(*c)?;
-                    let (addr, inb) = if matches!(rt, ir::ResourceType::Texture(..)) {
-                        self.layered_texel_address(*slot, c, *n)?
-                    } else {
-                        self.texel_address(*slot, c, *n)?
-                    };
+                    let (addr, inb, texel) = self.texel(g, c)?;
                     texel_valid = Some(inb);
-                    ty = Type::vec(*k, *n);
+                    ty = texel;
                     (addr, 0)
                 }
                 ir::GlobalKind::Resource { .. } => {

@@ -41,8 +41,22 @@ impl Gen<'_, '_> {
         Ok((ptr, ok))
     }
 
-    /// The address of texel `coord` (uint2) and whether it is inside the texture.
-    pub(super) fn texel_address(&mut self, slot: u32, coord: Value, n: u8) -> R<(Value, Value)> {
+    /// Texel `coord` of texture global `g` (uint2; (x, y, layer) for textures of layers): its
+    /// address (that of texel 0 when outside), whether it is inside the texture, and the texel
+    /// type. The one bounds-checked texel address of loads, stores and texel places.
+    pub(super) fn texel(&mut self, g: ir::GlobalId, coord: Value) -> R<(Value, Value, Type)> {
+        use ir::ResourceType as RT;
+        let (slot, k, n, layered) = match &self.m.global(g).kind {
+            ir::GlobalKind::Resource {
+                slot,
+                ty: RT::RwTexture2D(k, n) | RT::Texture2D(k, n),
+            } => (*slot, *k, *n, false),
+            ir::GlobalKind::Resource {
+                slot,
+                ty: RT::Texture(_, k, n, _),
+            } => (*slot, *k, *n, true),
+            _ => return invariant("a texel of a non-texture"),
+        };
         let desc = self.resource_desc(slot);
         let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
         let w = self.b.ins().load(types::I32, flags(), desc, rd::WIDTH);
@@ -51,49 +65,27 @@ impl Gen<'_, '_> {
         let y = self.b.ins().extractlane(coord, 1);
         let inx = self.b.ins().icmp(IntCC::UnsignedLessThan, x, w);
         let iny = self.b.ins().icmp(IntCC::UnsignedLessThan, y, h);
-        let inb = self.b.ins().band(inx, iny);
-        let x64 = self.b.ins().uextend(PTR, x);
-        let y64 = self.b.ins().uextend(PTR, y);
-        let w64 = self.b.ins().uextend(PTR, w);
-        let row = self.b.ins().imul(y64, w64);
-        let idx = self.b.ins().iadd(row, x64);
-        let bytes = self.b.ins().imul_imm_s(idx, 4 * n as i64);
-        let zero = self.b.ins().iconst(PTR, 0);
-        let bytes = self.b.ins().select(inb, bytes, zero);
-        let addr = self.b.ins().iadd(data, bytes);
-        Ok((addr, inb))
-    }
-
-    /// [`Self::texel_address`] for a texture of layers: `coord` is (x, y, layer).
-    pub(super) fn layered_texel_address(
-        &mut self,
-        slot: u32,
-        coord: Value,
-        n: u8,
-    ) -> R<(Value, Value)> {
-        let desc = self.resource_desc(slot);
-        let data = self.b.ins().load(PTR, flags(), desc, rd::DATA);
-        let w = self.b.ins().load(types::I32, flags(), desc, rd::WIDTH);
-        let h = self.b.ins().load(types::I32, flags(), desc, rd::HEIGHT);
-        let d = self.b.ins().load(types::I32, flags(), desc, rd::DEPTH);
-        let x = self.b.ins().extractlane(coord, 0);
-        let y = self.b.ins().extractlane(coord, 1);
-        let z = self.b.ins().extractlane(coord, 2);
-        let inx = self.b.ins().icmp(IntCC::UnsignedLessThan, x, w);
-        let iny = self.b.ins().icmp(IntCC::UnsignedLessThan, y, h);
-        let inz = self.b.ins().icmp(IntCC::UnsignedLessThan, z, d);
-        let inb = self.b.ins().band(inx, iny);
-        let inb = self.b.ins().band(inb, inz);
-        let [x64, y64, z64, w64, h64] = [x, y, z, w, h].map(|v| self.b.ins().uextend(PTR, v));
-        let layer = self.b.ins().imul(z64, h64);
-        let row = self.b.ins().iadd(layer, y64);
+        let mut inb = self.b.ins().band(inx, iny);
+        let [x64, y64, w64, h64] = [x, y, w, h].map(|v| self.b.ins().uextend(PTR, v));
+        // Row index: y, or z·h + y for a texture of layers.
+        let row = if layered {
+            let d = self.b.ins().load(types::I32, flags(), desc, rd::DEPTH);
+            let z = self.b.ins().extractlane(coord, 2);
+            let inz = self.b.ins().icmp(IntCC::UnsignedLessThan, z, d);
+            inb = self.b.ins().band(inb, inz);
+            let z64 = self.b.ins().uextend(PTR, z);
+            let layer = self.b.ins().imul(z64, h64);
+            self.b.ins().iadd(layer, y64)
+        } else {
+            y64
+        };
         let row = self.b.ins().imul(row, w64);
         let idx = self.b.ins().iadd(row, x64);
         let bytes = self.b.ins().imul_imm_s(idx, 4 * n as i64);
         let zero = self.b.ins().iconst(PTR, 0);
         let bytes = self.b.ins().select(inb, bytes, zero);
         let addr = self.b.ins().iadd(data, bytes);
-        Ok((addr, inb))
+        Ok((addr, inb, Type::vec(k, n)))
     }
 
     /// A binding slot as an i32 for host calls: constant, or an alias's element slot (−1 when

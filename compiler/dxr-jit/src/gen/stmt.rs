@@ -313,25 +313,19 @@ impl Gen<'_, '_> {
                 Ok(())
             }
             ir::Stmt::TextureStore(g, coord, value) => {
-                let (slot, k, n, layered) = match self.m.global(*g).kind {
+                if !matches!(
+                    self.m.global(*g).kind,
                     ir::GlobalKind::Resource {
-                        slot,
-                        ty: ir::ResourceType::RwTexture2D(k, n),
-                    } => (slot, k, n, false),
-                    ir::GlobalKind::Resource {
-                        slot,
-                        ty: ir::ResourceType::Texture(_, k, n, true),
-                    } => (slot, k, n, true),
-                    _ => return invariant("texture store to a non-texture"),
-                };
+                        ty: ir::ResourceType::RwTexture2D(..)
+                            | ir::ResourceType::Texture(_, _, _, true),
+                        ..
+                    }
+                ) {
+                    return invariant("texture store to a non-texture");
+                }
                 let c = self.expr(*coord)?;
                 let v = self.expr(*value)?;
-                let (addr, inb) = if layered {
-                    self.layered_texel_address(slot, c, n)?
-                } else {
-                    self.texel_address(slot, c, n)?
-                };
-                let vt = Type::vec(k, n);
+                let (addr, inb, vt) = self.texel(*g, c)?;
                 self.guarded(Some(inb), |g| g.store_value(&vt, v, addr, 0))
             }
         }
