@@ -2,20 +2,6 @@
 
 use super::*;
 
-pub(super) fn atomic_op(name: &str) -> Option<ir::AtomicOp> {
-    use ir::AtomicOp as A;
-    Some(match name {
-        "Add" => A::Add,
-        "Min" => A::Min,
-        "Max" => A::Max,
-        "And" => A::And,
-        "Or" => A::Or,
-        "Xor" => A::Xor,
-        "Exchange" => A::Exchange,
-        _ => return None,
-    })
-}
-
 impl Sema<'_> {
     pub(super) fn interlocked(
         &mut self,
@@ -51,11 +37,11 @@ impl Sema<'_> {
     pub(super) fn interlocked_compare(
         &mut self,
         cx: &mut FnCx,
+        exchange: bool,
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        let exchange = name.name.ends_with("Exchange");
         if !self.arity(name, args, if exchange { 4 } else { 3 }, span) {
             return Val::Poison;
         }

@@ -52,7 +52,7 @@ impl Sema<'_> {
             return self.mul_transpose(cx, f, name, args, span);
         }
         if matches!(f, MathFn::Frexp | MathFn::FrexpExponent) {
-            return self.out_math(cx, name, args, span);
+            return self.out_math(cx, Special::Frexp, name, args, span);
         }
         let (class, arity) = classify(f);
         if !self.arity(name, args, arity, span) {
@@ -296,11 +296,12 @@ impl Sema<'_> {
     pub(super) fn select_and_or(
         &mut self,
         cx: &mut FnCx,
+        which: Special,
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        let want = if name.name == "select" { 3 } else { 2 };
+        let want = if which == Special::Select { 3 } else { 2 };
         if !self.arity(name, args, want, span) {
             return Val::Poison;
         }
@@ -313,7 +314,7 @@ impl Sema<'_> {
             .max()
             .unwrap_or(1);
         let bool_t = Type::vec(ScalarKind::Bool, n);
-        if name.name == "select" {
+        if which == Special::Select {
             let (c, a, b) = (vals[0].clone(), vals[1].clone(), vals[2].clone());
             let kind = match (a.1.scalar_kind(), b.1.scalar_kind()) {
                 (Some(x), Some(y)) if x == y => x,
@@ -330,7 +331,7 @@ impl Sema<'_> {
             };
             return Val::Value(cx.push(ExprKind::Select(c, a, b), t.clone(), span), t);
         }
-        let op = if name.name == "and" {
+        let op = if which == Special::And {
             ir::BinaryOp::LogicalAnd
         } else {
             ir::BinaryOp::LogicalOr
@@ -365,12 +366,12 @@ impl Sema<'_> {
     pub(super) fn out_math(
         &mut self,
         cx: &mut FnCx,
+        which: Special,
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        let which = name.name.as_str();
-        let want = if which == "sincos" { 3 } else { 2 };
+        let want = if which == Special::Sincos { 3 } else { 2 };
         if !self.arity(name, args, want, span) {
             return Val::Poison;
         }
@@ -382,7 +383,7 @@ impl Sema<'_> {
                 Diagnostic::error(
                     "E0220",
                     args[0].span,
-                    format!("`{which}` takes a float scalar or vector"),
+                    format!("`{}` takes a float scalar or vector", name.name),
                 )
                 .with_label(format!("found `{}`", self.type_str(&x.1))),
             );
@@ -399,7 +400,7 @@ impl Sema<'_> {
             cx.push(ExprKind::Math(f, vec![l]), ty.clone(), span)
         };
         match which {
-            "sincos" => {
+            Special::Sincos => {
                 let s = math(cx, MathFn::Sin);
                 if !self.store_out_value(cx, &args[1], (s, ty.clone()), span) {
                     return Val::Poison;
@@ -410,7 +411,7 @@ impl Sema<'_> {
                 }
                 Val::Void
             }
-            "modf" => {
+            Special::Modf => {
                 let ip = math(cx, MathFn::Trunc);
                 if !self.store_out_value(cx, &args[1], (ip, ty.clone()), span) {
                     return Val::Poison;
@@ -445,12 +446,12 @@ impl Sema<'_> {
     pub(super) fn double_math(
         &mut self,
         cx: &mut FnCx,
+        which: Special,
         name: &ast::Ident,
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
-        let which = name.name.as_str();
-        let want = if which == "asdouble" { 2 } else { 3 };
+        let want = if which == Special::Asdouble { 2 } else { 3 };
         if !self.arity(name, args, want, span) {
             return Val::Poison;
         }
@@ -463,7 +464,7 @@ impl Sema<'_> {
                     Diagnostic::error(
                         "E0211",
                         a.span,
-                        format!("`{which}` on vectors is not supported yet"),
+                        format!("`{}` on vectors is not supported yet", name.name),
                     )
                     .with_label(format!("found `{}`", s.type_str(&v.1)))
                     .with_note("vectors of 64-bit types are not supported; call it per component"),
@@ -473,7 +474,7 @@ impl Sema<'_> {
             s.coerce(cx, v, to, a.span)
         };
         match which {
-            "fma" => {
+            Special::Fma => {
                 let mut ids = Vec::new();
                 for a in args {
                     match scalar(self, cx, a, &double) {
@@ -486,7 +487,7 @@ impl Sema<'_> {
                     double,
                 )
             }
-            "asdouble" => {
+            Special::Asdouble => {
                 let (Some(lo), Some(hi)) = (
                     scalar(self, cx, &args[0], &Type::UINT),
                     scalar(self, cx, &args[1], &Type::UINT),

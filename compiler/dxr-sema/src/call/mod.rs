@@ -10,7 +10,6 @@ mod templates;
 use crate::expr::{FnCx, Val};
 use crate::types::RAY_DESC;
 use crate::{Sema, TArg};
-use atomics::atomic_op;
 use dxr_abi::{Intrinsic, IntrinsicKind, ValueType, INTRINSICS};
 use dxr_diag::{suggest, Diagnostic, Span};
 use dxr_ir::{self as ir, ExprKind, MathFn, ScalarKind, Type};
@@ -177,42 +176,45 @@ impl Sema<'_> {
         if let Some(intrinsic) = Intrinsic::from_name(&name.name) {
             return self.dxr_intrinsic(cx, intrinsic, name, args, span);
         }
-        if matches!(name.name.as_str(), "sincos" | "modf") {
-            return self.out_math(cx, name, args, span);
-        }
-        if name.name == "NonUniformResourceIndex" {
-            // A hint that the index differs between GPU lanes; each invocation runs alone here.
-            if !self.arity(name, args, 1, span) {
-                return Val::Poison;
+        let special = Special::from_call(&name.name, args.len());
+        match special {
+            Some(w @ (Special::Sincos | Special::Modf)) => {
+                return self.out_math(cx, w, name, args, span)
             }
-            let Some(v) = self.value(cx, &args[0]) else {
-                return Val::Poison;
-            };
-            return match self.coerce(cx, v, &Type::UINT, args[0].span) {
-                Some(id) => Val::Value(id, Type::UINT),
-                None => Val::Poison,
-            };
-        }
-        if name.name == "fma"
-            || name.name == "asdouble"
-            || (name.name == "asuint" && args.len() == 3)
-        {
-            return self.double_math(cx, name, args, span);
+            Some(Special::NonUniformResourceIndex) => {
+                // A hint that the index differs between GPU lanes; each invocation runs alone
+                // here.
+                if !self.arity(name, args, 1, span) {
+                    return Val::Poison;
+                }
+                let Some(v) = self.value(cx, &args[0]) else {
+                    return Val::Poison;
+                };
+                return match self.coerce(cx, v, &Type::UINT, args[0].span) {
+                    Some(id) => Val::Value(id, Type::UINT),
+                    None => Val::Poison,
+                };
+            }
+            Some(w @ (Special::Fma | Special::Asdouble | Special::AsuintSplit)) => {
+                return self.double_math(cx, w, name, args, span)
+            }
+            _ => {}
         }
         if let Some(f) = math_fn(&name.name) {
             return self.math(cx, f, name, args, span);
         }
-        if let Some(op) = name.name.strip_prefix("Interlocked").and_then(atomic_op) {
-            return self.interlocked(cx, op, name, args, span);
-        }
-        if matches!(
-            name.name.as_str(),
-            "InterlockedCompareExchange" | "InterlockedCompareStore"
-        ) {
-            return self.interlocked_compare(cx, name, args, span);
-        }
-        if matches!(name.name.as_str(), "select" | "and" | "or") {
-            return self.select_and_or(cx, name, args, span);
+        match special {
+            Some(Special::Interlocked(op)) => return self.interlocked(cx, op, name, args, span),
+            Some(Special::InterlockedCompareExchange) => {
+                return self.interlocked_compare(cx, true, name, args, span)
+            }
+            Some(Special::InterlockedCompareStore) => {
+                return self.interlocked_compare(cx, false, name, args, span)
+            }
+            Some(w @ (Special::Select | Special::And | Special::Or)) => {
+                return self.select_and_or(cx, w, name, args, span)
+            }
+            _ => {}
         }
         if self.lookup_functions(&name.name).is_none()
             && self.lookup_fn_templates(&name.name).is_some()
@@ -674,5 +676,66 @@ impl Sema<'_> {
             spans.push(a.span);
         }
         (!vals.iter().any(|v| matches!(v, Val::Poison))).then_some((vals, spans))
+    }
+}
+
+/// HLSL intrinsics with a lowering of their own (neither a `MathFn` nor a DXR intrinsic), each
+/// name written once, in [`Special::from_call`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Special {
+    /// `sincos(x, out s, out c)`
+    Sincos,
+    /// `modf(x, out ip)`
+    Modf,
+    /// `frexp(x, out e)` (a `MathFn` whose lowering is this one)
+    Frexp,
+    /// `NonUniformResourceIndex(i)`
+    NonUniformResourceIndex,
+    /// `fma(a, b, c)` (double)
+    Fma,
+    /// `asdouble(lo, hi)`
+    Asdouble,
+    /// `asuint(d, out lo, out hi)`
+    AsuintSplit,
+    /// `InterlockedAdd`, `…Min`, `…Max`, `…And`, `…Or`, `…Xor`, `…Exchange`
+    Interlocked(ir::AtomicOp),
+    /// `InterlockedCompareExchange(dest, compare, value, out original)`
+    InterlockedCompareExchange,
+    /// `InterlockedCompareStore(dest, compare, value)`
+    InterlockedCompareStore,
+    /// `select(c, a, b)`
+    Select,
+    /// `and(a, b)`
+    And,
+    /// `or(a, b)`
+    Or,
+}
+
+impl Special {
+    /// The special form a call of `name` with `args` arguments is.
+    fn from_call(name: &str, args: usize) -> Option<Special> {
+        use ir::AtomicOp as A;
+        Some(match name {
+            "sincos" => Special::Sincos,
+            "modf" => Special::Modf,
+            "NonUniformResourceIndex" => Special::NonUniformResourceIndex,
+            "fma" => Special::Fma,
+            "asdouble" => Special::Asdouble,
+            // One argument: the bit cast, a `MathFn`.
+            "asuint" if args == 3 => Special::AsuintSplit,
+            "InterlockedAdd" => Special::Interlocked(A::Add),
+            "InterlockedMin" => Special::Interlocked(A::Min),
+            "InterlockedMax" => Special::Interlocked(A::Max),
+            "InterlockedAnd" => Special::Interlocked(A::And),
+            "InterlockedOr" => Special::Interlocked(A::Or),
+            "InterlockedXor" => Special::Interlocked(A::Xor),
+            "InterlockedExchange" => Special::Interlocked(A::Exchange),
+            "InterlockedCompareExchange" => Special::InterlockedCompareExchange,
+            "InterlockedCompareStore" => Special::InterlockedCompareStore,
+            "select" => Special::Select,
+            "and" => Special::And,
+            "or" => Special::Or,
+            _ => return None,
+        })
     }
 }
