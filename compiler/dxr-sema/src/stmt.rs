@@ -96,6 +96,7 @@ impl Sema<'_> {
             if !any_static {
                 self.module.functions.pop();
                 self.facts.pop();
+                self.signatures.pop();
             }
             if any_const {
                 self.module.const_init = Some(self.finish_init_function(consts));
@@ -103,6 +104,7 @@ impl Sema<'_> {
                 let at = consts.id.0 as usize;
                 self.module.functions.swap_remove(at);
                 self.facts.swap_remove(at);
+                self.signatures.swap_remove(at);
                 statics.id = consts.id;
             }
             if any_static {
@@ -134,6 +136,13 @@ impl Sema<'_> {
             span,
         });
         self.facts.push(crate::FunctionFacts::default());
+        // Signatures are indexed by function id: the hidden init functions need one too.
+        self.signatures.push(crate::Signature {
+            defaults: Vec::new(),
+            params: Vec::new(),
+            ret: Type::Void,
+            span,
+        });
         let func = std::mem::take(&mut self.module.functions[id.0 as usize]);
         FnCx::new(id, func)
     }
