@@ -26,7 +26,7 @@ use dxr_scene::TriangleMesh;
 use glam::Vec3;
 pub use load::{
     camera_basis, compile_run, count_line, default_camera, default_scene, embedded_run,
-    inverse_view_projection, load, parse_define, render_diagnostics, FsIncludes, Run,
+    inverse_view_projection, load, parse_define, read_source, render_diagnostics, FsIncludes, Run,
 };
 pub use output::{
     compare, srgb_encode, to_rgba8, write_buffer, write_exr, write_image, write_png, BufferDump,

@@ -24,7 +24,7 @@ impl dxr_compiler::IncludeHandler for FsIncludes {
         candidates.extend(self.dirs.iter().map(|d| d.join(path)));
         for c in &candidates {
             if c.is_file() {
-                return std::fs::read_to_string(c)
+                return read_source(c)
                     .map(|t| (c.display().to_string(), t))
                     .map_err(|e| format!("{}: {e}", c.display()));
             }
@@ -105,7 +105,16 @@ impl Run {
 }
 
 pub(super) fn read(path: &Path) -> Result<String, RunError> {
-    std::fs::read_to_string(path).map_err(|e| RunError::Io(path.to_path_buf(), e))
+    read_source(path).map_err(|e| RunError::Io(path.to_path_buf(), e))
+}
+
+/// A source file's text as DXC reads it: a UTF-8 byte-order mark dropped, and bytes that are
+/// not UTF-8 (a Latin-1 `é` in a comment, common in engine trees) read as U+FFFD instead of
+/// failing the whole file.
+pub fn read_source(path: &Path) -> std::io::Result<String> {
+    let bytes = std::fs::read(path)?;
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+    Ok(String::from_utf8_lossy(bytes).into_owned())
 }
 
 /// Loads a run from a sample folder (its `run.toml`, or its only `.hlsl` file), a run file, or an

@@ -570,7 +570,7 @@ fn check(
             }
             continue;
         }
-        let text = match std::fs::read_to_string(path) {
+        let text = match dxr_driver::read_source(path) {
             Ok(t) => t,
             Err(e) => {
                 let _ = writeln!(err, "error: {}: {e}", path.display());
@@ -623,7 +623,7 @@ fn check(
 }
 
 fn reflect(path: &PathBuf, include: Vec<PathBuf>, define: &[String]) -> i32 {
-    let text = match std::fs::read_to_string(path) {
+    let text = match dxr_driver::read_source(path) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {}: {e}", path.display());
@@ -654,7 +654,7 @@ fn reflect(path: &PathBuf, include: Vec<PathBuf>, define: &[String]) -> i32 {
 }
 
 fn ir(path: &PathBuf) -> i32 {
-    let text = match std::fs::read_to_string(path) {
+    let text = match dxr_driver::read_source(path) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("error: {}: {e}", path.display());

@@ -770,3 +770,30 @@ fn an_endless_loop_stops_with_its_location() {
     );
     assert!(err.contains("endless-loop.hlsl:12:5"), "{err}");
 }
+
+/// Engine trees hold files with a UTF-8 byte-order mark and Latin-1 bytes in comments (DXC
+/// reads both): the file checks, and an error in it still points at the right line and column.
+#[test]
+fn byte_order_mark_and_latin1_comments_are_read() {
+    let shader = temp("bom-latin1.hlsl");
+    let inc = temp("bom-latin1-inc.hlsli");
+    let mut text =
+        b"\xEF\xBB\xBF// caf\xE9 (Latin-1)\n#include \"bom-latin1-inc.hlsli\"\n".to_vec();
+    text.extend_from_slice(
+        b"RWStructuredBuffer<float> Out;\n[numthreads(1, 1, 1)] void CS() { Out[0] = K; }\n",
+    );
+    std::fs::write(&shader, &text).unwrap();
+    std::fs::write(
+        &inc,
+        b"\xEF\xBB\xBF// \xA9 2024\nstatic const float K = 2;\n",
+    )
+    .unwrap();
+    let (code, out, err) = dxr_run(&["check", shader.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}{err}");
+    // An error after a BOM is located as the editor shows it.
+    text.extend_from_slice(b"float bad() { return undefined_name; }\n");
+    std::fs::write(&shader, &text).unwrap();
+    let (code, _, err) = dxr_run(&["check", shader.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("bom-latin1.hlsl:5:22"), "{err}");
+}
