@@ -31,7 +31,12 @@ impl Sema<'_> {
         let clean = self.diags.iter().filter(|d| d.is_error()).count() == errors_before
             && !f.body.as_ref().is_some_and(|b| has_error_stmt(&b.stmts))
             && !func.params.iter().any(|p| p.ty == Type::Void);
-        if clean && func.ret != Type::Void && !ends_in_return(&func.body) {
+        let returns = |b: &ast::Block| stmts_return(&b.stmts);
+        if clean
+            && func.ret != Type::Void
+            && !ends_in_return(&func.body)
+            && !f.body.as_ref().is_some_and(returns)
+        {
             self.error(
                 Diagnostic::error(
                     "E0238",
@@ -992,6 +997,124 @@ fn ends_in_return(b: &ir::Block) -> bool {
         Some((ir::Stmt::If(_, t, e), _)) => ends_in_return(t) && ends_in_return(e),
         // `for (;;) { … return v; }`: a loop nothing breaks out of never reaches its end.
         Some((ir::Stmt::Loop(body, cont), _)) => !breaks(body) && !breaks(cont),
+        _ => false,
+    }
+}
+
+/// Whether every path through these statements ends in a `return` (C's rule, on the syntax
+/// tree: `switch` with a `default` and no `break`, loops that never end, `if`/`else`). A
+/// statement after one that always returns is unreachable, so a sequence returns when one of
+/// its statements does and none before it can leave the sequence by `break` or `continue`.
+fn stmts_return(stmts: &[ast::Stmt]) -> bool {
+    for s in stmts {
+        if stmt_returns(s) {
+            return true;
+        }
+        if leaves_sequence(s) {
+            return false;
+        }
+    }
+    false
+}
+
+fn stmt_returns(s: &ast::Stmt) -> bool {
+    use ast::StmtKind as S;
+    match &s.kind {
+        S::Return(_) | S::Discard => true,
+        S::Block(b) => stmts_return(&b.stmts),
+        S::If(_, t, Some(e)) => stmt_returns(t) && stmt_returns(e),
+        // A loop whose condition is always true ends only by `break` (or `return`).
+        S::While(c, body) => always_true(Some(c)) && !leaves_loop(body),
+        S::For(_, c, _, body) => always_true(c.as_ref()) && !leaves_loop(body),
+        S::DoWhile(body, c) => {
+            (stmt_returns(body) && !leaves_sequence(body))
+                || (always_true(Some(c)) && !leaves_loop(body))
+        }
+        S::Switch(_, items) => {
+            // With fallthrough every case runs on to the end: the statements after the last
+            // label must return, nothing may break out, and an unmatched value needs `default`.
+            let has_default = items
+                .iter()
+                .any(|i| matches!(i, ast::SwitchItem::Default(_)));
+            let last_label = items
+                .iter()
+                .rposition(|i| !matches!(i, ast::SwitchItem::Stmt(_)))
+                .map_or(0, |i| i + 1);
+            let body: Vec<ast::Stmt> = items
+                .iter()
+                .filter_map(|i| match i {
+                    ast::SwitchItem::Stmt(s) => Some(s.clone()),
+                    _ => None,
+                })
+                .collect();
+            let tail: Vec<ast::Stmt> = items[last_label..]
+                .iter()
+                .filter_map(|i| match i {
+                    ast::SwitchItem::Stmt(s) => Some(s.clone()),
+                    _ => None,
+                })
+                .collect();
+            has_default && !body.iter().any(breaks_out) && stmts_return(&tail)
+        }
+        _ => false,
+    }
+}
+
+fn always_true(c: Option<&ast::Expr>) -> bool {
+    match c {
+        None => true,
+        Some(e) => match &e.kind {
+            ast::ExprKind::Bool(b) => *b,
+            ast::ExprKind::Int(i) => i.value != 0,
+            _ => false,
+        },
+    }
+}
+
+/// Whether a statement can leave the sequence it stands in by `break` or `continue` (of an
+/// enclosing loop or switch).
+fn leaves_sequence(s: &ast::Stmt) -> bool {
+    use ast::StmtKind as S;
+    match &s.kind {
+        S::Break | S::Continue => true,
+        S::Block(b) => b.stmts.iter().any(leaves_sequence),
+        S::If(_, t, e) => leaves_sequence(t) || e.as_ref().is_some_and(|e| leaves_sequence(e)),
+        // Nested loops take their own breaks and continues; a switch takes breaks only.
+        S::Switch(_, items) => items.iter().any(|i| match i {
+            ast::SwitchItem::Stmt(s) => continues_out(s),
+            _ => false,
+        }),
+        _ => false,
+    }
+}
+
+/// Whether a loop body can end the loop by `break`.
+fn leaves_loop(body: &ast::Stmt) -> bool {
+    breaks_out(body)
+}
+
+/// Whether a statement breaks out of the innermost loop or switch around it.
+fn breaks_out(s: &ast::Stmt) -> bool {
+    use ast::StmtKind as S;
+    match &s.kind {
+        S::Break => true,
+        S::Block(b) => b.stmts.iter().any(breaks_out),
+        S::If(_, t, e) => breaks_out(t) || e.as_ref().is_some_and(|e| breaks_out(e)),
+        _ => false,
+    }
+}
+
+/// Whether a statement inside a switch continues an enclosing loop.
+fn continues_out(s: &ast::Stmt) -> bool {
+    use ast::StmtKind as S;
+    match &s.kind {
+        S::Continue => true,
+        S::Block(b) => b.stmts.iter().any(continues_out),
+        S::If(_, t, e) => continues_out(t) || e.as_ref().is_some_and(|e| continues_out(e)),
+        S::Switch(_, items) => items.iter().any(|i| match i {
+            ast::SwitchItem::Stmt(s) => continues_out(s),
+            _ => false,
+        }),
         _ => false,
     }
 }

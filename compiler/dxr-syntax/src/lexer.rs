@@ -63,6 +63,46 @@ fn float_lit(lex: &mut logos::Lexer<Tok>) -> Option<FloatLit> {
     })
 }
 
+/// A hexadecimal float (`0x1.8p-3f`, C99): hex mantissa with an optional fraction, power of 2.
+fn hex_float_lit(lex: &mut logos::Lexer<Tok>) -> Option<FloatLit> {
+    let s = &lex.slice()[2..];
+    let last = s.chars().last()?;
+    let (s, suffix) = if "fFhHlL".contains(last) {
+        (&s[..s.len() - 1], Some(last.to_ascii_lowercase()))
+    } else {
+        (s, None)
+    };
+    let (mantissa, exp) = s.split_once(['p', 'P'])?;
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let mut value = 0f64;
+    for c in int.chars() {
+        value = value * 16.0 + c.to_digit(16)? as f64;
+    }
+    let mut scale = 1.0 / 16.0;
+    for c in frac.chars() {
+        value += c.to_digit(16)? as f64 * scale;
+        scale /= 16.0;
+    }
+    let exp: i32 = exp.parse().ok()?;
+    Some(FloatLit {
+        value: value * 2f64.powi(exp),
+        suffix,
+    })
+}
+
+/// The old D3D spellings of special values: `1.#INF` (infinity), `1.#QNAN`, `1.#IND` (NaN).
+fn special_float_lit(lex: &mut logos::Lexer<Tok>) -> Option<FloatLit> {
+    let value = if lex.slice().ends_with("#INF") {
+        f64::INFINITY
+    } else {
+        f64::NAN
+    };
+    Some(FloatLit {
+        value,
+        suffix: None,
+    })
+}
+
 /// A token. `TypeName` and `Error` are produced by the pre-pass, never by logos itself.
 #[derive(Logos, Clone, Debug, PartialEq)]
 #[logos(skip r"[ \t\r\n\f]+")]
@@ -169,7 +209,16 @@ pub enum Tok {
     #[regex(r"[0-9]+\.[0-9]*([eE][+-]?[0-9]+)?[fFhHlL]?", float_lit)]
     #[regex(r"\.[0-9]+([eE][+-]?[0-9]+)?[fFhHlL]?", float_lit)]
     #[regex(r"[0-9]+[eE][+-]?[0-9]+[fFhHlL]?", float_lit)]
+    #[regex(
+        r"0[xX][0-9a-fA-F]*(\.[0-9a-fA-F]*)?[pP][+-]?[0-9]+[fFhHlL]?",
+        hex_float_lit
+    )]
+    #[regex(r"[0-9]+\.[0-9]*#(INF|IND|QNAN|SNAN)", special_float_lit)]
     Float(FloatLit),
+    /// A literal with a swizzle (`0.xxx`, `1.rr`): split by [`lex_raw`] into the integer, `.`
+    /// and the swizzle, so it never reaches the parser.
+    #[regex(r"[0-9]+\.[xyzwrgba]{1,4}")]
+    LiteralSwizzle,
     #[regex(r#""([^"\\\n]|\\.)*""#, |lex| { let s = lex.slice(); s[1..s.len() - 1].to_string() })]
     Str(String),
 
@@ -376,7 +425,7 @@ pub fn token_text(t: &Tok) -> &'static str {
         Hash => "#",
         HashHash => "##",
         MethodLt => "<",
-        Ident(_) | TypeName(_) | Int(_) | Float(_) | Str(_) | Error => "",
+        Ident(_) | TypeName(_) | Int(_) | Float(_) | Str(_) | Error | LiteralSwizzle => "",
     }
 }
 
@@ -480,6 +529,21 @@ pub fn lex_raw(file: FileId, text: &str, base: usize, diags: &mut Vec<Diagnostic
             crate::loc(file, base + span.end),
         );
         match r {
+            Ok(Tok::LiteralSwizzle) => {
+                // `0.xxx`: the integer, then `.` and the swizzle as a member access.
+                let slice = lexer.slice();
+                let dot = slice.find('.').unwrap_or(0);
+                let at = |o: usize| crate::loc(file, base + span.start + o);
+                let value = slice[..dot].parse::<u64>().unwrap_or(0);
+                let int = IntLit {
+                    value,
+                    unsigned: false,
+                    long: false,
+                };
+                raw.push((lo, Tok::Int(int), at(dot)));
+                raw.push((at(dot), Tok::Dot, at(dot + 1)));
+                raw.push((at(dot + 1), Tok::Ident(slice[dot + 1..].to_string()), hi));
+            }
             Ok(t) => raw.push((lo, t, hi)),
             Err(()) => {
                 let slice = lexer.slice();

@@ -622,7 +622,7 @@ fn check(
     }
 }
 
-fn reflect(path: &PathBuf, include: Vec<PathBuf>, define: &[String]) -> i32 {
+fn reflect(path: &std::path::Path, include: Vec<PathBuf>, define: &[String]) -> i32 {
     let text = match dxr_driver::read_source(path) {
         Ok(t) => t,
         Err(e) => {
@@ -653,7 +653,7 @@ fn reflect(path: &PathBuf, include: Vec<PathBuf>, define: &[String]) -> i32 {
     }
 }
 
-fn ir(path: &PathBuf) -> i32 {
+fn ir(path: &std::path::Path) -> i32 {
     let text = match dxr_driver::read_source(path) {
         Ok(t) => t,
         Err(e) => {
