@@ -698,6 +698,38 @@ fn template_function_names(toks: &[Spanned]) -> HashSet<String> {
     names
 }
 
+/// Drops `[[vk::…]]` attributes (SPIR-V bindings, locations, push constants): they mean
+/// nothing to DXR, and engines put them on globals, struct members, parameters and constant
+/// buffers alike.
+fn drop_vk_attributes(raw: Vec<Spanned>) -> Vec<Spanned> {
+    let mut out = Vec::with_capacity(raw.len());
+    let mut i = 0;
+    while i < raw.len() {
+        let opens = matches!(raw[i].1, Tok::LBracket)
+            && matches!(raw.get(i + 1), Some((_, Tok::LBracket, _)))
+            && matches!(raw.get(i + 2), Some((_, Tok::Ident(n), _)) if n.starts_with("vk::"));
+        if !opens {
+            out.push(raw[i].clone());
+            i += 1;
+            continue;
+        }
+        // Skip to the bracket that closes the outer `[`.
+        let mut depth = 0usize;
+        while i < raw.len() {
+            match raw[i].1 {
+                Tok::LBracket => depth += 1,
+                Tok::RBracket => depth -= 1,
+                _ => {}
+            }
+            i += 1;
+            if depth == 0 {
+                break;
+            }
+        }
+    }
+    out
+}
+
 /// Reclassifies type names and splits `>>` in template argument lists (see the module docs).
 pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let raw = merge_qualified(raw);
@@ -713,6 +745,7 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 .next()
                 .is_some_and(|last| last != n && user.contains(last))
     };
+    let raw = drop_vk_attributes(raw);
     let mut it = raw.into_iter().peekable();
     while let Some((l, t, r)) = it.next() {
         match t {
