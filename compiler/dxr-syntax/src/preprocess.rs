@@ -358,7 +358,11 @@ impl Pp<'_> {
             "undef" => {
                 self.macros.remove(args.trim());
             }
-            "include" => self.include(file, args.trim(), dspan),
+            "include" => {
+                let lead = args.len() - args.trim_start().len();
+                let arg = self.include_argument(file, args.trim(), arg_off + lead);
+                self.include(file, &arg, dspan)
+            }
             "pragma" => {
                 let p = args.trim();
                 let packing = p.strip_prefix("pack_matrix").map(|a| {
@@ -507,6 +511,35 @@ impl Pp<'_> {
                 def,
             },
         );
+    }
+
+    /// `#include MACRO`: a macro that expands to `"file"` or `<file>` (C's computed include);
+    /// any other argument is taken as written.
+    fn include_argument(&mut self, file: FileId, arg: &str, base: usize) -> String {
+        if !arg.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+            return arg.to_string();
+        }
+        let mut d = Vec::new();
+        let toks = self.ptoks(file, arg, base, &mut d);
+        self.diags.extend(d);
+        let expanded = self.expand(toks, &mut Vec::new());
+        match expanded.as_slice() {
+            [t] if matches!(&t.tok, Tok::Str(_)) => match &t.tok {
+                Tok::Str(s) => format!("\"{s}\""),
+                _ => unreachable!(),
+            },
+            [first, .., last] if first.tok == Tok::Lt && last.tok == Tok::Gt => {
+                let inner: Vec<String> = expanded[1..expanded.len() - 1]
+                    .iter()
+                    .map(|t| match &t.tok {
+                        Tok::Ident(n) | Tok::TypeName(n) => n.clone(),
+                        other => crate::lexer::token_text(other).to_string(),
+                    })
+                    .collect();
+                format!("<{}>", inner.concat())
+            }
+            _ => arg.to_string(),
+        }
     }
 
     fn include(&mut self, file: FileId, arg: &str, dspan: Span) {
