@@ -569,6 +569,23 @@ impl Pp<'_> {
         let includer = self.sources.name(file).to_string();
         match self.handler.include(&path, angled, &includer) {
             Ok((name, text)) => {
+                let written = path.replace('\\', "/");
+                let found = name.replace('\\', "/");
+                if !found.ends_with(&written) {
+                    // The found file's last components, as many as the include names.
+                    let n = written.split('/').filter(|c| !c.is_empty()).count();
+                    let parts: Vec<&str> = found.split('/').filter(|c| !c.is_empty()).collect();
+                    let on_disk = parts[parts.len().saturating_sub(n)..].join("/");
+                    self.diags.push(
+                        Diagnostic::warning(
+                            "W0006",
+                            dspan,
+                            format!("`{path}` was found as `{on_disk}`: the spelling differs in case or separators"),
+                        )
+                        .with_label("included here")
+                        .with_note("DXC on Windows accepts it; on a case-sensitive file system only this fallback finds it"),
+                    );
+                }
                 if self.once.contains(&name) {
                     return;
                 }

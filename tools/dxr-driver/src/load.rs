@@ -29,6 +29,15 @@ impl dxr_compiler::IncludeHandler for FsIncludes {
                     .map_err(|e| format!("{}: {e}", c.display()));
             }
         }
+        // Trees written on Windows spell includes with `\` and in any case; the preprocessor
+        // warns (W0006) when the file found is spelled differently.
+        for c in &candidates {
+            if let Some(found) = find_ignoring_case(c) {
+                return read_source(&found)
+                    .map(|t| (found.display().to_string(), t))
+                    .map_err(|e| format!("{}: {e}", found.display()));
+            }
+        }
         let searched: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
         Err(format!("not found (searched: {})", searched.join(", ")))
     }
@@ -102,6 +111,36 @@ impl Run {
         self.source = text;
         Ok(())
     }
+}
+
+/// The file `p` names when `\` separates directories and case does not matter, as on
+/// Windows: each component is matched exactly, else case-insensitively.
+fn find_ignoring_case(p: &Path) -> Option<PathBuf> {
+    let text = p.to_string_lossy().replace('\\', "/");
+    let mut cur = if text.starts_with('/') {
+        PathBuf::from("/")
+    } else {
+        PathBuf::new()
+    };
+    for comp in text.split('/').filter(|c| !c.is_empty()) {
+        let exact = cur.join(comp);
+        if comp == "." || comp == ".." || exact.exists() {
+            cur = exact;
+            continue;
+        }
+        let dir = if cur.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            cur.as_path()
+        };
+        let lower = comp.to_lowercase();
+        let entry = std::fs::read_dir(dir)
+            .ok()?
+            .filter_map(|e| e.ok())
+            .find(|e| e.file_name().to_string_lossy().to_lowercase() == lower)?;
+        cur = cur.join(entry.file_name());
+    }
+    cur.is_file().then_some(cur)
 }
 
 pub(super) fn read(path: &Path) -> Result<String, RunError> {
