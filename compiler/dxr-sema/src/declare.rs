@@ -569,6 +569,31 @@ impl<'a> Sema<'a> {
             // `Texture2D t[]`: as many bindings as the run declares (`LowerOptions`).
             let unbounded = matches!(d.array.as_slice(), [None]);
             let fixed = match d.array.as_slice() {
+                [Some(n)] if matches!(ty, ir::Type::Resource(_)) => match self.const_u32(n) {
+                    // One binding slot per element, as for unbounded arrays.
+                    Some(n) if (1..=MAX_RESOURCE_ARRAY).contains(&n) => Some(n),
+                    size => {
+                        let what = match size {
+                            Some(n) => {
+                                format!("has {n} elements; 1 to {MAX_RESOURCE_ARRAY} are supported")
+                            }
+                            None => "needs a constant size".to_string(),
+                        };
+                        self.error(
+                            Diagnostic::error(
+                                "E0211",
+                                d.span,
+                                format!("resource array `{}` {what}", d.name.name),
+                            )
+                            .with_label("array of resources"),
+                        );
+                        self.globals.insert(
+                            self.qualify(&d.name.name),
+                            GlobalName::Global(ir::GlobalId(u32::MAX), ir::Type::Void),
+                        );
+                        continue;
+                    }
+                },
                 [Some(n)] => self.const_u32(n).filter(|n| (1..=4096).contains(n)),
                 [None] if matches!(ty, ir::Type::Resource(_)) => {
                     let n = self
@@ -577,13 +602,13 @@ impl<'a> Sema<'a> {
                         .or_else(|| self.array_sizes.get(&d.name.name))
                         .copied()
                         .unwrap_or(0);
-                    if n > 65536 {
+                    if n > MAX_RESOURCE_ARRAY {
                         self.error(
                             Diagnostic::error(
                                 "E0211",
                                 d.span,
                                 format!(
-                                    "`{}` is given {n} descriptors; at most 65536 are supported",
+                                    "`{}` is given {n} descriptors; at most {MAX_RESOURCE_ARRAY} are supported",
                                     d.name.name
                                 ),
                             )
@@ -1223,3 +1248,6 @@ impl Sema<'_> {
         }
     }
 }
+
+/// Elements of one resource array (bounded or unbounded): one binding slot each.
+const MAX_RESOURCE_ARRAY: u32 = 65536;

@@ -93,6 +93,10 @@ impl Sema<'_> {
     /// Resolves a written type, reporting unknown or unsupported types.
     pub(crate) fn resolve_type(&mut self, t: &ast::TypeRef) -> Option<ir::Type> {
         let name = t.name.name.as_str();
+        if matches!(name, "RAY_FLAG" | "COMMITTED_STATUS" | "CANDIDATE_TYPE") && t.args.is_empty() {
+            // DXC's enums of the ray-tracing constants, whose values are `uint`s.
+            return Some(ir::Type::UINT);
+        }
         if let Some((kind, rows, cols)) = numeric_type(name) {
             if !t.args.is_empty() {
                 self.error(

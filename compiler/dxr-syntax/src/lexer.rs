@@ -457,6 +457,10 @@ pub const SCALAR_TYPES: &[&str] = &[
 /// Built-in type names that are not scalars, vectors or matrices.
 pub const OBJECT_TYPES: &[&str] = &[
     "void",
+    // DXC's enums of the ray-tracing constants (`RAY_FLAG f = RAY_FLAG_NONE;`): `uint`s.
+    "RAY_FLAG",
+    "COMMITTED_STATUS",
+    "CANDIDATE_TYPE",
     "vector",
     "matrix",
     "RayDesc",
@@ -698,6 +702,35 @@ fn template_function_names(toks: &[Spanned]) -> HashSet<String> {
     names
 }
 
+/// Drops the interpolation modifiers (`nointerpolation`, `centroid`, `linear`, `noperspective`,
+/// `sample`) before a type: they shape pixel-shader inputs, which no stage here has. They are
+/// contextual keywords, so a variable named `linear` stays an identifier.
+fn drop_interpolation_modifiers(raw: Vec<Spanned>) -> Vec<Spanned> {
+    const MODIFIERS: &[&str] = &[
+        "nointerpolation",
+        "centroid",
+        "linear",
+        "noperspective",
+        "sample",
+    ];
+    let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
+    for (i, t) in raw.iter().enumerate() {
+        if let Tok::Ident(n) = &t.1 {
+            let before_type = match raw.get(i + 1) {
+                Some((_, Tok::Ident(next), _)) => {
+                    is_builtin_type(next) || MODIFIERS.contains(&next.as_str())
+                }
+                _ => false,
+            };
+            if MODIFIERS.contains(&n.as_str()) && before_type {
+                continue;
+            }
+        }
+        out.push(t.clone());
+    }
+    out
+}
+
 /// Drops `[[vk::…]]` attributes (SPIR-V bindings, locations, push constants): they mean
 /// nothing to DXR, and engines put them on globals, struct members, parameters and constant
 /// buffers alike.
@@ -745,7 +778,7 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 .next()
                 .is_some_and(|last| last != n && user.contains(last))
     };
-    let raw = drop_vk_attributes(raw);
+    let raw = drop_interpolation_modifiers(drop_vk_attributes(raw));
     let mut it = raw.into_iter().peekable();
     while let Some((l, t, r)) = it.next() {
         match t {
