@@ -534,6 +534,14 @@ impl Sema<'_> {
                     }
                     if kind == ir::ParamKind::In {
                         out_args.push(ir::Arg::Aggregate(place));
+                    } else if p.name == "this" && !self.writable_quietly(&place) {
+                        // A method of a read-only value (an element of a `StructuredBuffer`,
+                        // a constant): it runs on a copy, as in DXC; what it writes to `this`
+                        // is dropped with the copy.
+                        let t = cx.temp(ty.clone());
+                        let copy = ir::Place::root(ir::PlaceRoot::Local(t));
+                        cx.emit(ir::Stmt::Copy(copy.clone(), place), a.span);
+                        out_args.push(ir::Arg::Ref(copy));
                     } else {
                         if !self.writable(&place, a.span) {
                             return Val::Poison;

@@ -48,6 +48,14 @@ pub(super) fn swizzle_pattern(name: &str) -> Option<Vec<u8>> {
 
 impl Sema<'_> {
     /// Whether a place may be written; reports when not.
+    /// [`Self::writable`] without its diagnostics.
+    pub(crate) fn writable_quietly(&mut self, p: &ir::Place) -> bool {
+        let n = self.diags.len();
+        let ok = self.writable(p, Span::default());
+        self.diags.truncate(n);
+        ok
+    }
+
     pub(crate) fn writable(&mut self, p: &ir::Place, span: Span) -> bool {
         if let ir::PlaceRoot::Global(g) = p.root {
             let gl = self.module.global(g).clone();
@@ -621,8 +629,25 @@ impl Sema<'_> {
                 return Val::Poison;
             }
             let rty = Type::vec(k, pat.len() as u8);
+            let rw_texel = |s: &Self, g: ir::GlobalId| {
+                matches!(
+                    s.module.global(g).kind,
+                    ir::GlobalKind::Resource {
+                        ty: ir::ResourceType::RwTexture2D(..)
+                            | ir::ResourceType::Texture(_, _, _, true),
+                        ..
+                    }
+                )
+            };
             return match base {
                 Val::Place(mut p, _) if n > 1 => {
+                    p.path.push(ir::PlaceElem::Components(pat));
+                    Val::Place(p, rty)
+                }
+                // `Out[p].rgb += c`: components of a writable texel are a place.
+                Val::Texel(g, coord, _) if n > 1 && rw_texel(self, g) => {
+                    let mut p = ir::Place::root(ir::PlaceRoot::Global(g));
+                    p.path.push(ir::PlaceElem::Texel(coord));
                     p.path.push(ir::PlaceElem::Components(pat));
                     Val::Place(p, rty)
                 }
