@@ -14,6 +14,7 @@
 //! 3. **Places type-check.** Each step applies to the type it steps into: a field of a struct,
 //!    an element of an array, buffer, vector or matrix, components or a lane of a vector, a
 //!    texel of a texture, a word of a byte-address buffer, the base of a struct. A resource
+//!    binding is memory only through an element (its slot is `ResourceSlot`); a resource
 //!    variable (a resource in a local or a struct field) holds its binding slot as a `uint`.
 //! 4. **Expressions type-check.** A literal has its kind's type; the operands of a binary
 //!    operator have one type (its result type, or bool of its shape for comparisons); a load has
@@ -23,7 +24,8 @@
 //!    textures (stores writable ones), raw loads and stores byte-address buffers, counters
 //!    structured buffers.
 //! 6. **Control flow.** `break` and `continue` stand inside a loop; a function returns a value
-//!    exactly when its return type is one (aggregates through `ReturnAggregate`), of that type;
+//!    exactly when its return type is one (aggregates and resources through `ReturnAggregate`),
+//!    of that type;
 //!    an `if` condition is a bool.
 //! 7. **Calls.** One argument per parameter; a call's result local has the callee's return type.
 //! 8. **Stores.** A store writes a value of its place's type; a copy joins two places of one type.
@@ -380,6 +382,14 @@ impl Verifier<'_> {
                 GlobalKind::Resource { ty, .. } => Type::Resource(ty.clone()),
             },
         };
+        if let (PlaceRoot::Global(g), Type::Resource(rt), true) = (p.root, &ty, p.path.is_empty()) {
+            // A binding is memory only through an element; its slot is `ResourceSlot`.
+            self.error(format!(
+                "resource binding g{} ({rt:?}) used as a memory place",
+                g.0
+            ));
+            return None;
+        }
         for (i, step) in p.path.iter().enumerate() {
             ty = match (step, ty) {
                 (PlaceElem::Texel(c), Type::Resource(rt)) if i == 0 && is_texture(&rt) => {
@@ -511,7 +521,8 @@ impl Verifier<'_> {
             }
             Stmt::ReturnAggregate(p) => {
                 let ret = self.f.ret.clone();
-                if !matches!(ret, Type::Struct(_) | Type::Array(..)) {
+                // A resource returns as its binding slot, through the return slot too.
+                if !matches!(ret, Type::Struct(_) | Type::Array(..) | Type::Resource(_)) {
                     self.error(format!("an aggregate return from a {ret:?} function"));
                 }
                 if let Some(t) = self.place(p) {

@@ -318,6 +318,14 @@ impl Sema<'_> {
                             cx.emit(ir::Stmt::Return(Some(v)), s.span);
                         }
                     }
+                    (Some(e), Type::Resource(_)) => {
+                        // A resource returns as the binding it names, like a resource local.
+                        let t = cx.temp(ret.clone());
+                        let place = ir::Place::root(ir::PlaceRoot::Local(t));
+                        if let Val::Place(p, _) = self.store_resource(cx, place, &ret, e) {
+                            cx.emit(ir::Stmt::ReturnAggregate(p), s.span);
+                        }
+                    }
                     (Some(e), _) => match self.expr(cx, e) {
                         Val::Place(p, t) if t == ret => {
                             cx.emit(ir::Stmt::ReturnAggregate(p), s.span)

@@ -765,13 +765,15 @@ impl Sema<'_> {
     /// A sampling method's `SamplerState` argument.
     pub(super) fn sampler_arg(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<ir::GlobalId> {
         match self.expr(cx, e) {
-            Val::Place(
-                ir::Place {
-                    root: ir::PlaceRoot::Global(s),
-                    ..
-                },
-                Type::Resource(ir::ResourceType::Sampler),
-            ) => Some(s),
+            Val::Place(p, Type::Resource(rt @ ir::ResourceType::Sampler)) => {
+                // A binding, or a sampler held in memory (a local, a field, what a function
+                // returned): bound through an alias.
+                let p = self.materialize_resource(cx, p, &rt, e.span);
+                match p.root {
+                    ir::PlaceRoot::Global(s) => Some(s),
+                    _ => None,
+                }
+            }
             Val::Poison => None,
             _ => {
                 self.error(

@@ -217,6 +217,10 @@ impl Sema<'_> {
             }
             return Val::Poison;
         };
+        if matches!(ty, Type::Struct(_)) && args.len() == 1 {
+            // `VertexPacked(asfloat(v))`: a functional cast, as `(VertexPacked)asfloat(v)`.
+            return self.cast(cx, t, &args[0], span);
+        }
         let n = match &ty {
             Type::Matrix(_, r, c) => Some(r * c),
             t => t.components(),
@@ -293,6 +297,43 @@ impl Sema<'_> {
             for (leaf, lty) in crate::stmt::leaves(&self.module, cx, root.clone(), &ty) {
                 let c = cx.clone_expr(v.0);
                 let Some(x) = self.convert(cx, (c, v.1.clone()), &lty, span, true) else {
+                    return Val::Poison;
+                };
+                cx.emit(ir::Stmt::Store(leaf, x), span);
+            }
+            return Val::Place(root, ty);
+        }
+        if let (Type::Struct(_), Some(n)) = (&ty, v.1.components()) {
+            // `(S)float4(…)`: a vector fills the struct's scalars in order, as in DXC; the
+            // counts must agree.
+            let t = cx.temp(ty.clone());
+            let root = ir::Place::root(ir::PlaceRoot::Local(t));
+            let leaves = crate::stmt::leaves(&self.module, cx, root.clone(), &ty);
+            let widths: Option<Vec<u8>> = leaves.iter().map(|(_, lt)| lt.components()).collect();
+            let total: u32 = widths.iter().flatten().map(|w| *w as u32).sum();
+            if widths.is_none() || total != n as u32 {
+                self.error(
+                    Diagnostic::error(
+                        "E0233",
+                        span,
+                        format!(
+                            "`{}` has {total} scalars; a `{}` cannot fill it",
+                            self.type_str(&ty),
+                            self.type_str(&v.1)
+                        ),
+                    )
+                    .with_label("the value's components must match the struct's scalars"),
+                );
+                return Val::Poison;
+            }
+            let k = v.1.scalar_kind().unwrap_or(ScalarKind::Float);
+            let mut at = 0u8;
+            for ((leaf, lty), w) in leaves.into_iter().zip(widths.unwrap_or_default()) {
+                let c = cx.clone_expr(v.0);
+                let lanes: Vec<u8> = (at..at + w).collect();
+                at += w;
+                let part = cx.push(ExprKind::Swizzle(c, lanes), Type::vec(k, w), span);
+                let Some(x) = self.convert(cx, (part, Type::vec(k, w)), &lty, span, true) else {
                     return Val::Poison;
                 };
                 cx.emit(ir::Stmt::Store(leaf, x), span);
