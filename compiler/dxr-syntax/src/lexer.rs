@@ -702,6 +702,84 @@ fn template_function_names(toks: &[Spanned]) -> HashSet<String> {
     names
 }
 
+/// `#pragma pack_matrix` inside a struct or function body (engines switch packing around one
+/// member). The grammar takes the pragma between declarations only; its meaning is kept: in a
+/// struct body, each member after it gets the packing as a modifier (unless it has its own),
+/// and the packing in force at the body's end applies after the declaration, as the pragma
+/// does from where it stands to the end of the file.
+fn relocate_pack_matrix(raw: Vec<Spanned>) -> Vec<Spanned> {
+    if !raw.iter().any(|t| matches!(t.1, Tok::PackMatrix(_))) {
+        return raw;
+    }
+    // Per open brace: whether it opened a struct body, and the packing set inside it.
+    let mut stack: Vec<(bool, Option<bool>)> = Vec::new();
+    // The packing to announce at file scope once the current top-level declaration ends.
+    let mut pending: Option<bool> = None;
+    let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
+    let mut member_start = false;
+    for (i, t) in raw.iter().enumerate() {
+        match &t.1 {
+            Tok::PackMatrix(rm) if !stack.is_empty() => {
+                if let Some(top) = stack.last_mut() {
+                    top.1 = Some(*rm);
+                }
+                pending = Some(*rm);
+                continue;
+            }
+            Tok::LBrace => {
+                // `struct Name [: Base] {`
+                let is_struct = out
+                    .iter()
+                    .rev()
+                    .take_while(|t| !matches!(t.1, Tok::Semi | Tok::LBrace | Tok::RBrace))
+                    .any(|t| matches!(t.1, Tok::Struct | Tok::CBuffer));
+                let inherited = stack.last().and_then(|s| s.1);
+                stack.push((is_struct, if is_struct { inherited } else { None }));
+                out.push(t.clone());
+                member_start = is_struct;
+                continue;
+            }
+            Tok::RBrace => {
+                stack.pop();
+                out.push(t.clone());
+                member_start = stack.last().is_some_and(|s| s.0);
+                // At file scope again: after `}` (a function) or `};` (a struct).
+                if stack.is_empty() {
+                    if let Some(rm) = pending {
+                        let next_is_semi = matches!(raw.get(i + 1), Some((_, Tok::Semi, _)));
+                        if !next_is_semi {
+                            out.push((t.2, Tok::PackMatrix(rm), t.2));
+                            pending = None;
+                        }
+                    }
+                }
+                continue;
+            }
+            Tok::Semi => {
+                out.push(t.clone());
+                if stack.is_empty() {
+                    if let Some(rm) = pending.take() {
+                        out.push((t.2, Tok::PackMatrix(rm), t.2));
+                    }
+                }
+                member_start = stack.last().is_some_and(|s| s.0);
+                continue;
+            }
+            _ => {}
+        }
+        if member_start {
+            member_start = false;
+            let explicit = matches!(t.1, Tok::RowMajor | Tok::ColumnMajor | Tok::Struct);
+            if let (Some((true, Some(rm))), false) = (stack.last(), explicit) {
+                let m = if *rm { Tok::RowMajor } else { Tok::ColumnMajor };
+                out.push((t.0, m, t.0));
+            }
+        }
+        out.push(t.clone());
+    }
+    out
+}
+
 /// Drops the interpolation modifiers (`nointerpolation`, `centroid`, `linear`, `noperspective`,
 /// `sample`) before a type: they shape pixel-shader inputs, which no stage here has. They are
 /// contextual keywords, so a variable named `linear` stays an identifier.
@@ -778,7 +856,7 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 .next()
                 .is_some_and(|last| last != n && user.contains(last))
     };
-    let raw = drop_interpolation_modifiers(drop_vk_attributes(raw));
+    let raw = relocate_pack_matrix(drop_interpolation_modifiers(drop_vk_attributes(raw)));
     let mut it = raw.into_iter().peekable();
     while let Some((l, t, r)) = it.next() {
         match t {
