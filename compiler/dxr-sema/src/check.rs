@@ -419,7 +419,14 @@ fn check_recursion(s: &mut Sema) {
     // 0 = unvisited, 1 = on the stack, 2 = done.
     let mut state = vec![0u8; n];
     let mut stack = Vec::new();
-    for f in 0..n {
+    // In source order of the definitions (a prototype's function is defined where its body is),
+    // so the cycle reported does not depend on which was declared first.
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&f| {
+        let sp = s.module.functions[f].span;
+        (sp.file, sp.start)
+    });
+    for f in order {
         if state[f] == 0 {
             dfs(s, f, &mut state, &mut stack);
         }
@@ -646,5 +653,45 @@ fn reads_in_block(b: &ir::Block, note: &mut dyn FnMut(&ir::Place)) {
             }
             _ => {}
         }
+    }
+}
+
+/// A function declared by a prototype and never defined may stay unused (DXC links only what
+/// the entries reach); called from an entry's call graph it is an error (E0253).
+pub(crate) fn undefined_prototypes(s: &mut Sema) {
+    if s.prototypes.is_empty() {
+        return;
+    }
+    let mut reached = vec![false; s.module.functions.len()];
+    let mut todo: Vec<ir::FuncId> = s.module.entries.iter().map(|e| e.func).collect();
+    let mut calls: Vec<(ir::FuncId, ir::FuncId, Span)> = Vec::new();
+    while let Some(f) = todo.pop() {
+        if std::mem::replace(&mut reached[f.0 as usize], true) {
+            continue;
+        }
+        for (callee, span) in &s.facts[f.0 as usize].calls {
+            calls.push((f, *callee, *span));
+            todo.push(*callee);
+        }
+    }
+    let mut undefined: Vec<(ir::FuncId, Span)> = calls
+        .iter()
+        .filter(|(_, callee, _)| s.prototypes.contains(callee))
+        .map(|(_, callee, span)| (*callee, *span))
+        .collect();
+    undefined.sort_by_key(|(_, span)| (span.file, span.start));
+    undefined.dedup_by_key(|(f, _)| *f);
+    for (f, span) in undefined {
+        let name = s.module.function(f).name.clone();
+        let decl = s.module.function(f).span;
+        s.error(
+            Diagnostic::error(
+                "E0253",
+                span,
+                format!("`{name}` is declared but never defined"),
+            )
+            .with_label("called here")
+            .with_secondary(decl, "declared here"),
+        );
     }
 }

@@ -875,10 +875,35 @@ impl<'a> Sema<'a> {
             defaults.push(p.default.as_ref());
         }
         let ret = ret.unwrap_or(ir::Type::Void);
-        // A prototype: the definition that follows provides the body.
-        f.body.as_ref()?;
-        let id = ir::FuncId(self.module.functions.len() as u32);
         let qname = self.qualify(&f.name.name);
+        // A prototype (`float f(float x);`) declares the function; the definition with the
+        // same parameter types, before or after it, gives the body (one function either way).
+        let same = |s: &Self| {
+            s.functions.get(&qname).and_then(|ids| {
+                ids.iter().copied().find(|id| {
+                    let sig = &s.signatures[id.0 as usize];
+                    sig.params.len() == params.len()
+                        && sig.params.iter().zip(&params).all(|(a, b)| a.ty == b.ty)
+                })
+            })
+        };
+        if let Some(id) = same(self) {
+            // A second prototype, or a prototype after the definition, adds nothing.
+            f.body.as_ref()?;
+            if self.prototypes.remove(&id) {
+                self.signatures[id.0 as usize].defaults = defaults;
+                self.signatures[id.0 as usize].span = f.name.span;
+                self.module.functions[id.0 as usize].span = f.span;
+                if this.is_none() {
+                    self.declare_entry(id, f, ok);
+                }
+                return Some(id);
+            }
+        }
+        let id = ir::FuncId(self.module.functions.len() as u32);
+        if f.body.is_none() {
+            self.prototypes.insert(id);
+        }
         self.module.functions.push(ir::Function {
             name: qname.clone(),
             params: params.clone(),
@@ -896,6 +921,8 @@ impl<'a> Sema<'a> {
             defaults,
         });
         self.functions.entry(qname).or_default().push(id);
+        // A prototype has no body to lower.
+        f.body.as_ref()?;
         if this.is_none() {
             self.declare_entry(id, f, ok);
         }

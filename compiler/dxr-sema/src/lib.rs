@@ -213,6 +213,8 @@ struct Sema<'a> {
     globals: HashMap<String, GlobalName>,
     consts: Vec<ConstDecl<'a>>,
     functions: HashMap<String, Vec<ir::FuncId>>,
+    /// Functions declared by a prototype whose definition has not been seen.
+    prototypes: HashSet<ir::FuncId>,
     signatures: Vec<Signature<'a>>,
     facts: Vec<FunctionFacts>,
     next_slot: u32,
@@ -284,6 +286,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         globals: HashMap::new(),
         consts: Vec::new(),
         functions: HashMap::new(),
+        prototypes: HashSet::new(),
         signatures: Vec::new(),
         facts: Vec::new(),
         next_slot: 0,
@@ -337,6 +340,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         }
     }
     check::check_module(&mut s);
+    check::undefined_prototypes(&mut s);
     Lowered {
         module: s.module,
         diagnostics: s.diags,
