@@ -37,9 +37,11 @@ impl<'a> Sema<'a> {
                     if self.expanding.contains(&c) {
                         return not_const(self);
                     }
-                    let init = self.consts[c].init;
+                    let (init, ns) = (self.consts[c].init, self.consts[c].ns.clone());
                     self.expanding.push(c);
+                    let ns = std::mem::replace(&mut self.cur_ns, ns);
                     let v = self.const_i64(init);
+                    self.cur_ns = ns;
                     self.expanding.pop();
                     v
                 }

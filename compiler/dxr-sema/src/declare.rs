@@ -751,6 +751,7 @@ impl<'a> Sema<'a> {
                     ty: ty.clone(),
                     init,
                     span: d.name.span,
+                    ns: self.cur_ns.clone(),
                 });
                 self.define_global(&d.name, GlobalName::Const(idx));
                 continue;

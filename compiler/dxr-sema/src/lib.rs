@@ -47,6 +47,8 @@ struct ConstDecl<'a> {
     ty: ir::Type,
     init: &'a ast::Expr,
     span: Span,
+    /// The namespace it is declared in: its initializer's names resolve there.
+    ns: String,
 }
 
 /// A function signature known before bodies are lowered.

@@ -780,6 +780,33 @@ fn relocate_pack_matrix(raw: Vec<Spanned>) -> Vec<Spanned> {
     out
 }
 
+/// C's spellings of the 32-bit integers: `unsigned int` (and a lone `unsigned`) is `uint`,
+/// `signed int` is `int`, as DXC takes them.
+fn c_integer_types(raw: Vec<Spanned>) -> Vec<Spanned> {
+    let mut out: Vec<Spanned> = Vec::with_capacity(raw.len());
+    let mut it = raw.into_iter().peekable();
+    while let Some((l, t, r)) = it.next() {
+        let spelled = match &t {
+            Tok::Ident(n) if n == "unsigned" => Some("uint"),
+            Tok::Ident(n) if n == "signed" => Some("int"),
+            _ => None,
+        };
+        let Some(ty) = spelled else {
+            out.push((l, t, r));
+            continue;
+        };
+        let mut end = r;
+        if let Some((_, Tok::Ident(n), nr)) = it.peek() {
+            if n == "int" {
+                end = *nr;
+                it.next();
+            }
+        }
+        out.push((l, Tok::Ident(ty.to_string()), end));
+    }
+    out
+}
+
 /// Drops the interpolation modifiers (`nointerpolation`, `centroid`, `linear`, `noperspective`,
 /// `sample`) before a type: they shape pixel-shader inputs, which no stage here has. They are
 /// contextual keywords, so a variable named `linear` stays an identifier.
@@ -856,6 +883,7 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 .next()
                 .is_some_and(|last| last != n && user.contains(last))
     };
+    let raw = c_integer_types(raw);
     let raw = relocate_pack_matrix(drop_interpolation_modifiers(drop_vk_attributes(raw)));
     let mut it = raw.into_iter().peekable();
     while let Some((l, t, r)) = it.next() {

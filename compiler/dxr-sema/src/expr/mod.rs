@@ -568,7 +568,9 @@ impl Sema<'_> {
                 let decl = self.consts[c].clone();
                 self.expanding.push(c);
                 cx.global_only += 1;
+                let ns = std::mem::replace(&mut self.cur_ns, decl.ns.clone());
                 let v = self.value(cx, decl.init);
+                self.cur_ns = ns;
                 cx.global_only -= 1;
                 self.expanding.pop();
                 match v.and_then(|v| self.coerce(cx, v, &decl.ty, decl.span)) {
