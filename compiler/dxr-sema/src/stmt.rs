@@ -549,15 +549,9 @@ impl Sema<'_> {
             }
             return;
         };
-        // A local resource refers to a binding chosen at run time (`Texture2D t = texs[i];`);
-        // `static` ones and acceleration structures stay at file scope.
-        if matches!(base, Type::Resource(_))
-            && (is_static
-                || matches!(
-                    base,
-                    Type::Resource(ir::ResourceType::AccelerationStructure)
-                ))
-        {
+        // A local resource refers to a binding chosen at run time (`Texture2D t = texs[i];`,
+        // `RaytracingAccelerationStructure s = GetTLAS(i);`); `static` ones stay at file scope.
+        if matches!(base, Type::Resource(_)) && is_static {
             self.error(
                 Diagnostic::error(
                     "E0202",

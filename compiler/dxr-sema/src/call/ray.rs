@@ -200,13 +200,13 @@ impl Sema<'_> {
             return Val::Poison;
         }
         let accel = match self.expr(cx, &args[0]) {
-            Val::Place(
-                ir::Place {
-                    root: ir::PlaceRoot::Global(g),
-                    ..
-                },
-                Type::Resource(ir::ResourceType::AccelerationStructure),
-            ) => Some(g),
+            // A binding, or one held in memory (a local, a field, a function's result).
+            Val::Place(p, Type::Resource(rt @ ir::ResourceType::AccelerationStructure)) => {
+                match self.materialize_resource(cx, p, &rt, args[0].span).root {
+                    ir::PlaceRoot::Global(g) => Some(g),
+                    _ => None,
+                }
+            }
             Val::Poison => None,
             _ => {
                 self.error(
@@ -358,13 +358,12 @@ impl Sema<'_> {
                     return Val::Poison;
                 }
                 accel = match self.expr(cx, &args[0]) {
-                    Val::Place(
-                        ir::Place {
-                            root: ir::PlaceRoot::Global(g),
-                            ..
-                        },
-                        Type::Resource(ir::ResourceType::AccelerationStructure),
-                    ) => Some(g),
+                    Val::Place(p, Type::Resource(rt @ ir::ResourceType::AccelerationStructure)) => {
+                        match self.materialize_resource(cx, p, &rt, args[0].span).root {
+                            ir::PlaceRoot::Global(g) => Some(g),
+                            _ => None,
+                        }
+                    }
                     Val::Poison => return Val::Poison,
                     _ => {
                         self.error(
