@@ -850,6 +850,16 @@ impl<'a> Sema<'a> {
                     // Bound to its argument's resource in this instance.
                     continue;
                 }
+                if self.resource_value_params.contains(&p.name.name) {
+                    // Passed as the binding it names (a resource held in memory by the caller).
+                    params.push(ir::Param {
+                        name: p.name.name.clone(),
+                        ty,
+                        kind: ir::ParamKind::In,
+                    });
+                    defaults.push(None);
+                    continue;
+                }
                 self.error(
                     Diagnostic::error(
                         "E0202",

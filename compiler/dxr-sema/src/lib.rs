@@ -191,9 +191,15 @@ struct Sema<'a> {
     /// Functions with resource parameters (instantiated per resource argument), by name.
     resource_fns: HashMap<String, Vec<FnTemplate<'a>>>,
     /// Their instances by name and resource arguments.
-    resource_instances: HashMap<(String, Vec<ir::GlobalId>), ir::FuncId>,
+    /// Instances of functions with resource parameters: by name, the bound parameters and
+    /// the parameters that take a binding held in memory.
+    #[allow(clippy::type_complexity)]
+    resource_instances: HashMap<(String, Vec<(String, ir::GlobalId)>, Vec<String>), ir::FuncId>,
     /// While declaring such an instance: its resource parameters' globals, by name.
     resource_params: Vec<(String, ir::GlobalId)>,
+    /// The resource parameters of the instance being declared that take the binding a caller
+    /// holds in memory (a local, a field, a run-time array element) instead of being bound.
+    resource_value_params: HashSet<String>,
     /// While lowering such an instance: the aliases its body sees.
     current_aliases: Vec<(String, ir::GlobalId, ir::Type)>,
     /// The next resource-array alias number (`textures[i]` with a run-time `i`).
@@ -276,6 +282,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         resource_fns: HashMap::new(),
         resource_instances: HashMap::new(),
         resource_params: Vec::new(),
+        resource_value_params: HashSet::new(),
         current_aliases: Vec::new(),
         next_alias: 0,
         instance_depth: 0,

@@ -114,18 +114,24 @@ impl<'a> Sema<'a> {
         qname: &str,
         t: &FnTemplate<'a>,
         args: Vec<(String, ir::GlobalId)>,
+        by_value: Vec<String>,
     ) -> Option<ir::FuncId> {
         let key = (
             qname.to_string(),
-            args.iter().map(|(_, g)| *g).collect::<Vec<_>>(),
+            args.iter()
+                .map(|(n, g)| (n.clone(), *g))
+                .collect::<Vec<_>>(),
+            by_value.clone(),
         );
         if let Some(id) = self.resource_instances.get(&key) {
             return Some(*id);
         }
         let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
         self.resource_params = args.clone();
+        self.resource_value_params = by_value.into_iter().collect();
         let id = self.declare_function(t.decl, None);
         self.resource_params.clear();
+        self.resource_value_params.clear();
         self.cur_ns = saved_ns;
         let id = id?;
         if let Some(v) = self.functions.get_mut(qname) {

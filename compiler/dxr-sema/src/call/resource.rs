@@ -24,6 +24,7 @@ impl Sema<'_> {
                 continue;
             }
             let mut bound = Vec::new();
+            let mut by_value = Vec::new();
             let mut rest = Vec::new();
             let mut rest_spans = Vec::new();
             let mut fits = true;
@@ -47,6 +48,23 @@ impl Sema<'_> {
                     {
                         bound.push((p.name.name.clone(), *g))
                     }
+                    // A resource the caller holds in memory (a local, a field, what a function
+                    // returned) or a run-time array element: passed as the binding it names.
+                    (true, Val::Place(q, t @ Type::Resource(_))) => {
+                        let place = match (q.root, q.path.is_empty()) {
+                            (ir::PlaceRoot::Global(g), true) => {
+                                let tmp = cx.temp(t.clone());
+                                let local = ir::Place::root(ir::PlaceRoot::Local(tmp));
+                                let slot = cx.push(ExprKind::ResourceSlot(g), Type::UINT, *s);
+                                cx.emit(ir::Stmt::Store(local.clone(), slot), *s);
+                                local
+                            }
+                            _ => q.clone(),
+                        };
+                        by_value.push(p.name.name.clone());
+                        rest.push(Val::Place(place, t.clone()));
+                        rest_spans.push(*s);
+                    }
                     (true, _) => fits = false,
                     (false, v) => {
                         rest.push(v.clone());
@@ -57,7 +75,7 @@ impl Sema<'_> {
             if !fits {
                 continue;
             }
-            let Some(fid) = self.instantiate_with_resources(&qname, f, bound) else {
+            let Some(fid) = self.instantiate_with_resources(&qname, f, bound, by_value) else {
                 return Val::Poison;
             };
             let n = rest.len();
