@@ -221,10 +221,25 @@ impl Sema<'_> {
         {
             return self.template_call(cx, name, &[], args, span);
         }
-        if self.lookup_functions(&name.name).is_none()
-            && self.lookup_resource_fns(&name.name).is_some()
-        {
-            return self.resource_fn_call(cx, name, args, span);
+        // Functions with resource parameters, alone or overloading plain ones: those are
+        // tried when no plain overload takes this many arguments.
+        if let Some((_, fns)) = self.lookup_resource_fns(&name.name) {
+            let plain = self.lookup_functions(&name.name);
+            let plain_fits = plain.as_ref().is_some_and(|ids| {
+                ids.iter().any(|f| {
+                    let sig = &self.signatures[f.0 as usize];
+                    let required = sig
+                        .defaults
+                        .iter()
+                        .rposition(|d| d.is_none())
+                        .map_or(0, |i| i + 1);
+                    (required..=sig.params.len()).contains(&args.len())
+                })
+            });
+            let resource_fits = fns.iter().any(|f| f.decl.params.len() == args.len());
+            if plain.is_none() || (!plain_fits && resource_fits) {
+                return self.resource_fn_call(cx, name, args, span);
+            }
         }
         // Inside a method, an inherited method the struct does not define itself is called on
         // `this` viewed as the base that defines it.

@@ -29,6 +29,21 @@ impl Sema<'_> {
             let mut rest_spans = Vec::new();
             let mut fits = true;
             for ((p, v), s) in f.decl.params.iter().zip(&vals).zip(&spans) {
+                // Overloads differ in their resources' kinds (`Texture2DArray` and
+                // `RWTexture2DArray`): an argument must have its parameter's.
+                if crate::is_resource_type_name(&p.ty.name.name) {
+                    let n = self.diags.len();
+                    let want = self.resolve_type(&p.ty);
+                    self.diags.truncate(n);
+                    let given = match v {
+                        Val::Place(_, t) => Some(t),
+                        _ => None,
+                    };
+                    if want.is_some() && given != want.as_ref() {
+                        fits = false;
+                        break;
+                    }
+                }
                 match (crate::is_resource_type_name(&p.ty.name.name), v) {
                     (
                         true,
