@@ -41,7 +41,8 @@ impl IncludeHandler for NoIncludes {
 /// Preprocessor settings.
 #[derive(Clone, Debug, Default)]
 pub struct PreprocessOptions {
-    /// `-D NAME=VALUE` definitions (`VALUE` empty for `-D NAME`, which defines it as 1).
+    /// `-D NAME=VALUE` definitions (`-D NAME` arrives as `NAME=1`; `-D NAME=` defines it
+    /// empty, as in C).
     pub defines: Vec<(String, String)>,
 }
 
@@ -134,7 +135,7 @@ pub fn preprocess(
         pp.define_text(n, v);
     }
     for (n, v) in &opts.defines {
-        pp.define_text(n, if v.is_empty() { "1" } else { v });
+        pp.define_text(n, v);
     }
     pp.run_file(file);
     Preprocessed {
@@ -638,6 +639,14 @@ impl Pp<'_> {
             i += 1;
         }
         let expanded = self.expand(resolved, &mut Vec::new());
+        if expanded.is_empty() {
+            // `#if X` after `-D X=`: DXC rejects a condition that expands to nothing.
+            self.diags.push(
+                Diagnostic::error("E0015", dspan, "`#if` with no expression")
+                    .with_label("the condition is empty, or its macros expand to nothing"),
+            );
+            return false;
+        }
         let mut p = CondParser {
             toks: &expanded,
             i: 0,

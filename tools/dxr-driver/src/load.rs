@@ -47,7 +47,8 @@ impl dxr_compiler::IncludeHandler for FsIncludes {
 pub fn parse_define(d: &str) -> (String, String) {
     match d.split_once('=') {
         Some((n, v)) => (n.to_string(), v.to_string()),
-        None => (d.to_string(), String::new()),
+        // `-D NAME` defines NAME as 1; `-D NAME=` defines it empty (C, DXC).
+        None => (d.to_string(), "1".to_string()),
     }
 }
 

@@ -797,3 +797,24 @@ fn byte_order_mark_and_latin1_comments_are_read() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("bom-latin1.hlsl:5:22"), "{err}");
 }
+
+/// `#if X` after `-D X=` is an error, as in DXC: the condition expands to nothing.
+#[test]
+fn empty_preprocessor_condition_is_an_error() {
+    let shader = temp("empty-if.hlsl");
+    std::fs::write(
+        &shader,
+        "#if FEATURE\nstatic const float k = 1;\n#endif\nRWStructuredBuffer<float> Out;\n[numthreads(1, 1, 1)] void CS() { Out[0] = 1; }\n",
+    )
+    .unwrap();
+    let path = shader.to_str().unwrap();
+    let (code, _, err) = dxr_run(&["check", "-D", "FEATURE=", path]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("error[E0015]: `#if` with no expression"),
+        "{err}"
+    );
+    assert!(err.contains("empty-if.hlsl:1:1"), "{err}");
+    let (code, _, err) = dxr_run(&["check", "-D", "FEATURE", path]);
+    assert_eq!(code, 0, "{err}");
+}
