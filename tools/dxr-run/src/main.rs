@@ -82,6 +82,10 @@ enum Command {
         /// How to print diagnostics.
         #[arg(long, value_enum, default_value = "human")]
         diagnostics_format: DiagFormat,
+        /// Report at most N errors (in source order; the rest are counted, not shown), so the
+        /// root cause is not buried under what follows from it.
+        #[arg(long, value_name = "N")]
+        error_limit: Option<usize>,
     },
     /// Print a shader's entry points, interface types and resource bindings.
     Reflect {
@@ -135,6 +139,7 @@ fn main() -> ExitCode {
             hlsl_version,
             werror,
             diagnostics_format,
+            error_limit,
         } => {
             if let Some(t) = &target {
                 let ok = t
@@ -158,6 +163,7 @@ fn main() -> ExitCode {
                 entry.as_deref(),
                 werror,
                 diagnostics_format,
+                error_limit,
             )
         }
         Command::Reflect {
@@ -503,6 +509,7 @@ fn check(
     entry: Option<&str>,
     werror: bool,
     format: DiagFormat,
+    error_limit: Option<usize>,
 ) -> i32 {
     let opts = dxr_compiler::Options {
         defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
@@ -598,6 +605,23 @@ fn check(
     }
     let any_error = all.iter().any(|(_, d)| d.iter().any(|d| d.is_error()));
     let any_warning = all.iter().any(|(_, d)| d.iter().any(|d| !d.is_error()));
+    // --error-limit: the first N errors over all files; what follows the last one is dropped.
+    let mut hidden = 0usize;
+    if let Some(limit) = error_limit {
+        let mut shown = 0usize;
+        for (_, diags) in &mut all {
+            let mut kept = Vec::new();
+            for d in diags.drain(..) {
+                if shown >= limit {
+                    hidden += d.is_error() as usize;
+                    continue;
+                }
+                shown += d.is_error() as usize;
+                kept.push(d);
+            }
+            *diags = kept;
+        }
+    }
     let f = format.report();
     match f {
         dxr_driver::report::Format::Json => println!("{:#}", dxr_driver::report::json(&all)),
@@ -612,6 +636,15 @@ fn check(
                 let _ = write!(err, "{}", dxr_driver::report::render_lines(f, s, d));
             }
         }
+    }
+    if hidden > 0 {
+        let _ = writeln!(
+            err,
+            "error: {hidden} more error{} not shown (--error-limit {}); {} in all",
+            if hidden == 1 { "" } else { "s" },
+            error_limit.unwrap_or(0),
+            hidden + error_limit.unwrap_or(0)
+        );
     }
     if io_error {
         3

@@ -818,3 +818,22 @@ fn empty_preprocessor_condition_is_an_error() {
     let (code, _, err) = dxr_run(&["check", "-D", "FEATURE", path]);
     assert_eq!(code, 0, "{err}");
 }
+
+/// `--error-limit N` shows the first N errors in source order and counts the rest.
+#[test]
+fn error_limit_shows_the_first_errors() {
+    let shader = temp("error-limit.hlsl");
+    std::fs::write(
+        &shader,
+        "RWStructuredBuffer<float> Out;\n[numthreads(1, 1, 1)]\nvoid CS() {\n    Out[0] = a;\n    Out[1] = b;\n    Out[2] = c;\n}\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&["check", "--error-limit", "1", shader.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cannot find `a`"), "{err}");
+    assert!(!err.contains("cannot find `b`"), "{err}");
+    assert!(
+        err.contains("error: 2 more errors not shown (--error-limit 1); 3 in all"),
+        "{err}"
+    );
+}
