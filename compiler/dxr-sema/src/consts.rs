@@ -47,6 +47,17 @@ impl<'a> Sema<'a> {
                 }
                 _ => not_const(self),
             },
+            // `sizeof(T)` of a type (a variable's size is not a constant here).
+            ast::ExprKind::SizeOf(t) => {
+                let before = self.diags.len();
+                match self.resolve_type(t) {
+                    Some(ty) => Some(self.module.size_of(&ty) as i64),
+                    None => {
+                        self.diags.truncate(before);
+                        not_const(self)
+                    }
+                }
+            }
             ast::ExprKind::Unary(op, a) => {
                 let v = self.const_i64(a)?;
                 match op {
