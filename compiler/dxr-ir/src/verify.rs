@@ -317,7 +317,7 @@ impl Verifier<'_> {
                 }
             }
             K::TextureLoad(g, c) => {
-                self.expect_resource(g.to_owned(), "a texel load", is_texture);
+                self.expect_resource(*g, "a texel load", is_texture);
                 self.expr(*c);
             }
             K::ResourceInfo(g, _) | K::ResourceSlot(g) => {

@@ -61,6 +61,16 @@ struct Signature<'a> {
     span: Span,
 }
 
+impl Signature<'_> {
+    /// How many arguments a call must give: the parameters before the trailing defaults.
+    fn required(&self) -> usize {
+        self.defaults
+            .iter()
+            .rposition(|d| d.is_none())
+            .map_or(0, |i| i + 1)
+    }
+}
+
 /// Facts sema records for the stage and call-graph checks.
 #[derive(Clone, Debug, Default)]
 pub struct FunctionFacts {

@@ -304,6 +304,16 @@ macro_rules! host_fn_type {
     };
 }
 
+/// Whether a host function of this kind takes the context and returns a status.
+macro_rules! host_fn_is_ctx {
+    (ctx) => {
+        true
+    };
+    (pure) => {
+        false
+    };
+}
+
 /// Generates [`HostFn`], [`HostTable`] and the signatures from one list, so the JIT's call and
 /// the runtime's function cannot disagree: both come from the same Rust types.
 macro_rules! host_functions {
@@ -329,7 +339,7 @@ macro_rules! host_functions {
             /// Whether the first argument is the invocation context and the result a status.
             pub fn is_runtime_call(self) -> bool {
                 match self {
-                    $(HostFn::$variant => stringify!($kind) == "ctx",)*
+                    $(HostFn::$variant => host_fn_is_ctx!($kind),)*
                 }
             }
 

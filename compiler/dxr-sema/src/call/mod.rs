@@ -228,12 +228,7 @@ impl Sema<'_> {
             let plain_fits = plain.as_ref().is_some_and(|ids| {
                 ids.iter().any(|f| {
                     let sig = &self.signatures[f.0 as usize];
-                    let required = sig
-                        .defaults
-                        .iter()
-                        .rposition(|d| d.is_none())
-                        .map_or(0, |i| i + 1);
-                    (required..=sig.params.len()).contains(&args.len())
+                    (sig.required()..=sig.params.len()).contains(&args.len())
                 })
             });
             let resource_fits = fns.iter().any(|f| f.decl.params.len() == args.len());
@@ -354,10 +349,7 @@ impl Sema<'_> {
             ) if path.is_empty() => return self.resource_method(cx, g, rt, m, args, span),
             // A resource held in a struct field or local: through an alias bound to it.
             Val::Place(p, Type::Resource(rt)) => {
-                let q = self.materialize_resource(cx, p, &rt, base.span);
-                let ir::PlaceRoot::Global(g) = q.root else {
-                    return Val::Poison;
-                };
+                let g = self.materialize_resource(cx, p, &rt, base.span);
                 return self.resource_method(cx, g, rt, m, args, span);
             }
             Val::Poison => return Val::Poison,
@@ -457,12 +449,6 @@ impl Sema<'_> {
         span: Span,
     ) -> Val {
         let given = vals.len();
-        let required = |s: &crate::Signature| {
-            s.defaults
-                .iter()
-                .rposition(|d| d.is_none())
-                .map_or(0, |i| i + 1)
-        };
         let arg_ty = |v: &Val| match v {
             Val::Value(_, t) | Val::Place(_, t) | Val::Texel(_, _, t) => Some(t.clone()),
             _ => None,
@@ -472,7 +458,7 @@ impl Sema<'_> {
             .iter()
             .filter(|f| {
                 let s = &self.signatures[f.0 as usize];
-                given <= s.params.len() && given >= required(s)
+                given <= s.params.len() && given >= s.required()
             })
             .max_by_key(|f| {
                 self.signatures[f.0 as usize]

@@ -202,10 +202,7 @@ impl Sema<'_> {
         let accel = match self.expr(cx, &args[0]) {
             // A binding, or one held in memory (a local, a field, a function's result).
             Val::Place(p, Type::Resource(rt @ ir::ResourceType::AccelerationStructure)) => {
-                match self.materialize_resource(cx, p, &rt, args[0].span).root {
-                    ir::PlaceRoot::Global(g) => Some(g),
-                    _ => None,
-                }
+                Some(self.materialize_resource(cx, p, &rt, args[0].span))
             }
             Val::Poison => None,
             _ => {
@@ -359,10 +356,7 @@ impl Sema<'_> {
                 }
                 accel = match self.expr(cx, &args[0]) {
                     Val::Place(p, Type::Resource(rt @ ir::ResourceType::AccelerationStructure)) => {
-                        match self.materialize_resource(cx, p, &rt, args[0].span).root {
-                            ir::PlaceRoot::Global(g) => Some(g),
-                            _ => None,
-                        }
+                        Some(self.materialize_resource(cx, p, &rt, args[0].span))
                     }
                     Val::Poison => return Val::Poison,
                     _ => {

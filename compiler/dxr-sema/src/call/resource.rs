@@ -380,48 +380,14 @@ impl Sema<'_> {
                     ));
                 }
                 let uv = cx.push(ExprKind::Compose(parts), f4, span);
-                let lod = if meth == M::SampleLevel {
-                    let Some(l) = self
-                        .value(cx, &args[2])
-                        .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
-                    else {
-                        return Val::Poison;
-                    };
-                    l
-                } else {
-                    for a in &args[2..] {
-                        let _ = self.value(cx, a);
-                    }
-                    cx.push(
-                        ExprKind::Literal(ir::Literal::Float(0.0)),
-                        Type::FLOAT,
-                        span,
-                    )
-                };
-                let f4 = Type::vec(ScalarKind::Float, 4);
-                let s = cx.push(
-                    ExprKind::Sample {
-                        texture: g,
-                        sampler,
-                        uv,
-                        lod,
-                    },
-                    f4,
+                self.sample_level(
+                    cx,
+                    (g, sampler, uv),
+                    meth == M::SampleLevel,
+                    &args[2..],
+                    (k, n),
                     span,
-                );
-                let t = Type::vec(ScalarKind::Float, n);
-                let s = if n < 4 {
-                    cx.push(ExprKind::Swizzle(s, (0..n).collect()), t.clone(), span)
-                } else {
-                    s
-                };
-                let rt = Type::vec(k, n);
-                let s = if k != ScalarKind::Float {
-                    cx.push(ExprKind::Convert(s), rt.clone(), span)
-                } else {
-                    s
-                };
-                Val::Value(s, rt)
+                )
             }
             // [policy] Gather reads one 2D level; arrays and cubes are outside the subset.
             M::Gather | M::GatherRed | M::GatherGreen | M::GatherBlue | M::GatherAlpha => {
@@ -744,49 +710,15 @@ impl Sema<'_> {
                         else {
                             return Val::Poison;
                         };
-                        // [policy] Textures have one mip level, so SampleGrad samples level 0.
-                        let lod = if meth == M::SampleLevel {
-                            let Some(l) = self
-                                .value(cx, &args[2])
-                                .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
-                            else {
-                                return Val::Poison;
-                            };
-                            l
-                        } else {
-                            for a in &args[2..want] {
-                                let _ = self.value(cx, a);
-                            }
-                            cx.push(
-                                ExprKind::Literal(ir::Literal::Float(0.0)),
-                                Type::FLOAT,
-                                span,
-                            )
-                        };
-                        let f4 = Type::vec(ScalarKind::Float, 4);
-                        let s = cx.push(
-                            ExprKind::Sample {
-                                texture: g,
-                                sampler,
-                                uv,
-                                lod,
-                            },
-                            f4,
+                        let level = meth == M::SampleLevel;
+                        self.sample_level(
+                            cx,
+                            (g, sampler, uv),
+                            level,
+                            &args[2..want],
+                            (*k, *n),
                             span,
-                        );
-                        let t = Type::vec(ScalarKind::Float, *n);
-                        let s = if *n < 4 {
-                            cx.push(ExprKind::Swizzle(s, (0..*n).collect()), t.clone(), span)
-                        } else {
-                            s
-                        };
-                        let rt = Type::vec(*k, *n);
-                        let s = if *k != ScalarKind::Float {
-                            cx.push(ExprKind::Convert(s), rt.clone(), span)
-                        } else {
-                            s
-                        };
-                        Val::Value(s, rt)
+                        )
                     }
                     _ => unknown(self),
                 }
@@ -795,17 +727,71 @@ impl Sema<'_> {
         }
     }
 
+    /// `SampleLevel` / `SampleGrad` once the texture, sampler and coordinates are known:
+    /// `rest` is the level, or SampleGrad's gradients (evaluated, then unused: [policy]
+    /// textures have one mip level, so SampleGrad samples level 0); the float4 sample becomes
+    /// the texel type `k`×`n`.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_level(
+        &mut self,
+        cx: &mut FnCx,
+        (texture, sampler, uv): (ir::GlobalId, ir::GlobalId, ir::ExprId),
+        level: bool,
+        rest: &[ast::Expr],
+        (k, n): (ScalarKind, u8),
+        span: Span,
+    ) -> Val {
+        let lod = if level {
+            let Some(l) = self
+                .value(cx, &rest[0])
+                .and_then(|v| self.coerce(cx, v, &Type::FLOAT, rest[0].span))
+            else {
+                return Val::Poison;
+            };
+            l
+        } else {
+            for a in rest {
+                let _ = self.value(cx, a);
+            }
+            cx.push(
+                ExprKind::Literal(ir::Literal::Float(0.0)),
+                Type::FLOAT,
+                span,
+            )
+        };
+        let f4 = Type::vec(ScalarKind::Float, 4);
+        let s = cx.push(
+            ExprKind::Sample {
+                texture,
+                sampler,
+                uv,
+                lod,
+            },
+            f4,
+            span,
+        );
+        let t = Type::vec(ScalarKind::Float, n);
+        let s = if n < 4 {
+            cx.push(ExprKind::Swizzle(s, (0..n).collect()), t, span)
+        } else {
+            s
+        };
+        let rt = Type::vec(k, n);
+        let s = if k != ScalarKind::Float {
+            cx.push(ExprKind::Convert(s), rt.clone(), span)
+        } else {
+            s
+        };
+        Val::Value(s, rt)
+    }
+
     /// A sampling method's `SamplerState` argument.
     pub(super) fn sampler_arg(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<ir::GlobalId> {
         match self.expr(cx, e) {
+            // A binding, or a sampler held in memory (a local, a field, what a function
+            // returned): bound through an alias.
             Val::Place(p, Type::Resource(rt @ ir::ResourceType::Sampler)) => {
-                // A binding, or a sampler held in memory (a local, a field, what a function
-                // returned): bound through an alias.
-                let p = self.materialize_resource(cx, p, &rt, e.span);
-                match p.root {
-                    ir::PlaceRoot::Global(s) => Some(s),
-                    _ => None,
-                }
+                Some(self.materialize_resource(cx, p, &rt, e.span))
             }
             Val::Poison => None,
             _ => {

@@ -676,8 +676,11 @@ impl Sema<'_> {
             Val::Place(p, Type::Resource(rt))
                 if !(matches!(p.root, ir::PlaceRoot::Global(_)) && p.path.is_empty()) =>
             {
-                let q = self.materialize_resource(cx, p, &rt, span);
-                Val::Place(q, Type::Resource(rt))
+                let g = self.materialize_resource(cx, p, &rt, span);
+                Val::Place(
+                    ir::Place::root(ir::PlaceRoot::Global(g)),
+                    Type::Resource(rt),
+                )
             }
             b => b,
         };

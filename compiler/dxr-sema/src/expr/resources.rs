@@ -65,9 +65,9 @@ impl Sema<'_> {
         p: ir::Place,
         rt: &ir::ResourceType,
         span: Span,
-    ) -> ir::Place {
-        if matches!(p.root, ir::PlaceRoot::Global(_)) && p.path.is_empty() {
-            return p;
+    ) -> ir::GlobalId {
+        if let (ir::PlaceRoot::Global(g), true) = (p.root, p.path.is_empty()) {
+            return g;
         }
         let stored = cx.push(ExprKind::Load(p), Type::UINT, span);
         let one = cx.push(ExprKind::Literal(ir::Literal::Uint(1)), Type::UINT, span);
@@ -77,15 +77,14 @@ impl Sema<'_> {
             span,
         );
         let count = self.binding_slots();
-        let g = self.bind_alias(
+        self.bind_alias(
             cx,
             "(resource in memory)".into(),
             rt,
             (0, count),
             index,
             span,
-        );
-        ir::Place::root(ir::PlaceRoot::Global(g))
+        )
     }
 
     /// A resource global whose binding slot is chosen at run time: `first + index` among
