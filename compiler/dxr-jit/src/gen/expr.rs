@@ -183,19 +183,7 @@ impl Gen<'_, '_> {
             ExprKind::RawLoad(g, addr) => {
                 let a = self.expr(*addr)?;
                 let (ptr, ok) = self.raw_address(*g, a, self.m.size_of(&ty))?;
-                let done = self.b.create_block();
-                let vt = value_type(&ty).unwrap_or(types::I32);
-                self.b.append_block_param(done, vt);
-                let then = self.b.create_block();
-                let z = self.zero(&ty)?;
-                self.b
-                    .ins()
-                    .brif(ok, then, &[], done, &[BlockArg::Value(z)]);
-                self.b.switch_to_block(then);
-                let v = self.load_value(&ty, ptr, 0)?;
-                self.b.ins().jump(done, &[BlockArg::Value(v)]);
-                self.b.switch_to_block(done);
-                Ok(self.b.block_params(done)[0])
+                self.load_if(&ty, ptr, ok, types::I32)
             }
             ExprKind::Gather {
                 texture,
@@ -255,19 +243,7 @@ impl Gen<'_, '_> {
             ExprKind::TextureLoad(g, coord) => {
                 let c = self.expr(*coord)?;
                 let (addr, inb, _) = self.texel(*g, c)?;
-                let done = self.b.create_block();
-                let vt = value_type(&ty).unwrap_or(types::F32X4);
-                self.b.append_block_param(done, vt);
-                let then = self.b.create_block();
-                let z = self.zero(&ty)?;
-                self.b
-                    .ins()
-                    .brif(inb, then, &[], done, &[BlockArg::Value(z)]);
-                self.b.switch_to_block(then);
-                let v = self.load_value(&ty, addr, 0)?;
-                self.b.ins().jump(done, &[BlockArg::Value(v)]);
-                self.b.switch_to_block(done);
-                Ok(self.b.block_params(done)[0])
+                self.load_if(&ty, addr, inb, types::F32X4)
             }
         }
     }

@@ -349,4 +349,29 @@ impl Gen<'_, '_> {
         }
         Ok(())
     }
+
+    /// A value of type `ty` loaded from `addr` when `ok`, else zero: the bounds-checked read
+    /// of raw buffer words and texels. `fallback` is the block parameter's type when `ty` has
+    /// no value type of its own.
+    pub(super) fn load_if(
+        &mut self,
+        ty: &Type,
+        addr: Value,
+        ok: Value,
+        fallback: cl::Type,
+    ) -> R<Value> {
+        let done = self.b.create_block();
+        let vt = value_type(ty).unwrap_or(fallback);
+        self.b.append_block_param(done, vt);
+        let then = self.b.create_block();
+        let z = self.zero(ty)?;
+        self.b
+            .ins()
+            .brif(ok, then, &[], done, &[BlockArg::Value(z)]);
+        self.b.switch_to_block(then);
+        let v = self.load_value(ty, addr, 0)?;
+        self.b.ins().jump(done, &[BlockArg::Value(v)]);
+        self.b.switch_to_block(done);
+        Ok(self.b.block_params(done)[0])
+    }
 }
