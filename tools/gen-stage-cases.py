@@ -4,6 +4,10 @@
 # allowed. Run from the repository root: python3 tools/gen-stage-cases.py
 import re, os
 rows=[]
+SIGS={}
+for line in open('runtime/dxr-abi/src/intrinsics.rs'):
+    m=re.match(r'\s*(\w+): wave\("([^"]*)"', line)
+    if m: SIGS[m.group(1)]=m.group(2)
 for line in open('spec/stages.md'):
     if not line.startswith('| `'): continue
     cells=[c.strip() for c in line.strip().strip('|').split('|')]
@@ -37,6 +41,15 @@ def call_line(name, ret):
         return pre, line, line.index('gs')+1, 2
     elif name.endswith('Barrier') or name.endswith('WithGroupSync'):
         pre=''; line='    %s();'%name
+    elif name.startswith('Wave') or name.startswith('Quad'):
+        # Operands from the signature: bool, a value (uint), a lane index, a uint4 mask.
+        sig=SIGS[name]
+        params=sig[sig.index('(')+1:sig.rindex(')')]
+        args=[]
+        for p in [p.strip() for p in params.split(',') if p.strip()]:
+            args.append({'bool':'true','T':'1u','uint4':'uint4(1, 0, 0, 0)'}.get(p.split()[0], '0u'))
+        r={'T':'uint'}.get(ret, ret)
+        pre=''; line='    %s v = %s(%s);'%(r, name, ', '.join(args))
     elif name=='RayQuery':
         pre='    RayDesc rq{k} = (RayDesc)0;\n    RayQuery<RAY_FLAG_NONE> query{k};\n'
         line='    query{k}.TraceRayInline(scene, 0, 0xFF, rq{k});'

@@ -23,12 +23,10 @@ void CS() {
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
 //  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types
-    float w = WaveActiveSum(1.0);
-//            ^^^^^^^^^^^^^ error[E0211]: `WaveActiveSum` is not supported yet
-//            = wave intrinsics are not simulated: each invocation runs alone
+    float w = 1.0;
     float dx = ddx(w);
 //             ^^^ error[E0211]: `ddx` is not supported yet
-//             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have
+//             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations: ray-tracing shaders have none, and compute-shader derivatives (SM 6.6) are not simulated
     Out[2] = textures[1].SampleLevel(S, float2(0, 0), 0).x;
     Out[3] = textures[0].CalculateLevelOfDetail(S, float2(0, 0));
 //                       ^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `CalculateLevelOfDetail` is not supported yet

@@ -102,6 +102,8 @@ pub struct TestFile {
     pub loop_limit: Option<u64>,
     /// `//@ expect-counter: NAME = N`: a structured buffer's hidden counter after the run.
     pub counters: Vec<(String, u32)>,
+    /// `//@ wave-size: N`
+    pub wave_size: Option<u32>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -143,6 +145,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut trace = None;
     let mut loop_limit = None;
     let mut counters = Vec::new();
+    let mut wave_size = None;
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -284,6 +287,13 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                             .map_err(|_| format!("line {n}: loop-limit: N"))?,
                     )
                 }
+                "wave-size" => {
+                    wave_size = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: wave-size: N"))?,
+                    )
+                }
                 "printf-limit" => {
                     print_limit = Some(
                         value
@@ -367,6 +377,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         trace,
         loop_limit,
         counters,
+        wave_size,
     })
 }
 
@@ -477,6 +488,7 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         print_filter: t.print_filter.or(t.trace),
         trace: t.trace,
         loop_limit: t.loop_limit,
+        wave_size: t.wave_size,
         ..Default::default()
     };
     let r = match dxr_driver::render(&run, &opts) {

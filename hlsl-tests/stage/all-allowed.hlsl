@@ -18,6 +18,33 @@ void Entry_raygeneration() {
     RayQuery<RAY_FLAG_NONE> query4;
     query4.TraceRayInline(scene, 0, 0xFF, rq4);
     printf("%d", 1);
+    uint v6 = WaveGetLaneCount();
+    uint v7 = WaveGetLaneIndex();
+    bool v8 = WaveIsFirstLane();
+    bool v9 = WaveActiveAnyTrue(true);
+    bool v10 = WaveActiveAllTrue(true);
+    uint4 v11 = WaveActiveBallot(true);
+    uint v12 = WaveReadLaneFirst(1u);
+    uint v13 = WaveReadLaneAt(1u, 0u);
+    bool v14 = WaveActiveAllEqual(1u);
+    uint v15 = WaveActiveCountBits(true);
+    uint v16 = WaveActiveSum(1u);
+    uint v17 = WaveActiveProduct(1u);
+    uint v18 = WaveActiveMin(1u);
+    uint v19 = WaveActiveMax(1u);
+    uint v20 = WaveActiveBitAnd(1u);
+    uint v21 = WaveActiveBitOr(1u);
+    uint v22 = WaveActiveBitXor(1u);
+    uint v23 = WavePrefixCountBits(true);
+    uint v24 = WavePrefixSum(1u);
+    uint v25 = WavePrefixProduct(1u);
+    uint4 v26 = WaveMatch(1u);
+    uint v27 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v28 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v29 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v30 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v31 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v32 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
 }
 
 [shader("intersection")]
@@ -48,6 +75,33 @@ void Entry_intersection() {
     RayQuery<RAY_FLAG_NONE> query20;
     query20.TraceRayInline(scene, 0, 0xFF, rq20);
     printf("%d", 1);
+    uint v22 = WaveGetLaneCount();
+    uint v23 = WaveGetLaneIndex();
+    bool v24 = WaveIsFirstLane();
+    bool v25 = WaveActiveAnyTrue(true);
+    bool v26 = WaveActiveAllTrue(true);
+    uint4 v27 = WaveActiveBallot(true);
+    uint v28 = WaveReadLaneFirst(1u);
+    uint v29 = WaveReadLaneAt(1u, 0u);
+    bool v30 = WaveActiveAllEqual(1u);
+    uint v31 = WaveActiveCountBits(true);
+    uint v32 = WaveActiveSum(1u);
+    uint v33 = WaveActiveProduct(1u);
+    uint v34 = WaveActiveMin(1u);
+    uint v35 = WaveActiveMax(1u);
+    uint v36 = WaveActiveBitAnd(1u);
+    uint v37 = WaveActiveBitOr(1u);
+    uint v38 = WaveActiveBitXor(1u);
+    uint v39 = WavePrefixCountBits(true);
+    uint v40 = WavePrefixSum(1u);
+    uint v41 = WavePrefixProduct(1u);
+    uint4 v42 = WaveMatch(1u);
+    uint v43 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v44 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v45 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v46 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v47 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v48 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
 }
 
 [shader("anyhit")]
@@ -79,6 +133,33 @@ void Entry_anyhit(inout P p, in A a) {
     RayQuery<RAY_FLAG_NONE> query22;
     query22.TraceRayInline(scene, 0, 0xFF, rq22);
     printf("%d", 1);
+    uint v24 = WaveGetLaneCount();
+    uint v25 = WaveGetLaneIndex();
+    bool v26 = WaveIsFirstLane();
+    bool v27 = WaveActiveAnyTrue(true);
+    bool v28 = WaveActiveAllTrue(true);
+    uint4 v29 = WaveActiveBallot(true);
+    uint v30 = WaveReadLaneFirst(1u);
+    uint v31 = WaveReadLaneAt(1u, 0u);
+    bool v32 = WaveActiveAllEqual(1u);
+    uint v33 = WaveActiveCountBits(true);
+    uint v34 = WaveActiveSum(1u);
+    uint v35 = WaveActiveProduct(1u);
+    uint v36 = WaveActiveMin(1u);
+    uint v37 = WaveActiveMax(1u);
+    uint v38 = WaveActiveBitAnd(1u);
+    uint v39 = WaveActiveBitOr(1u);
+    uint v40 = WaveActiveBitXor(1u);
+    uint v41 = WavePrefixCountBits(true);
+    uint v42 = WavePrefixSum(1u);
+    uint v43 = WavePrefixProduct(1u);
+    uint4 v44 = WaveMatch(1u);
+    uint v45 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v46 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v47 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v48 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v49 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v50 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
 }
 
 [shader("closesthit")]
@@ -111,6 +192,33 @@ void Entry_closesthit(inout P p, in A a) {
     RayQuery<RAY_FLAG_NONE> query22;
     query22.TraceRayInline(scene, 0, 0xFF, rq22);
     printf("%d", 1);
+    uint v24 = WaveGetLaneCount();
+    uint v25 = WaveGetLaneIndex();
+    bool v26 = WaveIsFirstLane();
+    bool v27 = WaveActiveAnyTrue(true);
+    bool v28 = WaveActiveAllTrue(true);
+    uint4 v29 = WaveActiveBallot(true);
+    uint v30 = WaveReadLaneFirst(1u);
+    uint v31 = WaveReadLaneAt(1u, 0u);
+    bool v32 = WaveActiveAllEqual(1u);
+    uint v33 = WaveActiveCountBits(true);
+    uint v34 = WaveActiveSum(1u);
+    uint v35 = WaveActiveProduct(1u);
+    uint v36 = WaveActiveMin(1u);
+    uint v37 = WaveActiveMax(1u);
+    uint v38 = WaveActiveBitAnd(1u);
+    uint v39 = WaveActiveBitOr(1u);
+    uint v40 = WaveActiveBitXor(1u);
+    uint v41 = WavePrefixCountBits(true);
+    uint v42 = WavePrefixSum(1u);
+    uint v43 = WavePrefixProduct(1u);
+    uint4 v44 = WaveMatch(1u);
+    uint v45 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v46 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v47 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v48 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v49 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v50 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
 }
 
 [shader("miss")]
@@ -130,6 +238,33 @@ void Entry_miss(inout P p) {
     RayQuery<RAY_FLAG_NONE> query9;
     query9.TraceRayInline(scene, 0, 0xFF, rq9);
     printf("%d", 1);
+    uint v11 = WaveGetLaneCount();
+    uint v12 = WaveGetLaneIndex();
+    bool v13 = WaveIsFirstLane();
+    bool v14 = WaveActiveAnyTrue(true);
+    bool v15 = WaveActiveAllTrue(true);
+    uint4 v16 = WaveActiveBallot(true);
+    uint v17 = WaveReadLaneFirst(1u);
+    uint v18 = WaveReadLaneAt(1u, 0u);
+    bool v19 = WaveActiveAllEqual(1u);
+    uint v20 = WaveActiveCountBits(true);
+    uint v21 = WaveActiveSum(1u);
+    uint v22 = WaveActiveProduct(1u);
+    uint v23 = WaveActiveMin(1u);
+    uint v24 = WaveActiveMax(1u);
+    uint v25 = WaveActiveBitAnd(1u);
+    uint v26 = WaveActiveBitOr(1u);
+    uint v27 = WaveActiveBitXor(1u);
+    uint v28 = WavePrefixCountBits(true);
+    uint v29 = WavePrefixSum(1u);
+    uint v30 = WavePrefixProduct(1u);
+    uint4 v31 = WaveMatch(1u);
+    uint v32 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v33 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v34 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v35 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v36 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v37 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
 }
 
 [shader("callable")]
@@ -142,6 +277,33 @@ void Entry_callable(inout P p) {
     RayQuery<RAY_FLAG_NONE> query3;
     query3.TraceRayInline(scene, 0, 0xFF, rq3);
     printf("%d", 1);
+    uint v5 = WaveGetLaneCount();
+    uint v6 = WaveGetLaneIndex();
+    bool v7 = WaveIsFirstLane();
+    bool v8 = WaveActiveAnyTrue(true);
+    bool v9 = WaveActiveAllTrue(true);
+    uint4 v10 = WaveActiveBallot(true);
+    uint v11 = WaveReadLaneFirst(1u);
+    uint v12 = WaveReadLaneAt(1u, 0u);
+    bool v13 = WaveActiveAllEqual(1u);
+    uint v14 = WaveActiveCountBits(true);
+    uint v15 = WaveActiveSum(1u);
+    uint v16 = WaveActiveProduct(1u);
+    uint v17 = WaveActiveMin(1u);
+    uint v18 = WaveActiveMax(1u);
+    uint v19 = WaveActiveBitAnd(1u);
+    uint v20 = WaveActiveBitOr(1u);
+    uint v21 = WaveActiveBitXor(1u);
+    uint v22 = WavePrefixCountBits(true);
+    uint v23 = WavePrefixSum(1u);
+    uint v24 = WavePrefixProduct(1u);
+    uint4 v25 = WaveMatch(1u);
+    uint v26 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v27 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v28 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v29 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v30 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v31 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
 }
 
 [shader("compute")]
@@ -159,4 +321,37 @@ void Entry_compute() {
     DeviceMemoryBarrierWithGroupSync();
     AllMemoryBarrier();
     AllMemoryBarrierWithGroupSync();
+    uint v9 = WaveGetLaneCount();
+    uint v10 = WaveGetLaneIndex();
+    bool v11 = WaveIsFirstLane();
+    bool v12 = WaveActiveAnyTrue(true);
+    bool v13 = WaveActiveAllTrue(true);
+    uint4 v14 = WaveActiveBallot(true);
+    uint v15 = WaveReadLaneFirst(1u);
+    uint v16 = WaveReadLaneAt(1u, 0u);
+    bool v17 = WaveActiveAllEqual(1u);
+    uint v18 = WaveActiveCountBits(true);
+    uint v19 = WaveActiveSum(1u);
+    uint v20 = WaveActiveProduct(1u);
+    uint v21 = WaveActiveMin(1u);
+    uint v22 = WaveActiveMax(1u);
+    uint v23 = WaveActiveBitAnd(1u);
+    uint v24 = WaveActiveBitOr(1u);
+    uint v25 = WaveActiveBitXor(1u);
+    uint v26 = WavePrefixCountBits(true);
+    uint v27 = WavePrefixSum(1u);
+    uint v28 = WavePrefixProduct(1u);
+    uint4 v29 = WaveMatch(1u);
+    uint v30 = WaveMultiPrefixSum(1u, uint4(1, 0, 0, 0));
+    uint v31 = WaveMultiPrefixProduct(1u, uint4(1, 0, 0, 0));
+    uint v32 = WaveMultiPrefixCountBits(true, uint4(1, 0, 0, 0));
+    uint v33 = WaveMultiPrefixBitAnd(1u, uint4(1, 0, 0, 0));
+    uint v34 = WaveMultiPrefixBitOr(1u, uint4(1, 0, 0, 0));
+    uint v35 = WaveMultiPrefixBitXor(1u, uint4(1, 0, 0, 0));
+    uint v36 = QuadReadAcrossX(1u);
+    uint v37 = QuadReadAcrossY(1u);
+    uint v38 = QuadReadAcrossDiagonal(1u);
+    uint v39 = QuadReadLaneAt(1u, 0u);
+    bool v40 = QuadAny(true);
+    bool v41 = QuadAll(true);
 }

@@ -214,23 +214,6 @@ fn elem(ty: &ir::Type) -> Option<ElemType> {
     })
 }
 
-/// Whether `f` or a function it calls has a `…WithGroupSync` barrier.
-fn syncs_group(m: &ir::Module, f: ir::FuncId, seen: &mut Vec<ir::FuncId>) -> bool {
-    fn block(m: &ir::Module, b: &ir::Block, seen: &mut Vec<ir::FuncId>) -> bool {
-        b.iter().any(|(st, _)| match st {
-            ir::Stmt::Barrier { sync, .. } => *sync,
-            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => block(m, a, seen) || block(m, b, seen),
-            ir::Stmt::Call(callee, ..) => syncs_group(m, *callee, seen),
-            _ => false,
-        })
-    }
-    if seen.contains(&f) {
-        return false;
-    }
-    seen.push(f);
-    block(m, &m.function(f).body, seen)
-}
-
 fn trace_payload_types(m: &ir::Module, b: &ir::Block, out: &mut Vec<StructLayoutInfo>) {
     for (st, _) in b {
         match st {
@@ -267,15 +250,7 @@ const FLOAT4: ElemType = ElemType {
 };
 
 fn elem_scalar(s: ir::ScalarKind) -> ElemScalar {
-    match s {
-        ir::ScalarKind::Float => ElemScalar::Float,
-        ir::ScalarKind::Int => ElemScalar::Int,
-        ir::ScalarKind::Uint => ElemScalar::Uint,
-        ir::ScalarKind::Bool => ElemScalar::Bool,
-        ir::ScalarKind::Double => ElemScalar::Double,
-        ir::ScalarKind::Int64 => ElemScalar::Int64,
-        ir::ScalarKind::Uint64 => ElemScalar::Uint64,
-    }
+    s.elem()
 }
 
 /// The structure of a buffer element type; its matrices are stored column by column unless
@@ -496,6 +471,11 @@ pub fn compile_files_with(
                 .with_note("this is a compiler bug: please report it with the shader"),
         ]
     })?;
+    let syncs = m.functions_reaching(|s| matches!(s, ir::Stmt::Barrier { sync: true, .. }));
+    let waves = m.functions_reaching(|s| match s {
+        ir::Stmt::Wave { op, .. } => op.needs_lanes(),
+        _ => false,
+    });
     let entries = m
         .entries
         .iter()
@@ -520,7 +500,13 @@ pub fn compile_files_with(
                 // The block is module-wide: an entry that never touches it still gets it
                 // zeroed when another entry of the library declares groupshared memory.
                 groupshared_size: if rt { 0 } else { m.groupshared_size },
-                group_sync: !rt && syncs_group(&m, e.func, &mut Vec::new()),
+                group_sync: !rt && syncs[e.func.0 as usize],
+                // Outside the launch stages each invocation is a wave of its own.
+                waves: matches!(
+                    e.stage,
+                    dxr_abi::Stage::Compute | dxr_abi::Stage::RayGeneration
+                ) && waves[e.func.0 as usize],
+                wave_size: e.wave_size,
                 func: c.func,
             }
         })

@@ -40,6 +40,20 @@ pub enum ScalarKind {
 }
 
 impl ScalarKind {
+    /// The kind as the runtime sees it in memory.
+    pub fn elem(self) -> dxr_abi::ElemScalar {
+        use dxr_abi::ElemScalar as E;
+        match self {
+            ScalarKind::Float => E::Float,
+            ScalarKind::Int => E::Int,
+            ScalarKind::Uint => E::Uint,
+            ScalarKind::Bool => E::Bool,
+            ScalarKind::Double => E::Double,
+            ScalarKind::Int64 => E::Int64,
+            ScalarKind::Uint64 => E::Uint64,
+        }
+    }
+
     /// The HLSL name.
     pub fn name(self) -> &'static str {
         match self {
@@ -856,6 +870,18 @@ pub enum Stmt {
         /// Where the result goes.
         result: Option<LocalId>,
     },
+    /// A wave or quad intrinsic (`WaveActiveSum(x)`, `QuadReadAcrossX(x)`, …): the lanes of
+    /// the wave that reach it together exchange values; a statement because it synchronises.
+    Wave {
+        /// The intrinsic (of kind [`dxr_abi::IntrinsicKind::Wave`]).
+        op: dxr_abi::Intrinsic,
+        /// The value operand (a scalar or vector), when it takes one.
+        value: Option<ExprId>,
+        /// The lane index (`uint`) or lane mask (`uint4`), when it takes one.
+        extra: Option<ExprId>,
+        /// The local that receives the result.
+        result: LocalId,
+    },
     /// `CallShader(index, param)`.
     CallShader {
         /// ShaderIndex
@@ -935,6 +961,9 @@ pub struct EntryPoint {
     pub func: FuncId,
     /// `[numthreads(x, y, z)]` of a compute entry (`[1, 1, 1]` otherwise).
     pub numthreads: [u32; 3],
+    /// `[WaveSize(N)]` or `[WaveSize(min, max[, preferred])]` of a compute entry: the wave
+    /// sizes it accepts, `(min, max)`.
+    pub wave_size: Option<(u32, u32)>,
     /// For a compute entry: the system value each parameter receives, in parameter order.
     pub compute_inputs: Vec<dxr_abi::ComputeInput>,
 }
@@ -990,6 +1019,49 @@ pub struct Module {
 }
 
 impl Module {
+    /// For each function (by index): whether it, or a function it calls, has a statement for
+    /// which `pred` holds (`…WithGroupSync` barriers, wave intrinsics).
+    pub fn functions_reaching(&self, pred: impl Fn(&Stmt) -> bool) -> Vec<bool> {
+        fn scan(b: &Block, pred: &dyn Fn(&Stmt) -> bool, calls: &mut Vec<u32>) -> bool {
+            let mut hit = false;
+            for (s, _) in b {
+                hit |= pred(s);
+                match s {
+                    Stmt::If(_, a, b) | Stmt::Loop(a, b) => {
+                        hit |= scan(a, pred, calls);
+                        hit |= scan(b, pred, calls);
+                    }
+                    Stmt::Call(f, ..) => calls.push(f.0),
+                    _ => {}
+                }
+            }
+            hit
+        }
+        let mut calls = vec![Vec::new(); self.functions.len()];
+        let mut reach: Vec<bool> = self
+            .functions
+            .iter()
+            .zip(&mut calls)
+            .map(|(f, c)| scan(&f.body, &pred, c))
+            .collect();
+        // Recursion is an error, but the fixpoint does not rely on its absence.
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for f in 0..reach.len() {
+                if !reach[f]
+                    && calls[f]
+                        .iter()
+                        .any(|c| reach.get(*c as usize) == Some(&true))
+                {
+                    reach[f] = true;
+                    changed = true;
+                }
+            }
+        }
+        reach
+    }
+
     /// The struct `id`.
     pub fn struct_def(&self, id: StructId) -> &StructDef {
         &self.structs[id.0 as usize]

@@ -77,6 +77,9 @@ pub fn print_module(m: &Module) -> String {
                 " numthreads({x}, {y}, {z}) inputs({})",
                 inputs.join(", ")
             );
+            if let Some((lo, hi)) = e.wave_size {
+                let _ = write!(out, " wave_size({lo}, {hi})");
+            }
         }
         out.push('\n');
     }
@@ -327,6 +330,21 @@ impl Printer<'_> {
                     parts.push(self.place(r));
                 }
                 let _ = writeln!(out, "{ind}{res}ray_query.{name} {h}({})", parts.join(", "));
+            }
+            Stmt::Wave {
+                op,
+                value,
+                extra,
+                result,
+            } => {
+                let parts: Vec<String> = value.iter().chain(extra).map(|e| self.expr(*e)).collect();
+                let _ = writeln!(
+                    out,
+                    "{ind}l{} = wave.{}({})",
+                    result.0,
+                    op.name(),
+                    parts.join(", ")
+                );
             }
             Stmt::CallShader { index, param, .. } => {
                 let _ = writeln!(

@@ -672,6 +672,39 @@ impl Verifier<'_> {
                     self.local(*l);
                 }
             }
+            Stmt::Wave {
+                op,
+                value,
+                extra,
+                result,
+            } => {
+                let Some((operand, want_extra)) = op.info().wave else {
+                    self.error(format!("`{}` is not a wave intrinsic", op.name()));
+                    return;
+                };
+                let vt = value.and_then(|v| self.expr(v));
+                match (operand == dxr_abi::WaveOperand::None, &vt) {
+                    (true, None) => {}
+                    (false, Some(Type::Scalar(_) | Type::Vector(..))) => {}
+                    _ => self.error(format!(
+                        "`{}` has a value operand of type {vt:?}",
+                        op.name()
+                    )),
+                }
+                let et = extra.and_then(|e| self.expr(e));
+                let ok = match want_extra {
+                    dxr_abi::WaveExtra::None => et.is_none(),
+                    dxr_abi::WaveExtra::Lane => et == Some(Type::UINT),
+                    dxr_abi::WaveExtra::Mask => et == Some(Type::Vector(ScalarKind::Uint, 4)),
+                };
+                if !ok {
+                    self.error(format!(
+                        "`{}` has a second operand of type {et:?}",
+                        op.name()
+                    ));
+                }
+                self.local(*result);
+            }
             Stmt::CallShader {
                 index,
                 param,

@@ -208,6 +208,20 @@ fn run_const_init(init: ConstInitFn) -> u32 {
     ) -> u32 {
         NO
     }
+    unsafe extern "C" fn wave(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: *const u32,
+        _: u32,
+        _: *const u32,
+        _: *mut u32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn wave_call(_: *mut InvocationCtx, _: *const u32, _: u32) -> u32 {
+        NO
+    }
     static HOST: HostTable = HostTable {
         sysval,
         trace_ray,
@@ -225,6 +239,8 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         loop_limit,
         gather,
         counter_add,
+        wave,
+        wave_call,
     };
 
     let mut ctx = InvocationCtx {
@@ -303,6 +319,10 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         module.define_data(id, &d).map_err(jit_err)?;
         strings.push(id);
     }
+    let wave_funcs = m.functions_reaching(|s| match s {
+        ir::Stmt::Wave { op, .. } => op.needs_lanes(),
+        _ => false,
+    });
     let mut callee_ids = Vec::new();
     for (i, f) in m.functions.iter().enumerate() {
         if called[i] {
@@ -344,6 +364,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
             callees: &callee_ids,
             constants,
             strings: &strings,
+            wave_funcs: &wave_funcs,
         };
         gen::generate(module, m, fid, entry, &symbols, &mut ctx.func, &mut fctx)?;
         if opts.keep_clif {

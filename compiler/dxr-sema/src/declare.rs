@@ -1008,6 +1008,17 @@ impl<'a> Sema<'a> {
                 .with_label("remove this attribute"),
             );
         }
+        if let Some(ws) = f.attrs.iter().find(|a| a.name.name == "WaveSize") {
+            self.error(
+                Diagnostic::error(
+                    "E0308",
+                    ws.span,
+                    format!("`WaveSize` applies to compute shaders, not to a {stage} shader"),
+                )
+                .with_label("remove this attribute")
+                .with_note("the wave size of a ray-tracing dispatch is `--wave-size`"),
+            );
+        }
         if sig_ok {
             check::check_entry_signature(self, id, f, stage);
         }
@@ -1016,6 +1027,7 @@ impl<'a> Sema<'a> {
             stage,
             func: id,
             numthreads: [1, 1, 1],
+            wave_size: None,
             compute_inputs: Vec::new(),
         });
     }
@@ -1074,6 +1086,11 @@ impl<'a> Sema<'a> {
                 )),
             );
         }
+        let wave_size = f
+            .attrs
+            .iter()
+            .find(|a| a.name.name == "WaveSize")
+            .and_then(|a| self.wave_size_attr(a));
         let inputs = if sig_ok {
             check::check_compute_signature(self, id, f)
         } else {
@@ -1085,9 +1102,31 @@ impl<'a> Sema<'a> {
                 stage: dxr_abi::Stage::Compute,
                 func: id,
                 numthreads: size,
+                wave_size,
                 compute_inputs,
             });
         }
+    }
+
+    /// `[WaveSize(N)]` (SM 6.6) or `[WaveSize(min, max[, preferred])]` (SM 6.8): wave sizes
+    /// are powers of two from 4 to 128.
+    fn wave_size_attr(&mut self, a: &ast::Attribute) -> Option<(u32, u32)> {
+        let vals: Vec<Option<u32>> = a.args.iter().map(|e| self.const_u32(e)).collect();
+        let valid =
+            |v: &Option<u32>| v.is_some_and(|v| v.is_power_of_two() && (4..=128).contains(&v));
+        let range = match vals.as_slice() {
+            [n] if valid(n) => n.map(|n| (n, n)),
+            [lo, hi] | [lo, hi, _] if vals.iter().all(valid) && lo <= hi => lo.zip(*hi),
+            _ => None,
+        };
+        if range.is_none() {
+            self.error(
+                Diagnostic::error("E0308", a.span, "invalid `WaveSize`")
+                    .with_label("expected `WaveSize(N)` or `WaveSize(min, max[, preferred])`")
+                    .with_note("wave sizes are powers of two from 4 to 128, and min ≤ max"),
+            );
+        }
+        range
     }
 
     pub(super) fn missing_const_init(&mut self, d: &ast::Declarator) {

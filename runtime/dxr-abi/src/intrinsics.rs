@@ -45,6 +45,10 @@ pub enum ValueType {
     Float3x4,
     /// `float4x3` (row-major, 12 floats)
     Float4x3,
+    /// `uint4`
+    Uint4,
+    /// The operand's type `T` (wave and quad intrinsics are generic over it).
+    Generic,
 }
 
 impl ValueType {
@@ -60,6 +64,8 @@ impl ValueType {
             ValueType::Float3 => "float3",
             ValueType::Float3x4 => "float3x4",
             ValueType::Float4x3 => "float4x3",
+            ValueType::Uint4 => "uint4",
+            ValueType::Generic => "T",
         }
     }
 
@@ -70,7 +76,10 @@ impl ValueType {
             ValueType::Bool | ValueType::Uint | ValueType::Float => 1,
             ValueType::Float2 => 2,
             ValueType::Uint3 | ValueType::Float3 => 3,
+            ValueType::Uint4 => 4,
             ValueType::Float3x4 | ValueType::Float4x3 => 12,
+            // At most four 64-bit components.
+            ValueType::Generic => 8,
         }
     }
 }
@@ -87,6 +96,36 @@ pub enum IntrinsicKind {
     /// Thread-group memory and barriers (compute shaders): `groupshared` variables and the
     /// barrier intrinsics, through [`crate::HostFn::Barrier`].
     GroupMemory,
+    /// Wave and quad intrinsics: an operation over the active lanes of a wave, through
+    /// [`crate::HostFn::Wave`]; [`IntrinsicInfo::wave`] says what it takes.
+    Wave,
+}
+
+/// What the value operand of a wave or quad intrinsic may be (a scalar or a vector of up to
+/// four components).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WaveOperand {
+    /// No operand.
+    None,
+    /// A `bool` condition.
+    Bool,
+    /// Any scalar or vector, `bool` included.
+    Any,
+    /// A number (not `bool`).
+    Numeric,
+    /// An integer (`int`, `uint`, `int64_t`, `uint64_t`).
+    Integer,
+}
+
+/// The second operand of a wave or quad intrinsic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WaveExtra {
+    /// None.
+    None,
+    /// A lane index (`uint`): `WaveReadLaneAt`, `QuadReadLaneAt`.
+    Lane,
+    /// A `uint4` lane mask: the `WaveMultiPrefix*` partition.
+    Mask,
 }
 
 /// One row of the intrinsic table.
@@ -106,6 +145,8 @@ pub struct IntrinsicInfo {
     pub kind: IntrinsicKind,
     /// A note for the generated table (disagreements between sources, policies).
     pub note: &'static str,
+    /// For wave and quad intrinsics: their operands.
+    pub wave: Option<(WaveOperand, WaveExtra)>,
 }
 
 use Stage::*;
@@ -114,6 +155,9 @@ const ALL: StageMask = StageMask::ALL;
 const RT: StageMask = StageMask::RAY_TRACING;
 const IS_AH_CH_MS: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit, Miss]);
 const IS_AH_CH: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit]);
+/// Quads need lanes laid out as 2×2 pixels or compute threads (SM 6.6); ray-tracing stages
+/// have no quads.
+const QUAD: StageMask = StageMask::of(&[Compute]);
 
 /// `stringify!` of a variant, or the HLSL spelling given for it.
 macro_rules! name_or {
@@ -136,6 +180,7 @@ macro_rules! row {
             tier: Tier::$tier,
             kind: IntrinsicKind::SystemValue,
             note: $note,
+            wave: None,
         }
     };
     (call, ($($n:tt)*), $sig:literal, $ret:ident, $stages:expr, $tier:ident, $note:literal) => {
@@ -147,6 +192,7 @@ macro_rules! row {
             tier: Tier::$tier,
             kind: IntrinsicKind::Call,
             note: $note,
+            wave: None,
         }
     };
     (ray_query, ($($n:tt)*), $sig:literal, $stages:expr, $note:literal) => {
@@ -158,6 +204,19 @@ macro_rules! row {
             tier: Tier::Dxr1_1,
             kind: IntrinsicKind::RayQuery,
             note: $note,
+            wave: None,
+        }
+    };
+    (wave, ($($n:tt)*), $sig:literal, $ret:ident, $stages:expr, $op:ident, $extra:ident, $note:literal) => {
+        IntrinsicInfo {
+            name: name_or!($($n)*),
+            signature: $sig,
+            returns: ValueType::$ret,
+            stages: $stages,
+            tier: Tier::Dxr1_0,
+            kind: IntrinsicKind::Wave,
+            note: $note,
+            wave: Some((WaveOperand::$op, WaveExtra::$extra)),
         }
     };
     // A compute-only row: ray-tracing stages have no thread groups (fact sheet §2).
@@ -170,6 +229,7 @@ macro_rules! row {
             tier: Tier::Dxr1_0,
             kind: IntrinsicKind::GroupMemory,
             note: $note,
+            wave: None,
         }
     };
 }
@@ -276,6 +336,39 @@ intrinsics! {
     DeviceMemoryBarrierWithGroupSync: group_memory("void DeviceMemoryBarrierWithGroupSync()", "waits for the whole group"),
     AllMemoryBarrier: group_memory("void AllMemoryBarrier()", "orders all accesses; does not wait"),
     AllMemoryBarrierWithGroupSync: group_memory("void AllMemoryBarrierWithGroupSync()", "waits for the whole group"),
+    WaveGetLaneCount: wave("uint WaveGetLaneCount()", Uint, ALL, None, None, "lanes per wave: --wave-size (default 32)"),
+    WaveGetLaneIndex: wave("uint WaveGetLaneIndex()", Uint, ALL, None, None, "[policy] 0 outside ray generation and compute: there each invocation is a wave of its own"),
+    WaveIsFirstLane: wave("bool WaveIsFirstLane()", Bool, ALL, None, None, ""),
+    WaveActiveAnyTrue: wave("bool WaveActiveAnyTrue(bool)", Bool, ALL, Bool, None, ""),
+    WaveActiveAllTrue: wave("bool WaveActiveAllTrue(bool)", Bool, ALL, Bool, None, ""),
+    WaveActiveBallot: wave("uint4 WaveActiveBallot(bool)", Uint4, ALL, Bool, None, ""),
+    WaveReadLaneFirst: wave("T WaveReadLaneFirst(T)", Generic, ALL, Any, None, ""),
+    WaveReadLaneAt: wave("T WaveReadLaneAt(T, uint lane)", Generic, ALL, Any, Lane, "an inactive lane is a run-time error (undefined in D3D)"),
+    WaveActiveAllEqual: wave("bool WaveActiveAllEqual(T)", Bool, ALL, Any, None, "boolN for a vector"),
+    WaveActiveCountBits: wave("uint WaveActiveCountBits(bool)", Uint, ALL, Bool, None, ""),
+    WaveActiveSum: wave("T WaveActiveSum(T)", Generic, ALL, Numeric, None, "summed in lane order"),
+    WaveActiveProduct: wave("T WaveActiveProduct(T)", Generic, ALL, Numeric, None, "multiplied in lane order"),
+    WaveActiveMin: wave("T WaveActiveMin(T)", Generic, ALL, Numeric, None, ""),
+    WaveActiveMax: wave("T WaveActiveMax(T)", Generic, ALL, Numeric, None, ""),
+    WaveActiveBitAnd: wave("T WaveActiveBitAnd(T)", Generic, ALL, Integer, None, ""),
+    WaveActiveBitOr: wave("T WaveActiveBitOr(T)", Generic, ALL, Integer, None, ""),
+    WaveActiveBitXor: wave("T WaveActiveBitXor(T)", Generic, ALL, Integer, None, ""),
+    WavePrefixCountBits: wave("uint WavePrefixCountBits(bool)", Uint, ALL, Bool, None, "lanes below this one"),
+    WavePrefixSum: wave("T WavePrefixSum(T)", Generic, ALL, Numeric, None, "exclusive: lanes below this one"),
+    WavePrefixProduct: wave("T WavePrefixProduct(T)", Generic, ALL, Numeric, None, "exclusive: lanes below this one"),
+    WaveMatch: wave("uint4 WaveMatch(T)", Uint4, ALL, Any, None, "SM 6.5"),
+    WaveMultiPrefixSum: wave("T WaveMultiPrefixSum(T, uint4 mask)", Generic, ALL, Numeric, Mask, "SM 6.5"),
+    WaveMultiPrefixProduct: wave("T WaveMultiPrefixProduct(T, uint4 mask)", Generic, ALL, Numeric, Mask, "SM 6.5"),
+    WaveMultiPrefixCountBits: wave("uint WaveMultiPrefixCountBits(bool, uint4 mask)", Uint, ALL, Bool, Mask, "SM 6.5"),
+    WaveMultiPrefixBitAnd: wave("T WaveMultiPrefixBitAnd(T, uint4 mask)", Generic, ALL, Integer, Mask, "SM 6.5"),
+    WaveMultiPrefixBitOr: wave("T WaveMultiPrefixBitOr(T, uint4 mask)", Generic, ALL, Integer, Mask, "SM 6.5"),
+    WaveMultiPrefixBitXor: wave("T WaveMultiPrefixBitXor(T, uint4 mask)", Generic, ALL, Integer, Mask, "SM 6.5"),
+    QuadReadAcrossX: wave("T QuadReadAcrossX(T)", Generic, QUAD, Any, None, "SM 6.6 compute: quads are lanes 4k..4k+3"),
+    QuadReadAcrossY: wave("T QuadReadAcrossY(T)", Generic, QUAD, Any, None, "SM 6.6 compute"),
+    QuadReadAcrossDiagonal: wave("T QuadReadAcrossDiagonal(T)", Generic, QUAD, Any, None, "SM 6.6 compute"),
+    QuadReadLaneAt: wave("T QuadReadLaneAt(T, uint quadLane)", Generic, QUAD, Any, Lane, "SM 6.6 compute"),
+    QuadAny: wave("bool QuadAny(bool)", Bool, QUAD, Bool, None, "SM 6.7"),
+    QuadAll: wave("bool QuadAll(bool)", Bool, QUAD, Bool, None, "SM 6.7"),
 }
 
 impl Intrinsic {
@@ -297,6 +390,12 @@ impl Intrinsic {
     /// The intrinsic with row index `index` (the id JIT code passes to the host).
     pub fn from_u32(index: u32) -> Option<Intrinsic> {
         Intrinsic::ALL.get(index as usize).copied()
+    }
+
+    /// Whether a wave intrinsic needs its thread to run as a lane of a wave (every one but
+    /// `WaveGetLaneCount`, whose value is the dispatch's).
+    pub fn needs_lanes(self) -> bool {
+        self.info().kind == IntrinsicKind::Wave && self != Intrinsic::WaveGetLaneCount
     }
 
     /// For a barrier: `(waits for the group, orders device memory)`.

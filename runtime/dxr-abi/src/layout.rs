@@ -426,6 +426,48 @@ host_functions! {
     /// `counter_add(ctx, buffer_slot, delta, old: *mut u32) -> status`: atomically adds `delta`
     /// (+1 or −1 as `u32`) to a structured buffer's hidden counter, writing its old value.
     CounterAdd = counter_add: ctx(u32, u32, *mut u32) -> u32;
+    /// `wave(ctx, intrinsic, kind, site: *const u32, site_words, args: *const u32,
+    /// out: *mut u32) -> status`: a wave or quad intrinsic (an [`crate::Intrinsic`] as `u32`)
+    /// over the lanes that reach the same dynamic instance of it. `site` is a list of word
+    /// pairs: for each enclosing loop that reaches wave intrinsics (file, offset) and
+    /// (`u32::MAX`, iteration), then (file, offset) of the call; `kind` is
+    /// [`WaveKind`]`::to_u32` of the value operand; `args` holds the value in words 0..8 and
+    /// the lane or mask in 8..12; `out` receives up to 8 words.
+    Wave = wave: ctx(u32, u32, *const u32, u32, *const u32, *mut u32) -> u32;
+    /// `wave_call(ctx, site: *const u32, site_words) -> status`: the thread calls a function
+    /// that reaches a wave intrinsic, from `site` (as for [`HostFn::Wave`]); 0 words: it
+    /// returned. Lanes meet at a wave intrinsic only when they reached it through the same
+    /// dynamic calls.
+    WaveCall = wave_call: ctx(*const u32, u32) -> u32;
+}
+
+/// Words of the argument buffer of [`HostFn::Wave`]: the value (up to four 64-bit
+/// components), then the lane index or `uint4` mask.
+pub const WAVE_ARG_WORDS: usize = 12;
+/// Where the lane index or mask starts in that buffer.
+pub const WAVE_EXTRA_WORD: usize = 8;
+
+/// The value operand of a wave intrinsic, as passed to [`HostFn::Wave`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WaveKind {
+    /// Its scalar kind.
+    pub scalar: crate::ElemScalar,
+    /// 1 to 4 components (0 when the intrinsic takes no value).
+    pub components: u8,
+}
+
+impl WaveKind {
+    /// The `kind` argument.
+    pub fn to_u32(self) -> u32 {
+        self.scalar as u32 | (self.components as u32) << 8
+    }
+
+    /// Decodes a `kind` argument.
+    pub fn from_u32(v: u32) -> Option<WaveKind> {
+        let scalar = *crate::ElemScalar::VALUES.get((v & 0xFF) as usize)?;
+        let components = (v >> 8) as u8;
+        (components <= 4).then_some(WaveKind { scalar, components })
+    }
 }
 
 /// The float functions behind [`HostFn::Math1`] and [`HostFn::Math2`] (Cranelift has no

@@ -27,6 +27,17 @@ pub enum ElemScalar {
 }
 
 impl ElemScalar {
+    /// The kinds that hold a value, in declaration order (`as u32` indexes this).
+    pub const VALUES: &'static [ElemScalar] = &[
+        ElemScalar::Float,
+        ElemScalar::Int,
+        ElemScalar::Uint,
+        ElemScalar::Bool,
+        ElemScalar::Int64,
+        ElemScalar::Uint64,
+        ElemScalar::Double,
+    ];
+
     /// 32-bit words one scalar takes (`High` and `Pad` are one word each of another scalar or
     /// of padding).
     pub fn words(self) -> u32 {
@@ -448,6 +459,12 @@ pub struct EntryPoint {
     /// Whether the threads of a group must run as coroutines that meet at
     /// `…WithGroupSync` barriers; without such barriers they run one after another.
     pub group_sync: bool,
+    /// Whether the entry reaches a wave intrinsic that needs the other lanes of its wave: its
+    /// threads then run as coroutines that meet at each one.
+    pub waves: bool,
+    /// `[WaveSize(…)]` of a compute entry: the wave sizes it accepts, `(min, max)`; the
+    /// dispatch's wave size is clamped into it.
+    pub wave_size: Option<(u32, u32)>,
     /// The native code.
     pub func: EntryFn,
 }

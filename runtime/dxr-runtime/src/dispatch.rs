@@ -1,7 +1,7 @@
 //! `DispatchRays` and compute dispatches: tiles and thread groups over rayon, per-thread
 //! state, and the report of a dispatch (statistics, print log, the first error).
 
-use crate::group::{run_group_synchronised, GroupLink};
+use crate::group::{run_lanes, GroupLink, LaneThread};
 use crate::host::{Inv, HOST};
 use crate::{Bindings, Pipeline, RuntimeError, SourceOffset};
 use dxr_abi::{ComputeIds, InvocationCtx, ResourceDesc, Stage};
@@ -36,7 +36,14 @@ pub struct DispatchOptions {
     /// in the runtime stops the dispatch with an error instead of aborting the process.
     #[doc(hidden)]
     pub panic_in: Option<dxr_abi::HostFn>,
+    /// Lanes per wave (`WaveGetLaneCount()`): a power of two from 4 to 128. Waves are
+    /// consecutive threads of a tile (ray generation, row by row) or of a thread group
+    /// (compute, in `SV_GroupIndex` order); a compute entry's `[WaveSize]` takes precedence.
+    pub wave_size: u32,
 }
+
+/// The wave sizes D3D allows.
+pub const WAVE_SIZES: std::ops::RangeInclusive<u32> = 4..=128;
 
 /// One `printf` of a shader invocation.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -78,6 +85,7 @@ impl Default for DispatchOptions {
             trace: None,
             loop_limit: 1 << 30,
             panic_in: None,
+            wave_size: 32,
         }
     }
 }
@@ -124,6 +132,8 @@ pub(crate) struct Shared<'a> {
     pub(crate) loop_limit: u64,
     /// See [`DispatchOptions::panic_in`].
     pub(crate) panic_in: Option<dxr_abi::HostFn>,
+    /// The launch's wave size (after `[WaveSize]`).
+    pub(crate) wave_size: u32,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     pub(crate) stop: std::sync::atomic::AtomicBool,
     /// The structured buffers' hidden counters, by slot (copied back into the bindings).
@@ -285,6 +295,28 @@ pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> 
         ..TileResult::default()
     };
     let [w, h, _] = shared.dims;
+    let linear = |d: [u32; 3]| (d[2] as u64 * h as u64 + d[1] as u64) * w as u64 + d[0] as u64;
+    if shared.pipeline.raygen.waves {
+        // Waves are consecutive threads of the tile, row by row.
+        let mut threads: Vec<LaneThread> = Vec::new();
+        for y in y0..(y0 + tile).min(h) {
+            for x in x0..(x0 + tile).min(w) {
+                threads.push(LaneThread {
+                    index: [x, y, z],
+                    ids: None,
+                });
+            }
+        }
+        let size = shared.wave_size as usize;
+        for wave in threads.chunks_mut(size) {
+            if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return r;
+            }
+            let ws = Some(shared.wave_size);
+            run_lanes(shared, wave, ws, true, std::ptr::null_mut(), &mut r, linear);
+        }
+        return r;
+    }
     for y in y0..(y0 + tile).min(h) {
         for x in x0..(x0 + tile).min(w) {
             if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
@@ -292,8 +324,7 @@ pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> 
             }
             let index = [x, y, z];
             let (status, t) = run_thread(shared, index, None, std::ptr::null_mut(), None);
-            let linear = (z as u64 * h as u64 + y as u64) * w as u64 + x as u64;
-            r.thread(linear, index, status, t);
+            r.thread(linear(index), index, status, t);
         }
     }
     r
@@ -336,8 +367,16 @@ pub(crate) fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
     } else {
         memory.as_mut_ptr() as *mut u8
     };
-    if entry.group_sync {
-        run_group_synchronised(shared, &mut threads, gs, &mut r, linear);
+    if entry.group_sync || entry.waves {
+        let mut lanes: Vec<LaneThread> = threads
+            .iter()
+            .map(|ids| LaneThread {
+                index: ids.dispatch_thread_id,
+                ids: Some(*ids),
+            })
+            .collect();
+        let ws = entry.waves.then_some(shared.wave_size);
+        run_lanes(shared, &mut lanes, ws, false, gs, &mut r, linear);
         return r;
     }
     for ids in &mut threads {
@@ -374,6 +413,17 @@ pub fn dispatch(
             dims[0], dims[1], dims[2]
         )));
     }
+    if !WAVE_SIZES.contains(&opts.wave_size) || !opts.wave_size.is_power_of_two() {
+        return Err(RuntimeError::Pipeline(format!(
+            "the wave size is {}; D3D's wave sizes are powers of two from 4 to 128",
+            opts.wave_size
+        )));
+    }
+    // `[WaveSize(min, max)]`: the dispatch's size when it is in range, else the nearest.
+    let wave_size = pipeline
+        .raygen
+        .wave_size
+        .map_or(opts.wave_size, |(lo, hi)| opts.wave_size.clamp(lo, hi));
     let descs = bindings.descriptors()?;
     // A record with local root arguments sees a copy of the descriptors with its own
     // constant buffers in place of the global ones.
@@ -421,6 +471,7 @@ pub fn dispatch(
         trace: opts.trace,
         loop_limit: opts.loop_limit.max(1),
         panic_in: opts.panic_in,
+        wave_size,
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings
             .counters

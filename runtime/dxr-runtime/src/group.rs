@@ -1,17 +1,29 @@
-//! Compute thread groups that synchronise at barriers: their threads run as coroutines.
+//! Threads that meet each other: the threads of a compute group that synchronise at barriers,
+//! and the lanes of a wave that meet at wave intrinsics, run as coroutines on one worker.
 
 use crate::dispatch::{run_thread, Shared, ThreadState, TileResult};
+use crate::wave::{Request, WaveExchange};
 use corosensei::stack::DefaultStack;
 use corosensei::{Coroutine, CoroutineResult, Yielder};
 use dxr_abi::{ComputeIds, Fault};
 use std::cell::{Cell, RefCell};
 
-/// A compute thread's part in its group's synchronisation (see [`run_group_synchronised`]).
+/// Why a coroutine thread stopped before returning.
+pub(crate) enum Wait {
+    /// At a `…WithGroupSync` barrier.
+    Barrier,
+    /// At a wave intrinsic; its request is in the thread's lane of the [`WaveExchange`].
+    Wave,
+}
+
+/// A coroutine thread's part in its group's and wave's synchronisation (see [`run_lanes`]).
 pub(crate) struct GroupLink<'a> {
-    /// Suspends the thread until every other thread of the group has reached a barrier too.
-    pub(crate) yielder: &'a Yielder<(), ()>,
+    /// Suspends the thread until the others have caught up.
+    pub(crate) yielder: &'a Yielder<(), Wait>,
     /// Set when the group is being stopped: a waiting thread then returns at once.
     pub(crate) aborted: &'a Cell<bool>,
+    /// The thread's lane and its wave's exchange, when the entry uses wave intrinsics.
+    pub(crate) lane: Option<(u32, &'a WaveExchange)>,
 }
 
 /// Stack of one compute thread running as a coroutine: shaders keep their locals on it and
@@ -19,94 +31,178 @@ pub(crate) struct GroupLink<'a> {
 pub(crate) const COROUTINE_STACK: usize = 1 << 20;
 
 thread_local! {
-    /// Coroutine stacks kept for the next group run on this worker thread.
+    /// Coroutine stacks kept for the next group run on this worker thread, by size.
     static STACKS: RefCell<Vec<DefaultStack>> = const { RefCell::new(Vec::new()) };
+    static BIG_STACKS: RefCell<Vec<DefaultStack>> = const { RefCell::new(Vec::new()) };
 }
 
-/// Runs a group's threads as coroutines: each runs until it reaches a `…WithGroupSync` barrier
-/// or returns; when every thread waits, all go on. A group whose threads do not all reach the
-/// barrier (one returned while others wait) is stopped with an error, as is a group in which
-/// a thread faults: the waiting threads then return at once, and every coroutine is run to its
-/// end before this function returns.
-pub(crate) fn run_group_synchronised(
+/// One thread to run as a coroutine: its dispatch index, and its ids for a compute thread.
+pub(crate) struct LaneThread {
+    pub(crate) index: [u32; 3],
+    pub(crate) ids: Option<ComputeIds>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum State {
+    Runnable,
+    AtBarrier,
+    AtWave,
+    Done,
+}
+
+/// Runs threads as coroutines on this worker. Each runs until it reaches a `…WithGroupSync`
+/// barrier, a wave intrinsic, or returns. Then, in each wave (`wave_size` consecutive
+/// threads; `None`: no wave intrinsics), the waiting lanes with the smallest call path and
+/// site (source order: the lanes behind the others go first, so lanes that diverged meet
+/// again) run their intrinsic together, with exactly those lanes active; when no lane waits at
+/// a wave intrinsic and every thread waits at a barrier, all go on. A group whose threads do
+/// not all reach the barrier (one returned while others wait) is stopped with an error, as is
+/// a group in which a thread faults: the waiting threads then return at once, and every
+/// coroutine is run to its end before this function returns.
+pub(crate) fn run_lanes(
     shared: &Shared,
-    threads: &mut [ComputeIds],
+    threads: &mut [LaneThread],
+    wave_size: Option<u32>,
+    big_stacks: bool,
     gs: *mut u8,
     r: &mut TileResult,
     linear: impl Fn([u32; 3]) -> u64,
 ) {
-    type Thread = Coroutine<(), (), (u32, ThreadState), DefaultStack>;
+    type Thread = Coroutine<(), Wait, (u32, ThreadState), DefaultStack>;
+    let (cache, stack_size) = if big_stacks {
+        (&BIG_STACKS, crate::dispatch::WORKER_STACK)
+    } else {
+        (&STACKS, COROUTINE_STACK)
+    };
     let aborted = Cell::new(false);
-    // Read while the coroutines hold the threads' ids.
-    let group_thread_ids: Vec<[u32; 3]> = threads.iter().map(|t| t.group_thread_id).collect();
+    let w = wave_size.unwrap_or(u32::MAX).max(1) as usize;
+    let waves: Vec<WaveExchange> = match wave_size {
+        Some(size) => (0..threads.len().div_ceil(w))
+            .map(|i| WaveExchange::new(size, (threads.len() - i * w).min(w)))
+            .collect(),
+        None => Vec::new(),
+    };
+    // Read while the coroutines hold the threads.
+    let group_thread_ids: Vec<[u32; 3]> = threads
+        .iter()
+        .map(|t| t.ids.map_or(t.index, |i| i.group_thread_id))
+        .collect();
+    let indices: Vec<[u32; 3]> = threads.iter().map(|t| t.index).collect();
     let mut coroutines: Vec<Thread> = Vec::with_capacity(threads.len());
-    for ids in threads.iter_mut() {
-        let stack = match STACKS.with(|s| s.borrow_mut().pop()) {
+    for (n, t) in threads.iter_mut().enumerate() {
+        let stack = match cache.with(|s| s.borrow_mut().pop()) {
             Some(s) => s,
-            None => match DefaultStack::new(COROUTINE_STACK) {
+            None => match DefaultStack::new(stack_size) {
                 Ok(s) => s,
                 Err(e) => {
-                    let d = ids.dispatch_thread_id;
-                    let t = ThreadState {
-                        error: Some(format!("cannot allocate a thread stack for the group: {e}")),
+                    let st = ThreadState {
+                        error: Some(format!("cannot allocate a thread stack: {e}")),
                         ..ThreadState::default()
                     };
-                    r.thread(linear(d), d, Fault::Runtime as u32, t);
+                    r.thread(linear(t.index), t.index, Fault::Runtime as u32, st);
                     aborted.set(true);
                     break;
                 }
             },
         };
         let aborted = &aborted;
-        let body = move |y: &Yielder<(), ()>, ()| {
+        let lane = waves.get(n / w).map(|x| ((n % w) as u32, x));
+        let body = move |y: &Yielder<(), Wait>, ()| {
             let link = GroupLink {
                 yielder: y,
                 aborted,
+                lane,
             };
-            let d = ids.dispatch_thread_id;
-            run_thread(shared, d, Some(ids), gs, Some(&link))
+            run_thread(shared, t.index, t.ids.as_mut(), gs, Some(&link))
         };
-        // SAFETY: the body borrows `shared`, `ids` and `aborted`, which outlive every
+        // SAFETY: the body borrows `shared`, `t`, `waves` and `aborted`, which outlive every
         // coroutine: each is run to completion below and dropped before this function returns.
         coroutines.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
     }
-    let mut results: Vec<Option<(u32, ThreadState)>> =
-        (0..coroutines.len()).map(|_| None).collect();
-    let mut live: Vec<usize> = (0..coroutines.len()).collect();
-    let mut returned: Option<usize> = None;
+    let count = coroutines.len();
+    let mut results: Vec<Option<(u32, ThreadState)>> = (0..count).map(|_| None).collect();
+    let mut state = vec![State::Runnable; count];
     let mut diverged: Option<(usize, String)> = None;
-    while !live.is_empty() {
-        let mut waiting = Vec::new();
-        let mut returned_now = false;
-        for &i in &live {
-            match coroutines[i].resume(()) {
-                CoroutineResult::Yield(()) => waiting.push(i),
+    loop {
+        for i in 0..count {
+            if state[i] != State::Runnable {
+                continue;
+            }
+            state[i] = match coroutines[i].resume(()) {
+                CoroutineResult::Yield(Wait::Barrier) => State::AtBarrier,
+                CoroutineResult::Yield(Wait::Wave) => State::AtWave,
                 CoroutineResult::Return((status, t)) => {
                     if status != 0 && status != Fault::GroupAborted as u32 {
                         aborted.set(true);
                     }
-                    returned_now = true;
-                    returned.get_or_insert(i);
                     results[i] = Some((status, t));
+                    State::Done
+                }
+            };
+        }
+        if aborted.get() {
+            // Waiting threads see `aborted` and return.
+            let mut any = false;
+            for s in state
+                .iter_mut()
+                .filter(|s| matches!(s, State::AtBarrier | State::AtWave))
+            {
+                *s = State::Runnable;
+                any = true;
+            }
+            if any {
+                continue;
+            }
+            break;
+        }
+        let mut progressed = false;
+        for (wi, wave) in waves.iter().enumerate() {
+            let first = wi * w;
+            let lanes = first..(first + w).min(count);
+            let mut key: Option<Vec<u32>> = None;
+            for i in lanes.clone().filter(|i| state[*i] == State::AtWave) {
+                let k = wave.key(i - first);
+                if key.as_ref().is_none_or(|m| k < *m) {
+                    key = Some(k);
                 }
             }
+            let Some(key) = key else { continue };
+            let active: Vec<usize> = lanes
+                .filter(|i| state[*i] == State::AtWave && wave.key(*i - first) == key)
+                .collect();
+            let members: Vec<u32> = active.iter().map(|i| (i - first) as u32).collect();
+            wave.execute(&members);
+            for i in active {
+                state[i] = State::Runnable;
+            }
+            progressed = true;
         }
-        if returned_now && !waiting.is_empty() && !aborted.get() {
+        if progressed {
+            continue;
+        }
+        let waiting: Vec<usize> = (0..count)
+            .filter(|i| state[*i] == State::AtBarrier)
+            .collect();
+        let Some(&first_waiting) = waiting.first() else {
+            break;
+        };
+        if let Some(gone) = (0..count).find(|i| state[*i] == State::Done) {
             // A thread returned while others wait at a barrier it will never reach.
-            let (w, gone) = (waiting[0], returned.unwrap_or(0));
-            let (wt, gt) = (group_thread_ids[w], group_thread_ids[gone]);
+            let (wt, gt) = (group_thread_ids[first_waiting], group_thread_ids[gone]);
             let msg = format!(
                 "thread ({}, {}, {}) of its group waits at a `GroupMemoryBarrierWithGroupSync`-style barrier that thread ({}, {}, {}) never reaches: it has returned; every thread of a group must reach each synchronising barrier", wt[0], wt[1], wt[2], gt[0], gt[1], gt[2]
             );
             aborted.set(true);
             // Reported on the waiting thread (which then returns with GroupAborted).
-            diverged = Some((w, msg));
+            diverged = Some((first_waiting, msg));
         }
-        live = waiting;
+        for i in waiting {
+            state[i] = State::Runnable;
+        }
     }
     for c in coroutines {
         let stack = c.into_stack();
-        STACKS.with(|s| s.borrow_mut().push(stack));
+        cache.with(|s| s.borrow_mut().push(stack));
     }
     if let Some((w, msg)) = diverged {
         if let Some((s, t)) = &mut results[w] {
@@ -114,8 +210,7 @@ pub(crate) fn run_group_synchronised(
             t.error = Some(msg);
         }
     }
-    for (ids, res) in threads.iter().zip(results) {
-        let d = ids.dispatch_thread_id;
+    for (d, res) in indices.into_iter().zip(results) {
         match res {
             // Stopped because another thread of the group failed: that one is reported.
             Some((s, t)) if s == Fault::GroupAborted as u32 && t.error.is_none() => {
@@ -125,4 +220,11 @@ pub(crate) fn run_group_synchronised(
             None => {}
         }
     }
+}
+
+/// Suspends a coroutine thread at a wave intrinsic until its wave has run it; the result (or
+/// the error) is then in its lane.
+pub(crate) fn wait_at_wave(link: &GroupLink, ex: &WaveExchange, lane: u32, req: Request) {
+    ex.request(lane, req);
+    link.yielder.suspend(Wait::Wave);
 }

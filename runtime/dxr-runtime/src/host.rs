@@ -77,6 +77,8 @@ pub(crate) static HOST: HostTable = HostTable {
     loop_limit: host_loop_limit,
     gather: host_gather,
     counter_add: host_counter_add,
+    wave: crate::wave::host_wave,
+    wave_call: crate::wave::host_wave_call,
 };
 
 /// Defines host functions. Each unpacks the context, catches panics (a panic must not unwind
@@ -253,7 +255,7 @@ host_fns! {
                 "a `…WithGroupSync` barrier ran in a thread group that was not started for synchronisation (the entry point's `group_sync` is false)".into(),
             );
         };
-        link.yielder.suspend(());
+        link.yielder.suspend(crate::group::Wait::Barrier);
         if link.aborted.get() {
             return Fault::GroupAborted as u32;
         }

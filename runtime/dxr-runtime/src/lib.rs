@@ -21,8 +21,11 @@ mod resources;
 mod sampling;
 mod sysval;
 mod trace;
+mod wave;
 
-pub use dispatch::{dispatch, DispatchOptions, DispatchStats, PrintLine, PrintLog, Progress};
+pub use dispatch::{
+    dispatch, DispatchOptions, DispatchStats, PrintLine, PrintLog, Progress, WAVE_SIZES,
+};
 pub use dxr_abi::{ElemScalar, ElemType, Stage};
 pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};
 

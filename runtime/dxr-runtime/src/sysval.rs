@@ -108,7 +108,40 @@ pub(crate) fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Opt
         | I::DeviceMemoryBarrier
         | I::DeviceMemoryBarrierWithGroupSync
         | I::AllMemoryBarrier
-        | I::AllMemoryBarrierWithGroupSync => return None,
+        | I::AllMemoryBarrierWithGroupSync
+        | I::WaveGetLaneCount
+        | I::WaveGetLaneIndex
+        | I::WaveIsFirstLane
+        | I::WaveActiveAnyTrue
+        | I::WaveActiveAllTrue
+        | I::WaveActiveBallot
+        | I::WaveReadLaneFirst
+        | I::WaveReadLaneAt
+        | I::WaveActiveAllEqual
+        | I::WaveActiveCountBits
+        | I::WaveActiveSum
+        | I::WaveActiveProduct
+        | I::WaveActiveMin
+        | I::WaveActiveMax
+        | I::WaveActiveBitAnd
+        | I::WaveActiveBitOr
+        | I::WaveActiveBitXor
+        | I::WavePrefixCountBits
+        | I::WavePrefixSum
+        | I::WavePrefixProduct
+        | I::WaveMatch
+        | I::WaveMultiPrefixSum
+        | I::WaveMultiPrefixProduct
+        | I::WaveMultiPrefixCountBits
+        | I::WaveMultiPrefixBitAnd
+        | I::WaveMultiPrefixBitOr
+        | I::WaveMultiPrefixBitXor
+        | I::QuadReadAcrossX
+        | I::QuadReadAcrossY
+        | I::QuadReadAcrossDiagonal
+        | I::QuadReadLaneAt
+        | I::QuadAny
+        | I::QuadAll => return None,
     }
     Some(w)
 }

@@ -29,6 +29,8 @@ pub struct RenderOptions {
     /// Loop iterations a dispatch thread may run (`--loop-limit`); `None`: the runtime's
     /// default.
     pub loop_limit: Option<u64>,
+    /// Lanes per wave (`--wave-size`); `None`: the runtime's default (32).
+    pub wave_size: Option<u32>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -347,6 +349,9 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             loop_limit: opts
                 .loop_limit
                 .unwrap_or(DispatchOptions::default().loop_limit),
+            wave_size: opts
+                .wave_size
+                .unwrap_or(DispatchOptions::default().wave_size),
             ..Default::default()
         },
     )

@@ -286,6 +286,10 @@ struct RenderArgs {
     /// iterations over all its invocations: a watchdog against endless loops.
     #[arg(long, value_name = "N", default_value = "1073741824")]
     loop_limit: u64,
+    /// Lanes per wave for wave intrinsics (`WaveGetLaneCount()`): 4, 8, 16, 32, 64 or 128.
+    /// Waves are consecutive threads of a tile, row by row, or of a thread group.
+    #[arg(long, value_name = "N", default_value = "32")]
+    wave_size: u32,
 }
 
 /// Parses `X,Y` or `X,Y,Z` (a dispatch index).
@@ -336,6 +340,7 @@ fn render(a: RenderArgs) -> i32 {
         printf_at,
         trace,
         loop_limit,
+        wave_size,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -373,6 +378,7 @@ fn render(a: RenderArgs) -> i32 {
                 .map(|t| parse_index(t, "--trace"))
                 .transpose()?,
             loop_limit: Some(loop_limit),
+            wave_size: Some(wave_size),
         };
         let launch_only = opts.dispatch.is_some();
         let r = match render_with_progress(&run, opts, quiet) {

@@ -182,6 +182,10 @@ struct Gen<'a, 'b> {
     strings: Vec<cl::GlobalValue>,
     /// The span of the statement being generated.
     span: ir::Span,
+    /// By function: whether it reaches a wave intrinsic (its calls report the call path).
+    wave_funcs: &'a [bool],
+    /// The enclosing loops that reach wave intrinsics: their site and iteration counter.
+    wave_loops: Vec<(ir::Span, Variable)>,
     /// Loop iterations this call may still run (see `loop_tick`).
     budget: Variable,
     /// Where an exhausted budget goes: a block outside every loop that reports the loop site
@@ -197,6 +201,8 @@ pub(crate) struct Symbols<'a> {
     pub constants: Option<cranelift_module::DataId>,
     /// Each of [`ir::Module::strings`] as a data object.
     pub strings: &'a [cranelift_module::DataId],
+    /// By function: whether it reaches a wave intrinsic that needs its lanes.
+    pub wave_funcs: &'a [bool],
 }
 
 pub(crate) fn generate(
@@ -291,6 +297,8 @@ pub(crate) fn generate(
         constants,
         strings,
         span: f.span,
+        wave_funcs: symbols.wave_funcs,
+        wave_loops: Vec::new(),
         budget: Variable::from_u32(0),
         limit_exit: None,
     };

@@ -85,12 +85,26 @@ impl Gen<'_, '_> {
             }
             ir::Stmt::Loop(body, cont) => {
                 let site = self.span;
+                // A loop that reaches a wave intrinsic counts its iterations: lanes meet only
+                // in the same iteration (the same dynamic instance of the intrinsic).
+                let counter = (self.reaches_wave(body) || self.reaches_wave(cont)).then(|| {
+                    let v = self.b.declare_var(types::I32);
+                    let z = self.iconst(0);
+                    self.b.def_var(v, z);
+                    v
+                });
                 let head = self.b.create_block();
                 let cblock = self.b.create_block();
                 let exit = self.b.create_block();
                 self.b.ins().jump(head, &[]);
                 self.b.switch_to_block(head);
                 self.loop_tick(site)?;
+                if let Some(v) = counter {
+                    let n = self.b.use_var(v);
+                    let n = self.b.ins().iadd_imm_s(n, 1);
+                    self.b.def_var(v, n);
+                    self.wave_loops.push((site, v));
+                }
                 self.loops.push((cblock, exit));
                 self.block(body)?;
                 if !self.terminated() {
@@ -102,6 +116,9 @@ impl Gen<'_, '_> {
                     self.b.ins().jump(head, &[]);
                 }
                 self.loops.pop();
+                if counter.is_some() {
+                    self.wave_loops.pop();
+                }
                 self.b.switch_to_block(exit);
                 Ok(())
             }
@@ -211,6 +228,12 @@ impl Gen<'_, '_> {
                 let r = self.load_scalar(ScalarKind::Bool, out, 0);
                 self.write(&ir::Place::root(ir::PlaceRoot::Local(*result)), r)
             }
+            ir::Stmt::Wave {
+                op,
+                value,
+                extra,
+                result,
+            } => self.wave(*op, *value, *extra, *result),
             ir::Stmt::CallShader {
                 index,
                 param,
@@ -392,9 +415,20 @@ impl Gen<'_, '_> {
                 }
             }
         }
+        // Lanes meet at a wave intrinsic only when they reached it through the same calls.
+        let waves = self.wave_funcs.get(fid.0 as usize) == Some(&true);
+        if waves {
+            let (site, words) = self.wave_site();
+            self.host_call(HostFn::WaveCall, &[site, words])?;
+        }
         let call = self.b.ins().call(fref, &vals);
         let status = self.b.inst_results(call)[0];
         self.check_status(status);
+        if waves {
+            let null = self.b.ins().iconst(PTR, 0);
+            let zero = self.iconst(0);
+            self.host_call(HostFn::WaveCall, &[null, zero])?;
+        }
         for (place, ty, tmp) in copy_back {
             if ty.is_value() {
                 let v = self.load_value(&ty, tmp, 0)?;
@@ -418,5 +452,89 @@ impl Gen<'_, '_> {
             }
         }
         Ok(())
+    }
+
+    /// A wave or quad intrinsic: the operands go to the host in a stack buffer, the result
+    /// comes back in another.
+    fn wave(
+        &mut self,
+        op: dxr_abi::Intrinsic,
+        value: Option<ir::ExprId>,
+        extra: Option<ir::ExprId>,
+        result: ir::LocalId,
+    ) -> R<()> {
+        let s = self.slot((dxr_abi::WAVE_ARG_WORDS * 4) as u32);
+        let args = self.b.ins().stack_addr(PTR, s, 0);
+        let mut kind = dxr_abi::WaveKind {
+            scalar: dxr_abi::ElemScalar::Uint,
+            components: 0,
+        };
+        if let Some(e) = value {
+            let ty = self.f.expr(e).ty.clone();
+            let (Some(k), Some(n)) = (ty.scalar_kind(), ty.components()) else {
+                return invariant("a wave operand that is not a scalar or vector");
+            };
+            kind = dxr_abi::WaveKind {
+                scalar: k.elem(),
+                components: n,
+            };
+            let v = self.expr(e)?;
+            self.store_value(&ty, v, args, 0)?;
+        }
+        if let Some(e) = extra {
+            let ty = self.f.expr(e).ty.clone();
+            let v = self.expr(e)?;
+            self.store_value(&ty, v, args, (dxr_abi::WAVE_EXTRA_WORD * 4) as i32)?;
+        }
+        let o = self.slot(32);
+        let out = self.b.ins().stack_addr(PTR, o, 0);
+        let opv = self.iconst(op as i64);
+        let kv = self.iconst(kind.to_u32() as i64);
+        let (site, words) = self.wave_site();
+        self.host_call(HostFn::Wave, &[opv, kv, site, words, args, out])?;
+        let ty = self.f.locals[result.0 as usize].ty.clone();
+        let v = self.load_value(&ty, out, 0)?;
+        self.write(&ir::Place::root(ir::PlaceRoot::Local(result)), v)
+    }
+
+    /// Where the statement being generated is, for lanes meeting at wave intrinsics: for each
+    /// enclosing loop that reaches one, its (file, offset) and (`u32::MAX`, iteration); then
+    /// the statement's (file, offset). Returns the buffer and its length in words.
+    fn wave_site(&mut self) -> (Value, Value) {
+        let loops = self.wave_loops.clone();
+        let words = 4 * loops.len() + 2;
+        let s = self.slot((words * 4) as u32);
+        let buf = self.b.ins().stack_addr(PTR, s, 0);
+        let put = |g: &mut Self, i: usize, v: Value| {
+            g.b.ins().store(flags(), v, buf, (i * 4) as i32);
+        };
+        for (i, (span, counter)) in loops.iter().enumerate() {
+            let file = self.iconst(span.file.0 as i64);
+            let offset = self.iconst(span.start as i64);
+            let mark = self.iconst(u32::MAX as i64);
+            let n = self.b.use_var(*counter);
+            put(self, 4 * i, file);
+            put(self, 4 * i + 1, offset);
+            put(self, 4 * i + 2, mark);
+            put(self, 4 * i + 3, n);
+        }
+        let file = self.iconst(self.span.file.0 as i64);
+        let offset = self.iconst(self.span.start as i64);
+        put(self, words - 2, file);
+        put(self, words - 1, offset);
+        let len = self.iconst(words as i64);
+        (buf, len)
+    }
+
+    /// Whether a block has a wave intrinsic that needs lanes, or calls a function that does.
+    fn reaches_wave(&self, b: &ir::Block) -> bool {
+        b.iter().any(|(s, _)| match s {
+            ir::Stmt::Wave { op, .. } => op.needs_lanes(),
+            ir::Stmt::Call(f, ..) => self.wave_funcs.get(f.0 as usize) == Some(&true),
+            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {
+                self.reaches_wave(a) || self.reaches_wave(b)
+            }
+            _ => false,
+        })
     }
 }

@@ -28,10 +28,7 @@ pub(super) fn unsupported_intrinsic(name: &str) -> Option<&'static str> {
         "GetRenderTargetSamplePosition",
     ];
     if DERIVATIVES.contains(&name) {
-        return Some("derivatives and pixel-shader intrinsics need quads of pixel-shader invocations, which ray-tracing and compute shaders do not have");
-    }
-    if name.starts_with("Wave") || name.starts_with("QuadRead") {
-        return Some("wave intrinsics are not simulated: each invocation runs alone");
+        return Some("derivatives and pixel-shader intrinsics need quads of pixel-shader invocations: ray-tracing shaders have none, and compute-shader derivatives (SM 6.6) are not simulated");
     }
     if matches!(name, "errorf" | "abort") {
         return Some("only `printf` is supported: a shader cannot stop the dispatch itself");

@@ -6,6 +6,7 @@ mod printf;
 mod ray;
 mod resource;
 mod templates;
+mod wave;
 
 use crate::expr::{FnCx, Val};
 use crate::types::RAY_DESC;
@@ -117,6 +118,8 @@ fn value_type(v: ValueType) -> Option<Type> {
         ValueType::Float3 => Type::Vector(ScalarKind::Float, 3),
         ValueType::Float3x4 => Type::Matrix(ScalarKind::Float, 3, 4),
         ValueType::Float4x3 => Type::Matrix(ScalarKind::Float, 4, 3),
+        ValueType::Uint4 => Type::Vector(ScalarKind::Uint, 4),
+        ValueType::Generic => return None,
     })
 }
 

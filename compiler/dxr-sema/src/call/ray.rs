@@ -60,6 +60,39 @@ impl Sema<'_> {
                     ty,
                 )
             }
+            I::WaveGetLaneCount
+            | I::WaveGetLaneIndex
+            | I::WaveIsFirstLane
+            | I::WaveActiveAnyTrue
+            | I::WaveActiveAllTrue
+            | I::WaveActiveBallot
+            | I::WaveReadLaneFirst
+            | I::WaveReadLaneAt
+            | I::WaveActiveAllEqual
+            | I::WaveActiveCountBits
+            | I::WaveActiveSum
+            | I::WaveActiveProduct
+            | I::WaveActiveMin
+            | I::WaveActiveMax
+            | I::WaveActiveBitAnd
+            | I::WaveActiveBitOr
+            | I::WaveActiveBitXor
+            | I::WavePrefixCountBits
+            | I::WavePrefixSum
+            | I::WavePrefixProduct
+            | I::WaveMatch
+            | I::WaveMultiPrefixSum
+            | I::WaveMultiPrefixProduct
+            | I::WaveMultiPrefixCountBits
+            | I::WaveMultiPrefixBitAnd
+            | I::WaveMultiPrefixBitOr
+            | I::WaveMultiPrefixBitXor
+            | I::QuadReadAcrossX
+            | I::QuadReadAcrossY
+            | I::QuadReadAcrossDiagonal
+            | I::QuadReadLaneAt
+            | I::QuadAny
+            | I::QuadAll => self.wave_intrinsic(cx, intrinsic, name, args, span),
             I::TraceRay => self.trace_ray(cx, name, args, span),
             I::Printf => self.printf(cx, name, args, span),
             I::GroupMemoryBarrier

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `QuadAll` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    bool v = QuadAll(true);
+//           ^^^^^^^ error[E0400]: `QuadAll` is not available in callable: Entry → QuadAll
+//           = `QuadAll` is available in: compute
+}

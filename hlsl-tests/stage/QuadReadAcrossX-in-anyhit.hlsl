@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `QuadReadAcrossX` is not available in anyhit shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("anyhit")]
+void Entry(inout P p, in A a) {
+    P q = (P)0;
+    uint v = QuadReadAcrossX(1u);
+//           ^^^^^^^^^^^^^^^ error[E0400]: `QuadReadAcrossX` is not available in anyhit: Entry → QuadReadAcrossX
+//           = `QuadReadAcrossX` is available in: compute
+}

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `QuadReadAcrossX` is not available in miss shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("miss")]
+void Entry(inout P p) {
+    P q = (P)0;
+    uint v = QuadReadAcrossX(1u);
+//           ^^^^^^^^^^^^^^^ error[E0400]: `QuadReadAcrossX` is not available in miss: Entry → QuadReadAcrossX
+//           = `QuadReadAcrossX` is available in: compute
+}

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `QuadReadLaneAt` is not available in intersection shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("intersection")]
+void Entry() {
+    P q = (P)0;
+    uint v = QuadReadLaneAt(1u, 0u);
+//           ^^^^^^^^^^^^^^ error[E0400]: `QuadReadLaneAt` is not available in intersection: Entry → QuadReadLaneAt
+//           = `QuadReadLaneAt` is available in: compute
+}
