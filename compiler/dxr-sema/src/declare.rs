@@ -902,6 +902,9 @@ impl<'a> Sema<'a> {
             // A second prototype, or a prototype after the definition, adds nothing.
             f.body.as_ref()?;
             if self.prototypes.remove(&id) {
+                // The body sees the definition's parameter names, not the prototype's.
+                self.module.functions[id.0 as usize].params = params.clone();
+                self.signatures[id.0 as usize].params = params;
                 self.signatures[id.0 as usize].defaults = defaults;
                 self.signatures[id.0 as usize].span = f.name.span;
                 self.module.functions[id.0 as usize].span = f.span;
