@@ -102,6 +102,15 @@ impl<'a> Sema<'a> {
     pub(super) fn declare_constant_buffer(&mut self, v: &'a ast::VarDecl) {
         let sty = match v.ty.args.as_slice() {
             [ast::TemplateArg::Type(t)] => self.resolve_type(t),
+            // An undeclared name parses as an expression: report it as the unknown type it is.
+            [ast::TemplateArg::Expr(ast::Expr {
+                kind: ast::ExprKind::Ident(name),
+                span,
+            })] => self.resolve_type(&ast::TypeRef {
+                name: name.clone(),
+                args: Vec::new(),
+                span: *span,
+            }),
             _ => {
                 self.error(
                     Diagnostic::error("E0210", v.ty.span, "`ConstantBuffer` takes one struct type")
