@@ -116,8 +116,9 @@ impl<'a> Sema<'a> {
         args: Vec<(String, ir::GlobalId)>,
         by_value: Vec<String>,
     ) -> Option<ir::FuncId> {
+        // Overloads share a name: the key names the declaration.
         let key = (
-            qname.to_string(),
+            format!("{qname}@{}:{}", t.decl.span.file.0, t.decl.span.start),
             args.iter()
                 .map(|(n, g)| (n.clone(), *g))
                 .collect::<Vec<_>>(),
