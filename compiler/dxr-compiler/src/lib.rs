@@ -147,6 +147,19 @@ pub fn check_files_with(
         expansions.extend(pp.expansions);
     }
     let t_pp = Instant::now();
+    // Slang or SPIR-V-only HLSL: say so once instead of a cascade of syntax errors.
+    if let Some((lo, hi, what, dialect)) = dxr_syntax::foreign_dialect(&tokens) {
+        diags.push(
+            Diagnostic::error(
+                "E0003",
+                dxr_syntax::span(lo, hi),
+                format!("{what} is not HLSL that DXC compiles to DXIL"),
+            )
+            .with_label("another dialect")
+            .with_note(dialect),
+        );
+        tokens.clear();
+    }
     let first = files.first().copied().unwrap_or(FileId(0));
     let (ast, parse_diags) = dxr_syntax::parse_tokens(first, tokens);
     diags.extend(parse_diags);
