@@ -96,6 +96,9 @@ impl<'a> Sema<'a> {
     }
 
     pub(super) fn unknown_type(&mut self, name: &ast::Ident) {
+        if self.not_supported_yet(name) {
+            return;
+        }
         let names = self.all_type_names();
         let hint = suggest(&name.name, names.iter().map(|s| s.as_str()));
         self.error(
@@ -107,6 +110,9 @@ impl<'a> Sema<'a> {
 
     /// Looks up a module-scope name, reporting "cannot find" with a suggestion.
     pub(super) fn unknown_name(&mut self, ident: &ast::Ident, visible: Vec<String>) {
+        if self.not_supported_yet(ident) {
+            return;
+        }
         let mut candidates = visible;
         candidates.extend(self.globals.keys().cloned());
         candidates.extend(self.functions.keys().cloned());
@@ -122,5 +128,31 @@ impl<'a> Sema<'a> {
             .with_label("not declared")
             .with_suggestion(hint),
         );
+    }
+
+    /// Names of newer shader models that dxr-run does not implement yet: an E0211 that says
+    /// which feature and shader model, instead of "unknown".
+    fn not_supported_yet(&mut self, name: &ast::Ident) -> bool {
+        let n = name.name.as_str();
+        let bare = n.strip_prefix("dx::").unwrap_or(n);
+        let (what, why) = if bare.starts_with("HitObject") || bare == "MaybeReorderThread" {
+            (
+                "shader execution reordering",
+                "`dx::HitObject` and `dx::MaybeReorderThread` are DXR 1.2 (shader model 6.9); dxr-run runs DXR 1.0 and 1.1 (up to lib_6_8)",
+            )
+        } else if matches!(n, "ResourceDescriptorHeap" | "SamplerDescriptorHeap") {
+            (
+                "bindless descriptor heaps",
+                "`ResourceDescriptorHeap` and `SamplerDescriptorHeap` are shader model 6.6; declare the resources instead (an unbounded array `Texture2D t[] : register(t0, space1)` for bindless access)",
+            )
+        } else {
+            return false;
+        };
+        self.error(
+            Diagnostic::error("E0211", name.span, format!("`{n}` is not supported yet"))
+                .with_label(what)
+                .with_note(why),
+        );
+        true
     }
 }
