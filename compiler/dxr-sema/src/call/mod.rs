@@ -176,6 +176,22 @@ impl Sema<'_> {
                 return Val::Poison;
             }
         };
+        // A user function named like an intrinsic (`refract` with five parameters) overloads
+        // it: it is called when it takes this many arguments.
+        let user_fits = self.lookup_functions(&name.name).is_some_and(|ids| {
+            ids.iter().any(|f| {
+                let sig = &self.signatures[f.0 as usize];
+                (sig.required()..=sig.params.len()).contains(&args.len())
+            })
+        });
+        let intrinsic_name = Intrinsic::from_name(&name.name).is_some()
+            || math_fn(&name.name).is_some()
+            || Special::from_call(&name.name, args.len()).is_some();
+        if user_fits && intrinsic_name && cx.this_struct.is_none() {
+            if let Some(cands) = self.lookup_functions(&name.name) {
+                return self.user_call(cx, &cands, name, args, span, None);
+            }
+        }
         if let Some(intrinsic) = Intrinsic::from_name(&name.name) {
             return self.dxr_intrinsic(cx, intrinsic, name, args, span);
         }
