@@ -762,7 +762,8 @@ impl Sema<'_> {
             }
             return;
         }
-        match self.expr(cx, init) {
+        let v = self.expr(cx, init);
+        match self.view_as_struct(cx, v, init.span) {
             Val::Place(src, sty) if &sty == ty => cx.emit(ir::Stmt::Copy(place, src), init.span),
             Val::Poison => {}
             _ => {

@@ -700,7 +700,9 @@ impl Sema<'_> {
         mut spans: Vec<Span>,
     ) -> Option<(Vec<Val>, Vec<Span>)> {
         for a in args {
-            vals.push(self.expr(cx, a));
+            let v = self.expr(cx, a);
+            // `ConstantBuffer<T>` passed where a `T` is expected: a copy of its members.
+            vals.push(self.view_as_struct(cx, v, a.span));
             spans.push(a.span);
         }
         (!vals.iter().any(|v| matches!(v, Val::Poison))).then_some((vals, spans))

@@ -283,24 +283,14 @@ impl Sema<'_> {
                         );
                         return Val::Poison;
                     }
-                    return match self.expr(cx, rhs) {
-                        Val::View(..) => {
-                            self.error(
-                                Diagnostic::error(
-                                    "E0220",
-                                    rhs.span,
-                                    "a ConstantBuffer cannot be copied whole yet",
-                                )
-                                .with_label("copy its members"),
-                            );
-                            Val::Poison
-                        }
+                    let v = self.expr(cx, rhs);
+                    return match self.view_as_struct(cx, v, rhs.span) {
                         Val::Place(src, sty) if sty == ty => {
                             let pc = cx.clone_place(&p);
                             cx.emit(ir::Stmt::Copy(p, src), span);
                             Val::Place(pc, ty)
                         }
-                        Val::Poison => Val::Poison,
+                        Val::Poison | Val::View(..) => Val::Poison,
                         Val::Bits(..) => {
                             self.error(
                                 Diagnostic::error(
@@ -973,5 +963,31 @@ impl Sema<'_> {
             new
         };
         cx.emit(ir::Stmt::Store(p, new), span);
+    }
+
+    /// A `ConstantBuffer<T>` used as a whole (assigned, passed as a `T`): a local copy of its
+    /// members, each converted from constant-buffer packing. Other values pass through.
+    pub(crate) fn view_as_struct(&mut self, cx: &mut FnCx, v: Val, span: Span) -> Val {
+        let Val::View(cb, sid) = v else { return v };
+        let ty = Type::Struct(sid);
+        let tmp = cx.temp(ty.clone());
+        let fields = self.module.struct_def(sid).fields.clone();
+        for (i, (fname, fty)) in fields.iter().enumerate() {
+            let field = ast::Ident {
+                name: format!("{cb}.{fname}"),
+                span,
+            };
+            let mut dst = ir::Place::root(ir::PlaceRoot::Local(tmp));
+            dst.path.push(ir::PlaceElem::Field(i as u32));
+            match self.ident(cx, &field) {
+                Val::Place(src, _) if fty.is_value() => {
+                    let e = cx.push(ExprKind::Load(src), fty.clone(), span);
+                    cx.emit(ir::Stmt::Store(dst, e), span);
+                }
+                Val::Place(src, _) => cx.emit(ir::Stmt::Copy(dst, src), span),
+                _ => return Val::Poison,
+            }
+        }
+        Val::Place(ir::Place::root(ir::PlaceRoot::Local(tmp)), ty)
     }
 }
