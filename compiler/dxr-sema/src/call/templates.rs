@@ -235,6 +235,23 @@ impl Sema<'_> {
                     }
                     continue;
                 }
+                // `RayQuery<F>` given a `RayQuery<RAY_FLAG_…>`: F is its flags.
+                if let (Type::RayQuery(flags), "RayQuery") = (&at, p.ty.name.name.as_str()) {
+                    let written = match p.ty.args.first() {
+                        Some(ast::TemplateArg::Type(tr)) if tr.args.is_empty() => {
+                            Some(&tr.name.name)
+                        }
+                        Some(ast::TemplateArg::Expr(ast::Expr {
+                            kind: ast::ExprKind::Ident(id),
+                            ..
+                        })) => Some(&id.name),
+                        _ => None,
+                    };
+                    if let Some(i) = written.and_then(|n| param_index(n, true)) {
+                        bind(&mut bound, i, TArg::Const(*flags as i32), self);
+                    }
+                    continue;
+                }
                 // `Pair<T>` given a `Pair<float>`: T is what that instance was made with.
                 let Type::Struct(sid) = at else { continue };
                 let Some((sq, _)) = self.lookup_struct_template(&p.ty.name.name) else {
