@@ -42,6 +42,9 @@ pub struct Options {
     /// array gets one binding per descriptor (`textures[0]` …); an array not named has none,
     /// so every element reads as unbound (0) and writes to it are dropped.
     pub array_sizes: Vec<(String, u32)>,
+    /// A library target (`-T lib_6_x`): only `[shader("…")]` functions are entry points (see
+    /// [`dxr_sema::LowerOptions::library`]).
+    pub library: bool,
 }
 
 /// How long each phase took.
@@ -168,6 +171,7 @@ pub fn check_files_with(
         &ast,
         &dxr_sema::LowerOptions {
             array_sizes: opts.array_sizes.iter().cloned().collect(),
+            library: opts.library,
         },
     );
     diags.extend(lowered.diagnostics);

@@ -946,9 +946,25 @@ impl<'a> Sema<'a> {
     pub(super) fn declare_entry(&mut self, id: ir::FuncId, f: &ast::FunctionDecl, sig_ok: bool) {
         let numthreads = f.attrs.iter().find(|a| a.name.name == "numthreads");
         let Some(attr) = f.attrs.iter().find(|a| a.name.name == "shader") else {
-            // A compute shader compiled on its own (`-T cs_6_x`) has no `[shader]` attribute.
+            // A compute shader compiled on its own (`-T cs_6_x`) has no `[shader]` attribute;
+            // in a library (`-T lib_6_x`) such a function is a helper, as DXC takes it.
             if let Some(nt) = numthreads {
-                self.declare_compute_entry(id, f, nt, sig_ok);
+                if self.library {
+                    self.diags.push(
+                        Diagnostic::warning(
+                            "W0011",
+                            nt.span,
+                            format!(
+                                "`{}` has `[numthreads]` but no `[shader(\"compute\")]`: in a library it is not an entry point",
+                                f.name.name
+                            ),
+                        )
+                        .with_label("not an entry point with -T lib_6_x")
+                        .with_note("add `[shader(\"compute\")]` to export it, or compile the file with -T cs_6_x"),
+                    );
+                } else {
+                    self.declare_compute_entry(id, f, nt, sig_ok);
+                }
             }
             return;
         };

@@ -186,6 +186,8 @@ struct Sema<'a> {
     struct_methods: HashMap<ir::StructId, Vec<&'a ast::FunctionDecl>>,
     /// Descriptor counts of unbounded resource arrays, by name.
     array_sizes: HashMap<String, u32>,
+    /// See [`LowerOptions::library`].
+    library: bool,
     /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
     cur_ns: String,
     /// Methods by struct: (name, function).
@@ -264,6 +266,10 @@ pub struct LowerOptions {
     /// Descriptor counts of unbounded resource arrays (`Texture2D t[]`) by name; an array not
     /// named here has none, so every element reads as unbound.
     pub array_sizes: HashMap<String, u32>,
+    /// A library target (`-T lib_6_x`): only `[shader("…")]` functions are entry points, as in
+    /// DXC; otherwise a `[numthreads]` function without one is a compute entry too (a file
+    /// compiled as a compute shader, `-T cs_6_x`).
+    pub library: bool,
 }
 
 /// Lowers a parsed file to IR.
@@ -275,6 +281,7 @@ pub fn lower(file: &ast::File) -> Lowered {
 pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
+        library: opts.library,
         interfaces: HashMap::new(),
         local_consts: HashMap::new(),
         using_namespaces: Vec::new(),

@@ -337,6 +337,8 @@ pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), Run
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect(),
         array_sizes: run.spec.array_sizes(),
+        // A run launches `[numthreads]` functions with or without `[shader("compute")]`.
+        library: false,
     };
     let mut includes = FsIncludes {
         dirs: run

@@ -141,13 +141,17 @@ fn main() -> ExitCode {
             diagnostics_format,
             error_limit,
         } => {
-            if let Some(t) = &target {
-                let ok = t
-                    .strip_prefix("lib_6_")
+            // lib_6_3 and later (ray tracing), or a compute shader (cs_6_0 and later).
+            let minor = |prefix: &str| {
+                target
+                    .as_deref()
+                    .and_then(|t| t.strip_prefix(prefix))
                     .and_then(|m| m.parse::<u32>().ok())
-                    .is_some_and(|m| m >= 3);
-                if !ok {
-                    eprintln!("error: target `{t}` is not supported: ray-tracing shaders are libraries (lib_6_3 or later)");
+            };
+            let library = minor("lib_6_").is_some_and(|m| m >= 3);
+            if let Some(t) = &target {
+                if !library && minor("cs_6_").is_none() {
+                    eprintln!("error: target `{t}` is not supported: ray-tracing shaders are libraries (lib_6_3 or later); compute shaders are cs_6_0 or later");
                     return ExitCode::from(2);
                 }
             }
@@ -161,6 +165,7 @@ fn main() -> ExitCode {
                 include,
                 &define,
                 entry.as_deref(),
+                library,
                 werror,
                 diagnostics_format,
                 error_limit,
@@ -513,12 +518,14 @@ fn check(
     include: Vec<PathBuf>,
     define: &[String],
     entry: Option<&str>,
+    library: bool,
     werror: bool,
     format: DiagFormat,
     error_limit: Option<usize>,
 ) -> i32 {
     let opts = dxr_compiler::Options {
         defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
+        library,
         ..Default::default()
     };
     let mut includes = dxr_driver::FsIncludes { dirs: include };

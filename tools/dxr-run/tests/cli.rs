@@ -251,8 +251,24 @@ fn dxc_style_flags() {
         ok,
     ]);
     assert_eq!((code, err.as_str()), (0, ""));
-    let (code, _, err) = dxr_run(&["check", "-T", "cs_6_0", ok]);
+    let (code, _, err) = dxr_run(&["check", "-T", "ps_6_0", ok]);
     assert_eq!(code, 2, "{err}");
+    // A `[numthreads]` function without `[shader("compute")]`: the entry of a compute target,
+    // a helper (W0011) in a library, as DXC takes them.
+    let cs = temp("numthreads-helper.hlsl");
+    std::fs::write(
+        &cs,
+        "RWStructuredBuffer<uint> Out;\n[numthreads(8, 1, 1)]\nvoid CS(uint i : SV_GroupIndex) { Out[i] = i; }\n",
+    )
+    .unwrap();
+    let cs = cs.to_str().unwrap();
+    let (code, _, err) = dxr_run(&["check", "-T", "cs_6_0", cs]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = dxr_run(&["check", "-T", "cs_6_6", "-E", "CS", cs]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = dxr_run(&["check", "-T", "lib_6_6", cs]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning[W0011]: `CS` has `[numthreads]` but no `[shader(\"compute\")]`: in a library it is not an entry point"), "{err}");
     let (code, _, err) = dxr_run(&["check", "-E", "NoSuchEntry", ok]);
     assert_eq!(code, 1);
     assert!(err.contains("no entry point named `NoSuchEntry`"), "{err}");
