@@ -206,6 +206,16 @@ impl Sema<'_> {
                 cx.blocks.last_mut().expect("open block").extend(b);
             }
             S::Decl(d) => self.local_decl(cx, d),
+            S::Struct(st, vars) => {
+                // Declared with the module's structs, under its own name.
+                // (Once: a body is lowered again for each template or resource instance.)
+                if self.lookup_type(&st.name.name).is_none() {
+                    self.declare_struct(st);
+                }
+                if let Some(v) = vars {
+                    self.local_decl(cx, v);
+                }
+            }
             S::Expr(e) => {
                 let _ = self.expr(cx, e);
             }

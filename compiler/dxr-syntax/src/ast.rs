@@ -331,6 +331,8 @@ pub enum StmtKind {
     Block(Block),
     /// A local declaration.
     Decl(VarDecl),
+    /// A struct defined in a function body, and the variables declared with it.
+    Struct(Box<StructDecl>, Option<VarDecl>),
     /// An expression statement.
     Expr(Expr),
     /// `if (c) a else b`
