@@ -282,6 +282,19 @@ impl<'a> Sema<'a> {
             }
         }
         let saved = std::mem::replace(&mut self.cur_ns, ns);
+        for (params, m) in &st.method_templates {
+            // Instantiated at its calls, like a function template, with `this`.
+            let t = FnTemplate {
+                params: params.iter().map(|p| p.name.name.clone()).collect(),
+                consts: params.iter().map(|p| p.constant.is_some()).collect(),
+                decl: m,
+                ns: self.cur_ns.clone(),
+            };
+            self.method_templates
+                .entry(sid)
+                .or_default()
+                .push((m.name.name.clone(), t));
+        }
         for m in &st.methods {
             // A `static` member function has no `this`: a function named `S::f`.
             if m.modifiers.iter().any(|(x, _)| *x == ast::Modifier::Static) {

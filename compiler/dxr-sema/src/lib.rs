@@ -200,6 +200,10 @@ struct Sema<'a> {
     template_names: HashSet<String>,
     /// Function templates by qualified name.
     fn_templates: HashMap<String, Vec<FnTemplate<'a>>>,
+    /// Member function templates by struct: (name, template).
+    method_templates: HashMap<ir::StructId, Vec<(String, FnTemplate<'a>)>>,
+    /// Instances of member function templates.
+    method_instances: HashMap<(ir::StructId, String, Vec<TArg>), ir::FuncId>,
     /// Functions with resource parameters (instantiated per resource argument), by name.
     resource_fns: HashMap<String, Vec<FnTemplate<'a>>>,
     /// Their instances by name and resource arguments.
@@ -296,6 +300,8 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         types: HashMap::new(),
         template_names: HashSet::new(),
         fn_templates: HashMap::new(),
+        method_templates: HashMap::new(),
+        method_instances: HashMap::new(),
         resource_fns: HashMap::new(),
         resource_instances: HashMap::new(),
         resource_params: Vec::new(),

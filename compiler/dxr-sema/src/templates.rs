@@ -229,6 +229,39 @@ impl<'a> Sema<'a> {
         Some(id)
     }
 
+    /// The instance of member function template `t` of struct `sid` for `args`.
+    pub(super) fn instantiate_method(
+        &mut self,
+        sid: ir::StructId,
+        t: &FnTemplate<'a>,
+        args: Vec<TArg>,
+    ) -> Option<ir::FuncId> {
+        let key = (sid, t.decl.name.name.clone(), args.clone());
+        if let Some(id) = self.method_instances.get(&key) {
+            return Some(*id);
+        }
+        let bindings: Vec<(String, TArg)> = t.params.iter().cloned().zip(args.clone()).collect();
+        let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
+        let saved = self.bind_types(&bindings);
+        let id = self.declare_function(t.decl, Some(sid));
+        self.unbind_types(saved);
+        self.cur_ns = saved_ns;
+        let id = id?;
+        let name = &self.module.functions[id.0 as usize].name;
+        self.module.functions[id.0 as usize].name = format!("{name}<{}>", self.show_targs(&args));
+        self.method_instances.insert(key, id);
+        self.pending.push(Body {
+            id,
+            decl: t.decl,
+            ns: t.ns.clone(),
+            this: Some(sid),
+            bindings,
+            aliases: Vec::new(),
+            depth: self.instance_depth + 1,
+        });
+        Some(id)
+    }
+
     /// The struct template `name` may stand for, with its qualified name.
     pub(super) fn lookup_struct_template(
         &self,

@@ -101,6 +101,8 @@ pub struct StructDecl {
     pub fields: Vec<VarDecl>,
     /// Its member functions.
     pub methods: Vec<FunctionDecl>,
+    /// Its member function templates (`template<typename T> T Get()`).
+    pub method_templates: Vec<(Vec<TemplateParam>, FunctionDecl)>,
     /// Structs defined inside it (`struct Outer { struct Inner { … } inner; }`), named
     /// `Outer::Inner`.
     pub nested: Vec<StructDecl>,
@@ -501,6 +503,8 @@ pub enum Member {
     Field(VarDecl),
     /// A method.
     Method(FunctionDecl),
+    /// A member function template.
+    MethodTemplate(Vec<TemplateParam>, FunctionDecl),
     /// A nested struct definition.
     Nested(StructDecl),
 }
@@ -514,11 +518,13 @@ pub fn struct_decl(
 ) -> StructDecl {
     let mut fields = Vec::new();
     let mut methods = Vec::new();
+    let mut method_templates = Vec::new();
     let mut nested = Vec::new();
     for m in members.into_iter().flatten() {
         match m {
             Member::Field(f) => fields.push(f),
             Member::Method(f) => methods.push(f),
+            Member::MethodTemplate(p, f) => method_templates.push((p, f)),
             Member::Nested(s) => nested.push(s),
         }
     }
@@ -527,6 +533,7 @@ pub fn struct_decl(
         bases,
         fields,
         methods,
+        method_templates,
         nested,
         span,
     }

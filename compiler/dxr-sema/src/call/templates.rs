@@ -23,6 +23,28 @@ impl Sema<'_> {
         span: Span,
     ) -> Val {
         let recv = self.expr(cx, base);
+        // A member function template, with explicit arguments: `s.Get<float>()`.
+        if let Val::Place(place, Type::Struct(sid)) = &recv {
+            let found = self.method_templates.get(sid).and_then(|ts| {
+                ts.iter()
+                    .find(|(n, t)| *n == m.name && t.params.len() == targs.len())
+                    .map(|(_, t)| t.clone())
+            });
+            if let Some(t) = found {
+                let mut bound = Vec::new();
+                for (a, is_const) in targs.iter().zip(&t.consts) {
+                    match self.template_arg(a, *is_const) {
+                        Some(v) => bound.push(v),
+                        None => return Val::Poison,
+                    }
+                }
+                let Some(fid) = self.instantiate_method(*sid, &t, bound) else {
+                    return Val::Poison;
+                };
+                let recv = Some((place.clone(), Type::Struct(*sid)));
+                return self.user_call(cx, &[fid], m, args, span, recv);
+            }
+        }
         let unsupported = |s: &mut Self, what: String| {
             s.error(
                 Diagnostic::error("E0211", m.span, format!("{what} is not supported yet"))
