@@ -150,6 +150,7 @@ pub fn check_files_with(
         expansions.extend(pp.expansions);
     }
     let t_pp = Instant::now();
+    let order = TranslationOrder::new(&tokens);
     // Slang or SPIR-V-only HLSL: say so once instead of a cascade of syntax errors.
     if let Some((lo, hi, what, dialect)) = dxr_syntax::foreign_dialect(&tokens) {
         diags.push(
@@ -193,8 +194,17 @@ pub fn check_files_with(
     for d in &mut diags {
         add_expansion_notes(d, &expansions);
     }
-    // Source order, errors before warnings at the same place: stable output for tests and CI.
-    diags.sort_by_key(|d| (d.span.file, d.span.start, std::cmp::Reverse(d.severity)));
+    // Translation order (where the preprocessed stream reaches each place: a failed include
+    // comes before the errors it causes), errors before warnings at the same place: stable
+    // output for tests and CI.
+    diags.sort_by_key(|d| {
+        (
+            order.key(d.span),
+            d.span.file,
+            d.span.start,
+            std::cmp::Reverse(d.severity),
+        )
+    });
     // One report per finding: lowering can meet the same conversion twice (an operand and its
     // assignment), and DXC says it once.
     diags.dedup_by(|a, b| a.code == b.code && a.span == b.span && a.message == b.message);
@@ -207,6 +217,47 @@ pub fn check_files_with(
             check: t1.elapsed(),
             jit: Duration::ZERO,
         },
+    }
+}
+
+/// Where the preprocessed token stream reaches each place of each file, for sorting
+/// diagnostics in translation order.
+struct TranslationOrder {
+    /// By file: (offset, stream index) sorted by offset, with the stream index replaced by the
+    /// smallest one at that offset or later (macro bodies appear where they are used).
+    files: std::collections::HashMap<u32, Vec<(u32, usize)>>,
+}
+
+impl TranslationOrder {
+    fn new(tokens: &[(usize, dxr_syntax::Tok, usize)]) -> TranslationOrder {
+        let mut files: std::collections::HashMap<u32, Vec<(u32, usize)>> = Default::default();
+        for (i, (lo, _, _)) in tokens.iter().enumerate() {
+            let s = dxr_syntax::span(*lo, *lo);
+            files.entry(s.file.0).or_default().push((s.start, i));
+        }
+        for v in files.values_mut() {
+            v.sort();
+            let mut min = usize::MAX;
+            for e in v.iter_mut().rev() {
+                min = min.min(e.1);
+                e.1 = min;
+            }
+        }
+        TranslationOrder { files }
+    }
+
+    /// The stream index of the first token at or after the span's start in its file (just
+    /// after the file's last token past its end); a file without tokens sorts after the
+    /// whole stream.
+    fn key(&self, span: Span) -> usize {
+        let Some(v) = self.files.get(&span.file.0) else {
+            return usize::MAX;
+        };
+        let i = v.partition_point(|(o, _)| *o < span.start);
+        match v.get(i) {
+            Some((_, idx)) => *idx,
+            None => v.last().map_or(usize::MAX, |(_, idx)| idx + 1),
+        }
     }
 }
 

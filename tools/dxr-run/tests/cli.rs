@@ -853,3 +853,31 @@ fn error_limit_shows_the_first_errors() {
         "{err}"
     );
 }
+
+/// Diagnostics come out in translation order: an include that fails inside a header is
+/// reported before the errors it causes in the file that included the header, even though the
+/// header is another file; with `--error-limit 1` it is the only one shown.
+#[test]
+fn diagnostics_in_translation_order() {
+    let dir = temp("translation-order");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("common.hlsli"),
+        "#include \"missing_types.hlsli\"\nfloat Scale(float x) { return x * 2; }\n",
+    )
+    .unwrap();
+    let main = dir.join("main.hlsl");
+    std::fs::write(
+        &main,
+        "#include \"common.hlsli\"\nRWStructuredBuffer<float> Out;\n[numthreads(1, 1, 1)]\nvoid CS() {\n    MissingType m;\n    Out[0] = Scale(1);\n}\n",
+    )
+    .unwrap();
+    let main = main.to_str().unwrap();
+    let (code, _, err) = dxr_run(&["check", main]);
+    assert_eq!(code, 1, "{err}");
+    let include = err.find("error[E0014]").expect("the failed include is reported");
+    let unknown = err.find("error[E0201]").expect("the unknown type is reported");
+    assert!(include < unknown, "{err}");
+    let (_, _, err) = dxr_run(&["check", "--error-limit", "1", main]);
+    assert!(err.contains("error[E0014]") && !err.contains("error[E0201]"), "{err}");
+}
