@@ -29,8 +29,8 @@ void CS() {
 //             = derivatives and pixel-shader intrinsics need quads of pixel-shader invocations: ray-tracing shaders have none, and compute-shader derivatives (SM 6.6) are not simulated
     Out[2] = textures[1].SampleLevel(S, float2(0, 0), 0).x;
     Out[3] = textures[0].CalculateLevelOfDetail(S, float2(0, 0));
-//                       ^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `CalculateLevelOfDetail` is not supported yet
-//                       = spec/hlsl-subset.md lists the resource methods that are supported
+//                       ^^^^^^^^^^^^^^^^^^^^^^ error[E0243]: `CalculateLevelOfDetail` needs screen-space derivatives, which ray-tracing stages do not have
+//                       = use SampleLevel (or SampleGrad) with an explicit level; compute-shader derivatives (SM 6.6) are not simulated
     Circle c;
     c.r = 2;
     Out[1] = c.Area();                  // HLSL classes are structs

@@ -703,6 +703,20 @@ pub enum ExprKind {
         uv: ExprId,
         /// The channel.
         channel: u8,
+        /// `GatherCmp*`: the reference value (float) each texel is compared with through the
+        /// sampler's comparison function; the results are 1.0 or 0.0.
+        compare: Option<ExprId>,
+    },
+    /// `tex.SampleCmpLevelZero(sampler, uv, reference)`: float, the filtered comparisons.
+    SampleCmp {
+        /// The Texture2D.
+        texture: GlobalId,
+        /// The SamplerComparisonState.
+        sampler: GlobalId,
+        /// float2 texture coordinates.
+        uv: ExprId,
+        /// The reference value (float).
+        compare: ExprId,
     },
     /// `tex.SampleLevel(sampler, uv, lod)`: float4 (or the texel type widened to 4).
     Sample {

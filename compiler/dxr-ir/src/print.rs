@@ -485,12 +485,29 @@ impl Printer<'_> {
                 sampler,
                 uv,
                 channel,
+                compare,
             } => format!(
-                "gather.{ty}({}, {}, {}, {})",
+                "gather{}.{ty}({}, {}, {}, {}{})",
+                if compare.is_some() { "_cmp" } else { "" },
                 self.m.global(*texture).name,
                 self.m.global(*sampler).name,
                 self.expr(*uv),
-                ["r", "g", "b", "a"][*channel as usize & 3]
+                ["r", "g", "b", "a"][*channel as usize & 3],
+                compare
+                    .map(|c| format!(", {}", self.expr(c)))
+                    .unwrap_or_default()
+            ),
+            ExprKind::SampleCmp {
+                texture,
+                sampler,
+                uv,
+                compare,
+            } => format!(
+                "sample_cmp.{ty}({}, {}, {}, {})",
+                self.m.global(*texture).name,
+                self.m.global(*sampler).name,
+                self.expr(*uv),
+                self.expr(*compare)
             ),
             ExprKind::Sample {
                 texture,

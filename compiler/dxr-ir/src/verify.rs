@@ -333,10 +333,24 @@ impl Verifier<'_> {
                 texture,
                 sampler,
                 uv,
+                compare,
                 ..
             } => {
                 self.sampling(*texture, *sampler);
                 self.expr(*uv);
+                if let Some(c) = compare {
+                    self.expr(*c);
+                }
+            }
+            K::SampleCmp {
+                texture,
+                sampler,
+                uv,
+                compare,
+            } => {
+                self.sampling(*texture, *sampler);
+                self.expr(*uv);
+                self.expr(*compare);
             }
             K::Sample {
                 texture,

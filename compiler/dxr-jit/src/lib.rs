@@ -222,6 +222,29 @@ fn run_const_init(init: ConstInitFn) -> u32 {
     unsafe extern "C" fn wave_call(_: *mut InvocationCtx, _: *const u32, _: u32) -> u32 {
         NO
     }
+    unsafe extern "C" fn sample_cmp(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: f32,
+        _: f32,
+        _: f32,
+        _: *mut f32,
+    ) -> u32 {
+        NO
+    }
+    unsafe extern "C" fn gather_cmp(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: u32,
+        _: f32,
+        _: f32,
+        _: u32,
+        _: f32,
+        _: *mut u32,
+    ) -> u32 {
+        NO
+    }
     static HOST: HostTable = HostTable {
         sysval,
         trace_ray,
@@ -238,6 +261,8 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         printf,
         loop_limit,
         gather,
+        sample_cmp,
+        gather_cmp,
         counter_add,
         wave,
         wave_call,

@@ -982,6 +982,45 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     out
 }
 
+/// A construct of another HLSL dialect in a token stream (before [`prepass`]): the first one,
+/// as (start, end, what it is, the dialect and what to do). dxr-run compiles the HLSL DXC
+/// compiles to DXIL; Slang and DXC's SPIR-V-only extensions are named rather than left to a
+/// syntax error.
+pub fn foreign_dialect(raw: &[Spanned]) -> Option<(usize, usize, String, &'static str)> {
+    const SLANG: &str = "Slang, not HLSL: compile it to HLSL first (`slangc -target hlsl`)";
+    const SPIRV: &str =
+        "HLSL for SPIR-V only (`dxc -spirv`): DXIL and ray tracing on D3D12 have no such construct";
+    for (i, (lo, t, hi)) in raw.iter().enumerate() {
+        let Tok::Ident(n) = t else { continue };
+        let next = |k: usize| raw.get(i + k).map(|t| &t.1);
+        match n.as_str() {
+            "__import" | "__exported" | "__generic" | "__target_switch" | "__intrinsic_asm"
+            | "spirv_asm" => return Some((*lo, *hi, format!("`{n}`"), SLANG)),
+            // `import module;` at the start of a declaration.
+            "import"
+                if matches!(next(1), Some(Tok::Ident(_)))
+                    && matches!(next(2), Some(Tok::Semi | Tok::Dot))
+                    && (i == 0 || matches!(raw[i - 1].1, Tok::Semi | Tok::RBrace)) =>
+            {
+                return Some((*lo, *hi, "`import`".into(), SLANG))
+            }
+            "vk" if matches!(next(1), Some(Tok::ColonColon)) => {
+                if let Some((_, Tok::Ident(m), mhi)) = raw.get(i + 2) {
+                    let spirv_only = m.starts_with("RawBuffer")
+                        || m.starts_with("ext_")
+                        || m == "SpirvType"
+                        || m == "SpirvOpaqueType";
+                    if spirv_only {
+                        return Some((*lo, *mhi, format!("`vk::{m}`"), SPIRV));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1033,43 +1072,4 @@ mod tests {
             assert!(!is_builtin_type(n), "{n}");
         }
     }
-}
-
-/// A construct of another HLSL dialect in a token stream (before [`prepass`]): the first one,
-/// as (start, end, what it is, the dialect and what to do). dxr-run compiles the HLSL DXC
-/// compiles to DXIL; Slang and DXC's SPIR-V-only extensions are named rather than left to a
-/// syntax error.
-pub fn foreign_dialect(raw: &[Spanned]) -> Option<(usize, usize, String, &'static str)> {
-    const SLANG: &str = "Slang, not HLSL: compile it to HLSL first (`slangc -target hlsl`)";
-    const SPIRV: &str =
-        "HLSL for SPIR-V only (`dxc -spirv`): DXIL and ray tracing on D3D12 have no such construct";
-    for (i, (lo, t, hi)) in raw.iter().enumerate() {
-        let Tok::Ident(n) = t else { continue };
-        let next = |k: usize| raw.get(i + k).map(|t| &t.1);
-        match n.as_str() {
-            "__import" | "__exported" | "__generic" | "__target_switch" | "__intrinsic_asm"
-            | "spirv_asm" => return Some((*lo, *hi, format!("`{n}`"), SLANG)),
-            // `import module;` at the start of a declaration.
-            "import"
-                if matches!(next(1), Some(Tok::Ident(_)))
-                    && matches!(next(2), Some(Tok::Semi | Tok::Dot))
-                    && (i == 0 || matches!(raw[i - 1].1, Tok::Semi | Tok::RBrace)) =>
-            {
-                return Some((*lo, *hi, "`import`".into(), SLANG))
-            }
-            "vk" if matches!(next(1), Some(Tok::ColonColon)) => {
-                if let Some((_, Tok::Ident(m), mhi)) = raw.get(i + 2) {
-                    let spirv_only = m.starts_with("RawBuffer")
-                        || m.starts_with("ext_")
-                        || m == "SpirvType"
-                        || m == "SpirvOpaqueType";
-                    if spirv_only {
-                        return Some((*lo, *mhi, format!("`vk::{m}`"), SPIRV));
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    None
 }

@@ -7,7 +7,9 @@ pub mod ast;
 mod lexer;
 mod preprocess;
 
-pub use lexer::{foreign_dialect, is_builtin_type, FloatLit, IntLit, Tok, OBJECT_TYPES, SCALAR_TYPES};
+pub use lexer::{
+    foreign_dialect, is_builtin_type, FloatLit, IntLit, Tok, OBJECT_TYPES, SCALAR_TYPES,
+};
 pub use preprocess::{
     preprocess, Expansion, IncludeHandler, NoIncludes, PreprocessOptions, Preprocessed,
 };

@@ -423,6 +423,13 @@ host_functions! {
     /// `gather(ctx, texture_slot, sampler_slot, u, v, channel, out: *mut u32x4) -> status`:
     /// `Texture2D.Gather*` — one channel of the four texels bilinear filtering would blend.
     Gather = gather: ctx(u32, u32, f32, f32, u32, *mut u32) -> u32;
+    /// `sample_cmp(ctx, texture_slot, sampler_slot, u, v, compare, out: *mut f32) -> status`:
+    /// `Texture2D.SampleCmpLevelZero`: the filtered result of `compare <op> texel.r` over the
+    /// texels the sampler's filter reads, `<op>` its comparison function.
+    SampleCmp = sample_cmp: ctx(u32, u32, f32, f32, f32, *mut f32) -> u32;
+    /// `gather_cmp(ctx, texture_slot, sampler_slot, u, v, channel, compare, out: *mut u32x4)
+    /// -> status`: `Texture2D.GatherCmp*`: the four comparisons (1.0 or 0.0) in Gather's order.
+    GatherCmp = gather_cmp: ctx(u32, u32, f32, f32, u32, f32, *mut u32) -> u32;
     /// `counter_add(ctx, buffer_slot, delta, old: *mut u32) -> status`: atomically adds `delta`
     /// (+1 or −1 as `u32`) to a structured buffer's hidden counter, writing its old value.
     CounterAdd = counter_add: ctx(u32, u32, *mut u32) -> u32;

@@ -493,3 +493,55 @@ impl Reflection {
         self.bindings.iter().find(|b| b.name == name)
     }
 }
+
+/// A comparison sampler's function (`D3D12_COMPARISON_FUNC`), in a sampler descriptor's
+/// `stride` (0: not a comparison sampler). A sample passes when `reference <op> texel`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+#[allow(missing_docs)]
+pub enum Comparison {
+    Never = 1,
+    Less = 2,
+    Equal = 3,
+    LessEqual = 4,
+    Greater = 5,
+    NotEqual = 6,
+    GreaterEqual = 7,
+    Always = 8,
+}
+
+impl Comparison {
+    /// Every function, by run-file spelling.
+    pub const ALL: &'static [(&'static str, Comparison)] = &[
+        ("never", Comparison::Never),
+        ("less", Comparison::Less),
+        ("equal", Comparison::Equal),
+        ("less_equal", Comparison::LessEqual),
+        ("greater", Comparison::Greater),
+        ("not_equal", Comparison::NotEqual),
+        ("greater_equal", Comparison::GreaterEqual),
+        ("always", Comparison::Always),
+    ];
+
+    /// The function with this code.
+    pub fn from_u32(v: u32) -> Option<Comparison> {
+        Comparison::ALL
+            .iter()
+            .map(|(_, c)| *c)
+            .find(|c| *c as u32 == v)
+    }
+
+    /// Whether `reference <op> texel` holds.
+    pub fn passes(self, reference: f32, texel: f32) -> bool {
+        match self {
+            Comparison::Never => false,
+            Comparison::Less => reference < texel,
+            Comparison::Equal => reference == texel,
+            Comparison::LessEqual => reference <= texel,
+            Comparison::Greater => reference > texel,
+            Comparison::NotEqual => reference != texel,
+            Comparison::GreaterEqual => reference >= texel,
+            Comparison::Always => true,
+        }
+    }
+}

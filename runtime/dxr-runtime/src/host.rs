@@ -76,6 +76,8 @@ pub(crate) static HOST: HostTable = HostTable {
     printf: host_printf,
     loop_limit: host_loop_limit,
     gather: host_gather,
+    sample_cmp: crate::sampling::host_sample_cmp,
+    gather_cmp: crate::sampling::host_gather_cmp,
     counter_add: host_counter_add,
     wave: crate::wave::host_wave,
     wave_call: crate::wave::host_wave_call,

@@ -90,6 +90,8 @@ pub struct Sampler {
     pub address_u: AddressMode,
     /// Addressing of v.
     pub address_v: AddressMode,
+    /// A `SamplerComparisonState`'s function (`SampleCmp*`, `GatherCmp*`).
+    pub comparison: Option<dxr_abi::Comparison>,
 }
 
 impl Default for Sampler {
@@ -99,6 +101,7 @@ impl Default for Sampler {
             filter: Filter::Linear,
             address_u: AddressMode::Wrap,
             address_v: AddressMode::Wrap,
+            comparison: None,
         }
     }
 }
@@ -395,6 +398,7 @@ impl Bindings {
                     width: s.filter as u32,
                     height: s.address_u as u32,
                     depth: s.address_v as u32,
+                    stride: s.comparison.map_or(0, |c| c as u32),
                     kind: ResourceKind::Sampler as u32,
                     ..empty
                 },

@@ -57,6 +57,92 @@ host_fns! {
     }
 }
 
+host_fns! {
+    /// `Texture2D.SampleCmpLevelZero` (and `SampleCmpLevel`: textures have one level): each
+    /// texel the sampler's filter reads passes (1) or fails (0) `compare <op> texel.r`, and the
+    /// results are filtered (percentage-closer filtering with a linear filter).
+    fn host_sample_cmp(ctx, inv, tex: u32, sampler: u32, u: f32, v: f32, compare: f32, out: *mut f32)
+        for SampleCmp
+    {
+        // SAFETY: the slots are the library's own; `out` has room for one float.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
+        let Some(op) = comparison(s) else {
+            return inv.fail(no_comparison("SampleCmpLevelZero"));
+        };
+        let (w, h) = (t.width as i64, t.height as i64);
+        let comps = (t.stride / 4).clamp(1, 4) as usize;
+        let r = if w == 0 || h == 0 || t.data.is_null() {
+            op.passes(compare, 0.0) as u32 as f32
+        } else {
+            // SAFETY: the texture holds width × height texels of `comps` words on level 0.
+            let texels = unsafe {
+                std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps)
+            };
+            let pass = |x: i64, y: i64| {
+                let c = texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[0];
+                op.passes(compare, c) as u32 as f32
+            };
+            let (fu, fv) = (u * w as f32, v * h as f32);
+            if s.width == 0 {
+                pass(fu.floor() as i64, fv.floor() as i64)
+            } else {
+                let (x, y) = (fu - 0.5, fv - 0.5);
+                let (x0, y0) = (x.floor(), y.floor());
+                let (ax, ay) = (x - x0, y - y0);
+                let (x0, y0) = (x0 as i64, y0 as i64);
+                let top = pass(x0, y0) + ax * (pass(x0 + 1, y0) - pass(x0, y0));
+                let bottom = pass(x0, y0 + 1) + ax * (pass(x0 + 1, y0 + 1) - pass(x0, y0 + 1));
+                top + ay * (bottom - top)
+            }
+        };
+        // SAFETY: generated code passes a result word.
+        unsafe { *out = r };
+        0
+    }
+
+    /// `Texture2D.GatherCmp*`: `compare <op> texel.channel` for the 2×2 texels of `Gather`, in
+    /// its order, as 1.0 or 0.0.
+    fn host_gather_cmp(ctx, inv, tex: u32, sampler: u32, u: f32, v: f32, channel: u32, compare: f32, out: *mut u32)
+        for GatherCmp
+    {
+        // SAFETY: the slots are the library's own; `out` has room for four words.
+        let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
+        let Some(op) = comparison(s) else {
+            return inv.fail(no_comparison("GatherCmp"));
+        };
+        let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
+        let (w, h) = (t.width as i64, t.height as i64);
+        let comps = (t.stride / 4).clamp(1, 4) as usize;
+        let c = (channel as usize).min(3);
+        if w == 0 || h == 0 || t.data.is_null() {
+            out.fill((op.passes(compare, 0.0) as u32 as f32).to_bits());
+            return 0;
+        }
+        // SAFETY: the texture holds width × height texels of `comps` words on level 0.
+        let texels =
+            unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
+        let pass = |x: i64, y: i64| {
+            let v = texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[c];
+            (op.passes(compare, v) as u32 as f32).to_bits()
+        };
+        let x0 = (u * w as f32 - 0.5).floor() as i64;
+        let y0 = (v * h as f32 - 0.5).floor() as i64;
+        out.copy_from_slice(&[pass(x0, y0 + 1), pass(x0 + 1, y0 + 1), pass(x0 + 1, y0), pass(x0, y0)]);
+        0
+    }
+}
+
+/// A comparison sampler's function (`stride` of its descriptor).
+fn comparison(s: &ResourceDesc) -> Option<dxr_abi::Comparison> {
+    (s.kind == dxr_abi::ResourceKind::Sampler as u32)
+        .then(|| dxr_abi::Comparison::from_u32(s.stride))
+        .flatten()
+}
+
+fn no_comparison(method: &str) -> String {
+    format!("`{method}` with a sampler that has no comparison function: a SamplerComparisonState needs `comparison` in its run-file sampler (`less`, `less_equal`, …) or `Sampler::comparison`")
+}
+
 /// Applies an address mode to an integer texel coordinate; `None` is the border (black).
 pub(crate) fn address(mode: u32, x: i64, n: i64) -> Option<i64> {
     match mode {

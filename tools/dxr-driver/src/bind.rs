@@ -190,6 +190,24 @@ pub(super) fn bind_resources(
                         s.address_v.as_deref().unwrap_or(both),
                         &key("samplers"),
                     )?,
+                    comparison: match s.comparison.as_deref() {
+                        None => None,
+                        Some(c) => Some(
+                            dxr_abi::Comparison::ALL
+                                .iter()
+                                .find(|(n, _)| *n == c)
+                                .map(|(_, f)| *f)
+                                .ok_or_else(|| {
+                                    let names: Vec<&str> =
+                                        dxr_abi::Comparison::ALL.iter().map(|(n, _)| *n).collect();
+                                    RunError::RunFile(format!(
+                                        "{} comparison = \"{c}\": expected one of {}",
+                                        key("samplers"),
+                                        names.join(", ")
+                                    ))
+                                })?,
+                        ),
+                    },
                 };
                 bindings
                     .bind(&b.name, Resource::Sampler(sampler))

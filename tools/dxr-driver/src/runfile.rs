@@ -144,6 +144,9 @@ pub struct SamplerSpec {
     pub address_u: Option<String>,
     /// Address mode for v.
     pub address_v: Option<String>,
+    /// A `SamplerComparisonState`'s function: `"less"`, `"less_equal"`, `"greater"`,
+    /// `"greater_equal"`, `"equal"`, `"not_equal"`, `"never"` or `"always"`.
+    pub comparison: Option<String>,
 }
 
 /// `[pipeline]`

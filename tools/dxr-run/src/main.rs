@@ -160,12 +160,16 @@ fn main() -> ExitCode {
                     eprintln!("warning: -HV {v}: shaders are checked with HLSL 2021 rules");
                 }
             }
+            let opts = dxr_compiler::Options {
+                defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
+                library,
+                ..Default::default()
+            };
             check(
                 &files,
                 include,
-                &define,
+                opts,
                 entry.as_deref(),
-                library,
                 werror,
                 diagnostics_format,
                 error_limit,
@@ -516,18 +520,12 @@ fn render(a: RenderArgs) -> i32 {
 fn check(
     files: &[PathBuf],
     include: Vec<PathBuf>,
-    define: &[String],
+    opts: dxr_compiler::Options,
     entry: Option<&str>,
-    library: bool,
     werror: bool,
     format: DiagFormat,
     error_limit: Option<usize>,
 ) -> i32 {
-    let opts = dxr_compiler::Options {
-        defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
-        library,
-        ..Default::default()
-    };
     let mut includes = dxr_driver::FsIncludes { dirs: include };
     let mut io_error = false;
     let mut compile_error = false;

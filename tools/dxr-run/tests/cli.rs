@@ -875,9 +875,16 @@ fn diagnostics_in_translation_order() {
     let main = main.to_str().unwrap();
     let (code, _, err) = dxr_run(&["check", main]);
     assert_eq!(code, 1, "{err}");
-    let include = err.find("error[E0014]").expect("the failed include is reported");
-    let unknown = err.find("error[E0201]").expect("the unknown type is reported");
+    let include = err
+        .find("error[E0014]")
+        .expect("the failed include is reported");
+    let unknown = err
+        .find("error[E0201]")
+        .expect("the unknown type is reported");
     assert!(include < unknown, "{err}");
     let (_, _, err) = dxr_run(&["check", "--error-limit", "1", main]);
-    assert!(err.contains("error[E0014]") && !err.contains("error[E0201]"), "{err}");
+    assert!(
+        err.contains("error[E0014]") && !err.contains("error[E0201]"),
+        "{err}"
+    );
 }

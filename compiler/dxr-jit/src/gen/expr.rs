@@ -190,6 +190,7 @@ impl Gen<'_, '_> {
                 sampler,
                 uv,
                 channel,
+                compare,
             } => {
                 let (ts, ss) = self.texture_sampler_slots(*texture, *sampler)?;
                 let uvt = self.f.expr(*uv).ty.clone();
@@ -201,7 +202,32 @@ impl Gen<'_, '_> {
                 let tsv = self.slot_value(ts);
                 let ssv = self.slot_value(ss);
                 let c = self.iconst(*channel as i64);
-                self.host_call(HostFn::Gather, &[tsv, ssv, u, v, c, out])?;
+                match compare {
+                    Some(r) => {
+                        let r = self.expr(*r)?;
+                        self.host_call(HostFn::GatherCmp, &[tsv, ssv, u, v, c, r, out])?;
+                    }
+                    None => self.host_call(HostFn::Gather, &[tsv, ssv, u, v, c, out])?,
+                }
+                self.load_value(&ty, out, 0)
+            }
+            ExprKind::SampleCmp {
+                texture,
+                sampler,
+                uv,
+                compare,
+            } => {
+                let (ts, ss) = self.texture_sampler_slots(*texture, *sampler)?;
+                let uvt = self.f.expr(*uv).ty.clone();
+                let uvv = self.expr(*uv)?;
+                let u = self.lane(uvv, &uvt, 0);
+                let v = self.lane(uvv, &uvt, 1);
+                let r = self.expr(*compare)?;
+                let s = self.slot(4);
+                let out = self.b.ins().stack_addr(PTR, s, 0);
+                let tsv = self.slot_value(ts);
+                let ssv = self.slot_value(ss);
+                self.host_call(HostFn::SampleCmp, &[tsv, ssv, u, v, r, out])?;
                 self.load_value(&ty, out, 0)
             }
             ExprKind::Sample {

@@ -180,7 +180,7 @@ impl Sema<'_> {
                         format!("`{}` needs screen-space derivatives, which ray-tracing stages do not have", m.name),
                     )
                     .with_label("not available in ray-tracing shaders")
-                    .with_note("use SampleLevel (or SampleGrad) with an explicit level"),
+                    .with_note("use SampleLevel (or SampleGrad) with an explicit level; compute-shader derivatives (SM 6.6) are not simulated"),
                 );
                 false
             }
@@ -390,9 +390,18 @@ impl Sema<'_> {
                 )
             }
             // [policy] Gather reads one 2D level; arrays and cubes are outside the subset.
-            M::Gather | M::GatherRed | M::GatherGreen | M::GatherBlue | M::GatherAlpha => {
-                self.unsupported_method(m)
-            }
+            M::Gather
+            | M::GatherRed
+            | M::GatherGreen
+            | M::GatherBlue
+            | M::GatherAlpha
+            | M::GatherCmp
+            | M::GatherCmpRed
+            | M::GatherCmpGreen
+            | M::GatherCmpBlue
+            | M::GatherCmpAlpha
+            | M::SampleCmpLevelZero
+            | M::SampleCmpLevel => self.unsupported_method(m),
             _ => {
                 let rt = ir::ResourceType::Texture(shape, k, n, rw);
                 let class = resource_class(&rt);
@@ -695,6 +704,62 @@ impl Sema<'_> {
                             sampler,
                             uv,
                             channel,
+                            compare: None,
+                        };
+                        Val::Value(cx.push(e, t.clone(), span), t)
+                    }
+                    // Comparison sampling: `(sampler, uv, reference[, offset])`, and
+                    // SampleCmpLevel's level before the offset (textures have one level).
+                    M::GatherCmp
+                    | M::GatherCmpRed
+                    | M::GatherCmpGreen
+                    | M::GatherCmpBlue
+                    | M::GatherCmpAlpha
+                    | M::SampleCmpLevelZero
+                    | M::SampleCmpLevel => {
+                        let want = if meth == M::SampleCmpLevel { 4 } else { 3 };
+                        if args.len() != want && args.len() != want + 1 {
+                            self.arity(m, args, want, span);
+                            return Val::Poison;
+                        }
+                        let Some((sampler, uv)) =
+                            self.sampler_and_uv(cx, g, &args[0], &args[1], args.get(want), span)
+                        else {
+                            return Val::Poison;
+                        };
+                        let Some(compare) = self
+                            .value(cx, &args[2])
+                            .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[2].span))
+                        else {
+                            return Val::Poison;
+                        };
+                        if meth == M::SampleCmpLevel {
+                            let _ = self
+                                .value(cx, &args[3])
+                                .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[3].span));
+                        }
+                        if matches!(meth, M::SampleCmpLevelZero | M::SampleCmpLevel) {
+                            let e = ExprKind::SampleCmp {
+                                texture: g,
+                                sampler,
+                                uv,
+                                compare,
+                            };
+                            return Val::Value(cx.push(e, Type::FLOAT, span), Type::FLOAT);
+                        }
+                        let channel = match meth {
+                            M::GatherCmpGreen => 1,
+                            M::GatherCmpBlue => 2,
+                            M::GatherCmpAlpha => 3,
+                            _ => 0,
+                        };
+                        let t = Type::vec(ScalarKind::Float, 4);
+                        let e = ExprKind::Gather {
+                            texture: g,
+                            sampler,
+                            uv,
+                            channel,
+                            compare: Some(compare),
                         };
                         Val::Value(cx.push(e, t.clone(), span), t)
                     }

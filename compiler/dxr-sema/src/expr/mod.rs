@@ -162,12 +162,31 @@ impl FnCx {
                 sampler,
                 uv,
                 channel,
-            } => ExprKind::Gather {
+                compare,
+            } => {
+                let uv = self.clone_expr(uv);
+                ExprKind::Gather {
+                    texture,
+                    sampler,
+                    uv,
+                    channel,
+                    compare: compare.map(|c| self.clone_expr(c)),
+                }
+            }
+            ExprKind::SampleCmp {
                 texture,
                 sampler,
-                uv: self.clone_expr(uv),
-                channel,
-            },
+                uv,
+                compare,
+            } => {
+                let uv = self.clone_expr(uv);
+                ExprKind::SampleCmp {
+                    texture,
+                    sampler,
+                    uv,
+                    compare: self.clone_expr(compare),
+                }
+            }
             ExprKind::Sample {
                 texture,
                 sampler,
