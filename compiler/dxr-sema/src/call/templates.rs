@@ -253,6 +253,14 @@ impl Sema<'_> {
                 };
                 if p.ty.args.is_empty() {
                     if let Some(i) = param_index(&p.ty.name.name, false) {
+                        // `T v[3]` given a `float3[3]`: T is the element type.
+                        let mut at = at;
+                        for _ in &p.array {
+                            match at {
+                                Type::Array(elem, _) => at = *elem,
+                                _ => break,
+                            }
+                        }
                         bind(&mut bound, i, TArg::Type(at), self);
                     }
                     continue;
