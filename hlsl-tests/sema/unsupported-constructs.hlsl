@@ -22,7 +22,7 @@ void CS() {
     double2x2 u = 1;
     float16_t h = 1;
 //  ^^^^^^^^^ error[E0211]: `float16_t` is not supported yet
-//  = explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types
+//  = explicit 16-bit types (SM 6.2 with -enable-16bit-types) are not supported yet; half, min16float, min16int and min16uint compile as 32-bit types without -enable-16bit-types
     float w = 1.0;
     float dx = ddx(w);
 //             ^^^ error[E0211]: `ddx` is not supported yet

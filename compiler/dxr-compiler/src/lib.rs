@@ -45,6 +45,8 @@ pub struct Options {
     /// A library target (`-T lib_6_x`): only `[shader("…")]` functions are entry points (see
     /// [`dxr_sema::LowerOptions::library`]).
     pub library: bool,
+    /// DXC's `-enable-16bit-types` (see [`dxr_sema::LowerOptions::sixteen_bit_types`]).
+    pub sixteen_bit_types: bool,
 }
 
 /// How long each phase took.
@@ -173,6 +175,7 @@ pub fn check_files_with(
         &dxr_sema::LowerOptions {
             array_sizes: opts.array_sizes.iter().cloned().collect(),
             library: opts.library,
+            sixteen_bit_types: opts.sixteen_bit_types,
         },
     );
     diags.extend(lowered.diagnostics);

@@ -188,6 +188,8 @@ struct Sema<'a> {
     array_sizes: HashMap<String, u32>,
     /// See [`LowerOptions::library`].
     library: bool,
+    /// See [`LowerOptions::sixteen_bit_types`].
+    sixteen_bit_types: bool,
     /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
     cur_ns: String,
     /// Methods by struct: (name, function).
@@ -274,6 +276,8 @@ pub struct LowerOptions {
     /// DXC; otherwise a `[numthreads]` function without one is a compute entry too (a file
     /// compiled as a compute shader, `-T cs_6_x`).
     pub library: bool,
+    /// DXC's `-enable-16bit-types`: `half` is then a 16-bit float (not run yet: E0211).
+    pub sixteen_bit_types: bool,
 }
 
 /// Lowers a parsed file to IR.
@@ -286,6 +290,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
     let mut s = Sema {
         array_sizes: opts.array_sizes.clone(),
         library: opts.library,
+        sixteen_bit_types: opts.sixteen_bit_types,
         interfaces: HashMap::new(),
         local_consts: HashMap::new(),
         using_namespaces: Vec::new(),

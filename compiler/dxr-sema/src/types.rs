@@ -38,12 +38,17 @@ impl Sema<'_> {
 }
 
 /// Why a scalar type family (with its vector and matrix forms) is rejected.
-fn unsupported_scalar(name: &str) -> Option<&'static str> {
+fn unsupported_scalar(name: &str, sixteen_bit_types: bool) -> Option<&'static str> {
     // `double3`, `int64_t2x2`: the scalar name without vector or matrix dimensions.
     let base = name.trim_end_matches(|c: char| c.is_ascii_digit() || c == 'x');
     match base {
         "float16_t" | "int16_t" | "uint16_t" => Some(
-            "explicit 16-bit types need -enable-16bit-types, which dxr-run does not support; half, min16float, min16int and min16uint compile as 32-bit types",
+            "explicit 16-bit types (SM 6.2 with -enable-16bit-types) are not supported yet; half, min16float, min16int and min16uint compile as 32-bit types without -enable-16bit-types",
+        ),
+        // With -enable-16bit-types `half` is a 16-bit float: running it as 32 bits would give
+        // other results than the GPU.
+        "half" if sixteen_bit_types => Some(
+            "with -enable-16bit-types `half` is a 16-bit float (SM 6.2), which dxr-run does not run yet; without the flag `half` is a 32-bit float, as in DXC",
         ),
         _ => None,
     }
@@ -97,6 +102,14 @@ impl Sema<'_> {
             // DXC's enums of the ray-tracing constants, whose values are `uint`s.
             return Some(ir::Type::UINT);
         }
+        if let Some(why) = unsupported_scalar(name, self.sixteen_bit_types) {
+            self.error(
+                Diagnostic::error("E0211", t.span, format!("`{name}` is not supported yet"))
+                    .with_label("type outside the supported subset")
+                    .with_note(why),
+            );
+            return None;
+        }
         if let Some((kind, rows, cols)) = numeric_type(name) {
             if !t.args.is_empty() {
                 self.error(
@@ -113,14 +126,6 @@ impl Sema<'_> {
                 return Some(ir::Type::Matrix(kind, rows, cols));
             }
             return Some(ir::Type::vec(kind, cols));
-        }
-        if let Some(why) = unsupported_scalar(name) {
-            self.error(
-                Diagnostic::error("E0211", t.span, format!("`{name}` is not supported yet"))
-                    .with_label("type outside the supported subset")
-                    .with_note(why),
-            );
-            return None;
         }
         if self.is_template_type(name) {
             // A template declaration, already reported.

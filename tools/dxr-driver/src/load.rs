@@ -339,6 +339,7 @@ pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), Run
         array_sizes: run.spec.array_sizes(),
         // A run launches `[numthreads]` functions with or without `[shader("compute")]`.
         library: false,
+        sixteen_bit_types: false,
     };
     let mut includes = FsIncludes {
         dirs: run

@@ -79,6 +79,10 @@ enum Command {
         /// Treat warnings as errors (DXC's -WX).
         #[arg(long = "werror")]
         werror: bool,
+        /// DXC's -enable-16bit-types: `half` is a 16-bit float and `float16_t`, `int16_t`,
+        /// `uint16_t` exist (SM 6.2; not run yet: reported as E0211).
+        #[arg(long = "enable-16bit-types")]
+        enable_16bit_types: bool,
         /// How to print diagnostics.
         #[arg(long, value_enum, default_value = "human")]
         diagnostics_format: DiagFormat,
@@ -117,6 +121,7 @@ fn dxc_args() -> Vec<String> {
         .map(|a| match a.as_str() {
             "-HV" | "/HV" => "--hlsl-version".to_string(),
             "-WX" | "/WX" => "--werror".to_string(),
+            "-enable-16bit-types" | "/enable-16bit-types" => "--enable-16bit-types".to_string(),
             "/T" => "-T".to_string(),
             "/E" => "-E".to_string(),
             "/I" => "-I".to_string(),
@@ -138,6 +143,7 @@ fn main() -> ExitCode {
             target,
             hlsl_version,
             werror,
+            enable_16bit_types,
             diagnostics_format,
             error_limit,
         } => {
@@ -163,6 +169,7 @@ fn main() -> ExitCode {
             let opts = dxr_compiler::Options {
                 defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
                 library,
+                sixteen_bit_types: enable_16bit_types,
                 ..Default::default()
             };
             check(

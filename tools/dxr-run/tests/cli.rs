@@ -269,6 +269,23 @@ fn dxc_style_flags() {
     let (code, _, err) = dxr_run(&["check", "-T", "lib_6_6", cs]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("warning[W0011]: `CS` has `[numthreads]` but no `[shader(\"compute\")]`: in a library it is not an entry point"), "{err}");
+    // `half` is 32-bit without -enable-16bit-types (as in DXC) and a 16-bit type with it.
+    let h = temp("half.hlsl");
+    std::fs::write(
+        &h,
+        "RWStructuredBuffer<float> Out;\n[numthreads(1, 1, 1)]\nvoid CS() { half b = 1; Out[0] = b; }\n",
+    )
+    .unwrap();
+    let h = h.to_str().unwrap();
+    let (code, _, err) = dxr_run(&["check", h]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    let (code, _, err) = dxr_run(&["check", "-enable-16bit-types", h]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("error[E0211]: `half` is not supported yet"),
+        "{err}"
+    );
+    assert!(err.contains("16-bit float (SM 6.2)"), "{err}");
     let (code, _, err) = dxr_run(&["check", "-E", "NoSuchEntry", ok]);
     assert_eq!(code, 1);
     assert!(err.contains("no entry point named `NoSuchEntry`"), "{err}");
