@@ -1,10 +1,11 @@
 //@ test: check
 // Resource parameters: an argument that is not a resource binding, and a resource parameter
-// on an entry point or a method.
+// on an entry point or a static method (methods may take resources: run/resource-parameters-
+// methods-defaults).
 StructuredBuffer<float> Data;
 RWStructuredBuffer<float> Out;
-struct S { float Read(StructuredBuffer<float> b) { return b[0]; } };
-//                    ^^^^^^^^^^^^^^^^^^^^^^^ error[E0202]: resources can be parameters of functions only, not of entry points or methods
+struct S { static float Read(StructuredBuffer<float> b) { return b[0]; } };
+//                           ^^^^^^^^^^^^^^^^^^^^^^^ error[E0202]: resources can be parameters of functions and methods only, not of entry points or static methods
 
 float First(StructuredBuffer<float> b) { return b[0]; }
 
@@ -18,4 +19,4 @@ void CS() {
 
 [numthreads(1, 1, 1)]
 void CS2(StructuredBuffer<float> b) { Out[0] = 1; }
-//       ^^^^^^^^^^^^^^^^^^^^^^^ error[E0202]: resources can be parameters of functions only, not of entry points or methods
+//       ^^^^^^^^^^^^^^^^^^^^^^^ error[E0202]: resources can be parameters of functions and methods only, not of entry points or static methods

@@ -311,6 +311,19 @@ impl<'a> Sema<'a> {
                 }
                 continue;
             }
+            if has_resource_params(m) && m.body.is_some() {
+                // Instantiated per resource argument at its calls, with `this`.
+                self.resource_methods
+                    .entry((sid, m.name.name.clone()))
+                    .or_default()
+                    .push(FnTemplate {
+                        params: Vec::new(),
+                        consts: Vec::new(),
+                        decl: m,
+                        ns: self.cur_ns.clone(),
+                    });
+                continue;
+            }
             if let Some(id) = self.declare_function(m, Some(sid)) {
                 self.methods
                     .entry(sid)
@@ -877,7 +890,7 @@ impl<'a> Sema<'a> {
                     Diagnostic::error(
                         "E0202",
                         p.ty.span,
-                        "resources can be parameters of functions only, not of entry points or methods",
+                        "resources can be parameters of functions and methods only, not of entry points or static methods",
                     )
                     .with_label("resource parameter"),
                 );

@@ -208,6 +208,9 @@ struct Sema<'a> {
     method_instances: HashMap<(ir::StructId, String, Vec<TArg>), ir::FuncId>,
     /// Functions with resource parameters (instantiated per resource argument), by name.
     resource_fns: HashMap<String, Vec<FnTemplate<'a>>>,
+    /// Methods with resource parameters by struct and name, instantiated per resource
+    /// argument like [`Sema::resource_fns`].
+    resource_methods: HashMap<(ir::StructId, String), Vec<FnTemplate<'a>>>,
     /// Their instances by name and resource arguments.
     /// Instances of functions with resource parameters: by name, the bound parameters and
     /// the parameters that take a binding held in memory.
@@ -308,6 +311,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         method_templates: HashMap::new(),
         method_instances: HashMap::new(),
         resource_fns: HashMap::new(),
+        resource_methods: HashMap::new(),
         resource_instances: HashMap::new(),
         resource_params: Vec::new(),
         resource_value_params: HashSet::new(),

@@ -115,6 +115,7 @@ impl<'a> Sema<'a> {
         t: &FnTemplate<'a>,
         args: Vec<(String, ir::GlobalId)>,
         by_value: Vec<String>,
+        this: Option<ir::StructId>,
     ) -> Option<ir::FuncId> {
         // Overloads share a name: the key names the declaration.
         let key = (
@@ -130,7 +131,7 @@ impl<'a> Sema<'a> {
         let saved_ns = std::mem::replace(&mut self.cur_ns, t.ns.clone());
         self.resource_params = args.clone();
         self.resource_value_params = by_value.into_iter().collect();
-        let id = self.declare_function(t.decl, None);
+        let id = self.declare_function(t.decl, this);
         self.resource_params.clear();
         self.resource_value_params.clear();
         self.cur_ns = saved_ns;
@@ -161,7 +162,7 @@ impl<'a> Sema<'a> {
             id,
             decl: t.decl,
             ns: t.ns.clone(),
-            this: None,
+            this,
             bindings: Vec::new(),
             aliases,
             depth: self.instance_depth + 1,

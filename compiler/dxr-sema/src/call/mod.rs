@@ -255,6 +255,17 @@ impl Sema<'_> {
                 return self.resource_fn_call(cx, name, args, span);
             }
         }
+        // Inside a method, a sibling method with resource parameters is called on `this`.
+        if let Some(sid) = cx.this_struct {
+            if let Some(fns) = self
+                .resource_methods
+                .get(&(sid, name.name.clone()))
+                .cloned()
+            {
+                let this = ir::Place::root(ir::PlaceRoot::Param(0));
+                return self.resource_method_call(cx, &fns, (this, sid), name, args, span);
+            }
+        }
         // Inside a method, an inherited method the struct does not define itself is called on
         // `this` viewed as the base that defines it.
         if let Some(sid) = cx.this_struct {
@@ -401,6 +412,16 @@ impl Sema<'_> {
                     .collect()
             })
             .unwrap_or_default();
+        // Methods with resource parameters (one instance per resource argument).
+        if let Some(fns) = self.resource_methods.get(&(sid, m.name.clone())).cloned() {
+            let fits = fns.iter().any(|f| {
+                let required = f.decl.params.iter().filter(|p| p.default.is_none()).count();
+                (required..=f.decl.params.len()).contains(&args.len())
+            });
+            if cands.is_empty() || fits {
+                return self.resource_method_call(cx, &fns, (place, sid), m, args, span);
+            }
+        }
         if cands.is_empty() {
             if let Some((b, inherited)) = self.base_methods(sid, &m.name) {
                 let mut place = place;

@@ -1,8 +1,9 @@
 //! Texture and buffer methods, read through the method table of `dxr-abi`.
 
 use super::*;
+use crate::FnTemplate;
 
-impl Sema<'_> {
+impl<'a> Sema<'a> {
     /// A call of a function with resource parameters: the instance for the resources passed
     /// (each a binding, so the callee reads it directly); the other arguments go as usual.
     pub(super) fn resource_fn_call(
@@ -15,12 +16,42 @@ impl Sema<'_> {
         let Some((qname, fns)) = self.lookup_resource_fns(&name.name) else {
             return Val::Poison;
         };
+        self.resource_overload_call(cx, &qname, &fns, name, args, span, None)
+    }
+
+    /// A call of a method with resource parameters on `receiver` (a struct place).
+    pub(super) fn resource_method_call(
+        &mut self,
+        cx: &mut FnCx,
+        fns: &[FnTemplate<'a>],
+        receiver: (ir::Place, ir::StructId),
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Val {
+        let qname = format!("{}::{}", self.module.struct_def(receiver.1).name, name.name);
+        self.resource_overload_call(cx, &qname, fns, name, args, span, Some(receiver))
+    }
+
+    /// The overload of `fns` whose parameter count fits (defaults included) and whose
+    /// resource parameters get resources, instantiated for them and called.
+    #[allow(clippy::too_many_arguments)]
+    fn resource_overload_call(
+        &mut self,
+        cx: &mut FnCx,
+        qname: &str,
+        fns: &[FnTemplate<'a>],
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+        receiver: Option<(ir::Place, ir::StructId)>,
+    ) -> Val {
         let Some((vals, spans)) = self.args_evaluated(cx, args, Vec::new(), Vec::new()) else {
             return Val::Poison;
         };
-        // The overload whose parameter count fits and whose resource parameters get resources.
-        for f in &fns {
-            if f.decl.params.len() != vals.len() {
+        for f in fns {
+            let required = f.decl.params.iter().filter(|p| p.default.is_none()).count();
+            if vals.len() > f.decl.params.len() || vals.len() < required {
                 continue;
             }
             let mut bound = Vec::new();
@@ -90,9 +121,15 @@ impl Sema<'_> {
             if !fits {
                 continue;
             }
-            let Some(fid) = self.instantiate_with_resources(&qname, f, bound, by_value) else {
+            let this = receiver.as_ref().map(|(_, sid)| *sid);
+            let Some(fid) = self.instantiate_with_resources(qname, f, bound, by_value, this) else {
                 return Val::Poison;
             };
+            // The receiver of a method is the hidden first argument.
+            if let Some((place, sid)) = &receiver {
+                rest.insert(0, Val::Place(place.clone(), Type::Struct(*sid)));
+                rest_spans.insert(0, name.span);
+            }
             let n = rest.len();
             return self.call_with_vals(cx, &[fid], name, rest, rest_spans, n, span);
         }
