@@ -159,16 +159,17 @@ pub(crate) fn run_lanes(
         for (wi, wave) in waves.iter().enumerate() {
             let first = wi * w;
             let lanes = first..(first + w).min(count);
-            let mut key: Option<Vec<u32>> = None;
+            let mut behind: Option<usize> = None;
             for i in lanes.clone().filter(|i| state[*i] == State::AtWave) {
-                let k = wave.key(i - first);
-                if key.as_ref().is_none_or(|m| k < *m) {
-                    key = Some(k);
+                if behind.is_none_or(|b| wave.cmp_keys(i - first, b - first).is_lt()) {
+                    behind = Some(i);
                 }
             }
-            let Some(key) = key else { continue };
+            let Some(behind) = behind else { continue };
             let active: Vec<usize> = lanes
-                .filter(|i| state[*i] == State::AtWave && wave.key(*i - first) == key)
+                .filter(|i| {
+                    state[*i] == State::AtWave && wave.cmp_keys(*i - first, behind - first).is_eq()
+                })
                 .collect();
             let members: Vec<u32> = active.iter().map(|i| (i - first) as u32).collect();
             wave.execute(&members);

@@ -48,14 +48,13 @@ impl WaveExchange {
         }
     }
 
-    /// Where a waiting lane waits (its call path and site).
-    pub(crate) fn key(&self, lane: usize) -> Vec<u32> {
-        self.lanes[lane]
-            .borrow()
-            .request
-            .as_ref()
-            .map(|r| r.key.clone())
-            .unwrap_or_default()
+    /// How two waiting lanes' places compare (call path and site, see [`Request::key`]).
+    pub(crate) fn cmp_keys(&self, a: usize, b: usize) -> std::cmp::Ordering {
+        let (la, lb) = (self.lanes[a].borrow(), self.lanes[b].borrow());
+        fn key(l: &Lane) -> &[u32] {
+            l.request.as_ref().map_or(&[], |r| r.key.as_slice())
+        }
+        key(&la).cmp(key(&lb))
     }
 
     pub(crate) fn request(&self, lane: u32, mut req: Request) {
@@ -290,10 +289,8 @@ pub(crate) fn evaluate(
             )
         })
     };
-    lanes
-        .iter()
-        .map(|(me, a)| {
-            let me = *me;
+    let per_lane = |&(me, ref a): &(u32, [u32; WAVE_ARG_WORDS])| -> Result<Words, String> {
+        {
             Ok(match op {
                 I::WaveGetLaneCount => word(size),
                 I::WaveGetLaneIndex => word(me),
@@ -369,8 +366,58 @@ pub(crate) fn evaluate(
                 }
                 _ => return Err(format!("`{}` is not a wave intrinsic", op.name())),
             })
-        })
-        .collect()
+        }
+    };
+    // The same result for every lane: computed once (a wave of 128 lanes would otherwise fold
+    // 128 times).
+    let uniform = matches!(
+        op,
+        I::WaveGetLaneCount
+            | I::WaveActiveAnyTrue
+            | I::WaveActiveAllTrue
+            | I::WaveActiveBallot
+            | I::WaveActiveCountBits
+            | I::WaveReadLaneFirst
+            | I::WaveActiveAllEqual
+            | I::WaveActiveSum
+            | I::WaveActiveProduct
+            | I::WaveActiveMin
+            | I::WaveActiveMax
+            | I::WaveActiveBitAnd
+            | I::WaveActiveBitOr
+            | I::WaveActiveBitXor
+    );
+    if let (true, Some(l0)) = (uniform, lanes.first()) {
+        return vec![per_lane(l0); lanes.len()];
+    }
+    // Exclusive prefixes in one pass, in lane order.
+    if matches!(op, I::WavePrefixSum | I::WavePrefixProduct) {
+        let f = fold_op(op);
+        let mut acc: Vec<Num> = (0..n).map(|_| identity(f, k)).collect();
+        return lanes
+            .iter()
+            .map(|(_, a)| {
+                let mut out = [0u32; 8];
+                for (c, x) in acc.iter_mut().enumerate() {
+                    write(*x, &mut out, c);
+                    *x = fold(f, *x, read(k, a, c));
+                }
+                Ok(out)
+            })
+            .collect();
+    }
+    if op == I::WavePrefixCountBits {
+        let mut count = 0;
+        return lanes
+            .iter()
+            .map(|(_, a)| {
+                let w = word(count);
+                count += truth(a) as u32;
+                Ok(w)
+            })
+            .collect();
+    }
+    lanes.iter().map(per_lane).collect()
 }
 
 /// "0-3, 5" for a list of lanes.
