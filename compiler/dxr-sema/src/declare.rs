@@ -1372,4 +1372,4 @@ impl Sema<'_> {
 }
 
 /// Elements of one resource array (bounded or unbounded): one binding slot each.
-const MAX_RESOURCE_ARRAY: u32 = 65536;
+pub(crate) const MAX_RESOURCE_ARRAY: u32 = 65536;

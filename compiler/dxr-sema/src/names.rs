@@ -143,7 +143,7 @@ impl<'a> Sema<'a> {
         } else if matches!(n, "ResourceDescriptorHeap" | "SamplerDescriptorHeap") {
             (
                 "bindless descriptor heaps",
-                "`ResourceDescriptorHeap` and `SamplerDescriptorHeap` are shader model 6.6; declare the resources instead (an unbounded array `Texture2D t[] : register(t0, space1)` for bindless access)",
+                "SM 6.6 heaps are read as the initializer of a resource variable (`Texture2D t = ResourceDescriptorHeap[i];`), not yet elsewhere (as a `ConstantBuffer<T>`, in a cast or an expression)",
             )
         } else {
             return false;

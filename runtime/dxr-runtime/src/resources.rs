@@ -182,10 +182,44 @@ impl Bindings {
         })
     }
 
-    /// Binds a resource by the name the shader declares, checking its kind.
+    /// Binds a resource by the name the shader declares, checking its kind. A name several
+    /// bindings share (an entry of `ResourceDescriptorHeap`, which the shader reads as
+    /// several resource types) binds every one whose kind fits.
     pub fn bind(&mut self, name: &str, r: Resource) -> Result<(), RuntimeError> {
         let b = self.binding(name)?.clone();
-        match (&b.kind, &r) {
+        let shared: Vec<Binding> = self
+            .layout
+            .iter()
+            .filter(|x| x.name == name)
+            .cloned()
+            .collect();
+        if shared.len() > 1 {
+            let mut first_error = None;
+            let mut bound = false;
+            for x in shared {
+                match Self::check(&x, name, &r) {
+                    Ok(()) => {
+                        self.slots[x.slot as usize] = Some(r.clone());
+                        bound = true;
+                    }
+                    Err(e) => {
+                        first_error.get_or_insert(e);
+                    }
+                }
+            }
+            return match (bound, first_error) {
+                (false, Some(e)) => Err(e),
+                _ => Ok(()),
+            };
+        }
+        Self::check(&b, name, &r)?;
+        self.slots[b.slot as usize] = Some(r);
+        Ok(())
+    }
+
+    /// Whether `r` fits binding `b` (named `name` in messages).
+    fn check(b: &Binding, name: &str, r: &Resource) -> Result<(), RuntimeError> {
+        match (&b.kind, r) {
             (BindingKind::ConstantBuffer { size, .. }, Resource::ConstantBuffer(bytes)) => {
                 if bytes.len() < *size as usize {
                     return Err(RuntimeError::Binding(format!(
@@ -264,7 +298,6 @@ impl Bindings {
                 )))
             }
         }
-        self.slots[b.slot as usize] = Some(r);
         Ok(())
     }
 

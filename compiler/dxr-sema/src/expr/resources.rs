@@ -14,6 +14,32 @@ impl Sema<'_> {
         ty: &Type,
         value: &ast::Expr,
     ) -> Val {
+        // `Texture2D t = ResourceDescriptorHeap[i];` (SM 6.6): element i of the heap seen as
+        // this variable's resource type.
+        if let ast::ExprKind::Index(base, index) = &value.kind {
+            if let (ast::ExprKind::Ident(heap), Type::Resource(rt)) = (&base.kind, ty) {
+                let is_heap = matches!(
+                    heap.name.as_str(),
+                    "ResourceDescriptorHeap" | "SamplerDescriptorHeap"
+                );
+                if is_heap {
+                    let Some(array) = self.heap_array(&heap.name, rt, heap.span) else {
+                        return Val::Poison;
+                    };
+                    let e = ast::Expr {
+                        kind: ast::ExprKind::Index(
+                            Box::new(ast::Expr {
+                                kind: ast::ExprKind::Ident(array),
+                                span: base.span,
+                            }),
+                            index.clone(),
+                        ),
+                        span: value.span,
+                    };
+                    return self.store_resource(cx, place, ty, &e);
+                }
+            }
+        }
         let v = self.expr(cx, value);
         let (q, vt) = match v {
             Val::Place(q, vt @ Type::Resource(_)) => (q, vt),
@@ -178,5 +204,70 @@ impl Sema<'_> {
                 Val::Poison
             }
         }
+    }
+
+    /// The hidden resource array through which `heap` (`ResourceDescriptorHeap` or
+    /// `SamplerDescriptorHeap`) is read as `rt`: one per resource type, its elements the
+    /// bindings `ResourceDescriptorHeap[i]` (the run's `[resource_arrays]` size, or the highest
+    /// index its keys name + 1). `None` when `heap` is not a heap name.
+    pub(crate) fn heap_array(
+        &mut self,
+        heap: &str,
+        rt: &ir::ResourceType,
+        span: Span,
+    ) -> Option<ast::Ident> {
+        let sampler = match heap {
+            "ResourceDescriptorHeap" => false,
+            "SamplerDescriptorHeap" => true,
+            _ => return None,
+        };
+        if sampler != matches!(rt, ir::ResourceType::Sampler) {
+            self.error(
+                Diagnostic::error(
+                    "E0220",
+                    span,
+                    if sampler {
+                        format!(
+                            "`SamplerDescriptorHeap` holds samplers, not `{}`",
+                            self.type_str(&Type::Resource(rt.clone()))
+                        )
+                    } else {
+                        "samplers come from `SamplerDescriptorHeap`, not `ResourceDescriptorHeap`"
+                            .to_string()
+                    },
+                )
+                .with_label("wrong descriptor heap"),
+            );
+            return None;
+        }
+        let ty = Type::Resource(rt.clone());
+        // `$` keeps the name out of HLSL's reach.
+        let name = format!("${heap}<{}>", self.type_str(&ty));
+        let ident = ast::Ident {
+            name: name.clone(),
+            span,
+        };
+        if self.globals.contains_key(&name) {
+            return Some(ident);
+        }
+        let n = self.array_sizes.get(heap).copied().unwrap_or(0);
+        let n = n.min(crate::declare::MAX_RESOURCE_ARRAY);
+        let mut ids = Vec::new();
+        for i in 0..n {
+            let slot = self.alloc_slot();
+            let g = ir::GlobalId(self.module.globals.len() as u32);
+            self.module.globals.push(ir::Global {
+                name: format!("{heap}[{i}]"),
+                kind: ir::GlobalKind::Resource {
+                    slot,
+                    ty: rt.clone(),
+                },
+            });
+            ids.push(g);
+        }
+        // At module scope, whatever namespace the use is in.
+        self.globals
+            .insert(name, GlobalName::ResourceArray(ids, ty, true));
+        Some(ident)
     }
 }
