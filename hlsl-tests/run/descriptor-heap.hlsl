@@ -1,12 +1,13 @@
 //@ test: run
 //@ dispatch: 1
-//@ buffer: Out = 6
+//@ buffer: Out = 7
 // SM 6.6 bindless access: `ResourceDescriptorHeap[i]` read as the type of the variable it
 // initialises, with constant and run-time indices. The run file fills heap entries by index
 // (`[textures."ResourceDescriptorHeap[0]"]`, `[buffers."ResourceDescriptorHeap[2]"]`); the
 // heap has as many entries as the highest index named + 1. An entry read as a resource of
 // another kind, or an index past the heap, is the null descriptor (reads 0), like an
-// unbound resource. Samplers come from `SamplerDescriptorHeap`.
+// unbound resource. One entry read as two element types gets one binding per type (the run
+// file's values converted for each). Samplers come from `SamplerDescriptorHeap`.
 /*@run
 [textures."ResourceDescriptorHeap[0]"]
 width = 1
@@ -19,7 +20,7 @@ height = 1
 data = [1.0, 0.0, 0.0, 1.0, 3.0, 0.0, 0.0, 1.0]
 
 [buffers."ResourceDescriptorHeap[2]"]
-data = [10.0, 20.0, 30.0]
+data = [10, 20, 30]
 
 [samplers."SamplerDescriptorHeap[0]"]
 filter = "linear"
@@ -47,5 +48,7 @@ void RG() {
     uint w, h;
     ramp.GetDimensions(w, h);
     Out[5] = w * 10 + h;
+    StructuredBuffer<uint> asUint = ResourceDescriptorHeap[2];
+    Out[6] = asUint[1] + weights[0];
 }
-//@ expect-buffer: Out = 0.5 2 30 0 0 21
+//@ expect-buffer: Out = 0.5 2 30 0 0 21 30

@@ -183,8 +183,9 @@ impl Bindings {
     }
 
     /// Binds a resource by the name the shader declares, checking its kind. A name several
-    /// bindings share (an entry of `ResourceDescriptorHeap`, which the shader reads as
-    /// several resource types) binds every one whose kind fits.
+    /// bindings share (an entry of `ResourceDescriptorHeap` the shader reads as several
+    /// resource types) binds the first of them, in declaration order, whose kind fits and
+    /// that is not bound yet (else the first that fits): bind once per type it is read as.
     pub fn bind(&mut self, name: &str, r: Resource) -> Result<(), RuntimeError> {
         let b = self.binding(name)?.clone();
         let shared: Vec<Binding> = self
@@ -194,23 +195,19 @@ impl Bindings {
             .cloned()
             .collect();
         if shared.len() > 1 {
-            let mut first_error = None;
-            let mut bound = false;
-            for x in shared {
-                match Self::check(&x, name, &r) {
-                    Ok(()) => {
-                        self.slots[x.slot as usize] = Some(r.clone());
-                        bound = true;
-                    }
-                    Err(e) => {
-                        first_error.get_or_insert(e);
-                    }
-                }
-            }
-            return match (bound, first_error) {
-                (false, Some(e)) => Err(e),
-                _ => Ok(()),
+            let fits: Vec<&Binding> = shared
+                .iter()
+                .filter(|x| Self::check(x, name, &r).is_ok())
+                .collect();
+            let Some(target) = fits
+                .iter()
+                .find(|x| self.slots[x.slot as usize].is_none())
+                .or(fits.first())
+            else {
+                return Self::check(&b, name, &r);
             };
+            self.slots[target.slot as usize] = Some(r);
+            return Ok(());
         }
         Self::check(&b, name, &r)?;
         self.slots[b.slot as usize] = Some(r);
