@@ -323,7 +323,7 @@ impl Sema<'_> {
             }
             "RWTexture2D" | "Texture2D" | "Texture1D" | "Texture2DArray" | "Texture3D"
             | "TextureCube" | "RWTexture1D" | "RWTexture2DArray" | "RWTexture3D"
-            | "Texture1DArray" | "TextureCubeArray" | "RWTexture1DArray" => {
+            | "Texture1DArray" | "TextureCubeArray" | "RWTexture1DArray" | "Texture2DMS" => {
                 let texel = match t.args.as_slice() {
                     [ast::TemplateArg::Type(inner)] => self.resolve_type(inner)?,
                     [] => ir::Type::vec(ScalarKind::Float, 4),

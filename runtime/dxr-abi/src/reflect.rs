@@ -370,6 +370,8 @@ pub enum TextureShape {
     Tex1DArray,
     /// `TextureCubeArray`: six faces per cube, cube after cube.
     CubeArray,
+    /// `Texture2DMS`: one layer per sample (a bound 2D texture has one sample).
+    Tex2DMS,
 }
 
 impl TextureShape {
@@ -382,17 +384,19 @@ impl TextureShape {
             TextureShape::Cube => "TextureCube",
             TextureShape::Tex1DArray => "Texture1DArray",
             TextureShape::CubeArray => "TextureCubeArray",
+            TextureShape::Tex2DMS => "Texture2DMS",
         }
     }
 
     /// Every shape.
-    pub const ALL: [TextureShape; 6] = [
+    pub const ALL: [TextureShape; 7] = [
         TextureShape::Tex1D,
         TextureShape::Tex2DArray,
         TextureShape::Tex3D,
         TextureShape::Cube,
         TextureShape::Tex1DArray,
         TextureShape::CubeArray,
+        TextureShape::Tex2DMS,
     ];
 
     /// Whether texels are addressed along x only (1D kinds).

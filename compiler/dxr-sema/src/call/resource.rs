@@ -310,7 +310,38 @@ impl Sema<'_> {
             cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, span)
         };
         let u3 = Type::vec(ScalarKind::Uint, 3);
+        if shape == S::Tex2DMS && !matches!(meth, M::Load | M::GetDimensions) {
+            // Multisampled textures are read by sample, never filtered.
+            let rt = ir::ResourceType::Texture(shape, k, n, rw);
+            return self.unknown_method(&rt, m, dxr_abi::ResourceClasses(0));
+        }
         match meth {
+            // `Load(int2 xy, int sample)`: the samples are the layers (a bound texture has one;
+            // another sample index reads 0).
+            M::Load if shape == S::Tex2DMS => {
+                if args.len() != 2 {
+                    self.arity(m, args, 2, span);
+                    return Val::Poison;
+                }
+                let i2 = Type::vec(ScalarKind::Int, 2);
+                let xy = self
+                    .value(cx, &args[0])
+                    .and_then(|v| self.coerce(cx, v, &i2, args[0].span));
+                let sample = self
+                    .value(cx, &args[1])
+                    .and_then(|v| self.coerce(cx, v, &Type::INT, args[1].span));
+                let (Some(xy), Some(sample)) = (xy, sample) else {
+                    return Val::Poison;
+                };
+                let xy = cx.push(ExprKind::Convert(xy), Type::vec(ScalarKind::Uint, 2), span);
+                let sample = cx.push(ExprKind::Convert(sample), Type::UINT, span);
+                let x = cx.push(ExprKind::Swizzle(xy, vec![0]), Type::UINT, span);
+                let xy2 = cx.clone_expr(xy);
+                let y = cx.push(ExprKind::Swizzle(xy2, vec![1]), Type::UINT, span);
+                let xyz = cx.push(ExprKind::Compose(vec![x, y, sample]), u3.clone(), span);
+                let t = Type::vec(k, n);
+                Val::Value(cx.push(ExprKind::TextureLoad(g, xyz), t.clone(), span), t)
+            }
             M::Load => {
                 if !self.arity(m, args, 1, span) {
                     return Val::Poison;
@@ -361,7 +392,8 @@ impl Sema<'_> {
                     S::Tex1D => &[I::Width],
                     S::Tex1DArray => &[I::Width, I::Depth],
                     S::Cube => &[I::Width, I::Height],
-                    S::Tex2DArray | S::Tex3D => &[I::Width, I::Height, I::Depth],
+                    // Texture2DMS: width, height, sample count.
+                    S::Tex2DArray | S::Tex3D | S::Tex2DMS => &[I::Width, I::Height, I::Depth],
                     S::CubeArray => &[I::Width, I::Height, I::Cubes],
                 };
                 self.get_dimensions(cx, g, what, m, args, span)
