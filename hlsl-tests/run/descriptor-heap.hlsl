@@ -1,13 +1,14 @@
 //@ test: run
 //@ dispatch: 1
-//@ buffer: Out = 7
+//@ buffer: Out = 8
 // SM 6.6 bindless access: `ResourceDescriptorHeap[i]` read as the type of the variable it
 // initialises, with constant and run-time indices. The run file fills heap entries by index
 // (`[textures."ResourceDescriptorHeap[0]"]`, `[buffers."ResourceDescriptorHeap[2]"]`); the
 // heap has as many entries as the highest index named + 1. An entry read as a resource of
 // another kind, or an index past the heap, is the null descriptor (reads 0), like an
 // unbound resource. One entry read as two element types gets one binding per type (the run
-// file's values converted for each). Samplers come from `SamplerDescriptorHeap`.
+// file's values converted for each). Methods of resources held in variables work as on
+// bindings (`Load<T>` of a ByteAddressBuffer). Samplers come from `SamplerDescriptorHeap`.
 /*@run
 [textures."ResourceDescriptorHeap[0]"]
 width = 1
@@ -21,6 +22,9 @@ data = [1.0, 0.0, 0.0, 1.0, 3.0, 0.0, 0.0, 1.0]
 
 [buffers."ResourceDescriptorHeap[2]"]
 data = [10, 20, 30]
+
+[buffers."ResourceDescriptorHeap[3]"]
+data = [7, 9]
 
 [samplers."SamplerDescriptorHeap[0]"]
 filter = "linear"
@@ -50,5 +54,7 @@ void RG() {
     Out[5] = w * 10 + h;
     StructuredBuffer<uint> asUint = ResourceDescriptorHeap[2];
     Out[6] = asUint[1] + weights[0];
+    ByteAddressBuffer raw = ResourceDescriptorHeap[3];
+    Out[7] = raw.Load<uint2>(0).y * 10 + raw.Load(0);
 }
-//@ expect-buffer: Out = 0.5 2 30 0 0 21 30
+//@ expect-buffer: Out = 0.5 2 30 0 0 21 30 97

@@ -60,6 +60,11 @@ impl Sema<'_> {
                 },
                 Type::Resource(ir::ResourceType::ByteAddress { writable }),
             ) if path.is_empty() => (g, writable),
+            // A buffer held in memory (a local, a field, a descriptor-heap entry): bound
+            // through an alias.
+            Val::Place(p, Type::Resource(rt @ ir::ResourceType::ByteAddress { writable })) => {
+                (self.materialize_resource(cx, p, &rt, base.span), writable)
+            }
             Val::Poison => return Val::Poison,
             _ => {
                 return unsupported(
