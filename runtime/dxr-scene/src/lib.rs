@@ -32,7 +32,21 @@ pub enum SceneError {
         /// How many vertices there are.
         vertices: usize,
     },
+    /// A triangle or box has a coordinate beyond [`MAX_COORDINATE`]: the BVH builder's surface
+    /// areas would overflow `f32`.
+    CoordinateOutOfRange {
+        /// `"triangle"` or `"box"`.
+        what: &'static str,
+        /// Its index in the geometry.
+        index: usize,
+        /// The coordinate.
+        value: f32,
+    },
 }
+
+/// The largest coordinate magnitude a geometry may have (2^62 ≈ 4.6e18): the squared extent
+/// of a BVH node, which the builder's surface-area heuristic computes in `f32`, stays finite.
+pub const MAX_COORDINATE: f32 = 4_611_686_018_427_387_904.0;
 
 impl std::fmt::Display for SceneError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -44,6 +58,10 @@ impl std::fmt::Display for SceneError {
             } => write!(
                 f,
                 "triangle {triangle} uses vertex index {index}, but the mesh has {vertices} vertices"
+            ),
+            SceneError::CoordinateOutOfRange { what, index, value } => write!(
+                f,
+                "{what} {index} has the coordinate {value:e}, beyond ±{MAX_COORDINATE:e} (2^62): BVH bounds that large overflow f32; scale the geometry or move it into an instance transform"
             ),
         }
     }
@@ -208,6 +226,18 @@ impl TriangleBlas {
             triangles.push(v);
             let inactive = v.iter().any(|p| p.x.is_nan());
             let finite = v.iter().all(|p| p.is_finite());
+            if let Some(value) = v
+                .iter()
+                .flat_map(|p| p.to_array())
+                .find(|c| c.is_finite() && c.abs() > MAX_COORDINATE)
+                .filter(|_| !inactive)
+            {
+                return Err(SceneError::CoordinateOutOfRange {
+                    what: "triangle",
+                    index: i,
+                    value,
+                });
+            }
             if !inactive && finite {
                 active.push(i as u32);
                 tris.push(Triangle {
@@ -298,12 +328,19 @@ impl std::fmt::Debug for AabbBlas {
 impl AabbBlas {
     /// Builds the BVH. A box with NaN `MinX` is inactive; an inverted box is a point at its
     /// centre (fact sheet §6).
-    pub fn build(boxes: &[[f32; 6]]) -> AabbBlas {
+    pub fn build(boxes: &[[f32; 6]]) -> Result<AabbBlas, SceneError> {
         let mut active = Vec::new();
         let mut aabbs = Vec::new();
         for (i, b) in boxes.iter().enumerate() {
             if b[0].is_nan() || b.iter().any(|v| v.is_infinite() || v.is_nan()) {
                 continue;
+            }
+            if let Some(&value) = b.iter().find(|c| c.abs() > MAX_COORDINATE) {
+                return Err(SceneError::CoordinateOutOfRange {
+                    what: "box",
+                    index: i,
+                    value,
+                });
             }
             let (lo, hi) = normalized_box(b);
             active.push(i as u32);
@@ -313,11 +350,11 @@ impl AabbBlas {
             let mut t = Duration::ZERO;
             obvhs::cwbvh::builder::build_cwbvh(&aabbs, BvhBuildParams::medium_build(), &mut t)
         });
-        AabbBlas {
+        Ok(AabbBlas {
             bvh,
             boxes: boxes.to_vec(),
             active,
-        }
+        })
     }
 
     /// Every box the ray's segment `[tmin, tmax]` touches, in a fixed order, as `(index, t_enter)`.
@@ -839,6 +876,45 @@ mod tests {
             Some(h.0)
         });
         assert!(n > 0);
+    }
+
+    /// Coordinates the builder cannot bound are an error naming the primitive, never a panic;
+    /// 2^62 itself still builds.
+    #[test]
+    fn extreme_coordinates_are_an_error() {
+        let mesh = |e: f32| TriangleMesh {
+            positions: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [-e, -e, 0.0],
+                [e, -e, 0.0],
+                [0.0, e, e],
+            ],
+            indices: vec![[0, 1, 2], [3, 4, 5]],
+        };
+        assert!(TriangleBlas::build(&mesh(MAX_COORDINATE)).is_ok());
+        for e in [1e19f32, 1e30, f32::MAX] {
+            match TriangleBlas::build(&mesh(e)) {
+                Err(SceneError::CoordinateOutOfRange { what, index, value }) => {
+                    assert_eq!((what, index, value), ("triangle", 1, -e));
+                }
+                other => panic!("{e:e}: {other:?}"),
+            }
+        }
+        let boxes = [
+            [0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+            [0.0, 0.0, 0.0, 2e19, 1.0, 1.0],
+        ];
+        assert!(matches!(
+            AabbBlas::build(&boxes),
+            Err(SceneError::CoordinateOutOfRange {
+                what: "box",
+                index: 1,
+                ..
+            })
+        ));
+        assert!(AabbBlas::build(&boxes[..1]).is_ok());
     }
 
     #[test]

@@ -298,7 +298,10 @@ pub fn scene_accel_full(run: &Run) -> Result<(AccelerationStructure, SceneData),
                 (None, None, None, true) => tri(default_scene(), MeshAttributes::default())?,
                 (None, None, Some(a), false) => {
                     data.add_procedural();
-                    dxr_scene::Geometry::Aabbs(dxr_scene::AabbBlas::build(a))
+                    dxr_scene::Geometry::Aabbs(
+                        dxr_scene::AabbBlas::build(a)
+                            .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
+                    )
                 }
                 _ => {
                     return Err(RunError::RunFile(format!(
