@@ -28,31 +28,15 @@ host_fns! {
     fn host_gather(ctx, _inv, tex: u32, sampler: u32, u: f32, v: f32, channel: u32, out: *mut u32)
         for Gather
     {
-        // SAFETY: as in host_sample; `out` has room for four words.
-        // SAFETY: the slots are the library's own.
+        // SAFETY: the slots are the library's own; `out` has room for four words.
         let (t, s) = unsafe { texture_and_sampler(ctx, tex, sampler) };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
-        let (w, h) = (t.width as i64, t.height as i64);
-        let comps = (t.stride / 4).clamp(1, 4) as usize;
         let c = (channel as usize).min(3);
-        if w == 0 || h == 0 || t.data.is_null() {
-            out.copy_from_slice(&[0; 4]);
-            return 0;
-        }
-        // SAFETY: the texture holds width × height texels of `comps` words on level 0.
-        let texels =
-            unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
-        let fetch = |x: i64, y: i64| {
-            texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[c].to_bits()
+        let texels = match level0(t, s) {
+            Some(l) => gather_quad(&l, u, v).map(|t| t[c].to_bits()),
+            None => [0; 4],
         };
-        let x0 = (u * w as f32 - 0.5).floor() as i64;
-        let y0 = (v * h as f32 - 0.5).floor() as i64;
-        out.copy_from_slice(&[
-            fetch(x0, y0 + 1),
-            fetch(x0 + 1, y0 + 1),
-            fetch(x0 + 1, y0),
-            fetch(x0, y0),
-        ]);
+        out.copy_from_slice(&texels);
         0
     }
 }
@@ -69,30 +53,20 @@ host_fns! {
         let Some(op) = comparison(s) else {
             return inv.fail(no_comparison("SampleCmpLevelZero"));
         };
-        let (w, h) = (t.width as i64, t.height as i64);
-        let comps = (t.stride / 4).clamp(1, 4) as usize;
-        let r = if w == 0 || h == 0 || t.data.is_null() {
-            op.passes(compare, 0.0) as u32 as f32
-        } else {
-            // SAFETY: the texture holds width × height texels of `comps` words on level 0.
-            let texels = unsafe {
-                std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps)
-            };
-            let pass = |x: i64, y: i64| {
-                let c = texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[0];
-                op.passes(compare, c) as u32 as f32
-            };
-            let (fu, fv) = (u * w as f32, v * h as f32);
-            if s.width == 0 {
-                pass(fu.floor() as i64, fv.floor() as i64)
-            } else {
-                let (x, y) = (fu - 0.5, fv - 0.5);
-                let (x0, y0) = (x.floor(), y.floor());
-                let (ax, ay) = (x - x0, y - y0);
-                let (x0, y0) = (x0 as i64, y0 as i64);
-                let top = pass(x0, y0) + ax * (pass(x0 + 1, y0) - pass(x0, y0));
-                let bottom = pass(x0, y0 + 1) + ax * (pass(x0 + 1, y0 + 1) - pass(x0, y0 + 1));
-                top + ay * (bottom - top)
+        let pass = |c: f32| op.passes(compare, c) as u32 as f32;
+        let r = match level0(t, s) {
+            None => pass(0.0),
+            Some(l) => {
+                let (fu, fv) = (u * l.w as f32, v * l.h as f32);
+                if s.width == 0 {
+                    pass(l.fetch(fu.floor() as i64, fv.floor() as i64)[0])
+                } else {
+                    let (x0, y0, ax, ay) = footprint(fu, fv);
+                    let p = |x, y| pass(l.fetch(x, y)[0]);
+                    let top = p(x0, y0) + ax * (p(x0 + 1, y0) - p(x0, y0));
+                    let bottom = p(x0, y0 + 1) + ax * (p(x0 + 1, y0 + 1) - p(x0, y0 + 1));
+                    top + ay * (bottom - top)
+                }
             }
         };
         // SAFETY: generated code passes a result word.
@@ -111,25 +85,78 @@ host_fns! {
             return inv.fail(no_comparison("GatherCmp"));
         };
         let out = unsafe { std::slice::from_raw_parts_mut(out, 4) };
-        let (w, h) = (t.width as i64, t.height as i64);
-        let comps = (t.stride / 4).clamp(1, 4) as usize;
         let c = (channel as usize).min(3);
-        if w == 0 || h == 0 || t.data.is_null() {
-            out.fill((op.passes(compare, 0.0) as u32 as f32).to_bits());
-            return 0;
-        }
-        // SAFETY: the texture holds width × height texels of `comps` words on level 0.
-        let texels =
-            unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
-        let pass = |x: i64, y: i64| {
-            let v = texel(texels, comps, 0, (w, h), (s.height, s.depth), x, y)[c];
-            (op.passes(compare, v) as u32 as f32).to_bits()
+        let pass = |v: f32| (op.passes(compare, v) as u32 as f32).to_bits();
+        let texels = match level0(t, s) {
+            Some(l) => gather_quad(&l, u, v).map(|t| pass(t[c])),
+            None => [pass(0.0); 4],
         };
-        let x0 = (u * w as f32 - 0.5).floor() as i64;
-        let y0 = (v * h as f32 - 0.5).floor() as i64;
-        out.copy_from_slice(&[pass(x0, y0 + 1), pass(x0 + 1, y0 + 1), pass(x0 + 1, y0), pass(x0, y0)]);
+        out.copy_from_slice(&texels);
         0
     }
+}
+
+/// Level 0 of a 2D texture, read through a sampler's address modes.
+struct Level0<'a> {
+    texels: &'a [f32],
+    comps: usize,
+    w: i64,
+    h: i64,
+    modes: (u32, u32),
+}
+
+impl Level0<'_> {
+    /// Texel (x, y) (see [`texel`]).
+    fn fetch(&self, x: i64, y: i64) -> [f32; 4] {
+        texel(
+            self.texels,
+            self.comps,
+            0,
+            (self.w, self.h),
+            self.modes,
+            x,
+            y,
+        )
+    }
+}
+
+/// Level 0 of texture `t` with sampler `s`'s address modes; `None` when it has no texels.
+fn level0<'a>(t: &'a ResourceDesc, s: &ResourceDesc) -> Option<Level0<'a>> {
+    let (w, h) = (t.width as i64, t.height as i64);
+    let comps = (t.stride / 4).clamp(1, 4) as usize;
+    if w == 0 || h == 0 || t.data.is_null() {
+        return None;
+    }
+    // SAFETY: the texture holds width × height texels of `comps` words on level 0.
+    let texels =
+        unsafe { std::slice::from_raw_parts(t.data as *const f32, (w * h) as usize * comps) };
+    Some(Level0 {
+        texels,
+        comps,
+        w,
+        h,
+        modes: (s.height, s.depth),
+    })
+}
+
+/// The lower corner of the 2×2 texels linear filtering blends at texel-space (fu, fv) and the
+/// weights of the upper neighbours (D3D11 §7.18.7: `floor(u·W − 0.5)` and the fraction).
+fn footprint(fu: f32, fv: f32) -> (i64, i64, f32, f32) {
+    let (x, y) = (fu - 0.5, fv - 0.5);
+    let (x0, y0) = (x.floor(), y.floor());
+    (x0 as i64, y0 as i64, x - x0, y - y0)
+}
+
+/// The four texels `Gather` returns at (u, v), in D3D's order (u0, v1), (u1, v1), (u1, v0),
+/// (u0, v0).
+fn gather_quad(l: &Level0, u: f32, v: f32) -> [[f32; 4]; 4] {
+    let (x0, y0, _, _) = footprint(u * l.w as f32, v * l.h as f32);
+    [
+        l.fetch(x0, y0 + 1),
+        l.fetch(x0 + 1, y0 + 1),
+        l.fetch(x0 + 1, y0),
+        l.fetch(x0, y0),
+    ]
 }
 
 /// A comparison sampler's function (`stride` of its descriptor).
@@ -204,10 +231,7 @@ pub(crate) fn sample_layer(
     if !linear {
         return fetch(fu.floor() as i64, fv.floor() as i64);
     }
-    let (x, y) = (fu - 0.5, fv - 0.5);
-    let (x0, y0) = (x.floor(), y.floor());
-    let (ax, ay) = (x - x0, y - y0);
-    let (x0, y0) = (x0 as i64, y0 as i64);
+    let (x0, y0, ax, ay) = footprint(fu, fv);
     let (c00, c10, c01, c11) = (
         fetch(x0, y0),
         fetch(x0 + 1, y0),

@@ -192,15 +192,9 @@ impl Gen<'_, '_> {
                 channel,
                 compare,
             } => {
-                let (ts, ss) = self.texture_sampler_slots(*texture, *sampler)?;
-                let uvt = self.f.expr(*uv).ty.clone();
-                let uvv = self.expr(*uv)?;
-                let u = self.lane(uvv, &uvt, 0);
-                let v = self.lane(uvv, &uvt, 1);
+                let [tsv, ssv, u, v] = self.sampling_2d(*texture, *sampler, *uv)?;
                 let s = self.slot(16);
                 let out = self.b.ins().stack_addr(PTR, s, 0);
-                let tsv = self.slot_value(ts);
-                let ssv = self.slot_value(ss);
                 let c = self.iconst(*channel as i64);
                 match compare {
                     Some(r) => {
@@ -217,16 +211,10 @@ impl Gen<'_, '_> {
                 uv,
                 compare,
             } => {
-                let (ts, ss) = self.texture_sampler_slots(*texture, *sampler)?;
-                let uvt = self.f.expr(*uv).ty.clone();
-                let uvv = self.expr(*uv)?;
-                let u = self.lane(uvv, &uvt, 0);
-                let v = self.lane(uvv, &uvt, 1);
+                let [tsv, ssv, u, v] = self.sampling_2d(*texture, *sampler, *uv)?;
                 let r = self.expr(*compare)?;
                 let s = self.slot(4);
                 let out = self.b.ins().stack_addr(PTR, s, 0);
-                let tsv = self.slot_value(ts);
-                let ssv = self.slot_value(ss);
                 self.host_call(HostFn::SampleCmp, &[tsv, ssv, u, v, r, out])?;
                 self.load_value(&ty, out, 0)
             }
@@ -554,5 +542,22 @@ impl Gen<'_, '_> {
         } else {
             self.b.ins().ineg(v)
         }
+    }
+
+    /// The operands of a 2D sampling host call: texture slot, sampler slot, u, v.
+    fn sampling_2d(
+        &mut self,
+        texture: ir::GlobalId,
+        sampler: ir::GlobalId,
+        uv: ir::ExprId,
+    ) -> R<[Value; 4]> {
+        let (ts, ss) = self.texture_sampler_slots(texture, sampler)?;
+        let uvt = self.f.expr(uv).ty.clone();
+        let uvv = self.expr(uv)?;
+        let u = self.lane(uvv, &uvt, 0);
+        let v = self.lane(uvv, &uvt, 1);
+        let tsv = self.slot_value(ts);
+        let ssv = self.slot_value(ss);
+        Ok([tsv, ssv, u, v])
     }
 }

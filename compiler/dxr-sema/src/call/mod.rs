@@ -184,9 +184,10 @@ impl Sema<'_> {
                 (sig.required()..=sig.params.len()).contains(&args.len())
             })
         });
+        let special = Special::from_call(&name.name, args.len());
         let intrinsic_name = Intrinsic::from_name(&name.name).is_some()
             || math_fn(&name.name).is_some()
-            || Special::from_call(&name.name, args.len()).is_some();
+            || special.is_some();
         if user_fits && intrinsic_name && cx.this_struct.is_none() {
             if let Some(cands) = self.lookup_functions(&name.name) {
                 return self.user_call(cx, &cands, name, args, span, None);
@@ -195,7 +196,6 @@ impl Sema<'_> {
         if let Some(intrinsic) = Intrinsic::from_name(&name.name) {
             return self.dxr_intrinsic(cx, intrinsic, name, args, span);
         }
-        let special = Special::from_call(&name.name, args.len());
         match special {
             Some(w @ (Special::Sincos | Special::Modf)) => {
                 return self.out_math(cx, w, name, args, span)

@@ -149,6 +149,17 @@ impl<'a> Sema<'a> {
 }
 
 /// Resource methods of HLSL outside the subset: named in an E0211 error, not "unknown".
+/// The channel a `Gather*`/`GatherCmp*` method reads (red for the plain forms).
+fn gather_channel(m: dxr_abi::ResourceMethod) -> u8 {
+    use dxr_abi::ResourceMethod as M;
+    match m {
+        M::GatherGreen | M::GatherCmpGreen => 1,
+        M::GatherBlue | M::GatherCmpBlue => 2,
+        M::GatherAlpha | M::GatherCmpAlpha => 3,
+        _ => 0,
+    }
+}
+
 /// The method-table class of a resource type.
 pub(super) fn resource_class(rt: &ir::ResourceType) -> dxr_abi::ResourceClasses {
     use dxr_abi::ResourceClasses as C;
@@ -761,12 +772,7 @@ impl Sema<'_> {
                         else {
                             return Val::Poison;
                         };
-                        let channel = match meth {
-                            M::GatherGreen => 1,
-                            M::GatherBlue => 2,
-                            M::GatherAlpha => 3,
-                            _ => 0,
-                        };
+                        let channel = gather_channel(meth);
                         let t = Type::vec(*k, 4);
                         let e = ExprKind::Gather {
                             texture: g,
@@ -816,12 +822,7 @@ impl Sema<'_> {
                             };
                             return Val::Value(cx.push(e, Type::FLOAT, span), Type::FLOAT);
                         }
-                        let channel = match meth {
-                            M::GatherCmpGreen => 1,
-                            M::GatherCmpBlue => 2,
-                            M::GatherCmpAlpha => 3,
-                            _ => 0,
-                        };
+                        let channel = gather_channel(meth);
                         let t = Type::vec(ScalarKind::Float, 4);
                         let e = ExprKind::Gather {
                             texture: g,
