@@ -85,7 +85,9 @@ void Double(inout Param q) { q.x *= 2; }
 [shader("miss")]
 void Miss(inout P p) { p.v = float4(0, 0, 0, 0); }
 //@ expect-pixel: 0 0 = 16 -1 5 1 ~1e-5
-//@ expect-pixel: 1 0 = 12 0 254 0 ~1e-5
+// Pixel 1's ray passes exactly through the quad's shared diagonal (object (-3, 0)): the tie
+// rule (spec/precision.md) gives it to exactly one triangle, primitive 1.
+//@ expect-pixel: 1 0 = 12 1 254 0 ~1e-5
 //@ expect-pixel: 2 0 = 0 0 0 0
 //@ expect-pixel: 3 0 = 16.535898 -0.8660254 5 1 ~1e-4
 // The pipeline trace of pixel 0 (`--trace 0,0`): the sphere's ReportHit, its closest-hit shader and the CallShader it makes.

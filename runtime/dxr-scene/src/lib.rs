@@ -4,9 +4,15 @@
 //! This crate knows nothing of shaders or stages. It answers one question: along a ray, which
 //! primitives are hit, at what `t`, with which barycentrics and facing (fact sheet §5–§6).
 
+pub mod stress;
+mod traverse;
+mod triangle;
+
+pub use traverse::BoxRay;
+pub use triangle::{intersect_triangle, is_degenerate, ShearedRay, TriHit, TriangleTest};
+
 use glam::Vec3A;
 use obvhs::cwbvh::CwBvh;
-use obvhs::ray::{Ray, RayHit};
 use obvhs::triangle::Triangle;
 use obvhs::BvhBuildParams;
 use std::time::Duration;
@@ -108,84 +114,10 @@ pub struct TriangleHit {
     pub front_face: bool,
 }
 
-/// The watertight ray/triangle test of Woop, Benthin and Wald (JCGT 2013), with the DXR extent
-/// rule `tmin < t < tmax`. Edge functions that come out exactly 0 in f32 are recomputed in f64,
-/// so that an edge shared by two triangles is owned by exactly one of them.
-pub fn intersect_triangle(
-    origin: Vec3A,
-    dir: Vec3A,
-    tmin: f32,
-    tmax: f32,
-    v: [Vec3A; 3],
-) -> Option<(f32, [f32; 2], bool)> {
-    let ad = dir.abs();
-    let kz = if ad.x > ad.y {
-        if ad.x > ad.z {
-            0
-        } else {
-            2
-        }
-    } else if ad.y > ad.z {
-        1
-    } else {
-        2
-    };
-    let mut kx = (kz + 1) % 3;
-    let mut ky = (kx + 1) % 3;
-    if dir[kz] < 0.0 {
-        std::mem::swap(&mut kx, &mut ky);
-    }
-    let sx = dir[kx] / dir[kz];
-    let sy = dir[ky] / dir[kz];
-    let sz = 1.0 / dir[kz];
-    let a = v[0] - origin;
-    let b = v[1] - origin;
-    let c = v[2] - origin;
-    let ax = a[kx] - sx * a[kz];
-    let ay = a[ky] - sy * a[kz];
-    let bx = b[kx] - sx * b[kz];
-    let by = b[ky] - sy * b[kz];
-    let cx = c[kx] - sx * c[kz];
-    let cy = c[ky] - sy * c[kz];
-    let mut u = cx * by - cy * bx;
-    let mut vv = ax * cy - ay * cx;
-    let mut w = bx * ay - by * ax;
-    if u == 0.0 || vv == 0.0 || w == 0.0 {
-        let (ax, ay, bx, by, cx, cy) = (
-            ax as f64, ay as f64, bx as f64, by as f64, cx as f64, cy as f64,
-        );
-        u = (cx * by - cy * bx) as f32;
-        vv = (ax * cy - ay * cx) as f32;
-        w = (bx * ay - by * ax) as f32;
-    }
-    if (u < 0.0 || vv < 0.0 || w < 0.0) && (u > 0.0 || vv > 0.0 || w > 0.0) {
-        return None;
-    }
-    let det = u + vv + w;
-    if det == 0.0 {
-        return None;
-    }
-    let az = sz * a[kz];
-    let bz = sz * b[kz];
-    let cz = sz * c[kz];
-    let t_scaled = u * az + vv * bz + w * cz;
-    let inv = 1.0 / det;
-    let t = t_scaled * inv;
-    if !(t > tmin && t < tmax) {
-        return None;
-    }
-    // Facing is decided from the geometric normal: clockwise (seen from the origin) is front.
-    let n = (v[1] - v[0]).cross(v[2] - v[0]);
-    let facing = n.dot(dir);
-    if facing == 0.0 {
-        return None;
-    }
-    Some((t, [vv * inv, w * inv], facing < 0.0))
-}
-
 /// A bottom-level structure over one triangle mesh.
 pub struct TriangleBlas {
     bvh: Option<CwBvh>,
+    test: TriangleTest,
     /// Triangles in mesh order (inactive ones included, so indices stay DXR primitive indices).
     triangles: Vec<[Vec3A; 3]>,
     /// For each BVH primitive, the mesh triangle index.
@@ -203,9 +135,17 @@ impl std::fmt::Debug for TriangleBlas {
 }
 
 impl TriangleBlas {
-    /// Builds the BVH. Triangles with a NaN x coordinate are inactive (never hit) but keep
-    /// their index.
+    /// Builds the BVH with the default options. Triangles with a NaN x coordinate are inactive
+    /// (never hit) but keep their index; so are degenerate ones (collinear vertices).
     pub fn build(mesh: &TriangleMesh) -> Result<TriangleBlas, SceneError> {
+        TriangleBlas::build_with(mesh, &BuildOptions::default())
+    }
+
+    /// Builds the BVH with `options`.
+    pub fn build_with(
+        mesh: &TriangleMesh,
+        options: &BuildOptions,
+    ) -> Result<TriangleBlas, SceneError> {
         let start = std::time::Instant::now();
         let mut triangles = Vec::with_capacity(mesh.indices.len());
         let mut active = Vec::new();
@@ -238,7 +178,7 @@ impl TriangleBlas {
                     value,
                 });
             }
-            if !inactive && finite {
+            if !inactive && finite && !is_degenerate(&v) {
                 active.push(i as u32);
                 tris.push(Triangle {
                     v0: v[0],
@@ -253,12 +193,13 @@ impl TriangleBlas {
             let mut t = Duration::ZERO;
             Some(obvhs::cwbvh::builder::build_cwbvh_from_tris(
                 &tris,
-                BvhBuildParams::medium_build(),
+                options.quality.params(),
                 &mut t,
             ))
         };
         Ok(TriangleBlas {
             bvh,
+            test: options.test,
             triangles,
             active,
             build_time: start.elapsed(),
@@ -283,30 +224,22 @@ impl TriangleBlas {
     /// The closest hit along `ray`, or `None`. The traversal order is fixed, so equal inputs
     /// give equal answers.
     pub fn closest_hit(&self, ray: &RayInput) -> Option<TriangleHit> {
-        let bvh = self.bvh.as_ref()?;
-        let origin = Vec3A::from_array(ray.origin);
-        // -0.0 components confuse the BVH's octant logic; +0.0 is the same direction.
-        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
-        let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
-        let mut hit = RayHit::none();
-        let mut best: Option<TriangleHit> = None;
-        bvh.ray_traverse(r, &mut hit, |r, id| {
-            let tri = self.active[bvh.primitive_indices[id] as usize];
-            let v = self.triangles[tri as usize];
-            match intersect_triangle(origin, dir, ray.tmin, r.tmax, v) {
-                Some((t, b, front)) => {
-                    best = Some(TriangleHit {
-                        t,
-                        barycentrics: b,
-                        primitive: tri,
-                        front_face: front,
-                    });
-                    t
-                }
-                None => f32::INFINITY,
-            }
+        let mut best = None;
+        self.candidates(ray, &mut |primitive, (t, barycentrics, front_face)| {
+            best = Some(TriangleHit {
+                t,
+                barycentrics,
+                primitive,
+                front_face,
+            });
+            Some(t)
         });
         best
+    }
+
+    /// The triangle test this structure uses.
+    pub fn test(&self) -> TriangleTest {
+        self.test
     }
 }
 
@@ -329,6 +262,11 @@ impl AabbBlas {
     /// Builds the BVH. A box with NaN `MinX` is inactive; an inverted box is a point at its
     /// centre (fact sheet §6).
     pub fn build(boxes: &[[f32; 6]]) -> Result<AabbBlas, SceneError> {
+        AabbBlas::build_with(boxes, &BuildOptions::default())
+    }
+
+    /// Builds the BVH with `options` (the triangle test does not apply).
+    pub fn build_with(boxes: &[[f32; 6]], options: &BuildOptions) -> Result<AabbBlas, SceneError> {
         let mut active = Vec::new();
         let mut aabbs = Vec::new();
         for (i, b) in boxes.iter().enumerate() {
@@ -348,7 +286,7 @@ impl AabbBlas {
         }
         let bvh = (!aabbs.is_empty()).then(|| {
             let mut t = Duration::ZERO;
-            obvhs::cwbvh::builder::build_cwbvh(&aabbs, BvhBuildParams::medium_build(), &mut t)
+            obvhs::cwbvh::builder::build_cwbvh(&aabbs, options.quality.params(), &mut t)
         });
         Ok(AabbBlas {
             bvh,
@@ -362,32 +300,22 @@ impl AabbBlas {
     pub fn candidates(&self, ray: &RayInput, mut visit: impl FnMut(u32, f32) -> f32) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
-        // -0.0 components confuse the BVH's octant logic; +0.0 is the same direction.
-        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
-        let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
-        let mut state = bvh.new_ray_traversal(r);
-        let mut hit = RayHit::none();
-        let mut stop = false;
+        let br = BoxRay::new(origin, Vec3A::from_array(ray.direction));
+        // The BVH's extent never shrinks: procedural hits are decided by the shader, at
+        // `t <= tmax` inclusive; only the box test below uses the current extent.
         let mut tmax = ray.tmax;
-        while !stop
-            && bvh.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
-                if stop {
-                    return f32::INFINITY;
+        traverse::traverse(bvh, &br, ray.tmin, ray.tmax, |id, _| {
+            let b = self.active[bvh.primitive_indices[id as usize] as usize];
+            let (lo, hi) = normalized_box(&self.boxes[b as usize]);
+            if let Some(t) = br.slab(lo, hi, ray.tmin, tmax) {
+                let nt = visit(b, t);
+                if nt < 0.0 {
+                    return None;
                 }
-                let b = self.active[bvh.primitive_indices[id] as usize];
-                let (lo, hi) = normalized_box(&self.boxes[b as usize]);
-                if let Some(t) = slab(origin, dir, lo, hi, ray.tmin, tmax) {
-                    let nt = visit(b, t);
-                    if nt < 0.0 {
-                        stop = true;
-                    } else {
-                        tmax = nt;
-                    }
-                }
-                // Never shrink the BVH's own extent: procedural hits are decided by the shader.
-                f32::INFINITY
-            })
-        {}
+                tmax = nt;
+            }
+            Some(ray.tmax)
+        });
     }
 }
 
@@ -401,31 +329,6 @@ fn normalized_box(b: &[f32; 6]) -> (Vec3A, Vec3A) {
     let (y0, y1) = fix(lo.y, hi.y, c.y);
     let (z0, z1) = fix(lo.z, hi.z, c.z);
     (Vec3A::new(x0, y0, z0), Vec3A::new(x1, y1, z1))
-}
-
-/// Where the segment `[tmin, tmax]` of a ray enters a box (inclusive), if it touches it.
-fn slab(o: Vec3A, d: Vec3A, lo: Vec3A, hi: Vec3A, tmin: f32, tmax: f32) -> Option<f32> {
-    let mut t0 = tmin;
-    let mut t1 = tmax;
-    for a in 0..3 {
-        if d[a] == 0.0 {
-            if o[a] < lo[a] || o[a] > hi[a] {
-                return None;
-            }
-            continue;
-        }
-        let inv = 1.0 / d[a];
-        let (mut n, mut f) = ((lo[a] - o[a]) * inv, (hi[a] - o[a]) * inv);
-        if n > f {
-            std::mem::swap(&mut n, &mut f);
-        }
-        t0 = t0.max(n);
-        t1 = t1.min(f);
-        if t0 > t1 {
-            return None;
-        }
-    }
-    Some(t0)
 }
 
 /// The geometry of one entry of a bottom-level structure.
@@ -491,7 +394,12 @@ impl Blas {
                 }
             }
         }
-        any.then_some((lo, hi))
+        // The corners are transformed in f32, and the object-space ray the BLAS is traced
+        // with is a rounded transform of the world ray: widen by a few hundred ulps of the
+        // box's magnitude so the world-space cull never removes what the object-space test
+        // would hit (for an identity transform both are exact).
+        let pad = (lo.abs().max(hi.abs()) + (hi - lo)) * (256.0 * f32::EPSILON);
+        any.then_some((lo - pad, hi + pad))
     }
 }
 
@@ -672,6 +580,10 @@ impl Tlas {
         visit: &mut dyn FnMut(&Candidate, &RayInput) -> Decision,
     ) {
         let mut tmax = ray.tmax;
+        let world = BoxRay::new(
+            Vec3A::from_array(ray.origin),
+            Vec3A::from_array(ray.direction),
+        );
         for (ii, inst) in self.instances.iter().enumerate() {
             if (inst.desc.mask & mask & 0xFF) == 0 {
                 continue;
@@ -679,9 +591,7 @@ impl Tlas {
             let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
                 continue;
             };
-            let o = Vec3A::from_array(ray.origin);
-            let d = Vec3A::from_array(ray.direction);
-            if slab(o, d, lo, hi, ray.tmin, tmax).is_none() {
+            if world.slab(lo, hi, ray.tmin, tmax).is_none() {
                 continue;
             }
             let mut oray = self.object_ray(ii as u32, ray);
@@ -746,44 +656,73 @@ impl Tlas {
 impl TriangleBlas {
     /// Every triangle hit within the extent, in BVH order. `visit` gets the triangle index and
     /// `(t, barycentrics, front_face)` and returns the new `tmax`, or `None` to stop.
-    pub fn candidates(
-        &self,
-        ray: &RayInput,
-        visit: &mut dyn FnMut(u32, (f32, [f32; 2], bool)) -> Option<f32>,
-    ) {
+    pub fn candidates(&self, ray: &RayInput, visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
-        // -0.0 components confuse the BVH's octant logic; +0.0 is the same direction.
-        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
-        let r = Ray::new(origin, dir, ray.tmin, ray.tmax);
-        let mut state = bvh.new_ray_traversal(r);
-        let mut hit = RayHit::none();
-        let mut tmax = ray.tmax;
-        let mut stop = false;
-        while !stop
-            && bvh.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
-                if stop {
-                    return f32::INFINITY;
-                }
-                let tri = self.active[bvh.primitive_indices[id] as usize];
-                let v = self.triangles[tri as usize];
-                match intersect_triangle(origin, dir, ray.tmin, tmax, v) {
-                    Some(h) => match visit(tri, h) {
-                        Some(nt) => {
-                            tmax = nt;
-                            // The BVH may skip what lies beyond a committed hit.
-                            nt
-                        }
-                        None => {
-                            stop = true;
-                            f32::INFINITY
-                        }
-                    },
-                    None => f32::INFINITY,
-                }
-            })
-        {}
+        let dir = Vec3A::from_array(ray.direction);
+        let br = BoxRay::new(origin, dir);
+        let sheared = ShearedRay::new(origin, dir);
+        let test = self.test;
+        traverse::traverse(bvh, &br, ray.tmin, ray.tmax, |id, tmax| {
+            let tri = self.active[bvh.primitive_indices[id as usize] as usize];
+            let v = &self.triangles[tri as usize];
+            match sheared.intersect_with(test, ray.tmin, tmax, v) {
+                Some(h) => visit(tri, h),
+                None => Some(tmax),
+            }
+        });
     }
+}
+
+/// How much work the BVH builder does (obvhs's presets; spatial pre-splits are never used, so
+/// every primitive is stored once and any-hit shaders never see duplicates).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BvhQuality {
+    /// A quick build (`fast_build`).
+    Fast,
+    /// The default (`medium_build`).
+    #[default]
+    Medium,
+    /// A slower build with more reinsertion and a finer sort (`slow_build` without pre-splits).
+    High,
+}
+
+impl BvhQuality {
+    /// The name used by run files and the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            BvhQuality::Fast => "fast",
+            BvhQuality::Medium => "medium",
+            BvhQuality::High => "high",
+        }
+    }
+
+    /// Parses [`BvhQuality::name`].
+    pub fn from_name(s: &str) -> Option<BvhQuality> {
+        [BvhQuality::Fast, BvhQuality::Medium, BvhQuality::High]
+            .into_iter()
+            .find(|q| q.name() == s)
+    }
+
+    fn params(self) -> BvhBuildParams {
+        match self {
+            BvhQuality::Fast => BvhBuildParams::fast_build(),
+            BvhQuality::Medium => BvhBuildParams::medium_build(),
+            BvhQuality::High => BvhBuildParams {
+                pre_split: false,
+                ..BvhBuildParams::slow_build()
+            },
+        }
+    }
+}
+
+/// How bottom-level structures are built and tested.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct BuildOptions {
+    /// BVH build quality.
+    pub quality: BvhQuality,
+    /// The ray/triangle test.
+    pub test: TriangleTest,
 }
 
 #[cfg(test)]
@@ -826,29 +765,74 @@ mod tests {
         assert!(blas.closest_hit(&ray(3.0, 0.0)).is_none());
     }
 
+    /// Rays through the shared diagonal, slanted in every direction, hit exactly one of the
+    /// two triangles; flipping both windings does not change which; the owner does not
+    /// depend on the order the triangles are tested in.
     #[test]
     fn shared_edge_is_hit_exactly_once() {
-        // Rays exactly on the diagonal: the watertight test must report one of the two.
         let m = quad();
-        for i in 0..64 {
-            let s = -0.9 + 1.8 * i as f32 / 63.0;
-            let r = ray(s, s);
-            let hits = m
-                .indices
-                .iter()
-                .filter(|idx| {
-                    let v = idx.map(|k| Vec3A::from_array(m.positions[k as usize]));
-                    intersect_triangle(
-                        Vec3A::from_array(r.origin),
-                        Vec3A::from_array(r.direction),
-                        r.tmin,
-                        r.tmax,
-                        v,
-                    )
-                    .is_some()
-                })
-                .count();
-            assert!(hits >= 1, "gap on the shared edge at {s}");
+        let tri = |idx: &[u32; 3], flip: bool| {
+            let mut v = idx.map(|k| Vec3A::from_array(m.positions[k as usize]));
+            if flip {
+                v.swap(1, 2);
+            }
+            v
+        };
+        let mut rng = stress::Rng::new(11);
+        for i in 0..4096 {
+            let s = -0.9 + 1.8 * (i % 64) as f32 / 63.0;
+            let target = Vec3A::new(s, s, 1.0);
+            let d = rng.direction();
+            let origin = target - Vec3A::from(d.as_vec3()) * 3.0;
+            let dir = target - origin;
+            let owner = |flip: bool| -> Vec<usize> {
+                (0..2)
+                    .filter(|&k| {
+                        intersect_triangle(
+                            origin,
+                            dir,
+                            0.0,
+                            f32::INFINITY,
+                            tri(&m.indices[k], flip),
+                        )
+                        .is_some()
+                    })
+                    .collect()
+            };
+            let a = owner(false);
+            assert_eq!(a.len(), 1, "ray {i} through ({s}, {s}) hits {a:?}");
+            assert_eq!(owner(true), a, "winding flip changed the owner");
+        }
+    }
+
+    /// Front faces (clockwise seen from the origin) are `n · d < 0` for the geometric normal,
+    /// the rule of fact sheet §5.7, in all three tests.
+    #[test]
+    fn facing_matches_the_geometric_normal_in_every_test() {
+        let mut rng = stress::Rng::new(12);
+        let mut n = 0;
+        while n < 2000 {
+            let v = [0, 1, 2].map(|_| Vec3A::from(rng.direction().as_vec3()));
+            let normal = (v[1] - v[0]).cross(v[2] - v[0]);
+            let c = (v[0] + v[1] + v[2]) / 3.0;
+            let origin = Vec3A::from((rng.direction() * 4.0).as_vec3());
+            let dir = c - origin;
+            let nd = normal.dot(dir);
+            if nd.abs() < 0.05 || normal.length() < 0.1 {
+                continue;
+            }
+            let ray = ShearedRay::new(origin, dir);
+            for test in [
+                TriangleTest::Watertight,
+                TriangleTest::Fast,
+                TriangleTest::Reference,
+            ] {
+                let h = ray.intersect_with(test, 0.0, f32::INFINITY, &v).unwrap();
+                assert_eq!(h.2, nd < 0.0, "{test:?} {v:?}");
+                assert!((h.0 - 1.0).abs() < 1e-4, "{test:?} t = {}", h.0);
+                assert!((h.1[0] - 1.0 / 3.0).abs() < 1e-4 && (h.1[1] - 1.0 / 3.0).abs() < 1e-4);
+            }
+            n += 1;
         }
     }
 

@@ -5,8 +5,11 @@
 //! ```
 //! let image = embed_example::render_triangle(4, 4).expect("renders");
 //! // The triangle covers the lower-left half of the view; the rest is the miss colour.
-//! assert_eq!(image[0], [1.0, 0.0, 0.0, 1.0]);          // row 0, column 0: inside
+//! assert_eq!(image[12], [1.0, 0.0, 0.0, 1.0]);         // row 3, column 0: inside
 //! assert_eq!(image[3], [0.0, 0.0, 0.25, 1.0]);         // row 0, column 3: outside
+//! // Row 0, column 0 lies exactly on the hypotenuse, an edge no other triangle shares: the
+//! // tie rule (spec/precision.md) leaves it outside.
+//! assert_eq!(image[0], [0.0, 0.0, 0.25, 1.0]);
 //! ```
 
 use dxr_compiler::{compile, Options};

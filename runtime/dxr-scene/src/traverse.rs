@@ -1,0 +1,379 @@
+//! Conservative traversal of obvhs's compressed wide BVH (CWBVH) nodes.
+//!
+//! obvhs builds the tree; this module walks it, because obvhs's own walk is built for speed over
+//! robustness: it clamps every box entry to `t ≥ 1e-4` and ignores the ray's `TMin`, replaces
+//! small direction components by ±2^23, and has no rounding slack. Here a child box is entered
+//! whenever the exact box meets the exact segment `[tmin, tmax]` (Ize 2013, "Robust BVH Ray
+//! Traversal"), so the triangle test alone decides hits:
+//! - reciprocals are real (`1/±0 = ±∞`), and a `NaN` from `0·∞` (the ray in a slab's plane)
+//!   leaves the bound unconstrained (`minps`/`maxps` return the operand that is not `NaN`);
+//! - the ray origin is moved into the node's quantized grid once per node, and its rounding
+//!   error, with a margin for the quantized planes' own rounding in obvhs's builder, widens the
+//!   slab on both sides;
+//! - the far distance is scaled by `1 + 2γ₃` for the rounding of the subtraction, the
+//!   product and the reciprocal.
+
+use glam::{UVec2, Vec3A};
+use obvhs::cwbvh::node::CwBvhNode;
+use obvhs::cwbvh::{firstbithigh, CwBvh};
+
+/// γₙ = n·u / (1 − n·u) for f32 (u = 2^-24).
+const fn gamma(n: f32) -> f32 {
+    let u = f32::EPSILON * 0.5;
+    n * u / (1.0 - n * u)
+}
+
+/// Far distances grow by this factor (Ize 2013).
+const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3.0);
+
+/// Slack in quantization units for the builder's rounding of `(bound − p) / e` (at most a few
+/// ulps of 255) and our rounding of the local origin, relative to its magnitude.
+const GRID_SLACK: f32 = 1.0 / 4096.0;
+const ORIGIN_SLACK: f32 = 4.0 * f32::EPSILON;
+
+/// A ray prepared for box tests.
+#[derive(Clone, Copy, Debug)]
+pub struct BoxRay {
+    /// Origin.
+    pub origin: Vec3A,
+    /// Component-wise `1 / direction` (±∞ for zero components, which are +0 here).
+    pub inv: Vec3A,
+    /// obvhs's child-order code for the ray's octant.
+    oct_inv4: u32,
+    neg: [bool; 3],
+}
+
+impl BoxRay {
+    /// Prepares a ray; `-0.0` direction components count as `+0.0`.
+    pub fn new(origin: Vec3A, dir: Vec3A) -> BoxRay {
+        let dir = dir + Vec3A::ZERO;
+        let neg = [dir.x < 0.0, dir.y < 0.0, dir.z < 0.0];
+        let oct_inv4 = (if neg[0] { 0 } else { 0x0404_0404 })
+            | (if neg[1] { 0 } else { 0x0202_0202 })
+            | (if neg[2] { 0 } else { 0x0101_0101 });
+        BoxRay {
+            origin,
+            inv: Vec3A::ONE / dir,
+            oct_inv4,
+            neg,
+        }
+    }
+
+    /// Where the segment `[tmin, tmax]` meets the box `[lo, hi]` (inclusive and conservative),
+    /// as the entry distance.
+    pub fn slab(&self, lo: Vec3A, hi: Vec3A, tmin: f32, tmax: f32) -> Option<f32> {
+        let mut t0 = tmin;
+        // A box entered just before `tmax` may compute its entry a few ulps later.
+        let mut t1 = tmax * FAR_SCALE;
+        for a in 0..3 {
+            let (n, f) = if self.neg[a] {
+                (hi[a], lo[a])
+            } else {
+                (lo[a], hi[a])
+            };
+            let tn = (n - self.origin[a]) * self.inv[a];
+            let tf = (f - self.origin[a]) * self.inv[a] * FAR_SCALE;
+            // `f32::max`/`min` drop a NaN operand: the ray lies in the slab's plane.
+            t0 = t0.max(tn);
+            t1 = t1.min(tf);
+        }
+        (t0 <= t1).then_some(t0)
+    }
+}
+
+/// The per-node transform of the ray into the node's quantized grid: a child slab `[q_lo,
+/// q_hi]` (in units of `e` from `p`) is crossed at `(q − o_local) · e / d`.
+struct NodeRay {
+    /// `e / d` per axis (exact scaling of the reciprocal by a power of two).
+    scale: [f32; 3],
+    /// The local origin, widened by its error, for the near plane and the far plane.
+    o_near: [f32; 3],
+    o_far: [f32; 3],
+}
+
+impl NodeRay {
+    #[inline(always)]
+    fn new(node: &CwBvhNode, ray: &BoxRay) -> NodeRay {
+        let e = node.compute_extent();
+        let mut scale = [0.0; 3];
+        let mut o_near = [0.0; 3];
+        let mut o_far = [0.0; 3];
+        for a in 0..3 {
+            let local = (ray.origin[a] - node.p[a]) / e[a];
+            let slack = GRID_SLACK + local.abs() * ORIGIN_SLACK;
+            scale[a] = e[a] * ray.inv[a];
+            // For d > 0 the near plane is q_lo, reached later when the origin is larger: widen
+            // by moving the origin up for the near plane and down for the far one; mirrored
+            // for d < 0.
+            if ray.neg[a] {
+                o_near[a] = local - slack;
+                o_far[a] = local + slack;
+            } else {
+                o_near[a] = local + slack;
+                o_far[a] = local - slack;
+            }
+        }
+        NodeRay {
+            scale,
+            o_near,
+            o_far,
+        }
+    }
+}
+
+/// The hit mask of a node's children in obvhs's encoding (bits 24..32: internal children by
+/// traversal priority; bits 0..24: leaf primitives).
+#[inline(always)]
+pub(crate) fn intersect_node(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        intersect_node_sse(node, ray, tmin, tmax)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        intersect_node_scalar(node, ray, tmin, tmax)
+    }
+}
+
+/// Which children (bit i = slot i) the ray segment enters.
+#[cfg(any(test, not(target_arch = "x86_64")))]
+#[inline(always)]
+fn child_mask_scalar(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u8 {
+    let nr = NodeRay::new(node, ray);
+    let planes = [
+        (&node.child_min_x, &node.child_max_x),
+        (&node.child_min_y, &node.child_max_y),
+        (&node.child_min_z, &node.child_max_z),
+    ];
+    let mut mask = 0u8;
+    for child in 0..8 {
+        let mut t0 = tmin;
+        let mut t1 = tmax * FAR_SCALE;
+        for (a, (lo, hi)) in planes.iter().enumerate() {
+            let (qn, qf) = if ray.neg[a] {
+                (hi[child], lo[child])
+            } else {
+                (lo[child], hi[child])
+            };
+            let tn = (qn as f32 - nr.o_near[a]) * nr.scale[a];
+            let tf = (qf as f32 - nr.o_far[a]) * nr.scale[a] * FAR_SCALE;
+            t0 = t0.max(tn);
+            t1 = t1.min(tf);
+        }
+        if t0 <= t1 {
+            mask |= 1 << child;
+        }
+    }
+    mask
+}
+
+#[cfg(any(test, not(target_arch = "x86_64")))]
+fn intersect_node_scalar(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u32 {
+    hit_bits(node, ray, child_mask_scalar(node, ray, tmin, tmax))
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn child_mask_sse(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u8 {
+    use std::arch::x86_64::*;
+    let nr = NodeRay::new(node, ray);
+    // SAFETY: SSE2 is part of the x86_64 baseline; the loads read 4 of the 8 bytes of each
+    // plane array at offsets 0 and 4.
+    unsafe {
+        let q = |v: &[u8; 8], i: usize| {
+            _mm_cvtepi32_ps(_mm_set_epi32(
+                v[i * 4 + 3] as i32,
+                v[i * 4 + 2] as i32,
+                v[i * 4 + 1] as i32,
+                v[i * 4] as i32,
+            ))
+        };
+        let planes = [
+            (&node.child_min_x, &node.child_max_x),
+            (&node.child_min_y, &node.child_max_y),
+            (&node.child_min_z, &node.child_max_z),
+        ];
+        let far = _mm_set1_ps(FAR_SCALE);
+        let mut mask = 0u8;
+        for i in 0..2 {
+            let mut t0 = _mm_set1_ps(tmin);
+            let mut t1 = _mm_set1_ps(tmax * FAR_SCALE);
+            for (a, (lo, hi)) in planes.iter().enumerate() {
+                let (qn, qf) = if ray.neg[a] {
+                    (q(hi, i), q(lo, i))
+                } else {
+                    (q(lo, i), q(hi, i))
+                };
+                let s = _mm_set1_ps(nr.scale[a]);
+                let tn = _mm_mul_ps(_mm_sub_ps(qn, _mm_set1_ps(nr.o_near[a])), s);
+                let tf = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(qf, _mm_set1_ps(nr.o_far[a])), s), far);
+                // maxps/minps return the second operand when either is NaN: the running bound.
+                t0 = _mm_max_ps(tn, t0);
+                t1 = _mm_min_ps(tf, t1);
+            }
+            mask |= (_mm_movemask_ps(_mm_cmple_ps(t0, t1)) as u8) << (i * 4);
+        }
+        mask
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn intersect_node_sse(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u32 {
+    hit_bits(node, ray, child_mask_sse(node, ray, tmin, tmax))
+}
+
+/// obvhs's hit-mask encoding of the children in `mask`.
+#[inline(always)]
+fn hit_bits(node: &CwBvhNode, ray: &BoxRay, mask: u8) -> u32 {
+    let (child_bits8, bit_index8) = node.get_child_and_index_bits(ray.oct_inv4);
+    let mut hit = 0u32;
+    let mut m = mask;
+    while m != 0 {
+        let child = m.trailing_zeros() as usize;
+        m &= m - 1;
+        let bits = ((child_bits8 >> (child * 8)) as u32) & 0xFF;
+        let index = ((bit_index8 >> (child * 8)) as u32) & 0xFF;
+        hit |= bits << index;
+    }
+    hit
+}
+
+/// A traversal stack: inline for the depths real trees have, spilling to the heap beyond.
+struct Stack {
+    inline: [UVec2; 32],
+    len: usize,
+    spill: Vec<UVec2>,
+}
+
+impl Stack {
+    fn new() -> Stack {
+        Stack {
+            inline: [UVec2::ZERO; 32],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, v: UVec2) {
+        if self.len < self.inline.len() {
+            self.inline[self.len] = v;
+            self.len += 1;
+        } else {
+            self.spill.push(v);
+        }
+    }
+
+    #[inline(always)]
+    fn pop(&mut self) -> Option<UVec2> {
+        if let Some(v) = self.spill.pop() {
+            return Some(v);
+        }
+        if self.len == 0 {
+            return None;
+        }
+        self.len -= 1;
+        Some(self.inline[self.len])
+    }
+}
+
+/// Visits every primitive (an index into `bvh.primitive_indices`) in a leaf whose box the
+/// segment `[tmin, tmax]` enters, nearest-first by octant order, as obvhs orders children.
+/// `visit` returns the new `tmax` (boxes beyond it are skipped), or `None` to stop.
+#[inline]
+pub(crate) fn traverse(
+    bvh: &CwBvh,
+    ray: &BoxRay,
+    tmin: f32,
+    mut tmax: f32,
+    mut visit: impl FnMut(u32, f32) -> Option<f32>,
+) {
+    if bvh.nodes.is_empty() {
+        return;
+    }
+    let mut stack = Stack::new();
+    // The root is "child 0 of a virtual node" (obvhs's convention: bit 31 set, base 0).
+    let mut current = UVec2::new(0, 0x8000_0000);
+    let mut prims = UVec2::ZERO;
+    loop {
+        while prims.y != 0 {
+            let local = firstbithigh(prims.y);
+            prims.y &= !(1u32 << local);
+            match visit(prims.x + local, tmax) {
+                Some(t) => tmax = t,
+                None => return,
+            }
+        }
+        if current.y & 0xff00_0000 != 0 {
+            let hits = current.y;
+            let offset = firstbithigh(hits);
+            current.y &= !(1u32 << offset);
+            if current.y & 0xff00_0000 != 0 {
+                stack.push(current);
+            }
+            let slot = (offset - 24) ^ (ray.oct_inv4 & 0xff);
+            let relative = (hits & !(0xffff_ffffu32 << slot)).count_ones();
+            let node = &bvh.nodes[(current.x + relative) as usize];
+            let mask = intersect_node(node, ray, tmin, tmax);
+            current = UVec2::new(
+                node.child_base_idx,
+                (mask & 0xff00_0000) | node.imask as u32,
+            );
+            prims = UVec2::new(node.primitive_base_idx, mask & 0x00ff_ffff);
+        } else {
+            current = UVec2::ZERO;
+        }
+        if prims.y == 0 && current.y & 0xff00_0000 == 0 {
+            match stack.pop() {
+                Some(g) => current = g,
+                None => return,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use obvhs::aabb::Aabb;
+    use obvhs::BvhBuildParams;
+
+    /// The SSE and scalar node tests agree child for child, on rays in every octant, axis-
+    /// parallel rays included.
+    #[test]
+    fn sse_and_scalar_node_tests_agree() {
+        let mut boxes = Vec::new();
+        let mut s = 7u32;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            (s as f32 / u32::MAX as f32) * 2.0 - 1.0
+        };
+        for _ in 0..300 {
+            let c = Vec3A::new(rnd(), rnd(), rnd()) * 10.0;
+            let h = Vec3A::new(rnd().abs(), rnd().abs(), rnd().abs());
+            boxes.push(Aabb::new(c - h, c + h));
+        }
+        let bvh = obvhs::cwbvh::builder::build_cwbvh(
+            &boxes,
+            BvhBuildParams::medium_build(),
+            &mut std::time::Duration::default(),
+        );
+        for k in 0..2000 {
+            let o = Vec3A::new(rnd(), rnd(), rnd()) * 15.0;
+            let mut d = Vec3A::new(rnd(), rnd(), rnd());
+            if k % 3 == 0 {
+                d[k % 5 % 3] = 0.0;
+            }
+            let ray = BoxRay::new(o, d);
+            for node in &bvh.nodes {
+                assert_eq!(
+                    intersect_node_scalar(node, &ray, 0.0, f32::INFINITY),
+                    intersect_node_sse(node, &ray, 0.0, f32::INFINITY)
+                );
+            }
+        }
+    }
+}
