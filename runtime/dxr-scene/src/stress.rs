@@ -360,7 +360,7 @@ pub fn cube_rays(
         t[v] = c[v] - h + h * iv as f64 / n as f64;
         let target = f32v(t);
         let on_cube_edge = iu == 0 || iv == 0 || iu == 2 * n as u64 || iv == 2 * n as u64;
-        let inside = rng.next_u64() % 4 == 0;
+        let inside = rng.next_u64().is_multiple_of(4);
         let origin = if inside {
             f32v(c + DVec3::new(rng.unit() - 0.5, rng.unit() - 0.5, rng.unit() - 0.5) * h)
         } else {
@@ -411,8 +411,8 @@ pub fn convex_vertex_rays(
         } else {
             (p(tri[k]) + p(tri[(k + 1) % 3])) * 0.5
         };
-        let tn = (DVec3::from(target.as_dvec3()) - c).normalize();
-        let inside = rng.next_u64() % 4 == 0;
+        let tn = (target.as_dvec3() - c).normalize();
+        let inside = rng.next_u64().is_multiple_of(4);
         let origin = if inside {
             f32v(c + rng.direction() * inside_radius as f64 * rng.unit())
         } else {
