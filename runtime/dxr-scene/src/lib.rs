@@ -225,7 +225,7 @@ impl TriangleBlas {
     /// give equal answers.
     pub fn closest_hit(&self, ray: &RayInput) -> Option<TriangleHit> {
         let mut best = None;
-        self.candidates(ray, &mut |primitive, (t, barycentrics, front_face)| {
+        self.for_each_hit(ray, |primitive, (t, barycentrics, front_face)| {
             best = Some(TriangleHit {
                 t,
                 barycentrics,
@@ -657,6 +657,12 @@ impl TriangleBlas {
     /// Every triangle hit within the extent, in BVH order. `visit` gets the triangle index and
     /// `(t, barycentrics, front_face)` and returns the new `tmax`, or `None` to stop.
     pub fn candidates(&self, ray: &RayInput, visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>) {
+        self.for_each_hit(ray, visit);
+    }
+
+    /// [`TriangleBlas::candidates`] with the visitor inlined.
+    #[inline]
+    pub fn for_each_hit(&self, ray: &RayInput, mut visit: impl FnMut(u32, TriHit) -> Option<f32>) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
         let dir = Vec3A::from_array(ray.direction);

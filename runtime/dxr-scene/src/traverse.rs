@@ -23,8 +23,9 @@ const fn gamma(n: f32) -> f32 {
     n * u / (1.0 - n * u)
 }
 
-/// Far distances grow by this factor (Ize 2013).
-const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(3.0);
+/// Far distances grow by this factor (Ize 2013: 1 + 2γ₃ for the subtraction, the product and
+/// the reciprocal; γ₄ here, as the factor is folded into the per-node scale, one more rounding).
+const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(4.0);
 
 /// Slack in quantization units for the builder's rounding of `(bound − p) / e` (at most a few
 /// ulps of 255) and our rounding of the local origin, relative to its magnitude.
@@ -41,6 +42,8 @@ pub struct BoxRay {
     /// obvhs's child-order code for the ray's octant.
     oct_inv4: u32,
     neg: [bool; 3],
+    /// −1 where the direction is negative, else +1.
+    sign: Vec3A,
 }
 
 impl BoxRay {
@@ -56,6 +59,11 @@ impl BoxRay {
             inv: Vec3A::ONE / dir,
             oct_inv4,
             neg,
+            sign: Vec3A::new(
+                if neg[0] { -1.0 } else { 1.0 },
+                if neg[1] { -1.0 } else { 1.0 },
+                if neg[2] { -1.0 } else { 1.0 },
+            ),
         }
     }
 
@@ -84,39 +92,34 @@ impl BoxRay {
 /// The per-node transform of the ray into the node's quantized grid: a child slab `[q_lo,
 /// q_hi]` (in units of `e` from `p`) is crossed at `(q − o_local) · e / d`.
 struct NodeRay {
-    /// `e / d` per axis (exact scaling of the reciprocal by a power of two).
-    scale: [f32; 3],
+    /// `e / d` per axis (exact scaling of the reciprocal by a power of two), and the same
+    /// scaled by [`FAR_SCALE`] for far planes.
+    scale: Vec3A,
+    scale_far: Vec3A,
     /// The local origin, widened by its error, for the near plane and the far plane.
-    o_near: [f32; 3],
-    o_far: [f32; 3],
+    o_near: Vec3A,
+    o_far: Vec3A,
 }
 
 impl NodeRay {
     #[inline(always)]
     fn new(node: &CwBvhNode, ray: &BoxRay) -> NodeRay {
         let e = node.compute_extent();
-        let mut scale = [0.0; 3];
-        let mut o_near = [0.0; 3];
-        let mut o_far = [0.0; 3];
-        for a in 0..3 {
-            let local = (ray.origin[a] - node.p[a]) / e[a];
-            let slack = GRID_SLACK + local.abs() * ORIGIN_SLACK;
-            scale[a] = e[a] * ray.inv[a];
-            // For d > 0 the near plane is q_lo, reached later when the origin is larger: widen
-            // by moving the origin up for the near plane and down for the far one; mirrored
-            // for d < 0.
-            if ray.neg[a] {
-                o_near[a] = local - slack;
-                o_far[a] = local + slack;
-            } else {
-                o_near[a] = local + slack;
-                o_far[a] = local - slack;
-            }
-        }
+        // 1/e is the power of two with the negated exponent (exact; the builder keeps the
+        // exponent byte well inside 1..=253).
+        let rcp = |b: u8| f32::from_bits((254 - b.clamp(1, 253) as u32) << 23);
+        let rcp_e = Vec3A::new(rcp(node.e[0]), rcp(node.e[1]), rcp(node.e[2]));
+        let local = (ray.origin - Vec3A::from(node.p)) * rcp_e;
+        let slack = Vec3A::splat(GRID_SLACK) + local.abs() * ORIGIN_SLACK;
+        let scale = e * ray.inv;
+        // For d > 0 the near plane is q_lo, reached later when the origin is larger: widen by
+        // moving the origin up for the near plane and down for the far one; mirrored for d < 0
+        // (`sign` is ±1 per axis).
         NodeRay {
             scale,
-            o_near,
-            o_far,
+            scale_far: scale * FAR_SCALE,
+            o_near: local + ray.sign * slack,
+            o_far: local - ray.sign * slack,
         }
     }
 }
@@ -156,7 +159,7 @@ fn child_mask_scalar(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u8
                 (lo[child], hi[child])
             };
             let tn = (qn as f32 - nr.o_near[a]) * nr.scale[a];
-            let tf = (qf as f32 - nr.o_far[a]) * nr.scale[a] * FAR_SCALE;
+            let tf = (qf as f32 - nr.o_far[a]) * nr.scale_far[a];
             t0 = t0.max(tn);
             t1 = t1.min(tf);
         }
@@ -180,20 +183,18 @@ fn child_mask_sse(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u8 {
     // SAFETY: SSE2 is part of the x86_64 baseline; the loads read 4 of the 8 bytes of each
     // plane array at offsets 0 and 4.
     unsafe {
+        // Four plane bytes → four floats: one 32-bit load, zero-extended twice.
+        let zero = _mm_setzero_si128();
         let q = |v: &[u8; 8], i: usize| {
-            _mm_cvtepi32_ps(_mm_set_epi32(
-                v[i * 4 + 3] as i32,
-                v[i * 4 + 2] as i32,
-                v[i * 4 + 1] as i32,
-                v[i * 4] as i32,
-            ))
+            let w = u32::from_le_bytes([v[i * 4], v[i * 4 + 1], v[i * 4 + 2], v[i * 4 + 3]]);
+            let b = _mm_cvtsi32_si128(w as i32);
+            _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(b, zero), zero))
         };
         let planes = [
             (&node.child_min_x, &node.child_max_x),
             (&node.child_min_y, &node.child_max_y),
             (&node.child_min_z, &node.child_max_z),
         ];
-        let far = _mm_set1_ps(FAR_SCALE);
         let mut mask = 0u8;
         for i in 0..2 {
             let mut t0 = _mm_set1_ps(tmin);
@@ -204,9 +205,14 @@ fn child_mask_sse(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u8 {
                 } else {
                     (q(lo, i), q(hi, i))
                 };
-                let s = _mm_set1_ps(nr.scale[a]);
-                let tn = _mm_mul_ps(_mm_sub_ps(qn, _mm_set1_ps(nr.o_near[a])), s);
-                let tf = _mm_mul_ps(_mm_mul_ps(_mm_sub_ps(qf, _mm_set1_ps(nr.o_far[a])), s), far);
+                let tn = _mm_mul_ps(
+                    _mm_sub_ps(qn, _mm_set1_ps(nr.o_near[a])),
+                    _mm_set1_ps(nr.scale[a]),
+                );
+                let tf = _mm_mul_ps(
+                    _mm_sub_ps(qf, _mm_set1_ps(nr.o_far[a])),
+                    _mm_set1_ps(nr.scale_far[a]),
+                );
                 // maxps/minps return the second operand when either is NaN: the running bound.
                 t0 = _mm_max_ps(tn, t0);
                 t1 = _mm_min_ps(tf, t1);

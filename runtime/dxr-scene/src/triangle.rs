@@ -142,12 +142,15 @@ fn edge_functions(p: [(f32, f32); 3]) -> Option<(f64, f64, f64, f64)> {
         };
         (e, sign)
     };
+    // Signs are never 0 after the tie rule: the ray is inside iff all three agree, and most
+    // triangles are rejected after two.
     let (u, su) = edge(cx, cy, bx, by);
     let (v, sv) = edge(ax, ay, cx, cy);
+    if (su < 0.0) != (sv < 0.0) {
+        return None;
+    }
     let (w, sw) = edge(bx, by, ax, ay);
-    let neg = su < 0.0 || sv < 0.0 || sw < 0.0;
-    let pos = su > 0.0 || sv > 0.0 || sw > 0.0;
-    if neg && pos {
+    if (su < 0.0) != (sw < 0.0) {
         return None;
     }
     let det = u + v + w;

@@ -8,6 +8,11 @@
 //! at each of the 9 barriers) and once with `GroupMemoryBarrier` (no sync: threads run one
 //! after another; its sums are wrong, it is the baseline), in the same run. And what a
 //! 1024-entry `static const` lookup table costs against computing the same values.
+//!
+//! `cargo run --release -p dxr-bench -- accuracy [--rays N]` prints instead the accuracy-vs-time
+//! table of spec/precision.md (`accuracy.rs`).
+
+mod accuracy;
 
 use dxr_driver::{camera_basis, load, render, RenderOptions};
 use dxr_scene::RayInput;
@@ -175,6 +180,20 @@ fn table_lookup(threads: usize) -> (Duration, Duration, bool) {
 }
 
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("accuracy") {
+        let threads = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
+        let rays = args
+            .iter()
+            .position(|a| a == "--rays")
+            .and_then(|i| args.get(i + 1))
+            .map(|n| n.parse().expect("--rays takes a number"))
+            .unwrap_or(10_000_000);
+        accuracy::run(threads, rays);
+        return;
+    }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole");
     let run = load(&root).expect("the sample loads");
     let threads = std::thread::available_parallelism()

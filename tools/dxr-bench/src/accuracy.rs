@@ -1,0 +1,374 @@
+//! `dxr-bench accuracy`: what each accuracy setting costs in time and what it gets wrong, in one
+//! run. Primary rays over a mesh (the shared bunny, or an icosphere built here when it is
+//! absent) give time per ray and the error against the f64 reference; the stress scenes of
+//! `dxr_scene::stress` give leaks and double hits. The baseline is the walk this project used
+//! before its own traversal: obvhs's `ray_traverse_dynamic` with the f32 watertight test that
+//! recomputed exactly-zero edge functions in f64 (kept here, not in the library).
+
+use dxr_scene::stress::{self, HardRay, Rng, Tally};
+use dxr_scene::{BuildOptions, BvhQuality, RayInput, TriangleBlas, TriangleMesh, TriangleTest};
+use glam::{Vec3, Vec3A};
+use obvhs::cwbvh::CwBvh;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// One row's configuration.
+#[derive(Clone, Copy)]
+enum Config {
+    /// obvhs traversal + the old f32 test.
+    Before,
+    /// Our traversal with a test and a build quality.
+    Ours(TriangleTest, BvhQuality),
+}
+
+impl Config {
+    fn label(self) -> String {
+        match self {
+            Config::Before => "before: obvhs walk + f32 test".into(),
+            Config::Ours(t, q) => format!("{} test, {} BVH", t.name(), q.name()),
+        }
+    }
+}
+
+/// A mesh ready for either walk.
+struct Built {
+    ours: TriangleBlas,
+    obvhs: CwBvh,
+    tris: Vec<[Vec3A; 3]>,
+    build: Duration,
+}
+
+fn build(mesh: &TriangleMesh, config: Config) -> Built {
+    let (test, quality) = match config {
+        Config::Before => (TriangleTest::Watertight, BvhQuality::Medium),
+        Config::Ours(t, q) => (t, q),
+    };
+    let t0 = Instant::now();
+    let ours = TriangleBlas::build_with(mesh, &BuildOptions { quality, test }).unwrap();
+    let build = t0.elapsed();
+    let tris: Vec<[Vec3A; 3]> = mesh
+        .indices
+        .iter()
+        .map(|t| t.map(|i| Vec3A::from_array(mesh.positions[i as usize])))
+        .collect();
+    let otris: Vec<obvhs::triangle::Triangle> = tris
+        .iter()
+        .map(|v| obvhs::triangle::Triangle {
+            v0: v[0],
+            v1: v[1],
+            v2: v[2],
+        })
+        .collect();
+    let obvhs = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+        &otris,
+        obvhs::BvhBuildParams::medium_build(),
+        &mut Duration::ZERO.clone(),
+    );
+    Built {
+        ours,
+        obvhs,
+        tris,
+        build,
+    }
+}
+
+/// The test as it was: f32 edge functions, recomputed in f64 only when one is exactly 0.
+fn old_test(o: Vec3A, d: Vec3A, tmin: f32, tmax: f32, v: &[Vec3A; 3]) -> Option<(f32, bool)> {
+    let ad = d.abs();
+    let kz = if ad.x > ad.y {
+        if ad.x > ad.z {
+            0
+        } else {
+            2
+        }
+    } else if ad.y > ad.z {
+        1
+    } else {
+        2
+    };
+    let mut kx = (kz + 1) % 3;
+    let mut ky = (kx + 1) % 3;
+    if d[kz] < 0.0 {
+        std::mem::swap(&mut kx, &mut ky);
+    }
+    let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
+    let (a, b, c) = (v[0] - o, v[1] - o, v[2] - o);
+    let (ax, ay) = (a[kx] - sx * a[kz], a[ky] - sy * a[kz]);
+    let (bx, by) = (b[kx] - sx * b[kz], b[ky] - sy * b[kz]);
+    let (cx, cy) = (c[kx] - sx * c[kz], c[ky] - sy * c[kz]);
+    let mut u = cx * by - cy * bx;
+    let mut vv = ax * cy - ay * cx;
+    let mut w = bx * ay - by * ax;
+    if u == 0.0 || vv == 0.0 || w == 0.0 {
+        let f = |x: f32| x as f64;
+        u = (f(cx) * f(by) - f(cy) * f(bx)) as f32;
+        vv = (f(ax) * f(cy) - f(ay) * f(cx)) as f32;
+        w = (f(bx) * f(ay) - f(by) * f(ax)) as f32;
+    }
+    if (u < 0.0 || vv < 0.0 || w < 0.0) && (u > 0.0 || vv > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + vv + w;
+    if det == 0.0 {
+        return None;
+    }
+    let t = (u * sz * a[kz] + vv * sz * b[kz] + w * sz * c[kz]) / det;
+    if !(t > tmin && t < tmax) {
+        return None;
+    }
+    let facing = (v[1] - v[0]).cross(v[2] - v[0]).dot(d);
+    (facing != 0.0).then_some((t, facing < 0.0))
+}
+
+/// Every hit along the ray through obvhs's walk (the extent never shrinks).
+fn before_crossings(b: &Built, r: &RayInput) -> stress::Crossings {
+    let o = Vec3A::from_array(r.origin);
+    let d = Vec3A::from_array(r.direction) + Vec3A::ZERO;
+    let ray = obvhs::ray::Ray::new(o, d, r.tmin, r.tmax);
+    let mut state = b.obvhs.new_ray_traversal(ray);
+    let mut hit = obvhs::ray::RayHit::none();
+    let mut c = stress::Crossings::default();
+    while b.obvhs.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
+        let tri = &b.tris[b.obvhs.primitive_indices[id] as usize];
+        if let Some((_, front)) = old_test(o, d, r.tmin, r.tmax, tri) {
+            if front {
+                c.front += 1;
+            } else {
+                c.back += 1;
+            }
+        }
+        f32::INFINITY
+    }) {}
+    c
+}
+
+fn before_closest(b: &Built, r: &RayInput) -> Option<(u32, f32)> {
+    let o = Vec3A::from_array(r.origin);
+    let d = Vec3A::from_array(r.direction) + Vec3A::ZERO;
+    let ray = obvhs::ray::Ray::new(o, d, r.tmin, r.tmax);
+    let mut hit = obvhs::ray::RayHit::none();
+    let mut best = None;
+    b.obvhs.ray_traverse(ray, &mut hit, |ray, id| {
+        let p = b.obvhs.primitive_indices[id];
+        match old_test(o, d, r.tmin, ray.tmax, &b.tris[p as usize]) {
+            Some((t, _)) => {
+                best = Some((p, t));
+                t
+            }
+            None => f32::INFINITY,
+        }
+    });
+    best
+}
+
+fn closest(b: &Built, config: Config, r: &RayInput) -> Option<(u32, f32)> {
+    match config {
+        Config::Before => before_closest(b, r),
+        Config::Ours(..) => b.ours.closest_hit(r).map(|h| (h.primitive, h.t)),
+    }
+}
+
+fn crossings(b: &Built, config: Config, r: &RayInput) -> stress::Crossings {
+    match config {
+        Config::Before => before_crossings(b, r),
+        Config::Ours(..) => stress::crossings(&b.ours, r),
+    }
+}
+
+/// Camera rays over the mesh's bounding box, `side × side`, looking at it from the front.
+fn camera_rays(mesh: &TriangleMesh, side: u32) -> Vec<RayInput> {
+    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for p in &mesh.positions {
+        lo = lo.min(Vec3::from_array(*p));
+        hi = hi.max(Vec3::from_array(*p));
+    }
+    let c = (lo + hi) * 0.5;
+    let r = (hi - lo).length() * 0.5;
+    let eye = c + Vec3::new(0.3, 0.2, 1.0).normalize() * r * 2.5;
+    let w = (c - eye).normalize();
+    let u = w.cross(Vec3::Y).normalize();
+    let v = u.cross(w);
+    (0..side * side)
+        .map(|i| {
+            let (x, y) = (i % side, i / side);
+            let s = (x as f32 + 0.5) / side as f32 * 2.0 - 1.0;
+            let t = 1.0 - (y as f32 + 0.5) / side as f32 * 2.0;
+            let d = (w + 0.45 * (s * u + t * v)).normalize();
+            RayInput {
+                origin: eye.to_array(),
+                direction: d.to_array(),
+                tmin: 0.0,
+                tmax: f32::INFINITY,
+            }
+        })
+        .collect()
+}
+
+fn ulps(a: f32, b: f32) -> u32 {
+    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs() as u32
+}
+
+/// Lambert shading of a hit with a fixed light, 0 for a miss.
+fn shade(mesh: &TriangleMesh, hit: Option<(u32, f32)>) -> f32 {
+    let Some((p, _)) = hit else { return 0.0 };
+    let v = mesh.indices[p as usize].map(|i| Vec3::from_array(mesh.positions[i as usize]));
+    let n = (v[1] - v[0]).cross(v[2] - v[0]).normalize_or_zero();
+    n.dot(Vec3::new(0.4, 0.8, 0.45).normalize()).abs()
+}
+
+fn stress_rays(total: usize) -> Vec<(usize, HardRay)> {
+    let per = total / 6;
+    let mut rng = Rng::new(42);
+    let mut out = Vec::with_capacity(total);
+    let mut add =
+        |scene: usize, rays: Vec<HardRay>| out.extend(rays.into_iter().map(|r| (scene, r)));
+    add(0, stress::cube_rays(8, 1.0, [0.0; 3], per, 1.0, &mut rng));
+    add(
+        1,
+        stress::cube_rays(8, 1.0, [1e5, -1e5, 1e5], per, 1.0, &mut rng),
+    );
+    add(
+        0,
+        stress::cube_rays(8, 1.0, [0.0; 3], per / 2, 2f32.powi(-24), &mut rng),
+    );
+    add(
+        0,
+        stress::cube_rays(8, 1.0, [0.0; 3], per / 2, 2f32.powi(24), &mut rng),
+    );
+    for e in 1..=8 {
+        add(
+            0,
+            stress::grazing_rays(8, 1.0, [0.0; 3], 10f64.powi(-e), per / 8, &mut rng),
+        );
+    }
+    let ico = stress::icosphere(5, 1.0, [0.0; 3]);
+    add(
+        2,
+        stress::convex_vertex_rays(&ico, [0.0; 3], 0.5, per, &mut rng),
+    );
+    let torus = stress::torus(2.0, 0.7, 256, 128, [0.0; 3]);
+    add(
+        3,
+        stress::closed_vertex_rays(&torus, [0.0; 3], 6.0, per, &mut rng),
+    );
+    out
+}
+
+/// Prints the accuracy table.
+pub fn run(threads: usize, stress_total: usize) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let bunny = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/meshes/stanford-bunny.obj");
+    let (mesh, mesh_name) = match dxr_driver::mesh::load(&bunny) {
+        Ok(m) => (m, "stanford-bunny.obj"),
+        Err(e) => {
+            println!("note: {e}; using an icosphere built here instead");
+            (stress::icosphere(6, 1.0, [0.0; 3]), "icosphere level 6")
+        }
+    };
+    const SIDE: u32 = 1024;
+    let rays = camera_rays(&mesh, SIDE);
+    let configs = [
+        Config::Before,
+        Config::Ours(TriangleTest::Watertight, BvhQuality::Medium),
+        Config::Ours(TriangleTest::Watertight, BvhQuality::Fast),
+        Config::Ours(TriangleTest::Watertight, BvhQuality::High),
+        Config::Ours(TriangleTest::Fast, BvhQuality::Medium),
+        Config::Ours(TriangleTest::Reference, BvhQuality::Medium),
+    ];
+    let reference_cfg = Config::Ours(TriangleTest::Reference, BvhQuality::Medium);
+    let reference = build(&mesh, reference_cfg);
+    let ref_hits: Vec<Option<(u32, f32)>> = pool.install(|| {
+        rays.par_iter()
+            .map(|r| closest(&reference, reference_cfg, r))
+            .collect()
+    });
+    let ref_img: Vec<f32> = ref_hits.iter().map(|h| shade(&mesh, *h)).collect();
+
+    let stress_set = stress_rays(stress_total);
+    let stress_meshes = [
+        stress::cube_grid(8, 1.0, [0.0; 3]),
+        stress::cube_grid(8, 1.0, [1e5, -1e5, 1e5]),
+        stress::icosphere(5, 1.0, [0.0; 3]),
+        stress::torus(2.0, 0.7, 256, 128, [0.0; 3]),
+    ];
+
+    println!(
+        "dxr-bench accuracy: {SIDE}x{SIDE} primary rays on {mesh_name} ({} triangles), {} stress rays, {threads} threads; error against the f64 reference test",
+        mesh.indices.len(),
+        stress_set.len()
+    );
+    println!(
+        "| setting | build ms | ns/ray | time vs before | hit mismatches /1M | max ulp t | image RMSE | stress leaks | stress double hits | unbalanced |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    // Interleaved rounds: every setting is timed once per round, so drifts in clock speed or
+    // load hit all of them alike; the median round counts.
+    let built: Vec<Built> = configs.iter().map(|c| build(&mesh, *c)).collect();
+    let mut times = vec![Vec::new(); configs.len()];
+    let mut all_hits: Vec<Vec<Option<(u32, f32)>>> = vec![Vec::new(); configs.len()];
+    for _ in 0..7 {
+        for (k, cfg) in configs.iter().enumerate() {
+            let b = &built[k];
+            let t0 = Instant::now();
+            all_hits[k] = pool.install(|| rays.par_iter().map(|r| closest(b, *cfg, r)).collect());
+            times[k].push(t0.elapsed());
+        }
+    }
+    let ns_of = |k: usize| {
+        let mut t = times[k].clone();
+        t.sort();
+        t[t.len() / 2].as_secs_f64() * 1e9 / rays.len() as f64 * threads as f64
+    };
+    let before_ns = ns_of(0);
+    for (k, cfg) in configs.into_iter().enumerate() {
+        let b = &built[k];
+        let hits = &all_hits[k];
+        let ns = ns_of(k);
+        let mut mismatches = 0u64;
+        let mut max_ulp = 0u32;
+        let mut se = 0.0f64;
+        for (i, (h, r)) in hits.iter().zip(&ref_hits).enumerate() {
+            match (h, r) {
+                (Some((p, t)), Some((rp, rt))) if p == rp => max_ulp = max_ulp.max(ulps(*t, *rt)),
+                (None, None) => {}
+                _ => mismatches += 1,
+            }
+            let d = (shade(&mesh, *h) - ref_img[i]) as f64;
+            se += d * d;
+        }
+        let rmse = (se / rays.len() as f64).sqrt();
+        let stress_built: Vec<Built> = stress_meshes.iter().map(|m| build(m, cfg)).collect();
+        let tally = pool.install(|| {
+            stress_set
+                .par_chunks(4096)
+                .map(|chunk| {
+                    let mut t = Tally::default();
+                    for (scene, hr) in chunk {
+                        t.add(crossings(&stress_built[*scene], cfg, &hr.ray), hr.expect);
+                    }
+                    t
+                })
+                .reduce(Tally::default, |mut a, b| {
+                    a.merge(b);
+                    a
+                })
+        });
+        println!(
+            "| {} | {:.1} | {:.1} | {:.3} | {:.1} | {} | {:.5} | {} | {} | {} |",
+            cfg.label(),
+            b.build.as_secs_f64() * 1e3,
+            ns,
+            ns / before_ns,
+            mismatches as f64 * 1e6 / rays.len() as f64,
+            max_ulp,
+            rmse,
+            tally.leaks,
+            tally.doubles,
+            tally.unbalanced
+        );
+    }
+}
