@@ -316,10 +316,18 @@ pub struct AccelerationStructure {
 impl AccelerationStructure {
     /// One identity instance (ID 0, mask 0xFF, no flags) of one triangle geometry (no flags).
     pub fn from_mesh(mesh: &TriangleMesh) -> Result<AccelerationStructure, dxr_scene::SceneError> {
+        AccelerationStructure::from_mesh_with(mesh, &dxr_scene::BuildOptions::default())
+    }
+
+    /// [`AccelerationStructure::from_mesh`] with a BVH quality and a triangle test.
+    pub fn from_mesh_with(
+        mesh: &TriangleMesh,
+        options: &dxr_scene::BuildOptions,
+    ) -> Result<AccelerationStructure, dxr_scene::SceneError> {
         let start = std::time::Instant::now();
         let blas = Blas {
             geometries: vec![BlasGeometry {
-                geometry: Geometry::Triangles(TriangleBlas::build(mesh)?),
+                geometry: Geometry::Triangles(TriangleBlas::build_with(mesh, options)?),
                 opaque: false,
                 no_duplicate_anyhit: false,
             }],

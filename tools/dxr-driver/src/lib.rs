@@ -22,6 +22,7 @@ use dxr_runtime::{
     AccelerationStructure, Bindings, DispatchOptions, DispatchStats, HitGroupDesc, Pipeline,
     PipelineDesc, Resource, RuntimeError, Stage, Texture,
 };
+pub use dxr_scene::{BuildOptions, BvhQuality, TriangleTest};
 use dxr_scene::TriangleMesh;
 use glam::Vec3;
 pub use load::{
@@ -35,7 +36,10 @@ pub use output::{
 pub use render::{print_lines, render, PhaseTimings, RenderOptions, Rendered};
 use runfile::{CameraSpec, RunFile};
 use scene::wants_scene_data;
-pub use scene::{pipeline_desc, scene_accel, scene_accel_full, scene_mesh, scene_mesh_full};
+pub use scene::{
+    pipeline_desc, scene_accel, scene_accel_full, scene_accel_with, scene_build_options,
+    scene_mesh, scene_mesh_full,
+};
 use scene_data::{MeshAttributes, SceneData};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -197,7 +197,10 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
 /// an instance with the node's world transform (InstanceID = the node index). The scene data
 /// holds every primitive's normals, texture coordinates (set 0) and material, the document's
 /// materials in order followed by a default one for primitives without.
-pub fn load_gltf(path: &Path) -> Result<(Vec<dxr_scene::Instance>, SceneData), String> {
+pub fn load_gltf(
+    path: &Path,
+    options: &dxr_scene::BuildOptions,
+) -> Result<(Vec<dxr_scene::Instance>, SceneData), String> {
     let (doc, buffers, _) = gltf::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut blases: Vec<Option<std::sync::Arc<dxr_scene::Blas>>> = Vec::new();
     let mut data = SceneData::default();
@@ -266,7 +269,7 @@ pub fn load_gltf(path: &Path) -> Result<(Vec<dxr_scene::Instance>, SceneData), S
                 ..Default::default()
             };
             data.add_triangles_with(&tri, &attrs, material);
-            let blas = dxr_scene::TriangleBlas::build(&tri)
+            let blas = dxr_scene::TriangleBlas::build_with(&tri, options)
                 .map_err(|e| format!("{}: mesh {}: {e}", path.display(), mesh.index()))?;
             geometries.push(dxr_scene::BlasGeometry {
                 geometry: dxr_scene::Geometry::Triangles(blas),

@@ -31,6 +31,10 @@ pub struct RenderOptions {
     pub loop_limit: Option<u64>,
     /// Lanes per wave (`--wave-size`); `None`: the runtime's default (32).
     pub wave_size: Option<u32>,
+    /// `--bvh`: overrides the run file's `[scene] bvh`.
+    pub bvh_quality: Option<dxr_scene::BvhQuality>,
+    /// `--intersection`: overrides the run file's `[scene] intersection`.
+    pub intersection: Option<dxr_scene::TriangleTest>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -153,6 +157,13 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .is_none_or(|s| s.instance.is_empty());
     // `--dispatch` without a [scene]: an empty acceleration structure, every ray misses.
     let empty = opts.dispatch.is_some() && run.spec.scene.is_none();
+    let mut build = scene_build_options(run)?;
+    if let Some(q) = opts.bvh_quality {
+        build.quality = q;
+    }
+    if let Some(t) = opts.intersection {
+        build.test = t;
+    }
     let mut load_time = std::time::Duration::ZERO;
     let mut t_bvh = Instant::now();
     let (accel, scene_data) = if empty {
@@ -164,7 +175,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         let (mesh, attrs) = scene_mesh_full(run)?;
         load_time = t_load.elapsed();
         t_bvh = Instant::now();
-        let a = AccelerationStructure::from_mesh(&mesh)
+        let a = AccelerationStructure::from_mesh_with(&mesh, &build)
             .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
         // Scene buffers only when a shader binding asks for them (they copy every vertex).
         let mut data = SceneData::default();
@@ -174,13 +185,13 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         }
         (a, data)
     } else if let Some(f) = gltf {
-        let (instances, data) = mesh::load_gltf(&run.base_dir.join(f))
+        let (instances, data) = mesh::load_gltf(&run.base_dir.join(f), &build)
             .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")))?;
         load_time = t_load.elapsed();
         t_bvh = Instant::now();
         (AccelerationStructure::from_instances(instances), data)
     } else {
-        scene_accel_full(run)?
+        scene_accel_with(run, &build)?
     };
     let bounds = accel.tlas().bounds();
     let bvh_time = t_bvh.elapsed();

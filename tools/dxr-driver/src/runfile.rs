@@ -235,6 +235,10 @@ pub struct SceneSpec {
     /// Instances; when present they make up the scene.
     #[serde(default)]
     pub instance: Vec<InstanceSpec>,
+    /// BVH build quality: `"fast"`, `"medium"` (default) or `"high"` (spec/precision.md).
+    pub bvh: Option<String>,
+    /// Ray/triangle test: `"watertight"` (default), `"fast"` or `"reference"`.
+    pub intersection: Option<String>,
 }
 
 /// `[[scene.blas]]`

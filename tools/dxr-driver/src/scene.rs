@@ -242,13 +242,42 @@ pub fn scene_accel(run: &Run) -> Result<AccelerationStructure, RunError> {
 
 /// [`scene_accel`] with the scene data shaders can read (`scene = "…"` buffers).
 pub fn scene_accel_full(run: &Run) -> Result<(AccelerationStructure, SceneData), RunError> {
+    scene_accel_with(run, &scene_build_options(run)?)
+}
+
+/// The run file's `[scene] bvh` and `intersection` settings.
+pub fn scene_build_options(run: &Run) -> Result<BuildOptions, RunError> {
+    let s = run.spec.scene.clone().unwrap_or_default();
+    let mut o = BuildOptions::default();
+    if let Some(q) = &s.bvh {
+        o.quality = BvhQuality::from_name(q).ok_or_else(|| {
+            RunError::RunFile(format!(
+                "[scene] bvh = \"{q}\": expected \"fast\", \"medium\" or \"high\""
+            ))
+        })?;
+    }
+    if let Some(t) = &s.intersection {
+        o.test = TriangleTest::from_name(t).ok_or_else(|| {
+            RunError::RunFile(format!(
+                "[scene] intersection = \"{t}\": expected \"watertight\", \"fast\" or \"reference\""
+            ))
+        })?;
+    }
+    Ok(o)
+}
+
+/// [`scene_accel_full`] with explicit build options (the command line's overrides applied).
+pub fn scene_accel_with(
+    run: &Run,
+    options: &BuildOptions,
+) -> Result<(AccelerationStructure, SceneData), RunError> {
     let s = run.spec.scene.clone().unwrap_or_default();
     let mut data = SceneData::default();
     if s.instance.is_empty() {
         let (mesh, attrs) = scene_mesh_full(run)?;
         data.add_triangles(&mesh, &attrs);
         data.instance_geometry.push(0);
-        let a = AccelerationStructure::from_mesh(&mesh)
+        let a = AccelerationStructure::from_mesh_with(&mesh, options)
             .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
         return Ok((a, data));
     }
@@ -260,7 +289,7 @@ pub fn scene_accel_full(run: &Run) -> Result<(AccelerationStructure, SceneData),
             let where_ = format!("[[scene.blas]] \"{}\" geometry {gi}", b.name);
             let mut tri = |m: TriangleMesh, attrs: MeshAttributes| {
                 data.add_triangles(&m, &attrs);
-                dxr_scene::TriangleBlas::build(&m)
+                dxr_scene::TriangleBlas::build_with(&m, options)
                     .map(dxr_scene::Geometry::Triangles)
                     .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))
             };
@@ -299,7 +328,7 @@ pub fn scene_accel_full(run: &Run) -> Result<(AccelerationStructure, SceneData),
                 (None, None, Some(a), false) => {
                     data.add_procedural();
                     dxr_scene::Geometry::Aabbs(
-                        dxr_scene::AabbBlas::build(a)
+                        dxr_scene::AabbBlas::build_with(a, options)
                             .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?,
                     )
                 }

@@ -306,6 +306,13 @@ struct RenderArgs {
     /// Waves are consecutive threads of a tile, row by row, or of a thread group.
     #[arg(long, value_name = "N", default_value = "32")]
     wave_size: u32,
+    /// BVH build quality: fast, medium or high (overrides the run file's `[scene] bvh`).
+    #[arg(long, value_name = "QUALITY", value_parser = ["fast", "medium", "high"])]
+    bvh: Option<String>,
+    /// Ray/triangle test: watertight (exactly one hit per shared edge), fast (not watertight)
+    /// or reference (f64); overrides the run file's `[scene] intersection`.
+    #[arg(long, value_name = "TEST", value_parser = ["watertight", "fast", "reference"])]
+    intersection: Option<String>,
 }
 
 /// Parses `X,Y` or `X,Y,Z` (a dispatch index).
@@ -357,6 +364,8 @@ fn render(a: RenderArgs) -> i32 {
         trace,
         loop_limit,
         wave_size,
+        bvh,
+        intersection,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -395,6 +404,10 @@ fn render(a: RenderArgs) -> i32 {
                 .transpose()?,
             loop_limit: Some(loop_limit),
             wave_size: Some(wave_size),
+            bvh_quality: bvh.as_deref().and_then(dxr_driver::BvhQuality::from_name),
+            intersection: intersection
+                .as_deref()
+                .and_then(dxr_driver::TriangleTest::from_name),
         };
         let launch_only = opts.dispatch.is_some();
         let r = match render_with_progress(&run, opts, quiet) {
