@@ -22,8 +22,8 @@ use dxr_runtime::{
     AccelerationStructure, Bindings, DispatchOptions, DispatchStats, HitGroupDesc, Pipeline,
     PipelineDesc, Resource, RuntimeError, Stage, Texture,
 };
-pub use dxr_scene::{BuildOptions, BvhQuality, TriangleTest};
 use dxr_scene::TriangleMesh;
+pub use dxr_scene::{BuildOptions, BvhQuality, TriangleTest};
 use glam::Vec3;
 pub use load::{
     camera_basis, compile_run, count_line, default_camera, default_scene, embedded_run,

@@ -905,3 +905,52 @@ fn diagnostics_in_translation_order() {
         "{err}"
     );
 }
+
+/// `--intersection` and `--bvh` (and `[scene] intersection`/`bvh` through `--set`) choose the
+/// triangle test and BVH quality: the watertight default reports every crossing of the
+/// stress case exactly once at every quality; the fast test cracks and double-hits.
+#[test]
+fn intersection_and_bvh_knobs() {
+    let case = workspace().join("hlsl-tests/run/watertight-slanted-stress.hlsl");
+    let counts = |extra: &[&str]| -> Vec<u32> {
+        let out = temp("knob-counts.bin");
+        let dump = format!("Out={}", out.display());
+        let mut args = vec![
+            "render",
+            case.to_str().unwrap(),
+            "--dispatch",
+            "128x64x1",
+            "--dump",
+            &dump,
+        ];
+        args.extend_from_slice(extra);
+        let (code, _, err) = dxr_run(&args);
+        assert_eq!(code, 0, "{extra:?}: {err}");
+        std::fs::read(&out)
+            .unwrap()
+            .chunks(4)
+            .map(|w| u32::from_le_bytes(w.try_into().unwrap()))
+            .collect()
+    };
+    for q in ["fast", "medium", "high"] {
+        assert_eq!(counts(&["--bvh", q]), [16384, 0, 0], "--bvh {q}");
+    }
+    assert_eq!(counts(&["--intersection", "reference"]), [16384, 0, 0]);
+    let fast = counts(&["--intersection", "fast"]);
+    assert!(fast[1] + fast[2] > 0 && fast[0] < 16384, "{fast:?}");
+    assert_eq!(counts(&["--set", "scene.intersection=\"fast\""]), fast);
+
+    let (code, _, err) = dxr_run(&[
+        "render",
+        case.to_str().unwrap(),
+        "--dispatch",
+        "128x64x1",
+        "--set",
+        "scene.bvh=\"best\"",
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("[scene] bvh = \"best\": expected \"fast\", \"medium\" or \"high\""),
+        "{err}"
+    );
+}
