@@ -120,8 +120,10 @@ pub struct TriangleBlas {
     test: TriangleTest,
     /// Triangles in mesh order (inactive ones included, so indices stay DXR primitive indices).
     triangles: Vec<[Vec3A; 3]>,
-    /// For each BVH primitive, the mesh triangle index.
-    active: Vec<u32>,
+    /// For each BVH leaf slot (`primitive_indices` position), the mesh triangle index and its
+    /// vertices: the walk reads triangles in leaf order from one array.
+    leaf_index: Vec<u32>,
+    leaf_triangles: Vec<[Vec3A; 3]>,
     /// Time the BVH build took.
     pub build_time: Duration,
 }
@@ -197,11 +199,19 @@ impl TriangleBlas {
                 &mut t,
             ))
         };
+        let leaf_index: Vec<u32> = bvh.as_ref().map_or(Vec::new(), |b| {
+            b.primitive_indices
+                .iter()
+                .map(|&p| active[p as usize])
+                .collect()
+        });
+        let leaf_triangles = leaf_index.iter().map(|&i| triangles[i as usize]).collect();
         Ok(TriangleBlas {
             bvh,
             test: options.test,
             triangles,
-            active,
+            leaf_index,
+            leaf_triangles,
             build_time: start.elapsed(),
         })
     }
@@ -670,8 +680,8 @@ impl TriangleBlas {
         let sheared = ShearedRay::new(origin, dir);
         let test = self.test;
         traverse::traverse(bvh, &br, ray.tmin, ray.tmax, |id, tmax| {
-            let tri = self.active[bvh.primitive_indices[id as usize] as usize];
-            let v = &self.triangles[tri as usize];
+            let tri = self.leaf_index[id as usize];
+            let v = &self.leaf_triangles[id as usize];
             match sheared.intersect_with(test, ray.tmin, tmax, v) {
                 Some(h) => visit(tri, h),
                 None => Some(tmax),

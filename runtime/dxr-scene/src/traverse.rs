@@ -104,11 +104,7 @@ struct NodeRay {
 impl NodeRay {
     #[inline(always)]
     fn new(node: &CwBvhNode, ray: &BoxRay) -> NodeRay {
-        let e = node.compute_extent();
-        // 1/e is the power of two with the negated exponent (exact; the builder keeps the
-        // exponent byte well inside 1..=253).
-        let rcp = |b: u8| f32::from_bits((254 - b.clamp(1, 253) as u32) << 23);
-        let rcp_e = Vec3A::new(rcp(node.e[0]), rcp(node.e[1]), rcp(node.e[2]));
+        let (e, rcp_e) = node_scales(node);
         let local = (ray.origin - Vec3A::from(node.p)) * rcp_e;
         let slack = Vec3A::splat(GRID_SLACK) + local.abs() * ORIGIN_SLACK;
         let scale = e * ray.inv;
@@ -122,6 +118,33 @@ impl NodeRay {
             o_far: local - ray.sign * slack,
         }
     }
+}
+
+/// The node's grid step `e` per axis and `1/e`: powers of two from the stored exponent bytes
+/// (`1/e` has the negated exponent, exact; the builder keeps the bytes well inside 1..=253).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn node_scales(node: &CwBvhNode) -> (Vec3A, Vec3A) {
+    use std::arch::x86_64::*;
+    // SAFETY: SSE2 is part of the x86_64 baseline; only registers are touched.
+    unsafe {
+        let w = u32::from_le_bytes([node.e[0], node.e[1], node.e[2], 127]);
+        let z = _mm_setzero_si128();
+        let x = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(w as i32), z), z);
+        let e = _mm_castsi128_ps(_mm_slli_epi32(x, 23));
+        let rcp = _mm_castsi128_ps(_mm_slli_epi32(_mm_sub_epi32(_mm_set1_epi32(254), x), 23));
+        (Vec3A::from(e), Vec3A::from(rcp))
+    }
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+#[inline(always)]
+fn node_scales(node: &CwBvhNode) -> (Vec3A, Vec3A) {
+    let rcp = |b: u8| f32::from_bits((254 - b as u32) << 23);
+    (
+        node.compute_extent(),
+        Vec3A::new(rcp(node.e[0]), rcp(node.e[1]), rcp(node.e[2])),
+    )
 }
 
 /// The hit mask of a node's children in obvhs's encoding (bits 24..32: internal children by
@@ -273,11 +296,14 @@ impl Stack {
 
     #[inline(always)]
     fn pop(&mut self) -> Option<UVec2> {
-        if let Some(v) = self.spill.pop() {
-            return Some(v);
-        }
         if self.len == 0 {
             return None;
+        }
+        // The heap part is only used once the inline part is full.
+        if self.len == self.inline.len() {
+            if let Some(v) = self.spill.pop() {
+                return Some(v);
+            }
         }
         self.len -= 1;
         Some(self.inline[self.len])
