@@ -306,11 +306,11 @@ pub fn run(threads: usize, stress_total: usize) {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     // Interleaved rounds: every setting is timed once per round, so drifts in clock speed or
-    // load hit all of them alike; the median round counts.
+    // load hit all of them alike; the fastest round counts (interference only adds time).
     let built: Vec<Built> = configs.iter().map(|c| build(&mesh, *c)).collect();
     let mut times = vec![Vec::new(); configs.len()];
     let mut all_hits: Vec<Vec<Option<(u32, f32)>>> = vec![Vec::new(); configs.len()];
-    for _ in 0..7 {
+    for _ in 0..11 {
         for (k, cfg) in configs.iter().enumerate() {
             let b = &built[k];
             let t0 = Instant::now();
@@ -319,9 +319,8 @@ pub fn run(threads: usize, stress_total: usize) {
         }
     }
     let ns_of = |k: usize| {
-        let mut t = times[k].clone();
-        t.sort();
-        t[t.len() / 2].as_secs_f64() * 1e9 / rays.len() as f64 * threads as f64
+        let best = times[k].iter().min().expect("timed");
+        best.as_secs_f64() * 1e9 / rays.len() as f64 * threads as f64
     };
     let before_ns = ns_of(0);
     for (k, cfg) in configs.into_iter().enumerate() {
