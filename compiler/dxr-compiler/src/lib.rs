@@ -26,7 +26,7 @@ use dxr_ir as ir;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-pub use dxr_jit::OptLevel;
+pub use dxr_jit::{MathMode, OptLevel};
 pub use dxr_syntax::{IncludeHandler, NoIncludes};
 
 /// Compilation options.
@@ -47,6 +47,8 @@ pub struct Options {
     pub library: bool,
     /// DXC's `-enable-16bit-types` (see [`dxr_sema::LowerOptions::sixteen_bit_types`]).
     pub sixteen_bit_types: bool,
+    /// How transcendentals are computed (spec/precision.md).
+    pub math: MathMode,
 }
 
 /// How long each phase took.
@@ -534,6 +536,7 @@ pub fn compile_files_with(
         &dxr_jit::Options {
             opt_level: opts.opt_level,
             keep_clif: opts.keep_clif,
+            math: opts.math,
         },
     )
     .map_err(|e| {

@@ -39,6 +39,37 @@ pub struct Options {
     pub opt_level: OptLevel,
     /// Keep the printed Cranelift IR of every function (for tests and `dxr-run clif`).
     pub keep_clif: bool,
+    /// How transcendental functions are computed (spec/precision.md).
+    pub math: MathMode,
+}
+
+/// How `exp`, `log`, `log10` and `pow` are computed (the other transcendentals are host libm
+/// calls in every mode).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MathMode {
+    /// As DXC lowers them: through `exp2`/`log2` (`exp(x) = exp2(x·log2 e)`, `pow(x, y) =
+    /// exp2(y·log2 x)`), so CPU results follow the GPU's formulas.
+    #[default]
+    Dxc,
+    /// Each by its own host libm call (`expf`, `logf`, `log10f`, `powf`): the most accurate.
+    Precise,
+}
+
+impl MathMode {
+    /// The name used by run files and the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            MathMode::Dxc => "dxc",
+            MathMode::Precise => "precise",
+        }
+    }
+
+    /// Parses [`MathMode::name`].
+    pub fn from_name(s: &str) -> Option<MathMode> {
+        [MathMode::Dxc, MathMode::Precise]
+            .into_iter()
+            .find(|m| m.name() == s)
+    }
 }
 
 /// Why code generation failed. With IR that sema accepted this indicates a compiler bug; it is
@@ -390,6 +421,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
             constants,
             strings: &strings,
             wave_funcs: &wave_funcs,
+            math: opts.math,
         };
         gen::generate(module, m, fid, entry, &symbols, &mut ctx.func, &mut fctx)?;
         if opts.keep_clif {

@@ -500,6 +500,15 @@ pub enum MathOp {
     F32ToF16 = 12,
     /// `f16tof32` from u32 bits passed as f32 bits
     F16ToF32 = 13,
+    /// `exp(x)` by the host's `expf` (`math = "precise"`)
+    Exp = 14,
+    /// `log(x)` by the host's `logf` (`math = "precise"`)
+    Log = 15,
+    /// `log10(x)` by the host's `log10f` (`math = "precise"`)
+    Log10 = 16,
+    /// `pow(x, y)` by the host's `powf`, with DXIL's NaN for `x < 0` and for `pow(0, 0)`
+    /// (two arguments; `math = "precise"`)
+    Pow = 17,
 }
 
 impl MathOp {
@@ -519,6 +528,9 @@ impl MathOp {
             10 => x.log2(),
             12 => f32::from_bits(f32_to_f16_bits(x) as u32),
             13 => f16_bits_to_f32(x.to_bits() as u16),
+            14 => x.exp(),
+            15 => x.ln(),
+            16 => x.log10(),
             _ => f32::NAN,
         }
     }
@@ -527,6 +539,9 @@ impl MathOp {
     pub fn eval2(op: u32, x: f32, y: f32) -> f32 {
         match op {
             11 => x.atan2(y),
+            // DXIL's pow is exp2(y·log2 x): NaN for negative x and for 0⁰.
+            17 if x < 0.0 || (x == 0.0 && y == 0.0) => f32::NAN,
+            17 => x.powf(y),
             _ => f32::NAN,
         }
     }

@@ -254,6 +254,87 @@ fn stress_rays(total: usize) -> Vec<(usize, HardRay)> {
     out
 }
 
+const MATH_SHADER: &str = r#"
+RWStructuredBuffer<float> Out;
+static const uint N = 1048576;
+[numthreads(64, 1, 1)]
+void CS(uint3 id : SV_DispatchThreadID) {
+    uint i = id.x;
+    float u = (i + 0.5) / N;
+    float a = -314.15926 + 628.31853 * u;
+    float x = -80.0 + 160.0 * u;
+    float l = asfloat(0x00800000 + i * 2024);
+    float b = 0.001 + 9.999 * u, y = -10.0 + 20.0 * frac(u * 37.0);
+    Out[i * 5 + 0] = sin(a);
+    Out[i * 5 + 1] = cos(a);
+    Out[i * 5 + 2] = exp(x);
+    Out[i * 5 + 3] = log(l);
+    Out[i * 5 + 4] = pow(b, y);
+}
+"#;
+
+/// The math modes: time per thread of a shader computing sin, cos, exp, log and pow of 2^20
+/// inputs each, and the largest errors against f64.
+fn math_table(threads: usize) {
+    use dxr_driver::MathMode;
+    let dir = std::env::temp_dir().join(format!("dxr-bench-math-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let path = dir.join("math.hlsl");
+    std::fs::write(&path, MATH_SHADER).expect("writes");
+    let run = dxr_driver::load(&path).expect("loads");
+    let n = 1usize << 20;
+    let modes = [MathMode::Dxc, MathMode::Precise];
+    let mut best = [Duration::MAX; 2];
+    let mut outputs = vec![Vec::new(); 2];
+    for _ in 0..7 {
+        for (k, mode) in modes.iter().enumerate() {
+            let opts = dxr_driver::RenderOptions {
+                threads: Some(threads),
+                dispatch: Some([(n / 64) as u32, 1, 1]),
+                buffer_counts: vec![("Out".into(), 5 * n as u32)],
+                math: Some(*mode),
+                ..Default::default()
+            };
+            let r = dxr_driver::render(&run, &opts).expect("dispatches");
+            best[k] = best[k].min(r.timings.dispatch);
+            outputs[k] = r.buffers[0].words.clone();
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    println!(
+        "dxr-bench accuracy: math modes, 2^20 threads each computing sin, cos, exp, log, pow, {threads} threads, fastest of 7 interleaved"
+    );
+    println!("| math | ns/thread | time vs dxc | sin/cos max abs error | exp max rel error | log max rel error | pow max rel error |");
+    println!("|---|---|---|---|---|---|---|");
+    for (k, mode) in modes.iter().enumerate() {
+        let o: Vec<f32> = outputs[k].iter().map(|w| f32::from_bits(*w)).collect();
+        let (mut es, mut ee, mut el, mut ep) = (0f64, 0f64, 0f64, 0f64);
+        let rel = |g: f32, w: f64| ((g as f64 - w) / w.abs().max(f32::MIN_POSITIVE as f64)).abs();
+        for i in 0..n {
+            let u = (i as f32 + 0.5) / n as f32;
+            let a = (-314.15926f32 + 628.31853 * u) as f64;
+            let x = (-80.0f32 + 160.0 * u) as f64;
+            let l = f32::from_bits(0x0080_0000 + i as u32 * 2024) as f64;
+            let b = (0.001f32 + 9.999 * u) as f64;
+            let y = (-10.0f32 + 20.0 * (u * 37.0).fract()) as f64;
+            let r = &o[i * 5..i * 5 + 5];
+            es = es
+                .max((r[0] as f64 - a.sin()).abs())
+                .max((r[1] as f64 - a.cos()).abs());
+            ee = ee.max(rel(r[2], x.exp()));
+            el = el.max(rel(r[3], l.ln()));
+            ep = ep.max(rel(r[4], b.powf(y)));
+        }
+        let ns = best[k].as_secs_f64() * 1e9 / n as f64 * threads as f64;
+        let base = best[0].as_secs_f64() * 1e9 / n as f64 * threads as f64;
+        println!(
+            "| {} | {ns:.1} | {:.3} | {es:.2e} | {ee:.2e} | {el:.2e} | {ep:.2e} |",
+            mode.name(),
+            ns / base
+        );
+    }
+}
+
 /// Prints the accuracy table.
 pub fn run(threads: usize, stress_total: usize) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -370,4 +451,6 @@ pub fn run(threads: usize, stress_total: usize) {
             tally.unbalanced
         );
     }
+    println!();
+    math_table(threads);
 }

@@ -317,8 +317,32 @@ pub fn inverse_view_projection(c: &CameraSpec, aspect: f32) -> [f32; 16] {
     (proj * view).inverse().to_cols_array().map(|x| x as f32)
 }
 
-/// Compiles a run's shader, reporting diagnostics rendered against its source.
+/// Compiles a run's shader, reporting diagnostics rendered against its source, with the run
+/// file's `math` mode.
 pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), RunError> {
+    compile_run_with(run, opt, None)
+}
+
+/// The run file's `math` setting.
+pub fn run_math_mode(run: &Run) -> Result<MathMode, RunError> {
+    match &run.spec.math {
+        None => Ok(MathMode::default()),
+        Some(m) => MathMode::from_name(m).ok_or_else(|| {
+            RunError::RunFile(format!("math = \"{m}\": expected \"dxc\" or \"precise\""))
+        }),
+    }
+}
+
+/// [`compile_run`] with `math` overriding the run file's setting.
+pub fn compile_run_with(
+    run: &Run,
+    opt: OptLevel,
+    math: Option<MathMode>,
+) -> Result<(Library, SourceMap), RunError> {
+    let math = match math {
+        Some(m) => m,
+        None => run_math_mode(run)?,
+    };
     let mut sources = SourceMap::new();
     let mut files = vec![sources.add(
         run.shader_path.display().to_string(),
@@ -340,6 +364,7 @@ pub fn compile_run(run: &Run, opt: OptLevel) -> Result<(Library, SourceMap), Run
         // A run launches `[numthreads]` functions with or without `[shader("compute")]`.
         library: false,
         sixteen_bit_types: false,
+        math,
     };
     let mut includes = FsIncludes {
         dirs: run

@@ -35,6 +35,8 @@ pub struct RenderOptions {
     pub bvh_quality: Option<dxr_scene::BvhQuality>,
     /// `--intersection`: overrides the run file's `[scene] intersection`.
     pub intersection: Option<dxr_scene::TriangleTest>,
+    /// `--math`: overrides the run file's `math`.
+    pub math: Option<MathMode>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -97,7 +99,7 @@ pub struct Rendered {
 
 /// Compiles, builds the scene, binds everything and dispatches.
 pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
-    let (lib, sources) = compile_run(run, opts.opt_level)?;
+    let (lib, sources) = compile_run_with(run, opts.opt_level, opts.math)?;
     let warnings = render_diagnostics(&sources, &lib.warnings);
     let desc = pipeline_desc(run, &lib)?;
     let pipeline =

@@ -16,6 +16,9 @@ pub struct RunFile {
     /// `#include` search directories, relative to the run file.
     #[serde(default)]
     pub include_dirs: Vec<String>,
+    /// How `exp`, `log`, `log10` and `pow` are computed: `"dxc"` (default) or `"precise"`
+    /// (spec/precision.md).
+    pub math: Option<String>,
     /// Shader tables and limits.
     pub pipeline: Option<PipelineSpec>,
     /// The DispatchRays grid.

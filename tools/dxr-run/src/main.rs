@@ -313,6 +313,10 @@ struct RenderArgs {
     /// or reference (f64); overrides the run file's `[scene] intersection`.
     #[arg(long, value_name = "TEST", value_parser = ["watertight", "fast", "reference"])]
     intersection: Option<String>,
+    /// exp, log, log10 and pow: dxc (through exp2/log2 as DXC lowers them; the default) or
+    /// precise (each its own libm call, more accurate); overrides the run file's `math`.
+    #[arg(long, value_name = "MODE", value_parser = ["dxc", "precise"])]
+    math: Option<String>,
 }
 
 /// Parses `X,Y` or `X,Y,Z` (a dispatch index).
@@ -366,6 +370,7 @@ fn render(a: RenderArgs) -> i32 {
         wave_size,
         bvh,
         intersection,
+        math,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -408,6 +413,7 @@ fn render(a: RenderArgs) -> i32 {
             intersection: intersection
                 .as_deref()
                 .and_then(dxr_driver::TriangleTest::from_name),
+            math: math.as_deref().and_then(dxr_driver::MathMode::from_name),
         };
         let launch_only = opts.dispatch.is_some();
         let r = match render_with_progress(&run, opts, quiet) {

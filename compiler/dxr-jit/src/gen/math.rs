@@ -390,6 +390,16 @@ impl Gen<'_, '_> {
                     g.host_math(op, x, None)
                 })
             }
+            M::Exp | M::Log | M::Log10 if self.math == crate::MathMode::Precise => {
+                let op = match f {
+                    M::Exp => O::Exp,
+                    M::Log => O::Log,
+                    _ => O::Log10,
+                };
+                self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
+                    g.host_math(op, x, None)
+                })
+            }
             M::Exp => {
                 // exp(x) = exp2(x · log2(e))
                 let c = self.fconst(&at, std::f32::consts::LOG2_E);
@@ -415,6 +425,16 @@ impl Gen<'_, '_> {
                 if two {
                     // A constant exponent of 2 is x·x (DXC), so pow(-2, 2) = 4.
                     self.b.ins().fmul(v[0], v[0])
+                } else if self.math == crate::MathMode::Precise {
+                    let n = at.components().unwrap_or(1);
+                    let lanes: Vec<Value> = (0..n)
+                        .map(|i| {
+                            let x = self.lane(v[0], &at, i);
+                            let y = self.lane(v[1], &at, i);
+                            self.host_math(O::Pow, x, Some(y))
+                        })
+                        .collect();
+                    self.build(ScalarKind::Float, &lanes)
                 } else {
                     // pow(x, y) = exp2(y · log2(x)): NaN for x < 0 and for pow(0, 0).
                     let l = self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {

@@ -191,6 +191,8 @@ struct Gen<'a, 'b> {
     /// Where an exhausted budget goes: a block outside every loop that reports the loop site
     /// (its params) and leaves with the fault; created by the first loop.
     limit_exit: Option<Block>,
+    /// How transcendentals are computed.
+    math: crate::MathMode,
 }
 
 /// The module-level symbols generated code refers to.
@@ -203,6 +205,8 @@ pub(crate) struct Symbols<'a> {
     pub strings: &'a [cranelift_module::DataId],
     /// By function: whether it reaches a wave intrinsic that needs its lanes.
     pub wave_funcs: &'a [bool],
+    /// How transcendentals are computed.
+    pub math: crate::MathMode,
 }
 
 pub(crate) fn generate(
@@ -301,6 +305,7 @@ pub(crate) fn generate(
         wave_loops: Vec::new(),
         budget: Variable::from_u32(0),
         limit_exit: None,
+        math: symbols.math,
     };
     // Each call counts its loop iterations down from the context's limit, in a register.
     g.budget = g.b.declare_var(types::I64);
