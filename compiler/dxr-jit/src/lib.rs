@@ -43,16 +43,20 @@ pub struct Options {
     pub math: MathMode,
 }
 
-/// How `exp`, `log`, `log10` and `pow` are computed (the other transcendentals are host libm
-/// calls in every mode).
+/// How transcendentals are computed (spec/precision.md).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum MathMode {
     /// As DXC lowers them: through `exp2`/`log2` (`exp(x) = exp2(x·log2 e)`, `pow(x, y) =
     /// exp2(y·log2 x)`), so CPU results follow the GPU's formulas.
     #[default]
     Dxc,
-    /// Each by its own host libm call (`expf`, `logf`, `log10f`, `powf`): the most accurate.
+    /// `exp`, `log`, `log10` and `pow` each by its own host libm call (`expf`, `logf`,
+    /// `log10f`, `powf`): the most accurate.
     Precise,
+    /// As `Dxc`, but `sin`, `cos`, `exp2` and `log2` (so also `exp`, `log`, `log10`, `pow`) of
+    /// float2/3/4 values are inline SIMD polynomials on all lanes at once, within D3D's
+    /// tolerances; scalars stay host calls.
+    Fast,
 }
 
 impl MathMode {
@@ -61,12 +65,13 @@ impl MathMode {
         match self {
             MathMode::Dxc => "dxc",
             MathMode::Precise => "precise",
+            MathMode::Fast => "fast",
         }
     }
 
     /// Parses [`MathMode::name`].
     pub fn from_name(s: &str) -> Option<MathMode> {
-        [MathMode::Dxc, MathMode::Precise]
+        [MathMode::Dxc, MathMode::Precise, MathMode::Fast]
             .into_iter()
             .find(|m| m.name() == s)
     }

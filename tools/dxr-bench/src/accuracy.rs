@@ -255,8 +255,10 @@ fn stress_rays(total: usize) -> Vec<(usize, HardRay)> {
 }
 
 const MATH_SHADER: &str = r#"
-RWStructuredBuffer<float> Out;
+RWStructuredBuffer<float4> Out;
 static const uint N = 1048576;
+float4 spread(float x) { return float4(x, -x, x * 0.5, x * 0.25); }
+float4 spreadPos(float x) { return float4(x, x * 2.0, x * 0.5, x * 0.25); }
 [numthreads(64, 1, 1)]
 void CS(uint3 id : SV_DispatchThreadID) {
     uint i = id.x;
@@ -265,16 +267,16 @@ void CS(uint3 id : SV_DispatchThreadID) {
     float x = -80.0 + 160.0 * u;
     float l = asfloat(0x00800000 + i * 2024);
     float b = 0.001 + 9.999 * u, y = -10.0 + 20.0 * frac(u * 37.0);
-    Out[i * 5 + 0] = sin(a);
-    Out[i * 5 + 1] = cos(a);
-    Out[i * 5 + 2] = exp(x);
-    Out[i * 5 + 3] = log(l);
-    Out[i * 5 + 4] = pow(b, y);
+    Out[i * 5 + 0] = sin(spread(a));
+    Out[i * 5 + 1] = cos(spread(a));
+    Out[i * 5 + 2] = exp(spread(x));
+    Out[i * 5 + 3] = log(spreadPos(l));
+    Out[i * 5 + 4] = pow(spreadPos(b), float4(y, -y, y * 0.5, y));
 }
 "#;
 
-/// The math modes: time per thread of a shader computing sin, cos, exp, log and pow of 2^20
-/// inputs each, and the largest errors against f64.
+/// The math modes: time per thread of a shader computing sin, cos, exp, log and pow of float4
+/// values (2^20 threads, 4 lanes each), and the largest errors against f64 over all lanes.
 fn math_table(threads: usize) {
     use dxr_driver::MathMode;
     let dir = std::env::temp_dir().join(format!("dxr-bench-math-{}", std::process::id()));
@@ -283,9 +285,9 @@ fn math_table(threads: usize) {
     std::fs::write(&path, MATH_SHADER).expect("writes");
     let run = dxr_driver::load(&path).expect("loads");
     let n = 1usize << 20;
-    let modes = [MathMode::Dxc, MathMode::Precise];
-    let mut best = [Duration::MAX; 2];
-    let mut outputs = vec![Vec::new(); 2];
+    let modes = [MathMode::Dxc, MathMode::Precise, MathMode::Fast];
+    let mut best = [Duration::MAX; 3];
+    let mut outputs = vec![Vec::new(); 3];
     for _ in 0..7 {
         for (k, mode) in modes.iter().enumerate() {
             let opts = dxr_driver::RenderOptions {
@@ -302,28 +304,39 @@ fn math_table(threads: usize) {
     }
     let _ = std::fs::remove_dir_all(&dir);
     println!(
-        "dxr-bench accuracy: math modes, 2^20 threads each computing sin, cos, exp, log, pow, {threads} threads, fastest of 7 interleaved"
+        "dxr-bench accuracy: math modes, 2^20 threads each computing sin, cos, exp, log, pow of a float4, {threads} threads, fastest of 7 interleaved"
     );
     println!("| math | ns/thread | time vs dxc | sin/cos max abs error | exp max rel error | log max rel error | pow max rel error |");
     println!("|---|---|---|---|---|---|---|");
+    let spread = |x: f32| [x, -x, x * 0.5, x * 0.25];
+    let spread_pos = |x: f32| [x, x * 2.0, x * 0.5, x * 0.25];
     for (k, mode) in modes.iter().enumerate() {
         let o: Vec<f32> = outputs[k].iter().map(|w| f32::from_bits(*w)).collect();
         let (mut es, mut ee, mut el, mut ep) = (0f64, 0f64, 0f64, 0f64);
         let rel = |g: f32, w: f64| ((g as f64 - w) / w.abs().max(f32::MIN_POSITIVE as f64)).abs();
         for i in 0..n {
             let u = (i as f32 + 0.5) / n as f32;
-            let a = (-314.15926f32 + 628.31853 * u) as f64;
-            let x = (-80.0f32 + 160.0 * u) as f64;
-            let l = f32::from_bits(0x0080_0000 + i as u32 * 2024) as f64;
-            let b = (0.001f32 + 9.999 * u) as f64;
-            let y = (-10.0f32 + 20.0 * (u * 37.0).fract()) as f64;
-            let r = &o[i * 5..i * 5 + 5];
-            es = es
-                .max((r[0] as f64 - a.sin()).abs())
-                .max((r[1] as f64 - a.cos()).abs());
-            ee = ee.max(rel(r[2], x.exp()));
-            el = el.max(rel(r[3], l.ln()));
-            ep = ep.max(rel(r[4], b.powf(y)));
+            let a = spread(-314.15926f32 + 628.31853 * u);
+            let x = spread(-80.0f32 + 160.0 * u);
+            let l = spread_pos(f32::from_bits(0x0080_0000 + i as u32 * 2024));
+            let b = spread_pos(0.001f32 + 9.999 * u);
+            let y = -10.0f32 + 20.0 * (u * 37.0).fract();
+            let ys = [y, -y, y * 0.5, y];
+            let r = |f: usize, lane: usize| o[i * 20 + f * 4 + lane];
+            for j in 0..4 {
+                let aj = a[j] as f64;
+                es = es
+                    .max((r(0, j) as f64 - aj.sin()).abs())
+                    .max((r(1, j) as f64 - aj.cos()).abs());
+                ee = ee.max(rel(r(2, j), (x[j] as f64).exp()));
+                if l[j].is_finite() {
+                    el = el.max(rel(r(3, j), (l[j] as f64).ln()));
+                }
+                let w = (b[j] as f64).powf(ys[j] as f64);
+                if w <= f32::MAX as f64 {
+                    ep = ep.max(rel(r(4, j), w));
+                }
+            }
         }
         let ns = best[k].as_secs_f64() * 1e9 / n as f64 * threads as f64;
         let base = best[0].as_secs_f64() * 1e9 / n as f64 * threads as f64;

@@ -328,7 +328,9 @@ pub fn run_math_mode(run: &Run) -> Result<MathMode, RunError> {
     match &run.spec.math {
         None => Ok(MathMode::default()),
         Some(m) => MathMode::from_name(m).ok_or_else(|| {
-            RunError::RunFile(format!("math = \"{m}\": expected \"dxc\" or \"precise\""))
+            RunError::RunFile(format!(
+                "math = \"{m}\": expected \"dxc\", \"precise\" or \"fast\""
+            ))
         }),
     }
 }

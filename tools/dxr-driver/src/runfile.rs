@@ -16,7 +16,7 @@ pub struct RunFile {
     /// `#include` search directories, relative to the run file.
     #[serde(default)]
     pub include_dirs: Vec<String>,
-    /// How `exp`, `log`, `log10` and `pow` are computed: `"dxc"` (default) or `"precise"`
+    /// How transcendentals are computed: `"dxc"` (default), `"precise"` or `"fast"`
     /// (spec/precision.md).
     pub math: Option<String>,
     /// Shader tables and limits.

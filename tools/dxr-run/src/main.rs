@@ -313,9 +313,11 @@ struct RenderArgs {
     /// or reference (f64); overrides the run file's `[scene] intersection`.
     #[arg(long, value_name = "TEST", value_parser = ["watertight", "fast", "reference"])]
     intersection: Option<String>,
-    /// exp, log, log10 and pow: dxc (through exp2/log2 as DXC lowers them; the default) or
-    /// precise (each its own libm call, more accurate); overrides the run file's `math`.
-    #[arg(long, value_name = "MODE", value_parser = ["dxc", "precise"])]
+    /// Transcendentals: dxc (exp/log/pow through exp2/log2 as DXC lowers them; the default),
+    /// precise (exp/log/pow each its own libm call, more accurate) or fast (sin, cos, exp2,
+    /// log2 of float2/3/4 as inline SIMD code within D3D's tolerances); overrides the run
+    /// file's `math`.
+    #[arg(long, value_name = "MODE", value_parser = ["dxc", "precise", "fast"])]
     math: Option<String>,
 }
 

@@ -953,4 +953,21 @@ fn intersection_and_bvh_knobs() {
         err.contains("[scene] bvh = \"best\": expected \"fast\", \"medium\" or \"high\""),
         "{err}"
     );
+
+    // The math mode is a run-file key too (its effect: tools/dxr-run/tests/render.rs).
+    assert_eq!(counts(&["--math", "precise"]), [16384, 0, 0]);
+    assert_eq!(counts(&["--math", "fast"]), [16384, 0, 0]);
+    let (code, _, err) = dxr_run(&[
+        "render",
+        case.to_str().unwrap(),
+        "--dispatch",
+        "128x64x1",
+        "--set",
+        "math=\"quick\"",
+    ]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("math = \"quick\": expected \"dxc\", \"precise\" or \"fast\""),
+        "{err}"
+    );
 }

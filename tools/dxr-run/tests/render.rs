@@ -63,6 +63,12 @@ const MATH_SHADER: &str = r#"
 RWStructuredBuffer<float> Out;
 RWStructuredBuffer<float> Special;
 static const uint N = 4096;
+float4 spread(float x) { return float4(x, -x, x * 0.5, x * 0.25); }
+float4 spreadPos(float x) { return float4(x, x * 2.0, x * 0.5, x * 0.25); }
+void put(uint i, uint f, float s, float4 v) {
+    Out[i * 64 + f * 8] = s;
+    for (uint k = 0; k < 4; k++) Out[i * 64 + f * 8 + 1 + k] = v[k];
+}
 [numthreads(64, 1, 1)]
 void CS(uint3 id : SV_DispatchThreadID) {
     uint i = id.x;
@@ -72,36 +78,33 @@ void CS(uint3 id : SV_DispatchThreadID) {
     float l = asfloat(1 + i * (0x7F7FFFFF / N));
     float x = -80.0 + 160.0 * u;
     float b = 0.001 + 9.999 * u, y = -10.0 + 20.0 * frac(u * 37.0);
-    Out[i * 8 + 0] = sin(a);
-    Out[i * 8 + 1] = cos(a);
-    Out[i * 8 + 2] = exp2(e);
-    Out[i * 8 + 3] = log2(l);
-    Out[i * 8 + 4] = exp(x);
-    Out[i * 8 + 5] = log(l);
-    Out[i * 8 + 6] = pow(b, y);
-    Out[i * 8 + 7] = y;
+    put(i, 0, sin(a), sin(spread(a)));
+    put(i, 1, cos(a), cos(spread(a)));
+    put(i, 2, exp2(e), exp2(spread(e)));
+    put(i, 3, log2(l), log2(spreadPos(l)));
+    put(i, 4, exp(x), exp(spread(x)));
+    put(i, 5, log(l), log(spreadPos(l)));
+    put(i, 6, pow(b, y), pow(spreadPos(b), float4(y, -y, y * 0.5, y)));
     if (i == 0) {
         float inf = asfloat(0x7F800000), nan = asfloat(0x7FC00000);
-        Special[0] = log2(0.0);
-        Special[1] = log2(-1.0);
-        Special[2] = log2(inf);
-        Special[3] = exp2(inf);
-        Special[4] = exp2(-inf);
-        Special[5] = sin(nan);
-        Special[6] = pow(-2.0, 3.0);
-        Special[7] = pow(0.0, 0.0);
-        Special[8] = exp(-inf);
-        Special[9] = log(0.0);
-        Special[10] = exp2(-149.0);
-        Special[11] = log2(asfloat(1));
+        float4 s0 = log2(float4(0.0, -1.0, inf, nan));
+        float4 s1 = exp2(float4(inf, -inf, nan, -149.0));
+        float4 s2 = float4(sin(nan), pow(-2.0, 3.0), pow(0.0, 0.0), exp(-inf));
+        float4 s3 = float4(log(0.0), exp2(-149.0), log2(asfloat(1)), sin(float4(nan, 0, 0, 0)).x);
+        float4 s4 = float4(pow(float2(-2.0, 0.0), float2(3.0, 0.0)), log(float2(0.0, -0.0)));
+        for (uint k = 0; k < 4; k++) {
+            Special[k] = s0[k]; Special[4 + k] = s1[k]; Special[8 + k] = s2[k];
+            Special[12 + k] = s3[k]; Special[16 + k] = s4[k];
+        }
     }
 }
 "#;
 
-/// The math modes through the library path the CLI uses: each meets D3D's tolerances (sin/cos
-/// absolute 0.0008 on [−100π, 100π]; exp2 and log2 a few ulps, log2 absolute 2^-21 on
-/// [0.5, 2]); `precise` computes exp, log and pow more accurately than DXC's exp2/log2
-/// formulas; `dxc` reproduces those formulas bit for bit; special values agree.
+/// The math modes through the library path the CLI uses, on scalars and on float4 lanes: each
+/// meets D3D's tolerances (sin/cos absolute 0.0008 on [−100π, 100π]; exp2 and log2 a few ulps,
+/// log2 absolute 2^-21 on [0.5, 2]); `precise` computes exp, log and pow more accurately than
+/// DXC's exp2/log2 formulas; `dxc` reproduces those formulas bit for bit; `fast` computes
+/// vectors with its own inline code (and scalars as `dxc`); special values agree in every mode.
 #[test]
 fn math_modes_meet_their_tolerances() {
     use dxr_driver::MathMode;
@@ -114,7 +117,7 @@ fn math_modes_meet_their_tolerances() {
     let eval = |mode: MathMode| -> (Vec<f32>, Vec<f32>) {
         let opts = RenderOptions {
             dispatch: Some([64, 1, 1]),
-            buffer_counts: vec![("Out".into(), 8 * n as u32), ("Special".into(), 12)],
+            buffer_counts: vec![("Out".into(), 64 * n as u32), ("Special".into(), 20)],
             math: Some(mode),
             ..Default::default()
         };
@@ -142,77 +145,100 @@ fn math_modes_meet_their_tolerances() {
         // Below the normal range an error is measured against the smallest normal.
         ((got as f64 - want) / want.abs().max(f32::MIN_POSITIVE as f64)).abs()
     };
-    let mut exp_err = Vec::new();
-    let mut pow_err = Vec::new();
-    let mut sins = Vec::new();
-    for mode in [MathMode::Dxc, MathMode::Precise] {
+    let spread = |x: f32| [x, x, -x, x * 0.5, x * 0.25];
+    let spread_pos = |x: f32| [x, x, x * 2.0, x * 0.5, x * 0.25];
+    let mut errs: Vec<[f64; 6]> = Vec::new();
+    let mut vec_bits = Vec::new();
+    let mut scalar_bits = Vec::new();
+    for mode in [MathMode::Dxc, MathMode::Precise, MathMode::Fast] {
         let (o, sp) = eval(mode);
-        let (mut e_sin, mut e_exp2, mut e_log2, mut e_exp, mut e_pow) =
-            (0f64, 0f64, 0f64, 0f64, 0f64);
+        // sin/cos abs, exp2 rel, log2, exp rel, log rel, pow rel
+        let mut e = [0f64; 6];
+        let mut e_pow = 0f64;
         for i in 0..n {
             let u = (i as f32 + 0.5) / n as f32;
             let a = -314.15926f32 + 628.31853 * u;
-            let e = -140.0f32 + 270.0 * u;
+            let ex = -140.0f32 + 270.0 * u;
             let l = f32::from_bits(1 + i as u32 * (0x7F7F_FFFF / n as u32));
             let x = -80.0f32 + 160.0 * u;
             let b = 0.001f32 + 9.999 * u;
-            let y = o[i * 8 + 7] as f64;
-            let r = &o[i * 8..i * 8 + 8];
-            e_sin = e_sin
-                .max((r[0] as f64 - (a as f64).sin()).abs())
-                .max((r[1] as f64 - (a as f64).cos()).abs());
-            let want2 = (e as f64).exp2();
-            if want2 >= f32::MIN_POSITIVE as f64 && want2 <= f32::MAX as f64 {
-                e_exp2 = e_exp2.max(rel(r[2], want2));
-            }
-            let wl = (l as f64).log2();
-            e_log2 = e_log2.max(if (0.5..=2.0).contains(&l) {
-                (r[3] as f64 - wl).abs()
-            } else {
-                rel(r[3], wl)
-            });
-            e_exp = e_exp.max(rel(r[4], (x as f64).exp()));
-            assert!(
-                rel(r[5], (l as f64).ln()) < 1e-5,
-                "{mode:?} log({l:e}) = {}",
-                r[5]
-            );
-            e_pow = e_pow.max(rel(r[6], (b as f64).powf(y)));
-            if mode == MathMode::Dxc {
-                let via = (x * std::f32::consts::LOG2_E).exp2();
-                assert_eq!(
-                    r[4].to_bits(),
-                    via.to_bits(),
-                    "dxc exp({x}) is exp2(x·log2 e)"
+            let y = -10.0f32 + 20.0 * (u * 37.0).fract();
+            let r = |f: usize, k: usize| o[i * 64 + f * 8 + k];
+            let ys = [y, y, -y, y * 0.5, y];
+            let x32 = spread(x);
+            for k in 0..5 {
+                let (a, ex, x) = (
+                    spread(a)[k] as f64,
+                    spread(ex)[k] as f64,
+                    spread(x)[k] as f64,
                 );
+                let (l, b) = (spread_pos(l)[k], spread_pos(b)[k] as f64);
+                e[0] = e[0]
+                    .max((r(0, k) as f64 - a.sin()).abs())
+                    .max((r(1, k) as f64 - a.cos()).abs());
+                let want2 = ex.exp2();
+                if want2 >= f32::MIN_POSITIVE as f64 && want2 <= f32::MAX as f64 {
+                    e[1] = e[1].max(rel(r(2, k), want2));
+                }
+                let wl = (l as f64).log2();
+                e[2] = e[2].max(if (0.5..=2.0).contains(&l) {
+                    (r(3, k) as f64 - wl).abs()
+                } else {
+                    rel(r(3, k), wl)
+                });
+                e[3] = e[3].max(rel(r(4, k), x.exp()));
+                if l.is_finite() {
+                    e[4] = e[4].max(rel(r(5, k), (l as f64).ln()));
+                }
+                let w = b.powf(ys[k] as f64);
+                if w.is_finite() && w <= f32::MAX as f64 {
+                    e_pow = e_pow.max(rel(r(6, k), w));
+                }
+                if mode == MathMode::Dxc {
+                    let via = (x32[k] * std::f32::consts::LOG2_E).exp2();
+                    assert_eq!(
+                        r(4, k).to_bits(),
+                        via.to_bits(),
+                        "dxc exp({x}) is exp2(x·log2 e)"
+                    );
+                }
             }
         }
-        println!("{mode:?}: sin/cos abs {e_sin:.2e}, exp2 rel {e_exp2:.2e}, log2 {e_log2:.2e}, exp rel {e_exp:.2e}, pow rel {e_pow:.2e}");
-        assert!(e_sin <= 0.0008, "{mode:?} sin/cos {e_sin}");
-        assert!(
-            e_exp2 <= 4.0 * f32::EPSILON as f64,
-            "{mode:?} exp2 {e_exp2}"
+        e[5] = e_pow;
+        println!(
+            "{mode:?}: sin/cos abs {:.2e}, exp2 rel {:.2e}, log2 {:.2e}, exp rel {:.2e}, log rel {:.2e}, pow rel {:.2e}",
+            e[0], e[1], e[2], e[3], e[4], e[5]
         );
-        assert!(
-            e_log2 <= 4.0 * f32::EPSILON as f64,
-            "{mode:?} log2 {e_log2}"
-        );
-        exp_err.push(e_exp);
-        pow_err.push(e_pow);
-        sins.push(o.iter().step_by(8).map(|v| v.to_bits()).collect::<Vec<_>>());
+        assert!(e[0] <= 0.0008, "{mode:?} sin/cos {}", e[0]);
+        assert!(e[1] <= 4.0 * f32::EPSILON as f64, "{mode:?} exp2 {}", e[1]);
+        assert!(e[2] <= 4.0 * f32::EPSILON as f64, "{mode:?} log2 {}", e[2]);
+        assert!(e[4] < 1e-5, "{mode:?} log {}", e[4]);
+        errs.push(e);
+        vec_bits.push((0..n).map(|i| o[i * 64 + 1].to_bits()).collect::<Vec<_>>());
+        scalar_bits.push((0..n).map(|i| o[i * 64].to_bits()).collect::<Vec<_>>());
+        let inf = f32::INFINITY;
+        let nan = f32::NAN;
         let want = [
-            f32::NEG_INFINITY,
-            f32::NAN,
-            f32::INFINITY,
-            f32::INFINITY,
+            -inf,
+            nan,
+            inf,
+            nan, // log2
+            inf,
             0.0,
-            f32::NAN,
-            f32::NAN,
-            f32::NAN,
-            0.0,
-            f32::NEG_INFINITY,
+            nan,
+            f32::from_bits(1), // exp2
+            nan,
+            nan,
+            nan,
+            0.0, // sin(NaN), pow(−2, 3), pow(0, 0), exp(−∞)
+            -inf,
             f32::from_bits(1),
             -149.0,
+            nan, // log(0), exp2(−149), log2(min), sin(NaN)
+            nan,
+            nan,
+            -inf,
+            -inf, // pow(float2), log(±0)
         ];
         for (k, (g, w)) in sp.iter().zip(want).enumerate() {
             assert!(
@@ -223,15 +249,28 @@ fn math_modes_meet_their_tolerances() {
     }
     // precise is the accurate one for exp and pow (DXC's formulas lose bits in y·log2 x).
     assert!(
-        exp_err[1] <= 2.0 * f32::EPSILON as f64,
+        errs[1][3] <= 2.0 * f32::EPSILON as f64,
         "precise exp {}",
-        exp_err[1]
+        errs[1][3]
     );
     assert!(
-        pow_err[1] <= 2.0 * f32::EPSILON as f64,
+        errs[1][5] <= 2.0 * f32::EPSILON as f64,
         "precise pow {}",
-        pow_err[1]
+        errs[1][5]
     );
-    assert!(exp_err[0] > 4.0 * exp_err[1] && pow_err[0] > 4.0 * pow_err[1]);
-    assert_eq!(sins[0], sins[1], "sin is the same host call in both modes");
+    assert!(errs[0][3] > 4.0 * errs[1][3] && errs[0][5] > 4.0 * errs[1][5]);
+    assert!(
+        errs[2][3] < 1e-5 && errs[2][5] < 1e-4,
+        "fast exp {:?}",
+        errs[2]
+    );
+    // fast: vectors are its own code, scalars the same host calls as dxc.
+    assert_ne!(
+        vec_bits[0], vec_bits[2],
+        "fast sin of a float4 is inline code"
+    );
+    assert_eq!(
+        scalar_bits[0], scalar_bits[2],
+        "fast sin of a scalar is the host call"
+    );
 }

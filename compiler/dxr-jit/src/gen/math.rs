@@ -386,9 +386,7 @@ impl Gen<'_, '_> {
                     M::Exp2 => O::Exp2,
                     _ => O::Log2,
                 };
-                self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
-                    g.host_math(op, x, None)
-                })
+                self.transcendental(op, &at, v[0])
             }
             M::Exp | M::Log | M::Log10 if self.math == crate::MathMode::Precise => {
                 let op = match f {
@@ -404,14 +402,10 @@ impl Gen<'_, '_> {
                 // exp(x) = exp2(x · log2(e))
                 let c = self.fconst(&at, std::f32::consts::LOG2_E);
                 let x = self.b.ins().fmul(v[0], c);
-                self.map1(&at, ScalarKind::Float, x, &mut |g, x| {
-                    g.host_math(O::Exp2, x, None)
-                })
+                self.transcendental(O::Exp2, &at, x)
             }
             M::Log | M::Log10 => {
-                let l = self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
-                    g.host_math(O::Log2, x, None)
-                });
+                let l = self.transcendental(O::Log2, &at, v[0]);
                 let c = if f == M::Log {
                     std::f32::consts::LN_2
                 } else {
@@ -437,13 +431,9 @@ impl Gen<'_, '_> {
                     self.build(ScalarKind::Float, &lanes)
                 } else {
                     // pow(x, y) = exp2(y · log2(x)): NaN for x < 0 and for pow(0, 0).
-                    let l = self.map1(&at, ScalarKind::Float, v[0], &mut |g, x| {
-                        g.host_math(O::Log2, x, None)
-                    });
+                    let l = self.transcendental(O::Log2, &at, v[0]);
                     let p = self.b.ins().fmul(v[1], l);
-                    self.map1(&at, ScalarKind::Float, p, &mut |g, x| {
-                        g.host_math(O::Exp2, x, None)
-                    })
+                    self.transcendental(O::Exp2, &at, p)
                 }
             }
             M::Atan2 => {

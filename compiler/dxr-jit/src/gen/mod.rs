@@ -6,6 +6,7 @@
 //! Scalar and vector locals are SSA variables; structs and arrays live in stack slots.
 
 mod expr;
+mod fastmath;
 mod host;
 mod math;
 mod memory;
