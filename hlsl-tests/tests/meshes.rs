@@ -90,3 +90,77 @@ fn kitchen_obj_loads() {
     let accel = dxr_runtime::AccelerationStructure::from_mesh(&mesh).expect("builds");
     assert!(accel.tlas().bounds().is_some());
 }
+
+/// The Lambert sample's `spp` knob (`[cbuffer] spp`): at 1 ray per pixel every pixel is the sky
+/// or one shaded face; more rays average sub-pixel samples, so silhouette pixels blend the two,
+/// and the image converges (closer to a 64-ray reference at 16 rays than at 1). The mesh is an
+/// icosphere written here as OBJ, so the test needs no shared data.
+#[test]
+fn lambert_samples_per_pixel() {
+    let mesh = dxr_scene::stress::icosphere(3, 1.0, [0.0; 3]);
+    let dir = std::env::temp_dir().join(format!("dxr-spp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let obj = dir.join("sphere.obj");
+    let mut text = String::new();
+    for p in &mesh.positions {
+        text += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for t in &mesh.indices {
+        text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    std::fs::write(&obj, text).unwrap();
+    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../samples/lambert");
+    let image = |spp: u32| -> Vec<[f32; 4]> {
+        let mut run = dxr_driver::load(&sample).expect("the sample loads");
+        run.apply_sets(&[
+            format!("scene.file={:?}", obj.display().to_string()),
+            format!("cbuffer.spp={spp}"),
+        ])
+        .unwrap();
+        let r = dxr_driver::render(
+            &run,
+            &dxr_driver::RenderOptions {
+                width: Some(40),
+                height: Some(40),
+                ..Default::default()
+            },
+        )
+        .expect("renders");
+        let img = r.image.expect("an output texture");
+        (0..40 * 40)
+            .map(|i| {
+                let c = img.texel_f32(i % 40, i / 40);
+                [c[0], c[1], c[2], c[3]]
+            })
+            .collect()
+    };
+    let sky = [0.05f32, 0.06, 0.09, 1.0];
+    // Below the darkest shade (ambient 0.15 of albedo 0.85) and not the sky: a blend.
+    let blends = |img: &[[f32; 4]]| {
+        img.iter()
+            .filter(|c| **c != sky && c[0] < 0.85 * 0.15 - 1e-4)
+            .count()
+    };
+    let (one, sixteen, reference) = (image(1), image(16), image(64));
+    assert_eq!(blends(&one), 0);
+    assert!(
+        blends(&sixteen) > 10,
+        "{} silhouette blends",
+        blends(&sixteen)
+    );
+    let rmse = |a: &[[f32; 4]]| {
+        let se: f64 = a
+            .iter()
+            .zip(&reference)
+            .map(|(p, q)| (0..3).map(|k| ((p[k] - q[k]) as f64).powi(2)).sum::<f64>())
+            .sum();
+        (se / (3 * a.len()) as f64).sqrt()
+    };
+    assert!(
+        rmse(&sixteen) < 0.5 * rmse(&one),
+        "{} vs {}",
+        rmse(&sixteen),
+        rmse(&one)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,6 +1,8 @@
 // Lambert shading of a real mesh: the closest-hit shader reads the hit triangle's vertices from
 // buffers (filled by the run file from the scene mesh), computes the face normal, and shades it
 // with one directional light and an ambient term. Faces seen from behind are lit as front faces.
+// `spp` rays per pixel (run file `[cbuffer] spp`, or `--set cbuffer.spp=16`) at the points of
+// the R2 low-discrepancy sequence, averaged: spp = 1 is the pixel centre.
 
 RWTexture2D<float4> outTex;
 RaytracingAccelerationStructure scene;
@@ -18,20 +20,31 @@ cbuffer Light {
     float ambient;
 };
 
+cbuffer Sampling {
+    uint spp;            // rays per pixel (0 counts as 1)
+};
+
 struct Payload { float3 color; };
 
 [shader("raygeneration")]
 void RayGen() {
     uint2 px = DispatchRaysIndex().xy;
-    float2 ndc = float2(2, -2) * ((px + 0.5) / (float2)DispatchRaysDimensions().xy) + float2(-1, 1);
-    RayDesc ray;
-    ray.Origin = wsCamPos;
-    ray.Direction = normalize(ndc.x * wsCamU + ndc.y * wsCamV + wsCamW);
-    ray.TMin = 0;
-    ray.TMax = 1e30;
-    Payload p = { float3(0, 0, 0) };
-    TraceRay(scene, RAY_FLAG_NONE, 0xFF, 0, 1, 0, ray, p);
-    outTex[px] = float4(p.color, 1);
+    uint n = max(spp, 1);
+    float3 sum = 0;
+    for (uint s = 0; s < n; s++) {
+        float2 jitter = frac(0.5 + s * float2(0.75487766, 0.56984029));
+        float2 ndc = float2(2, -2) * ((px + jitter) / (float2)DispatchRaysDimensions().xy)
+                   + float2(-1, 1);
+        RayDesc ray;
+        ray.Origin = wsCamPos;
+        ray.Direction = normalize(ndc.x * wsCamU + ndc.y * wsCamV + wsCamW);
+        ray.TMin = 0;
+        ray.TMax = 1e30;
+        Payload p = { float3(0, 0, 0) };
+        TraceRay(scene, RAY_FLAG_NONE, 0xFF, 0, 1, 0, ray, p);
+        sum += p.color;
+    }
+    outTex[px] = float4(sum / n, 1);
 }
 
 [shader("closesthit")]

@@ -348,6 +348,85 @@ fn math_table(threads: usize) {
     }
 }
 
+/// Samples per pixel: the Lambert sample at 256² with `spp` = 1, 4, 16 against a 256-ray
+/// reference (render time per pixel and image RMSE). Uses the shared bunny, or an icosphere
+/// written as OBJ when the shared data is absent.
+fn spp_table(threads: usize) {
+    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/lambert");
+    let mut run = dxr_driver::load(&sample).expect("the Lambert sample loads");
+    let dir = std::env::temp_dir().join(format!("dxr-bench-spp-{}", std::process::id()));
+    let mesh_name = if dxr_driver::scene_mesh(&run).is_ok() {
+        "stanford-bunny.obj".to_string()
+    } else {
+        std::fs::create_dir_all(&dir).expect("a temporary directory");
+        let mesh = stress::icosphere(4, 1.0, [0.0; 3]);
+        let mut text = String::new();
+        for p in &mesh.positions {
+            text += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+        }
+        for t in &mesh.indices {
+            text += &format!("f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+        }
+        let obj = dir.join("sphere.obj");
+        std::fs::write(&obj, text).expect("writes");
+        run.apply_sets(&[format!("scene.file={:?}", obj.display().to_string())])
+            .expect("sets");
+        println!("note: the shared bunny is absent; using an icosphere written here instead");
+        "icosphere level 4".to_string()
+    };
+    const SIDE: u32 = 256;
+    let render = |spp: u32| {
+        let mut r = run.clone();
+        r.apply_sets(&[format!("cbuffer.spp={spp}")]).expect("sets");
+        let out = dxr_driver::render(
+            &r,
+            &dxr_driver::RenderOptions {
+                width: Some(SIDE),
+                height: Some(SIDE),
+                threads: Some(threads),
+                ..Default::default()
+            },
+        )
+        .expect("renders");
+        let img = out.image.expect("an image");
+        let px: Vec<f32> = (0..SIDE * SIDE)
+            .flat_map(|i| img.texel_f32(i % SIDE, i / SIDE)[..3].to_vec())
+            .collect();
+        (out.timings.dispatch, px)
+    };
+    let (_, reference) = render(256);
+    println!(
+        "dxr-bench accuracy: samples per pixel, the Lambert sample on {mesh_name} at {SIDE}x{SIDE}, {threads} threads; RMSE against 256 rays per pixel"
+    );
+    println!("| spp | ns/pixel | time vs 1 spp | image RMSE |");
+    println!("|---|---|---|---|");
+    let mut base = 0.0;
+    for spp in [1u32, 4, 16] {
+        let mut best = Duration::MAX;
+        let mut img = Vec::new();
+        for _ in 0..5 {
+            let (t, px) = render(spp);
+            best = best.min(t);
+            img = px;
+        }
+        let ns = best.as_secs_f64() * 1e9 / (SIDE * SIDE) as f64 * threads as f64;
+        if spp == 1 {
+            base = ns;
+        }
+        let se: f64 = img
+            .iter()
+            .zip(&reference)
+            .map(|(a, b)| ((a - b) as f64).powi(2))
+            .sum();
+        println!(
+            "| {spp} | {ns:.0} | {:.2} | {:.5} |",
+            ns / base,
+            (se / img.len() as f64).sqrt()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Prints the accuracy table.
 pub fn run(threads: usize, stress_total: usize) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -466,4 +545,6 @@ pub fn run(threads: usize, stress_total: usize) {
     }
     println!();
     math_table(threads);
+    println!();
+    spp_table(threads);
 }
