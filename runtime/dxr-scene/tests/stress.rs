@@ -266,3 +266,68 @@ fn degenerate_and_sub_ulp_triangles() {
     assert!(hits > 100, "the sub-ulp tetrahedron is hit ({hits})");
     assert_clean("sub-ulp tetrahedron", t);
 }
+
+/// Hits at tiny `t` are found (obvhs's own walk dropped every box entered before t = 1e-4): rays
+/// start 2^-10 … 2^-120 in front of grid points of a face (the cube's top face is the plane
+/// z = 0, so such heights are representable), at slants, and must enter there.
+#[test]
+fn hits_at_tiny_t_are_found() {
+    let mesh = stress::cube_grid(8, 1.0, [0.0, 0.0, -1.0]);
+    let blas = TriangleBlas::build(&mesh).unwrap();
+    let mut rng = Rng::new(10);
+    let mut n = 0;
+    for e in (10..=120).step_by(10) {
+        let gap = 2f32.powi(-e);
+        for _ in 0..200 {
+            let (i, j) = (1 + rng.next_u64() % 15, 1 + rng.next_u64() % 15);
+            let target = [-1.0 + i as f32 / 8.0, -1.0 + j as f32 / 8.0, 0.0];
+            let d = rng.direction();
+            let dir = [d.x as f32 * 0.5, d.y as f32 * 0.5, -1.0];
+            // The origin lies `gap` above the face along the (unnormalized) direction, so the
+            // hit is at t ≈ gap.
+            let origin = [target[0] - dir[0] * gap, target[1] - dir[1] * gap, gap];
+            let ray = RayInput {
+                origin,
+                direction: dir,
+                tmin: 0.0,
+                tmax: f32::INFINITY,
+            };
+            let c = stress::crossings(&blas, &ray);
+            assert_eq!(c, Crossings { front: 1, back: 1 }, "gap 2^-{e}: {ray:?}");
+            n += 1;
+        }
+    }
+    println!("tiny t: {n} rays, 0 leaks");
+}
+
+/// Nearly axis-parallel rays from 10^5 away (obvhs's walk leaked half of them): directions
+/// within 10^-3 … 10^-7 rad of −z toward interior face points of a cube at the origin.
+#[test]
+fn near_axis_rays_from_far_away() {
+    let mesh = stress::cube_grid(8, 1.0, [0.0; 3]);
+    let blas = TriangleBlas::build(&mesh).unwrap();
+    let mut rng = Rng::new(11);
+    let mut t = Tally::default();
+    for e in 3..=7 {
+        let tilt = 10f64.powi(-e);
+        for _ in 0..1_000 {
+            let (i, j) = (1 + rng.next_u64() % 15, 1 + rng.next_u64() % 15);
+            let target = glam::DVec3::new(-1.0 + i as f64 / 8.0, -1.0 + j as f64 / 8.0, 1.0);
+            let a = std::f64::consts::TAU * rng.unit();
+            let back = glam::DVec3::new(tilt * a.cos(), tilt * a.sin(), 1.0).normalize();
+            let o = (target + back * 1e5).as_vec3();
+            let d = target.as_vec3() - o;
+            let ray = RayInput {
+                origin: o.to_array(),
+                direction: d.to_array(),
+                tmin: 0.0,
+                tmax: f32::INFINITY,
+            };
+            t.add(
+                stress::crossings(&blas, &ray),
+                Expect::Exactly(Crossings { front: 1, back: 1 }),
+            );
+        }
+    }
+    assert_clean("near-axis rays from 1e5", t);
+}
