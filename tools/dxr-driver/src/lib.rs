@@ -32,8 +32,8 @@ pub use load::{
     run_math_mode, FsIncludes, Run,
 };
 pub use output::{
-    compare, srgb_encode, to_rgba8, write_buffer, write_exr, write_image, write_png, BufferDump,
-    Comparison,
+    compare, image_kind, srgb_encode, to_rgba8, write_buffer, write_exr, write_image, write_png,
+    BufferDump, Comparison, ImageKind, Outputs,
 };
 pub use render::{print_lines, render, PhaseTimings, RenderOptions, Rendered};
 use runfile::{CameraSpec, RunFile};
@@ -58,6 +58,8 @@ pub enum RunError {
     Compile(String),
     /// A shader faulted or a binding was wrong at run time (exit 4).
     Runtime(RuntimeError),
+    /// The command line asks for something impossible (exit 2).
+    Usage(String),
 }
 
 impl RunError {
@@ -67,6 +69,7 @@ impl RunError {
             RunError::Compile(_) => 1,
             RunError::Io(..) | RunError::RunFile(_) => 3,
             RunError::Runtime(_) => 4,
+            RunError::Usage(_) => 2,
         }
     }
 }
@@ -78,6 +81,7 @@ impl std::fmt::Display for RunError {
             RunError::RunFile(m) => write!(f, "error: {m}"),
             RunError::Compile(d) => write!(f, "{d}"),
             RunError::Runtime(e) => write!(f, "error: {e}"),
+            RunError::Usage(m) => write!(f, "error: {m}"),
         }
     }
 }

@@ -158,6 +158,14 @@ pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
 
 /// Writes a float texture as linear RGBA32F OpenEXR.
 pub fn write_exr(t: &Texture, path: &Path) -> Result<(), RunError> {
+    let img = exr_image(t);
+    atomically(path, |tmp| {
+        img.save_with_format(tmp, image::ImageFormat::OpenExr)
+            .map_err(std::io::Error::other)
+    })
+}
+
+fn exr_image(t: &Texture) -> image::Rgba32FImage {
     let mut img = image::Rgba32FImage::new(t.width, t.height);
     for y in 0..t.height {
         for x in 0..t.width {
@@ -171,15 +179,151 @@ pub fn write_exr(t: &Texture, path: &Path) -> Result<(), RunError> {
             img.put_pixel(x, y, image::Rgba(px));
         }
     }
-    img.save(path)
-        .map_err(|e| RunError::Io(path.to_path_buf(), std::io::Error::other(e.to_string())))
+    img
 }
 
-/// Writes the image in the format the extension names (.png or .exr).
+/// The image formats [`write_image`] writes, named by the file's extension in any case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ImageKind {
+    /// `.png`: 8-bit sRGB.
+    Png,
+    /// `.exr`: linear RGBA32F.
+    Exr,
+}
+
+/// The format an output path names, or an error listing the supported ones (checked before a
+/// run, so a wrong name costs nothing and touches no file).
+pub fn image_kind(path: &Path) -> Result<ImageKind, RunError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png") => Ok(ImageKind::Png),
+        Some("exr") => Ok(ImageKind::Exr),
+        other => Err(RunError::Usage(format!(
+            "{}: {}; images are written as .png (8-bit sRGB) or .exr (linear float)",
+            path.display(),
+            match other {
+                Some(e) => format!("`.{e}` is not an image format dxr-run writes"),
+                None => "no file extension".to_string(),
+            }
+        ))),
+    }
+}
+
+/// Writes the image in the format the extension names (.png or .exr, any case).
 pub fn write_image(t: &Texture, path: &Path) -> Result<(), RunError> {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("exr") => write_exr(t, path),
-        _ => write_png(t, path),
+    match image_kind(path)? {
+        ImageKind::Exr => write_exr(t, path),
+        ImageKind::Png => write_png(t, path),
+    }
+}
+
+/// A temporary name beside `path` (same directory, so the rename is atomic).
+fn temp_beside(path: &Path) -> std::path::PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+fn ensure_parent(path: &Path) -> Result<(), RunError> {
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(|e| RunError::Io(dir.to_path_buf(), e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes `path` through a temporary file renamed over it at the end: an existing file is
+/// replaced whole or not at all.
+fn atomically(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), std::io::Error>,
+) -> Result<(), RunError> {
+    ensure_parent(path)?;
+    let tmp = temp_beside(path);
+    if let Err(e) = write(&tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(RunError::Io(path.to_path_buf(), e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        RunError::Io(path.to_path_buf(), e)
+    })
+}
+
+/// A run's output files, written to temporary files and renamed into place together by
+/// [`Outputs::commit`] once everything succeeded; dropped uncommitted, it removes them.
+#[derive(Debug, Default)]
+pub struct Outputs {
+    pending: Vec<(std::path::PathBuf, std::path::PathBuf)>,
+}
+
+impl Outputs {
+    /// Stages an image (its format from the extension).
+    pub fn image(&mut self, t: &Texture, path: &Path) -> Result<(), RunError> {
+        let kind = image_kind(path)?;
+        ensure_parent(path)?;
+        let tmp = temp_beside(path);
+        let r = match kind {
+            ImageKind::Png => to_rgba8(t).save_with_format(&tmp, image::ImageFormat::Png),
+            ImageKind::Exr => exr_image(t).save_with_format(&tmp, image::ImageFormat::OpenExr),
+        };
+        self.stage(path, tmp, r.map_err(std::io::Error::other))
+    }
+
+    /// Stages an 8-bit RGBA image as PNG (a comparison's difference image).
+    pub fn rgba8(&mut self, img: &image::RgbaImage, path: &Path) -> Result<(), RunError> {
+        ensure_parent(path)?;
+        let tmp = temp_beside(path);
+        let r = img.save_with_format(&tmp, image::ImageFormat::Png);
+        self.stage(path, tmp, r.map_err(std::io::Error::other))
+    }
+
+    /// Stages a buffer dump (see [`write_buffer`]).
+    pub fn buffer(&mut self, b: &BufferDump, path: &Path) -> Result<(), RunError> {
+        ensure_parent(path)?;
+        let tmp = temp_beside(path);
+        let r = std::fs::write(&tmp, buffer_bytes(b, path));
+        self.stage(path, tmp, r)
+    }
+
+    fn stage(
+        &mut self,
+        path: &Path,
+        tmp: std::path::PathBuf,
+        r: Result<(), std::io::Error>,
+    ) -> Result<(), RunError> {
+        match r {
+            Ok(()) => {
+                self.pending.push((tmp, path.to_path_buf()));
+                Ok(())
+            }
+            Err(e) => {
+                let _ = std::fs::remove_file(&tmp);
+                Err(RunError::Io(path.to_path_buf(), e))
+            }
+        }
+    }
+
+    /// Renames every staged file into place.
+    pub fn commit(mut self) -> Result<(), RunError> {
+        for (tmp, path) in std::mem::take(&mut self.pending) {
+            std::fs::rename(&tmp, &path).map_err(|e| RunError::Io(path.clone(), e))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Outputs {
+    fn drop(&mut self) {
+        for (tmp, _) in &self.pending {
+            let _ = std::fs::remove_file(tmp);
+        }
     }
 }
 
@@ -248,21 +392,27 @@ pub fn compare(t: &Texture, golden: &Path, tolerance: u8) -> Result<Comparison, 
 /// Writes a buffer dump: `.json` as structured JSON ([`BufferDump::to_json`]), anything else
 /// as the raw little-endian words.
 pub fn write_buffer(b: &BufferDump, path: &Path) -> Result<(), RunError> {
-    let bytes = match path.extension().and_then(|e| e.to_str()) {
-        Some("json") => format!("{}\n", b.to_json()).into_bytes(),
-        _ => b.words.iter().flat_map(|w| w.to_le_bytes()).collect(),
-    };
-    std::fs::write(path, bytes).map_err(|e| RunError::Io(path.to_path_buf(), e))
+    let bytes = buffer_bytes(b, path);
+    atomically(path, |tmp| std::fs::write(tmp, bytes))
+}
+
+fn buffer_bytes(b: &BufferDump, path: &Path) -> Vec<u8> {
+    let json = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if json {
+        format!("{}\n", b.to_json()).into_bytes()
+    } else {
+        b.words.iter().flat_map(|w| w.to_le_bytes()).collect()
+    }
 }
 
 /// Writes a texture as an sRGB PNG.
 pub fn write_png(t: &Texture, path: &Path) -> Result<(), RunError> {
-    if let Some(dir) = path.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir).map_err(|e| RunError::Io(dir.to_path_buf(), e))?;
-        }
-    }
-    to_rgba8(t)
-        .save(path)
-        .map_err(|e| RunError::Io(path.to_path_buf(), std::io::Error::other(e.to_string())))
+    let img = to_rgba8(t);
+    atomically(path, |tmp| {
+        img.save_with_format(tmp, image::ImageFormat::Png)
+            .map_err(std::io::Error::other)
+    })
 }

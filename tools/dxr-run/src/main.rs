@@ -418,6 +418,41 @@ fn render(a: RenderArgs) -> i32 {
             math: math.as_deref().and_then(dxr_driver::MathMode::from_name),
         };
         let launch_only = opts.dispatch.is_some();
+        // Output names are checked before the run: a wrong one costs nothing and touches no
+        // file, and a golden image is never an output.
+        let planned = output.clone().or_else(|| {
+            run.spec
+                .output
+                .as_ref()
+                .and_then(|o| o.file.as_ref())
+                .map(|f| run.base_dir.join(f))
+        });
+        if let Some(p) = &planned {
+            dxr_driver::image_kind(p)?;
+        }
+        if let Some(golden) = &compare {
+            let same = |p: &std::path::Path| {
+                p == golden
+                    || matches!(
+                        (std::fs::canonicalize(p), std::fs::canonicalize(golden)),
+                        (Ok(a), Ok(b)) if a == b
+                    )
+            };
+            let dumps = dump
+                .iter()
+                .filter_map(|d| d.split_once('=').map(|(_, f)| f));
+            if let Some(p) = planned
+                .iter()
+                .map(|p| p.as_path())
+                .chain(dumps.map(std::path::Path::new))
+                .find(|p| same(p))
+            {
+                return Err(RunError::Usage(format!(
+                    "{} is both the golden image of --compare and an output of this run; write the render elsewhere (-o)",
+                    p.display()
+                )));
+            }
+        }
         let r = match render_with_progress(&run, opts, quiet) {
             Ok(r) => r,
             Err(e) => {
@@ -437,40 +472,25 @@ fn render(a: RenderArgs) -> i32 {
             eprint!("{}", r.warnings);
         }
         // With --dispatch (or without an output texture) the image is written only when asked.
+        // Every file is staged and renamed into place only once all of them are written.
+        let mut files = dxr_driver::Outputs::default();
         let out = output.or(r.output_file.clone());
         let out = match (&r.image, out) {
-            (Some(img), Some(out)) => {
-                dxr_driver::write_image(img, &out)?;
-                Some((out, img))
-            }
-            (Some(img), None) if !launch_only => {
-                let out = PathBuf::from("out.png");
-                dxr_driver::write_image(img, &out)?;
-                Some((out, img))
-            }
+            (Some(img), Some(out)) => Some((out, img)),
+            (Some(img), None) if !launch_only => Some((PathBuf::from("out.png"), img)),
             _ => None,
         };
-        for d in &dump {
-            let (name, file) = d
-                .split_once('=')
-                .ok_or_else(|| RunError::RunFile(format!("--dump {d}: expected NAME=FILE")))?;
-            let b = r.buffers.iter().find(|b| b.name == name).ok_or_else(|| {
-                RunError::RunFile(format!("--dump {name}: no writable buffer of that name"))
-            })?;
-            dxr_driver::write_buffer(b, std::path::Path::new(file))?;
-        }
         if let Some(golden) = &compare {
             let Some((out, image)) = &out else {
                 return Err(RunError::RunFile(
                     "--compare needs an output image (an RWTexture2D and -o)".into(),
                 ));
             };
+            // Compared before anything is written.
             let c = dxr_driver::compare(image, golden, tolerance)?;
             if c.differing > 0 {
                 let diff_path = out.with_extension("diff.png");
-                c.diff.save(&diff_path).map_err(|e| {
-                    RunError::Io(diff_path.clone(), std::io::Error::other(e.to_string()))
-                })?;
+                files.rgba8(&c.diff, &diff_path)?;
                 eprintln!(
                     "error: {} pixels differ from {} by more than {tolerance} (largest difference {} at ({}, {})); wrote {}",
                     c.differing,
@@ -489,6 +509,19 @@ fn render(a: RenderArgs) -> i32 {
                 );
             }
         }
+        if let Some((path, img)) = &out {
+            files.image(img, path)?;
+        }
+        for d in &dump {
+            let (name, file) = d
+                .split_once('=')
+                .ok_or_else(|| RunError::RunFile(format!("--dump {d}: expected NAME=FILE")))?;
+            let b = r.buffers.iter().find(|b| b.name == name).ok_or_else(|| {
+                RunError::RunFile(format!("--dump {name}: no writable buffer of that name"))
+            })?;
+            files.buffer(b, std::path::Path::new(file))?;
+        }
+        files.commit()?;
         if r.stats.invalid_rays > 0 {
             eprintln!(
                 "warning: {} rays had NaN components or an invalid extent and were treated as misses",

@@ -971,3 +971,112 @@ fn intersection_and_bvh_knobs() {
         "{err}"
     );
 }
+
+/// Outputs never destroy data: a golden image is never an output (`-o G --compare G`, or the
+/// run file's `[output] file` at the golden: exit 2, the golden unchanged); image formats are
+/// named by extension in any case and a wrong one fails before the run without touching an
+/// existing file; files are staged and renamed into place only when every output was written
+/// (a failing `--dump` leaves the image unwritten).
+#[test]
+fn outputs_never_destroy_data() {
+    let golden = temp("golden.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        golden.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let original = std::fs::read(&golden).unwrap();
+
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        golden.to_str().unwrap(),
+        "--compare",
+        golden.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("is both the golden image of --compare and an output"),
+        "{err}"
+    );
+    let set = format!("output.file={:?}", golden.display().to_string());
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "--set",
+        &set,
+        "--compare",
+        golden.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(
+        std::fs::read(&golden).unwrap(),
+        original,
+        "the golden is untouched"
+    );
+    // Comparing against it while writing elsewhere still works.
+    let other = temp("other.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        other.to_str().unwrap(),
+        "--compare",
+        golden.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+
+    let keep = temp("keep.jpg");
+    std::fs::write(&keep, b"precious").unwrap();
+    let (code, _, err) = dxr_run(&["render", "samples/pinhole", "-o", keep.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("`.jpg` is not an image format dxr-run writes"),
+        "{err}"
+    );
+    assert!(err.contains(".png") && err.contains(".exr"), "{err}");
+    assert_eq!(std::fs::read(&keep).unwrap(), b"precious");
+
+    let exr = temp("keep.EXR");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        exr.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        &std::fs::read(&exr).unwrap()[..4],
+        &[0x76, 0x2f, 0x31, 0x01],
+        "OpenEXR magic"
+    );
+
+    let fresh = temp("fresh.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "-o",
+        fresh.to_str().unwrap(),
+        "--dump",
+        "NoSuchBuffer=x.bin",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        !fresh.exists(),
+        "no output is renamed into place when the run fails"
+    );
+    let leftovers: Vec<_> = std::fs::read_dir(fresh.parent().unwrap())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(
+        leftovers.is_empty(),
+        "temporary files are removed: {leftovers:?}"
+    );
+}
