@@ -268,9 +268,9 @@ pub fn load_gltf(
                 uvs,
                 ..Default::default()
             };
-            data.add_triangles_with(&tri, &attrs, material);
             let blas = dxr_scene::TriangleBlas::build_with(&tri, options)
                 .map_err(|e| format!("{}: mesh {}: {e}", path.display(), mesh.index()))?;
+            data.add_triangles_with(&tri, &attrs, material);
             geometries.push(dxr_scene::BlasGeometry {
                 geometry: dxr_scene::Geometry::Triangles(blas),
                 opaque: false,

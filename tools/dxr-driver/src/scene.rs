@@ -275,10 +275,10 @@ pub fn scene_accel_with(
     let mut data = SceneData::default();
     if s.instance.is_empty() {
         let (mesh, attrs) = scene_mesh_full(run)?;
-        data.add_triangles(&mesh, &attrs);
-        data.instance_geometry.push(0);
         let a = AccelerationStructure::from_mesh_with(&mesh, options)
             .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+        data.add_triangles(&mesh, &attrs);
+        data.instance_geometry.push(0);
         return Ok((a, data));
     }
     let mut blases = std::collections::HashMap::new();
@@ -288,10 +288,12 @@ pub fn scene_accel_with(
         for (gi, g) in b.geometry.iter().enumerate() {
             let where_ = format!("[[scene.blas]] \"{}\" geometry {gi}", b.name);
             let mut tri = |m: TriangleMesh, attrs: MeshAttributes| {
-                data.add_triangles(&m, &attrs);
-                dxr_scene::TriangleBlas::build_with(&m, options)
+                // The build checks every index before the scene data reads any vertex.
+                let g = dxr_scene::TriangleBlas::build_with(&m, options)
                     .map(dxr_scene::Geometry::Triangles)
-                    .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))
+                    .map_err(|e| RunError::RunFile(format!("{where_}: {e}")))?;
+                data.add_triangles(&m, &attrs);
+                Ok::<_, RunError>(g)
             };
             let geometry = match (&g.positions, &g.indices, &g.aabbs, g.default) {
                 _ if g.file.is_some() => {

@@ -76,9 +76,13 @@ pub struct SceneData {
 }
 
 /// Area-weighted vertex normals (the cross product of two edges weighs each face by its area).
+/// Triangles with an index past the vertices are skipped (the BVH build reports them).
 pub fn vertex_normals(mesh: &TriangleMesh) -> Vec<[f32; 3]> {
     let mut n = vec![glam::Vec3::ZERO; mesh.positions.len()];
     for t in &mesh.indices {
+        if t.iter().any(|&i| i as usize >= mesh.positions.len()) {
+            continue;
+        }
         let p = |i: u32| glam::Vec3::from_array(mesh.positions[i as usize]);
         let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
         let f = (b - a).cross(c - a);
