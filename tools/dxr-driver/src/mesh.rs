@@ -192,6 +192,77 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
     Ok(mesh)
 }
 
+/// What the gltf crate's readers assume and would panic or loop on: accessor types (indices
+/// unsigned scalars, positions and normals float vec3) and a node forest (each node at most one
+/// parent, roots without one, so the walk ends).
+fn validate_gltf(doc: &gltf::Document) -> Result<(), String> {
+    use gltf::accessor::{DataType, Dimensions};
+    for mesh in doc.meshes() {
+        for prim in mesh.primitives() {
+            let at = |what: &str, a: &gltf::Accessor| {
+                format!(
+                    "mesh {} primitive {}: the {what} accessor {} is {:?} {:?}",
+                    mesh.index(),
+                    prim.index(),
+                    a.index(),
+                    a.data_type(),
+                    a.dimensions()
+                )
+            };
+            if let Some(a) = prim.indices() {
+                if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
+                    || a.dimensions() != Dimensions::Scalar
+                {
+                    return Err(format!(
+                        "{}; indices must be unsigned byte, short or int scalars",
+                        at("index", &a)
+                    ));
+                }
+            }
+            for (sem, name) in [
+                (gltf::Semantic::Positions, "POSITION"),
+                (gltf::Semantic::Normals, "NORMAL"),
+            ] {
+                if let Some(a) = prim.get(&sem) {
+                    if a.data_type() != DataType::F32 || a.dimensions() != Dimensions::Vec3 {
+                        return Err(format!("{}; {name} must be float VEC3", at(name, &a)));
+                    }
+                }
+            }
+        }
+    }
+    let mut parent: Vec<Option<usize>> = vec![None; doc.nodes().len()];
+    for node in doc.nodes() {
+        for child in node.children() {
+            if child.index() == node.index() {
+                return Err(format!("node {} is its own child", node.index()));
+            }
+            if let Some(p) = parent[child.index()] {
+                return Err(format!(
+                    "node {} has two parents ({p} and {}); glTF nodes form a tree",
+                    child.index(),
+                    node.index()
+                ));
+            }
+            parent[child.index()] = Some(node.index());
+        }
+    }
+    for scene in doc.scenes() {
+        for root in scene.nodes() {
+            if let Some(p) = parent[root.index()] {
+                return Err(format!(
+                    "scene {}: root node {} is also a child of node {p} (a cycle through the node tree)",
+                    scene.index(),
+                    root.index()
+                ));
+            }
+        }
+    }
+    // With one parent each and parentless roots, every walk from a root ends; a cycle among
+    // nodes no root reaches is never walked.
+    Ok(())
+}
+
 /// A glTF 2.0 scene (.gltf or .glb) as a top-level structure: each mesh becomes a bottom-level
 /// structure with one geometry per triangle primitive (in order), and each node that has a mesh
 /// an instance with the node's world transform (InstanceID = the node index). The scene data
@@ -202,6 +273,7 @@ pub fn load_gltf(
     options: &dxr_scene::BuildOptions,
 ) -> Result<(Vec<dxr_scene::Instance>, SceneData), String> {
     let (doc, buffers, _) = gltf::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    validate_gltf(&doc).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut blases: Vec<Option<std::sync::Arc<dxr_scene::Blas>>> = Vec::new();
     let mut data = SceneData::default();
     let mut materials: Vec<Material> = doc
