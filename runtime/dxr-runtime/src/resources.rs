@@ -384,7 +384,10 @@ impl Bindings {
     /// resource-array indices out of range).
     pub(crate) fn descriptors(&mut self) -> Result<Vec<ResourceDesc>, RuntimeError> {
         let mut out = Vec::with_capacity(self.slots.len() + 1);
-        out.push(ResourceDesc::NULL);
+        out.push(ResourceDesc {
+            data: zero_page(),
+            ..ResourceDesc::NULL
+        });
         for (i, s) in self.slots.iter_mut().enumerate() {
             let binding_kind = self
                 .layout
@@ -443,6 +446,10 @@ impl Bindings {
                     _pad: 0,
                 },
             };
+            let mut d = d;
+            if d.len == 0 && d.kind != ResourceKind::AccelerationStructure as u32 {
+                d.data = zero_page();
+            }
             out.push(d);
         }
         Ok(out)
@@ -455,6 +462,18 @@ impl Bindings {
             _ => None,
         }
     }
+}
+
+/// Zeros that generated code may read through a descriptor with no data: its loads are
+/// branchless (load, then select 0 when out of range) at `data + offset`, where the offset stays
+/// below a constant buffer's 64 KiB or a structured element's size, plus one vector. Never
+/// written: stores are branch-guarded by the same range check.
+#[repr(C, align(64))]
+struct ZeroPage([u8; 65536 + 256]);
+static ZERO_PAGE: ZeroPage = ZeroPage([0; 65536 + 256]);
+
+fn zero_page() -> *mut u8 {
+    ZERO_PAGE.0.as_ptr() as *mut u8
 }
 
 fn kind_name(k: &BindingKind) -> &'static str {
