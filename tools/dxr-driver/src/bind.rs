@@ -63,6 +63,7 @@ pub(super) fn bind_resources(
     layout: &[dxr_abi::Binding],
     scene: &SceneData,
     rw_count: &dyn Fn(&str) -> u64,
+    budget: &mut crate::budget::Budget,
 ) -> Result<(), RunError> {
     let spec = &run.spec;
     for name in spec
@@ -140,12 +141,22 @@ pub(super) fn bind_resources(
                     ..
                 }) => buffer_file(&run.base_dir.join(f), stride, &kinds)
                     .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
-                Some(s) => buffer_words(s, stride, &kinds)
-                    .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?,
+                Some(s) => {
+                    if let Some(n) = s.count {
+                        budget.take(
+                            &format!("{} (count = {n})", key("buffers")),
+                            n as u64,
+                            (stride as u64).div_ceil(4) * 4,
+                        )?;
+                    }
+                    buffer_words(s, stride, &kinds)
+                        .map_err(|e| RunError::RunFile(format!("{}: {e}", key("buffers"))))?
+                }
                 // Unfilled writable buffers: one element per thread (or `--buffer`'s count);
                 // read-only ones: one zero element.
                 None if writable => {
-                    let words = rw_count(&b.name) * (stride as u64).div_ceil(4);
+                    let words = rw_count(&b.name).saturating_mul((stride as u64).div_ceil(4));
+                    budget.take(&format!("the writable buffer `{}`", b.name), words, 4)?;
                     if words > 1 << 28 {
                         return Err(RunError::RunFile(format!(
                             "{}: {words} words is too large a default; give a size with --buffer {}=COUNT or [buffers.{}] count",

@@ -9,6 +9,7 @@ mod output;
 mod render;
 mod scene;
 
+pub mod budget;
 pub mod mesh;
 pub mod report;
 pub mod runfile;

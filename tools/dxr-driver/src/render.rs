@@ -37,6 +37,9 @@ pub struct RenderOptions {
     pub intersection: Option<dxr_scene::TriangleTest>,
     /// `--math`: overrides the run file's `math`.
     pub math: Option<MathMode>,
+    /// Bytes the run may allocate for textures and buffers (`--memory-limit`); `None`: half
+    /// the physical memory ([`crate::budget::default_memory_limit`]).
+    pub memory_limit: Option<u64>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -130,6 +133,12 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         depth as u64 * numthreads[2] as u64,
     ];
     let threads_total = grid.iter().product::<u64>();
+    // DXR's limit, checked before anything is sized by the grid (the runtime checks it too).
+    if !compute && threads_total > 1 << 30 {
+        return Err(RunError::RunFile(format!(
+            "the dispatch grid {width}×{height}×{depth} has {threads_total} threads; DXR allows at most 2^30"
+        )));
+    }
 
     let mut bindings = Bindings::new(&pipeline);
     let layout = bindings.layout().to_vec();
@@ -207,6 +216,10 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .map_err(|e| RunError::RunFile(format!("[scene] accel: {e}")))?;
     }
 
+    let mut budget = crate::budget::Budget::new(
+        opts.memory_limit
+            .unwrap_or_else(crate::budget::default_memory_limit),
+    );
     // Output texture, as large as the thread grid.
     let out = run.spec.output.clone().unwrap_or_default();
     let tex_name = out
@@ -229,6 +242,11 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             }
         };
         let (tw, th) = (grid[0].min(1 << 16) as u32, grid[1].min(1 << 16) as u32);
+        budget.take(
+            &format!("the output texture `{tex_name}` ({tw}×{th})"),
+            tw as u64 * th as u64,
+            4 * texel.components.max(1) as u64,
+        )?;
         bindings
             .bind(tex_name, Resource::Texture2D(Texture::new(tw, th, texel)))
             .map_err(RunError::Runtime)?;
@@ -345,7 +363,14 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             .find(|(n, _)| n == name)
             .map_or(threads_total, |(_, c)| *c as u64)
     };
-    bind_resources(run, &mut bindings, &layout, &scene_data, &rw_count)?;
+    bind_resources(
+        run,
+        &mut bindings,
+        &layout,
+        &scene_data,
+        &rw_count,
+        &mut budget,
+    )?;
 
     let stats = dxr_runtime::dispatch(
         &pipeline,

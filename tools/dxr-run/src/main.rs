@@ -319,6 +319,26 @@ struct RenderArgs {
     /// file's `math`.
     #[arg(long, value_name = "MODE", value_parser = ["dxc", "precise", "fast"])]
     math: Option<String>,
+    /// Memory the run may allocate for its texture and buffers, as bytes or with a K, M or G
+    /// suffix (default: half the physical memory); larger requests are an error naming them.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    memory_limit: Option<u64>,
+}
+
+/// `1234`, `64K`, `512M`, `8G` (powers of 1024).
+fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let (num, mul) = match t.char_indices().last() {
+        Some((i, c)) if c.eq_ignore_ascii_case(&'k') => (&t[..i], 1u64 << 10),
+        Some((i, c)) if c.eq_ignore_ascii_case(&'m') => (&t[..i], 1 << 20),
+        Some((i, c)) if c.eq_ignore_ascii_case(&'g') => (&t[..i], 1 << 30),
+        _ => (t, 1),
+    };
+    num.trim()
+        .parse::<u64>()
+        .ok()
+        .and_then(|n| n.checked_mul(mul))
+        .ok_or_else(|| format!("`{s}` is not a size (bytes, or a number with K, M or G)"))
 }
 
 /// Parses `X,Y` or `X,Y,Z` (a dispatch index).
@@ -373,6 +393,7 @@ fn render(a: RenderArgs) -> i32 {
         bvh,
         intersection,
         math,
+        memory_limit,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -416,6 +437,7 @@ fn render(a: RenderArgs) -> i32 {
                 .as_deref()
                 .and_then(dxr_driver::TriangleTest::from_name),
             math: math.as_deref().and_then(dxr_driver::MathMode::from_name),
+            memory_limit,
         };
         let launch_only = opts.dispatch.is_some();
         // Output names are checked before the run: a wrong one costs nothing and touches no

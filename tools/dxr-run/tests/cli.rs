@@ -1080,3 +1080,81 @@ fn outputs_never_destroy_data() {
         "temporary files are removed: {leftovers:?}"
     );
 }
+
+/// Sizes that would abort the allocator are errors naming what asked for them, checked before
+/// any allocation: a grid past DXR's 2^30 threads (the output texture used to be allocated
+/// first), a run-file buffer count over the memory limit, an output texture over it; and
+/// `--memory-limit` takes K/M/G sizes (a bad one is a usage error).
+#[test]
+fn absurd_sizes_are_errors_not_aborts() {
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "--width",
+        "100000",
+        "--height",
+        "100000",
+        "-o",
+        temp("huge.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("has 10000000000 threads; DXR allows at most 2^30"),
+        "{err}"
+    );
+
+    let shader = temp("big-buffer.hlsl");
+    std::fs::write(
+        &shader,
+        "/*@run\n[buffers.Big]\ncount = 4000000000\n*/\nRWStructuredBuffer<float4> Big;\n[numthreads(1, 1, 1)]\nvoid CS() { Big[0] = 1; }\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&[
+        "render",
+        shader.to_str().unwrap(),
+        "--dispatch",
+        "1",
+        "--memory-limit",
+        "1G",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("[buffers.Big] (count = 4000000000) needs 59.6 GiB (4000000000 × 16 bytes), over the memory limit of 1.0 GiB"),
+        "{err}"
+    );
+
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "--width",
+        "64",
+        "--height",
+        "64",
+        "--memory-limit",
+        "32K",
+        "-o",
+        temp("small.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("the output texture `outTex` (64×64) needs 64.0 KiB"),
+        "{err}"
+    );
+    let (code, _, _) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "--width",
+        "64",
+        "--height",
+        "64",
+        "--memory-limit",
+        "1M",
+        "-o",
+        temp("small.png").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0);
+    let (code, _, err) = dxr_run(&["render", "samples/pinhole", "--memory-limit", "lots"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("`lots` is not a size"), "{err}");
+}
