@@ -4,6 +4,7 @@
 //! as diagnostics. This crate knows nothing of types, stages or the IR.
 
 pub mod ast;
+mod depth;
 mod lexer;
 mod preprocess;
 
@@ -58,6 +59,10 @@ pub fn parse_tokens(
     tokens: Vec<(usize, Tok, usize)>,
 ) -> (ast::File, Vec<Diagnostic>) {
     let mut diags = Vec::new();
+    // Input nested past the limits is not parsed: every later pass recurses over the tree.
+    if let Some(d) = depth::check(&tokens) {
+        return (ast::File::default(), vec![d]);
+    }
     let tokens = lexer::prepass(tokens);
     let mut recovered: Vec<ErrorRecovery<usize, Tok, ()>> = Vec::new();
     let result =
