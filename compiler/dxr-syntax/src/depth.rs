@@ -37,10 +37,8 @@ pub fn check(tokens: &[(usize, Tok, usize)]) -> Option<Diagnostic> {
                     );
                 }
             }
-            RParen | RBracket | RBrace => {
-                if levels.len() > 1 {
-                    ops -= levels.pop().unwrap_or(0);
-                }
+            RParen | RBracket | RBrace if levels.len() > 1 => {
+                ops -= levels.pop().unwrap_or(0);
             }
             Comma | Semi => {
                 let l = levels.last_mut().expect("the outermost level");
