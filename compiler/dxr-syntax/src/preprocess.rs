@@ -97,6 +97,11 @@ struct Cond {
 }
 
 const MAX_INCLUDE_DEPTH: usize = 64;
+/// Files included in one translation unit (an include bomb includes exponentially many).
+const MAX_INCLUDES: usize = 4096;
+/// Tokens macro expansion may produce in one translation unit (a macro bomb doubles them at
+/// each level).
+const MAX_EXPANSION_TOKENS: usize = 1 << 20;
 
 struct Pp<'a> {
     sources: &'a mut SourceMap,
@@ -107,6 +112,13 @@ struct Pp<'a> {
     out: Vec<Spanned>,
     expansions: Vec<Expansion>,
     depth: usize,
+    /// `#include`s processed, against [`MAX_INCLUDES`].
+    includes: usize,
+    /// The `#include` of the main file being processed (where limits inside it are reported).
+    outer_include: Option<Span>,
+    /// Tokens macro bodies have produced, against [`MAX_EXPANSION_TOKENS`]; past it, macros
+    /// are no longer expanded (one error says so).
+    expanded: usize,
 }
 
 /// Preprocesses `file` (already in `sources`); included files are added to `sources`.
@@ -125,6 +137,9 @@ pub fn preprocess(
         out: Vec::new(),
         expansions: Vec::new(),
         depth: 0,
+        includes: 0,
+        outer_include: None,
+        expanded: 0,
     };
     let predefined = [
         ("__HLSL_VERSION", "2021"),
@@ -138,6 +153,11 @@ pub fn preprocess(
         pp.define_text(n, v);
     }
     pp.run_file(file);
+    // Past a limit the output is truncated anyway; parsing it would only add errors.
+    if pp.includes > MAX_INCLUDES || pp.expanded > MAX_EXPANSION_TOKENS {
+        pp.out.clear();
+        pp.expansions.clear();
+    }
     Preprocessed {
         tokens: pp.out,
         diagnostics: pp.diags,
@@ -556,6 +576,26 @@ impl Pp<'_> {
             );
             return;
         };
+        self.includes += 1;
+        if self.depth == 0 {
+            self.outer_include = Some(dspan);
+        }
+        if self.includes == MAX_INCLUDES + 1 {
+            let (name, at) = self.sources.presumed(dspan.file, dspan.start);
+            self.diags.push(
+                Diagnostic::error(
+                    "E0014",
+                    self.outer_include.unwrap_or(dspan),
+                    format!("more than {MAX_INCLUDES} `#include`s in one translation unit"),
+                )
+                .with_label("through this include")
+                .with_note(format!("the include past the limit is at {name}:{}", at.line))
+                .with_note("headers that include each other more than once without `#pragma once` or a guard multiply"),
+            );
+        }
+        if self.includes > MAX_INCLUDES {
+            return;
+        }
         if self.depth >= MAX_INCLUDE_DEPTH {
             self.diags.push(
                 Diagnostic::error(
@@ -755,6 +795,24 @@ impl Pp<'_> {
                 }
             };
             let site = span(site_lo, site_hi);
+            self.expanded += body.len();
+            if self.expanded > MAX_EXPANSION_TOKENS {
+                if self.expanded - body.len() <= MAX_EXPANSION_TOKENS {
+                    self.diags.push(
+                        Diagnostic::error(
+                            "E0018",
+                            site,
+                            format!(
+                                "macro expansion produced more than {MAX_EXPANSION_TOKENS} tokens"
+                            ),
+                        )
+                        .with_label(format!("expanding `{name}` here crossed the limit"))
+                        .with_note("a macro that uses another one twice doubles at each level"),
+                    );
+                }
+                // Past the limit nothing more is expanded; the error stands for it.
+                return out;
+            }
             self.expansions.push(Expansion {
                 site,
                 name: name.clone(),
