@@ -1,10 +1,11 @@
 //@ test: run
 //@ dispatch: 2x1x1
 //@ loop-limit: 100000
-// A watchdog against endless loops: each function call may run `--loop-limit` loop iterations
-// (default 2^30) before its thread is stopped with an error that names the loop's file and
-// line; the threads not yet started are skipped, so a dispatch of endless loops ends at once.
-// Pixel 0's 60000 iterations are within the limit; pixel 1 waits for a value nobody writes.
+// A watchdog against endless loops: each dispatch thread may run `--loop-limit` loop iterations
+// (default 2^30; all its loops, calls and shaders together) before it is stopped with an error
+// that names the loop's file and line; the threads not yet started are skipped, so a dispatch
+// of endless loops ends at once. Pixel 0's 60000 iterations are within the limit; pixel 1 waits
+// for a value nobody writes.
 RWStructuredBuffer<uint> Out;
 
 uint WaitFor(uint x) {
@@ -27,4 +28,4 @@ void RG() {
         Out[2] = WaitFor(7);
     }
 }
-//@ expect-run-error: shader fault at DispatchRaysIndex (1, 0, 0): raygeneration shader `RG`: a loop ran more than 100000 iterations in one call: an endless loop?
+//@ expect-run-error: shader fault at DispatchRaysIndex (1, 0, 0): raygeneration shader `RG`: this dispatch thread ran more than 100000 loop iterations (over all its loops, calls and shaders): an endless loop?

@@ -304,6 +304,7 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         wave_call,
     };
 
+    let mut budget = u64::MAX;
     let mut ctx = InvocationCtx {
         host: &HOST,
         resources: std::ptr::null(),
@@ -313,7 +314,7 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         statics: std::ptr::null_mut(),
         groupshared: std::ptr::null_mut(),
         // Constant initializers loop over constant bounds only, however long.
-        loop_limit: u64::MAX,
+        loop_budget: &mut budget,
         dispatch_index: [0; 4],
         dispatch_dims: [0; 4],
     };

@@ -227,10 +227,12 @@ pub struct InvocationCtx {
     pub statics: *mut u8,
     /// The thread group's `groupshared` memory (compute shaders; null elsewhere).
     pub groupshared: *mut u8,
-    /// How many loop iterations one function call may run: generated code counts each call's
-    /// iterations down from it (in a register) and calls [`HostFn::LoopLimit`] at zero, a
-    /// watchdog against endless loops.
-    pub loop_limit: u64,
+    /// The loop iterations the dispatch thread may still run, shared by all its invocations
+    /// (ray generation and every shader its rays run) and calls: generated code loads it at
+    /// function entry, counts down in a register, stores it back around calls that may run
+    /// other code and before returning, and calls [`HostFn::LoopLimit`] at zero — a watchdog
+    /// against endless loops.
+    pub loop_budget: *mut u64,
     /// `DispatchRaysIndex()` of the ray-generation thread this invocation serves (the fourth
     /// word pads), read by generated code without a host call.
     pub dispatch_index: [u32; 4],
@@ -251,8 +253,8 @@ pub mod ctx_offsets {
     pub const STATICS: i32 = offset_of!(InvocationCtx, statics) as i32;
     /// `groupshared`
     pub const GROUPSHARED: i32 = offset_of!(InvocationCtx, groupshared) as i32;
-    /// `loop_limit`
-    pub const LOOP_LIMIT: i32 = offset_of!(InvocationCtx, loop_limit) as i32;
+    /// `loop_budget`
+    pub const LOOP_BUDGET: i32 = offset_of!(InvocationCtx, loop_budget) as i32;
     /// `dispatch_index`
     pub const DISPATCH_INDEX: i32 = offset_of!(InvocationCtx, dispatch_index) as i32;
     /// `dispatch_dims`

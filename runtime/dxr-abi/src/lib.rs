@@ -23,7 +23,7 @@ pub use reflect::*;
 pub use values::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
-pub const ABI_VERSION: u32 = 15;
+pub const ABI_VERSION: u32 = 16;
 
 /// A DXR shader stage, as named by `[shader("…")]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

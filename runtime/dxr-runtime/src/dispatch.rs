@@ -253,6 +253,7 @@ pub(crate) fn run_thread<'a>(
     group: Option<&GroupLink<'a>>,
 ) -> (u32, ThreadState) {
     let thread = RefCell::new(ThreadState::default());
+    let budget = std::cell::Cell::new(shared.loop_limit);
     let inv = Inv {
         group: group.map_or(std::ptr::null(), |g| g as *const GroupLink),
         shared,
@@ -264,6 +265,7 @@ pub(crate) fn run_thread<'a>(
         trace: std::ptr::null_mut(),
         shader: &shared.pipeline.raygen.name,
         callable_depth: 0,
+        budget: budget.as_ptr(),
     };
     let mut ctx = InvocationCtx {
         host: &HOST,
@@ -273,7 +275,7 @@ pub(crate) fn run_thread<'a>(
         depth: 0,
         statics: std::ptr::null_mut(),
         groupshared,
-        loop_limit: inv.shared.loop_limit,
+        loop_budget: inv.budget,
         dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
         dispatch_dims: [
             inv.shared.dims[0],

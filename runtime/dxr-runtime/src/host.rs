@@ -25,6 +25,8 @@ pub(crate) struct Inv<'a> {
     pub(crate) trace: *mut TraceState<'a>,
     pub(crate) shader: &'a str,
     pub(crate) callable_depth: u32,
+    /// The thread's loop budget (`InvocationCtx::loop_budget`), shared by all its invocations.
+    pub(crate) budget: *mut u64,
     /// For a compute thread that runs as a coroutine of its group: how it meets the others at
     /// synchronising barriers (null otherwise).
     pub(crate) group: *const GroupLink<'a>,
@@ -202,7 +204,7 @@ host_fns! {
         let mut t = inv.thread.borrow_mut();
         if t.error.is_none() {
             t.error = Some(format!(
-                "{} shader `{}`: a loop ran more than {} iterations in one call: an endless loop? (the limit is --loop-limit; the threads not yet started were skipped)",
+                "{} shader `{}`: this dispatch thread ran more than {} loop iterations (over all its loops, calls and shaders): an endless loop? (the limit is --loop-limit; the threads not yet started were skipped)",
                 stage_of(ctx),
                 inv.shader,
                 inv.shared.loop_limit

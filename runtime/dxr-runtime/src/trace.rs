@@ -157,6 +157,7 @@ pub(crate) fn invoke<'a>(
         trace,
         shader: &entry.name,
         callable_depth,
+        budget: inv.budget,
     };
     let mut cctx = InvocationCtx {
         host: &HOST,
@@ -166,7 +167,7 @@ pub(crate) fn invoke<'a>(
         depth,
         statics: std::ptr::null_mut(),
         groupshared: std::ptr::null_mut(),
-        loop_limit: inv.shared.loop_limit,
+        loop_budget: inv.budget,
         dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
         dispatch_dims: [
             inv.shared.dims[0],
@@ -392,6 +393,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
             trace: std::ptr::null_mut(),
             shader: inv.shader,
             callable_depth: inv.callable_depth,
+            budget: inv.budget,
         };
         let skip_tri = flags & ray_flags::SKIP_TRIANGLES != 0;
         let skip_box = flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
@@ -636,6 +638,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
         trace: std::ptr::null_mut(),
         shader: inv.shader,
         callable_depth: inv.callable_depth,
+        budget: inv.budget,
     };
     let status = invoke(
         &child_inv,
@@ -747,6 +750,7 @@ host_fns! {
             trace: std::ptr::null_mut(),
             shader: inv.shader,
             callable_depth: inv.callable_depth,
+            budget: inv.budget,
         };
         let decision = match st.any_hit {
             Some(ah) if !st.opaque => match run_any_hit(&inv_t, st, ah, hit, st.depth + 2) {

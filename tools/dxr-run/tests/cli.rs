@@ -798,10 +798,10 @@ fn an_endless_loop_stops_with_its_location() {
     ]);
     assert_eq!(code, 4, "{err}");
     assert!(
-        err.contains("a loop ran more than 100000 iterations"),
+        err.contains("this dispatch thread ran more than 100000 loop iterations"),
         "{err}"
     );
-    assert!(err.contains("endless-loop.hlsl:12:5"), "{err}");
+    assert!(err.contains("endless-loop.hlsl:13:5"), "{err}");
 }
 
 /// Engine trees hold files with a UTF-8 byte-order mark and Latin-1 bytes in comments (DXC

@@ -37,13 +37,42 @@ impl Gen<'_, '_> {
         Ok(())
     }
 
+    /// Stores the register budget back into the thread's counter, before a call that may run
+    /// other code with it or a return.
+    pub(super) fn store_budget(&mut self) {
+        let n = self.b.use_var(self.budget);
+        let bp = self
+            .b
+            .ins()
+            .load(PTR, flags(), self.ctx, ctx_offsets::LOOP_BUDGET);
+        self.b.ins().store(flags(), n, bp, 0);
+    }
+
+    /// Reloads the register budget after such a call.
+    pub(super) fn load_budget(&mut self) {
+        let bp = self
+            .b
+            .ins()
+            .load(PTR, flags(), self.ctx, ctx_offsets::LOOP_BUDGET);
+        let n = self.b.ins().load(types::I64, flags(), bp, 0);
+        self.b.def_var(self.budget, n);
+    }
+
     pub(super) fn host_call(&mut self, h: HostFn, args: &[Value]) -> R<()> {
         let table = self.b.ins().load(PTR, flags(), self.ctx, ctx_offsets::HOST);
         let fptr = self.b.ins().load(PTR, flags(), table, host_fn_offset(h));
         let sig = self.host_sigs[&h];
         let mut all = vec![self.ctx];
         all.extend_from_slice(args);
+        // TraceRay, CallShader and ReportHit run other shaders of this thread.
+        let runs_shaders = matches!(h, HostFn::TraceRay | HostFn::CallShader | HostFn::ReportHit);
+        if runs_shaders {
+            self.store_budget();
+        }
         let call = self.b.ins().call_indirect(sig, fptr, &all);
+        if runs_shaders {
+            self.load_budget();
+        }
         let status = self.b.inst_results(call)[0];
         self.check_status(status);
         Ok(())

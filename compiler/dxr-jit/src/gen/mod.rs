@@ -308,11 +308,10 @@ pub(crate) fn generate(
         limit_exit: None,
         math: symbols.math,
     };
-    // Each call counts its loop iterations down from the context's limit, in a register.
+    // The thread's loop budget, counted down in a register (see `sync_budget`).
     g.budget = g.b.declare_var(types::I64);
-    let limit =
-        g.b.ins()
-            .load(types::I64, flags(), ctx, ctx_offsets::LOOP_LIMIT);
+    let bp = g.b.ins().load(PTR, flags(), ctx, ctx_offsets::LOOP_BUDGET);
+    let limit = g.b.ins().load(types::I64, flags(), bp, 0);
     g.b.def_var(g.budget, limit);
     let compute = entry_point.filter(|e| e.stage == dxr_abi::Stage::Compute);
     for (i, p) in f.params.iter().enumerate() {
@@ -367,7 +366,9 @@ pub(crate) fn generate(
             let Some(fref) = g.funcs.get(&init.0).copied() else {
                 return invariant("static initializer not declared");
             };
+            g.store_budget();
             let call = g.b.ins().call(fref, &[ctx]);
+            g.load_budget();
             let status = g.b.inst_results(call)[0];
             g.check_status(status);
         }
@@ -375,6 +376,7 @@ pub(crate) fn generate(
     g.init_aliases(&f.body);
     g.block(&f.body)?;
     if !g.terminated() {
+        g.store_budget();
         let z = g.b.ins().iconst(types::I32, 0);
         g.b.ins().return_(&[z]);
     }

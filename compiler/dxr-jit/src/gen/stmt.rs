@@ -139,6 +139,7 @@ impl Gen<'_, '_> {
                     };
                     self.store_value(&ty, val, rp, 0)?;
                 }
+                self.store_budget();
                 let z = self.iconst(0);
                 self.b.ins().return_(&[z]);
                 Ok(())
@@ -162,6 +163,7 @@ impl Gen<'_, '_> {
                     g.copy_bytes(rp, 0, sa, so, size);
                     Ok(())
                 })?;
+                self.store_budget();
                 let z = self.iconst(0);
                 self.b.ins().return_(&[z]);
                 Ok(())
@@ -421,7 +423,9 @@ impl Gen<'_, '_> {
             let (site, words) = self.wave_site();
             self.host_call(HostFn::WaveCall, &[site, words])?;
         }
+        self.store_budget();
         let call = self.b.ins().call(fref, &vals);
+        self.load_budget();
         let status = self.b.inst_results(call)[0];
         self.check_status(status);
         if waves {
