@@ -2,6 +2,9 @@
 
 use super::*;
 
+/// The largest array, in bytes.
+pub(crate) const MAX_ARRAY_BYTES: u64 = 1 << 28;
+
 impl<'a> Sema<'a> {
     pub(super) fn declare_items(&mut self, items: &'a [ast::Item], bodies: &mut Vec<Body<'a>>) {
         for item in items {
@@ -539,9 +542,35 @@ impl<'a> Sema<'a> {
                 );
                 return None;
             }
-            ty = ir::Type::Array(Box::new(ty), n);
+            ty = self.sized_array(ty, n, d.name.span)?;
         }
         Some(ty)
+    }
+
+    /// `elem[n]`, or E0204 when it would be larger than [`MAX_ARRAY_BYTES`] (sizes are 32-bit
+    /// byte counts, and nothing that large fits a shader's memory).
+    pub(super) fn sized_array(
+        &mut self,
+        elem: ir::Type,
+        n: u32,
+        span: dxr_diag::Span,
+    ) -> Option<ir::Type> {
+        let bytes = self.module.size_of(&elem) as u64 * n as u64;
+        if bytes > MAX_ARRAY_BYTES {
+            self.error(
+                Diagnostic::error(
+                    "E0204",
+                    span,
+                    format!(
+                        "an array of {n} elements of {} bytes is too large ({bytes} bytes; the limit is 2^28)",
+                        self.module.size_of(&elem)
+                    ),
+                )
+                .with_label("too large"),
+            );
+            return None;
+        }
+        Some(ir::Type::Array(Box::new(elem), n))
     }
 
     pub(super) fn define_global(&mut self, ident: &ast::Ident, g: GlobalName) {
@@ -864,7 +893,13 @@ impl<'a> Sema<'a> {
                     ok = false;
                     break;
                 };
-                ty = ir::Type::Array(Box::new(ty), n);
+                match self.sized_array(ty.clone(), n, p.name.span) {
+                    Some(t) => ty = t,
+                    None => {
+                        ok = false;
+                        break;
+                    }
+                }
             }
             let kind = match p.dir {
                 ast::ParamDir::In => ir::ParamKind::In,

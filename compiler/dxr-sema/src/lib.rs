@@ -246,6 +246,8 @@ struct Sema<'a> {
     prototypes: HashSet<ir::FuncId>,
     signatures: Vec<Signature<'a>>,
     facts: Vec<FunctionFacts>,
+    /// Where facts of the scratch function that sizes unsized arrays go (discarded).
+    scratch_facts: FunctionFacts,
     next_slot: u32,
     /// Constants being expanded, to catch `static const int a = a;`.
     expanding: Vec<usize>,
@@ -330,6 +332,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         prototypes: HashSet::new(),
         signatures: Vec::new(),
         facts: Vec::new(),
+        scratch_facts: FunctionFacts::default(),
         next_slot: 0,
         expanding: Vec::new(),
         implicit_globals: Vec::new(),
@@ -390,6 +393,16 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
 }
 
 impl<'a> Sema<'a> {
+    /// The facts of the function being lowered (a sink for the scratch function that only
+    /// sizes an unsized array's initializer).
+    pub(crate) fn facts_of(&mut self, id: ir::FuncId) -> &mut FunctionFacts {
+        if (id.0 as usize) < self.facts.len() {
+            &mut self.facts[id.0 as usize]
+        } else {
+            &mut self.scratch_facts
+        }
+    }
+
     fn error(&mut self, d: Diagnostic) {
         self.diags.push(d);
     }

@@ -848,12 +848,26 @@ impl Sema<'_> {
         init: &ast::Expr,
     ) {
         {
-            let leaves = leaves(&self.module, cx, place.clone(), ty);
-            let total: usize = leaves.iter().map(|(_, t)| scalar_count(t) as usize).sum();
+            // Counted from the type first: the leaves below are one place per element.
+            let total = total_scalars(&self.module, ty);
             if scalars.iter().any(|s| s.is_none()) {
                 return;
             }
-            if scalars.len() != total {
+            if total > MAX_INIT_SCALARS {
+                self.error(
+                    Diagnostic::error(
+                        "E0233",
+                        init.span,
+                        format!(
+                            "`{}` has {total} values to initialize; an initializer list may set at most 2^20 (a table that large belongs in a buffer)",
+                            self.type_str(ty)
+                        ),
+                    )
+                    .with_label("too many values"),
+                );
+                return;
+            }
+            if scalars.len() as u64 != total {
                 self.error(
                     Diagnostic::error(
                         "E0233",
@@ -869,6 +883,7 @@ impl Sema<'_> {
                 );
                 return;
             }
+            let leaves = leaves(&self.module, cx, place.clone(), ty);
             let mut it = scalars.into_iter().flatten();
             for (leaf, lty) in leaves {
                 let n = scalar_count(&lty);
@@ -1174,6 +1189,22 @@ fn scalars_in(m: &ir::Module, t: &Type) -> usize {
 }
 
 /// Scalars in a scalar, vector or matrix.
+/// The most scalars an initializer list may set (each becomes IR).
+const MAX_INIT_SCALARS: u64 = 1 << 20;
+
+/// The scalars in a value of type `t` (arrays and structs included), saturating.
+fn total_scalars(m: &ir::Module, t: &Type) -> u64 {
+    match t {
+        Type::Struct(s) => m
+            .struct_def(*s)
+            .fields
+            .iter()
+            .fold(0u64, |a, (_, ft)| a.saturating_add(total_scalars(m, ft))),
+        Type::Array(elem, n) => total_scalars(m, elem).saturating_mul(*n as u64),
+        t => scalar_count(t) as u64,
+    }
+}
+
 fn scalar_count(t: &Type) -> u8 {
     match t {
         Type::Matrix(_, r, c) => r * c,

@@ -592,7 +592,7 @@ impl Sema<'_> {
                 }
             }
         }
-        self.facts[cx.id.0 as usize].calls.push((fid, name.span));
+        self.facts_of(cx.id).calls.push((fid, name.span));
         if sig.ret == Type::Void {
             cx.emit(ir::Stmt::Call(fid, out_args, None), span);
             Val::Void

@@ -13,9 +13,7 @@ impl Sema<'_> {
     ) -> Val {
         use Intrinsic as I;
         let info = intrinsic.info();
-        self.facts[cx.id.0 as usize]
-            .intrinsics
-            .push((intrinsic, name.span));
+        self.facts_of(cx.id).intrinsics.push((intrinsic, name.span));
         match intrinsic {
             I::DispatchRaysIndex
             | I::DispatchRaysDimensions
@@ -162,7 +160,7 @@ impl Sema<'_> {
                     }
                 }
                 let result = cx.temp(Type::BOOL);
-                self.facts[cx.id.0 as usize]
+                self.facts_of(cx.id)
                     .report_hits
                     .push((attr_type, args[2].span));
                 cx.emit(
@@ -355,7 +353,7 @@ impl Sema<'_> {
             );
             return Val::Poison;
         };
-        self.facts[cx.id.0 as usize]
+        self.facts_of(cx.id)
             .intrinsics
             .push((Intrinsic::RayQuery, m.span));
         let Some((handle, _)) = self.use_value(cx, recv, span) else {

@@ -528,7 +528,7 @@ impl Sema<'_> {
                 let place = ir::Place::root(ir::PlaceRoot::Global(g));
                 if let ir::GlobalKind::GroupShared { .. } = self.module.global(g).kind {
                     // Thread-group memory is a row of the stage table: compute only.
-                    self.facts[cx.id.0 as usize]
+                    self.facts_of(cx.id)
                         .intrinsics
                         .push((dxr_abi::Intrinsic::Groupshared, id.span));
                 }
