@@ -1,0 +1,159 @@
+//! A short, deterministic mutation smoke test: every `.hlsl` case, cut, spliced and corrupted
+//! in fixed ways, goes through `check` (preprocess, parse, sema, stage checks) and, for those
+//! that still compile, through code generation. Whatever the input, the compiler returns
+//! diagnostics or a library; a panic fails the test with the mutated source's recipe.
+//! (Fuzzing proper runs for hours with `cargo fuzz`; this keeps a floor in every `cargo test`.)
+
+use std::path::Path;
+
+/// xorshift64*, so the mutations are the same on every run.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+const FRAGMENTS: &[&str] = &[
+    "(",
+    ")",
+    "{",
+    "}",
+    "[",
+    "]",
+    ";",
+    ",",
+    "<",
+    ">",
+    "#define X X X\n",
+    "#if 1\n",
+    "#endif\n",
+    "\"",
+    "'",
+    "/*",
+    "*/",
+    "\\\n",
+    "0x",
+    "1e40",
+    "-2147483648",
+    "4294967296",
+    "float4x4",
+    "RWTexture2D<float4>",
+    "TraceRay(",
+    "[shader(\"miss\")]",
+    "struct S { S s; };",
+    "::",
+    ".x",
+    "uint3(",
+    "?",
+    ":",
+    "= =",
+    "return",
+    "static",
+    "groupshared",
+    "\u{feff}",
+    "\0",
+    "é",
+];
+
+fn mutate(src: &str, rng: &mut Rng) -> (String, String) {
+    let chars: Vec<char> = src.chars().collect();
+    let n = chars.len();
+    let a = rng.below(n);
+    let b = (a + 1 + rng.below(64)).min(n);
+    let s: String;
+    let what;
+    match rng.below(5) {
+        0 => {
+            s = chars[..a].iter().chain(&chars[b..]).collect();
+            what = format!("delete chars {a}..{b}");
+        }
+        1 => {
+            let frag = FRAGMENTS[rng.below(FRAGMENTS.len())];
+            s = chars[..a].iter().collect::<String>()
+                + frag
+                + &chars[a..].iter().collect::<String>();
+            what = format!("insert {frag:?} at {a}");
+        }
+        2 => {
+            let piece: String = chars[a..b].iter().collect();
+            let at = rng.below(n);
+            s = chars[..at].iter().collect::<String>()
+                + &piece
+                + &chars[at..].iter().collect::<String>();
+            what = format!("copy chars {a}..{b} to {at}");
+        }
+        3 => {
+            s = chars[..a].iter().collect();
+            what = format!("truncate at {a}");
+        }
+        _ => {
+            let mut c = chars.clone();
+            let k = rng.below(n);
+            c.swap(a, k.min(n.saturating_sub(1)));
+            s = c.into_iter().collect();
+            what = format!("swap chars {a} and {k}");
+        }
+    }
+    (s, what)
+}
+
+#[test]
+fn mutated_cases_never_panic() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["syntax", "sema", "stage", "run", "ir"] {
+        files.extend(hlsl_tests::collect(&root.join(dir)));
+    }
+    files.sort();
+    // `DXR_MUTATIONS=N` (default 4 per case) and `DXR_MUTATION_SEED` for longer local runs.
+    let per: usize = std::env::var("DXR_MUTATIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(4);
+    let seed: u64 = std::env::var("DXR_MUTATION_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0x5EED_0F_D1_5EA5E);
+    let mut rng = Rng(seed | 1);
+    let (mut checked, mut compiled) = (0, 0);
+    let mut failures = Vec::new();
+    for f in &files {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
+        if text.is_empty() {
+            continue;
+        }
+        for _ in 0..per {
+            let (src, what) = mutate(&text, &mut rng);
+            let outcome = std::panic::catch_unwind(|| {
+                let mut sources = dxr_diag::SourceMap::new();
+                let file = sources.add("mutated.hlsl", src.clone());
+                let opts = dxr_compiler::Options::default();
+                dxr_compiler::compile(&mut sources, file, &opts).is_ok()
+            });
+            checked += 1;
+            match outcome {
+                Ok(true) => compiled += 1,
+                Ok(false) => {}
+                Err(_) => failures.push(format!("{}: {what}", f.display())),
+            }
+        }
+    }
+    println!(
+        "mutation smoke: {checked} mutated inputs, {compiled} still compiled, {} panics",
+        failures.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "the compiler panicked on:\n{}",
+        failures.join("\n")
+    );
+}
