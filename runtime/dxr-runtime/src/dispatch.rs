@@ -111,6 +111,8 @@ pub struct DispatchStats {
 pub(crate) const WORKER_STACK: usize = 64 << 20;
 
 /// The largest grid DXR allows (width × height × depth).
+/// The most worker threads a dispatch starts.
+pub const MAX_WORKERS: usize = 1024;
 pub(crate) const MAX_GRID: u64 = 1 << 30;
 
 /// D3D12_CS_DISPATCH_MAX_THREAD_GROUPS_PER_DIMENSION.
@@ -499,6 +501,12 @@ pub fn dispatch(
                 .unwrap_or(1)
         })
         .max(1);
+    if threads > MAX_WORKERS {
+        return Err(RuntimeError::Pipeline(format!(
+            "{threads} worker threads requested; at most {MAX_WORKERS} (each reserves a {} MiB stack)",
+            WORKER_STACK >> 20
+        )));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .stack_size(WORKER_STACK)

@@ -103,7 +103,7 @@ pub struct Rendered {
 /// Compiles, builds the scene, binds everything and dispatches.
 pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let (lib, sources) = compile_run_with(run, opts.opt_level, opts.math)?;
-    let warnings = render_diagnostics(&sources, &lib.warnings);
+    let mut warnings = render_diagnostics(&sources, &lib.warnings);
     let desc = pipeline_desc(run, &lib)?;
     let pipeline =
         Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(RunError::Runtime)?;
@@ -133,6 +133,17 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         depth as u64 * numthreads[2] as u64,
     ];
     let threads_total = grid.iter().product::<u64>();
+    // A thread index past the grid selects nothing: say so rather than print nothing.
+    for (flag, at) in [("--printf-at", opts.print_filter), ("--trace", opts.trace)] {
+        if let Some(i) = at {
+            if (0..3).any(|k| i[k] as u64 >= grid[k]) {
+                warnings.push_str(&format!(
+                    "warning: {flag} {},{},{} is outside the {}×{}×{} dispatch grid: nothing is selected\n",
+                    i[0], i[1], i[2], grid[0], grid[1], grid[2]
+                ));
+            }
+        }
+    }
     // DXR's limit, checked before anything is sized by the grid (the runtime checks it too).
     if !compute && threads_total > 1 << 30 {
         return Err(RunError::RunFile(format!(

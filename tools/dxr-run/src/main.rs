@@ -254,9 +254,9 @@ struct RenderArgs {
     /// Override the dispatch height.
     #[arg(long)]
     height: Option<u32>,
-    /// Worker threads (default: one per core).
-    #[arg(long)]
-    threads: Option<usize>,
+    /// Worker threads, 1 to 1024 (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    threads: Option<u16>,
     /// Print the time of each phase.
     #[arg(long)]
     timings: bool,
@@ -402,7 +402,7 @@ fn render(a: RenderArgs) -> i32 {
         let opts = RenderOptions {
             width,
             height,
-            threads,
+            threads: threads.map(usize::from),
             opt_level: if no_opt {
                 OptLevel::None
             } else {

@@ -1158,3 +1158,32 @@ fn absurd_sizes_are_errors_not_aborts() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("`lots` is not a size"), "{err}");
 }
+
+/// Usage errors are exit 2 with a message: a worker count outside 1..=1024 (100000 threads
+/// used to start, each with a 64 MiB stack); a `--printf-at`/`--trace` index outside the grid is
+/// a warning that nothing is selected.
+#[test]
+fn usage_errors_and_index_warnings() {
+    for n in ["0", "5000"] {
+        let (code, _, err) = dxr_run(&["render", "samples/pinhole", "--threads", n]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("is not in 1..=1024"), "{err}");
+    }
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "--width",
+        "16",
+        "--height",
+        "16",
+        "--printf-at",
+        "5000,3",
+        "-o",
+        temp("warn.png").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: --printf-at 5000,3,0 is outside the 16×16×1 dispatch grid: nothing is selected"),
+        "{err}"
+    );
+}
