@@ -56,7 +56,10 @@ impl DiagFormat {
 enum Command {
     /// Compile a shader, build the scene, dispatch, and write the output texture as PNG.
     Render(RenderArgs),
-    /// Compile and report diagnostics without running. Exit 0 when clean, 1 on errors.
+    /// Compile and report diagnostics without running. Exit codes: 0 clean (warnings allowed),
+    /// 1 errors (or warnings with -WX), 2 usage errors, 3 a file that cannot be read. DXC's
+    /// one-dash spellings are accepted: -HV 2021 (= --hlsl-version), -WX (= --werror), -T, -E,
+    /// -I, -D.
     Check {
         /// Shader files.
         #[arg(required = true)]

@@ -1187,3 +1187,38 @@ fn usage_errors_and_index_warnings() {
         "{err}"
     );
 }
+
+/// `check --help` says what its exit codes mean and how DXC's one-dash options are spelled;
+/// a sample rendered without `-o` writes into the ignored `out/`, not into `samples/`.
+#[test]
+fn help_and_default_outputs_serve_newcomers() {
+    let (code, out, _) = dxr_run(&["check", "--help"]);
+    assert_eq!(code, 0);
+    for s in [
+        "Exit codes: 0 clean",
+        "2 usage errors",
+        "3 a file that cannot be read",
+        "-HV 2021",
+        "-WX",
+    ] {
+        assert!(out.contains(s), "`{s}` missing from:\n{out}");
+    }
+    let before: Vec<_> = std::fs::read_dir(workspace().join("samples/pinhole"))
+        .unwrap()
+        .collect();
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/pinhole",
+        "--width",
+        "8",
+        "--height",
+        "8",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let after: Vec<_> = std::fs::read_dir(workspace().join("samples/pinhole"))
+        .unwrap()
+        .collect();
+    assert_eq!(before.len(), after.len(), "nothing new in samples/pinhole");
+    assert!(workspace().join("out/pinhole.png").is_file());
+}
