@@ -120,7 +120,7 @@ fn mutated_cases_never_panic() {
     let seed: u64 = std::env::var("DXR_MUTATION_SEED")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(0x5EED_0F_D1_5EA5E);
+        .unwrap_or(0x0005_EED0_FD15_EA5E);
     let mut rng = Rng(seed | 1);
     let (mut checked, mut compiled) = (0, 0);
     let mut failures = Vec::new();
