@@ -124,6 +124,9 @@ pub struct TriangleBlas {
     /// vertices: the walk reads triangles in leaf order from one array.
     leaf_index: Vec<u32>,
     leaf_triangles: Vec<[Vec3A; 3]>,
+    /// Triangles with a NaN or infinite coordinate (inactive), and degenerate ones.
+    nonfinite: u32,
+    degenerate: u32,
     /// Time the BVH build took.
     pub build_time: Duration,
 }
@@ -152,6 +155,7 @@ impl TriangleBlas {
         let mut triangles = Vec::with_capacity(mesh.indices.len());
         let mut active = Vec::new();
         let mut tris = Vec::new();
+        let (mut nonfinite, mut degenerate) = (0u32, 0u32);
         for (i, idx) in mesh.indices.iter().enumerate() {
             let mut v = [Vec3A::ZERO; 3];
             for (k, &ix) in idx.iter().enumerate() {
@@ -180,7 +184,11 @@ impl TriangleBlas {
                     value,
                 });
             }
-            if !inactive && finite && !is_degenerate(&v) {
+            if inactive || !finite {
+                nonfinite += 1;
+            } else if is_degenerate(&v) {
+                degenerate += 1;
+            } else {
                 active.push(i as u32);
                 tris.push(Triangle {
                     v0: v[0],
@@ -212,6 +220,8 @@ impl TriangleBlas {
             triangles,
             leaf_index,
             leaf_triangles,
+            nonfinite,
+            degenerate,
             build_time: start.elapsed(),
         })
     }
@@ -250,6 +260,11 @@ impl TriangleBlas {
     /// The triangle test this structure uses.
     pub fn test(&self) -> TriangleTest {
         self.test
+    }
+
+    /// How many triangles no ray can hit: `(with a NaN or infinite coordinate, degenerate)`.
+    pub fn unhittable(&self) -> (u32, u32) {
+        (self.nonfinite, self.degenerate)
     }
 }
 

@@ -40,17 +40,70 @@ pub fn load_full(path: &Path) -> Result<(TriangleMesh, MeshAttributes), String> 
     }
 }
 
+/// The first line of an OBJ file that tobj rejects, for its error (tobj names no line): a
+/// `v`/`vn`/`vt` line whose numbers do not parse, or an `f` line with a malformed or
+/// out-of-range vertex reference.
+fn locate_obj_error(text: &str) -> Option<String> {
+    let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let Some(kind) = words.next() else { continue };
+        let rest: Vec<&str> = words.collect();
+        let at = |why: &str| Some(format!("line {}: `{}`: {why}", i + 1, line.trim()));
+        let floats =
+            |min: usize| rest.len() >= min && rest.iter().all(|w| w.parse::<f32>().is_ok());
+        match kind {
+            "v" if !floats(3) => return at("a vertex needs 3 numbers"),
+            "vt" if !floats(1) => return at("a texture coordinate needs numbers"),
+            "vn" if !floats(3) => return at("a normal needs 3 numbers"),
+            "v" => nv += 1,
+            "vt" => nt += 1,
+            "vn" => nn += 1,
+            "f" => {
+                if rest.len() < 3 {
+                    return at("a face needs at least 3 vertices");
+                }
+                for r in &rest {
+                    let parts: Vec<&str> = r.split('/').collect();
+                    for (k, (p, count)) in parts.iter().zip([nv, nt, nn]).enumerate() {
+                        if p.is_empty() && k > 0 {
+                            continue;
+                        }
+                        let Ok(ix) = p.parse::<i64>() else {
+                            return at(&format!("`{r}` is not a vertex reference"));
+                        };
+                        let resolved = if ix < 0 { count + ix + 1 } else { ix };
+                        if ix == 0 || resolved < 1 || resolved > count {
+                            return at(&format!(
+                                "`{r}` refers past the {count} {} defined above it",
+                                ["vertices", "texture coordinates", "normals"][k]
+                            ));
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
 fn obj(mut r: Box<dyn BufRead>, dir: &Path) -> Result<(TriangleMesh, MeshAttributes), String> {
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ..Default::default()
     };
+    let mut text = String::new();
+    r.read_to_string(&mut text).map_err(|e| e.to_string())?;
     // A missing or broken .mtl file is not an error: the default material stands in.
-    let (models, materials) = tobj::load_obj_buf(&mut r, &opts, |p| {
+    let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &opts, |p| {
         Ok(tobj::load_mtl(dir.join(p)).unwrap_or_default())
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| match locate_obj_error(&text) {
+        Some(at) => format!("{at} ({e})"),
+        None => e.to_string(),
+    })?;
     let materials = materials.unwrap_or_default();
     let mut mesh = TriangleMesh::default();
     let mut normals = Vec::new();

@@ -216,6 +216,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         scene_accel_with(run, &build)?
     };
     let bounds = accel.tlas().bounds();
+    warnings.push_str(&scene_warnings(accel.tlas(), empty));
     let bvh_time = t_bvh.elapsed();
     let scene = run.spec.scene.clone().unwrap_or_default();
     let accel_name = scene
@@ -488,4 +489,57 @@ pub(super) fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
     let dist = radius / half.sin().max(1e-6);
     cam.look_at = center.to_array();
     cam.position = (center + dir.normalize() * dist).to_array();
+}
+
+/// What in a scene no ray can hit, counted once per bottom-level structure: triangles with
+/// NaN or infinite coordinates (inactive), degenerate triangles, geometries without a
+/// primitive, and a scene with nothing to hit at all (which renders silently as the miss
+/// shader otherwise).
+fn scene_warnings(tlas: &dxr_scene::Tlas, empty_by_design: bool) -> String {
+    let mut seen = std::collections::HashSet::new();
+    let (mut nonfinite, mut degenerate, mut empty_geometries, mut hittable) = (0u64, 0u64, 0, 0u64);
+    for inst in &tlas.instances {
+        let Some(blas) = &inst.desc.blas else {
+            continue;
+        };
+        let first = seen.insert(Arc::as_ptr(blas));
+        for g in &blas.geometries {
+            match &g.geometry {
+                dxr_scene::Geometry::Triangles(t) => {
+                    let (n, d) = t.unhittable();
+                    let active = t.len() as u64 - n as u64 - d as u64;
+                    hittable += active;
+                    if first {
+                        nonfinite += n as u64;
+                        degenerate += d as u64;
+                        empty_geometries += (t.is_empty()) as u32;
+                    }
+                }
+                dxr_scene::Geometry::Aabbs(_) => hittable += 1,
+            }
+        }
+    }
+    let mut out = String::new();
+    if nonfinite > 0 {
+        out += &format!(
+            "warning: scene: {nonfinite} triangle{} with a NaN or infinite coordinate (inactive: never hit)\n",
+            if nonfinite == 1 { "" } else { "s" }
+        );
+    }
+    if degenerate > 0 {
+        out += &format!(
+            "warning: scene: {degenerate} degenerate triangle{} (collinear vertices: never hit)\n",
+            if degenerate == 1 { "" } else { "s" }
+        );
+    }
+    if empty_geometries > 0 {
+        out += &format!(
+            "warning: scene: {empty_geometries} geometr{} without triangles\n",
+            if empty_geometries == 1 { "y" } else { "ies" }
+        );
+    }
+    if hittable == 0 && !empty_by_design {
+        out += "warning: scene: nothing a ray can hit (every ray runs the miss shader)\n";
+    }
+    out
 }

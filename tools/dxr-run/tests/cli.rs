@@ -1222,3 +1222,61 @@ fn help_and_default_outputs_serve_newcomers() {
     assert_eq!(before.len(), after.len(), "nothing new in samples/pinhole");
     assert!(workspace().join("out/pinhole.png").is_file());
 }
+
+/// Scene files: a malformed OBJ names its line (tobj names none); triangles no ray can hit
+/// (NaN coordinates, collinear vertices) and a scene with nothing to hit are warned about
+/// with counts instead of rendering silently as nothing.
+#[test]
+fn scene_file_errors_and_warnings() {
+    let render = |obj: &str, text: &str| {
+        let path = temp(obj);
+        std::fs::write(&path, text).unwrap();
+        let set = format!("scene.file={:?}", path.display().to_string());
+        dxr_run(&[
+            "render",
+            "samples/lambert",
+            "--set",
+            &set,
+            "--width",
+            "8",
+            "--height",
+            "8",
+            "-o",
+            temp("scene.png").to_str().unwrap(),
+        ])
+    };
+    let (code, _, err) = render("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 zz\nf 1 2 3\n");
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("bad.obj: line 3: `v 0 1 zz`: a vertex needs 3 numbers"),
+        "{err}"
+    );
+    let (code, _, err) = render("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("line 4: `f 1 2 9`: `9` refers past the 3 vertices defined above it"),
+        "{err}"
+    );
+    let (code, _, err) = render(
+        "nan.obj",
+        "v 0 0 1\nv 1 0 1\nv nan 1 1\nv 0 1 1\nf 1 2 3\nf 1 2 4\nf 1 1 2\n",
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(
+            "warning: scene: 1 triangle with a NaN or infinite coordinate (inactive: never hit)"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains("warning: scene: 1 degenerate triangle (collinear vertices: never hit)"),
+        "{err}"
+    );
+    assert!(!err.contains("nothing a ray can hit"), "{err}");
+    let (code, _, err) = render("flat.obj", "v 0 0 1\nv 1 0 1\nv 2 0 1\nf 1 2 3\n");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: scene: nothing a ray can hit (every ray runs the miss shader)"),
+        "{err}"
+    );
+}
