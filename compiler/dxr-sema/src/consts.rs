@@ -3,6 +3,23 @@
 use super::*;
 
 impl<'a> Sema<'a> {
+    /// DXC's check: an integer `/` or `%` whose divisor is the constant 0 is an error (at run
+    /// time D3D defines it as 0xFFFFFFFF, but a constant one is a mistake).
+    pub(super) fn check_constant_divisor(&mut self, result: &ir::Type, divisor: &ast::Expr) {
+        if !result.scalar_kind().is_some_and(|k| k.is_integer()) {
+            return;
+        }
+        let before = self.diags.len();
+        let v = self.const_i64(divisor);
+        self.diags.truncate(before);
+        if v == Some(0) {
+            self.error(
+                Diagnostic::error("E0254", divisor.span, "integer division by zero")
+                    .with_label("this divisor is the constant 0"),
+            );
+        }
+    }
+
     /// Evaluates a constant integer expression (array sizes, enum values, template arguments).
     pub(super) fn const_u32(&mut self, e: &ast::Expr) -> Option<u32> {
         let v = self.const_i64(e)?;

@@ -753,6 +753,30 @@ fn check(
 }
 
 fn reflect(path: &std::path::Path, include: Vec<PathBuf>, define: &[String]) -> i32 {
+    // A run file or sample folder: its shader, with the run file's defines and include dirs.
+    if path.is_dir() || path.extension().is_some_and(|e| e == "toml") {
+        let run = match dxr_driver::load(path) {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("{e}");
+                return e.exit_code();
+            }
+        };
+        return match dxr_driver::compile_run(&run, OptLevel::None) {
+            Ok((lib, _)) => {
+                let name = run.shader_path.display().to_string();
+                println!(
+                    "{:#}",
+                    dxr_driver::report::reflection_json(&name, &lib.reflection)
+                );
+                0
+            }
+            Err(e) => {
+                eprint!("{e}");
+                e.exit_code()
+            }
+        };
+    }
     let text = match dxr_driver::read_source(path) {
         Ok(t) => t,
         Err(e) => {

@@ -1280,3 +1280,16 @@ fn scene_file_errors_and_warnings() {
         "{err}"
     );
 }
+
+/// `reflect` takes a run file or a sample folder like `check` and `render` do.
+#[test]
+fn reflect_takes_run_files_and_folders() {
+    for p in ["samples/pinhole", "samples/lambert/dragon.toml"] {
+        let (code, out, err) = dxr_run(&["reflect", p]);
+        assert_eq!(code, 0, "{p}: {err}");
+        assert!(
+            out.contains("\"entry_points\"") && out.contains("\"bindings\""),
+            "{out}"
+        );
+    }
+}

@@ -285,6 +285,8 @@ impl Sema<'_> {
                 self.short_circuit(cx, *op == ast::BinOp::LogAnd, a, b, e.span)
             }
             K::Binary(op, a, b) => {
+                let divisor: Option<&ast::Expr> =
+                    matches!(op, ast::BinOp::Div | ast::BinOp::Rem).then_some(&**b);
                 let va = self.expr(cx, a);
                 if let Some(v) =
                     self.struct_operator(cx, &va, op.symbol(), std::slice::from_ref(b), e.span)
@@ -295,7 +297,12 @@ impl Sema<'_> {
                     return Val::Poison;
                 };
                 match self.binary(cx, binop(*op), a, b, e.span) {
-                    Some((id, ty)) => Val::Value(id, ty),
+                    Some((id, ty)) => {
+                        if let Some(d) = divisor {
+                            self.check_constant_divisor(&ty, d);
+                        }
+                        Val::Value(id, ty)
+                    }
                     None => Val::Poison,
                 }
             }
