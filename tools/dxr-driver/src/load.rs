@@ -80,6 +80,22 @@ impl Run {
             .source
             .parse()
             .map_err(|e| RunError::RunFile(format!("run file: {e}")))?;
+        // `--set camera.vfov=20` on a file without a [camera]: start from the default camera,
+        // so one field can change without restating the others.
+        if sets.iter().any(|s| s.trim_start().starts_with("camera."))
+            && !table.contains_key("camera")
+        {
+            let c = default_camera();
+            let arr = |v: [f32; 3]| {
+                toml::Value::Array(v.iter().map(|x| toml::Value::Float(*x as f64)).collect())
+            };
+            let mut cam = toml::Table::new();
+            cam.insert("position".into(), arr(c.position));
+            cam.insert("look_at".into(), arr(c.look_at));
+            cam.insert("up".into(), arr(c.up));
+            cam.insert("vfov".into(), toml::Value::Float(c.vfov as f64));
+            table.insert("camera".into(), toml::Value::Table(cam));
+        }
         for s in sets {
             let (key, value) = s
                 .split_once('=')

@@ -416,11 +416,16 @@ fn render(a: RenderArgs) -> i32 {
             buffer_counts: buffer
                 .iter()
                 .map(|b| {
-                    b.split_once('=')
-                        .and_then(|(n, c)| Some((n.to_string(), c.trim().parse().ok()?)))
-                        .ok_or_else(|| {
-                            RunError::RunFile(format!("--buffer {b}: expected NAME=COUNT"))
-                        })
+                    let (n, c) = b.split_once('=').ok_or_else(|| {
+                        RunError::Usage(format!("--buffer {b}: expected NAME=COUNT"))
+                    })?;
+                    let count = c.trim().parse::<u32>().map_err(|_| {
+                        RunError::Usage(format!(
+                            "--buffer {b}: the count must be a whole number from 0 to {}",
+                            u32::MAX
+                        ))
+                    })?;
+                    Ok((n.to_string(), count))
                 })
                 .collect::<Result<_, _>>()?,
             print_limit: Some(printf_limit),

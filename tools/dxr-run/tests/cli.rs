@@ -1293,3 +1293,31 @@ fn reflect_takes_run_files_and_folders() {
         );
     }
 }
+
+/// `--buffer` counts past 32 bits are usage errors naming the range; `--set camera.*` on a run
+/// without a camera starts from the default camera (it failed with "missing field `position`").
+#[test]
+fn buffer_counts_and_camera_sets() {
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "hlsl-tests/run/printf.hlsl",
+        "--dispatch",
+        "1",
+        "--buffer",
+        "Out=99999999999",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("the count must be a whole number from 0 to 4294967295"),
+        "{err}"
+    );
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "hlsl-tests/run/printf.hlsl",
+        "--dispatch",
+        "2x2",
+        "--set",
+        "camera.vfov=20",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
