@@ -11,6 +11,9 @@ void CS() {
 //               ^ error[E0254]: integer division by zero
     Out[1] = Out[2] % kZero;
 //                    ^^^^^ error[E0254]: integer division by zero
-    Out[3] = (int)(1.0 / 0.0);
+    int q = Out[6];
+    q /= 0;
+//       ^ error[E0254]: integer division by zero
+    Out[3] = (int)(1.0 / 0.0) + q;
     Out[4] = 5 / Out[5];
 }

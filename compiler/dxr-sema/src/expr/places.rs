@@ -238,6 +238,13 @@ impl Sema<'_> {
             }
         }
         let target = self.expr(cx, lhs);
+        // `x /= 0` and `x %= 0` on an integer target: the same check as for `/` and `%`.
+        if matches!(op, Some(ir::BinaryOp::Div | ir::BinaryOp::Rem)) {
+            if let Val::Place(_, t) | Val::Value(_, t) = &target {
+                let t = t.clone();
+                self.check_constant_divisor(&t, rhs);
+            }
+        }
         if let Val::View(..) = target {
             let _ = self.expr(cx, rhs);
             self.error(
