@@ -56,24 +56,8 @@ pub struct ShearedRay {
 impl ShearedRay {
     /// Prepares `origin + t·dir`. `dir` must not be zero.
     pub fn new(origin: Vec3A, dir: Vec3A) -> ShearedRay {
-        let ad = dir.abs();
-        let kz = if ad.x > ad.y {
-            if ad.x > ad.z {
-                0
-            } else {
-                2
-            }
-        } else if ad.y > ad.z {
-            1
-        } else {
-            2
-        };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        // Keep the projected winding independent of the direction's sign along kz.
-        if dir[kz] < 0.0 {
-            std::mem::swap(&mut kx, &mut ky);
-        }
+        let d = dir.to_array();
+        let [kx, ky, kz] = shear_axes(d.map(f64::from));
         ShearedRay {
             origin,
             dir,
@@ -114,9 +98,33 @@ impl ShearedRay {
             (b[kx] - sx * b[kz], b[ky] - sy * b[kz]),
             (c[kx] - sx * c[kz], c[ky] - sy * c[kz]),
         ];
-        let (u, vv, w, det) = edge_functions(p)?;
+        let (u, vv, w, det) = edge_functions(p.map(|(x, y)| (x as f64, y as f64)))?;
         let t_scaled = u * (sz * a[kz]) as f64 + vv * (sz * b[kz]) as f64 + w * (sz * c[kz]) as f64;
         finish(vv, w, det, t_scaled, tmin, tmax)
+    }
+}
+
+/// The watertight test's axes `[kx, ky, kz]` for direction `d`: `kz` the dominant axis, `kx`,
+/// `ky` the next two, swapped when `d[kz] < 0` so the projected winding does not depend on the
+/// direction's sign along `kz`.
+fn shear_axes(d: [f64; 3]) -> [usize; 3] {
+    let ad = d.map(f64::abs);
+    let kz = if ad[0] > ad[1] {
+        if ad[0] > ad[2] {
+            0
+        } else {
+            2
+        }
+    } else if ad[1] > ad[2] {
+        1
+    } else {
+        2
+    };
+    let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
+    if d[kz] < 0.0 {
+        [ky, kx, kz]
+    } else {
+        [kx, ky, kz]
     }
 }
 
@@ -127,18 +135,19 @@ impl ShearedRay {
 /// shared edge or vertex goes to exactly one of the triangles a manifold mesh has around it, the
 /// same one whatever the winding.
 #[inline]
-fn edge_functions(p: [(f32, f32); 3]) -> Option<(f64, f64, f64, f64)> {
+fn edge_functions(p: [(f64, f64); 3]) -> Option<(f64, f64, f64, f64)> {
     let [(ax, ay), (bx, by), (cx, cy)] = p;
     // E(q, p) = qx·py − qy·px is the edge function of edge p → q; moving the ray by δ adds
-    // (qy − py)·δx + (px − qx)·δy.
-    let edge = |qx: f32, qy: f32, px: f32, py: f32| -> (f64, f64) {
-        let e = qx as f64 * py as f64 - qy as f64 * px as f64;
+    // (qy − py)·δx + (px − qx)·δy. For sheared f32 coordinates the products and differences
+    // are exact in f64.
+    let edge = |qx: f64, qy: f64, px: f64, py: f64| -> (f64, f64) {
+        let e = qx * py - qy * px;
         let sign = if e != 0.0 {
             e
         } else if qy != py {
-            (qy - py) as f64
+            qy - py
         } else {
-            (px - qx) as f64
+            px - qx
         };
         (e, sign)
     };
@@ -216,50 +225,11 @@ fn moller_trumbore(o: Vec3A, d: Vec3A, tmin: f32, tmax: f32, v: &[Vec3A; 3]) -> 
 fn reference(o: Vec3A, d: Vec3A, tmin: f32, tmax: f32, v: &[Vec3A; 3]) -> Option<TriHit> {
     let o = DVec3::from(o.to_array().map(f64::from));
     let d = DVec3::from(d.to_array().map(f64::from));
-    let ad = d.abs();
-    let kz = if ad.x > ad.y {
-        if ad.x > ad.z {
-            0
-        } else {
-            2
-        }
-    } else if ad.y > ad.z {
-        1
-    } else {
-        2
-    };
-    let mut kx = (kz + 1) % 3;
-    let mut ky = (kx + 1) % 3;
-    if d[kz] < 0.0 {
-        std::mem::swap(&mut kx, &mut ky);
-    }
+    let [kx, ky, kz] = shear_axes(d.to_array());
     let (sx, sy, sz) = (d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]);
-    let rel: Vec<DVec3> = v
-        .iter()
-        .map(|p| DVec3::from(p.to_array().map(f64::from)) - o)
-        .collect();
+    let rel = v.map(|p| DVec3::from(p.to_array().map(f64::from)) - o);
     let proj = |p: DVec3| (p[kx] - sx * p[kz], p[ky] - sy * p[kz]);
-    let [(ax, ay), (bx, by), (cx, cy)] = [proj(rel[0]), proj(rel[1]), proj(rel[2])];
-    let edge = |qx: f64, qy: f64, px: f64, py: f64| {
-        let e = qx * py - qy * px;
-        if e != 0.0 {
-            (e, e)
-        } else if qy != py {
-            (e, qy - py)
-        } else {
-            (e, px - qx)
-        }
-    };
-    let (u, su) = edge(cx, cy, bx, by);
-    let (vv, sv) = edge(ax, ay, cx, cy);
-    let (w, sw) = edge(bx, by, ax, ay);
-    if (su < 0.0 || sv < 0.0 || sw < 0.0) && (su > 0.0 || sv > 0.0 || sw > 0.0) {
-        return None;
-    }
-    let det = u + vv + w;
-    if det == 0.0 {
-        return None;
-    }
+    let (u, vv, w, det) = edge_functions(rel.map(proj))?;
     let t_scaled = u * sz * rel[0][kz] + vv * sz * rel[1][kz] + w * sz * rel[2][kz];
     finish(vv, w, det, t_scaled, tmin, tmax)
 }

@@ -30,45 +30,56 @@ impl Config {
     }
 }
 
-/// A mesh ready for either walk.
-struct Built {
-    ours: TriangleBlas,
-    obvhs: CwBvh,
-    tris: Vec<[Vec3A; 3]>,
-    build: Duration,
+/// A mesh built for one setting: our structure, or obvhs's for the "before" walk.
+enum Built {
+    Ours(TriangleBlas, Duration),
+    Before {
+        bvh: CwBvh,
+        tris: Vec<[Vec3A; 3]>,
+        build: Duration,
+    },
+}
+
+impl Built {
+    fn build_time(&self) -> Duration {
+        match self {
+            Built::Ours(_, t) | Built::Before { build: t, .. } => *t,
+        }
+    }
 }
 
 fn build(mesh: &TriangleMesh, config: Config) -> Built {
-    let (test, quality) = match config {
-        Config::Before => (TriangleTest::Watertight, BvhQuality::Medium),
-        Config::Ours(t, q) => (t, q),
-    };
     let t0 = Instant::now();
-    let ours = TriangleBlas::build_with(mesh, &BuildOptions { quality, test }).unwrap();
-    let build = t0.elapsed();
-    let tris: Vec<[Vec3A; 3]> = mesh
-        .indices
-        .iter()
-        .map(|t| t.map(|i| Vec3A::from_array(mesh.positions[i as usize])))
-        .collect();
-    let otris: Vec<obvhs::triangle::Triangle> = tris
-        .iter()
-        .map(|v| obvhs::triangle::Triangle {
-            v0: v[0],
-            v1: v[1],
-            v2: v[2],
-        })
-        .collect();
-    let obvhs = obvhs::cwbvh::builder::build_cwbvh_from_tris(
-        &otris,
-        obvhs::BvhBuildParams::medium_build(),
-        &mut Duration::ZERO.clone(),
-    );
-    Built {
-        ours,
-        obvhs,
-        tris,
-        build,
+    match config {
+        Config::Ours(test, quality) => {
+            let ours = TriangleBlas::build_with(mesh, &BuildOptions { quality, test }).unwrap();
+            Built::Ours(ours, t0.elapsed())
+        }
+        Config::Before => {
+            let tris: Vec<[Vec3A; 3]> = mesh
+                .indices
+                .iter()
+                .map(|t| t.map(|i| Vec3A::from_array(mesh.positions[i as usize])))
+                .collect();
+            let otris: Vec<obvhs::triangle::Triangle> = tris
+                .iter()
+                .map(|v| obvhs::triangle::Triangle {
+                    v0: v[0],
+                    v1: v[1],
+                    v2: v[2],
+                })
+                .collect();
+            let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+                &otris,
+                obvhs::BvhBuildParams::medium_build(),
+                &mut Duration::ZERO.clone(),
+            );
+            Built::Before {
+                bvh,
+                tris,
+                build: t0.elapsed(),
+            }
+        }
     }
 }
 
@@ -121,15 +132,15 @@ fn old_test(o: Vec3A, d: Vec3A, tmin: f32, tmax: f32, v: &[Vec3A; 3]) -> Option<
 }
 
 /// Every hit along the ray through obvhs's walk (the extent never shrinks).
-fn before_crossings(b: &Built, r: &RayInput) -> stress::Crossings {
+fn before_crossings(bvh: &CwBvh, tris: &[[Vec3A; 3]], r: &RayInput) -> stress::Crossings {
     let o = Vec3A::from_array(r.origin);
     let d = Vec3A::from_array(r.direction) + Vec3A::ZERO;
     let ray = obvhs::ray::Ray::new(o, d, r.tmin, r.tmax);
-    let mut state = b.obvhs.new_ray_traversal(ray);
+    let mut state = bvh.new_ray_traversal(ray);
     let mut hit = obvhs::ray::RayHit::none();
     let mut c = stress::Crossings::default();
-    while b.obvhs.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
-        let tri = &b.tris[b.obvhs.primitive_indices[id] as usize];
+    while bvh.ray_traverse_dynamic(&mut state, &mut hit, |_, id| {
+        let tri = &tris[bvh.primitive_indices[id] as usize];
         if let Some((_, front)) = old_test(o, d, r.tmin, r.tmax, tri) {
             if front {
                 c.front += 1;
@@ -142,15 +153,15 @@ fn before_crossings(b: &Built, r: &RayInput) -> stress::Crossings {
     c
 }
 
-fn before_closest(b: &Built, r: &RayInput) -> Option<(u32, f32)> {
+fn before_closest(bvh: &CwBvh, tris: &[[Vec3A; 3]], r: &RayInput) -> Option<(u32, f32)> {
     let o = Vec3A::from_array(r.origin);
     let d = Vec3A::from_array(r.direction) + Vec3A::ZERO;
     let ray = obvhs::ray::Ray::new(o, d, r.tmin, r.tmax);
     let mut hit = obvhs::ray::RayHit::none();
     let mut best = None;
-    b.obvhs.ray_traverse(ray, &mut hit, |ray, id| {
-        let p = b.obvhs.primitive_indices[id];
-        match old_test(o, d, r.tmin, ray.tmax, &b.tris[p as usize]) {
+    bvh.ray_traverse(ray, &mut hit, |ray, id| {
+        let p = bvh.primitive_indices[id];
+        match old_test(o, d, r.tmin, ray.tmax, &tris[p as usize]) {
             Some((t, _)) => {
                 best = Some((p, t));
                 t
@@ -161,17 +172,17 @@ fn before_closest(b: &Built, r: &RayInput) -> Option<(u32, f32)> {
     best
 }
 
-fn closest(b: &Built, config: Config, r: &RayInput) -> Option<(u32, f32)> {
-    match config {
-        Config::Before => before_closest(b, r),
-        Config::Ours(..) => b.ours.closest_hit(r).map(|h| (h.primitive, h.t)),
+fn closest(b: &Built, r: &RayInput) -> Option<(u32, f32)> {
+    match b {
+        Built::Before { bvh, tris, .. } => before_closest(bvh, tris, r),
+        Built::Ours(ours, _) => ours.closest_hit(r).map(|h| (h.primitive, h.t)),
     }
 }
 
-fn crossings(b: &Built, config: Config, r: &RayInput) -> stress::Crossings {
-    match config {
-        Config::Before => before_crossings(b, r),
-        Config::Ours(..) => stress::crossings(&b.ours, r),
+fn crossings(b: &Built, r: &RayInput) -> stress::Crossings {
+    match b {
+        Built::Before { bvh, tris, .. } => before_crossings(bvh, tris, r),
+        Built::Ours(ours, _) => stress::crossings(ours, r),
     }
 }
 
@@ -454,11 +465,8 @@ pub fn run(threads: usize, stress_total: usize) {
     ];
     let reference_cfg = Config::Ours(TriangleTest::Reference, BvhQuality::Medium);
     let reference = build(&mesh, reference_cfg);
-    let ref_hits: Vec<Option<(u32, f32)>> = pool.install(|| {
-        rays.par_iter()
-            .map(|r| closest(&reference, reference_cfg, r))
-            .collect()
-    });
+    let ref_hits: Vec<Option<(u32, f32)>> =
+        pool.install(|| rays.par_iter().map(|r| closest(&reference, r)).collect());
     let ref_img: Vec<f32> = ref_hits.iter().map(|h| shade(&mesh, *h)).collect();
 
     let stress_set = stress_rays(stress_total);
@@ -484,10 +492,9 @@ pub fn run(threads: usize, stress_total: usize) {
     let mut times = vec![Vec::new(); configs.len()];
     let mut all_hits: Vec<Vec<Option<(u32, f32)>>> = vec![Vec::new(); configs.len()];
     for _ in 0..11 {
-        for (k, cfg) in configs.iter().enumerate() {
-            let b = &built[k];
+        for (k, b) in built.iter().enumerate() {
             let t0 = Instant::now();
-            all_hits[k] = pool.install(|| rays.par_iter().map(|r| closest(b, *cfg, r)).collect());
+            all_hits[k] = pool.install(|| rays.par_iter().map(|r| closest(b, r)).collect());
             times[k].push(t0.elapsed());
         }
     }
@@ -520,7 +527,7 @@ pub fn run(threads: usize, stress_total: usize) {
                 .map(|chunk| {
                     let mut t = Tally::default();
                     for (scene, hr) in chunk {
-                        t.add(crossings(&stress_built[*scene], cfg, &hr.ray), hr.expect);
+                        t.add(crossings(&stress_built[*scene], &hr.ray), hr.expect);
                     }
                     t
                 })
@@ -532,7 +539,7 @@ pub fn run(threads: usize, stress_total: usize) {
         println!(
             "| {} | {:.1} | {:.1} | {:.3} | {:.1} | {} | {:.5} | {} | {} | {} |",
             cfg.label(),
-            b.build.as_secs_f64() * 1e3,
+            b.build_time().as_secs_f64() * 1e3,
             ns,
             ns / before_ns,
             mismatches as f64 * 1e6 / rays.len() as f64,

@@ -158,11 +158,25 @@ pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
 
 /// Writes a float texture as linear RGBA32F OpenEXR.
 pub fn write_exr(t: &Texture, path: &Path) -> Result<(), RunError> {
-    let img = exr_image(t);
-    atomically(path, |tmp| {
-        img.save_with_format(tmp, image::ImageFormat::OpenExr)
-            .map_err(std::io::Error::other)
-    })
+    let mut o = Outputs::default();
+    o.staged(path, |tmp| {
+        save(&exr_image(t), tmp, image::ImageFormat::OpenExr)
+    })?;
+    o.commit()
+}
+
+fn save<P, C>(
+    img: &image::ImageBuffer<P, C>,
+    tmp: &Path,
+    format: image::ImageFormat,
+) -> std::io::Result<()>
+where
+    P: image::Pixel + image::PixelWithColorType,
+    [P::Subpixel]: image::EncodableLayout,
+    C: std::ops::Deref<Target = [P::Subpixel]>,
+{
+    img.save_with_format(tmp, format)
+        .map_err(std::io::Error::other)
 }
 
 fn exr_image(t: &Texture) -> image::Rgba32FImage {
@@ -214,10 +228,9 @@ pub fn image_kind(path: &Path) -> Result<ImageKind, RunError> {
 
 /// Writes the image in the format the extension names (.png or .exr, any case).
 pub fn write_image(t: &Texture, path: &Path) -> Result<(), RunError> {
-    match image_kind(path)? {
-        ImageKind::Exr => write_exr(t, path),
-        ImageKind::Png => write_png(t, path),
-    }
+    let mut o = Outputs::default();
+    o.image(t, path)?;
+    o.commit()
 }
 
 /// A temporary name beside `path` (same directory, so the rename is atomic).
@@ -238,24 +251,6 @@ fn ensure_parent(path: &Path) -> Result<(), RunError> {
     Ok(())
 }
 
-/// Writes `path` through a temporary file renamed over it at the end: an existing file is
-/// replaced whole or not at all.
-fn atomically(
-    path: &Path,
-    write: impl FnOnce(&Path) -> Result<(), std::io::Error>,
-) -> Result<(), RunError> {
-    ensure_parent(path)?;
-    let tmp = temp_beside(path);
-    if let Err(e) = write(&tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(RunError::Io(path.to_path_buf(), e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        RunError::Io(path.to_path_buf(), e)
-    })
-}
-
 /// A run's output files, written to temporary files and renamed into place together by
 /// [`Outputs::commit`] once everything succeeded; dropped uncommitted, it removes them.
 #[derive(Debug, Default)]
@@ -266,39 +261,34 @@ pub struct Outputs {
 impl Outputs {
     /// Stages an image (its format from the extension).
     pub fn image(&mut self, t: &Texture, path: &Path) -> Result<(), RunError> {
-        let kind = image_kind(path)?;
-        ensure_parent(path)?;
-        let tmp = temp_beside(path);
-        let r = match kind {
-            ImageKind::Png => to_rgba8(t).save_with_format(&tmp, image::ImageFormat::Png),
-            ImageKind::Exr => exr_image(t).save_with_format(&tmp, image::ImageFormat::OpenExr),
-        };
-        self.stage(path, tmp, r.map_err(std::io::Error::other))
+        match image_kind(path)? {
+            ImageKind::Png => self.rgba8(&to_rgba8(t), path),
+            ImageKind::Exr => self.staged(path, |tmp| {
+                save(&exr_image(t), tmp, image::ImageFormat::OpenExr)
+            }),
+        }
     }
 
-    /// Stages an 8-bit RGBA image as PNG (a comparison's difference image).
+    /// Stages an 8-bit RGBA image as PNG (a render, or a comparison's difference image).
     pub fn rgba8(&mut self, img: &image::RgbaImage, path: &Path) -> Result<(), RunError> {
-        ensure_parent(path)?;
-        let tmp = temp_beside(path);
-        let r = img.save_with_format(&tmp, image::ImageFormat::Png);
-        self.stage(path, tmp, r.map_err(std::io::Error::other))
+        self.staged(path, |tmp| save(img, tmp, image::ImageFormat::Png))
     }
 
     /// Stages a buffer dump (see [`write_buffer`]).
     pub fn buffer(&mut self, b: &BufferDump, path: &Path) -> Result<(), RunError> {
-        ensure_parent(path)?;
-        let tmp = temp_beside(path);
-        let r = std::fs::write(&tmp, buffer_bytes(b, path));
-        self.stage(path, tmp, r)
+        self.staged(path, |tmp| std::fs::write(tmp, buffer_bytes(b, path)))
     }
 
-    fn stage(
+    /// Writes a file through `write` to a temporary name beside `path`, renamed at
+    /// [`Outputs::commit`]; a failed write leaves nothing behind.
+    fn staged(
         &mut self,
         path: &Path,
-        tmp: std::path::PathBuf,
-        r: Result<(), std::io::Error>,
+        write: impl FnOnce(&Path) -> std::io::Result<()>,
     ) -> Result<(), RunError> {
-        match r {
+        ensure_parent(path)?;
+        let tmp = temp_beside(path);
+        match write(&tmp) {
             Ok(()) => {
                 self.pending.push((tmp, path.to_path_buf()));
                 Ok(())
@@ -392,8 +382,9 @@ pub fn compare(t: &Texture, golden: &Path, tolerance: u8) -> Result<Comparison, 
 /// Writes a buffer dump: `.json` as structured JSON ([`BufferDump::to_json`]), anything else
 /// as the raw little-endian words.
 pub fn write_buffer(b: &BufferDump, path: &Path) -> Result<(), RunError> {
-    let bytes = buffer_bytes(b, path);
-    atomically(path, |tmp| std::fs::write(tmp, bytes))
+    let mut o = Outputs::default();
+    o.buffer(b, path)?;
+    o.commit()
 }
 
 fn buffer_bytes(b: &BufferDump, path: &Path) -> Vec<u8> {
@@ -410,9 +401,7 @@ fn buffer_bytes(b: &BufferDump, path: &Path) -> Vec<u8> {
 
 /// Writes a texture as an sRGB PNG.
 pub fn write_png(t: &Texture, path: &Path) -> Result<(), RunError> {
-    let img = to_rgba8(t);
-    atomically(path, |tmp| {
-        img.save_with_format(tmp, image::ImageFormat::Png)
-            .map_err(std::io::Error::other)
-    })
+    let mut o = Outputs::default();
+    o.rgba8(&to_rgba8(t), path)?;
+    o.commit()
 }
