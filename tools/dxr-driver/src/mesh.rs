@@ -245,6 +245,30 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
     Ok(mesh)
 }
 
+/// What the gltf crate's own validation assumes before it checks it (gltf-json 1.4 indexes the
+/// accessors with a primitive's POSITION index and panics when it is out of range).
+fn precheck_gltf(bytes: &[u8]) -> Result<(), String> {
+    let Ok(doc) = gltf::Gltf::from_slice_without_validation(bytes) else {
+        return Ok(()); // `import` reports the syntax error
+    };
+    let accessors = doc.document.as_json().accessors.len();
+    for (m, mesh) in doc.document.as_json().meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            for (semantic, index) in &prim.attributes {
+                if index.value() >= accessors {
+                    return Err(format!(
+                        "mesh {m} primitive {p}: the {} attribute names accessor {}, but the \
+                         file has {accessors}",
+                        semantic.to_string(),
+                        index.value()
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// What the gltf crate's readers assume and would panic or loop on: accessor types (indices
 /// unsigned scalars, positions and normals float vec3) and a node forest (each node at most one
 /// parent, roots without one, so the walk ends).
@@ -325,6 +349,8 @@ pub fn load_gltf(
     path: &Path,
     options: &dxr_scene::BuildOptions,
 ) -> Result<(Vec<dxr_scene::Instance>, SceneData), String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    precheck_gltf(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
     let (doc, buffers, _) = gltf::import(path).map_err(|e| format!("{}: {e}", path.display()))?;
     validate_gltf(&doc).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut blases: Vec<Option<std::sync::Arc<dxr_scene::Blas>>> = Vec::new();
