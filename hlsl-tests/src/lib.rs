@@ -478,7 +478,76 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         Ok(r) => r,
         Err(e) => return vec![format!("cannot load {}: {e}", target.display())],
     };
-    let opts = dxr_driver::RenderOptions {
+    let opts = render_options(t);
+    let result = dxr_driver::render(&run, &opts);
+    let mut problems = check_render(t, &result);
+    // The IR interpreter is the JIT's oracle: the same run through it must agree bit for bit.
+    let interpreted = dxr_driver::render(
+        &run,
+        &dxr_driver::RenderOptions {
+            backend: dxr_driver::Backend::Interpreter,
+            ..opts
+        },
+    );
+    problems.extend(compare_runs(&result, &interpreted));
+    problems
+}
+
+/// Where two runs of one case (JIT and interpreter) differ, bit for bit.
+pub fn compare_runs(
+    jit: &Result<dxr_driver::Rendered, dxr_driver::RunError>,
+    interp: &Result<dxr_driver::Rendered, dxr_driver::RunError>,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    match (jit, interp) {
+        (Err(a), Err(b)) => {
+            let (a, b) = (a.to_string(), b.to_string());
+            if a != b {
+                out.push(format!(
+                    "interpreter: the error `{b}` differs from the JIT's `{a}`"
+                ));
+            }
+        }
+        (Ok(_), Err(b)) => out.push(format!("interpreter: failed with `{b}`; the JIT ran")),
+        (Err(a), Ok(_)) => out.push(format!("interpreter: ran; the JIT failed with `{a}`")),
+        (Ok(a), Ok(b)) => {
+            let words = |r: &dxr_driver::Rendered| r.image.as_ref().map(|i| i.data.clone());
+            if let (Some(x), Some(y)) = (words(a), words(b)) {
+                if let Some(i) = x.iter().zip(&y).position(|(p, q)| p != q) {
+                    out.push(format!(
+                        "interpreter: image word {i} is {:#010x}, the JIT's {:#010x}",
+                        y[i], x[i]
+                    ));
+                }
+            }
+            for (x, y) in a.buffers.iter().zip(&b.buffers) {
+                if let Some(i) = x.words.iter().zip(&y.words).position(|(p, q)| p != q) {
+                    out.push(format!(
+                        "interpreter: buffer `{}` word {i} is {:#010x}, the JIT's {:#010x}",
+                        x.name, y.words[i], x.words[i]
+                    ));
+                }
+            }
+            let (pa, pb) = (
+                dxr_driver::print_lines(&a.stats.prints),
+                dxr_driver::print_lines(&b.stats.prints),
+            );
+            if pa != pb {
+                out.push(format!("interpreter: printed {pb:?}, the JIT {pa:?}"));
+            }
+            if a.counters != b.counters {
+                out.push(format!(
+                    "interpreter: counters {:?}, the JIT's {:?}",
+                    b.counters, a.counters
+                ));
+            }
+        }
+    }
+    out
+}
+
+fn render_options(t: &TestFile) -> dxr_driver::RenderOptions {
+    dxr_driver::RenderOptions {
         width: t.size.map(|s| s.0),
         height: t.size.map(|s| s.1),
         threads: t.threads,
@@ -490,8 +559,15 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         loop_limit: t.loop_limit,
         wave_size: t.wave_size,
         ..Default::default()
-    };
-    let r = match dxr_driver::render(&run, &opts) {
+    }
+}
+
+/// Checks a case's expectations against its render.
+fn check_render(
+    t: &TestFile,
+    result: &Result<dxr_driver::Rendered, dxr_driver::RunError>,
+) -> Vec<String> {
+    let r = match result {
         Ok(r) => r,
         Err(e) => {
             let msg = e.to_string();
@@ -502,7 +578,7 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
             };
             if let dxr_driver::RunError::Runtime(dxr_runtime::RuntimeError::Shader {
                 prints, ..
-            }) = &e
+            }) = e
             {
                 check_prints(t, prints, &mut problems);
             }

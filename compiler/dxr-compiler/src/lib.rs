@@ -26,7 +26,7 @@ use dxr_ir as ir;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-pub use dxr_jit::{MathMode, OptLevel};
+pub use dxr_jit::{Backend, MathMode, OptLevel};
 pub use dxr_syntax::{IncludeHandler, NoIncludes};
 
 /// Compilation options.
@@ -49,6 +49,8 @@ pub struct Options {
     pub sixteen_bit_types: bool,
     /// How transcendentals are computed (spec/precision.md).
     pub math: MathMode,
+    /// What runs the entry points: native code, or the IR interpreter (the JIT's oracle).
+    pub backend: Backend,
 }
 
 /// How long each phase took.
@@ -537,6 +539,7 @@ pub fn compile_files_with(
             opt_level: opts.opt_level,
             keep_clif: opts.keep_clif,
             math: opts.math,
+            backend: opts.backend,
         },
     )
     .map_err(|e| {

@@ -41,6 +41,37 @@ pub struct Options {
     pub keep_clif: bool,
     /// How transcendental functions are computed (spec/precision.md).
     pub math: MathMode,
+    /// What runs the entry points.
+    pub backend: Backend,
+}
+
+/// What executes a library's entry points.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Backend {
+    /// Native code from Cranelift.
+    #[default]
+    Jit,
+    /// The IR's reference interpreter (`dxr-interp`): the same ABI and results, much slower;
+    /// the JIT's oracle in tests. Its transcendentals follow `dxc` or `precise`; `fast`
+    /// runs as `dxc`.
+    Interpreter,
+}
+
+impl Backend {
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Jit => "jit",
+            Backend::Interpreter => "interpret",
+        }
+    }
+
+    /// Parses [`Backend::name`].
+    pub fn from_name(s: &str) -> Option<Backend> {
+        [Backend::Jit, Backend::Interpreter]
+            .into_iter()
+            .find(|b| b.name() == s)
+    }
 }
 
 /// How transcendentals are computed (spec/precision.md).
@@ -104,6 +135,9 @@ pub struct CompiledEntry {
 /// Native code for a module. The code stays valid while this value lives.
 pub struct CompiledLibrary {
     module: Option<JITModule>,
+    /// With [`Backend::Interpreter`]: the program the entry trampolines run (dropped after
+    /// the code that points at it).
+    _program: Option<Box<dxr_interp::Program>>,
     /// Entry points in module order.
     pub entries: Vec<CompiledEntry>,
     /// The printed Cranelift IR, when [`Options::keep_clif`] was set.
@@ -141,9 +175,10 @@ fn jit_err(e: impl std::fmt::Display) -> JitError {
 
 type ConstInitFn = unsafe extern "C" fn(*mut dxr_abi::InvocationCtx) -> u32;
 
-/// Runs the constant initializer. It computes from literals and other constants only (sema
-/// checks), so of the host functions it may reach only the math ones; the others refuse.
-fn run_const_init(init: ConstInitFn) -> u32 {
+/// Runs the constant initializer (`init` on a context). It computes from literals and other
+/// constants only (sema checks), so of the host functions it may reach only the math ones;
+/// the others refuse.
+fn run_const_init(init: impl FnOnce(*mut dxr_abi::InvocationCtx) -> u32) -> u32 {
     use dxr_abi::{Fault, HostTable, InvocationCtx, TraceRayArgs};
     const NO: u32 = Fault::StageViolation as u32;
     unsafe extern "C" fn sysval(_: *mut InvocationCtx, _: u32, _: *mut u32) -> u32 {
@@ -318,13 +353,15 @@ fn run_const_init(init: ConstInitFn) -> u32 {
         dispatch_index: [0; 4],
         dispatch_dims: [0; 4],
     };
-    // SAFETY: the function reads and writes only the constant block and its own stack.
-    unsafe { init(&mut ctx) }
+    init(&mut ctx)
 }
 
 /// Compiles every function of `m` and returns its entry points.
 pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitError> {
     let start = Instant::now();
+    if opts.backend == Backend::Interpreter {
+        return interpreted(m, opts, start);
+    }
     let mut flags = settings::builder();
     let opt = match opts.opt_level {
         OptLevel::None => "none",
@@ -467,7 +504,8 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         // SAFETY: `const_init` was generated with `callee_signature` for a function without
         // parameters or result: the context pointer in, a u32 status out, the C convention.
         let init = unsafe { std::mem::transmute::<*const u8, ConstInitFn>(ptr) };
-        let status = run_const_init(init);
+        // SAFETY: the function reads and writes only the constant block and its own stack.
+        let status = run_const_init(|ctx| unsafe { init(ctx) });
         if status != 0 {
             return Err(JitError(format!(
                 "computing the `static const` tables failed with status {status}"
@@ -491,8 +529,134 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         .collect();
     Ok(CompiledLibrary {
         module: Some(module),
+        _program: None,
         entries,
         clif,
+        compile_time: start.elapsed(),
+    })
+}
+
+fn native_module() -> Result<JITModule, JitError> {
+    let mut flags = settings::builder();
+    flags.set("opt_level", "speed").map_err(jit_err)?;
+    flags.set("is_pic", "false").map_err(jit_err)?;
+    flags
+        .set("use_colocated_libcalls", "false")
+        .map_err(jit_err)?;
+    let isa = cranelift_native::builder()
+        .map_err(jit_err)?
+        .finish(settings::Flags::new(flags))
+        .map_err(jit_err)?;
+    Ok(JITModule::new(JITBuilder::with_isa(
+        isa,
+        default_libcall_names(),
+    )))
+}
+
+/// [`Backend::Interpreter`]: the constant block computed by the interpreter, and for each
+/// entry a native trampoline with the `EntryFn` ABI that calls [`dxr_interp::entry_thunk`]
+/// with the program and the entry's index. Both addresses are in the library's own data
+/// object, written once after finalization (no address is embedded in code).
+fn interpreted(
+    m: &ir::Module,
+    opts: &Options,
+    start: Instant,
+) -> Result<CompiledLibrary, JitError> {
+    use cranelift_codegen::ir::{types, AbiParam, InstBuilder, MemFlagsData};
+    let mut program = Box::new(dxr_interp::Program::new(
+        m.clone(),
+        opts.math == MathMode::Precise,
+    ));
+    // SAFETY: the context's host table answers the math functions and refuses the rest.
+    let status = run_const_init(|ctx| unsafe { program.run_const_init(ctx) });
+    if status != 0 {
+        return Err(JitError(format!(
+            "computing the `static const` tables failed with status {status}"
+        )));
+    }
+    let mut module = native_module()?;
+    let data = module
+        .declare_data("$interp", Linkage::Local, true, false)
+        .map_err(jit_err)?;
+    let mut d = cranelift_module::DataDescription::new();
+    d.define_zeroinit(16);
+    d.set_align(16);
+    module.define_data(data, &d).map_err(jit_err)?;
+    let mut thunk_sig = module.make_signature();
+    for t in [types::I64, types::I32, types::I64, types::I64, types::I64] {
+        thunk_sig.params.push(AbiParam::new(t));
+    }
+    thunk_sig.returns.push(AbiParam::new(types::I32));
+    let mut ids = Vec::new();
+    let mut ctx = module.make_context();
+    let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
+    for (i, e) in m.entries.iter().enumerate() {
+        let sig = gen::entry_signature(&module);
+        let id = module
+            .declare_function(&format!("entry{i}_{}", e.name), Linkage::Local, &sig)
+            .map_err(jit_err)?;
+        module.clear_context(&mut ctx);
+        ctx.func.signature = sig;
+        let gv = module.declare_data_in_func(data, &mut ctx.func);
+        let sref = ctx.func.import_signature(thunk_sig.clone());
+        let mut b = cranelift_frontend::FunctionBuilder::new(&mut ctx.func, &mut fctx);
+        let block = b.create_block();
+        b.append_block_params_for_function_params(block);
+        b.switch_to_block(block);
+        let args = b.block_params(block).to_vec();
+        let base = b.ins().symbol_value(types::I64, gv);
+        let fl = MemFlagsData::trusted();
+        let thunk = b.ins().load(types::I64, fl, base, 0);
+        let prog = b.ins().load(types::I64, fl, base, 8);
+        let index = b.ins().iconst(types::I32, i as i64);
+        let call = b
+            .ins()
+            .call_indirect(sref, thunk, &[prog, index, args[0], args[1], args[2]]);
+        let r = b.inst_results(call)[0];
+        b.ins().return_(&[r]);
+        b.seal_all_blocks();
+        b.finalize(module.target_config());
+        module
+            .define_function(id, &mut ctx)
+            .map_err(|e| JitError(format!("{e:?}")))?;
+        ids.push(id);
+    }
+    module.finalize_definitions().map_err(jit_err)?;
+    let (ptr, _) = module.get_finalized_data(data);
+    let thunk: unsafe extern "C" fn(
+        *const dxr_interp::Program,
+        u32,
+        *mut dxr_abi::InvocationCtx,
+        *mut u8,
+        *const u8,
+    ) -> u32 = dxr_interp::entry_thunk;
+    // SAFETY: the data object is 16 writable bytes that only the trampolines read, and the
+    // boxed program outlives them (it is dropped after the module's memory).
+    unsafe {
+        let words = ptr as *mut u64;
+        words.write(thunk as usize as u64);
+        words
+            .add(1)
+            .write(&*program as *const dxr_interp::Program as u64);
+    }
+    let entries = m
+        .entries
+        .iter()
+        .zip(&ids)
+        .map(|(e, id)| CompiledEntry {
+            name: e.name.clone(),
+            stage: e.stage,
+            // SAFETY: the trampoline was generated with `entry_signature`, the `EntryFn` ABI.
+            func: unsafe {
+                std::mem::transmute::<*const u8, EntryFn>(module.get_finalized_function(*id))
+            },
+        })
+        .collect();
+    Ok(CompiledLibrary {
+        module: Some(module),
+        _program: Some(program),
+        entries,
+        clif: Vec::new(),
         compile_time: start.elapsed(),
     })
 }

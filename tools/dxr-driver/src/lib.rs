@@ -17,7 +17,7 @@ pub mod scene_data;
 
 use bind::bind_resources;
 use dxr_abi::BindingKind;
-pub use dxr_compiler::MathMode;
+pub use dxr_compiler::{Backend, MathMode};
 use dxr_compiler::{Library, OptLevel, Options};
 use dxr_diag::{Diagnostic, SourceMap};
 use dxr_runtime::{
@@ -28,9 +28,9 @@ use dxr_scene::TriangleMesh;
 pub use dxr_scene::{BuildOptions, BvhQuality, TriangleTest};
 use glam::Vec3;
 pub use load::{
-    camera_basis, compile_run, compile_run_with, count_line, default_camera, default_scene,
-    embedded_run, inverse_view_projection, load, parse_define, read_source, render_diagnostics,
-    run_math_mode, FsIncludes, Run,
+    camera_basis, compile_run, compile_run_for, compile_run_with, count_line, default_camera,
+    default_scene, embedded_run, inverse_view_projection, load, parse_define, read_source,
+    render_diagnostics, run_math_mode, FsIncludes, Run,
 };
 pub use output::{
     compare, image_kind, srgb_encode, to_rgba8, write_buffer, write_exr, write_image, write_png,

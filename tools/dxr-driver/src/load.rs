@@ -357,6 +357,16 @@ pub fn compile_run_with(
     opt: OptLevel,
     math: Option<MathMode>,
 ) -> Result<(Library, SourceMap), RunError> {
+    compile_run_for(run, opt, math, Backend::Jit)
+}
+
+/// [`compile_run_with`] for a backend (native code or the IR interpreter).
+pub fn compile_run_for(
+    run: &Run,
+    opt: OptLevel,
+    math: Option<MathMode>,
+    backend: Backend,
+) -> Result<(Library, SourceMap), RunError> {
     let math = match math {
         Some(m) => m,
         None => run_math_mode(run)?,
@@ -383,6 +393,7 @@ pub fn compile_run_with(
         library: false,
         sixteen_bit_types: false,
         math,
+        backend,
     };
     let mut includes = FsIncludes {
         dirs: run

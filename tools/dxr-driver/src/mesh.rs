@@ -245,9 +245,19 @@ fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
     Ok(mesh)
 }
 
-/// What the gltf crate's own validation assumes before it checks it (gltf-json 1.4 indexes the
+/// What the gltf crate assumes before it checks it: a GLB length of at least its header, and
+/// accessor indices of primitive attributes in range (gltf-json 1.4's validation indexes the
 /// accessors with a primitive's POSITION index and panics when it is out of range).
 fn precheck_gltf(bytes: &[u8]) -> Result<(), String> {
+    // A GLB header's length must cover the header itself (gltf 1.4 subtracts 12 from it).
+    if bytes.starts_with(b"glTF") && bytes.len() >= 12 {
+        let length = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
+        if length < 12 {
+            return Err(format!(
+                "the GLB header gives a length of {length} bytes, less than the header's 12"
+            ));
+        }
+    }
     let Ok(doc) = gltf::Gltf::from_slice_without_validation(bytes) else {
         return Ok(()); // `import` reports the syntax error
     };

@@ -37,6 +37,8 @@ pub struct RenderOptions {
     pub intersection: Option<dxr_scene::TriangleTest>,
     /// `--math`: overrides the run file's `math`.
     pub math: Option<MathMode>,
+    /// `--backend`: native code (the default) or the IR interpreter.
+    pub backend: Backend,
     /// Bytes the run may allocate for textures and buffers (`--memory-limit`); `None`: half
     /// the physical memory ([`crate::budget::default_memory_limit`]).
     pub memory_limit: Option<u64>,
@@ -102,7 +104,7 @@ pub struct Rendered {
 
 /// Compiles, builds the scene, binds everything and dispatches.
 pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
-    let (lib, sources) = compile_run_with(run, opts.opt_level, opts.math)?;
+    let (lib, sources) = compile_run_for(run, opts.opt_level, opts.math, opts.backend)?;
     let mut warnings = render_diagnostics(&sources, &lib.warnings);
     let desc = pipeline_desc(run, &lib)?;
     let pipeline =

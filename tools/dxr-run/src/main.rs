@@ -55,7 +55,7 @@ impl DiagFormat {
 #[derive(Subcommand)]
 enum Command {
     /// Compile a shader, build the scene, dispatch, and write the output texture as PNG.
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Compile and report diagnostics without running. Exit codes: 0 clean (warnings allowed),
     /// 1 errors (or warnings with -WX), 2 usage errors, 3 a file that cannot be read. DXC's
     /// one-dash spellings are accepted: -HV 2021 (= --hlsl-version), -WX (= --werror), -T, -E,
@@ -137,7 +137,7 @@ fn dxc_args() -> Vec<String> {
 fn main() -> ExitCode {
     let cli = Cli::parse_from(dxc_args());
     let code = match cli.command {
-        Command::Render(a) => render(a),
+        Command::Render(a) => render(*a),
         Command::Check {
             files,
             include,
@@ -322,6 +322,11 @@ struct RenderArgs {
     /// file's `math`.
     #[arg(long, value_name = "MODE", value_parser = ["dxc", "precise", "fast"])]
     math: Option<String>,
+    /// What runs the shaders: jit (native code, the default) or interpret (the IR's reference
+    /// interpreter: the same results bit for bit, many times slower; a second opinion when a
+    /// result looks wrong).
+    #[arg(long, value_name = "BACKEND", value_parser = ["jit", "interpret"], default_value = "jit")]
+    backend: String,
     /// Memory the run may allocate for its texture and buffers, as bytes or with a K, M or G
     /// suffix (default: half the physical memory); larger requests are an error naming them.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -396,6 +401,7 @@ fn render(a: RenderArgs) -> i32 {
         bvh,
         intersection,
         math,
+        backend,
         memory_limit,
     } = a;
     let mut mismatch = false;
@@ -445,6 +451,7 @@ fn render(a: RenderArgs) -> i32 {
                 .as_deref()
                 .and_then(dxr_driver::TriangleTest::from_name),
             math: math.as_deref().and_then(dxr_driver::MathMode::from_name),
+            backend: dxr_driver::Backend::from_name(&backend).unwrap_or_default(),
             memory_limit,
         };
         let launch_only = opts.dispatch.is_some();

@@ -405,8 +405,15 @@ impl Gen<'_, '_> {
                             self.zero_bytes(tmp, 0, size);
                         }
                     } else if copy_in {
-                        let (sa, so, _, _) = self.address(place)?;
-                        self.copy_bytes(tmp, 0, sa, so, size);
+                        // An element past the end of an array reads as zeros.
+                        let (sa, so, sv, _) = self.address(place)?;
+                        if sv.is_some() {
+                            self.zero_bytes(tmp, 0, size);
+                        }
+                        self.guarded(sv, |g| {
+                            g.copy_bytes(tmp, 0, sa, so, size);
+                            Ok(())
+                        })?;
                     } else {
                         self.zero_bytes(tmp, 0, size);
                     }
@@ -438,9 +445,13 @@ impl Gen<'_, '_> {
                 let v = self.load_value(&ty, tmp, 0)?;
                 self.write(&place, v)?;
             } else {
-                let (da, doff, _, _) = self.address(&place)?;
+                // Written back only to an element inside its array (out of range: dropped).
+                let (da, doff, dv, _) = self.address(&place)?;
                 let size = self.m.size_of(&ty);
-                self.copy_bytes(da, doff, tmp, 0, size);
+                self.guarded(dv, |g| {
+                    g.copy_bytes(da, doff, tmp, 0, size);
+                    Ok(())
+                })?;
             }
         }
         if let (Some(l), Some(s)) = (result, ret_slot) {
