@@ -511,17 +511,38 @@ pub fn compare_runs(
         (Ok(_), Err(b)) => out.push(format!("interpreter: failed with `{b}`; the JIT ran")),
         (Err(a), Ok(_)) => out.push(format!("interpreter: ran; the JIT failed with `{a}`")),
         (Ok(a), Ok(b)) => {
-            let words = |r: &dxr_driver::Rendered| r.image.as_ref().map(|i| i.data.clone());
-            if let (Some(x), Some(y)) = (words(a), words(b)) {
-                if let Some(i) = x.iter().zip(&y).position(|(p, q)| p != q) {
+            // Words agree when equal, or both NaN where the word is a float: D3D leaves NaN
+            // payloads and signs undefined (spec/precision.md), and they differ between
+            // hardware paths.
+            let same = |float: bool, p: u32, q: u32| {
+                p == q || float && f32::from_bits(p).is_nan() && f32::from_bits(q).is_nan()
+            };
+            if let (Some(x), Some(y)) = (&a.image, &b.image) {
+                let float = x.texel.scalar == dxr_abi::ElemScalar::Float;
+                if let Some(i) = x
+                    .data
+                    .iter()
+                    .zip(&y.data)
+                    .position(|(p, q)| !same(float, *p, *q))
+                {
                     out.push(format!(
                         "interpreter: image word {i} is {:#010x}, the JIT's {:#010x}",
-                        y[i], x[i]
+                        y.data[i], x.data[i]
                     ));
                 }
             }
             for (x, y) in a.buffers.iter().zip(&b.buffers) {
-                if let Some(i) = x.words.iter().zip(&y.words).position(|(p, q)| p != q) {
+                let kinds = x.shape.word_kinds();
+                let float = |i: usize| {
+                    kinds.is_empty() || kinds[i % kinds.len()] == dxr_abi::ElemScalar::Float
+                };
+                if let Some(i) = x
+                    .words
+                    .iter()
+                    .zip(&y.words)
+                    .enumerate()
+                    .position(|(i, (p, q))| !same(float(i), *p, *q))
+                {
                     out.push(format!(
                         "interpreter: buffer `{}` word {i} is {:#010x}, the JIT's {:#010x}",
                         x.name, y.words[i], x.words[i]
@@ -546,7 +567,8 @@ pub fn compare_runs(
     out
 }
 
-fn render_options(t: &TestFile) -> dxr_driver::RenderOptions {
+/// The render options a case asks for (`//@ dispatch:`, `//@ buffer:`, …).
+pub fn render_options(t: &TestFile) -> dxr_driver::RenderOptions {
     dxr_driver::RenderOptions {
         width: t.size.map(|s| s.0),
         height: t.size.map(|s| s.1),

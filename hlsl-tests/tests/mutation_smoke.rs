@@ -157,3 +157,76 @@ fn mutated_cases_never_panic() {
         failures.join("\n")
     );
 }
+
+/// The run cases, mutated the same way: every mutant that still compiles runs through the JIT
+/// and through the IR interpreter (one thread, a small loop budget), and the two must agree
+/// bit for bit — buffers, image, printf lines, counters, or the same error.
+#[test]
+fn mutated_run_cases_agree_with_the_interpreter() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let files = hlsl_tests::collect(&root.join("run"));
+    let per: usize = std::env::var("DXR_MUTATIONS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(4);
+    let seed: u64 = std::env::var("DXR_MUTATION_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0x0D1F_F0D1_FF0D_1FF5);
+    let mut rng = Rng(seed | 1);
+    let (mut tried, mut ran) = (0, 0);
+    let mut failures = Vec::new();
+    for f in &files {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
+        let Ok(t) = hlsl_tests::parse_test(f, &text) else {
+            continue;
+        };
+        if t.render.is_some() {
+            continue; // the case renders another file
+        }
+        let Ok(run) = dxr_driver::load(f) else {
+            continue;
+        };
+        let opts = dxr_driver::RenderOptions {
+            threads: Some(1),
+            loop_limit: Some(100_000),
+            ..hlsl_tests::render_options(&hlsl_tests::TestFile {
+                path: f.clone(),
+                ..t
+            })
+        };
+        for _ in 0..per {
+            let (src, what) = mutate(&text, &mut rng);
+            let mut mutant = run.clone();
+            mutant.shader_text = src;
+            tried += 1;
+            let jit = dxr_driver::render(&mutant, &opts);
+            if matches!(jit, Err(dxr_driver::RunError::Compile(_))) {
+                continue;
+            }
+            ran += 1;
+            let interp = dxr_driver::render(
+                &mutant,
+                &dxr_driver::RenderOptions {
+                    backend: dxr_driver::Backend::Interpreter,
+                    ..opts.clone()
+                },
+            );
+            let problems = hlsl_tests::compare_runs(&jit, &interp);
+            if !problems.is_empty() {
+                failures.push(format!("{}: {what}: {}", f.display(), problems.join("; ")));
+            }
+        }
+    }
+    println!(
+        "differential smoke: {tried} mutated run cases, {ran} compiled and ran both ways, {} disagreed",
+        failures.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "the JIT and the interpreter disagree on:\n{}",
+        failures.join("\n")
+    );
+}

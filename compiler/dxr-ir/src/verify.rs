@@ -13,7 +13,8 @@
 //!    (an expression, a place step or a statement), once.
 //! 3. **Places type-check.** Each step applies to the type it steps into: a field of a struct,
 //!    an element of an array, buffer, vector or matrix, components or a lane of a vector, a
-//!    texel of a texture, a word of a byte-address buffer, the base of a struct. A resource
+//!    texel of a texture, a word of a byte-address buffer, the base of a struct; components
+//!    are the last step (a swizzle of a swizzle is one selection). A resource
 //!    binding is memory only through an element (its slot is `ResourceSlot`); a resource
 //!    variable (a resource in a local or a struct field) holds its binding slot as a `uint`.
 //! 4. **Expressions type-check.** A literal has its kind's type; the operands of a binary
@@ -463,6 +464,9 @@ impl Verifier<'_> {
                     };
                     if c.iter().any(|l| *l >= n) {
                         self.error(format!("components {c:?} of a {n}-lane value"));
+                    }
+                    if i + 1 != p.path.len() {
+                        self.error("a `Components` step that is not the last".to_string());
                     }
                     Type::vec(k, c.len() as u8)
                 }

@@ -638,7 +638,14 @@ impl Sema<'_> {
             };
             return match base {
                 Val::Place(mut p, _) if n > 1 => {
-                    p.path.push(ir::PlaceElem::Components(pat));
+                    // A swizzle of a swizzle (`v.wwxz.ywzw`) is one selection: a place has at
+                    // most one `Components` step, last.
+                    match p.path.last_mut() {
+                        Some(ir::PlaceElem::Components(prev)) => {
+                            *prev = pat.iter().map(|i| prev[*i as usize]).collect();
+                        }
+                        _ => p.path.push(ir::PlaceElem::Components(pat)),
+                    }
                     Val::Place(p, rty)
                 }
                 // `Out[p].rgb += c`: components of a writable texel are a place.

@@ -1,0 +1,404 @@
+//! Differential testing of the JIT against the IR interpreter on generated programs: random,
+//! well-typed expressions and statements over scalars and vectors of float, int, uint and
+//! bool, fed with the values where lowerings go wrong (NaN, ±∞, ±0, denormals, INT_MIN, −1,
+//! huge shifts), each result written to a buffer. Both backends must agree bit for bit, but
+//! for NaN payloads (undefined in D3D: a NaN equals any NaN, and float bits reach integers
+//! only from inputs).
+//! `DXR_DIFF_PROGRAMS=N` and `DXR_DIFF_SEED=S` for longer local runs.
+
+use std::fmt::Write as _;
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+    fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
+        &xs[self.below(xs.len())]
+    }
+}
+
+/// Input words: bit patterns of special floats and integers.
+const INPUTS: &[u32] = &[
+    0x0000_0000, // +0
+    0x8000_0000, // -0, INT_MIN
+    0x3F80_0000, // 1.0
+    0xBF80_0000, // -1.0
+    0x7F80_0000, // +inf
+    0xFF80_0000, // -inf
+    0x7FC0_0000, // NaN
+    0x0000_0001, // smallest denormal, 1
+    0x807F_FFFF, // negative denormal
+    0x7F7F_FFFF, // FLT_MAX
+    0xFFFF_FFFF, // -1, NaN
+    0x4049_0FDB, // pi
+    0x3F00_0000, // 0.5
+    0x4B00_0001, // 2^23 + 1
+    0x0000_0021, // 33 (shift counts)
+    0x0000_0007, // 7
+    0x7FFF_FFFF, // INT_MAX
+    0x4F80_0000, // 2^32 as float
+    0xC2F6_E979, // -123.456
+    0x3E99_999A, // 0.3
+];
+
+#[derive(Clone, Copy, PartialEq)]
+enum K {
+    F,
+    I,
+    U,
+    B,
+}
+
+impl K {
+    fn name(self, n: u8) -> String {
+        let s = match self {
+            K::F => "float",
+            K::I => "int",
+            K::U => "uint",
+            K::B => "bool",
+        };
+        if n == 1 {
+            s.into()
+        } else {
+            format!("{s}{n}")
+        }
+    }
+}
+
+struct Gen {
+    r: Rng,
+    locals: Vec<(String, K, u8)>,
+}
+
+impl Gen {
+    fn leaf(&mut self, k: K, n: u8) -> String {
+        // A local of the type, sometimes.
+        let matching: Vec<String> = self
+            .locals
+            .iter()
+            .filter(|(_, lk, ln)| *lk == k && *ln == n)
+            .map(|(name, _, _)| name.clone())
+            .collect();
+        if !matching.is_empty() && self.r.below(3) == 0 {
+            return self.r.pick(&matching).clone();
+        }
+        if n > 1 {
+            let parts: Vec<String> = (0..n).map(|_| self.leaf(k, 1)).collect();
+            return format!("{}({})", k.name(n), parts.join(", "));
+        }
+        let i = self.r.below(INPUTS.len());
+        match (k, self.r.below(5)) {
+            (K::F, 0) => self.r.pick(&["0.25", "-3.5", "1e30", "0.0", "-0.0", "7.0"]).to_string(),
+            (K::I, 0) => self.r.pick(&["-1", "3", "31", "-2147483647", "100"]).to_string(),
+            (K::U, 0) => self.r.pick(&["1u", "32u", "0xFFFFFFFFu", "5u"]).to_string(),
+            (K::B, 0) => self.r.pick(&["true", "false"]).to_string(),
+            (K::F, _) => format!("asfloat(In[{i}])"),
+            (K::I, _) => format!("asint(In[{i}])"),
+            (K::U, _) => format!("In[{i}]"),
+            (K::B, _) => format!("(In[{i}] > {}u)", self.r.below(8)),
+        }
+    }
+
+    fn expr(&mut self, k: K, n: u8, depth: u32) -> String {
+        if depth == 0 || self.r.below(4) == 0 {
+            return self.leaf(k, n);
+        }
+        let d = depth - 1;
+        let t = k.name(n);
+        match k {
+            K::F => match self.r.below(14) {
+                0 => format!("(-({}))", self.expr(k, n, d)),
+                1..=3 => {
+                    let op = self.r.pick(&["+", "-", "*", "/", "%"]);
+                    format!("({} {op} {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                4 => {
+                    let f = self.r.pick(&[
+                        "abs", "floor", "ceil", "trunc", "round", "frac", "sqrt", "rsqrt",
+                        "rcp", "sin", "cos", "exp", "exp2", "log", "log2", "saturate",
+                        "tan", "atan", "sinh", "tanh", "degrees", "radians",
+                    ]);
+                    format!("{f}({})", self.expr(k, n, d))
+                }
+                5 => {
+                    let f = self.r.pick(&["min", "max", "pow", "fmod", "step", "atan2"]);
+                    format!("{f}({}, {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                6 => {
+                    let f = self.r.pick(&["lerp", "mad", "clamp", "smoothstep"]);
+                    format!(
+                        "{f}({}, {}, {})",
+                        self.expr(k, n, d),
+                        self.expr(k, n, d),
+                        self.expr(k, n, d)
+                    )
+                }
+                7 => {
+                    let c = self.expr(K::B, 1, d);
+                    format!("({c} ? {} : {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                8 => {
+                    let from = *self.r.pick(&[K::I, K::U, K::B]);
+                    format!("(({t}){})", self.expr(from, n, d))
+                }
+                9 if n == 1 => {
+                    let m = 2 + self.r.below(3) as u8;
+                    let f = self.r.pick(&["dot", "distance"]);
+                    format!("{f}({}, {})", self.expr(k, m, d), self.expr(k, m, d))
+                }
+                9 => format!("normalize({})", self.expr(k, n, d)),
+                10 if n == 3 => format!("cross({}, {})", self.expr(k, 3, d), self.expr(k, 3, d)),
+                10 if n == 1 => format!("length({})", self.expr(k, 3, d)),
+                11 if n > 1 => {
+                    // A swizzle of a wider vector.
+                    let m = n.max(2) + self.r.below((5 - n.max(2)) as usize) as u8;
+                    let pat: String = (0..n)
+                        .map(|_| ['x', 'y', 'z', 'w'][self.r.below(m as usize)])
+                        .collect();
+                    format!("({}).{pat}", self.expr(k, m, d))
+                }
+                12 => format!("asfloat({})", self.expr(K::U, n, d)),
+                13 => format!("f16tof32({})", self.expr(K::U, n, d)),
+                _ => self.leaf(k, n),
+            },
+            K::I | K::U => match self.r.below(12) {
+                0 => format!("(-({}))", self.expr(k, n, d)),
+                1 => format!("(~{})", self.expr(k, n, d)),
+                2..=4 => {
+                    let op = self.r.pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
+                    format!("({} {op} {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                5 => {
+                    let f = self.r.pick(&["min", "max"]);
+                    format!("{f}({}, {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                6 => {
+                    let f = if k == K::I {
+                        *self.r.pick(&["abs", "sign", "firstbithigh"])
+                    } else {
+                        *self.r.pick(&["countbits", "reversebits", "firstbithigh", "firstbitlow"])
+                    };
+                    if f == "sign" || f == "firstbithigh" && k == K::I {
+                        format!("(({t}){f}({}))", self.expr(k, n, d))
+                    } else {
+                        format!("{f}({})", self.expr(k, n, d))
+                    }
+                }
+                7 => {
+                    let c = self.expr(K::B, 1, d);
+                    format!("({c} ? {} : {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                8 => {
+                    // Float → int saturates, NaN → 0.
+                    let from = *self.r.pick(&[K::F, K::I, K::U, K::B]);
+                    format!("(({t}){})", self.expr(from, n, d))
+                }
+                // Bits of floats only from inputs: a computed NaN's payload and sign are
+                // undefined (D3D), so they must not reach an integer.
+                9 if k == K::U => format!("asuint({})", self.leaf(K::F, n)),
+                9 => format!("asint({})", self.leaf(K::F, n)),
+                10 if k == K::U => format!("f32tof16({})", self.leaf(K::F, n)),
+                10 => format!("clamp({}, -5, 5)", self.expr(k, n, d)),
+                11 if n == 1 => {
+                    let m = 2 + self.r.below(3) as u8;
+                    format!("dot({}, {})", self.expr(k, m, d), self.expr(k, m, d))
+                }
+                _ => self.leaf(k, n),
+            },
+            K::B => match self.r.below(7) {
+                0 => format!("(!{})", self.expr(k, n, d)),
+                1 | 2 => {
+                    let from = *self.r.pick(&[K::F, K::I, K::U]);
+                    let op = self.r.pick(&["<", "<=", ">", ">=", "==", "!="]);
+                    format!("({} {op} {})", self.expr(from, n, d), self.expr(from, n, d))
+                }
+                3 if n == 1 => {
+                    let op = self.r.pick(&["&&", "||"]);
+                    format!("({} {op} {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                4 => {
+                    let f = self.r.pick(&["isnan", "isinf", "isfinite"]);
+                    format!("{f}({})", self.expr(K::F, n, d))
+                }
+                5 if n == 1 => {
+                    let f = self.r.pick(&["any", "all"]);
+                    let m = 1 + self.r.below(4) as u8;
+                    let from = *self.r.pick(&[K::F, K::I, K::B]);
+                    format!("{f}({})", self.expr(from, m, d))
+                }
+                6 => format!("(({t}){})", self.expr(K::F, n, d)),
+                _ => self.leaf(k, n),
+            },
+        }
+    }
+
+    /// A program: locals, statements (assignments, compound assignments, swizzle writes,
+    /// dynamic indexing of a local array, a loop, an if), then every local written out.
+    fn program(&mut self) -> (String, usize) {
+        let mut body = String::new();
+        self.locals.clear();
+        let kinds = [K::F, K::F, K::I, K::U, K::B];
+        for i in 0..6 {
+            let k = *self.r.pick(&kinds);
+            let n = 1 + self.r.below(4) as u8;
+            let e = self.expr(k, n, 4);
+            let name = format!("v{i}");
+            let _ = writeln!(body, "    {} {name} = {e};", k.name(n));
+            self.locals.push((name, k, n));
+        }
+        let _ = writeln!(body, "    float arr[4] = {{ {}, {}, {}, {} }};",
+            self.expr(K::F, 1, 2), self.expr(K::F, 1, 2), self.expr(K::F, 1, 2), self.expr(K::F, 1, 2));
+        for _ in 0..6 {
+            let (name, k, n) = self.r.pick(&self.locals.clone()).clone();
+            match self.r.below(6) {
+                0 if k != K::B => {
+                    let op = if k == K::F {
+                        *self.r.pick(&["+=", "-=", "*=", "/="])
+                    } else {
+                        *self.r.pick(&["+=", "-=", "*=", "&=", "|=", "^=", "<<=", ">>=", "%="])
+                    };
+                    let e = self.expr(k, n, 3);
+                    let _ = writeln!(body, "    {name} {op} {e};");
+                }
+                1 if n > 1 => {
+                    let c = ['x', 'y', 'z', 'w'][self.r.below(n as usize)];
+                    let e = self.expr(k, 1, 3);
+                    let _ = writeln!(body, "    {name}.{c} = {e};");
+                }
+                2 => {
+                    // Dynamic indices, in range or not (out of range: reads 0, writes dropped).
+                    let ix = self.expr(K::U, 1, 2);
+                    let e = self.expr(K::F, 1, 2);
+                    let _ = writeln!(body, "    arr[({ix}) % 6u] = {e};");
+                    let ix = self.expr(K::U, 1, 2);
+                    let _ = writeln!(body, "    arr[0] += arr[({ix}) & 7u];");
+                }
+                3 => {
+                    let c = self.expr(K::B, 1, 3);
+                    let e1 = self.expr(k, n, 3);
+                    let e2 = self.expr(k, n, 3);
+                    let _ = writeln!(body, "    if ({c}) {{ {name} = {e1}; }} else {{ {name} = {e2}; }}");
+                }
+                4 => {
+                    let count = 1 + self.r.below(5);
+                    let e = self.expr(k, n, 2);
+                    let _ = writeln!(
+                        body,
+                        "    for (uint it = 0; it < {count}u; it++) {{ if (arr[it & 3u] > 100.0) break; {name} = {e}; }}"
+                    );
+                }
+                _ => {
+                    let e = self.expr(k, n, 4);
+                    let _ = writeln!(body, "    {name} = {e};");
+                }
+            }
+        }
+        // Every component as bits.
+        let mut w = 0;
+        let mut out = String::new();
+        for (name, k, n) in self.locals.clone() {
+            for c in 0..n {
+                let comp = if n == 1 {
+                    name.clone()
+                } else {
+                    format!("{name}.{}", ['x', 'y', 'z', 'w'][c as usize])
+                };
+                let _ = match k {
+                    K::F => writeln!(out, "    OutF[{w}] = {comp};"),
+                    K::I | K::B => writeln!(out, "    Out[{w}] = (uint){comp};"),
+                    K::U => writeln!(out, "    Out[{w}] = {comp};"),
+                };
+                w += 1;
+            }
+        }
+        for i in 0..4 {
+            let _ = writeln!(out, "    OutF[{w}] = arr[{i}];");
+            w += 1;
+        }
+        let data: Vec<String> = INPUTS.iter().map(|x| x.to_string()).collect();
+        let src = format!(
+            "/*@run\n[buffers.In]\ndata = [{}]\n[buffers.Out]\ncount = {w}\n\
+             [buffers.OutF]\ncount = {w}\n*/\n\
+             RWStructuredBuffer<uint> In;\nRWStructuredBuffer<uint> Out;\n\
+             RWStructuredBuffer<float> OutF;\n\n\
+             [numthreads(1, 1, 1)]\nvoid main() {{\n{body}{out}}}\n",
+            data.join(", ")
+        );
+        (src, w)
+    }
+}
+
+#[test]
+fn generated_programs_agree_with_the_interpreter() {
+    let programs: usize = std::env::var("DXR_DIFF_PROGRAMS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(150);
+    let seed: u64 = std::env::var("DXR_DIFF_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0x00D1_FFE2_E471_A100);
+    let dir = std::env::temp_dir().join(format!("dxr-differential-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let mut g = Gen {
+        r: Rng(seed | 1),
+        locals: Vec::new(),
+    };
+    let (mut ran, mut rejected, mut values) = (0, Vec::new(), 0);
+    let mut failures = Vec::new();
+    for p in 0..programs {
+        let (src, words) = g.program();
+        let path = dir.join(format!("program-{p}.hlsl"));
+        std::fs::write(&path, &src).expect("writable temporary file");
+        let run = dxr_driver::load(&path).expect("a generated run file loads");
+        let opts = dxr_driver::RenderOptions {
+            dispatch: Some([1, 1, 1]),
+            threads: Some(1),
+            ..Default::default()
+        };
+        let jit = dxr_driver::render(&run, &opts);
+        if let Err(dxr_driver::RunError::Compile(msg)) = &jit {
+            rejected.push(format!("program {p}:\n{msg}"));
+            continue;
+        }
+        ran += 1;
+        values += words;
+        let interp = dxr_driver::render(
+            &run,
+            &dxr_driver::RenderOptions {
+                backend: dxr_driver::Backend::Interpreter,
+                ..opts
+            },
+        );
+        let problems = hlsl_tests::compare_runs(&jit, &interp);
+        if !problems.is_empty() {
+            failures.push(format!("{}: {}\n{src}", path.display(), problems.join("; ")));
+        } else {
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+    println!(
+        "differential: {programs} generated programs, {ran} ran both ways ({values} values), \
+         {} rejected by the compiler, {} disagreed",
+        rejected.len(),
+        failures.len()
+    );
+    // The generator writes well-typed HLSL: a rejection is a generator or compiler bug.
+    assert!(
+        rejected.is_empty(),
+        "the compiler rejected generated programs:\n{}",
+        rejected.join("\n")
+    );
+    assert!(
+        failures.is_empty(),
+        "the JIT and the interpreter disagree:\n{}",
+        failures.join("\n")
+    );
+}
