@@ -95,14 +95,39 @@ impl Gen {
         }
         let i = self.r.below(INPUTS.len());
         match (k, self.r.below(5)) {
-            (K::F, 0) => self.r.pick(&["0.25", "-3.5", "1e30", "0.0", "-0.0", "7.0"]).to_string(),
-            (K::I, 0) => self.r.pick(&["-1", "3", "31", "-2147483647", "100"]).to_string(),
+            (K::F, 0) => self
+                .r
+                .pick(&["0.25", "-3.5", "1e30", "0.0", "-0.0", "7.0"])
+                .to_string(),
+            (K::I, 0) => self
+                .r
+                .pick(&["-1", "3", "31", "-2147483647", "100"])
+                .to_string(),
             (K::U, 0) => self.r.pick(&["1u", "32u", "0xFFFFFFFFu", "5u"]).to_string(),
             (K::B, 0) => self.r.pick(&["true", "false"]).to_string(),
             (K::F, _) => format!("asfloat(In[{i}])"),
             (K::I, _) => format!("asint(In[{i}])"),
             (K::U, _) => format!("In[{i}]"),
             (K::B, _) => format!("(In[{i}] > {}u)", self.r.below(8)),
+        }
+    }
+
+    /// An input word of the type (never a constant, never a computed value).
+    fn input(&mut self, k: K, n: u8) -> String {
+        let parts: Vec<String> = (0..n)
+            .map(|_| {
+                let i = self.r.below(INPUTS.len());
+                match k {
+                    K::I => format!("asint(In[{i}])"),
+                    K::F => format!("asfloat(In[{i}])"),
+                    _ => format!("In[{i}]"),
+                }
+            })
+            .collect();
+        if n == 1 {
+            parts[0].clone()
+        } else {
+            format!("{}({})", k.name(n), parts.join(", "))
         }
     }
 
@@ -121,9 +146,9 @@ impl Gen {
                 }
                 4 => {
                     let f = self.r.pick(&[
-                        "abs", "floor", "ceil", "trunc", "round", "frac", "sqrt", "rsqrt",
-                        "rcp", "sin", "cos", "exp", "exp2", "log", "log2", "saturate",
-                        "tan", "atan", "sinh", "tanh", "degrees", "radians",
+                        "abs", "floor", "ceil", "trunc", "round", "frac", "sqrt", "rsqrt", "rcp",
+                        "sin", "cos", "exp", "exp2", "log", "log2", "saturate", "tan", "atan",
+                        "sinh", "tanh", "degrees", "radians",
                     ]);
                     format!("{f}({})", self.expr(k, n, d))
                 }
@@ -172,8 +197,16 @@ impl Gen {
                 0 => format!("(-({}))", self.expr(k, n, d)),
                 1 => format!("(~{})", self.expr(k, n, d)),
                 2..=4 => {
-                    let op = self.r.pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
-                    format!("({} {op} {})", self.expr(k, n, d), self.expr(k, n, d))
+                    let op = *self
+                        .r
+                        .pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
+                    // A divisor reads an input, so it is never the constant 0 (E0254).
+                    let rhs = if op == "/" || op == "%" {
+                        format!("({} + {})", self.expr(k, n, d), self.input(k, n))
+                    } else {
+                        self.expr(k, n, d)
+                    };
+                    format!("({} {op} {rhs})", self.expr(k, n, d))
                 }
                 5 => {
                     let f = self.r.pick(&["min", "max"]);
@@ -183,7 +216,9 @@ impl Gen {
                     let f = if k == K::I {
                         *self.r.pick(&["abs", "sign", "firstbithigh"])
                     } else {
-                        *self.r.pick(&["countbits", "reversebits", "firstbithigh", "firstbitlow"])
+                        *self
+                            .r
+                            .pick(&["countbits", "reversebits", "firstbithigh", "firstbitlow"])
                     };
                     if f == "sign" || f == "firstbithigh" && k == K::I {
                         format!("(({t}){f}({}))", self.expr(k, n, d))
@@ -202,9 +237,9 @@ impl Gen {
                 }
                 // Bits of floats only from inputs: a computed NaN's payload and sign are
                 // undefined (D3D), so they must not reach an integer.
-                9 if k == K::U => format!("asuint({})", self.leaf(K::F, n)),
-                9 => format!("asint({})", self.leaf(K::F, n)),
-                10 if k == K::U => format!("f32tof16({})", self.leaf(K::F, n)),
+                9 if k == K::U => format!("asuint({})", self.input(K::F, n)),
+                9 => format!("asint({})", self.input(K::F, n)),
+                10 if k == K::U => format!("f32tof16({})", self.input(K::F, n)),
                 10 => format!("clamp({}, -5, 5)", self.expr(k, n, d)),
                 11 if n == 1 => {
                     let m = 2 + self.r.below(3) as u8;
@@ -253,8 +288,14 @@ impl Gen {
             let _ = writeln!(body, "    {} {name} = {e};", k.name(n));
             self.locals.push((name, k, n));
         }
-        let _ = writeln!(body, "    float arr[4] = {{ {}, {}, {}, {} }};",
-            self.expr(K::F, 1, 2), self.expr(K::F, 1, 2), self.expr(K::F, 1, 2), self.expr(K::F, 1, 2));
+        let _ = writeln!(
+            body,
+            "    float arr[4] = {{ {}, {}, {}, {} }};",
+            self.expr(K::F, 1, 2),
+            self.expr(K::F, 1, 2),
+            self.expr(K::F, 1, 2),
+            self.expr(K::F, 1, 2)
+        );
         for _ in 0..6 {
             let (name, k, n) = self.r.pick(&self.locals.clone()).clone();
             match self.r.below(6) {
@@ -262,9 +303,15 @@ impl Gen {
                     let op = if k == K::F {
                         *self.r.pick(&["+=", "-=", "*=", "/="])
                     } else {
-                        *self.r.pick(&["+=", "-=", "*=", "&=", "|=", "^=", "<<=", ">>=", "%="])
+                        *self
+                            .r
+                            .pick(&["+=", "-=", "*=", "&=", "|=", "^=", "<<=", ">>=", "%="])
                     };
-                    let e = self.expr(k, n, 3);
+                    let e = if op == "%=" {
+                        format!("({} + {})", self.expr(k, n, 3), self.input(k, n))
+                    } else {
+                        self.expr(k, n, 3)
+                    };
                     let _ = writeln!(body, "    {name} {op} {e};");
                 }
                 1 if n > 1 => {
@@ -284,7 +331,10 @@ impl Gen {
                     let c = self.expr(K::B, 1, 3);
                     let e1 = self.expr(k, n, 3);
                     let e2 = self.expr(k, n, 3);
-                    let _ = writeln!(body, "    if ({c}) {{ {name} = {e1}; }} else {{ {name} = {e2}; }}");
+                    let _ = writeln!(
+                        body,
+                        "    if ({c}) {{ {name} = {e1}; }} else {{ {name} = {e2}; }}"
+                    );
                 }
                 4 => {
                     let count = 1 + self.r.below(5);
@@ -379,7 +429,11 @@ fn generated_programs_agree_with_the_interpreter() {
         );
         let problems = hlsl_tests::compare_runs(&jit, &interp);
         if !problems.is_empty() {
-            failures.push(format!("{}: {}\n{src}", path.display(), problems.join("; ")));
+            failures.push(format!(
+                "{}: {}\n{src}",
+                path.display(),
+                problems.join("; ")
+            ));
         } else {
             let _ = std::fs::remove_file(&path);
         }

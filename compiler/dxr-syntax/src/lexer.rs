@@ -868,6 +868,27 @@ fn drop_vk_attributes(raw: Vec<Spanned>) -> Vec<Spanned> {
     out
 }
 
+/// Whether the tokens after a method name's `<` are template arguments of a call: names,
+/// integers, commas, `::` and nested `<…>` up to the `>` that closes them, then `(`. Looks at
+/// most 64 tokens ahead (template arguments are short).
+fn closes_template_call(rest: &[Spanned]) -> bool {
+    let mut depth = 1i32;
+    for (i, (_, t, _)) in rest.iter().enumerate().take(64) {
+        match t {
+            Tok::Ident(_) | Tok::TypeName(_) | Tok::Int(_) | Tok::Comma => {}
+            Tok::Lt => depth += 1,
+            Tok::Gt | Tok::Shr => {
+                depth -= if matches!(t, Tok::Shr) { 2 } else { 1 };
+                if depth <= 0 {
+                    return depth == 0 && matches!(rest.get(i + 1), Some((_, Tok::LParen, _)));
+                }
+            }
+            _ => return false,
+        }
+    }
+    false
+}
+
 /// Reclassifies type names and splits `>>` in template argument lists (see the module docs).
 pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     let raw = merge_qualified(raw);
@@ -885,7 +906,7 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
     };
     let raw = c_integer_types(raw);
     let raw = relocate_pack_matrix(drop_interpolation_modifiers(drop_vk_attributes(raw)));
-    let mut it = raw.into_iter().peekable();
+    let mut it = raw.into_iter();
     while let Some((l, t, r)) = it.next() {
         match t {
             // `struct [raypayload] P`: the attribute only marks a payload type, which every
@@ -909,13 +930,14 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
             // texels here are 32-bit floats, so they are dropped.
             Tok::Ident(n)
                 if (n == "unorm" || n == "snorm")
-                    && matches!(it.peek(), Some((_, Tok::Ident(t), _)) if is_type(t)) => {}
+                    && matches!(it.as_slice().first(), Some((_, Tok::Ident(t), _)) if is_type(t)) =>
+                {}
             Tok::Ident(n) if is_type(&n) => {
                 // A member or variable may be named like a type (`Vertex Vertex;`, then
                 // `hit.Vertex.Position` and, inside a method, `Vertex.Normal`): a name after
                 // `.` or before `.`, or right after a type name and before what ends a
                 // declarator, is an identifier.
-                let next = it.peek().map(|(_, t, _)| t);
+                let next = it.as_slice().first().map(|(_, t, _)| t);
                 let member =
                     matches!(out.last(), Some((_, Tok::Dot, _))) || matches!(next, Some(Tok::Dot));
                 let declarator = matches!(out.last(), Some((_, Tok::TypeName(_), _)))
@@ -952,10 +974,13 @@ pub fn prepass(raw: Vec<Spanned>) -> Vec<Spanned> {
                 if match out.last() {
                     // A template function's name is never compared, so `<` always opens.
                     Some((_, Tok::Ident(f), _)) if template_fns.contains(f) => true,
+                    // `buf.Load<float4>(…)`, but not `v.zy < float2(…)`: the arguments must
+                    // close with `>` and a call.
                     Some((_, Tok::Ident(_), _)) => {
                         out.len() >= 2
                             && matches!(out[out.len() - 2], (_, Tok::Dot, _))
-                            && matches!(it.peek(), Some((_, Tok::Ident(n), _)) if is_type(n))
+                            && matches!(it.as_slice().first(), Some((_, Tok::Ident(n), _)) if is_type(n))
+                            && closes_template_call(it.as_slice())
                     }
                     _ => false,
                 } =>
