@@ -107,10 +107,12 @@ def main():
     ap.add_argument("--dxr-run", default=os.path.join(here, "../../target/release/dxr-run"))
     ap.add_argument("--list", default=os.path.join(here, "entries.txt"))
     ap.add_argument("--verbose", action="store_true", help="print each file's first error")
+    ap.add_argument("--warnings", action="store_true", help="print every warning")
     args = ap.parse_args()
     args.dxr_run = os.path.abspath(args.dxr_run)
     repos = parse_entries(args.list)
     causes = collections.Counter()
+    warnings = collections.Counter()
     total = [0, 0, 0]
     with tempfile.TemporaryDirectory(prefix="dxr-corpus-") as scratch:
         print(f"{'repository':<44} {'accepted':>9} {'tried':>6} {'panics':>7}")
@@ -137,6 +139,10 @@ def main():
                     code, err = r.returncode, r.stderr
                 except subprocess.TimeoutExpired:
                     code, err = -1, "error: timed out after 60 s"
+                for w in re.findall(r"warning\[(W\d+)\]: ([^\n]*)", err):
+                    warnings[w[0]] += 1
+                    if args.warnings:
+                        print(f"  {entry}: {w[0]}: {w[1]}")
                 if code == 0:
                     ok += 1
                     continue
@@ -155,6 +161,8 @@ def main():
             total[1] += len(entries)
             total[2] += panics
         print(f"{'all':<44} {total[0]:>9} {total[1]:>6} {total[2]:>7}")
+        if warnings:
+            print("\nwarnings: " + ", ".join(f"{w} ×{n}" for w, n in sorted(warnings.items())))
         if causes:
             print("\nfirst errors of the rejected files:")
             for c, n in causes.most_common():

@@ -245,6 +245,7 @@ pub(crate) fn check_module(s: &mut Sema) {
     }
     // After the stage checks: on code with errors the warning would be noise.
     unread_trace_payloads(s);
+    crate::uninit::uninitialized_uses(s);
 }
 
 fn walk_stage(

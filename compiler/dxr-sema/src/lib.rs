@@ -15,6 +15,7 @@ mod names;
 mod stmt;
 mod templates;
 mod types;
+mod uninit;
 
 use dxr_diag::{suggest, Diagnostic, Span};
 use dxr_ir as ir;
@@ -244,6 +245,9 @@ struct Sema<'a> {
     functions: HashMap<String, Vec<ir::FuncId>>,
     /// Functions declared by a prototype whose definition has not been seen.
     prototypes: HashSet<ir::FuncId>,
+    /// Locals declared without an initializer: (function, local, file, offset of the
+    /// declaration), for W0007 (`uninit.rs`).
+    uninit_decls: Vec<(u32, u32, u32, u32)>,
     signatures: Vec<Signature<'a>>,
     facts: Vec<FunctionFacts>,
     /// Where facts of the scratch function that sizes unsized arrays go (discarded).
@@ -330,6 +334,7 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         consts: Vec::new(),
         functions: HashMap::new(),
         prototypes: HashSet::new(),
+        uninit_decls: Vec::new(),
         signatures: Vec::new(),
         facts: Vec::new(),
         scratch_facts: FunctionFacts::default(),

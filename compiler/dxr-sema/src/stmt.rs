@@ -656,7 +656,11 @@ impl Sema<'_> {
                         decl.span,
                     );
                 }
-                None => cx.emit(ir::Stmt::Zero(place), decl.span),
+                None => {
+                    self.uninit_decls
+                        .push((cx.id.0, local.0, decl.span.file.0, decl.span.start));
+                    cx.emit(ir::Stmt::Zero(place), decl.span)
+                }
                 Some(init) => self.initialize(cx, place, &ty, init),
             }
             cx.scopes
