@@ -211,24 +211,66 @@ impl ply::PropertyAccess for Face {
     }
 }
 
+/// A reader that counts the bytes it hands out, for the byte offset of an error in a binary
+/// PLY file (ply-rs counts lines, which a binary payload does not have).
+struct Counting<R> {
+    inner: R,
+    pos: std::rc::Rc<std::cell::Cell<u64>>,
+}
+
+impl<R: BufRead> Read for Counting<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.pos.set(self.pos.get() + n as u64);
+        Ok(n)
+    }
+}
+
+impl<R: BufRead> BufRead for Counting<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        self.inner.fill_buf()
+    }
+    fn consume(&mut self, n: usize) {
+        self.pos.set(self.pos.get() + n as u64);
+        self.inner.consume(n)
+    }
+}
+
 fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
-    let mut r = parser::Reader::new(BufReader::new(r.take(u64::MAX)));
+    let pos = std::rc::Rc::new(std::cell::Cell::new(0u64));
+    let mut r = parser::Reader::new(Counting {
+        inner: BufReader::new(r.take(u64::MAX)),
+        pos: pos.clone(),
+    });
     let vp = parser::Parser::<Vertex>::new();
     let fp = parser::Parser::<Face>::new();
     let header = vp.read_header(&mut r).map_err(|e| e.to_string())?;
+    let binary = header.encoding != ply::Encoding::Ascii;
+    // In a binary payload the error's place is a byte offset, not a line.
+    let located = |e: parser::ParseError| {
+        let msg = e.to_string();
+        if !binary {
+            return msg;
+        }
+        let rest = match msg.split_once(": ") {
+            Some((line, rest)) if line.starts_with("Line ") => rest.to_string(),
+            _ => msg.clone(),
+        };
+        format!("byte {}: {}", pos.get(), rest.replace("\n\t", " "))
+    };
     let mut mesh = TriangleMesh::default();
     for (_, element) in &header.elements {
         match element.name.as_str() {
             "vertex" => {
                 let v = vp
                     .read_payload_for_element(&mut r, element, &header)
-                    .map_err(|e| e.to_string())?;
+                    .map_err(located)?;
                 mesh.positions = v.into_iter().map(|v| v.0).collect();
             }
             "face" => {
                 let f = fp
                     .read_payload_for_element(&mut r, element, &header)
-                    .map_err(|e| e.to_string())?;
+                    .map_err(located)?;
                 for face in f {
                     for k in 1..face.0.len().saturating_sub(1) {
                         mesh.indices.push([face.0[0], face.0[k], face.0[k + 1]]);
