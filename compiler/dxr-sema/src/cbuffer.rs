@@ -196,6 +196,8 @@ impl<'a> Sema<'a> {
         let mut offset = 0u32;
         let mut fields = Vec::new();
         let mut taken: Vec<(u32, u32, String)> = Vec::new();
+        // The first member that ends past the limit.
+        let mut over: Option<Span> = None;
         for CBufferMember {
             name: ident,
             ty,
@@ -272,6 +274,9 @@ impl<'a> Sema<'a> {
                 );
             }
             taken.push((offset, size, ident.name.clone()));
+            if offset as u64 + size as u64 > MAX_CBUFFER_BYTES as u64 && over.is_none() {
+                over = Some(tspan);
+            }
             let g = ir::GlobalId(self.module.globals.len() as u32);
             self.module.globals.push(ir::Global {
                 name: ident.name.clone(),
@@ -287,6 +292,22 @@ impl<'a> Sema<'a> {
             offset += size;
         }
         let end = taken.iter().map(|(o, s, _)| o + s).max().unwrap_or(0);
+        if end > MAX_CBUFFER_BYTES {
+            // D3D12's limit (4096 registers of 16 bytes); it also keeps every field read
+            // through an unbound constant buffer inside the runtime's zero page.
+            let span = over.unwrap_or_default();
+            self.error(
+                Diagnostic::error(
+                    "E0256",
+                    span,
+                    format!(
+                        "constant buffer `{name}` is {end} bytes; a constant buffer holds at \
+                         most {MAX_CBUFFER_BYTES} (4096 registers of 16 bytes)"
+                    ),
+                )
+                .with_label("this member ends past 64 KiB"),
+            );
+        }
         self.module.cbuffers.push(ir::CBuffer {
             name,
             slot,
@@ -344,3 +365,6 @@ impl<'a> Sema<'a> {
         self.next_slot
     }
 }
+
+/// D3D12's largest constant buffer: 4096 registers of 16 bytes.
+pub(crate) const MAX_CBUFFER_BYTES: u32 = 65536;

@@ -313,6 +313,25 @@ impl Sema<'_> {
                     );
                     return None;
                 }
+                // D3D12's limit on a structured buffer's stride; it also keeps every
+                // element read through a null descriptor inside the runtime's zero page.
+                let bytes = self.module.size_of(&elem);
+                if bytes > MAX_STRUCTURED_STRIDE {
+                    self.error(
+                        Diagnostic::error(
+                            "E0255",
+                            t.span,
+                            format!(
+                                "`{}` elements are {bytes} bytes; a structured buffer's stride \
+                                 is at most {MAX_STRUCTURED_STRIDE}",
+                                self.module.type_name(&elem)
+                            ),
+                        )
+                        .with_label("element too large")
+                        .with_note("D3D12 limits StructureByteStride to 2048 bytes"),
+                    );
+                    return None;
+                }
                 return Some(ir::Type::Resource(ir::ResourceType::Buffer {
                     elem: Box::new(elem),
                     // Both stream kinds write (their counter, and Append its elements).
@@ -489,3 +508,6 @@ mod tests {
         assert_eq!(cbuffer_layout(&[f(2), f(3)]), vec![0, 16]);
     }
 }
+
+/// D3D12's largest `StructureByteStride` (D3D12_REQ_MULTI_ELEMENT_STRUCTURE_SIZE_IN_BYTES).
+pub(crate) const MAX_STRUCTURED_STRIDE: u32 = 2048;
