@@ -481,6 +481,9 @@ pub fn cbuffer_layout(members: &[ir::Type]) -> Vec<u32> {
         .collect()
 }
 
+/// D3D12's largest `StructureByteStride` (D3D12_REQ_MULTI_ELEMENT_STRUCTURE_SIZE_IN_BYTES).
+pub(crate) const MAX_STRUCTURED_STRIDE: u32 = 2048;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -508,6 +511,3 @@ mod tests {
         assert_eq!(cbuffer_layout(&[f(2), f(3)]), vec![0, 16]);
     }
 }
-
-/// D3D12's largest `StructureByteStride` (D3D12_REQ_MULTI_ELEMENT_STRUCTURE_SIZE_IN_BYTES).
-pub(crate) const MAX_STRUCTURED_STRIDE: u32 = 2048;
