@@ -52,7 +52,15 @@ impl Program {
             ir::Stmt::Wave { op, .. } => op.needs_lanes(),
             _ => false,
         });
-        let constants = vec![0u64; (module.constants_size as usize).div_ceil(8)];
+        let mut constants = vec![0u64; (module.constants_size as usize).div_ceil(8)];
+        // The tables sema computed; `const_init` computes the rest.
+        for (i, chunk) in module.constant_image.chunks(8).enumerate() {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            if let Some(c) = constants.get_mut(i) {
+                *c = u64::from_le_bytes(w);
+            }
+        }
         Program {
             module,
             constants,
@@ -120,4 +128,57 @@ pub unsafe extern "C" fn entry_thunk(
 ) -> u32 {
     // SAFETY: the caller passes a live program and the runtime's entry arguments.
     unsafe { (*program).run_entry(index as usize, ctx, payload, attributes) }
+}
+
+/// The lanes of a constant expression (literals, conversions, operators, vectors built of
+/// them), each lane's bits as the interpreter holds them (`float` and 32-bit integers in the
+/// low 32 bits, `bool` 0 or 1), or `None` when it reads anything or calls a function. The
+/// same semantics as running it: sema folds `static const` tables with this, so the JIT and
+/// the interpreter find them already computed.
+pub fn eval_const(f: &ir::Function, e: ir::ExprId) -> Option<Vec<u64>> {
+    use ir::ExprKind as K;
+    let x = f.expr(e);
+    let k = x.ty.scalar_kind()?;
+    Some(match &x.kind {
+        K::Literal(l) => vec![match l {
+            ir::Literal::Bool(b) => *b as u64,
+            ir::Literal::Int(i) => *i as u32 as u64,
+            ir::Literal::Uint(u) => *u as u64,
+            ir::Literal::Float(v) => value::fb(*v),
+            ir::Literal::Int64(i) => *i as u64,
+            ir::Literal::Uint64(u) => *u,
+            ir::Literal::Double(d) => value::db(*d),
+        }],
+        K::Convert(a) => {
+            let from = f.expr(*a).ty.scalar_kind()?;
+            eval_const(f, *a)?
+                .into_iter()
+                .map(|l| value::convert(l, from, k))
+                .collect()
+        }
+        K::Unary(op, a) => eval_const(f, *a)?
+            .into_iter()
+            .map(|l| value::unary(*op, k, l))
+            .collect(),
+        K::Binary(op, a, b) => {
+            let ok = f.expr(*a).ty.scalar_kind()?;
+            let (x, y) = (eval_const(f, *a)?, eval_const(f, *b)?);
+            x.iter()
+                .zip(&y)
+                .map(|(p, q)| value::binary(*op, ok, *p, *q))
+                .collect()
+        }
+        K::Compose(parts) => {
+            let mut out = Vec::new();
+            for p in parts {
+                out.extend(eval_const(f, *p)?);
+            }
+            out
+        }
+        K::Splat(a) => {
+            let v = eval_const(f, *a)?;
+            vec![*v.first()?; value::lanes_of(&x.ty) as usize]
+        }
+        _ => return None,
+    })
 }

@@ -1017,6 +1017,10 @@ pub struct Module {
     /// The function that computes the constant block, run once when the library is compiled
     /// (it reads nothing but literals and other constants).
     pub const_init: Option<FuncId>,
+    /// The constant block's contents before `const_init` runs: the tables sema computed
+    /// itself (initializer lists of constants), so a big table is data, not one statement per
+    /// value. At most `constants_size` bytes; the rest starts zeroed.
+    pub constant_image: Vec<u8>,
     /// String literals that code refers to by index (`printf` formats).
     pub strings: Vec<String>,
     /// Bytes of `groupshared` globals per thread group.

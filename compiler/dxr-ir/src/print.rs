@@ -64,6 +64,30 @@ pub fn print_module(m: &Module) -> String {
     if let Some(f) = m.const_init {
         let _ = writeln!(out, "const_init fn{}", f.0);
     }
+    if !m.constant_image.is_empty() {
+        // The values sema computed, as 32-bit words (the first 16).
+        let words: Vec<String> = m
+            .constant_image
+            .chunks(4)
+            .take(16)
+            .map(|c| {
+                let mut w = [0u8; 4];
+                w[..c.len()].copy_from_slice(c);
+                format!("{:08x}", u32::from_le_bytes(w))
+            })
+            .collect();
+        let more = if m.constant_image.len() > 64 {
+            " …"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            out,
+            "constant_image {} bytes: {}{more}",
+            m.constant_image.len(),
+            words.join(" ")
+        );
+    }
     for c in &m.cbuffers {
         let _ = writeln!(out, "cbuffer {} slot {} size {}", c.name, c.slot, c.size);
     }

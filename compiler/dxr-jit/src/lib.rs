@@ -396,7 +396,10 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
             .declare_data("$constants", Linkage::Local, true, false)
             .map_err(jit_err)?;
         let mut d = cranelift_module::DataDescription::new();
-        d.define_zeroinit(m.constants_size as usize);
+        // The tables sema computed, then zeros; `const_init` computes the rest.
+        let mut image = m.constant_image.clone();
+        image.resize(m.constants_size as usize, 0);
+        d.define(image.into_boxed_slice());
         d.set_align(16);
         module.define_data(id, &d).map_err(jit_err)?;
         Some(id)

@@ -72,6 +72,7 @@ impl Sema<'_> {
                 if self.const_statics.contains(g) {
                     // Lowered into the constant initializer first; kept there if it is pure.
                     let (stmts, diags) = (consts.blocks[0].len(), self.diags.len());
+                    let (exprs, locals) = (consts.func.exprs.len(), consts.func.locals.len());
                     self.initialize(&mut consts, place.clone(), ty, init);
                     let errors = self.diags[diags..].iter().any(|d| d.is_error());
                     let pure =
@@ -82,6 +83,22 @@ impl Sema<'_> {
                             .constants_size
                             .next_multiple_of(self.module.align_of(ty));
                         self.module.constants_size = offset + self.module.size_of(ty).max(4);
+                        // Stores of constants only: the values go into the image, and their
+                        // statements and expressions are dropped (a table is data).
+                        if !errors
+                            && fold_into_image(
+                                &mut self.module,
+                                &consts.func,
+                                ty,
+                                offset,
+                                &consts.blocks[0][stmts..],
+                            )
+                        {
+                            consts.blocks[0].truncate(stmts);
+                            consts.func.exprs.truncate(exprs);
+                            consts.func.locals.truncate(locals);
+                            consts.wide_literals.retain(|id, _| (id.0 as usize) < exprs);
+                        }
                         self.module.globals[g.0 as usize].kind = ir::GlobalKind::Constant {
                             offset,
                             ty: ty.clone(),
@@ -1244,6 +1261,76 @@ fn emit_continue(cx: &mut FnCx, span: Span) {
 
 /// Whether an initializer's statements compute constants only: literals, arithmetic, math and
 /// reads of temporaries, of `target` and of globals already in the constant block.
+/// Writes the values of an initializer's statements into the constant image at `base`, if
+/// every statement stores a constant (see [`dxr_interp::eval_const`]) into a leaf reached by
+/// constant steps; returns whether it did (then the statements are not needed).
+fn fold_into_image(
+    m: &mut ir::Module,
+    f: &ir::Function,
+    ty: &Type,
+    base: u32,
+    stmts: &[(ir::Stmt, Span)],
+) -> bool {
+    let mut writes: Vec<(usize, ir::ScalarKind, u64)> = Vec::new();
+    for (s, _) in stmts {
+        let ir::Stmt::Store(p, e) = s else {
+            return false;
+        };
+        let Some(lanes) = dxr_interp::eval_const(f, *e) else {
+            return false;
+        };
+        let mut t = ty.clone();
+        let mut off = 0u32;
+        let mut comps: Option<&[u8]> = None;
+        for step in &p.path {
+            match (step, &t) {
+                (ir::PlaceElem::Field(i), Type::Struct(sid)) => {
+                    off += m.field_offset(*sid, *i);
+                    t = m.struct_def(*sid).fields[*i as usize].1.clone();
+                }
+                (ir::PlaceElem::Base(b), _) => t = Type::Struct(*b),
+                (ir::PlaceElem::Index(ix), _) => {
+                    let Some(&[i]) = dxr_interp::eval_const(f, *ix).as_deref() else {
+                        return false;
+                    };
+                    let (elem, n) = match &t {
+                        Type::Array(e, n) => ((**e).clone(), *n),
+                        Type::Matrix(k, r, c) => (Type::vec(*k, *c), *r as u32),
+                        _ => return false,
+                    };
+                    if i >= n as u64 {
+                        return false;
+                    }
+                    off += i as u32 * m.size_of(&elem);
+                    t = elem;
+                }
+                (ir::PlaceElem::Components(c), Type::Vector(k, _)) => {
+                    comps = Some(c);
+                    t = Type::vec(*k, c.len() as u8);
+                }
+                _ => return false,
+            }
+        }
+        let Some(k) = t.scalar_kind() else {
+            return false;
+        };
+        for (j, l) in lanes.iter().enumerate() {
+            let at = comps.map_or(j as u32, |c| c.get(j).copied().unwrap_or(0) as u32);
+            writes.push(((base + off + at * k.size()) as usize, k, *l));
+        }
+    }
+    let end = m.constants_size as usize;
+    if m.constant_image.len() < end {
+        m.constant_image.resize(end, 0);
+    }
+    for (at, k, bits) in writes {
+        let bytes = bits.to_le_bytes();
+        let n = k.size() as usize;
+        m.constant_image[at..at + n].copy_from_slice(&bytes[..n]);
+    }
+    true
+}
+
 fn constant_stmts(
     m: &ir::Module,
     f: &ir::Function,
