@@ -234,6 +234,7 @@ pub(crate) fn check_module(s: &mut Sema) {
     check_private_memory(s);
     check_hit_group_subobjects(s);
     unread_payload_fields(s);
+    unwritten_payload_fields(s);
     let entries = s.module.entries.clone();
     for e in entries.iter().filter(|e| e.stage == Stage::Intersection) {
         report_hit_types(s, e);
@@ -574,6 +575,114 @@ fn unread_payload_fields(s: &mut Sema) {
     s.diags.extend(warnings);
 }
 
+/// W0008: a payload field something reads but nothing writes — not the ray generation shader
+/// before its TraceRay, not a hit or miss shader, not a helper through `inout`: it reads as 0
+/// here and is undefined on a GPU. A declaration without initializer (`Payload p;`) writes
+/// nothing; `(Payload)0`, an initializer list or a copy writes every field.
+fn unwritten_payload_fields(s: &mut Sema) {
+    if s.diags.iter().any(|d| d.is_error()) {
+        return;
+    }
+    let m = &s.module;
+    let mut payloads: Vec<ir::StructId> = Vec::new();
+    for e in &m.entries {
+        if matches!(e.stage, Stage::AnyHit | Stage::ClosestHit | Stage::Miss) {
+            if let Some(Type::Struct(sid)) = m.function(e.func).params.first().map(|p| &p.ty) {
+                if !payloads.contains(sid) {
+                    payloads.push(*sid);
+                }
+            }
+        }
+    }
+    // Only payloads this module also traces with: a library of hit shaders alone does not
+    // see its callers, which may write every field.
+    let mut traced = HashSet::new();
+    for f in &m.functions {
+        collect_trace_types(&f.body, &mut traced);
+    }
+    payloads.retain(|p| traced.contains(&p.0));
+    if payloads.is_empty() {
+        return;
+    }
+    let decls: HashSet<(u32, u32, u32, u32)> = s.uninit_decls.iter().copied().collect();
+    let (mut read, mut written) = (HashSet::new(), HashSet::new());
+    fn writes(
+        m: &ir::Module,
+        fi: u32,
+        f: &ir::Function,
+        b: &ir::Block,
+        decls: &HashSet<(u32, u32, u32, u32)>,
+        out: &mut HashSet<(u32, u32)>,
+    ) {
+        for (st, span) in b {
+            match st {
+                ir::Stmt::Store(p, _) | ir::Stmt::Copy(p, _) => mark_place(m, f, p, out),
+                ir::Stmt::Zero(p) => {
+                    let decl = match p.root {
+                        ir::PlaceRoot::Local(l) if p.path.is_empty() => {
+                            decls.contains(&(fi, l.0, span.file.0, span.start))
+                        }
+                        _ => false,
+                    };
+                    if !decl {
+                        mark_place(m, f, p, out);
+                    }
+                }
+                ir::Stmt::Call(_, args, result) => {
+                    for a in args {
+                        if let ir::Arg::Ref(p) = a {
+                            mark_place(m, f, p, out);
+                        }
+                    }
+                    if let Some(l) = result {
+                        mark_place(m, f, &ir::Place::root(ir::PlaceRoot::Local(*l)), out);
+                    }
+                }
+                ir::Stmt::CallShader { param, .. } => mark_place(m, f, param, out),
+                ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {
+                    writes(m, fi, f, a, decls, out);
+                    writes(m, fi, f, b, decls, out);
+                }
+                _ => {}
+            }
+        }
+    }
+    for (fi, f) in m.functions.iter().enumerate() {
+        for e in &f.exprs {
+            if let ir::ExprKind::Load(p) = &e.kind {
+                mark_place(m, f, p, &mut read);
+            }
+        }
+        mark_block(m, f, &f.body, &mut read);
+        writes(m, fi as u32, f, &f.body, &decls, &mut written);
+    }
+    let mut warnings = Vec::new();
+    for sid in payloads {
+        let def = m.struct_def(sid);
+        for (i, (name, _)) in def.fields.iter().enumerate() {
+            let key = (sid.0, i as u32);
+            if !read.contains(&key) || written.contains(&key) {
+                continue;
+            }
+            if let Some(span) = s.field_spans.get(&sid.0).and_then(|v| v.get(i)) {
+                warnings.push(
+                    Diagnostic::warning(
+                        "W0008",
+                        *span,
+                        format!(
+                            "payload field `{}.{name}` is read but never written",
+                            def.name
+                        ),
+                    )
+                    .with_label("no shader and no caller writes it")
+                    .with_note("here it reads as zero; on a GPU its value is undefined"),
+                );
+            }
+        }
+    }
+    s.diags.extend(warnings);
+}
+
 /// W0004: a `TraceRay` into a local payload that the function never reads (the shaders' results
 /// are thrown away; usually a forgotten use or the wrong variable).
 fn unread_trace_payloads(s: &mut Sema) {
@@ -615,6 +724,21 @@ fn unread_trace_payloads(s: &mut Sema) {
         }
     }
     s.diags.extend(warnings);
+}
+
+fn collect_trace_types(b: &ir::Block, out: &mut HashSet<u32>) {
+    for (st, _) in b {
+        match st {
+            ir::Stmt::TraceRay(t) => {
+                out.insert(t.payload_type.0);
+            }
+            ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {
+                collect_trace_types(a, out);
+                collect_trace_types(b, out);
+            }
+            _ => {}
+        }
+    }
 }
 
 fn collect_traces(b: &ir::Block, out: &mut Vec<(u32, Span)>) {
