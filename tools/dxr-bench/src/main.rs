@@ -10,9 +10,12 @@
 //! 1024-entry `static const` lookup table costs against computing the same values.
 //!
 //! `cargo run --release -p dxr-bench -- accuracy [--rays N]` prints instead the accuracy-vs-time
-//! table of spec/precision.md (`accuracy.rs`).
+//! table of spec/precision.md (`accuracy.rs`); `-- scenes` the Lambert and Lambert + shadow
+//! renders of the shared meshes against a hand-written renderer and the traversal alone
+//! (`scenes.rs`).
 
 mod accuracy;
+mod scenes;
 
 use dxr_driver::{camera_basis, load, render, RenderOptions};
 use dxr_scene::RayInput;
@@ -192,6 +195,10 @@ fn main() {
             .map(|n| n.parse().expect("--rays takes a number"))
             .unwrap_or(10_000_000);
         accuracy::run(threads, rays);
+        return;
+    }
+    if args.first().map(String::as_str) == Some("scenes") {
+        scenes::run(&[1, 2]);
         return;
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole");

@@ -36,7 +36,7 @@ pub use output::{
     compare, image_kind, srgb_encode, to_rgba8, write_buffer, write_exr, write_image, write_png,
     BufferDump, Comparison, ImageKind, Outputs,
 };
-pub use render::{print_lines, render, PhaseTimings, RenderOptions, Rendered};
+pub use render::{frame, print_lines, render, PhaseTimings, RenderOptions, Rendered};
 use runfile::{CameraSpec, RunFile};
 use scene::wants_scene_data;
 pub use scene::{

@@ -477,7 +477,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
 /// Binds `[buffers]`, `[textures]` and `[samplers]` from the run file; other buffers the shader
 /// declares get one zero element and other samplers the default, so every resource exists.
 /// Moves the camera back along its view direction until a bounding box fills the view.
-pub(super) fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
+pub fn frame(cam: &mut CameraSpec, lo: Vec3, hi: Vec3, aspect: f32) {
     let center = (lo + hi) * 0.5;
     let radius = ((hi - lo) * 0.5).length().max(1e-6);
     let mut dir = Vec3::from_array(cam.position) - Vec3::from_array(cam.look_at);

@@ -1,0 +1,285 @@
+//! `dxr-bench scenes`: `samples/lambert` on the shared meshes (bunny, kitchen, dragon; each
+//! skipped with a note when absent), with one primary ray per pixel, and again with a shadow
+//! ray from every hit (`ACCEPT_FIRST_HIT_AND_END_SEARCH | SKIP_CLOSEST_HIT_SHADER`, a miss
+//! shader marking the light visible), each against, in the same run and on the same BVH:
+//! - a hand-written Rust renderer doing the same work (rays, closest hit, Lambert shading from
+//!   the triangle's vertices, the shadow ray as an occlusion query);
+//! - the traversal alone (the same rays through `closest_hit` and the occlusion query, no
+//!   shading),
+//! at 1 and 2 threads. Prints ms, ns per ray and the ratios (throughput of dxr-run / other:
+//! higher is better for dxr-run), and how many pixels differ from the hand-written image.
+
+use dxr_driver::{camera_basis, load, render, RenderOptions};
+use dxr_runtime::AccelerationStructure;
+use dxr_scene::{Decision, RayInput, TriangleMesh};
+use glam::{Vec2, Vec3};
+use rayon::prelude::*;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+const SIZE: u32 = 1024;
+const RUNS: usize = 5;
+const TILE: u32 = 16;
+
+/// The shadow variant of `samples/lambert/lambert.hlsl`: the closest-hit shader traces a
+/// shadow ray towards the light from the hit point, offset along the normal.
+fn shadow_shader(lambert: &str) -> String {
+    let shade = "    float lambert = saturate(dot(n, normalize(lightDir)));\n";
+    assert!(lambert.contains(shade), "samples/lambert/lambert.hlsl changed");
+    lambert
+        .replace(
+            "struct Payload { float3 color; };",
+            "struct Payload { float3 color; };\nstruct ShadowPayload { float visible; };",
+        )
+        .replace(
+            shade,
+            "    float lambert = saturate(dot(n, normalize(lightDir)));\n    \
+             if (lambert > 0) {\n        \
+             RayDesc s;\n        \
+             s.Origin = WorldRayOrigin() + RayTCurrent() * WorldRayDirection() + n * 1e-4;\n        \
+             s.Direction = normalize(lightDir);\n        \
+             s.TMin = 0;\n        \
+             s.TMax = 1e30;\n        \
+             ShadowPayload sp = { 0 };\n        \
+             TraceRay(scene, RAY_FLAG_ACCEPT_FIRST_HIT_AND_END_SEARCH | RAY_FLAG_SKIP_CLOSEST_HIT_SHADER, 0xFF, 0, 1, 1, s, sp);\n        \
+             lambert *= sp.visible;\n    \
+             }\n",
+        )
+        + "\n[shader(\"miss\")]\nvoid ShadowMiss(inout ShadowPayload sp) { sp.visible = 1; }\n"
+}
+
+struct Scene {
+    mesh: TriangleMesh,
+    accel: AccelerationStructure,
+    pos: Vec3,
+    basis: (Vec3, Vec3, Vec3),
+    light: Vec3,
+    albedo: Vec3,
+    ambient: f32,
+}
+
+fn tiles() -> Vec<(u32, u32)> {
+    (0..SIZE)
+        .step_by(TILE as usize)
+        .flat_map(|y| (0..SIZE).step_by(TILE as usize).map(move |x| (x, y)))
+        .collect()
+}
+
+fn primary(s: &Scene, x: u32, y: u32) -> RayInput {
+    let (u, v, w) = s.basis;
+    let center = (Vec2::new(x as f32, y as f32) + 0.5) / Vec2::splat(SIZE as f32);
+    let ndc = Vec2::new(2.0, -2.0) * center + Vec2::new(-1.0, 1.0);
+    let dir = (ndc.x * u + ndc.y * v + w).normalize();
+    RayInput {
+        origin: s.pos.to_array(),
+        direction: dir.to_array(),
+        tmin: 0.0,
+        tmax: 1e30,
+    }
+}
+
+/// Whether anything is hit along the ray (the first hit ends the search).
+fn occluded(accel: &AccelerationStructure, ray: &RayInput) -> bool {
+    let mut hit = false;
+    accel
+        .tlas()
+        .traverse(ray, 0xFF, false, true, &mut |c, _| match c.triangle {
+            Some(_) => {
+                hit = true;
+                Decision::End
+            }
+            None => Decision::Ignore,
+        });
+    hit
+}
+
+/// The hand-written renderer (`shade`: Lambert, with `shadow` rays), or with `shade` false the
+/// traversal alone; returns the image (rgb) and the time.
+fn native(s: &Scene, threads: usize, shade: bool, shadow: bool) -> (Vec<[f32; 3]>, Duration) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool");
+    let tiles = tiles();
+    let start = Instant::now();
+    let rows: Vec<Vec<(u32, [f32; 3])>> = pool.install(|| {
+        tiles
+            .par_iter()
+            .map(|&(x0, y0)| {
+                let mut px = Vec::with_capacity((TILE * TILE) as usize);
+                for y in y0..(y0 + TILE).min(SIZE) {
+                    for x in x0..(x0 + TILE).min(SIZE) {
+                        let ray = primary(s, x, y);
+                        let hit = s.accel.closest_hit(&ray);
+                        let c = match (hit, shade) {
+                            (None, _) => [0.05, 0.06, 0.09],
+                            (Some(h), false) => {
+                                if shadow {
+                                    let d = Vec3::from_array(ray.direction);
+                                    let o = Vec3::from_array(ray.origin) + h.t * d;
+                                    let sr = RayInput {
+                                        origin: o.to_array(),
+                                        direction: s.light.to_array(),
+                                        tmin: 1e-4,
+                                        tmax: 1e30,
+                                    };
+                                    let v = occluded(&s.accel, &sr) as u32 as f32;
+                                    [v, 0.0, 0.0]
+                                } else {
+                                    [h.t, 0.0, 0.0]
+                                }
+                            }
+                            (Some(h), true) => {
+                                let tri = s.mesh.indices[h.primitive as usize];
+                                let p = |i: u32| Vec3::from_array(s.mesh.positions[i as usize]);
+                                let (v0, v1, v2) = (p(tri[0]), p(tri[1]), p(tri[2]));
+                                let mut n = (v1 - v0).cross(v2 - v0).normalize();
+                                let d = Vec3::from_array(ray.direction);
+                                if n.dot(d) > 0.0 {
+                                    n = -n;
+                                }
+                                let mut lambert = n.dot(s.light).clamp(0.0, 1.0);
+                                if shadow && lambert > 0.0 {
+                                    let o = Vec3::from_array(ray.origin) + h.t * d + n * 1e-4;
+                                    let sr = RayInput {
+                                        origin: o.to_array(),
+                                        direction: s.light.to_array(),
+                                        tmin: 0.0,
+                                        tmax: 1e30,
+                                    };
+                                    if occluded(&s.accel, &sr) {
+                                        lambert = 0.0;
+                                    }
+                                }
+                                (s.albedo * (s.ambient + (1.0 - s.ambient) * lambert)).to_array()
+                            }
+                        };
+                        px.push((y * SIZE + x, c));
+                    }
+                }
+                px
+            })
+            .collect()
+    });
+    let t = start.elapsed();
+    let mut out = vec![[0.0f32; 3]; (SIZE * SIZE) as usize];
+    for r in rows {
+        for (i, c) in r {
+            out[i as usize] = c;
+        }
+    }
+    (out, t)
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+pub fn run(thread_counts: &[usize]) {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/lambert");
+    let meshes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/meshes");
+    let lambert = std::fs::read_to_string(root.join("lambert.hlsl")).expect("the sample shader");
+    println!("dxr-bench scenes: samples/lambert at {SIZE}x{SIZE}, one primary ray per pixel, median of {RUNS}; ratios are dxr-run / other throughput");
+    for (name, file) in [
+        ("bunny", "stanford-bunny.obj"),
+        ("kitchen", "kitchen.obj"),
+        ("dragon", "dragon_vrip.ply.gz"),
+    ] {
+        let path = meshes.join(file);
+        if !path.is_file() {
+            println!("{name}: skipped ({} not found)", path.display());
+            continue;
+        }
+        let mut run = load(&root).expect("the sample loads");
+        let rel = format!("../../../shared/data/meshes/{file}");
+        run.apply_sets(&[format!("scene.file=\"{rel}\"")])
+            .expect("the mesh path");
+        let mesh = dxr_driver::scene_mesh(&run).expect("the mesh loads");
+        let accel = AccelerationStructure::from_mesh(&mesh).expect("the BVH builds");
+        let mut cam = run
+            .spec
+            .camera
+            .clone()
+            .unwrap_or_else(dxr_driver::default_camera);
+        if cam.auto {
+            if let Some((lo, hi)) = accel.tlas().bounds() {
+                dxr_driver::frame(&mut cam, Vec3::from_array(lo), Vec3::from_array(hi), 1.0);
+            }
+        }
+        let cb = |k: &str| -> Vec<f32> {
+            run.spec
+                .cbuffer
+                .get(k)
+                .and_then(|v| v.as_array())
+                .map(|a| a.iter().filter_map(|x| x.as_float()).map(|x| x as f32).collect())
+                .unwrap_or_default()
+        };
+        let (l, a) = (cb("lightDir"), cb("albedo"));
+        let ambient = run
+            .spec
+            .cbuffer
+            .get("ambient")
+            .and_then(|v| v.as_float())
+            .unwrap_or(0.15) as f32;
+        let scene = Scene {
+            basis: camera_basis(&cam, 1.0),
+            pos: Vec3::from_array(cam.position),
+            light: Vec3::new(l[0], l[1], l[2]).normalize(),
+            albedo: Vec3::new(a[0], a[1], a[2]),
+            ambient,
+            mesh,
+            accel,
+        };
+        println!("{name}: {} triangles", scene.mesh.indices.len());
+        for shadow in [false, true] {
+            let mut r = run.clone();
+            if shadow {
+                r.shader_text = shadow_shader(&lambert);
+            }
+            for &threads in thread_counts {
+                let opts = RenderOptions {
+                    width: Some(SIZE),
+                    height: Some(SIZE),
+                    threads: Some(threads),
+                    ..Default::default()
+                };
+                let mut jit = Vec::new();
+                let mut image = None;
+                for _ in 0..RUNS {
+                    let out = render(&r, &opts).expect("renders");
+                    jit.push(out.timings.dispatch);
+                    image = out.image;
+                }
+                let image = image.expect("an image");
+                let (mut hand, mut trav) = (Vec::new(), Vec::new());
+                let mut hand_image = Vec::new();
+                for _ in 0..RUNS {
+                    let (img, t) = native(&scene, threads, true, shadow);
+                    hand.push(t);
+                    hand_image = img;
+                    trav.push(native(&scene, threads, false, shadow).1);
+                }
+                let differ = (0..SIZE * SIZE)
+                    .filter(|i| {
+                        let got = image.texel_f32(i % SIZE, i / SIZE);
+                        let want = hand_image[*i as usize];
+                        (0..3).any(|c| (got[c] - want[c]).abs() > 1e-5)
+                    })
+                    .count();
+                let (j, h, t) = (median(jit), median(hand), median(trav));
+                let ns = |d: Duration| d.as_secs_f64() * 1e9 / (SIZE * SIZE) as f64;
+                println!(
+                    "  {:<16} {threads} thr: dxr-run {:7.1} ms ({:6.0} ns/px) | hand-written {:7.1} ms, ratio {:.2} | traversal alone {:7.1} ms, ratio {:.2} | {differ} px differ",
+                    if shadow { "lambert+shadow" } else { "lambert" },
+                    j.as_secs_f64() * 1e3,
+                    ns(j),
+                    h.as_secs_f64() * 1e3,
+                    h.as_secs_f64() / j.as_secs_f64(),
+                    t.as_secs_f64() * 1e3,
+                    t.as_secs_f64() / j.as_secs_f64(),
+                );
+            }
+        }
+    }
+}
