@@ -1220,12 +1220,11 @@ impl<'p> Interp<'p> {
                 }
                 *self.var(fr, &root) = Slot::Var(cur);
             }
-            Loc::Var(root, vt, comps) => {
+            Loc::Var(root, _, comps) => {
                 let new = match comps {
                     None => v,
                     Some(c) => {
                         let mut cur = Self::var_val(fr, &root);
-                        let _ = vt;
                         for (j, ci) in c.iter().enumerate() {
                             cur.l[*ci as usize] = v.l[j];
                         }

@@ -46,7 +46,6 @@ enum Var {
 }
 
 struct Walk<'a> {
-    m: &'a ir::Module,
     f: &'a ir::Function,
     /// Tracked variables, by index into the state vectors.
     index: HashMap<Var, usize>,
@@ -107,7 +106,6 @@ pub(crate) fn uninitialized_uses(s: &mut Sema) {
             st.must[i] = true;
         }
         let mut w = Walk {
-            m: &s.module,
             f,
             index,
             decls: &decls,
@@ -343,9 +341,9 @@ impl Walk<'_> {
                 self.loops.push((None, None));
                 let after_body = self.block(body, st);
                 let continues = self.loops.last_mut().and_then(|l| l.1.take());
-                let after = self.block(cont, State::join(after_body, continues));
-                let (mut breaks, more) = self.loops.pop().unwrap_or((None, None));
-                let _ = (after, more);
+                // The continuing block's end goes back to the head; only breaks leave.
+                self.block(cont, State::join(after_body, continues));
+                let (mut breaks, _) = self.loops.pop().unwrap_or((None, None));
                 // After the loop, what it writes anywhere counts as written: shader loops run
                 // over known ranges (`for (i = 0; i < 4; i++) m[i] = …`), and a `switch` (a
                 // loop here) whose cases all write has paths the analysis cannot rule out.
@@ -381,17 +379,15 @@ impl Walk<'_> {
             }
             S::IgnoreHit | S::AcceptHitAndEndSearch => return None,
             S::BindResource { index, .. } => self.expr(*index, &mut st),
-            S::Call(fid, args, result) => {
-                let callee = self.m.function(*fid);
+            S::Call(_, args, result) => {
                 let mut refs = Vec::new();
-                for (a, p) in args.iter().zip(&callee.params) {
+                for a in args {
                     match a {
                         ir::Arg::Value(e) => self.expr(*e, &mut st),
                         ir::Arg::Aggregate(p) => self.read(p, span, &mut st),
                         // An `inout` argument counts as written, not read (as clang treats
                         // a reference): helpers that fill `inout` results are common.
                         ir::Arg::Ref(place) => {
-                            let _ = p;
                             self.place_indices(place, &mut st);
                             refs.push(place);
                         }
