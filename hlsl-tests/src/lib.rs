@@ -481,7 +481,11 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
     let opts = render_options(t);
     let result = dxr_driver::render(&run, &opts);
     let mut problems = check_render(t, &result);
-    // The IR interpreter is the JIT's oracle: the same run through it must agree bit for bit.
+    // The IR interpreter is the JIT's oracle: the same run through it must agree bit for bit
+    // (but for `math = "fast"`, whose inline polynomials it does not model).
+    if run.spec.math.as_deref() == Some("fast") {
+        return problems;
+    }
     let interpreted = dxr_driver::render(
         &run,
         &dxr_driver::RenderOptions {
