@@ -537,16 +537,26 @@ pub fn compare_runs(
             }
             for (x, y) in a.buffers.iter().zip(&b.buffers) {
                 let kinds = x.shape.word_kinds();
-                let float = |i: usize| {
-                    kinds.is_empty() || kinds[i % kinds.len()] == dxr_abi::ElemScalar::Float
+                let kind = |i: usize| (!kinds.is_empty()).then(|| kinds[i % kinds.len()]);
+                let word = |w: &[u32], i: usize| w.get(i).copied().unwrap_or(0) as u64;
+                // A double and its high word agree when their 64 bits do, or both are NaN.
+                let same_at = |i: usize| match kind(i) {
+                    Some(dxr_abi::ElemScalar::Double) => {
+                        let p = word(&x.words, i) | word(&x.words, i + 1) << 32;
+                        let q = word(&y.words, i) | word(&y.words, i + 1) << 32;
+                        p == q || f64::from_bits(p).is_nan() && f64::from_bits(q).is_nan()
+                    }
+                    Some(dxr_abi::ElemScalar::High) => {
+                        i > 0 && kind(i - 1) == Some(dxr_abi::ElemScalar::Double)
+                            || x.words[i] == y.words[i]
+                    }
+                    k => same(
+                        k.is_none() || k == Some(dxr_abi::ElemScalar::Float),
+                        x.words[i],
+                        y.words[i],
+                    ),
                 };
-                if let Some(i) = x
-                    .words
-                    .iter()
-                    .zip(&y.words)
-                    .enumerate()
-                    .position(|(i, (p, q))| !same(float(i), *p, *q))
-                {
+                if let Some(i) = (0..x.words.len().min(y.words.len())).find(|i| !same_at(*i)) {
                     out.push(format!(
                         "interpreter: buffer `{}` word {i} is {:#010x}, the JIT's {:#010x}",
                         x.name, y.words[i], x.words[i]

@@ -54,6 +54,10 @@ enum K {
     I,
     U,
     B,
+    /// `double`
+    D,
+    /// `int64_t`
+    L,
 }
 
 impl K {
@@ -63,6 +67,8 @@ impl K {
             K::I => "int",
             K::U => "uint",
             K::B => "bool",
+            K::D => "double",
+            K::L => "int64_t",
         };
         if n == 1 {
             s.into()
@@ -105,6 +111,19 @@ impl Gen {
                 .to_string(),
             (K::U, 0) => self.r.pick(&["1u", "32u", "0xFFFFFFFFu", "5u"]).to_string(),
             (K::B, 0) => self.r.pick(&["true", "false"]).to_string(),
+            (K::D, 0) => self.r.pick(&["0.1", "-2.5", "1e300", "0.0"]).to_string(),
+            (K::L, 0) => self
+                .r
+                .pick(&["-1", "5000000000", "-9000000000000000000", "3"])
+                .to_string(),
+            (K::D, _) => {
+                let j = self.r.below(INPUTS.len());
+                format!("asdouble(In[{i}], In[{j}])")
+            }
+            (K::L, _) => {
+                let j = self.r.below(INPUTS.len());
+                format!("((int64_t)asint(In[{i}]) * 4294967296 + In[{j}])")
+            }
             (K::F, _) => format!("asfloat(In[{i}])"),
             (K::I, _) => format!("asint(In[{i}])"),
             (K::U, _) => format!("In[{i}]"),
@@ -120,6 +139,8 @@ impl Gen {
                 match k {
                     K::I => format!("asint(In[{i}])"),
                     K::F => format!("asfloat(In[{i}])"),
+                    K::D => format!("asdouble(In[{i}], In[{}])", (i + 1) % INPUTS.len()),
+                    K::L => format!("(int64_t)asint(In[{i}])"),
                     _ => format!("In[{i}]"),
                 }
             })
@@ -170,7 +191,7 @@ impl Gen {
                     format!("({c} ? {} : {})", self.expr(k, n, d), self.expr(k, n, d))
                 }
                 8 => {
-                    let from = *self.r.pick(&[K::I, K::U, K::B]);
+                    let from = *self.r.pick(&[K::I, K::U, K::B, K::D, K::L]);
                     format!("(({t}){})", self.expr(from, n, d))
                 }
                 9 if n == 1 => {
@@ -232,7 +253,7 @@ impl Gen {
                 }
                 8 => {
                     // Float → int saturates, NaN → 0.
-                    let from = *self.r.pick(&[K::F, K::I, K::U, K::B]);
+                    let from = *self.r.pick(&[K::F, K::I, K::U, K::B, K::D, K::L]);
                     format!("(({t}){})", self.expr(from, n, d))
                 }
                 // Bits of floats only from inputs: a computed NaN's payload and sign are
@@ -247,10 +268,67 @@ impl Gen {
                 }
                 _ => self.leaf(k, n),
             },
+            K::D => match self.r.below(7) {
+                0 => format!("(-({}))", self.expr(k, n, d)),
+                1 | 2 => {
+                    let op = self.r.pick(&["+", "-", "*", "/"]);
+                    format!("({} {op} {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                3 => {
+                    let f = self.r.pick(&["min", "max"]);
+                    format!("{f}({}, {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                4 => {
+                    let f = self.r.pick(&["mad", "fma", "clamp"]);
+                    format!(
+                        "{f}({}, {}, {})",
+                        self.expr(k, n, d),
+                        self.expr(k, n, d),
+                        self.expr(k, n, d)
+                    )
+                }
+                5 => {
+                    let from = *self.r.pick(&[K::F, K::I, K::U, K::L]);
+                    format!("(({t}){})", self.expr(from, n, d))
+                }
+                6 => format!("abs({})", self.expr(k, n, d)),
+                _ => self.leaf(k, n),
+            },
+            K::L => match self.r.below(7) {
+                0 => format!("(-({}))", self.expr(k, n, d)),
+                1..=3 => {
+                    let op = *self
+                        .r
+                        .pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
+                    let rhs = if op == "/" || op == "%" {
+                        format!("({} + {})", self.expr(k, n, d), self.input(k, n))
+                    } else {
+                        self.expr(k, n, d)
+                    };
+                    format!("({} {op} {rhs})", self.expr(k, n, d))
+                }
+                4 => {
+                    let f = self.r.pick(&["min", "max", "abs"]);
+                    if *f == "abs" {
+                        format!("abs({})", self.expr(k, n, d))
+                    } else {
+                        format!("{f}({}, {})", self.expr(k, n, d), self.expr(k, n, d))
+                    }
+                }
+                5 => {
+                    let from = *self.r.pick(&[K::F, K::I, K::U, K::D]);
+                    format!("(({t}){})", self.expr(from, n, d))
+                }
+                6 => {
+                    let c = self.expr(K::B, 1, d);
+                    format!("({c} ? {} : {})", self.expr(k, n, d), self.expr(k, n, d))
+                }
+                _ => self.leaf(k, n),
+            },
             K::B => match self.r.below(7) {
                 0 => format!("(!{})", self.expr(k, n, d)),
                 1 | 2 => {
-                    let from = *self.r.pick(&[K::F, K::I, K::U]);
+                    let from = *self.r.pick(&[K::F, K::I, K::U, K::D, K::L]);
                     let op = self.r.pick(&["<", "<=", ">", ">=", "==", "!="]);
                     format!("({} {op} {})", self.expr(from, n, d), self.expr(from, n, d))
                 }
@@ -279,7 +357,7 @@ impl Gen {
     fn program(&mut self) -> (String, usize) {
         let mut body = String::new();
         self.locals.clear();
-        let kinds = [K::F, K::F, K::I, K::U, K::B];
+        let kinds = [K::F, K::F, K::I, K::U, K::B, K::D, K::L];
         for i in 0..6 {
             let k = *self.r.pick(&kinds);
             let n = 1 + self.r.below(4) as u8;
@@ -300,7 +378,7 @@ impl Gen {
             let (name, k, n) = self.r.pick(&self.locals.clone()).clone();
             match self.r.below(6) {
                 0 if k != K::B => {
-                    let op = if k == K::F {
+                    let op = if k == K::F || k == K::D {
                         *self.r.pick(&["+=", "-=", "*=", "/="])
                     } else {
                         *self
@@ -361,6 +439,8 @@ impl Gen {
                     format!("{name}.{}", ['x', 'y', 'z', 'w'][c as usize])
                 };
                 let _ = match k {
+                    K::D => writeln!(out, "    OutD[{w}] = {comp};"),
+                    K::L => writeln!(out, "    OutL[{w}] = (uint64_t){comp};"),
                     K::F => writeln!(out, "    OutF[{w}] = {comp};"),
                     K::I | K::B => writeln!(out, "    Out[{w}] = (uint){comp};"),
                     K::U => writeln!(out, "    Out[{w}] = {comp};"),
@@ -375,9 +455,11 @@ impl Gen {
         let data: Vec<String> = INPUTS.iter().map(|x| x.to_string()).collect();
         let src = format!(
             "/*@run\n[buffers.In]\ndata = [{}]\n[buffers.Out]\ncount = {w}\n\
-             [buffers.OutF]\ncount = {w}\n*/\n\
+             [buffers.OutF]\ncount = {w}\n[buffers.OutD]\ncount = {w}\n\
+             [buffers.OutL]\ncount = {w}\n*/\n\
              RWStructuredBuffer<uint> In;\nRWStructuredBuffer<uint> Out;\n\
-             RWStructuredBuffer<float> OutF;\n\n\
+             RWStructuredBuffer<float> OutF;\nRWStructuredBuffer<double> OutD;\n\
+             RWStructuredBuffer<uint64_t> OutL;\n\n\
              [numthreads(1, 1, 1)]\nvoid main() {{\n{body}{out}}}\n",
             data.join(", ")
         );

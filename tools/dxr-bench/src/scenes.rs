@@ -25,7 +25,10 @@ const TILE: u32 = 16;
 /// shadow ray towards the light from the hit point, offset along the normal.
 fn shadow_shader(lambert: &str) -> String {
     let shade = "    float lambert = saturate(dot(n, normalize(lightDir)));\n";
-    assert!(lambert.contains(shade), "samples/lambert/lambert.hlsl changed");
+    assert!(
+        lambert.contains(shade),
+        "samples/lambert/lambert.hlsl changed"
+    );
     lambert
         .replace(
             "struct Payload { float3 color; };",
@@ -212,7 +215,12 @@ pub fn run(thread_counts: &[usize]) {
                 .cbuffer
                 .get(k)
                 .and_then(|v| v.as_array())
-                .map(|a| a.iter().filter_map(|x| x.as_float()).map(|x| x as f32).collect())
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|x| x.as_float())
+                        .map(|x| x as f32)
+                        .collect()
+                })
                 .unwrap_or_default()
         };
         let (l, a) = (cb("lightDir"), cb("albedo"));

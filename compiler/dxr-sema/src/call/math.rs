@@ -439,7 +439,8 @@ impl Sema<'_> {
         self.store_out_value(cx, arg, (value, Type::UINT), span)
     }
 
-    /// `fma(a, b, c)` (double only), `asdouble(lo, hi)` and `asuint(d, out lo, out hi)`.
+    /// `fma(a, b, c)` (double scalars and vectors), `asdouble(lo, hi)` and
+    /// `asuint(d, out lo, out hi)`.
     pub(super) fn double_math(
         &mut self,
         cx: &mut FnCx,
@@ -472,16 +473,40 @@ impl Sema<'_> {
         };
         match which {
             Special::Fma => {
-                let mut ids = Vec::new();
+                // Componentwise on double vectors (the widest argument's width; scalars
+                // splat), each lane rounded once.
+                let mut vals = Vec::new();
                 for a in args {
-                    match scalar(self, cx, a, &double) {
+                    match self.value(cx, a) {
+                        Some(v) => vals.push((v, a.span)),
+                        None => return Val::Poison,
+                    }
+                }
+                if let Some(((_, t), sp)) =
+                    vals.iter().find(|((_, t), _)| t.matrix_dims().is_some())
+                {
+                    self.error(
+                        Diagnostic::error("E0211", *sp, "`fma` on matrices is not supported yet")
+                            .with_label(format!("found `{}`", self.type_str(t))),
+                    );
+                    return Val::Poison;
+                }
+                let n = vals
+                    .iter()
+                    .filter_map(|((_, t), _)| t.components())
+                    .max()
+                    .unwrap_or(1);
+                let ty = Type::vec(ScalarKind::Double, n);
+                let mut ids = Vec::new();
+                for (v, sp) in vals {
+                    match self.coerce(cx, v, &ty, sp) {
                         Some(id) => ids.push(id),
                         None => return Val::Poison,
                     }
                 }
                 Val::Value(
-                    cx.push(ExprKind::Math(MathFn::Fma, ids), double.clone(), span),
-                    double,
+                    cx.push(ExprKind::Math(MathFn::Fma, ids), ty.clone(), span),
+                    ty,
                 )
             }
             Special::Asdouble => {
