@@ -81,6 +81,8 @@ impl K {
 struct Gen {
     r: Rng,
     locals: Vec<(String, K, u8)>,
+    /// Matrix locals: name, rows, columns.
+    mats: Vec<(String, u8, u8)>,
 }
 
 impl Gen {
@@ -131,6 +133,35 @@ impl Gen {
         }
     }
 
+    /// A `floatRxC` matrix expression.
+    fn mexpr(&mut self, r: u8, c: u8, depth: u32) -> String {
+        let t = format!("float{r}x{c}");
+        let locals: Vec<String> = self
+            .mats
+            .iter()
+            .filter(|(_, mr, mc)| *mr == r && *mc == c)
+            .map(|(n, _, _)| n.clone())
+            .collect();
+        if !locals.is_empty() && self.r.below(3) == 0 {
+            return self.r.pick(&locals).clone();
+        }
+        let d = depth.saturating_sub(1);
+        match if depth == 0 { 0 } else { self.r.below(6) } {
+            1 => format!("transpose({})", self.mexpr(c, r, d)),
+            2 => format!("({} + {})", self.mexpr(r, c, d), self.mexpr(r, c, d)),
+            3 => format!("({} * {})", self.mexpr(r, c, d), self.expr(K::F, 1, d)),
+            4 => {
+                let k = 2 + self.r.below(3) as u8;
+                format!("mul({}, {})", self.mexpr(r, k, d), self.mexpr(k, c, d))
+            }
+            5 if r < 4 && c < 4 => format!("(({t}){})", self.mexpr(4, 4, d)),
+            _ => {
+                let parts: Vec<String> = (0..r * c).map(|_| self.leaf(K::F, 1)).collect();
+                format!("{t}({})", parts.join(", "))
+            }
+        }
+    }
+
     /// An input word of the type (never a constant, never a computed value).
     fn input(&mut self, k: K, n: u8) -> String {
         let parts: Vec<String> = (0..n)
@@ -159,7 +190,7 @@ impl Gen {
         let d = depth - 1;
         let t = k.name(n);
         match k {
-            K::F => match self.r.below(14) {
+            K::F => match self.r.below(17) {
                 0 => format!("(-({}))", self.expr(k, n, d)),
                 1..=3 => {
                     let op = self.r.pick(&["+", "-", "*", "/", "%"]);
@@ -212,6 +243,31 @@ impl Gen {
                 }
                 12 => format!("asfloat({})", self.expr(K::U, n, d)),
                 13 => format!("f16tof32({})", self.expr(K::U, n, d)),
+                // Matrices: products with vectors, rows and elements at run-time indices (out of
+                // range reads 0), determinants.
+                14 if n > 1 => {
+                    let m = 2 + self.r.below(3) as u8;
+                    if self.r.below(2) == 0 {
+                        format!("mul({}, {})", self.mexpr(n, m, d), self.expr(k, m, d))
+                    } else {
+                        format!("mul({}, {})", self.expr(k, m, d), self.mexpr(m, n, d))
+                    }
+                }
+                14 => {
+                    let m = 2 + self.r.below(3) as u8;
+                    format!("determinant({})", self.mexpr(m, m, d))
+                }
+                15 if n > 1 => {
+                    // A row: n columns.
+                    let r = 2 + self.r.below(3) as u8;
+                    let i = self.expr(K::U, 1, 1);
+                    format!("({})[({i}) & 3u]", self.mexpr(r, n, d))
+                }
+                15 | 16 if n == 1 => {
+                    let (r, c) = (2 + self.r.below(3) as u8, 2 + self.r.below(3) as u8);
+                    let (i, j) = (self.expr(K::U, 1, 1), self.expr(K::U, 1, 1));
+                    format!("({})[({i}) % 5u][({j}) & 3u]", self.mexpr(r, c, d))
+                }
                 _ => self.leaf(k, n),
             },
             K::I | K::U => match self.r.below(12) {
@@ -357,6 +413,13 @@ impl Gen {
     fn program(&mut self) -> (String, usize) {
         let mut body = String::new();
         self.locals.clear();
+        self.mats.clear();
+        for i in 0..2 {
+            let (r, c) = (2 + self.r.below(3) as u8, 2 + self.r.below(3) as u8);
+            let e = self.mexpr(r, c, 2);
+            let _ = writeln!(body, "    float{r}x{c} m{i} = {e};");
+            self.mats.push((format!("m{i}"), r, c));
+        }
         let kinds = [K::F, K::F, K::I, K::U, K::B, K::D, K::L];
         for i in 0..6 {
             let k = *self.r.pick(&kinds);
@@ -396,6 +459,14 @@ impl Gen {
                     let c = ['x', 'y', 'z', 'w'][self.r.below(n as usize)];
                     let e = self.expr(k, 1, 3);
                     let _ = writeln!(body, "    {name}.{c} = {e};");
+                }
+                5 => {
+                    let (m, r, c) = self.r.pick(&self.mats.clone()).clone();
+                    let (i, j) = (self.expr(K::U, 1, 1), self.expr(K::U, 1, 1));
+                    let e = self.expr(K::F, 1, 2);
+                    let _ = writeln!(body, "    {m}[({i}) % {}u][({j}) & 3u] = {e};", r + 1);
+                    let e = self.expr(K::F, c, 2);
+                    let _ = writeln!(body, "    {m}[({i}) & 3u] = {e};");
                 }
                 2 => {
                     // Dynamic indices, in range or not (out of range: reads 0, writes dropped).
@@ -452,6 +523,14 @@ impl Gen {
             let _ = writeln!(out, "    OutF[{w}] = arr[{i}];");
             w += 1;
         }
+        for (m, r, c) in self.mats.clone() {
+            for i in 0..r {
+                for j in 0..c {
+                    let _ = writeln!(out, "    OutF[{w}] = {m}[{i}][{j}];");
+                    w += 1;
+                }
+            }
+        }
         let data: Vec<String> = INPUTS.iter().map(|x| x.to_string()).collect();
         let src = format!(
             "/*@run\n[buffers.In]\ndata = [{}]\n[buffers.Out]\ncount = {w}\n\
@@ -482,6 +561,7 @@ fn generated_programs_agree_with_the_interpreter() {
     let mut g = Gen {
         r: Rng(seed | 1),
         locals: Vec::new(),
+        mats: Vec::new(),
     };
     let (mut ran, mut rejected, mut values) = (0, Vec::new(), 0);
     let mut failures = Vec::new();
