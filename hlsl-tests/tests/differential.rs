@@ -429,6 +429,72 @@ impl Gen {
             let _ = writeln!(body, "    {} {name} = {e};", k.name(n));
             self.locals.push((name, k, n));
         }
+        // Calls: out/inout parameters, a struct through a parameter and a return, struct
+        // array elements at run-time indices (out of range: reads 0, writes dropped).
+        let (saved, saved_mats) = (self.locals.clone(), std::mem::take(&mut self.mats));
+        self.locals = vec![("p0".into(), K::F, 4), ("p2".into(), K::I, 1)];
+        let (h1, h2, h3) = (
+            self.expr(K::F, 1, 3),
+            self.expr(K::F, 4, 3),
+            self.expr(K::F, 4, 3),
+        );
+        self.locals = vec![
+            ("f".into(), K::F, 1),
+            ("s.a".into(), K::F, 1),
+            ("s.b".into(), K::I, 3),
+            ("s.c".into(), K::F, 2),
+        ];
+        let (s1, s2, s3) = (
+            self.expr(K::F, 1, 3),
+            self.expr(K::I, 3, 2),
+            self.expr(K::F, 2, 3),
+        );
+        self.locals = saved;
+        self.mats = saved_mats;
+        let helpers = format!(
+            "struct S {{ float a; int3 b; float2 c; bool d; }};\n\
+             float4 h0(inout float4 p0, out float p1, int p2) {{\n    p1 = {h1};\n    \
+             p0 = {h2};\n    return {h3};\n}}\n\
+             S h1(S s, float f) {{\n    s.a = {s1};\n    s.b += {s2};\n    s.c = {s3};\n    \
+             s.d = !s.d;\n    return s;\n}}\n\n"
+        );
+        let (e1, e2) = (self.expr(K::F, 4, 3), self.expr(K::I, 1, 2));
+        let _ = writeln!(
+            body,
+            "    float4 hx = {e1};\n    float hy;\n    float4 hr = h0(hx, hy, {e2});"
+        );
+        let (a, b, c, dd, f) = (
+            self.expr(K::F, 1, 2),
+            self.expr(K::I, 3, 2),
+            self.expr(K::F, 2, 2),
+            self.expr(K::B, 1, 2),
+            self.expr(K::F, 1, 2),
+        );
+        let _ = writeln!(
+            body,
+            "    S st = (S)0;\n    st.a = {a};\n    st.b = {b};\n    st.c = {c};\n    st.d = {dd};\n    \
+             S st2 = h1(st, {f});\n    S sa[3] = {{ st, st2, st }};"
+        );
+        let (i, j) = (self.expr(K::U, 1, 2), self.expr(K::U, 1, 2));
+        let _ = writeln!(
+            body,
+            "    sa[({i}) % 4u] = st2;\n    S pick = sa[({j}) & 3u];"
+        );
+        for (n, k, c) in [
+            ("hx", K::F, 4),
+            ("hy", K::F, 1),
+            ("hr", K::F, 4),
+            ("st2.a", K::F, 1),
+            ("st2.b", K::I, 3),
+            ("st2.c", K::F, 2),
+            ("st2.d", K::B, 1),
+            ("pick.a", K::F, 1),
+            ("pick.b", K::I, 3),
+            ("pick.c", K::F, 2),
+            ("pick.d", K::B, 1),
+        ] {
+            self.locals.push((n.to_string(), k, c));
+        }
         let _ = writeln!(
             body,
             "    float arr[4] = {{ {}, {}, {}, {} }};",
@@ -538,7 +604,7 @@ impl Gen {
              [buffers.OutL]\ncount = {w}\n*/\n\
              RWStructuredBuffer<uint> In;\nRWStructuredBuffer<uint> Out;\n\
              RWStructuredBuffer<float> OutF;\nRWStructuredBuffer<double> OutD;\n\
-             RWStructuredBuffer<uint64_t> OutL;\n\n\
+             RWStructuredBuffer<uint64_t> OutL;\n\n{helpers}\
              [numthreads(1, 1, 1)]\nvoid main() {{\n{body}{out}}}\n",
             data.join(", ")
         );

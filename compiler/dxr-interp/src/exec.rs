@@ -295,6 +295,10 @@ impl<'p> Interp<'p> {
                     let (da, dv, _) = self.address(fr, d)?;
                     let size = self.m.size_of(&ty);
                     let (sb, db) = (self.in_buffer(s), self.in_buffer(d));
+                    // A source element out of range reads as zeros.
+                    if dv && !sv {
+                        zero_bytes(da, size);
+                    }
                     if sv && dv {
                         if (sb || db) && self.has_matrix(&ty) {
                             self.copy_typed(da, db, sa, sb, &ty, false);

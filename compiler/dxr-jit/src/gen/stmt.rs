@@ -27,6 +27,14 @@ impl Gen<'_, '_> {
                     (a, b) => a.or(b),
                 };
                 let (sb, db) = (self.in_buffer(s), self.in_buffer(d));
+                // An element past the end of the source reads as zeros: the destination is
+                // zeroed first (then overwritten when the source is in range).
+                if sv.is_some() {
+                    self.guarded(dv, |g| {
+                        g.zero_bytes(da, doff, size);
+                        Ok(())
+                    })?;
+                }
                 self.guarded(valid, |g| {
                     if (sb || db) && g.has_matrix(&ty) {
                         // Matrices inside change between buffer and private layout.
