@@ -420,6 +420,13 @@ impl Gen {
             let _ = writeln!(body, "    float{r}x{c} m{i} = {e};");
             self.mats.push((format!("m{i}"), r, c));
         }
+        // A `static` global, initialised from an input (static_init), read and written.
+        let g = self.input(K::F, 4);
+        let statics = format!(
+            "static float4 G = {g} * 2;
+"
+        );
+        self.locals.push(("G".into(), K::F, 4));
         let kinds = [K::F, K::F, K::I, K::U, K::B, K::D, K::L];
         for i in 0..6 {
             let k = *self.r.pick(&kinds);
@@ -505,7 +512,7 @@ impl Gen {
         );
         for _ in 0..6 {
             let (name, k, n) = self.r.pick(&self.locals.clone()).clone();
-            match self.r.below(6) {
+            match self.r.below(8) {
                 0 if k != K::B => {
                     let op = if k == K::F || k == K::D {
                         *self.r.pick(&["+=", "-=", "*=", "/="])
@@ -549,6 +556,31 @@ impl Gen {
                     let _ = writeln!(
                         body,
                         "    if ({c}) {{ {name} = {e1}; }} else {{ {name} = {e2}; }}"
+                    );
+                }
+                6 => {
+                    // A switch with a fall-through case and a default.
+                    let sel = self.expr(K::U, 1, 2);
+                    let (e1, e2, e3, e4) = (
+                        self.expr(k, n, 2),
+                        self.expr(k, n, 2),
+                        self.expr(k, n, 2),
+                        self.expr(k, n, 2),
+                    );
+                    let _ = writeln!(
+                        body,
+                        "    switch (({sel}) % 5u) {{ case 0: {name} = {e1}; case 1: {name} = {e2}; break; \
+                         case 3: {name} = {e3}; break; default: {name} = {e4}; break; }}"
+                    );
+                }
+                7 => {
+                    // do-while with continue and break.
+                    let c = self.expr(K::B, 1, 2);
+                    let e = self.expr(k, n, 2);
+                    let _ = writeln!(
+                        body,
+                        "    {{ uint it = 0; do {{ it++; if (it == 2u) continue; if ({c} && it > 3u) break; \
+                         {name} = {e}; }} while (it < 5u); }}"
                     );
                 }
                 4 => {
@@ -604,7 +636,7 @@ impl Gen {
              [buffers.OutL]\ncount = {w}\n*/\n\
              RWStructuredBuffer<uint> In;\nRWStructuredBuffer<uint> Out;\n\
              RWStructuredBuffer<float> OutF;\nRWStructuredBuffer<double> OutD;\n\
-             RWStructuredBuffer<uint64_t> OutL;\n\n{helpers}\
+             RWStructuredBuffer<uint64_t> OutL;\n{statics}\n{helpers}\
              [numthreads(1, 1, 1)]\nvoid main() {{\n{body}{out}}}\n",
             data.join(", ")
         );
