@@ -338,6 +338,26 @@ fn validate_gltf(doc: &gltf::Document) -> Result<(), String> {
                     a.dimensions()
                 )
             };
+            // The readers compute `offset + stride × (count − 1) + size` and assume a stride
+            // of at least the element's size.
+            for (what, a) in prim
+                .attributes()
+                .map(|(sem, a)| (sem.to_string(), a))
+                .chain(prim.indices().map(|a| ("index".to_string(), a)))
+            {
+                if a.count() == 0 {
+                    return Err(format!("{}; it has no elements", at(&what, &a)));
+                }
+                if let Some(stride) = a.view().and_then(|v| v.stride()) {
+                    if stride < a.size() {
+                        return Err(format!(
+                            "{}; its buffer view's byteStride {stride} is less than the element's {} bytes",
+                            at(&what, &a),
+                            a.size()
+                        ));
+                    }
+                }
+            }
             if let Some(a) = prim.indices() {
                 if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
                     || a.dimensions() != Dimensions::Scalar
