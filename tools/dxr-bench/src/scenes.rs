@@ -244,6 +244,8 @@ pub fn run(thread_counts: &[usize]) {
             let mut r = run.clone();
             if shadow {
                 r.shader_text = shadow_shader(&lambert);
+                r.apply_sets(&["pipeline.max_recursion_depth=2".into()])
+                    .expect("the recursion depth");
             }
             for &threads in thread_counts {
                 let opts = RenderOptions {
