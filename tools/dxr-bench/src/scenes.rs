@@ -6,6 +6,7 @@
 //!   the triangle's vertices, the shadow ray as an occlusion query);
 //! - the traversal alone (the same rays through `closest_hit` and the occlusion query, no
 //!   shading),
+//!
 //! at 1 and 2 threads. Prints ms, ns per ray and the ratios (throughput of dxr-run / other:
 //! higher is better for dxr-run), and how many pixels differ from the hand-written image.
 
