@@ -96,6 +96,11 @@ fn obj(mut r: Box<dyn BufRead>, dir: &Path) -> Result<(TriangleMesh, MeshAttribu
     };
     let mut text = String::new();
     r.read_to_string(&mut text).map_err(|e| e.to_string())?;
+    // Checked first: tobj computes `index × 3` of a face's references before it checks them
+    // (an overflow, found by the scene fuzzer), and names no line.
+    if let Some(at) = locate_obj_error(&text) {
+        return Err(at);
+    }
     // A missing or broken .mtl file is not an error: the default material stands in.
     let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &opts, |p| {
         Ok(tobj::load_mtl(dir.join(p)).unwrap_or_default())

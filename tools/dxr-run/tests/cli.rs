@@ -1257,6 +1257,17 @@ fn scene_file_errors_and_warnings() {
         err.contains("line 4: `f 1 2 9`: `9` refers past the 3 vertices defined above it"),
         "{err}"
     );
+    // A negative texture-coordinate reference past the start: tobj multiplied it before its
+    // own check (an overflow panic in debug builds; found by the scene fuzzer).
+    let (code, _, err) = render(
+        "uv.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-11 2/1 3/1\n",
+    );
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("line 5: `f 1/-11 2/1 3/1`: `1/-11` refers past the 1 texture coordinates"),
+        "{err}"
+    );
     let (code, _, err) = render(
         "nan.obj",
         "v 0 0 1\nv 1 0 1\nv nan 1 1\nv 0 1 1\nf 1 2 3\nf 1 2 4\nf 1 1 2\n",
