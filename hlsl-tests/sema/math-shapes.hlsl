@@ -14,8 +14,9 @@ void CS() {
 //                     ^^^ error[E0237]: this argument is `out`: it must be a variable
     Out[2] = fma(1.0, 2.0, 3.0);
 //           ^^^^^^^^^^^^^^^^^^ warning[W0002]: implicit conversion from `double` to `float` may lose data
+    // On vectors componentwise (double2 here, so the float store narrows).
     Out[3] = fma(float2(1, 2), 2.0, 3.0).x;
-//               ^^^^^^^^^^^^ error[E0211]: `fma` on vectors is not supported yet
+//           ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ warning[W0002]: implicit conversion from `double` to `float` may lose data
     uint word = asuint(1.0l);
 //              ^^^^^^^^^^^^ error[E0211]: `asuint` on 64-bit operands is not supported yet
 //              = `asuint(d, out lo, out hi)` splits a double and `asdouble(lo, hi)` joins one
