@@ -8,22 +8,6 @@
 
 use std::fmt::Write as _;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-    fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
-        &xs[self.below(xs.len())]
-    }
-}
-
 /// Input words: bit patterns of special floats and integers.
 const INPUTS: &[u32] = &[
     0x0000_0000, // +0
@@ -79,7 +63,7 @@ impl K {
 }
 
 struct Gen {
-    r: Rng,
+    r: hlsl_tests::Rng,
     locals: Vec<(String, K, u8)>,
     /// Matrix locals: name, rows, columns.
     mats: Vec<(String, u8, u8)>,
@@ -160,6 +144,20 @@ impl Gen {
                 format!("{t}({})", parts.join(", "))
             }
         }
+    }
+
+    /// An integer binary operator; a divisor reads an input, so it is never the constant 0
+    /// (E0254).
+    fn int_binary(&mut self, k: K, n: u8, d: u32) -> String {
+        let op = *self
+            .r
+            .pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
+        let rhs = if op == "/" || op == "%" {
+            format!("({} + {})", self.expr(k, n, d), self.input(k, n))
+        } else {
+            self.expr(k, n, d)
+        };
+        format!("({} {op} {rhs})", self.expr(k, n, d))
     }
 
     /// An input word of the type (never a constant, never a computed value).
@@ -273,18 +271,7 @@ impl Gen {
             K::I | K::U => match self.r.below(12) {
                 0 => format!("(-({}))", self.expr(k, n, d)),
                 1 => format!("(~{})", self.expr(k, n, d)),
-                2..=4 => {
-                    let op = *self
-                        .r
-                        .pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
-                    // A divisor reads an input, so it is never the constant 0 (E0254).
-                    let rhs = if op == "/" || op == "%" {
-                        format!("({} + {})", self.expr(k, n, d), self.input(k, n))
-                    } else {
-                        self.expr(k, n, d)
-                    };
-                    format!("({} {op} {rhs})", self.expr(k, n, d))
-                }
+                2..=4 => self.int_binary(k, n, d),
                 5 => {
                     let f = self.r.pick(&["min", "max"]);
                     format!("{f}({}, {})", self.expr(k, n, d), self.expr(k, n, d))
@@ -352,17 +339,7 @@ impl Gen {
             },
             K::L => match self.r.below(7) {
                 0 => format!("(-({}))", self.expr(k, n, d)),
-                1..=3 => {
-                    let op = *self
-                        .r
-                        .pick(&["+", "-", "*", "/", "%", "<<", ">>", "&", "|", "^"]);
-                    let rhs = if op == "/" || op == "%" {
-                        format!("({} + {})", self.expr(k, n, d), self.input(k, n))
-                    } else {
-                        self.expr(k, n, d)
-                    };
-                    format!("({} {op} {rhs})", self.expr(k, n, d))
-                }
+                1..=3 => self.int_binary(k, n, d),
                 4 => {
                     let f = self.r.pick(&["min", "max", "abs"]);
                     if *f == "abs" {
@@ -646,18 +623,12 @@ impl Gen {
 
 #[test]
 fn generated_programs_agree_with_the_interpreter() {
-    let programs: usize = std::env::var("DXR_DIFF_PROGRAMS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(150);
-    let seed: u64 = std::env::var("DXR_DIFF_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0x00D1_FFE2_E471_A100);
+    let programs: usize = hlsl_tests::env_number("DXR_DIFF_PROGRAMS", 150);
+    let seed: u64 = hlsl_tests::env_number("DXR_DIFF_SEED", 0x00D1_FFE2_E471_A100);
     let dir = std::env::temp_dir().join(format!("dxr-differential-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary directory");
     let mut g = Gen {
-        r: Rng(seed | 1),
+        r: hlsl_tests::Rng(seed | 1),
         locals: Vec::new(),
         mats: Vec::new(),
     };

@@ -6,20 +6,6 @@
 
 use std::path::Path;
 
-/// xorshift64*, so the mutations are the same on every run.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
-
 const FRAGMENTS: &[&str] = &[
     "(",
     ")",
@@ -62,7 +48,7 @@ const FRAGMENTS: &[&str] = &[
     "é",
 ];
 
-fn mutate(src: &str, rng: &mut Rng) -> (String, String) {
+fn mutate(src: &str, rng: &mut hlsl_tests::Rng) -> (String, String) {
     let chars: Vec<char> = src.chars().collect();
     let n = chars.len();
     let a = rng.below(n);
@@ -113,15 +99,9 @@ fn mutated_cases_never_panic() {
     }
     files.sort();
     // `DXR_MUTATIONS=N` (default 4 per case) and `DXR_MUTATION_SEED` for longer local runs.
-    let per: usize = std::env::var("DXR_MUTATIONS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(4);
-    let seed: u64 = std::env::var("DXR_MUTATION_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0x0005_EED0_FD15_EA5E);
-    let mut rng = Rng(seed | 1);
+    let per: usize = hlsl_tests::env_number("DXR_MUTATIONS", 4);
+    let seed: u64 = hlsl_tests::env_number("DXR_MUTATION_SEED", 0x0005_EED0_FD15_EA5E);
+    let mut rng = hlsl_tests::Rng(seed | 1);
     let (mut checked, mut compiled) = (0, 0);
     let mut failures = Vec::new();
     for f in &files {
@@ -165,15 +145,9 @@ fn mutated_cases_never_panic() {
 fn mutated_run_cases_agree_with_the_interpreter() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let files = hlsl_tests::collect(&root.join("run"));
-    let per: usize = std::env::var("DXR_MUTATIONS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(4);
-    let seed: u64 = std::env::var("DXR_MUTATION_SEED")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0x0D1F_F0D1_FF0D_1FF5);
-    let mut rng = Rng(seed | 1);
+    let per: usize = hlsl_tests::env_number("DXR_MUTATIONS", 4);
+    let seed: u64 = hlsl_tests::env_number("DXR_MUTATION_SEED", 0x0D1F_F0D1_FF0D_1FF5);
+    let mut rng = hlsl_tests::Rng(seed | 1);
     let (mut tried, mut ran) = (0, 0);
     let mut failures = Vec::new();
     for f in &files {

@@ -1104,15 +1104,7 @@ impl<'p> Interp<'p> {
                 _ => None,
             };
             unsafe {
-                if *layout == Layout::Columns {
-                    if *valid {
-                        for i in 0..r {
-                            for j in 0..c {
-                                out.l[i * c + j] = load_lane(k, addr.add((j * r + i) * w));
-                            }
-                        }
-                    }
-                } else if let Some(row_major) = cbuffer {
+                if let (Some(row_major), Layout::Plain) = (cbuffer, *layout) {
                     // Constant-buffer packing: one 16-byte register per row or column.
                     for i in 0..r {
                         for j in 0..c {
@@ -1125,8 +1117,11 @@ impl<'p> Interp<'p> {
                         }
                     }
                 } else if *valid {
-                    for i in 0..r * c {
-                        out.l[i] = load_lane(k, addr.add(i * w));
+                    for i in 0..r {
+                        for j in 0..c {
+                            let at = matrix_offset(*layout, i, j, r, c, w);
+                            out.l[i * c + j] = load_lane(k, addr.add(at));
+                        }
                     }
                 }
             }
@@ -1157,31 +1152,13 @@ impl<'p> Interp<'p> {
                 if !valid {
                     return Ok(Val::zero(lanes_of(&ty)));
                 }
-                let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
-                unsafe {
-                    match (comps, layout) {
-                        (comps, Layout::Strided(st)) => {
-                            let idx: Vec<u8> = match comps {
-                                Some(c) => c,
-                                None => (0..ty.components().unwrap_or(1)).collect(),
-                            };
-                            let lanes: Vec<u64> = idx
-                                .iter()
-                                .map(|i| load_lane(k, addr.add(st * *i as usize)))
-                                .collect();
-                            Val::from_lanes(&lanes)
-                        }
-                        (None, _) => self.load_value(&ty, addr)?,
-                        (Some(c), _) => {
-                            let w = k.size() as usize;
-                            let lanes: Vec<u64> = c
-                                .iter()
-                                .map(|i| load_lane(k, addr.add(w * *i as usize)))
-                                .collect();
-                            Val::from_lanes(&lanes)
-                        }
-                    }
-                }
+                let k = kind_of(&ty);
+                let lanes: Vec<u64> = lane_offsets(&ty, comps.as_deref(), layout)
+                    .into_iter()
+                    // SAFETY: the place resolved to memory of its type.
+                    .map(|o| unsafe { load_lane(k, addr.add(o)) })
+                    .collect();
+                Val::from_lanes(&lanes)
             }
         })
     }
@@ -1204,11 +1181,7 @@ impl<'p> Interp<'p> {
                 unsafe {
                     for i in 0..r {
                         for j in 0..c {
-                            let at = if *layout == Layout::Columns {
-                                (j * r + i) * w
-                            } else {
-                                (i * c + j) * w
-                            };
+                            let at = matrix_offset(*layout, i, j, r, c, w);
                             store_lane(k, v.l[i * c + j], addr.add(at));
                         }
                     }
@@ -1246,26 +1219,13 @@ impl<'p> Interp<'p> {
                 if !valid {
                     return Ok(());
                 }
-                let k = ty.scalar_kind().unwrap_or(ScalarKind::Float);
-                unsafe {
-                    match (comps, layout) {
-                        (comps, Layout::Strided(st)) => {
-                            let idx: Vec<u8> = match comps {
-                                Some(c) => c,
-                                None => (0..ty.components().unwrap_or(1)).collect(),
-                            };
-                            for (j, ci) in idx.iter().enumerate() {
-                                store_lane(k, v.l[j], addr.add(st * *ci as usize));
-                            }
-                        }
-                        (None, _) => self.store_value(&ty, v, addr)?,
-                        (Some(c), _) => {
-                            let w = k.size() as usize;
-                            for (j, ci) in c.iter().enumerate() {
-                                store_lane(k, v.l[j], addr.add(w * *ci as usize));
-                            }
-                        }
-                    }
+                let k = kind_of(&ty);
+                for (j, o) in lane_offsets(&ty, comps.as_deref(), layout)
+                    .into_iter()
+                    .enumerate()
+                {
+                    // SAFETY: the place resolved to memory of its type.
+                    unsafe { store_lane(k, v.l[j], addr.add(o)) };
                 }
             }
         }
@@ -2143,6 +2103,29 @@ impl<'p> Interp<'p> {
             }
             _ => return invariant(),
         })
+    }
+}
+
+/// Byte offsets of a value's lanes in memory: those of a component selection or all of them,
+/// `k.size()` apart, or a layout's stride apart for a row of a column-major matrix.
+fn lane_offsets(ty: &Type, comps: Option<&[u8]>, layout: Layout) -> Vec<usize> {
+    let step = match layout {
+        Layout::Strided(st) => st,
+        _ => kind_of(ty).size() as usize,
+    };
+    match comps {
+        Some(c) => c.iter().map(|i| *i as usize * step).collect(),
+        None => (0..lanes_of(ty) as usize).map(|i| i * step).collect(),
+    }
+}
+
+/// Byte offset of element (i, j) of an r×c matrix of `w`-byte scalars: row by row, or column
+/// by column in buffer memory.
+fn matrix_offset(layout: Layout, i: usize, j: usize, r: usize, c: usize, w: usize) -> usize {
+    if layout == Layout::Columns {
+        (j * r + i) * w
+    } else {
+        (i * c + j) * w
     }
 }
 

@@ -89,25 +89,40 @@ fn signed(k: ScalarKind, x: u64) -> i64 {
     }
 }
 
-/// IEEE 754-2019 minimum/maximum on two non-NaN operands (−0 < +0), then the non-NaN operand
-/// wins (minNum/maxNum), as the JIT lowers `min`/`max`.
-pub(crate) fn min_max_f64(x: f64, y: f64, max: bool) -> f64 {
-    // Both NaN: x (the JIT's selects test y's NaN last).
-    if y.is_nan() {
-        return x;
+/// Whether `min`/`max` returns its first operand: IEEE 754-2019 minimum/maximum on two non-NaN
+/// operands (−0 < +0), then the non-NaN operand wins (minNum/maxNum), as the JIT lowers them;
+/// two NaNs give the first (the JIT's selects test the second's NaN last).
+fn picks_first(
+    x_nan: bool,
+    y_nan: bool,
+    less: bool,
+    equal: bool,
+    x_negative: bool,
+    max: bool,
+) -> bool {
+    if y_nan {
+        return true;
     }
-    if x.is_nan() {
-        return y;
+    if x_nan {
+        return false;
     }
-    if x == y {
+    if equal {
         // Equal values differ only in the sign of a zero.
-        let neg = |v: f64| v.is_sign_negative();
-        return match (max, neg(x)) {
-            (true, true) | (false, false) => y,
-            _ => x,
-        };
+        return x_negative != max;
     }
-    if (x < y) != max {
+    less != max
+}
+
+pub(crate) fn min_max_f64(x: f64, y: f64, max: bool) -> f64 {
+    let first = picks_first(
+        x.is_nan(),
+        y.is_nan(),
+        x < y,
+        x == y,
+        x.is_sign_negative(),
+        max,
+    );
+    if first {
         x
     } else {
         y
@@ -115,20 +130,15 @@ pub(crate) fn min_max_f64(x: f64, y: f64, max: bool) -> f64 {
 }
 
 pub(crate) fn min_max_f32(x: f32, y: f32, max: bool) -> f32 {
-    if y.is_nan() {
-        return x;
-    }
-    if x.is_nan() {
-        return y;
-    }
-    if x == y {
-        let neg = |v: f32| v.is_sign_negative();
-        return match (max, neg(x)) {
-            (true, true) | (false, false) => y,
-            _ => x,
-        };
-    }
-    if (x < y) != max {
+    let first = picks_first(
+        x.is_nan(),
+        y.is_nan(),
+        x < y,
+        x == y,
+        x.is_sign_negative(),
+        max,
+    );
+    if first {
         x
     } else {
         y
