@@ -104,6 +104,9 @@ pub struct TestFile {
     pub counters: Vec<(String, u32)>,
     /// `//@ wave-size: N`
     pub wave_size: Option<u32>,
+    /// `//@ expect-opaque-rays: N`: how many TraceRays took the opaque-triangle path
+    /// (`spec/pipeline.md`, "Traversal paths").
+    pub opaque_rays: Option<u64>,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -146,6 +149,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut loop_limit = None;
     let mut counters = Vec::new();
     let mut wave_size = None;
+    let mut opaque_rays = None;
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -287,6 +291,13 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                             .map_err(|_| format!("line {n}: loop-limit: N"))?,
                     )
                 }
+                "expect-opaque-rays" => {
+                    opaque_rays = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: expect-opaque-rays: N"))?,
+                    )
+                }
                 "wave-size" => {
                     wave_size = Some(
                         value
@@ -378,6 +389,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         loop_limit,
         counters,
         wave_size,
+        opaque_rays,
     })
 }
 
@@ -482,7 +494,8 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
     let result = dxr_driver::render(&run, &opts);
     let mut problems = check_render(t, &result);
     // The IR interpreter is the JIT's oracle: the same run through it must agree bit for bit
-    // (but for `math = "fast"`, whose inline polynomials it does not model).
+    // (but for `math = "fast"`, whose inline polynomials it does not model). It runs with
+    // every TraceRay on the general visitor, so the opaque-triangle path is checked too.
     if run.spec.math.as_deref() == Some("fast") {
         return problems;
     }
@@ -490,6 +503,7 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
         &run,
         &dxr_driver::RenderOptions {
             backend: dxr_driver::Backend::Interpreter,
+            visitor_traversal: true,
             ..opts
         },
     );
@@ -633,6 +647,14 @@ fn check_render(
         );
     }
     check_prints(t, &r.stats.prints, &mut problems);
+    if let Some(want) = t.opaque_rays {
+        if r.stats.opaque_rays != want {
+            problems.push(format!(
+                "{} of {} rays took the opaque-triangle path, expected {want}",
+                r.stats.opaque_rays, r.stats.rays
+            ));
+        }
+    }
     for (name, want) in &t.counters {
         match r.counters.iter().find(|(n, _)| n == name) {
             Some((_, got)) if got == want => {}

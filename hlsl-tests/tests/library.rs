@@ -27,7 +27,8 @@ void RG() {
 
 [shader("closesthit")]
 void Hit(inout Payload pl, BuiltInTriangleIntersectionAttributes a) {
-    pl.color = float4(a.barycentrics, RayTCurrent(), PrimitiveIndex());
+    // ObjectRayOrigin() is read by host call (RayTCurrent and PrimitiveIndex from the context).
+    pl.color = float4(a.barycentrics, RayTCurrent() + 0 * ObjectRayOrigin().z, PrimitiveIndex());
 }
 
 [shader("anyhit")]
@@ -246,8 +247,8 @@ fn a_panicking_host_function_is_a_runtime_error() {
     for (host, stage, shader, failing) in [
         // Every thread traces a ray.
         (dxr_abi::HostFn::TraceRay, "raygeneration", "RG", 6..=6),
-        // Only the closest-hit shader asks for a system value by host call (RayTCurrent), so
-        // the threads that miss succeed.
+        // Only the closest-hit shader asks for a system value by host call (ObjectRayOrigin),
+        // so the threads that miss succeed.
         (dxr_abi::HostFn::SysVal, "closesthit", "Hit", 1..=5),
     ] {
         let mut b = bind(&p, &accel);

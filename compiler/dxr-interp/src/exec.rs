@@ -2,7 +2,7 @@
 
 use crate::value::{self, db, dd, fb, ff, kind_of, lanes_of, Val};
 use crate::{Program, INVARIANT_FAULT};
-use dxr_abi::{ctx_offsets, InvocationCtx, ResourceDesc, TraceRayArgs, ValueType};
+use dxr_abi::{InvocationCtx, ResourceDesc, TraceRayArgs, ValueType};
 use dxr_ir::{self as ir, ExprKind, MathFn, ScalarKind, Type};
 use std::collections::HashMap;
 
@@ -1496,22 +1496,16 @@ impl<'p> Interp<'p> {
                 ExprKind::Math(m, args) => self.math(fr, *m, args, ty)?,
                 ExprKind::SystemValue(sv) => {
                     let info = sv.info();
-                    let field = match sv {
-                        dxr_abi::Intrinsic::DispatchRaysIndex => Some(ctx_offsets::DISPATCH_INDEX),
-                        dxr_abi::Intrinsic::DispatchRaysDimensions => {
-                            Some(ctx_offsets::DISPATCH_DIMS)
-                        }
-                        _ => None,
-                    };
-                    if let Some(offset) = field {
+                    if let Some((offset, stages)) = dxr_abi::ctx_system_value(*sv) {
                         let stage = (*self.ctx).stage;
-                        if (1u32 << stage) & info.stages.0 as u32 == 0 {
+                        if (1u32 << stage) & stages.0 as u32 == 0 {
                             let mut out = [0u32; 4];
                             Self::status((self.host().sysval)(
                                 self.ctx,
                                 *sv as u32,
                                 out.as_mut_ptr(),
                             ))?;
+                            return self.load_value(ty, out.as_ptr() as *const u8);
                         }
                         return self.load_value(ty, (self.ctx as *const u8).add(offset as usize));
                     }

@@ -352,6 +352,8 @@ fn run_const_init(init: impl FnOnce(*mut dxr_abi::InvocationCtx) -> u32) -> u32 
         loop_budget: &mut budget,
         dispatch_index: [0; 4],
         dispatch_dims: [0; 4],
+        ray: [0; 8],
+        hit: [0; 8],
     };
     init(&mut ctx)
 }

@@ -5,6 +5,7 @@
 //! pointers indexed by [`HostFn`]; no absolute address is ever baked into generated code. Payload
 //! and attributes travel by pointer so that a later SIMD or ray-stream mode can keep this ABI.
 
+use crate::{Intrinsic, Stage, StageMask};
 use std::ffi::c_void;
 use std::mem::offset_of;
 
@@ -238,6 +239,43 @@ pub struct InvocationCtx {
     pub dispatch_index: [u32; 4],
     /// `DispatchRaysDimensions()`, likewise.
     pub dispatch_dims: [u32; 4],
+    /// For hit-group and miss shaders, the ray's system values as words (see
+    /// [`ctx_system_value`]): `WorldRayOrigin()`, `RayTMin()`, `WorldRayDirection()`,
+    /// `RayTCurrent()` (zero elsewhere).
+    pub ray: [u32; 8],
+    /// For hit-group shaders: `RayFlags()` (for miss shaders too), `InstanceIndex()`,
+    /// `InstanceID()`, `GeometryIndex()`, `PrimitiveIndex()`, `HitKind()`, two pad words.
+    pub hit: [u32; 8],
+}
+
+/// Where generated code reads system value `sv` from the context without a host call: the
+/// field's byte offset and the stages in which the runtime fills it. In other stages the
+/// value goes through [`crate::HostFn::SysVal`], which reports a stage the table does not
+/// allow; an intersection shader's `RayTCurrent()` changes as it reports hits, so it is read
+/// from the host too.
+pub fn ctx_system_value(sv: Intrinsic) -> Option<(i32, StageMask)> {
+    use ctx_offsets as o;
+    let stages = sv.info().stages;
+    let word = |base: i32, i: i32| base + 4 * i;
+    let at = match sv {
+        Intrinsic::DispatchRaysIndex => o::DISPATCH_INDEX,
+        Intrinsic::DispatchRaysDimensions => o::DISPATCH_DIMS,
+        Intrinsic::WorldRayOrigin => word(o::RAY, 0),
+        Intrinsic::RayTMin => word(o::RAY, 3),
+        Intrinsic::WorldRayDirection => word(o::RAY, 4),
+        Intrinsic::RayTCurrent => {
+            let s = StageMask(stages.0 & !StageMask::of(&[Stage::Intersection]).0);
+            return Some((word(o::RAY, 7), s));
+        }
+        Intrinsic::RayFlags => word(o::HIT, 0),
+        Intrinsic::InstanceIndex => word(o::HIT, 1),
+        Intrinsic::InstanceID => word(o::HIT, 2),
+        Intrinsic::GeometryIndex => word(o::HIT, 3),
+        Intrinsic::PrimitiveIndex => word(o::HIT, 4),
+        Intrinsic::HitKind => word(o::HIT, 5),
+        _ => return None,
+    };
+    Some((at, stages))
 }
 
 /// Byte offsets of [`InvocationCtx`] fields that generated code reads.
@@ -259,6 +297,10 @@ pub mod ctx_offsets {
     pub const DISPATCH_INDEX: i32 = offset_of!(InvocationCtx, dispatch_index) as i32;
     /// `dispatch_dims`
     pub const DISPATCH_DIMS: i32 = offset_of!(InvocationCtx, dispatch_dims) as i32;
+    /// `ray`
+    pub const RAY: i32 = offset_of!(InvocationCtx, ray) as i32;
+    /// `hit`
+    pub const HIT: i32 = offset_of!(InvocationCtx, hit) as i32;
 }
 
 /// A scalar type in a host function signature.

@@ -40,6 +40,10 @@ pub struct DispatchOptions {
     /// consecutive threads of a tile (ray generation, row by row) or of a thread group
     /// (compute, in `SV_GroupIndex` order); a compute entry's `[WaveSize]` takes precedence.
     pub wave_size: u32,
+    /// Every TraceRay takes the general candidate visitor, also where the opaque-triangle path
+    /// applies (`spec/pipeline.md`, "Traversal paths"): the same results, slower; for comparing
+    /// the two.
+    pub visitor_traversal: bool,
 }
 
 /// The wave sizes D3D allows.
@@ -86,6 +90,7 @@ impl Default for DispatchOptions {
             loop_limit: 1 << 30,
             panic_in: None,
             wave_size: 32,
+            visitor_traversal: false,
         }
     }
 }
@@ -99,6 +104,9 @@ pub struct DispatchStats {
     pub invalid_rays: u64,
     /// `TraceRay` calls with an invalid flag combination (applied as given).
     pub invalid_flag_rays: u64,
+    /// `TraceRay` calls that could meet only opaque triangles without culling, traced without a
+    /// candidate visitor (the same result, less work per candidate).
+    pub opaque_rays: u64,
     /// Wall time of the dispatch.
     pub time: Duration,
     /// What the shaders printed.
@@ -136,6 +144,8 @@ pub(crate) struct Shared<'a> {
     pub(crate) panic_in: Option<dxr_abi::HostFn>,
     /// The launch's wave size (after `[WaveSize]`).
     pub(crate) wave_size: u32,
+    /// See [`DispatchOptions::visitor_traversal`].
+    pub(crate) visitor_traversal: bool,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     pub(crate) stop: std::sync::atomic::AtomicBool,
     /// The structured buffers' hidden counters, by slot (copied back into the bindings).
@@ -154,6 +164,7 @@ pub(crate) struct ThreadState {
     pub(crate) rays: u64,
     pub(crate) invalid_rays: u64,
     pub(crate) invalid_flags: u64,
+    pub(crate) opaque_rays: u64,
     /// Inline ray queries, indexed by handle.
     pub(crate) queries: Vec<crate::ray_query::Query>,
     /// `printf` output: (shader, text), at most the dispatch's limit.
@@ -181,6 +192,7 @@ pub(crate) struct TileResult {
     pub(crate) rays: u64,
     pub(crate) invalid_rays: u64,
     pub(crate) invalid_flags: u64,
+    pub(crate) opaque_rays: u64,
     pub(crate) failed: u64,
     pub(crate) first_error: Option<(u64, [u32; 3], String, Option<SourceOffset>)>,
     /// (thread linear index, print order, line); trimmed to the limit on merge.
@@ -207,6 +219,7 @@ impl TileResult {
         self.rays += t.rays;
         self.invalid_rays += t.invalid_rays;
         self.invalid_flags += t.invalid_flags;
+        self.opaque_rays += t.opaque_rays;
         if status != 0 || t.error.is_some() {
             self.failed += 1;
             if self.first_error.as_ref().is_none_or(|(l, ..)| linear < *l) {
@@ -222,6 +235,7 @@ impl TileResult {
         self.rays += r.rays;
         self.invalid_rays += r.invalid_rays;
         self.invalid_flags += r.invalid_flags;
+        self.opaque_rays += r.opaque_rays;
         self.failed += r.failed;
         self.prints.extend(r.prints);
         self.dropped_prints += r.dropped_prints;
@@ -285,6 +299,8 @@ pub(crate) fn run_thread<'a>(
             inv.shared.dims[2],
             0,
         ],
+        ray: [0; 8],
+        hit: [0; 8],
     };
     let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
     // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
@@ -476,6 +492,7 @@ pub fn dispatch(
         loop_limit: opts.loop_limit.max(1),
         panic_in: opts.panic_in,
         wave_size,
+        visitor_traversal: opts.visitor_traversal,
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings
             .counters
@@ -581,6 +598,7 @@ pub fn dispatch(
         rays: result.rays,
         invalid_rays: result.invalid_rays,
         invalid_flag_rays: result.invalid_flags,
+        opaque_rays: result.opaque_rays,
         time: start.elapsed(),
         prints,
     })

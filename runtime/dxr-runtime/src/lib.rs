@@ -194,6 +194,8 @@ pub struct Pipeline {
     pub(crate) hit_groups: Vec<Option<HitGroup>>,
     pub(crate) callables: Vec<Option<Record>>,
     pub(crate) max_recursion_depth: u32,
+    /// Some hit group has an any-hit shader (else every triangle hit commits without one).
+    pub(crate) any_hit: bool,
     pub(crate) reflection: Reflection,
     _code: Arc<dyn Any + Send + Sync>,
 }
@@ -289,12 +291,16 @@ impl Pipeline {
             .iter()
             .map(|c| record(c, Stage::Callable))
             .collect::<Result<Vec<_>, _>>()?;
+        let any_hit = hit_groups
+            .iter()
+            .any(|g| g.as_ref().is_some_and(|g| g.any_hit.is_some()));
         Ok(Pipeline {
             raygen,
             miss,
             hit_groups,
             callables,
             max_recursion_depth: desc.max_recursion_depth,
+            any_hit,
             reflection,
             _code: code,
         })
@@ -367,21 +373,13 @@ impl AccelerationStructure {
     /// The closest triangle hit along a world-space ray, ignoring shaders and flags (for tools
     /// and reference renderers).
     pub fn closest_hit(&self, ray: &dxr_scene::RayInput) -> Option<dxr_scene::TriangleHit> {
-        let mut best = None;
-        self.tlas
-            .traverse(ray, 0xFF, false, true, &mut |c, _| match c.triangle {
-                Some((t, b, front)) => {
-                    best = Some(dxr_scene::TriangleHit {
-                        t,
-                        barycentrics: b,
-                        primitive: c.primitive,
-                        front_face: front,
-                    });
-                    dxr_scene::Decision::Commit(t)
-                }
-                None => dxr_scene::Decision::Ignore,
-            });
-        best
+        self.tlas.nearest_triangle(ray, 0xFF, false).map(|h| h.hit)
+    }
+
+    /// Whether any triangle lies along a world-space ray (the first one found ends the walk),
+    /// ignoring shaders and flags: the occlusion query of a shadow ray.
+    pub fn occluded(&self, ray: &dxr_scene::RayInput) -> bool {
+        self.tlas.nearest_triangle(ray, 0xFF, true).is_some()
     }
 }
 

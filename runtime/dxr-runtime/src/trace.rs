@@ -56,14 +56,10 @@ host_fns! {
     }
 }
 
-/// Instance flags (fact sheet §3.4).
-pub(crate) const INSTANCE_CULL_DISABLE: u32 = 0x1;
-
-pub(crate) const INSTANCE_FRONT_CCW: u32 = 0x2;
-
-pub(crate) const INSTANCE_FORCE_OPAQUE: u32 = 0x4;
-
-pub(crate) const INSTANCE_FORCE_NON_OPAQUE: u32 = 0x8;
+use dxr_scene::instance_flags::{
+    CULL_DISABLE as INSTANCE_CULL_DISABLE, FORCE_NON_OPAQUE as INSTANCE_FORCE_NON_OPAQUE,
+    FORCE_OPAQUE as INSTANCE_FORCE_OPAQUE, FRONT_CCW as INSTANCE_FRONT_CCW,
+};
 
 /// A candidate that the ray's flags do not cull: its opacity and, for a triangle, whether it
 /// faces the ray once the instance flags are applied (false for procedural primitives).
@@ -159,6 +155,35 @@ pub(crate) fn invoke<'a>(
         callable_depth,
         budget: inv.budget,
     };
+    // The system values generated code reads from the context (`dxr_abi::ctx_system_value`).
+    let mut ray_words = [0u32; 8];
+    let mut hit_words = [0u32; 8];
+    if let Some(r) = ray {
+        let o = r.ray.origin.map(f32::to_bits);
+        let d = r.ray.direction.map(f32::to_bits);
+        let t_current = match (stage, hit) {
+            (Stage::AnyHit | Stage::ClosestHit, Some(h)) => h.t,
+            _ => r.ray.tmax,
+        };
+        ray_words = [
+            o[0],
+            o[1],
+            o[2],
+            r.ray.tmin.to_bits(),
+            d[0],
+            d[1],
+            d[2],
+            t_current.to_bits(),
+        ];
+        hit_words[0] = r.flags;
+    }
+    if let Some(h) = hit {
+        let id = inv
+            .tlas
+            .and_then(|t| t.instances.get(h.instance as usize))
+            .map_or(0, |i| i.desc.id & 0xFF_FFFF);
+        hit_words[1..6].copy_from_slice(&[h.instance, id, h.geometry, h.primitive, h.kind]);
+    }
     let mut cctx = InvocationCtx {
         host: &HOST,
         resources,
@@ -175,6 +200,8 @@ pub(crate) fn invoke<'a>(
             inv.shared.dims[2],
             0,
         ],
+        ray: ray_words,
+        hit: hit_words,
     };
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
     unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
@@ -287,6 +314,36 @@ pub(crate) fn commit(st: &mut TraceState, hit: HitInfo) -> Decision {
     Decision::Commit(hit.t)
 }
 
+/// Whether every candidate a TraceRay with `args` can meet in a structure like `summary` is an
+/// opaque triangle that no flag culls, whose hit group index is in the table: then every
+/// candidate commits without a shader, and [`Tlas::nearest_triangle`] finds what the general
+/// visitor would commit (fact sheet §5.6, §5.7; `spec/pipeline.md`, "Traversal paths").
+fn opaque_triangles_only(
+    pipeline: &crate::Pipeline,
+    summary: dxr_scene::TlasSummary,
+    args: &TraceRayArgs,
+) -> bool {
+    use ray_flags::*;
+    let flags = args.ray_flags;
+    let culls = CULL_BACK_FACING_TRIANGLES
+        | CULL_FRONT_FACING_TRIANGLES
+        | CULL_OPAQUE
+        | CULL_NON_OPAQUE
+        | SKIP_TRIANGLES;
+    if flags & culls != 0 || (summary.has_boxes && flags & SKIP_PROCEDURAL_PRIMITIVES == 0) {
+        return false;
+    }
+    // A non-opaque triangle commits without a shader too when no hit group has an any-hit one.
+    let opaque = flags & FORCE_OPAQUE != 0
+        || (summary.opaque && flags & FORCE_NON_OPAQUE == 0)
+        || !pipeline.any_hit;
+    // The largest index the hit-group formula (§4) reaches over the structure.
+    let reach = (args.ray_contribution & 0xF) as u64
+        + (args.geometry_multiplier & 0xF) as u64 * summary.max_geometries.saturating_sub(1) as u64
+        + summary.max_contribution as u64;
+    opaque && (summary.max_geometries == 0 || reach < pipeline.hit_groups.len() as u64)
+}
+
 pub(crate) fn trace_ray(
     ctx: &InvocationCtx,
     inv: &Inv,
@@ -366,7 +423,42 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
     }
     let mut fault: Option<u32> = None;
     let mut committed = None;
-    if let (Some(accel), true) = (accel, valid) {
+    let opaque_path = !traced
+        && !shared.visitor_traversal
+        && valid
+        && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args));
+    if opaque_path {
+        inv.thread.borrow_mut().opaque_rays += 1;
+        let tlas = &accel.expect("checked above").tlas;
+        let first = flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
+        committed = tlas
+            .nearest_triangle(&ray, args.instance_mask, first)
+            .map(|h| {
+                let inst = &tlas.instances[h.instance as usize].desc;
+                // As the visitor below: the hit group index (in range, checked), the facing
+                // after instance flags (no culling flag is set), the barycentrics.
+                let hit_group = (args.ray_contribution & 0xF)
+                    + (args.geometry_multiplier & 0xF) * h.geometry
+                    + (inst.contribution & 0xFF_FFFF);
+                let front = h.hit.front_face ^ (inst.flags & INSTANCE_FRONT_CCW != 0);
+                let mut attrs = [0; 8];
+                attrs[0] = h.hit.barycentrics[0].to_bits();
+                attrs[1] = h.hit.barycentrics[1].to_bits();
+                HitInfo {
+                    t: h.hit.t,
+                    instance: h.instance,
+                    geometry: h.geometry,
+                    primitive: h.hit.primitive,
+                    kind: if front {
+                        dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
+                    } else {
+                        dxr_abi::hit_kind::TRIANGLE_BACK_FACE
+                    },
+                    hit_group,
+                    attrs,
+                }
+            });
+    } else if let (Some(accel), true) = (accel, valid) {
         let tlas = &accel.tlas;
         let mut st = TraceState {
             args,

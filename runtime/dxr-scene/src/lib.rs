@@ -543,6 +543,45 @@ pub struct PreparedInstance {
 pub struct Tlas {
     /// Instances in index order (`InstanceIndex()`).
     pub instances: Vec<PreparedInstance>,
+    summary: TlasSummary,
+}
+
+/// What a whole top-level structure can present to a ray, for choosing a traversal: a ray that
+/// can only meet opaque triangles needs no candidate visitor.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TlasSummary {
+    /// Some active instance holds procedural boxes.
+    pub has_boxes: bool,
+    /// Every triangle of every active instance is opaque before ray flags (geometry `OPAQUE`
+    /// or instance `FORCE_OPAQUE`, and no instance `FORCE_NON_OPAQUE` over it).
+    pub opaque: bool,
+    /// The largest `InstanceContributionToHitGroupIndex` (24 bits) of an active instance.
+    pub max_contribution: u32,
+    /// The most geometries in one active instance's bottom-level structure.
+    pub max_geometries: u32,
+}
+
+/// `D3D12_RAYTRACING_INSTANCE_FLAGS` (fact sheet §3.4).
+pub mod instance_flags {
+    /// `TRIANGLE_CULL_DISABLE`
+    pub const CULL_DISABLE: u32 = 0x1;
+    /// `TRIANGLE_FRONT_COUNTERCLOCKWISE`
+    pub const FRONT_CCW: u32 = 0x2;
+    /// `FORCE_OPAQUE`
+    pub const FORCE_OPAQUE: u32 = 0x4;
+    /// `FORCE_NON_OPAQUE`
+    pub const FORCE_NON_OPAQUE: u32 = 0x8;
+}
+
+/// The nearest (or first) opaque triangle hit found by [`Tlas::nearest_triangle`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InstanceHit {
+    /// Index of the instance in the top-level structure.
+    pub instance: u32,
+    /// Index of the geometry in its bottom-level structure.
+    pub geometry: u32,
+    /// The hit (`front_face` before instance flags).
+    pub hit: TriangleHit,
 }
 
 impl Tlas {
@@ -563,8 +602,38 @@ impl Tlas {
                     bounds,
                 }
             })
-            .collect();
-        Tlas { instances }
+            .collect::<Vec<_>>();
+        let mut summary = TlasSummary {
+            opaque: true,
+            ..TlasSummary::default()
+        };
+        for inst in &instances {
+            let (Some(blas), Some(_)) = (&inst.desc.blas, inst.bounds) else {
+                continue;
+            };
+            let flags = inst.desc.flags;
+            for g in &blas.geometries {
+                match g.geometry {
+                    Geometry::Aabbs(_) => summary.has_boxes = true,
+                    Geometry::Triangles(_) => {
+                        // Opacity in the order of fact sheet §5.6 (FORCE_OPAQUE wins).
+                        let opaque = flags & instance_flags::FORCE_OPAQUE != 0
+                            || (flags & instance_flags::FORCE_NON_OPAQUE == 0 && g.opaque);
+                        summary.opaque &= opaque;
+                    }
+                }
+            }
+            summary.max_contribution = summary
+                .max_contribution
+                .max(inst.desc.contribution & 0xFF_FFFF);
+            summary.max_geometries = summary.max_geometries.max(blas.geometries.len() as u32);
+        }
+        Tlas { instances, summary }
+    }
+
+    /// What the structure can present to a ray.
+    pub fn summary(&self) -> TlasSummary {
+        self.summary
     }
 
     /// World-space bounds of every active instance, as (min, max).
@@ -678,6 +747,60 @@ impl Tlas {
     }
 }
 
+impl Tlas {
+    /// The traversal of a ray that treats every triangle as an opaque hit and ignores boxes:
+    /// the nearest triangle hit, or with `first` the first one found. It visits candidates in
+    /// the order of [`Tlas::traverse`] and commits as a visitor that commits every triangle
+    /// would, so both give the same hit; it only skips the visitor (the fast path of a TraceRay
+    /// that can meet nothing but opaque triangles without culling).
+    pub fn nearest_triangle(&self, ray: &RayInput, mask: u32, first: bool) -> Option<InstanceHit> {
+        let mut tmax = ray.tmax;
+        let mut best = None;
+        let world = BoxRay::new(
+            Vec3A::from_array(ray.origin),
+            Vec3A::from_array(ray.direction),
+        );
+        for (ii, inst) in self.instances.iter().enumerate() {
+            if (inst.desc.mask & mask & 0xFF) == 0 {
+                continue;
+            }
+            let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
+                continue;
+            };
+            if world.slab(lo, hi, ray.tmin, tmax).is_none() {
+                continue;
+            }
+            let mut oray = self.object_ray(ii as u32, ray);
+            for (gi, g) in blas.geometries.iter().enumerate() {
+                let Geometry::Triangles(t) = &g.geometry else {
+                    continue;
+                };
+                oray.tmax = tmax;
+                let mut end = false;
+                t.for_each_hit(&oray, |primitive, (t, barycentrics, front_face)| {
+                    tmax = t;
+                    best = Some(InstanceHit {
+                        instance: ii as u32,
+                        geometry: gi as u32,
+                        hit: TriangleHit {
+                            t,
+                            barycentrics,
+                            primitive,
+                            front_face,
+                        },
+                    });
+                    end = first;
+                    (!first).then_some(t)
+                });
+                if end {
+                    return best;
+                }
+            }
+        }
+        best
+    }
+}
+
 impl TriangleBlas {
     /// Every triangle hit within the extent, in BVH order. `visit` gets the triangle index and
     /// `(t, barycentrics, front_face)` and returns the new `tmax`, or `None` to stop.
@@ -735,7 +858,8 @@ impl BvhQuality {
             .find(|q| q.name() == s)
     }
 
-    fn params(self) -> BvhBuildParams {
+    /// obvhs's build parameters for this preset.
+    pub fn params(self) -> BvhBuildParams {
         match self {
             BvhQuality::Fast => BvhBuildParams::fast_build(),
             BvhQuality::Medium => BvhBuildParams::medium_build(),

@@ -42,6 +42,8 @@ pub struct RenderOptions {
     /// Bytes the run may allocate for textures and buffers (`--memory-limit`); `None`: half
     /// the physical memory ([`crate::budget::default_memory_limit`]).
     pub memory_limit: Option<u64>,
+    /// `--traversal visitor`: see [`dxr_runtime::DispatchOptions::visitor_traversal`].
+    pub visitor_traversal: bool,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -404,6 +406,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             wave_size: opts
                 .wave_size
                 .unwrap_or(DispatchOptions::default().wave_size),
+            visitor_traversal: opts.visitor_traversal,
             ..Default::default()
         },
     )

@@ -327,6 +327,11 @@ struct RenderArgs {
     /// result looks wrong).
     #[arg(long, value_name = "BACKEND", value_parser = ["jit", "interpret"], default_value = "jit")]
     backend: String,
+    /// How TraceRay walks the scene: auto (rays that can only meet opaque triangles skip the
+    /// candidate visitor, the default) or visitor (every ray takes the general visitor: the
+    /// same results, slower; a second opinion on the fast path).
+    #[arg(long, value_name = "PATH", value_parser = ["auto", "visitor"], default_value = "auto")]
+    traversal: String,
     /// Memory the run may allocate for its texture and buffers, as bytes or with a K, M or G
     /// suffix (default: half the physical memory); larger requests are an error naming them.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -402,6 +407,7 @@ fn render(a: RenderArgs) -> i32 {
         intersection,
         math,
         backend,
+        traversal,
         memory_limit,
     } = a;
     let mut mismatch = false;
@@ -453,6 +459,7 @@ fn render(a: RenderArgs) -> i32 {
             math: math.as_deref().and_then(dxr_driver::MathMode::from_name),
             backend: dxr_driver::Backend::from_name(&backend).unwrap_or_default(),
             memory_limit,
+            visitor_traversal: traversal == "visitor",
         };
         let launch_only = opts.dispatch.is_some();
         // Output names are checked before the run: a wrong one costs nothing and touches no
@@ -598,6 +605,10 @@ fn render(a: RenderArgs) -> i32 {
                 ms(t.load),
                 ms(t.bvh),
                 ms(t.dispatch)
+            );
+            eprintln!(
+                "traversal: {} of {} rays on the opaque-triangle path (no candidate visitor)",
+                r.stats.opaque_rays, r.stats.rays
             );
         }
         Ok(())

@@ -1332,3 +1332,47 @@ fn buffer_counts_and_camera_sets() {
     ]);
     assert_eq!(code, 0, "{err}");
 }
+
+#[test]
+fn traversal_visitor_renders_the_same_image_and_timings_count_the_paths() {
+    let auto = temp("auto.png");
+    let args = ["--width", "24", "--height", "16"];
+    let mut a = vec![
+        "render",
+        "samples/pinhole",
+        "-o",
+        auto.to_str().unwrap(),
+        "--timings",
+    ];
+    a.extend(args);
+    let (code, _, err) = dxr_run(&a);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("traversal: 384 of 384 rays on the opaque-triangle path"),
+        "{err}"
+    );
+    // Every ray on the general visitor: the same image, byte for byte.
+    let visitor = temp("visitor.png");
+    let mut b = vec![
+        "render",
+        "samples/pinhole",
+        "-o",
+        visitor.to_str().unwrap(),
+        "--timings",
+        "--traversal",
+        "visitor",
+    ];
+    b.extend(args);
+    let (code, _, err) = dxr_run(&b);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("traversal: 0 of 384 rays on the opaque-triangle path"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(&auto).unwrap(),
+        std::fs::read(&visitor).unwrap()
+    );
+    let (code, _, err) = dxr_run(&["render", "samples/pinhole", "--traversal", "fast"]);
+    assert_eq!(code, 2, "{err}");
+}

@@ -6,6 +6,9 @@ impl Gen<'_, '_> {
     pub(super) fn expr(&mut self, id: ir::ExprId) -> R<Value> {
         let e = self.f.expr(id);
         let ty = e.ty.clone();
+        if let Some(v) = self.folded(id, &ty) {
+            return Ok(v);
+        }
         if let Type::Matrix(k, r, c) = ty {
             if let Some(v) = self.matrix_expr(&e.kind, k, r, c)? {
                 return Ok(v);
@@ -105,34 +108,35 @@ impl Gen<'_, '_> {
             ExprKind::Math(f, args) => self.math(*f, args, &ty),
             ExprKind::SystemValue(sv) => {
                 let info = sv.info();
-                let field = match sv {
-                    Intrinsic::DispatchRaysIndex => Some(ctx_offsets::DISPATCH_INDEX),
-                    Intrinsic::DispatchRaysDimensions => Some(ctx_offsets::DISPATCH_DIMS),
-                    _ => None,
-                };
-                if let Some(offset) = field {
+                if let Some((offset, stages)) = dxr_abi::ctx_system_value(*sv) {
                     // Read from the context (two host calls per ray were a tenth of a simple
-                    // shader's time); a stage the table does not allow still goes to the host,
-                    // which reports it.
+                    // shader's time); a stage the runtime does not fill it in still goes to
+                    // the host, which reports a stage the table does not allow.
                     let stage =
                         self.b
                             .ins()
                             .load(types::I32, flags(), self.ctx, ctx_offsets::STAGE);
                     let one = self.iconst(1);
                     let bit = self.b.ins().ishl(one, stage);
-                    let allowed = self.b.ins().band_imm_u(bit, info.stages.0 as i64);
-                    let refuse = self.b.create_block();
+                    let allowed = self.b.ins().band_imm_u(bit, stages.0 as i64);
+                    // The value is read from where it is: the context, or the host's answer.
+                    let ask = self.b.create_block();
                     let go_on = self.b.create_block();
-                    self.b.ins().brif(allowed, go_on, &[], refuse, &[]);
-                    self.b.set_cold_block(refuse);
-                    self.b.switch_to_block(refuse);
+                    self.b.append_block_param(go_on, PTR);
+                    let field = self.b.ins().iadd_imm_s(self.ctx, offset as i64);
+                    self.b
+                        .ins()
+                        .brif(allowed, go_on, &[BlockArg::Value(field)], ask, &[]);
+                    self.b.set_cold_block(ask);
+                    self.b.switch_to_block(ask);
                     let ss = self.slot(16);
                     let out = self.b.ins().stack_addr(PTR, ss, 0);
                     let i = self.iconst(*sv as i64);
                     self.host_call(HostFn::SysVal, &[i, out])?;
-                    self.b.ins().jump(go_on, &[]);
+                    self.b.ins().jump(go_on, &[BlockArg::Value(out)]);
                     self.b.switch_to_block(go_on);
-                    return self.load_value(&ty, self.ctx, offset);
+                    let at = self.b.block_params(go_on)[0];
+                    return self.load_value(&ty, at, 0);
                 }
                 let words = info.returns.words() as u32;
                 let ss = self.slot(4 * words.max(1));
@@ -415,6 +419,61 @@ impl Gen<'_, '_> {
         };
         let all = self.b.ins().iconst(ty, -1);
         self.b.ins().select(is_zero, all, r)
+    }
+
+    /// A constant expression built of operators (`convert.float(2i)`, `neg.int(1i)`, `float2(2,
+    /// -2)`) as a constant: sema writes many, and Cranelift does not fold conversions or lane
+    /// inserts. The value comes from the interpreter's evaluator, so the JIT and its oracle
+    /// agree by construction.
+    fn folded(&mut self, id: ir::ExprId, ty: &Type) -> Option<Value> {
+        let e = self.f.expr(id);
+        if !matches!(
+            e.kind,
+            ExprKind::Convert(_)
+                | ExprKind::Unary(..)
+                | ExprKind::Binary(..)
+                | ExprKind::Compose(_)
+                | ExprKind::Splat(_)
+        ) {
+            return None;
+        }
+        let (k, n) = match *ty {
+            Type::Scalar(k) => (k, 1),
+            Type::Vector(k, n) => (k, n as usize),
+            _ => return None,
+        };
+        if k.is_64bit() || n > 4 {
+            return None;
+        }
+        let lanes = dxr_interp::eval_const(self.f, id)?;
+        if lanes.len() != n {
+            return None;
+        }
+        let word = |l: u64| {
+            if k == ScalarKind::Bool {
+                (l & 1) as u32
+            } else {
+                l as u32
+            }
+        };
+        if n == 1 {
+            return Some(match k {
+                ScalarKind::Float => self.b.ins().f32const(f32::from_bits(word(lanes[0]))),
+                ScalarKind::Bool => self.b.ins().iconst(types::I8, word(lanes[0]) as i64),
+                _ => self.iconst(word(lanes[0]) as i32 as i64),
+            });
+        }
+        // Lanes past `n` hold lane 0, as `build` leaves them.
+        let bytes: Vec<u8> = (0..4)
+            .flat_map(|i| word(lanes[if i < n { i } else { 0 }]).to_le_bytes())
+            .collect();
+        let c = self.b.func.dfg.constants.insert(bytes.into());
+        let vt = if k == ScalarKind::Float {
+            types::F32X4
+        } else {
+            types::I32X4
+        };
+        Some(self.b.ins().vconst(vt, c))
     }
 
     pub(super) fn convert(&mut self, x: Value, from: &Type, to: &Type) -> R<Value> {

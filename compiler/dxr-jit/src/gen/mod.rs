@@ -25,9 +25,7 @@ use cranelift_codegen::ir::{
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext, Variable};
 use cranelift_jit::JITModule;
 use cranelift_module::Module as _;
-use dxr_abi::{
-    ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, Intrinsic, ValueType,
-};
+use dxr_abi::{ctx_offsets, host_fn_offset, resource_desc_offsets as rd, HostFn, ValueType};
 use dxr_ir::{self as ir, ExprKind, ScalarKind, Type};
 use std::collections::HashMap;
 use std::mem::offset_of;
