@@ -462,6 +462,7 @@ pub mod ray_flags {
     pub const DEFINED: u32 = 0x3FF;
 
     /// Why a combination of flags is invalid (UB in DXR), or `None` when it is valid.
+    #[inline]
     pub fn invalid_combination(flags: u32) -> Option<&'static str> {
         let opacity = [FORCE_OPAQUE, FORCE_NON_OPAQUE, CULL_OPAQUE, CULL_NON_OPAQUE];
         if flags & !DEFINED != 0 {

@@ -382,21 +382,24 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
         tmax: args.ray.tmax,
     };
     let flags = args.ray_flags;
+    let accel = shared.bindings.accel(args.accel_slot);
+    let valid = ray.is_valid();
+    let traced = TRACED;
+    let opaque_path = !traced
+        && !shared.visitor_traversal
+        && valid
+        && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args));
     {
         let mut t = inv.thread.borrow_mut();
         t.rays += 1;
         if ray_flags::invalid_combination(flags).is_some() {
             t.invalid_flags += 1;
         }
-    }
-    let accel = shared.bindings.accel(args.accel_slot);
-    let valid = ray.is_valid();
-    if !valid {
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
-        inv.thread.borrow_mut().invalid_rays += 1;
+        t.invalid_rays += !valid as u64;
+        t.opaque_rays += opaque_path as u64;
     }
     let depth = ctx.depth + 1;
-    let traced = TRACED;
     if traced {
         let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
         inv.trace_line(
@@ -423,12 +426,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
     }
     let mut fault: Option<u32> = None;
     let mut committed = None;
-    let opaque_path = !traced
-        && !shared.visitor_traversal
-        && valid
-        && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args));
     if opaque_path {
-        inv.thread.borrow_mut().opaque_rays += 1;
         let tlas = &accel.expect("checked above").tlas;
         let first = flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
         committed = tlas

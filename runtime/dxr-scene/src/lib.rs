@@ -90,6 +90,7 @@ pub struct RayInput {
 
 impl RayInput {
     /// Whether the ray is valid input for DXR: no NaN, `0 <= tmin <= tmax`.
+    #[inline]
     pub fn is_valid(&self) -> bool {
         let finite_or_inf = |v: f32| !v.is_nan();
         self.origin.iter().all(|v| v.is_finite())
@@ -756,10 +757,14 @@ impl Tlas {
     pub fn nearest_triangle(&self, ray: &RayInput, mask: u32, first: bool) -> Option<InstanceHit> {
         let mut tmax = ray.tmax;
         let mut best = None;
-        let world = BoxRay::new(
-            Vec3A::from_array(ray.origin),
-            Vec3A::from_array(ray.direction),
-        );
+        // The instance boxes only skip work (they are conservative): with one instance its
+        // BVH's root test does the same.
+        let world = (self.instances.len() > 1).then(|| {
+            BoxRay::new(
+                Vec3A::from_array(ray.origin),
+                Vec3A::from_array(ray.direction),
+            )
+        });
         for (ii, inst) in self.instances.iter().enumerate() {
             if (inst.desc.mask & mask & 0xFF) == 0 {
                 continue;
@@ -767,7 +772,7 @@ impl Tlas {
             let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
                 continue;
             };
-            if world.slab(lo, hi, ray.tmin, tmax).is_none() {
+            if world.is_some_and(|w| w.slab(lo, hi, ray.tmin, tmax).is_none()) {
                 continue;
             }
             let mut oray = self.object_ray(ii as u32, ray);

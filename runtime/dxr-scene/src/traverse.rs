@@ -268,17 +268,19 @@ fn hit_bits(node: &CwBvhNode, ray: &BoxRay, mask: u8) -> u32 {
     hit
 }
 
-/// A traversal stack: inline for the depths real trees have, spilling to the heap beyond.
+/// A traversal stack: inline for the depths real trees have, spilling to the heap beyond. The
+/// inline part is not initialised (zeroing its 256 bytes was a measurable part of a short ray).
 struct Stack {
-    inline: [UVec2; 32],
+    inline: [std::mem::MaybeUninit<UVec2>; 32],
     len: usize,
     spill: Vec<UVec2>,
 }
 
 impl Stack {
+    #[inline(always)]
     fn new() -> Stack {
         Stack {
-            inline: [UVec2::ZERO; 32],
+            inline: [std::mem::MaybeUninit::uninit(); 32],
             len: 0,
             spill: Vec::new(),
         }
@@ -287,7 +289,7 @@ impl Stack {
     #[inline(always)]
     fn push(&mut self, v: UVec2) {
         if self.len < self.inline.len() {
-            self.inline[self.len] = v;
+            self.inline[self.len].write(v);
             self.len += 1;
         } else {
             self.spill.push(v);
@@ -306,7 +308,8 @@ impl Stack {
             }
         }
         self.len -= 1;
-        Some(self.inline[self.len])
+        // SAFETY: entries below `len` were written by `push`.
+        Some(unsafe { self.inline[self.len].assume_init() })
     }
 }
 

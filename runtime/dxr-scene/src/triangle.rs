@@ -85,11 +85,13 @@ impl ShearedRay {
     /// The watertight test with the DXR extent rule `tmin < t < tmax`.
     #[inline]
     pub fn intersect(&self, tmin: f32, tmax: f32, v: &[Vec3A; 3]) -> Option<TriHit> {
-        let [kx, ky, kz] = self.k;
+        // Lanes picked from arrays by index (`& 3` proves the index in bounds): glam's `Index`
+        // on a vector is a branch per lane read, a third of this test's instructions.
+        let [kx, ky, kz] = self.k.map(|k| k & 3);
         let [sx, sy, sz] = self.s;
-        let a = v[0] - self.origin;
-        let b = v[1] - self.origin;
-        let c = v[2] - self.origin;
+        let a = (v[0] - self.origin).extend(0.0).to_array();
+        let b = (v[1] - self.origin).extend(0.0).to_array();
+        let c = (v[2] - self.origin).extend(0.0).to_array();
         // A shared vertex gets the same sheared coordinates in every triangle that uses it, and
         // the f64 products of f32 values are exact, so each edge function's sign is exact and
         // an edge is split between its two triangles the same way from both sides.
