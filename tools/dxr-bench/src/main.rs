@@ -12,9 +12,11 @@
 //! `cargo run --release -p dxr-bench -- accuracy [--rays N]` prints instead the accuracy-vs-time
 //! table of spec/precision.md (`accuracy.rs`); `-- scenes` the Lambert and Lambert + shadow
 //! renders of the shared meshes against a hand-written renderer and the traversal alone
-//! (`scenes.rs`).
+//! (`scenes.rs`; `-- scenes bunny` runs one); `-- hostcalls` the cost of each kind of call into
+//! the runtime (`hostcalls.rs`).
 
 mod accuracy;
+mod hostcalls;
 mod scenes;
 
 use dxr_driver::{camera_basis, load, render, RenderOptions};
@@ -197,8 +199,12 @@ fn main() {
         accuracy::run(threads, rays);
         return;
     }
+    if args.first().map(String::as_str) == Some("hostcalls") {
+        hostcalls::run();
+        return;
+    }
     if args.first().map(String::as_str) == Some("scenes") {
-        scenes::run(&[1, 2]);
+        scenes::run(&[1, 2], &args[1..]);
         return;
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/pinhole");

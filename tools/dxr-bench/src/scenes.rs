@@ -12,14 +12,15 @@
 
 use dxr_driver::{camera_basis, load, render, RenderOptions};
 use dxr_runtime::AccelerationStructure;
-use dxr_scene::{Decision, RayInput, TriangleMesh};
-use glam::{Vec2, Vec3};
+use dxr_scene::{RayInput, TriangleMesh};
+use glam::{Vec2, Vec3, Vec3A};
+use obvhs::cwbvh::CwBvh;
 use rayon::prelude::*;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
 const SIZE: u32 = 1024;
-const RUNS: usize = 5;
+const RUNS: usize = 7;
 const TILE: u32 = 16;
 
 /// The shadow variant of `samples/lambert/lambert.hlsl`: the closest-hit shader traces a
@@ -84,17 +85,99 @@ fn primary(s: &Scene, x: u32, y: u32) -> RayInput {
 
 /// Whether anything is hit along the ray (the first hit ends the search).
 fn occluded(accel: &AccelerationStructure, ray: &RayInput) -> bool {
-    let mut hit = false;
-    accel
-        .tlas()
-        .traverse(ray, 0xFF, false, true, &mut |c, _| match c.triangle {
-            Some(_) => {
-                hit = true;
-                Decision::End
+    accel.occluded(ray)
+}
+
+/// obvhs's own structure and occlusion walk (`ray_traverse_miss` with its Möller–Trumbore
+/// test), the anchor for shadow rays.
+struct ObvhsScene {
+    bvh: CwBvh,
+    tris: Vec<obvhs::triangle::Triangle>,
+}
+
+impl ObvhsScene {
+    fn new(mesh: &TriangleMesh) -> ObvhsScene {
+        let tris: Vec<obvhs::triangle::Triangle> = mesh
+            .indices
+            .iter()
+            .map(|t| {
+                let v = t.map(|i| Vec3A::from_array(mesh.positions[i as usize]));
+                obvhs::triangle::Triangle {
+                    v0: v[0],
+                    v1: v[1],
+                    v2: v[2],
+                }
+            })
+            .collect();
+        let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
+            &tris,
+            dxr_scene::BuildOptions::default().quality.params(),
+            &mut Duration::ZERO.clone(),
+        );
+        ObvhsScene { bvh, tris }
+    }
+
+    fn occluded(&self, r: &RayInput) -> bool {
+        let ray = obvhs::ray::Ray::new(
+            Vec3A::from_array(r.origin),
+            Vec3A::from_array(r.direction),
+            r.tmin,
+            r.tmax,
+        );
+        !self.bvh.ray_traverse_miss(ray, |ray, id| {
+            self.tris[self.bvh.primitive_indices[id] as usize].intersect(ray)
+        })
+    }
+}
+
+/// The shadow rays of the Lambert + shadow frame (from every lit primary hit, as the
+/// hand-written renderer builds them), in tile order.
+fn shadow_rays(s: &Scene) -> Vec<RayInput> {
+    let mut out = Vec::new();
+    for (x0, y0) in tiles() {
+        for y in y0..(y0 + TILE).min(SIZE) {
+            for x in x0..(x0 + TILE).min(SIZE) {
+                let ray = primary(s, x, y);
+                let Some(h) = s.accel.closest_hit(&ray) else {
+                    continue;
+                };
+                let tri = s.mesh.indices[h.primitive as usize];
+                let p = |i: u32| Vec3::from_array(s.mesh.positions[i as usize]);
+                let (v0, v1, v2) = (p(tri[0]), p(tri[1]), p(tri[2]));
+                let mut n = (v1 - v0).cross(v2 - v0).normalize();
+                let d = Vec3::from_array(ray.direction);
+                if n.dot(d) > 0.0 {
+                    n = -n;
+                }
+                if n.dot(s.light) > 0.0 {
+                    let o = Vec3::from_array(ray.origin) + h.t * d + n * 1e-4;
+                    out.push(RayInput {
+                        origin: o.to_array(),
+                        direction: s.light.to_array(),
+                        tmin: 0.0,
+                        tmax: 1e30,
+                    });
+                }
             }
-            None => Decision::Ignore,
-        });
-    hit
+        }
+    }
+    out
+}
+
+/// Times `occluded` over `rays` in chunks of a tile's size on `threads` threads, once; returns
+/// the time and how many rays were occluded.
+fn time_occlusion(
+    pool: &rayon::ThreadPool,
+    rays: &[RayInput],
+    occluded: impl Fn(&RayInput) -> bool + Sync,
+) -> (Duration, usize) {
+    let start = Instant::now();
+    let count = pool.install(|| {
+        rays.par_chunks((TILE * TILE) as usize)
+            .map(|c| c.iter().filter(|r| occluded(r)).count())
+            .sum()
+    });
+    (start.elapsed(), count)
 }
 
 /// The hand-written renderer (`shade`: Lambert, with `shadow` rays), or with `shade` false the
@@ -175,21 +258,25 @@ fn native(s: &Scene, threads: usize, shade: bool, shadow: bool) -> (Vec<[f32; 3]
     (out, t)
 }
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
+/// The least disturbed of the runs: on a shared machine, noise only ever adds time.
+fn fastest(v: Vec<Duration>) -> Duration {
+    v.into_iter().min().expect("at least one run")
 }
 
-pub fn run(thread_counts: &[usize]) {
+/// Runs the scenes whose names are in `only` (all when empty).
+pub fn run(thread_counts: &[usize], only: &[String]) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../samples/lambert");
     let meshes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/meshes");
     let lambert = std::fs::read_to_string(root.join("lambert.hlsl")).expect("the sample shader");
-    println!("dxr-bench scenes: samples/lambert at {SIZE}x{SIZE}, one primary ray per pixel, median of {RUNS}; ratios are dxr-run / other throughput");
+    println!("dxr-bench scenes: samples/lambert at {SIZE}x{SIZE}, one primary ray per pixel, fastest of {RUNS} interleaved runs; ratios are dxr-run / other throughput");
     for (name, file) in [
         ("bunny", "stanford-bunny.obj"),
         ("kitchen", "kitchen.obj"),
         ("dragon", "dragon_vrip.ply.gz"),
     ] {
+        if !only.is_empty() && !only.iter().any(|o| o == name) {
+            continue;
+        }
         let path = meshes.join(file);
         if !path.is_file() {
             println!("{name}: skipped ({} not found)", path.display());
@@ -255,22 +342,29 @@ pub fn run(thread_counts: &[usize]) {
                     threads: Some(threads),
                     ..Default::default()
                 };
-                let mut jit = Vec::new();
+                // The three are interleaved, so that a slow phase of the machine slows each.
+                let (mut jit, mut hand, mut trav) = (Vec::new(), Vec::new(), Vec::new());
+                let mut visitor = Vec::new();
                 let mut image = None;
+                let mut hand_image = Vec::new();
+                let visitor_opts = RenderOptions {
+                    visitor_traversal: true,
+                    ..opts.clone()
+                };
                 for _ in 0..RUNS {
                     let out = render(&r, &opts).expect("renders");
                     jit.push(out.timings.dispatch);
+                    assert_eq!(out.stats.opaque_rays, out.stats.rays, "every ray is opaque");
                     image = out.image;
-                }
-                let image = image.expect("an image");
-                let (mut hand, mut trav) = (Vec::new(), Vec::new());
-                let mut hand_image = Vec::new();
-                for _ in 0..RUNS {
+                    let out = render(&r, &visitor_opts).expect("renders");
+                    visitor.push(out.timings.dispatch);
+                    assert_eq!(Some(&out.image), Some(&image), "the paths agree");
                     let (img, t) = native(&scene, threads, true, shadow);
                     hand.push(t);
                     hand_image = img;
                     trav.push(native(&scene, threads, false, shadow).1);
                 }
+                let image = image.expect("an image");
                 let differ = (0..SIZE * SIZE)
                     .filter(|i| {
                         let got = image.texel_f32(i % SIZE, i / SIZE);
@@ -278,19 +372,50 @@ pub fn run(thread_counts: &[usize]) {
                         (0..3).any(|c| (got[c] - want[c]).abs() > 1e-5)
                     })
                     .count();
-                let (j, h, t) = (median(jit), median(hand), median(trav));
+                let (j, h, t) = (fastest(jit), fastest(hand), fastest(trav));
+                let v = fastest(visitor);
                 let ns = |d: Duration| d.as_secs_f64() * 1e9 / (SIZE * SIZE) as f64;
                 println!(
-                    "  {:<16} {threads} thr: dxr-run {:7.1} ms ({:6.0} ns/px) | hand-written {:7.1} ms, ratio {:.2} | traversal alone {:7.1} ms, ratio {:.2} | {differ} px differ",
+                    "  {:<16} {threads} thr: dxr-run {:7.1} ms ({:6.0} ns/px; visitor path {:7.1} ms, {:.2}x) | hand-written {:7.1} ms, ratio {:.2} | traversal alone {:7.1} ms, ratio {:.2} | {differ} px differ",
                     if shadow { "lambert+shadow" } else { "lambert" },
                     j.as_secs_f64() * 1e3,
                     ns(j),
+                    v.as_secs_f64() * 1e3,
+                    v.as_secs_f64() / j.as_secs_f64(),
                     h.as_secs_f64() * 1e3,
                     h.as_secs_f64() / j.as_secs_f64(),
                     t.as_secs_f64() * 1e3,
                     t.as_secs_f64() / j.as_secs_f64(),
                 );
             }
+        }
+        let rays = shadow_rays(&scene);
+        let theirs = ObvhsScene::new(&scene.mesh);
+        for &threads in thread_counts {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a thread pool");
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            let (mut n_ours, mut n_obvhs) = (0, 0);
+            for _ in 0..RUNS {
+                let (t, n) = time_occlusion(&pool, &rays, |r| scene.accel.occluded(r));
+                a.push(t);
+                n_ours = n;
+                let (t, n) = time_occlusion(&pool, &rays, |r| theirs.occluded(r));
+                b.push(t);
+                n_obvhs = n;
+            }
+            let (ours, obvhs) = (fastest(a), fastest(b));
+            let ns = |d: Duration| d.as_secs_f64() * 1e9 / rays.len().max(1) as f64;
+            println!(
+                "  {:<16} {threads} thr: {} rays, ours {:6.0} ns/ray ({n_ours} occluded) | obvhs ray_traverse_miss {:6.0} ns/ray ({n_obvhs} occluded), ratio {:.2}",
+                "shadow walk",
+                rays.len(),
+                ns(ours),
+                ns(obvhs),
+                obvhs.as_secs_f64() / ours.as_secs_f64(),
+            );
         }
     }
 }
