@@ -14,6 +14,7 @@
 //!   product and the reciprocal.
 
 use glam::{UVec2, Vec3A};
+use std::mem::MaybeUninit;
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::cwbvh::{firstbithigh, CwBvh};
 
@@ -268,19 +269,22 @@ fn hit_bits(node: &CwBvhNode, ray: &BoxRay, mask: u8) -> u32 {
     hit
 }
 
-/// A traversal stack: inline for the depths real trees have, spilling to the heap beyond. The
-/// inline part is not initialised (zeroing its 256 bytes was a measurable part of a short ray).
-struct Stack {
-    inline: [std::mem::MaybeUninit<UVec2>; 32],
+/// A traversal stack: in a caller's array for the depths real trees have, spilling to the heap
+/// beyond. The array is a local of its own and left uninitialised: as a field beside `len`,
+/// LLVM merged the two into a 264-byte memset per ray.
+struct Stack<'a> {
+    inline: &'a mut [MaybeUninit<UVec2>; STACK_INLINE],
     len: usize,
     spill: Vec<UVec2>,
 }
 
-impl Stack {
+const STACK_INLINE: usize = 32;
+
+impl<'a> Stack<'a> {
     #[inline(always)]
-    fn new() -> Stack {
+    fn new(inline: &'a mut [MaybeUninit<UVec2>; STACK_INLINE]) -> Stack<'a> {
         Stack {
-            inline: [std::mem::MaybeUninit::uninit(); 32],
+            inline,
             len: 0,
             spill: Vec::new(),
         }
@@ -288,7 +292,7 @@ impl Stack {
 
     #[inline(always)]
     fn push(&mut self, v: UVec2) {
-        if self.len < self.inline.len() {
+        if self.len < STACK_INLINE {
             self.inline[self.len].write(v);
             self.len += 1;
         } else {
@@ -302,7 +306,7 @@ impl Stack {
             return None;
         }
         // The heap part is only used once the inline part is full.
-        if self.len == self.inline.len() {
+        if self.len == STACK_INLINE {
             if let Some(v) = self.spill.pop() {
                 return Some(v);
             }
@@ -327,7 +331,8 @@ pub(crate) fn traverse(
     if bvh.nodes.is_empty() {
         return;
     }
-    let mut stack = Stack::new();
+    let mut buf = [MaybeUninit::uninit(); STACK_INLINE];
+    let mut stack = Stack::new(&mut buf);
     // The root is "child 0 of a virtual node" (obvhs's convention: bit 31 set, base 0).
     let mut current = UVec2::new(0, 0x8000_0000);
     let mut prims = UVec2::ZERO;
