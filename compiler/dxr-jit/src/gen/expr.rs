@@ -480,6 +480,19 @@ impl Gen<'_, '_> {
         let (Some(kf), Some(kt)) = (from.scalar_kind(), to.scalar_kind()) else {
             return invariant("conversion of a non-value");
         };
+        if let (Type::Vector(..), Type::Vector(..)) = (from, to) {
+            // 32-bit lanes convert as one vector operation, rounded and saturated as the
+            // scalar ones (they are WebAssembly's, exact IEEE semantics).
+            use ScalarKind::*;
+            match (kf, kt) {
+                (Int, Uint) | (Uint, Int) => return Ok(x),
+                (Int, Float) => return Ok(self.b.ins().fcvt_from_sint(types::F32X4, x)),
+                (Uint, Float) => return Ok(self.b.ins().fcvt_from_uint(types::F32X4, x)),
+                (Float, Int) => return Ok(self.b.ins().fcvt_to_sint_sat(types::I32X4, x)),
+                (Float, Uint) => return Ok(self.b.ins().fcvt_to_uint_sat(types::I32X4, x)),
+                _ => {}
+            }
+        }
         let n = to.components().unwrap_or(1);
         let lanes: Vec<Value> = (0..n)
             .map(|i| {

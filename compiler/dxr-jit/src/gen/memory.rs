@@ -106,6 +106,23 @@ impl Gen<'_, '_> {
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
             return invariant("load of a non-value type");
         };
+        if let Some(vt) = packed_vector(k, n) {
+            // Two lanes as one 8-byte load, a third inserted, four as one 16-byte load (the
+            // same bytes the lanes would read; no alignment is assumed). Lanes past `n` are
+            // zero, and nothing reads them.
+            let unaligned = MemFlagsData::new().with_notrap();
+            if n == 4 {
+                return Ok(self.b.ins().load(vt, unaligned, addr, off));
+            }
+            let pair = self.b.ins().load(types::F64, unaligned, addr, off);
+            let v = self.b.ins().scalar_to_vector(types::F64X2, pair);
+            let mut v = self.bitcast_to(v, vt);
+            if n == 3 {
+                let z = self.b.ins().load(vt.lane_type(), unaligned, addr, off + 8);
+                v = self.b.ins().insertlane(v, z, 2);
+            }
+            return Ok(v);
+        }
         let lanes: Vec<Value> = (0..n)
             .map(|i| self.load_scalar(k, addr, off + 4 * i as i32))
             .collect();
@@ -126,6 +143,22 @@ impl Gen<'_, '_> {
         let (Some(k), Some(n)) = (t.scalar_kind(), t.components()) else {
             return invariant("store of a non-value type");
         };
+        if packed_vector(k, n).is_some() {
+            // As the loads: whole 8- and 16-byte stores of exactly the lanes' bytes.
+            let unaligned = MemFlagsData::new().with_notrap();
+            if n == 4 {
+                self.b.ins().store(unaligned, v, addr, off);
+                return Ok(());
+            }
+            let pairs = self.bitcast_to(v, types::F64X2);
+            let pair = self.b.ins().extractlane(pairs, 0);
+            self.b.ins().store(unaligned, pair, addr, off);
+            if n == 3 {
+                let z = self.b.ins().extractlane(v, 2);
+                self.b.ins().store(unaligned, z, addr, off + 8);
+            }
+            return Ok(());
+        }
         for i in 0..n {
             let l = self.lane(v, t, i);
             self.store_scalar(k, l, addr, off + 4 * i as i32);
@@ -373,5 +406,17 @@ impl Gen<'_, '_> {
         self.b.ins().jump(done, &[BlockArg::Value(v)]);
         self.b.switch_to_block(done);
         Ok(self.b.block_params(done)[0])
+    }
+}
+
+/// The register type of a 2- to 4-lane vector that loads and stores as packed bytes: 32-bit
+/// lanes whose memory form is their register form (not `bool`, which memory holds as any
+/// nonzero word).
+fn packed_vector(k: ScalarKind, n: u8) -> Option<cl::Type> {
+    match k {
+        _ if !(2..=4).contains(&n) => None,
+        ScalarKind::Float => Some(types::F32X4),
+        ScalarKind::Int | ScalarKind::Uint => Some(types::I32X4),
+        _ => None,
     }
 }
