@@ -241,10 +241,154 @@ impl<R: BufRead> BufRead for Counting<R> {
     }
 }
 
-fn ply_mesh(r: Box<dyn BufRead>) -> Result<TriangleMesh, String> {
+fn ply_mesh(mut r: impl Read) -> Result<TriangleMesh, String> {
+    let mut bytes = Vec::new();
+    r.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    // An ASCII file of plain vertices and faces is read by hand (ply-rs parsed the dragon's
+    // 30 MB at 50 MB/s); anything else, or anything the fast reader does not take, goes to
+    // ply-rs, which also words the errors.
+    let pos = std::rc::Rc::new(std::cell::Cell::new(0u64));
+    let mut header_reader = parser::Reader::new(Counting {
+        inner: &bytes[..],
+        pos: pos.clone(),
+    });
+    if let Ok(header) = parser::Parser::<Vertex>::new().read_header(&mut header_reader) {
+        if header.encoding == ply::Encoding::Ascii {
+            let body = &bytes[pos.get() as usize..];
+            if let Some(mesh) = std::str::from_utf8(body)
+                .ok()
+                .and_then(|b| ply_ascii(&header, b))
+            {
+                return Ok(mesh);
+            }
+        }
+    }
+    ply_rs_mesh(&bytes)
+}
+
+/// A plain ASCII PLY body (elements `vertex` and `face`, scalar vertex properties, list face
+/// properties of integers) read as ply-rs reads it: tokens of its number grammar separated by
+/// spaces or tabs, consumed in property order (extra tokens on a line are ignored), each parsed
+/// as its declared type. `None` for anything else.
+fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
+    use ply::{PropertyType, ScalarType as S};
+    let mut lines = body.split('\n');
+    let mut mesh = TriangleMesh::default();
+    // A token's value as our readers take it: floats through f64, integers as `u32` bits
+    // for face lists (`None` for a float list, which ply-rs's face reader drops).
+    fn number(t: &str) -> bool {
+        let b = t.as_bytes();
+        let mut i = usize::from(matches!(b.first(), Some(b'-' | b'+')));
+        let digits = |i: &mut usize| {
+            let s = *i;
+            while *i < b.len() && b[*i].is_ascii_digit() {
+                *i += 1;
+            }
+            *i > s
+        };
+        if !digits(&mut i) {
+            return false;
+        }
+        if b.get(i) == Some(&b'.') {
+            i += 1;
+            if !digits(&mut i) {
+                return false;
+            }
+        }
+        if matches!(b.get(i), Some(b'e' | b'E')) {
+            i += 1;
+            if matches!(b.get(i), Some(b'-' | b'+')) {
+                i += 1;
+            }
+            if !digits(&mut i) {
+                return false;
+            }
+        }
+        i == b.len()
+    }
+    fn scalar(t: &str, s: &S) -> Option<f64> {
+        Some(match s {
+            S::Char => t.parse::<i8>().ok()? as f64,
+            S::UChar => t.parse::<u8>().ok()? as f64,
+            S::Short => t.parse::<i16>().ok()? as f64,
+            S::UShort => t.parse::<u16>().ok()? as f64,
+            S::Int => t.parse::<i32>().ok()? as f64,
+            S::UInt => t.parse::<u32>().ok()? as f64,
+            S::Float => t.parse::<f32>().ok()? as f64,
+            S::Double => t.parse::<f64>().ok()?,
+        })
+    }
+    fn index(t: &str, s: &S) -> Option<u32> {
+        Some(match s {
+            S::Char => t.parse::<i8>().ok()? as u32,
+            S::UChar => t.parse::<u8>().ok()? as u32,
+            S::Short => t.parse::<i16>().ok()? as u32,
+            S::UShort => t.parse::<u16>().ok()? as u32,
+            S::Int => t.parse::<i32>().ok()? as u32,
+            S::UInt => t.parse::<u32>().ok()?,
+            S::Float | S::Double => return None,
+        })
+    }
+    let mut face = Vec::new();
+    for (_, element) in &header.elements {
+        let is_vertex = match element.name.as_str() {
+            "vertex" => true,
+            "face" => false,
+            _ => return None,
+        };
+        for _ in 0..element.count {
+            let line = lines.next()?;
+            let line = line.strip_suffix('\r').unwrap_or(line);
+            let mut tokens = line.split([' ', '\t']).filter(|t| !t.is_empty());
+            let mut next = || tokens.next().filter(|t| number(t));
+            let mut v = [0.0f32; 3];
+            face.clear();
+            for (name, p) in &element.properties {
+                match (&p.data_type, is_vertex) {
+                    (PropertyType::Scalar(s), true) => {
+                        let x = scalar(next()?, s)?;
+                        match name.as_str() {
+                            "x" => v[0] = x as f32,
+                            "y" => v[1] = x as f32,
+                            "z" => v[2] = x as f32,
+                            _ => {}
+                        }
+                    }
+                    (PropertyType::Scalar(s), false) => {
+                        scalar(next()?, s)?;
+                    }
+                    (PropertyType::List(_, s), false) => {
+                        let n: usize = next()?.parse().ok()?;
+                        let keep = name == "vertex_indices" || name == "vertex_index";
+                        if keep {
+                            face.clear();
+                        }
+                        for _ in 0..n {
+                            let i = index(next()?, s)?;
+                            if keep {
+                                face.push(i);
+                            }
+                        }
+                    }
+                    _ => return None,
+                }
+            }
+            if is_vertex {
+                mesh.positions.push(v);
+            } else {
+                for k in 1..face.len().saturating_sub(1) {
+                    mesh.indices.push([face[0], face[k], face[k + 1]]);
+                }
+            }
+        }
+    }
+    Some(mesh)
+}
+
+fn ply_rs_mesh(bytes: &[u8]) -> Result<TriangleMesh, String> {
     let pos = std::rc::Rc::new(std::cell::Cell::new(0u64));
     let mut r = parser::Reader::new(Counting {
-        inner: BufReader::new(r.take(u64::MAX)),
+        inner: BufReader::new(bytes),
         pos: pos.clone(),
     });
     let vp = parser::Parser::<Vertex>::new();
@@ -544,4 +688,83 @@ pub fn load_gltf(
         }
     }
     Ok((instances, data))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEADER: &str = "ply\nformat ascii 1.0\ncomment test\n";
+
+    /// The hand-written ASCII reader gives ply-rs's mesh, or leaves the file to it.
+    fn agree(text: &str) -> Option<TriangleMesh> {
+        let want = ply_rs_mesh(text.as_bytes());
+        let got = ply_mesh(text.as_bytes());
+        assert_eq!(got, want, "{text}");
+        let pos = std::rc::Rc::new(std::cell::Cell::new(0u64));
+        let mut r = parser::Reader::new(Counting {
+            inner: text.as_bytes(),
+            pos: pos.clone(),
+        });
+        let header = parser::Parser::<Vertex>::new().read_header(&mut r).ok()?;
+        ply_ascii(&header, &text[pos.get() as usize..])
+    }
+
+    #[test]
+    fn ascii_reader_matches_ply_rs() {
+        let good = [
+            // Extra vertex properties, a quad (a fan of two), a uchar/int list.
+            "element vertex 4\nproperty float x\nproperty float nx\nproperty float y\nproperty float z\n\
+             element face 1\nproperty list uchar int vertex_indices\nend_header\n\
+             0 9 0 0\n1 9 0 0\n1 9 1 0\n+0 9 1e-3 -2.5E+2\n4 0 1 2 3\n",
+            // CRLF, tabs, leading and trailing spaces, extra tokens, double and int vertices,
+            // a face scalar before the list, `vertex_index`.
+            "element vertex 3\r\nproperty double x\r\nproperty int y\r\nproperty uchar z\r\n\
+             element face 2\r\nproperty uchar flags\r\nproperty list uint uint vertex_index\r\nend_header\r\n\
+             \t0.1\t2  3 77\r\n 16777217 -4 255 \r\n0.3333333333 0 0\r\n7 3 0 1 2\r\n0 3 2 1 0\r\n",
+            // Negative and char indices wrap as ply-rs's face reader makes them.
+            "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+             element face 1\nproperty list uchar char vertex_indices\nend_header\n\
+             1 2 3\n4 5 6\n7 8 9\n3 0 -1 2\n",
+        ];
+        for text in good {
+            let text = format!("{HEADER}{text}");
+            assert!(agree(&text).is_some(), "the fast reader takes:\n{text}");
+        }
+        let left_to_ply_rs = [
+            // Too few tokens, a token outside the number grammar, a float list, an unknown
+            // element, a missing line, a value out of its type's range.
+            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2\n",
+            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 .5\n",
+            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 nan\n",
+            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+             element face 1\nproperty list uchar float vertex_indices\nend_header\n1 2 3\n3 0 0 0\n",
+            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+             element edge 1\nproperty int a\nend_header\n1 2 3\n0\n",
+            "element vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n",
+            "element vertex 1\nproperty uchar x\nproperty float y\nproperty float z\nend_header\n256 2 3\n",
+        ];
+        for text in left_to_ply_rs {
+            let text = format!("{HEADER}{text}");
+            assert!(agree(&text).is_none(), "left to ply-rs:\n{text}");
+        }
+    }
+
+    /// The shared dragon (ASCII PLY, gzip) reads the same through both readers.
+    #[test]
+    fn dragon_reads_the_same_through_both_readers() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/data/meshes/dragon_vrip.ply.gz");
+        if !path.is_file() {
+            println!("skipped: {} not found", path.display());
+            return;
+        }
+        let mut bytes = Vec::new();
+        flate2::read::GzDecoder::new(std::fs::File::open(&path).unwrap())
+            .read_to_end(&mut bytes)
+            .unwrap();
+        let fast = ply_mesh(&bytes[..]).unwrap();
+        assert_eq!(fast.indices.len(), 871_414);
+        assert_eq!(fast, ply_rs_mesh(&bytes).unwrap());
+    }
 }
