@@ -45,13 +45,19 @@ pub fn load_full(path: &Path) -> Result<(TriangleMesh, MeshAttributes), String> 
 /// out-of-range vertex reference.
 fn locate_obj_error(text: &str) -> Option<String> {
     let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
+    let mut rest: Vec<&str> = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
         let Some(kind) = words.next() else { continue };
-        let rest: Vec<&str> = words.collect();
+        rest.clear();
+        rest.extend(words);
         let at = |why: &str| Some(format!("line {}: `{}`: {why}", i + 1, line.trim()));
-        let floats =
-            |min: usize| rest.len() >= min && rest.iter().all(|w| w.parse::<f32>().is_ok());
+        let floats = |min: usize| {
+            rest.len() >= min
+                && rest
+                    .iter()
+                    .all(|w| plain_float(w) || w.parse::<f32>().is_ok())
+        };
         match kind {
             "v" if !floats(3) => return at("a vertex needs 3 numbers"),
             "vt" if !floats(1) => return at("a texture coordinate needs numbers"),
@@ -86,6 +92,39 @@ fn locate_obj_error(text: &str) -> Option<String> {
         }
     }
     None
+}
+
+/// Whether `w` is a decimal number in the plain form mesh files write (`-1.25e-3`): a subset
+/// of what `f32::from_str` accepts, checked in one pass without converting (the check of every
+/// vertex line ran as long as tobj's own parse).
+fn plain_float(w: &str) -> bool {
+    let b = w.as_bytes();
+    let mut i = usize::from(matches!(b.first(), Some(b'-' | b'+')));
+    let digits = |i: &mut usize| {
+        let s = *i;
+        while *i < b.len() && b[*i].is_ascii_digit() {
+            *i += 1;
+        }
+        *i - s
+    };
+    let mut n = digits(&mut i);
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        n += digits(&mut i);
+    }
+    if n == 0 {
+        return false;
+    }
+    if matches!(b.get(i), Some(b'e' | b'E')) {
+        i += 1;
+        if matches!(b.get(i), Some(b'-' | b'+')) {
+            i += 1;
+        }
+        if digits(&mut i) == 0 {
+            return false;
+        }
+    }
+    i == b.len()
 }
 
 fn obj(mut r: Box<dyn BufRead>, dir: &Path) -> Result<(TriangleMesh, MeshAttributes), String> {
@@ -747,6 +786,20 @@ mod tests {
         for text in left_to_ply_rs {
             let text = format!("{HEADER}{text}");
             assert!(agree(&text).is_none(), "left to ply-rs:\n{text}");
+        }
+    }
+
+    #[test]
+    fn plain_floats_are_floats() {
+        for w in [
+            "0", "-1", "+2.5", "1.", ".5", "-.5e-3", "1e38", "1e39", "7E+2", "00.00",
+        ] {
+            assert!(plain_float(w) && w.parse::<f32>().is_ok(), "{w}");
+        }
+        for w in [
+            "", "-", ".", "e5", "1e", "1e+", "1.2.3", "inf", "nan", "1f", "--1", "0x1",
+        ] {
+            assert!(!plain_float(w), "{w}");
         }
     }
 
