@@ -14,9 +14,9 @@
 //!   product and the reciprocal.
 
 use glam::{UVec2, Vec3A};
-use std::mem::MaybeUninit;
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::cwbvh::{firstbithigh, CwBvh};
+use std::mem::MaybeUninit;
 
 /// γₙ = n·u / (1 − n·u) for f32 (u = 2^-24).
 const fn gamma(n: f32) -> f32 {
