@@ -754,19 +754,17 @@ impl Tlas {
     /// the order of [`Tlas::traverse`] and commits as a visitor that commits every triangle
     /// would, so both give the same hit; it only skips the visitor (the fast path of a TraceRay
     /// that can meet nothing but opaque triangles without culling). The walk is the one compiled
-    /// function `TriangleBlas::candidates` both use: inlined here with its visitor it ran 5–10%
-    /// slower on the dragon.
+    /// function `TriangleBlas::candidates` both use (inlined here with its visitor it took 1%
+    /// more instructions, callgrind on the bunny).
     pub fn nearest_triangle(&self, ray: &RayInput, mask: u32, first: bool) -> Option<InstanceHit> {
         let mut tmax = ray.tmax;
         let mut best = None;
-        // The instance boxes only skip work (they are conservative): with one instance its
-        // BVH's root test does the same.
-        let world = (self.instances.len() > 1).then(|| {
-            BoxRay::new(
-                Vec3A::from_array(ray.origin),
-                Vec3A::from_array(ray.direction),
-            )
-        });
+        // The instance box test is kept for a single instance too: for a ray that misses the
+        // box it is cheaper than the BVH's setup and root test.
+        let world = BoxRay::new(
+            Vec3A::from_array(ray.origin),
+            Vec3A::from_array(ray.direction),
+        );
         for (ii, inst) in self.instances.iter().enumerate() {
             if (inst.desc.mask & mask & 0xFF) == 0 {
                 continue;
@@ -774,7 +772,7 @@ impl Tlas {
             let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
                 continue;
             };
-            if world.is_some_and(|w| w.slab(lo, hi, ray.tmin, tmax).is_none()) {
+            if world.slab(lo, hi, ray.tmin, tmax).is_none() {
                 continue;
             }
             let mut oray = self.object_ray(ii as u32, ray);
