@@ -53,11 +53,20 @@ pub(crate) fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Opt
     let put3 = |w: &mut [u32; 12], v: [u32; 3]| w[..3].copy_from_slice(&v);
     let instance =
         || -> Option<&PreparedInstance> { Some(&inv.tlas?.instances[hit?.instance as usize]) };
+    if let Some((offset, stages)) = dxr_abi::ctx_system_value(sv) {
+        if stages.contains(stage) {
+            // Filled in when the invocation started (`trace::invoke`): read as generated code
+            // reads it, so the value has one definition.
+            let n = sv.info().returns.words();
+            let base = ctx as *const InvocationCtx as *const u8;
+            for (i, word) in w[..n].iter_mut().enumerate() {
+                // SAFETY: the table's offsets are of `u32` words inside `InvocationCtx`.
+                *word = unsafe { (base.add(offset as usize + 4 * i) as *const u32).read() };
+            }
+            return Some(w);
+        }
+    }
     match sv {
-        I::DispatchRaysIndex => put3(&mut w, inv.index),
-        I::DispatchRaysDimensions => put3(&mut w, inv.shared.dims),
-        I::WorldRayOrigin => put3(&mut w, ray?.ray.origin.map(f)),
-        I::WorldRayDirection => put3(&mut w, ray?.ray.direction.map(f)),
         I::ObjectRayOrigin | I::ObjectRayDirection => {
             let o = inv.tlas?.object_ray(hit?.instance, &ray?.ray);
             put3(
@@ -70,22 +79,25 @@ pub(crate) fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Opt
                 .map(f),
             );
         }
-        I::RayTMin => w[0] = f(ray?.ray.tmin),
-        I::RayTCurrent => {
-            w[0] = f(match stage {
-                Stage::Miss => ray?.ray.tmax,
-                // The closest committed t so far (it changes as ReportHit commits).
-                // SAFETY: `trace` is set only while the TraceRay that owns it is running.
-                Stage::Intersection if !inv.trace.is_null() => unsafe { (*inv.trace).tmax },
-                _ => hit?.t,
-            })
+        // An intersection shader's RayTCurrent is the closest committed t so far (it changes as
+        // ReportHit commits), so the context does not hold it.
+        // SAFETY: `trace` is set only while the TraceRay that owns it is running.
+        I::RayTCurrent if stage == Stage::Intersection && !inv.trace.is_null() => {
+            w[0] = f(unsafe { (*inv.trace).tmax })
         }
-        I::RayFlags => w[0] = ray?.flags,
-        I::InstanceIndex => w[0] = hit?.instance,
-        I::InstanceID => w[0] = instance()?.desc.id & 0xFF_FFFF,
-        I::GeometryIndex => w[0] = hit?.geometry,
-        I::PrimitiveIndex => w[0] = hit?.primitive,
-        I::HitKind => w[0] = hit?.kind,
+        // Read from the context above in every stage that has them.
+        I::DispatchRaysIndex
+        | I::DispatchRaysDimensions
+        | I::WorldRayOrigin
+        | I::WorldRayDirection
+        | I::RayTMin
+        | I::RayTCurrent
+        | I::RayFlags
+        | I::InstanceIndex
+        | I::InstanceID
+        | I::GeometryIndex
+        | I::PrimitiveIndex
+        | I::HitKind => return None,
         I::ObjectToWorld3x4 | I::ObjectToWorld => {
             put_matrix(&mut w, &instance()?.desc.transform, false)
         }

@@ -25,6 +25,48 @@ pub(crate) struct HitInfo {
     pub(crate) attrs: [u32; 8],
 }
 
+impl HitInfo {
+    /// A candidate of instance, geometry and primitive in hit group `hit_group`, not yet placed.
+    fn candidate(instance: u32, geometry: u32, primitive: u32, hit_group: u32) -> HitInfo {
+        HitInfo {
+            t: 0.0,
+            instance,
+            geometry,
+            primitive,
+            kind: 0,
+            hit_group,
+            attrs: [0; 8],
+        }
+    }
+
+    /// The triangle hit at `t`: its hit kind from the facing (after instance flags), the
+    /// barycentrics as the attributes.
+    fn triangle(mut self, t: f32, barycentrics: [f32; 2], front: bool) -> HitInfo {
+        self.t = t;
+        self.kind = if front {
+            dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
+        } else {
+            dxr_abi::hit_kind::TRIANGLE_BACK_FACE
+        };
+        self.attrs[0] = barycentrics[0].to_bits();
+        self.attrs[1] = barycentrics[1].to_bits();
+        self
+    }
+}
+
+/// RayContribution + Multiplier × GeometryIndex + InstanceContribution (§4).
+fn hit_group_index(args: &TraceRayArgs, geometry: u32, inst: &dxr_scene::Instance) -> u32 {
+    (args.ray_contribution & 0xF)
+        + (args.geometry_multiplier & 0xF) * geometry
+        + (inst.contribution & 0xFF_FFFF)
+}
+
+/// Whether a triangle faces the ray after the instance's winding flag, from its object-space
+/// facing (clockwise is front, fact sheet §5.7).
+fn front_facing(inst: &dxr_scene::Instance, object_front: bool) -> bool {
+    object_front ^ (inst.flags & INSTANCE_FRONT_CCW != 0)
+}
+
 /// The running TraceRay, reachable from an intersection shader's ReportHit.
 pub(crate) struct TraceState<'a> {
     pub(crate) args: &'a TraceRayArgs,
@@ -82,10 +124,7 @@ pub(crate) fn cull(
     {
         return None;
     }
-    let front = match facing {
-        Some(f) => f ^ (inst.flags & INSTANCE_FRONT_CCW != 0),
-        None => false,
-    };
+    let front = facing.is_some_and(|f| front_facing(inst, f));
     if facing.is_some()
         && inst.flags & INSTANCE_CULL_DISABLE == 0
         && ((!front && flags & ray_flags::CULL_BACK_FACING_TRIANGLES != 0)
@@ -432,29 +471,14 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
         committed = tlas
             .nearest_triangle(&ray, args.instance_mask, first)
             .map(|h| {
+                // As the visitor below commits it (the index is in range, no culling flag is set).
                 let inst = &tlas.instances[h.instance as usize].desc;
-                // As the visitor below: the hit group index (in range, checked), the facing
-                // after instance flags (no culling flag is set), the barycentrics.
-                let hit_group = (args.ray_contribution & 0xF)
-                    + (args.geometry_multiplier & 0xF) * h.geometry
-                    + (inst.contribution & 0xFF_FFFF);
-                let front = h.hit.front_face ^ (inst.flags & INSTANCE_FRONT_CCW != 0);
-                let mut attrs = [0; 8];
-                attrs[0] = h.hit.barycentrics[0].to_bits();
-                attrs[1] = h.hit.barycentrics[1].to_bits();
-                HitInfo {
-                    t: h.hit.t,
-                    instance: h.instance,
-                    geometry: h.geometry,
-                    primitive: h.hit.primitive,
-                    kind: if front {
-                        dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
-                    } else {
-                        dxr_abi::hit_kind::TRIANGLE_BACK_FACE
-                    },
-                    hit_group,
-                    attrs,
-                }
+                let hg = hit_group_index(args, h.geometry, inst);
+                HitInfo::candidate(h.instance, h.geometry, h.hit.primitive, hg).triangle(
+                    h.hit.t,
+                    h.hit.barycentrics,
+                    front_facing(inst, h.hit.front_face),
+                )
             });
     } else if let (Some(accel), true) = (accel, valid) {
         let tlas = &accel.tlas;
@@ -501,10 +525,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
                     return Decision::Ignore;
                 };
                 let geom = &blas.geometries[c.geometry as usize];
-                // RayContribution + Multiplier × GeometryIndex + InstanceContribution (§4).
-                let hg = (args.ray_contribution & 0xF)
-                    + (args.geometry_multiplier & 0xF) * c.geometry
-                    + (inst.contribution & 0xFF_FFFF);
+                let hg = hit_group_index(args, c.geometry, inst);
                 let Some(group) = pipeline.hit_groups.get(hg as usize) else {
                     fault = Some(inv.fail(format!(
                         "hit group index {hg} is outside the hit group table ({} records)",
@@ -547,25 +568,10 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
                 let Some(Survivor { opaque, front }) = survivor else {
                     return Decision::Ignore;
                 };
-                let mut hit = HitInfo {
-                    t: 0.0,
-                    instance: c.instance,
-                    geometry: c.geometry,
-                    primitive: c.primitive,
-                    kind: 0,
-                    hit_group: hg,
-                    attrs: [0; 8],
-                };
+                let mut hit = HitInfo::candidate(c.instance, c.geometry, c.primitive, hg);
                 match c.triangle {
                     Some((t, bary, _)) => {
-                        hit.t = t;
-                        hit.kind = if front {
-                            dxr_abi::hit_kind::TRIANGLE_FRONT_FACE
-                        } else {
-                            dxr_abi::hit_kind::TRIANGLE_BACK_FACE
-                        };
-                        hit.attrs[0] = bary[0].to_bits();
-                        hit.attrs[1] = bary[1].to_bits();
+                        let hit = hit.triangle(t, bary, front);
                         // A null hit group acts as opaque with no shaders.
                         let ah = group.as_ref().and_then(|g| g.any_hit.as_ref());
                         // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.

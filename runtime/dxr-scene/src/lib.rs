@@ -539,6 +539,21 @@ pub struct PreparedInstance {
     bounds: Option<(Vec3A, Vec3A)>,
 }
 
+impl PreparedInstance {
+    /// The instance's structure when the ray's mask selects it and the segment `[tmin, tmax]`
+    /// enters its world box (`world` is the ray prepared for box tests).
+    fn entered(&self, world: &BoxRay, ray: &RayInput, mask: u32, tmax: f32) -> Option<&Blas> {
+        if (self.desc.mask & mask & 0xFF) == 0 {
+            return None;
+        }
+        let (Some(blas), Some((lo, hi))) = (&self.desc.blas, self.bounds) else {
+            return None;
+        };
+        world.slab(lo, hi, ray.tmin, tmax)?;
+        Some(blas)
+    }
+}
+
 /// A top-level acceleration structure.
 #[derive(Debug, Default)]
 pub struct Tlas {
@@ -680,15 +695,9 @@ impl Tlas {
             Vec3A::from_array(ray.direction),
         );
         for (ii, inst) in self.instances.iter().enumerate() {
-            if (inst.desc.mask & mask & 0xFF) == 0 {
-                continue;
-            }
-            let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
+            let Some(blas) = inst.entered(&world, ray, mask, tmax) else {
                 continue;
             };
-            if world.slab(lo, hi, ray.tmin, tmax).is_none() {
-                continue;
-            }
             let mut oray = self.object_ray(ii as u32, ray);
             for (gi, g) in blas.geometries.iter().enumerate() {
                 oray.tmax = tmax;
@@ -766,15 +775,9 @@ impl Tlas {
             Vec3A::from_array(ray.direction),
         );
         for (ii, inst) in self.instances.iter().enumerate() {
-            if (inst.desc.mask & mask & 0xFF) == 0 {
-                continue;
-            }
-            let (Some(blas), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
+            let Some(blas) = inst.entered(&world, ray, mask, tmax) else {
                 continue;
             };
-            if world.slab(lo, hi, ray.tmin, tmax).is_none() {
-                continue;
-            }
             let mut oray = self.object_ray(ii as u32, ray);
             for (gi, g) in blas.geometries.iter().enumerate() {
                 let Geometry::Triangles(t) = &g.geometry else {

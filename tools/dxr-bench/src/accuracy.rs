@@ -61,14 +61,7 @@ fn build(mesh: &TriangleMesh, config: Config) -> Built {
                 .iter()
                 .map(|t| t.map(|i| Vec3A::from_array(mesh.positions[i as usize])))
                 .collect();
-            let otris: Vec<obvhs::triangle::Triangle> = tris
-                .iter()
-                .map(|v| obvhs::triangle::Triangle {
-                    v0: v[0],
-                    v1: v[1],
-                    v2: v[2],
-                })
-                .collect();
+            let otris = crate::obvhs_triangles(mesh);
             let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
                 &otris,
                 obvhs::BvhBuildParams::medium_build(),

@@ -184,6 +184,17 @@ fn table_lookup(threads: usize) -> (Duration, Duration, bool) {
     (table, computed, a == b)
 }
 
+/// A mesh's triangles as obvhs builds and tests them (for the baselines over obvhs's own walk).
+fn obvhs_triangles(mesh: &dxr_scene::TriangleMesh) -> Vec<obvhs::triangle::Triangle> {
+    mesh.indices
+        .iter()
+        .map(|t| {
+            let [v0, v1, v2] = t.map(|i| glam::Vec3A::from_array(mesh.positions[i as usize]));
+            obvhs::triangle::Triangle { v0, v1, v2 }
+        })
+        .collect()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.first().map(String::as_str) == Some("accuracy") {

@@ -83,9 +83,31 @@ fn primary(s: &Scene, x: u32, y: u32) -> RayInput {
     }
 }
 
-/// Whether anything is hit along the ray (the first hit ends the search).
-fn occluded(accel: &AccelerationStructure, ray: &RayInput) -> bool {
-    accel.occluded(ray)
+impl Scene {
+    /// The face normal of triangle `primitive`, turned towards where `ray` comes from (the
+    /// sample's closest-hit shader).
+    fn facing_normal(&self, ray: &RayInput, primitive: u32) -> Vec3 {
+        let tri = self.mesh.indices[primitive as usize];
+        let p = |i: u32| Vec3::from_array(self.mesh.positions[i as usize]);
+        let (v0, v1, v2) = (p(tri[0]), p(tri[1]), p(tri[2]));
+        let n = (v1 - v0).cross(v2 - v0).normalize();
+        if n.dot(Vec3::from_array(ray.direction)) > 0.0 {
+            -n
+        } else {
+            n
+        }
+    }
+
+    /// The shadow ray from the hit at `t` along `ray`, offset along `n` (the sample's).
+    fn shadow_ray(&self, ray: &RayInput, t: f32, n: Vec3) -> RayInput {
+        let o = Vec3::from_array(ray.origin) + t * Vec3::from_array(ray.direction) + n * 1e-4;
+        RayInput {
+            origin: o.to_array(),
+            direction: self.light.to_array(),
+            tmin: 0.0,
+            tmax: 1e30,
+        }
+    }
 }
 
 /// obvhs's own structure and occlusion walk (`ray_traverse_miss` with its Möller–Trumbore
@@ -97,18 +119,7 @@ struct ObvhsScene {
 
 impl ObvhsScene {
     fn new(mesh: &TriangleMesh) -> ObvhsScene {
-        let tris: Vec<obvhs::triangle::Triangle> = mesh
-            .indices
-            .iter()
-            .map(|t| {
-                let v = t.map(|i| Vec3A::from_array(mesh.positions[i as usize]));
-                obvhs::triangle::Triangle {
-                    v0: v[0],
-                    v1: v[1],
-                    v2: v[2],
-                }
-            })
-            .collect();
+        let tris = crate::obvhs_triangles(mesh);
         let bvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(
             &tris,
             dxr_scene::BuildOptions::default().quality.params(),
@@ -141,22 +152,9 @@ fn shadow_rays(s: &Scene) -> Vec<RayInput> {
                 let Some(h) = s.accel.closest_hit(&ray) else {
                     continue;
                 };
-                let tri = s.mesh.indices[h.primitive as usize];
-                let p = |i: u32| Vec3::from_array(s.mesh.positions[i as usize]);
-                let (v0, v1, v2) = (p(tri[0]), p(tri[1]), p(tri[2]));
-                let mut n = (v1 - v0).cross(v2 - v0).normalize();
-                let d = Vec3::from_array(ray.direction);
-                if n.dot(d) > 0.0 {
-                    n = -n;
-                }
+                let n = s.facing_normal(&ray, h.primitive);
                 if n.dot(s.light) > 0.0 {
-                    let o = Vec3::from_array(ray.origin) + h.t * d + n * 1e-4;
-                    out.push(RayInput {
-                        origin: o.to_array(),
-                        direction: s.light.to_array(),
-                        tmin: 0.0,
-                        tmax: 1e30,
-                    });
+                    out.push(s.shadow_ray(&ray, h.t, n));
                 }
             }
         }
@@ -210,33 +208,20 @@ fn native(s: &Scene, threads: usize, shade: bool, shadow: bool) -> (Vec<[f32; 3]
                                         tmin: 1e-4,
                                         tmax: 1e30,
                                     };
-                                    let v = occluded(&s.accel, &sr) as u32 as f32;
+                                    let v = s.accel.occluded(&sr) as u32 as f32;
                                     [v, 0.0, 0.0]
                                 } else {
                                     [h.t, 0.0, 0.0]
                                 }
                             }
                             (Some(h), true) => {
-                                let tri = s.mesh.indices[h.primitive as usize];
-                                let p = |i: u32| Vec3::from_array(s.mesh.positions[i as usize]);
-                                let (v0, v1, v2) = (p(tri[0]), p(tri[1]), p(tri[2]));
-                                let mut n = (v1 - v0).cross(v2 - v0).normalize();
-                                let d = Vec3::from_array(ray.direction);
-                                if n.dot(d) > 0.0 {
-                                    n = -n;
-                                }
+                                let n = s.facing_normal(&ray, h.primitive);
                                 let mut lambert = n.dot(s.light).clamp(0.0, 1.0);
-                                if shadow && lambert > 0.0 {
-                                    let o = Vec3::from_array(ray.origin) + h.t * d + n * 1e-4;
-                                    let sr = RayInput {
-                                        origin: o.to_array(),
-                                        direction: s.light.to_array(),
-                                        tmin: 0.0,
-                                        tmax: 1e30,
-                                    };
-                                    if occluded(&s.accel, &sr) {
-                                        lambert = 0.0;
-                                    }
+                                if shadow
+                                    && lambert > 0.0
+                                    && s.accel.occluded(&s.shadow_ray(&ray, h.t, n))
+                                {
+                                    lambert = 0.0;
                                 }
                                 (s.albedo * (s.ambient + (1.0 - s.ambient) * lambert)).to_array()
                             }

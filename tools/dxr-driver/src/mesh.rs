@@ -98,6 +98,12 @@ fn locate_obj_error(text: &str) -> Option<String> {
 /// of what `f32::from_str` accepts, checked in one pass without converting (the check of every
 /// vertex line ran as long as tobj's own parse).
 fn plain_float(w: &str) -> bool {
+    decimal(w, false)
+}
+
+/// `[+-]digits[.digits][(e|E)[+-]digits]`; with `strict`, a `.` needs digits on both sides
+/// (ply-rs's number grammar), else on either side.
+fn decimal(w: &str, strict: bool) -> bool {
     let b = w.as_bytes();
     let mut i = usize::from(matches!(b.first(), Some(b'-' | b'+')));
     let digits = |i: &mut usize| {
@@ -107,12 +113,19 @@ fn plain_float(w: &str) -> bool {
         }
         *i - s
     };
-    let mut n = digits(&mut i);
-    if b.get(i) == Some(&b'.') {
+    let before = digits(&mut i);
+    let mut after = 0;
+    let dot = b.get(i) == Some(&b'.');
+    if dot {
         i += 1;
-        n += digits(&mut i);
+        after = digits(&mut i);
     }
-    if n == 0 {
+    let ok = if strict {
+        before > 0 && (!dot || after > 0)
+    } else {
+        before + after > 0
+    };
+    if !ok {
         return false;
     }
     if matches!(b.get(i), Some(b'e' | b'E')) {
@@ -313,38 +326,8 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
     use ply::{PropertyType, ScalarType as S};
     let mut lines = body.split('\n');
     let mut mesh = TriangleMesh::default();
-    // A token's value as our readers take it: floats through f64, integers as `u32` bits
-    // for face lists (`None` for a float list, which ply-rs's face reader drops).
-    fn number(t: &str) -> bool {
-        let b = t.as_bytes();
-        let mut i = usize::from(matches!(b.first(), Some(b'-' | b'+')));
-        let digits = |i: &mut usize| {
-            let s = *i;
-            while *i < b.len() && b[*i].is_ascii_digit() {
-                *i += 1;
-            }
-            *i > s
-        };
-        if !digits(&mut i) {
-            return false;
-        }
-        if b.get(i) == Some(&b'.') {
-            i += 1;
-            if !digits(&mut i) {
-                return false;
-            }
-        }
-        if matches!(b.get(i), Some(b'e' | b'E')) {
-            i += 1;
-            if matches!(b.get(i), Some(b'-' | b'+')) {
-                i += 1;
-            }
-            if !digits(&mut i) {
-                return false;
-            }
-        }
-        i == b.len()
-    }
+    // A token's value as ply-rs and our property readers make it: a vertex value through f64,
+    // a face index as `u32` bits (`None` for a float list, which our face reader drops).
     fn scalar(t: &str, s: &S) -> Option<f64> {
         Some(match s {
             S::Char => t.parse::<i8>().ok()? as f64,
@@ -379,7 +362,7 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
             let line = lines.next()?;
             let line = line.strip_suffix('\r').unwrap_or(line);
             let mut tokens = line.split([' ', '\t']).filter(|t| !t.is_empty());
-            let mut next = || tokens.next().filter(|t| number(t));
+            let mut next = || tokens.next().filter(|t| decimal(t, true));
             let mut v = [0.0f32; 3];
             face.clear();
             for (name, p) in &element.properties {
