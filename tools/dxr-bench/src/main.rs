@@ -16,6 +16,8 @@
 //! the runtime (`hostcalls.rs`).
 
 mod accuracy;
+#[cfg(feature = "embree")]
+mod embree;
 mod hostcalls;
 mod scenes;
 

@@ -402,5 +402,132 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                 obvhs.as_secs_f64() / ours.as_secs_f64(),
             );
         }
+        #[cfg(feature = "embree")]
+        embree_anchor(&scene, &rays, thread_counts);
+        #[cfg(not(feature = "embree"))]
+        println!("  embree: not built (`--features embree`, with Debian's libembree-dev)");
+    }
+}
+
+/// The primary rays, in 4×4-pixel blocks (each 16 in a row are one packet), the blocks in tile
+/// order.
+#[cfg(feature = "embree")]
+fn primary_blocks(s: &Scene) -> Vec<RayInput> {
+    let mut out = Vec::with_capacity((SIZE * SIZE) as usize);
+    for (x0, y0) in tiles() {
+        for by in (y0..(y0 + TILE).min(SIZE)).step_by(4) {
+            for bx in (x0..(x0 + TILE).min(SIZE)).step_by(4) {
+                for y in by..by + 4 {
+                    for x in bx..bx + 4 {
+                        out.push(primary(s, x, y));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Embree 3 in the same run: its MEDIUM build against ours, and the primary and shadow rays
+/// through `rtcIntersect1`, `rtcIntersect16` and `rtcOccluded1` against our walk alone.
+#[cfg(feature = "embree")]
+fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
+    use crate::embree::Embree;
+    const BUILDS: usize = 3;
+    let primary = primary_blocks(s);
+    let per_ray = |d: Duration, n: usize| d.as_secs_f64() * 1e9 / n.max(1) as f64;
+    let ours_build = fastest(
+        (0..BUILDS)
+            .map(|_| {
+                let start = Instant::now();
+                AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
+                start.elapsed()
+            })
+            .collect(),
+    );
+    for &threads in thread_counts {
+        let mut builds = Vec::new();
+        let mut embree = None;
+        for _ in 0..BUILDS {
+            match Embree::new(&s.mesh, threads) {
+                Ok(e) => {
+                    builds.push(e.build);
+                    embree = Some(e);
+                }
+                Err(e) => {
+                    println!("  embree: {e}");
+                    return;
+                }
+            }
+        }
+        let embree = embree.expect("built");
+        let theirs_build = fastest(builds);
+        println!(
+            "  {:<16} {threads} thr: ours {:7.1} ms (1 thread) | embree MEDIUM {:7.1} ms, ours / embree {:.2}",
+            "bvh build",
+            ours_build.as_secs_f64() * 1e3,
+            theirs_build.as_secs_f64() * 1e3,
+            ours_build.as_secs_f64() / theirs_build.as_secs_f64(),
+        );
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut hits, mut hits1, mut hits16) = (0, 0, 0);
+        let mut differ = 0;
+        for _ in 0..RUNS {
+            let (t, n) = time_occlusion(&pool, &primary, |r| s.accel.closest_hit(r).is_some());
+            a.push(t);
+            hits = n;
+            let (t, n) = time_occlusion(&pool, &primary, |r| embree.closest_t(r).is_some());
+            b.push(t);
+            hits1 = n;
+            let start = Instant::now();
+            hits16 = pool.install(|| {
+                primary
+                    .par_chunks((TILE * TILE) as usize)
+                    .map(|c| c.chunks(16).map(|p| embree.closest_16(p)).sum::<usize>())
+                    .sum()
+            });
+            c.push(start.elapsed());
+        }
+        // Where both hit, the distances agree to a few ulps; count the rays where they do not.
+        for r in &primary {
+            match (s.accel.closest_hit(r).map(|h| h.t), embree.closest_t(r)) {
+                (Some(x), Some(y)) if (x - y).abs() <= 1e-4 * x.abs().max(1.0) => {}
+                (None, None) => {}
+                _ => differ += 1,
+            }
+        }
+        let (ours, one, sixteen) = (fastest(a), fastest(b), fastest(c));
+        let n = primary.len();
+        println!(
+            "  {:<16} {threads} thr: ours {:6.0} ns/ray ({hits} hit) | rtcIntersect1 {:6.0} ns/ray ({hits1} hit), ratio {:.2} | rtcIntersect16 {:6.0} ns/ray ({hits16} hit), ratio {:.2} | {differ} rays differ",
+            "primary walk",
+            per_ray(ours, n),
+            per_ray(one, n),
+            one.as_secs_f64() / ours.as_secs_f64(),
+            per_ray(sixteen, n),
+            sixteen.as_secs_f64() / ours.as_secs_f64(),
+        );
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let (mut n_ours, mut n_theirs) = (0, 0);
+        for _ in 0..RUNS {
+            let (t, n) = time_occlusion(&pool, shadow, |r| s.accel.occluded(r));
+            a.push(t);
+            n_ours = n;
+            let (t, n) = time_occlusion(&pool, shadow, |r| embree.occluded(r));
+            b.push(t);
+            n_theirs = n;
+        }
+        let (ours, theirs) = (fastest(a), fastest(b));
+        println!(
+            "  {:<16} {threads} thr: ours {:6.0} ns/ray ({n_ours} occluded) | rtcOccluded1 {:6.0} ns/ray ({n_theirs} occluded), ratio {:.2}",
+            "shadow walk",
+            per_ray(ours, shadow.len()),
+            per_ray(theirs, shadow.len()),
+            theirs.as_secs_f64() / ours.as_secs_f64(),
+        );
     }
 }
