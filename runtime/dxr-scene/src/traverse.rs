@@ -253,6 +253,48 @@ fn intersect_node_sse(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u
     hit_bits(node, ray, child_mask_sse(node, ray, tmin, tmax))
 }
 
+/// [`child_mask_sse`] on all 8 children at once: the same operations lane for lane (no fused
+/// multiply-add), so the same mask bit for bit.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn child_mask_avx2(node: &CwBvhNode, ray: &BoxRay, tmin: f32, tmax: f32) -> u8 {
+    use std::arch::x86_64::*;
+    let nr = NodeRay::new(node, ray);
+    // Eight plane bytes → eight floats.
+    let q = |v: &[u8; 8]| {
+        let b = _mm_cvtsi64_si128(i64::from_le_bytes(*v));
+        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b))
+    };
+    let planes = [
+        (&node.child_min_x, &node.child_max_x),
+        (&node.child_min_y, &node.child_max_y),
+        (&node.child_min_z, &node.child_max_z),
+    ];
+    let mut t0 = _mm256_set1_ps(tmin);
+    let mut t1 = _mm256_set1_ps(tmax * FAR_SCALE);
+    for (a, (lo, hi)) in planes.iter().enumerate() {
+        let (qn, qf) = if ray.neg[a] {
+            (q(hi), q(lo))
+        } else {
+            (q(lo), q(hi))
+        };
+        let tn = _mm256_mul_ps(
+            _mm256_sub_ps(qn, _mm256_set1_ps(nr.o_near[a])),
+            _mm256_set1_ps(nr.scale[a]),
+        );
+        let tf = _mm256_mul_ps(
+            _mm256_sub_ps(qf, _mm256_set1_ps(nr.o_far[a])),
+            _mm256_set1_ps(nr.scale_far[a]),
+        );
+        // As in SSE: max/min return the second operand when either is NaN.
+        t0 = _mm256_max_ps(tn, t0);
+        t1 = _mm256_min_ps(tf, t1);
+    }
+    // `_CMP_LE_OS` is `cmpleps`'s predicate.
+    _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OS>(t0, t1)) as u8
+}
+
 /// obvhs's hit-mask encoding of the children in `mask`.
 #[inline(always)]
 fn hit_bits(node: &CwBvhNode, ray: &BoxRay, mask: u8) -> u32 {
@@ -320,8 +362,43 @@ impl<'a> Stack<'a> {
 /// Visits every primitive (an index into `bvh.primitive_indices`) in a leaf whose box the
 /// segment `[tmin, tmax]` enters, nearest-first by octant order, as obvhs orders children.
 /// `visit` returns the new `tmax` (boxes beyond it are skipped), or `None` to stop.
-#[inline]
+///
+/// Where the CPU has AVX2 (checked at run time), the walk and `visit` are compiled a second
+/// time with it, and each node's 8 children are tested in one 8-lane pass instead of two
+/// 4-lane ones; the masks are the same bit for bit, so the walk is too.
+#[inline(always)]
 pub(crate) fn traverse(
+    bvh: &CwBvh,
+    ray: &BoxRay,
+    tmin: f32,
+    tmax: f32,
+    visit: impl FnMut(u32, f32) -> Option<f32>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        unsafe { walk_avx2(bvh, ray, tmin, tmax, visit) };
+        return;
+    }
+    walk::<false>(bvh, ray, tmin, tmax, visit)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn walk_avx2(
+    bvh: &CwBvh,
+    ray: &BoxRay,
+    tmin: f32,
+    tmax: f32,
+    visit: impl FnMut(u32, f32) -> Option<f32>,
+) {
+    walk::<true>(bvh, ray, tmin, tmax, visit)
+}
+
+/// The walk of [`traverse`]; `WIDE`: the node test is [`child_mask_avx2`] (only called from a
+/// function compiled with AVX2).
+#[inline(always)]
+fn walk<const WIDE: bool>(
     bvh: &CwBvh,
     ray: &BoxRay,
     tmin: f32,
@@ -355,6 +432,14 @@ pub(crate) fn traverse(
             let slot = (offset - 24) ^ (ray.oct_inv4 & 0xff);
             let relative = (hits & !(0xffff_ffffu32 << slot)).count_ones();
             let node = &bvh.nodes[(current.x + relative) as usize];
+            #[cfg(target_arch = "x86_64")]
+            let mask = if WIDE {
+                // SAFETY: `WIDE` walks run only inside `walk_avx2`.
+                hit_bits(node, ray, unsafe { child_mask_avx2(node, ray, tmin, tmax) })
+            } else {
+                intersect_node(node, ray, tmin, tmax)
+            };
+            #[cfg(not(target_arch = "x86_64"))]
             let mask = intersect_node(node, ray, tmin, tmax);
             current = UVec2::new(
                 node.child_base_idx,
@@ -379,8 +464,8 @@ mod tests {
     use obvhs::aabb::Aabb;
     use obvhs::BvhBuildParams;
 
-    /// The SSE and scalar node tests agree child for child, on rays in every octant, axis-
-    /// parallel rays included.
+    /// The SSE and scalar node tests (and the AVX2 one, where the CPU has it) agree child for
+    /// child, on rays in every octant, axis-parallel rays included.
     #[test]
     fn sse_and_scalar_node_tests_agree() {
         let mut boxes = Vec::new();
@@ -413,6 +498,13 @@ mod tests {
                     intersect_node_scalar(node, &ray, 0.0, f32::INFINITY),
                     intersect_node_sse(node, &ray, 0.0, f32::INFINITY)
                 );
+                if std::is_x86_feature_detected!("avx2") {
+                    for (t0, t1) in [(0.0, f32::INFINITY), (0.5, 3.0), (2.0, 1.0)] {
+                        // SAFETY: the CPU has AVX2.
+                        let wide = unsafe { child_mask_avx2(node, &ray, t0, t1) };
+                        assert_eq!(wide, child_mask_sse(node, &ray, t0, t1));
+                    }
+                }
             }
         }
     }
