@@ -107,6 +107,24 @@ pub struct TestFile {
     /// `//@ expect-opaque-rays: N`: how many TraceRays took the opaque-triangle path
     /// (`spec/pipeline.md`, "Traversal paths").
     pub opaque_rays: Option<u64>,
+    /// `//@ expect-heat: KIND x y = N` (or `> N`): a heatmap value at a pixel (`KIND` as for
+    /// `--heatmap`); any such line renders with the per-thread counts on.
+    pub heat: Vec<HeatCheck>,
+}
+
+/// A heatmap expectation (see [`TestFile::heat`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatCheck {
+    /// The kind, as `--heatmap` names it.
+    pub kind: dxr_driver::HeatmapKind,
+    /// The pixel.
+    pub x: u32,
+    /// The pixel.
+    pub y: u32,
+    /// `true`: the value must exceed `value`; else equal it.
+    pub greater: bool,
+    /// The value.
+    pub value: f64,
 }
 
 fn parse_annotation(line: &str) -> Option<(u32, u32, String)> {
@@ -150,6 +168,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut counters = Vec::new();
     let mut wave_size = None;
     let mut opaque_rays = None;
+    let mut heat = Vec::new();
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let n = i as u32 + 1;
@@ -298,6 +317,24 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                             .map_err(|_| format!("line {n}: expect-opaque-rays: N"))?,
                     )
                 }
+                "expect-heat" => {
+                    let bad = || format!("line {n}: expect-heat: KIND x y = N (or > N)");
+                    let words: Vec<&str> = value.split_whitespace().collect();
+                    let [kind, x, y, op, v] = words[..] else {
+                        return Err(bad());
+                    };
+                    heat.push(HeatCheck {
+                        kind: dxr_driver::HeatmapKind::from_name(kind).ok_or_else(bad)?,
+                        x: x.parse().map_err(|_| bad())?,
+                        y: y.parse().map_err(|_| bad())?,
+                        greater: match op {
+                            "=" => false,
+                            ">" => true,
+                            _ => return Err(bad()),
+                        },
+                        value: v.parse().map_err(|_| bad())?,
+                    });
+                }
                 "wave-size" => {
                     wave_size = Some(
                         value
@@ -390,6 +427,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         counters,
         wave_size,
         opaque_rays,
+        heat,
     })
 }
 
@@ -608,6 +646,7 @@ pub fn render_options(t: &TestFile) -> dxr_driver::RenderOptions {
         trace: t.trace,
         loop_limit: t.loop_limit,
         wave_size: t.wave_size,
+        heatmap: t.heat.first().map(|h| h.kind),
         ..Default::default()
     }
 }
@@ -641,12 +680,45 @@ fn check_render(
         )];
     }
     let mut problems = Vec::new();
-    if t.pixels.is_empty() && t.buffers.is_empty() && t.prints.is_empty() && t.counters.is_empty() {
+    if t.pixels.is_empty()
+        && t.buffers.is_empty()
+        && t.prints.is_empty()
+        && t.counters.is_empty()
+        && t.heat.is_empty()
+    {
         problems.push(
             "a run test needs at least one `//@ expect-pixel:`, `//@ expect-buffer:` or `//@ expect-print:`".to_string(),
         );
     }
     check_prints(t, &r.stats.prints, &mut problems);
+    if let Some(map) = &r.heatmap {
+        for c in &t.heat {
+            let m = dxr_driver::Heatmap::new(c.kind, &r.stats.heat, map.width, map.height);
+            if c.x >= m.width || c.y >= m.height {
+                problems.push(format!(
+                    "heat check at ({}, {}) is outside the {}×{} grid",
+                    c.x, c.y, m.width, m.height
+                ));
+                continue;
+            }
+            let got = m.at(c.x, c.y);
+            let ok = if c.greater {
+                got > c.value
+            } else {
+                got == c.value
+            };
+            if !ok {
+                problems.push(format!(
+                    "heatmap {} at ({}, {}) is {got}, expected {}{}",
+                    c.kind.name(),
+                    c.x,
+                    c.y,
+                    if c.greater { "more than " } else { "" },
+                    c.value
+                ));
+            }
+        }
+    }
     if let Some(want) = t.opaque_rays {
         if r.stats.opaque_rays != want {
             problems.push(format!(

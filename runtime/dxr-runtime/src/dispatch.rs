@@ -44,6 +44,36 @@ pub struct DispatchOptions {
     /// applies (`spec/pipeline.md`, "Traversal paths"): the same results, slower; for comparing
     /// the two.
     pub visitor_traversal: bool,
+    /// Count, per thread, what its rays did ([`Heat`], in [`DispatchStats::heat`]): for
+    /// heatmaps. Off, the walks count nothing and cost nothing more.
+    pub heatmap: bool,
+}
+
+/// What one thread's rays and shaders did, for heatmaps ([`DispatchOptions::heatmap`]):
+/// summed over every TraceRay and RayQuery of the thread, nested ones included.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Heat {
+    /// BVH nodes of bottom-level structures whose children were tested.
+    pub nodes: u64,
+    /// Ray-triangle tests.
+    pub triangles: u64,
+    /// Ray-box tests of procedural primitives.
+    pub boxes: u64,
+    /// Any-hit shader invocations.
+    pub any_hit: u64,
+    /// The deepest TraceRay recursion level reached (0: no TraceRay).
+    pub depth: u32,
+    /// Wall time of the thread's launch shader, everything it called included.
+    pub time: Duration,
+}
+
+impl Heat {
+    /// Adds what a walk counted.
+    pub(crate) fn add_walk(&mut self, c: &dxr_scene::WalkCounter) {
+        self.nodes += c.nodes();
+        self.triangles += c.triangles();
+        self.boxes += c.boxes();
+    }
 }
 
 /// The wave sizes D3D allows.
@@ -91,6 +121,7 @@ impl Default for DispatchOptions {
             panic_in: None,
             wave_size: 32,
             visitor_traversal: false,
+            heatmap: false,
         }
     }
 }
@@ -113,6 +144,9 @@ pub struct DispatchStats {
     pub prints: PrintLog,
     /// Worker threads used.
     pub threads: usize,
+    /// With [`DispatchOptions::heatmap`], each thread's [`Heat`], by linear index (x fastest,
+    /// then y, then z, over the dispatch's threads); else empty.
+    pub heat: Vec<Heat>,
 }
 
 /// Worker stacks are big enough for 31 nested TraceRay levels with large payloads.
@@ -146,6 +180,8 @@ pub(crate) struct Shared<'a> {
     pub(crate) wave_size: u32,
     /// See [`DispatchOptions::visitor_traversal`].
     pub(crate) visitor_traversal: bool,
+    /// See [`DispatchOptions::heatmap`].
+    pub(crate) heatmap: bool,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     pub(crate) stop: std::sync::atomic::AtomicBool,
     /// The structured buffers' hidden counters, by slot (copied back into the bindings).
@@ -171,9 +207,21 @@ pub(crate) struct ThreadState {
     pub(crate) prints: Vec<(String, String)>,
     /// Prints past the limit.
     pub(crate) dropped_prints: u64,
+    /// Only with [`DispatchOptions::heatmap`] (boxed: the state of every thread is moved
+    /// around, and without heatmaps this stays one word).
+    pub(crate) heat: Option<Box<Heat>>,
 }
 
 impl ThreadState {
+    /// A thread's state at its start.
+    #[inline(always)]
+    pub(crate) fn new(shared: &Shared) -> ThreadState {
+        ThreadState {
+            heat: shared.heatmap.then(Box::default),
+            ..ThreadState::default()
+        }
+    }
+
     /// A `trace` line of the thread's log (see [`DispatchOptions::trace`]).
     pub(crate) fn trace(&mut self, limit: usize, depth: u32, text: String) {
         if self.prints.len() >= limit {
@@ -199,11 +247,26 @@ pub(crate) struct TileResult {
     pub(crate) prints: Vec<(u64, u32, PrintLine)>,
     pub(crate) dropped_prints: u64,
     pub(crate) print_limit: usize,
+    /// Each finished thread's heat, with [`DispatchOptions::heatmap`].
+    pub(crate) heat: Vec<(u64, Heat)>,
 }
 
 impl TileResult {
     /// Adds one finished thread; `linear` orders threads for picking the error to report.
     pub(crate) fn thread(&mut self, linear: u64, index: [u32; 3], status: u32, mut t: ThreadState) {
+        self.thread_ref(linear, index, status, &mut t)
+    }
+
+    /// [`TileResult::thread`] taking what it keeps out of `t`, which is left to be dropped:
+    /// moving a thread's state costs a copy of it per thread.
+    #[inline]
+    pub(crate) fn thread_ref(
+        &mut self,
+        linear: u64,
+        index: [u32; 3],
+        status: u32,
+        t: &mut ThreadState,
+    ) {
         self.dropped_prints += t.dropped_prints;
         for (i, (shader, text)) in t.prints.drain(..).enumerate() {
             self.prints.push((
@@ -220,11 +283,15 @@ impl TileResult {
         self.invalid_rays += t.invalid_rays;
         self.invalid_flags += t.invalid_flags;
         self.opaque_rays += t.opaque_rays;
+        if let Some(h) = t.heat.take() {
+            self.heat.push((linear, *h));
+        }
         if status != 0 || t.error.is_some() {
             self.failed += 1;
             if self.first_error.as_ref().is_none_or(|(l, ..)| linear < *l) {
                 let msg = t
                     .error
+                    .take()
                     .unwrap_or_else(|| format!("the shader returned fault code {status}"));
                 self.first_error = Some((linear, index, msg, t.error_at));
             }
@@ -238,6 +305,7 @@ impl TileResult {
         self.opaque_rays += r.opaque_rays;
         self.failed += r.failed;
         self.prints.extend(r.prints);
+        self.heat.extend(r.heat);
         self.dropped_prints += r.dropped_prints;
         self.print_limit = self.print_limit.max(r.print_limit);
         self.trim_prints();
@@ -268,12 +336,27 @@ pub(crate) fn run_thread<'a>(
     groupshared: *mut u8,
     group: Option<&GroupLink<'a>>,
 ) -> (u32, ThreadState) {
-    let thread = RefCell::new(ThreadState::default());
+    let thread = RefCell::new(ThreadState::new(shared));
+    let status = run_thread_in(shared, index, ids, groupshared, group, &thread);
+    (status, thread.into_inner())
+}
+
+/// [`run_thread`] with the thread's state in the caller's `thread` (not moved: a copy of it per
+/// thread was 85 instructions of `memcpy`, callgrind on samples/lambert).
+#[inline(always)]
+pub(crate) fn run_thread_in<'a>(
+    shared: &'a Shared<'a>,
+    index: [u32; 3],
+    ids: Option<&mut ComputeIds>,
+    groupshared: *mut u8,
+    group: Option<&GroupLink<'a>>,
+    thread: &RefCell<ThreadState>,
+) -> u32 {
     let budget = std::cell::Cell::new(shared.loop_limit);
     let inv = Inv {
         group: group.map_or(std::ptr::null(), |g| g as *const GroupLink),
         shared,
-        thread: &thread,
+        thread,
         index,
         ray: None,
         hit: None,
@@ -303,10 +386,14 @@ pub(crate) fn run_thread<'a>(
         hit: [0; 8],
     };
     let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
+    let start = shared.heatmap.then(Instant::now);
     // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
     // and a compute shader reads its `ComputeIds` through it.
     let status = unsafe { (shared.pipeline.raygen.func)(&mut ctx, payload, std::ptr::null()) };
-    (status, thread.into_inner())
+    if let (Some(start), Some(h)) = (start, thread.borrow_mut().heat.as_mut()) {
+        h.time = start.elapsed();
+    }
+    status
 }
 
 pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult {
@@ -343,8 +430,9 @@ pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> 
                 return r;
             }
             let index = [x, y, z];
-            let (status, t) = run_thread(shared, index, None, std::ptr::null_mut(), None);
-            r.thread(linear(index), index, status, t);
+            let thread = RefCell::new(ThreadState::new(shared));
+            let status = run_thread_in(shared, index, None, std::ptr::null_mut(), None, &thread);
+            r.thread_ref(linear(index), index, status, &mut thread.borrow_mut());
         }
     }
     r
@@ -401,8 +489,9 @@ pub(crate) fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
     }
     for ids in &mut threads {
         let d = ids.dispatch_thread_id;
-        let (status, ts) = run_thread(shared, d, Some(ids), gs, None);
-        r.thread(linear(d), d, status, ts);
+        let thread = RefCell::new(ThreadState::new(shared));
+        let status = run_thread_in(shared, d, Some(ids), gs, None, &thread);
+        r.thread_ref(linear(d), d, status, &mut thread.borrow_mut());
     }
     r
 }
@@ -493,6 +582,7 @@ pub fn dispatch(
         panic_in: opts.panic_in,
         wave_size,
         visitor_traversal: opts.visitor_traversal,
+        heatmap: opts.heatmap,
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings
             .counters
@@ -583,6 +673,19 @@ pub fn dispatch(
         lines: result.prints.into_iter().map(|(_, _, p)| p).collect(),
         dropped: result.dropped_prints,
     };
+    let mut heat = Vec::new();
+    if opts.heatmap {
+        let n = if compute {
+            let n = pipeline.raygen.numthreads;
+            total * (n[0] as u64 * n[1] as u64 * n[2] as u64)
+        } else {
+            total
+        };
+        heat = vec![Heat::default(); n as usize];
+        for (i, h) in std::mem::take(&mut result.heat) {
+            heat[i as usize] = h;
+        }
+    }
     if let Some((_, pixel, message, source)) = result.first_error {
         return Err(RuntimeError::Shader {
             message,
@@ -601,5 +704,6 @@ pub fn dispatch(
         opaque_rays: result.opaque_rays,
         time: start.elapsed(),
         prints,
+        heat,
     })
 }

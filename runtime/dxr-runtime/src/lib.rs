@@ -24,7 +24,7 @@ mod trace;
 mod wave;
 
 pub use dispatch::{
-    dispatch, DispatchOptions, DispatchStats, PrintLine, PrintLog, Progress, WAVE_SIZES,
+    dispatch, DispatchOptions, DispatchStats, Heat, PrintLine, PrintLog, Progress, WAVE_SIZES,
 };
 pub use dxr_abi::{ElemScalar, ElemType, Stage};
 pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};

@@ -372,13 +372,15 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
         }
     }
     let mut candidates = Vec::new();
+    let counter = dxr_scene::WalkCounter::default();
     if let (Some(a), true) = (inv.shared.bindings.accel(accel), ray.is_valid()) {
         let tlas = &a.tlas;
-        tlas.traverse(
+        tlas.traverse_counted(
             &ray,
             mask,
             flags & ray_flags::SKIP_TRIANGLES != 0,
             flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0,
+            &counter,
             &mut |c, _| {
                 let inst = &tlas.instances[c.instance as usize].desc;
                 let Some(blas) = &inst.blas else {
@@ -403,6 +405,9 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
         );
     }
     let mut thread = inv.thread.borrow_mut();
+    if let Some(h) = thread.heat.as_mut() {
+        h.add_walk(&counter);
+    }
     if inv.traced() {
         let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
         let text = format!(

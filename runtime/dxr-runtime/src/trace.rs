@@ -296,6 +296,11 @@ pub(crate) fn run_any_hit<'a>(
     hit: HitInfo,
     indent: u32,
 ) -> AnyHit {
+    if inv.shared.heatmap {
+        if let Some(h) = inv.thread.borrow_mut().heat.as_mut() {
+            h.any_hit += 1;
+        }
+    }
     let r = any_hit_decision(inv, st, ah, hit);
     if inv.traced() {
         inv.trace_line(indent, format!("any-hit `{}`: {}", ah.name, r.describe()));
@@ -389,15 +394,20 @@ pub(crate) fn trace_ray(
     args: &TraceRayArgs,
     payload: *mut u8,
 ) -> u32 {
-    // Two instances, so that the untraced one (every thread but one) carries no trace code.
+    // Separate instances, so that the untraced one (every thread but one) carries no trace
+    // code, and a dispatch without heatmaps no counting.
     if inv.traced() {
-        trace_ray_as::<true>(ctx, inv, args, payload)
+        trace_ray_as::<true, true>(ctx, inv, args, payload)
+    } else if inv.shared.heatmap {
+        trace_ray_as::<false, true>(ctx, inv, args, payload)
     } else {
-        trace_ray_as::<false>(ctx, inv, args, payload)
+        trace_ray_as::<false, false>(ctx, inv, args, payload)
     }
 }
 
-pub(crate) fn trace_ray_as<const TRACED: bool>(
+/// `COUNTED`: the walk's work and the depth go to the thread's heat when the dispatch counts
+/// it (a second compiled walk); without, nothing is counted.
+pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
     ctx: &InvocationCtx,
     inv: &Inv,
     args: &TraceRayArgs,
@@ -437,8 +447,15 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
         t.invalid_rays += !valid as u64;
         t.opaque_rays += opaque_path as u64;
+        if COUNTED && shared.heatmap {
+            if let Some(h) = t.heat.as_mut() {
+                h.depth = h.depth.max(ctx.depth + 1);
+            }
+        }
     }
     let depth = ctx.depth + 1;
+    let counted = COUNTED && shared.heatmap;
+    let counter = dxr_scene::WalkCounter::default();
     if traced {
         let v = |v: [f32; 3]| format!("({}, {}, {})", v[0], v[1], v[2]);
         inv.trace_line(
@@ -468,18 +485,21 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
     if opaque_path {
         let tlas = &accel.expect("checked above").tlas;
         let first = flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
-        committed = tlas
-            .nearest_triangle(&ray, args.instance_mask, first)
-            .map(|h| {
-                // As the visitor below commits it (the index is in range, no culling flag is set).
-                let inst = &tlas.instances[h.instance as usize].desc;
-                let hg = hit_group_index(args, h.geometry, inst);
-                HitInfo::candidate(h.instance, h.geometry, h.hit.primitive, hg).triangle(
-                    h.hit.t,
-                    h.hit.barycentrics,
-                    front_facing(inst, h.hit.front_face),
-                )
-            });
+        let nearest = if counted {
+            tlas.nearest_triangle_counted(&ray, args.instance_mask, first, &counter)
+        } else {
+            tlas.nearest_triangle(&ray, args.instance_mask, first)
+        };
+        committed = nearest.map(|h| {
+            // As the visitor below commits it (the index is in range, no culling flag is set).
+            let inst = &tlas.instances[h.instance as usize].desc;
+            let hg = hit_group_index(args, h.geometry, inst);
+            HitInfo::candidate(h.instance, h.geometry, h.hit.primitive, hg).triangle(
+                h.hit.t,
+                h.hit.barycentrics,
+                front_facing(inst, h.hit.front_face),
+            )
+        });
     } else if let (Some(accel), true) = (accel, valid) {
         let tlas = &accel.tlas;
         let mut st = TraceState {
@@ -511,156 +531,160 @@ pub(crate) fn trace_ray_as<const TRACED: bool>(
         };
         let skip_tri = flags & ray_flags::SKIP_TRIANGLES != 0;
         let skip_box = flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
-        tlas.traverse(
-            &ray,
-            args.instance_mask,
-            skip_tri,
-            skip_box,
-            &mut |c, _oray| {
-                if fault.is_some() {
-                    return Decision::End;
-                }
-                let inst = &tlas.instances[c.instance as usize].desc;
-                let Some(blas) = &inst.blas else {
-                    return Decision::Ignore;
-                };
-                let geom = &blas.geometries[c.geometry as usize];
-                let hg = hit_group_index(args, c.geometry, inst);
-                let Some(group) = pipeline.hit_groups.get(hg as usize) else {
-                    fault = Some(inv.fail(format!(
-                        "hit group index {hg} is outside the hit group table ({} records)",
-                        pipeline.hit_groups.len()
-                    )));
-                    return Decision::End;
-                };
-                let survivor = cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags);
-                if traced {
-                    let what = match c.triangle {
-                        Some((t, bary, _)) => {
-                            format!("triangle t={t} barycentrics ({}, {})", bary[0], bary[1])
-                        }
-                        None => "procedural box".into(),
-                    };
-                    let fate = match &survivor {
-                        None => "culled by the flags".to_string(),
-                        Some(s) => format!(
-                            "{}{}, hit group {hg}",
-                            if c.triangle.is_some() {
-                                if s.front {
-                                    "front-facing, "
-                                } else {
-                                    "back-facing, "
-                                }
-                            } else {
-                                ""
-                            },
-                            if s.opaque { "opaque" } else { "non-opaque" }
-                        ),
-                    };
-                    inv.trace_line(
-                        depth,
-                        format!(
-                            "candidate: instance {} geometry {} primitive {}: {what}: {fate}",
-                            c.instance, c.geometry, c.primitive
-                        ),
-                    );
-                }
-                let Some(Survivor { opaque, front }) = survivor else {
-                    return Decision::Ignore;
-                };
-                let mut hit = HitInfo::candidate(c.instance, c.geometry, c.primitive, hg);
-                match c.triangle {
+        let mut visit = |c: &dxr_scene::Candidate, _oray: &RayInput| {
+            if fault.is_some() {
+                return Decision::End;
+            }
+            let inst = &tlas.instances[c.instance as usize].desc;
+            let Some(blas) = &inst.blas else {
+                return Decision::Ignore;
+            };
+            let geom = &blas.geometries[c.geometry as usize];
+            let hg = hit_group_index(args, c.geometry, inst);
+            let Some(group) = pipeline.hit_groups.get(hg as usize) else {
+                fault = Some(inv.fail(format!(
+                    "hit group index {hg} is outside the hit group table ({} records)",
+                    pipeline.hit_groups.len()
+                )));
+                return Decision::End;
+            };
+            let survivor = cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags);
+            if traced {
+                let what = match c.triangle {
                     Some((t, bary, _)) => {
-                        let hit = hit.triangle(t, bary, front);
-                        // A null hit group acts as opaque with no shaders.
-                        let ah = group.as_ref().and_then(|g| g.any_hit.as_ref());
-                        // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.
-                        let st = unsafe { &mut *st_ptr };
-                        match ah {
-                            Some(ah) if !opaque => {
-                                match run_any_hit(&inv_t, st, ah, hit, depth + 1) {
-                                    AnyHit::Accept => commit(st, hit),
-                                    AnyHit::Ignore => Decision::Ignore,
-                                    AnyHit::AcceptAndEnd => {
-                                        commit(st, hit);
-                                        st.ended = true;
-                                        Decision::End
-                                    }
-                                    AnyHit::Fault(s) => {
-                                        fault = Some(s);
-                                        Decision::End
-                                    }
-                                }
-                            }
-                            _ => {
-                                if traced {
-                                    inv.trace_line(depth + 1, "committed".into());
-                                }
-                                commit(st, hit)
-                            }
-                        }
+                        format!("triangle t={t} barycentrics ({}, {})", bary[0], bary[1])
                     }
-                    None => {
-                        // A procedural primitive: its intersection shader decides (a null hit group
-                        // has none, so the box can never be hit).
-                        let Some(is) = group.as_ref().and_then(|g| g.intersection.as_ref()) else {
+                    None => "procedural box".into(),
+                };
+                let fate = match &survivor {
+                    None => "culled by the flags".to_string(),
+                    Some(s) => format!(
+                        "{}{}, hit group {hg}",
+                        if c.triangle.is_some() {
+                            if s.front {
+                                "front-facing, "
+                            } else {
+                                "back-facing, "
+                            }
+                        } else {
+                            ""
+                        },
+                        if s.opaque { "opaque" } else { "non-opaque" }
+                    ),
+                };
+                inv.trace_line(
+                    depth,
+                    format!(
+                        "candidate: instance {} geometry {} primitive {}: {what}: {fate}",
+                        c.instance, c.geometry, c.primitive
+                    ),
+                );
+            }
+            let Some(Survivor { opaque, front }) = survivor else {
+                return Decision::Ignore;
+            };
+            let mut hit = HitInfo::candidate(c.instance, c.geometry, c.primitive, hg);
+            match c.triangle {
+                Some((t, bary, _)) => {
+                    let hit = hit.triangle(t, bary, front);
+                    // A null hit group acts as opaque with no shaders.
+                    let ah = group.as_ref().and_then(|g| g.any_hit.as_ref());
+                    // SAFETY: `st_ptr` points at `st`, alive for the whole traversal.
+                    let st = unsafe { &mut *st_ptr };
+                    match ah {
+                        Some(ah) if !opaque => match run_any_hit(&inv_t, st, ah, hit, depth + 1) {
+                            AnyHit::Accept => commit(st, hit),
+                            AnyHit::Ignore => Decision::Ignore,
+                            AnyHit::AcceptAndEnd => {
+                                commit(st, hit);
+                                st.ended = true;
+                                Decision::End
+                            }
+                            AnyHit::Fault(s) => {
+                                fault = Some(s);
+                                Decision::End
+                            }
+                        },
+                        _ => {
                             if traced {
-                                inv.trace_line(
-                                    depth + 1,
-                                    "no intersection shader: never hit".into(),
-                                );
+                                inv.trace_line(depth + 1, "committed".into());
                             }
-                            return Decision::Ignore;
-                        };
-                        if traced {
-                            inv.trace_line(depth + 1, format!("intersection `{}`", is.name));
-                        }
-                        let before = {
-                            // SAFETY: as above; the reference ends before the shader runs.
-                            let st = unsafe { &mut *st_ptr };
-                            st.candidate = Some(hit);
-                            st.opaque = opaque;
-                            st.any_hit = group.as_ref().and_then(|g| g.any_hit.as_ref());
-                            hit.t = st.tmax;
-                            st.committed.map(|h| h.t)
-                        };
-                        let r = Some(RayState { ray, flags });
-                        let status = invoke(
-                            &inv_t,
-                            is,
-                            Stage::Intersection,
-                            depth,
-                            r,
-                            Some(hit),
-                            st_ptr,
-                            std::ptr::null_mut(),
-                            inv.callable_depth,
-                            hit.hit_group,
-                        );
-                        // SAFETY: the shader has returned; nothing else refers to `st`.
-                        let st = unsafe { &mut *st_ptr };
-                        st.candidate = None;
-                        if status != 0 && status != Fault::EndSearch as u32 {
-                            fault = Some(status);
-                            return Decision::End;
-                        }
-                        if st.ended {
-                            return Decision::End;
-                        }
-                        match st.committed {
-                            Some(h) if Some(h.t) != before || before.is_none() => {
-                                Decision::Commit(h.t)
-                            }
-                            _ => Decision::Ignore,
+                            commit(st, hit)
                         }
                     }
                 }
-            },
-        );
+                None => {
+                    // A procedural primitive: its intersection shader decides (a null hit group
+                    // has none, so the box can never be hit).
+                    let Some(is) = group.as_ref().and_then(|g| g.intersection.as_ref()) else {
+                        if traced {
+                            inv.trace_line(depth + 1, "no intersection shader: never hit".into());
+                        }
+                        return Decision::Ignore;
+                    };
+                    if traced {
+                        inv.trace_line(depth + 1, format!("intersection `{}`", is.name));
+                    }
+                    let before = {
+                        // SAFETY: as above; the reference ends before the shader runs.
+                        let st = unsafe { &mut *st_ptr };
+                        st.candidate = Some(hit);
+                        st.opaque = opaque;
+                        st.any_hit = group.as_ref().and_then(|g| g.any_hit.as_ref());
+                        hit.t = st.tmax;
+                        st.committed.map(|h| h.t)
+                    };
+                    let r = Some(RayState { ray, flags });
+                    let status = invoke(
+                        &inv_t,
+                        is,
+                        Stage::Intersection,
+                        depth,
+                        r,
+                        Some(hit),
+                        st_ptr,
+                        std::ptr::null_mut(),
+                        inv.callable_depth,
+                        hit.hit_group,
+                    );
+                    // SAFETY: the shader has returned; nothing else refers to `st`.
+                    let st = unsafe { &mut *st_ptr };
+                    st.candidate = None;
+                    if status != 0 && status != Fault::EndSearch as u32 {
+                        fault = Some(status);
+                        return Decision::End;
+                    }
+                    if st.ended {
+                        return Decision::End;
+                    }
+                    match st.committed {
+                        Some(h) if Some(h.t) != before || before.is_none() => Decision::Commit(h.t),
+                        _ => Decision::Ignore,
+                    }
+                }
+            }
+        };
+        if counted {
+            tlas.traverse_counted(
+                &ray,
+                args.instance_mask,
+                skip_tri,
+                skip_box,
+                &counter,
+                &mut visit,
+            );
+        } else {
+            tlas.traverse(&ray, args.instance_mask, skip_tri, skip_box, &mut visit);
+        }
         if let Some(f) = fault {
             return f;
         }
         committed = st.committed;
+    }
+    if counted {
+        if let Some(h) = inv.thread.borrow_mut().heat.as_mut() {
+            h.add_walk(&counter);
+        }
     }
     let state = RayState { ray, flags };
     let (entry, stage, record) = match committed {

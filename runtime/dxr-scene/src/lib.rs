@@ -8,7 +8,43 @@ pub mod stress;
 mod traverse;
 mod triangle;
 
-pub use traverse::BoxRay;
+use traverse::Count;
+pub use traverse::{BoxRay, WalkCounter};
+
+/// A [`Count`] that also picks the compiled triangle walk: the shared uncounted one
+/// ([`TriangleBlas::candidates`]) or the counting one.
+trait Walks: Count {
+    fn triangles(
+        &self,
+        blas: &TriangleBlas,
+        ray: &RayInput,
+        visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>,
+    );
+}
+
+impl Walks for () {
+    #[inline(always)]
+    fn triangles(
+        &self,
+        blas: &TriangleBlas,
+        ray: &RayInput,
+        visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>,
+    ) {
+        blas.candidates(ray, visit)
+    }
+}
+
+impl Walks for WalkCounter {
+    #[inline(always)]
+    fn triangles(
+        &self,
+        blas: &TriangleBlas,
+        ray: &RayInput,
+        visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>,
+    ) {
+        blas.candidates_counted(ray, self, visit)
+    }
+}
 pub use triangle::{intersect_triangle, is_degenerate, ShearedRay, TriHit, TriangleTest};
 
 use glam::Vec3A;
@@ -323,14 +359,25 @@ impl AabbBlas {
 
     /// Every box the ray's segment `[tmin, tmax]` touches, in a fixed order, as `(index, t_enter)`.
     /// `visit` returns the new `tmax` (or a negative value to stop).
-    pub fn candidates(&self, ray: &RayInput, mut visit: impl FnMut(u32, f32) -> f32) {
+    pub fn candidates(&self, ray: &RayInput, visit: impl FnMut(u32, f32) -> f32) {
+        self.candidates_with(ray, &(), visit)
+    }
+
+    /// [`AabbBlas::candidates`], counting its work in `count`.
+    fn candidates_with(
+        &self,
+        ray: &RayInput,
+        count: &impl Count,
+        mut visit: impl FnMut(u32, f32) -> f32,
+    ) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
         let br = BoxRay::new(origin, Vec3A::from_array(ray.direction));
         // The BVH's extent never shrinks: procedural hits are decided by the shader, at
         // `t <= tmax` inclusive; only the box test below uses the current extent.
         let mut tmax = ray.tmax;
-        traverse::traverse(bvh, &br, ray.tmin, ray.tmax, |id, _| {
+        traverse::traverse(bvh, &br, ray.tmin, ray.tmax, count, |id, _| {
+            count.aabb();
             let b = self.active[bvh.primitive_indices[id as usize] as usize];
             let (lo, hi) = normalized_box(&self.boxes[b as usize]);
             if let Some(t) = br.slab(lo, hi, ray.tmin, tmax) {
@@ -689,6 +736,31 @@ impl Tlas {
         skip_boxes: bool,
         visit: &mut dyn FnMut(&Candidate, &RayInput) -> Decision,
     ) {
+        self.traverse_with(ray, mask, skip_triangles, skip_boxes, &(), visit)
+    }
+
+    /// [`Tlas::traverse`], counting the bottom-level walks' work in `counter`.
+    pub fn traverse_counted(
+        &self,
+        ray: &RayInput,
+        mask: u32,
+        skip_triangles: bool,
+        skip_boxes: bool,
+        counter: &WalkCounter,
+        visit: &mut dyn FnMut(&Candidate, &RayInput) -> Decision,
+    ) {
+        self.traverse_with(ray, mask, skip_triangles, skip_boxes, counter, visit)
+    }
+
+    fn traverse_with(
+        &self,
+        ray: &RayInput,
+        mask: u32,
+        skip_triangles: bool,
+        skip_boxes: bool,
+        count: &impl Walks,
+        visit: &mut dyn FnMut(&Candidate, &RayInput) -> Decision,
+    ) {
         let mut tmax = ray.tmax;
         let world = BoxRay::new(
             Vec3A::from_array(ray.origin),
@@ -704,7 +776,7 @@ impl Tlas {
                 let mut ended = false;
                 match &g.geometry {
                     Geometry::Triangles(t) if !skip_triangles => {
-                        t.candidates(&oray, &mut |prim, th| {
+                        let mut each = |prim, th| {
                             let c = Candidate {
                                 instance: ii as u32,
                                 geometry: gi as u32,
@@ -723,10 +795,11 @@ impl Tlas {
                                     None
                                 }
                             }
-                        });
+                        };
+                        count.triangles(t, &oray, &mut each);
                     }
                     Geometry::Aabbs(a) if !skip_boxes => {
-                        a.candidates(&oray, |prim, enter| {
+                        let each = |prim, enter| {
                             let c = Candidate {
                                 instance: ii as u32,
                                 geometry: gi as u32,
@@ -745,7 +818,8 @@ impl Tlas {
                                     -1.0
                                 }
                             }
-                        });
+                        };
+                        a.candidates_with(&oray, count, each);
                     }
                     _ => {}
                 }
@@ -766,6 +840,28 @@ impl Tlas {
     /// function `TriangleBlas::candidates` both use (inlined here with its visitor it took 1%
     /// more instructions, callgrind on the bunny).
     pub fn nearest_triangle(&self, ray: &RayInput, mask: u32, first: bool) -> Option<InstanceHit> {
+        self.nearest_triangle_with(ray, mask, first, &())
+    }
+
+    /// [`Tlas::nearest_triangle`], counting the bottom-level walks' work in `counter`.
+    pub fn nearest_triangle_counted(
+        &self,
+        ray: &RayInput,
+        mask: u32,
+        first: bool,
+        counter: &WalkCounter,
+    ) -> Option<InstanceHit> {
+        self.nearest_triangle_with(ray, mask, first, counter)
+    }
+
+    #[inline]
+    fn nearest_triangle_with(
+        &self,
+        ray: &RayInput,
+        mask: u32,
+        first: bool,
+        count: &impl Walks,
+    ) -> Option<InstanceHit> {
         let mut tmax = ray.tmax;
         let mut best = None;
         // The instance box test is kept for a single instance too: for a ray that misses the
@@ -785,7 +881,7 @@ impl Tlas {
                 };
                 oray.tmax = tmax;
                 let mut end = false;
-                t.candidates(&oray, &mut |primitive, (t, barycentrics, front_face)| {
+                let mut each = |primitive, (t, barycentrics, front_face)| {
                     tmax = t;
                     best = Some(InstanceHit {
                         instance: ii as u32,
@@ -799,7 +895,8 @@ impl Tlas {
                     });
                     end = first;
                     (!first).then_some(t)
-                });
+                };
+                count.triangles(t, &oray, &mut each);
                 if end {
                     return best;
                 }
@@ -813,19 +910,40 @@ impl TriangleBlas {
     /// Every triangle hit within the extent, in BVH order. `visit` gets the triangle index and
     /// `(t, barycentrics, front_face)` and returns the new `tmax`, or `None` to stop.
     pub fn candidates(&self, ray: &RayInput, visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>) {
-        self.for_each_hit(ray, visit);
+        self.for_each_hit_with(ray, &(), visit);
+    }
+
+    /// [`TriangleBlas::candidates`], counting its work in `counter`.
+    pub fn candidates_counted(
+        &self,
+        ray: &RayInput,
+        counter: &WalkCounter,
+        visit: &mut dyn FnMut(u32, TriHit) -> Option<f32>,
+    ) {
+        self.for_each_hit_with(ray, counter, visit);
     }
 
     /// [`TriangleBlas::candidates`] with the visitor inlined.
     #[inline]
-    pub fn for_each_hit(&self, ray: &RayInput, mut visit: impl FnMut(u32, TriHit) -> Option<f32>) {
+    pub fn for_each_hit(&self, ray: &RayInput, visit: impl FnMut(u32, TriHit) -> Option<f32>) {
+        self.for_each_hit_with(ray, &(), visit)
+    }
+
+    #[inline]
+    fn for_each_hit_with(
+        &self,
+        ray: &RayInput,
+        count: &impl Count,
+        mut visit: impl FnMut(u32, TriHit) -> Option<f32>,
+    ) {
         let Some(bvh) = &self.bvh else { return };
         let origin = Vec3A::from_array(ray.origin);
         let dir = Vec3A::from_array(ray.direction);
         let br = BoxRay::new(origin, dir);
         let sheared = ShearedRay::new(origin, dir);
         let test = self.test;
-        traverse::traverse(bvh, &br, ray.tmin, ray.tmax, |id, tmax| {
+        traverse::traverse(bvh, &br, ray.tmin, ray.tmax, count, |id, tmax| {
+            count.triangle();
             let tri = self.leaf_index[id as usize];
             let v = &self.leaf_triangles[id as usize];
             match sheared.intersect_with(test, ray.tmin, tmax, v) {

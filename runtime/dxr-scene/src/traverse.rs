@@ -16,7 +16,66 @@
 use glam::{UVec2, Vec3A};
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::cwbvh::{firstbithigh, CwBvh};
+use std::cell::Cell;
 use std::mem::MaybeUninit;
+
+/// What walks did, for heatmaps: BVH nodes whose children were tested, triangle tests and box
+/// tests of procedural primitives. Walks count only when given one (a second compiled copy of
+/// the walk), so rays that nobody counts pay nothing.
+#[derive(Debug, Default)]
+pub struct WalkCounter {
+    nodes: Cell<u64>,
+    triangles: Cell<u64>,
+    boxes: Cell<u64>,
+}
+
+impl WalkCounter {
+    /// Nodes whose children were tested.
+    pub fn nodes(&self) -> u64 {
+        self.nodes.get()
+    }
+
+    /// Ray-triangle tests.
+    pub fn triangles(&self) -> u64 {
+        self.triangles.get()
+    }
+
+    /// Ray-box tests of procedural primitives.
+    pub fn boxes(&self) -> u64 {
+        self.boxes.get()
+    }
+}
+
+/// Where a walk counts its work: nowhere (`()`) or a [`WalkCounter`].
+pub(crate) trait Count {
+    fn node(&self);
+    fn triangle(&self);
+    fn aabb(&self);
+}
+
+impl Count for () {
+    #[inline(always)]
+    fn node(&self) {}
+    #[inline(always)]
+    fn triangle(&self) {}
+    #[inline(always)]
+    fn aabb(&self) {}
+}
+
+impl Count for WalkCounter {
+    #[inline(always)]
+    fn node(&self) {
+        self.nodes.set(self.nodes.get() + 1);
+    }
+    #[inline(always)]
+    fn triangle(&self) {
+        self.triangles.set(self.triangles.get() + 1);
+    }
+    #[inline(always)]
+    fn aabb(&self) {
+        self.boxes.set(self.boxes.get() + 1);
+    }
+}
 
 /// γₙ = n·u / (1 − n·u) for f32 (u = 2^-24).
 const fn gamma(n: f32) -> f32 {
@@ -372,15 +431,16 @@ pub(crate) fn traverse(
     ray: &BoxRay,
     tmin: f32,
     tmax: f32,
+    count: &impl Count,
     visit: impl FnMut(u32, f32) -> Option<f32>,
 ) {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2.
-        unsafe { walk_avx2(bvh, ray, tmin, tmax, visit) };
+        unsafe { walk_avx2(bvh, ray, tmin, tmax, count, visit) };
         return;
     }
-    walk::<false>(bvh, ray, tmin, tmax, visit)
+    walk::<false>(bvh, ray, tmin, tmax, count, visit)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -390,9 +450,10 @@ fn walk_avx2(
     ray: &BoxRay,
     tmin: f32,
     tmax: f32,
+    count: &impl Count,
     visit: impl FnMut(u32, f32) -> Option<f32>,
 ) {
-    walk::<true>(bvh, ray, tmin, tmax, visit)
+    walk::<true>(bvh, ray, tmin, tmax, count, visit)
 }
 
 /// The walk of [`traverse`]; `WIDE`: the node test is [`child_mask_avx2`] (only called from a
@@ -403,6 +464,7 @@ fn walk<const WIDE: bool>(
     ray: &BoxRay,
     tmin: f32,
     mut tmax: f32,
+    count: &impl Count,
     mut visit: impl FnMut(u32, f32) -> Option<f32>,
 ) {
     if bvh.nodes.is_empty() {
@@ -432,6 +494,7 @@ fn walk<const WIDE: bool>(
             let slot = (offset - 24) ^ (ray.oct_inv4 & 0xff);
             let relative = (hits & !(0xffff_ffffu32 << slot)).count_ones();
             let node = &bvh.nodes[(current.x + relative) as usize];
+            count.node();
             #[cfg(target_arch = "x86_64")]
             let mask = if WIDE {
                 // SAFETY: `WIDE` walks run only inside `walk_avx2`.

@@ -4,6 +4,7 @@
 //! All file IO of the project lives here and in `main.rs`.
 
 mod bind;
+mod heatmap;
 mod load;
 mod output;
 mod render;
@@ -27,6 +28,7 @@ use dxr_runtime::{
 use dxr_scene::TriangleMesh;
 pub use dxr_scene::{BuildOptions, BvhQuality, TriangleTest};
 use glam::Vec3;
+pub use heatmap::{Heatmap, HeatmapKind};
 pub use load::{
     camera_basis, compile_run, compile_run_for, compile_run_with, count_line, default_camera,
     default_scene, embedded_run, inverse_view_projection, load, parse_define, read_source,

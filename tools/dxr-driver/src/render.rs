@@ -44,6 +44,9 @@ pub struct RenderOptions {
     pub memory_limit: Option<u64>,
     /// `--traversal visitor`: see [`dxr_runtime::DispatchOptions::visitor_traversal`].
     pub visitor_traversal: bool,
+    /// `--heatmap KIND`: count what each thread's rays did and return that as
+    /// [`Rendered::heatmap`].
+    pub heatmap: Option<crate::HeatmapKind>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -102,6 +105,9 @@ pub struct Rendered {
     pub buffers: Vec<BufferDump>,
     /// The hidden counter of every writable buffer after the dispatch.
     pub counters: Vec<(String, u32)>,
+    /// With [`RenderOptions::heatmap`], its values over the launch grid's first slice (for a
+    /// compute launch, over its threads).
+    pub heatmap: Option<crate::Heatmap>,
 }
 
 /// Compiles, builds the scene, binds everything and dispatches.
@@ -407,6 +413,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                 .wave_size
                 .unwrap_or(DispatchOptions::default().wave_size),
             visitor_traversal: opts.visitor_traversal,
+            heatmap: opts.heatmap.is_some(),
             ..Default::default()
         },
     )
@@ -458,7 +465,11 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         }
     }
     let image = tex_name.as_ref().and_then(|n| bindings.take_texture(n));
+    let heatmap = opts
+        .heatmap
+        .map(|kind| crate::Heatmap::new(kind, &stats.heat, grid[0] as u32, grid[1] as u32));
     Ok(Rendered {
+        heatmap,
         image,
         timings: PhaseTimings {
             preprocess: lib.timings.preprocess,

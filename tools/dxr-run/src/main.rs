@@ -336,6 +336,12 @@ struct RenderArgs {
     /// suffix (default: half the physical memory); larger requests are an error naming them.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
     memory_limit: Option<u64>,
+    /// Write, instead of the render, a picture of what the pipeline did per pixel: nodes (BVH
+    /// nodes visited), triangles (triangle tests), anyhit (any-hit invocations), depth
+    /// (recursion depth reached) or time (shader time); its colour scale is drawn underneath
+    /// and its range printed.
+    #[arg(long, value_name = "KIND", value_parser = ["nodes", "triangles", "anyhit", "depth", "time"], conflicts_with = "compare")]
+    heatmap: Option<String>,
 }
 
 /// `1234`, `64K`, `512M`, `8G` (powers of 1024).
@@ -409,6 +415,7 @@ fn render(a: RenderArgs) -> i32 {
         backend,
         traversal,
         memory_limit,
+        heatmap,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -460,6 +467,9 @@ fn render(a: RenderArgs) -> i32 {
             backend: dxr_driver::Backend::from_name(&backend).unwrap_or_default(),
             memory_limit,
             visitor_traversal: traversal == "visitor",
+            heatmap: heatmap
+                .as_deref()
+                .and_then(dxr_driver::HeatmapKind::from_name),
         };
         let launch_only = opts.dispatch.is_some();
         // Output names are checked before the run: a wrong one costs nothing and touches no
@@ -472,7 +482,13 @@ fn render(a: RenderArgs) -> i32 {
                 .map(|f| run.base_dir.join(f))
         });
         if let Some(p) = &planned {
-            dxr_driver::image_kind(p)?;
+            let kind = dxr_driver::image_kind(p)?;
+            if opts.heatmap.is_some() && kind != dxr_driver::ImageKind::Png {
+                return Err(RunError::Usage(format!(
+                    "--heatmap writes a PNG; {} is not one",
+                    p.display()
+                )));
+            }
         }
         if let Some(golden) = &compare {
             let same = |p: &std::path::Path| {
@@ -518,6 +534,10 @@ fn render(a: RenderArgs) -> i32 {
         // With --dispatch (or without an output texture) the image is written only when asked.
         // Every file is staged and renamed into place only once all of them are written.
         let mut files = dxr_driver::Outputs::default();
+        let heat_path = output
+            .clone()
+            .or(r.output_file.clone())
+            .unwrap_or_else(|| PathBuf::from("out.png"));
         let out = output.or(r.output_file.clone());
         let out = match (&r.image, out) {
             (Some(img), Some(out)) => Some((out, img)),
@@ -553,8 +573,22 @@ fn render(a: RenderArgs) -> i32 {
                 );
             }
         }
-        if let Some((path, img)) = &out {
-            files.image(img, path)?;
+        match (&r.heatmap, &out) {
+            (Some(h), _) => {
+                files.rgba8(&h.image(), &heat_path)?;
+                if !quiet {
+                    eprintln!(
+                        "heatmap {}: min {}, max {} {} per pixel (the colour bar under the image runs from min to max); wrote {}",
+                        h.kind.name(),
+                        h.min,
+                        h.max,
+                        h.kind.unit(),
+                        heat_path.display()
+                    );
+                }
+            }
+            (None, Some((path, img))) => files.image(img, path)?,
+            _ => {}
         }
         for d in &dump {
             let (name, file) = d
@@ -581,6 +615,7 @@ fn render(a: RenderArgs) -> i32 {
         if !quiet {
             let secs = r.timings.dispatch.as_secs_f64();
             let what = match &out {
+                _ if r.heatmap.is_some() => "rendered (".to_string(),
                 Some((out, img)) => {
                     format!("wrote {} ({}×{}, ", out.display(), img.width, img.height)
                 }

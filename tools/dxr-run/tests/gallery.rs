@@ -1,5 +1,6 @@
-//! The gallery (`samples/gallery.toml`): every sample renders from its run file through the CLI
-//! and matches its golden image, at 1 and 2 threads with the same bytes.
+//! Pictures through the CLI: the gallery (`samples/gallery.toml`: every sample renders from its
+//! run file and matches its golden image, at 1 and 2 threads with the same bytes) and heatmaps
+//! (`--heatmap`; their exact values are checked by the `expect-heat` run cases).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -139,4 +140,91 @@ fn the_mirror_sample_needs_its_recursion_depth() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
+}
+
+/// `--heatmap KIND` writes the heatmap instead of the render, as a PNG with the colour bar
+/// underneath (its ends the scale's ends), prints the range, and refuses EXR and `--compare`.
+#[test]
+fn heatmap_writes_a_png_with_its_scale_and_range() {
+    let out = temp("heat.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/procedural",
+        "--width",
+        "48",
+        "--height",
+        "32",
+        "--heatmap",
+        "anyhit",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("heatmap anyhit: min 0, max 1 any-hit invocations per pixel"),
+        "{err}"
+    );
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(img.width(), 48);
+    assert!(img.height() > 32, "the legend is under the image");
+    // The bar's first row, two pixels under the image: dark blue at 0, yellow at the end.
+    assert_eq!(img.get_pixel(0, 34).0, [68, 1, 84, 255]);
+    assert_eq!(img.get_pixel(47, 34).0, [253, 231, 37, 255]);
+    // The sky: no any-hit.
+    assert_eq!(img.get_pixel(0, 0).0, [68, 1, 84, 255]);
+    let exr = temp("heat.exr");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/procedural",
+        "--heatmap",
+        "nodes",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--heatmap writes a PNG"), "{err}");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/procedural",
+        "--heatmap",
+        "nodes",
+        "--compare",
+        "samples/procedural/golden.png",
+    ]);
+    assert_eq!(code, 2, "{err}");
+}
+
+/// The time heatmap measures each thread's launch shader: a thread that loops for millions of
+/// iterations takes longer than one that returns at once.
+#[test]
+fn heatmap_time_follows_the_work_per_pixel() {
+    let src = temp("busy.hlsl");
+    std::fs::write(
+        &src,
+        "RWStructuredBuffer<float> Out;\n\
+         [shader(\"raygeneration\")]\n\
+         void RG() {\n\
+             uint x = DispatchRaysIndex().x;\n\
+             float a = 1;\n\
+             for (uint i = 0; i < (x == 1 ? 5000000u : 0u); i++) a = a * 0.999 + 1;\n\
+             Out[x] = a;\n\
+         }\n",
+    )
+    .unwrap();
+    let out = temp("busy.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        src.to_str().unwrap(),
+        "--dispatch",
+        "2x1",
+        "--heatmap",
+        "time",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let img = image::open(&out).unwrap().to_rgba8();
+    // Pixel 1 holds the maximum (yellow), pixel 0 the minimum (dark blue).
+    assert_eq!(img.get_pixel(0, 0).0, [68, 1, 84, 255], "{err}");
+    assert_eq!(img.get_pixel(1, 0).0, [253, 231, 37, 255], "{err}");
 }
