@@ -49,6 +49,25 @@ pub struct DispatchOptions {
     pub heatmap: bool,
 }
 
+/// One TraceRay of the thread of [`DispatchOptions::trace`], for drawing its ray tree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RaySegment {
+    /// Its recursion level (1: traced by the launch shader).
+    pub depth: u32,
+    /// World-space origin and direction.
+    pub origin: [f32; 3],
+    /// World-space direction.
+    pub direction: [f32; 3],
+    /// Where the segment starts (`TMin`).
+    pub tmin: f32,
+    /// Where it ends: the committed hit's `t`, or `TMax` for a miss.
+    pub tend: f32,
+    /// Whether a hit was committed.
+    pub hit: bool,
+    /// The ray flags it was traced with.
+    pub flags: u32,
+}
+
 /// What one thread's rays and shaders did, for heatmaps ([`DispatchOptions::heatmap`]):
 /// summed over every TraceRay and RayQuery of the thread, nested ones included.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -147,6 +166,9 @@ pub struct DispatchStats {
     /// With [`DispatchOptions::heatmap`], each thread's [`Heat`], by linear index (x fastest,
     /// then y, then z, over the dispatch's threads); else empty.
     pub heat: Vec<Heat>,
+    /// With [`DispatchOptions::trace`], that thread's TraceRays in the order they were traced
+    /// (a parent before the rays its shaders trace).
+    pub ray_tree: Vec<RaySegment>,
 }
 
 /// Worker stacks are big enough for 31 nested TraceRay levels with large payloads.
@@ -210,6 +232,8 @@ pub(crate) struct ThreadState {
     /// Only with [`DispatchOptions::heatmap`] (boxed: the state of every thread is moved
     /// around, and without heatmaps this stays one word).
     pub(crate) heat: Option<Box<Heat>>,
+    /// The TraceRays of the thread of [`DispatchOptions::trace`].
+    pub(crate) ray_tree: Vec<RaySegment>,
 }
 
 impl ThreadState {
@@ -249,6 +273,7 @@ pub(crate) struct TileResult {
     pub(crate) print_limit: usize,
     /// Each finished thread's heat, with [`DispatchOptions::heatmap`].
     pub(crate) heat: Vec<(u64, Heat)>,
+    pub(crate) ray_tree: Vec<RaySegment>,
 }
 
 impl TileResult {
@@ -286,6 +311,9 @@ impl TileResult {
         if let Some(h) = t.heat.take() {
             self.heat.push((linear, *h));
         }
+        if !t.ray_tree.is_empty() {
+            self.ray_tree = std::mem::take(&mut t.ray_tree);
+        }
         if status != 0 || t.error.is_some() {
             self.failed += 1;
             if self.first_error.as_ref().is_none_or(|(l, ..)| linear < *l) {
@@ -306,6 +334,9 @@ impl TileResult {
         self.failed += r.failed;
         self.prints.extend(r.prints);
         self.heat.extend(r.heat);
+        if !r.ray_tree.is_empty() {
+            self.ray_tree = r.ray_tree;
+        }
         self.dropped_prints += r.dropped_prints;
         self.print_limit = self.print_limit.max(r.print_limit);
         self.trim_prints();
@@ -705,5 +736,6 @@ pub fn dispatch(
         time: start.elapsed(),
         prints,
         heat,
+        ray_tree: std::mem::take(&mut result.ray_tree),
     })
 }

@@ -24,7 +24,8 @@ mod trace;
 mod wave;
 
 pub use dispatch::{
-    dispatch, DispatchOptions, DispatchStats, Heat, PrintLine, PrintLog, Progress, WAVE_SIZES,
+    dispatch, DispatchOptions, DispatchStats, Heat, PrintLine, PrintLog, Progress, RaySegment,
+    WAVE_SIZES,
 };
 pub use dxr_abi::{ElemScalar, ElemType, Stage};
 pub use resources::{AddressMode, Bindings, Filter, Resource, Sampler, Texture};

@@ -686,6 +686,17 @@ pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
             h.add_walk(&counter);
         }
     }
+    if traced {
+        inv.thread.borrow_mut().ray_tree.push(crate::RaySegment {
+            depth,
+            origin: ray.origin,
+            direction: ray.direction,
+            tmin: ray.tmin,
+            tend: committed.map_or(ray.tmax, |h| h.t),
+            hit: committed.is_some(),
+            flags,
+        });
+    }
     let state = RayState { ray, flags };
     let (entry, stage, record) = match committed {
         Some(h) => {

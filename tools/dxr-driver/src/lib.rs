@@ -7,6 +7,7 @@ mod bind;
 mod heatmap;
 mod load;
 mod output;
+mod raytree;
 mod render;
 mod scene;
 
@@ -38,6 +39,7 @@ pub use output::{
     compare, image_kind, srgb_encode, to_rgba8, write_buffer, write_exr, write_image, write_png,
     BufferDump, Comparison, ImageKind, Outputs,
 };
+pub use raytree::{draw_ray_tree, segment_colour, CameraView};
 pub use render::{frame, print_lines, render, PhaseTimings, RenderOptions, Rendered};
 use runfile::{CameraSpec, RunFile};
 use scene::wants_scene_data;

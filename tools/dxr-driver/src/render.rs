@@ -108,6 +108,9 @@ pub struct Rendered {
     /// With [`RenderOptions::heatmap`], its values over the launch grid's first slice (for a
     /// compute launch, over its threads).
     pub heatmap: Option<crate::Heatmap>,
+    /// The camera the run's camera fields were filled from (for drawing a ray tree over the
+    /// image, [`crate::draw_ray_tree`]).
+    pub camera: crate::CameraView,
 }
 
 /// Compiles, builds the scene, binds everything and dispatches.
@@ -302,6 +305,12 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         )));
     }
     let (u, v, w) = camera_basis(&cam, aspect);
+    let camera = crate::CameraView {
+        position: Vec3::from_array(cam.position),
+        u,
+        v,
+        w,
+    };
     let field_words = |n: &str| {
         layout.iter().find_map(|b| match &b.kind {
             BindingKind::ConstantBuffer { fields, .. } => {
@@ -470,6 +479,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
         .map(|kind| crate::Heatmap::new(kind, &stats.heat, grid[0] as u32, grid[1] as u32));
     Ok(Rendered {
         heatmap,
+        camera,
         image,
         timings: PhaseTimings {
             preprocess: lib.timings.preprocess,

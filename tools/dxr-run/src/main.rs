@@ -342,6 +342,11 @@ struct RenderArgs {
     /// and its range printed.
     #[arg(long, value_name = "KIND", value_parser = ["nodes", "triangles", "anyhit", "depth", "time"], conflicts_with = "compare")]
     heatmap: Option<String>,
+    /// With --trace X,Y: write the render with that pixel's ray tree drawn over it (each
+    /// TraceRay projected through the camera: camera rays white, deeper rays yellow to red,
+    /// shadow and occlusion rays cyan, hits as magenta dots, the pixel as a green cross).
+    #[arg(long, value_name = "PNG", requires = "trace")]
+    trace_image: Option<PathBuf>,
 }
 
 /// `1234`, `64K`, `512M`, `8G` (powers of 1024).
@@ -416,6 +421,7 @@ fn render(a: RenderArgs) -> i32 {
         traversal,
         memory_limit,
         heatmap,
+        trace_image,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -472,6 +478,7 @@ fn render(a: RenderArgs) -> i32 {
                 .and_then(dxr_driver::HeatmapKind::from_name),
         };
         let launch_only = opts.dispatch.is_some();
+        let opts_trace = opts.trace;
         // Output names are checked before the run: a wrong one costs nothing and touches no
         // file, and a golden image is never an output.
         let planned = output.clone().or_else(|| {
@@ -589,6 +596,25 @@ fn render(a: RenderArgs) -> i32 {
             }
             (None, Some((path, img))) => files.image(img, path)?,
             _ => {}
+        }
+        if let (Some(path), Some(at)) = (&trace_image, opts_trace) {
+            let Some(image) = &r.image else {
+                return Err(RunError::RunFile(
+                    "--trace-image needs an output image (an RWTexture2D)".into(),
+                ));
+            };
+            let mut img = dxr_driver::to_rgba8(image);
+            dxr_driver::draw_ray_tree(&mut img, &r.camera, &r.stats.ray_tree, (at[0], at[1]));
+            files.rgba8(&img, path)?;
+            if !quiet {
+                eprintln!(
+                    "ray tree of pixel ({}, {}): {} TraceRay calls; wrote {}",
+                    at[0],
+                    at[1],
+                    r.stats.ray_tree.len(),
+                    path.display()
+                );
+            }
         }
         for d in &dump {
             let (name, file) = d

@@ -228,3 +228,115 @@ fn heatmap_time_follows_the_work_per_pixel() {
     assert_eq!(img.get_pixel(0, 0).0, [68, 1, 84, 255], "{err}");
     assert_eq!(img.get_pixel(1, 0).0, [253, 231, 37, 255], "{err}");
 }
+
+/// `--trace X,Y --trace-image` draws that pixel's ray tree over the render: on the mirror
+/// sphere, the camera ray, the reflection (yellow) and the shadow ray of the ground point it
+/// reaches (cyan).
+#[test]
+fn trace_image_draws_the_ray_tree_of_a_mirror_pixel() {
+    let out = temp("tree-render.png");
+    let tree = temp("tree.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/mirror",
+        "--width",
+        "192",
+        "--height",
+        "128",
+        "--trace",
+        "87,80",
+        "--printf-limit",
+        "0",
+        "--trace-image",
+        tree.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("ray tree of pixel (87, 80): 3 TraceRay calls"),
+        "{err}"
+    );
+    let img = image::open(&tree).unwrap().to_rgba8();
+    let count = |c: [u8; 4]| img.pixels().filter(|p| p.0 == c).count();
+    assert!(count([255, 220, 0, 255]) > 5, "the reflection ray is drawn");
+    assert!(count([0, 230, 255, 255]) > 5, "the shadow ray is drawn");
+    assert_eq!(
+        img.get_pixel(87, 77).0,
+        [0, 255, 0, 255],
+        "the traced pixel's cross"
+    );
+    // The render itself is written unchanged.
+    let render = image::open(&out).unwrap().to_rgba8();
+    let golden = image::open(workspace().join("samples/mirror/golden.png"))
+        .unwrap()
+        .to_rgba8();
+    assert!(render == golden);
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/mirror",
+        "--trace-image",
+        tree.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "--trace-image needs --trace: {err}");
+}
+
+/// The README's pictures of what the pipeline did are what these commands make today.
+#[test]
+fn the_readme_heatmap_and_ray_tree_are_current() {
+    for (args, picture) in [
+        (
+            vec![
+                "render",
+                "samples/instancing",
+                "--width",
+                "192",
+                "--height",
+                "128",
+                "--heatmap",
+                "nodes",
+            ],
+            "samples/instancing/heatmap-nodes.png",
+        ),
+        (
+            vec![
+                "render",
+                "samples/mirror",
+                "--width",
+                "192",
+                "--height",
+                "128",
+                "--trace",
+                "87,80",
+                "--printf-limit",
+                "0",
+                "--trace-image",
+                "TREE",
+            ],
+            "samples/mirror/ray-tree.png",
+        ),
+    ] {
+        let out = temp(&picture.replace('/', "-"));
+        let render = temp("readme-render.png");
+        let mut a: Vec<&str> = args
+            .iter()
+            .map(|s| {
+                if *s == "TREE" {
+                    out.to_str().unwrap()
+                } else {
+                    s
+                }
+            })
+            .collect();
+        if picture.ends_with("ray-tree.png") {
+            a.extend(["-o", render.to_str().unwrap()]);
+        } else {
+            a.extend(["-o", out.to_str().unwrap()]);
+        }
+        let (code, _, err) = dxr_run(&a);
+        assert_eq!(code, 0, "{err}");
+        let got = image::open(&out).unwrap().to_rgba8();
+        let want = image::open(workspace().join(picture)).unwrap().to_rgba8();
+        assert!(got == want, "{picture} is out of date: {}", a.join(" "));
+    }
+}
