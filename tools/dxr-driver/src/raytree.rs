@@ -87,7 +87,8 @@ pub fn draw_ray_tree(
         } else if depth_o <= near * 2.0 {
             continue;
         }
-        if !(t0 <= t1) {
+        // Also skips a NaN bound.
+        if t0.partial_cmp(&t1).is_none_or(|o| o.is_gt()) {
             continue;
         }
         let (Some(a), Some(b)) = (
