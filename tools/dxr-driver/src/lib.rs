@@ -12,6 +12,7 @@ mod render;
 mod scene;
 
 pub mod budget;
+pub mod check;
 pub mod mesh;
 pub mod report;
 pub mod runfile;

@@ -277,3 +277,72 @@ pub fn reflection_json(file: &str, r: &Reflection) -> Value {
         "subobjects": subobjects,
     })
 }
+
+/// Joins reports of `dxr-run check` written in one format by shards of one check: JSON
+/// (diagnostics concatenated, counts summed) or SARIF 2.1.0 (results concatenated, rules
+/// united). Diagnostics are ordered by file, each file's in the order its shard reported them.
+pub fn merge_reports(docs: &[Value]) -> Result<Value, String> {
+    let first = docs.first().ok_or("no reports to merge")?;
+    let file_of = |v: &Value, sarif: bool| -> String {
+        if sarif {
+            v["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+                .as_str()
+                .unwrap_or("")
+                .to_string()
+        } else {
+            v["file"].as_str().unwrap_or("").to_string()
+        }
+    };
+    if first.get("runs").is_some() {
+        let mut results = Vec::new();
+        let mut rules: Vec<Value> = Vec::new();
+        for (i, d) in docs.iter().enumerate() {
+            let run = d["runs"]
+                .get(0)
+                .filter(|_| d["version"] == "2.1.0")
+                .ok_or(format!(
+                    "report {} is not a SARIF 2.1.0 log with a run",
+                    i + 1
+                ))?;
+            if run["tool"]["driver"]["name"] != "dxr-run" {
+                return Err(format!("report {} was not written by dxr-run", i + 1));
+            }
+            results.extend(run["results"].as_array().cloned().unwrap_or_default());
+            for r in run["tool"]["driver"]["rules"]
+                .as_array()
+                .cloned()
+                .unwrap_or_default()
+            {
+                if !rules.iter().any(|x| x["id"] == r["id"]) {
+                    rules.push(r);
+                }
+            }
+        }
+        results.sort_by_key(|r| file_of(r, true));
+        rules.sort_by_key(|r| r["id"].as_str().unwrap_or("").to_string());
+        let mut out = first.clone();
+        out["runs"][0]["results"] = Value::Array(results);
+        out["runs"][0]["tool"]["driver"]["rules"] = Value::Array(rules);
+        return Ok(out);
+    }
+    let mut items = Vec::new();
+    for (i, d) in docs.iter().enumerate() {
+        if d["schema"] != JSON_SCHEMA || d["tool"] != "dxr-run" {
+            return Err(format!(
+                "report {} is neither dxr-run's JSON (schema {JSON_SCHEMA}) nor SARIF",
+                i + 1
+            ));
+        }
+        items.extend(d["diagnostics"].as_array().cloned().unwrap_or_default());
+    }
+    items.sort_by_key(|v| file_of(v, false));
+    let errors = items.iter().filter(|i| i["severity"] == "error").count();
+    Ok(json!({
+        "schema": JSON_SCHEMA,
+        "tool": "dxr-run",
+        "version": env!("CARGO_PKG_VERSION"),
+        "errors": errors,
+        "warnings": items.len() - errors,
+        "diagnostics": items,
+    }))
+}

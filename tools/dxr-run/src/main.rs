@@ -7,7 +7,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use dxr_compiler::OptLevel;
 use dxr_diag::SourceMap;
 use dxr_driver::{RenderOptions, RunError};
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -22,7 +22,7 @@ struct Cli {
     command: Command,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum DiagFormat {
     /// clang-style: location, source line and carets.
     Human,
@@ -36,6 +36,8 @@ enum DiagFormat {
     Sarif,
     /// GitHub Actions workflow commands on stdout.
     Github,
+    /// JUnit XML on stdout (a test case per file), for CI test reports.
+    Junit,
 }
 
 impl DiagFormat {
@@ -48,6 +50,8 @@ impl DiagFormat {
             DiagFormat::Json => F::Json,
             DiagFormat::Sarif => F::Sarif,
             DiagFormat::Github => F::Github,
+            // Not a per-diagnostic format: `check::junit` writes it.
+            DiagFormat::Junit => F::Gnu,
         }
     }
 }
@@ -61,9 +65,21 @@ enum Command {
     /// one-dash spellings are accepted: -HV 2021 (= --hlsl-version), -WX (= --werror), -T, -E,
     /// -I, -D.
     Check {
-        /// Shader files.
-        #[arg(required = true)]
+        /// Shader files, run files or sample folders.
+        #[arg(required_unless_present = "manifest")]
         files: Vec<PathBuf>,
+        /// Check every entry of a check manifest (`dxr-check.toml`: globs with their -T -E -I
+        /// -D -HV -WX, defaults inherited from `[defaults]`; spec/run-files.md), in parallel,
+        /// and print a summary. The command line's options are the defaults' defaults.
+        #[arg(long, value_name = "TOML")]
+        manifest: Option<PathBuf>,
+        /// Check only shard I of N (1 <= I <= N): a stable split of the files by the hash of
+        /// their manifest-relative names, so N jobs check disjoint sets that cover the tree.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Worker threads for checking several files (default: one per core).
+        #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+        threads: Option<u16>,
         /// Add an include directory.
         #[arg(short = 'I', value_name = "DIR")]
         include: Vec<PathBuf>,
@@ -115,6 +131,15 @@ enum Command {
     },
     /// Print the intrinsic × stage table (the content of spec/stages.md).
     StageTable,
+    /// Join the JSON or SARIF reports of `check --shard` jobs into one (on stdout, or -o).
+    MergeReports {
+        /// The shards' reports, all JSON or all SARIF.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Where to write the merged report.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
 }
 
 /// DXC spells some long options with one dash (`-HV 2021`, `-WX`); clap cannot, so they are
@@ -140,6 +165,9 @@ fn main() -> ExitCode {
         Command::Render(a) => render(*a),
         Command::Check {
             files,
+            manifest,
+            shard,
+            threads,
             include,
             define,
             entry,
@@ -150,40 +178,33 @@ fn main() -> ExitCode {
             diagnostics_format,
             error_limit,
         } => {
-            // lib_6_3 and later (ray tracing), or a compute shader (cs_6_0 and later).
-            let minor = |prefix: &str| {
-                target
-                    .as_deref()
-                    .and_then(|t| t.strip_prefix(prefix))
-                    .and_then(|m| m.parse::<u32>().ok())
+            let opts = dxr_driver::check::CheckOptions {
+                include,
+                defines: define,
+                entry,
+                target,
+                hlsl_version,
+                werror,
+                sixteen_bit_types: enable_16bit_types,
             };
-            let library = minor("lib_6_").is_some_and(|m| m >= 3);
-            if let Some(t) = &target {
-                if !library && minor("cs_6_").is_none() {
-                    eprintln!("error: target `{t}` is not supported: ray-tracing shaders are libraries (lib_6_3 or later); compute shaders are cs_6_0 or later");
+            // The command line's target is checked before anything runs.
+            match opts.compiler_options() {
+                Err(e) => {
+                    eprintln!("error: {e}");
                     return ExitCode::from(2);
                 }
+                Ok((_, Some(w))) => eprintln!("warning: {w}"),
+                Ok(_) => {}
             }
-            if let Some(v) = &hlsl_version {
-                if !matches!(v.as_str(), "2021" | "202x") {
-                    eprintln!("warning: -HV {v}: shaders are checked with HLSL 2021 rules");
-                }
-            }
-            let opts = dxr_compiler::Options {
-                defines: define.iter().map(|d| dxr_driver::parse_define(d)).collect(),
-                library,
-                sixteen_bit_types: enable_16bit_types,
-                ..Default::default()
-            };
-            check(
-                &files,
-                include,
+            check(CheckRun {
+                files,
+                manifest,
+                shard,
+                threads: threads.map(usize::from),
                 opts,
-                entry.as_deref(),
-                werror,
-                diagnostics_format,
+                format: diagnostics_format,
                 error_limit,
-            )
+            })
         }
         Command::Reflect {
             file,
@@ -192,6 +213,7 @@ fn main() -> ExitCode {
             define,
         } => reflect(&file, include, &define),
         Command::Ir { file } => ir(&file),
+        Command::MergeReports { files, output } => merge_reports(&files, output.as_deref()),
         Command::StageTable => {
             print!("{}", dxr_abi::stage_table_markdown());
             0
@@ -687,108 +709,116 @@ fn render(a: RenderArgs) -> i32 {
     }
 }
 
-fn check(
-    files: &[PathBuf],
-    include: Vec<PathBuf>,
-    opts: dxr_compiler::Options,
-    entry: Option<&str>,
-    werror: bool,
+struct CheckRun {
+    files: Vec<PathBuf>,
+    manifest: Option<PathBuf>,
+    shard: Option<String>,
+    threads: Option<usize>,
+    opts: dxr_driver::check::CheckOptions,
     format: DiagFormat,
     error_limit: Option<usize>,
-) -> i32 {
-    let mut includes = dxr_driver::FsIncludes { dirs: include };
+}
+
+fn check(a: CheckRun) -> i32 {
+    let start = std::time::Instant::now();
+    // (name for sharding, path, options)
+    let mut files: Vec<(String, PathBuf, dxr_driver::check::CheckOptions)> = match &a.manifest {
+        Some(m) => match dxr_driver::check::load_manifest_over(m, &a.opts) {
+            Ok(e) => e.files,
+            Err(e) => {
+                eprint!("{e}");
+                return e.exit_code();
+            }
+        },
+        None => a
+            .files
+            .iter()
+            .map(|p| (p.display().to_string(), p.clone(), a.opts.clone()))
+            .collect(),
+    };
+    if let Some(s) = &a.shard {
+        let (i, n) = match dxr_driver::check::parse_shard(s) {
+            Ok(x) => x,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 2;
+            }
+        };
+        files.retain(|(name, _, _)| dxr_driver::check::shard_of(name, n) == i);
+    }
+    let threads = a.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .stack_size(64 << 20)
+        .build()
+    {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: cannot start worker threads: {e}");
+            return 3;
+        }
+    };
+    let list: Vec<(PathBuf, dxr_driver::check::CheckOptions)> = files
+        .iter()
+        .map(|(_, p, o)| (p.clone(), o.clone()))
+        .collect();
+    // One line of progress on a terminal, for more than a few files.
+    let bar = (list.len() > 4
+        && std::io::stderr().is_terminal()
+        && std::env::var_os("CI").is_none())
+    .then(|| {
+        let b = indicatif::ProgressBar::new(list.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("checking {pos}/{len} files {wide_bar} {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let results = pool.install(|| {
+        dxr_driver::check::check_all(&list, &|| {
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+        })
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let stderr = std::io::stderr();
+    let mut err = stderr.lock();
     let mut io_error = false;
     let mut compile_error = false;
     let mut all = Vec::new();
-    let stderr = std::io::stderr();
-    let mut err = stderr.lock();
-    for path in files {
-        if path.is_dir() || path.extension().is_some_and(|e| e == "toml") {
-            // A run file: compile its shader, then build its pipeline, which checks the shader
-            // tables against the entry points (stages, payload and attribute types).
-            let run = match dxr_driver::load(path) {
-                Ok(r) => r,
-                Err(e) => {
-                    let _ = writeln!(err, "error: {e}");
-                    io_error = true;
-                    continue;
-                }
-            };
-            match dxr_driver::compile_run(&run, OptLevel::None) {
-                Ok((lib, mut sources)) => {
-                    let mut diags = lib.warnings.clone();
-                    let pipeline = dxr_driver::pipeline_desc(&run, &lib).and_then(|d| {
-                        dxr_runtime::Pipeline::new(lib.reflection.clone(), lib.code(), &d)
-                            .map_err(dxr_driver::RunError::Runtime)
-                    });
-                    if let Err(e) = pipeline {
-                        let msg = match e {
-                            dxr_driver::RunError::Runtime(dxr_runtime::RuntimeError::Pipeline(
-                                m,
-                            )) => m,
-                            e => e.to_string(),
-                        };
-                        // Point at the [pipeline] table when the run file has one.
-                        let at = run.source.find("[pipeline]").unwrap_or(0);
-                        let len = if run.source.contains("[pipeline]") {
-                            10
-                        } else {
-                            0
-                        };
-                        let file = sources.add(path.display().to_string(), run.source.clone());
-                        diags.push(
-                            dxr_diag::Diagnostic::error(
-                                "E0500",
-                                dxr_diag::Span::new(file, at, at + len),
-                                msg,
-                            )
-                            .with_label("the pipeline this run file describes"),
-                        );
-                    }
-                    all.push((sources, diags));
-                }
-                Err(dxr_driver::RunError::Compile(text)) => {
-                    let _ = write!(err, "{text}");
-                    compile_error = true;
-                }
-                Err(e) => {
-                    let _ = writeln!(err, "error: {e}");
-                    io_error = true;
-                }
-            }
-            continue;
+    for r in &results {
+        if let Some(e) = &r.io_error {
+            let _ = writeln!(err, "error: {e}");
+            io_error = true;
         }
-        let text = match dxr_driver::read_source(path) {
-            Ok(t) => t,
-            Err(e) => {
-                let _ = writeln!(err, "error: {}: {e}", path.display());
-                io_error = true;
-                continue;
-            }
-        };
-        let mut sources = SourceMap::new();
-        let file = sources.add(path.display().to_string(), text);
-        let checked = dxr_compiler::check_with(&mut sources, file, &opts, &mut includes);
-        let mut diags = checked.diagnostics;
-        if let Some(e) = entry {
-            if !checked.module.entries.iter().any(|x| x.name == e) {
-                diags.push(
-                    dxr_diag::Diagnostic::error(
-                        "E0310",
-                        dxr_diag::Span::new(file, 0, 0),
-                        format!("no entry point named `{e}` (-E)"),
-                    )
-                    .with_label("in this file"),
-                );
-            }
+        if let Some(t) = &r.compile_error {
+            let _ = write!(err, "{t}");
+            compile_error = true;
         }
-        all.push((sources, diags));
+    }
+    let failed = results.iter().filter(|r| r.failed()).count();
+    let errors: usize = results.iter().map(|r| r.errors()).sum();
+    let warnings: usize = results.iter().map(|r| r.warnings()).sum();
+    let werror_failed = results.iter().any(|r| r.werror && r.warnings() > 0);
+    if a.format == DiagFormat::Junit {
+        print!("{}", dxr_driver::check::junit(&results));
+    }
+    for r in results {
+        if r.io_error.is_none() && r.compile_error.is_none() {
+            all.push((r.sources, r.diagnostics));
+        }
     }
     let any_error = all.iter().any(|(_, d)| d.iter().any(|d| d.is_error()));
-    let any_warning = all.iter().any(|(_, d)| d.iter().any(|d| !d.is_error()));
     // --error-limit: the first N errors over all files; what follows the last one is dropped.
     let mut hidden = 0usize;
-    if let Some(limit) = error_limit {
+    if let Some(limit) = a.error_limit {
         let mut shown = 0usize;
         for (_, diags) in &mut all {
             let mut kept = Vec::new();
@@ -803,18 +833,22 @@ fn check(
             *diags = kept;
         }
     }
-    let f = format.report();
-    match f {
-        dxr_driver::report::Format::Json => println!("{:#}", dxr_driver::report::json(&all)),
-        dxr_driver::report::Format::Sarif => println!("{:#}", dxr_driver::report::sarif(&all)),
-        dxr_driver::report::Format::Github => {
-            for (s, d) in &all {
-                print!("{}", dxr_driver::report::render_lines(f, s, d));
+    if a.format != DiagFormat::Junit {
+        let f = a.format.report();
+        match f {
+            dxr_driver::report::Format::Json => println!("{:#}", dxr_driver::report::json(&all)),
+            dxr_driver::report::Format::Sarif => {
+                println!("{:#}", dxr_driver::report::sarif(&all))
             }
-        }
-        _ => {
-            for (s, d) in &all {
-                let _ = write!(err, "{}", dxr_driver::report::render_lines(f, s, d));
+            dxr_driver::report::Format::Github => {
+                for (s, d) in &all {
+                    print!("{}", dxr_driver::report::render_lines(f, s, d));
+                }
+            }
+            _ => {
+                for (s, d) in &all {
+                    let _ = write!(err, "{}", dxr_driver::report::render_lines(f, s, d));
+                }
             }
         }
     }
@@ -823,17 +857,63 @@ fn check(
             err,
             "error: {hidden} more error{} not shown (--error-limit {}); {} in all",
             if hidden == 1 { "" } else { "s" },
-            error_limit.unwrap_or(0),
-            hidden + error_limit.unwrap_or(0)
+            a.error_limit.unwrap_or(0),
+            hidden + a.error_limit.unwrap_or(0)
+        );
+    }
+    if a.manifest.is_some() {
+        let _ = writeln!(
+            err,
+            "checked {} files{} in {:.2} s ({threads} threads): {errors} errors, {warnings} warnings, {failed} files failed",
+            files.len(),
+            a.shard
+                .as_deref()
+                .map(|s| format!(" (shard {s})"))
+                .unwrap_or_default(),
+            start.elapsed().as_secs_f64(),
         );
     }
     if io_error {
         3
-    } else if any_error || compile_error || (werror && any_warning) {
+    } else if any_error || compile_error || werror_failed {
         1
     } else {
         0
     }
+}
+
+fn merge_reports(files: &[PathBuf], output: Option<&std::path::Path>) -> i32 {
+    let mut docs = Vec::new();
+    for f in files {
+        let doc = std::fs::read_to_string(f)
+            .map_err(|e| e.to_string())
+            .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()));
+        match doc {
+            Ok(d) => docs.push(d),
+            Err(e) => {
+                eprintln!("error: {}: {e}", f.display());
+                return 3;
+            }
+        }
+    }
+    let merged = match dxr_driver::report::merge_reports(&docs) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 3;
+        }
+    };
+    let text = format!("{merged:#}\n");
+    match output {
+        Some(p) => {
+            if let Err(e) = std::fs::write(p, text) {
+                eprintln!("error: {}: {e}", p.display());
+                return 3;
+            }
+        }
+        None => print!("{text}"),
+    }
+    0
 }
 
 fn reflect(path: &std::path::Path, include: Vec<PathBuf>, define: &[String]) -> i32 {

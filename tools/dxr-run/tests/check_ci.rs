@@ -1,0 +1,227 @@
+//! `dxr-run check` over a whole tree as CI runs it: check manifests, `--shard I/N`, JUnit
+//! reports, and `merge-reports` joining the shards' JSON and SARIF.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("dxr-run-check-ci-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn dxr_run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_dxr-run"))
+        .args(args)
+        .current_dir(workspace())
+        .output()
+        .expect("dxr-run runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// The `name` attributes of a JUnit report's test cases.
+fn testcases(junit: &str) -> Vec<String> {
+    junit
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("<testcase name=\""))
+        .map(|l| l[..l.find('"').unwrap()].to_string())
+        .collect()
+}
+
+fn count(dir: &str, suffix: &str) -> usize {
+    std::fs::read_dir(workspace().join(dir))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(suffix)
+        })
+        .count()
+}
+
+/// The project's own manifest (its run and IR cases and every sample's run files) checks
+/// clean, and says how many files it checked.
+#[test]
+fn the_project_manifest_checks_clean() {
+    let samples = std::fs::read_dir(workspace().join("samples"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .map(|d| d.join("run.toml").is_file() as usize + d.join("dragon.toml").is_file() as usize)
+        .sum::<usize>();
+    let n = count("hlsl-tests/run", ".hlsl") + count("hlsl-tests/ir", ".hlsl") + samples;
+    let (code, _, err) = dxr_run(&["check", "--manifest", "samples/ci/dxr-check.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains(&format!("checked {n} files in ")), "{err}");
+    assert!(err.contains(": 0 errors,"), "{err}");
+}
+
+/// `--shard I/N` splits the files into disjoint sets that cover the manifest, for N = 1, 2, 7.
+#[test]
+fn shards_cover_every_entry_exactly_once() {
+    let all = |shard: &str| -> Vec<String> {
+        let (code, out, err) = dxr_run(&[
+            "check",
+            "--manifest",
+            "samples/ci/dxr-check.toml",
+            "--diagnostics-format",
+            "junit",
+            "--shard",
+            shard,
+        ]);
+        assert_eq!(code, 0, "{err}");
+        testcases(&out)
+    };
+    let whole = all("1/1");
+    assert!(whole.len() > 100, "{}", whole.len());
+    let whole_set: BTreeSet<String> = whole.iter().cloned().collect();
+    assert_eq!(whole_set.len(), whole.len(), "each file once");
+    for n in [2, 7] {
+        let mut seen = BTreeSet::new();
+        for i in 1..=n {
+            let part = all(&format!("{i}/{n}"));
+            assert!(!part.is_empty(), "shard {i}/{n} is empty");
+            for f in part {
+                assert!(seen.insert(f.clone()), "{f} is in two shards of {n}");
+            }
+        }
+        assert_eq!(seen, whole_set, "the shards of {n} cover the manifest");
+    }
+    let (code, _, err) = dxr_run(&[
+        "check",
+        "--manifest",
+        "samples/ci/dxr-check.toml",
+        "--shard",
+        "3/2",
+    ]);
+    assert_eq!(code, 2, "{err}");
+}
+
+/// A small tree with errors and warnings: shards' JSON and SARIF reports merged equal the
+/// unsharded report; JUnit marks the failing files; options come from the defaults and entries.
+#[test]
+fn shard_reports_merge_into_the_whole_report() {
+    let dir = temp("tree");
+    std::fs::create_dir_all(dir.join("inc")).unwrap();
+    std::fs::write(
+        dir.join("inc/common.hlsli"),
+        "float3 tint() { return VALUE; }\n",
+    )
+    .unwrap();
+    let good = "#include \"common.hlsli\"\nRWStructuredBuffer<float3> O;\n[shader(\"raygeneration\")] void RG() { O[0] = tint(); }\n";
+    let warn = "RWStructuredBuffer<int> O;\n[shader(\"raygeneration\")] void RG() { float f = 2.5; O[0] = f; }\n";
+    let bad = "[shader(\"raygeneration\")] void RG() { undeclared = 1; }\n";
+    for i in 0..6 {
+        std::fs::write(dir.join(format!("good{i}.hlsl")), good).unwrap();
+        std::fs::write(dir.join(format!("warn{i}.hlsl")), warn).unwrap();
+    }
+    std::fs::write(dir.join("bad.hlsl"), bad).unwrap();
+    let manifest = dir.join("dxr-check.toml");
+    std::fs::write(
+        &manifest,
+        "[defaults]\ninclude = [\"inc\"]\n\n[[entry]]\nfiles = [\"good*.hlsl\"]\ndefines = [\"VALUE=float3(1, 2, 3)\"]\n\n[[entry]]\nfiles = [\"*.hlsl\"]\nexclude = [\"good*\"]\ndefines = [\"VALUE=0\"]\n",
+    )
+    .unwrap();
+    let m = manifest.to_str().unwrap();
+    let report = |format: &str, shard: Option<&str>| -> (i32, String) {
+        let mut args = vec!["check", "--manifest", m, "--diagnostics-format", format];
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        let (code, out, err) = dxr_run(&args);
+        assert!(code == 0 || code == 1, "{err}");
+        (code, out)
+    };
+    // The whole tree fails (bad.hlsl) with 6 warnings.
+    let (code, whole) = report("json", None);
+    assert_eq!(code, 1);
+    let whole: serde_json::Value = serde_json::from_str(&whole).unwrap();
+    assert_eq!(whole["errors"], 1, "{whole:#}");
+    assert_eq!(whole["warnings"], 6, "{whole:#}");
+    for format in ["json", "sarif"] {
+        let mut parts = Vec::new();
+        for i in 1..=3 {
+            let (_, out) = report(format, Some(&format!("{i}/3")));
+            let p = temp(&format!("part{i}.{format}"));
+            std::fs::write(&p, out).unwrap();
+            parts.push(p);
+        }
+        let merged_path = temp(&format!("merged.{format}"));
+        let mut args = vec!["merge-reports"];
+        args.extend(parts.iter().map(|p| p.to_str().unwrap()));
+        args.extend(["-o", merged_path.to_str().unwrap()]);
+        let (code, _, err) = dxr_run(&args);
+        assert_eq!(code, 0, "{err}");
+        let merged: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&merged_path).unwrap()).unwrap();
+        let (_, unsharded) = report(format, None);
+        let unsharded: serde_json::Value = serde_json::from_str(&unsharded).unwrap();
+        let items = |v: &serde_json::Value| -> Vec<String> {
+            let list = if format == "json" {
+                &v["diagnostics"]
+            } else {
+                &v["runs"][0]["results"]
+            };
+            let mut l: Vec<String> = list
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.to_string())
+                .collect();
+            l.sort();
+            l
+        };
+        assert_eq!(items(&merged), items(&unsharded), "{format}");
+        assert_eq!(items(&merged).len(), 7, "{format}");
+        if format == "sarif" {
+            assert_eq!(
+                merged["runs"][0]["tool"]["driver"]["rules"],
+                unsharded["runs"][0]["tool"]["driver"]["rules"]
+            );
+        }
+    }
+    let (_, junit) = report("junit", None);
+    assert_eq!(testcases(&junit).len(), 13, "{junit}");
+    assert!(
+        junit.contains("tests=\"13\" failures=\"1\" errors=\"0\""),
+        "{junit}"
+    );
+    assert!(
+        junit.contains("<failure message=\"1 errors, 0 warnings\""),
+        "{junit}"
+    );
+    assert!(junit.contains("cannot find `undeclared`"), "{junit}");
+    // Mixing formats is refused.
+    let a = temp("part1.json");
+    let b = temp("part1.sarif");
+    let (code, _, err) = dxr_run(&["merge-reports", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(code, 3, "{err}");
+}
+
+/// A manifest with an unknown key, or a glob that matches nothing, is an error naming it.
+#[test]
+fn bad_manifests_are_errors_naming_the_problem() {
+    let m = temp("unknown.toml");
+    std::fs::write(&m, "[[entry]]\nfiles = [\"*.hlsl\"]\nflavour = 1\n").unwrap();
+    let (code, _, err) = dxr_run(&["check", "--manifest", m.to_str().unwrap()]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("unknown field `flavour`"), "{err}");
+    let m = temp("empty-glob.toml");
+    std::fs::write(&m, "[[entry]]\nfiles = [\"nothing-here/*.hlsl\"]\n").unwrap();
+    let (code, _, err) = dxr_run(&["check", "--manifest", m.to_str().unwrap()]);
+    assert_eq!(code, 3, "{err}");
+    assert!(
+        err.contains("`nothing-here/*.hlsl` matches no file"),
+        "{err}"
+    );
+}
