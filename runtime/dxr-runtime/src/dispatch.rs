@@ -47,6 +47,10 @@ pub struct DispatchOptions {
     /// Count, per thread, what its rays did ([`Heat`], in [`DispatchStats::heat`]): for
     /// heatmaps. Off, the walks count nothing and cost nothing more.
     pub heatmap: bool,
+    /// `Some((i, n))`: run only the tiles (for a compute launch, the thread groups) whose index
+    /// in launch order (row by row) is `i` modulo `n`, for a render split over `n` processes.
+    /// The threads that run compute what they would in the whole dispatch.
+    pub shard: Option<(u32, u32)>,
 }
 
 /// One TraceRay of the thread of [`DispatchOptions::trace`], for drawing its ray tree.
@@ -141,6 +145,7 @@ impl Default for DispatchOptions {
             wave_size: 32,
             visitor_traversal: false,
             heatmap: false,
+            shard: None,
         }
     }
 }
@@ -651,9 +656,23 @@ pub fn dispatch(
         .build()
         .map_err(|e| RuntimeError::Pipeline(format!("cannot start worker threads: {e}")))?;
     let groups = if compute { total } else { 0 };
+    let (shard, shards) = opts
+        .shard
+        .map_or((0, 1), |(i, n)| (i as u64, n.max(1) as u64));
+    let tiles: Vec<(u32, u32, u32)> = tiles
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| *k as u64 % shards == shard)
+        .map(|(_, t)| t)
+        .collect();
     if let Some(p) = &opts.progress {
         p.total.store(
-            if compute { groups } else { tiles.len() as u64 },
+            if compute {
+                // The groups g < groups with g ≡ shard (mod shards).
+                (groups + shards - 1 - shard) / shards
+            } else {
+                tiles.len() as u64
+            },
             std::sync::atomic::Ordering::Relaxed,
         );
     }
@@ -667,6 +686,7 @@ pub fn dispatch(
             let [gx, gy, _] = dims;
             (0..groups)
                 .into_par_iter()
+                .filter(|g| g % shards == shard)
                 .map(|g| {
                     let group = [
                         (g % gx as u64) as u32,

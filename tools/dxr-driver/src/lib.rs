@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod report;
 pub mod runfile;
 pub mod scene_data;
+pub mod shard;
 
 use bind::bind_resources;
 use dxr_abi::BindingKind;

@@ -274,6 +274,11 @@ impl Outputs {
         self.staged(path, |tmp| save(img, tmp, image::ImageFormat::Png))
     }
 
+    /// Stages a file of `bytes`.
+    pub fn bytes(&mut self, bytes: &[u8], path: &Path) -> Result<(), RunError> {
+        self.staged(path, |tmp| std::fs::write(tmp, bytes))
+    }
+
     /// Stages a buffer dump (see [`write_buffer`]).
     pub fn buffer(&mut self, b: &BufferDump, path: &Path) -> Result<(), RunError> {
         self.staged(path, |tmp| std::fs::write(tmp, buffer_bytes(b, path)))

@@ -47,6 +47,9 @@ pub struct RenderOptions {
     /// `--heatmap KIND`: count what each thread's rays did and return that as
     /// [`Rendered::heatmap`].
     pub heatmap: Option<crate::HeatmapKind>,
+    /// `--shard I/N` as `(I - 1, N)`: run every N-th tile (see
+    /// [`dxr_runtime::DispatchOptions::shard`]); the image holds only those tiles.
+    pub shard: Option<(u32, u32)>,
 }
 
 /// The `printf` log as the CLI prints it: `[x, y, z] Entry: text`, a line per printed line,
@@ -111,6 +114,10 @@ pub struct Rendered {
     /// The camera the run's camera fields were filled from (for drawing a ray tree over the
     /// image, [`crate::draw_ray_tree`]).
     pub camera: crate::CameraView,
+    /// The launch size (thread groups for a compute launch).
+    pub launch: [u32; 3],
+    /// The texels one tile index covers (see [`crate::shard::ShardHeader::cell`]).
+    pub cell: [u32; 2],
 }
 
 /// Compiles, builds the scene, binds everything and dispatches.
@@ -134,6 +141,11 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             d.depth.unwrap_or(1),
         ],
     };
+    if opts.shard.is_some() && depth != 1 {
+        return Err(RunError::Usage(
+            "--shard splits the tiles of one image: the launch depth must be 1".into(),
+        ));
+    }
     if width == 0 || height == 0 || depth == 0 {
         return Err(RunError::RunFile(
             "the dispatch size must be at least 1×1×1".into(),
@@ -423,6 +435,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                 .unwrap_or(DispatchOptions::default().wave_size),
             visitor_traversal: opts.visitor_traversal,
             heatmap: opts.heatmap.is_some(),
+            shard: opts.shard,
             ..Default::default()
         },
     )
@@ -480,6 +493,13 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     Ok(Rendered {
         heatmap,
         camera,
+        launch: [width, height, depth],
+        cell: if compute {
+            [numthreads[0], numthreads[1]]
+        } else {
+            let t = DispatchOptions::default().tile;
+            [t, t]
+        },
         image,
         timings: PhaseTimings {
             preprocess: lib.timings.preprocess,

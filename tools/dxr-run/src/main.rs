@@ -131,6 +131,16 @@ enum Command {
     },
     /// Print the intrinsic × stage table (the content of spec/stages.md).
     StageTable,
+    /// Join the shard files of `render --shard I/N` into the image (PNG or EXR), refusing shards
+    /// of different runs, a missing shard or one given twice.
+    Merge {
+        /// The shard files (.dxrs), in any order.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// The image to write.
+        #[arg(short, long, value_name = "IMAGE")]
+        output: PathBuf,
+    },
     /// Join the JSON or SARIF reports of `check --shard` jobs into one (on stdout, or -o).
     MergeReports {
         /// The shards' reports, all JSON or all SARIF.
@@ -214,6 +224,7 @@ fn main() -> ExitCode {
         } => reflect(&file, include, &define),
         Command::Ir { file } => ir(&file),
         Command::MergeReports { files, output } => merge_reports(&files, output.as_deref()),
+        Command::Merge { shards, output } => merge(&shards, &output),
         Command::StageTable => {
             print!("{}", dxr_abi::stage_table_markdown());
             0
@@ -369,6 +380,10 @@ struct RenderArgs {
     /// shadow and occlusion rays cyan, hits as magenta dots, the pixel as a green cross).
     #[arg(long, value_name = "PNG", requires = "trace")]
     trace_image: Option<PathBuf>,
+    /// Render only shard I of N (1 <= I <= N): every N-th tile of the launch grid, written with
+    /// -o to a shard file (.dxrs) that `dxr-run merge` joins with the others into the image.
+    #[arg(long, value_name = "I/N", conflicts_with_all = ["compare", "heatmap", "trace_image", "dispatch"])]
+    shard: Option<String>,
 }
 
 /// `1234`, `64K`, `512M`, `8G` (powers of 1024).
@@ -444,6 +459,7 @@ fn render(a: RenderArgs) -> i32 {
         memory_limit,
         heatmap,
         trace_image,
+        shard,
     } = a;
     let mut mismatch = false;
     let result = (|| -> Result<(), RunError> {
@@ -498,9 +514,15 @@ fn render(a: RenderArgs) -> i32 {
             heatmap: heatmap
                 .as_deref()
                 .and_then(dxr_driver::HeatmapKind::from_name),
+            shard: shard
+                .as_deref()
+                .map(dxr_driver::check::parse_shard)
+                .transpose()
+                .map_err(RunError::Usage)?,
         };
         let launch_only = opts.dispatch.is_some();
         let opts_trace = opts.trace;
+        let opts_shard = opts.shard;
         // Output names are checked before the run: a wrong one costs nothing and touches no
         // file, and a golden image is never an output.
         let planned = output.clone().or_else(|| {
@@ -510,7 +532,15 @@ fn render(a: RenderArgs) -> i32 {
                 .and_then(|o| o.file.as_ref())
                 .map(|f| run.base_dir.join(f))
         });
-        if let Some(p) = &planned {
+        if opts.shard.is_some() {
+            match &output {
+                Some(p) if p.extension().is_some_and(|e| e == "dxrs") => {}
+                _ => return Err(RunError::Usage(
+                    "--shard writes a shard file: give -o NAME.dxrs (`dxr-run merge` joins them)"
+                        .into(),
+                )),
+            }
+        } else if let Some(p) = &planned {
             let kind = dxr_driver::image_kind(p)?;
             if opts.heatmap.is_some() && kind != dxr_driver::ImageKind::Png {
                 return Err(RunError::Usage(format!(
@@ -567,6 +597,7 @@ fn render(a: RenderArgs) -> i32 {
             .clone()
             .or(r.output_file.clone())
             .unwrap_or_else(|| PathBuf::from("out.png"));
+        let shard_path = output.clone();
         let out = output.or(r.output_file.clone());
         let out = match (&r.image, out) {
             (Some(img), Some(out)) => Some((out, img)),
@@ -603,6 +634,31 @@ fn render(a: RenderArgs) -> i32 {
             }
         }
         match (&r.heatmap, &out) {
+            _ if opts_shard.is_some() => {
+                let (i, n) = opts_shard.expect("checked");
+                let (Some(image), Some(path)) = (&r.image, &shard_path) else {
+                    return Err(RunError::RunFile(
+                        "--shard needs an output texture (an RWTexture2D)".into(),
+                    ));
+                };
+                let h = dxr_driver::shard::header(
+                    dxr_driver::shard::run_hash(&run, r.launch),
+                    image,
+                    r.cell,
+                    i,
+                    n,
+                )?;
+                files.bytes(&dxr_driver::shard::shard_bytes(&h, image), path)?;
+                if !quiet {
+                    eprintln!(
+                        "shard {} of {n}: {} tiles of {}×{}",
+                        i + 1,
+                        dxr_driver::shard::shard_cells(&h).len(),
+                        h.width,
+                        h.height
+                    );
+                }
+            }
             (Some(h), _) => {
                 files.rgba8(&h.image(), &heat_path)?;
                 if !quiet {
@@ -664,6 +720,13 @@ fn render(a: RenderArgs) -> i32 {
             let secs = r.timings.dispatch.as_secs_f64();
             let what = match &out {
                 _ if r.heatmap.is_some() => "rendered (".to_string(),
+                _ if opts_shard.is_some() => format!(
+                    "wrote {} (",
+                    shard_path
+                        .as_ref()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_default()
+                ),
                 Some((out, img)) => {
                     format!("wrote {} ({}×{}, ", out.display(), img.width, img.height)
                 }
@@ -879,6 +942,32 @@ fn check(a: CheckRun) -> i32 {
         1
     } else {
         0
+    }
+}
+
+fn merge(shards: &[PathBuf], output: &std::path::Path) -> i32 {
+    let result = (|| -> Result<(), RunError> {
+        dxr_driver::image_kind(output)?;
+        let paths: Vec<&std::path::Path> = shards.iter().map(|p| p.as_path()).collect();
+        let tex = dxr_driver::shard::merge_shards(&paths)?;
+        let mut files = dxr_driver::Outputs::default();
+        files.image(&tex, output)?;
+        files.commit()?;
+        eprintln!(
+            "merged {} shards into {} ({}×{})",
+            shards.len(),
+            output.display(),
+            tex.width,
+            tex.height
+        );
+        Ok(())
+    })();
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprint!("{e}");
+            e.exit_code()
+        }
     }
 }
 

@@ -1,5 +1,6 @@
-//! `dxr-run check` over a whole tree as CI runs it: check manifests, `--shard I/N`, JUnit
-//! reports, and `merge-reports` joining the shards' JSON and SARIF.
+//! Work split across CI jobs: `dxr-run check` over a whole tree (check manifests, `--shard
+//! I/N`, JUnit reports, `merge-reports` joining the shards' JSON and SARIF), and renders split
+//! with `render --shard I/N` and joined by `merge`, each shard a separate process.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -224,4 +225,121 @@ fn bad_manifests_are_errors_naming_the_problem() {
         err.contains("`nothing-here/*.hlsl` matches no file"),
         "{err}"
     );
+}
+
+/// `render --shard I/N` in separate processes (at different thread counts) and `merge`, in any
+/// order, give the unsharded render's PNG bytes: a ray-generation launch and a compute launch.
+#[test]
+fn four_render_shards_merge_into_the_unsharded_image() {
+    for (sample, size) in [
+        ("samples/procedural", ["--width", "96", "--height", "64"]),
+        (
+            "samples/inline-shadows",
+            ["--set", "dispatch.width=12", "--set", "dispatch.height=8"],
+        ),
+    ] {
+        let name = sample.replace('/', "-");
+        let whole = temp(&format!("{name}-whole.png"));
+        let mut args = vec!["render", sample];
+        args.extend(size);
+        args.extend(["-o", whole.to_str().unwrap()]);
+        let (code, _, err) = dxr_run(&args);
+        assert_eq!(code, 0, "{err}");
+        let mut shards = Vec::new();
+        for i in 1..=4 {
+            let part = temp(&format!("{name}-{i}.dxrs"));
+            let shard = format!("{i}/4");
+            let threads = if i % 2 == 0 { "1" } else { "2" };
+            let mut args = vec!["render", sample];
+            args.extend(size);
+            args.extend([
+                "--shard",
+                &shard,
+                "--threads",
+                threads,
+                "-o",
+                part.to_str().unwrap(),
+            ]);
+            let (code, _, err) = dxr_run(&args);
+            assert_eq!(code, 0, "{err}");
+            assert!(err.contains(&format!("shard {i} of 4: ")), "{err}");
+            shards.push(part);
+        }
+        let merged = temp(&format!("{name}-merged.png"));
+        let (code, _, err) = dxr_run(&[
+            "merge",
+            shards[2].to_str().unwrap(),
+            shards[0].to_str().unwrap(),
+            shards[3].to_str().unwrap(),
+            shards[1].to_str().unwrap(),
+            "-o",
+            merged.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(
+            std::fs::read(&merged).unwrap() == std::fs::read(&whole).unwrap(),
+            "{sample}: the merged image differs from the unsharded one"
+        );
+        // A missing shard and a shard given twice are refused.
+        let s: Vec<&str> = shards.iter().map(|p| p.to_str().unwrap()).collect();
+        let (code, _, err) = dxr_run(&["merge", s[0], s[1], s[2], "-o", merged.to_str().unwrap()]);
+        assert_eq!(code, 3, "{err}");
+        assert!(err.contains("shard 4 of 4 is missing"), "{err}");
+        let (code, _, err) = dxr_run(&[
+            "merge",
+            s[0],
+            s[1],
+            s[2],
+            s[2],
+            "-o",
+            merged.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 3, "{err}");
+        assert!(err.contains("are both shard 3 of 4"), "{err}");
+    }
+}
+
+/// A shard of another run (a different `--set`) is refused by `merge`; `--shard` needs a
+/// `.dxrs` output.
+#[test]
+fn merge_refuses_shards_of_another_run() {
+    let a = temp("run-a.dxrs");
+    let b = temp("run-b.dxrs");
+    let base = [
+        "render",
+        "samples/mirror",
+        "--width",
+        "32",
+        "--height",
+        "32",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--shard", "1/2", "-o", a.to_str().unwrap()]);
+    assert_eq!(dxr_run(&args).0, 0);
+    let mut args = base.to_vec();
+    args.extend([
+        "--shard",
+        "2/2",
+        "--set",
+        "cbuffer.ambient=0.5",
+        "-o",
+        b.to_str().unwrap(),
+    ]);
+    assert_eq!(dxr_run(&args).0, 0);
+    let out = temp("run-ab.png");
+    let (code, _, err) = dxr_run(&[
+        "merge",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains("is a shard of another run"), "{err}");
+    assert!(!out.exists());
+    let mut args = base.to_vec();
+    args.extend(["--shard", "1/2", "-o", out.to_str().unwrap()]);
+    let (code, _, err) = dxr_run(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("give -o NAME.dxrs"), "{err}");
 }
