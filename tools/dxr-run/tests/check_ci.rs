@@ -343,3 +343,45 @@ fn merge_refuses_shards_of_another_run() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("give -o NAME.dxrs"), "{err}");
 }
+
+/// The scripts the CI examples (`samples/ci/`: GitHub Actions, Slurm, Kubernetes) run: three
+/// `shard.sh` jobs as separate processes, then `merge.sh`, give the unsharded check's SARIF
+/// results and the unsharded render.
+#[test]
+fn the_ci_example_scripts_split_and_merge() {
+    let out = temp("ci-example");
+    let bin = env!("CARGO_BIN_EXE_dxr-run");
+    let run = |args: &[&str]| {
+        let o = Command::new("bash")
+            .args(args)
+            .env("DXR_RUN", bin)
+            .current_dir(workspace())
+            .output()
+            .expect("bash runs");
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    for i in ["1", "2", "3"] {
+        run(&["samples/ci/shard.sh", i, "3", out.to_str().unwrap()]);
+    }
+    run(&["samples/ci/merge.sh", out.to_str().unwrap()]);
+    let whole = temp("ci-example-whole.png");
+    let (code, _, err) = dxr_run(&["render", "samples/mirror", "-o", whole.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read(out.join("mirror.png")).unwrap() == std::fs::read(&whole).unwrap());
+    let merged: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("check.sarif")).unwrap()).unwrap();
+    let (_, sarif, _) = dxr_run(&[
+        "check",
+        "--manifest",
+        "samples/ci/dxr-check.toml",
+        "--diagnostics-format",
+        "sarif",
+    ]);
+    let sarif: serde_json::Value = serde_json::from_str(&sarif).unwrap();
+    let results = |v: &serde_json::Value| v["runs"][0]["results"].as_array().unwrap().len();
+    assert_eq!(results(&merged), results(&sarif));
+}
