@@ -414,6 +414,140 @@ pub fn parse_shard(s: &str) -> Result<(u32, u32), String> {
     Ok((i - 1, n))
 }
 
+/// One compile command's DXC options, for [`manifest_from_compile_commands`].
+fn dxc_options(args: &[String], directory: &Path) -> (Option<PathBuf>, ManifestOptions) {
+    let mut o = ManifestOptions::default();
+    let mut file = None;
+    let mut it = args.get(1..).unwrap_or(&[]).iter();
+    // DXC takes `-T x`, `-Tx` and `/T x`; long options with one dash.
+    let value = |flag: &str, a: &str, it: &mut std::slice::Iter<String>| {
+        let rest = &a[flag.len()..];
+        if rest.is_empty() {
+            it.next().cloned()
+        } else {
+            Some(rest.trim_start_matches('=').to_string())
+        }
+    };
+    while let Some(a) = it.next() {
+        let a = a.as_str();
+        let norm = a
+            .strip_prefix('/')
+            .map_or(a.to_string(), |r| format!("-{r}"));
+        let n = norm.as_str();
+        if n == "-WX" {
+            o.werror = Some(true);
+        } else if n == "-enable-16bit-types" {
+            o.enable_16bit_types = Some(true);
+        } else if n.starts_with("-HV") {
+            o.hlsl_version = value("-HV", n, &mut it);
+        } else if n.starts_with("-T") {
+            o.target = value("-T", n, &mut it);
+        } else if n.starts_with("-E") {
+            o.entry = value("-E", n, &mut it);
+        } else if n.starts_with("-I") {
+            if let Some(d) = value("-I", n, &mut it) {
+                o.include.push(directory.join(d));
+            }
+        } else if n.starts_with("-D") {
+            if let Some(d) = value("-D", n, &mut it) {
+                o.defines.push(d);
+            }
+        } else if matches!(n, "-Fo" | "-Fh" | "-Fd" | "-Fc" | "-Fre" | "-Frs" | "-Vn") {
+            // Output options with a value.
+            it.next();
+        } else if !a.starts_with('-') && !(a.starts_with('/') && a.len() <= 4) {
+            if a.ends_with(".hlsl") || a.ends_with(".hlsli") || a.ends_with(".fx") {
+                file = Some(directory.join(a));
+            }
+        }
+    }
+    (file, o)
+}
+
+/// A check manifest from a compile database (`compile_commands.json`, as CMake writes it with
+/// `CMAKE_EXPORT_COMPILE_COMMANDS`): one `[[entry]]` per command that compiles an `.hlsl` file,
+/// with its `-T -E -I -D -HV -WX`. Paths are written relative to `manifest_dir` where they lie
+/// under it (so shard names do not depend on where the tree is checked out), else absolute.
+pub fn manifest_from_compile_commands(json: &str, manifest_dir: &Path) -> Result<String, RunError> {
+    let db: Vec<serde_json::Value> = serde_json::from_str(json)
+        .map_err(|e| RunError::RunFile(format!("compile commands: {e}")))?;
+    let rel = |p: &Path| -> String {
+        let p = lexical(p);
+        let d = lexical(manifest_dir);
+        let shown = p.strip_prefix(&d).map_or(p.clone(), |r| r.to_path_buf());
+        shown.to_string_lossy().replace('\\', "/")
+    };
+    let quote = |s: &str| toml::Value::String(s.to_string()).to_string();
+    let list = |v: &[String]| {
+        format!(
+            "[{}]",
+            v.iter().map(|s| quote(s)).collect::<Vec<_>>().join(", ")
+        )
+    };
+    let mut out = String::from(
+        "# A check manifest made by `dxr-run import-compile-commands` from a compile database;\n# `dxr-run check --manifest` this file.\n",
+    );
+    let mut entries = 0;
+    for (i, c) in db.iter().enumerate() {
+        let directory = PathBuf::from(c["directory"].as_str().unwrap_or("."));
+        let args: Vec<String> = if let Some(a) = c["arguments"].as_array() {
+            a.iter()
+                .filter_map(|x| x.as_str().map(String::from))
+                .collect()
+        } else if let Some(cmd) = c["command"].as_str() {
+            shlex::split(cmd).ok_or_else(|| {
+                RunError::RunFile(format!(
+                    "compile commands: entry {}: cannot split its command",
+                    i + 1
+                ))
+            })?
+        } else {
+            return Err(RunError::RunFile(format!(
+                "compile commands: entry {} has neither `arguments` nor `command`",
+                i + 1
+            )));
+        };
+        let (from_args, o) = dxc_options(&args, &directory);
+        let file = c["file"].as_str().map(|f| directory.join(f)).or(from_args);
+        let Some(file) = file.filter(|f| {
+            f.extension()
+                .is_some_and(|e| e == "hlsl" || e == "hlsli" || e == "fx")
+        }) else {
+            continue;
+        };
+        entries += 1;
+        out.push_str(&format!("\n[[entry]]\nfiles = [{}]\n", quote(&rel(&file))));
+        if let Some(t) = &o.target {
+            out.push_str(&format!("target = {}\n", quote(t)));
+        }
+        if let Some(e) = &o.entry {
+            out.push_str(&format!("entry = {}\n", quote(e)));
+        }
+        if !o.include.is_empty() {
+            let inc: Vec<String> = o.include.iter().map(|p| rel(p)).collect();
+            out.push_str(&format!("include = {}\n", list(&inc)));
+        }
+        if !o.defines.is_empty() {
+            out.push_str(&format!("defines = {}\n", list(&o.defines)));
+        }
+        if let Some(v) = &o.hlsl_version {
+            out.push_str(&format!("hlsl_version = {}\n", quote(v)));
+        }
+        if o.werror == Some(true) {
+            out.push_str("werror = true\n");
+        }
+        if o.enable_16bit_types == Some(true) {
+            out.push_str("enable_16bit_types = true\n");
+        }
+    }
+    if entries == 0 {
+        return Err(RunError::RunFile(
+            "compile commands: no command compiles an .hlsl file".into(),
+        ));
+    }
+    Ok(out)
+}
+
 fn xml_escape(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for c in s.chars() {

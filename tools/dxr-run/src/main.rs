@@ -141,6 +141,15 @@ enum Command {
         #[arg(short, long, value_name = "IMAGE")]
         output: PathBuf,
     },
+    /// Make a check manifest from a compile database (compile_commands.json, as CMake exports
+    /// it): one entry per command that compiles an .hlsl file, with its -T -E -I -D -HV -WX.
+    ImportCompileCommands {
+        /// The compile database.
+        file: PathBuf,
+        /// The manifest to write (paths in it are relative to its folder); default: stdout.
+        #[arg(short, long, value_name = "TOML")]
+        output: Option<PathBuf>,
+    },
     /// Join the JSON or SARIF reports of `check --shard` jobs into one (on stdout, or -o).
     MergeReports {
         /// The shards' reports, all JSON or all SARIF.
@@ -225,6 +234,9 @@ fn main() -> ExitCode {
         Command::Ir { file } => ir(&file),
         Command::MergeReports { files, output } => merge_reports(&files, output.as_deref()),
         Command::Merge { shards, output } => merge(&shards, &output),
+        Command::ImportCompileCommands { file, output } => {
+            import_compile_commands(&file, output.as_deref())
+        }
         Command::StageTable => {
             print!("{}", dxr_abi::stage_table_markdown());
             0
@@ -960,6 +972,31 @@ fn merge(shards: &[PathBuf], output: &std::path::Path) -> i32 {
             tex.width,
             tex.height
         );
+        Ok(())
+    })();
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprint!("{e}");
+            e.exit_code()
+        }
+    }
+}
+
+fn import_compile_commands(file: &std::path::Path, output: Option<&std::path::Path>) -> i32 {
+    let result = (|| -> Result<(), RunError> {
+        let json =
+            std::fs::read_to_string(file).map_err(|e| RunError::Io(file.to_path_buf(), e))?;
+        let cwd = std::env::current_dir().map_err(|e| RunError::Io(".".into(), e))?;
+        let dir = match output.and_then(|o| o.parent()) {
+            Some(p) if !p.as_os_str().is_empty() => cwd.join(p),
+            _ => cwd,
+        };
+        let text = dxr_driver::check::manifest_from_compile_commands(&json, &dir)?;
+        match output {
+            Some(o) => std::fs::write(o, text).map_err(|e| RunError::Io(o.to_path_buf(), e))?,
+            None => print!("{text}"),
+        }
         Ok(())
     })();
     match result {

@@ -385,3 +385,58 @@ fn the_ci_example_scripts_split_and_merge() {
     let results = |v: &serde_json::Value| v["runs"][0]["results"].as_array().unwrap().len();
     assert_eq!(results(&merged), results(&sarif));
 }
+
+/// `import-compile-commands` turns a compile database's DXC commands (as `arguments` and as a
+/// quoted `command` with `/T`-style options) into a manifest that checks each file with its own
+/// -T -E -I -D, paths relative to the manifest.
+#[test]
+fn a_compile_database_becomes_a_manifest() {
+    let dir = temp("compile-db");
+    std::fs::create_dir_all(dir.join("src/inc")).unwrap();
+    std::fs::write(
+        dir.join("src/inc/value.hlsli"),
+        "static const float V = VALUE;\n",
+    )
+    .unwrap();
+    let shader = "#include \"value.hlsli\"\nRWStructuredBuffer<float> O;\n[shader(\"raygeneration\")] void Main() { O[0] = V; }\n";
+    std::fs::write(dir.join("src/a.hlsl"), shader).unwrap();
+    std::fs::write(dir.join("src/b.hlsl"), shader).unwrap();
+    let d = dir.to_str().unwrap();
+    let db = format!(
+        r#"[
+  {{"directory": "{d}/src", "file": "a.hlsl",
+    "arguments": ["dxc", "-T", "lib_6_3", "-E", "Main", "-I", "inc", "-D", "VALUE=1.0", "-Fo", "a.dxil", "a.hlsl"]}},
+  {{"directory": "{d}/src", "file": "{d}/src/b.hlsl",
+    "command": "dxc.exe /T lib_6_5 /E Main -Iinc \"-DVALUE=2.0\" -HV 2021 -Fo b.dxil b.hlsl"}},
+  {{"directory": "{d}", "file": "main.cpp", "command": "c++ -c main.cpp"}}
+]"#
+    );
+    let db_path = dir.join("compile_commands.json");
+    std::fs::write(&db_path, db).unwrap();
+    let manifest = dir.join("dxr-check.toml");
+    let (code, _, err) = dxr_run(&[
+        "import-compile-commands",
+        db_path.to_str().unwrap(),
+        "-o",
+        manifest.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    assert_eq!(text.matches("[[entry]]").count(), 2, "{text}");
+    assert!(text.contains("files = [\"src/a.hlsl\"]"), "{text}");
+    assert!(text.contains("target = \"lib_6_5\""), "{text}");
+    assert!(text.contains("defines = [\"VALUE=2.0\"]"), "{text}");
+    assert!(text.contains("include = [\"src/inc\"]"), "{text}");
+    let (code, _, err) = dxr_run(&["check", "--manifest", manifest.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("checked 2 files"), "{err}");
+    // Without the defines the files do not compile: the options really reach the check.
+    let bare = dir.join("bare.toml");
+    std::fs::write(
+        &bare,
+        "[[entry]]\nfiles = [\"src/*.hlsl\"]\ninclude = [\"src/inc\"]\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&["check", "--manifest", bare.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+}
