@@ -455,10 +455,11 @@ fn dxc_options(args: &[String], directory: &Path) -> (Option<PathBuf>, ManifestO
         } else if matches!(n, "-Fo" | "-Fh" | "-Fd" | "-Fc" | "-Fre" | "-Frs" | "-Vn") {
             // Output options with a value.
             it.next();
-        } else if !a.starts_with('-') && !(a.starts_with('/') && a.len() <= 4) {
-            if a.ends_with(".hlsl") || a.ends_with(".hlsli") || a.ends_with(".fx") {
-                file = Some(directory.join(a));
-            }
+        } else if !a.starts_with('-')
+            && (a.ends_with(".hlsl") || a.ends_with(".hlsli") || a.ends_with(".fx"))
+        {
+            // A source file (`/src/a.hlsl` too: no DXC option ends in `.hlsl`).
+            file = Some(directory.join(a));
         }
     }
     (file, o)
