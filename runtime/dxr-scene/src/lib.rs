@@ -294,6 +294,60 @@ impl TriangleBlas {
         best
     }
 
+    /// [`TriangleBlas::closest_hit`] of up to 8 rays at once: where the CPU has AVX2 and the
+    /// rays share an octant, one packet walk (`traverse::traverse_packet8`: each ray visits
+    /// what its own walk would, in the same order, so the hits are the same bit for bit);
+    /// otherwise ray by ray. Returns whether the rays were walked as one packet. A measurement
+    /// aid for a coherent-ray mode (`dxr-bench scenes`).
+    pub fn closest_hits_packet(&self, rays: &[RayInput], out: &mut [Option<TriangleHit>]) -> bool {
+        assert!(rays.len() <= 8 && out.len() >= rays.len());
+        #[cfg(target_arch = "x86_64")]
+        if let (Some(bvh), true) = (&self.bvh, std::is_x86_feature_detected!("avx2")) {
+            let boxes: Vec<BoxRay> = rays
+                .iter()
+                .map(|r| BoxRay::new(Vec3A::from_array(r.origin), Vec3A::from_array(r.direction)))
+                .collect();
+            let tmin: Vec<f32> = rays.iter().map(|r| r.tmin).collect();
+            if let Some(packet) = traverse::Packet8::new(&boxes, &tmin) {
+                let sheared: Vec<ShearedRay> = rays
+                    .iter()
+                    .map(|r| {
+                        ShearedRay::new(Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
+                    })
+                    .collect();
+                let mut tmax = [0.0f32; 8];
+                for (k, r) in rays.iter().enumerate() {
+                    tmax[k] = r.tmax;
+                    out[k] = None;
+                }
+                let test = self.test;
+                // SAFETY: the CPU has AVX2.
+                unsafe {
+                    traverse::traverse_packet8(bvh, &packet, &mut tmax, |k, id, t_max| {
+                        let v = &self.leaf_triangles[id as usize];
+                        match sheared[k].intersect_with(test, rays[k].tmin, t_max, v) {
+                            Some((t, barycentrics, front_face)) => {
+                                out[k] = Some(TriangleHit {
+                                    t,
+                                    barycentrics,
+                                    primitive: self.leaf_index[id as usize],
+                                    front_face,
+                                });
+                                Some(t)
+                            }
+                            None => Some(t_max),
+                        }
+                    })
+                };
+                return true;
+            }
+        }
+        for (k, r) in rays.iter().enumerate() {
+            out[k] = self.closest_hit(r);
+        }
+        false
+    }
+
     /// The triangle test this structure uses.
     pub fn test(&self) -> TriangleTest {
         self.test

@@ -521,6 +521,189 @@ fn walk<const WIDE: bool>(
     }
 }
 
+/// Up to 8 rays of one octant walked together ([`traverse_packet8`]), lanes across rays.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Packet8 {
+    origin: [[f32; 8]; 3],
+    inv: [[f32; 8]; 3],
+    tmin: [f32; 8],
+    /// Lanes holding a ray.
+    pub(crate) lanes: u8,
+    oct_inv4: u32,
+    neg: [bool; 3],
+    sign: [f32; 3],
+}
+
+impl Packet8 {
+    /// The rays (at most 8), or `None` when they do not all share one octant (the packet walk
+    /// orders children by the octant).
+    pub(crate) fn new(rays: &[BoxRay], tmin: &[f32]) -> Option<Packet8> {
+        let first = rays.first()?;
+        if rays.len() > 8 || rays.iter().any(|r| r.oct_inv4 != first.oct_inv4) {
+            return None;
+        }
+        let mut p = Packet8 {
+            origin: [[0.0; 8]; 3],
+            inv: [[0.0; 8]; 3],
+            tmin: [0.0; 8],
+            lanes: 0,
+            oct_inv4: first.oct_inv4,
+            neg: first.neg,
+            sign: first.sign.to_array(),
+        };
+        for (k, r) in rays.iter().enumerate() {
+            for a in 0..3 {
+                p.origin[a][k] = r.origin[a];
+                p.inv[a][k] = r.inv[a];
+            }
+            p.tmin[k] = tmin[k];
+            p.lanes |= 1 << k;
+        }
+        Some(p)
+    }
+}
+
+/// [`traverse`] for a packet: every lane visits exactly the primitives, in exactly the order and
+/// with exactly the extents, that its own walk would (a child is walked with the lanes whose
+/// ray entered its box, so each lane's sequence is its own depth-first order), but each node is
+/// fetched and decoded once for the lanes and its children tested for all 8 lanes at once.
+/// `visit(lane, primitive, tmax)` returns the lane's new `tmax`, or `None` to end the lane.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+pub(crate) unsafe fn traverse_packet8(
+    bvh: &CwBvh,
+    p: &Packet8,
+    tmax: &mut [f32; 8],
+    mut visit: impl FnMut(usize, u32, f32) -> Option<f32>,
+) {
+    use std::arch::x86_64::*;
+    if bvh.nodes.is_empty() {
+        return;
+    }
+    let load = |v: &[f32; 8]| _mm256_loadu_ps(v.as_ptr());
+    let o = [load(&p.origin[0]), load(&p.origin[1]), load(&p.origin[2])];
+    let inv = [load(&p.inv[0]), load(&p.inv[1]), load(&p.inv[2])];
+    let tmin = load(&p.tmin);
+    let mut active = p.lanes;
+    // (node, lanes) pairs; a node's children are pushed lowest priority first.
+    let mut stack: Vec<(u32, u8)> = Vec::with_capacity(64);
+    stack.push((0, active));
+    let q = |v: &[u8; 8]| {
+        let b = _mm_cvtsi64_si128(i64::from_le_bytes(*v));
+        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b))
+    };
+    while let Some((index, lanes)) = stack.pop() {
+        let lanes = lanes & active;
+        if lanes == 0 {
+            continue;
+        }
+        let node = &bvh.nodes[index as usize];
+        // NodeRay::new, lane by lane.
+        let (e, rcp_e) = node_scales(node);
+        let pn = Vec3A::from(node.p);
+        let mut scale = [_mm256_setzero_ps(); 3];
+        let mut scale_far = [_mm256_setzero_ps(); 3];
+        let mut o_near = [_mm256_setzero_ps(); 3];
+        let mut o_far = [_mm256_setzero_ps(); 3];
+        let abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        for a in 0..3 {
+            let local = _mm256_mul_ps(
+                _mm256_sub_ps(o[a], _mm256_set1_ps(pn[a])),
+                _mm256_set1_ps(rcp_e[a]),
+            );
+            let slack = _mm256_add_ps(
+                _mm256_set1_ps(GRID_SLACK),
+                _mm256_mul_ps(_mm256_and_ps(local, abs_mask), _mm256_set1_ps(ORIGIN_SLACK)),
+            );
+            scale[a] = _mm256_mul_ps(_mm256_set1_ps(e[a]), inv[a]);
+            scale_far[a] = _mm256_mul_ps(scale[a], _mm256_set1_ps(FAR_SCALE));
+            let signed = _mm256_mul_ps(_mm256_set1_ps(p.sign[a]), slack);
+            o_near[a] = _mm256_add_ps(local, signed);
+            o_far[a] = _mm256_sub_ps(local, signed);
+        }
+        let tmax_far = _mm256_mul_ps(_mm256_loadu_ps(tmax.as_ptr()), _mm256_set1_ps(FAR_SCALE));
+        let planes = [
+            (&node.child_min_x, &node.child_max_x),
+            (&node.child_min_y, &node.child_max_y),
+            (&node.child_min_z, &node.child_max_z),
+        ];
+        let (qlo, qhi): ([__m256; 3], [__m256; 3]) = (
+            [q(planes[0].0), q(planes[1].0), q(planes[2].0)],
+            [q(planes[0].1), q(planes[1].1), q(planes[2].1)],
+        );
+        let (child_bits8, bit_index8) = node.get_child_and_index_bits(p.oct_inv4);
+        let mut prim_lanes = [0u8; 24];
+        let mut prims = 0u32;
+        let mut inner: [(u32, u8); 8] = [(0, 0); 8];
+        let mut n_inner = 0;
+        let mut plane = [[0f32; 8]; 6];
+        for a in 0..3 {
+            _mm256_storeu_ps(plane[a].as_mut_ptr(), qlo[a]);
+            _mm256_storeu_ps(plane[3 + a].as_mut_ptr(), qhi[a]);
+        }
+        // `child` indexes six plane arrays and two packed bytes.
+        #[allow(clippy::needless_range_loop)]
+        for child in 0..8 {
+            let bits = ((child_bits8 >> (child * 8)) as u32) & 0xFF;
+            if bits == 0 {
+                continue;
+            }
+            let mut t0 = tmin;
+            let mut t1 = tmax_far;
+            for a in 0..3 {
+                let (lo, hi) = (plane[a][child], plane[3 + a][child]);
+                let (qn, qf) = if p.neg[a] { (hi, lo) } else { (lo, hi) };
+                let tn = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(qn), o_near[a]), scale[a]);
+                let tf = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(qf), o_far[a]), scale_far[a]);
+                t0 = _mm256_max_ps(tn, t0);
+                t1 = _mm256_min_ps(tf, t1);
+            }
+            let hit = (_mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OS>(t0, t1)) as u8) & lanes;
+            if hit == 0 {
+                continue;
+            }
+            let idx = ((bit_index8 >> (child * 8)) as u32) & 0xFF;
+            let enc = bits << idx;
+            if enc & 0xff00_0000 != 0 {
+                inner[n_inner] = (idx, hit);
+                n_inner += 1;
+            } else {
+                let mut m = enc;
+                while m != 0 {
+                    let b = m.trailing_zeros();
+                    m &= m - 1;
+                    prim_lanes[b as usize] |= hit;
+                }
+                prims |= enc;
+            }
+        }
+        // The node's leaf primitives, highest bit first (as `firstbithigh` takes them).
+        while prims != 0 {
+            let local = firstbithigh(prims);
+            prims &= !(1u32 << local);
+            let mut l = prim_lanes[local as usize] & active;
+            while l != 0 {
+                let k = l.trailing_zeros() as usize;
+                l &= l - 1;
+                match visit(k, node.primitive_base_idx + local, tmax[k]) {
+                    Some(t) => tmax[k] = t,
+                    None => active &= !(1 << k),
+                }
+            }
+        }
+        // Internal children: the highest priority bit is walked first, so pushed last.
+        inner[..n_inner].sort_unstable_by_key(|(bit, _)| *bit);
+        for &(bit, hit) in &inner[..n_inner] {
+            let slot = (bit - 24) ^ (p.oct_inv4 & 0xff);
+            let relative = (node.imask as u32 & !(0xffff_ffffu32 << slot)).count_ones();
+            stack.push((node.child_base_idx + relative, hit));
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -402,10 +402,67 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                 obvhs.as_secs_f64() / ours.as_secs_f64(),
             );
         }
+        packet_walk(&scene, thread_counts);
         #[cfg(feature = "embree")]
         embree_anchor(&scene, &rays, thread_counts);
         #[cfg(not(feature = "embree"))]
         println!("  embree: not built (`--features embree`, with Debian's libembree-dev)");
+    }
+}
+
+/// The primary rays of 2×4-pixel blocks as 8-ray packets (`TriangleBlas::closest_hits_packet`)
+/// against the same rays one by one (`TriangleBlas::closest_hit`), on the same BVH.
+fn packet_walk(s: &Scene, thread_counts: &[usize]) {
+    let blas = dxr_scene::TriangleBlas::build(&s.mesh).expect("the BVH builds");
+    let mut rays = Vec::with_capacity((SIZE * SIZE) as usize);
+    for (x0, y0) in tiles() {
+        for by in (y0..(y0 + TILE).min(SIZE)).step_by(2) {
+            for bx in (x0..(x0 + TILE).min(SIZE)).step_by(4) {
+                for y in by..by + 2 {
+                    for x in bx..bx + 4 {
+                        rays.push(primary(s, x, y));
+                    }
+                }
+            }
+        }
+    }
+    for &threads in thread_counts {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let (mut single_hits, mut packet_hits, mut walked) = (0, 0, 0);
+        for _ in 0..RUNS {
+            let (t, n) = time_occlusion(&pool, &rays, |r| blas.closest_hit(r).is_some());
+            a.push(t);
+            single_hits = n;
+            let start = Instant::now();
+            (packet_hits, walked) = pool.install(|| {
+                rays.par_chunks((TILE * TILE) as usize)
+                    .map(|c| {
+                        let (mut hits, mut walked) = (0, 0);
+                        let mut out = [None; 8];
+                        for p in c.chunks(8) {
+                            walked += blas.closest_hits_packet(p, &mut out) as usize;
+                            hits += out[..p.len()].iter().filter(|h| h.is_some()).count();
+                        }
+                        (hits, walked)
+                    })
+                    .reduce(|| (0, 0), |x, y| (x.0 + y.0, x.1 + y.1))
+            });
+            b.push(start.elapsed());
+        }
+        let (single, packet) = (fastest(a), fastest(b));
+        let ns = |d: Duration| d.as_secs_f64() * 1e9 / rays.len() as f64;
+        println!(
+            "  {:<16} {threads} thr: single rays {:6.0} ns/ray ({single_hits} hit) | 8-ray packets {:6.0} ns/ray ({packet_hits} hit, {walked} of {} packets walked as one), packet / single {:.2}",
+            "packet walk",
+            ns(single),
+            ns(packet),
+            rays.len() / 8,
+            single.as_secs_f64() / packet.as_secs_f64(),
+        );
     }
 }
 
