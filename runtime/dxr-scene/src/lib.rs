@@ -303,18 +303,27 @@ impl TriangleBlas {
         assert!(rays.len() <= 8 && out.len() >= rays.len());
         #[cfg(target_arch = "x86_64")]
         if let (Some(bvh), true) = (&self.bvh, std::is_x86_feature_detected!("avx2")) {
-            let boxes: Vec<BoxRay> = rays
-                .iter()
-                .map(|r| BoxRay::new(Vec3A::from_array(r.origin), Vec3A::from_array(r.direction)))
-                .collect();
-            let tmin: Vec<f32> = rays.iter().map(|r| r.tmin).collect();
-            if let Some(packet) = traverse::Packet8::new(&boxes, &tmin) {
-                let sheared: Vec<ShearedRay> = rays
-                    .iter()
-                    .map(|r| {
-                        ShearedRay::new(Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
-                    })
-                    .collect();
+            // Arrays, not vectors: no allocation per packet. Lanes past the rays are copies of
+            // the last one, outside the packet's lanes.
+            let ray = |k: usize| &rays[k.min(rays.len().saturating_sub(1))];
+            let od = |k: usize| {
+                let r = ray(k);
+                (Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
+            };
+            let boxes: [BoxRay; 8] = std::array::from_fn(|k| {
+                let (o, d) = od(k);
+                BoxRay::new(o, d)
+            });
+            let tmin: [f32; 8] = std::array::from_fn(|k| ray(k).tmin);
+            let n = rays.len();
+            if let Some(packet) = (n > 0)
+                .then(|| traverse::Packet8::new(&boxes[..n], &tmin[..n]))
+                .flatten()
+            {
+                let sheared: [ShearedRay; 8] = std::array::from_fn(|k| {
+                    let (o, d) = od(k);
+                    ShearedRay::new(o, d)
+                });
                 let mut tmax = [0.0f32; 8];
                 for (k, r) in rays.iter().enumerate() {
                     tmax[k] = r.tmax;

@@ -588,14 +588,40 @@ pub(crate) unsafe fn traverse_packet8(
     let inv = [load(&p.inv[0]), load(&p.inv[1]), load(&p.inv[2])];
     let tmin = load(&p.tmin);
     let mut active = p.lanes;
-    // (node, lanes) pairs; a node's children are pushed lowest priority first.
-    let mut stack: Vec<(u32, u8)> = Vec::with_capacity(64);
-    stack.push((0, active));
+    // (node, lanes) pairs; a node's children are pushed lowest priority first. In an array for
+    // the depths real trees have (no allocation per packet), spilling to the heap beyond.
+    let mut inline = [(0u32, 0u8); 128];
+    let mut len = 0usize;
+    let mut spill: Vec<(u32, u8)> = Vec::new();
+    #[inline(always)]
+    fn push(
+        e: (u32, u8),
+        inline: &mut [(u32, u8); 128],
+        len: &mut usize,
+        spill: &mut Vec<(u32, u8)>,
+    ) {
+        if *len < inline.len() {
+            inline[*len] = e;
+            *len += 1;
+        } else {
+            spill.push(e);
+        }
+    }
+    push((0, active), &mut inline, &mut len, &mut spill);
     let q = |v: &[u8; 8]| {
         let b = _mm_cvtsi64_si128(i64::from_le_bytes(*v));
         _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b))
     };
-    while let Some((index, lanes)) = stack.pop() {
+    loop {
+        // The heap part is only used once the array is full.
+        let (index, lanes) = match spill.pop() {
+            Some(e) => e,
+            None if len > 0 => {
+                len -= 1;
+                inline[len]
+            }
+            None => break,
+        };
         let lanes = lanes & active;
         if lanes == 0 {
             continue;
@@ -699,7 +725,12 @@ pub(crate) unsafe fn traverse_packet8(
         for &(bit, hit) in &inner[..n_inner] {
             let slot = (bit - 24) ^ (p.oct_inv4 & 0xff);
             let relative = (node.imask as u32 & !(0xffff_ffffu32 << slot)).count_ones();
-            stack.push((node.child_base_idx + relative, hit));
+            push(
+                (node.child_base_idx + relative, hit),
+                &mut inline,
+                &mut len,
+                &mut spill,
+            );
         }
     }
 }
