@@ -2,31 +2,15 @@
 //! I/N`, JUnit reports, `merge-reports` joining the shards' JSON and SARIF), and renders split
 //! with `render --shard I/N` and joined by `merge`, each shard a separate process.
 
+mod common;
+use common::{dxr_run, scratch, workspace};
+
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dxr-run-check-ci-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn dxr_run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dxr-run"))
-        .args(args)
-        .current_dir(workspace())
-        .output()
-        .expect("dxr-run runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    scratch("dxr-run-check-ci", name)
 }
 
 /// The `name` attributes of a JUnit report's test cases.

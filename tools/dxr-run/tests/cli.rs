@@ -1,29 +1,12 @@
 //! The `dxr-run` binary end to end: exit codes, diagnostics and the rendered sample.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{dxr_run, scratch, workspace};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn dxr_run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dxr-run"))
-        .args(args)
-        .current_dir(workspace())
-        .output()
-        .expect("dxr-run runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dxr-run-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    scratch("dxr-run-cli", name)
 }
 
 #[test]

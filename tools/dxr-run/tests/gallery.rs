@@ -2,30 +2,13 @@
 //! run file and matches its golden image, at 1 and 2 threads with the same bytes) and heatmaps
 //! (`--heatmap`; their exact values are checked by the `expect-heat` run cases).
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{dxr_run, scratch, workspace};
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::PathBuf;
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dxr-run-gallery-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
-
-fn dxr_run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_dxr-run"))
-        .args(args)
-        .current_dir(workspace())
-        .output()
-        .expect("dxr-run runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    scratch("dxr-run-gallery", name)
 }
 
 struct Sample {
