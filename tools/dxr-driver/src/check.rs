@@ -402,6 +402,11 @@ pub fn shard_of(name: &str, n: u32) -> u32 {
     (h % n.max(1) as u64) as u32
 }
 
+/// `n` and the noun, plural but for one: `1 error`, `2 errors`.
+pub fn count(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
 /// Parses `--shard I/N` (1 ≤ I ≤ N, as Jest and Playwright count) into `(I - 1, N)`.
 pub fn parse_shard(s: &str) -> Result<(u32, u32), String> {
     let bad = || format!("--shard {s}: expected I/N with 1 <= I <= N, e.g. 2/4");
@@ -602,9 +607,9 @@ pub fn junit(results: &[Checked]) -> String {
         } else if r.failed() {
             let body = r.compile_error.clone().unwrap_or_default() + &text;
             x.push_str(&format!(
-                ">\n      <failure message=\"{} errors, {} warnings\" type=\"diagnostics\">{}</failure>\n    </testcase>\n",
-                r.errors(),
-                r.warnings(),
+                ">\n      <failure message=\"{}, {}\" type=\"diagnostics\">{}</failure>\n    </testcase>\n",
+                count(r.errors(), "error"),
+                count(r.warnings(), "warning"),
                 xml_escape(&body)
             ));
         } else if !text.is_empty() {

@@ -795,6 +795,7 @@ struct CheckRun {
 }
 
 fn check(a: CheckRun) -> i32 {
+    use dxr_driver::check::count;
     let start = std::time::Instant::now();
     // (name for sharding, path, options)
     let mut files: Vec<(String, PathBuf, dxr_driver::check::CheckOptions)> = match &a.manifest {
@@ -939,13 +940,17 @@ fn check(a: CheckRun) -> i32 {
     if a.manifest.is_some() {
         let _ = writeln!(
             err,
-            "checked {} files{} in {:.2} s ({threads} threads): {errors} errors, {warnings} warnings, {failed} files failed",
-            files.len(),
+            "checked {}{} in {:.2} s ({}): {}, {}, {} failed",
+            count(files.len(), "file"),
             a.shard
                 .as_deref()
                 .map(|s| format!(" (shard {s})"))
                 .unwrap_or_default(),
             start.elapsed().as_secs_f64(),
+            count(threads, "thread"),
+            count(errors, "error"),
+            count(warnings, "warning"),
+            count(failed, "file"),
         );
     }
     if io_error {

@@ -49,6 +49,7 @@ fn the_project_manifest_checks_clean() {
     assert_eq!(code, 0, "{err}");
     assert!(err.contains(&format!("checked {n} files in ")), "{err}");
     assert!(err.contains(": 0 errors,"), "{err}");
+    assert!(err.contains(" 0 files failed"), "{err}");
 }
 
 /// `--shard I/N` splits the files into disjoint sets that cover the manifest, for N = 1, 2, 7.
@@ -182,7 +183,7 @@ fn shard_reports_merge_into_the_whole_report() {
         "{junit}"
     );
     assert!(
-        junit.contains("<failure message=\"1 errors, 0 warnings\""),
+        junit.contains("<failure message=\"1 error, 0 warnings\""),
         "{junit}"
     );
     assert!(junit.contains("cannot find `undeclared`"), "{junit}");
