@@ -372,37 +372,39 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
         }
     }
     let mut candidates = Vec::new();
+    // As for TraceRay: the counting walk only when the dispatch draws heatmaps.
+    let counted = inv.shared.heatmap;
     let counter = dxr_scene::WalkCounter::default();
     if let (Some(a), true) = (inv.shared.bindings.accel(accel), ray.is_valid()) {
         let tlas = &a.tlas;
-        tlas.traverse_counted(
-            &ray,
-            mask,
-            flags & ray_flags::SKIP_TRIANGLES != 0,
-            flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0,
-            &counter,
-            &mut |c, _| {
-                let inst = &tlas.instances[c.instance as usize].desc;
-                let Some(blas) = &inst.blas else {
-                    return dxr_scene::Decision::Ignore;
-                };
-                let geom = &blas.geometries[c.geometry as usize];
-                let Some(Survivor { opaque, front }) =
-                    cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags)
-                else {
-                    return dxr_scene::Decision::Ignore;
-                };
-                candidates.push(Hit {
-                    t: c.triangle.map_or(0.0, |t| t.0),
-                    instance: c.instance,
-                    geometry: c.geometry,
-                    primitive: c.primitive,
-                    triangle: c.triangle.map(|(_, bary, _)| (bary, front)),
-                    opaque,
-                });
-                dxr_scene::Decision::Ignore
-            },
-        );
+        let mut visit = |c: &dxr_scene::Candidate, _: &RayInput| {
+            let inst = &tlas.instances[c.instance as usize].desc;
+            let Some(blas) = &inst.blas else {
+                return dxr_scene::Decision::Ignore;
+            };
+            let geom = &blas.geometries[c.geometry as usize];
+            let Some(Survivor { opaque, front }) =
+                cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags)
+            else {
+                return dxr_scene::Decision::Ignore;
+            };
+            candidates.push(Hit {
+                t: c.triangle.map_or(0.0, |t| t.0),
+                instance: c.instance,
+                geometry: c.geometry,
+                primitive: c.primitive,
+                triangle: c.triangle.map(|(_, bary, _)| (bary, front)),
+                opaque,
+            });
+            dxr_scene::Decision::Ignore
+        };
+        let skip_tri = flags & ray_flags::SKIP_TRIANGLES != 0;
+        let skip_box = flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
+        if counted {
+            tlas.traverse_counted(&ray, mask, skip_tri, skip_box, &counter, &mut visit);
+        } else {
+            tlas.traverse(&ray, mask, skip_tri, skip_box, &mut visit);
+        }
     }
     let mut thread = inv.thread.borrow_mut();
     if let Some(h) = thread.heat.as_mut() {

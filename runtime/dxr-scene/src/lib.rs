@@ -11,6 +11,14 @@ mod triangle;
 use traverse::Count;
 pub use traverse::{BoxRay, WalkCounter};
 
+pub use triangle::{intersect_triangle, is_degenerate, ShearedRay, TriHit, TriangleTest};
+
+use glam::Vec3A;
+use obvhs::cwbvh::CwBvh;
+use obvhs::triangle::Triangle;
+use obvhs::BvhBuildParams;
+use std::time::Duration;
+
 /// A [`Count`] that also picks the compiled triangle walk: the shared uncounted one
 /// ([`TriangleBlas::candidates`]) or the counting one.
 trait Walks: Count {
@@ -45,13 +53,6 @@ impl Walks for WalkCounter {
         blas.candidates_counted(ray, self, visit)
     }
 }
-pub use triangle::{intersect_triangle, is_degenerate, ShearedRay, TriHit, TriangleTest};
-
-use glam::Vec3A;
-use obvhs::cwbvh::CwBvh;
-use obvhs::triangle::Triangle;
-use obvhs::BvhBuildParams;
-use std::time::Duration;
 
 /// A triangle mesh: positions and triangles as index triples (list topology).
 #[derive(Clone, Debug, Default, PartialEq)]

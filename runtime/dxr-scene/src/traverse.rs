@@ -608,10 +608,6 @@ pub(crate) unsafe fn traverse_packet8(
         }
     }
     push((0, active), &mut inline, &mut len, &mut spill);
-    let q = |v: &[u8; 8]| {
-        let b = _mm_cvtsi64_si128(i64::from_le_bytes(*v));
-        _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(b))
-    };
     loop {
         // The heap part is only used once the array is full.
         let (index, lanes) = match spill.pop() {
@@ -656,22 +652,11 @@ pub(crate) unsafe fn traverse_packet8(
             (&node.child_min_y, &node.child_max_y),
             (&node.child_min_z, &node.child_max_z),
         ];
-        let (qlo, qhi): ([__m256; 3], [__m256; 3]) = (
-            [q(planes[0].0), q(planes[1].0), q(planes[2].0)],
-            [q(planes[0].1), q(planes[1].1), q(planes[2].1)],
-        );
         let (child_bits8, bit_index8) = node.get_child_and_index_bits(p.oct_inv4);
         let mut prim_lanes = [0u8; 24];
         let mut prims = 0u32;
         let mut inner: [(u32, u8); 8] = [(0, 0); 8];
         let mut n_inner = 0;
-        let mut plane = [[0f32; 8]; 6];
-        for a in 0..3 {
-            _mm256_storeu_ps(plane[a].as_mut_ptr(), qlo[a]);
-            _mm256_storeu_ps(plane[3 + a].as_mut_ptr(), qhi[a]);
-        }
-        // `child` indexes six plane arrays and two packed bytes.
-        #[allow(clippy::needless_range_loop)]
         for child in 0..8 {
             let bits = ((child_bits8 >> (child * 8)) as u32) & 0xFF;
             if bits == 0 {
@@ -679,8 +664,9 @@ pub(crate) unsafe fn traverse_packet8(
             }
             let mut t0 = tmin;
             let mut t1 = tmax_far;
-            for a in 0..3 {
-                let (lo, hi) = (plane[a][child], plane[3 + a][child]);
+            for (a, (lo, hi)) in planes.iter().enumerate() {
+                // The quantized planes, each one child's and broadcast over the lanes.
+                let (lo, hi) = (lo[child] as f32, hi[child] as f32);
                 let (qn, qf) = if p.neg[a] { (hi, lo) } else { (lo, hi) };
                 let tn = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(qn), o_near[a]), scale[a]);
                 let tf = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(qf), o_far[a]), scale_far[a]);

@@ -414,18 +414,7 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
 /// against the same rays one by one (`TriangleBlas::closest_hit`), on the same BVH.
 fn packet_walk(s: &Scene, thread_counts: &[usize]) {
     let blas = dxr_scene::TriangleBlas::build(&s.mesh).expect("the BVH builds");
-    let mut rays = Vec::with_capacity((SIZE * SIZE) as usize);
-    for (x0, y0) in tiles() {
-        for by in (y0..(y0 + TILE).min(SIZE)).step_by(2) {
-            for bx in (x0..(x0 + TILE).min(SIZE)).step_by(4) {
-                for y in by..by + 2 {
-                    for x in bx..bx + 4 {
-                        rays.push(primary(s, x, y));
-                    }
-                }
-            }
-        }
-    }
+    let rays = primary_blocks(s, 4, 2);
     for &threads in thread_counts {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -466,16 +455,15 @@ fn packet_walk(s: &Scene, thread_counts: &[usize]) {
     }
 }
 
-/// The primary rays, in 4×4-pixel blocks (each 16 in a row are one packet), the blocks in tile
-/// order.
-#[cfg(feature = "embree")]
-fn primary_blocks(s: &Scene) -> Vec<RayInput> {
+/// The primary rays in `w × h`-pixel blocks (each `w · h` in a row are one packet), the blocks
+/// in tile order; `w` and `h` divide the tile.
+fn primary_blocks(s: &Scene, w: u32, h: u32) -> Vec<RayInput> {
     let mut out = Vec::with_capacity((SIZE * SIZE) as usize);
     for (x0, y0) in tiles() {
-        for by in (y0..(y0 + TILE).min(SIZE)).step_by(4) {
-            for bx in (x0..(x0 + TILE).min(SIZE)).step_by(4) {
-                for y in by..by + 4 {
-                    for x in bx..bx + 4 {
+        for by in (y0..(y0 + TILE).min(SIZE)).step_by(h as usize) {
+            for bx in (x0..(x0 + TILE).min(SIZE)).step_by(w as usize) {
+                for y in by..by + h {
+                    for x in bx..bx + w {
                         out.push(primary(s, x, y));
                     }
                 }
@@ -491,7 +479,7 @@ fn primary_blocks(s: &Scene) -> Vec<RayInput> {
 fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
     use crate::embree::Embree;
     const BUILDS: usize = 3;
-    let primary = primary_blocks(s);
+    let primary = primary_blocks(s, 4, 4);
     let per_ray = |d: Duration, n: usize| d.as_secs_f64() * 1e9 / n.max(1) as f64;
     let ours_build = fastest(
         (0..BUILDS)

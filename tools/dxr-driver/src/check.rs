@@ -394,12 +394,9 @@ fn lexical(p: &Path) -> PathBuf {
 /// The shard (0-based, of `n`) a file belongs to: FNV-1a of its manifest-relative name, so a
 /// file's shard depends on nothing but its name and `n`.
 pub fn shard_of(name: &str, n: u32) -> u32 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in name.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    (h % n.max(1) as u64) as u32
+    let mut h = crate::fnv::Fnv1a::new();
+    h.write(name.as_bytes());
+    (h.finish() % n.max(1) as u64) as u32
 }
 
 /// `n` and the noun, plural but for one: `1 error`, `2 errors`.

@@ -4,6 +4,7 @@
 //! All file IO of the project lives here and in `main.rs`.
 
 mod bind;
+mod fnv;
 mod heatmap;
 mod load;
 mod output;

@@ -39,12 +39,11 @@ const FORMAT: &str = "dxr-run shard";
 
 /// The hash a shard's header carries: FNV-1a 64 over everything that decides the image.
 pub fn run_hash(run: &Run, launch: [u32; 3]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h = crate::fnv::Fnv1a::new();
+    // Each part ends with a byte no UTF-8 text holds, so parts cannot run into each other.
     let mut eat = |bytes: &[u8]| {
-        for b in bytes.iter().chain(&[0xff]) {
-            h ^= *b as u64;
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
+        h.write(bytes);
+        h.write(&[0xff]);
     };
     eat(run.source.as_bytes());
     eat(run.shader_text.as_bytes());
@@ -55,7 +54,7 @@ pub fn run_hash(run: &Run, launch: [u32; 3]) -> String {
     for d in launch {
         eat(&d.to_le_bytes());
     }
-    format!("{h:016x}")
+    format!("{:016x}", h.finish())
 }
 
 /// The rectangles `(x, y, w, h)` of the texture that tile indices `k ≡ shard (mod shards)`

@@ -69,7 +69,7 @@ enum Command {
         #[arg(required_unless_present = "manifest")]
         files: Vec<PathBuf>,
         /// Check every entry of a check manifest (`dxr-check.toml`: globs with their -T -E -I
-        /// -D -HV -WX, defaults inherited from `[defaults]`; spec/run-files.md), in parallel,
+        /// -D -HV -WX, defaults inherited from `[defaults]`; spec/diagnostics.md), in parallel,
         /// and print a summary. The command line's options are the defaults' defaults.
         #[arg(long, value_name = "TOML")]
         manifest: Option<PathBuf>,
@@ -827,6 +827,7 @@ fn check(a: CheckRun) -> i32 {
             .map(|n| n.get())
             .unwrap_or(1)
     });
+    // Worker stacks as large as a render's: the parser and checker recurse on deep nesting.
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .stack_size(64 << 20)
