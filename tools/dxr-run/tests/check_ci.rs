@@ -425,3 +425,83 @@ fn a_compile_database_becomes_a_manifest() {
     let (code, _, err) = dxr_run(&["check", "--manifest", bare.to_str().unwrap()]);
     assert_eq!(code, 1, "{err}");
 }
+
+/// The JUnit report validates against the JUnit schema that Jenkins' xunit plugin publishes
+/// (`junit-10.xsd`, which pytest also validates against), with xmllint, for every kind of test
+/// case: passing, passing with warnings, failing (with markup characters in the file name and
+/// the diagnostics), and one that could not be checked. `.ci/junit-schema.sh` fetches the
+/// schema and `.ci/run` names it in `DXR_JUNIT_XSD`; elsewhere the test skips, saying why,
+/// unless `DXR_REQUIRE_JUNIT_XSD` is set.
+#[test]
+fn junit_reports_validate_against_the_junit_schema() {
+    let xsd = std::env::var_os("DXR_JUNIT_XSD").map(PathBuf::from);
+    let xmllint = Command::new("xmllint").arg("--version").output().is_ok();
+    let required = std::env::var_os("DXR_REQUIRE_JUNIT_XSD").is_some();
+    let Some(xsd) = xsd.filter(|x| x.is_file() && xmllint) else {
+        assert!(
+            !required,
+            "DXR_REQUIRE_JUNIT_XSD is set, but DXR_JUNIT_XSD names no file or xmllint is missing"
+        );
+        println!(
+            "skipped: set DXR_JUNIT_XSD to junit-10.xsd and install xmllint \
+             (`bash .ci/junit-schema.sh target/junit-schema` does both)"
+        );
+        return;
+    };
+    let dir = temp("junit-schema");
+    std::fs::create_dir_all(dir.join("folder.hlsl")).unwrap();
+    let files = [
+        (
+            "good.hlsl",
+            "RWStructuredBuffer<int> O;\n[shader(\"raygeneration\")] void RG() { O[0] = 1; }\n",
+        ),
+        (
+            "warn.hlsl",
+            "RWStructuredBuffer<int> O;\n[shader(\"raygeneration\")] void RG() { float f = 2.5; O[0] = f; }\n",
+        ),
+        (
+            "bad<&'\">.hlsl",
+            "[shader(\"raygeneration\")] void RG() { int a = \"<&>\"; }\n",
+        ),
+    ];
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    std::fs::write(dir.join("bytes.hlsl"), b"\xff\xfe\x01 ]]> \n").unwrap();
+    let manifest = dir.join("dxr-check.toml");
+    std::fs::write(&manifest, "[[entry]]\nfiles = [\"*.hlsl\"]\n").unwrap();
+    let (code, out, err) = dxr_run(&[
+        "check",
+        "--manifest",
+        manifest.to_str().unwrap(),
+        "--diagnostics-format",
+        "junit",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    assert!(out.contains("<error "), "{out}");
+    assert!(out.contains("<failure "), "{out}");
+    assert!(out.contains("<system-out>"), "{out}");
+    assert_eq!(testcases(&out).len(), 5, "{out}");
+    let validate = |xml: &str| -> (bool, String) {
+        let p = dir.join("report.xml");
+        std::fs::write(&p, xml).unwrap();
+        let o = Command::new("xmllint")
+            .args(["--noout", "--schema"])
+            .arg(&xsd)
+            .arg(&p)
+            .output()
+            .unwrap();
+        (
+            o.status.success(),
+            String::from_utf8_lossy(&o.stderr).into(),
+        )
+    };
+    let (ok, log) = validate(&out);
+    assert!(ok, "{log}\n{out}");
+    // The validator does reject a report that breaks the schema.
+    let (ok, log) = validate(
+        &out.replace("<testcase ", "<test-case ")
+            .replace("</testcase>", "</test-case>"),
+    );
+    assert!(!ok, "{log}");
+}
