@@ -434,13 +434,13 @@ fn a_compile_database_becomes_a_manifest() {
 /// unless `DXR_REQUIRE_JUNIT_XSD` is set.
 #[test]
 fn junit_reports_validate_against_the_junit_schema() {
-    let xsd = std::env::var_os("DXR_JUNIT_XSD").map(PathBuf::from);
+    let named = std::env::var_os("DXR_JUNIT_XSD").map(PathBuf::from);
     let xmllint = Command::new("xmllint").arg("--version").output().is_ok();
     let required = std::env::var_os("DXR_REQUIRE_JUNIT_XSD").is_some();
-    let Some(xsd) = xsd.filter(|x| x.is_file() && xmllint) else {
+    let Some(xsd) = named.clone().filter(|x| x.is_file() && xmllint) else {
         assert!(
             !required,
-            "DXR_REQUIRE_JUNIT_XSD is set, but DXR_JUNIT_XSD names no file or xmllint is missing"
+            "DXR_REQUIRE_JUNIT_XSD is set, but DXR_JUNIT_XSD ({named:?}) names no file or xmllint is missing (found: {xmllint})"
         );
         println!(
             "skipped: set DXR_JUNIT_XSD to junit-10.xsd and install xmllint \
