@@ -50,6 +50,26 @@ def call_line(name, ret):
             args.append({'bool':'true','T':'1u','uint4':'uint4(1, 0, 0, 0)'}.get(p.split()[0], '0u'))
         r={'T':'uint'}.get(ret, ret)
         pre=''; line='    %s v = %s(%s);'%(r, name, ', '.join(args))
+    elif name=='dx::HitObject':
+        pre=''; line='    dx::HitObject h{k};'
+    elif name=='dx::HitObject::TraceRay':
+        pre='    RayDesc r = (RayDesc)0;\n'
+        line='    dx::HitObject::TraceRay(scene, 0, 0xFF, 0, 1, 0, r, q);'
+    elif name=='dx::HitObject::FromRayQuery':
+        pre='    RayQuery<RAY_FLAG_NONE> fq{k};\n'
+        line='    dx::HitObject::FromRayQuery(fq{k});'
+    elif name=='dx::HitObject::MakeMiss':
+        pre='    RayDesc mr{k} = (RayDesc)0;\n'
+        line='    dx::HitObject::MakeMiss(0, 0, mr{k});'
+    elif name=='dx::HitObject::MakeNop':
+        pre=''; line='    dx::HitObject::MakeNop();'
+    elif name=='dx::HitObject::Invoke':
+        # Invoke needs an object: its declaration is a use of the type, annotated in the cells
+        # where the type is unavailable too (the two rows have the same stages).
+        pre='    dx::HitObject ih{k};\n{TYPE_NOTE}'
+        line='    dx::HitObject::Invoke(ih{k}, q);'
+    elif name=='dx::MaybeReorderThread':
+        pre=''; line='    dx::MaybeReorderThread(0, 0);'
     elif name=='RayQuery':
         pre='    RayDesc rq{k} = (RayDesc)0;\n    RayQuery<RAY_FLAG_NONE> query{k};\n'
         line='    query{k}.TraceRayInline(scene, 0, 0xFF, rq{k});'
@@ -65,6 +85,13 @@ for name, ret, stages in rows:
         if stages[i]=='Y':
             allowed_by_stage[s].append((name,ret)); continue
         pre, line, col, width = call_line(name, ret)
+        type_note=''
+        if '{TYPE_NOTE}' in pre:
+            t='dx::HitObject'
+            type_note=('//  '+'^'*len(t)+' error[E0400]: `%s` is not available in %s: Entry → %s\n'%(t, s, t)
+                       +'//  = `%s` is available in: %s\n'%(t, ', '.join(allowed)))
+        pre=pre.replace('{TYPE_NOTE}', type_note).replace('{k}', '')
+        line=line.replace('{k}', '')
         carets=' '*(col-3)+'^'*width
         ann='//'+carets+' error[E0400]: `%s` is not available in %s: Entry → %s'%(name, s, name)
         notes=['//'+' '*(col-3)+'= `%s` is available in: %s'%(name, ', '.join(allowed))]
@@ -85,7 +112,8 @@ struct A {{ float2 b; }};
 {chr(10).join(notes)}
 }}
 '''
-        open(f'hlsl-tests/stage/{name}-in-{s}.hlsl','w').write(body)
+        file=name.replace('dx::','').replace('::','.')
+        open(f'hlsl-tests/stage/{file}-in-{s}.hlsl','w').write(body)
         count+=1
 # the clean pipeline: every intrinsic where it is allowed
 parts=['//@ test: check','// Generated from spec/stages.md: every entry stage uses every intrinsic it is allowed. No','// diagnostics.','RaytracingAccelerationStructure scene;','groupshared uint gs;','struct P { float4 c; };','struct A { float2 b; };','']
@@ -96,6 +124,7 @@ for s in STAGES:
     k=0
     for name, ret in allowed_by_stage[s]:
         pre, line, col, _ = call_line(name, ret)
+        pre=pre.replace('{TYPE_NOTE}', '')
         line=line.replace(' v = ', ' v%d = '%k).replace('(1.0, 0, ha)', '(1.0, 0, ha%d)'%k)
         pre=pre.replace(' r = ', ' r%d = '%k).replace(' ha = ', ' ha%d = '%k)
         line=line.replace(', r, ', ', r%d, '%k).replace('{k}', str(k))

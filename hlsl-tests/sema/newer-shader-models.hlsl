@@ -1,8 +1,7 @@
 //@ test: check
 // Constructs of newer shader models that dxr-run does not run yet are named with the feature
 // and shader model, not reported as unknown names: SM 6.6 descriptor heaps outside the
-// initializer of a resource variable, a sampler taken from the resource heap, and DXR 1.2
-// (SM 6.9) shader execution reordering.
+// initializer of a resource variable, and a sampler taken from the resource heap.
 RaytracingAccelerationStructure scene;
 RWStructuredBuffer<float> Out;
 struct P { float4 c; };
@@ -17,13 +16,4 @@ void CS() {
 //           = SM 6.6 heaps are read as the initializer of a resource variable (`Texture2D t = ResourceDescriptorHeap[i];`), not yet elsewhere (as a `ConstantBuffer<T>`, in a cast or an expression)
     SamplerState wrong = ResourceDescriptorHeap[2];
 //                       ^^^^^^^^^^^^^^^^^^^^^^ error[E0220]: samplers come from `SamplerDescriptorHeap`, not `ResourceDescriptorHeap`
-}
-
-[shader("raygeneration")]
-void RG() {
-    dx::HitObject h;
-//  ^^^^^^^^^^^^^ error[E0211]: `dx::HitObject` is not supported yet
-//  = `dx::HitObject` and `dx::MaybeReorderThread` are DXR 1.2 (shader model 6.9); dxr-run runs DXR 1.0 and 1.1 (up to lib_6_8)
-    dx::MaybeReorderThread(0);
-//  ^^^^^^^^^^^^^^^^^^^^^^ error[E0211]: `dx::MaybeReorderThread` is not supported yet
 }

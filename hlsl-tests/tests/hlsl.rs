@@ -9,8 +9,12 @@ fn root() -> PathBuf {
 }
 
 fn run_folder(folder: &str) {
-    let files = collect(&root().join(folder));
+    let mut files = collect(&root().join(folder));
     assert!(!files.is_empty(), "no cases in hlsl-tests/{folder}");
+    // `HLSL_CASE=text`: only the cases whose path contains it (for working on one case).
+    if let Ok(only) = std::env::var("HLSL_CASE") {
+        files.retain(|f| f.to_string_lossy().contains(&only));
+    }
     let mut failures = Vec::new();
     for f in &files {
         let rel = f.strip_prefix(root()).unwrap_or(f).display().to_string();
@@ -95,7 +99,9 @@ fn stage_cases_cover_every_unavailable_cell() {
         for s in dxr_abi::Stage::ALL {
             if !i.stages.contains(s) {
                 cells += 1;
-                let f = root().join(format!("stage/{}-in-{}.hlsl", i.name, s));
+                // `dx::HitObject::TraceRay` is in `HitObject.TraceRay-in-….hlsl`.
+                let file = i.name.trim_start_matches("dx::").replace("::", ".");
+                let f = root().join(format!("stage/{file}-in-{s}.hlsl"));
                 if !f.is_file() {
                     missing.push(f.display().to_string());
                 }

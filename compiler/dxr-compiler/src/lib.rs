@@ -47,6 +47,9 @@ pub struct Options {
     pub library: bool,
     /// DXC's `-enable-16bit-types` (see [`dxr_sema::LowerOptions::sixteen_bit_types`]).
     pub sixteen_bit_types: bool,
+    /// The target's shader model (`-T lib_6_8`: `(6, 8)`); `None`: the newest (see
+    /// [`dxr_sema::LowerOptions::shader_model`]).
+    pub shader_model: Option<(u32, u32)>,
     /// How transcendentals are computed (spec/precision.md).
     pub math: MathMode,
     /// What runs the entry points: native code, or the IR interpreter (the JIT's oracle).
@@ -180,6 +183,7 @@ pub fn check_files_with(
             array_sizes: opts.array_sizes.iter().cloned().collect(),
             library: opts.library,
             sixteen_bit_types: opts.sixteen_bit_types,
+            shader_model: opts.shader_model,
         },
     );
     diags.extend(lowered.diagnostics);
@@ -553,6 +557,9 @@ pub fn compile_files_with(
         ir::Stmt::Wave { op, .. } => op.needs_lanes(),
         _ => false,
     });
+    let reorders = m.functions_reaching(
+        |s| matches!(s, ir::Stmt::HitObject(h) if h.op == dxr_abi::HitObjectOp::Reorder),
+    );
     let entries = m
         .entries
         .iter()
@@ -583,6 +590,7 @@ pub fn compile_files_with(
                     e.stage,
                     dxr_abi::Stage::Compute | dxr_abi::Stage::RayGeneration
                 ) && waves[e.func.0 as usize],
+                reorders: e.stage == dxr_abi::Stage::RayGeneration && reorders[e.func.0 as usize],
                 wave_size: e.wave_size,
                 func: c.func,
             }

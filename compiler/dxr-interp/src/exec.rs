@@ -556,6 +556,7 @@ impl<'p> Interp<'p> {
                         self.write(fr, &ir::Place::root(ir::PlaceRoot::Local(*l)), v)?;
                     }
                 }
+                S::HitObject(h) => self.hit_object(fr, h)?,
                 S::RawStore(g, addr, value) => {
                     let vt = fr.f.expr(*value).ty.clone();
                     let a = self.expr(fr, *addr)?.l[0] as u32;
@@ -769,6 +770,64 @@ impl<'p> Interp<'p> {
             }
         }
         drop(temps);
+        Ok(())
+    }
+
+    /// A hit object operation, with the buffers generated code passes (see the JIT's).
+    unsafe fn hit_object(&mut self, fr: &mut Frame<'p>, h: &'p ir::HitObjectCall) -> R<()> {
+        let mut buf = [0u32; 16];
+        let mut w = 0;
+        if let Some(g) = h.accel {
+            let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
+                return invariant();
+            };
+            buf[0] = self.slot_value(fr, slot);
+            w = 1;
+        }
+        for a in &h.args {
+            if w >= buf.len() {
+                return invariant();
+            }
+            buf[w] = self.expr(fr, *a)?.l[0] as u32;
+            w += 1;
+        }
+        unsafe {
+            if let Some(r) = &h.ray {
+                let (ra, _, _) = self.address(fr, r)?;
+                if w + 8 > buf.len() {
+                    return invariant();
+                }
+                copy(buf.as_mut_ptr().add(w) as *mut u8, ra, 32);
+            }
+            let hit = match &h.hit {
+                Some(p) => self.address(fr, p)?.0,
+                None => std::ptr::null_mut(),
+            };
+            let (data, size, id) = match &h.data {
+                Some((p, s)) => (
+                    self.address(fr, p)?.0,
+                    self.m.size_of(&Type::Struct(*s)),
+                    self.m.layout_id(*s),
+                ),
+                None => (std::ptr::null_mut(), 0, 0),
+            };
+            let mut out = [0u32; 1];
+            Self::status((self.host().hit_object)(
+                self.ctx,
+                h.op as u32,
+                hit,
+                buf.as_ptr(),
+                data,
+                size,
+                id,
+                out.as_mut_ptr(),
+            ))?;
+            if let Some(l) = h.result {
+                let ty = fr.f.locals[l.0 as usize].ty.clone();
+                let v = self.load_value(&ty, out.as_ptr() as *const u8)?;
+                self.write(fr, &ir::Place::root(ir::PlaceRoot::Local(l)), v)?;
+            }
+        }
         Ok(())
     }
 

@@ -776,6 +776,29 @@ pub struct TraceRay {
     pub payload_type: StructId,
 }
 
+/// A `dx::HitObject` operation that needs the runtime (shader execution reordering): making
+/// an object by tracing, from a RayQuery or as a miss; invoking it; reordering at it; setting
+/// its record; reading its record's root constants or its attributes. Getters are loads of
+/// the object's fields (`dxr_abi::HIT_OBJECT_FIELDS`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HitObjectCall {
+    /// What it does.
+    pub op: dxr_abi::HitObjectOp,
+    /// The object (a place of the built-in `dx::HitObject` struct): written by the ops that
+    /// make one, read by the others; `None` for `MaybeReorderThread(hint, bits)`.
+    pub hit: Option<Place>,
+    /// The acceleration structure (`HitObject::TraceRay`).
+    pub accel: Option<GlobalId>,
+    /// 32-bit arguments in order (`dxr_abi::HitObjectOp` lists them).
+    pub args: Vec<ExprId>,
+    /// A `RayDesc` place, after the arguments.
+    pub ray: Option<Place>,
+    /// The payload or attribute struct place, with its type.
+    pub data: Option<(Place, StructId)>,
+    /// The local that receives a result word (`LoadLocalRootTableConstant`).
+    pub result: Option<LocalId>,
+}
+
 /// A statement.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Stmt {
@@ -905,6 +928,8 @@ pub enum Stmt {
         /// Its type.
         param_type: StructId,
     },
+    /// A `dx::HitObject` operation or `dx::MaybeReorderThread`.
+    HitObject(Box<HitObjectCall>),
 }
 
 /// The `Interlocked*` operations.

@@ -378,6 +378,29 @@ impl Printer<'_> {
                     self.place(param)
                 );
             }
+            Stmt::HitObject(h) => {
+                let mut parts: Vec<String> = Vec::new();
+                if let Some(p) = &h.hit {
+                    parts.push(format!("hit={}", self.place(p)));
+                }
+                if let Some(g) = h.accel {
+                    parts.push(self.m.global(g).name.clone());
+                }
+                parts.extend(h.args.iter().map(|e| self.expr(*e)));
+                if let Some(r) = &h.ray {
+                    parts.push(format!("ray={}", self.place(r)));
+                }
+                if let Some((p, _)) = &h.data {
+                    parts.push(format!("data={}", self.place(p)));
+                }
+                let result = h.result.map_or(String::new(), |l| format!("l{} = ", l.0));
+                let _ = writeln!(
+                    out,
+                    "{ind}{result}hit_object.{:?}({})",
+                    h.op,
+                    parts.join(", ")
+                );
+            }
             Stmt::TextureStore(g, c, v) => {
                 let _ = writeln!(
                     out,

@@ -732,6 +732,31 @@ impl Verifier<'_> {
                 self.place(param);
                 self.struct_id(*param_type);
             }
+            Stmt::HitObject(h) => {
+                if let Some(p) = &h.hit {
+                    self.place(p);
+                }
+                for a in &h.args {
+                    if let Some(t) = self.expr(*a) {
+                        let word = matches!(t, Type::RayQuery(_))
+                            || (t.components() == Some(1)
+                                && !t.scalar_kind().is_some_and(|k| k.is_64bit()));
+                        if !word {
+                            self.error(format!("a hit object argument of type {t:?}"));
+                        }
+                    }
+                }
+                if let Some(r) = &h.ray {
+                    self.place(r);
+                }
+                if let Some((p, s)) = &h.data {
+                    self.place(p);
+                    self.struct_id(*s);
+                }
+                if let Some(l) = h.result {
+                    self.local(l);
+                }
+            }
         }
     }
 }

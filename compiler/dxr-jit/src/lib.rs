@@ -316,6 +316,19 @@ fn run_const_init(init: impl FnOnce(*mut dxr_abi::InvocationCtx) -> u32) -> u32 
     ) -> u32 {
         NO
     }
+    #[allow(clippy::too_many_arguments)]
+    unsafe extern "C" fn hit_object(
+        _: *mut InvocationCtx,
+        _: u32,
+        _: *mut u8,
+        _: *const u32,
+        _: *mut u8,
+        _: u32,
+        _: u32,
+        _: *mut u32,
+    ) -> u32 {
+        NO
+    }
     static HOST: HostTable = HostTable {
         sysval,
         trace_ray,
@@ -327,6 +340,7 @@ fn run_const_init(init: impl FnOnce(*mut dxr_abi::InvocationCtx) -> u32) -> u32 
         accept_hit_and_end_search: no_args,
         call_shader,
         ray_query,
+        hit_object,
         sample_layers,
         barrier,
         printf,

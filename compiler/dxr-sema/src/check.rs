@@ -78,6 +78,9 @@ pub(crate) fn check_entry_signature(
     for (i, role) in want.iter().enumerate() {
         let p = &f.params[i];
         let ty = sig.params[i].ty.clone();
+        if s.forbid_hit_object(&ty, &format!("the {role} of a {stage} shader"), p.ty.span) {
+            continue;
+        }
         if !s.numeric_struct(&ty) {
             s.error(
                 Diagnostic::error(

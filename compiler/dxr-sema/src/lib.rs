@@ -118,6 +118,8 @@ pub(crate) fn is_resource_type_name(n: &str) -> bool {
         "RayDesc",
         "BuiltInTriangleIntersectionAttributes",
         "RayQuery",
+        "HitObject",
+        "dx::HitObject",
         "ConstantBuffer",
     ];
     dxr_syntax::OBJECT_TYPES.contains(&n) && !VALUE_TYPES.contains(&n)
@@ -191,6 +193,13 @@ struct Sema<'a> {
     library: bool,
     /// See [`LowerOptions::sixteen_bit_types`].
     sixteen_bit_types: bool,
+    /// [`LowerOptions::shader_model`].
+    shader_model: Option<(u32, u32)>,
+    /// The built-in `dx::HitObject` struct, registered when the file first names it (so
+    /// files without it keep their IR).
+    hit_object: Option<ir::StructId>,
+    /// Whether a feature past the target's shader model was reported (once per file).
+    reported_shader_model: bool,
     /// The namespace being declared or lowered (`A::B`), for qualified names and lookup.
     cur_ns: String,
     /// Methods by struct: (name, function).
@@ -287,6 +296,9 @@ pub struct LowerOptions {
     pub library: bool,
     /// DXC's `-enable-16bit-types`: `half` is then a 16-bit float (not run yet: E0211).
     pub sixteen_bit_types: bool,
+    /// The target's shader model, `(6, minor)`: a feature of a later one (`dx::HitObject`
+    /// needs 6.9) is an error that names the model it needs. `None`: the newest.
+    pub shader_model: Option<(u32, u32)>,
 }
 
 /// Lowers a parsed file to IR.
@@ -300,6 +312,9 @@ pub fn lower_with(file: &ast::File, opts: &LowerOptions) -> Lowered {
         array_sizes: opts.array_sizes.clone(),
         library: opts.library,
         sixteen_bit_types: opts.sixteen_bit_types,
+        shader_model: opts.shader_model,
+        hit_object: None,
+        reported_shader_model: false,
         interfaces: HashMap::new(),
         local_consts: HashMap::new(),
         using_namespaces: Vec::new(),

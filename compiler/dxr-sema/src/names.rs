@@ -130,17 +130,11 @@ impl<'a> Sema<'a> {
         );
     }
 
-    /// Names of newer shader models that dxr-run does not implement yet: an E0211 that says
-    /// which feature and shader model, instead of "unknown".
+    /// Names of features that dxr-run does not implement yet: an E0211 that says which
+    /// feature, instead of "unknown".
     fn not_supported_yet(&mut self, name: &ast::Ident) -> bool {
         let n = name.name.as_str();
-        let bare = n.strip_prefix("dx::").unwrap_or(n);
-        let (what, why) = if bare.starts_with("HitObject") || bare == "MaybeReorderThread" {
-            (
-                "shader execution reordering",
-                "`dx::HitObject` and `dx::MaybeReorderThread` are DXR 1.2 (shader model 6.9); dxr-run runs DXR 1.0 and 1.1 (up to lib_6_8)",
-            )
-        } else if matches!(n, "ResourceDescriptorHeap" | "SamplerDescriptorHeap") {
+        let (what, why) = if matches!(n, "ResourceDescriptorHeap" | "SamplerDescriptorHeap") {
             (
                 "bindless descriptor heaps",
                 "SM 6.6 heaps are read as the initializer of a resource variable (`Texture2D t = ResourceDescriptorHeap[i];`), not yet elsewhere (as a `ConstantBuffer<T>`, in a cast or an expression)",

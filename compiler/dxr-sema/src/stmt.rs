@@ -647,6 +647,11 @@ impl Sema<'_> {
                 self.static_local(cx, decl, ty, is_const);
                 continue;
             }
+            if self.hit_object.is_some() && self.holds_hit_object(&ty) {
+                self.facts_of(cx.id)
+                    .intrinsics
+                    .push((dxr_abi::Intrinsic::HitObject, d.ty.span));
+            }
             // The initializer is evaluated before the name comes into scope.
             let local = cx.new_local(&decl.name.name, ty.clone());
             let place = ir::Place::root(ir::PlaceRoot::Local(local));
@@ -672,6 +677,13 @@ impl Sema<'_> {
                         },
                         decl.span,
                     );
+                }
+                // A declared hit object is a NOP (SER spec), not uninitialized.
+                None if self.hit_object.map(Type::Struct).as_ref() == Some(&ty) => {
+                    self.make_nop(cx, place, decl.span)
+                }
+                None if self.hit_object.is_some() && self.holds_hit_object(&ty) => {
+                    cx.emit(ir::Stmt::Zero(place), decl.span)
                 }
                 None => {
                     self.uninit_decls

@@ -290,6 +290,9 @@ impl Sema<'_> {
                     );
                     return None;
                 }
+                if self.forbid_hit_object(&elem, "a buffer element", t.span) {
+                    return None;
+                }
                 let ok = if structured {
                     elem.is_value() || self.is_numeric_aggregate(&elem)
                 } else {
@@ -414,6 +417,21 @@ impl Sema<'_> {
         if let Some(ty) = self.lookup_type(name) {
             return Some(ty);
         }
+        if self.ser_name(name) == Some("HitObject") {
+            if !t.args.is_empty() {
+                self.error(
+                    Diagnostic::error(
+                        "E0210",
+                        t.span,
+                        "`dx::HitObject` takes no template arguments",
+                    )
+                    .with_label("unexpected `<…>`"),
+                );
+                return None;
+            }
+            self.require_sm69("dx::HitObject", t.span);
+            return Some(ir::Type::Struct(self.hit_object_struct()));
+        }
         if self
             .scoped_names(name.trim_start_matches("::"))
             .iter()
@@ -442,6 +460,8 @@ impl Sema<'_> {
     /// Structs and arrays made of numeric values only.
     pub(crate) fn is_numeric_aggregate(&self, t: &ir::Type) -> bool {
         match t {
+            // Made of numbers, but not data to share (E0257 says where).
+            ir::Type::Struct(s) if Some(*s) == self.hit_object => false,
             ir::Type::Scalar(_) | ir::Type::Vector(..) | ir::Type::Matrix(..) => true,
             ir::Type::Array(e, _) => self.is_numeric_aggregate(e),
             ir::Type::Struct(s) => self

@@ -262,6 +262,14 @@ impl Walk<'_> {
                 }
                 S::TraceRay(t) => put(&t.payload),
                 S::CallShader { param, .. } => put(param),
+                S::HitObject(h) => {
+                    for p in h.hit.iter().chain(h.data.iter().map(|(p, _)| p)) {
+                        put(p);
+                    }
+                    if let Some(l) = h.result {
+                        put(&ir::Place::root(PlaceRoot::Local(l)));
+                    }
+                }
                 S::Atomic(_, _, _, Some(o)) | S::AtomicCompareExchange(_, _, _, Some(o)) => put(o),
                 S::CounterAdd { old: l, .. }
                 | S::ReportHit { result: l, .. }
@@ -410,6 +418,34 @@ impl Walk<'_> {
             S::CallShader { index, param, .. } => {
                 self.expr(*index, &mut st);
                 self.write(param, &mut st);
+            }
+            S::HitObject(h) => {
+                use dxr_abi::HitObjectOp as O;
+                for e in &h.args {
+                    self.expr(*e, &mut st);
+                }
+                if let Some(r) = &h.ray {
+                    self.read(r, span, &mut st);
+                }
+                let makes = matches!(h.op, O::TraceRay | O::FromRayQuery | O::MakeMiss);
+                if let Some(p) = &h.hit {
+                    if makes {
+                        self.write(p, &mut st);
+                    } else {
+                        self.read(p, span, &mut st);
+                    }
+                }
+                if let Some((p, _)) = &h.data {
+                    if h.op == O::FromRayQuery {
+                        self.read(p, span, &mut st);
+                    } else {
+                        // A payload is inout (written, as TraceRay's); attributes are out.
+                        self.write(p, &mut st);
+                    }
+                }
+                if let Some(l) = h.result {
+                    self.local(l, &mut st);
+                }
             }
             S::TextureStore(_, c, v) | S::RawStore(_, c, v) => {
                 self.expr(*c, &mut st);

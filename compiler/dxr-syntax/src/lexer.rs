@@ -467,6 +467,9 @@ pub const OBJECT_TYPES: &[&str] = &[
     "BuiltInTriangleIntersectionAttributes",
     "RaytracingAccelerationStructure",
     "RayQuery",
+    // Shader execution reordering (SM 6.9); a file may declare its own `HitObject` before it.
+    "HitObject",
+    "dx::HitObject",
     "SamplerState",
     "SamplerComparisonState",
     "Texture1D",

@@ -12,6 +12,9 @@ pub enum Tier {
     Dxr1_0,
     /// DXR 1.1, shader model 6.5.
     Dxr1_1,
+    /// DXR 1.2, shader model 6.9: shader execution reordering (`dx::HitObject`,
+    /// `dx::MaybeReorderThread`) and opacity micromaps.
+    Dxr1_2,
 }
 
 impl Tier {
@@ -20,6 +23,16 @@ impl Tier {
         match self {
             Tier::Dxr1_0 => "1.0",
             Tier::Dxr1_1 => "1.1",
+            Tier::Dxr1_2 => "1.2",
+        }
+    }
+
+    /// The shader model that introduced the tier, as `(6, minor)`.
+    pub fn shader_model(self) -> (u32, u32) {
+        match self {
+            Tier::Dxr1_0 => (6, 3),
+            Tier::Dxr1_1 => (6, 5),
+            Tier::Dxr1_2 => (6, 9),
         }
     }
 }
@@ -155,6 +168,8 @@ const ALL: StageMask = StageMask::ALL;
 const RT: StageMask = StageMask::RAY_TRACING;
 const IS_AH_CH_MS: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit, Miss]);
 const IS_AH_CH: StageMask = StageMask::of(&[Intersection, AnyHit, ClosestHit]);
+/// Shader execution reordering: the stages that may call TraceRay.
+const SER: StageMask = StageMask::of(&[RayGeneration, ClosestHit, Miss]);
 /// Quads need lanes laid out as 2×2 pixels or compute threads (SM 6.6); ray-tracing stages
 /// have no quads.
 const QUAD: StageMask = StageMask::of(&[Compute]);
@@ -319,6 +334,55 @@ intrinsics! {
         "not bounded by the recursion limit"
     ),
     RayQuery: ray_query("RayQuery<RAY_FLAGS> and its methods", ALL, "any stage, compute too"),
+    HitObject = "dx::HitObject": call(
+        "dx::HitObject h; h.IsHit(), h.GetRayTCurrent(), … (every getter, SetShaderTableIndex, GetAttributes)",
+        Void,
+        SER,
+        Dxr1_2,
+        "the type and its methods; a value (copies are independent), a NOP when declared; spec/pipeline.md lists each getter's value on a miss and a NOP"
+    ),
+    HitObjectTraceRay = "dx::HitObject::TraceRay": call(
+        "dx::HitObject dx::HitObject::TraceRay(RaytracingAccelerationStructure, uint RayFlags, uint InstanceInclusionMask, uint RayContributionToHitGroupIndex, uint MultiplierForGeometryContributionToHitGroupIndex, uint MissShaderIndex, RayDesc Ray, inout payload_t Payload)",
+        Void,
+        SER,
+        Dxr1_2,
+        "traversal with any-hit and intersection shaders; no closest-hit or miss shader runs; recursion-limited"
+    ),
+    HitObjectInvoke = "dx::HitObject::Invoke": call(
+        "void dx::HitObject::Invoke(dx::HitObject Hit, inout payload_t Payload)",
+        Void,
+        SER,
+        Dxr1_2,
+        "runs the object's closest-hit or miss shader; a NOP, or an object from a RayQuery with no shader table index, runs nothing; recursion-limited"
+    ),
+    HitObjectFromRayQuery = "dx::HitObject::FromRayQuery": call(
+        "dx::HitObject dx::HitObject::FromRayQuery(RayQuery q [, uint CommittedCustomHitKind, attr_t CommittedCustomAttribs])",
+        Void,
+        SER,
+        Dxr1_2,
+        "the query's committed hit, bound to no shader table record; a NOP when nothing is committed"
+    ),
+    HitObjectMakeMiss = "dx::HitObject::MakeMiss": call(
+        "dx::HitObject dx::HitObject::MakeMiss(uint RayFlags, uint MissShaderIndex, RayDesc Ray)",
+        Void,
+        SER,
+        Dxr1_2,
+        "a miss without tracing"
+    ),
+    HitObjectMakeNop = "dx::HitObject::MakeNop": call(
+        "dx::HitObject dx::HitObject::MakeNop()",
+        Void,
+        SER,
+        Dxr1_2,
+        "neither hit nor miss"
+    ),
+    MaybeReorderThread = "dx::MaybeReorderThread": call(
+        "void dx::MaybeReorderThread(dx::HitObject Hit [, uint CoherenceHint, uint NumCoherenceHintBitsFromLSB]) or (uint CoherenceHint, uint NumCoherenceHintBitsFromLSB)",
+        Void,
+        StageMask::of(&[RayGeneration]),
+        Dxr1_2,
+        "a real reorder point: the threads of a tile that reach it continue sorted by hit/miss/NOP, shader table index and hint (spec/pipeline.md)"
+    ),
     Printf = "printf": call(
         "void printf(string format, ...)",
         Void,

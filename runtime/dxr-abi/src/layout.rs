@@ -451,6 +451,11 @@ host_functions! {
     /// `ray_query(ctx, handle, op, args: *const u32, out: *mut u32) -> status`: every
     /// [`crate::RayQueryOp`]; op `u32::MAX` allocates a query and writes its handle.
     RayQuery = ray_query: ctx(u32, u32, *const u32, *mut u32) -> u32;
+    /// `hit_object(ctx, op, hit: *mut HitObjectData, args: *const u32, data: *mut u8,
+    /// data_size, data_type, out: *mut u32) -> status`: a [`crate::HitObjectOp`] on the hit
+    /// object at `hit`; `data` is a payload or attribute struct of `data_size` bytes whose
+    /// layout id is `data_type`.
+    HitObject = hit_object: ctx(u32, *mut u8, *const u32, *mut u8, u32, u32, *mut u32) -> u32;
     /// `sample_layers(ctx, texture_slot, sampler_slot, shape, coords: *const f32x4, lod,
     /// out: *mut f32x4) -> status`: `SampleLevel` on a [`crate::TextureShape`] texture.
     SampleLayers = sample_layers: ctx(u32, u32, u32, *const f32, f32, *mut f32) -> u32;

@@ -9,6 +9,7 @@
 
 #![deny(missing_docs)]
 
+mod hit_object;
 mod intrinsics;
 mod layout;
 mod methods;
@@ -16,6 +17,7 @@ pub mod printf;
 mod reflect;
 mod values;
 
+pub use hit_object::*;
 pub use intrinsics::*;
 pub use layout::*;
 pub use methods::*;
@@ -23,7 +25,7 @@ pub use reflect::*;
 pub use values::*;
 
 /// Bumped whenever a layout or a host function signature in this crate changes.
-pub const ABI_VERSION: u32 = 16;
+pub const ABI_VERSION: u32 = 17;
 
 /// A DXR shader stage, as named by `[shader("…")]`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -466,6 +466,9 @@ pub struct EntryPoint {
     /// Whether the entry reaches a wave intrinsic that needs the other lanes of its wave: its
     /// threads then run as coroutines that meet at each one.
     pub waves: bool,
+    /// Whether a ray-generation entry reaches `dx::MaybeReorderThread`: the threads of a tile
+    /// then run as coroutines that are sorted at each one.
+    pub reorders: bool,
     /// `[WaveSize(…)]` of a compute entry: the wave sizes it accepts, `(min, max)`; the
     /// dispatch's wave size is clamped into it.
     pub wave_size: Option<(u32, u32)>,

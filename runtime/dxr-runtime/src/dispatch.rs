@@ -51,6 +51,11 @@ pub struct DispatchOptions {
     /// in launch order (row by row) is `i` modulo `n`, for a render split over `n` processes.
     /// The threads that run compute what they would in the whole dispatch.
     pub shard: Option<(u32, u32)>,
+    /// `dx::MaybeReorderThread` sorts the ray-generation threads of each tile (of each wave,
+    /// when the entry uses wave intrinsics) that reach it (`spec/pipeline.md`, "Shader
+    /// execution reordering"); off, it does nothing and threads run one after another. The
+    /// results are the same either way.
+    pub reorder: bool,
 }
 
 /// One TraceRay of the thread of [`DispatchOptions::trace`], for drawing its ray tree.
@@ -146,6 +151,7 @@ impl Default for DispatchOptions {
             visitor_traversal: false,
             heatmap: false,
             shard: None,
+            reorder: true,
         }
     }
 }
@@ -162,6 +168,9 @@ pub struct DispatchStats {
     /// `TraceRay` calls that could meet only opaque triangles without culling, traced without a
     /// candidate visitor (the same result, less work per candidate).
     pub opaque_rays: u64,
+    /// `dx::MaybeReorderThread` calls that sorted their thread among others
+    /// ([`DispatchOptions::reorder`]).
+    pub reorders: u64,
     /// Wall time of the dispatch.
     pub time: Duration,
     /// What the shaders printed.
@@ -209,6 +218,8 @@ pub(crate) struct Shared<'a> {
     pub(crate) visitor_traversal: bool,
     /// See [`DispatchOptions::heatmap`].
     pub(crate) heatmap: bool,
+    /// [`DispatchOptions::reorder`], for an entry that reorders.
+    pub(crate) reorder: bool,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     pub(crate) stop: std::sync::atomic::AtomicBool,
     /// The structured buffers' hidden counters, by slot (copied back into the bindings).
@@ -228,6 +239,7 @@ pub(crate) struct ThreadState {
     pub(crate) invalid_rays: u64,
     pub(crate) invalid_flags: u64,
     pub(crate) opaque_rays: u64,
+    pub(crate) reorders: u64,
     /// Inline ray queries, indexed by handle.
     pub(crate) queries: Vec<crate::ray_query::Query>,
     /// `printf` output: (shader, text), at most the dispatch's limit.
@@ -270,6 +282,7 @@ pub(crate) struct TileResult {
     pub(crate) invalid_rays: u64,
     pub(crate) invalid_flags: u64,
     pub(crate) opaque_rays: u64,
+    pub(crate) reorders: u64,
     pub(crate) failed: u64,
     pub(crate) first_error: Option<(u64, [u32; 3], String, Option<SourceOffset>)>,
     /// (thread linear index, print order, line); trimmed to the limit on merge.
@@ -313,6 +326,7 @@ impl TileResult {
         self.invalid_rays += t.invalid_rays;
         self.invalid_flags += t.invalid_flags;
         self.opaque_rays += t.opaque_rays;
+        self.reorders += t.reorders;
         if let Some(h) = t.heat.take() {
             self.heat.push((linear, *h));
         }
@@ -336,6 +350,7 @@ impl TileResult {
         self.invalid_rays += r.invalid_rays;
         self.invalid_flags += r.invalid_flags;
         self.opaque_rays += r.opaque_rays;
+        self.reorders += r.reorders;
         self.failed += r.failed;
         self.prints.extend(r.prints);
         self.heat.extend(r.heat);
@@ -439,8 +454,10 @@ pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> 
     };
     let [w, h, _] = shared.dims;
     let linear = |d: [u32; 3]| (d[2] as u64 * h as u64 + d[1] as u64) * w as u64 + d[0] as u64;
-    if shared.pipeline.raygen.waves {
-        // Waves are consecutive threads of the tile, row by row.
+    let reorder = shared.reorder;
+    if shared.pipeline.raygen.waves || reorder {
+        // Waves are consecutive threads of the tile, row by row; threads that reorder are
+        // sorted in their wave, or in the tile.
         let mut threads: Vec<LaneThread> = Vec::new();
         for y in y0..(y0 + tile).min(h) {
             for x in x0..(x0 + tile).min(w) {
@@ -450,13 +467,27 @@ pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> 
                 });
             }
         }
-        let size = shared.wave_size as usize;
+        let waves = shared.pipeline.raygen.waves;
+        let size = if waves {
+            shared.wave_size as usize
+        } else {
+            threads.len().max(1)
+        };
         for wave in threads.chunks_mut(size) {
             if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
                 return r;
             }
-            let ws = Some(shared.wave_size);
-            run_lanes(shared, wave, ws, true, std::ptr::null_mut(), &mut r, linear);
+            let ws = waves.then_some(shared.wave_size);
+            run_lanes(
+                shared,
+                wave,
+                ws,
+                true,
+                reorder,
+                std::ptr::null_mut(),
+                &mut r,
+                linear,
+            );
         }
         return r;
     }
@@ -520,7 +551,7 @@ pub(crate) fn run_group(shared: &Shared, group: [u32; 3]) -> TileResult {
             })
             .collect();
         let ws = entry.waves.then_some(shared.wave_size);
-        run_lanes(shared, &mut lanes, ws, false, gs, &mut r, linear);
+        run_lanes(shared, &mut lanes, ws, false, false, gs, &mut r, linear);
         return r;
     }
     for ids in &mut threads {
@@ -619,6 +650,7 @@ pub fn dispatch(
         wave_size,
         visitor_traversal: opts.visitor_traversal,
         heatmap: opts.heatmap,
+        reorder: opts.reorder && pipeline.raygen.reorders,
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings
             .counters
@@ -753,6 +785,7 @@ pub fn dispatch(
         invalid_rays: result.invalid_rays,
         invalid_flag_rays: result.invalid_flags,
         opaque_rays: result.opaque_rays,
+        reorders: result.reorders,
         time: start.elapsed(),
         prints,
         heat,

@@ -1,5 +1,6 @@
 //! Threads that meet each other: the threads of a compute group that synchronise at barriers,
-//! and the lanes of a wave that meet at wave intrinsics, run as coroutines on one worker.
+//! the lanes of a wave that meet at wave intrinsics, and the ray-generation threads of a tile
+//! that are sorted at `dx::MaybeReorderThread`, run as coroutines on one worker.
 
 use crate::dispatch::{run_thread, Shared, ThreadState, TileResult};
 use crate::wave::{Request, WaveExchange};
@@ -14,6 +15,8 @@ pub(crate) enum Wait {
     Barrier,
     /// At a wave intrinsic; its request is in the thread's lane of the [`WaveExchange`].
     Wave,
+    /// At `dx::MaybeReorderThread`; its sort key is in the thread's [`GroupLink::reorder`].
+    Reorder,
 }
 
 /// A coroutine thread's part in its group's and wave's synchronisation (see [`run_lanes`]).
@@ -24,6 +27,8 @@ pub(crate) struct GroupLink<'a> {
     pub(crate) aborted: &'a Cell<bool>,
     /// The thread's lane and its wave's exchange, when the entry uses wave intrinsics.
     pub(crate) lane: Option<(u32, &'a WaveExchange)>,
+    /// The thread's sort key at a reorder point, when the threads reorder.
+    pub(crate) reorder: Option<&'a Cell<u128>>,
 }
 
 /// Stack of one compute thread running as a coroutine: shaders keep their locals on it and
@@ -47,6 +52,7 @@ enum State {
     Runnable,
     AtBarrier,
     AtWave,
+    AtReorder,
     Done,
 }
 
@@ -59,11 +65,18 @@ enum State {
 /// not all reach the barrier (one returned while others wait) is stopped with an error, as is
 /// a group in which a thread faults: the waiting threads then return at once, and every
 /// coroutine is run to its end before this function returns.
+///
+/// With `reorder`, a thread that reaches `dx::MaybeReorderThread` waits there; once every
+/// thread that has not returned waits there, they go on one after another in the order of
+/// their sort keys (ties in their order before), and the threads keep that order from then
+/// on: the threads that continue into the same shader run back to back.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn run_lanes(
     shared: &Shared,
     threads: &mut [LaneThread],
     wave_size: Option<u32>,
     big_stacks: bool,
+    reorder: bool,
     gs: *mut u8,
     r: &mut TileResult,
     linear: impl Fn([u32; 3]) -> u64,
@@ -88,6 +101,9 @@ pub(crate) fn run_lanes(
         .map(|t| t.ids.map_or(t.index, |i| i.group_thread_id))
         .collect();
     let indices: Vec<[u32; 3]> = threads.iter().map(|t| t.index).collect();
+    let keys: Vec<Cell<u128>> = (0..if reorder { threads.len() } else { 0 })
+        .map(|_| Cell::new(0))
+        .collect();
     let mut coroutines: Vec<Thread> = Vec::with_capacity(threads.len());
     for (n, t) in threads.iter_mut().enumerate() {
         let stack = match cache.with(|s| s.borrow_mut().pop()) {
@@ -107,15 +123,17 @@ pub(crate) fn run_lanes(
         };
         let aborted = &aborted;
         let lane = waves.get(n / w).map(|x| ((n % w) as u32, x));
+        let key = keys.get(n);
         let body = move |y: &Yielder<(), Wait>, ()| {
             let link = GroupLink {
                 yielder: y,
                 aborted,
                 lane,
+                reorder: key,
             };
             run_thread(shared, t.index, t.ids.as_mut(), gs, Some(&link))
         };
-        // SAFETY: the body borrows `shared`, `t`, `waves` and `aborted`, which outlive every
+        // SAFETY: the body borrows `shared`, `t`, `waves`, `keys` and `aborted`, which outlive every
         // coroutine: each is run to completion below and dropped before this function returns.
         coroutines.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
     }
@@ -123,14 +141,17 @@ pub(crate) fn run_lanes(
     let mut results: Vec<Option<(u32, ThreadState)>> = (0..count).map(|_| None).collect();
     let mut state = vec![State::Runnable; count];
     let mut diverged: Option<(usize, String)> = None;
+    // The order threads are resumed in: launch order until a reorder point sorts it.
+    let mut order: Vec<usize> = (0..count).collect();
     loop {
-        for i in 0..count {
+        for &i in &order {
             if state[i] != State::Runnable {
                 continue;
             }
             state[i] = match coroutines[i].resume(()) {
                 CoroutineResult::Yield(Wait::Barrier) => State::AtBarrier,
                 CoroutineResult::Yield(Wait::Wave) => State::AtWave,
+                CoroutineResult::Yield(Wait::Reorder) => State::AtReorder,
                 CoroutineResult::Return((status, t)) => {
                     if status != 0 && status != Fault::GroupAborted as u32 {
                         aborted.set(true);
@@ -145,7 +166,7 @@ pub(crate) fn run_lanes(
             let mut any = false;
             for s in state
                 .iter_mut()
-                .filter(|s| matches!(s, State::AtBarrier | State::AtWave))
+                .filter(|s| matches!(s, State::AtBarrier | State::AtWave | State::AtReorder))
             {
                 *s = State::Runnable;
                 any = true;
@@ -179,6 +200,19 @@ pub(crate) fn run_lanes(
             progressed = true;
         }
         if progressed {
+            continue;
+        }
+        // Every thread still running waits at a reorder point: sort them by key (stable, so
+        // equal keys keep their order) and let them go on in that order.
+        if state.contains(&State::AtReorder)
+            && state
+                .iter()
+                .all(|s| matches!(s, State::AtReorder | State::Done))
+        {
+            order.sort_by_key(|&i| (state[i] != State::AtReorder, keys[i].get()));
+            for s in state.iter_mut().filter(|s| **s == State::AtReorder) {
+                *s = State::Runnable;
+            }
             continue;
         }
         let waiting: Vec<usize> = (0..count)
@@ -220,6 +254,15 @@ pub(crate) fn run_lanes(
             Some((s, t)) => r.thread(linear(d), d, s, t),
             None => {}
         }
+    }
+}
+
+/// Suspends a ray-generation thread at `dx::MaybeReorderThread` with its sort key, until the
+/// threads of its tile go on sorted.
+pub(crate) fn wait_at_reorder(link: &GroupLink, key: u128) {
+    if let Some(k) = link.reorder {
+        k.set(key);
+        link.yielder.suspend(Wait::Reorder);
     }
 }
 

@@ -73,6 +73,7 @@ pub(crate) static HOST: HostTable = HostTable {
     accept_hit_and_end_search: host_accept_hit_and_end_search,
     call_shader: host_call_shader,
     ray_query: host_ray_query,
+    hit_object: crate::hit_object::host_hit_object,
     sample_layers: host_sample_layers,
     barrier: host_barrier,
     printf: host_printf,

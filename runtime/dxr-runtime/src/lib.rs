@@ -15,6 +15,7 @@
 
 mod dispatch;
 mod group;
+mod hit_object;
 mod host;
 mod ray_query;
 mod resources;

@@ -17,14 +17,41 @@ use dxr_scene::RayInput;
 const MAX_QUERIES: usize = 1 << 16;
 
 #[derive(Clone, Copy, Debug)]
-struct Hit {
-    t: f32,
-    instance: u32,
-    geometry: u32,
-    primitive: u32,
+pub(crate) struct Hit {
+    pub(crate) t: f32,
+    pub(crate) instance: u32,
+    pub(crate) geometry: u32,
+    pub(crate) primitive: u32,
     /// `(barycentrics, front face)` for triangles.
-    triangle: Option<([f32; 2], bool)>,
+    pub(crate) triangle: Option<([f32; 2], bool)>,
     opaque: bool,
+}
+
+/// What `dx::HitObject::FromRayQuery` reads of a query: its acceleration structure's slot,
+/// its flags, its ray and its committed hit (`None`: nothing committed).
+pub(crate) struct Committed {
+    pub(crate) accel: u32,
+    pub(crate) flags: u32,
+    pub(crate) ray: RayInput,
+    pub(crate) hit: Option<Hit>,
+}
+
+/// The committed state of query `handle` (see [`Committed`]).
+pub(crate) fn committed(inv: &Inv, handle: u32) -> R<Committed> {
+    let thread = inv.thread.borrow();
+    let q = thread
+        .queries
+        .get(handle as usize)
+        .ok_or_else(|| format!("RayQuery handle {handle} does not name a query"))?;
+    let tr = q.traced.as_ref().ok_or_else(|| {
+        "dx::HitObject::FromRayQuery on a RayQuery before its TraceRayInline() (DXR leaves this undefined)".to_string()
+    })?;
+    Ok(Committed {
+        accel: tr.accel,
+        flags: tr.flags,
+        ray: tr.ray,
+        hit: tr.committed,
+    })
 }
 
 /// One query's state.

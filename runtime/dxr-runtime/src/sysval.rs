@@ -113,6 +113,13 @@ pub(crate) fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Opt
         | I::AcceptHitAndEndSearch
         | I::CallShader
         | I::RayQuery
+        | I::HitObject
+        | I::HitObjectTraceRay
+        | I::HitObjectInvoke
+        | I::HitObjectFromRayQuery
+        | I::HitObjectMakeMiss
+        | I::HitObjectMakeNop
+        | I::MaybeReorderThread
         | I::Printf
         | I::Groupshared
         | I::GroupMemoryBarrier

@@ -23,6 +23,8 @@ pub(crate) struct HitInfo {
     pub(crate) kind: u32,
     pub(crate) hit_group: u32,
     pub(crate) attrs: [u32; 8],
+    /// Bytes of `attrs` committed (8 for a triangle's barycentrics).
+    pub(crate) attr_size: u32,
 }
 
 impl HitInfo {
@@ -36,6 +38,7 @@ impl HitInfo {
             kind: 0,
             hit_group,
             attrs: [0; 8],
+            attr_size: 0,
         }
     }
 
@@ -50,6 +53,7 @@ impl HitInfo {
         };
         self.attrs[0] = barycentrics[0].to_bits();
         self.attrs[1] = barycentrics[1].to_bits();
+        self.attr_size = 8;
         self
     }
 }
@@ -413,17 +417,74 @@ pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
     args: &TraceRayArgs,
     payload: *mut u8,
 ) -> u32 {
+    match traverse_as::<TRACED, COUNTED>(ctx, inv, args, payload, Intrinsic::TraceRay) {
+        Ok(t) => shade_as::<TRACED>(inv, args, payload, &t),
+        Err(s) => s,
+    }
+}
+
+/// What a TraceRay's traversal (with its any-hit and intersection shaders) committed, for
+/// the closest-hit or miss shader that follows, or for a hit object.
+pub(crate) struct Traversal<'a> {
+    pub(crate) committed: Option<HitInfo>,
+    pub(crate) tlas: Option<&'a Tlas>,
+    pub(crate) ray: RayInput,
+    /// The recursion level of the ray (1: traced by ray generation).
+    pub(crate) depth: u32,
+}
+
+/// Fails when a TraceRay (or a hit object's TraceRay or Invoke) from `ctx` would exceed the
+/// pipeline's recursion limit.
+pub(crate) fn check_depth(ctx: &InvocationCtx, inv: &Inv, caller: Intrinsic) -> Result<(), u32> {
+    let max = inv.shared.pipeline.max_recursion_depth;
+    if ctx.depth < max {
+        return Ok(());
+    }
+    Err(inv.fail(format!(
+        "{} from {} shader `{}` at recursion depth {} exceeds the pipeline's MaxTraceRecursionDepth of {max} (device removed)",
+        caller.name(),
+        stage_of(ctx),
+        inv.shader,
+        ctx.depth,
+    )))
+}
+
+/// The traversal of a TraceRay, as [`trace_ray`] picks its instance.
+pub(crate) fn traverse<'a>(
+    ctx: &InvocationCtx,
+    inv: &Inv<'a>,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+    caller: Intrinsic,
+) -> Result<Traversal<'a>, u32> {
+    if inv.traced() {
+        traverse_as::<true, true>(ctx, inv, args, payload, caller)
+    } else if inv.shared.heatmap {
+        traverse_as::<false, true>(ctx, inv, args, payload, caller)
+    } else {
+        traverse_as::<false, false>(ctx, inv, args, payload, caller)
+    }
+}
+
+/// Runs the closest-hit or miss shader of a traversal, as [`trace_ray`] picks its instance.
+pub(crate) fn shade(inv: &Inv, args: &TraceRayArgs, payload: *mut u8, t: &Traversal) -> u32 {
+    if inv.traced() {
+        shade_as::<true>(inv, args, payload, t)
+    } else {
+        shade_as::<false>(inv, args, payload, t)
+    }
+}
+
+fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
+    ctx: &InvocationCtx,
+    inv: &Inv<'a>,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+    caller: Intrinsic,
+) -> Result<Traversal<'a>, u32> {
     let shared = inv.shared;
     let pipeline = shared.pipeline;
-    if ctx.depth >= pipeline.max_recursion_depth {
-        return inv.fail(format!(
-            "TraceRay from {} shader `{}` at recursion depth {} exceeds the pipeline's MaxTraceRecursionDepth of {} (device removed)",
-            stage_of(ctx),
-            inv.shader,
-            ctx.depth,
-            pipeline.max_recursion_depth
-        ));
-    }
+    check_depth(ctx, inv, caller)?;
     let ray = RayInput {
         origin: args.ray.origin,
         direction: args.ray.direction,
@@ -461,7 +522,8 @@ pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
         inv.trace_line(
             depth - 1,
             format!(
-                "TraceRay from {} `{}` (depth {depth}): origin {} direction {} t [{}, {}] flags {flags:#x} mask {:#04x} hit groups {} + {}×geometry + instance, miss {}",
+                "{} from {} `{}` (depth {depth}): origin {} direction {} t [{}, {}] flags {flags:#x} mask {:#04x} hit groups {} + {}×geometry + instance, miss {}",
+                caller.name(),
                 stage_of(ctx),
                 inv.shader,
                 v(ray.origin),
@@ -677,7 +739,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
             tlas.traverse(&ray, args.instance_mask, skip_tri, skip_box, &mut visit);
         }
         if let Some(f) = fault {
-            return f;
+            return Err(f);
         }
         committed = st.committed;
     }
@@ -697,6 +759,25 @@ pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
             flags,
         });
     }
+    Ok(Traversal {
+        committed,
+        tlas: accel.map(|a| &a.tlas),
+        ray,
+        depth,
+    })
+}
+
+/// The closest-hit shader of the committed hit (unless SKIP_CLOSEST_HIT_SHADER), or the
+/// miss shader, on the payload.
+fn shade_as<const TRACED: bool>(
+    inv: &Inv,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+    t: &Traversal,
+) -> u32 {
+    let traced = TRACED;
+    let pipeline = inv.shared.pipeline;
+    let (committed, ray, depth, flags) = (t.committed, t.ray, t.depth, args.ray_flags);
     let state = RayState { ray, flags };
     let (entry, stage, record) = match committed {
         Some(h) => {
@@ -765,7 +846,7 @@ pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
         index: inv.index,
         ray: inv.ray,
         hit: inv.hit,
-        tlas: accel.map(|a| &a.tlas),
+        tlas: t.tlas,
         trace: std::ptr::null_mut(),
         shader: inv.shader,
         callable_depth: inv.callable_depth,
@@ -870,6 +951,7 @@ host_fns! {
         let src = unsafe { std::slice::from_raw_parts(attrs as *const u32, n) };
         hit.attrs = [0; 8];
         hit.attrs[..n].copy_from_slice(src);
+        hit.attr_size = (n * 4) as u32;
         let inv_t = Inv {
             group: std::ptr::null(),
                 shared: inv.shared,

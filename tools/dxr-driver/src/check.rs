@@ -59,6 +59,7 @@ impl CheckOptions {
                     .collect(),
                 library,
                 sixteen_bit_types: self.sixteen_bit_types,
+                shader_model: minor("lib_6_").or(minor("cs_6_")).map(|m| (6, m)),
                 ..Default::default()
             },
             warning,

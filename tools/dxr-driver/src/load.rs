@@ -392,6 +392,7 @@ pub fn compile_run_for(
         // A run launches `[numthreads]` functions with or without `[shader("compute")]`.
         library: false,
         sixteen_bit_types: false,
+        shader_model: None,
         math,
         backend,
     };

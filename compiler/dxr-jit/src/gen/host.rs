@@ -64,8 +64,12 @@ impl Gen<'_, '_> {
         let sig = self.host_sigs[&h];
         let mut all = vec![self.ctx];
         all.extend_from_slice(args);
-        // TraceRay, CallShader and ReportHit run other shaders of this thread.
-        let runs_shaders = matches!(h, HostFn::TraceRay | HostFn::CallShader | HostFn::ReportHit);
+        // TraceRay, CallShader, ReportHit and hit objects (TraceRay, Invoke) run other
+        // shaders of this thread.
+        let runs_shaders = matches!(
+            h,
+            HostFn::TraceRay | HostFn::CallShader | HostFn::ReportHit | HostFn::HitObject
+        );
         if runs_shaders {
             self.store_budget();
         }

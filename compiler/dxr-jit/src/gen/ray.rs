@@ -94,4 +94,56 @@ impl Gen<'_, '_> {
         }
         Ok(())
     }
+
+    /// A hit object operation: the accelerator slot, the 32-bit arguments and the ray's 8
+    /// words go in a buffer; the object, the payload or attributes by pointer; one result word.
+    pub(super) fn hit_object(&mut self, h: &ir::HitObjectCall) -> R<()> {
+        let ss = self.slot(4 * 16);
+        let buf = self.b.ins().stack_addr(PTR, ss, 0);
+        let mut off = 0;
+        if let Some(g) = h.accel {
+            let ir::GlobalKind::Resource { slot, .. } = self.m.global(g).kind else {
+                return invariant("HitObject::TraceRay on a non-resource");
+            };
+            let s = self.slot_value(slot);
+            self.b.ins().store(flags(), s, buf, 0);
+            off = 4;
+        }
+        for a in &h.args {
+            let v = self.expr(*a)?;
+            self.b.ins().store(flags(), v, buf, off);
+            off += 4;
+        }
+        if let Some(r) = &h.ray {
+            let (ra, ro, _, _) = self.address(r)?;
+            self.copy_bytes(buf, off, ra, ro, 32);
+        }
+        let hit = match &h.hit {
+            Some(p) => {
+                let (a, o, _, _) = self.address(p)?;
+                self.b.ins().iadd_imm_s(a, o as i64)
+            }
+            None => self.b.ins().iconst(PTR, 0),
+        };
+        let (data, size, id) = match &h.data {
+            Some((p, s)) => {
+                let (a, o, _, _) = self.address(p)?;
+                let ptr = self.b.ins().iadd_imm_s(a, o as i64);
+                let size = self.iconst(self.m.size_of(&Type::Struct(*s)) as i64);
+                let id = self.iconst(self.m.layout_id(*s) as i64);
+                (ptr, size, id)
+            }
+            None => (self.b.ins().iconst(PTR, 0), self.iconst(0), self.iconst(0)),
+        };
+        let os = self.slot(4);
+        let out = self.b.ins().stack_addr(PTR, os, 0);
+        let opv = self.iconst(h.op as i64);
+        self.host_call(HostFn::HitObject, &[opv, hit, buf, data, size, id, out])?;
+        if let Some(l) = h.result {
+            let ty = self.f.locals[l.0 as usize].ty.clone();
+            let v = self.load_value(&ty, out, 0)?;
+            self.write(&ir::Place::root(ir::PlaceRoot::Local(l)), v)?;
+        }
+        Ok(())
+    }
 }

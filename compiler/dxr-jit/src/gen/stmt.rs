@@ -264,6 +264,7 @@ impl Gen<'_, '_> {
                 ray,
                 result,
             } => self.ray_query(*handle, *op, args, *accel, ray.as_ref(), *result),
+            ir::Stmt::HitObject(h) => self.hit_object(h),
             ir::Stmt::RawStore(g, addr, value) => {
                 let vt = self.f.expr(*value).ty.clone();
                 let a = self.expr(*addr)?;

@@ -1,6 +1,7 @@
 //! Calls: DXR intrinsics (from the `dxr-abi` table), math intrinsics and user functions.
 
 mod atomics;
+mod hit_object;
 mod math;
 mod printf;
 mod ray;
@@ -176,6 +177,9 @@ impl Sema<'_> {
                 return Val::Poison;
             }
         };
+        if let Some(ser) = self.ser_name(&name.name).filter(|n| *n != "HitObject") {
+            return self.ser_call(cx, ser, name, args, span);
+        }
         // A user function named like an intrinsic (`refract` with five parameters) overloads
         // it: it is called when it takes this many arguments.
         let user_fits = self.lookup_functions(&name.name).is_some_and(|ids| {
@@ -367,6 +371,11 @@ impl Sema<'_> {
         let recv = self.expr(cx, base);
         if let Val::Place(_, Type::RayQuery(_)) | Val::Value(_, Type::RayQuery(_)) = &recv {
             return self.ray_query_method(cx, recv, m, args, span);
+        }
+        if let Val::Place(p, Type::Struct(s)) = &recv {
+            if Some(*s) == self.hit_object {
+                return self.hit_object_method(cx, p.clone(), m, args, span);
+            }
         }
         let (place, sid) = match recv {
             Val::Place(p, Type::Struct(sid)) => (p, sid),

@@ -92,6 +92,15 @@ impl Sema<'_> {
             | I::QuadAny
             | I::QuadAll => self.wave_intrinsic(cx, intrinsic, name, args, span),
             I::TraceRay => self.trace_ray(cx, name, args, span),
+            I::HitObjectTraceRay
+            | I::HitObjectInvoke
+            | I::HitObjectFromRayQuery
+            | I::HitObjectMakeMiss
+            | I::HitObjectMakeNop
+            | I::MaybeReorderThread => {
+                let ser = info.name.strip_prefix("dx::").unwrap_or(info.name);
+                self.ser_call(cx, ser, name, args, span)
+            }
             I::Printf => self.printf(cx, name, args, span),
             I::GroupMemoryBarrier
             | I::GroupMemoryBarrierWithGroupSync
@@ -199,8 +208,8 @@ impl Sema<'_> {
                 );
                 Val::Void
             }
-            // Not functions: a type and a storage class.
-            I::RayQuery | I::Groupshared => {
+            // Not functions: types and a storage class.
+            I::RayQuery | I::Groupshared | I::HitObject => {
                 for a in args {
                     let _ = self.expr(cx, a);
                 }
@@ -224,11 +233,63 @@ impl Sema<'_> {
         args: &[ast::Expr],
         span: Span,
     ) -> Val {
+        match self.trace_ray_operands(cx, name, args, span) {
+            Some(t) => {
+                cx.emit(ir::Stmt::TraceRay(Box::new(t)), span);
+                Val::Void
+            }
+            None => Val::Poison,
+        }
+    }
+
+    /// The payload of a TraceRay or an Invoke: a writable variable of a user struct.
+    pub(super) fn payload_arg(
+        &mut self,
+        cx: &mut FnCx,
+        a: &ast::Expr,
+        what: &str,
+    ) -> Option<(ir::Place, ir::StructId)> {
+        match self.expr(cx, a) {
+            Val::Place(p, Type::Struct(s))
+                if (s.0 as usize) >= crate::BUILTIN_STRUCTS.len() && Some(s) != self.hit_object =>
+            {
+                if self.forbid_hit_object(&Type::Struct(s), "in a payload", a.span) {
+                    return None;
+                }
+                if self.writable(&p, a.span) {
+                    Some((p, s))
+                } else {
+                    None
+                }
+            }
+            Val::Poison => None,
+            _ => {
+                self.error(
+                    Diagnostic::error(
+                        "E0235",
+                        a.span,
+                        format!("{what} must be a variable of a user-defined struct type"),
+                    )
+                    .with_label("not a payload struct variable"),
+                );
+                None
+            }
+        }
+    }
+
+    /// The operands of `TraceRay` (and `dx::HitObject::TraceRay`), checked.
+    pub(super) fn trace_ray_operands(
+        &mut self,
+        cx: &mut FnCx,
+        name: &ast::Ident,
+        args: &[ast::Expr],
+        span: Span,
+    ) -> Option<ir::TraceRay> {
         if !self.arity(name, args, 8, span) {
             for a in args {
                 let _ = self.expr(cx, a);
             }
-            return Val::Poison;
+            return None;
         }
         let accel = match self.expr(cx, &args[0]) {
             // A binding, or one held in memory (a local, a field, a function's result).
@@ -274,33 +335,13 @@ impl Sema<'_> {
                 None
             }
         };
-        let payload = match self.expr(cx, &args[7]) {
-            Val::Place(p, Type::Struct(s)) if (s.0 as usize) >= crate::BUILTIN_STRUCTS.len() => {
-                if self.writable(&p, args[7].span) {
-                    Some((p, s))
-                } else {
-                    None
-                }
-            }
-            Val::Poison => None,
-            _ => {
-                self.error(
-                    Diagnostic::error(
-                        "E0235",
-                        args[7].span,
-                        "the payload of `TraceRay` must be a variable of a user-defined struct type",
-                    )
-                    .with_label("not a payload struct variable"),
-                );
-                None
-            }
-        };
+        let payload = self.payload_arg(cx, &args[7], "the payload of `TraceRay`");
         let (Some(accel), Some(ray), Some((payload, payload_type))) = (accel, ray, payload) else {
-            return Val::Poison;
+            return None;
         };
         let [Some(flags), Some(mask), Some(contribution), Some(multiplier), Some(miss)] = uints[..]
         else {
-            return Val::Poison;
+            return None;
         };
         if let Some(v) = const_u32(cx, flags) {
             if let Some(why) = dxr_abi::ray_flags::invalid_combination(v) {
@@ -314,21 +355,17 @@ impl Sema<'_> {
                 );
             }
         }
-        cx.emit(
-            ir::Stmt::TraceRay(Box::new(ir::TraceRay {
-                accel,
-                flags,
-                mask,
-                contribution,
-                multiplier,
-                miss,
-                ray,
-                payload,
-                payload_type,
-            })),
-            span,
-        );
-        Val::Void
+        Some(ir::TraceRay {
+            accel,
+            flags,
+            mask,
+            contribution,
+            multiplier,
+            miss,
+            ray,
+            payload,
+            payload_type,
+        })
     }
 
     pub(super) fn ray_query_method(

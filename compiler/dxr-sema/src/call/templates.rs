@@ -23,6 +23,11 @@ impl Sema<'_> {
         span: Span,
     ) -> Val {
         let recv = self.expr(cx, base);
+        if let Val::Place(p, Type::Struct(s)) = &recv {
+            if Some(*s) == self.hit_object {
+                return self.hit_object_get_attributes_of(cx, p.clone(), m, targs, args, span);
+            }
+        }
         // A member function template, with explicit arguments: `s.Get<float>()`.
         if let Val::Place(place, Type::Struct(sid)) = &recv {
             let found = self.method_templates.get(sid).and_then(|ts| {

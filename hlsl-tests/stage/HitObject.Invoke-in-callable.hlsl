@@ -1,0 +1,17 @@
+//@ test: check
+// Generated from spec/stages.md: `dx::HitObject::Invoke` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    dx::HitObject ih;
+//  ^^^^^^^^^^^^^ error[E0400]: `dx::HitObject` is not available in callable: Entry → dx::HitObject
+//  = `dx::HitObject` is available in: raygeneration, closesthit, miss
+    dx::HitObject::Invoke(ih, q);
+//  ^^^^^^^^^^^^^^^^^^^^^ error[E0400]: `dx::HitObject::Invoke` is not available in callable: Entry → dx::HitObject::Invoke
+//  = `dx::HitObject::Invoke` is available in: raygeneration, closesthit, miss
+}

@@ -1,0 +1,15 @@
+//@ test: check
+// Generated from spec/stages.md: `dx::HitObject::MakeMiss` is not available in intersection shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("intersection")]
+void Entry() {
+    P q = (P)0;
+    RayDesc mr = (RayDesc)0;
+    dx::HitObject::MakeMiss(0, 0, mr);
+//  ^^^^^^^^^^^^^^^^^^^^^^^ error[E0400]: `dx::HitObject::MakeMiss` is not available in intersection: Entry → dx::HitObject::MakeMiss
+//  = `dx::HitObject::MakeMiss` is available in: raygeneration, closesthit, miss
+}

@@ -1,0 +1,14 @@
+//@ test: check
+// Generated from spec/stages.md: `dx::MaybeReorderThread` is not available in callable shaders.
+RaytracingAccelerationStructure scene;
+groupshared uint gs;
+struct P { float4 c; };
+struct A { float2 b; };
+
+[shader("callable")]
+void Entry(inout P p) {
+    P q = (P)0;
+    dx::MaybeReorderThread(0, 0);
+//  ^^^^^^^^^^^^^^^^^^^^^^ error[E0400]: `dx::MaybeReorderThread` is not available in callable: Entry → dx::MaybeReorderThread
+//  = `dx::MaybeReorderThread` is available in: raygeneration
+}
