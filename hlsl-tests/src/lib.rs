@@ -110,6 +110,12 @@ pub struct TestFile {
     /// `//@ expect-heat: KIND x y = N` (or `> N`): a heatmap value at a pixel (`KIND` as for
     /// `--heatmap`); any such line renders with the per-thread counts on.
     pub heat: Vec<HeatCheck>,
+    /// `//@ expect-reorders: N`: how many `dx::MaybeReorderThread` calls sorted their thread.
+    pub reorders: Option<u64>,
+    /// `//@ reorder-visible: yes`: the case shows the order threads ran in (an atomic counter), so
+    /// its run without reordering differs on purpose; otherwise a run that reorders must equal
+    /// the same run without reordering bit for bit.
+    pub reorder_visible: bool,
 }
 
 /// A heatmap expectation (see [`TestFile::heat`]).
@@ -168,6 +174,8 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut counters = Vec::new();
     let mut wave_size = None;
     let mut opaque_rays = None;
+    let mut reorders = None;
+    let mut reorder_visible = false;
     let mut heat = Vec::new();
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
@@ -317,6 +325,14 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                             .map_err(|_| format!("line {n}: expect-opaque-rays: N"))?,
                     )
                 }
+                "expect-reorders" => {
+                    reorders = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: expect-reorders: N"))?,
+                    )
+                }
+                "reorder-visible" => reorder_visible = true,
                 "expect-heat" => {
                     let bad = || format!("line {n}: expect-heat: KIND x y = N (or > N)");
                     let words: Vec<&str> = value.split_whitespace().collect();
@@ -428,6 +444,8 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         wave_size,
         opaque_rays,
         heat,
+        reorders,
+        reorder_visible,
     })
 }
 
@@ -536,6 +554,22 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
     // every TraceRay on the general visitor, so the opaque-triangle path is checked too.
     if run.spec.math.as_deref() == Some("fast") {
         return problems;
+    }
+    // Reordering changes the order threads run in, never what they compute.
+    let reordered = result.as_ref().is_ok_and(|r| r.stats.reorders > 0);
+    if reordered && !t.reorder_visible {
+        let plain = dxr_driver::render(
+            &run,
+            &dxr_driver::RenderOptions {
+                no_reorder: true,
+                ..opts.clone()
+            },
+        );
+        problems.extend(
+            compare_runs(&result, &plain)
+                .into_iter()
+                .map(|p| format!("with and without reordering: {p}")),
+        );
     }
     let interpreted = dxr_driver::render(
         &run,
@@ -717,6 +751,14 @@ fn check_render(
                     c.value
                 ));
             }
+        }
+    }
+    if let Some(want) = t.reorders {
+        if r.stats.reorders != want {
+            problems.push(format!(
+                "{} MaybeReorderThread calls reordered, expected {want}",
+                r.stats.reorders
+            ));
         }
     }
     if let Some(want) = t.opaque_rays {

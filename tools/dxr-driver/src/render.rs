@@ -44,6 +44,9 @@ pub struct RenderOptions {
     pub memory_limit: Option<u64>,
     /// `--traversal visitor`: see [`dxr_runtime::DispatchOptions::visitor_traversal`].
     pub visitor_traversal: bool,
+    /// `--no-reorder`: `dx::MaybeReorderThread` does nothing (see
+    /// [`dxr_runtime::DispatchOptions::reorder`]); the results are the same.
+    pub no_reorder: bool,
     /// `--heatmap KIND`: count what each thread's rays did and return that as
     /// [`Rendered::heatmap`].
     pub heatmap: Option<crate::HeatmapKind>,
@@ -434,6 +437,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                 .wave_size
                 .unwrap_or(DispatchOptions::default().wave_size),
             visitor_traversal: opts.visitor_traversal,
+            reorder: !opts.no_reorder,
             heatmap: opts.heatmap.is_some(),
             shard: opts.shard,
             ..Default::default()

@@ -377,6 +377,11 @@ struct RenderArgs {
     /// same results, slower; a second opinion on the fast path).
     #[arg(long, value_name = "PATH", value_parser = ["auto", "visitor"], default_value = "auto")]
     traversal: String,
+    /// Make `dx::MaybeReorderThread` do nothing (by default it sorts the ray-generation threads
+    /// of each tile that reach it, so the shaders they go on to run run back to back): the
+    /// same results; for measuring what reordering gains.
+    #[arg(long)]
+    no_reorder: bool,
     /// Memory the run may allocate for its texture and buffers, as bytes or with a K, M or G
     /// suffix (default: half the physical memory); larger requests are an error naming them.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -468,6 +473,7 @@ fn render(a: RenderArgs) -> i32 {
         math,
         backend,
         traversal,
+        no_reorder,
         memory_limit,
         heatmap,
         trace_image,
@@ -523,6 +529,7 @@ fn render(a: RenderArgs) -> i32 {
             backend: dxr_driver::Backend::from_name(&backend).unwrap_or_default(),
             memory_limit,
             visitor_traversal: traversal == "visitor",
+            no_reorder,
             heatmap: heatmap
                 .as_deref()
                 .and_then(dxr_driver::HeatmapKind::from_name),
@@ -768,6 +775,12 @@ fn render(a: RenderArgs) -> i32 {
                 "traversal: {} of {} rays on the opaque-triangle path (no candidate visitor)",
                 r.stats.opaque_rays, r.stats.rays
             );
+            if r.stats.reorders > 0 {
+                eprintln!(
+                    "reordering: {} MaybeReorderThread calls sorted their thread",
+                    r.stats.reorders
+                );
+            }
         }
         Ok(())
     })();

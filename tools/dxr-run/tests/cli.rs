@@ -1359,3 +1359,40 @@ fn traversal_visitor_renders_the_same_image_and_timings_count_the_paths() {
     let (code, _, err) = dxr_run(&["render", "samples/pinhole", "--traversal", "fast"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// `check -T` knows shader model 6.9: SER code checks clean with `lib_6_9` (and with no
+/// target), and an older target gets one error naming the model it needs; before 6.9 the
+/// name `HitObject` is free for a file's own struct, as in DXC.
+#[test]
+fn check_names_the_shader_model_ser_needs() {
+    let ser = temp("ser-sm.hlsl");
+    std::fs::write(
+        &ser,
+        "[shader(\"raygeneration\")]\nvoid RG() {\n    dx::HitObject h = dx::HitObject::MakeNop();\n    dx::MaybeReorderThread(h);\n}\n",
+    )
+    .unwrap();
+    let ser = ser.to_str().unwrap();
+    for ok in [&["check", "-T", "lib_6_9", ser][..], &["check", ser]] {
+        let (code, _, err) = dxr_run(ok);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) = dxr_run(&["check", "-T", "lib_6_8", ser]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains(
+            "`dx::HitObject` needs shader model 6.9 (`-T lib_6_9`); the target is shader model 6.8"
+        ),
+        "{err}"
+    );
+    assert_eq!(err.matches("error[E0258]").count(), 1, "{err}");
+    let own = temp("own-hitobject.hlsl");
+    std::fs::write(
+        &own,
+        "struct HitObject { uint v; };\nRWStructuredBuffer<uint> Out;\n[shader(\"raygeneration\")]\nvoid RG() { HitObject h = { 3 }; Out[0] = h.v; }\n",
+    )
+    .unwrap();
+    for target in ["lib_6_8", "lib_6_9"] {
+        let (code, _, err) = dxr_run(&["check", "-T", target, own.to_str().unwrap()]);
+        assert_eq!(code, 0, "{target}: {err}");
+    }
+}

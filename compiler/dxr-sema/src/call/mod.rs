@@ -318,6 +318,23 @@ impl Sema<'_> {
             }
             return Val::Poison;
         }
+        if name.name == "MaybeReorderThread" || name.name.starts_with("HitObject::") {
+            // SER's names live in namespace `dx` (bare `HitObject` only where it is free).
+            for a in args {
+                let _ = self.expr(cx, a);
+            }
+            self.error(
+                Diagnostic::error(
+                    "E0200",
+                    name.span,
+                    format!("cannot find `{}` in this scope", name.name),
+                )
+                .with_label("not declared")
+                .with_suggestion(Some(format!("dx::{}", name.name)))
+                .with_note("shader execution reordering is in namespace `dx`: write `dx::` before it, or `using namespace dx;`"),
+            );
+            return Val::Poison;
+        }
         let mut visible: Vec<String> = INTRINSICS.iter().map(|i| i.name.to_string()).collect();
         visible.extend(math_intrinsics().map(str::to_string));
         self.unknown_name(name, visible);
