@@ -5,6 +5,11 @@
 // run file gives again), and Russian roulette after a few bounces. The path loop runs in ray
 // generation, so TraceRay never nests (MaxTraceRecursionDepth 1); random numbers are a PCG hash
 // of pixel and sample, so the image is the same at any thread count.
+//
+// With USE_SER (ser.toml), each bounce is traced with shader execution reordering (DXR 1.2):
+// dx::HitObject::TraceRay, then dx::MaybeReorderThread by the hit's material, then
+// dx::HitObject::Invoke, so the threads that go on into the same material run together. The
+// image is the same bytes as without.
 
 RWTexture2D<float4> outTex;
 RaytracingAccelerationStructure scene;
@@ -37,6 +42,9 @@ cbuffer Params {
 static const uint DIFFUSE = 0, GLASS = 1, EMISSIVE = 2;   // callable shader indices
 static const float IOR = 1.5;
 static const float EPS = 1e-4;
+#ifdef USE_SER
+static const uint MATERIAL_BITS = 4;  // the scene has fewer than 16 materials
+#endif
 
 struct HitPayload {
     float t;              // < 0: the ray escaped
@@ -110,7 +118,16 @@ void Camera() {
         bool countEmission = true;
         for (uint bounce = 0; bounce < maxBounces; bounce++) {
             HitPayload h = { -1, float3(0, 0, 0), 0 };
+#ifdef USE_SER
+            dx::HitObject hit = dx::HitObject::TraceRay(scene, RAY_FLAG_NONE, 0xFF, 0, 1, 0, ray, h);
+            // The material picks the callable shader below: group the threads by it (misses
+            // sort after hits by themselves).
+            uint material = hit.IsHit() ? TriangleMaterials[hit.GetPrimitiveIndex()] : 0;
+            dx::MaybeReorderThread(hit, material, MATERIAL_BITS);
+            dx::HitObject::Invoke(hit, h);
+#else
             TraceRay(scene, RAY_FLAG_NONE, 0xFF, 0, 1, 0, ray, h);
+#endif
             if (h.t < 0)
                 break;
             Material m = Materials[h.material];

@@ -294,13 +294,26 @@ fn elem(ty: &ir::Type) -> Option<ElemType> {
 }
 
 fn trace_payload_types(m: &ir::Module, b: &ir::Block, out: &mut Vec<StructLayoutInfo>) {
+    let add = |out: &mut Vec<StructLayoutInfo>, s: ir::StructId| {
+        if let Some(i) = struct_info(m, &ir::Type::Struct(s)) {
+            if !out.iter().any(|o| o.type_id == i.type_id) {
+                out.push(i);
+            }
+        }
+    };
     for (st, _) in b {
         match st {
-            ir::Stmt::TraceRay(t) => {
-                if let Some(i) = struct_info(m, &ir::Type::Struct(t.payload_type)) {
-                    if !out.iter().any(|o| o.type_id == i.type_id) {
-                        out.push(i);
-                    }
+            ir::Stmt::TraceRay(t) => add(out, t.payload_type),
+            // A hit object's TraceRay passes its payload to any-hit shaders, Invoke to
+            // closest-hit and miss shaders.
+            ir::Stmt::HitObject(h)
+                if matches!(
+                    h.op,
+                    dxr_abi::HitObjectOp::TraceRay | dxr_abi::HitObjectOp::Invoke
+                ) =>
+            {
+                if let Some((_, s)) = h.data {
+                    add(out, s);
                 }
             }
             ir::Stmt::If(_, a, b) | ir::Stmt::Loop(a, b) => {

@@ -19,6 +19,7 @@ mod accuracy;
 #[cfg(feature = "embree")]
 mod embree;
 mod hostcalls;
+mod reorder;
 mod scenes;
 
 use dxr_driver::{camera_basis, load, render, RenderOptions};
@@ -214,6 +215,10 @@ fn main() {
     }
     if args.first().map(String::as_str) == Some("hostcalls") {
         hostcalls::run();
+        return;
+    }
+    if args.first().map(String::as_str) == Some("reorder") {
+        reorder::run(&[1, 2]);
         return;
     }
     if args.first().map(String::as_str) == Some("scenes") {

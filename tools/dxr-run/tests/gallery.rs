@@ -13,6 +13,8 @@ fn temp(name: &str) -> PathBuf {
 
 struct Sample {
     path: String,
+    /// `golden`, else `path/golden.png`.
+    golden: String,
     ci: Vec<String>,
 }
 
@@ -25,6 +27,10 @@ fn gallery() -> Vec<Sample> {
         .iter()
         .map(|s| Sample {
             path: s["path"].as_str().unwrap().to_string(),
+            golden: s.get("golden").map_or_else(
+                || format!("{}/golden.png", s["path"].as_str().unwrap()),
+                |g| g.as_str().unwrap().to_string(),
+            ),
             ci: s["ci"]
                 .as_array()
                 .unwrap()
@@ -42,7 +48,7 @@ fn every_sample_matches_its_golden_at_any_thread_count() {
     let samples = gallery();
     assert!(samples.len() >= 7, "the gallery lists its samples");
     for s in &samples {
-        let golden = format!("{}/golden.png", s.path);
+        let golden = s.golden.clone();
         assert!(workspace().join(&golden).is_file(), "{golden} is missing");
         let mut outputs = Vec::new();
         for threads in ["1", "2"] {
@@ -70,6 +76,46 @@ fn every_sample_matches_its_golden_at_any_thread_count() {
             s.path
         );
     }
+}
+
+/// The path tracer with shader execution reordering (`ser.toml`: HitObject::TraceRay,
+/// MaybeReorderThread by material, Invoke) renders the same bytes as with TraceRay, with and
+/// without reordering.
+#[test]
+fn the_ser_path_tracer_is_the_path_tracer_byte_for_byte() {
+    let mut images = Vec::new();
+    for (name, args) in [
+        ("plain", &["samples/pathtracer"][..]),
+        ("ser", &["samples/pathtracer/ser.toml"]),
+        (
+            "ser-no-reorder",
+            &["samples/pathtracer/ser.toml", "--no-reorder"],
+        ),
+    ] {
+        let out = temp(&format!("pathtracer-{name}.png"));
+        let mut a: Vec<&str> = vec!["render"];
+        a.extend(args);
+        a.extend([
+            "--width",
+            "64",
+            "--height",
+            "64",
+            "--set",
+            "cbuffer.spp=4",
+            "--timings",
+        ]);
+        a.extend(["-o", out.to_str().unwrap()]);
+        let (code, _, err) = dxr_run(&a);
+        assert_eq!(code, 0, "{name}: {err}");
+        assert_eq!(
+            err.contains("MaybeReorderThread calls sorted their thread"),
+            name == "ser",
+            "{name}: {err}"
+        );
+        images.push(std::fs::read(&out).unwrap());
+    }
+    assert!(images[0] == images[1], "SER differs from TraceRay");
+    assert!(images[1] == images[2], "reordering changed the image");
 }
 
 /// Every golden image in `samples/` belongs to a gallery entry (none is left unchecked).
