@@ -112,6 +112,9 @@ pub struct TestFile {
     pub heat: Vec<HeatCheck>,
     /// `//@ expect-reorders: N`: how many `dx::MaybeReorderThread` calls sorted their thread.
     pub reorders: Option<u64>,
+    /// `//@ expect-omm: RESOLVED SAVED`: triangle candidates an opacity micromap decided, and
+    /// of those the ones that would have run an any-hit shader without it.
+    pub omm: Option<(u64, u64)>,
     /// `//@ reorder-visible: yes`: the case shows the order threads ran in (an atomic counter), so
     /// its run without reordering differs on purpose; otherwise a run that reorders must equal
     /// the same run without reordering bit for bit.
@@ -175,6 +178,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut wave_size = None;
     let mut opaque_rays = None;
     let mut reorders = None;
+    let mut omm = None;
     let mut reorder_visible = false;
     let mut heat = Vec::new();
     let mut last_code_line = 0u32;
@@ -333,6 +337,17 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                     )
                 }
                 "reorder-visible" => reorder_visible = true,
+                "expect-omm" => {
+                    let bad = || format!("line {n}: expect-omm: RESOLVED SAVED");
+                    let v: Vec<u64> = value
+                        .split_whitespace()
+                        .map(|w| w.parse().map_err(|_| bad()))
+                        .collect::<Result<_, _>>()?;
+                    let [resolved, saved] = v[..] else {
+                        return Err(bad());
+                    };
+                    omm = Some((resolved, saved));
+                }
                 "expect-heat" => {
                     let bad = || format!("line {n}: expect-heat: KIND x y = N (or > N)");
                     let words: Vec<&str> = value.split_whitespace().collect();
@@ -446,6 +461,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         heat,
         reorders,
         reorder_visible,
+        omm,
     })
 }
 
@@ -751,6 +767,15 @@ fn check_render(
                     c.value
                 ));
             }
+        }
+    }
+    if let Some(want) = t.omm {
+        let got = (r.stats.omm_resolved, r.stats.any_hit_saved);
+        if got != want {
+            problems.push(format!(
+                "opacity micromaps decided {} candidates and saved {} any-hit invocations, expected {} and {}",
+                got.0, got.1, want.0, want.1
+            ));
         }
     }
     if let Some(want) = t.reorders {

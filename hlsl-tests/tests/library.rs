@@ -82,6 +82,7 @@ fn pipeline(lib: &dxr_compiler::Library, relabel: bool) -> Result<Pipeline, Runt
             max_recursion_depth: 1,
             max_payload_size: None,
             max_attribute_size: None,
+            flags: 0,
         },
     )
 }
@@ -149,6 +150,7 @@ fn binding_errors_are_values() {
             max_recursion_depth: 1,
             max_payload_size: None,
             max_attribute_size: None,
+            flags: 0,
         },
     )
     .unwrap_err();
@@ -182,6 +184,7 @@ fn null_records_run_no_shader() {
         max_recursion_depth: 1,
         max_payload_size: None,
         max_attribute_size: None,
+        flags: 0,
     };
     let p = Pipeline::new(lib.reflection.clone(), lib.code(), &desc).unwrap();
     let mut b = bind(&p, &accel);

@@ -201,8 +201,9 @@ pub enum Type {
     Array(Box<Type>, u32),
     /// A resource (only in globals).
     Resource(ResourceType),
-    /// `RayQuery<FLAGS>`: a handle to a query owned by the invocation; assignment copies the
-    /// handle, so copies share one state (DXR's reference semantics).
+    /// `RayQuery<FLAGS, QUERY_FLAGS>`: a handle to a query owned by the invocation; assignment
+    /// copies the handle, so copies share one state (DXR's reference semantics). The value is
+    /// the ray flags with the RAYQUERY_FLAGs (SM 6.9) shifted to bit 16.
     RayQuery(u32),
 }
 

@@ -203,10 +203,11 @@ impl Sema<'_> {
                 };
             }
             "RayQuery" => {
-                let flags = match t.args.as_slice() {
-                    [ast::TemplateArg::Expr(f)]
-                    | [ast::TemplateArg::Expr(f), ast::TemplateArg::Expr(_)] => {
-                        self.const_u32(f)?
+                // SM 6.9's second argument, the RAYQUERY_FLAGs, rides above the ray flags.
+                let (flags, query_flags) = match t.args.as_slice() {
+                    [ast::TemplateArg::Expr(f)] => (self.const_u32(f)?, 0),
+                    [ast::TemplateArg::Expr(f), ast::TemplateArg::Expr(q)] => {
+                        (self.const_u32(f)?, self.const_u32(q)?)
                     }
                     _ => {
                         self.error(
@@ -241,7 +242,17 @@ impl Sema<'_> {
                         .with_label("DXR leaves this combination undefined"),
                     );
                 }
-                return Some(ir::Type::RayQuery(flags));
+                if query_flags > 0x3 {
+                    self.error(
+                        Diagnostic::error(
+                            "E0401",
+                            t.span,
+                            format!("RayQuery flags 0x{query_flags:X}: only RAYQUERY_FLAG_ALLOW_OPACITY_MICROMAPS (0x1) and RAYQUERY_FLAG_ALLOW_CLUSTERED_GEOMETRY (0x2) exist"),
+                        )
+                        .with_label("unknown RAYQUERY_FLAG"),
+                    );
+                }
+                return Some(ir::Type::RayQuery(flags | (query_flags & 0x3) << 16));
             }
             "SamplerState" | "SamplerComparisonState" => {
                 return Some(ir::Type::Resource(ir::ResourceType::Sampler))

@@ -490,6 +490,14 @@ pub static CONSTANTS: &[(&str, u32)] = &[
     ("RAY_FLAG_CULL_NON_OPAQUE", 0x080),
     ("RAY_FLAG_SKIP_TRIANGLES", 0x100),
     ("RAY_FLAG_SKIP_PROCEDURAL_PRIMITIVES", 0x200),
+    ("RAY_FLAG_FORCE_OMM_2_STATE", 0x400),
+    ("RAYQUERY_FLAG_NONE", 0x0),
+    ("RAYQUERY_FLAG_ALLOW_OPACITY_MICROMAPS", 0x1),
+    ("RAYQUERY_FLAG_ALLOW_CLUSTERED_GEOMETRY", 0x2),
+    ("RAYTRACING_PIPELINE_FLAG_NONE", 0x0),
+    ("RAYTRACING_PIPELINE_FLAG_SKIP_TRIANGLES", 0x100),
+    ("RAYTRACING_PIPELINE_FLAG_SKIP_PROCEDURAL_PRIMITIVES", 0x200),
+    ("RAYTRACING_PIPELINE_FLAG_ALLOW_OPACITY_MICROMAPS", 0x400),
     ("HIT_KIND_NONE", 0),
     ("HIT_KIND_TRIANGLE_FRONT_FACE", 254),
     ("HIT_KIND_TRIANGLE_BACK_FACE", 255),
@@ -522,8 +530,10 @@ pub mod ray_flags {
     pub const SKIP_TRIANGLES: u32 = 0x100;
     /// Cull all procedural primitives.
     pub const SKIP_PROCEDURAL_PRIMITIVES: u32 = 0x200;
+    /// Read 4-state opacity micromaps as 2-state (SM 6.9).
+    pub const FORCE_OMM_2_STATE: u32 = 0x400;
     /// Every defined bit.
-    pub const DEFINED: u32 = 0x3FF;
+    pub const DEFINED: u32 = 0x7FF;
 
     /// Why a combination of flags is invalid (UB in DXR), or `None` when it is valid.
     #[inline]

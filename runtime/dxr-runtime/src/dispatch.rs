@@ -171,6 +171,11 @@ pub struct DispatchStats {
     /// `dx::MaybeReorderThread` calls that sorted their thread among others
     /// ([`DispatchOptions::reorder`]).
     pub reorders: u64,
+    /// Triangle candidates whose opacity micromap state was known (transparent or opaque),
+    /// so that no any-hit shader had to decide them.
+    pub omm_resolved: u64,
+    /// Of those, the ones that would have run an any-hit shader without the micromap.
+    pub any_hit_saved: u64,
     /// Wall time of the dispatch.
     pub time: Duration,
     /// What the shaders printed.
@@ -240,6 +245,8 @@ pub(crate) struct ThreadState {
     pub(crate) invalid_flags: u64,
     pub(crate) opaque_rays: u64,
     pub(crate) reorders: u64,
+    pub(crate) omm_resolved: u64,
+    pub(crate) any_hit_saved: u64,
     /// Inline ray queries, indexed by handle.
     pub(crate) queries: Vec<crate::ray_query::Query>,
     /// `printf` output: (shader, text), at most the dispatch's limit.
@@ -283,6 +290,8 @@ pub(crate) struct TileResult {
     pub(crate) invalid_flags: u64,
     pub(crate) opaque_rays: u64,
     pub(crate) reorders: u64,
+    pub(crate) omm_resolved: u64,
+    pub(crate) any_hit_saved: u64,
     pub(crate) failed: u64,
     pub(crate) first_error: Option<(u64, [u32; 3], String, Option<SourceOffset>)>,
     /// (thread linear index, print order, line); trimmed to the limit on merge.
@@ -327,6 +336,8 @@ impl TileResult {
         self.invalid_flags += t.invalid_flags;
         self.opaque_rays += t.opaque_rays;
         self.reorders += t.reorders;
+        self.omm_resolved += t.omm_resolved;
+        self.any_hit_saved += t.any_hit_saved;
         if let Some(h) = t.heat.take() {
             self.heat.push((linear, *h));
         }
@@ -351,6 +362,8 @@ impl TileResult {
         self.invalid_flags += r.invalid_flags;
         self.opaque_rays += r.opaque_rays;
         self.reorders += r.reorders;
+        self.omm_resolved += r.omm_resolved;
+        self.any_hit_saved += r.any_hit_saved;
         self.failed += r.failed;
         self.prints.extend(r.prints);
         self.heat.extend(r.heat);
@@ -786,6 +799,8 @@ pub fn dispatch(
         invalid_flag_rays: result.invalid_flags,
         opaque_rays: result.opaque_rays,
         reorders: result.reorders,
+        omm_resolved: result.omm_resolved,
+        any_hit_saved: result.any_hit_saved,
         time: start.elapsed(),
         prints,
         heat,

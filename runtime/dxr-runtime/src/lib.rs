@@ -187,6 +187,15 @@ pub struct PipelineDesc {
     pub max_payload_size: Option<u32>,
     /// See `max_payload_size`.
     pub max_attribute_size: Option<u32>,
+    /// `D3D12_RAYTRACING_PIPELINE_FLAGS` ([`pipeline_flags`]).
+    pub flags: u32,
+}
+
+/// `D3D12_RAYTRACING_PIPELINE_FLAGS` (fact sheet §3).
+pub mod pipeline_flags {
+    /// `ALLOW_OPACITY_MICROMAPS`: TraceRay applies opacity micromaps; a ray that meets one in a
+    /// pipeline without it is an error ([policy]: DXR leaves it undefined).
+    pub const ALLOW_OPACITY_MICROMAPS: u32 = 0x400;
 }
 
 /// A compiled pipeline, ready to dispatch.
@@ -196,6 +205,8 @@ pub struct Pipeline {
     pub(crate) hit_groups: Vec<Option<HitGroup>>,
     pub(crate) callables: Vec<Option<Record>>,
     pub(crate) max_recursion_depth: u32,
+    /// [`PipelineDesc::flags`].
+    pub(crate) flags: u32,
     /// Some hit group has an any-hit shader (else every triangle hit commits without one).
     pub(crate) any_hit: bool,
     pub(crate) reflection: Reflection,
@@ -302,6 +313,7 @@ impl Pipeline {
             hit_groups,
             callables,
             max_recursion_depth: desc.max_recursion_depth,
+            flags: desc.flags,
             any_hit,
             reflection,
             _code: code,
@@ -338,6 +350,7 @@ impl AccelerationStructure {
                 geometry: Geometry::Triangles(TriangleBlas::build_with(mesh, options)?),
                 opaque: false,
                 no_duplicate_anyhit: false,
+                omm: None,
             }],
         };
         let mut a = AccelerationStructure::from_instances(vec![Instance {

@@ -8,7 +8,7 @@
 
 use crate::host::Inv;
 use crate::sysval::put_matrix;
-use crate::trace::{cull, Survivor};
+use crate::trace::{cull, omm_state, Survivor};
 use dxr_abi::{ray_flags, RayDesc, RayQueryOp};
 use dxr_scene::RayInput;
 
@@ -54,10 +54,15 @@ pub(crate) fn committed(inv: &Inv, handle: u32) -> R<Committed> {
     })
 }
 
+/// `RAYQUERY_FLAG_ALLOW_OPACITY_MICROMAPS`, of a query's second template argument.
+const ALLOW_OPACITY_MICROMAPS: u32 = 0x1;
+
 /// One query's state.
 #[derive(Debug, Default)]
 pub(crate) struct Query {
     template_flags: u32,
+    /// The RAYQUERY_FLAGs (SM 6.9).
+    query_flags: u32,
     traced: Option<Traced>,
 }
 
@@ -96,8 +101,10 @@ pub(crate) fn call(
             ));
         }
         out[0] = queries.len() as u32;
+        // The type's ray flags, with its RAYQUERY_FLAGs from bit 16.
         queries.push(Query {
-            template_flags: args[0],
+            template_flags: args[0] & 0xFFFF,
+            query_flags: args[0] >> 16,
             traced: None,
         });
         return Ok(());
@@ -373,7 +380,12 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
     let mask = args[2];
     // SAFETY: words 3..11 are the RayDesc the generated code copied in.
     let rd: RayDesc = unsafe { std::ptr::read_unaligned(args[3..11].as_ptr() as *const RayDesc) };
-    let template = inv.thread.borrow().queries[handle as usize].template_flags;
+    let (template, query_flags) = {
+        let t = inv.thread.borrow();
+        let q = &t.queries[handle as usize];
+        (q.template_flags, q.query_flags)
+    };
+    let mut omm_fault = None;
     let flags = template | dynamic;
     if flags & ray_flags::SKIP_CLOSEST_HIT_SHADER != 0 {
         return Err(
@@ -410,8 +422,25 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
                 return dxr_scene::Decision::Ignore;
             };
             let geom = &blas.geometries[c.geometry as usize];
+            // As in TraceRay: a micromap's state stands in for the geometry's flag.
+            let mut geometry_opaque = geom.opaque;
+            if let Some((_, bary, _)) = c.triangle {
+                if let Some(state) = omm_state(geom, inst, flags, c.primitive, bary) {
+                    if query_flags & ALLOW_OPACITY_MICROMAPS == 0 {
+                        omm_fault = Some(format!(
+                            "RayQuery.TraceRayInline() met an opacity micromap (instance {} geometry {} primitive {}), but the query's type does not allow them: declare it RayQuery<FLAGS, RAYQUERY_FLAG_ALLOW_OPACITY_MICROMAPS>",
+                            c.instance, c.geometry, c.primitive
+                        ));
+                        return dxr_scene::Decision::End;
+                    }
+                    if state == dxr_scene::omm_state::TRANSPARENT {
+                        return dxr_scene::Decision::Ignore;
+                    }
+                    geometry_opaque = state == dxr_scene::omm_state::OPAQUE;
+                }
+            }
             let Some(Survivor { opaque, front }) =
-                cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags)
+                cull(inst, geometry_opaque, c.triangle.map(|t| t.2), flags)
             else {
                 return dxr_scene::Decision::Ignore;
             };
@@ -432,6 +461,9 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
         } else {
             tlas.traverse(&ray, mask, skip_tri, skip_box, &mut visit);
         }
+    }
+    if let Some(e) = omm_fault {
+        return Err(e);
     }
     let mut thread = inv.thread.borrow_mut();
     if let Some(h) = thread.heat.as_mut() {

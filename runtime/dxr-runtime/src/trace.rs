@@ -156,6 +156,42 @@ pub(crate) fn is_opaque(geometry_opaque: bool, instance_flags: u32, ray: u32) ->
     opaque
 }
 
+/// The state a triangle candidate's opacity micromap gives it (DXR 1.2), after
+/// `FORCE_OMM_2_STATE` (ray or instance) folds the unknown states into the known ones; `None`
+/// when no micromap applies (none linked, or the instance has `DISABLE_OMMS`). Opaque then
+/// stands for the geometry's `OPAQUE` flag, unknown for its absence; transparent drops the
+/// candidate before any flag is applied.
+pub(crate) fn omm_state(
+    geom: &dxr_scene::BlasGeometry,
+    inst: &dxr_scene::Instance,
+    flags: u32,
+    primitive: u32,
+    barycentrics: [f32; 2],
+) -> Option<u8> {
+    use dxr_scene::omm_state as s;
+    let omm = geom.omm.as_ref()?;
+    if inst.flags & dxr_scene::instance_flags::DISABLE_OMMS != 0 {
+        return None;
+    }
+    let two_state = flags & ray_flags::FORCE_OMM_2_STATE != 0
+        || inst.flags & dxr_scene::instance_flags::FORCE_OMM_2_STATE != 0;
+    Some(match omm.state(primitive, barycentrics) {
+        s::UNKNOWN_TRANSPARENT if two_state => s::TRANSPARENT,
+        s::UNKNOWN_OPAQUE if two_state => s::OPAQUE,
+        state => state,
+    })
+}
+
+/// The words a micromap state is named by in trace lines.
+pub(crate) fn omm_state_name(state: u8) -> &'static str {
+    match state {
+        dxr_scene::omm_state::TRANSPARENT => "transparent",
+        dxr_scene::omm_state::OPAQUE => "opaque",
+        dxr_scene::omm_state::UNKNOWN_TRANSPARENT => "unknown-transparent",
+        _ => "unknown-opaque",
+    }
+}
+
 /// Runs one shader for the TraceRay (or CallShader) of `ctx`.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn invoke<'a>(
@@ -378,7 +414,10 @@ fn opaque_triangles_only(
         | CULL_OPAQUE
         | CULL_NON_OPAQUE
         | SKIP_TRIANGLES;
-    if flags & culls != 0 || (summary.has_boxes && flags & SKIP_PROCEDURAL_PRIMITIVES == 0) {
+    if flags & culls != 0
+        || (summary.has_boxes && flags & SKIP_PROCEDURAL_PRIMITIVES == 0)
+        || summary.has_omm
+    {
         return false;
     }
     // A non-opaque triangle commits without a shader too when no hit group has an any-hit one.
@@ -610,7 +649,48 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                 )));
                 return Decision::End;
             };
-            let survivor = cull(inst, geom.opaque, c.triangle.map(|t| t.2), flags);
+            // An opacity micromap decides a triangle's opacity in place of its geometry flag.
+            let mut geometry_opaque = geom.opaque;
+            if let Some((_, bary, _)) = c.triangle {
+                if let Some(state) = omm_state(geom, inst, flags, c.primitive, bary) {
+                    if pipeline.flags & crate::pipeline_flags::ALLOW_OPACITY_MICROMAPS == 0 {
+                        fault = Some(inv.fail(format!(
+                            "a ray met an opacity micromap (instance {} geometry {} primitive {}), but the pipeline does not allow them: set its flag ALLOW_OPACITY_MICROMAPS (run file: [pipeline] flags = [\"allow_opacity_micromaps\"])",
+                            c.instance, c.geometry, c.primitive
+                        )));
+                        return Decision::End;
+                    }
+                    use dxr_scene::omm_state as s;
+                    let known = matches!(state, s::TRANSPARENT | s::OPAQUE);
+                    if known {
+                        // Without the micromap, a non-opaque triangle would have run its
+                        // any-hit shader (when the flags leave it non-opaque).
+                        let would_run = !is_opaque(geom.opaque, inst.flags, flags)
+                            && group.as_ref().is_some_and(|g| g.any_hit.is_some());
+                        let runs = state == s::OPAQUE && !is_opaque(true, inst.flags, flags);
+                        let mut t = inv.thread.borrow_mut();
+                        t.omm_resolved += 1;
+                        t.any_hit_saved += (would_run && !runs) as u64;
+                    }
+                    if traced {
+                        inv.trace_line(
+                            depth,
+                            format!(
+                                "opacity micromap: primitive {} at ({}, {}) is {}",
+                                c.primitive,
+                                bary[0],
+                                bary[1],
+                                omm_state_name(state)
+                            ),
+                        );
+                    }
+                    if state == s::TRANSPARENT {
+                        return Decision::Ignore;
+                    }
+                    geometry_opaque = state == s::OPAQUE;
+                }
+            }
+            let survivor = cull(inst, geometry_opaque, c.triangle.map(|t| t.2), flags);
             if traced {
                 let what = match c.triangle {
                     Some((t, bary, _)) => {

@@ -4,10 +4,15 @@
 //! This crate knows nothing of shaders or stages. It answers one question: along a ray, which
 //! primitives are hit, at what `t`, with which barycentrics and facing (fact sheet §5–§6).
 
+mod omm;
 pub mod stress;
 mod traverse;
 mod triangle;
 
+pub use omm::{
+    micro_triangle_index, omm_special_index, omm_state, GeometryOmm, OmmFormat, OpacityMicromap,
+    MAX_SUBDIVISION_LEVEL,
+};
 use traverse::Count;
 pub use traverse::{BoxRay, WalkCounter};
 
@@ -486,6 +491,9 @@ pub struct BlasGeometry {
     pub opaque: bool,
     /// `NO_DUPLICATE_ANYHIT_INVOCATION` (always honoured: every primitive is stored once).
     pub no_duplicate_anyhit: bool,
+    /// An opacity micromap array linked to the triangles (DXR 1.2): where it applies, it
+    /// replaces `opaque`.
+    pub omm: Option<GeometryOmm>,
 }
 
 /// A bottom-level acceleration structure: geometries in build order (their index is
@@ -686,6 +694,8 @@ pub struct TlasSummary {
     pub max_contribution: u32,
     /// The most geometries in one active instance's bottom-level structure.
     pub max_geometries: u32,
+    /// Some active instance without `DISABLE_OMMS` holds triangles with an opacity micromap.
+    pub has_omm: bool,
 }
 
 /// `D3D12_RAYTRACING_INSTANCE_FLAGS` (fact sheet §3.4).
@@ -698,6 +708,11 @@ pub mod instance_flags {
     pub const FORCE_OPAQUE: u32 = 0x4;
     /// `FORCE_NON_OPAQUE`
     pub const FORCE_NON_OPAQUE: u32 = 0x8;
+    /// `FORCE_OMM_2_STATE`: 4-state micromaps read as 2-state (unknown-transparent is
+    /// transparent, unknown-opaque opaque).
+    pub const FORCE_OMM_2_STATE: u32 = 0x10;
+    /// `DISABLE_OMMS`: the geometry's `OPAQUE` flag decides again.
+    pub const DISABLE_OMMS: u32 = 0x20;
 }
 
 /// The nearest (or first) opaque triangle hit found by [`Tlas::nearest_triangle`].
@@ -743,6 +758,8 @@ impl Tlas {
                 match g.geometry {
                     Geometry::Aabbs(_) => summary.has_boxes = true,
                     Geometry::Triangles(_) => {
+                        summary.has_omm |=
+                            g.omm.is_some() && flags & instance_flags::DISABLE_OMMS == 0;
                         // Opacity in the order of fact sheet §5.6 (FORCE_OPAQUE wins).
                         let opaque = flags & instance_flags::FORCE_OPAQUE != 0
                             || (flags & instance_flags::FORCE_NON_OPAQUE == 0 && g.opaque);

@@ -16,6 +16,7 @@ fn tri(mesh: dxr_scene::TriangleMesh) -> BlasGeometry {
         geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
         opaque: true,
         no_duplicate_anyhit: false,
+        omm: None,
     }
 }
 
@@ -31,6 +32,7 @@ fn scene() -> Tlas {
                 ),
                 opaque: true,
                 no_duplicate_anyhit: false,
+                omm: None,
             },
         ],
     });
@@ -163,6 +165,7 @@ fn summary_reads_opacity_boxes_and_contributions() {
             ),
             opaque: false,
             no_duplicate_anyhit: false,
+            omm: None,
         }],
     });
     let inst = |flags, contribution| Instance {

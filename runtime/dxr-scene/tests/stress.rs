@@ -148,6 +148,7 @@ fn instance_transforms_keep_exact_counts() {
             geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
             opaque: true,
             no_duplicate_anyhit: false,
+            omm: None,
         }],
     });
     let transforms: [[[f32; 4]; 3]; 4] = [

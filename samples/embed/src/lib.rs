@@ -65,6 +65,7 @@ pub fn render_triangle(width: u32, height: u32) -> Result<Vec<[f32; 4]>, String>
         max_recursion_depth: 1,
         max_payload_size: None,
         max_attribute_size: None,
+        flags: 0,
     };
     let pipeline =
         Pipeline::new(lib.reflection.clone(), lib.code(), &desc).map_err(|e| e.to_string())?;

@@ -669,6 +669,7 @@ pub fn load_gltf(
                 geometry: dxr_scene::Geometry::Triangles(blas),
                 opaque: false,
                 no_duplicate_anyhit: false,
+                omm: None,
             });
         }
         blases.push(Some(std::sync::Arc::new(dxr_scene::Blas { geometries })));

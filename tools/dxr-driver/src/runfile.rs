@@ -170,6 +170,8 @@ pub struct PipelineSpec {
     pub max_attribute_size: Option<u32>,
     /// Callable records by CallShader index: entry names, or `{ shader, local }` tables.
     pub callables: Option<Vec<RecordSpec>>,
+    /// `D3D12_RAYTRACING_PIPELINE_FLAGS`: "allow_opacity_micromaps".
+    pub flags: Option<Vec<String>>,
 }
 
 /// A miss or callable record: an entry name, or the entry with local root arguments.
@@ -276,6 +278,36 @@ pub struct GeometrySpec {
     /// `D3D12_RAYTRACING_GEOMETRY_FLAG_NO_DUPLICATE_ANYHIT_INVOCATION`
     #[serde(default)]
     pub no_duplicate_anyhit: bool,
+    /// An opacity micromap array linked to the triangles (DXR 1.2).
+    pub omm: Option<OmmSpec>,
+}
+
+/// `omm = { maps = [...], indices = [...], base = 0 }` of a triangle geometry.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OmmSpec {
+    /// The micromap array.
+    pub maps: Vec<OmmMapSpec>,
+    /// Per triangle: a map of `maps` (plus `base`), or -1 fully transparent, -2 fully opaque,
+    /// -3 fully unknown-transparent, -4 fully unknown-opaque; without it, triangle i takes map
+    /// `base + i`.
+    pub indices: Option<Vec<i32>>,
+    /// `OpacityMicromapBaseLocation`.
+    #[serde(default)]
+    pub base: u32,
+}
+
+/// One micromap: `{ format = 4, level = 1, states = [0, 2, 1, 3] }`.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OmmMapSpec {
+    /// 2 or 4 states.
+    pub format: u32,
+    /// Subdivision level, 0 to 12: 4^level micro-triangles.
+    pub level: u32,
+    /// One state per micro-triangle in curve order: 0 transparent, 1 opaque, 2
+    /// unknown-transparent, 3 unknown-opaque.
+    pub states: Vec<u8>,
 }
 
 /// `[[scene.instance]]`

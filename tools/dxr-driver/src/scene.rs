@@ -53,6 +53,7 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
             max_recursion_depth: 0,
             max_payload_size: None,
             max_attribute_size: None,
+            flags: 0,
         });
     }
     let records = |list: Option<Vec<runfile::RecordSpec>>, stage: Stage, key: &str| {
@@ -184,7 +185,29 @@ pub fn pipeline_desc(run: &Run, lib: &Library) -> Result<PipelineDesc, RunError>
         max_attribute_size: p
             .max_attribute_size
             .or_else(|| shader_config.and_then(|s| int(s, 1))),
+        flags: match p.flags.as_deref() {
+            Some(f) => pipeline_flags(f)?,
+            // `RaytracingPipelineConfig1 { depth, flags }` in the library.
+            None => subobject("RaytracingPipelineConfig1")
+                .and_then(|s| int(s, 1))
+                .unwrap_or(0),
+        },
     })
+}
+
+fn pipeline_flags(flags: &[String]) -> Result<u32, RunError> {
+    let mut out = 0;
+    for f in flags {
+        out |= match f.as_str() {
+            "allow_opacity_micromaps" => dxr_runtime::pipeline_flags::ALLOW_OPACITY_MICROMAPS,
+            other => {
+                return Err(RunError::RunFile(format!(
+                    "[pipeline] flags: unknown flag \"{other}\" (allow_opacity_micromaps)"
+                )))
+            }
+        };
+    }
+    Ok(out)
 }
 
 /// The mesh a run's scene describes.
@@ -216,6 +239,29 @@ pub(super) fn scene_inline_mesh(s: &runfile::SceneSpec) -> Result<TriangleMesh, 
     }
 }
 
+/// A geometry's opacity micromap array from its run-file table.
+fn omm_of(o: &crate::runfile::OmmSpec, triangles: usize) -> Result<dxr_scene::GeometryOmm, String> {
+    let mut maps = Vec::new();
+    for (i, m) in o.maps.iter().enumerate() {
+        let format = match m.format {
+            2 => dxr_scene::OmmFormat::TwoState,
+            4 => dxr_scene::OmmFormat::FourState,
+            f => return Err(format!("map {i}: format {f}: give 2 or 4 (states)")),
+        };
+        maps.push(
+            dxr_scene::OpacityMicromap::from_states(format, m.level, &m.states)
+                .map_err(|e| format!("map {i}: {e}"))?,
+        );
+    }
+    let g = dxr_scene::GeometryOmm {
+        array: Arc::new(maps),
+        indices: o.indices.clone(),
+        base: o.base,
+    };
+    g.validate(triangles)?;
+    Ok(g)
+}
+
 pub(super) fn instance_flags(flags: &[String]) -> Result<u32, RunError> {
     let mut out = 0;
     for f in flags {
@@ -224,9 +270,11 @@ pub(super) fn instance_flags(flags: &[String]) -> Result<u32, RunError> {
             "front_ccw" => 0x2,
             "force_opaque" => 0x4,
             "force_non_opaque" => 0x8,
+            "force_omm_2_state" => 0x10,
+            "disable_omms" => 0x20,
             other => {
                 return Err(RunError::RunFile(format!(
-                    "[[scene.instance]] flags: unknown flag \"{other}\" (cull_disable, front_ccw, force_opaque, force_non_opaque)"
+                    "[[scene.instance]] flags: unknown flag \"{other}\" (cull_disable, front_ccw, force_opaque, force_non_opaque, force_omm_2_state, disable_omms)"
                 )))
             }
         };
@@ -340,10 +388,23 @@ pub fn scene_accel_with(
                     )))
                 }
             };
+            let omm = match (&g.omm, &geometry) {
+                (None, _) => None,
+                (Some(o), dxr_scene::Geometry::Triangles(t)) => Some(
+                    omm_of(o, t.len())
+                        .map_err(|e| RunError::RunFile(format!("{where_}: omm: {e}")))?,
+                ),
+                (Some(_), dxr_scene::Geometry::Aabbs(_)) => {
+                    return Err(RunError::RunFile(format!(
+                        "{where_}: opacity micromaps belong to triangles, not procedural boxes"
+                    )))
+                }
+            };
             geometries.push(dxr_scene::BlasGeometry {
                 geometry,
                 opaque: g.opaque,
                 no_duplicate_anyhit: g.no_duplicate_anyhit,
+                omm,
             });
         }
         blases.insert(

@@ -775,6 +775,12 @@ fn render(a: RenderArgs) -> i32 {
                 "traversal: {} of {} rays on the opaque-triangle path (no candidate visitor)",
                 r.stats.opaque_rays, r.stats.rays
             );
+            if r.stats.omm_resolved > 0 {
+                eprintln!(
+                    "opacity micromaps: {} triangle candidates decided without an any-hit shader, {} any-hit invocations saved",
+                    r.stats.omm_resolved, r.stats.any_hit_saved
+                );
+            }
             if r.stats.reorders > 0 {
                 eprintln!(
                     "reordering: {} MaybeReorderThread calls sorted their thread",
