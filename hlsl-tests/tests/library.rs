@@ -279,3 +279,75 @@ fn a_panicking_host_function_is_a_runtime_error() {
         }
     }
 }
+
+/// Opacity micromaps through the library API: the setup's triangle, non-opaque, with a hit
+/// group whose any-hit shader ignores every hit. With a 2-state map the any-hit shader never
+/// runs: an opaque micromap commits the hit (the closest-hit colour shows), a transparent one
+/// lets the ray through (the miss colour). Without the pipeline flag a micromap is an error.
+#[test]
+fn opacity_micromaps_from_the_library_api() {
+    use dxr_scene::{
+        Blas, BlasGeometry, Geometry, GeometryOmm, Instance, OmmFormat, OpacityMicromap,
+        TriangleBlas,
+    };
+    let (lib, _) = setup();
+    let mesh = TriangleMesh {
+        positions: vec![[0.0, 0.0, 5.0], [2.0, 2.0, 5.0], [2.0, 0.0, 5.0]],
+        indices: vec![[0, 1, 2]],
+    };
+    let accel = |state: u8| {
+        let map = OpacityMicromap::from_states(OmmFormat::TwoState, 2, &[state; 16]).unwrap();
+        let blas = Blas {
+            geometries: vec![BlasGeometry {
+                geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
+                opaque: false,
+                no_duplicate_anyhit: false,
+                omm: Some(GeometryOmm {
+                    array: Arc::new(vec![map]),
+                    indices: None,
+                    base: 0,
+                }),
+            }],
+        };
+        Arc::new(AccelerationStructure::from_instances(vec![Instance {
+            transform: dxr_scene::IDENTITY,
+            id: 0,
+            mask: 0xFF,
+            contribution: 0,
+            flags: 0,
+            blas: Some(Arc::new(blas)),
+        }]))
+    };
+    let desc = |flags| PipelineDesc {
+        raygen: "RG".into(),
+        miss: vec![Some("Miss".into())],
+        hit_groups: vec![Some(HitGroupDesc {
+            closest_hit: Some("Hit".into()),
+            any_hit: Some("Filter".into()),
+            ..Default::default()
+        })],
+        callables: vec![],
+        max_recursion_depth: 1,
+        max_payload_size: None,
+        max_attribute_size: None,
+        flags,
+    };
+    let allow = dxr_runtime::pipeline_flags::ALLOW_OPACITY_MICROMAPS;
+    let p = Pipeline::new(lib.reflection.clone(), lib.code(), &desc(allow)).unwrap();
+    for (state, hit) in [(1u8, true), (0, false)] {
+        let a = accel(state);
+        let mut b = bind(&p, &a);
+        let stats = dispatch(&p, &mut b, [3, 2, 1], &DispatchOptions::default()).expect("runs");
+        let out = b.texture("Output").unwrap();
+        // Pixel (0, 0) at (0.5, 0.25) is on the triangle.
+        assert_eq!(out.texel_f32(0, 0)[2] == 5.0, hit, "state {state}");
+        assert_eq!(out.texel_f32(0, 0) == vec![-1.0; 4], !hit, "state {state}");
+        assert!(stats.omm_resolved >= 1, "{stats:?}");
+        assert_eq!(stats.any_hit_saved, stats.omm_resolved, "{stats:?}");
+    }
+    let p = Pipeline::new(lib.reflection.clone(), lib.code(), &desc(0)).unwrap();
+    let a = accel(1);
+    let mut b = bind(&p, &a);
+    let e = dispatch(&p, &mut b, [3, 2, 1], &DispatchOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("ALLOW_OPACITY_MICROMAPS"), "{e}");
+}

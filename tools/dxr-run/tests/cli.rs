@@ -1396,3 +1396,49 @@ fn check_names_the_shader_model_ser_needs() {
         assert_eq!(code, 0, "{target}: {err}");
     }
 }
+
+/// A run file's opacity micromaps are checked when the scene is built: a state count that is
+/// not 4^level, a state the format does not have, an index past the array, a format other
+/// than 2 or 4 states, each an error naming the geometry and the map.
+#[test]
+fn bad_opacity_micromaps_are_run_file_errors() {
+    let shader = temp("omm.hlsl");
+    std::fs::write(
+        &shader,
+        "RaytracingAccelerationStructure scene;\nRWStructuredBuffer<uint> Out;\nstruct P { uint v; };\n[shader(\"raygeneration\")] void RG() { RayDesc r = { float3(0, 0, 0), 0, float3(0, 0, 1), 10 }; P p = { 0 }; TraceRay(scene, 0, 0xFF, 0, 1, 0, r, p); Out[0] = p.v; }\n[shader(\"miss\")] void M(inout P p) { p.v = 1; }\n",
+    )
+    .unwrap();
+    for (omm, want) in [
+        (
+            "{ maps = [{ format = 4, level = 1, states = [0, 1, 2] }] }",
+            "map 0: a level-1 micromap has 4 micro-triangles, but 3 states are given",
+        ),
+        (
+            "{ maps = [{ format = 2, level = 0, states = [3] }] }",
+            "map 0: micro-triangle 0: state 3 is not a 2-state value (0 to 1)",
+        ),
+        (
+            "{ maps = [{ format = 2, level = 0, states = [1] }], indices = [1] }",
+            "triangle 0: micromap 1 is past the array's 1 entries",
+        ),
+        (
+            "{ maps = [{ format = 3, level = 0, states = [1] }] }",
+            "map 0: format 3: give 2 or 4 (states)",
+        ),
+    ] {
+        let run = temp("omm.toml");
+        std::fs::write(
+            &run,
+            format!(
+                "shader = \"omm.hlsl\"\n[pipeline]\nflags = [\"allow_opacity_micromaps\"]\n[[scene.blas]]\nname = \"t\"\n[[scene.blas.geometry]]\npositions = [[-1.0, -1.0, 5.0], [1.0, -1.0, 5.0], [-1.0, 1.0, 5.0]]\nindices = [[0, 1, 2]]\nomm = {omm}\n[[scene.instance]]\nblas = \"t\"\n"
+            ),
+        )
+        .unwrap();
+        let (code, _, err) = dxr_run(&["render", run.to_str().unwrap(), "--dispatch", "1x1x1"]);
+        assert_ne!(code, 0, "{omm}: {err}");
+        assert!(
+            err.contains("geometry") && err.contains(want),
+            "{omm}: {err}"
+        );
+    }
+}
