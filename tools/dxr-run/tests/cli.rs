@@ -1385,6 +1385,20 @@ fn check_names_the_shader_model_ser_needs() {
         "{err}"
     );
     assert_eq!(err.matches("error[E0258]").count(), 1, "{err}");
+    let omm = temp("omm-sm.hlsl");
+    std::fs::write(
+        &omm,
+        "RaytracingAccelerationStructure s;\nRWStructuredBuffer<uint> Out;\n[shader(\"raygeneration\")]\nvoid RG() {\n    RayDesc r = (RayDesc)0;\n    RayQuery<RAY_FLAG_NONE, RAYQUERY_FLAG_ALLOW_OPACITY_MICROMAPS> q;\n    q.TraceRayInline(s, RAY_FLAG_FORCE_OMM_2_STATE, 0xFF, r);\n    Out[0] = q.Proceed();\n}\n",
+    )
+    .unwrap();
+    let (code, _, err) = dxr_run(&["check", "-T", "lib_6_9", omm.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = dxr_run(&["check", "-T", "lib_6_6", omm.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("`RAYQUERY_FLAG_ALLOW_OPACITY_MICROMAPS` needs shader model 6.9"),
+        "{err}"
+    );
     let own = temp("own-hitobject.hlsl");
     std::fs::write(
         &own,

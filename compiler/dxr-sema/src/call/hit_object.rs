@@ -131,8 +131,8 @@ impl Sema<'_> {
                     m.0, m.1
                 ),
             )
-            .with_label("shader execution reordering (DXR 1.2)")
-            .with_note("dx::HitObject and dx::MaybeReorderThread came with shader model 6.9"),
+            .with_label("DXR 1.2")
+            .with_note("shader execution reordering (dx::HitObject, dx::MaybeReorderThread) and opacity micromaps (RAY_FLAG_FORCE_OMM_2_STATE, RAYQUERY_FLAG_*) came with shader model 6.9"),
         );
     }
 

@@ -19,6 +19,14 @@ use dxr_syntax::ast;
 pub use math::math_intrinsics;
 use math::{math_fn, unsupported_intrinsic};
 
+/// Whether a predefined constant came with shader model 6.9 (opacity micromaps, pipeline and
+/// RayQuery flags of DXR 1.2).
+pub(crate) fn is_sm69_constant(name: &str) -> bool {
+    name == "RAY_FLAG_FORCE_OMM_2_STATE"
+        || (name.starts_with("RAYQUERY_FLAG_") && name != "RAYQUERY_FLAG_NONE")
+        || name == "RAYTRACING_PIPELINE_FLAG_ALLOW_OPACITY_MICROMAPS"
+}
+
 /// How a math intrinsic is typed.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Class {

@@ -573,7 +573,10 @@ impl Sema<'_> {
                 Type::INT,
             ),
             Some(GlobalName::Builtin(i)) => {
-                let v = dxr_abi::CONSTANTS[i as usize].1;
+                let (name, v) = dxr_abi::CONSTANTS[i as usize];
+                if crate::call::is_sm69_constant(name) {
+                    self.require_sm69(name, id.span);
+                }
                 Val::Value(
                     cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, id.span),
                     Type::UINT,
