@@ -96,6 +96,9 @@ void RG() {
         h = dx::HitObject::TraceRay(scene, RAY_FLAG_FORCE_OPAQUE, 0xFF, 0, 1, 0, r, p);
     } else if (x == 1) {
         h = dx::HitObject::TraceRay(scene, RAY_FLAG_SKIP_PROCEDURAL_PRIMITIVES, 0xFF, 0, 1, 1, r, p);
+    } else if (x == 2) {
+        // A NOP ignores a shader table index.
+        h.SetShaderTableIndex(5);
     } else if (x == 3) {
         h = dx::HitObject::MakeMiss(RAY_FLAG_CULL_OPAQUE, 1, r);
     }

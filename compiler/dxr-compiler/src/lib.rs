@@ -570,6 +570,17 @@ pub fn compile_files_with(
         ir::Stmt::Wave { op, .. } => op.needs_lanes(),
         _ => false,
     });
+    // SM 6.9: hit objects, and RayQuery types with RAYQUERY_FLAGs (above bit 16).
+    let hit_objects = m.functions_reaching_in(|f, s| match s {
+        ir::Stmt::HitObject(_) => true,
+        ir::Stmt::RayQuery {
+            op: None,
+            result: Some(l),
+            ..
+        } => matches!(f.locals[l.0 as usize].ty, ir::Type::RayQuery(q) if q >> 16 != 0),
+        _ => false,
+    });
+    let queries = m.functions_reaching(|s| matches!(s, ir::Stmt::RayQuery { .. }));
     let reorders = m.functions_reaching(
         |s| matches!(s, ir::Stmt::HitObject(h) if h.op == dxr_abi::HitObjectOp::Reorder),
     );
@@ -604,6 +615,15 @@ pub fn compile_files_with(
                     dxr_abi::Stage::Compute | dxr_abi::Stage::RayGeneration
                 ) && waves[e.func.0 as usize],
                 reorders: e.stage == dxr_abi::Stage::RayGeneration && reorders[e.func.0 as usize],
+                shader_model: if hit_objects[e.func.0 as usize] {
+                    (6, 9)
+                } else if queries[e.func.0 as usize] {
+                    (6, 5)
+                } else if rt {
+                    (6, 3)
+                } else {
+                    (6, 0)
+                },
                 wave_size: e.wave_size,
                 func: c.func,
             }

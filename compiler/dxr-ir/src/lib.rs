@@ -1066,16 +1066,27 @@ impl Module {
     /// For each function (by index): whether it, or a function it calls, has a statement for
     /// which `pred` holds (`…WithGroupSync` barriers, wave intrinsics).
     pub fn functions_reaching(&self, pred: impl Fn(&Stmt) -> bool) -> Vec<bool> {
-        fn scan(b: &Block, pred: &dyn Fn(&Stmt) -> bool, calls: &mut Vec<u32>) -> bool {
+        self.functions_reaching_in(|_, s| pred(s))
+    }
+
+    /// [`Module::functions_reaching`] with the function the statement is in (for its locals'
+    /// types).
+    pub fn functions_reaching_in(&self, pred: impl Fn(&Function, &Stmt) -> bool) -> Vec<bool> {
+        fn scan(
+            f: &Function,
+            b: &Block,
+            pred: &dyn Fn(&Function, &Stmt) -> bool,
+            calls: &mut Vec<u32>,
+        ) -> bool {
             let mut hit = false;
             for (s, _) in b {
-                hit |= pred(s);
+                hit |= pred(f, s);
                 match s {
                     Stmt::If(_, a, b) | Stmt::Loop(a, b) => {
-                        hit |= scan(a, pred, calls);
-                        hit |= scan(b, pred, calls);
+                        hit |= scan(f, a, pred, calls);
+                        hit |= scan(f, b, pred, calls);
                     }
-                    Stmt::Call(f, ..) => calls.push(f.0),
+                    Stmt::Call(g, ..) => calls.push(g.0),
                     _ => {}
                 }
             }
@@ -1086,7 +1097,7 @@ impl Module {
             .functions
             .iter()
             .zip(&mut calls)
-            .map(|(f, c)| scan(&f.body, &pred, c))
+            .map(|(f, c)| scan(f, &f.body, &pred, c))
             .collect();
         // Recursion is an error, but the fixpoint does not rely on its absence.
         let mut changed = true;

@@ -469,6 +469,10 @@ pub struct EntryPoint {
     /// Whether a ray-generation entry reaches `dx::MaybeReorderThread`: the threads of a tile
     /// then run as coroutines that are sorted at each one.
     pub reorders: bool,
+    /// The shader model its ray-tracing features need, `(6, minor)`: 6.3 for the ray-tracing
+    /// stages (6.0 for compute), 6.5 when it reaches a RayQuery, 6.9 with hit objects or a
+    /// RayQuery with RAYQUERY_FLAGs.
+    pub shader_model: (u32, u32),
     /// `[WaveSize(…)]` of a compute entry: the wave sizes it accepts, `(min, max)`; the
     /// dispatch's wave size is clamped into it.
     pub wave_size: Option<(u32, u32)>,

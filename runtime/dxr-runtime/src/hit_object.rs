@@ -156,6 +156,8 @@ host_fns! {
     }
 }
 
+// Returned once per call and written straight back: boxing the object would allocate per call.
+#[allow(clippy::large_enum_variant)]
 enum Done {
     Object(HitObjectData),
     Word(u32),
@@ -291,7 +293,7 @@ fn run(
             let table = local.map(|l| local_table(l)).unwrap_or_default();
             let o = args[0] as usize;
             match table.get(o..o + 4) {
-                Some(b) if o % 4 == 0 => Ok(Done::Word(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
+                Some(b) if o.is_multiple_of(4) => Ok(Done::Word(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))),
                 _ => Err(inv.fail(format!(
                     "LoadLocalRootTableConstant({o}) on {} record {}: its local root table has {} bytes (its local constant buffers); the offset must be a multiple of 4 inside it",
                     if d.kind == kind::HIT { "hit group" } else { "miss" },

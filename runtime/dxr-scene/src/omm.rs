@@ -219,9 +219,11 @@ pub fn micro_triangle_index(bary: [f32; 2], level: u32) -> u32 {
 mod tests {
     use super::*;
 
-    /// The micro-triangles of level `level` as grid-vertex triples `(u, v)` in steps, with
-    /// their centroids' barycentrics.
-    fn micro_triangles(level: u32) -> Vec<([(u32, u32); 3], [f32; 2])> {
+    /// A micro-triangle's grid vertices `(u, v)` in steps, and its centroid's barycentrics.
+    type MicroTriangle = ([(u32, u32); 3], [f32; 2]);
+
+    /// The micro-triangles of level `level`.
+    fn micro_triangles(level: u32) -> Vec<MicroTriangle> {
         let n = 1u32 << level;
         let mut out = Vec::new();
         for i in 0..n {

@@ -217,6 +217,7 @@ pub fn reflection_json(file: &str, r: &Reflection) -> Value {
                 "stage": e.stage.attribute_name(),
                 "payload": struct_json(&e.payload),
                 "attributes": struct_json(&e.attributes),
+                "shader_model": format!("{}.{}", e.shader_model.0, e.shader_model.1),
             });
             if e.stage == dxr_abi::Stage::Compute {
                 v["numthreads"] = json!(e.numthreads);

@@ -300,6 +300,30 @@ fn reflect_json() {
     assert_eq!(ch["payload"]["name"], "RayPayload");
     assert_eq!(ch["payload"]["size"], 16);
     assert_eq!(ch["attributes"]["size"], 8);
+    assert_eq!(ch["shader_model"], "6.3");
+    // The shader model an entry's features need: 6.9 for hit objects, 6.5 for RayQuery.
+    let (code, out, err) = dxr_run(&["reflect", "--json", "hlsl-tests/run/ser-invoke.hlsl"]);
+    assert_eq!(code, 0, "{err}");
+    let ser: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let sm = |name: &str| {
+        ser["entry_points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["name"] == name)
+            .unwrap()["shader_model"]
+            .clone()
+    };
+    assert_eq!(sm("RG"), "6.9");
+    assert_eq!(sm("CH_A"), "6.3");
+    for (file, want) in [
+        ("hlsl-tests/run/compute-ray-query.hlsl", "6.5"),
+        ("hlsl-tests/run/omm-ray-query.hlsl", "6.9"),
+    ] {
+        let (_, out, _) = dxr_run(&["reflect", "--json", file]);
+        let rq: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(rq["entry_points"][0]["shader_model"], want, "{file}");
+    }
     let b = v["bindings"].as_array().unwrap();
     let verts = b.iter().find(|b| b["name"] == "Vertices").unwrap();
     assert_eq!(verts["register"]["class"], "t");
