@@ -182,6 +182,13 @@ impl Sema<'_> {
             ir::Place::root(ir::PlaceRoot::Local(l))
         };
         let made = |p: ir::Place| Val::Place(p, Type::Struct(sid));
+        // An operation that makes a hit object into a new temporary.
+        let make = |cx: &mut FnCx, mut call: ir::HitObjectCall| {
+            let p = result(cx);
+            call.hit = Some(p.clone());
+            cx.emit(ir::Stmt::HitObject(Box::new(call)), span);
+            made(p)
+        };
         match f {
             "MakeNop" => {
                 if !self.arity(name, args, 0, span) {
@@ -195,20 +202,16 @@ impl Sema<'_> {
                 let Some(t) = self.trace_ray_operands(cx, name, args, span) else {
                     return Val::Poison;
                 };
-                let p = result(cx);
-                cx.emit(
-                    ir::Stmt::HitObject(Box::new(ir::HitObjectCall {
-                        op: HitObjectOp::TraceRay,
-                        hit: Some(p.clone()),
-                        accel: Some(t.accel),
-                        args: vec![t.flags, t.mask, t.contribution, t.multiplier, t.miss],
-                        ray: Some(t.ray),
-                        data: Some((t.payload, t.payload_type)),
-                        result: None,
-                    })),
-                    span,
-                );
-                made(p)
+                let call = ir::HitObjectCall {
+                    op: HitObjectOp::TraceRay,
+                    hit: None,
+                    accel: Some(t.accel),
+                    args: vec![t.flags, t.mask, t.contribution, t.multiplier, t.miss],
+                    ray: Some(t.ray),
+                    data: Some((t.payload, t.payload_type)),
+                    result: None,
+                };
+                make(cx, call)
             }
             "MakeMiss" => {
                 if !self.arity(name, args, 3, span) {
@@ -227,20 +230,16 @@ impl Sema<'_> {
                 let Some(ray) = self.ray_desc_arg(cx, &args[2], "the ray of `MakeMiss`") else {
                     return Val::Poison;
                 };
-                let p = result(cx);
-                cx.emit(
-                    ir::Stmt::HitObject(Box::new(ir::HitObjectCall {
-                        op: HitObjectOp::MakeMiss,
-                        hit: Some(p.clone()),
-                        accel: None,
-                        args: words,
-                        ray: Some(ray),
-                        data: None,
-                        result: None,
-                    })),
-                    span,
-                );
-                made(p)
+                let call = ir::HitObjectCall {
+                    op: HitObjectOp::MakeMiss,
+                    hit: None,
+                    accel: None,
+                    args: words,
+                    ray: Some(ray),
+                    data: None,
+                    result: None,
+                };
+                make(cx, call)
             }
             "FromRayQuery" => {
                 if args.len() != 1 && args.len() != 3 {
@@ -297,20 +296,16 @@ impl Sema<'_> {
                     let zero = cx.push(ExprKind::Literal(ir::Literal::Uint(0)), Type::UINT, span);
                     words.push(zero);
                 }
-                let p = result(cx);
-                cx.emit(
-                    ir::Stmt::HitObject(Box::new(ir::HitObjectCall {
-                        op: HitObjectOp::FromRayQuery,
-                        hit: Some(p.clone()),
-                        accel: None,
-                        args: words,
-                        ray: None,
-                        data,
-                        result: None,
-                    })),
-                    span,
-                );
-                made(p)
+                let call = ir::HitObjectCall {
+                    op: HitObjectOp::FromRayQuery,
+                    hit: None,
+                    accel: None,
+                    args: words,
+                    ray: None,
+                    data,
+                    result: None,
+                };
+                make(cx, call)
             }
             _ => {
                 // Invoke(hit, payload)
@@ -663,37 +658,43 @@ impl Sema<'_> {
     fn hit_object_arg(&mut self, cx: &mut FnCx, a: &ast::Expr, what: &str) -> Option<ir::Place> {
         match self.expr(cx, a) {
             Val::Place(p, Type::Struct(s)) if Some(s) == self.hit_object => Some(p),
-            Val::Poison => None,
             other => {
-                let found = match other {
-                    Val::Place(_, t) | Val::Value(_, t) => self.type_str(&t),
-                    _ => "nothing".into(),
-                };
-                self.error(
-                    Diagnostic::error(
-                        "E0235",
-                        a.span,
-                        format!("{what} must be a `dx::HitObject`, found `{found}`"),
-                    )
-                    .with_label("not a hit object"),
-                );
+                self.wrong_arg(other, a.span, what, "a `dx::HitObject`", "not a hit object");
                 None
             }
         }
     }
 
     /// A `RayDesc` variable.
-    fn ray_desc_arg(&mut self, cx: &mut FnCx, a: &ast::Expr, what: &str) -> Option<ir::Place> {
+    pub(super) fn ray_desc_arg(
+        &mut self,
+        cx: &mut FnCx,
+        a: &ast::Expr,
+        what: &str,
+    ) -> Option<ir::Place> {
         match self.expr(cx, a) {
             Val::Place(p, Type::Struct(s)) if s == RAY_DESC => Some(p),
-            Val::Poison => None,
-            _ => {
-                self.error(
-                    Diagnostic::error("E0235", a.span, format!("{what} must be a `RayDesc`"))
-                        .with_label("not a RayDesc variable"),
-                );
+            other => {
+                self.wrong_arg(other, a.span, what, "a `RayDesc`", "not a RayDesc variable");
                 None
             }
         }
+    }
+
+    /// E0235: `what` must be `want` but is `got` (nothing more for a poisoned value).
+    fn wrong_arg(&mut self, got: Val, span: Span, what: &str, want: &str, label: &str) {
+        let found = match got {
+            Val::Poison => return,
+            Val::Place(_, t) | Val::Value(_, t) => self.type_str(&t),
+            _ => "nothing".into(),
+        };
+        self.error(
+            Diagnostic::error(
+                "E0235",
+                span,
+                format!("{what} must be {want}, found `{found}`"),
+            )
+            .with_label(label.to_string()),
+        );
     }
 }

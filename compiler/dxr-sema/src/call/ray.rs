@@ -316,25 +316,7 @@ impl Sema<'_> {
                 .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span));
             uints.push(v);
         }
-        let ray = match self.expr(cx, &args[6]) {
-            Val::Place(p, Type::Struct(s)) if s == RAY_DESC => Some(p),
-            Val::Poison => None,
-            other => {
-                let found = match other {
-                    Val::Place(_, t) | Val::Value(_, t) => self.type_str(&t),
-                    _ => "nothing".into(),
-                };
-                self.error(
-                    Diagnostic::error(
-                        "E0235",
-                        args[6].span,
-                        format!("the seventh argument of `TraceRay` must be a `RayDesc`, found `{found}`"),
-                    )
-                    .with_label("not a RayDesc variable"),
-                );
-                None
-            }
-        };
+        let ray = self.ray_desc_arg(cx, &args[6], "the seventh argument of `TraceRay`");
         let payload = self.payload_arg(cx, &args[7], "the payload of `TraceRay`");
         let (Some(accel), Some(ray), Some((payload, payload_type))) = (accel, ray, payload) else {
             return None;
