@@ -592,6 +592,18 @@ pub fn stage_table_markdown() -> String {
         }
         s.push_str(&format!(" {} |\n", i.note));
     }
+    s.push_str("\n## `dx::HitObject` getters\n\n");
+    s.push_str("Loads of the object's fields (`HitObjectData`), in the stages of the `dx::HitObject` row; what each returns on a miss and on a NOP object.\n\n");
+    s.push_str("| getter | returns | on a miss | on a NOP |\n|---|---|---|---|\n");
+    for g in crate::HIT_OBJECT_GETTERS {
+        s.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            g.name,
+            g.returns.hlsl(),
+            g.on_miss,
+            g.on_nop
+        ));
+    }
     s
 }
 

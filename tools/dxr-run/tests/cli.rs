@@ -1480,3 +1480,44 @@ fn bad_opacity_micromaps_are_run_file_errors() {
         );
     }
 }
+
+/// `--timings` reports what opacity micromaps saved and how many threads reordering sorted,
+/// and `--no-reorder` turns reordering off.
+#[test]
+fn timings_report_micromaps_and_reordering() {
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "hlsl-tests/run/omm-four-state.hlsl",
+        "--dispatch",
+        "4x4x1",
+        "--buffer",
+        "Out=32",
+        "--timings",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("opacity micromaps: 10 triangle candidates decided without an any-hit shader, 10 any-hit invocations saved"),
+        "{err}"
+    );
+    let reorder = |extra: &[&str]| {
+        let mut args = vec![
+            "render",
+            "hlsl-tests/run/ser-reorder-order.hlsl",
+            "--dispatch",
+            "8x1x1",
+            "--buffer",
+            "Slot=8",
+            "--buffer",
+            "Shader=8",
+            "--buffer",
+            "Counter=1",
+            "--timings",
+        ];
+        args.extend(extra);
+        let (code, _, err) = dxr_run(&args);
+        assert_eq!(code, 0, "{err}");
+        err
+    };
+    assert!(reorder(&[]).contains("reordering: 8 MaybeReorderThread calls sorted their thread"));
+    assert!(!reorder(&["--no-reorder"]).contains("reordering:"));
+}
