@@ -474,18 +474,25 @@ pub(crate) struct Traversal<'a> {
 
 /// Fails when a TraceRay (or a hit object's TraceRay or Invoke) from `ctx` would exceed the
 /// pipeline's recursion limit.
+#[inline]
 pub(crate) fn check_depth(ctx: &InvocationCtx, inv: &Inv, caller: Intrinsic) -> Result<(), u32> {
-    let max = inv.shared.pipeline.max_recursion_depth;
-    if ctx.depth < max {
+    if ctx.depth < inv.shared.pipeline.max_recursion_depth {
         return Ok(());
     }
-    Err(inv.fail(format!(
-        "{} from {} shader `{}` at recursion depth {} exceeds the pipeline's MaxTraceRecursionDepth of {max} (device removed)",
+    Err(depth_exceeded(ctx, inv, caller))
+}
+
+#[cold]
+#[inline(never)]
+fn depth_exceeded(ctx: &InvocationCtx, inv: &Inv, caller: Intrinsic) -> u32 {
+    inv.fail(format!(
+        "{} from {} shader `{}` at recursion depth {} exceeds the pipeline's MaxTraceRecursionDepth of {} (device removed)",
         caller.name(),
         stage_of(ctx),
         inv.shader,
         ctx.depth,
-    )))
+        inv.shared.pipeline.max_recursion_depth
+    ))
 }
 
 /// The traversal of a TraceRay, as [`trace_ray`] picks its instance.
@@ -514,6 +521,9 @@ pub(crate) fn shade(inv: &Inv, args: &TraceRayArgs, payload: *mut u8, t: &Traver
     }
 }
 
+// Inlined into `trace_ray_as` (and the hit-object wrappers): a call here, passing the
+// traversal's result by value, cost TraceRay 4% more instructions.
+#[inline(always)]
 fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
     ctx: &InvocationCtx,
     inv: &Inv<'a>,
@@ -849,6 +859,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
 
 /// The closest-hit shader of the committed hit (unless SKIP_CLOSEST_HIT_SHADER), or the
 /// miss shader, on the payload.
+#[inline(always)]
 fn shade_as<const TRACED: bool>(
     inv: &Inv,
     args: &TraceRayArgs,
