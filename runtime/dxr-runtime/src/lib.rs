@@ -193,6 +193,11 @@ pub struct PipelineDesc {
 
 /// `D3D12_RAYTRACING_PIPELINE_FLAGS` (fact sheet §3).
 pub mod pipeline_flags {
+    /// `SKIP_TRIANGLES`: every TraceRay of the pipeline walks as with RAY_FLAG_SKIP_TRIANGLES
+    /// (RayFlags() does not show it).
+    pub const SKIP_TRIANGLES: u32 = 0x100;
+    /// `SKIP_PROCEDURAL_PRIMITIVES`: as with RAY_FLAG_SKIP_PROCEDURAL_PRIMITIVES.
+    pub const SKIP_PROCEDURAL_PRIMITIVES: u32 = 0x200;
     /// `ALLOW_OPACITY_MICROMAPS`: TraceRay applies opacity micromaps; a ray that meets one in a
     /// pipeline without it is an error ([policy]: DXR leaves it undefined).
     pub const ALLOW_OPACITY_MICROMAPS: u32 = 0x400;

@@ -406,9 +406,9 @@ fn opaque_triangles_only(
     pipeline: &crate::Pipeline,
     summary: dxr_scene::TlasSummary,
     args: &TraceRayArgs,
+    flags: u32,
 ) -> bool {
     use ray_flags::*;
-    let flags = args.ray_flags;
     let culls = CULL_BACK_FACING_TRIANGLES
         | CULL_FRONT_FACING_TRIANGLES
         | CULL_OPAQUE
@@ -541,17 +541,21 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
         tmax: args.ray.tmax,
     };
     let flags = args.ray_flags;
+    // The pipeline's SKIP_TRIANGLES and SKIP_PROCEDURAL_PRIMITIVES join every TraceRay's
+    // flags for the walk; RayFlags() shows the ray's own.
+    let walk = flags
+        | (pipeline.flags & (ray_flags::SKIP_TRIANGLES | ray_flags::SKIP_PROCEDURAL_PRIMITIVES));
     let accel = shared.bindings.accel(args.accel_slot);
     let valid = ray.is_valid();
     let traced = TRACED;
     let opaque_path = !traced
         && !shared.visitor_traversal
         && valid
-        && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args));
+        && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args, walk));
     {
         let mut t = inv.thread.borrow_mut();
         t.rays += 1;
-        if ray_flags::invalid_combination(flags).is_some() {
+        if ray_flags::invalid_combination(walk).is_some() {
             t.invalid_flags += 1;
         }
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
@@ -595,7 +599,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
     let mut committed = None;
     if opaque_path {
         let tlas = &accel.expect("checked above").tlas;
-        let first = flags & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
+        let first = walk & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
         let nearest = if counted {
             tlas.nearest_triangle_counted(&ray, args.instance_mask, first, &counter)
         } else {
@@ -640,8 +644,8 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
             callable_depth: inv.callable_depth,
             budget: inv.budget,
         };
-        let skip_tri = flags & ray_flags::SKIP_TRIANGLES != 0;
-        let skip_box = flags & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
+        let skip_tri = walk & ray_flags::SKIP_TRIANGLES != 0;
+        let skip_box = walk & ray_flags::SKIP_PROCEDURAL_PRIMITIVES != 0;
         let mut visit = |c: &dxr_scene::Candidate, _oray: &RayInput| {
             if fault.is_some() {
                 return Decision::End;
@@ -662,7 +666,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
             // An opacity micromap decides a triangle's opacity in place of its geometry flag.
             let mut geometry_opaque = geom.opaque;
             if let Some((_, bary, _)) = c.triangle {
-                if let Some(state) = omm_state(geom, inst, flags, c.primitive, bary) {
+                if let Some(state) = omm_state(geom, inst, walk, c.primitive, bary) {
                     if pipeline.flags & crate::pipeline_flags::ALLOW_OPACITY_MICROMAPS == 0 {
                         fault = Some(inv.fail(format!(
                             "a ray met an opacity micromap (instance {} geometry {} primitive {}), but the pipeline does not allow them: set its flag ALLOW_OPACITY_MICROMAPS (run file: [pipeline] flags = [\"allow_opacity_micromaps\"])",
@@ -675,9 +679,9 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                     if known {
                         // Without the micromap, a non-opaque triangle would have run its
                         // any-hit shader (when the flags leave it non-opaque).
-                        let would_run = !is_opaque(geom.opaque, inst.flags, flags)
+                        let would_run = !is_opaque(geom.opaque, inst.flags, walk)
                             && group.as_ref().is_some_and(|g| g.any_hit.is_some());
-                        let runs = state == s::OPAQUE && !is_opaque(true, inst.flags, flags);
+                        let runs = state == s::OPAQUE && !is_opaque(true, inst.flags, walk);
                         let mut t = inv.thread.borrow_mut();
                         t.omm_resolved += 1;
                         t.any_hit_saved += (would_run && !runs) as u64;
@@ -700,7 +704,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                     geometry_opaque = state == s::OPAQUE;
                 }
             }
-            let survivor = cull(inst, geometry_opaque, c.triangle.map(|t| t.2), flags);
+            let survivor = cull(inst, geometry_opaque, c.triangle.map(|t| t.2), walk);
             if traced {
                 let what = match c.triangle {
                     Some((t, bary, _)) => {

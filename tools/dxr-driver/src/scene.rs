@@ -199,10 +199,12 @@ fn pipeline_flags(flags: &[String]) -> Result<u32, RunError> {
     let mut out = 0;
     for f in flags {
         out |= match f.as_str() {
+            "skip_triangles" => dxr_runtime::pipeline_flags::SKIP_TRIANGLES,
+            "skip_procedural_primitives" => dxr_runtime::pipeline_flags::SKIP_PROCEDURAL_PRIMITIVES,
             "allow_opacity_micromaps" => dxr_runtime::pipeline_flags::ALLOW_OPACITY_MICROMAPS,
             other => {
                 return Err(RunError::RunFile(format!(
-                    "[pipeline] flags: unknown flag \"{other}\" (allow_opacity_micromaps)"
+                    "[pipeline] flags: unknown flag \"{other}\" (skip_triangles, skip_procedural_primitives, allow_opacity_micromaps)"
                 )))
             }
         };
