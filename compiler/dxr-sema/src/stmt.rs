@@ -678,12 +678,10 @@ impl Sema<'_> {
                         decl.span,
                     );
                 }
-                // A declared hit object is a NOP (SER spec), not uninitialized.
-                None if self.hit_object.map(Type::Struct).as_ref() == Some(&ty) => {
-                    self.make_nop(cx, place, decl.span)
-                }
+                // A declared hit object (alone, in an array or a struct) is a NOP (SER spec),
+                // not uninitialized.
                 None if self.hit_object.is_some() && self.holds_hit_object(&ty) => {
-                    cx.emit(ir::Stmt::Zero(place), decl.span)
+                    self.make_nop(cx, place, decl.span)
                 }
                 None => {
                     self.uninit_decls

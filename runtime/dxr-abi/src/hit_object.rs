@@ -21,8 +21,9 @@ pub mod hit_object_kind {
 }
 
 /// The layout of a `dx::HitObject`: 57 32-bit words, in the order of
-/// [`HIT_OBJECT_FIELDS`]. A NOP object ([`HitObjectData::nop`]) is zero but for its identity
-/// matrices.
+/// [`HIT_OBJECT_FIELDS`]. All zero is a NOP object: the matrices are stored as their
+/// difference from the identity, so a zeroed object (a declaration, an array or struct member)
+/// reads identity matrices as a NOP must.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct HitObjectData {
@@ -59,9 +60,9 @@ pub struct HitObjectData {
     pub object_origin: [f32; 3],
     /// Object-space direction (the world direction for a miss).
     pub object_direction: [f32; 3],
-    /// Object-to-world, 3×4 row by row (identity unless a hit).
+    /// Object-to-world minus the identity, 3×4 row by row (zero unless a hit).
     pub object_to_world: [f32; 12],
-    /// World-to-object, 3×4 row by row (identity unless a hit).
+    /// World-to-object minus the identity, 3×4 row by row (zero unless a hit).
     pub world_to_object: [f32; 12],
     /// The committed attributes (at most 32 bytes).
     pub attrs: [u32; 8],
@@ -74,13 +75,9 @@ impl HitObjectData {
     /// The 3×4 identity, row by row.
     pub const IDENTITY: [f32; 12] = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
 
-    /// A NOP object.
-    pub fn nop() -> HitObjectData {
-        HitObjectData {
-            object_to_world: Self::IDENTITY,
-            world_to_object: Self::IDENTITY,
-            ..HitObjectData::default()
-        }
+    /// A 3×4 matrix as the object stores it (minus the identity).
+    pub fn stored(m: [f32; 12]) -> [f32; 12] {
+        std::array::from_fn(|i| m[i] - Self::IDENTITY[i])
     }
 }
 
@@ -133,7 +130,7 @@ pub mod hit_object_field {
 }
 
 /// A getter of `dx::HitObject`: a load of one field (and for `Is*` a comparison of the kind,
-/// for the `4x3` matrices a transpose).
+/// for the matrices the identity added back, and a transpose for the `4x3` ones).
 #[derive(Clone, Copy, Debug)]
 pub struct HitObjectGetter {
     /// The method name.

@@ -11,8 +11,6 @@ use dxr_abi::{
 };
 use dxr_scene::{RayInput, Tlas};
 
-const IDENTITY: [f32; 12] = HitObjectData::IDENTITY;
-
 fn rows(m: &[[f32; 4]; 3]) -> [f32; 12] {
     let mut out = [0.0; 12];
     for r in 0..3 {
@@ -44,8 +42,6 @@ fn miss(flags: u32, miss: u32, ray: &RayInput, accel: u32) -> HitObjectData {
         has_record: 1,
         object_origin: ray.origin,
         object_direction: ray.direction,
-        object_to_world: IDENTITY,
-        world_to_object: IDENTITY,
         accel,
         ..HitObjectData::default()
     }
@@ -72,8 +68,8 @@ fn hit(flags: u32, h: &HitInfo, ray: &RayInput, tlas: &Tlas, accel: u32) -> HitO
         attr_size: h.attr_size,
         object_origin: o.origin,
         object_direction: o.direction,
-        object_to_world: rows(&inst.desc.transform),
-        world_to_object: rows(&inst.world_to_object),
+        object_to_world: HitObjectData::stored(rows(&inst.desc.transform)),
+        world_to_object: HitObjectData::stored(rows(&inst.world_to_object)),
         attrs: h.attrs,
         accel,
     }
@@ -221,10 +217,10 @@ fn run(
         HitObjectOp::FromRayQuery => {
             let c = crate::ray_query::committed(inv, args[0]).map_err(|m| inv.fail(m))?;
             let Some(h) = c.hit else {
-                return Ok(Done::Object(HitObjectData::nop()));
+                return Ok(Done::Object(HitObjectData::default()));
             };
             let Some(tlas) = shared.bindings.accel(c.accel).map(|a| &a.tlas) else {
-                return Ok(Done::Object(HitObjectData::nop()));
+                return Ok(Done::Object(HitObjectData::default()));
             };
             let mut info = HitInfo {
                 t: h.t,

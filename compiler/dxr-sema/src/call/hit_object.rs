@@ -38,30 +38,10 @@ impl Sema<'_> {
         id
     }
 
-    /// Makes the hit object at `place` a NOP: zero, with identity matrices (what a NOP's
-    /// matrix getters return).
+    /// Makes the hit object at `place` a NOP: all zero (its matrices are stored as their
+    /// difference from the identity, so zero reads as identity).
     pub(crate) fn make_nop(&mut self, cx: &mut FnCx, place: ir::Place, span: Span) {
-        cx.emit(ir::Stmt::Zero(place.clone()), span);
-        for (field, (_, shape)) in HIT_OBJECT_FIELDS.iter().enumerate() {
-            if *shape != HitObjectField::Float3x4 {
-                continue;
-            }
-            for r in 0..3u32 {
-                let row: Vec<ExprId> = (0..4u32)
-                    .map(|c| {
-                        let v = if r == c { 1.0 } else { 0.0 };
-                        cx.push(ExprKind::Literal(ir::Literal::Float(v)), Type::FLOAT, span)
-                    })
-                    .collect();
-                let t = Type::Vector(ScalarKind::Float, 4);
-                let v = cx.push(ExprKind::Compose(row), t, span);
-                let i = cx.push(ExprKind::Literal(ir::Literal::Uint(r)), Type::UINT, span);
-                let mut p = place.clone();
-                p.path.push(ir::PlaceElem::Field(field as u32));
-                p.path.push(ir::PlaceElem::Index(i));
-                cx.emit(ir::Stmt::Store(p, v), span);
-            }
-        }
+        cx.emit(ir::Stmt::Zero(place), span);
     }
 
     /// Whether `t` is or holds a hit object (which HLSL keeps out of memory shared with
@@ -430,7 +410,19 @@ impl Sema<'_> {
             let (_, shape) = HIT_OBJECT_FIELDS[g.field as usize];
             let mut fp = place;
             fp.path.push(ir::PlaceElem::Field(g.field));
-            let load = cx.push(ExprKind::Load(fp), field_type(shape), span);
+            let mut load = cx.push(ExprKind::Load(fp), field_type(shape), span);
+            if shape == HitObjectField::Float3x4 {
+                // Stored as M − I: add the identity back.
+                let t = field_type(shape);
+                let id: Vec<ExprId> = (0..12)
+                    .map(|i| {
+                        let v = if i % 5 == 0 { 1.0 } else { 0.0 };
+                        cx.push(ExprKind::Literal(ir::Literal::Float(v)), Type::FLOAT, span)
+                    })
+                    .collect();
+                let id = cx.push(ExprKind::Compose(id), t.clone(), span);
+                load = cx.push(ExprKind::Binary(ir::BinaryOp::Add, load, id), t, span);
+            }
             let v = match g.name {
                 "IsHit" | "IsMiss" | "IsNop" => {
                     let kind = match g.name {
