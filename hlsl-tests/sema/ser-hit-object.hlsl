@@ -2,7 +2,8 @@
 // Shader execution reordering's rules at compile time (spec/pipeline.md, "Shader execution
 // reordering"): a hit object stays in private memory (not a buffer element, payload or
 // attribute), the methods and static functions are named from the table with suggestions,
-// the arguments are checked, and the names are in namespace `dx`.
+// the arguments are checked, the names are in namespace `dx`, and hit objects come only from
+// the static functions or a declaration (no casts, no initializer lists).
 RaytracingAccelerationStructure scene;
     RWStructuredBuffer<dx::HitObject> Stored;
 //  ^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^^ error[E0257]: a `dx::HitObject` cannot be a buffer element
@@ -35,6 +36,15 @@ void RG() {
     dx::HitObject::Invoke(h, hold);
 //                           ^^^^ error[E0257]: a `dx::HitObject` cannot be in a payload
 //                           = a hit object lives in one invocation's private memory (locals, parameters, return values); it cannot be stored in buffers, groupshared memory, constant buffers, payloads, attributes or callable parameters
+    dx::HitObject made = dx::HitObject(1);
+//                       ^^^^^^^^^^^^^^^^ error[E0232]: `dx::HitObject` cannot be made by a cast
+//                       = use dx::HitObject::TraceRay, MakeMiss, MakeNop or FromRayQuery, or declare one (a NOP)
+    dx::HitObject zeroed = (dx::HitObject)0;
+//                         ^^^^^^^^^^^^^^^^ error[E0232]: `dx::HitObject` cannot be made by a cast
+//                         = use dx::HitObject::TraceRay, MakeMiss, MakeNop or FromRayQuery, or declare one (a NOP)
+    dx::HitObject listed = { 1, 2 };
+//                         ^^^^^^^^ error[E0232]: a `dx::HitObject` is not made from an initializer list
+//                         = use dx::HitObject::TraceRay, MakeMiss, MakeNop or FromRayQuery, or declare one (a NOP)
 }
 
 [shader("closesthit")]

@@ -771,6 +771,21 @@ impl Sema<'_> {
             return;
         }
         if let ast::ExprKind::InitList(items) = &init.kind {
+            if self.hit_object.is_some() && self.holds_hit_object(ty) {
+                for i in items {
+                    let _ = self.expr(cx, i);
+                }
+                self.error(
+                    Diagnostic::error(
+                        "E0232",
+                        init.span,
+                        "a `dx::HitObject` is not made from an initializer list",
+                    )
+                    .with_label("a hit object comes from a static function")
+                    .with_note("use dx::HitObject::TraceRay, MakeMiss, MakeNop or FromRayQuery, or declare one (a NOP)"),
+                );
+                return;
+            }
             if self.has_bitfields(ty) {
                 self.error(
                     Diagnostic::error(

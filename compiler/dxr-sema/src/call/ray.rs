@@ -208,8 +208,23 @@ impl Sema<'_> {
                 );
                 Val::Void
             }
-            // Not functions: types and a storage class.
-            I::RayQuery | I::Groupshared | I::HitObject => {
+            I::HitObject => {
+                for a in args {
+                    let _ = self.expr(cx, a);
+                }
+                self.error(
+                    Diagnostic::error(
+                        "E0232",
+                        name.span,
+                        "`dx::HitObject` is not constructed with `(…)`",
+                    )
+                    .with_label("a hit object comes from a static function")
+                    .with_note("use dx::HitObject::TraceRay, MakeMiss, MakeNop or FromRayQuery, or declare one (a NOP)"),
+                );
+                Val::Poison
+            }
+            // Not functions: a type and a storage class.
+            I::RayQuery | I::Groupshared => {
                 for a in args {
                     let _ = self.expr(cx, a);
                 }

@@ -287,6 +287,19 @@ impl Sema<'_> {
             let _ = self.expr(cx, a);
             return Val::Poison;
         };
+        if self.hit_object.is_some() && self.holds_hit_object(&ty) {
+            let _ = self.expr(cx, a);
+            self.error(
+                Diagnostic::error(
+                    "E0232",
+                    span,
+                    format!("`{}` cannot be made by a cast", self.type_str(&ty)),
+                )
+                .with_label("a hit object comes from a static function")
+                .with_note("use dx::HitObject::TraceRay, MakeMiss, MakeNop or FromRayQuery, or declare one (a NOP)"),
+            );
+            return Val::Poison;
+        }
         let Some(v) = self.value(cx, a) else {
             return Val::Poison;
         };
