@@ -48,13 +48,7 @@ impl<'a> Sema<'a> {
                 self.local_consts.get(&id.name).copied()
             }
             ast::ExprKind::Ident(id) => match self.lookup_global(&id.name) {
-                Some(GlobalName::Builtin(i)) => {
-                    let (name, v) = dxr_abi::CONSTANTS[i as usize];
-                    if crate::call::is_sm69_constant(name) {
-                        self.require_sm69(name, id.span);
-                    }
-                    Some(v as i64)
-                }
+                Some(GlobalName::Builtin(i)) => Some(self.builtin_constant(i, id.span) as i64),
                 Some(GlobalName::Enum(v)) => Some(v as i64),
                 Some(GlobalName::Const(c)) => {
                     if self.expanding.contains(&c) {

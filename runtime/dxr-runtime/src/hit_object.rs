@@ -19,6 +19,7 @@ fn rows(m: &[[f32; 4]; 3]) -> [f32; 12] {
     out
 }
 
+/// A ray from its 8 words in `RayDesc` order.
 fn ray_of(w: &[u32]) -> RayInput {
     let f = |i: usize| f32::from_bits(w[i]);
     RayInput {
@@ -178,6 +179,7 @@ fn run(
     };
     match op {
         HitObjectOp::TraceRay => {
+            let r = ray_of(&args[6..14]);
             let a = TraceRayArgs {
                 accel_slot: args[0],
                 ray_flags: args[1],
@@ -188,10 +190,10 @@ fn run(
                 payload_size: size,
                 payload_type: type_id,
                 ray: RayDesc {
-                    origin: [0, 1, 2].map(|i| f32::from_bits(args[6 + i])),
-                    tmin: f32::from_bits(args[9]),
-                    direction: [0, 1, 2].map(|i| f32::from_bits(args[10 + i])),
-                    tmax: f32::from_bits(args[13]),
+                    origin: r.origin,
+                    tmin: r.tmin,
+                    direction: r.direction,
+                    tmax: r.tmax,
                 },
             };
             let t = traverse(ctx, inv, &a, data, dxr_abi::Intrinsic::HitObjectTraceRay)?;

@@ -94,6 +94,15 @@ impl Sema<'_> {
         (bare && !user && !old).then_some(name)
     }
 
+    /// The value of predefined constant `i`, noting a shader model 6.9 one (E0258 before 6.9).
+    pub(crate) fn builtin_constant(&mut self, i: u32, span: Span) -> u32 {
+        let (name, v) = dxr_abi::CONSTANTS[i as usize];
+        if super::is_sm69_constant(name) {
+            self.require_sm69(name, span);
+        }
+        v
+    }
+
     /// E0258 (once per file) when the target's shader model is older than 6.9.
     pub(crate) fn require_sm69(&mut self, what: &str, span: Span) {
         let Some(m) = self.shader_model.filter(|m| *m < (6, 9)) else {
@@ -199,10 +208,7 @@ impl Sema<'_> {
                 }
                 let mut words = Vec::new();
                 for a in &args[..2] {
-                    let Some(v) = self
-                        .value(cx, a)
-                        .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span))
-                    else {
+                    let Some(v) = self.uint_arg(cx, a) else {
                         return Val::Poison;
                     };
                     words.push(v);
@@ -251,10 +257,7 @@ impl Sema<'_> {
                 let mut words = vec![q];
                 let mut data = None;
                 if args.len() == 3 {
-                    let Some(k) = self
-                        .value(cx, &args[1])
-                        .and_then(|v| self.coerce(cx, v, &Type::UINT, args[1].span))
-                    else {
+                    let Some(k) = self.uint_arg(cx, &args[1]) else {
                         return Val::Poison;
                     };
                     if let Some(k) = const_u32(cx, k).filter(|k| *k > 127) {
@@ -268,7 +271,7 @@ impl Sema<'_> {
                         );
                     }
                     words.push(k);
-                    let Some(a) = self.attribute_arg(cx, &args[2]) else {
+                    let Some(a) = self.attribute_arg(cx, &args[2], "the attributes") else {
                         return Val::Poison;
                     };
                     data = Some(a);
@@ -355,10 +358,7 @@ impl Sema<'_> {
             }
         }
         for a in rest {
-            let Some(v) = self
-                .value(cx, a)
-                .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span))
-            else {
+            let Some(v) = self.uint_arg(cx, a) else {
                 return Val::Poison;
             };
             words.push(v);
@@ -460,10 +460,7 @@ impl Sema<'_> {
                 if set && !self.writable(&place, span) {
                     return Val::Poison;
                 }
-                let Some(v) = self
-                    .value(cx, &args[0])
-                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[0].span))
-                else {
+                let Some(v) = self.uint_arg(cx, &args[0]) else {
                     return Val::Poison;
                 };
                 if !set {
@@ -505,7 +502,7 @@ impl Sema<'_> {
                 if !self.arity(m, args, 1, span) {
                     return Val::Poison;
                 }
-                let Some((a, s)) = self.attribute_arg(cx, &args[0]) else {
+                let Some((a, s)) = self.attribute_arg(cx, &args[0], "the attributes") else {
                     return Val::Poison;
                 };
                 if !self.writable(&a, args[0].span) {
@@ -614,9 +611,14 @@ impl Sema<'_> {
     }
 
     /// An attribute struct argument (built-in triangle attributes or a user struct) of at
-    /// most 32 bytes.
-    fn attribute_arg(&mut self, cx: &mut FnCx, a: &ast::Expr) -> Option<(ir::Place, ir::StructId)> {
-        let (p, s) = self.struct_arg(cx, a, "the attributes")?;
+    /// most 32 bytes; `what` names it in errors.
+    pub(super) fn attribute_arg(
+        &mut self,
+        cx: &mut FnCx,
+        a: &ast::Expr,
+        what: &str,
+    ) -> Option<(ir::Place, ir::StructId)> {
+        let (p, s) = self.struct_arg(cx, a, what)?;
         if !self.is_attribute_struct(s) {
             self.error(
                 Diagnostic::error(

@@ -134,28 +134,11 @@ impl Sema<'_> {
                 let t = self
                     .value(cx, &args[0])
                     .and_then(|v| self.coerce(cx, v, &Type::FLOAT, args[0].span));
-                let kind = self
-                    .value(cx, &args[1])
-                    .and_then(|v| self.coerce(cx, v, &Type::UINT, args[1].span));
-                let attrs = self.struct_arg(cx, &args[2], "the attributes of `ReportHit`");
+                let kind = self.uint_arg(cx, &args[1]);
+                let attrs = self.attribute_arg(cx, &args[2], "the attributes of `ReportHit`");
                 let (Some(t), Some(kind), Some((attributes, attr_type))) = (t, kind, attrs) else {
                     return Val::Poison;
                 };
-                let size = self.module.size_of(&Type::Struct(attr_type));
-                if size > crate::check::MAX_ATTRIBUTE_BYTES {
-                    self.error(
-                        Diagnostic::error(
-                            "E0306",
-                            args[2].span,
-                            format!(
-                                "attribute structs may hold at most {} bytes; this one has {size}",
-                                crate::check::MAX_ATTRIBUTE_BYTES
-                            ),
-                        )
-                        .with_label("too large"),
-                    );
-                    return Val::Poison;
-                }
                 if let Some(k) = const_u32(cx, kind) {
                     if k > 127 {
                         self.error(
@@ -326,10 +309,7 @@ impl Sema<'_> {
         };
         let mut uints = Vec::new();
         for a in &args[1..6] {
-            let v = self
-                .value(cx, a)
-                .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span));
-            uints.push(v);
+            uints.push(self.uint_arg(cx, a));
         }
         let ray = self.ray_desc_arg(cx, &args[6], "the seventh argument of `TraceRay`");
         let payload = self.payload_arg(cx, &args[7], "the payload of `TraceRay`");
@@ -437,10 +417,7 @@ impl Sema<'_> {
                     }
                 };
                 for a in &args[1..3] {
-                    let Some(v) = self
-                        .value(cx, a)
-                        .and_then(|v| self.coerce(cx, v, &Type::UINT, a.span))
-                    else {
+                    let Some(v) = self.uint_arg(cx, a) else {
                         return Val::Poison;
                     };
                     out_args.push(v);

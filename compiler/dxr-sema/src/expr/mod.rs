@@ -573,10 +573,7 @@ impl Sema<'_> {
                 Type::INT,
             ),
             Some(GlobalName::Builtin(i)) => {
-                let (name, v) = dxr_abi::CONSTANTS[i as usize];
-                if crate::call::is_sm69_constant(name) {
-                    self.require_sm69(name, id.span);
-                }
+                let v = self.builtin_constant(i, id.span);
                 Val::Value(
                     cx.push(ExprKind::Literal(ir::Literal::Uint(v)), Type::UINT, id.span),
                     Type::UINT,
@@ -644,6 +641,12 @@ impl Sema<'_> {
     pub(crate) fn value(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<(ExprId, Type)> {
         let v = self.expr(cx, e);
         self.use_value(cx, v, e.span)
+    }
+
+    /// Lowers an expression converted to `uint` (the 32-bit arguments of the DXR calls).
+    pub(crate) fn uint_arg(&mut self, cx: &mut FnCx, e: &ast::Expr) -> Option<ExprId> {
+        self.value(cx, e)
+            .and_then(|v| self.coerce(cx, v, &Type::UINT, e.span))
     }
 
     pub(crate) fn use_value(
