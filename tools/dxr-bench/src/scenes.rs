@@ -481,16 +481,23 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
     const BUILDS: usize = 3;
     let primary = primary_blocks(s, 4, 4);
     let per_ray = |d: Duration, n: usize| d.as_secs_f64() * 1e9 / n.max(1) as f64;
-    let ours_build = fastest(
-        (0..BUILDS)
-            .map(|_| {
-                let start = Instant::now();
-                AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
-                start.elapsed()
-            })
-            .collect(),
-    );
     for &threads in thread_counts {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        // The build runs on the pool's threads, as a render's does on its own.
+        let ours_build = fastest(
+            (0..BUILDS)
+                .map(|_| {
+                    pool.install(|| {
+                        let start = Instant::now();
+                        AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
+                        start.elapsed()
+                    })
+                })
+                .collect(),
+        );
         let mut builds = Vec::new();
         let mut embree = None;
         for _ in 0..BUILDS {
@@ -508,16 +515,12 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
         let embree = embree.expect("built");
         let theirs_build = fastest(builds);
         println!(
-            "  {:<16} {threads} thr: ours {:7.1} ms (1 thread) | embree MEDIUM {:7.1} ms, ours / embree {:.2}",
+            "  {:<16} {threads} thr: ours {:7.1} ms | embree MEDIUM {:7.1} ms, ours / embree {:.2}",
             "bvh build",
             ours_build.as_secs_f64() * 1e3,
             theirs_build.as_secs_f64() * 1e3,
             ours_build.as_secs_f64() / theirs_build.as_secs_f64(),
         );
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("a thread pool");
         let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
         let (mut hits, mut hits1, mut hits16) = (0, 0, 0);
         let mut differ = 0;

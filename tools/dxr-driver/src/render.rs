@@ -216,33 +216,40 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     }
     let mut load_time = std::time::Duration::ZERO;
     let mut t_bvh = Instant::now();
-    let (accel, scene_data) = if empty {
-        (
-            AccelerationStructure::from_instances(Vec::new()),
-            SceneData::default(),
-        )
-    } else if single {
-        let (mesh, attrs) = scene_mesh_full(run)?;
-        load_time = t_load.elapsed();
-        t_bvh = Instant::now();
-        let a = AccelerationStructure::from_mesh_with(&mesh, &build)
-            .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
-        // Scene buffers only when a shader binding asks for them (they copy every vertex).
-        let mut data = SceneData::default();
-        if wants_scene_data(run) {
-            data.add_triangles(&mesh, &attrs);
-            data.instance_geometry.push(0);
-        }
-        (a, data)
-    } else if let Some(f) = gltf {
-        let (instances, data) = mesh::load_gltf(&run.base_dir.join(f), &build)
-            .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")))?;
-        load_time = t_load.elapsed();
-        t_bvh = Instant::now();
-        (AccelerationStructure::from_instances(instances), data)
-    } else {
-        scene_accel_with(run, &build)?
-    };
+    // The BVH builder runs on rayon: on the render's thread count, as the dispatch does.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| RunError::RunFile(format!("cannot start worker threads: {e}")))?;
+    let (accel, scene_data) = pool.install(|| -> Result<_, RunError> {
+        Ok(if empty {
+            (
+                AccelerationStructure::from_instances(Vec::new()),
+                SceneData::default(),
+            )
+        } else if single {
+            let (mesh, attrs) = scene_mesh_full(run)?;
+            load_time = t_load.elapsed();
+            t_bvh = Instant::now();
+            let a = AccelerationStructure::from_mesh_with(&mesh, &build)
+                .map_err(|e| RunError::RunFile(format!("scene: {e}")))?;
+            // Scene buffers only when a shader binding asks for them (they copy every vertex).
+            let mut data = SceneData::default();
+            if wants_scene_data(run) {
+                data.add_triangles(&mesh, &attrs);
+                data.instance_geometry.push(0);
+            }
+            (a, data)
+        } else if let Some(f) = gltf {
+            let (instances, data) = mesh::load_gltf(&run.base_dir.join(f), &build)
+                .map_err(|e| RunError::RunFile(format!("[scene] file: {e}")))?;
+            load_time = t_load.elapsed();
+            t_bvh = Instant::now();
+            (AccelerationStructure::from_instances(instances), data)
+        } else {
+            scene_accel_with(run, &build)?
+        })
+    })?;
     let bounds = accel.tlas().bounds();
     warnings.push_str(&scene_warnings(accel.tlas(), empty));
     let bvh_time = t_bvh.elapsed();
