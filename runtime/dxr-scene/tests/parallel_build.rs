@@ -15,8 +15,10 @@ fn build_on(threads: usize, mesh: &TriangleMesh) -> TriangleBlas {
         .install(|| TriangleBlas::build(mesh).expect("the BVH builds"))
 }
 
-/// Per ray: nodes visited, triangles tested, and the primitive and t of the closest hit.
-fn walks(blas: &TriangleBlas, rays: &[RayInput]) -> Vec<(u64, u64, Option<(u32, u32)>)> {
+/// Nodes visited, triangles tested, and the primitive and t (bits) of the closest hit.
+type Walk = (u64, u64, Option<(u32, u32)>);
+
+fn walks(blas: &TriangleBlas, rays: &[RayInput]) -> Vec<Walk> {
     rays.iter()
         .map(|r| {
             let counter = WalkCounter::default();
