@@ -4,6 +4,7 @@
 //! This crate knows nothing of shaders or stages. It answers one question: along a ray, which
 //! primitives are hit, at what `t`, with which barycentrics and facing (fact sheet §5–§6).
 
+mod convert;
 mod omm;
 pub mod stress;
 mod traverse;
@@ -243,12 +244,7 @@ impl TriangleBlas {
         let bvh = if tris.is_empty() {
             None
         } else {
-            let mut t = Duration::ZERO;
-            Some(obvhs::cwbvh::builder::build_cwbvh_from_tris(
-                &tris,
-                options.quality.params(),
-                &mut t,
-            ))
+            Some(convert::build(&tris, options.quality.params()))
         };
         let leaf_index: Vec<u32> = bvh.as_ref().map_or(Vec::new(), |b| {
             b.primitive_indices
@@ -415,10 +411,7 @@ impl AabbBlas {
             active.push(i as u32);
             aabbs.push(obvhs::aabb::Aabb::new(lo, hi));
         }
-        let bvh = (!aabbs.is_empty()).then(|| {
-            let mut t = Duration::ZERO;
-            obvhs::cwbvh::builder::build_cwbvh(&aabbs, options.quality.params(), &mut t)
-        });
+        let bvh = (!aabbs.is_empty()).then(|| convert::build(&aabbs, options.quality.params()));
         Ok(AabbBlas {
             bvh,
             boxes: boxes.to_vec(),

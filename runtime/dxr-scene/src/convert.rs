@@ -1,0 +1,500 @@
+//! The binary BVH → CWBVH conversion (Ylitie et al. 2017), on rayon.
+//!
+//! obvhs's `bvh2_to_cwbvh` (children ordered by octant, no exact node boxes) is the definition:
+//! this produces its `CwBvh`, node for node and index for index (`tests/convert.rs` compares
+//! the two), but it is serial, and it was 40% of a build after obvhs's own stages went
+//! parallel. Here:
+//! - the cost table is filled bottom-up with the two subtrees of each node near the root
+//!   computed in parallel (each node writes only its own 7 decisions);
+//! - the nodes are laid out depth first as obvhs lays them out, but each internal child of a
+//!   node near the root is converted into buffers of its own, in parallel, which are then
+//!   concatenated: a subtree's nodes and primitives are contiguous in the depth-first layout, so
+//!   joining them only adds the subtree's start to its indices.
+
+use glam::Vec3A;
+use obvhs::bvh2::Bvh2;
+use obvhs::cwbvh::bvh2_to_cwbvh::{Decision, DecisionKind};
+use obvhs::cwbvh::node::CwBvhNode;
+use obvhs::cwbvh::CwBvh;
+
+/// obvhs's cost of a primitive relative to a node.
+const PRIM_COST: f32 = 0.3;
+/// `1 / 255`: child planes are quantized to bytes.
+const DENOM: f32 = 1.0 / 255.0;
+const INVALID: u8 = u8::MAX;
+const INVALID32: u32 = u32::MAX;
+/// Levels of the binary tree (cost table) and of the wide tree (layout) whose subtrees are
+/// handed to rayon: enough tasks to balance two to eight threads, few enough that the copies
+/// of concatenation stay small.
+const PARALLEL_BVH2_LEVELS: u32 = 8;
+const PARALLEL_CW_LEVELS: u32 = 2;
+#[cfg(any())]
+const X: u32 = 0;
+
+/// The decisions table, written by tasks at disjoint nodes.
+#[derive(Clone, Copy)]
+struct Table(*mut Decision);
+// SAFETY: each task writes only the 7 entries of the nodes of its own subtree, and reads its
+// children's entries after `rayon::join` has returned from the tasks that wrote them.
+unsafe impl Send for Table {}
+unsafe impl Sync for Table {}
+
+/// obvhs's `build_cwbvh` (no spatial splits) with this conversion: PLOC, reinsertion, then
+/// the wide tree.
+pub(crate) fn build<T: obvhs::Boundable>(prims: &[T], config: obvhs::BvhBuildParams) -> CwBvh {
+    let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(prims.len()).build(
+        config.ploc_search_distance,
+        prims,
+        (0..prims.len() as u32).collect(),
+        config.sort_precision,
+        config.search_depth_threshold,
+    );
+    obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(
+        &mut bvh2,
+        config.reinsertion_batch_ratio,
+        None,
+    );
+    bvh2_to_cwbvh(&bvh2, config.max_prims_per_leaf)
+}
+
+/// Converts `bvh2` (one primitive per leaf, as PLOC builds it) with at most
+/// `max_prims_per_leaf` (1 to 3) primitives per wide leaf, on the current rayon pool.
+pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
+    if bvh2.nodes.is_empty() {
+        return CwBvh::default();
+    }
+    let mut decisions = vec![Decision::default(); bvh2.nodes.len() * 7];
+    let table = Table(decisions.as_mut_ptr());
+    cost(bvh2, table, 0, max_prims_per_leaf.clamp(1, 3), 0);
+    let conv = Converter {
+        bvh2,
+        decisions: &decisions,
+    };
+    let mut sub = Subtree {
+        nodes: Vec::with_capacity(bvh2.primitive_indices.len() / 2),
+        prims: Vec::with_capacity(bvh2.primitive_indices.len()),
+    };
+    conv.convert(0, &mut sub, 0);
+    CwBvh {
+        nodes: sub.nodes,
+        primitive_indices: sub.prims,
+        total_aabb: *bvh2.nodes[0].aabb(),
+        exact_node_aabbs: None,
+        uses_spatial_splits: bvh2.uses_spatial_splits,
+    }
+}
+
+/// Fills the decisions of `node`'s subtree; returns its primitive count (obvhs's
+/// `calculate_cost_impl`, operation for operation).
+fn cost(bvh2: &Bvh2, table: Table, node_index: usize, max_prims: u32, level: u32) -> u32 {
+    let node = &bvh2.nodes[node_index];
+    let half_area = node.aabb().half_area();
+    let first = node.first_index as usize;
+    let at = |i: usize| table.0.wrapping_add(i);
+    // SAFETY (every access below): indices are within the table (7 per node), and the entries
+    // read are the children's, written before (see `Table`).
+    let get = |i: usize| unsafe { *at(i) };
+    let set = |i: usize, d: Decision| unsafe { *at(i) = d };
+    if node.prim_count != 0 {
+        // A leaf of PLOC's tree holds one primitive.
+        let cost_leaf = half_area * node.prim_count as f32 * PRIM_COST;
+        for i in 0..7 {
+            set(
+                node_index * 7 + i,
+                Decision {
+                    cost: cost_leaf,
+                    kind: DecisionKind::LEAF,
+                    ..Decision::default()
+                },
+            );
+        }
+        return node.prim_count;
+    }
+    let num_primitives = if level < PARALLEL_BVH2_LEVELS {
+        let (a, b) = rayon::join(
+            || cost(bvh2, table, first, max_prims, level + 1),
+            || cost(bvh2, table, first + 1, max_prims, level + 1),
+        );
+        a + b
+    } else {
+        cost(bvh2, table, first, max_prims, level + 1)
+            + cost(bvh2, table, first + 1, max_prims, level + 1)
+    };
+    let (l7, r7, n7) = (first * 7, (first + 1) * 7, node_index * 7);
+    {
+        let cost_leaf = if num_primitives <= max_prims {
+            num_primitives as f32 * half_area * PRIM_COST
+        } else {
+            f32::INFINITY
+        };
+        let mut cost_distribute = f32::INFINITY;
+        let (mut left, mut right) = (INVALID, INVALID);
+        for k in 0..7 {
+            let c = get(l7 + k).cost + get(r7 + 6 - k).cost;
+            if c < cost_distribute {
+                cost_distribute = c;
+                left = k as u8;
+                right = 6 - k as u8;
+            }
+        }
+        let cost_internal = cost_distribute + half_area;
+        let (kind, cost) = if cost_leaf < cost_internal {
+            (DecisionKind::LEAF, cost_leaf)
+        } else {
+            (DecisionKind::INTERNAL, cost_internal)
+        };
+        set(
+            n7,
+            Decision {
+                cost,
+                kind,
+                distribute_left: left,
+                distribute_right: right,
+            },
+        );
+    }
+    for i in 1..7 {
+        let mut cost_distribute = get(n7 + i - 1).cost;
+        let (mut left, mut right) = (INVALID, INVALID);
+        for k in 0..i {
+            let c = get(l7 + k).cost + get(r7 + i - k - 1).cost;
+            if c < cost_distribute {
+                cost_distribute = c;
+                left = k as u8;
+                right = (i - k - 1) as u8;
+            }
+        }
+        if left != INVALID {
+            set(
+                n7 + i,
+                Decision {
+                    cost: cost_distribute,
+                    kind: DecisionKind::DISTRIBUTE,
+                    distribute_left: left,
+                    distribute_right: right,
+                },
+            );
+        } else {
+            set(n7 + i, get(n7 + i - 1));
+        }
+    }
+    num_primitives
+}
+
+/// Wide nodes and primitive indices of one subtree, its root first; indices local to it.
+struct Subtree {
+    nodes: Vec<CwBvhNode>,
+    prims: Vec<u32>,
+}
+
+struct Converter<'a> {
+    bvh2: &'a Bvh2,
+    decisions: &'a [Decision],
+}
+
+impl Converter<'_> {
+    /// Appends the wide node of `bvh2` node `node_index2` to `out` (its descendants after it,
+    /// depth first, as obvhs's `convert_to_cwbvh_impl`).
+    fn convert(&self, node_index2: usize, out: &mut Subtree, level: u32) {
+        let at = out.nodes.len();
+        out.nodes.push(CwBvhNode::default());
+        let (mut node, children, internal) = self.encode(node_index2, out);
+        node.child_base_idx = out.nodes.len() as u32;
+        out.nodes
+            .resize(out.nodes.len() + internal.len(), CwBvhNode::default());
+        let base = node.child_base_idx as usize;
+        if level < PARALLEL_CW_LEVELS && internal.len() > 1 {
+            use rayon::prelude::*;
+            let subs: Vec<Subtree> = internal
+                .as_slice()
+                .par_iter()
+                .map(|&c| {
+                    let mut s = Subtree {
+                        nodes: Vec::new(),
+                        prims: Vec::new(),
+                    };
+                    self.convert(children[c as usize] as usize, &mut s, level + 1);
+                    s
+                })
+                .collect();
+            for (j, s) in subs.into_iter().enumerate() {
+                // The subtree's root goes to its slot among the children; its descendants
+                // follow everything before them.
+                let desc = out.nodes.len() as u32;
+                let prim = out.prims.len() as u32;
+                let fix = |mut n: CwBvhNode| {
+                    n.child_base_idx = desc + n.child_base_idx - 1;
+                    n.primitive_base_idx += prim;
+                    n
+                };
+                out.nodes[base + j] = fix(s.nodes[0]);
+                out.nodes.extend(s.nodes[1..].iter().map(|&n| fix(n)));
+                out.prims.extend_from_slice(&s.prims);
+            }
+        } else {
+            for (j, &c) in internal.as_slice().iter().enumerate() {
+                self.convert_at(base + j, children[c as usize] as usize, out);
+            }
+        }
+        out.nodes[at] = node;
+    }
+
+    /// [`Converter::convert`] for a node whose slot is already allocated at `slot`.
+    fn convert_at(&self, slot: usize, node_index2: usize, out: &mut Subtree) {
+        let (mut node, children, internal) = self.encode(node_index2, out);
+        node.child_base_idx = out.nodes.len() as u32;
+        out.nodes
+            .resize(out.nodes.len() + internal.len(), CwBvhNode::default());
+        out.nodes[slot] = node;
+        for (j, &c) in internal.as_slice().iter().enumerate() {
+            self.convert_at(
+                node.child_base_idx as usize + j,
+                children[c as usize] as usize,
+                out,
+            );
+        }
+    }
+
+    /// The wide node of `node_index2` without its child base; appends its leaf children's
+    /// primitives to `out.prims`. Returns the node, its children by slot and the slots of its
+    /// internal children.
+    fn encode(&self, node_index2: usize, out: &mut Subtree) -> (CwBvhNode, [u32; 8], Slots) {
+        let bvh2 = self.bvh2;
+        let mut node = CwBvhNode::default();
+        let aabb = bvh2.nodes[node_index2].aabb();
+        let p = aabb.min;
+        node.p = p.into();
+        let e = ((aabb.max - aabb.min).max(Vec3A::splat(1e-20)) * DENOM)
+            .log2()
+            .ceil()
+            .exp2();
+        let rcp_e = 1.0 / e;
+        node.e = [
+            (e.x.to_bits() >> 23) as u8,
+            (e.y.to_bits() >> 23) as u8,
+            (e.z.to_bits() >> 23) as u8,
+        ];
+        let mut children = [INVALID32; 8];
+        let mut count = 0u32;
+        self.children(node_index2, &mut children, &mut count, 0);
+        self.order_children(node_index2, &mut children, count as usize);
+        node.imask = 0;
+        node.primitive_base_idx = out.prims.len() as u32;
+        let mut internal = Slots::default();
+        let mut num_primitives = 0u32;
+        for (i, &child) in children.iter().enumerate() {
+            if child == INVALID32 {
+                continue;
+            }
+            let child_aabb = bvh2.nodes[child as usize].aabb();
+            let lo = ((child_aabb.min - p) * rcp_e)
+                .floor()
+                .clamp(Vec3A::ZERO, Vec3A::splat(255.0));
+            let hi = ((child_aabb.max - p) * rcp_e)
+                .ceil()
+                .clamp(Vec3A::ZERO, Vec3A::splat(255.0));
+            node.child_min_x[i] = lo.x as u8;
+            node.child_min_y[i] = lo.y as u8;
+            node.child_min_z[i] = lo.z as u8;
+            node.child_max_x[i] = hi.x as u8;
+            node.child_max_y[i] = hi.y as u8;
+            node.child_max_z[i] = hi.z as u8;
+            if self.decisions[child as usize * 7].kind == DecisionKind::LEAF {
+                let n = self.leaf_primitives(child as usize, &mut out.prims);
+                // The three high bits count the leaf's primitives in unary.
+                node.child_meta[i] = num_primitives as u8
+                    | match n {
+                        1 => 0b0010_0000,
+                        2 => 0b0110_0000,
+                        _ => 0b1110_0000,
+                    };
+                num_primitives += n;
+            } else {
+                node.imask |= 1 << i;
+                node.child_meta[i] = (24 + i as u8) | 0b0010_0000;
+                internal.push(i);
+            }
+        }
+        (node, children, internal)
+    }
+
+    /// Appends the primitives under `node_index2` (left first); returns how many.
+    fn leaf_primitives(&self, node_index2: usize, prims: &mut Vec<u32>) -> u32 {
+        let node = &self.bvh2.nodes[node_index2];
+        if node.is_leaf() {
+            prims.push(self.bvh2.primitive_indices[node.first_index as usize]);
+            return node.prim_count;
+        }
+        self.leaf_primitives(node.first_index as usize, prims)
+            + self.leaf_primitives(node.first_index as usize + 1, prims)
+    }
+
+    /// The wide node's children: obvhs's `get_children`.
+    fn children(&self, node_index2: usize, children: &mut [u32; 8], count: &mut u32, i: usize) {
+        let node = &self.bvh2.nodes[node_index2];
+        if node.is_leaf() {
+            children[*count as usize] = node_index2 as u32;
+            *count += 1;
+            return;
+        }
+        let d = &self.decisions[node_index2 * 7 + i];
+        let (left, right) = (d.distribute_left as usize, d.distribute_right as usize);
+        let first = node.first_index as usize;
+        for (child, k) in [(first, left), (first + 1, right)] {
+            if self.decisions[child * 7 + k].kind == DecisionKind::DISTRIBUTE {
+                self.children(child, children, count, k);
+            } else {
+                children[*count as usize] = child as u32;
+                *count += 1;
+            }
+        }
+    }
+
+    /// Slots by octant, greedily (obvhs's `order_children`): over the unplaced children and
+    /// free slots, the smallest `diagonal(slot) · (child centre − node centre)` is placed
+    /// first, so a ray's octant gives a near-to-far order.
+    fn order_children(&self, node_index2: usize, children: &mut [u32; 8], count: usize) {
+        let nodes = &self.bvh2.nodes;
+        let p = nodes[node_index2].aabb().center();
+        let mut cost = [[f32::MAX; 8]; 8];
+        for (row, &child) in cost.iter_mut().zip(&children[..count]) {
+            let v = nodes[child as usize].aabb().center() - p;
+            for (s, c) in row.iter_mut().enumerate() {
+                let d = Vec3A::new(
+                    if s & 0b100 != 0 { -1.0 } else { 1.0 },
+                    if s & 0b010 != 0 { -1.0 } else { 1.0 },
+                    if s & 0b001 != 0 { -1.0 } else { 1.0 },
+                );
+                *c = d.dot(v);
+            }
+        }
+        let mut assignment = [usize::MAX; 8];
+        let mut filled = [false; 8];
+        loop {
+            let (mut min_cost, mut min_slot, mut min_index) = (f32::MAX, usize::MAX, usize::MAX);
+            for c in 0..count {
+                if assignment[c] == usize::MAX {
+                    for (s, &f) in filled.iter().enumerate() {
+                        if !f && cost[c][s] < min_cost {
+                            min_cost = cost[c][s];
+                            min_slot = s;
+                            min_index = c;
+                        }
+                    }
+                }
+            }
+            if min_slot == usize::MAX {
+                break;
+            }
+            filled[min_slot] = true;
+            assignment[min_index] = min_slot;
+        }
+        let original = std::mem::replace(children, [INVALID32; 8]);
+        for c in 0..count {
+            children[assignment[c]] = original[c];
+        }
+    }
+}
+
+/// The slots of a node's internal children, in slot order (at most 8).
+#[derive(Default)]
+struct Slots {
+    slots: [u8; 8],
+    len: usize,
+}
+
+impl Slots {
+    fn push(&mut self, slot: usize) {
+        self.slots[self.len] = slot as u8;
+        self.len += 1;
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn as_slice(&self) -> &[u8] {
+        &self.slots[..self.len]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stress;
+
+    fn ploc<T: obvhs::Boundable>(prims: &[T]) -> Bvh2 {
+        let config = obvhs::BvhBuildParams::medium_build();
+        let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(prims.len()).build(
+            config.ploc_search_distance,
+            prims,
+            (0..prims.len() as u32).collect(),
+            config.sort_precision,
+            config.search_depth_threshold,
+        );
+        obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(
+            &mut bvh2,
+            config.reinsertion_batch_ratio,
+            None,
+        );
+        bvh2
+    }
+
+    fn triangles(mesh: &crate::TriangleMesh) -> Vec<obvhs::triangle::Triangle> {
+        mesh.indices
+            .iter()
+            .map(|t| {
+                let v = |i: u32| Vec3A::from_array(mesh.positions[i as usize]);
+                obvhs::triangle::Triangle {
+                    v0: v(t[0]),
+                    v1: v(t[1]),
+                    v2: v(t[2]),
+                }
+            })
+            .collect()
+    }
+
+    /// obvhs's conversion and ours give the same tree, node for node, for every leaf size
+    /// and on 1 and 2 threads; on meshes with shared edges, a flat grid (equal costs and
+    /// centres everywhere), tiny and single-primitive trees, and procedural boxes.
+    #[test]
+    fn the_conversion_is_obvhs_node_for_node() {
+        let meshes = [
+            stress::icosphere(5, 1.0, [0.0; 3]),
+            stress::torus(1.2, 0.4, 120, 40, [0.3, 0.0, -0.2]),
+            stress::cube_grid(12, 1.0, [0.0; 3]),
+            stress::icosphere(0, 1.0, [0.0; 3]),
+        ];
+        let mut trees: Vec<Bvh2> = meshes.iter().map(|m| ploc(&triangles(m))).collect();
+        let one = triangles(&meshes[3])[..1].to_vec();
+        trees.push(ploc(&one));
+        let boxes: Vec<obvhs::aabb::Aabb> = (0..3000)
+            .map(|i| {
+                let f = i as f32;
+                let lo = Vec3A::new((f * 0.37).sin(), (f * 0.11).cos(), (f * 0.05).sin()) * 4.0;
+                obvhs::aabb::Aabb::new(lo, lo + Vec3A::splat(0.1 + (i % 7) as f32 * 0.05))
+            })
+            .collect();
+        trees.push(ploc(&boxes));
+        for (n, bvh2) in trees.iter().enumerate() {
+            for max_prims in 1..=3 {
+                let want = obvhs::cwbvh::bvh2_to_cwbvh::bvh2_to_cwbvh(bvh2, max_prims, true, false);
+                for threads in [1, 2] {
+                    let got = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()
+                        .unwrap()
+                        .install(|| bvh2_to_cwbvh(bvh2, max_prims));
+                    assert_eq!(got.nodes.len(), want.nodes.len(), "tree {n}");
+                    for (i, (a, b)) in got.nodes.iter().zip(&want.nodes).enumerate() {
+                        assert!(a == b, "tree {n}, {max_prims} per leaf, {threads} threads: node {i} differs:\n{a:?}\n{b:?}");
+                    }
+                    assert_eq!(
+                        got, want,
+                        "tree {n}, {max_prims} per leaf, {threads} threads"
+                    );
+                }
+            }
+        }
+    }
+}
