@@ -119,6 +119,9 @@ pub struct TestFile {
     /// its run without reordering differs on purpose; otherwise a run that reorders must equal
     /// the same run without reordering bit for bit.
     pub reorder_visible: bool,
+    /// `//@ expect-packet-rays: N`: how many rays were walked in 8-ray packets (where the CPU
+    /// has AVX2; none elsewhere).
+    pub packet_rays: Option<u64>,
 }
 
 /// A heatmap expectation (see [`TestFile::heat`]).
@@ -180,6 +183,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
     let mut reorders = None;
     let mut omm = None;
     let mut reorder_visible = false;
+    let mut packet_rays = None;
     let mut heat = Vec::new();
     let mut last_code_line = 0u32;
     for (i, line) in text.lines().enumerate() {
@@ -337,6 +341,13 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
                     )
                 }
                 "reorder-visible" => reorder_visible = true,
+                "expect-packet-rays" => {
+                    packet_rays = Some(
+                        value
+                            .parse()
+                            .map_err(|_| format!("line {n}: expect-packet-rays: N"))?,
+                    )
+                }
                 "expect-omm" => {
                     let bad = || format!("line {n}: expect-omm: RESOLVED SAVED");
                     let v: Vec<u64> = value
@@ -460,6 +471,7 @@ pub fn parse_test(path: &Path, text: &str) -> Result<TestFile, String> {
         opaque_rays,
         heat,
         reorders,
+        packet_rays,
         reorder_visible,
         omm,
     })
@@ -585,6 +597,21 @@ pub fn run_render(t: &TestFile) -> Vec<String> {
             compare_runs(&result, &plain)
                 .into_iter()
                 .map(|p| format!("with and without reordering: {p}")),
+        );
+    }
+    // Packets change the order rays are walked in, never what they hit.
+    if result.as_ref().is_ok_and(|r| r.stats.packet_rays > 0) {
+        let single = dxr_driver::render(
+            &run,
+            &dxr_driver::RenderOptions {
+                no_packets: true,
+                ..opts.clone()
+            },
+        );
+        problems.extend(
+            compare_runs(&result, &single)
+                .into_iter()
+                .map(|p| format!("with and without packets: {p}")),
         );
     }
     let interpreted = dxr_driver::render(
@@ -767,6 +794,22 @@ fn check_render(
                     c.value
                 ));
             }
+        }
+    }
+    if let Some(want) = t.packet_rays {
+        #[cfg(target_arch = "x86_64")]
+        let want = if std::is_x86_feature_detected!("avx2") {
+            want
+        } else {
+            0
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let want = 0;
+        if r.stats.packet_rays != want {
+            problems.push(format!(
+                "{} rays were walked in packets, expected {want}",
+                r.stats.packet_rays
+            ));
         }
     }
     if let Some(want) = t.omm {

@@ -584,6 +584,7 @@ pub fn compile_files_with(
     let reorders = m.functions_reaching(
         |s| matches!(s, ir::Stmt::HitObject(h) if h.op == dxr_abi::HitObjectOp::Reorder),
     );
+    let traces = m.functions_reaching(|s| matches!(s, ir::Stmt::TraceRay(_)));
     let entries = m
         .entries
         .iter()
@@ -615,6 +616,7 @@ pub fn compile_files_with(
                     dxr_abi::Stage::Compute | dxr_abi::Stage::RayGeneration
                 ) && waves[e.func.0 as usize],
                 reorders: e.stage == dxr_abi::Stage::RayGeneration && reorders[e.func.0 as usize],
+                traces: e.stage == dxr_abi::Stage::RayGeneration && traces[e.func.0 as usize],
                 shader_model: if hit_objects[e.func.0 as usize] {
                     (6, 9)
                 } else if queries[e.func.0 as usize] {

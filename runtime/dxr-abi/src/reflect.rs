@@ -469,6 +469,10 @@ pub struct EntryPoint {
     /// Whether a ray-generation entry reaches `dx::MaybeReorderThread`: the threads of a tile
     /// then run as coroutines that are sorted at each one.
     pub reorders: bool,
+    /// Whether a ray-generation entry reaches `TraceRay` itself (not through the shaders its
+    /// rays run): its threads may then trace their rays in packets
+    /// (`DispatchOptions::packets`).
+    pub traces: bool,
     /// The shader model its ray-tracing features need, `(6, minor)`: 6.3 for the ray-tracing
     /// stages (6.0 for compute), 6.5 when it reaches a RayQuery, 6.9 with hit objects or a
     /// RayQuery with RAYQUERY_FLAGs.

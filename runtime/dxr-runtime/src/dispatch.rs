@@ -56,6 +56,12 @@ pub struct DispatchOptions {
     /// execution reordering"); off, it does nothing and threads run one after another. The
     /// results are the same either way.
     pub reorder: bool,
+    /// Ray-generation threads run in blocks of 4 × 2 pixels that trace their rays together:
+    /// the rays of a block that need only the nearest opaque triangle are walked as one
+    /// 8-ray packet (`spec/pipeline.md`, "Traversal paths"). The results are the same either
+    /// way; off, threads run one after another. Used where the CPU has AVX2, the launch
+    /// entry traces rays itself and neither waves, reordering nor heatmaps apply.
+    pub packets: bool,
 }
 
 /// One TraceRay of the thread of [`DispatchOptions::trace`], for drawing its ray tree.
@@ -152,6 +158,7 @@ impl Default for DispatchOptions {
             heatmap: false,
             shard: None,
             reorder: true,
+            packets: true,
         }
     }
 }
@@ -171,6 +178,8 @@ pub struct DispatchStats {
     /// `dx::MaybeReorderThread` calls that sorted their thread among others
     /// ([`DispatchOptions::reorder`]).
     pub reorders: u64,
+    /// Rays walked in 8-ray packets ([`DispatchOptions::packets`]).
+    pub packet_rays: u64,
     /// Triangle candidates whose opacity micromap state was known (transparent or opaque),
     /// so that no any-hit shader had to decide them.
     pub omm_resolved: u64,
@@ -225,6 +234,8 @@ pub(crate) struct Shared<'a> {
     pub(crate) heatmap: bool,
     /// [`DispatchOptions::reorder`], for an entry that reorders.
     pub(crate) reorder: bool,
+    /// [`DispatchOptions::packets`], where it applies.
+    pub(crate) packets: bool,
     /// Set when a thread ran out of loop budget: threads not yet started are skipped.
     pub(crate) stop: std::sync::atomic::AtomicBool,
     /// The structured buffers' hidden counters, by slot (copied back into the bindings).
@@ -270,6 +281,20 @@ impl ThreadState {
         }
     }
 
+    /// The state for the next thread run on a packet lane, after [`TileResult::thread_ref`]
+    /// took what it keeps: as [`ThreadState::new`], keeping the vectors' storage.
+    pub(crate) fn reset(&mut self, shared: &Shared) {
+        let mut queries = std::mem::take(&mut self.queries);
+        let mut prints = std::mem::take(&mut self.prints);
+        queries.clear();
+        prints.clear();
+        *self = ThreadState {
+            queries,
+            prints,
+            ..ThreadState::new(shared)
+        };
+    }
+
     /// A `trace` line of the thread's log (see [`DispatchOptions::trace`]).
     pub(crate) fn trace(&mut self, limit: usize, depth: u32, text: String) {
         if self.prints.len() >= limit {
@@ -292,6 +317,7 @@ pub(crate) struct TileResult {
     pub(crate) reorders: u64,
     pub(crate) omm_resolved: u64,
     pub(crate) any_hit_saved: u64,
+    pub(crate) packet_rays: u64,
     pub(crate) failed: u64,
     pub(crate) first_error: Option<(u64, [u32; 3], String, Option<SourceOffset>)>,
     /// (thread linear index, print order, line); trimmed to the limit on merge.
@@ -364,6 +390,7 @@ impl TileResult {
         self.reorders += r.reorders;
         self.omm_resolved += r.omm_resolved;
         self.any_hit_saved += r.any_hit_saved;
+        self.packet_rays += r.packet_rays;
         self.failed += r.failed;
         self.prints.extend(r.prints);
         self.heat.extend(r.heat);
@@ -502,6 +529,26 @@ pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> 
                 linear,
             );
         }
+        return r;
+    }
+    if shared.packets {
+        // Blocks of 4 × 2 pixels, row by row in the tile.
+        let (x1, y1) = ((x0 + tile).min(w), (y0 + tile).min(h));
+        let mut blocks = Vec::new();
+        for by in (y0..y1).step_by(2) {
+            for bx in (x0..x1).step_by(4) {
+                let mut block = [[0u32; 3]; crate::group::PACKET];
+                let mut n = 0;
+                for y in by..(by + 2).min(y1) {
+                    for x in bx..(bx + 4).min(x1) {
+                        block[n] = [x, y, z];
+                        n += 1;
+                    }
+                }
+                blocks.push((block, n));
+            }
+        }
+        crate::group::run_packets(shared, &blocks, &mut r, linear);
         return r;
     }
     for y in y0..(y0 + tile).min(h) {
@@ -664,6 +711,12 @@ pub fn dispatch(
         visitor_traversal: opts.visitor_traversal,
         heatmap: opts.heatmap,
         reorder: opts.reorder && pipeline.raygen.reorders,
+        packets: opts.packets
+            && pipeline.raygen.traces
+            && !pipeline.raygen.waves
+            && !(opts.reorder && pipeline.raygen.reorders)
+            && !opts.heatmap
+            && packet_walk_available(),
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings
             .counters
@@ -799,6 +852,7 @@ pub fn dispatch(
         invalid_flag_rays: result.invalid_flags,
         opaque_rays: result.opaque_rays,
         reorders: result.reorders,
+        packet_rays: result.packet_rays,
         omm_resolved: result.omm_resolved,
         any_hit_saved: result.any_hit_saved,
         time: start.elapsed(),
@@ -806,4 +860,16 @@ pub fn dispatch(
         heat,
         ray_tree: std::mem::take(&mut result.ray_tree),
     })
+}
+
+/// Whether the CPU runs the 8-ray packet walk (AVX2); without, packets would only reorder work.
+fn packet_walk_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }

@@ -2,11 +2,12 @@
 //! the lanes of a wave that meet at wave intrinsics, and the ray-generation threads of a tile
 //! that are sorted at `dx::MaybeReorderThread`, run as coroutines on one worker.
 
-use crate::dispatch::{run_thread, Shared, ThreadState, TileResult};
+use crate::dispatch::{run_thread, run_thread_in, Shared, ThreadState, TileResult};
 use crate::wave::{Request, WaveExchange};
 use corosensei::stack::DefaultStack;
 use corosensei::{Coroutine, CoroutineResult, Yielder};
 use dxr_abi::{ComputeIds, Fault};
+use dxr_scene::{InstanceHit, RayInput, Tlas};
 use std::cell::{Cell, RefCell};
 
 /// Why a coroutine thread stopped before returning.
@@ -17,6 +18,38 @@ pub(crate) enum Wait {
     Wave,
     /// At `dx::MaybeReorderThread`; its sort key is in the thread's [`GroupLink::reorder`].
     Reorder,
+    /// At a TraceRay to be walked with its block's rays; the ray is in its [`PacketSlot`].
+    Trace,
+    /// A packet lane's thread has returned; the lane waits for its next thread.
+    Finished,
+}
+
+/// A ray-generation thread's TraceRay waiting to be walked in a packet ([`run_packets`]).
+#[derive(Default)]
+pub(crate) struct PacketSlot {
+    request: Cell<Option<PacketRay>>,
+    result: Cell<Option<InstanceHit>>,
+}
+
+#[derive(Clone, Copy)]
+struct PacketRay {
+    tlas: *const Tlas,
+    ray: RayInput,
+    mask: u32,
+}
+
+/// Traces `ray` (an opaque-path ray wanting the nearest hit) with the other rays of the
+/// thread's block: suspends the thread until [`run_packets`] has walked them.
+pub(crate) fn trace_in_packet(
+    link: &GroupLink,
+    slot: &PacketSlot,
+    tlas: &Tlas,
+    ray: RayInput,
+    mask: u32,
+) -> Option<InstanceHit> {
+    slot.request.set(Some(PacketRay { tlas, ray, mask }));
+    link.yielder.suspend(Wait::Trace);
+    slot.result.take()
 }
 
 /// A coroutine thread's part in its group's and wave's synchronisation (see [`run_lanes`]).
@@ -29,6 +62,8 @@ pub(crate) struct GroupLink<'a> {
     pub(crate) lane: Option<(u32, &'a WaveExchange)>,
     /// The thread's sort key at a reorder point, when the threads reorder.
     pub(crate) reorder: Option<&'a Cell<u128>>,
+    /// Where the thread leaves its rays for a packet walk, when its block traces in packets.
+    pub(crate) packet: Option<&'a PacketSlot>,
 }
 
 /// Stack of one compute thread running as a coroutine: shaders keep their locals on it and
@@ -130,6 +165,7 @@ pub(crate) fn run_lanes(
                 aborted,
                 lane,
                 reorder: key,
+                packet: None,
             };
             run_thread(shared, t.index, t.ids.as_mut(), gs, Some(&link))
         };
@@ -152,6 +188,8 @@ pub(crate) fn run_lanes(
                 CoroutineResult::Yield(Wait::Barrier) => State::AtBarrier,
                 CoroutineResult::Yield(Wait::Wave) => State::AtWave,
                 CoroutineResult::Yield(Wait::Reorder) => State::AtReorder,
+                // Only the lanes of `run_packets` trace in packets.
+                CoroutineResult::Yield(Wait::Trace | Wait::Finished) => State::Runnable,
                 CoroutineResult::Return((status, t)) => {
                     if status != 0 && status != Fault::GroupAborted as u32 {
                         aborted.set(true);
@@ -271,4 +309,166 @@ pub(crate) fn wait_at_reorder(link: &GroupLink, key: u128) {
 pub(crate) fn wait_at_wave(link: &GroupLink, ex: &WaveExchange, lane: u32, req: Request) {
     ex.request(lane, req);
     link.yielder.suspend(Wait::Wave);
+}
+
+/// Most threads of a packet block: 4 × 2 pixels, the packet walk's 8 lanes.
+pub(crate) const PACKET: usize = 8;
+
+/// Runs the ray-generation threads of `blocks` (each at most [`PACKET`] neighbouring pixels)
+/// on this worker, block after block, as [`PACKET`] coroutine lanes: lane k runs the k-th
+/// thread of each block. A thread runs until it returns or reaches a TraceRay that
+/// [`trace_in_packet`] takes; once every thread of the block has returned or waits there, the
+/// waiting rays are walked together, by structure and mask ([`Tlas::nearest_triangles_packet`]:
+/// the hits each ray's own walk finds), and those threads go on, each into its closest-hit or
+/// miss shader. A thread that faults stops alone, as it would one after another. The lanes
+/// live for the whole tile, so a thread costs two coroutine switches per TraceRay and one at
+/// its end.
+pub(crate) fn run_packets(
+    shared: &Shared,
+    blocks: &[([[u32; 3]; PACKET], usize)],
+    r: &mut TileResult,
+    linear: impl Fn([u32; 3]) -> u64,
+) {
+    type Lane = Coroutine<(), Wait, (), DefaultStack>;
+    let slots: [PacketSlot; PACKET] = Default::default();
+    // The thread each lane runs next (`None`: the lane returns), its status when it is done.
+    let jobs: [Cell<Option<[u32; 3]>>; PACKET] = Default::default();
+    let status: [Cell<u32>; PACKET] = Default::default();
+    let states: [RefCell<ThreadState>; PACKET] =
+        std::array::from_fn(|_| RefCell::new(ThreadState::new(shared)));
+    let aborted = Cell::new(false);
+    let mut lanes: Vec<Lane> = Vec::with_capacity(PACKET);
+    for n in 0..PACKET {
+        let stack = match BIG_STACKS.with(|s| s.borrow_mut().pop()) {
+            Some(s) => s,
+            None => match DefaultStack::new(crate::dispatch::WORKER_STACK) {
+                Ok(s) => s,
+                Err(e) => {
+                    // Without its lanes the tile's threads cannot run: each reports why.
+                    for (block, len) in blocks {
+                        for &index in &block[..*len] {
+                            let st = ThreadState {
+                                error: Some(format!("cannot allocate a thread stack: {e}")),
+                                ..ThreadState::default()
+                            };
+                            r.thread(linear(index), index, Fault::Runtime as u32, st);
+                        }
+                    }
+                    break;
+                }
+            },
+        };
+        let (slot, job, state, st, aborted) =
+            (&slots[n], &jobs[n], &states[n], &status[n], &aborted);
+        let body = move |y: &Yielder<(), Wait>, ()| {
+            let link = GroupLink {
+                yielder: y,
+                aborted,
+                lane: None,
+                reorder: None,
+                packet: Some(slot),
+            };
+            while let Some(index) = job.take() {
+                st.set(run_thread_in(
+                    shared,
+                    index,
+                    None,
+                    std::ptr::null_mut(),
+                    Some(&link),
+                    state,
+                ));
+                y.suspend(Wait::Finished);
+            }
+        };
+        // SAFETY: the body borrows `shared`, `slots`, `jobs`, `status`, `states` and `aborted`,
+        // which outlive every lane: each is run to its end below and dropped before this
+        // function returns.
+        lanes.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
+    }
+    if lanes.len() == PACKET {
+        for (block, len) in blocks {
+            if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
+                break;
+            }
+            run_block(&block[..*len], &mut lanes, &slots, &jobs, r);
+            for (n, &index) in block[..*len].iter().enumerate() {
+                let mut t = states[n].borrow_mut();
+                r.thread_ref(linear(index), index, status[n].get(), &mut t);
+                t.reset(shared);
+            }
+        }
+    }
+    // Every lane returns (its job is `None`) and gives its stack back.
+    for mut lane in lanes {
+        if !lane.done() {
+            let _ = lane.resume(());
+        }
+        let stack = lane.into_stack();
+        BIG_STACKS.with(|s| s.borrow_mut().push(stack));
+    }
+}
+
+/// Runs one block's threads on the lanes until each has returned, walking their waiting rays
+/// in packets.
+fn run_block(
+    block: &[[u32; 3]],
+    lanes: &mut [Coroutine<(), Wait, (), DefaultStack>],
+    slots: &[PacketSlot; PACKET],
+    jobs: &[Cell<Option<[u32; 3]>>; PACKET],
+    r: &mut TileResult,
+) {
+    let mut waiting = [false; PACKET];
+    for (n, &index) in block.iter().enumerate() {
+        jobs[n].set(Some(index));
+        waiting[n] = true;
+    }
+    loop {
+        // Resume the threads that can go on; each stops at its end or at a packet TraceRay.
+        let mut traced = [false; PACKET];
+        let mut any = false;
+        for n in 0..block.len() {
+            if waiting[n] {
+                waiting[n] = false;
+                if let CoroutineResult::Yield(Wait::Trace) = lanes[n].resume(()) {
+                    traced[n] = true;
+                    any = true;
+                }
+            }
+        }
+        if !any {
+            return;
+        }
+        // The waiting rays, by structure and mask in lane order (in practice one packet).
+        while let Some(first) = (0..PACKET).find(|&i| traced[i]) {
+            traced[first] = false;
+            waiting[first] = true;
+            let Some(key) = slots[first].request.take() else {
+                continue;
+            };
+            let mut ids = [first; PACKET];
+            let mut rays = [key.ray; PACKET];
+            let mut n = 1;
+            for i in first + 1..PACKET {
+                match slots[i].request.get() {
+                    Some(q) if traced[i] && q.tlas == key.tlas && q.mask == key.mask => {
+                        ids[n] = i;
+                        rays[n] = q.ray;
+                        n += 1;
+                        traced[i] = false;
+                        waiting[i] = true;
+                        slots[i].request.set(None);
+                    }
+                    _ => {}
+                }
+            }
+            let mut out = [None; PACKET];
+            // SAFETY: the structure is bound for the whole dispatch; the threads that asked
+            // are suspended in their TraceRay.
+            let tlas = unsafe { &*key.tlas };
+            r.packet_rays += tlas.nearest_triangles_packet(&rays[..n], key.mask, &mut out) as u64;
+            for (j, &i) in ids[..n].iter().enumerate() {
+                slots[i].result.set(out[j]);
+            }
+        }
+    }
 }

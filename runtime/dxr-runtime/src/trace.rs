@@ -600,8 +600,12 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
     if opaque_path {
         let tlas = &accel.expect("checked above").tlas;
         let first = walk & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
+        // SAFETY: `group` is null or points at the link of the coroutine running this thread.
+        let packet = unsafe { inv.group.as_ref() }.and_then(|l| l.packet.map(|s| (l, s)));
         let nearest = if counted {
             tlas.nearest_triangle_counted(&ray, args.instance_mask, first, &counter)
+        } else if let (Some((link, slot)), false) = (packet, first) {
+            crate::group::trace_in_packet(link, slot, tlas, ray, args.instance_mask)
         } else {
             tlas.nearest_triangle(&ray, args.instance_mask, first)
         };

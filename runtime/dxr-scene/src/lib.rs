@@ -303,6 +303,9 @@ impl TriangleBlas {
     /// aid for a coherent-ray mode (`dxr-bench scenes`).
     pub fn closest_hits_packet(&self, rays: &[RayInput], out: &mut [Option<TriangleHit>]) -> bool {
         assert!(rays.len() <= 8 && out.len() >= rays.len());
+        if rays.is_empty() {
+            return false;
+        }
         #[cfg(target_arch = "x86_64")]
         if let (Some(bvh), true) = (&self.bvh, std::is_x86_feature_detected!("avx2")) {
             // Arrays, not vectors: no allocation per packet. Lanes past the rays are copies of
@@ -926,6 +929,63 @@ impl Tlas {
         counter: &WalkCounter,
     ) -> Option<InstanceHit> {
         self.nearest_triangle_with(ray, mask, first, counter)
+    }
+
+    /// [`Tlas::nearest_triangle`] (nearest hits) of up to 8 rays, into `out`: where the
+    /// structure is one instance of one triangle geometry, the rays that enter its box are
+    /// walked as one packet ([`TriangleBlas::closest_hits_packet`]: the same hits bit for bit);
+    /// otherwise ray by ray. Returns how many rays the packet walk took (0: none ran).
+    pub fn nearest_triangles_packet(
+        &self,
+        rays: &[RayInput],
+        mask: u32,
+        out: &mut [Option<InstanceHit>],
+    ) -> usize {
+        assert!(rays.len() <= 8 && out.len() >= rays.len());
+        if let [inst] = &self.instances[..] {
+            if let Some(Blas { geometries }) = inst.desc.blas.as_deref() {
+                if let [BlasGeometry {
+                    geometry: Geometry::Triangles(t),
+                    ..
+                }] = &geometries[..]
+                {
+                    let mut orays = [RayInput {
+                        origin: [0.0; 3],
+                        direction: [0.0; 3],
+                        tmin: 0.0,
+                        tmax: 0.0,
+                    }; 8];
+                    let mut lanes = [0usize; 8];
+                    let mut n = 0;
+                    for (k, ray) in rays.iter().enumerate() {
+                        out[k] = None;
+                        let world = BoxRay::new(
+                            Vec3A::from_array(ray.origin),
+                            Vec3A::from_array(ray.direction),
+                        );
+                        if inst.entered(&world, ray, mask, ray.tmax).is_some() {
+                            orays[n] = self.object_ray(0, ray);
+                            lanes[n] = k;
+                            n += 1;
+                        }
+                    }
+                    let mut hits = [None; 8];
+                    let walked = t.closest_hits_packet(&orays[..n], &mut hits);
+                    for (j, &k) in lanes[..n].iter().enumerate() {
+                        out[k] = hits[j].map(|hit| InstanceHit {
+                            instance: 0,
+                            geometry: 0,
+                            hit,
+                        });
+                    }
+                    return if walked { n } else { 0 };
+                }
+            }
+        }
+        for (k, ray) in rays.iter().enumerate() {
+            out[k] = self.nearest_triangle(ray, mask, false);
+        }
+        0
     }
 
     #[inline]

@@ -330,10 +330,15 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                 // The three are interleaved, so that a slow phase of the machine slows each.
                 let (mut jit, mut hand, mut trav) = (Vec::new(), Vec::new(), Vec::new());
                 let mut visitor = Vec::new();
+                let mut single = Vec::new();
                 let mut image = None;
                 let mut hand_image = Vec::new();
                 let visitor_opts = RenderOptions {
                     visitor_traversal: true,
+                    ..opts.clone()
+                };
+                let single_opts = RenderOptions {
+                    no_packets: true,
                     ..opts.clone()
                 };
                 for _ in 0..RUNS {
@@ -344,6 +349,9 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                     let out = render(&r, &visitor_opts).expect("renders");
                     visitor.push(out.timings.dispatch);
                     assert_eq!(Some(&out.image), Some(&image), "the paths agree");
+                    let out = render(&r, &single_opts).expect("renders");
+                    single.push(out.timings.dispatch);
+                    assert_eq!(Some(&out.image), Some(&image), "packets change nothing");
                     let (img, t) = native(&scene, threads, true, shadow);
                     hand.push(t);
                     hand_image = img;
@@ -359,12 +367,15 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                     .count();
                 let (j, h, t) = (fastest(jit), fastest(hand), fastest(trav));
                 let v = fastest(visitor);
+                let one = fastest(single);
                 let ns = |d: Duration| d.as_secs_f64() * 1e9 / (SIZE * SIZE) as f64;
                 println!(
-                    "  {:<16} {threads} thr: dxr-run {:7.1} ms ({:6.0} ns/px; visitor path {:7.1} ms, {:.2}x) | hand-written {:7.1} ms, ratio {:.2} | traversal alone {:7.1} ms, ratio {:.2} | {differ} px differ",
+                    "  {:<16} {threads} thr: dxr-run {:7.1} ms ({:6.0} ns/px; one ray at a time {:7.1} ms, packets {:.2}x; visitor path {:7.1} ms, {:.2}x) | hand-written {:7.1} ms, ratio {:.2} | traversal alone {:7.1} ms, ratio {:.2} | {differ} px differ",
                     if shadow { "lambert+shadow" } else { "lambert" },
                     j.as_secs_f64() * 1e3,
                     ns(j),
+                    one.as_secs_f64() * 1e3,
+                    one.as_secs_f64() / j.as_secs_f64(),
                     v.as_secs_f64() * 1e3,
                     v.as_secs_f64() / j.as_secs_f64(),
                     h.as_secs_f64() * 1e3,

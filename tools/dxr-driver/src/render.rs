@@ -47,6 +47,9 @@ pub struct RenderOptions {
     /// `--no-reorder`: `dx::MaybeReorderThread` does nothing (see
     /// [`dxr_runtime::DispatchOptions::reorder`]); the results are the same.
     pub no_reorder: bool,
+    /// `--no-packets`: ray-generation threads trace one ray at a time (see
+    /// [`dxr_runtime::DispatchOptions::packets`]); the results are the same.
+    pub no_packets: bool,
     /// `--heatmap KIND`: count what each thread's rays did and return that as
     /// [`Rendered::heatmap`].
     pub heatmap: Option<crate::HeatmapKind>,
@@ -445,6 +448,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
                 .unwrap_or(DispatchOptions::default().wave_size),
             visitor_traversal: opts.visitor_traversal,
             reorder: !opts.no_reorder,
+            packets: !opts.no_packets,
             heatmap: opts.heatmap.is_some(),
             shard: opts.shard,
             ..Default::default()

@@ -382,6 +382,11 @@ struct RenderArgs {
     /// same results; for measuring what reordering gains.
     #[arg(long)]
     no_reorder: bool,
+    /// Trace one ray at a time (by default the ray-generation threads of each 4×2-pixel block
+    /// trace their rays together, walking the rays that need only the nearest opaque triangle
+    /// as one 8-ray packet): the same results; for measuring what packets gain.
+    #[arg(long)]
+    no_packets: bool,
     /// Memory the run may allocate for its texture and buffers, as bytes or with a K, M or G
     /// suffix (default: half the physical memory); larger requests are an error naming them.
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -474,6 +479,7 @@ fn render(a: RenderArgs) -> i32 {
         backend,
         traversal,
         no_reorder,
+        no_packets,
         memory_limit,
         heatmap,
         trace_image,
@@ -530,6 +536,7 @@ fn render(a: RenderArgs) -> i32 {
             memory_limit,
             visitor_traversal: traversal == "visitor",
             no_reorder,
+            no_packets,
             heatmap: heatmap
                 .as_deref()
                 .and_then(dxr_driver::HeatmapKind::from_name),
@@ -785,6 +792,12 @@ fn render(a: RenderArgs) -> i32 {
                 eprintln!(
                     "reordering: {} MaybeReorderThread calls sorted their thread",
                     r.stats.reorders
+                );
+            }
+            if r.stats.packet_rays > 0 {
+                eprintln!(
+                    "packets: {} of {} rays walked in 8-ray packets",
+                    r.stats.packet_rays, r.stats.rays
                 );
             }
         }
