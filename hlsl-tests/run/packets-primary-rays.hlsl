@@ -4,18 +4,19 @@
 //@ buffer: Any = 32
 //@ buffer: Back = 32
 //@ buffer: T = 32
-//@ expect-packet-rays: 35
+//@ expect-packet-rays: 58
 // Ray-generation threads trace in packets (DispatchOptions::packets, spec/pipeline.md,
 // "Traversal paths"): the 4×2-pixel blocks of an 8×4 launch trace parallel rays at a quad of
 // two triangles (0 above the diagonal y = x, 1 below) from x = -1.05 + 0.3·i, y = -0.9 + 0.6·j.
 // Each thread traces three rays:
 // - a nearest-hit ray along +z: walked with its block's (columns 0 and 7 miss the quad's box
 //   and are not walked; thread (3, 1) returns before tracing, so its block walks 5);
-// - an ACCEPT_FIRST_HIT ray, traced alone;
+// - the same ray with ACCEPT_FIRST_HIT_AND_END_SEARCH: walked together too, each ray's first
+//   hit in its own walk's order;
 // - for even columns only, a ray from behind along -z: the lanes that diverged (odd columns
 //   have returned) meet again, and the even ones are walked together.
-// 23 + 12 = 35 rays in packets; the harness also runs the case with packets off and through
-// the interpreter, and both must agree bit for bit.
+// 23 + 23 + 12 = 58 rays in packets; the harness also runs the case with packets off and
+// through the interpreter, and both must agree bit for bit.
 /*@run
 [pipeline]
 hit_groups = [{ closest_hit = "CH" }]

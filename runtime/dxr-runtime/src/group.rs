@@ -36,18 +36,27 @@ struct PacketRay {
     tlas: *const Tlas,
     ray: RayInput,
     mask: u32,
+    /// The first hit ends the search (an occlusion ray).
+    first: bool,
 }
 
-/// Traces `ray` (an opaque-path ray wanting the nearest hit) with the other rays of the
-/// thread's block: suspends the thread until [`run_packets`] has walked them.
+/// Traces `ray` (an opaque-path ray: the nearest hit, or with `first` the first one found)
+/// with the other rays of the thread's block: suspends the thread until [`run_packets`] has
+/// walked them.
 pub(crate) fn trace_in_packet(
     link: &GroupLink,
     slot: &PacketSlot,
     tlas: &Tlas,
     ray: RayInput,
     mask: u32,
+    first: bool,
 ) -> Option<InstanceHit> {
-    slot.request.set(Some(PacketRay { tlas, ray, mask }));
+    slot.request.set(Some(PacketRay {
+        tlas,
+        ray,
+        mask,
+        first,
+    }));
     link.yielder.suspend(Wait::Trace);
     slot.result.take()
 }
@@ -450,7 +459,12 @@ fn run_block(
             let mut n = 1;
             for i in first + 1..PACKET {
                 match slots[i].request.get() {
-                    Some(q) if traced[i] && q.tlas == key.tlas && q.mask == key.mask => {
+                    Some(q)
+                        if traced[i]
+                            && q.tlas == key.tlas
+                            && q.mask == key.mask
+                            && q.first == key.first =>
+                    {
                         ids[n] = i;
                         rays[n] = q.ray;
                         n += 1;
@@ -465,7 +479,8 @@ fn run_block(
             // SAFETY: the structure is bound for the whole dispatch; the threads that asked
             // are suspended in their TraceRay.
             let tlas = unsafe { &*key.tlas };
-            r.packet_rays += tlas.nearest_triangles_packet(&rays[..n], key.mask, &mut out) as u64;
+            r.packet_rays +=
+                tlas.nearest_triangles_packet(&rays[..n], key.mask, key.first, &mut out) as u64;
             for (j, &i) in ids[..n].iter().enumerate() {
                 slots[i].result.set(out[j]);
             }

@@ -221,8 +221,15 @@ pub(crate) fn invoke<'a>(
         .and_then(|(t, i)| t.get(i as usize))
         .and_then(|d| d.as_ref())
         .map_or(inv.shared.descs, |d| d[1..].as_ptr());
+    // The shaders a packet lane's rays run trace in packets too (on the lane's stack); no other
+    // link reaches them (barriers and waves belong to the launch entry).
+    // SAFETY: `group` is null or points at the link of the coroutine running this thread.
+    let group = match unsafe { inv.group.as_ref() } {
+        Some(l) if l.packet.is_some() => inv.group,
+        _ => std::ptr::null(),
+    };
     let child = Inv {
-        group: std::ptr::null(),
+        group,
         shared: inv.shared,
         thread: inv.thread,
         index: inv.index,
@@ -604,8 +611,8 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
         let packet = unsafe { inv.group.as_ref() }.and_then(|l| l.packet.map(|s| (l, s)));
         let nearest = if counted {
             tlas.nearest_triangle_counted(&ray, args.instance_mask, first, &counter)
-        } else if let (Some((link, slot)), false) = (packet, first) {
-            crate::group::trace_in_packet(link, slot, tlas, ray, args.instance_mask)
+        } else if let Some((link, slot)) = packet {
+            crate::group::trace_in_packet(link, slot, tlas, ray, args.instance_mask, first)
         } else {
             tlas.nearest_triangle(&ray, args.instance_mask, first)
         };
@@ -939,7 +946,7 @@ fn shade_as<const TRACED: bool>(
         return s;
     }
     let child_inv = Inv {
-        group: std::ptr::null(),
+        group: inv.group,
         shared: inv.shared,
         thread: inv.thread,
         index: inv.index,

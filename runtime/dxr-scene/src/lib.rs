@@ -299,9 +299,33 @@ impl TriangleBlas {
     /// [`TriangleBlas::closest_hit`] of up to 8 rays at once: where the CPU has AVX2 and the
     /// rays share an octant, one packet walk (`traverse::traverse_packet8`: each ray visits
     /// what its own walk would, in the same order, so the hits are the same bit for bit);
-    /// otherwise ray by ray. Returns whether the rays were walked as one packet. A measurement
-    /// aid for a coherent-ray mode (`dxr-bench scenes`).
+    /// otherwise ray by ray. Returns whether the rays were walked as one packet.
     pub fn closest_hits_packet(&self, rays: &[RayInput], out: &mut [Option<TriangleHit>]) -> bool {
+        self.hits_packet(rays, false, out)
+    }
+
+    /// The first hit each ray's own walk finds (an occlusion query, whose first hit ends its
+    /// search), for up to 8 rays at once, as [`TriangleBlas::closest_hits_packet`].
+    pub fn first_hits_packet(&self, rays: &[RayInput], out: &mut [Option<TriangleHit>]) -> bool {
+        self.hits_packet(rays, true, out)
+    }
+
+    /// The first hit along `ray` in the walk's order (the first hit ends the search).
+    pub fn first_hit(&self, ray: &RayInput) -> Option<TriangleHit> {
+        let mut best = None;
+        self.for_each_hit(ray, |primitive, (t, barycentrics, front_face)| {
+            best = Some(TriangleHit {
+                t,
+                barycentrics,
+                primitive,
+                front_face,
+            });
+            None
+        });
+        best
+    }
+
+    fn hits_packet(&self, rays: &[RayInput], first: bool, out: &mut [Option<TriangleHit>]) -> bool {
         assert!(rays.len() <= 8 && out.len() >= rays.len());
         if rays.is_empty() {
             return false;
@@ -347,7 +371,7 @@ impl TriangleBlas {
                                     primitive: self.leaf_index[id as usize],
                                     front_face,
                                 });
-                                Some(t)
+                                (!first).then_some(t)
                             }
                             None => Some(t_max),
                         }
@@ -357,7 +381,11 @@ impl TriangleBlas {
             }
         }
         for (k, r) in rays.iter().enumerate() {
-            out[k] = self.closest_hit(r);
+            out[k] = if first {
+                self.first_hit(r)
+            } else {
+                self.closest_hit(r)
+            };
         }
         false
     }
@@ -931,7 +959,7 @@ impl Tlas {
         self.nearest_triangle_with(ray, mask, first, counter)
     }
 
-    /// [`Tlas::nearest_triangle`] (nearest hits) of up to 8 rays, into `out`: where the
+    /// [`Tlas::nearest_triangle`] of up to 8 rays, into `out`: where the
     /// structure is one instance of one triangle geometry, the rays that enter its box are
     /// walked as one packet ([`TriangleBlas::closest_hits_packet`]: the same hits bit for bit);
     /// otherwise ray by ray. Returns how many rays the packet walk took (0: none ran).
@@ -939,6 +967,7 @@ impl Tlas {
         &self,
         rays: &[RayInput],
         mask: u32,
+        first: bool,
         out: &mut [Option<InstanceHit>],
     ) -> usize {
         assert!(rays.len() <= 8 && out.len() >= rays.len());
@@ -970,7 +999,7 @@ impl Tlas {
                         }
                     }
                     let mut hits = [None; 8];
-                    let walked = t.closest_hits_packet(&orays[..n], &mut hits);
+                    let walked = t.hits_packet(&orays[..n], first, &mut hits);
                     for (j, &k) in lanes[..n].iter().enumerate() {
                         out[k] = hits[j].map(|hit| InstanceHit {
                             instance: 0,
@@ -983,7 +1012,7 @@ impl Tlas {
             }
         }
         for (k, ray) in rays.iter().enumerate() {
-            out[k] = self.nearest_triangle(ray, mask, false);
+            out[k] = self.nearest_triangle(ray, mask, first);
         }
         0
     }
