@@ -392,8 +392,9 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                 .num_threads(threads)
                 .build()
                 .expect("a thread pool");
-            let (mut a, mut b) = (Vec::new(), Vec::new());
-            let (mut n_ours, mut n_obvhs) = (0, 0);
+            let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+            let (mut n_ours, mut n_obvhs, mut n_packets) = (0, 0, 0);
+            let tlas = scene.accel.tlas();
             for _ in 0..RUNS {
                 let (t, n) = time_occlusion(&pool, &rays, |r| scene.accel.occluded(r));
                 a.push(t);
@@ -401,16 +402,34 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                 let (t, n) = time_occlusion(&pool, &rays, |r| theirs.occluded(r));
                 b.push(t);
                 n_obvhs = n;
+                // TraceRay's packet path: 8 consecutive shadow rays at a time.
+                let start = Instant::now();
+                n_packets = pool.install(|| {
+                    rays.par_chunks((TILE * TILE) as usize)
+                        .map(|c| {
+                            let mut out = [None; 8];
+                            c.chunks(8)
+                                .map(|p| {
+                                    tlas.nearest_triangles_packet(p, 0xFF, true, &mut out);
+                                    out[..p.len()].iter().filter(|h| h.is_some()).count()
+                                })
+                                .sum::<usize>()
+                        })
+                        .sum()
+                });
+                c.push(start.elapsed());
             }
-            let (ours, obvhs) = (fastest(a), fastest(b));
+            let (ours, obvhs, packets) = (fastest(a), fastest(b), fastest(c));
             let ns = |d: Duration| d.as_secs_f64() * 1e9 / rays.len().max(1) as f64;
             println!(
-                "  {:<16} {threads} thr: {} rays, ours {:6.0} ns/ray ({n_ours} occluded) | obvhs ray_traverse_miss {:6.0} ns/ray ({n_obvhs} occluded), ratio {:.2}",
+                "  {:<16} {threads} thr: {} rays, ours {:6.0} ns/ray ({n_ours} occluded), in 8-ray packets {:6.0} ns/ray ({n_packets} occluded) | obvhs ray_traverse_miss {:6.0} ns/ray ({n_obvhs} occluded), ratio {:.2}, packets {:.2}",
                 "shadow walk",
                 rays.len(),
                 ns(ours),
+                ns(packets),
                 ns(obvhs),
                 obvhs.as_secs_f64() / ours.as_secs_f64(),
+                obvhs.as_secs_f64() / packets.as_secs_f64(),
             );
         }
         packet_walk(&scene, thread_counts);
@@ -532,8 +551,8 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
             theirs_build.as_secs_f64() * 1e3,
             ours_build.as_secs_f64() / theirs_build.as_secs_f64(),
         );
-        let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
-        let (mut hits, mut hits1, mut hits16) = (0, 0, 0);
+        let (mut a, mut b, mut c, mut p) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut hits, mut hits1, mut hits16, mut hits8) = (0, 0, 0, 0);
         let mut differ = 0;
         for _ in 0..RUNS {
             let (t, n) = time_occlusion(&pool, &primary, |r| s.accel.closest_hit(r).is_some());
@@ -550,6 +569,24 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
                     .sum()
             });
             c.push(start.elapsed());
+            // TraceRay's packet path: 8 rays (half a 4×4 block) at a time.
+            let tlas = s.accel.tlas();
+            let start = Instant::now();
+            hits8 = pool.install(|| {
+                primary
+                    .par_chunks((TILE * TILE) as usize)
+                    .map(|c| {
+                        let mut out = [None; 8];
+                        c.chunks(8)
+                            .map(|p| {
+                                tlas.nearest_triangles_packet(p, 0xFF, false, &mut out);
+                                out[..p.len()].iter().filter(|h| h.is_some()).count()
+                            })
+                            .sum::<usize>()
+                    })
+                    .sum()
+            });
+            p.push(start.elapsed());
         }
         // Where both hit, the distances agree to a few ulps; count the rays where they do not.
         for r in &primary {
@@ -559,16 +596,19 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
                 _ => differ += 1,
             }
         }
-        let (ours, one, sixteen) = (fastest(a), fastest(b), fastest(c));
+        let (ours, one, sixteen, eight) = (fastest(a), fastest(b), fastest(c), fastest(p));
         let n = primary.len();
         println!(
-            "  {:<16} {threads} thr: ours {:6.0} ns/ray ({hits} hit) | rtcIntersect1 {:6.0} ns/ray ({hits1} hit), ratio {:.2} | rtcIntersect16 {:6.0} ns/ray ({hits16} hit), ratio {:.2} | {differ} rays differ",
+            "  {:<16} {threads} thr: ours {:6.0} ns/ray ({hits} hit), in 8-ray packets {:6.0} ns/ray ({hits8} hit) | rtcIntersect1 {:6.0} ns/ray ({hits1} hit), ratio {:.2}, packets {:.2} | rtcIntersect16 {:6.0} ns/ray ({hits16} hit), ratio {:.2}, packets {:.2} | {differ} rays differ",
             "primary walk",
             per_ray(ours, n),
+            per_ray(eight, n),
             per_ray(one, n),
             one.as_secs_f64() / ours.as_secs_f64(),
+            one.as_secs_f64() / eight.as_secs_f64(),
             per_ray(sixteen, n),
             sixteen.as_secs_f64() / ours.as_secs_f64(),
+            sixteen.as_secs_f64() / eight.as_secs_f64(),
         );
         let (mut a, mut b) = (Vec::new(), Vec::new());
         let (mut n_ours, mut n_theirs) = (0, 0);
