@@ -282,17 +282,47 @@ impl ThreadState {
     }
 
     /// The state for the next thread run on a packet lane, after [`TileResult::thread_ref`]
-    /// took what it keeps: as [`ThreadState::new`], keeping the vectors' storage.
+    /// took what it keeps: as [`ThreadState::new`], field by field (building a new state and
+    /// dropping the old one was 3% of a Lambert frame).
+    #[inline]
     pub(crate) fn reset(&mut self, shared: &Shared) {
-        let mut queries = std::mem::take(&mut self.queries);
-        let mut prints = std::mem::take(&mut self.prints);
-        queries.clear();
-        prints.clear();
-        *self = ThreadState {
+        // Every field named, so that a new one cannot be forgotten here.
+        let ThreadState {
+            error,
+            error_at,
+            rays,
+            invalid_rays,
+            invalid_flags,
+            opaque_rays,
+            reorders,
+            omm_resolved,
+            any_hit_saved,
             queries,
             prints,
-            ..ThreadState::new(shared)
-        };
+            dropped_prints,
+            heat,
+            ray_tree,
+        } = self;
+        *error = None;
+        *error_at = None;
+        for n in [
+            rays,
+            invalid_rays,
+            invalid_flags,
+            opaque_rays,
+            reorders,
+            omm_resolved,
+            any_hit_saved,
+            dropped_prints,
+        ] {
+            *n = 0;
+        }
+        queries.clear();
+        prints.clear();
+        if shared.heatmap {
+            *heat = Some(Box::default());
+        }
+        ray_tree.clear();
     }
 
     /// A `trace` line of the thread's log (see [`DispatchOptions::trace`]).
@@ -346,16 +376,19 @@ impl TileResult {
         t: &mut ThreadState,
     ) {
         self.dropped_prints += t.dropped_prints;
-        for (i, (shader, text)) in t.prints.drain(..).enumerate() {
-            self.prints.push((
-                linear,
-                i as u32,
-                PrintLine {
-                    index,
-                    shader,
-                    text,
-                },
-            ));
+        // Most threads print nothing: no drain to set up and drop.
+        if !t.prints.is_empty() {
+            for (i, (shader, text)) in t.prints.drain(..).enumerate() {
+                self.prints.push((
+                    linear,
+                    i as u32,
+                    PrintLine {
+                        index,
+                        shader,
+                        text,
+                    },
+                ));
+            }
         }
         self.rays += t.rays;
         self.invalid_rays += t.invalid_rays;
