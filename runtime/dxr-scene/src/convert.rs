@@ -42,6 +42,11 @@ unsafe impl Sync for Table {}
 /// obvhs's `build_cwbvh` (no spatial splits) with this conversion: PLOC, reinsertion, then
 /// the wide tree.
 pub(crate) fn build<T: obvhs::Boundable>(prims: &[T], config: obvhs::BvhBuildParams) -> CwBvh {
+    bvh2_to_cwbvh(&binary(prims, &config), config.max_prims_per_leaf)
+}
+
+/// obvhs's binary tree: PLOC, then reinsertion.
+fn binary<T: obvhs::Boundable>(prims: &[T], config: &obvhs::BvhBuildParams) -> Bvh2 {
     let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(prims.len()).build(
         config.ploc_search_distance,
         prims,
@@ -54,7 +59,7 @@ pub(crate) fn build<T: obvhs::Boundable>(prims: &[T], config: obvhs::BvhBuildPar
         config.reinsertion_batch_ratio,
         None,
     );
-    bvh2_to_cwbvh(&bvh2, config.max_prims_per_leaf)
+    bvh2
 }
 
 /// Converts `bvh2` (one primitive per leaf, as PLOC builds it) with at most
@@ -424,20 +429,7 @@ mod tests {
     use crate::stress;
 
     fn ploc<T: obvhs::Boundable>(prims: &[T]) -> Bvh2 {
-        let config = obvhs::BvhBuildParams::medium_build();
-        let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(prims.len()).build(
-            config.ploc_search_distance,
-            prims,
-            (0..prims.len() as u32).collect(),
-            config.sort_precision,
-            config.search_depth_threshold,
-        );
-        obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(
-            &mut bvh2,
-            config.reinsertion_batch_ratio,
-            None,
-        );
-        bvh2
+        binary(prims, &obvhs::BvhBuildParams::medium_build())
     }
 
     fn triangles(mesh: &crate::TriangleMesh) -> Vec<obvhs::triangle::Triangle> {

@@ -283,17 +283,7 @@ impl TriangleBlas {
     /// The closest hit along `ray`, or `None`. The traversal order is fixed, so equal inputs
     /// give equal answers.
     pub fn closest_hit(&self, ray: &RayInput) -> Option<TriangleHit> {
-        let mut best = None;
-        self.for_each_hit(ray, |primitive, (t, barycentrics, front_face)| {
-            best = Some(TriangleHit {
-                t,
-                barycentrics,
-                primitive,
-                front_face,
-            });
-            Some(t)
-        });
-        best
+        self.hit(ray, false)
     }
 
     /// [`TriangleBlas::closest_hit`] of up to 8 rays at once: where the CPU has AVX2 and the
@@ -312,6 +302,12 @@ impl TriangleBlas {
 
     /// The first hit along `ray` in the walk's order (the first hit ends the search).
     pub fn first_hit(&self, ray: &RayInput) -> Option<TriangleHit> {
+        self.hit(ray, true)
+    }
+
+    /// The closest hit, or with `first` the first one the walk finds.
+    #[inline]
+    fn hit(&self, ray: &RayInput, first: bool) -> Option<TriangleHit> {
         let mut best = None;
         self.for_each_hit(ray, |primitive, (t, barycentrics, front_face)| {
             best = Some(TriangleHit {
@@ -320,7 +316,7 @@ impl TriangleBlas {
                 primitive,
                 front_face,
             });
-            None
+            (!first).then_some(t)
         });
         best
     }
@@ -381,11 +377,7 @@ impl TriangleBlas {
             }
         }
         for (k, r) in rays.iter().enumerate() {
-            out[k] = if first {
-                self.first_hit(r)
-            } else {
-                self.closest_hit(r)
-            };
+            out[k] = self.hit(r, first);
         }
         false
     }

@@ -178,6 +178,32 @@ fn time_occlusion(
     (start.elapsed(), count)
 }
 
+/// Times TraceRay's packet path (`Tlas::nearest_triangles_packet`, nearest or `first` hits)
+/// over `rays`, 8 consecutive rays at a time, in chunks of a tile's size on `threads` threads,
+/// once; returns the time and how many rays hit.
+fn time_packets(
+    pool: &rayon::ThreadPool,
+    tlas: &dxr_scene::Tlas,
+    rays: &[RayInput],
+    first: bool,
+) -> (Duration, usize) {
+    let start = Instant::now();
+    let hits = pool.install(|| {
+        rays.par_chunks((TILE * TILE) as usize)
+            .map(|c| {
+                let mut out = [None; 8];
+                c.chunks(8)
+                    .map(|p| {
+                        tlas.nearest_triangles_packet(p, 0xFF, first, &mut out);
+                        out[..p.len()].iter().filter(|h| h.is_some()).count()
+                    })
+                    .sum::<usize>()
+            })
+            .sum()
+    });
+    (start.elapsed(), hits)
+}
+
 /// The hand-written renderer (`shade`: Lambert, with `shadow` rays), or with `shade` false the
 /// traversal alone; returns the image (rgb) and the time.
 fn native(s: &Scene, threads: usize, shade: bool, shadow: bool) -> (Vec<[f32; 3]>, Duration) {
@@ -403,21 +429,9 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
                 b.push(t);
                 n_obvhs = n;
                 // TraceRay's packet path: 8 consecutive shadow rays at a time.
-                let start = Instant::now();
-                n_packets = pool.install(|| {
-                    rays.par_chunks((TILE * TILE) as usize)
-                        .map(|c| {
-                            let mut out = [None; 8];
-                            c.chunks(8)
-                                .map(|p| {
-                                    tlas.nearest_triangles_packet(p, 0xFF, true, &mut out);
-                                    out[..p.len()].iter().filter(|h| h.is_some()).count()
-                                })
-                                .sum::<usize>()
-                        })
-                        .sum()
-                });
-                c.push(start.elapsed());
+                let (t, n) = time_packets(&pool, tlas, &rays, true);
+                c.push(t);
+                n_packets = n;
             }
             let (ours, obvhs, packets) = (fastest(a), fastest(b), fastest(c));
             let ns = |d: Duration| d.as_secs_f64() * 1e9 / rays.len().max(1) as f64;
@@ -570,23 +584,9 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
             });
             c.push(start.elapsed());
             // TraceRay's packet path: 8 rays (half a 4×4 block) at a time.
-            let tlas = s.accel.tlas();
-            let start = Instant::now();
-            hits8 = pool.install(|| {
-                primary
-                    .par_chunks((TILE * TILE) as usize)
-                    .map(|c| {
-                        let mut out = [None; 8];
-                        c.chunks(8)
-                            .map(|p| {
-                                tlas.nearest_triangles_packet(p, 0xFF, false, &mut out);
-                                out[..p.len()].iter().filter(|h| h.is_some()).count()
-                            })
-                            .sum::<usize>()
-                    })
-                    .sum()
-            });
-            p.push(start.elapsed());
+            let (t, n) = time_packets(&pool, s.accel.tlas(), &primary, false);
+            p.push(t);
+            hits8 = n;
         }
         // Where both hit, the distances agree to a few ulps; count the rays where they do not.
         for r in &primary {
