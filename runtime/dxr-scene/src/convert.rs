@@ -13,7 +13,6 @@
 
 use glam::Vec3A;
 use obvhs::bvh2::Bvh2;
-use obvhs::cwbvh::bvh2_to_cwbvh::{Decision, DecisionKind};
 use obvhs::cwbvh::node::CwBvhNode;
 use obvhs::cwbvh::CwBvh;
 
@@ -31,10 +30,31 @@ const PARALLEL_CW_LEVELS: u32 = 2;
 #[cfg(any())]
 const X: u32 = 0;
 
-/// The decisions table, written by tasks at disjoint nodes.
+/// What the cost table decides for a node given `i` (0 to 6) more children to distribute
+/// (obvhs's `Decision` without its cost, which only the parent's decision reads: the costs
+/// are a table of their own, dropped after it, and the conversion reads 21 bytes a node, not 56).
+#[derive(Clone, Copy, Default)]
+struct Choice {
+    kind: Kind,
+    left: u8,
+    right: u8,
+}
+
+#[derive(Clone, Copy, Default, PartialEq, Eq)]
+enum Kind {
+    #[default]
+    Leaf,
+    Internal,
+    Distribute,
+}
+
+/// The cost and choice tables, written by tasks at disjoint nodes.
 #[derive(Clone, Copy)]
-struct Table(*mut Decision);
-// SAFETY: each task writes only the 7 entries of the nodes of its own subtree, and reads its
+struct Table {
+    costs: *mut [f32; 7],
+    choices: *mut [Choice; 7],
+}
+// SAFETY: each task writes only the entries of the nodes of its own subtree, and reads its
 // children's entries after `rayon::join` has returned from the tasks that wrote them.
 unsafe impl Send for Table {}
 unsafe impl Sync for Table {}
@@ -68,12 +88,17 @@ pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
     if bvh2.nodes.is_empty() {
         return CwBvh::default();
     }
-    let mut decisions = vec![Decision::default(); bvh2.nodes.len() * 7];
-    let table = Table(decisions.as_mut_ptr());
+    let mut costs = vec![[0.0f32; 7]; bvh2.nodes.len()];
+    let mut choices = vec![[Choice::default(); 7]; bvh2.nodes.len()];
+    let table = Table {
+        costs: costs.as_mut_ptr(),
+        choices: choices.as_mut_ptr(),
+    };
     cost(bvh2, table, 0, max_prims_per_leaf.clamp(1, 3), 0);
+    drop(costs);
     let conv = Converter {
         bvh2,
-        decisions: &decisions,
+        choices: &choices,
     };
     let mut sub = Subtree {
         nodes: Vec::with_capacity(bvh2.primitive_indices.len() / 2),
@@ -89,30 +114,23 @@ pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
     }
 }
 
-/// Fills the decisions of `node`'s subtree; returns its primitive count (obvhs's
+/// Fills the costs and choices of `node`'s subtree; returns its primitive count (obvhs's
 /// `calculate_cost_impl`, operation for operation).
 fn cost(bvh2: &Bvh2, table: Table, node_index: usize, max_prims: u32, level: u32) -> u32 {
     let node = &bvh2.nodes[node_index];
     let half_area = node.aabb().half_area();
     let first = node.first_index as usize;
-    let at = |i: usize| table.0.wrapping_add(i);
-    // SAFETY (every access below): indices are within the table (7 per node), and the entries
-    // read are the children's, written before (see `Table`).
-    let get = |i: usize| unsafe { *at(i) };
-    let set = |i: usize, d: Decision| unsafe { *at(i) = d };
+    // SAFETY (both): indices are within the tables (one entry per node), and the entries read
+    // are the children's, written before (see `Table`).
+    let set = |i: usize, c: [f32; 7], d: [Choice; 7]| unsafe {
+        *table.costs.add(i) = c;
+        *table.choices.add(i) = d;
+    };
+    let costs = |i: usize| unsafe { *table.costs.add(i) };
     if node.prim_count != 0 {
         // A leaf of PLOC's tree holds one primitive.
         let cost_leaf = half_area * node.prim_count as f32 * PRIM_COST;
-        for i in 0..7 {
-            set(
-                node_index * 7 + i,
-                Decision {
-                    cost: cost_leaf,
-                    kind: DecisionKind::LEAF,
-                    ..Decision::default()
-                },
-            );
-        }
+        set(node_index, [cost_leaf; 7], [Choice::default(); 7]);
         return node.prim_count;
     }
     let num_primitives = if level < PARALLEL_BVH2_LEVELS {
@@ -125,7 +143,9 @@ fn cost(bvh2: &Bvh2, table: Table, node_index: usize, max_prims: u32, level: u32
         cost(bvh2, table, first, max_prims, level + 1)
             + cost(bvh2, table, first + 1, max_prims, level + 1)
     };
-    let (l7, r7, n7) = (first * 7, (first + 1) * 7, node_index * 7);
+    let (l, r) = (costs(first), costs(first + 1));
+    let mut c = [0.0f32; 7];
+    let mut d = [Choice::default(); 7];
     {
         let cost_leaf = if num_primitives <= max_prims {
             num_primitives as f32 * half_area * PRIM_COST
@@ -135,54 +155,46 @@ fn cost(bvh2: &Bvh2, table: Table, node_index: usize, max_prims: u32, level: u32
         let mut cost_distribute = f32::INFINITY;
         let (mut left, mut right) = (INVALID, INVALID);
         for k in 0..7 {
-            let c = get(l7 + k).cost + get(r7 + 6 - k).cost;
-            if c < cost_distribute {
-                cost_distribute = c;
+            let x = l[k] + r[6 - k];
+            if x < cost_distribute {
+                cost_distribute = x;
                 left = k as u8;
                 right = 6 - k as u8;
             }
         }
         let cost_internal = cost_distribute + half_area;
         let (kind, cost) = if cost_leaf < cost_internal {
-            (DecisionKind::LEAF, cost_leaf)
+            (Kind::Leaf, cost_leaf)
         } else {
-            (DecisionKind::INTERNAL, cost_internal)
+            (Kind::Internal, cost_internal)
         };
-        set(
-            n7,
-            Decision {
-                cost,
-                kind,
-                distribute_left: left,
-                distribute_right: right,
-            },
-        );
+        c[0] = cost;
+        d[0] = Choice { kind, left, right };
     }
     for i in 1..7 {
-        let mut cost_distribute = get(n7 + i - 1).cost;
+        let mut cost_distribute = c[i - 1];
         let (mut left, mut right) = (INVALID, INVALID);
         for k in 0..i {
-            let c = get(l7 + k).cost + get(r7 + i - k - 1).cost;
-            if c < cost_distribute {
-                cost_distribute = c;
+            let x = l[k] + r[i - k - 1];
+            if x < cost_distribute {
+                cost_distribute = x;
                 left = k as u8;
                 right = (i - k - 1) as u8;
             }
         }
         if left != INVALID {
-            set(
-                n7 + i,
-                Decision {
-                    cost: cost_distribute,
-                    kind: DecisionKind::DISTRIBUTE,
-                    distribute_left: left,
-                    distribute_right: right,
-                },
-            );
+            c[i] = cost_distribute;
+            d[i] = Choice {
+                kind: Kind::Distribute,
+                left,
+                right,
+            };
         } else {
-            set(n7 + i, get(n7 + i - 1));
+            c[i] = c[i - 1];
+            d[i] = d[i - 1];
         }
     }
+    set(node_index, c, d);
     num_primitives
 }
 
@@ -194,7 +206,7 @@ struct Subtree {
 
 struct Converter<'a> {
     bvh2: &'a Bvh2,
-    decisions: &'a [Decision],
+    choices: &'a [[Choice; 7]],
 }
 
 impl Converter<'_> {
@@ -304,7 +316,7 @@ impl Converter<'_> {
             node.child_max_x[i] = hi.x as u8;
             node.child_max_y[i] = hi.y as u8;
             node.child_max_z[i] = hi.z as u8;
-            if self.decisions[child as usize * 7].kind == DecisionKind::LEAF {
+            if self.choices[child as usize][0].kind == Kind::Leaf {
                 let n = self.leaf_primitives(child as usize, &mut out.prims);
                 // The three high bits count the leaf's primitives in unary.
                 node.child_meta[i] = num_primitives as u8
@@ -342,11 +354,16 @@ impl Converter<'_> {
             *count += 1;
             return;
         }
-        let d = &self.decisions[node_index2 * 7 + i];
-        let (left, right) = (d.distribute_left as usize, d.distribute_right as usize);
+        let d = self.choices[node_index2][i];
+        let (left, right) = (d.left as usize, d.right as usize);
         let first = node.first_index as usize;
         for (child, k) in [(first, left), (first + 1, right)] {
-            if self.decisions[child * 7 + k].kind == DecisionKind::DISTRIBUTE {
+            // A choice without a split (costs that overflowed to infinity leave it unset)
+            // takes the child whole.
+            if self.choices[child]
+                .get(k)
+                .is_some_and(|d| d.kind == Kind::Distribute)
+            {
                 self.children(child, children, count, k);
             } else {
                 children[*count as usize] = child as u32;
