@@ -1521,3 +1521,34 @@ fn timings_report_micromaps_and_reordering() {
     assert!(reorder(&[]).contains("reordering: 8 MaybeReorderThread calls sorted their thread"));
     assert!(!reorder(&["--no-reorder"]).contains("reordering:"));
 }
+
+/// `--timings` reports the rays walked in packets (where the CPU has AVX2), and
+/// `--no-packets` traces one ray at a time with the same image.
+#[test]
+fn timings_report_packets_and_no_packets_changes_nothing() {
+    let run = |extra: &[&str]| {
+        let out = temp(&format!("packets{}.png", extra.len()));
+        let mut args = vec![
+            "render",
+            "samples/pinhole/pinhole.hlsl",
+            "--width",
+            "64",
+            "--height",
+            "32",
+            "--timings",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let (code, _, err) = dxr_run(&args);
+        assert_eq!(code, 0, "{err}");
+        (err, std::fs::read(&out).unwrap())
+    };
+    let (with, image) = run(&[]);
+    let (without, single) = run(&["--no-packets"]);
+    assert!(image == single, "packets changed the image");
+    assert!(!without.contains("packets:"), "{without}");
+    if std::is_x86_feature_detected!("avx2") {
+        assert!(with.contains("rays walked in 8-ray packets"), "{with}");
+    }
+}

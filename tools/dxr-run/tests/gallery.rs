@@ -42,7 +42,8 @@ fn gallery() -> Vec<Sample> {
 }
 
 /// Each sample matches its golden (one 8-bit step of slack, for a libm that rounds a
-/// transcendental differently), and its renders at 1 and 2 threads are the same bytes.
+/// transcendental differently), and its renders at 1 and 2 threads, and one ray at a time
+/// (`--no-packets`), are the same bytes.
 #[test]
 fn every_sample_matches_its_golden_at_any_thread_count() {
     let samples = gallery();
@@ -51,11 +52,12 @@ fn every_sample_matches_its_golden_at_any_thread_count() {
         let golden = s.golden.clone();
         assert!(workspace().join(&golden).is_file(), "{golden} is missing");
         let mut outputs = Vec::new();
-        for threads in ["1", "2"] {
+        for (threads, extra) in [("1", None), ("2", None), ("1", Some("--no-packets"))] {
             let name = s.path.replace('/', "-");
-            let out = temp(&format!("{name}-{threads}.png"));
+            let out = temp(&format!("{name}-{threads}{}.png", extra.unwrap_or("")));
             let mut args: Vec<&str> = vec!["render", &s.path];
             args.extend(s.ci.iter().map(String::as_str));
+            args.extend(extra);
             args.extend([
                 "--threads",
                 threads,
@@ -73,6 +75,11 @@ fn every_sample_matches_its_golden_at_any_thread_count() {
         assert!(
             outputs[0] == outputs[1],
             "{}: 1 and 2 threads differ",
+            s.path
+        );
+        assert!(
+            outputs[0] == outputs[2],
+            "{}: packets and one ray at a time differ",
             s.path
         );
     }
