@@ -438,9 +438,20 @@ fn run_block(
         for n in 0..block.len() {
             if waiting[n] {
                 waiting[n] = false;
-                if let CoroutineResult::Yield(Wait::Trace) = lanes[n].resume(()) {
-                    traced[n] = true;
-                    any = true;
+                match lanes[n].resume(()) {
+                    CoroutineResult::Yield(Wait::Trace) => {
+                        traced[n] = true;
+                        any = true;
+                    }
+                    // The thread has returned (its lane waits for the next one), or the lane
+                    // ended, which only the job `None` does.
+                    CoroutineResult::Yield(Wait::Finished) | CoroutineResult::Return(()) => {}
+                    // No other wait reaches a packet lane (barriers, waves and reorder points
+                    // have their own schedulers); if one did, the thread simply goes on.
+                    CoroutineResult::Yield(_) => {
+                        waiting[n] = true;
+                        any = true;
+                    }
                 }
             }
         }
