@@ -57,10 +57,12 @@ pub struct DispatchOptions {
     /// results are the same either way.
     pub reorder: bool,
     /// Ray-generation threads run in blocks of 4 × 2 pixels that trace their rays together:
-    /// the rays of a block that need only the nearest opaque triangle are walked as one
-    /// 8-ray packet (`spec/pipeline.md`, "Traversal paths"). The results are the same either
-    /// way; off, threads run one after another. Used where the CPU has AVX2, the launch
-    /// entry traces rays itself and neither waves, reordering nor heatmaps apply.
+    /// the rays of a block that need only the nearest (or first) opaque triangle are walked as
+    /// one 8-ray packet (`spec/pipeline.md`, "Packets"). The results are the same either way;
+    /// off, threads run one after another. Used where the CPU has AVX2, the launch entry
+    /// traces rays itself, every bound structure is a single instance, and neither waves,
+    /// reordering nor heatmaps apply; rounds of rays that are not walked together go back to
+    /// one at a time.
     pub packets: bool,
 }
 
@@ -749,6 +751,9 @@ pub fn dispatch(
             && !pipeline.raygen.waves
             && !(opts.reorder && pipeline.raygen.reorders)
             && !opts.heatmap
+            // Packets of many small instances walked slower than single rays (the instancing
+            // sample: 0.82-0.90x), so only single-instance structures get them.
+            && bindings.accels().all(|a| a.tlas().instances.len() <= 1)
             && packet_walk_available(),
         stop: std::sync::atomic::AtomicBool::new(false),
         counters: bindings

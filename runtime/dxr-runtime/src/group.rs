@@ -25,10 +25,73 @@ pub(crate) enum Wait {
 }
 
 /// A ray-generation thread's TraceRay waiting to be walked in a packet ([`run_packets`]).
-#[derive(Default)]
 pub(crate) struct PacketSlot {
     request: Cell<Option<PacketRay>>,
     result: Cell<Option<InstanceHit>>,
+    /// How many packet-path TraceRays the lane's thread has made so far.
+    round: Cell<usize>,
+    /// What packets have gained so far, shared by the tile's lanes (set by `run_packets`).
+    policy: Cell<*const PacketPolicy>,
+}
+
+/// Rounds told apart by [`PacketPolicy`]: a thread's first TraceRays, then all later ones.
+const ROUNDS: usize = 8;
+
+/// Whether waiting for the block pays, by round (a thread's n-th packet-path TraceRay): the
+/// rays of one round usually come from one call site (primary rays, shadow rays, the bounces
+/// of a path), so their coherence is alike. A round whose rays were walked, on average, with
+/// fewer than [`MIN_MATES`] rays together is traced ray by ray for the rest of the tile: a lane
+/// that waits for rays it will not be walked with only pays for its coroutine switches.
+#[derive(Default)]
+pub(crate) struct PacketPolicy {
+    /// Rays of each round walked so far, and the rays they were walked with (themselves
+    /// included).
+    rays: [Cell<u32>; ROUNDS],
+    mates: [Cell<u32>; ROUNDS],
+    /// Rays walked in packets of two or more, and rays traced directly by a lane.
+    packed: Cell<u32>,
+    direct: Cell<u32>,
+}
+
+/// A round's rays are walked together on average with at least this many rays, or alone.
+const MIN_MATES: u32 = 4;
+/// Rays of a round seen before it is judged.
+const JUDGE_AFTER: u32 = 32;
+
+impl PacketPolicy {
+    fn pays(&self, round: usize) -> bool {
+        let r = round.min(ROUNDS - 1);
+        let n = self.rays[r].get();
+        n < JUDGE_AFTER || self.mates[r].get() >= MIN_MATES * n
+    }
+
+    fn count(&self, round: usize, mates: u32) {
+        let r = round.min(ROUNDS - 1);
+        self.rays[r].set(self.rays[r].get() + 1);
+        self.mates[r].set(self.mates[r].get() + mates);
+        if mates > 1 {
+            self.packed.set(self.packed.get() + 1);
+        }
+    }
+
+    /// Whether the lanes pay for themselves: once a tile has traced a few blocks, at least half
+    /// of its rays must have been walked in packets (in a path tracer only the primary rays
+    /// are, and the lanes' switches cost more than they gain).
+    fn lanes_pay(&self) -> bool {
+        let total = self.direct.get() + self.rays.iter().map(Cell::get).sum::<u32>();
+        total < 2 * JUDGE_AFTER || 2 * self.packed.get() >= total
+    }
+}
+
+impl Default for PacketSlot {
+    fn default() -> Self {
+        PacketSlot {
+            request: Cell::new(None),
+            result: Cell::new(None),
+            round: Cell::new(0),
+            policy: Cell::new(std::ptr::null()),
+        }
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -36,13 +99,15 @@ struct PacketRay {
     tlas: *const Tlas,
     ray: RayInput,
     mask: u32,
+    round: usize,
     /// The first hit ends the search (an occlusion ray).
     first: bool,
 }
 
 /// Traces `ray` (an opaque-path ray: the nearest hit, or with `first` the first one found)
 /// with the other rays of the thread's block: suspends the thread until [`run_packets`] has
-/// walked them.
+/// walked them. `None` when this round of rays has not paid for waiting ([`PacketPolicy`]):
+/// the caller walks the ray itself.
 pub(crate) fn trace_in_packet(
     link: &GroupLink,
     slot: &PacketSlot,
@@ -50,15 +115,24 @@ pub(crate) fn trace_in_packet(
     ray: RayInput,
     mask: u32,
     first: bool,
-) -> Option<InstanceHit> {
+) -> Option<Option<InstanceHit>> {
+    let round = slot.round.get();
+    slot.round.set(round + 1);
+    // SAFETY: set by `run_packets` to its policy, which outlives the lanes.
+    let policy = unsafe { &*slot.policy.get() };
+    if !policy.pays(round) {
+        policy.direct.set(policy.direct.get() + 1);
+        return None;
+    }
     slot.request.set(Some(PacketRay {
         tlas,
         ray,
         mask,
+        round,
         first,
     }));
     link.yielder.suspend(Wait::Trace);
-    slot.result.take()
+    Some(slot.result.take())
 }
 
 /// A coroutine thread's part in its group's and wave's synchronisation (see [`run_lanes`]).
@@ -340,6 +414,10 @@ pub(crate) fn run_packets(
 ) {
     type Lane = Coroutine<(), Wait, (), DefaultStack>;
     let slots: [PacketSlot; PACKET] = Default::default();
+    let policy = PacketPolicy::default();
+    for slot in &slots {
+        slot.policy.set(&policy);
+    }
     // The thread each lane runs next (`None`: the lane returns), its status when it is done.
     let jobs: [Cell<Option<[u32; 3]>>; PACKET] = Default::default();
     let status: [Cell<u32>; PACKET] = Default::default();
@@ -378,6 +456,7 @@ pub(crate) fn run_packets(
                 packet: Some(slot),
             };
             while let Some(index) = job.take() {
+                slot.round.set(0);
                 st.set(run_thread_in(
                     shared,
                     index,
@@ -399,11 +478,22 @@ pub(crate) fn run_packets(
             if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
                 break;
             }
-            run_block(&block[..*len], &mut lanes, &slots, &jobs, r);
-            for (n, &index) in block[..*len].iter().enumerate() {
-                let mut t = states[n].borrow_mut();
-                r.thread_ref(linear(index), index, status[n].get(), &mut t);
-                t.reset(shared);
+            if policy.lanes_pay() {
+                run_block(&block[..*len], &mut lanes, &slots, &jobs, &policy, r);
+                for (n, &index) in block[..*len].iter().enumerate() {
+                    let mut t = states[n].borrow_mut();
+                    r.thread_ref(linear(index), index, status[n].get(), &mut t);
+                    t.reset(shared);
+                }
+            } else {
+                // The rest of the tile one thread after another, on this worker's stack.
+                for &index in &block[..*len] {
+                    let s =
+                        run_thread_in(shared, index, None, std::ptr::null_mut(), None, &states[0]);
+                    let mut t = states[0].borrow_mut();
+                    r.thread_ref(linear(index), index, s, &mut t);
+                    t.reset(shared);
+                }
             }
         }
     }
@@ -424,6 +514,7 @@ fn run_block(
     lanes: &mut [Coroutine<(), Wait, (), DefaultStack>],
     slots: &[PacketSlot; PACKET],
     jobs: &[Cell<Option<[u32; 3]>>; PACKET],
+    policy: &PacketPolicy,
     r: &mut TileResult,
 ) {
     let mut waiting = [false; PACKET];
@@ -467,6 +558,7 @@ fn run_block(
             };
             let mut ids = [first; PACKET];
             let mut rays = [key.ray; PACKET];
+            let mut rounds = [key.round; PACKET];
             let mut n = 1;
             for i in first + 1..PACKET {
                 match slots[i].request.get() {
@@ -478,6 +570,7 @@ fn run_block(
                     {
                         ids[n] = i;
                         rays[n] = q.ray;
+                        rounds[n] = q.round;
                         n += 1;
                         traced[i] = false;
                         waiting[i] = true;
@@ -490,10 +583,13 @@ fn run_block(
             // SAFETY: the structure is bound for the whole dispatch; the threads that asked
             // are suspended in their TraceRay.
             let tlas = unsafe { &*key.tlas };
-            r.packet_rays +=
-                tlas.nearest_triangles_packet(&rays[..n], key.mask, key.first, &mut out) as u64;
+            let walked = tlas.nearest_triangles_packet(&rays[..n], key.mask, key.first, &mut out);
+            r.packet_rays += walked as u64;
+            // Rays walked together count their packet's size; the others, themselves.
+            let mates = if walked > 1 { walked as u32 } else { 1 };
             for (j, &i) in ids[..n].iter().enumerate() {
                 slots[i].result.set(out[j]);
+                policy.count(rounds[j], mates);
             }
         }
     }

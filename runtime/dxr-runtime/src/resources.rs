@@ -455,6 +455,14 @@ impl Bindings {
         Ok(out)
     }
 
+    /// Every bound acceleration structure.
+    pub(crate) fn accels(&self) -> impl Iterator<Item = &Arc<AccelerationStructure>> {
+        self.slots.iter().filter_map(|s| match s {
+            Some(Resource::AccelerationStructure(a)) => Some(a),
+            _ => None,
+        })
+    }
+
     /// The acceleration structure at `slot`.
     pub(crate) fn accel(&self, slot: u32) -> Option<&Arc<AccelerationStructure>> {
         match self.slots.get(slot as usize)? {

@@ -609,12 +609,18 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
         let first = walk & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
         // SAFETY: `group` is null or points at the link of the coroutine running this thread.
         let packet = unsafe { inv.group.as_ref() }.and_then(|l| l.packet.map(|s| (l, s)));
-        let nearest = if counted {
-            tlas.nearest_triangle_counted(&ray, args.instance_mask, first, &counter)
-        } else if let Some((link, slot)) = packet {
-            crate::group::trace_in_packet(link, slot, tlas, ray, args.instance_mask, first)
-        } else {
-            tlas.nearest_triangle(&ray, args.instance_mask, first)
+        let packed = match packet {
+            Some((link, slot)) if !counted => {
+                crate::group::trace_in_packet(link, slot, tlas, ray, args.instance_mask, first)
+            }
+            _ => None,
+        };
+        let nearest = match packed {
+            Some(hit) => hit,
+            None if counted => {
+                tlas.nearest_triangle_counted(&ray, args.instance_mask, first, &counter)
+            }
+            None => tlas.nearest_triangle(&ray, args.instance_mask, first),
         };
         committed = nearest.map(|h| {
             // As the visitor below commits it (the index is in range, no culling flag is set).

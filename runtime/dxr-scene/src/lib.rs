@@ -951,10 +951,12 @@ impl Tlas {
         self.nearest_triangle_with(ray, mask, first, counter)
     }
 
-    /// [`Tlas::nearest_triangle`] of up to 8 rays, into `out`: where the
-    /// structure is one instance of one triangle geometry, the rays that enter its box are
-    /// walked as one packet ([`TriangleBlas::closest_hits_packet`]: the same hits bit for bit);
-    /// otherwise ray by ray. Returns how many rays the packet walk took (0: none ran).
+    /// [`Tlas::nearest_triangle`] of up to 8 rays, into `out`. Instances and geometries are
+    /// taken in the same order as there, each with the rays that enter its box; each triangle
+    /// geometry's rays are walked as one packet ([`TriangleBlas::closest_hits_packet`] or, with
+    /// `first`, [`TriangleBlas::first_hits_packet`]: the same hits bit for bit), each ray with
+    /// the extent its own walk would have at that point. Returns how many of the rays took at
+    /// least one packet walk.
     pub fn nearest_triangles_packet(
         &self,
         rays: &[RayInput],
@@ -963,50 +965,84 @@ impl Tlas {
         out: &mut [Option<InstanceHit>],
     ) -> usize {
         assert!(rays.len() <= 8 && out.len() >= rays.len());
-        if let [inst] = &self.instances[..] {
-            if let Some(Blas { geometries }) = inst.desc.blas.as_deref() {
-                if let [BlasGeometry {
-                    geometry: Geometry::Triangles(t),
-                    ..
-                }] = &geometries[..]
-                {
-                    let mut orays = [RayInput {
-                        origin: [0.0; 3],
-                        direction: [0.0; 3],
-                        tmin: 0.0,
-                        tmax: 0.0,
-                    }; 8];
-                    let mut lanes = [0usize; 8];
-                    let mut n = 0;
-                    for (k, ray) in rays.iter().enumerate() {
-                        out[k] = None;
-                        let world = BoxRay::new(
-                            Vec3A::from_array(ray.origin),
-                            Vec3A::from_array(ray.direction),
-                        );
-                        if inst.entered(&world, ray, mask, ray.tmax).is_some() {
-                            orays[n] = self.object_ray(0, ray);
-                            lanes[n] = k;
-                            n += 1;
-                        }
+        let n = rays.len();
+        let none = RayInput {
+            origin: [0.0; 3],
+            direction: [0.0; 3],
+            tmin: 0.0,
+            tmax: 0.0,
+        };
+        let mut tmax = [0.0f32; 8];
+        let mut worlds = [BoxRay::new(Vec3A::ZERO, Vec3A::ONE); 8];
+        for (k, ray) in rays.iter().enumerate() {
+            out[k] = None;
+            tmax[k] = ray.tmax;
+            worlds[k] = BoxRay::new(
+                Vec3A::from_array(ray.origin),
+                Vec3A::from_array(ray.direction),
+            );
+        }
+        // Lanes whose first hit ended their search.
+        let mut ended = [false; 8];
+        let mut packed = [false; 8];
+        for (ii, inst) in self.instances.iter().enumerate() {
+            let mut lanes = [0usize; 8];
+            let mut orays = [none; 8];
+            let mut m = 0;
+            let mut blas = None;
+            for k in 0..n {
+                if ended[k] {
+                    continue;
+                }
+                if let Some(b) = inst.entered(&worlds[k], &rays[k], mask, tmax[k]) {
+                    blas = Some(b);
+                    lanes[m] = k;
+                    orays[m] = self.object_ray(ii as u32, &rays[k]);
+                    m += 1;
+                }
+            }
+            let Some(blas) = blas else { continue };
+            for (gi, g) in blas.geometries.iter().enumerate() {
+                let Geometry::Triangles(t) = &g.geometry else {
+                    continue;
+                };
+                let mut sub = [0usize; 8];
+                let mut prays = [none; 8];
+                let mut q = 0;
+                for j in 0..m {
+                    let k = lanes[j];
+                    if !ended[k] {
+                        prays[q] = RayInput {
+                            tmax: tmax[k],
+                            ..orays[j]
+                        };
+                        sub[q] = k;
+                        q += 1;
                     }
-                    let mut hits = [None; 8];
-                    let walked = t.hits_packet(&orays[..n], first, &mut hits);
-                    for (j, &k) in lanes[..n].iter().enumerate() {
-                        out[k] = hits[j].map(|hit| InstanceHit {
-                            instance: 0,
-                            geometry: 0,
+                }
+                if q == 0 {
+                    break;
+                }
+                let mut hits = [None; 8];
+                if t.hits_packet(&prays[..q], first, &mut hits) {
+                    for &k in &sub[..q] {
+                        packed[k] = true;
+                    }
+                }
+                for (j, &k) in sub[..q].iter().enumerate() {
+                    if let Some(hit) = hits[j] {
+                        tmax[k] = hit.t;
+                        out[k] = Some(InstanceHit {
+                            instance: ii as u32,
+                            geometry: gi as u32,
                             hit,
                         });
+                        ended[k] = first;
                     }
-                    return if walked { n } else { 0 };
                 }
             }
         }
-        for (k, ray) in rays.iter().enumerate() {
-            out[k] = self.nearest_triangle(ray, mask, first);
-        }
-        0
+        packed.iter().filter(|&&p| p).count()
     }
 
     #[inline]

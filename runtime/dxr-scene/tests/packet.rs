@@ -89,8 +89,9 @@ fn packets_hit_what_single_rays_hit() {
 
 /// `Tlas::nearest_triangles_packet` (TraceRay's packet path) finds what `Tlas::nearest_triangle`
 /// finds, nearest and first hits alike, on one scaled, rotated and moved instance, with rays
-/// that miss its box, a mask that rejects it, and a structure of two instances (walked ray by
-/// ray); it reports how many rays the packet walk took.
+/// that miss its box, a mask that rejects it, and two overlapping instances (the second, at the
+/// origin, turns the rays' octant in the first's space differently); it reports how many rays
+/// the packet walk took.
 #[test]
 fn top_level_packets_hit_what_single_rays_hit() {
     use dxr_scene::{Blas, BlasGeometry, Geometry, Instance, InstanceHit, Tlas};
@@ -159,8 +160,8 @@ fn top_level_packets_hit_what_single_rays_hit() {
             for first in [false, true] {
                 let mut out = [None; 8];
                 let took = tlas.nearest_triangles_packet(&rays, mask, first, &mut out);
-                if !std::ptr::eq(tlas, &one) || mask != 0xFF {
-                    assert_eq!(took, 0, "only one selected instance is walked in packets");
+                if mask != 0xFF {
+                    assert_eq!(took, 0, "no instance is selected, no ray walked");
                 }
                 walked += took;
                 for (k, r) in rays.iter().enumerate() {
