@@ -585,11 +585,14 @@ fn run_block(
             let tlas = unsafe { &*key.tlas };
             let walked = tlas.nearest_triangles_packet(&rays[..n], key.mask, key.first, &mut out);
             r.packet_rays += walked as u64;
-            // Rays walked together count their packet's size; the others, themselves.
+            // Rays walked together count their packet's size; the others, themselves. Rays
+            // that entered no structure's box cost nothing either way and are not counted.
             let mates = if walked > 1 { walked as u32 } else { 1 };
             for (j, &i) in ids[..n].iter().enumerate() {
                 slots[i].result.set(out[j]);
-                policy.count(rounds[j], mates);
+                if walked > 0 {
+                    policy.count(rounds[j], mates);
+                }
             }
         }
     }
