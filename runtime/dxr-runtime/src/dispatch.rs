@@ -729,6 +729,7 @@ pub fn dispatch(
         .iter()
         .map(|r| r.as_ref().and_then(|r| with_local(&r.local)))
         .collect();
+    let reorder = opts.reorder && pipeline.raygen.reorders;
     let shared = Shared {
         pipeline,
         bindings,
@@ -745,11 +746,11 @@ pub fn dispatch(
         wave_size,
         visitor_traversal: opts.visitor_traversal,
         heatmap: opts.heatmap,
-        reorder: opts.reorder && pipeline.raygen.reorders,
+        reorder,
         packets: opts.packets
             && pipeline.raygen.traces
             && !pipeline.raygen.waves
-            && !(opts.reorder && pipeline.raygen.reorders)
+            && !reorder
             && !opts.heatmap
             // Packets of many small instances walked slower than single rays (the instancing
             // sample: 0.82-0.90x), so only single-instance structures get them.

@@ -1,6 +1,7 @@
 //! Threads that meet each other: the threads of a compute group that synchronise at barriers,
-//! the lanes of a wave that meet at wave intrinsics, and the ray-generation threads of a tile
-//! that are sorted at `dx::MaybeReorderThread`, run as coroutines on one worker.
+//! the lanes of a wave that meet at wave intrinsics, the ray-generation threads of a tile
+//! that are sorted at `dx::MaybeReorderThread`, and the packet lanes of a tile whose TraceRays
+//! are walked together, run as coroutines on one worker.
 
 use crate::dispatch::{run_thread, run_thread_in, Shared, ThreadState, TileResult};
 use crate::wave::{Request, WaveExchange};
@@ -25,13 +26,20 @@ pub(crate) enum Wait {
 }
 
 /// A ray-generation thread's TraceRay waiting to be walked in a packet ([`run_packets`]).
+#[derive(Default)]
 pub(crate) struct PacketSlot {
     request: Cell<Option<PacketRay>>,
     result: Cell<Option<InstanceHit>>,
     /// How many packet-path TraceRays the lane's thread has made so far.
     round: Cell<usize>,
-    /// What packets have gained so far, shared by the tile's lanes (set by `run_packets`).
-    policy: Cell<*const PacketPolicy>,
+}
+
+/// A packet lane's part of [`GroupLink`]: its slot, and what packets have gained so far in
+/// the tile (shared by its lanes).
+#[derive(Clone, Copy)]
+pub(crate) struct PacketLane<'a> {
+    slot: &'a PacketSlot,
+    policy: &'a PacketPolicy,
 }
 
 /// Rounds told apart by [`PacketPolicy`]: a thread's first TraceRays, then all later ones.
@@ -83,17 +91,6 @@ impl PacketPolicy {
     }
 }
 
-impl Default for PacketSlot {
-    fn default() -> Self {
-        PacketSlot {
-            request: Cell::new(None),
-            result: Cell::new(None),
-            round: Cell::new(0),
-            policy: Cell::new(std::ptr::null()),
-        }
-    }
-}
-
 #[derive(Clone, Copy)]
 struct PacketRay {
     tlas: *const Tlas,
@@ -110,16 +107,15 @@ struct PacketRay {
 /// the caller walks the ray itself.
 pub(crate) fn trace_in_packet(
     link: &GroupLink,
-    slot: &PacketSlot,
+    lane: PacketLane,
     tlas: &Tlas,
     ray: RayInput,
     mask: u32,
     first: bool,
 ) -> Option<Option<InstanceHit>> {
+    let PacketLane { slot, policy } = lane;
     let round = slot.round.get();
     slot.round.set(round + 1);
-    // SAFETY: set by `run_packets` to its policy, which outlives the lanes.
-    let policy = unsafe { &*slot.policy.get() };
     if !policy.pays(round) {
         policy.direct.set(policy.direct.get() + 1);
         return None;
@@ -146,7 +142,7 @@ pub(crate) struct GroupLink<'a> {
     /// The thread's sort key at a reorder point, when the threads reorder.
     pub(crate) reorder: Option<&'a Cell<u128>>,
     /// Where the thread leaves its rays for a packet walk, when its block traces in packets.
-    pub(crate) packet: Option<&'a PacketSlot>,
+    pub(crate) packet: Option<PacketLane<'a>>,
 }
 
 /// Stack of one compute thread running as a coroutine: shaders keep their locals on it and
@@ -415,9 +411,6 @@ pub(crate) fn run_packets(
     type Lane = Coroutine<(), Wait, (), DefaultStack>;
     let slots: [PacketSlot; PACKET] = Default::default();
     let policy = PacketPolicy::default();
-    for slot in &slots {
-        slot.policy.set(&policy);
-    }
     // The thread each lane runs next (`None`: the lane returns), its status when it is done.
     let jobs: [Cell<Option<[u32; 3]>>; PACKET] = Default::default();
     let status: [Cell<u32>; PACKET] = Default::default();
@@ -447,13 +440,17 @@ pub(crate) fn run_packets(
         };
         let (slot, job, state, st, aborted) =
             (&slots[n], &jobs[n], &states[n], &status[n], &aborted);
+        let lane = PacketLane {
+            slot,
+            policy: &policy,
+        };
         let body = move |y: &Yielder<(), Wait>, ()| {
             let link = GroupLink {
                 yielder: y,
                 aborted,
                 lane: None,
                 reorder: None,
-                packet: Some(slot),
+                packet: Some(lane),
             };
             while let Some(index) = job.take() {
                 slot.round.set(0);
@@ -468,9 +465,9 @@ pub(crate) fn run_packets(
                 y.suspend(Wait::Finished);
             }
         };
-        // SAFETY: the body borrows `shared`, `slots`, `jobs`, `status`, `states` and `aborted`,
-        // which outlive every lane: each is run to its end below and dropped before this
-        // function returns.
+        // SAFETY: the body borrows `shared`, `slots`, `policy`, `jobs`, `status`, `states` and
+        // `aborted`, which outlive every lane: each is run to its end below and dropped
+        // before this function returns.
         lanes.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
     }
     if lanes.len() == PACKET {

@@ -608,13 +608,11 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
         let tlas = &accel.expect("checked above").tlas;
         let first = walk & ray_flags::ACCEPT_FIRST_HIT_AND_END_SEARCH != 0;
         // SAFETY: `group` is null or points at the link of the coroutine running this thread.
-        let packet = unsafe { inv.group.as_ref() }.and_then(|l| l.packet.map(|s| (l, s)));
-        let packed = match packet {
-            Some((link, slot)) if !counted => {
-                crate::group::trace_in_packet(link, slot, tlas, ray, args.instance_mask, first)
-            }
-            _ => None,
-        };
+        // (Packet lanes never run with heatmaps, so a counted walk is never a packet's.)
+        let packed = unsafe { inv.group.as_ref() }.and_then(|l| {
+            let lane = l.packet?;
+            crate::group::trace_in_packet(l, lane, tlas, ray, args.instance_mask, first)
+        });
         let nearest = match packed {
             Some(hit) => hit,
             None if counted => {

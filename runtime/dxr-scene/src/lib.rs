@@ -972,16 +972,22 @@ impl Tlas {
             tmin: 0.0,
             tmax: 0.0,
         };
+        if n == 0 {
+            return 0;
+        }
         let mut tmax = [0.0f32; 8];
-        let mut worlds = [BoxRay::new(Vec3A::ZERO, Vec3A::ONE); 8];
         for (k, ray) in rays.iter().enumerate() {
             out[k] = None;
             tmax[k] = ray.tmax;
-            worlds[k] = BoxRay::new(
+        }
+        // Each ray's box-test form, once (lanes past the rays repeat the last one, unused).
+        let worlds: [BoxRay; 8] = std::array::from_fn(|k| {
+            let ray = &rays[k.min(n - 1)];
+            BoxRay::new(
                 Vec3A::from_array(ray.origin),
                 Vec3A::from_array(ray.direction),
-            );
-        }
+            )
+        });
         // Lanes whose first hit ended their search.
         let mut ended = [false; 8];
         let mut packed = [false; 8];
