@@ -36,6 +36,8 @@ pub struct Options {
     pub opt_level: OptLevel,
     /// Keep the printed Cranelift IR (see [`Library::clif`]).
     pub keep_clif: bool,
+    /// Keep the disassembled machine code (see [`Library::asm`]).
+    pub keep_asm: bool,
     /// `-D NAME=VALUE` preprocessor definitions.
     pub defines: Vec<(String, String)>,
     /// Descriptor counts of unbounded resource arrays (`Texture2D textures[]`), by name: the
@@ -79,6 +81,8 @@ pub struct Library {
     pub warnings: Vec<Diagnostic>,
     /// Printed Cranelift IR per function, when requested.
     pub clif: Vec<(String, String)>,
+    /// Disassembled machine code per function, when requested (native backend only).
+    pub asm: Vec<(String, String)>,
     /// Phase timings.
     pub timings: Timings,
     code: Arc<dxr_jit::CompiledLibrary>,
@@ -555,6 +559,7 @@ pub fn compile_files_with(
         &dxr_jit::Options {
             opt_level: opts.opt_level,
             keep_clif: opts.keep_clif,
+            keep_asm: opts.keep_asm,
             math: opts.math,
             backend: opts.backend,
         },
@@ -649,6 +654,7 @@ pub fn compile_files_with(
         reflection,
         warnings: checked.diagnostics,
         clif: jit.clif.clone(),
+        asm: jit.asm.clone(),
         timings,
         module: m,
         code: Arc::new(jit),

@@ -37,8 +37,10 @@ pub enum OptLevel {
 pub struct Options {
     /// Optimization level.
     pub opt_level: OptLevel,
-    /// Keep the printed Cranelift IR of every function (for tests and `dxr-run clif`).
+    /// Keep the printed Cranelift IR of every function (`dxr-run ir --clif`).
     pub keep_clif: bool,
+    /// Keep the disassembly of every function's machine code (`dxr-run ir --asm`).
+    pub keep_asm: bool,
     /// How transcendental functions are computed (spec/precision.md).
     pub math: MathMode,
     /// What runs the entry points.
@@ -142,6 +144,8 @@ pub struct CompiledLibrary {
     pub entries: Vec<CompiledEntry>,
     /// The printed Cranelift IR, when [`Options::keep_clif`] was set.
     pub clif: Vec<(String, String)>,
+    /// The disassembled machine code, when [`Options::keep_asm`] was set.
+    pub asm: Vec<(String, String)>,
     /// Time spent in Cranelift (define + finalize).
     pub compile_time: Duration,
 }
@@ -463,6 +467,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
     }
 
     let mut clif = Vec::new();
+    let mut asm = Vec::new();
     let mut ctx = module.make_context();
     let mut fctx = cranelift_frontend::FunctionBuilderContext::new();
     let mut define = |module: &mut JITModule,
@@ -487,11 +492,15 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         };
         gen::generate(module, m, fid, entry, &symbols, &mut ctx.func, &mut fctx)?;
         if opts.keep_clif {
-            clif.push((label, ctx.func.display().to_string()));
+            clif.push((label.clone(), ctx.func.display().to_string()));
         }
+        ctx.set_disasm(opts.keep_asm);
         module
             .define_function(id, ctx)
             .map_err(|e| JitError(format!("{e:?}")))?;
+        if let Some(text) = ctx.compiled_code().and_then(|c| c.vcode.clone()) {
+            asm.push((label, text));
+        }
         Ok(())
     };
     for (i, id) in callee_ids.iter().enumerate() {
@@ -551,6 +560,7 @@ pub fn compile(m: &ir::Module, opts: &Options) -> Result<CompiledLibrary, JitErr
         _program: None,
         entries,
         clif,
+        asm,
         compile_time: start.elapsed(),
     })
 }
@@ -676,6 +686,7 @@ fn interpreted(
         _program: Some(program),
         entries,
         clif: Vec::new(),
+        asm: Vec::new(),
         compile_time: start.elapsed(),
     })
 }

@@ -589,19 +589,20 @@ pub(crate) unsafe fn traverse_packet8(
     let tmin = load(&p.tmin);
     let mut active = p.lanes;
     // (node, lanes) pairs; a node's children are pushed lowest priority first. In an array for
-    // the depths real trees have (no allocation per packet), spilling to the heap beyond.
-    let mut inline = [(0u32, 0u8); 128];
+    // the depths real trees have (no allocation per packet), spilling to the heap beyond; left
+    // uninitialised (zeroing its 1 KiB was a memset per packet).
+    let mut inline = [MaybeUninit::<(u32, u8)>::uninit(); 128];
     let mut len = 0usize;
     let mut spill: Vec<(u32, u8)> = Vec::new();
     #[inline(always)]
     fn push(
         e: (u32, u8),
-        inline: &mut [(u32, u8); 128],
+        inline: &mut [MaybeUninit<(u32, u8)>; 128],
         len: &mut usize,
         spill: &mut Vec<(u32, u8)>,
     ) {
         if *len < inline.len() {
-            inline[*len] = e;
+            inline[*len] = MaybeUninit::new(e);
             *len += 1;
         } else {
             spill.push(e);
@@ -614,7 +615,8 @@ pub(crate) unsafe fn traverse_packet8(
             Some(e) => e,
             None if len > 0 => {
                 len -= 1;
-                inline[len]
+                // SAFETY: entries below `len` were written by `push`.
+                unsafe { inline[len].assume_init() }
             }
             None => break,
         };
@@ -647,15 +649,31 @@ pub(crate) unsafe fn traverse_packet8(
             o_far[a] = _mm256_sub_ps(local, signed);
         }
         let tmax_far = _mm256_mul_ps(_mm256_loadu_ps(tmax.as_ptr()), _mm256_set1_ps(FAR_SCALE));
+        // The children's quantized planes as floats, near and far by the packet's octant: 6
+        // vector conversions per node instead of 6 scalar ones (and 3 swaps) per child.
         let planes = [
             (&node.child_min_x, &node.child_max_x),
             (&node.child_min_y, &node.child_max_y),
             (&node.child_min_z, &node.child_max_z),
         ];
+        let mut q_near = [[0.0f32; 8]; 3];
+        let mut q_far = [[0.0f32; 8]; 3];
+        for (a, (lo, hi)) in planes.iter().enumerate() {
+            let q = |v: &[u8; 8]| {
+                _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(i64::from_le_bytes(
+                    *v,
+                ))))
+            };
+            let (n, f) = if p.neg[a] { (hi, lo) } else { (lo, hi) };
+            _mm256_storeu_ps(q_near[a].as_mut_ptr(), q(n));
+            _mm256_storeu_ps(q_far[a].as_mut_ptr(), q(f));
+        }
         let (child_bits8, bit_index8) = node.get_child_and_index_bits(p.oct_inv4);
         let mut prim_lanes = [0u8; 24];
         let mut prims = 0u32;
-        let mut inner: [(u32, u8); 8] = [(0, 0); 8];
+        // Internal children as `bit << 8 | lanes` (bits are distinct, so sorting the keys sorts
+        // by bit): one 16-byte store to clear.
+        let mut inner = [0u16; 8];
         let mut n_inner = 0;
         for child in 0..8 {
             let bits = ((child_bits8 >> (child * 8)) as u32) & 0xFF;
@@ -664,10 +682,9 @@ pub(crate) unsafe fn traverse_packet8(
             }
             let mut t0 = tmin;
             let mut t1 = tmax_far;
-            for (a, (lo, hi)) in planes.iter().enumerate() {
-                // The quantized planes, each one child's and broadcast over the lanes.
-                let (lo, hi) = (lo[child] as f32, hi[child] as f32);
-                let (qn, qf) = if p.neg[a] { (hi, lo) } else { (lo, hi) };
+            for a in 0..3 {
+                // One child's planes, broadcast over the lanes.
+                let (qn, qf) = (q_near[a][child], q_far[a][child]);
                 let tn = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(qn), o_near[a]), scale[a]);
                 let tf = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(qf), o_far[a]), scale_far[a]);
                 t0 = _mm256_max_ps(tn, t0);
@@ -680,7 +697,7 @@ pub(crate) unsafe fn traverse_packet8(
             let idx = ((bit_index8 >> (child * 8)) as u32) & 0xFF;
             let enc = bits << idx;
             if enc & 0xff00_0000 != 0 {
-                inner[n_inner] = (idx, hit);
+                inner[n_inner] = ((idx as u16) << 8) | hit as u16;
                 n_inner += 1;
             } else {
                 let mut m = enc;
@@ -707,8 +724,9 @@ pub(crate) unsafe fn traverse_packet8(
             }
         }
         // Internal children: the highest priority bit is walked first, so pushed last.
-        inner[..n_inner].sort_unstable_by_key(|(bit, _)| *bit);
-        for &(bit, hit) in &inner[..n_inner] {
+        inner[..n_inner].sort_unstable();
+        for &key in &inner[..n_inner] {
+            let (bit, hit) = ((key >> 8) as u32, key as u8);
             let slot = (bit - 24) ^ (p.oct_inv4 & 0xff);
             let relative = (node.imask as u32 & !(0xffff_ffffu32 << slot)).count_ones();
             push(

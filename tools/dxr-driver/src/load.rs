@@ -382,6 +382,7 @@ pub fn compile_run_for(
     let opts = Options {
         opt_level: opt,
         keep_clif: false,
+        keep_asm: false,
         defines: run
             .spec
             .defines

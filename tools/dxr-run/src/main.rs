@@ -124,10 +124,16 @@ enum Command {
         #[arg(short = 'D', value_name = "NAME[=VALUE]")]
         define: Vec<String>,
     },
-    /// Print the IR of a shader that compiles.
+    /// Print the IR of a shader that compiles; with --clif or --asm, what the JIT makes of it.
     Ir {
         /// The shader file.
         file: PathBuf,
+        /// Print each function's Cranelift IR instead.
+        #[arg(long, conflicts_with = "asm")]
+        clif: bool,
+        /// Print each function's machine code (Cranelift's disassembly) instead.
+        #[arg(long)]
+        asm: bool,
     },
     /// Print the intrinsic × stage table (the content of spec/stages.md).
     StageTable,
@@ -231,7 +237,7 @@ fn main() -> ExitCode {
             include,
             define,
         } => reflect(&file, include, &define),
-        Command::Ir { file } => ir(&file),
+        Command::Ir { file, clif, asm } => ir(&file, clif, asm),
         Command::MergeReports { files, output } => merge_reports(&files, output.as_deref()),
         Command::Merge { shards, output } => merge(&shards, &output),
         Command::ImportCompileCommands { file, output } => {
@@ -1135,7 +1141,7 @@ fn reflect(path: &std::path::Path, include: Vec<PathBuf>, define: &[String]) -> 
     }
 }
 
-fn ir(path: &std::path::Path) -> i32 {
+fn ir(path: &std::path::Path, clif: bool, asm: bool) -> i32 {
     let text = match dxr_driver::read_source(path) {
         Ok(t) => t,
         Err(e) => {
@@ -1145,6 +1151,30 @@ fn ir(path: &std::path::Path) -> i32 {
     };
     let mut sources = SourceMap::new();
     let file = sources.add(path.display().to_string(), text);
+    if clif || asm {
+        let opts = dxr_compiler::Options {
+            keep_clif: clif,
+            keep_asm: asm,
+            ..Default::default()
+        };
+        return match dxr_compiler::compile_files_with(
+            &mut sources,
+            &[file],
+            &opts,
+            &mut dxr_compiler::NoIncludes,
+        ) {
+            Ok(lib) => {
+                for (name, text) in if clif { &lib.clif } else { &lib.asm } {
+                    println!("; {name}\n{text}");
+                }
+                0
+            }
+            Err(d) => {
+                eprint!("{}", dxr_driver::render_diagnostics(&sources, &d));
+                1
+            }
+        };
+    }
     match dxr_compiler::ir_text(&mut sources, file) {
         Ok(t) => {
             print!("{t}");
