@@ -1552,3 +1552,27 @@ fn timings_report_packets_and_no_packets_changes_nothing() {
         assert!(with.contains("rays walked in 8-ray packets"), "{with}");
     }
 }
+
+#[test]
+fn ir_prints_the_jit_output_with_clif_and_asm() {
+    let (code, ir, err) = dxr_run(&["ir", "samples/lambert/lambert.hlsl"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(ir.contains("entry closesthit Shade = fn1"), "{ir}");
+    let (code, clif, err) = dxr_run(&["ir", "--clif", "samples/lambert/lambert.hlsl"]);
+    assert_eq!(code, 0, "{err}");
+    // One Cranelift function per entry, each headed by its name.
+    for entry in ["; entry RayGen", "; entry Shade", "; entry Sky"] {
+        assert!(clif.contains(entry), "missing `{entry}` in:\n{clif}");
+    }
+    assert!(clif.contains("function ") && clif.contains("return"), "{clif}");
+    let (code, asm, err) = dxr_run(&["ir", "--asm", "samples/lambert/lambert.hlsl"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(asm.matches("; entry ").count(), 3, "{asm}");
+    // x86-64 or AArch64 machine code, not IR: every function ends in a return instruction.
+    assert!(asm.contains("ret"), "{asm}");
+    assert!(!asm.contains("function "), "{asm}");
+    // A shader that does not compile prints its diagnostics, exit code 1.
+    let (code, _, err) = dxr_run(&["ir", "--asm", "hlsl-tests/sema/slide-verbatim.hlsl"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("error["), "{err}");
+}
