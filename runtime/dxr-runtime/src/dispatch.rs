@@ -247,12 +247,9 @@ pub(crate) struct Shared<'a> {
 // SAFETY: `descs` points at a descriptor array that outlives the dispatch and is only read.
 unsafe impl Sync for Shared<'_> {}
 
-/// Per ray-generation thread: the first error and counters.
-#[derive(Default)]
-pub(crate) struct ThreadState {
-    pub(crate) error: Option<String>,
-    /// Where in the source the error happened, when the runtime knows.
-    pub(crate) error_at: Option<SourceOffset>,
+/// The figures threads count, summed over a dispatch into [`DispatchStats`].
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Counts {
     pub(crate) rays: u64,
     pub(crate) invalid_rays: u64,
     pub(crate) invalid_flags: u64,
@@ -260,6 +257,40 @@ pub(crate) struct ThreadState {
     pub(crate) reorders: u64,
     pub(crate) omm_resolved: u64,
     pub(crate) any_hit_saved: u64,
+}
+
+impl Counts {
+    #[inline]
+    pub(crate) fn add(&mut self, o: &Counts) {
+        // Every field named, so that a new one cannot be forgotten here.
+        let Counts {
+            rays,
+            invalid_rays,
+            invalid_flags,
+            opaque_rays,
+            reorders,
+            omm_resolved,
+            any_hit_saved,
+        } = o;
+        self.rays += rays;
+        self.invalid_rays += invalid_rays;
+        self.invalid_flags += invalid_flags;
+        self.opaque_rays += opaque_rays;
+        self.reorders += reorders;
+        self.omm_resolved += omm_resolved;
+        self.any_hit_saved += any_hit_saved;
+    }
+}
+
+/// Per ray-generation thread: the first error and counters.
+#[derive(Default)]
+pub(crate) struct ThreadState {
+    pub(crate) error: Option<String>,
+    /// Where in the source the error happened, when the runtime knows.
+    pub(crate) error_at: Option<SourceOffset>,
+    /// What the thread counted; only ever summed over the dispatch, so a packet lane keeps
+    /// adding to its own for the threads it runs and hands the sum over once per tile.
+    pub(crate) counts: Counts,
     /// Inline ray queries, indexed by handle.
     pub(crate) queries: Vec<crate::ray_query::Query>,
     /// `printf` output: (shader, text), at most the dispatch's limit.
@@ -292,13 +323,8 @@ impl ThreadState {
         let ThreadState {
             error,
             error_at,
-            rays,
-            invalid_rays,
-            invalid_flags,
-            opaque_rays,
-            reorders,
-            omm_resolved,
-            any_hit_saved,
+            // Kept: the lane's sum, taken at the end of the tile.
+            counts: _,
             queries,
             prints,
             dropped_prints,
@@ -307,18 +333,7 @@ impl ThreadState {
         } = self;
         *error = None;
         *error_at = None;
-        for n in [
-            rays,
-            invalid_rays,
-            invalid_flags,
-            opaque_rays,
-            reorders,
-            omm_resolved,
-            any_hit_saved,
-            dropped_prints,
-        ] {
-            *n = 0;
-        }
+        *dropped_prints = 0;
         queries.clear();
         prints.clear();
         if shared.heatmap {
@@ -342,13 +357,7 @@ impl ThreadState {
 
 #[derive(Default)]
 pub(crate) struct TileResult {
-    pub(crate) rays: u64,
-    pub(crate) invalid_rays: u64,
-    pub(crate) invalid_flags: u64,
-    pub(crate) opaque_rays: u64,
-    pub(crate) reorders: u64,
-    pub(crate) omm_resolved: u64,
-    pub(crate) any_hit_saved: u64,
+    pub(crate) counts: Counts,
     pub(crate) packet_rays: u64,
     pub(crate) failed: u64,
     pub(crate) first_error: Option<(u64, [u32; 3], String, Option<SourceOffset>)>,
@@ -377,6 +386,20 @@ impl TileResult {
         status: u32,
         t: &mut ThreadState,
     ) {
+        self.counts.add(&t.counts);
+        self.thread_keeping_counts(linear, index, status, t);
+    }
+
+    /// [`TileResult::thread_ref`] leaving `t`'s counts in it, for a state that runs more
+    /// threads and whose counts are added once at the end ([`ThreadState::reset`] keeps them).
+    #[inline]
+    pub(crate) fn thread_keeping_counts(
+        &mut self,
+        linear: u64,
+        index: [u32; 3],
+        status: u32,
+        t: &mut ThreadState,
+    ) {
         self.dropped_prints += t.dropped_prints;
         // Most threads print nothing: no drain to set up and drop.
         if !t.prints.is_empty() {
@@ -392,13 +415,6 @@ impl TileResult {
                 ));
             }
         }
-        self.rays += t.rays;
-        self.invalid_rays += t.invalid_rays;
-        self.invalid_flags += t.invalid_flags;
-        self.opaque_rays += t.opaque_rays;
-        self.reorders += t.reorders;
-        self.omm_resolved += t.omm_resolved;
-        self.any_hit_saved += t.any_hit_saved;
         if let Some(h) = t.heat.take() {
             self.heat.push((linear, *h));
         }
@@ -418,13 +434,7 @@ impl TileResult {
     }
 
     pub(crate) fn merge(mut self, r: TileResult) -> TileResult {
-        self.rays += r.rays;
-        self.invalid_rays += r.invalid_rays;
-        self.invalid_flags += r.invalid_flags;
-        self.opaque_rays += r.opaque_rays;
-        self.reorders += r.reorders;
-        self.omm_resolved += r.omm_resolved;
-        self.any_hit_saved += r.any_hit_saved;
+        self.counts.add(&r.counts);
         self.packet_rays += r.packet_rays;
         self.failed += r.failed;
         self.prints.extend(r.prints);
@@ -886,14 +896,14 @@ pub fn dispatch(
     }
     Ok(DispatchStats {
         threads,
-        rays: result.rays,
-        invalid_rays: result.invalid_rays,
-        invalid_flag_rays: result.invalid_flags,
-        opaque_rays: result.opaque_rays,
-        reorders: result.reorders,
+        rays: result.counts.rays,
+        invalid_rays: result.counts.invalid_rays,
+        invalid_flag_rays: result.counts.invalid_flags,
+        opaque_rays: result.counts.opaque_rays,
+        reorders: result.counts.reorders,
         packet_rays: result.packet_rays,
-        omm_resolved: result.omm_resolved,
-        any_hit_saved: result.any_hit_saved,
+        omm_resolved: result.counts.omm_resolved,
+        any_hit_saved: result.counts.any_hit_saved,
         time: start.elapsed(),
         prints,
         heat,

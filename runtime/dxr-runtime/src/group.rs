@@ -479,7 +479,7 @@ pub(crate) fn run_packets(
                 run_block(&block[..*len], &mut lanes, &slots, &jobs, &policy, r);
                 for (n, &index) in block[..*len].iter().enumerate() {
                     let mut t = states[n].borrow_mut();
-                    r.thread_ref(linear(index), index, status[n].get(), &mut t);
+                    r.thread_keeping_counts(linear(index), index, status[n].get(), &mut t);
                     t.reset(shared);
                 }
             } else {
@@ -488,11 +488,15 @@ pub(crate) fn run_packets(
                     let s =
                         run_thread_in(shared, index, None, std::ptr::null_mut(), None, &states[0]);
                     let mut t = states[0].borrow_mut();
-                    r.thread_ref(linear(index), index, s, &mut t);
+                    r.thread_keeping_counts(linear(index), index, s, &mut t);
                     t.reset(shared);
                 }
             }
         }
+    }
+    // The lanes' counts, summed over the threads each ran.
+    for t in &states {
+        r.counts.add(&t.borrow().counts);
     }
     // Every lane returns (its job is `None`) and gives its stack back.
     for mut lane in lanes {

@@ -403,7 +403,7 @@ fn run(
             }
             // SAFETY: `group` is null or the link of the coroutine running this thread.
             if let (true, Some(link)) = (shared.reorder, unsafe { inv.group.as_ref() }) {
-                inv.thread.borrow_mut().reorders += 1;
+                inv.thread.borrow_mut().counts.reorders += 1;
                 wait_at_reorder(link, key);
             }
             Ok(Done::Nothing)

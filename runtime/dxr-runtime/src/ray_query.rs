@@ -401,13 +401,13 @@ fn trace_ray_inline(inv: &Inv, depth: u32, handle: u32, args: &[u32; 12]) -> R<(
     };
     {
         let mut t = inv.thread.borrow_mut();
-        t.rays += 1;
+        t.counts.rays += 1;
         if ray_flags::invalid_combination(flags).is_some() {
-            t.invalid_flags += 1;
+            t.counts.invalid_flags += 1;
         }
         if !ray.is_valid() {
             // [policy] as for TraceRay: an invalid ray finds nothing.
-            t.invalid_rays += 1;
+            t.counts.invalid_rays += 1;
         }
     }
     let mut candidates = Vec::new();

@@ -561,13 +561,13 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
         && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args, walk));
     {
         let mut t = inv.thread.borrow_mut();
-        t.rays += 1;
+        t.counts.rays += 1;
         if ray_flags::invalid_combination(walk).is_some() {
-            t.invalid_flags += 1;
+            t.counts.invalid_flags += 1;
         }
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
-        t.invalid_rays += !valid as u64;
-        t.opaque_rays += opaque_path as u64;
+        t.counts.invalid_rays += !valid as u64;
+        t.counts.opaque_rays += opaque_path as u64;
         if COUNTED && shared.heatmap {
             if let Some(h) = t.heat.as_mut() {
                 h.depth = h.depth.max(ctx.depth + 1);
@@ -698,8 +698,8 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                             && group.as_ref().is_some_and(|g| g.any_hit.is_some());
                         let runs = state == s::OPAQUE && !is_opaque(true, inst.flags, walk);
                         let mut t = inv.thread.borrow_mut();
-                        t.omm_resolved += 1;
-                        t.any_hit_saved += (would_run && !runs) as u64;
+                        t.counts.omm_resolved += 1;
+                        t.counts.any_hit_saved += (would_run && !runs) as u64;
                     }
                     if traced {
                         inv.trace_line(

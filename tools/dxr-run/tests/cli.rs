@@ -1564,7 +1564,10 @@ fn ir_prints_the_jit_output_with_clif_and_asm() {
     for entry in ["; entry RayGen", "; entry Shade", "; entry Sky"] {
         assert!(clif.contains(entry), "missing `{entry}` in:\n{clif}");
     }
-    assert!(clif.contains("function ") && clif.contains("return"), "{clif}");
+    assert!(
+        clif.contains("function ") && clif.contains("return"),
+        "{clif}"
+    );
     let (code, asm, err) = dxr_run(&["ir", "--asm", "samples/lambert/lambert.hlsl"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(asm.matches("; entry ").count(), 3, "{asm}");
