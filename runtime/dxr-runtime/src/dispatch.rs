@@ -317,7 +317,8 @@ impl ThreadState {
     /// The state for the next thread run on a packet lane, after [`TileResult::thread_ref`]
     /// took what it keeps: as [`ThreadState::new`], field by field (building a new state and
     /// dropping the old one was 3% of a Lambert frame).
-    #[inline]
+    // Always inlined: as a call, its frame was a fifth of its cost, once per thread.
+    #[inline(always)]
     pub(crate) fn reset(&mut self, shared: &Shared) {
         // Every field named, so that a new one cannot be forgotten here.
         let ThreadState {
@@ -392,7 +393,7 @@ impl TileResult {
 
     /// [`TileResult::thread_ref`] leaving `t`'s counts in it, for a state that runs more
     /// threads and whose counts are added once at the end ([`ThreadState::reset`] keeps them).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn thread_keeping_counts(
         &mut self,
         linear: u64,

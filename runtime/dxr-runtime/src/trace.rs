@@ -206,7 +206,6 @@ pub(crate) fn invoke<'a>(
     callable_depth: u32,
     record: u32,
 ) -> u32 {
-    let attrs: [u32; 8] = hit.map(|h| h.attrs).unwrap_or_default();
     // Shaders see their record's local constant buffers over the global bindings: hit-group
     // shaders by the hit's group, miss and callable shaders by `record`, their table index.
     let table = match (stage, hit) {
@@ -241,35 +240,6 @@ pub(crate) fn invoke<'a>(
         callable_depth,
         budget: inv.budget,
     };
-    // The system values generated code reads from the context (`dxr_abi::ctx_system_value`).
-    let mut ray_words = [0u32; 8];
-    let mut hit_words = [0u32; 8];
-    if let Some(r) = ray {
-        let o = r.ray.origin.map(f32::to_bits);
-        let d = r.ray.direction.map(f32::to_bits);
-        let t_current = match (stage, hit) {
-            (Stage::AnyHit | Stage::ClosestHit, Some(h)) => h.t,
-            _ => r.ray.tmax,
-        };
-        ray_words = [
-            o[0],
-            o[1],
-            o[2],
-            r.ray.tmin.to_bits(),
-            d[0],
-            d[1],
-            d[2],
-            t_current.to_bits(),
-        ];
-        hit_words[0] = r.flags;
-    }
-    if let Some(h) = hit {
-        let id = inv
-            .tlas
-            .and_then(|t| t.instances.get(h.instance as usize))
-            .map_or(0, |i| i.desc.id & 0xFF_FFFF);
-        hit_words[1..6].copy_from_slice(&[h.instance, id, h.geometry, h.primitive, h.kind]);
-    }
     let mut cctx = InvocationCtx {
         host: &HOST,
         resources,
@@ -286,11 +256,32 @@ pub(crate) fn invoke<'a>(
             inv.shared.dims[2],
             0,
         ],
-        ray: ray_words,
-        hit: hit_words,
+        ray: [0; 8],
+        hit: [0; 8],
     };
+    // The system values generated code reads from the context (`dxr_abi::ctx_system_value`),
+    // written in place.
+    if let Some(r) = &child.ray {
+        let t_current = match (stage, &child.hit) {
+            (Stage::AnyHit | Stage::ClosestHit, Some(h)) => h.t,
+            _ => r.ray.tmax,
+        };
+        let (o, d) = (r.ray.origin, r.ray.direction);
+        cctx.ray = [o[0], o[1], o[2], r.ray.tmin, d[0], d[1], d[2], t_current].map(f32::to_bits);
+        cctx.hit[0] = r.flags;
+    }
+    let no_attrs = [0u32; 8];
+    let mut attrs = no_attrs.as_ptr() as *const u8;
+    if let Some(h) = &child.hit {
+        let id = inv
+            .tlas
+            .and_then(|t| t.instances.get(h.instance as usize))
+            .map_or(0, |i| i.desc.id & 0xFF_FFFF);
+        cctx.hit[1..6].copy_from_slice(&[h.instance, id, h.geometry, h.primitive, h.kind]);
+        attrs = h.attrs.as_ptr() as *const u8;
+    }
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.
-    unsafe { (entry.func)(&mut cctx, payload, attrs.as_ptr() as *const u8) }
+    unsafe { (entry.func)(&mut cctx, payload, attrs) }
 }
 
 pub(crate) fn check_payload(
