@@ -365,22 +365,56 @@ impl TriangleBlas {
                     out[k] = None;
                 }
                 let test = self.test;
+                // The watertight test of a triangle for all its lanes at once, where the lanes
+                // share their shear axes (neighbouring rays nearly always do).
+                let wide = (test == TriangleTest::Watertight)
+                    .then(|| triangle::ShearedPacket::new(&sheared))
+                    .flatten();
                 // SAFETY: the CPU has AVX2.
                 unsafe {
-                    traverse::traverse_packet8(bvh, &packet, &mut tmax, |k, id, t_max| {
+                    traverse::traverse_packet8(bvh, &packet, &mut tmax, |lanes, id, tmax| {
                         let v = &self.leaf_triangles[id as usize];
-                        match sheared[k].intersect_with(test, rays[k].tmin, t_max, v) {
-                            Some((t, barycentrics, front_face)) => {
+                        let primitive = self.leaf_index[id as usize];
+                        let mut ended = 0u8;
+                        if let Some(w) = &wide {
+                            let h = w.intersect(&tmin, tmax, v);
+                            let mut m = h.hit & lanes;
+                            while m != 0 {
+                                let k = m.trailing_zeros() as usize;
+                                m &= m - 1;
+                                out[k] = Some(TriangleHit {
+                                    t: h.t[k],
+                                    barycentrics: [h.b1[k], h.b2[k]],
+                                    primitive,
+                                    front_face: h.front & (1 << k) != 0,
+                                });
+                                tmax[k] = h.t[k];
+                            }
+                            if first {
+                                ended = h.hit & lanes;
+                            }
+                            return ended;
+                        }
+                        let mut m = lanes;
+                        while m != 0 {
+                            let k = m.trailing_zeros() as usize;
+                            m &= m - 1;
+                            if let Some((t, barycentrics, front_face)) =
+                                sheared[k].intersect_with(test, rays[k].tmin, tmax[k], v)
+                            {
                                 out[k] = Some(TriangleHit {
                                     t,
                                     barycentrics,
-                                    primitive: self.leaf_index[id as usize],
+                                    primitive,
                                     front_face,
                                 });
-                                (!first).then_some(t)
+                                tmax[k] = t;
+                                if first {
+                                    ended |= 1 << k;
+                                }
                             }
-                            None => Some(t_max),
                         }
+                        ended
                     })
                 };
                 return true;

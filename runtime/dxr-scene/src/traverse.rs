@@ -567,7 +567,9 @@ impl Packet8 {
 /// with exactly the extents, that its own walk would (a child is walked with the lanes whose
 /// ray entered its box, so each lane's sequence is its own depth-first order), but each node is
 /// fetched and decoded once for the lanes and its children tested for all 8 lanes at once.
-/// `visit(lane, primitive, tmax)` returns the lane's new `tmax`, or `None` to end the lane.
+/// `visit(lanes, primitive, tmax)` tests the primitive for the lanes in the mask `lanes`
+/// (each lane's test independent of the others', as its own walk would make it), shrinks their
+/// `tmax` and returns the lanes whose search it ended.
 ///
 /// # Safety
 /// The CPU must have AVX2.
@@ -577,7 +579,7 @@ pub(crate) unsafe fn traverse_packet8(
     bvh: &CwBvh,
     p: &Packet8,
     tmax: &mut [f32; 8],
-    mut visit: impl FnMut(usize, u32, f32) -> Option<f32>,
+    mut visit: impl FnMut(u8, u32, &mut [f32; 8]) -> u8,
 ) {
     use std::arch::x86_64::*;
     if bvh.nodes.is_empty() {
@@ -713,14 +715,9 @@ pub(crate) unsafe fn traverse_packet8(
         while prims != 0 {
             let local = firstbithigh(prims);
             prims &= !(1u32 << local);
-            let mut l = prim_lanes[local as usize] & active;
-            while l != 0 {
-                let k = l.trailing_zeros() as usize;
-                l &= l - 1;
-                match visit(k, node.primitive_base_idx + local, tmax[k]) {
-                    Some(t) => tmax[k] = t,
-                    None => active &= !(1 << k),
-                }
+            let l = prim_lanes[local as usize] & active;
+            if l != 0 {
+                active &= !visit(l, node.primitive_base_idx + local, tmax);
             }
         }
         // Internal children: the highest priority bit is walked first, so pushed last.

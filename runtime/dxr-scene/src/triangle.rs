@@ -106,6 +106,152 @@ impl ShearedRay {
     }
 }
 
+/// Eight rays' [`ShearedRay`]s as lanes, for testing one triangle against all of them at once
+/// ([`ShearedPacket::intersect`]); only for rays that share their shear axes.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ShearedPacket {
+    origin: [[f32; 8]; 3],
+    s: [[f32; 8]; 3],
+    k: [usize; 3],
+}
+
+/// What [`ShearedPacket::intersect`] found, lane by lane.
+#[cfg(target_arch = "x86_64")]
+pub(crate) struct Hits8 {
+    pub(crate) t: [f32; 8],
+    pub(crate) b1: [f32; 8],
+    pub(crate) b2: [f32; 8],
+    /// Lanes whose hit is a front face.
+    pub(crate) front: u8,
+    /// Lanes that hit.
+    pub(crate) hit: u8,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl ShearedPacket {
+    /// The lanes, or `None` when their shear axes differ.
+    pub(crate) fn new(rays: &[ShearedRay; 8]) -> Option<ShearedPacket> {
+        let k = rays[0].k;
+        if rays.iter().any(|r| r.k != k) {
+            return None;
+        }
+        let lanes =
+            |f: &dyn Fn(&ShearedRay) -> f32| -> [f32; 8] { std::array::from_fn(|i| f(&rays[i])) };
+        Some(ShearedPacket {
+            origin: [
+                lanes(&|r| r.origin.x),
+                lanes(&|r| r.origin.y),
+                lanes(&|r| r.origin.z),
+            ],
+            s: [lanes(&|r| r.s[0]), lanes(&|r| r.s[1]), lanes(&|r| r.s[2])],
+            k,
+        })
+    }
+
+    /// [`ShearedRay::intersect`] of every lane with triangle `v`, each lane with its own extent:
+    /// the same operations in the same order (f32 lanes for the shear, f64 lanes for the edge
+    /// functions and `t`), so each lane's answer is its own test's, bit for bit.
+    #[inline]
+    pub(crate) fn intersect(&self, tmin: &[f32; 8], tmax: &[f32; 8], v: &[Vec3A; 3]) -> Hits8 {
+        // SAFETY: packets are only built where the CPU has AVX2 (`TriangleBlas::hits_packet`).
+        unsafe { self.intersect_avx2(tmin, tmax, v) }
+    }
+
+    #[target_feature(enable = "avx2")]
+    fn intersect_avx2(&self, tmin: &[f32; 8], tmax: &[f32; 8], v: &[Vec3A; 3]) -> Hits8 {
+        use std::arch::x86_64::*;
+        let [kx, ky, kz] = self.k;
+        // SAFETY (every load and store here): whole arrays of 8, or 4 lanes from lane 0 or 4.
+        let ld = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
+        let (sx, sy, sz) = (ld(&self.s[0]), ld(&self.s[1]), ld(&self.s[2]));
+        // (x − sx·z, y − sy·z, sz·z) of a vertex relative to each lane's origin.
+        let proj = |q: &Vec3A| {
+            let q = q.to_array();
+            let rel = |a: usize| _mm256_sub_ps(_mm256_set1_ps(q[a]), ld(&self.origin[a]));
+            let (x, y, z) = (rel(kx), rel(ky), rel(kz));
+            (
+                _mm256_sub_ps(x, _mm256_mul_ps(sx, z)),
+                _mm256_sub_ps(y, _mm256_mul_ps(sy, z)),
+                _mm256_mul_ps(sz, z),
+            )
+        };
+        let (a, b, c) = (proj(&v[0]), proj(&v[1]), proj(&v[2]));
+        let zero = _mm256_setzero_pd();
+        let mut t = [0.0f32; 8];
+        let mut b1 = [0.0f32; 8];
+        let mut b2 = [0.0f32; 8];
+        let (mut front, mut hit) = (0u8, 0u8);
+        for half in 0..2 {
+            // Lanes 4·half … 4·half + 3 in f64 (exact conversions).
+            let wide = |x: __m256| {
+                _mm256_cvtps_pd(if half == 0 {
+                    _mm256_castps256_ps128(x)
+                } else {
+                    _mm256_extractf128_ps::<1>(x)
+                })
+            };
+            let (ax, ay, az) = (wide(a.0), wide(a.1), wide(a.2));
+            let (bx, by, bz) = (wide(b.0), wide(b.1), wide(b.2));
+            let (cx, cy, cz) = (wide(c.0), wide(c.1), wide(c.2));
+            // `edge_functions`' E(q, p) and its tie-rule sign.
+            let edge = |qx: __m256d, qy: __m256d, px: __m256d, py: __m256d| {
+                let e = _mm256_sub_pd(_mm256_mul_pd(qx, py), _mm256_mul_pd(qy, px));
+                let alt = _mm256_blendv_pd(
+                    _mm256_sub_pd(px, qx),
+                    _mm256_sub_pd(qy, py),
+                    _mm256_cmp_pd::<_CMP_NEQ_UQ>(qy, py),
+                );
+                let sign = _mm256_blendv_pd(alt, e, _mm256_cmp_pd::<_CMP_NEQ_UQ>(e, zero));
+                (e, _mm256_cmp_pd::<_CMP_LT_OQ>(sign, zero))
+            };
+            let (u, nu) = edge(cx, cy, bx, by);
+            let (vv, nv) = edge(ax, ay, cx, cy);
+            let (w, nw) = edge(bx, by, ax, ay);
+            let det = _mm256_add_pd(_mm256_add_pd(u, vv), w);
+            let inside = _mm256_andnot_pd(
+                _mm256_or_pd(_mm256_xor_pd(nu, nv), _mm256_xor_pd(nu, nw)),
+                _mm256_cmp_pd::<_CMP_NEQ_UQ>(det, zero),
+            );
+            let t_scaled = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(u, az), _mm256_mul_pd(vv, bz)),
+                _mm256_mul_pd(w, cz),
+            );
+            // `finish`.
+            let inv = _mm256_div_pd(_mm256_set1_pd(1.0), det);
+            let th = _mm256_cvtpd_ps(_mm256_mul_pd(t_scaled, inv));
+            let lo = 4 * half;
+            let (tmin4, tmax4) = unsafe {
+                (
+                    _mm_loadu_ps(tmin[lo..].as_ptr()),
+                    _mm_loadu_ps(tmax[lo..].as_ptr()),
+                )
+            };
+            let within = _mm_and_ps(_mm_cmpgt_ps(th, tmin4), _mm_cmplt_ps(th, tmax4));
+            let mask = _mm_movemask_ps(within) & _mm256_movemask_pd(inside);
+            hit |= (mask as u8) << lo;
+            front |=
+                ((_mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(det, zero)) & mask) as u8) << lo;
+            let (bv, bw) = (
+                _mm256_cvtpd_ps(_mm256_mul_pd(vv, inv)),
+                _mm256_cvtpd_ps(_mm256_mul_pd(w, inv)),
+            );
+            unsafe {
+                _mm_storeu_ps(t[lo..].as_mut_ptr(), th);
+                _mm_storeu_ps(b1[lo..].as_mut_ptr(), bv);
+                _mm_storeu_ps(b2[lo..].as_mut_ptr(), bw);
+            }
+        }
+        Hits8 {
+            t,
+            b1,
+            b2,
+            front,
+            hit,
+        }
+    }
+}
+
 /// The watertight test's axes `[kx, ky, kz]` for direction `d`: `kz` the dominant axis, `kx`,
 /// `ky` the next two, swapped when `d[kz] < 0` so the projected winding does not depend on the
 /// direction's sign along `kz`.
@@ -241,4 +387,95 @@ fn reference(o: Vec3A, d: Vec3A, tmin: f32, tmax: f32, v: &[Vec3A; 3]) -> Option
 pub fn is_degenerate(v: &[Vec3A; 3]) -> bool {
     let p = v.map(|p| DVec3::from(p.to_array().map(f64::from)));
     (p[1] - p[0]).cross(p[2] - p[0]) == DVec3::ZERO
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lanes of a packet test answer what each lane's own test does, bit for bit: on rays
+    /// aimed exactly at shared vertices and edges (where the tie rule decides), at random, and
+    /// with extents that end just before or just after the hit.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn packet_lanes_are_single_tests_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: the packet test needs AVX2");
+            return;
+        }
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f32 / (1u64 << 53) as f32 * 2.0 - 1.0
+        };
+        // A fan of triangles around a shared vertex, on a small grid so that vertices, edge
+        // midpoints and centres are exact in f32.
+        let c = Vec3A::new(0.25, -0.5, 2.0);
+        let ring: Vec<Vec3A> = (0..6)
+            .map(|i| {
+                c + Vec3A::new(
+                    [1.0, 0.5, -0.5, -1.0, -0.5, 0.5][i],
+                    [0.0, 1.0, 1.0, 0.0, -1.0, -1.0][i],
+                    [0.0, 0.25, -0.25, 0.5, 0.0, -0.5][i],
+                )
+            })
+            .collect();
+        let tris: Vec<[Vec3A; 3]> = (0..6).map(|i| [c, ring[i], ring[(i + 1) % 6]]).collect();
+        let mut targets = vec![c];
+        for i in 0..6 {
+            targets.push(ring[i]);
+            targets.push((c + ring[i]) * 0.5);
+            targets.push((ring[i] + ring[(i + 1) % 6]) * 0.5);
+            targets.push((c + ring[i] + ring[(i + 1) % 6]) / 3.0);
+        }
+        let (mut compared, mut hits, mut packets) = (0u32, 0u32, 0u32);
+        for round in 0..4000 {
+            let o = Vec3A::new(rnd(), rnd(), rnd() - 3.0) * if round % 2 == 0 { 1.0 } else { 8.0 };
+            let rays: [ShearedRay; 8] = std::array::from_fn(|k| {
+                let t = if round % 3 == 0 {
+                    targets[(round + k) % targets.len()]
+                } else {
+                    c + Vec3A::new(rnd(), rnd(), rnd() * 0.5) * 1.2
+                };
+                ShearedRay::new(o, t - o)
+            });
+            let Some(packet) = ShearedPacket::new(&rays) else {
+                continue;
+            };
+            packets += 1;
+            let tmin: [f32; 8] = std::array::from_fn(|k| if k % 4 == 3 { 0.999 } else { 0.0 });
+            for v in &tris {
+                // Extents around the lanes' own hits: open at t, just past it, unbounded.
+                let single: [Option<TriHit>; 8] =
+                    std::array::from_fn(|k| rays[k].intersect(tmin[k], f32::INFINITY, v));
+                for mode in 0..3 {
+                    let tmax: [f32; 8] = std::array::from_fn(|k| match (mode, single[k]) {
+                        (1, Some((t, ..))) => t,
+                        (2, Some((t, ..))) => f32::from_bits(t.to_bits() + 1),
+                        _ => f32::INFINITY,
+                    });
+                    let got = packet.intersect(&tmin, &tmax, v);
+                    for k in 0..8 {
+                        let want = rays[k].intersect(tmin[k], tmax[k], v);
+                        let lane = (got.hit & (1 << k) != 0)
+                            .then(|| (got.t[k], [got.b1[k], got.b2[k]], got.front & (1 << k) != 0));
+                        let bits = |h: Option<TriHit>| {
+                            h.map(|(t, b, f)| (t.to_bits(), b.map(f32::to_bits), f))
+                        };
+                        assert_eq!(
+                            bits(lane),
+                            bits(want),
+                            "lane {k}, triangle {v:?}, round {round}, mode {mode}"
+                        );
+                        compared += 1;
+                        hits += want.is_some() as u32;
+                    }
+                }
+            }
+        }
+        assert!(packets > 3000, "{packets} packets shared their shear axes");
+        assert!(hits > compared / 20, "{hits} hits of {compared}");
+    }
 }
