@@ -201,6 +201,7 @@ pub(crate) fn invoke<'a>(
     depth: u32,
     ray: Option<RayState>,
     hit: Option<HitInfo>,
+    tlas: Option<&'a Tlas>,
     trace: *mut TraceState<'a>,
     payload: *mut u8,
     callable_depth: u32,
@@ -234,7 +235,7 @@ pub(crate) fn invoke<'a>(
         index: inv.index,
         ray,
         hit,
-        tlas: inv.tlas,
+        tlas,
         trace,
         shader: &entry.name,
         callable_depth,
@@ -273,8 +274,7 @@ pub(crate) fn invoke<'a>(
     let no_attrs = [0u32; 8];
     let mut attrs = no_attrs.as_ptr() as *const u8;
     if let Some(h) = &child.hit {
-        let id = inv
-            .tlas
+        let id = tlas
             .and_then(|t| t.instances.get(h.instance as usize))
             .map_or(0, |i| i.desc.id & 0xFF_FFFF);
         cctx.hit[1..6].copy_from_slice(&[h.instance, id, h.geometry, h.primitive, h.kind]);
@@ -373,6 +373,7 @@ pub(crate) fn any_hit_decision<'a>(
         st.depth,
         ray,
         Some(hit),
+        inv.tlas,
         std::ptr::null_mut(),
         st.payload,
         inv.callable_depth,
@@ -511,7 +512,12 @@ pub(crate) fn traverse<'a>(
 }
 
 /// Runs the closest-hit or miss shader of a traversal, as [`trace_ray`] picks its instance.
-pub(crate) fn shade(inv: &Inv, args: &TraceRayArgs, payload: *mut u8, t: &Traversal) -> u32 {
+pub(crate) fn shade<'a>(
+    inv: &Inv<'a>,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+    t: &Traversal<'a>,
+) -> u32 {
     if inv.traced() {
         shade_as::<true>(inv, args, payload, t)
     } else {
@@ -804,6 +810,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                         depth,
                         r,
                         Some(hit),
+                        inv_t.tlas,
                         st_ptr,
                         std::ptr::null_mut(),
                         inv.callable_depth,
@@ -870,11 +877,11 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
 /// The closest-hit shader of the committed hit (unless SKIP_CLOSEST_HIT_SHADER), or the
 /// miss shader, on the payload.
 #[inline(always)]
-fn shade_as<const TRACED: bool>(
-    inv: &Inv,
+fn shade_as<'a, const TRACED: bool>(
+    inv: &Inv<'a>,
     args: &TraceRayArgs,
     payload: *mut u8,
-    t: &Traversal,
+    t: &Traversal<'a>,
 ) -> u32 {
     let traced = TRACED;
     let pipeline = inv.shared.pipeline;
@@ -940,26 +947,15 @@ fn shade_as<const TRACED: bool>(
     ) {
         return s;
     }
-    let child_inv = Inv {
-        group: inv.group,
-        shared: inv.shared,
-        thread: inv.thread,
-        index: inv.index,
-        ray: inv.ray,
-        hit: inv.hit,
-        tlas: t.tlas,
-        trace: std::ptr::null_mut(),
-        shader: inv.shader,
-        callable_depth: inv.callable_depth,
-        budget: inv.budget,
-    };
+    // The shader sees the structure the ray was traced through.
     let status = invoke(
-        &child_inv,
+        inv,
         entry,
         stage,
         depth,
         Some(state),
         committed,
+        t.tlas,
         std::ptr::null_mut(),
         payload,
         inv.callable_depth,
@@ -1115,6 +1111,6 @@ host_fns! {
             inv.trace_line(ctx.depth, format!("CallShader({index}) from `{}`: callable `{}`", inv.shader, entry.name));
         }
         // Callables do not count toward the TraceRay recursion depth.
-        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
+        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, inv.tlas, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
     }
 }
