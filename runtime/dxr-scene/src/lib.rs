@@ -346,77 +346,14 @@ impl TriangleBlas {
         }
         #[cfg(target_arch = "x86_64")]
         if let (Some(bvh), true) = (&self.bvh, std::is_x86_feature_detected!("avx2")) {
-            // Lanes past the rays are copies of the last one, outside the packet's lanes.
-            let ray = |k: usize| &rays[k.min(rays.len().saturating_sub(1))];
-            let od = |k: usize| {
-                let r = ray(k);
-                (Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
-            };
-            let tmin: [f32; 8] = std::array::from_fn(|k| ray(k).tmin);
             let n = rays.len();
+            let tmin: [f32; 8] = std::array::from_fn(|k| rays[k.min(n - 1)].tmin);
             if let Some(packet) = traverse::Packet8::new(boxes, &tmin[..n]) {
-                let sheared: [ShearedRay; 8] = std::array::from_fn(|k| {
-                    let (o, d) = od(k);
-                    ShearedRay::new(o, d)
-                });
-                let mut tmax = [0.0f32; 8];
-                for (k, r) in rays.iter().enumerate() {
-                    tmax[k] = r.tmax;
-                    out[k] = None;
+                for o in out[..n].iter_mut() {
+                    *o = None;
                 }
-                let test = self.test;
-                // The watertight test of a triangle for all its lanes at once, where the lanes
-                // share their shear axes (neighbouring rays nearly always do).
-                let wide = (test == TriangleTest::Watertight)
-                    .then(|| triangle::ShearedPacket::new(&sheared))
-                    .flatten();
                 // SAFETY: the CPU has AVX2.
-                unsafe {
-                    traverse::traverse_packet8(bvh, &packet, &mut tmax, |lanes, id, tmax| {
-                        let v = &self.leaf_triangles[id as usize];
-                        let primitive = self.leaf_index[id as usize];
-                        let mut ended = 0u8;
-                        if let Some(w) = &wide {
-                            let h = w.intersect(&tmin, tmax, v);
-                            let mut m = h.hit & lanes;
-                            while m != 0 {
-                                let k = m.trailing_zeros() as usize;
-                                m &= m - 1;
-                                out[k] = Some(TriangleHit {
-                                    t: h.t[k],
-                                    barycentrics: [h.b1[k], h.b2[k]],
-                                    primitive,
-                                    front_face: h.front & (1 << k) != 0,
-                                });
-                                tmax[k] = h.t[k];
-                            }
-                            if first {
-                                ended = h.hit & lanes;
-                            }
-                            return ended;
-                        }
-                        let mut m = lanes;
-                        while m != 0 {
-                            let k = m.trailing_zeros() as usize;
-                            m &= m - 1;
-                            if let Some((t, barycentrics, front_face)) =
-                                sheared[k].intersect_with(test, rays[k].tmin, tmax[k], v)
-                            {
-                                out[k] = Some(TriangleHit {
-                                    t,
-                                    barycentrics,
-                                    primitive,
-                                    front_face,
-                                });
-                                tmax[k] = t;
-                                if first {
-                                    ended |= 1 << k;
-                                }
-                            }
-                        }
-                        ended
-                    })
-                };
+                unsafe { self.walk_packet(bvh, &packet, rays, first, out) };
                 return true;
             }
         }
@@ -424,6 +361,87 @@ impl TriangleBlas {
             out[k] = self.hit(r, first);
         }
         false
+    }
+
+    /// Walks `packet` (its lanes are `rays[k]`, lanes past the rays repeat the last one) and
+    /// sets `out[k]` of each lane that hits (the others are left as they are).
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn walk_packet(
+        &self,
+        bvh: &CwBvh,
+        packet: &traverse::Packet8,
+        rays: &[RayInput],
+        first: bool,
+        out: &mut [Option<TriangleHit>],
+    ) {
+        let ray = |k: usize| &rays[k.min(rays.len().saturating_sub(1))];
+        let od = |k: usize| {
+            let r = ray(k);
+            (Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
+        };
+        let tmin: [f32; 8] = std::array::from_fn(|k| ray(k).tmin);
+        let sheared: [ShearedRay; 8] = std::array::from_fn(|k| {
+            let (o, d) = od(k);
+            ShearedRay::new(o, d)
+        });
+        let mut tmax: [f32; 8] = std::array::from_fn(|k| ray(k).tmax);
+        let test = self.test;
+        // The watertight test of a triangle for all its lanes at once, where the lanes
+        // share their shear axes (neighbouring rays nearly always do).
+        let wide = (test == TriangleTest::Watertight)
+            .then(|| triangle::ShearedPacket::new(&sheared))
+            .flatten();
+        // SAFETY: the caller's CPU has AVX2.
+        unsafe {
+            traverse::traverse_packet8(bvh, packet, &mut tmax, |lanes, id, tmax| {
+                let v = &self.leaf_triangles[id as usize];
+                let primitive = self.leaf_index[id as usize];
+                let mut ended = 0u8;
+                if let Some(w) = &wide {
+                    let h = w.intersect(&tmin, tmax, v);
+                    let mut m = h.hit & lanes;
+                    while m != 0 {
+                        let k = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        out[k] = Some(TriangleHit {
+                            t: h.t[k],
+                            barycentrics: [h.b1[k], h.b2[k]],
+                            primitive,
+                            front_face: h.front & (1 << k) != 0,
+                        });
+                        tmax[k] = h.t[k];
+                    }
+                    if first {
+                        ended = h.hit & lanes;
+                    }
+                    return ended;
+                }
+                let mut m = lanes;
+                while m != 0 {
+                    let k = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    if let Some((t, barycentrics, front_face)) =
+                        sheared[k].intersect_with(test, rays[k].tmin, tmax[k], v)
+                    {
+                        out[k] = Some(TriangleHit {
+                            t,
+                            barycentrics,
+                            primitive,
+                            front_face,
+                        });
+                        tmax[k] = t;
+                        if first {
+                            ended |= 1 << k;
+                        }
+                    }
+                }
+                ended
+            })
+        };
     }
 
     /// The triangle test this structure uses.
@@ -1027,6 +1045,10 @@ impl Tlas {
         if n == 0 {
             return 0;
         }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(walked) = self.single_instance_packet(rays, mask, first, out) {
+            return walked;
+        }
         let mut tmax = [0.0f32; 8];
         for (k, ray) in rays.iter().enumerate() {
             out[k] = None;
@@ -1132,6 +1154,62 @@ impl Tlas {
             }
         }
         packed.iter().filter(|&&p| p).count()
+    }
+
+    /// [`Tlas::nearest_triangles_packet`] for the common structure, one identity instance of
+    /// one triangle geometry, with rays of one octant: the packet is made from the rays at
+    /// once and tested against the instance's box as lanes (the same operations as each ray's
+    /// `BoxRay` and slab test), and the lanes that enter are walked in place. `None` when the
+    /// structure or the rays are not of that kind.
+    #[cfg(target_arch = "x86_64")]
+    fn single_instance_packet(
+        &self,
+        rays: &[RayInput],
+        mask: u32,
+        first: bool,
+        out: &mut [Option<InstanceHit>],
+    ) -> Option<usize> {
+        let [inst] = &self.instances[..] else {
+            return None;
+        };
+        let blas = inst.desc.blas.as_ref()?;
+        let (lo, hi) = inst.bounds?;
+        let [g] = &blas.geometries[..] else {
+            return None;
+        };
+        let Geometry::Triangles(t) = &g.geometry else {
+            return None;
+        };
+        let bvh = t.bvh.as_ref()?;
+        if !inst.identity || !std::is_x86_feature_detected!("avx2") {
+            return None;
+        }
+        // SAFETY: the CPU has AVX2.
+        let packet = unsafe { traverse::Packet8::from_rays(rays) }?;
+        for o in out[..rays.len()].iter_mut() {
+            *o = None;
+        }
+        if inst.desc.mask & mask & 0xFF == 0 {
+            return Some(0);
+        }
+        // SAFETY: as above.
+        let packet = unsafe { packet.entering(lo, hi, rays) };
+        if packet.lanes == 0 {
+            return Some(0);
+        }
+        let mut hits = [None; 8];
+        // SAFETY: as above.
+        unsafe { t.walk_packet(bvh, &packet, rays, first, &mut hits) };
+        for (k, hit) in hits[..rays.len()].iter().enumerate() {
+            if let Some(hit) = *hit {
+                out[k] = Some(InstanceHit {
+                    instance: 0,
+                    geometry: 0,
+                    hit,
+                });
+            }
+        }
+        Some(packet.lanes.count_ones() as usize)
     }
 
     #[inline]

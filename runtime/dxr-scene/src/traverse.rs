@@ -563,6 +563,101 @@ impl Packet8 {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+impl Packet8 {
+    /// [`Packet8::new`] of the rays' [`BoxRay`]s, made from the rays as lanes (the same
+    /// operations, a vector division per axis); `None` when they do not share an octant (or
+    /// there are none, or more than 8). Lanes past the rays repeat the last one, outside the
+    /// packet's lanes.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn from_rays(rays: &[crate::RayInput]) -> Option<Packet8> {
+        use std::arch::x86_64::*;
+        let n = rays.len();
+        if n == 0 || n > 8 {
+            return None;
+        }
+        let all = (1u32 << n) - 1;
+        let lane = |k: usize| &rays[k.min(n - 1)];
+        let mut p = Packet8 {
+            origin: [[0.0; 8]; 3],
+            inv: [[0.0; 8]; 3],
+            tmin: std::array::from_fn(|k| lane(k).tmin),
+            lanes: all as u8,
+            oct_inv4: 0,
+            neg: [false; 3],
+            sign: [1.0; 3],
+        };
+        for a in 0..3 {
+            p.origin[a] = std::array::from_fn(|k| lane(k).origin[a]);
+            let d: [f32; 8] = std::array::from_fn(|k| lane(k).direction[a]);
+            // As `BoxRay::new`: −0 counts as +0.
+            // SAFETY (loads and stores): whole arrays of 8.
+            let d = unsafe { _mm256_add_ps(_mm256_loadu_ps(d.as_ptr()), _mm256_setzero_ps()) };
+            let neg = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(d, _mm256_setzero_ps()))
+                as u32
+                & all;
+            if neg != 0 && neg != all {
+                return None;
+            }
+            p.neg[a] = neg != 0;
+            p.sign[a] = if p.neg[a] { -1.0 } else { 1.0 };
+            let inv = _mm256_div_ps(_mm256_set1_ps(1.0), d);
+            unsafe { _mm256_storeu_ps(p.inv[a].as_mut_ptr(), inv) };
+        }
+        p.oct_inv4 = (if p.neg[0] { 0 } else { 0x0404_0404 })
+            | (if p.neg[1] { 0 } else { 0x0202_0202 })
+            | (if p.neg[2] { 0 } else { 0x0101_0101 });
+        Some(p)
+    }
+
+    /// The packet with only the lanes whose segment `[tmin, tmax]` (`rays[k].tmax`) meets the
+    /// box `[lo, hi]`: [`BoxRay::slab`], lane by lane.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn entering(
+        &self,
+        lo: Vec3A,
+        hi: Vec3A,
+        rays: &[crate::RayInput],
+    ) -> Packet8 {
+        use std::arch::x86_64::*;
+        let n = rays.len();
+        let tmax: [f32; 8] = std::array::from_fn(|k| rays[k.min(n.saturating_sub(1))].tmax);
+        // SAFETY (loads): whole arrays of 8.
+        let ld = |v: &[f32; 8]| unsafe { _mm256_loadu_ps(v.as_ptr()) };
+        let mut t0 = ld(&self.tmin);
+        let mut t1 = _mm256_mul_ps(ld(&tmax), _mm256_set1_ps(FAR_SCALE));
+        for a in 0..3 {
+            let (n, f) = if self.neg[a] {
+                (hi[a], lo[a])
+            } else {
+                (lo[a], hi[a])
+            };
+            let o = ld(&self.origin[a]);
+            let inv = ld(&self.inv[a]);
+            let tn = _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(n), o), inv);
+            let tf = _mm256_mul_ps(
+                _mm256_mul_ps(_mm256_sub_ps(_mm256_set1_ps(f), o), inv),
+                _mm256_set1_ps(FAR_SCALE),
+            );
+            // `f32::max`/`min` keep the running bound when the plane's distance is NaN (the
+            // ray lies in the plane); `maxps`/`minps` return their second operand then.
+            t0 = _mm256_max_ps(tn, t0);
+            t1 = _mm256_min_ps(tf, t1);
+        }
+        let enter = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LE_OS>(t0, t1)) as u8;
+        Packet8 {
+            lanes: self.lanes & enter,
+            ..*self
+        }
+    }
+}
+
 /// [`traverse`] for a packet: every lane visits exactly the primitives, in exactly the order and
 /// with exactly the extents, that its own walk would (a child is walked with the lanes whose
 /// ray entered its box, so each lane's sequence is its own depth-first order), but each node is

@@ -182,3 +182,118 @@ fn top_level_packets_hit_what_single_rays_hit() {
         assert!(walked > 3000, "most rays are walked in packets: {walked}");
     }
 }
+
+/// The direct path of `Tlas::nearest_triangles_packet` for one identity instance of one triangle
+/// geometry (its rays' box tests as lanes) finds what `Tlas::nearest_triangle` finds: rays
+/// aimed at shared vertices, rays that miss the instance's box or end before it, a mask that
+/// rejects the instance, packets of fewer than 8 rays, and packets of mixed octants (which take
+/// the general path).
+#[test]
+fn single_identity_instance_packets_hit_what_single_rays_hit() {
+    use dxr_scene::{Blas, BlasGeometry, Geometry, Instance, InstanceHit, Tlas};
+    use std::sync::Arc;
+    let mesh = stress::icosphere(3, 0.9, [0.1, 0.0, -0.2]);
+    let verts = mesh.positions.clone();
+    let blas = Arc::new(Blas {
+        geometries: vec![BlasGeometry {
+            geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
+            opaque: true,
+            no_duplicate_anyhit: false,
+            omm: None,
+        }],
+    });
+    let tlas = Tlas::build(vec![Instance {
+        transform: dxr_scene::IDENTITY,
+        id: 5,
+        mask: 0x01,
+        contribution: 0,
+        flags: 0,
+        blas: Some(blas),
+    }]);
+    let mut rng = Rng::new(41);
+    let (mut walked, mut hits, mut missed) = (0usize, 0usize, 0usize);
+    for n in 0..1200 {
+        let o = rng.direction() * 5.0;
+        let o = [o.x as f32, o.y as f32, o.z as f32];
+        let count = [8, 8, 8, 5, 1][n % 5];
+        let rays: Vec<RayInput> = (0..count)
+            .map(|k| {
+                let target = match (n % 4, k) {
+                    // A vertex exactly, or next to one.
+                    (0, _) => verts[(rng.next_u64() % verts.len() as u64) as usize],
+                    // Past the box (the sphere's radius is 0.9), or in the other direction.
+                    (1, 6) => [o[0] * 0.2 + 3.0, o[1] * 0.2 - 3.0, 0.0],
+                    (2, 7) => [2.0 * o[0], 2.0 * o[1], 2.0 * o[2]],
+                    _ => {
+                        let j = rng.direction() * 0.8;
+                        [j.x as f32, j.y as f32, j.z as f32]
+                    }
+                };
+                let mut direction = [target[0] - o[0], target[1] - o[1], target[2] - o[2]];
+                if n % 4 == 3 && k == 5 {
+                    // Parallel to the y slabs: inside them or outside, a NaN plane distance
+                    // when the origin lies on one.
+                    direction[1] = 0.0;
+                }
+                RayInput {
+                    origin: o,
+                    direction,
+                    tmin: if k == 4 { 0.95 } else { 0.0 },
+                    // Lane 2 ends before the box, lane 3 about at the sphere.
+                    tmax: match k {
+                        2 => 0.3,
+                        3 => 0.85,
+                        _ => f32::INFINITY,
+                    },
+                }
+            })
+            .collect();
+        let same = |a: &Option<InstanceHit>, b: &Option<InstanceHit>| match (a, b) {
+            (None, None) => true,
+            (Some(a), Some(b)) => {
+                a.instance == b.instance
+                    && a.geometry == b.geometry
+                    && a.hit.primitive == b.hit.primitive
+                    && a.hit.t.to_bits() == b.hit.t.to_bits()
+                    && a.hit.barycentrics.map(f32::to_bits) == b.hit.barycentrics.map(f32::to_bits)
+                    && a.hit.front_face == b.hit.front_face
+            }
+            _ => false,
+        };
+        for mask in [0xFF, 0x02] {
+            for first in [false, true] {
+                let mut out = [Some(InstanceHit {
+                    instance: 9,
+                    geometry: 9,
+                    hit: TriangleHit {
+                        t: -1.0,
+                        barycentrics: [0.0; 2],
+                        primitive: 9,
+                        front_face: false,
+                    },
+                }); 8];
+                let took = tlas.nearest_triangles_packet(&rays, mask, first, &mut out);
+                if mask != 0xFF {
+                    assert_eq!(took, 0, "the mask rejects the instance: no ray walked");
+                }
+                assert!(took <= count);
+                walked += took;
+                for (k, r) in rays.iter().enumerate() {
+                    let want = tlas.nearest_triangle(r, mask, first);
+                    assert!(
+                        same(&out[k], &want),
+                        "packet {n} lane {k} (mask {mask:#x}, first {first}): {:?} against {want:?}",
+                        out[k]
+                    );
+                    hits += want.is_some() as usize;
+                    missed += want.is_none() as usize;
+                }
+            }
+        }
+    }
+    println!("{walked} rays walked in packets, {hits} hits, {missed} misses");
+    assert!(hits > 5000 && missed > 5000, "hits {hits}, misses {missed}");
+    if std::is_x86_feature_detected!("avx2") {
+        assert!(walked > 4000, "most rays are walked in packets: {walked}");
+    }
+}
