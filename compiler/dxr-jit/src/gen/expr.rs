@@ -108,7 +108,21 @@ impl Gen<'_, '_> {
             ExprKind::Math(f, args) => self.math(*f, args, &ty),
             ExprKind::SystemValue(sv) => {
                 let info = sv.info();
-                if let Some((offset, stages)) = dxr_abi::ctx_system_value(*sv) {
+                let in_ctx = dxr_abi::ctx_system_value(*sv);
+                if let (Some((offset, stages)), Some(stage)) = (in_ctx, self.stage) {
+                    // In an entry the stage is known: the value is read from the context with
+                    // no test, or (a stage the runtime does not fill it in) asked of the host.
+                    if stages.contains(stage) {
+                        let field = self.b.ins().iadd_imm_s(self.ctx, offset as i64);
+                        return self.load_value(&ty, field, 0);
+                    }
+                    let ss = self.slot(16);
+                    let out = self.b.ins().stack_addr(PTR, ss, 0);
+                    let i = self.iconst(*sv as i64);
+                    self.host_call(HostFn::SysVal, &[i, out])?;
+                    return self.load_value(&ty, out, 0);
+                }
+                if let Some((offset, stages)) = in_ctx {
                     // Read from the context (two host calls per ray were a tenth of a simple
                     // shader's time); a stage the runtime does not fill it in still goes to
                     // the host, which reports a stage the table does not allow.

@@ -79,11 +79,47 @@ impl Gen<'_, '_> {
         } else {
             types::I32X4
         };
-        let first = widen(self, lanes[0]);
-        let mut v = self.b.ins().splat(ty, first);
-        for (i, l) in lanes.iter().enumerate().skip(1) {
-            let l = widen(self, *l);
-            v = self.b.ins().insertlane(v, l, i as u8);
+        // Lanes taken from a vector of this type at their own position (`float4(v.xyz, 1)`)
+        // start from that vector; otherwise the first lane is splat. Only the lanes not yet in
+        // place are inserted.
+        let in_place = |g: &Self, l: Value, i: usize| -> Option<Value> {
+            let cl::ValueDef::Result(inst, _) = g.b.func.dfg.value_def(l) else {
+                return None;
+            };
+            match g.b.func.dfg.insts[inst] {
+                cl::InstructionData::BinaryImm8 {
+                    opcode: cl::Opcode::Extractlane,
+                    imm,
+                    arg,
+                } if imm as usize == i && g.b.func.dfg.value_type(arg) == ty => Some(arg),
+                _ => None,
+            }
+        };
+        let base = (k != ScalarKind::Bool)
+            .then(|| {
+                lanes
+                    .iter()
+                    .enumerate()
+                    .find_map(|(i, l)| in_place(self, *l, i))
+            })
+            .flatten();
+        let mut v = match base {
+            Some(b) => b,
+            None => {
+                let first = widen(self, lanes[0]);
+                self.b.ins().splat(ty, first)
+            }
+        };
+        for (i, l) in lanes.iter().enumerate() {
+            let placed = match base {
+                Some(b) => in_place(self, *l, i) == Some(b),
+                // The splat holds the first lane's value everywhere.
+                None => *l == lanes[0],
+            };
+            if !placed {
+                let l = widen(self, *l);
+                v = self.b.ins().insertlane(v, l, i as u8);
+            }
         }
         v
     }

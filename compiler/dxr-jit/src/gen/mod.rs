@@ -192,6 +192,9 @@ struct Gen<'a, 'b> {
     limit_exit: Option<Block>,
     /// How transcendentals are computed.
     math: crate::MathMode,
+    /// The stage an entry function runs in (the runtime refuses an entry in another role);
+    /// `None` for a callee, which any stage may call.
+    stage: Option<dxr_abi::Stage>,
 }
 
 /// The module-level symbols generated code refers to.
@@ -305,6 +308,7 @@ pub(crate) fn generate(
         budget: Variable::from_u32(0),
         limit_exit: None,
         math: symbols.math,
+        stage: entry_point.map(|e| e.stage),
     };
     // The thread's loop budget, counted down in a register (see `sync_budget`).
     g.budget = g.b.declare_var(types::I64);

@@ -505,6 +505,32 @@ impl Gen<'_, '_> {
             let lanes = vec![v; pat.len()];
             return self.build(k, &lanes);
         }
+        if let (Type::Vector(vk, _), true) = (t, pat.len() > 1) {
+            if !vk.is_64bit() {
+                // 32-bit lanes in a register: no lane past a vector's length is ever read,
+                // so a prefix (`.xy` of a vector) is the vector itself, and any other pattern
+                // one shuffle (lanes past the pattern repeat its first, as `build` leaves them).
+                if pat.iter().enumerate().all(|(i, &p)| p as usize == i) {
+                    return v;
+                }
+                let bytes: Vec<u8> = (0..4)
+                    .flat_map(|i| {
+                        let lane = pat.get(i).copied().unwrap_or(pat[0]);
+                        (0..4).map(move |b| 4 * lane + b)
+                    })
+                    .collect();
+                let mask = self
+                    .b
+                    .func
+                    .dfg
+                    .immediates
+                    .push(cl::ConstantData::from(bytes));
+                let vt = self.b.func.dfg.value_type(v);
+                let x = self.bitcast_to(v, types::I8X16);
+                let y = self.b.ins().shuffle(x, x, mask);
+                return self.bitcast_to(y, vt);
+            }
+        }
         let lanes: Vec<Value> = pat.iter().map(|i| self.lane(v, t, *i)).collect();
         self.build(k, &lanes)
     }
