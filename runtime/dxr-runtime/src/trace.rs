@@ -284,6 +284,9 @@ pub(crate) fn invoke<'a>(
     unsafe { (entry.func)(&mut cctx, payload, attrs) }
 }
 
+/// Fails when a TraceRay's (or CallShader's) payload is not the type `entry` takes. Inlined:
+/// it runs for every shader a ray invokes, and only the error is worth a call.
+#[inline]
 pub(crate) fn check_payload(
     inv: &Inv,
     entry: &EntryPoint,
@@ -292,19 +295,32 @@ pub(crate) fn check_payload(
     type_id: u32,
     caller: Intrinsic,
 ) -> Result<(), u32> {
-    if let Some(p) = &entry.payload {
-        if p.type_id != type_id || p.size != size {
-            return Err(inv.fail(format!(
-                "{} passes a {size}-byte {}, but {stage} shader `{}` takes `{}` ({} bytes): the types must match",
-                caller.name(),
-                if caller == Intrinsic::CallShader { "parameter" } else { "payload" },
-                entry.name,
-                p.name,
-                p.size
-            )));
+    match &entry.payload {
+        Some(p) if p.type_id != type_id || p.size != size => {
+            Err(payload_mismatch(inv, entry, stage, size, caller))
         }
+        _ => Ok(()),
     }
-    Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn payload_mismatch(
+    inv: &Inv,
+    entry: &EntryPoint,
+    stage: Stage,
+    size: u32,
+    caller: Intrinsic,
+) -> u32 {
+    let p = entry.payload.as_ref().expect("a payload type");
+    inv.fail(format!(
+        "{} passes a {size}-byte {}, but {stage} shader `{}` takes `{}` ({} bytes): the types must match",
+        caller.name(),
+        if caller == Intrinsic::CallShader { "parameter" } else { "payload" },
+        entry.name,
+        p.name,
+        p.size
+    ))
 }
 
 /// What an any-hit shader decided.
