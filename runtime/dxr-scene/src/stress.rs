@@ -6,7 +6,7 @@
 //! out: a ray entering the solid sees a front face, one leaving it a back face. Along a ray
 //! that starts outside, entries equal exits; from inside there is one exit more.
 
-use crate::{RayInput, TriangleBlas, TriangleMesh};
+use crate::{Blas, BlasGeometry, Geometry, RayInput, TriangleBlas, TriangleMesh};
 use glam::{DVec3, Vec3A};
 
 /// A small deterministic generator (xorshift64*), so suites are reproducible without a crate.
@@ -182,6 +182,18 @@ pub fn icosphere(level: u32, radius: f32, center: [f32; 3]) -> TriangleMesh {
             .map(|v| (c + *v * radius as f64).as_vec3().to_array())
             .collect(),
         indices: faces,
+    })
+}
+
+/// A bottom-level structure of `mesh` as one opaque triangle geometry.
+pub fn opaque_blas(mesh: &TriangleMesh) -> std::sync::Arc<Blas> {
+    std::sync::Arc::new(Blas {
+        geometries: vec![BlasGeometry {
+            geometry: Geometry::Triangles(TriangleBlas::build(mesh).expect("the mesh builds")),
+            opaque: true,
+            no_duplicate_anyhit: false,
+            omm: None,
+        }],
     })
 }
 

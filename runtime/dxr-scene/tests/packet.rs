@@ -19,6 +19,54 @@ fn same(a: &Option<TriangleHit>, b: &Option<TriangleHit>) -> bool {
     }
 }
 
+/// Walks `rays` through `tlas` as one packet (`Tlas::nearest_triangles_packet`, its output
+/// first filled with a hit no walk finds) and compares every lane, bit for bit, with the ray's
+/// own walk; a mask that selects no instance walks no ray. Returns (rays walked in the packet,
+/// hits, misses).
+fn compare_with_single_rays(
+    tlas: &dxr_scene::Tlas,
+    rays: &[RayInput],
+    mask: u32,
+    first: bool,
+    n: usize,
+) -> (usize, usize, usize) {
+    use dxr_scene::InstanceHit;
+    let same = |a: &Option<InstanceHit>, b: &Option<InstanceHit>| match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            a.instance == b.instance && a.geometry == b.geometry && same(&Some(a.hit), &Some(b.hit))
+        }
+        _ => false,
+    };
+    let stale = InstanceHit {
+        instance: 9,
+        geometry: 9,
+        hit: TriangleHit {
+            t: -1.0,
+            barycentrics: [0.0; 2],
+            primitive: 9,
+            front_face: false,
+        },
+    };
+    let mut out = [Some(stale); 8];
+    let took = tlas.nearest_triangles_packet(rays, mask, first, &mut out);
+    if mask & 0x01 == 0 {
+        assert_eq!(took, 0, "the mask selects no instance: no ray walked");
+    }
+    let (mut hits, mut misses) = (0, 0);
+    for (k, r) in rays.iter().enumerate() {
+        let want = tlas.nearest_triangle(r, mask, first);
+        assert!(
+            same(&out[k], &want),
+            "packet {n} lane {k} (mask {mask:#x}, first {first}): {:?} against {want:?}",
+            out[k]
+        );
+        hits += want.is_some() as usize;
+        misses += want.is_none() as usize;
+    }
+    (took, hits, misses)
+}
+
 #[test]
 fn packets_hit_what_single_rays_hit() {
     let meshes = [
@@ -94,17 +142,9 @@ fn packets_hit_what_single_rays_hit() {
 /// the packet walk took.
 #[test]
 fn top_level_packets_hit_what_single_rays_hit() {
-    use dxr_scene::{Blas, BlasGeometry, Geometry, Instance, InstanceHit, Tlas};
-    use std::sync::Arc;
+    use dxr_scene::{Instance, Tlas};
     let mesh = stress::icosphere(4, 0.9, [0.0; 3]);
-    let blas = Arc::new(Blas {
-        geometries: vec![BlasGeometry {
-            geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
-            opaque: true,
-            no_duplicate_anyhit: false,
-            omm: None,
-        }],
-    });
+    let blas = stress::opaque_blas(&mesh);
     // Scaled by 2 along x, turned 90° about z, moved to (3, 0, 0).
     let instance = |transform| Instance {
         transform,
@@ -143,36 +183,11 @@ fn top_level_packets_hit_what_single_rays_hit() {
                 }
             })
             .collect();
-        let same = |a: &Option<InstanceHit>, b: &Option<InstanceHit>| match (a, b) {
-            (None, None) => true,
-            (Some(a), Some(b)) => {
-                a.instance == b.instance && a.geometry == b.geometry && {
-                    let (a, b) = (a.hit, b.hit);
-                    a.primitive == b.primitive
-                        && a.t.to_bits() == b.t.to_bits()
-                        && a.barycentrics.map(f32::to_bits) == b.barycentrics.map(f32::to_bits)
-                        && a.front_face == b.front_face
-                }
-            }
-            _ => false,
-        };
         for (tlas, mask) in [(&one, 0xFF), (&one, 0x02), (&two, 0xFF)] {
             for first in [false, true] {
-                let mut out = [None; 8];
-                let took = tlas.nearest_triangles_packet(&rays, mask, first, &mut out);
-                if mask != 0xFF {
-                    assert_eq!(took, 0, "no instance is selected, no ray walked");
-                }
+                let (took, hit, _) = compare_with_single_rays(tlas, &rays, mask, first, n);
                 walked += took;
-                for (k, r) in rays.iter().enumerate() {
-                    let want = tlas.nearest_triangle(r, mask, first);
-                    assert!(
-                        same(&out[k], &want),
-                        "packet {n} lane {k} (mask {mask:#x}, first {first}): {:?} against {want:?}",
-                        out[k]
-                    );
-                    hits += want.is_some() as usize;
-                }
+                hits += hit;
             }
         }
     }
@@ -190,18 +205,10 @@ fn top_level_packets_hit_what_single_rays_hit() {
 /// the general path).
 #[test]
 fn single_identity_instance_packets_hit_what_single_rays_hit() {
-    use dxr_scene::{Blas, BlasGeometry, Geometry, Instance, InstanceHit, Tlas};
-    use std::sync::Arc;
+    use dxr_scene::{Instance, Tlas};
     let mesh = stress::icosphere(3, 0.9, [0.1, 0.0, -0.2]);
     let verts = mesh.positions.clone();
-    let blas = Arc::new(Blas {
-        geometries: vec![BlasGeometry {
-            geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
-            opaque: true,
-            no_duplicate_anyhit: false,
-            omm: None,
-        }],
-    });
+    let blas = stress::opaque_blas(&mesh);
     let tlas = Tlas::build(vec![Instance {
         transform: dxr_scene::IDENTITY,
         id: 5,
@@ -248,46 +255,13 @@ fn single_identity_instance_packets_hit_what_single_rays_hit() {
                 }
             })
             .collect();
-        let same = |a: &Option<InstanceHit>, b: &Option<InstanceHit>| match (a, b) {
-            (None, None) => true,
-            (Some(a), Some(b)) => {
-                a.instance == b.instance
-                    && a.geometry == b.geometry
-                    && a.hit.primitive == b.hit.primitive
-                    && a.hit.t.to_bits() == b.hit.t.to_bits()
-                    && a.hit.barycentrics.map(f32::to_bits) == b.hit.barycentrics.map(f32::to_bits)
-                    && a.hit.front_face == b.hit.front_face
-            }
-            _ => false,
-        };
         for mask in [0xFF, 0x02] {
             for first in [false, true] {
-                let mut out = [Some(InstanceHit {
-                    instance: 9,
-                    geometry: 9,
-                    hit: TriangleHit {
-                        t: -1.0,
-                        barycentrics: [0.0; 2],
-                        primitive: 9,
-                        front_face: false,
-                    },
-                }); 8];
-                let took = tlas.nearest_triangles_packet(&rays, mask, first, &mut out);
-                if mask != 0xFF {
-                    assert_eq!(took, 0, "the mask rejects the instance: no ray walked");
-                }
+                let (took, hit, miss) = compare_with_single_rays(&tlas, &rays, mask, first, n);
                 assert!(took <= count);
                 walked += took;
-                for (k, r) in rays.iter().enumerate() {
-                    let want = tlas.nearest_triangle(r, mask, first);
-                    assert!(
-                        same(&out[k], &want),
-                        "packet {n} lane {k} (mask {mask:#x}, first {first}): {:?} against {want:?}",
-                        out[k]
-                    );
-                    hits += want.is_some() as usize;
-                    missed += want.is_none() as usize;
-                }
+                hits += hit;
+                missed += miss;
             }
         }
     }

@@ -3,10 +3,7 @@
 //! `cargo run --release -p dxr-bench -- accuracy` runs the same scenes at 10^7.
 
 use dxr_scene::stress::{self, Crossings, Expect, HardRay, Rng, Tally};
-use dxr_scene::{
-    Blas, BlasGeometry, Decision, Geometry, Instance, RayInput, Tlas, TriangleBlas, TriangleMesh,
-};
-use std::sync::Arc;
+use dxr_scene::{Decision, Instance, RayInput, Tlas, TriangleBlas, TriangleMesh};
 
 fn run(blas: &TriangleBlas, rays: &[HardRay]) -> Tally {
     let mut t = Tally::default();
@@ -143,14 +140,7 @@ fn hits_just_inside_the_extent_are_found() {
 #[test]
 fn instance_transforms_keep_exact_counts() {
     let mesh = stress::cube_grid(8, 1.0, [0.0; 3]);
-    let blas = Arc::new(Blas {
-        geometries: vec![BlasGeometry {
-            geometry: Geometry::Triangles(TriangleBlas::build(&mesh).unwrap()),
-            opaque: true,
-            no_duplicate_anyhit: false,
-            omm: None,
-        }],
-    });
+    let blas = stress::opaque_blas(&mesh);
     let transforms: [[[f32; 4]; 3]; 4] = [
         [
             [1.0, 0.0, 0.0, 1e6],
