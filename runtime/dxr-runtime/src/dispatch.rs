@@ -302,6 +302,10 @@ pub(crate) struct ThreadState {
     pub(crate) heat: Option<Box<Heat>>,
     /// The TraceRays of the thread of [`DispatchOptions::trace`].
     pub(crate) ray_tree: Vec<RaySegment>,
+    /// The last TraceRay's (accel slot, walk flags, contribution, multiplier) and whether
+    /// every candidate it can meet is an opaque triangle (`trace::opaque_triangles_only`);
+    /// fixed for a dispatch, so kept from thread to thread.
+    pub(crate) opaque_memo: Option<([u32; 4], bool)>,
 }
 
 impl ThreadState {
@@ -331,6 +335,8 @@ impl ThreadState {
             dropped_prints,
             heat,
             ray_tree,
+            // Kept: the answer does not depend on the thread.
+            opaque_memo: _,
         } = self;
         *error = None;
         *error_at = None;

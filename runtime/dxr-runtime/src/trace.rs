@@ -568,14 +568,31 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
     let accel = shared.bindings.accel(args.accel_slot);
     let valid = ray.is_valid();
     let traced = TRACED;
-    let opaque_path = !traced
-        && !shared.visitor_traversal
-        && valid
-        && accel.is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args, walk));
+    let opaque_path;
     {
         let mut t = inv.thread.borrow_mut();
+        // What a TraceRay's structure, flags and hit-group arguments allow is the same for
+        // the whole dispatch: the thread keeps the last answer.
+        let key = [
+            args.accel_slot,
+            walk,
+            args.ray_contribution,
+            args.geometry_multiplier,
+        ];
+        let opaque_only = match t.opaque_memo {
+            Some((k, v)) if k == key => v,
+            _ => {
+                let v = accel
+                    .is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args, walk));
+                t.opaque_memo = Some((key, v));
+                v
+            }
+        };
+        opaque_path = !traced && !shared.visitor_traversal && valid && opaque_only;
         t.counts.rays += 1;
-        if ray_flags::invalid_combination(walk).is_some() {
+        // One defined flag or none (most rays) cannot be a bad combination.
+        let several = walk & walk.wrapping_sub(1) != 0 || walk & !ray_flags::DEFINED != 0;
+        if several && ray_flags::invalid_combination(walk).is_some() {
             t.counts.invalid_flags += 1;
         }
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.

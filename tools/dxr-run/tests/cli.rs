@@ -1579,3 +1579,57 @@ fn ir_prints_the_jit_output_with_clif_and_asm() {
     assert_eq!(code, 1);
     assert!(err.contains("error["), "{err}");
 }
+
+/// TraceRay flags known only at run time are checked per ray: a pair DXR calls invalid and an
+/// undefined bit alone each count once (the warning), single valid flags and none do not.
+#[test]
+fn invalid_ray_flag_combinations_are_counted_per_ray() {
+    let dir = temp("invalid-flags");
+    std::fs::create_dir_all(&dir).unwrap();
+    let shader = dir.join("flags.hlsl");
+    std::fs::write(
+        &shader,
+        r#"
+RWTexture2D<float4> outTex;
+RaytracingAccelerationStructure scene;
+struct P { float3 c; };
+[shader("raygeneration")]
+void Gen() {
+    uint i = DispatchRaysIndex().x;
+    // One ray per pixel: no flag, a cull pair, an undefined bit, FORCE_OPAQUE, FORCE_OPAQUE
+    // with ACCEPT_FIRST_HIT_AND_END_SEARCH, FORCE_OPAQUE with CULL_OPAQUE.
+    uint flags[6] = { 0, 0x30, 0x800, 0x1, 0x5, 0x41 };
+    RayDesc r;
+    r.Origin = float3(0, 0, -5);
+    r.Direction = float3(0, 0, 1);
+    r.TMin = 0;
+    r.TMax = 100;
+    P p = { float3(0, 0, 0) };
+    TraceRay(scene, flags[i], 0xFF, 0, 1, 0, r, p);
+    outTex[DispatchRaysIndex().xy] = float4(p.c, 1);
+}
+[shader("closesthit")]
+void Hit(inout P p, BuiltInTriangleIntersectionAttributes a) { p.c = float3(1, 0, 0); }
+[shader("miss")]
+void Miss(inout P p) { p.c = float3(0, 0, 1); }
+"#,
+    )
+    .unwrap();
+    let out = dir.join("flags.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        shader.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "6",
+        "--height",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: 3 TraceRay calls used an invalid ray-flag combination"),
+        "{err}"
+    );
+}
