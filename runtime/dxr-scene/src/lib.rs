@@ -323,36 +323,17 @@ impl TriangleBlas {
 
     fn hits_packet(&self, rays: &[RayInput], first: bool, out: &mut [Option<TriangleHit>]) -> bool {
         assert!(rays.len() <= 8 && out.len() >= rays.len());
-        // Arrays, not vectors: no allocation per packet.
-        let boxes: [BoxRay; 8] = std::array::from_fn(|k| {
-            let r = &rays[k.min(rays.len().saturating_sub(1))];
-            BoxRay::new(Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
-        });
-        self.hits_packet_prepared(rays, &boxes[..rays.len()], first, out)
-    }
-
-    /// [`TriangleBlas::hits_packet`] with each ray's box-test form already made (`boxes[k]` is
-    /// `rays[k]`'s).
-    fn hits_packet_prepared(
-        &self,
-        rays: &[RayInput],
-        boxes: &[BoxRay],
-        first: bool,
-        out: &mut [Option<TriangleHit>],
-    ) -> bool {
-        assert!(rays.len() <= 8 && out.len() >= rays.len() && boxes.len() == rays.len());
         if rays.is_empty() {
             return false;
         }
         #[cfg(target_arch = "x86_64")]
         if let (Some(bvh), true) = (&self.bvh, std::is_x86_feature_detected!("avx2")) {
-            let n = rays.len();
-            let tmin: [f32; 8] = std::array::from_fn(|k| rays[k.min(n - 1)].tmin);
-            if let Some(packet) = traverse::Packet8::new(boxes, &tmin[..n]) {
-                for o in out[..n].iter_mut() {
+            // SAFETY: the CPU has AVX2.
+            if let Some(packet) = unsafe { traverse::Packet8::from_rays(rays) } {
+                for o in out[..rays.len()].iter_mut() {
                     *o = None;
                 }
-                // SAFETY: the CPU has AVX2.
+                // SAFETY: as above.
                 unsafe { self.walk_packet(bvh, &packet, rays, first, out) };
                 return true;
             }
@@ -1082,59 +1063,30 @@ impl Tlas {
                 }
             }
             let Some(blas) = blas else { continue };
-            // The object rays' box-test forms, once per instance: an identity instance's are
-            // the world rays' (when every ray entered, `lanes[j]` is `j`: no copy).
-            let copied: Option<[BoxRay; 8]> = (!inst.identity || m < n).then(|| {
-                std::array::from_fn(|j| {
-                    let j = j.min(m.saturating_sub(1));
-                    if inst.identity {
-                        worlds[lanes[j]]
-                    } else {
-                        BoxRay::new(
-                            Vec3A::from_array(orays[j].origin),
-                            Vec3A::from_array(orays[j].direction),
-                        )
-                    }
-                })
-            });
-            let oboxes: &[BoxRay; 8] = copied.as_ref().unwrap_or(&worlds);
             for (gi, g) in blas.geometries.iter().enumerate() {
                 let Geometry::Triangles(t) = &g.geometry else {
                     continue;
                 };
+                // The rays still searching, each with the extent its own walk has here.
+                let mut sub = [0usize; 8];
+                let mut prays = [none; 8];
+                let mut q = 0;
+                for j in 0..m {
+                    let k = lanes[j];
+                    if !ended[k] {
+                        prays[q] = RayInput {
+                            tmax: tmax[k],
+                            ..orays[j]
+                        };
+                        sub[q] = k;
+                        q += 1;
+                    }
+                }
+                if q == 0 {
+                    break;
+                }
                 let mut hits = [None; 8];
-                let mut sub = lanes;
-                let q;
-                let walked = if lanes[..m].iter().all(|&k| !ended[k]) {
-                    // Every ray goes on (the common case): the object rays as they are, each
-                    // with its current extent.
-                    for j in 0..m {
-                        orays[j].tmax = tmax[lanes[j]];
-                    }
-                    q = m;
-                    t.hits_packet_prepared(&orays[..m], &oboxes[..m], first, &mut hits)
-                } else {
-                    let mut prays = [none; 8];
-                    let mut pboxes = *oboxes;
-                    let mut c = 0;
-                    for j in 0..m {
-                        let k = lanes[j];
-                        if !ended[k] {
-                            prays[c] = RayInput {
-                                tmax: tmax[k],
-                                ..orays[j]
-                            };
-                            pboxes[c] = oboxes[j];
-                            sub[c] = k;
-                            c += 1;
-                        }
-                    }
-                    if c == 0 {
-                        break;
-                    }
-                    q = c;
-                    t.hits_packet_prepared(&prays[..q], &pboxes[..q], first, &mut hits)
-                };
+                let walked = t.hits_packet(&prays[..q], first, &mut hits);
                 if walked {
                     for &k in &sub[..q] {
                         packed[k] = true;

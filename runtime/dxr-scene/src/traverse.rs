@@ -521,7 +521,9 @@ fn walk<const WIDE: bool>(
     }
 }
 
-/// Up to 8 rays of one octant walked together ([`traverse_packet8`]), lanes across rays.
+/// Up to 8 rays of one octant walked together ([`traverse_packet8`]), lanes across rays: each
+/// lane what [`BoxRay::new`] makes of its ray.
+#[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Packet8 {
     origin: [[f32; 8]; 3],
@@ -534,40 +536,11 @@ pub(crate) struct Packet8 {
     sign: [f32; 3],
 }
 
-impl Packet8 {
-    /// The rays (at most 8), or `None` when they do not all share one octant (the packet walk
-    /// orders children by the octant).
-    pub(crate) fn new(rays: &[BoxRay], tmin: &[f32]) -> Option<Packet8> {
-        let first = rays.first()?;
-        if rays.len() > 8 || rays.iter().any(|r| r.oct_inv4 != first.oct_inv4) {
-            return None;
-        }
-        let mut p = Packet8 {
-            origin: [[0.0; 8]; 3],
-            inv: [[0.0; 8]; 3],
-            tmin: [0.0; 8],
-            lanes: 0,
-            oct_inv4: first.oct_inv4,
-            neg: first.neg,
-            sign: first.sign.to_array(),
-        };
-        for (k, r) in rays.iter().enumerate() {
-            for a in 0..3 {
-                p.origin[a][k] = r.origin[a];
-                p.inv[a][k] = r.inv[a];
-            }
-            p.tmin[k] = tmin[k];
-            p.lanes |= 1 << k;
-        }
-        Some(p)
-    }
-}
-
 #[cfg(target_arch = "x86_64")]
 impl Packet8 {
-    /// [`Packet8::new`] of the rays' [`BoxRay`]s, made from the rays as lanes (the same
-    /// operations, a vector division per axis); `None` when they do not share an octant (or
-    /// there are none, or more than 8). Lanes past the rays repeat the last one, outside the
+    /// The packet of `rays`, made as lanes (the operations of [`BoxRay::new`], a vector division
+    /// per axis); `None` when they do not share an octant (the walk orders children by it), or
+    /// there are none, or more than 8. Lanes past the rays repeat the last one, outside the
     /// packet's lanes.
     ///
     /// # Safety
