@@ -538,6 +538,10 @@ pub mod ray_flags {
     /// Why a combination of flags is invalid (UB in DXR), or `None` when it is valid.
     #[inline]
     pub fn invalid_combination(flags: u32) -> Option<&'static str> {
+        // One defined flag or none (most rays, checked per ray) cannot be a bad combination.
+        if flags & flags.wrapping_sub(1) == 0 && flags & !DEFINED == 0 {
+            return None;
+        }
         let opacity = [FORCE_OPAQUE, FORCE_NON_OPAQUE, CULL_OPAQUE, CULL_NON_OPAQUE];
         if flags & !DEFINED != 0 {
             return Some("undefined ray flag bits are set");

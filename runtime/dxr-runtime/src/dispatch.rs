@@ -318,10 +318,11 @@ impl ThreadState {
         }
     }
 
-    /// The state for the next thread run on a packet lane, after [`TileResult::thread_ref`]
-    /// took what it keeps: as [`ThreadState::new`], field by field (building a new state and
-    /// dropping the old one was 3% of a Lambert frame).
-    // Always inlined: as a call, its frame was a fifth of its cost, once per thread.
+    /// The state for the next thread run on a packet lane, after
+    /// [`TileResult::thread_keeping_counts`] took what it keeps: as [`ThreadState::new`] but
+    /// for the counts and the opaque-path answer, which carry over, field by field (building a
+    /// new state and dropping the old one was 3% of a Lambert frame). Always inlined: as a
+    /// call, its frame was a fifth of its cost, once per thread.
     #[inline(always)]
     pub(crate) fn reset(&mut self, shared: &Shared) {
         // Every field named, so that a new one cannot be forgotten here.

@@ -590,9 +590,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
         };
         opaque_path = !traced && !shared.visitor_traversal && valid && opaque_only;
         t.counts.rays += 1;
-        // One defined flag or none (most rays) cannot be a bad combination.
-        let several = walk & walk.wrapping_sub(1) != 0 || walk & !ray_flags::DEFINED != 0;
-        if several && ray_flags::invalid_combination(walk).is_some() {
+        if ray_flags::invalid_combination(walk).is_some() {
             t.counts.invalid_flags += 1;
         }
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.

@@ -107,57 +107,45 @@ impl Gen<'_, '_> {
             }
             ExprKind::Math(f, args) => self.math(*f, args, &ty),
             ExprKind::SystemValue(sv) => {
-                let info = sv.info();
-                let in_ctx = dxr_abi::ctx_system_value(*sv);
-                if let (Some((offset, stages)), Some(stage)) = (in_ctx, self.stage) {
-                    // In an entry the stage is known: the value is read from the context with
-                    // no test, or (a stage the runtime does not fill it in) asked of the host.
-                    if stages.contains(stage) {
+                match (dxr_abi::ctx_system_value(*sv), self.stage) {
+                    // In an entry the stage is known: a value the runtime fills in for it is
+                    // read from the context, with no test.
+                    (Some((offset, stages)), Some(stage)) if stages.contains(stage) => {
                         let field = self.b.ins().iadd_imm_s(self.ctx, offset as i64);
                         return self.load_value(&ty, field, 0);
                     }
-                    let ss = self.slot(16);
-                    let out = self.b.ins().stack_addr(PTR, ss, 0);
-                    let i = self.iconst(*sv as i64);
-                    self.host_call(HostFn::SysVal, &[i, out])?;
-                    return self.load_value(&ty, out, 0);
-                }
-                if let Some((offset, stages)) = in_ctx {
-                    // Read from the context (two host calls per ray were a tenth of a simple
-                    // shader's time); a stage the runtime does not fill it in still goes to
-                    // the host, which reports a stage the table does not allow.
-                    let stage =
+                    // A callee reads it from the context when the running stage has it there
+                    // (two host calls per ray were a tenth of a simple shader's time), else
+                    // asks the host, which reports a stage the table does not allow.
+                    (Some((offset, stages)), None) => {
+                        let stage =
+                            self.b
+                                .ins()
+                                .load(types::I32, flags(), self.ctx, ctx_offsets::STAGE);
+                        let one = self.iconst(1);
+                        let bit = self.b.ins().ishl(one, stage);
+                        let allowed = self.b.ins().band_imm_u(bit, stages.0 as i64);
+                        // The value is read from where it is: the context, or the host's answer.
+                        let ask = self.b.create_block();
+                        let go_on = self.b.create_block();
+                        self.b.append_block_param(go_on, PTR);
+                        let field = self.b.ins().iadd_imm_s(self.ctx, offset as i64);
                         self.b
                             .ins()
-                            .load(types::I32, flags(), self.ctx, ctx_offsets::STAGE);
-                    let one = self.iconst(1);
-                    let bit = self.b.ins().ishl(one, stage);
-                    let allowed = self.b.ins().band_imm_u(bit, stages.0 as i64);
-                    // The value is read from where it is: the context, or the host's answer.
-                    let ask = self.b.create_block();
-                    let go_on = self.b.create_block();
-                    self.b.append_block_param(go_on, PTR);
-                    let field = self.b.ins().iadd_imm_s(self.ctx, offset as i64);
-                    self.b
-                        .ins()
-                        .brif(allowed, go_on, &[BlockArg::Value(field)], ask, &[]);
-                    self.b.set_cold_block(ask);
-                    self.b.switch_to_block(ask);
-                    let ss = self.slot(16);
-                    let out = self.b.ins().stack_addr(PTR, ss, 0);
-                    let i = self.iconst(*sv as i64);
-                    self.host_call(HostFn::SysVal, &[i, out])?;
-                    self.b.ins().jump(go_on, &[BlockArg::Value(out)]);
-                    self.b.switch_to_block(go_on);
-                    let at = self.b.block_params(go_on)[0];
-                    return self.load_value(&ty, at, 0);
+                            .brif(allowed, go_on, &[BlockArg::Value(field)], ask, &[]);
+                        self.b.set_cold_block(ask);
+                        self.b.switch_to_block(ask);
+                        let out = self.host_system_value(*sv)?;
+                        self.b.ins().jump(go_on, &[BlockArg::Value(out)]);
+                        self.b.switch_to_block(go_on);
+                        let at = self.b.block_params(go_on)[0];
+                        return self.load_value(&ty, at, 0);
+                    }
+                    // Not in the context, or not for this entry's stage: the host's answer.
+                    _ => {}
                 }
-                let words = info.returns.words() as u32;
-                let ss = self.slot(4 * words.max(1));
-                let out = self.b.ins().stack_addr(PTR, ss, 0);
-                let i = self.iconst(*sv as i64);
-                self.host_call(HostFn::SysVal, &[i, out])?;
-                match info.returns {
+                let out = self.host_system_value(*sv)?;
+                match sv.info().returns {
                     ValueType::Bool => Ok(self.load_scalar(ScalarKind::Bool, out, 0)),
                     _ => self.load_value(&ty, out, 0),
                 }
@@ -578,6 +566,16 @@ impl Gen<'_, '_> {
         } else {
             self.b.ins().bitcast(to, le, x)
         }
+    }
+
+    /// Asks the host for system value `sv`: the address of its answer.
+    fn host_system_value(&mut self, sv: dxr_abi::Intrinsic) -> R<Value> {
+        let words = sv.info().returns.words() as u32;
+        let ss = self.slot(4 * words.max(1));
+        let out = self.b.ins().stack_addr(PTR, ss, 0);
+        let i = self.iconst(sv as i64);
+        self.host_call(HostFn::SysVal, &[i, out])?;
+        Ok(out)
     }
 
     /// A fresh r × c row-major matrix whose element (i, j) is element `src(i, j)` (an index into
