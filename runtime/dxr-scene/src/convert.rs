@@ -27,12 +27,10 @@ const INVALID32: u32 = u32::MAX;
 /// of concatenation stay small.
 const PARALLEL_BVH2_LEVELS: u32 = 8;
 const PARALLEL_CW_LEVELS: u32 = 2;
-#[cfg(any())]
-const X: u32 = 0;
 
-/// What the cost table decides for a node given `i` (0 to 6) more children to distribute
-/// (obvhs's `Decision` without its cost, which only the parent's decision reads: the costs
-/// are a table of their own, dropped after it, and the conversion reads 21 bytes a node, not 56).
+/// What the cost pass decides for a node given `i` (0 to 6) more children to distribute
+/// (obvhs's `Decision` without its cost, which only the parent's decision reads: the costs are
+/// returned up the recursion, and the conversion reads 21 bytes a node, not 56).
 #[derive(Clone, Copy, Default)]
 struct Choice {
     kind: Kind,
@@ -48,14 +46,10 @@ enum Kind {
     Distribute,
 }
 
-/// The cost and choice tables, written by tasks at disjoint nodes.
+/// The choice table, written by tasks at disjoint nodes.
 #[derive(Clone, Copy)]
-struct Table {
-    costs: *mut [f32; 7],
-    choices: *mut [Choice; 7],
-}
-// SAFETY: each task writes only the entries of the nodes of its own subtree, and reads its
-// children's entries after `rayon::join` has returned from the tasks that wrote them.
+struct Table(*mut [Choice; 7]);
+// SAFETY: each task writes only the entries of the nodes of its own subtree.
 unsafe impl Send for Table {}
 unsafe impl Sync for Table {}
 
@@ -88,14 +82,9 @@ pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
     if bvh2.nodes.is_empty() {
         return CwBvh::default();
     }
-    let mut costs = vec![[0.0f32; 7]; bvh2.nodes.len()];
     let mut choices = vec![[Choice::default(); 7]; bvh2.nodes.len()];
-    let table = Table {
-        costs: costs.as_mut_ptr(),
-        choices: choices.as_mut_ptr(),
-    };
+    let table = Table(choices.as_mut_ptr());
     cost(bvh2, table, 0, max_prims_per_leaf.clamp(1, 3), 0);
-    drop(costs);
     let conv = Converter {
         bvh2,
         choices: &choices,
@@ -114,36 +103,41 @@ pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
     }
 }
 
-/// Fills the costs and choices of `node`'s subtree; returns its primitive count (obvhs's
-/// `calculate_cost_impl`, operation for operation).
-fn cost(bvh2: &Bvh2, table: Table, node_index: usize, max_prims: u32, level: u32) -> u32 {
+/// Fills the choices of `node`'s subtree; returns its costs and primitive count (obvhs's
+/// `calculate_cost_impl`, the same sums and comparisons; the minima are picked without
+/// branches, which mispredicted on most nodes).
+fn cost(
+    bvh2: &Bvh2,
+    table: Table,
+    node_index: usize,
+    max_prims: u32,
+    level: u32,
+) -> ([f32; 7], u32) {
     let node = &bvh2.nodes[node_index];
     let half_area = node.aabb().half_area();
     let first = node.first_index as usize;
-    // SAFETY (both): indices are within the tables (one entry per node), and the entries read
-    // are the children's, written before (see `Table`).
-    let set = |i: usize, c: [f32; 7], d: [Choice; 7]| unsafe {
-        *table.costs.add(i) = c;
-        *table.choices.add(i) = d;
-    };
-    let costs = |i: usize| unsafe { *table.costs.add(i) };
+    // SAFETY: the index is within the table (one entry per node), and no other task writes it.
+    let set = |d: [Choice; 7]| unsafe { *table.0.add(node_index) = d };
     if node.prim_count != 0 {
         // A leaf of PLOC's tree holds one primitive.
-        let cost_leaf = half_area * node.prim_count as f32 * PRIM_COST;
-        set(node_index, [cost_leaf; 7], [Choice::default(); 7]);
-        return node.prim_count;
+        set([Choice::default(); 7]);
+        return (
+            [half_area * node.prim_count as f32 * PRIM_COST; 7],
+            node.prim_count,
+        );
     }
-    let num_primitives = if level < PARALLEL_BVH2_LEVELS {
-        let (a, b) = rayon::join(
+    let ((l, a), (r, b)) = if level < PARALLEL_BVH2_LEVELS {
+        rayon::join(
             || cost(bvh2, table, first, max_prims, level + 1),
             || cost(bvh2, table, first + 1, max_prims, level + 1),
-        );
-        a + b
+        )
     } else {
-        cost(bvh2, table, first, max_prims, level + 1)
-            + cost(bvh2, table, first + 1, max_prims, level + 1)
+        (
+            cost(bvh2, table, first, max_prims, level + 1),
+            cost(bvh2, table, first + 1, max_prims, level + 1),
+        )
     };
-    let (l, r) = (costs(first), costs(first + 1));
+    let num_primitives = a + b;
     let mut c = [0.0f32; 7];
     let mut d = [Choice::default(); 7];
     {
@@ -152,50 +146,45 @@ fn cost(bvh2: &Bvh2, table: Table, node_index: usize, max_prims: u32, level: u32
         } else {
             f32::INFINITY
         };
-        let mut cost_distribute = f32::INFINITY;
-        let (mut left, mut right) = (INVALID, INVALID);
+        // The first strict minimum of the sums, as obvhs's loop finds it.
+        let (mut cost_distribute, mut left) = (f32::INFINITY, INVALID);
         for k in 0..7 {
             let x = l[k] + r[6 - k];
-            if x < cost_distribute {
-                cost_distribute = x;
-                left = k as u8;
-                right = 6 - k as u8;
-            }
+            let less = x < cost_distribute;
+            cost_distribute = if less { x } else { cost_distribute };
+            left = if less { k as u8 } else { left };
         }
+        let right = if left == INVALID { INVALID } else { 6 - left };
         let cost_internal = cost_distribute + half_area;
-        let (kind, cost) = if cost_leaf < cost_internal {
-            (Kind::Leaf, cost_leaf)
-        } else {
-            (Kind::Internal, cost_internal)
+        let leaf = cost_leaf < cost_internal;
+        c[0] = if leaf { cost_leaf } else { cost_internal };
+        d[0] = Choice {
+            kind: if leaf { Kind::Leaf } else { Kind::Internal },
+            left,
+            right,
         };
-        c[0] = cost;
-        d[0] = Choice { kind, left, right };
     }
     for i in 1..7 {
-        let mut cost_distribute = c[i - 1];
-        let (mut left, mut right) = (INVALID, INVALID);
+        let (mut cost_distribute, mut left) = (c[i - 1], INVALID);
         for k in 0..i {
             let x = l[k] + r[i - k - 1];
-            if x < cost_distribute {
-                cost_distribute = x;
-                left = k as u8;
-                right = (i - k - 1) as u8;
-            }
+            let less = x < cost_distribute;
+            cost_distribute = if less { x } else { cost_distribute };
+            left = if less { k as u8 } else { left };
         }
-        if left != INVALID {
-            c[i] = cost_distribute;
-            d[i] = Choice {
+        c[i] = cost_distribute;
+        d[i] = if left != INVALID {
+            Choice {
                 kind: Kind::Distribute,
                 left,
-                right,
-            };
+                right: (i - 1) as u8 - left,
+            }
         } else {
-            c[i] = c[i - 1];
-            d[i] = d[i - 1];
-        }
+            d[i - 1]
+        };
     }
-    set(node_index, c, d);
-    num_primitives
+    set(d);
+    (c, num_primitives)
 }
 
 /// Wide nodes and primitive indices of one subtree, its root first; indices local to it.

@@ -183,6 +183,61 @@ impl std::fmt::Debug for TriangleBlas {
     }
 }
 
+/// Triangles per task in the parallel passes of a triangle build: small meshes stay on one
+/// thread, where a task costs more than it saves.
+const PREP_CHUNK: usize = 1 << 14;
+
+/// What [`prepare`] found a triangle to be.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Prep {
+    /// In the BVH.
+    Active,
+    /// A NaN x coordinate (inactive by the fact sheet's rule) or a non-finite one: never hit.
+    Inactive,
+    /// Collinear vertices: never hit.
+    Degenerate,
+    /// An index or coordinate out of range (the build fails).
+    Invalid,
+}
+
+/// Triangle `i`'s vertices and what it is, or why the mesh is invalid.
+fn prepare(mesh: &TriangleMesh, i: usize) -> Result<([Vec3A; 3], Prep), SceneError> {
+    let idx = mesh.indices[i];
+    let mut v = [Vec3A::ZERO; 3];
+    for (k, &ix) in idx.iter().enumerate() {
+        let p = mesh
+            .positions
+            .get(ix as usize)
+            .ok_or(SceneError::IndexOutOfRange {
+                triangle: i,
+                index: ix,
+                vertices: mesh.positions.len(),
+            })?;
+        v[k] = Vec3A::from_array(*p);
+    }
+    let inactive = v.iter().any(|p| p.x.is_nan());
+    if let Some(value) = v
+        .iter()
+        .flat_map(|p| p.to_array())
+        .find(|c| c.is_finite() && c.abs() > MAX_COORDINATE)
+        .filter(|_| !inactive)
+    {
+        return Err(SceneError::CoordinateOutOfRange {
+            what: "triangle",
+            index: i,
+            value,
+        });
+    }
+    let prep = if inactive || !v.iter().all(|p| p.is_finite()) {
+        Prep::Inactive
+    } else if is_degenerate(&v) {
+        Prep::Degenerate
+    } else {
+        Prep::Active
+    };
+    Ok((v, prep))
+}
+
 impl TriangleBlas {
     /// Builds the BVH with the default options. Triangles with a NaN x coordinate are inactive
     /// (never hit) but keep their index; so are degenerate ones (collinear vertices).
@@ -195,64 +250,50 @@ impl TriangleBlas {
         mesh: &TriangleMesh,
         options: &BuildOptions,
     ) -> Result<TriangleBlas, SceneError> {
+        use rayon::prelude::*;
         let start = std::time::Instant::now();
-        let mut triangles = Vec::with_capacity(mesh.indices.len());
-        let mut active = Vec::new();
-        let mut tris = Vec::new();
-        let (mut nonfinite, mut degenerate) = (0u32, 0u32);
-        for (i, idx) in mesh.indices.iter().enumerate() {
-            let mut v = [Vec3A::ZERO; 3];
-            for (k, &ix) in idx.iter().enumerate() {
-                let p = mesh
-                    .positions
-                    .get(ix as usize)
-                    .ok_or(SceneError::IndexOutOfRange {
-                        triangle: i,
-                        index: ix,
-                        vertices: mesh.positions.len(),
-                    })?;
-                v[k] = Vec3A::from_array(*p);
-            }
-            triangles.push(v);
-            let inactive = v.iter().any(|p| p.x.is_nan());
-            let finite = v.iter().all(|p| p.is_finite());
-            if let Some(value) = v
-                .iter()
-                .flat_map(|p| p.to_array())
-                .find(|c| c.is_finite() && c.abs() > MAX_COORDINATE)
-                .filter(|_| !inactive)
-            {
-                return Err(SceneError::CoordinateOutOfRange {
-                    what: "triangle",
-                    index: i,
-                    value,
-                });
-            }
-            if inactive || !finite {
-                nonfinite += 1;
-            } else if is_degenerate(&v) {
-                degenerate += 1;
-            } else {
-                active.push(i as u32);
-                tris.push(Triangle {
-                    v0: v[0],
-                    v1: v[1],
-                    v2: v[2],
-                });
-            }
+        // Each pass runs on the rayon pool in chunks (one chunk, on this thread, for meshes
+        // below the chunk size). The classes are in triangle order, so the error names the
+        // first invalid triangle whichever chunk finished first.
+        let (triangles, classes): (Vec<[Vec3A; 3]>, Vec<Prep>) = (0..mesh.indices.len())
+            .into_par_iter()
+            .with_min_len(PREP_CHUNK)
+            .map(|i| prepare(mesh, i).unwrap_or(([Vec3A::ZERO; 3], Prep::Invalid)))
+            .unzip();
+        if let Some(first) = classes.iter().position(|&c| c == Prep::Invalid) {
+            prepare(mesh, first)?;
         }
+        let active: Vec<u32> = (0..classes.len() as u32)
+            .filter(|&i| classes[i as usize] == Prep::Active)
+            .collect();
+        let degenerate = classes.iter().filter(|&&c| c == Prep::Degenerate).count() as u32;
+        let nonfinite = (classes.len() - active.len()) as u32 - degenerate;
+        let tris: Vec<Triangle> = active
+            .par_iter()
+            .with_min_len(PREP_CHUNK)
+            .map(|&i| {
+                let [v0, v1, v2] = triangles[i as usize];
+                Triangle { v0, v1, v2 }
+            })
+            .collect();
         let bvh = if tris.is_empty() {
             None
         } else {
             Some(convert::build(&tris, options.quality.params()))
         };
+        drop(tris);
         let leaf_index: Vec<u32> = bvh.as_ref().map_or(Vec::new(), |b| {
             b.primitive_indices
-                .iter()
+                .par_iter()
+                .with_min_len(PREP_CHUNK)
                 .map(|&p| active[p as usize])
                 .collect()
         });
-        let leaf_triangles = leaf_index.iter().map(|&i| triangles[i as usize]).collect();
+        let leaf_triangles = leaf_index
+            .par_iter()
+            .with_min_len(PREP_CHUNK)
+            .map(|&i| triangles[i as usize])
+            .collect();
         Ok(TriangleBlas {
             bvh,
             test: options.test,

@@ -63,3 +63,48 @@ fn the_tree_does_not_depend_on_the_thread_count() {
         rays.len()
     );
 }
+
+/// A mesh large enough that its triangles are prepared in parallel chunks still names its
+/// first invalid triangle (an index or a coordinate out of range), whichever chunk finishes
+/// first, and counts its inactive and degenerate triangles exactly.
+#[test]
+fn the_first_invalid_triangle_is_named_at_any_thread_count() {
+    let base = stress::torus(1.2, 0.4, 300, 200, [0.0; 3]);
+    assert!(base.indices.len() >= 100_000);
+    let n = base.positions.len() as u32;
+    let mut bad = base.clone();
+    // Two bad indices, the later one in an earlier-finishing position of its own chunk.
+    bad.indices[90_000] = [0, 1, n + 7];
+    bad.indices[20_001][2] = n + 3;
+    let mut far = base.clone();
+    far.positions.push([0.0, 1e30, 0.0]);
+    far.positions.push([f32::NAN, 0.0, 0.0]);
+    far.indices[70_000] = [n, 1, 2];
+    far.indices[3] = [n + 1, 1, 2];
+    far.indices[10] = [5, 5, 6];
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool");
+        match pool.install(|| TriangleBlas::build(&bad)) {
+            Err(dxr_scene::SceneError::IndexOutOfRange {
+                triangle, index, ..
+            }) => assert_eq!((triangle, index), (20_001, n + 3), "{threads} threads"),
+            other => panic!("{threads} threads: {other:?}"),
+        }
+        match pool.install(|| TriangleBlas::build(&far)) {
+            Err(dxr_scene::SceneError::CoordinateOutOfRange { index, value, .. }) => {
+                assert_eq!((index, value), (70_000, 1e30), "{threads} threads")
+            }
+            other => panic!("{threads} threads: {other:?}"),
+        }
+        // Without the far vertex: one inactive (NaN x) and one degenerate triangle.
+        let mut odd = far.clone();
+        odd.indices[70_000] = base.indices[70_000];
+        let blas = pool
+            .install(|| TriangleBlas::build(&odd))
+            .expect("it builds");
+        assert_eq!(blas.unhittable(), (1, 1), "{threads} threads");
+    }
+}
