@@ -7,6 +7,7 @@ mod bind;
 mod fnv;
 mod heatmap;
 mod load;
+mod obj;
 mod output;
 mod raytree;
 mod render;

@@ -1,4 +1,5 @@
-//! Mesh files: Wavefront OBJ (tobj) and PLY (ply-rs-bw), optionally gzip-compressed.
+//! Mesh files: Wavefront OBJ (our reader, `obj.rs`; MTL libraries by tobj) and PLY (ours for plain
+//! ASCII, else ply-rs-bw), optionally gzip-compressed.
 
 use crate::scene_data::{Material, MeshAttributes, SceneData};
 use dxr_scene::TriangleMesh;
@@ -40,70 +41,9 @@ pub fn load_full(path: &Path) -> Result<(TriangleMesh, MeshAttributes), String> 
     }
 }
 
-/// The first line of an OBJ file that tobj rejects, for its error (tobj names no line): a
-/// `v`/`vn`/`vt` line whose numbers do not parse, or an `f` line with a malformed or
-/// out-of-range vertex reference.
-fn locate_obj_error(text: &str) -> Option<String> {
-    let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
-    let mut rest: Vec<&str> = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        let Some(kind) = words.next() else { continue };
-        rest.clear();
-        rest.extend(words);
-        let at = |why: &str| Some(format!("line {}: `{}`: {why}", i + 1, line.trim()));
-        let floats = |min: usize| {
-            rest.len() >= min
-                && rest
-                    .iter()
-                    .all(|w| plain_float(w) || w.parse::<f32>().is_ok())
-        };
-        match kind {
-            "v" if !floats(3) => return at("a vertex needs 3 numbers"),
-            "vt" if !floats(1) => return at("a texture coordinate needs numbers"),
-            "vn" if !floats(3) => return at("a normal needs 3 numbers"),
-            "v" => nv += 1,
-            "vt" => nt += 1,
-            "vn" => nn += 1,
-            "f" => {
-                if rest.len() < 3 {
-                    return at("a face needs at least 3 vertices");
-                }
-                for r in &rest {
-                    let parts: Vec<&str> = r.split('/').collect();
-                    for (k, (p, count)) in parts.iter().zip([nv, nt, nn]).enumerate() {
-                        if p.is_empty() && k > 0 {
-                            continue;
-                        }
-                        let Ok(ix) = p.parse::<i64>() else {
-                            return at(&format!("`{r}` is not a vertex reference"));
-                        };
-                        let resolved = if ix < 0 { count + ix + 1 } else { ix };
-                        if ix == 0 || resolved < 1 || resolved > count {
-                            return at(&format!(
-                                "`{r}` refers past the {count} {} defined above it",
-                                ["vertices", "texture coordinates", "normals"][k]
-                            ));
-                        }
-                    }
-                }
-            }
-            _ => {}
-        }
-    }
-    None
-}
-
-/// Whether `w` is a decimal number in the plain form mesh files write (`-1.25e-3`): a subset
-/// of what `f32::from_str` accepts, checked in one pass without converting (the check of every
-/// vertex line ran as long as tobj's own parse).
-fn plain_float(w: &str) -> bool {
-    decimal(w, false)
-}
-
-/// `[+-]digits[.digits][(e|E)[+-]digits]`; with `strict`, a `.` needs digits on both sides
-/// (ply-rs's number grammar), else on either side.
-fn decimal(w: &str, strict: bool) -> bool {
+/// `[+-]digits[.digits][(e|E)[+-]digits]`, a `.` with digits on both sides: ply-rs's number
+/// grammar.
+fn decimal(w: &str) -> bool {
     let b = w.as_bytes();
     let mut i = usize::from(matches!(b.first(), Some(b'-' | b'+')));
     let digits = |i: &mut usize| {
@@ -120,12 +60,7 @@ fn decimal(w: &str, strict: bool) -> bool {
         i += 1;
         after = digits(&mut i);
     }
-    let ok = if strict {
-        before > 0 && (!dot || after > 0)
-    } else {
-        before + after > 0
-    };
-    if !ok {
+    if before == 0 || (dot && after == 0) {
         return false;
     }
     if matches!(b.get(i), Some(b'e' | b'E')) {
@@ -141,72 +76,21 @@ fn decimal(w: &str, strict: bool) -> bool {
 }
 
 fn obj(mut r: Box<dyn BufRead>, dir: &Path) -> Result<(TriangleMesh, MeshAttributes), String> {
-    let opts = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
-    };
     let mut text = String::new();
     r.read_to_string(&mut text).map_err(|e| e.to_string())?;
-    // Checked first: tobj computes `index × 3` of a face's references before it checks them
-    // (an overflow, found by the scene fuzzer), and names no line.
-    if let Some(at) = locate_obj_error(&text) {
-        return Err(at);
-    }
     // A missing or broken .mtl file is not an error: the default material stands in.
-    let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &opts, |p| {
-        Ok(tobj::load_mtl(dir.join(p)).unwrap_or_default())
-    })
-    .map_err(|e| match locate_obj_error(&text) {
-        Some(at) => format!("{at} ({e})"),
-        None => e.to_string(),
-    })?;
-    let materials = materials.unwrap_or_default();
-    let mut mesh = TriangleMesh::default();
-    let mut normals = Vec::new();
-    let mut uvs = Vec::new();
-    let (mut all_normals, mut all_uvs) = (true, true);
-    let mut triangle_materials = Vec::new();
-    for m in models {
-        let base = mesh.positions.len() as u32;
-        let nv = m.mesh.positions.len() / 3;
-        for p in m.mesh.positions.chunks_exact(3) {
-            mesh.positions.push([p[0], p[1], p[2]]);
-        }
-        if m.mesh.normals.len() == nv * 3 {
-            normals.extend(m.mesh.normals.chunks_exact(3).map(|n| [n[0], n[1], n[2]]));
-        } else {
-            all_normals = false;
-        }
-        if m.mesh.texcoords.len() == nv * 2 {
-            uvs.extend(m.mesh.texcoords.chunks_exact(2).map(|t| [t[0], t[1]]));
-        } else {
-            all_uvs = false;
-            uvs.extend(std::iter::repeat_n([0.0; 2], nv));
-        }
-        // Material 0 is the default; the file's materials follow.
-        let mat = m.mesh.material_id.map_or(0, |i| i as u32 + 1);
-        for t in m.mesh.indices.chunks_exact(3) {
-            mesh.indices.push([base + t[0], base + t[1], base + t[2]]);
-            triangle_materials.push(mat);
-        }
-    }
-    let mut mats = vec![Material::default()];
-    for m in &materials {
-        let kd = m.diffuse.unwrap_or([1.0; 3]);
-        let ke = m.emissive.unwrap_or([0.0; 3]);
-        mats.push(Material {
-            base_color: [kd[0], kd[1], kd[2], m.dissolve.unwrap_or(1.0)],
-            emissive: ke,
-            roughness: m.shininess.map_or(1.0, |ns| (2.0 / (ns + 2.0)).sqrt()),
-            ..Material::default()
-        });
-    }
+    let o = crate::obj::parse(&text, |p| tobj::load_mtl(dir.join(p)).unwrap_or_default())?;
+    let mut materials = vec![Material::default()];
+    materials.extend(o.materials);
+    let mesh = TriangleMesh {
+        positions: o.positions,
+        indices: o.triangles,
+    };
     let attrs = MeshAttributes {
-        normals: all_normals.then_some(normals),
-        uvs: all_uvs.then_some(uvs),
-        triangle_materials,
-        materials: mats,
+        normals: o.normals,
+        uvs: o.uvs,
+        triangle_materials: o.triangle_materials,
+        materials,
     };
     Ok((mesh, attrs))
 }
@@ -362,7 +246,7 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
             let line = lines.next()?;
             let line = line.strip_suffix('\r').unwrap_or(line);
             let mut tokens = line.split([' ', '\t']).filter(|t| !t.is_empty());
-            let mut next = || tokens.next().filter(|t| decimal(t, true));
+            let mut next = || tokens.next().filter(|t| decimal(t));
             let mut v = [0.0f32; 3];
             face.clear();
             for (name, p) in &element.properties {
@@ -770,20 +654,6 @@ mod tests {
         for text in left_to_ply_rs {
             let text = format!("{HEADER}{text}");
             assert!(agree(&text).is_none(), "left to ply-rs:\n{text}");
-        }
-    }
-
-    #[test]
-    fn plain_floats_are_floats() {
-        for w in [
-            "0", "-1", "+2.5", "1.", ".5", "-.5e-3", "1e38", "1e39", "7E+2", "00.00",
-        ] {
-            assert!(plain_float(w) && w.parse::<f32>().is_ok(), "{w}");
-        }
-        for w in [
-            "", "-", ".", "e5", "1e", "1e+", "1.2.3", "inf", "nan", "1f", "--1", "0x1",
-        ] {
-            assert!(!plain_float(w), "{w}");
         }
     }
 
