@@ -1,6 +1,7 @@
 //! Outputs: images (PNG, EXR), buffer dumps (JSON, binary), golden-image comparison.
 
 use super::*;
+use dxr_abi::ElemScalar;
 
 /// A writable buffer's contents after a dispatch.
 #[derive(Clone, Debug)]
@@ -128,31 +129,79 @@ pub fn srgb_encode(x: f32) -> u8 {
     (s * 255.0 + 0.5) as u8
 }
 
-/// Converts a float texture (1 to 4 components of linear colour) to 8-bit sRGB RGBA.
+/// [`srgb_encode`] by table: `steps[k]` is the least value in [0, 1] that encodes to more
+/// than `k`, found by bisection over the f32 bit patterns (which order the non-negative floats
+/// as their values), so the code of `x` is the number of steps at or below it. Exact wherever
+/// the reference does not decrease (`encoding_by_steps_is_the_reference` checks).
+fn srgb_steps() -> &'static [f32; 255] {
+    static STEPS: std::sync::OnceLock<[f32; 255]> = std::sync::OnceLock::new();
+    STEPS.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            // The least bit pattern in (lo, hi] whose code exceeds k (1.0 encodes to 255).
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if srgb_encode(f32::from_bits(mid)) as usize > k {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            f32::from_bits(hi)
+        })
+    })
+}
+
+/// [`srgb_encode`] through [`srgb_steps`]: eight comparisons instead of a `powf`.
+fn srgb_encode_fast(steps: &[f32; 255], x: f32) -> u8 {
+    let x = if x.is_nan() { 0.0 } else { x };
+    // A branch-free binary search over the 255 steps (padded to 256 with +∞).
+    let mut k = 0usize;
+    let mut half = 128;
+    while half > 0 {
+        let probe = k + half - 1;
+        if probe < 255 && steps[probe] <= x {
+            k += half;
+        }
+        half /= 2;
+    }
+    k as u8
+}
+
+/// Converts a float texture (1 to 4 components of linear colour) to 8-bit sRGB RGBA, rows on
+/// the rayon pool.
 pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
+    use rayon::prelude::*;
+    let steps = srgb_steps();
+    let (w, n) = (t.width as usize, t.texel.components as usize);
+    let value = |word: u32| match t.texel.scalar {
+        ElemScalar::Float => f32::from_bits(word),
+        ElemScalar::Int => word as i32 as f32,
+        _ => word as f32,
+    };
     let mut img = image::RgbaImage::new(t.width, t.height);
-    for y in 0..t.height {
-        for x in 0..t.width {
-            let c = t.texel_f32(x, y);
-            let get = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
-            let (r, g, b) = if c.len() == 1 {
-                (c[0], c[0], c[0])
+    if w == 0 || n == 0 {
+        return img;
+    }
+    let rows = t.data[..w * n * t.height as usize].par_chunks(w * n);
+    img.par_chunks_mut(w * 4).zip(rows).for_each(|(out, row)| {
+        for (px, c) in out.chunks_exact_mut(4).zip(row.chunks_exact(n)) {
+            let get = |i: usize, d: f32| c.get(i).map_or(d, |&w| value(w));
+            let (r, g, b) = if n == 1 {
+                let v = value(c[0]);
+                (v, v, v)
             } else {
                 (get(0, 0.0), get(1, 0.0), get(2, 0.0))
             };
             let a = get(3, 1.0);
-            img.put_pixel(
-                x,
-                y,
-                image::Rgba([
-                    srgb_encode(r),
-                    srgb_encode(g),
-                    srgb_encode(b),
-                    (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
-                ]),
-            );
+            px.copy_from_slice(&[
+                srgb_encode_fast(steps, r),
+                srgb_encode_fast(steps, g),
+                srgb_encode_fast(steps, b),
+                (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+            ]);
         }
-    }
+    });
     img
 }
 
@@ -409,4 +458,79 @@ pub fn write_png(t: &Texture, path: &Path) -> Result<(), RunError> {
     let mut o = Outputs::default();
     o.rgba8(&to_rgba8(t), path)?;
     o.commit()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dxr_abi::ElemType;
+
+    /// The table gives the reference's code on a sweep of every 251st float in [0, 1], on
+    /// both sides of every step, and on values outside [0, 1].
+    #[test]
+    fn encoding_by_steps_is_the_reference() {
+        let steps = srgb_steps();
+        let check = |x: f32| assert_eq!(srgb_encode_fast(steps, x), srgb_encode(x), "{x:e}");
+        for bits in (0..=1.0f32.to_bits()).step_by(251) {
+            check(f32::from_bits(bits));
+        }
+        for &s in steps {
+            for bits in s.to_bits() - 2..=s.to_bits() + 2 {
+                check(f32::from_bits(bits));
+            }
+        }
+        for x in [
+            -0.0,
+            -1e-30,
+            -1.0,
+            1.0,
+            1.5,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+        ] {
+            check(x);
+        }
+        assert!(steps.windows(2).all(|w| w[0] < w[1]), "one step per code");
+    }
+
+    /// Every texel form converts as the reference does texel by texel: 1 to 4 float
+    /// components (grey, missing blue, missing alpha), and integer texels.
+    #[test]
+    fn textures_convert_texel_by_texel() {
+        let mut state = 7u32;
+        let mut word = |scalar: ElemScalar| {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            match scalar {
+                // Values around [0, 1], NaNs and infinities among them.
+                ElemScalar::Float => match state % 16 {
+                    0 => f32::NAN.to_bits(),
+                    1 => f32::INFINITY.to_bits(),
+                    _ => ((state >> 8) as f32 / (1 << 23) as f32 - 0.25).to_bits(),
+                },
+                _ => state % 3,
+            }
+        };
+        for scalar in [ElemScalar::Float, ElemScalar::Int, ElemScalar::Uint] {
+            for components in 1..=4u8 {
+                let mut t = Texture::new(37, 5, ElemType { scalar, components });
+                for w in &mut t.data {
+                    *w = word(scalar);
+                }
+                let img = to_rgba8(&t);
+                for (x, y, px) in img.enumerate_pixels() {
+                    let c = t.texel_f32(x, y);
+                    let get = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
+                    let (r, g, b) = if c.len() == 1 {
+                        (c[0], c[0], c[0])
+                    } else {
+                        (get(0, 0.0), get(1, 0.0), get(2, 0.0))
+                    };
+                    let a = (get(3, 1.0).clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+                    let want = [srgb_encode(r), srgb_encode(g), srgb_encode(b), a];
+                    assert_eq!(px.0, want, "{scalar:?}×{components} at ({x}, {y})");
+                }
+            }
+        }
+    }
 }
