@@ -43,8 +43,7 @@ pub fn load_full(path: &Path) -> Result<(TriangleMesh, MeshAttributes), String> 
 
 /// `[+-]digits[.digits][(e|E)[+-]digits]`, a `.` with digits on both sides: ply-rs's number
 /// grammar.
-fn decimal(w: &str) -> bool {
-    let b = w.as_bytes();
+fn decimal(b: &[u8]) -> bool {
     let mut i = usize::from(matches!(b.first(), Some(b'-' | b'+')));
     let digits = |i: &mut usize| {
         let s = *i;
@@ -208,32 +207,73 @@ fn ply_mesh(mut r: impl Read) -> Result<TriangleMesh, String> {
 /// as its declared type. `None` for anything else.
 fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
     use ply::{PropertyType, ScalarType as S};
-    let mut lines = body.split('\n');
+    let mut lines = body.as_bytes().split(|&b| b == b'\n');
     let mut mesh = TriangleMesh::default();
+    // A decimal integer token as `str::parse` reads it for a type of `bits` bits (`signed` or
+    // not); longer tokens go to the standard parser.
+    fn int(t: &[u8], signed: bool, bits: u32) -> Option<i64> {
+        let (neg, d) = match t.split_first() {
+            Some((b'-', d)) => (true, d),
+            Some((b'+', d)) => (false, d),
+            _ => (false, t),
+        };
+        if d.is_empty() || d.len() > 12 || (neg && !signed) {
+            let t = std::str::from_utf8(t).ok()?;
+            return match (signed, bits) {
+                (true, 8) => t.parse::<i8>().ok().map(i64::from),
+                (true, 16) => t.parse::<i16>().ok().map(i64::from),
+                (true, _) => t.parse::<i32>().ok().map(i64::from),
+                (false, 8) => t.parse::<u8>().ok().map(i64::from),
+                (false, 16) => t.parse::<u16>().ok().map(i64::from),
+                (false, _) => t.parse::<u32>().ok().map(i64::from),
+            };
+        }
+        let mut x = 0i64;
+        for &b in d {
+            if !b.is_ascii_digit() {
+                return None;
+            }
+            x = x * 10 + (b - b'0') as i64;
+        }
+        let x = if neg { -x } else { x };
+        let (lo, hi) = if signed {
+            (-(1i64 << (bits - 1)), (1i64 << (bits - 1)) - 1)
+        } else {
+            (0, (1i64 << bits) - 1)
+        };
+        (lo..=hi).contains(&x).then_some(x)
+    }
     // A token's value as ply-rs and our property readers make it: a vertex value through f64,
     // a face index as `u32` bits (`None` for a float list, which our face reader drops).
-    fn scalar(t: &str, s: &S) -> Option<f64> {
+    fn scalar(t: &[u8], s: &S) -> Option<f64> {
         Some(match s {
-            S::Char => t.parse::<i8>().ok()? as f64,
-            S::UChar => t.parse::<u8>().ok()? as f64,
-            S::Short => t.parse::<i16>().ok()? as f64,
-            S::UShort => t.parse::<u16>().ok()? as f64,
-            S::Int => t.parse::<i32>().ok()? as f64,
-            S::UInt => t.parse::<u32>().ok()? as f64,
-            S::Float => t.parse::<f32>().ok()? as f64,
-            S::Double => t.parse::<f64>().ok()?,
+            S::Char => int(t, true, 8)? as f64,
+            S::UChar => int(t, false, 8)? as f64,
+            S::Short => int(t, true, 16)? as f64,
+            S::UShort => int(t, false, 16)? as f64,
+            S::Int => int(t, true, 32)? as f64,
+            S::UInt => int(t, false, 32)? as f64,
+            S::Float => crate::obj::float(t)? as f64,
+            S::Double => std::str::from_utf8(t).ok()?.parse::<f64>().ok()?,
         })
     }
-    fn index(t: &str, s: &S) -> Option<u32> {
+    fn index(t: &[u8], s: &S) -> Option<u32> {
         Some(match s {
-            S::Char => t.parse::<i8>().ok()? as u32,
-            S::UChar => t.parse::<u8>().ok()? as u32,
-            S::Short => t.parse::<i16>().ok()? as u32,
-            S::UShort => t.parse::<u16>().ok()? as u32,
-            S::Int => t.parse::<i32>().ok()? as u32,
-            S::UInt => t.parse::<u32>().ok()?,
+            S::Char => int(t, true, 8)? as i32 as u32,
+            S::UChar => int(t, false, 8)? as u32,
+            S::Short => int(t, true, 16)? as i32 as u32,
+            S::UShort => int(t, false, 16)? as u32,
+            S::Int => int(t, true, 32)? as i32 as u32,
+            S::UInt => int(t, false, 32)? as u32,
             S::Float | S::Double => return None,
         })
+    }
+    /// What a property's tokens become.
+    enum Op<'a> {
+        /// A vertex scalar: coordinate `Some(axis)`, or read and dropped.
+        Value(&'a S, Option<usize>),
+        /// A list: its count, then its items (kept as the face's indices, or dropped).
+        List(&'a S, bool),
     }
     let mut face = Vec::new();
     for (_, element) in &header.elements {
@@ -242,41 +282,67 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
             "face" => false,
             _ => return None,
         };
+        let ops: Vec<Op> = element
+            .properties
+            .iter()
+            .map(|(name, p)| match (&p.data_type, is_vertex) {
+                (PropertyType::Scalar(s), true) => {
+                    Some(Op::Value(s, ["x", "y", "z"].iter().position(|a| a == name)))
+                }
+                (PropertyType::Scalar(s), false) => Some(Op::Value(s, None)),
+                (PropertyType::List(_, s), false) => Some(Op::List(
+                    s,
+                    name == "vertex_indices" || name == "vertex_index",
+                )),
+                _ => None,
+            })
+            .collect::<Option<_>>()?;
         for _ in 0..element.count {
             let line = lines.next()?;
-            let line = line.strip_suffix('\r').unwrap_or(line);
-            let mut tokens = line.split([' ', '\t']).filter(|t| !t.is_empty());
-            let mut next = || tokens.next().filter(|t| decimal(t));
+            let line = line.strip_suffix(b"\r").unwrap_or(line);
+            // Tokens separated by spaces and tabs (a number token is checked by its parser:
+            // `decimal` for floats, `int` takes only `[+-]digits`, which `decimal` accepts).
+            let mut at = 0;
+            let mut next = || {
+                while at < line.len() && matches!(line[at], b' ' | b'\t') {
+                    at += 1;
+                }
+                let start = at;
+                while at < line.len() && !matches!(line[at], b' ' | b'\t') {
+                    at += 1;
+                }
+                (at > start).then(|| &line[start..at])
+            };
             let mut v = [0.0f32; 3];
             face.clear();
-            for (name, p) in &element.properties {
-                match (&p.data_type, is_vertex) {
-                    (PropertyType::Scalar(s), true) => {
-                        let x = scalar(next()?, s)?;
-                        match name.as_str() {
-                            "x" => v[0] = x as f32,
-                            "y" => v[1] = x as f32,
-                            "z" => v[2] = x as f32,
-                            _ => {}
+            for op in &ops {
+                match *op {
+                    Op::Value(s, axis) => {
+                        let t = next()?;
+                        if matches!(s, S::Float | S::Double) && !decimal(t) {
+                            return None;
+                        }
+                        let x = scalar(t, s)?;
+                        if let Some(a) = axis {
+                            v[a] = x as f32;
                         }
                     }
-                    (PropertyType::Scalar(s), false) => {
-                        scalar(next()?, s)?;
-                    }
-                    (PropertyType::List(_, s), false) => {
-                        let n: usize = next()?.parse().ok()?;
-                        let keep = name == "vertex_indices" || name == "vertex_index";
+                    Op::List(s, keep) => {
+                        let n = int(next()?, false, 32)? as usize;
                         if keep {
                             face.clear();
                         }
                         for _ in 0..n {
-                            let i = index(next()?, s)?;
+                            let t = next()?;
+                            if matches!(s, S::Float | S::Double) && !decimal(t) {
+                                return None;
+                            }
+                            let i = index(t, s)?;
                             if keep {
                                 face.push(i);
                             }
                         }
                     }
-                    _ => return None,
                 }
             }
             if is_vertex {

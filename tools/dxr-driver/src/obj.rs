@@ -248,7 +248,7 @@ fn numbers<'a, const N: usize>(mut words: impl Iterator<Item = &'a [u8]>) -> Opt
 /// significant digits and a small exponent (nearly all of them) take Clinger's fast path: the
 /// digits and the power of ten are exact in f32, so one correctly rounded multiplication or
 /// division gives the correctly rounded value. Everything else goes to the standard parser.
-fn float(w: &[u8]) -> Option<f32> {
+pub(crate) fn float(w: &[u8]) -> Option<f32> {
     const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
     let (neg, digits) = match w.split_first() {
         Some((b'-', d)) => (true, d),
