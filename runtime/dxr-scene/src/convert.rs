@@ -379,26 +379,43 @@ impl Converter<'_> {
                 *c = d.dot(v);
             }
         }
-        let mut assignment = [usize::MAX; 8];
+        // Each round places the first (child, slot) pair in row order with the least cost, as
+        // obvhs's scan of every pair does; here each unplaced child keeps the least cost over
+        // the free slots and its first slot, and only the children whose slot was just taken
+        // look again (about a third of the comparisons, and fewer mispredicted branches).
         let mut filled = [false; 8];
-        loop {
-            let (mut min_cost, mut min_slot, mut min_index) = (f32::MAX, usize::MAX, usize::MAX);
-            for c in 0..count {
-                if assignment[c] == usize::MAX {
-                    for (s, &f) in filled.iter().enumerate() {
-                        if !f && cost[c][s] < min_cost {
-                            min_cost = cost[c][s];
-                            min_slot = s;
-                            min_index = c;
-                        }
-                    }
-                }
+        let best = |row: &[f32; 8], filled: &[bool; 8]| {
+            let (mut m, mut a) = (f32::MAX, usize::MAX);
+            for (s, (&x, &f)) in row.iter().zip(filled).enumerate() {
+                let take = !f & (x < m);
+                m = if take { x } else { m };
+                a = if take { s } else { a };
             }
-            if min_slot == usize::MAX {
+            (m, a)
+        };
+        let mut least = [(f32::MAX, usize::MAX); 8];
+        for c in 0..count {
+            least[c] = best(&cost[c], &filled);
+        }
+        let mut assignment = [usize::MAX; 8];
+        for _ in 0..count {
+            let (mut m, mut child) = (f32::MAX, usize::MAX);
+            for c in 0..count {
+                let take = (assignment[c] == usize::MAX) & (least[c].0 < m);
+                m = if take { least[c].0 } else { m };
+                child = if take { c } else { child };
+            }
+            if child == usize::MAX {
                 break;
             }
-            filled[min_slot] = true;
-            assignment[min_index] = min_slot;
+            let slot = least[child].1;
+            filled[slot] = true;
+            assignment[child] = slot;
+            for c in 0..count {
+                if assignment[c] == usize::MAX && least[c].1 == slot {
+                    least[c] = best(&cost[c], &filled);
+                }
+            }
         }
         let original = std::mem::replace(children, [INVALID32; 8]);
         for c in 0..count {
