@@ -210,32 +210,12 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
     let mut lines = body.as_bytes().split(|&b| b == b'\n');
     let mut mesh = TriangleMesh::default();
     // A decimal integer token as `str::parse` reads it for a type of `bits` bits (`signed` or
-    // not); longer tokens go to the standard parser.
+    // not: an unsigned type takes no `-`, not even on 0).
     fn int(t: &[u8], signed: bool, bits: u32) -> Option<i64> {
-        let (neg, d) = match t.split_first() {
-            Some((b'-', d)) => (true, d),
-            Some((b'+', d)) => (false, d),
-            _ => (false, t),
-        };
-        if d.is_empty() || d.len() > 12 || (neg && !signed) {
-            let t = std::str::from_utf8(t).ok()?;
-            return match (signed, bits) {
-                (true, 8) => t.parse::<i8>().ok().map(i64::from),
-                (true, 16) => t.parse::<i16>().ok().map(i64::from),
-                (true, _) => t.parse::<i32>().ok().map(i64::from),
-                (false, 8) => t.parse::<u8>().ok().map(i64::from),
-                (false, 16) => t.parse::<u16>().ok().map(i64::from),
-                (false, _) => t.parse::<u32>().ok().map(i64::from),
-            };
+        if !signed && t.first() == Some(&b'-') {
+            return None;
         }
-        let mut x = 0i64;
-        for &b in d {
-            if !b.is_ascii_digit() {
-                return None;
-            }
-            x = x * 10 + (b - b'0') as i64;
-        }
-        let x = if neg { -x } else { x };
+        let x = crate::obj::integer(t)?;
         let (lo, hi) = if signed {
             (-(1i64 << (bits - 1)), (1i64 << (bits - 1)) - 1)
         } else {

@@ -250,11 +250,7 @@ fn numbers<'a, const N: usize>(mut words: impl Iterator<Item = &'a [u8]>) -> Opt
 /// division gives the correctly rounded value. Everything else goes to the standard parser.
 pub(crate) fn float(w: &[u8]) -> Option<f32> {
     const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
-    let (neg, digits) = match w.split_first() {
-        Some((b'-', d)) => (true, d),
-        Some((b'+', d)) => (false, d),
-        _ => (false, w),
-    };
+    let (neg, digits) = split_sign(w);
     let (mut m, mut scale, mut n, mut dot) = (0u32, 0i32, 0usize, false);
     let mut plain = !digits.is_empty() && digits.len() <= 9;
     for &b in digits.iter().take(9) {
@@ -275,14 +271,19 @@ pub(crate) fn float(w: &[u8]) -> Option<f32> {
     std::str::from_utf8(w).ok()?.parse().ok()
 }
 
-/// A vertex reference's number as `i64::from_str` reads it (by hand up to 18 digits, which
-/// cannot overflow).
-fn integer(w: &[u8]) -> Option<i64> {
-    let (neg, digits) = match w.split_first() {
+/// A number's sign (`-` or `+`, which the standard parsers accept) and the rest.
+fn split_sign(w: &[u8]) -> (bool, &[u8]) {
+    match w.split_first() {
         Some((b'-', d)) => (true, d),
         Some((b'+', d)) => (false, d),
         _ => (false, w),
-    };
+    }
+}
+
+/// A vertex reference's number as `i64::from_str` reads it (by hand up to 18 digits, which
+/// cannot overflow).
+pub(crate) fn integer(w: &[u8]) -> Option<i64> {
+    let (neg, digits) = split_sign(w);
     if digits.is_empty() || digits.len() > 18 {
         return std::str::from_utf8(w).ok()?.parse().ok();
     }
