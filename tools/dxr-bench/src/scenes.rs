@@ -297,7 +297,19 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
         let rel = format!("../../../shared/data/meshes/{file}");
         run.apply_sets(&[format!("scene.file=\"{rel}\"")])
             .expect("the mesh path");
-        let mesh = dxr_driver::scene_mesh(&run).expect("the mesh loads");
+        // The load the CLI's "mesh load" phase does (the first of a process is slower: its
+        // memory is fresh), fastest of a few.
+        let loads: Vec<(Duration, TriangleMesh)> = (0..3)
+            .map(|_| {
+                let start = Instant::now();
+                let m = dxr_driver::scene_mesh(&run).expect("the mesh loads");
+                (start.elapsed(), m)
+            })
+            .collect();
+        let first_load = loads[0].0;
+        let load_time = fastest(loads.iter().map(|l| l.0).collect());
+        let mesh = loads.into_iter().next().expect("loaded").1;
+        let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
         let accel = AccelerationStructure::from_mesh(&mesh).expect("the BVH builds");
         let mut cam = run
             .spec
@@ -339,6 +351,38 @@ pub fn run(thread_counts: &[usize], only: &[String]) {
             accel,
         };
         println!("{name}: {} triangles", scene.mesh.indices.len());
+        // The baseline for OBJ files: tobj, which read them before (same options).
+        let tobj_time = file.ends_with(".obj").then(|| {
+            let opts = tobj::LoadOptions {
+                triangulate: true,
+                single_index: true,
+                ..Default::default()
+            };
+            fastest(
+                (0..3)
+                    .map(|_| {
+                        let start = Instant::now();
+                        let (models, _) = tobj::load_obj(&path, &opts).expect("tobj reads it");
+                        std::hint::black_box(models);
+                        start.elapsed()
+                    })
+                    .collect(),
+            )
+        });
+        println!(
+            "  {:<16} {:7.1} ms fastest of 3 ({:.0} MB/s of the {:.1} MB file, {:.1} M triangles/s; the first {:.1} ms){}",
+            "mesh load",
+            load_time.as_secs_f64() * 1e3,
+            bytes as f64 / 1e6 / load_time.as_secs_f64(),
+            bytes as f64 / 1e6,
+            scene.mesh.indices.len() as f64 / 1e6 / load_time.as_secs_f64(),
+            first_load.as_secs_f64() * 1e3,
+            tobj_time.map_or(String::new(), |t| format!(
+                " | tobj {:7.1} ms, ratio {:.2}",
+                t.as_secs_f64() * 1e3,
+                t.as_secs_f64() / load_time.as_secs_f64()
+            )),
+        );
         for shadow in [false, true] {
             let mut r = run.clone();
             if shadow {
