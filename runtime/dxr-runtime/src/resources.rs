@@ -49,13 +49,19 @@ impl Texture {
         let i = (y as usize * self.width as usize + x as usize) * n;
         self.data[i..i + n]
             .iter()
-            .map(|w| match self.texel.scalar {
-                ElemScalar::Float => f32::from_bits(*w),
-                ElemScalar::Int => *w as i32 as f32,
-                // Textures hold 32-bit texels only (sema rejects 64-bit texel types).
-                _ => *w as f32,
-            })
+            .map(|&w| self.word_f32(w))
             .collect()
+    }
+
+    /// One component word of this texture's texel type as a float, as [`Texture::texel_f32`]
+    /// converts it (for readers that walk `data` themselves).
+    pub fn word_f32(&self, w: u32) -> f32 {
+        match self.texel.scalar {
+            ElemScalar::Float => f32::from_bits(w),
+            ElemScalar::Int => w as i32 as f32,
+            // Textures hold 32-bit texels only (sema rejects 64-bit texel types).
+            _ => w as f32,
+        }
     }
 }
 

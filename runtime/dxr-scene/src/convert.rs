@@ -104,8 +104,7 @@ pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
 }
 
 /// Fills the choices of `node`'s subtree; returns its costs and primitive count (obvhs's
-/// `calculate_cost_impl`, the same sums and comparisons; the minima are picked without
-/// branches, which mispredicted on most nodes).
+/// `calculate_cost_impl`, the same sums and comparisons).
 fn cost(
     bvh2: &Bvh2,
     table: Table,
@@ -146,15 +145,12 @@ fn cost(
         } else {
             f32::INFINITY
         };
-        // The first strict minimum of the sums, as obvhs's loop finds it.
-        let (mut cost_distribute, mut left) = (f32::INFINITY, INVALID);
-        for k in 0..7 {
-            let x = l[k] + r[6 - k];
-            let less = x < cost_distribute;
-            cost_distribute = if less { x } else { cost_distribute };
-            left = if less { k as u8 } else { left };
-        }
-        let right = if left == INVALID { INVALID } else { 6 - left };
+        let (cost_distribute, k) =
+            first_min(f32::INFINITY, (0..7).map(|k| (l[k] + r[6 - k], true)));
+        let (left, right) = match k {
+            usize::MAX => (INVALID, INVALID),
+            k => (k as u8, 6 - k as u8),
+        };
         let cost_internal = cost_distribute + half_area;
         let leaf = cost_leaf < cost_internal;
         c[0] = if leaf { cost_leaf } else { cost_internal };
@@ -165,26 +161,33 @@ fn cost(
         };
     }
     for i in 1..7 {
-        let (mut cost_distribute, mut left) = (c[i - 1], INVALID);
-        for k in 0..i {
-            let x = l[k] + r[i - k - 1];
-            let less = x < cost_distribute;
-            cost_distribute = if less { x } else { cost_distribute };
-            left = if less { k as u8 } else { left };
-        }
+        let (cost_distribute, k) = first_min(c[i - 1], (0..i).map(|k| (l[k] + r[i - k - 1], true)));
         c[i] = cost_distribute;
-        d[i] = if left != INVALID {
-            Choice {
+        d[i] = match k {
+            usize::MAX => d[i - 1],
+            k => Choice {
                 kind: Kind::Distribute,
-                left,
-                right: (i - 1) as u8 - left,
-            }
-        } else {
-            d[i - 1]
+                left: k as u8,
+                right: (i - k - 1) as u8,
+            },
         };
     }
     set(d);
     (c, num_primitives)
+}
+
+/// The value and index of the first eligible value below `start` and below every eligible
+/// value before it (obvhs's `if ok && x < best { best = x }` scans), picked without branches,
+/// which mispredicted on most nodes; the index is `usize::MAX` when none is below `start`.
+#[inline(always)]
+fn first_min(start: f32, values: impl Iterator<Item = (f32, bool)>) -> (f32, usize) {
+    let (mut m, mut at) = (start, usize::MAX);
+    for (i, (x, ok)) in values.enumerate() {
+        let take = ok & (x < m);
+        m = if take { x } else { m };
+        at = if take { i } else { at };
+    }
+    (m, at)
 }
 
 /// Wide nodes and primitive indices of one subtree, its root first; indices local to it.
@@ -385,13 +388,7 @@ impl Converter<'_> {
         // look again (about a third of the comparisons, and fewer mispredicted branches).
         let mut filled = [false; 8];
         let best = |row: &[f32; 8], filled: &[bool; 8]| {
-            let (mut m, mut a) = (f32::MAX, usize::MAX);
-            for (s, (&x, &f)) in row.iter().zip(filled).enumerate() {
-                let take = !f & (x < m);
-                m = if take { x } else { m };
-                a = if take { s } else { a };
-            }
-            (m, a)
+            first_min(f32::MAX, (0..8).map(|s| (row[s], !filled[s])))
         };
         let mut least = [(f32::MAX, usize::MAX); 8];
         for c in 0..count {
@@ -399,12 +396,8 @@ impl Converter<'_> {
         }
         let mut assignment = [usize::MAX; 8];
         for _ in 0..count {
-            let (mut m, mut child) = (f32::MAX, usize::MAX);
-            for c in 0..count {
-                let take = (assignment[c] == usize::MAX) & (least[c].0 < m);
-                m = if take { least[c].0 } else { m };
-                child = if take { c } else { child };
-            }
+            let unplaced = |c: usize| (least[c].0, assignment[c] == usize::MAX);
+            let (_, child) = first_min(f32::MAX, (0..count).map(unplaced));
             if child == usize::MAX {
                 break;
             }

@@ -223,30 +223,35 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
         };
         (lo..=hi).contains(&x).then_some(x)
     }
-    // A token's value as ply-rs and our property readers make it: a vertex value through f64,
-    // a face index as `u32` bits (`None` for a float list, which our face reader drops).
+    // An integer property's value (`None` for a float type).
+    fn integer(t: &[u8], s: &S) -> Option<i64> {
+        match s {
+            S::Char => int(t, true, 8),
+            S::UChar => int(t, false, 8),
+            S::Short => int(t, true, 16),
+            S::UShort => int(t, false, 16),
+            S::Int => int(t, true, 32),
+            S::UInt => int(t, false, 32),
+            S::Float | S::Double => None,
+        }
+    }
+    // A token's value as ply-rs and our property readers make it: a vertex value through f64
+    // (a float in ply-rs's number grammar), a face index as `u32` bits (`None` for a float
+    // list, which our face reader drops).
     fn scalar(t: &[u8], s: &S) -> Option<f64> {
-        Some(match s {
-            S::Char => int(t, true, 8)? as f64,
-            S::UChar => int(t, false, 8)? as f64,
-            S::Short => int(t, true, 16)? as f64,
-            S::UShort => int(t, false, 16)? as f64,
-            S::Int => int(t, true, 32)? as f64,
-            S::UInt => int(t, false, 32)? as f64,
-            S::Float => crate::obj::float(t)? as f64,
-            S::Double => std::str::from_utf8(t).ok()?.parse::<f64>().ok()?,
-        })
+        match s {
+            S::Float => decimal(t)
+                .then(|| crate::obj::float(t))
+                .flatten()
+                .map(f64::from),
+            S::Double => decimal(t)
+                .then(|| std::str::from_utf8(t).ok()?.parse::<f64>().ok())
+                .flatten(),
+            _ => integer(t, s).map(|x| x as f64),
+        }
     }
     fn index(t: &[u8], s: &S) -> Option<u32> {
-        Some(match s {
-            S::Char => int(t, true, 8)? as i32 as u32,
-            S::UChar => int(t, false, 8)? as u32,
-            S::Short => int(t, true, 16)? as i32 as u32,
-            S::UShort => int(t, false, 16)? as u32,
-            S::Int => int(t, true, 32)? as i32 as u32,
-            S::UInt => int(t, false, 32)? as u32,
-            S::Float | S::Double => return None,
-        })
+        integer(t, s).map(|x| x as u32)
     }
     /// What a property's tokens become.
     enum Op<'a> {
@@ -280,8 +285,8 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
         for _ in 0..element.count {
             let line = lines.next()?;
             let line = line.strip_suffix(b"\r").unwrap_or(line);
-            // Tokens separated by spaces and tabs (a number token is checked by its parser:
-            // `decimal` for floats, `int` takes only `[+-]digits`, which `decimal` accepts).
+            // Tokens separated by spaces and tabs, each checked by its reader: `decimal` for
+            // floats, while `int` takes only `[+-]digits`, which `decimal` accepts.
             let mut at = 0;
             let mut next = || {
                 while at < line.len() && matches!(line[at], b' ' | b'\t') {
@@ -298,11 +303,7 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
             for op in &ops {
                 match *op {
                     Op::Value(s, axis) => {
-                        let t = next()?;
-                        if matches!(s, S::Float | S::Double) && !decimal(t) {
-                            return None;
-                        }
-                        let x = scalar(t, s)?;
+                        let x = scalar(next()?, s)?;
                         if let Some(a) = axis {
                             v[a] = x as f32;
                         }
@@ -313,11 +314,7 @@ fn ply_ascii(header: &ply::Header, body: &str) -> Option<TriangleMesh> {
                             face.clear();
                         }
                         for _ in 0..n {
-                            let t = next()?;
-                            if matches!(s, S::Float | S::Double) && !decimal(t) {
-                                return None;
-                            }
-                            let i = index(t, s)?;
+                            let i = index(next()?, s)?;
                             if keep {
                                 face.push(i);
                             }

@@ -1,7 +1,6 @@
 //! Outputs: images (PNG, EXR), buffer dumps (JSON, binary), golden-image comparison.
 
 use super::*;
-use dxr_abi::ElemScalar;
 
 /// A writable buffer's contents after a dispatch.
 #[derive(Clone, Debug)]
@@ -168,39 +167,45 @@ fn srgb_encode_fast(steps: &[f32; 255], x: f32) -> u8 {
     k as u8
 }
 
-/// Converts a float texture (1 to 4 components of linear colour) to 8-bit sRGB RGBA, rows on
-/// the rayon pool.
-pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
+/// A texel's linear RGBA as the image writers read it: one component is grey, missing colour
+/// components are 0, a missing alpha is 1.
+fn linear_rgba(t: &Texture, c: &[u32]) -> [f32; 4] {
+    let get = |i: usize, d: f32| c.get(i).map_or(d, |&w| t.word_f32(w));
+    if c.len() == 1 {
+        let v = get(0, 0.0);
+        [v, v, v, 1.0]
+    } else {
+        [get(0, 0.0), get(1, 0.0), get(2, 0.0), get(3, 1.0)]
+    }
+}
+
+/// Fills an image's samples (4 a texel, in `t`'s row order) with `f` of each texel's
+/// [`linear_rgba`], reading `t`'s words in place, rows on the rayon pool.
+fn fill_rows<T: Copy + Send>(t: &Texture, out: &mut [T], f: impl Fn([f32; 4]) -> [T; 4] + Sync) {
     use rayon::prelude::*;
-    let steps = srgb_steps();
     let (w, n) = (t.width as usize, t.texel.components as usize);
-    let value = |word: u32| match t.texel.scalar {
-        ElemScalar::Float => f32::from_bits(word),
-        ElemScalar::Int => word as i32 as f32,
-        _ => word as f32,
-    };
-    let mut img = image::RgbaImage::new(t.width, t.height);
     if w == 0 || n == 0 {
-        return img;
+        return;
     }
     let rows = t.data[..w * n * t.height as usize].par_chunks(w * n);
-    img.par_chunks_mut(w * 4).zip(rows).for_each(|(out, row)| {
+    out.par_chunks_mut(w * 4).zip(rows).for_each(|(out, row)| {
         for (px, c) in out.chunks_exact_mut(4).zip(row.chunks_exact(n)) {
-            let get = |i: usize, d: f32| c.get(i).map_or(d, |&w| value(w));
-            let (r, g, b) = if n == 1 {
-                let v = value(c[0]);
-                (v, v, v)
-            } else {
-                (get(0, 0.0), get(1, 0.0), get(2, 0.0))
-            };
-            let a = get(3, 1.0);
-            px.copy_from_slice(&[
-                srgb_encode_fast(steps, r),
-                srgb_encode_fast(steps, g),
-                srgb_encode_fast(steps, b),
-                (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
-            ]);
+            px.copy_from_slice(&f(linear_rgba(t, c)));
         }
+    });
+}
+
+/// Converts a float texture (1 to 4 components of linear colour) to 8-bit sRGB RGBA.
+pub fn to_rgba8(t: &Texture) -> image::RgbaImage {
+    let steps = srgb_steps();
+    let mut img = image::RgbaImage::new(t.width, t.height);
+    fill_rows(t, &mut img, |[r, g, b, a]| {
+        [
+            srgb_encode_fast(steps, r),
+            srgb_encode_fast(steps, g),
+            srgb_encode_fast(steps, b),
+            (a.clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+        ]
     });
     img
 }
@@ -230,18 +235,7 @@ where
 
 fn exr_image(t: &Texture) -> image::Rgba32FImage {
     let mut img = image::Rgba32FImage::new(t.width, t.height);
-    for y in 0..t.height {
-        for x in 0..t.width {
-            let c = t.texel_f32(x, y);
-            let g = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
-            let px = if c.len() == 1 {
-                [c[0], c[0], c[0], 1.0]
-            } else {
-                [g(0, 0.0), g(1, 0.0), g(2, 0.0), g(3, 1.0)]
-            };
-            img.put_pixel(x, y, image::Rgba(px));
-        }
-    }
+    fill_rows(t, &mut img, |px| px);
     img
 }
 
@@ -463,7 +457,7 @@ pub fn write_png(t: &Texture, path: &Path) -> Result<(), RunError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use dxr_abi::ElemType;
+    use dxr_abi::{ElemScalar, ElemType};
 
     /// The table gives the reference's code on a sweep of every 251st float in [0, 1], on
     /// both sides of every step, and on values outside [0, 1].
@@ -494,8 +488,8 @@ mod tests {
         assert!(steps.windows(2).all(|w| w[0] < w[1]), "one step per code");
     }
 
-    /// Every texel form converts as the reference does texel by texel: 1 to 4 float
-    /// components (grey, missing blue, missing alpha), and integer texels.
+    /// Every texel form converts as the reference does texel by texel, to PNG and to EXR: 1 to 4
+    /// float components (grey, missing blue, missing alpha), and integer texels.
     #[test]
     fn textures_convert_texel_by_texel() {
         let mut state = 7u32;
@@ -518,6 +512,7 @@ mod tests {
                     *w = word(scalar);
                 }
                 let img = to_rgba8(&t);
+                let exr = exr_image(&t);
                 for (x, y, px) in img.enumerate_pixels() {
                     let c = t.texel_f32(x, y);
                     let get = |i: usize, d: f32| c.get(i).copied().unwrap_or(d);
@@ -526,6 +521,12 @@ mod tests {
                     } else {
                         (get(0, 0.0), get(1, 0.0), get(2, 0.0))
                     };
+                    let linear = [r, g, b, get(3, 1.0)].map(f32::to_bits);
+                    assert_eq!(
+                        exr.get_pixel(x, y).0.map(f32::to_bits),
+                        linear,
+                        "EXR at ({x}, {y})"
+                    );
                     let a = (get(3, 1.0).clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
                     let want = [srgb_encode(r), srgb_encode(g), srgb_encode(b), a];
                     assert_eq!(px.0, want, "{scalar:?}×{components} at ({x}, {y})");
