@@ -120,7 +120,9 @@ pub(crate) use host_fns;
 
 /// The frame of every host function: the running invocation from `ctx`, and a panic turned
 /// into a [`RuntimeError`](crate::RuntimeError) of the thread instead of unwinding into JIT
-/// code (which would abort the process).
+/// code (which would abort the process). Inlined into each host function: one frame fewer
+/// between the shader and the body (see `trace::trace_ray`).
+#[inline(always)]
 pub(crate) fn guard(
     ctx: *mut InvocationCtx,
     f: HostFn,

@@ -446,6 +446,15 @@ fn opaque_triangles_only(
     opaque && (summary.max_geometries == 0 || reach < pipeline.hit_groups.len() as u64)
 }
 
+/// TraceRay: the traversal, then the closest-hit or miss shader.
+///
+/// Inlined, with the plain instance, into `host_trace_ray` (and [`guard`] with it): a packet
+/// lane resumes inside it, and every frame between it and the shader returns through a
+/// return address the coroutine switch has taken out of the processor's return predictor,
+/// each a mispredicted branch.
+///
+/// [`guard`]: crate::host::guard
+#[inline(always)]
 pub(crate) fn trace_ray(
     ctx: &InvocationCtx,
     inv: &Inv,
@@ -455,16 +464,28 @@ pub(crate) fn trace_ray(
     // Separate instances, so that the untraced one (every thread but one) carries no trace
     // code, and a dispatch without heatmaps no counting.
     if inv.traced() {
-        trace_ray_as::<true, true>(ctx, inv, args, payload)
+        trace_ray_apart::<true, true>(ctx, inv, args, payload)
     } else if inv.shared.heatmap {
-        trace_ray_as::<false, true>(ctx, inv, args, payload)
+        trace_ray_apart::<false, true>(ctx, inv, args, payload)
     } else {
         trace_ray_as::<false, false>(ctx, inv, args, payload)
     }
 }
 
+/// The traced and the counted instances, called: only their threads pay for the frame.
+#[inline(never)]
+fn trace_ray_apart<const TRACED: bool, const COUNTED: bool>(
+    ctx: &InvocationCtx,
+    inv: &Inv,
+    args: &TraceRayArgs,
+    payload: *mut u8,
+) -> u32 {
+    trace_ray_as::<TRACED, COUNTED>(ctx, inv, args, payload)
+}
+
 /// `COUNTED`: the walk's work and the depth go to the thread's heat when the dispatch counts
 /// it (a second compiled walk); without, nothing is counted.
+#[inline(always)]
 pub(crate) fn trace_ray_as<const TRACED: bool, const COUNTED: bool>(
     ctx: &InvocationCtx,
     inv: &Inv,
