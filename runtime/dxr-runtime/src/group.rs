@@ -393,30 +393,40 @@ pub(crate) fn wait_at_wave(link: &GroupLink, ex: &WaveExchange, lane: u32, req: 
 /// Most threads of a packet block: 4 × 2 pixels, the packet walk's 8 lanes.
 pub(crate) const PACKET: usize = 8;
 
+/// A packet lane: a coroutine that runs ray-generation threads one after another.
+type Lane = Coroutine<(), Wait, (), DefaultStack>;
+
 /// Runs the ray-generation threads of `blocks` (each at most [`PACKET`] neighbouring pixels)
-/// on this worker, block after block, as [`PACKET`] coroutine lanes: lane k runs the k-th
-/// thread of each block. A thread runs until it returns or reaches a TraceRay that
-/// [`trace_in_packet`] takes; once every thread of the block has returned or waits there, the
-/// waiting rays are walked together, by structure and mask ([`Tlas::nearest_triangles_packet`]:
-/// the hits each ray's own walk finds), and those threads go on, each into its closest-hit or
-/// miss shader. A thread that faults stops alone, as it would one after another. The lanes
-/// live for the whole tile, so a thread costs two coroutine switches per TraceRay and one at
-/// its end.
+/// on this worker as [`PACKET`] coroutine lanes: lane k runs the k-th thread of each block,
+/// block after block. A thread runs until it returns or reaches a TraceRay that
+/// [`trace_in_packet`] takes; once every thread of a block has returned or waits there, the
+/// block's waiting rays are walked together, by structure and mask
+/// ([`Tlas::nearest_triangles_packet`]: the hits each ray's own walk finds), and those threads
+/// go on, each into its closest-hit or miss shader. A thread that faults stops alone, as it
+/// would one after another.
+///
+/// A lane whose thread returns goes straight on into its thread of the next block, up to that
+/// thread's first packet TraceRay, where it waits until the block before is done: the packets
+/// are those of running the blocks one after another, and a thread costs two coroutine
+/// switches per TraceRay and none at its end. Switches cost more than their instructions: the
+/// frames a resumed lane returns through are not in the processor's return predictor, so
+/// each return is a mispredicted branch.
 pub(crate) fn run_packets(
     shared: &Shared,
     blocks: &[([[u32; 3]; PACKET], usize)],
     r: &mut TileResult,
     linear: impl Fn([u32; 3]) -> u64,
 ) {
-    type Lane = Coroutine<(), Wait, (), DefaultStack>;
     let slots: [PacketSlot; PACKET] = Default::default();
     let policy = PacketPolicy::default();
-    // The thread each lane runs next (`None`: the lane returns), its status when it is done.
+    // The thread each lane runs next (`None`: the lane returns once its thread has).
     let jobs: [Cell<Option<[u32; 3]>>; PACKET] = Default::default();
-    let status: [Cell<u32>; PACKET] = Default::default();
     let states: [RefCell<ThreadState>; PACKET] =
         std::array::from_fn(|_| RefCell::new(ThreadState::new(shared)));
     let aborted = Cell::new(false);
+    // Lanes hand in their threads' results themselves, between two threads.
+    let result = RefCell::new(r);
+    let linear = &linear;
     let mut lanes: Vec<Lane> = Vec::with_capacity(PACKET);
     for n in 0..PACKET {
         let stack = match BIG_STACKS.with(|s| s.borrow_mut().pop()) {
@@ -425,6 +435,7 @@ pub(crate) fn run_packets(
                 Ok(s) => s,
                 Err(e) => {
                     // Without its lanes the tile's threads cannot run: each reports why.
+                    let mut r = result.borrow_mut();
                     for (block, len) in blocks {
                         for &index in &block[..*len] {
                             let st = ThreadState {
@@ -438,8 +449,8 @@ pub(crate) fn run_packets(
                 }
             },
         };
-        let (slot, job, state, st, aborted) =
-            (&slots[n], &jobs[n], &states[n], &status[n], &aborted);
+        let (slot, job, state, aborted, result) =
+            (&slots[n], &jobs[n], &states[n], &aborted, &result);
         let lane = PacketLane {
             slot,
             policy: &policy,
@@ -454,49 +465,47 @@ pub(crate) fn run_packets(
             };
             while let Some(index) = job.take() {
                 slot.round.set(0);
-                st.set(run_thread_in(
+                let status = run_thread_in(
                     shared,
                     index,
                     None,
                     std::ptr::null_mut(),
                     Some(&link),
                     state,
-                ));
-                y.suspend(Wait::Finished);
+                );
+                let mut t = state.borrow_mut();
+                result
+                    .borrow_mut()
+                    .thread_keeping_counts(linear(index), index, status, &mut t);
+                t.reset(shared);
+                drop(t);
+                // With its next thread given, the lane goes on without a switch.
+                if job.get().is_none() {
+                    y.suspend(Wait::Finished);
+                }
             }
         };
-        // SAFETY: the body borrows `shared`, `slots`, `policy`, `jobs`, `status`, `states` and
-        // `aborted`, which outlive every lane: each is run to its end below and dropped
-        // before this function returns.
+        // SAFETY: the body borrows `shared`, `slots`, `policy`, `jobs`, `states`, `aborted`,
+        // `result` and `linear`, which outlive every lane: each is run to its end below and
+        // dropped before this function returns.
         lanes.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
     }
     if lanes.len() == PACKET {
-        for (block, len) in blocks {
+        let through = run_blocks(shared, blocks, &mut lanes, &slots, &jobs, &policy, &result);
+        // The rest of the tile one thread after another, on this worker's stack.
+        for (block, len) in &blocks[through..] {
             if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
                 break;
             }
-            if policy.lanes_pay() {
-                run_block(&block[..*len], &mut lanes, &slots, &jobs, &policy, r);
-                for (n, &index) in block[..*len].iter().enumerate() {
-                    let mut t = states[n].borrow_mut();
-                    r.thread_keeping_counts(linear(index), index, status[n].get(), &mut t);
-                    t.reset(shared);
-                }
-            } else {
-                // The rest of the tile one thread after another, on this worker's stack.
-                for &index in &block[..*len] {
-                    let s =
-                        run_thread_in(shared, index, None, std::ptr::null_mut(), None, &states[0]);
-                    let mut t = states[0].borrow_mut();
-                    r.thread_keeping_counts(linear(index), index, s, &mut t);
-                    t.reset(shared);
-                }
+            for &index in &block[..*len] {
+                let s = run_thread_in(shared, index, None, std::ptr::null_mut(), None, &states[0]);
+                let mut t = states[0].borrow_mut();
+                result
+                    .borrow_mut()
+                    .thread_keeping_counts(linear(index), index, s, &mut t);
+                t.reset(shared);
             }
         }
-    }
-    // The lanes' counts, summed over the threads each ran.
-    for t in &states {
-        r.counts.add(&t.borrow().counts);
     }
     // Every lane returns (its job is `None`) and gives its stack back.
     for mut lane in lanes {
@@ -506,54 +515,87 @@ pub(crate) fn run_packets(
         let stack = lane.into_stack();
         BIG_STACKS.with(|s| s.borrow_mut().push(stack));
     }
+    // The lanes' counts, summed over the threads each ran.
+    let r = result.into_inner();
+    for t in &states {
+        r.counts.add(&t.borrow().counts);
+    }
 }
 
-/// Runs one block's threads on the lanes until each has returned, walking their waiting rays
-/// in packets.
-fn run_block(
-    block: &[[u32; 3]],
-    lanes: &mut [Coroutine<(), Wait, (), DefaultStack>],
+/// Runs `blocks` on the lanes, walking each block's waiting rays in packets, until the lanes
+/// stop paying for themselves ([`PacketPolicy::lanes_pay`]) or the dispatch stops; returns
+/// how many blocks they ran. Each lane is given its thread of the block after the oldest
+/// unfinished one while it runs its thread of that one, so that it starts it without
+/// switching; rays wait until their block is the oldest.
+fn run_blocks(
+    shared: &Shared,
+    blocks: &[([[u32; 3]; PACKET], usize)],
+    lanes: &mut [Lane],
     slots: &[PacketSlot; PACKET],
     jobs: &[Cell<Option<[u32; 3]>>; PACKET],
     policy: &PacketPolicy,
-    r: &mut TileResult,
-) {
-    let mut waiting = [false; PACKET];
-    for (n, &index) in block.iter().enumerate() {
-        jobs[n].set(Some(index));
-        waiting[n] = true;
-    }
+    r: &RefCell<&mut TileResult>,
+) -> usize {
+    // Per lane: the block of the thread it runs (`None`: it waits for a job), the block of the
+    // job it has been given and not started, the next block to give it a job from, whether
+    // it can go on (a job to start, or its walked ray's hit), and whether it waits at a packet
+    // TraceRay (its ray in its slot).
+    let mut running: [Option<usize>; PACKET] = [None; PACKET];
+    let mut given: [Option<usize>; PACKET] = [None; PACKET];
+    let mut cursor = [0usize; PACKET];
+    let mut ready = [false; PACKET];
+    let mut parked = [false; PACKET];
+    // The oldest block with a thread still to return, and the end of the blocks the lanes run.
+    let mut oldest = 0;
+    let mut end = blocks.len();
     loop {
-        // Resume the threads that can go on; each stops at its end or at a packet TraceRay.
-        let mut traced = [false; PACKET];
-        let mut any = false;
-        for n in 0..block.len() {
-            if waiting[n] {
-                waiting[n] = false;
-                match lanes[n].resume(()) {
-                    CoroutineResult::Yield(Wait::Trace) => {
-                        traced[n] = true;
-                        any = true;
-                    }
-                    // The thread has returned (its lane waits for the next one), or the lane
-                    // ended, which only the job `None` does.
-                    CoroutineResult::Yield(Wait::Finished) | CoroutineResult::Return(()) => {}
-                    // No other wait reaches a packet lane (barriers, waves and reorder points
-                    // have their own schedulers); if one did, the thread simply goes on.
-                    CoroutineResult::Yield(_) => {
-                        waiting[n] = true;
-                        any = true;
-                    }
-                }
+        // Each lane without a job is given its next thread, at most one block past the oldest.
+        let reach = end.min(oldest + 2);
+        for n in 0..PACKET {
+            if given[n].is_some() {
+                continue;
+            }
+            while cursor[n] < reach && blocks[cursor[n]].1 <= n {
+                cursor[n] += 1;
+            }
+            if cursor[n] < reach {
+                jobs[n].set(Some(blocks[cursor[n]].0[n]));
+                given[n] = Some(cursor[n]);
+                cursor[n] += 1;
+                ready[n] |= running[n].is_none();
             }
         }
-        if !any {
-            return;
+        // Resume the lanes that can go on; each stops at a packet TraceRay or, once its thread
+        // has returned and it has no next one, waits for a job.
+        for n in 0..PACKET {
+            if !ready[n] {
+                continue;
+            }
+            ready[n] = false;
+            let res = lanes[n].resume(());
+            if given[n].is_some() && jobs[n].get().is_none() {
+                running[n] = given[n].take();
+            }
+            match res {
+                CoroutineResult::Yield(Wait::Trace) => parked[n] = true,
+                // The thread has returned and the lane waits for a job, or the lane ended,
+                // which only the job `None` does.
+                CoroutineResult::Yield(Wait::Finished) | CoroutineResult::Return(()) => {
+                    running[n] = None
+                }
+                // No other wait reaches a packet lane (barriers, waves and reorder points have
+                // their own schedulers); if one did, the thread simply goes on.
+                CoroutineResult::Yield(_) => ready[n] = true,
+            }
         }
-        // The waiting rays, by structure and mask in lane order (in practice one packet).
-        while let Some(first) = (0..PACKET).find(|&i| traced[i]) {
-            traced[first] = false;
-            waiting[first] = true;
+        // The oldest block's waiting rays, by structure and mask in lane order (in practice
+        // one packet).
+        let mut walked_any = false;
+        let waits = |i: usize, parked: &[bool; PACKET]| parked[i] && running[i] == Some(oldest);
+        while let Some(first) = (0..PACKET).find(|&i| waits(i, &parked)) {
+            walked_any = true;
+            parked[first] = false;
+            ready[first] = true;
             let Some(key) = slots[first].request.take() else {
                 continue;
             };
@@ -564,7 +606,7 @@ fn run_block(
             for i in first + 1..PACKET {
                 match slots[i].request.get() {
                     Some(q)
-                        if traced[i]
+                        if waits(i, &parked)
                             && q.tlas == key.tlas
                             && q.mask == key.mask
                             && q.first == key.first =>
@@ -573,8 +615,8 @@ fn run_block(
                         rays[n] = q.ray;
                         rounds[n] = q.round;
                         n += 1;
-                        traced[i] = false;
-                        waiting[i] = true;
+                        parked[i] = false;
+                        ready[i] = true;
                         slots[i].request.set(None);
                     }
                     _ => {}
@@ -585,7 +627,7 @@ fn run_block(
             // are suspended in their TraceRay.
             let tlas = unsafe { &*key.tlas };
             let walked = tlas.nearest_triangles_packet(&rays[..n], key.mask, key.first, &mut out);
-            r.packet_rays += walked as u64;
+            r.borrow_mut().packet_rays += walked as u64;
             // Rays walked together count their packet's size; the others, themselves. Rays
             // that entered no structure's box cost nothing either way and are not counted.
             let mates = if walked > 1 { walked as u32 } else { 1 };
@@ -595,6 +637,19 @@ fn run_block(
                     policy.count(rounds[j], mates);
                 }
             }
+        }
+        if walked_any || ready.contains(&true) {
+            continue;
+        }
+        // Every thread of the oldest block has returned (the lanes wait at the next block's
+        // rays, or for jobs): the next block is the oldest.
+        oldest += 1;
+        if oldest >= end {
+            return end;
+        }
+        if shared.stop.load(std::sync::atomic::Ordering::Relaxed) || !policy.lanes_pay() {
+            // The blocks given out finish on the lanes; the caller runs the rest.
+            end = end.min(oldest + 1);
         }
     }
 }
