@@ -285,9 +285,33 @@ impl Gen<'_, '_> {
             }
             t => {
                 let size = self.m.size_of(t);
-                self.copy_bytes(dst, doff, src, soff, size);
+                match (t.scalar_kind(), t.components()) {
+                    // 32-bit scalars and vectors in the pieces `store_value` writes them in, so
+                    // that a copy just after the stores reads each piece from one store: a
+                    // load across two stores is not forwarded from the store buffer and waits
+                    // until both have reached the cache.
+                    (Some(_), Some(n)) if size == 4 * n as u32 && n <= 4 => {
+                        let pieces: &[(i32, cranelift_codegen::ir::Type)] = match n {
+                            1 => &[(0, types::I32)],
+                            2 => &[(0, types::I64)],
+                            3 => &[(0, types::I64), (8, types::I32)],
+                            _ => &[(0, types::I64), (8, types::I64)],
+                        };
+                        for &(o, ty) in pieces {
+                            let v = self.b.ins().load(ty, flags(), src, soff + o);
+                            self.b.ins().store(flags(), v, dst, doff + o);
+                        }
+                    }
+                    _ => self.copy_bytes(dst, doff, src, soff, size),
+                }
             }
         }
+    }
+
+    /// Copies a value of type `ty` between two places of private memory, piece by piece as
+    /// [`Self::copy_typed`] does.
+    pub(super) fn copy_value(&mut self, dst: Value, doff: i32, src: Value, soff: i32, ty: &Type) {
+        self.copy_typed(dst, doff, false, src, soff, false, ty, false);
     }
 
     pub(super) fn copy_bytes(&mut self, dst: Value, doff: i32, src: Value, soff: i32, size: u32) {

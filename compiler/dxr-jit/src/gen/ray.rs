@@ -40,8 +40,8 @@ impl Gen<'_, '_> {
         self.b
             .ins()
             .store(flags(), pid, args, offset_of!(A, payload_type) as i32);
-        let (ra, ro, _, _) = self.address(&t.ray)?;
-        self.copy_bytes(args, offset_of!(A, ray) as i32, ra, ro, 32);
+        let (ra, ro, _, rt) = self.address(&t.ray)?;
+        self.copy_value(args, offset_of!(A, ray) as i32, ra, ro, &rt);
         let (pa, po, _, _) = self.address(&t.payload)?;
         let payload = self.b.ins().iadd_imm_s(pa, po as i64);
         self.host_call(HostFn::TraceRay, &[args, payload])
@@ -79,8 +79,8 @@ impl Gen<'_, '_> {
             off += 4;
         }
         if let Some(r) = ray {
-            let (ra, ro, _, _) = self.address(r)?;
-            self.copy_bytes(buf, off, ra, ro, 32);
+            let (ra, ro, _, rt) = self.address(r)?;
+            self.copy_value(buf, off, ra, ro, &rt);
         }
         let os = self.slot(4 * 12);
         let out = self.b.ins().stack_addr(PTR, os, 0);
@@ -115,8 +115,8 @@ impl Gen<'_, '_> {
             off += 4;
         }
         if let Some(r) = &h.ray {
-            let (ra, ro, _, _) = self.address(r)?;
-            self.copy_bytes(buf, off, ra, ro, 32);
+            let (ra, ro, _, rt) = self.address(r)?;
+            self.copy_value(buf, off, ra, ro, &rt);
         }
         let hit = match &h.hit {
             Some(p) => {
