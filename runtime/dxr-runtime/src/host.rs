@@ -18,8 +18,11 @@ pub(crate) struct Inv<'a> {
     pub(crate) shared: &'a Shared<'a>,
     pub(crate) thread: &'a RefCell<ThreadState>,
     pub(crate) index: [u32; 3],
-    pub(crate) ray: Option<RayState>,
-    pub(crate) hit: Option<HitInfo>,
+    /// The ray and the hit the invocation sees (null: none), held by the caller of
+    /// `trace::invoke` for the whole invocation: by pointer, as copying them into every
+    /// invocation's `Inv` cost a fifth of `invoke`.
+    pub(crate) ray: *const RayState,
+    pub(crate) hit: *const HitInfo,
     pub(crate) tlas: Option<&'a Tlas>,
     /// Set while an intersection shader runs.
     pub(crate) trace: *mut TraceState<'a>,
@@ -33,6 +36,16 @@ pub(crate) struct Inv<'a> {
 }
 
 impl Inv<'_> {
+    pub(crate) fn ray(&self) -> Option<&RayState> {
+        // SAFETY: null or the caller's ray, alive while the invocation runs (see `ray`).
+        unsafe { self.ray.as_ref() }
+    }
+
+    pub(crate) fn hit(&self) -> Option<&HitInfo> {
+        // SAFETY: null or the caller's hit, alive while the invocation runs (see `hit`).
+        unsafe { self.hit.as_ref() }
+    }
+
     /// Whether this thread's pipeline events are logged (`DispatchOptions::trace`).
     pub(crate) fn traced(&self) -> bool {
         self.shared.trace == Some(self.index)

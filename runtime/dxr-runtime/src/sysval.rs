@@ -48,8 +48,8 @@ pub(crate) fn sysval_words(ctx: &InvocationCtx, inv: &Inv, sv: Intrinsic) -> Opt
     use Intrinsic as I;
     let mut w = [0u32; 12];
     let stage = stage_of(ctx);
-    let ray = inv.ray;
-    let hit = inv.hit;
+    let ray = inv.ray().copied();
+    let hit = inv.hit().copied();
     let put3 = |w: &mut [u32; 12], v: [u32; 3]| w[..3].copy_from_slice(&v);
     let instance =
         || -> Option<&PreparedInstance> { Some(&inv.tlas?.instances[hit?.instance as usize]) };

@@ -199,8 +199,8 @@ pub(crate) fn invoke<'a>(
     entry: &'a EntryPoint,
     stage: Stage,
     depth: u32,
-    ray: Option<RayState>,
-    hit: Option<HitInfo>,
+    ray: Option<&RayState>,
+    hit: Option<&HitInfo>,
     tlas: Option<&'a Tlas>,
     trace: *mut TraceState<'a>,
     payload: *mut u8,
@@ -233,8 +233,8 @@ pub(crate) fn invoke<'a>(
         shared: inv.shared,
         thread: inv.thread,
         index: inv.index,
-        ray,
-        hit,
+        ray: ray.map_or(std::ptr::null(), |r| r as *const RayState),
+        hit: hit.map_or(std::ptr::null(), |h| h as *const HitInfo),
         tlas,
         trace,
         shader: &entry.name,
@@ -262,8 +262,8 @@ pub(crate) fn invoke<'a>(
     };
     // The system values generated code reads from the context (`dxr_abi::ctx_system_value`),
     // written in place.
-    if let Some(r) = &child.ray {
-        let t_current = match (stage, &child.hit) {
+    if let Some(r) = ray {
+        let t_current = match (stage, hit) {
             (Stage::AnyHit | Stage::ClosestHit, Some(h)) => h.t,
             _ => r.ray.tmax,
         };
@@ -273,7 +273,7 @@ pub(crate) fn invoke<'a>(
     }
     let no_attrs = [0u32; 8];
     let mut attrs = no_attrs.as_ptr() as *const u8;
-    if let Some(h) = &child.hit {
+    if let Some(h) = hit {
         let id = tlas
             .and_then(|t| t.instances.get(h.instance as usize))
             .map_or(0, |i| i.desc.id & 0xFF_FFFF);
@@ -378,17 +378,17 @@ pub(crate) fn any_hit_decision<'a>(
     ) {
         return AnyHit::Fault(s);
     }
-    let ray = Some(RayState {
+    let ray = RayState {
         ray: st.ray,
         flags: st.args.ray_flags,
-    });
+    };
     match invoke(
         inv,
         ah,
         Stage::AnyHit,
         st.depth,
-        ray,
-        Some(hit),
+        Some(&ray),
+        Some(&hit),
         inv.tlas,
         std::ptr::null_mut(),
         st.payload,
@@ -854,14 +854,14 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                         hit.t = st.tmax;
                         st.committed.map(|h| h.t)
                     };
-                    let r = Some(RayState { ray, flags });
+                    let r = RayState { ray, flags };
                     let status = invoke(
                         &inv_t,
                         is,
                         Stage::Intersection,
                         depth,
-                        r,
-                        Some(hit),
+                        Some(&r),
+                        Some(&hit),
                         inv_t.tlas,
                         st_ptr,
                         std::ptr::null_mut(),
@@ -1005,8 +1005,8 @@ fn shade_as<'a, const TRACED: bool>(
         entry,
         stage,
         depth,
-        Some(state),
-        committed,
+        Some(&state),
+        committed.as_ref(),
         t.tlas,
         std::ptr::null_mut(),
         payload,
@@ -1163,6 +1163,6 @@ host_fns! {
             inv.trace_line(ctx.depth, format!("CallShader({index}) from `{}`: callable `{}`", inv.shader, entry.name));
         }
         // Callables do not count toward the TraceRay recursion depth.
-        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray, inv.hit, inv.tlas, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
+        invoke(inv, entry, Stage::Callable, ctx.depth, inv.ray(), inv.hit(), inv.tlas, std::ptr::null_mut(), param, inv.callable_depth + 1, index)
     }
 }
