@@ -409,7 +409,16 @@ impl TileResult {
         t: &mut ThreadState,
     ) {
         self.dropped_prints += t.dropped_prints;
-        // Most threads print nothing: no drain to set up and drop.
+        // Most threads leave nothing but their counts: no more to do (and `linear`, needed
+        // only below, is not computed).
+        if t.prints.is_empty()
+            && t.heat.is_none()
+            && t.ray_tree.is_empty()
+            && status == 0
+            && t.error.is_none()
+        {
+            return;
+        }
         if !t.prints.is_empty() {
             for (i, (shader, text)) in t.prints.drain(..).enumerate() {
                 self.prints.push((
