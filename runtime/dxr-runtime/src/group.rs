@@ -537,32 +537,28 @@ fn run_blocks(
     r: &RefCell<&mut TileResult>,
 ) -> usize {
     // Per lane: the block of the thread it runs (`None`: it waits for a job), the block of the
-    // job it has been given and not started, the next block to give it a job from, whether
-    // it can go on (a job to start, or its walked ray's hit), and whether it waits at a packet
-    // TraceRay (its ray in its slot).
+    // job it has been given and not started, whether it can go on (a job to start, or its
+    // walked ray's hit), and whether it waits at a packet TraceRay (its ray in its slot).
     let mut running: [Option<usize>; PACKET] = [None; PACKET];
     let mut given: [Option<usize>; PACKET] = [None; PACKET];
-    let mut cursor = [0usize; PACKET];
     let mut ready = [false; PACKET];
     let mut parked = [false; PACKET];
-    // The oldest block with a thread still to return, and the end of the blocks the lanes run.
+    // The oldest block with a thread still to return, the next block to hand out (at most one
+    // past the oldest) and the end of the blocks the lanes run.
     let mut oldest = 0;
+    let mut next = 0;
     let mut end = blocks.len();
     loop {
-        // Each lane without a job is given its next thread, at most one block past the oldest.
-        let reach = end.min(oldest + 2);
-        for n in 0..PACKET {
-            if given[n].is_some() {
-                continue;
-            }
-            while cursor[n] < reach && blocks[cursor[n]].1 <= n {
-                cursor[n] += 1;
-            }
-            if cursor[n] < reach {
-                jobs[n].set(Some(blocks[cursor[n]].0[n]));
-                given[n] = Some(cursor[n]);
-                cursor[n] += 1;
-                ready[n] |= running[n].is_none();
+        // The next block's threads go to their lanes once each has started its last job.
+        if next < end.min(oldest + 2) {
+            let (block, len) = &blocks[next];
+            if given[..*len].iter().all(Option::is_none) {
+                for n in 0..*len {
+                    jobs[n].set(Some(block[n]));
+                    given[n] = Some(next);
+                    ready[n] |= running[n].is_none();
+                }
+                next += 1;
             }
         }
         // Resume the lanes that can go on; each stops at a packet TraceRay or, once its thread
