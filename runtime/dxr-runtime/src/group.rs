@@ -396,21 +396,32 @@ pub(crate) const PACKET: usize = 8;
 /// A packet lane: a coroutine that runs ray-generation threads one after another.
 type Lane = Coroutine<(), Wait, (), DefaultStack>;
 
+/// How many blocks past the oldest unfinished one a lane may start threads of.
+const AHEAD: usize = 8;
+
+/// What the packet lanes of a tile and their scheduler share.
+struct LaneShared {
+    /// Lanes start threads of the blocks below this.
+    reach: Cell<usize>,
+    /// The block of each lane's latest thread.
+    at: [Cell<usize>; PACKET],
+    /// Set when the tile is done: waiting lanes return.
+    done: Cell<bool>,
+}
+
 /// Runs the ray-generation threads of `blocks` (each at most [`PACKET`] neighbouring pixels)
 /// on this worker as [`PACKET`] coroutine lanes: lane k runs the k-th thread of each block,
 /// block after block. A thread runs until it returns or reaches a TraceRay that
-/// [`trace_in_packet`] takes; once every thread of a block has returned or waits there, the
-/// block's waiting rays are walked together, by structure and mask
-/// ([`Tlas::nearest_triangles_packet`]: the hits each ray's own walk finds), and those threads
-/// go on, each into its closest-hit or miss shader. A thread that faults stops alone, as it
-/// would one after another.
+/// [`trace_in_packet`] takes; the rays of the oldest block not yet done are walked together,
+/// by structure and mask ([`Tlas::nearest_triangles_packet`]: the hits each ray's own walk
+/// finds), and those threads go on, each into its closest-hit or miss shader. A thread that
+/// faults stops alone, as it would one after another.
 ///
-/// A lane whose thread returns goes straight on into its thread of the next block, up to that
-/// thread's first packet TraceRay, where it waits until the block before is done: the packets
-/// are those of running the blocks one after another, and a thread costs two coroutine
-/// switches per TraceRay and none at its end. Switches cost more than their instructions: the
-/// frames a resumed lane returns through are not in the processor's return predictor, so
-/// each return is a mispredicted branch.
+/// A lane goes straight on from one thread to its next, up to [`AHEAD`] blocks past the
+/// oldest, and waits only at a packet TraceRay, whose ray waits until its block is the oldest:
+/// the packets are those of running the blocks one after another, and a thread costs two
+/// coroutine switches per packet-path TraceRay and none otherwise (a thread whose rays the
+/// policy traces one by one, or that traces none, runs without switching).
 pub(crate) fn run_packets(
     shared: &Shared,
     blocks: &[([[u32; 3]; PACKET], usize)],
@@ -419,8 +430,11 @@ pub(crate) fn run_packets(
 ) {
     let slots: [PacketSlot; PACKET] = Default::default();
     let policy = PacketPolicy::default();
-    // The thread each lane runs next (`None`: the lane returns once its thread has).
-    let jobs: [Cell<Option<[u32; 3]>>; PACKET] = Default::default();
+    let ls = LaneShared {
+        reach: Cell::new(0),
+        at: Default::default(),
+        done: Cell::new(false),
+    };
     let states: [RefCell<ThreadState>; PACKET] =
         std::array::from_fn(|_| RefCell::new(ThreadState::new(shared)));
     let aborted = Cell::new(false);
@@ -449,8 +463,7 @@ pub(crate) fn run_packets(
                 }
             },
         };
-        let (slot, job, state, aborted, result) =
-            (&slots[n], &jobs[n], &states[n], &aborted, &result);
+        let (slot, state, aborted, result, ls) = (&slots[n], &states[n], &aborted, &result, &ls);
         let lane = PacketLane {
             slot,
             policy: &policy,
@@ -463,35 +476,45 @@ pub(crate) fn run_packets(
                 reorder: None,
                 packet: Some(lane),
             };
-            while let Some(index) = job.take() {
-                slot.round.set(0);
-                let status = run_thread_in(
-                    shared,
-                    index,
-                    None,
-                    std::ptr::null_mut(),
-                    Some(&link),
-                    state,
-                );
-                let mut t = state.borrow_mut();
-                result
-                    .borrow_mut()
-                    .thread_keeping_counts(linear(index), index, status, &mut t);
-                t.reset(shared);
-                drop(t);
-                // With its next thread given, the lane goes on without a switch.
-                if job.get().is_none() {
-                    y.suspend(Wait::Finished);
+            // The next block to look for this lane's thread in.
+            let mut b = 0;
+            loop {
+                while b < ls.reach.get() && blocks[b].1 <= n {
+                    b += 1;
                 }
+                if b < ls.reach.get() {
+                    let index = blocks[b].0[n];
+                    ls.at[n].set(b);
+                    slot.round.set(0);
+                    let status = run_thread_in(
+                        shared,
+                        index,
+                        None,
+                        std::ptr::null_mut(),
+                        Some(&link),
+                        state,
+                    );
+                    let mut t = state.borrow_mut();
+                    result
+                        .borrow_mut()
+                        .thread_keeping_counts(linear(index), index, status, &mut t);
+                    t.reset(shared);
+                    b += 1;
+                    continue;
+                }
+                if ls.done.get() {
+                    return;
+                }
+                y.suspend(Wait::Finished);
             }
         };
-        // SAFETY: the body borrows `shared`, `slots`, `policy`, `jobs`, `states`, `aborted`,
-        // `result` and `linear`, which outlive every lane: each is run to its end below and
-        // dropped before this function returns.
+        // SAFETY: the body borrows `shared`, `blocks`, `slots`, `policy`, `ls`, `states`,
+        // `aborted`, `result` and `linear`, which outlive every lane: each is run to its end
+        // below and dropped before this function returns.
         lanes.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
     }
     if lanes.len() == PACKET {
-        let through = run_blocks(shared, blocks, &mut lanes, &slots, &jobs, &policy, &result);
+        let through = run_blocks(shared, blocks, &mut lanes, &slots, &ls, &policy, &result);
         // The rest of the tile one thread after another, on this worker's stack.
         for (block, len) in &blocks[through..] {
             if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
@@ -507,7 +530,8 @@ pub(crate) fn run_packets(
             }
         }
     }
-    // Every lane returns (its job is `None`) and gives its stack back.
+    // Every lane returns and gives its stack back.
+    ls.done.set(true);
     for mut lane in lanes {
         if !lane.done() {
             let _ = lane.resume(());
@@ -522,63 +546,39 @@ pub(crate) fn run_packets(
     }
 }
 
-/// Runs `blocks` on the lanes, walking each block's waiting rays in packets, until the lanes
-/// stop paying for themselves ([`PacketPolicy::lanes_pay`]) or the dispatch stops; returns
-/// how many blocks they ran. Each lane is given its thread of the block after the oldest
-/// unfinished one while it runs its thread of that one, so that it starts it without
-/// switching; rays wait until their block is the oldest.
+/// Runs `blocks` on the lanes, walking the oldest block's waiting rays in packets, until the
+/// lanes stop paying for themselves ([`PacketPolicy::lanes_pay`]) or the dispatch stops;
+/// returns how many blocks they ran (each lane waits for a job then).
 fn run_blocks(
     shared: &Shared,
     blocks: &[([[u32; 3]; PACKET], usize)],
     lanes: &mut [Lane],
     slots: &[PacketSlot; PACKET],
-    jobs: &[Cell<Option<[u32; 3]>>; PACKET],
+    ls: &LaneShared,
     policy: &PacketPolicy,
     r: &RefCell<&mut TileResult>,
 ) -> usize {
-    // Per lane: the block of the thread it runs (`None`: it waits for a job), the block of the
-    // job it has been given and not started, whether it can go on (a job to start, or its
-    // walked ray's hit), and whether it waits at a packet TraceRay (its ray in its slot).
-    let mut running: [Option<usize>; PACKET] = [None; PACKET];
-    let mut given: [Option<usize>; PACKET] = [None; PACKET];
-    let mut ready = [false; PACKET];
+    // Per lane: whether it can go on (new blocks to start threads of, or its walked ray's
+    // hit), and whether it waits at a packet TraceRay (its ray in its slot, its thread in
+    // block `ls.at`).
+    let mut ready = [true; PACKET];
     let mut parked = [false; PACKET];
-    // The oldest block with a thread still to return, the next block to hand out (at most one
-    // past the oldest) and the end of the blocks the lanes run.
+    // The oldest block with a thread still to return, and the end of the blocks the lanes run.
     let mut oldest = 0;
-    let mut next = 0;
     let mut end = blocks.len();
+    ls.reach.set(end.min(AHEAD + 1));
     loop {
-        // The next block's threads go to their lanes once each has started its last job.
-        if next < end.min(oldest + 2) {
-            let (block, len) = &blocks[next];
-            if given[..*len].iter().all(Option::is_none) {
-                for n in 0..*len {
-                    jobs[n].set(Some(block[n]));
-                    given[n] = Some(next);
-                    ready[n] |= running[n].is_none();
-                }
-                next += 1;
-            }
-        }
-        // Resume the lanes that can go on; each stops at a packet TraceRay or, once its thread
-        // has returned and it has no next one, waits for a job.
+        // Resume the lanes that can go on; each stops at a packet TraceRay or once it has no
+        // more threads to start.
         for n in 0..PACKET {
             if !ready[n] {
                 continue;
             }
             ready[n] = false;
-            let res = lanes[n].resume(());
-            if given[n].is_some() && jobs[n].get().is_none() {
-                running[n] = given[n].take();
-            }
-            match res {
+            match lanes[n].resume(()) {
                 CoroutineResult::Yield(Wait::Trace) => parked[n] = true,
-                // The thread has returned and the lane waits for a job, or the lane ended,
-                // which only the job `None` does.
-                CoroutineResult::Yield(Wait::Finished) | CoroutineResult::Return(()) => {
-                    running[n] = None
-                }
+                // The lane waits for more blocks, or it ended, which only `done` makes it.
+                CoroutineResult::Yield(Wait::Finished) | CoroutineResult::Return(()) => {}
                 // No other wait reaches a packet lane (barriers, waves and reorder points have
                 // their own schedulers); if one did, the thread simply goes on.
                 CoroutineResult::Yield(_) => ready[n] = true,
@@ -587,7 +587,7 @@ fn run_blocks(
         // The oldest block's waiting rays, by structure and mask in lane order (in practice
         // one packet).
         let mut walked_any = false;
-        let waits = |i: usize, parked: &[bool; PACKET]| parked[i] && running[i] == Some(oldest);
+        let waits = |i: usize, parked: &[bool; PACKET]| parked[i] && ls.at[i].get() == oldest;
         while let Some(first) = (0..PACKET).find(|&i| waits(i, &parked)) {
             walked_any = true;
             parked[first] = false;
@@ -637,15 +637,23 @@ fn run_blocks(
         if walked_any || ready.contains(&true) {
             continue;
         }
-        // Every thread of the oldest block has returned (the lanes wait at the next block's
-        // rays, or for jobs): the next block is the oldest.
+        // No thread of the oldest block waits (each has returned; the lanes wait at rays of
+        // later blocks, or for blocks): the next block is the oldest.
         oldest += 1;
         if oldest >= end {
             return end;
         }
         if shared.stop.load(std::sync::atomic::Ordering::Relaxed) || !policy.lanes_pay() {
-            // The blocks given out finish on the lanes; the caller runs the rest.
-            end = end.min(oldest + 1);
+            // The blocks the lanes may have started finish on them; the caller runs the rest.
+            end = end.min(ls.reach.get());
+        }
+        let reach = end.min(oldest + AHEAD + 1);
+        if reach > ls.reach.get() {
+            ls.reach.set(reach);
+            // The lanes that wait for blocks go on.
+            for n in 0..PACKET {
+                ready[n] |= !parked[n];
+            }
         }
     }
 }
