@@ -505,12 +505,40 @@ pub(crate) fn run_thread_in<'a>(
     group: Option<&GroupLink<'a>>,
     thread: &RefCell<ThreadState>,
 ) -> u32 {
+    let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
+    let mut status = 0;
+    let mut next = Some(index);
+    run_threads_in(
+        shared,
+        groupshared,
+        group,
+        thread,
+        payload,
+        || next.take(),
+        |_, s| status = s,
+    );
+    status
+}
+
+/// Runs the launch shader for the threads `next` gives, one after another, each with the same
+/// invocation and context but for its index and a fresh loop budget (building them a thread
+/// was 35 instructions of a Lambert pixel); `done` takes each thread's index and status.
+#[inline(always)]
+pub(crate) fn run_threads_in<'a>(
+    shared: &'a Shared<'a>,
+    groupshared: *mut u8,
+    group: Option<&GroupLink<'a>>,
+    thread: &RefCell<ThreadState>,
+    payload: *mut u8,
+    mut next: impl FnMut() -> Option<[u32; 3]>,
+    mut done: impl FnMut([u32; 3], u32),
+) {
     let budget = std::cell::Cell::new(shared.loop_limit);
-    let inv = Inv {
+    let mut inv = Inv {
         group: group.map_or(std::ptr::null(), |g| g as *const GroupLink),
         shared,
         thread,
-        index,
+        index: [0; 3],
         ray: std::ptr::null(),
         hit: std::ptr::null(),
         tlas: None,
@@ -519,34 +547,37 @@ pub(crate) fn run_thread_in<'a>(
         callable_depth: 0,
         budget: budget.as_ptr(),
     };
+    // The context and the host functions read the invocation through this pointer; it is
+    // written through it too, between two threads.
+    let inv_ptr: *mut Inv = &mut inv;
     let mut ctx = InvocationCtx {
         host: &HOST,
         resources: shared.descs,
-        runtime: &inv as *const Inv as *mut c_void,
+        runtime: inv_ptr as *mut c_void,
         stage: shared.pipeline.raygen.stage as u32,
         depth: 0,
         statics: std::ptr::null_mut(),
         groupshared,
-        loop_budget: inv.budget,
-        dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
-        dispatch_dims: [
-            inv.shared.dims[0],
-            inv.shared.dims[1],
-            inv.shared.dims[2],
-            0,
-        ],
+        loop_budget: budget.as_ptr(),
+        dispatch_index: [0; 4],
+        dispatch_dims: [shared.dims[0], shared.dims[1], shared.dims[2], 0],
         ray: [0; 8],
         hit: [0; 8],
     };
-    let payload = ids.map_or(std::ptr::null_mut(), |i| i as *mut ComputeIds as *mut u8);
-    let start = shared.heatmap.then(Instant::now);
-    // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no payload
-    // and a compute shader reads its `ComputeIds` through it.
-    let status = unsafe { (shared.pipeline.raygen.func)(&mut ctx, payload, std::ptr::null()) };
-    if let (Some(start), Some(h)) = (start, thread.borrow_mut().heat.as_mut()) {
-        h.time = start.elapsed();
+    while let Some(index) = next() {
+        budget.set(shared.loop_limit);
+        // SAFETY: `inv` outlives the loop, and no reference to it is held between threads.
+        unsafe { (*inv_ptr).index = index };
+        ctx.dispatch_index = [index[0], index[1], index[2], 0];
+        let start = shared.heatmap.then(Instant::now);
+        // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no
+        // payload and a compute shader reads its `ComputeIds` through it.
+        let status = unsafe { (shared.pipeline.raygen.func)(&mut ctx, payload, std::ptr::null()) };
+        if let (Some(start), Some(h)) = (start, thread.borrow_mut().heat.as_mut()) {
+            h.time = start.elapsed();
+        }
+        done(index, status);
     }
-    status
 }
 
 pub(crate) fn run_tile(shared: &Shared, x0: u32, y0: u32, z: u32, tile: u32) -> TileResult {

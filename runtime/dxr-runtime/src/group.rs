@@ -3,7 +3,7 @@
 //! that are sorted at `dx::MaybeReorderThread`, and the packet lanes of a tile whose TraceRays
 //! are walked together, run as coroutines on one worker.
 
-use crate::dispatch::{run_thread, run_thread_in, Shared, ThreadState, TileResult};
+use crate::dispatch::{run_thread, run_thread_in, run_threads_in, Shared, ThreadState, TileResult};
 use crate::wave::{Request, WaveExchange};
 use corosensei::stack::DefaultStack;
 use corosensei::{Coroutine, CoroutineResult, Yielder};
@@ -478,35 +478,30 @@ pub(crate) fn run_packets(
             };
             // The next block to look for this lane's thread in.
             let mut b = 0;
-            loop {
+            let next = || loop {
                 while b < ls.reach.get() && blocks[b].1 <= n {
                     b += 1;
                 }
                 if b < ls.reach.get() {
-                    let index = blocks[b].0[n];
                     ls.at[n].set(b);
                     slot.round.set(0);
-                    let status = run_thread_in(
-                        shared,
-                        index,
-                        None,
-                        std::ptr::null_mut(),
-                        Some(&link),
-                        state,
-                    );
-                    let mut t = state.borrow_mut();
-                    result
-                        .borrow_mut()
-                        .thread_keeping_counts(linear(index), index, status, &mut t);
-                    t.reset(shared);
                     b += 1;
-                    continue;
+                    return Some(blocks[b - 1].0[n]);
                 }
                 if ls.done.get() {
-                    return;
+                    return None;
                 }
                 y.suspend(Wait::Finished);
-            }
+            };
+            let done = |index, status| {
+                let mut t = state.borrow_mut();
+                result
+                    .borrow_mut()
+                    .thread_keeping_counts(linear(index), index, status, &mut t);
+                t.reset(shared);
+            };
+            let none = std::ptr::null_mut();
+            run_threads_in(shared, none, Some(&link), state, none, next, done);
         };
         // SAFETY: the body borrows `shared`, `blocks`, `slots`, `policy`, `ls`, `states`,
         // `aborted`, `result` and `linear`, which outlive every lane: each is run to its end
