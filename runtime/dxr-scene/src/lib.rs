@@ -118,15 +118,19 @@ impl std::fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
-/// A ray in the space of the structure it is traced against.
+/// A ray in the space of the structure it is traced against. Laid out as HLSL's `RayDesc`
+/// (origin, tmin, direction, tmax), which generated code writes in those pieces: a copy
+/// between the two then moves each piece from where it was stored (a load across two stores
+/// is not forwarded from the store buffer and waits until both have reached the cache).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct RayInput {
     /// Origin.
     pub origin: [f32; 3],
-    /// Direction (not normalized).
-    pub direction: [f32; 3],
     /// Hits count only when `tmin < t`.
     pub tmin: f32,
+    /// Direction (not normalized).
+    pub direction: [f32; 3],
     /// … and `t < tmax`.
     pub tmax: f32,
 }
