@@ -3,7 +3,7 @@
 //! that are sorted at `dx::MaybeReorderThread`, and the packet lanes of a tile whose TraceRays
 //! are walked together, run as coroutines on one worker.
 
-use crate::dispatch::{run_thread, run_thread_in, run_threads_in, Shared, ThreadState, TileResult};
+use crate::dispatch::{run_thread, run_threads_in, Shared, ThreadState, TileResult};
 use crate::wave::{Request, WaveExchange};
 use corosensei::stack::DefaultStack;
 use corosensei::{Coroutine, CoroutineResult, Yielder};
@@ -441,6 +441,14 @@ pub(crate) fn run_packets(
     // Lanes hand in their threads' results themselves, between two threads.
     let result = RefCell::new(r);
     let linear = &linear;
+    // A returned thread's result into the tile's; its state reset for the next thread.
+    let hand_in = |state: &RefCell<ThreadState>, index: [u32; 3], status: u32| {
+        let mut t = state.borrow_mut();
+        result
+            .borrow_mut()
+            .thread_keeping_counts(linear(index), index, status, &mut t);
+        t.reset(shared);
+    };
     let mut lanes: Vec<Lane> = Vec::with_capacity(PACKET);
     for n in 0..PACKET {
         let stack = match BIG_STACKS.with(|s| s.borrow_mut().pop()) {
@@ -463,7 +471,7 @@ pub(crate) fn run_packets(
                 }
             },
         };
-        let (slot, state, aborted, result, ls) = (&slots[n], &states[n], &aborted, &result, &ls);
+        let (slot, state, aborted, ls) = (&slots[n], &states[n], &aborted, &ls);
         let lane = PacketLane {
             slot,
             policy: &policy,
@@ -493,37 +501,25 @@ pub(crate) fn run_packets(
                 }
                 y.suspend(Wait::Finished);
             };
-            let done = |index, status| {
-                let mut t = state.borrow_mut();
-                result
-                    .borrow_mut()
-                    .thread_keeping_counts(linear(index), index, status, &mut t);
-                t.reset(shared);
-            };
+            let done = |index, status| hand_in(state, index, status);
             let none = std::ptr::null_mut();
             run_threads_in(shared, none, Some(&link), state, none, next, done);
         };
         // SAFETY: the body borrows `shared`, `blocks`, `slots`, `policy`, `ls`, `states`,
-        // `aborted`, `result` and `linear`, which outlive every lane: each is run to its end
+        // `aborted` and, through `hand_in`, `result` and `linear`, which outlive every lane: each is run to its end
         // below and dropped before this function returns.
         lanes.push(unsafe { Coroutine::with_stack_unchecked(stack, body) });
     }
     if lanes.len() == PACKET {
         let through = run_blocks(shared, blocks, &mut lanes, &slots, &ls, &policy, &result);
         // The rest of the tile one thread after another, on this worker's stack.
-        for (block, len) in &blocks[through..] {
-            if shared.stop.load(std::sync::atomic::Ordering::Relaxed) {
-                break;
-            }
-            for &index in &block[..*len] {
-                let s = run_thread_in(shared, index, None, std::ptr::null_mut(), None, &states[0]);
-                let mut t = states[0].borrow_mut();
-                result
-                    .borrow_mut()
-                    .thread_keeping_counts(linear(index), index, s, &mut t);
-                t.reset(shared);
-            }
-        }
+        let mut rest = blocks[through..]
+            .iter()
+            .take_while(|_| !shared.stop.load(std::sync::atomic::Ordering::Relaxed))
+            .flat_map(|(block, len)| block[..*len].iter().copied());
+        let none = std::ptr::null_mut();
+        let done = |index, status| hand_in(&states[0], index, status);
+        run_threads_in(shared, none, None, &states[0], none, || rest.next(), done);
     }
     // Every lane returns and gives its stack back.
     ls.done.set(true);
@@ -543,7 +539,7 @@ pub(crate) fn run_packets(
 
 /// Runs `blocks` on the lanes, walking the oldest block's waiting rays in packets, until the
 /// lanes stop paying for themselves ([`PacketPolicy::lanes_pay`]) or the dispatch stops;
-/// returns how many blocks they ran (each lane waits for a job then).
+/// returns how many blocks they ran (each lane then waits for more blocks).
 fn run_blocks(
     shared: &Shared,
     blocks: &[([[u32; 3]; PACKET], usize)],
