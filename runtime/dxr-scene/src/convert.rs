@@ -118,8 +118,9 @@ fn cost(
     // SAFETY: the index is within the table (one entry per node), and no other task writes it.
     let set = |d: [Choice; 7]| unsafe { *table.0.add(node_index) = d };
     if node.prim_count != 0 {
-        // A leaf of PLOC's tree holds one primitive.
-        set([Choice::default(); 7]);
+        // A leaf of PLOC's tree holds one primitive. Its entry is left as the table was made
+        // (every choice `Leaf`, which is what the conversion reads for it): half the nodes
+        // are leaves, and each store went to a line not otherwise touched.
         return (
             [half_area * node.prim_count as f32 * PRIM_COST; 7],
             node.prim_count,
