@@ -54,13 +54,26 @@ unsafe impl Send for Table {}
 unsafe impl Sync for Table {}
 
 /// obvhs's `build_cwbvh` (no spatial splits) with this conversion: PLOC, reinsertion, then
-/// the wide tree.
-pub(crate) fn build<T: obvhs::Boundable>(prims: &[T], config: obvhs::BvhBuildParams) -> CwBvh {
-    bvh2_to_cwbvh(&binary(prims, &config), config.max_prims_per_leaf)
+/// the wide tree; sets the three stages' times in `phases`.
+pub(crate) fn build<T: obvhs::Boundable>(
+    prims: &[T],
+    config: obvhs::BvhBuildParams,
+    phases: &mut crate::BuildPhases,
+) -> CwBvh {
+    let bvh2 = binary(prims, &config, phases);
+    let start = std::time::Instant::now();
+    let wide = bvh2_to_cwbvh(&bvh2, config.max_prims_per_leaf);
+    phases.wide = start.elapsed();
+    wide
 }
 
 /// obvhs's binary tree: PLOC, then reinsertion.
-fn binary<T: obvhs::Boundable>(prims: &[T], config: &obvhs::BvhBuildParams) -> Bvh2 {
+fn binary<T: obvhs::Boundable>(
+    prims: &[T],
+    config: &obvhs::BvhBuildParams,
+    phases: &mut crate::BuildPhases,
+) -> Bvh2 {
+    let start = std::time::Instant::now();
     let mut bvh2 = obvhs::ploc::PlocBuilder::with_capacity(prims.len()).build(
         config.ploc_search_distance,
         prims,
@@ -68,11 +81,14 @@ fn binary<T: obvhs::Boundable>(prims: &[T], config: &obvhs::BvhBuildParams) -> B
         config.sort_precision,
         config.search_depth_threshold,
     );
+    phases.ploc = start.elapsed();
+    let start = std::time::Instant::now();
     obvhs::bvh2::reinsertion::ReinsertionOptimizer::default().run(
         &mut bvh2,
         config.reinsertion_batch_ratio,
         None,
     );
+    phases.reinsertion = start.elapsed();
     bvh2
 }
 
@@ -446,7 +462,11 @@ mod tests {
     use crate::stress;
 
     fn ploc<T: obvhs::Boundable>(prims: &[T]) -> Bvh2 {
-        binary(prims, &obvhs::BvhBuildParams::medium_build())
+        binary(
+            prims,
+            &obvhs::BvhBuildParams::medium_build(),
+            &mut crate::BuildPhases::default(),
+        )
     }
 
     fn triangles(mesh: &crate::TriangleMesh) -> Vec<obvhs::triangle::Triangle> {

@@ -177,6 +177,34 @@ pub struct TriangleBlas {
     degenerate: u32,
     /// Time the BVH build took.
     pub build_time: Duration,
+    /// Where that time went.
+    pub phases: BuildPhases,
+}
+
+/// The stages of a triangle BVH build and the time each took (summed over the structures of
+/// a scene by [`Tlas::build_phases`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BuildPhases {
+    /// Checking and classifying the triangles (non-finite, degenerate, active).
+    pub prepare: Duration,
+    /// obvhs's PLOC: the binary tree.
+    pub ploc: Duration,
+    /// obvhs's reinsertion optimizer on the binary tree.
+    pub reinsertion: Duration,
+    /// The binary tree → CWBVH conversion (the cost table and the wide nodes).
+    pub wide: Duration,
+    /// The triangles copied in leaf order for the walk.
+    pub leaves: Duration,
+}
+
+impl std::ops::AddAssign for BuildPhases {
+    fn add_assign(&mut self, o: BuildPhases) {
+        self.prepare += o.prepare;
+        self.ploc += o.ploc;
+        self.reinsertion += o.reinsertion;
+        self.wide += o.wide;
+        self.leaves += o.leaves;
+    }
 }
 
 impl std::fmt::Debug for TriangleBlas {
@@ -280,12 +308,17 @@ impl TriangleBlas {
                 Triangle { v0, v1, v2 }
             })
             .collect();
+        let mut phases = BuildPhases {
+            prepare: start.elapsed(),
+            ..BuildPhases::default()
+        };
         let bvh = if tris.is_empty() {
             None
         } else {
-            Some(convert::build(&tris, options.quality.params()))
+            Some(convert::build(&tris, options.quality.params(), &mut phases))
         };
         drop(tris);
+        let leaves = std::time::Instant::now();
         let leaf_index: Vec<u32> = bvh.as_ref().map_or(Vec::new(), |b| {
             b.primitive_indices
                 .par_iter()
@@ -298,6 +331,7 @@ impl TriangleBlas {
             .with_min_len(PREP_CHUNK)
             .map(|&i| triangles[i as usize])
             .collect();
+        phases.leaves = leaves.elapsed();
         Ok(TriangleBlas {
             bvh,
             test: options.test,
@@ -307,6 +341,7 @@ impl TriangleBlas {
             nonfinite,
             degenerate,
             build_time: start.elapsed(),
+            phases,
         })
     }
 
@@ -522,7 +557,13 @@ impl AabbBlas {
             active.push(i as u32);
             aabbs.push(obvhs::aabb::Aabb::new(lo, hi));
         }
-        let bvh = (!aabbs.is_empty()).then(|| convert::build(&aabbs, options.quality.params()));
+        let bvh = (!aabbs.is_empty()).then(|| {
+            convert::build(
+                &aabbs,
+                options.quality.params(),
+                &mut BuildPhases::default(),
+            )
+        });
         Ok(AabbBlas {
             bvh,
             boxes: boxes.to_vec(),
@@ -886,6 +927,24 @@ impl Tlas {
     /// What the structure can present to a ray.
     pub fn summary(&self) -> TlasSummary {
         self.summary
+    }
+
+    /// The build stages' times summed over the triangle structures the instances use (a
+    /// structure shared by several instances was built once and counts once).
+    pub fn build_phases(&self) -> BuildPhases {
+        let mut seen = std::collections::HashSet::new();
+        let mut sum = BuildPhases::default();
+        for blas in self.instances.iter().filter_map(|i| i.desc.blas.as_ref()) {
+            if !seen.insert(std::sync::Arc::as_ptr(blas)) {
+                continue;
+            }
+            for g in &blas.geometries {
+                if let Geometry::Triangles(t) = &g.geometry {
+                    sum += t.phases;
+                }
+            }
+        }
+        sum
     }
 
     /// World-space bounds of every active instance, as (min, max).

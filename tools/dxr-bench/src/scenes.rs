@@ -575,17 +575,17 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
             .build()
             .expect("a thread pool");
         // The build runs on the pool's threads, as a render's does on its own.
-        let ours_build = fastest(
-            (0..BUILDS)
-                .map(|_| {
-                    pool.install(|| {
-                        let start = Instant::now();
-                        AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
-                        start.elapsed()
-                    })
+        // The fastest build, with where its time went.
+        let (ours_build, phases) = (0..BUILDS)
+            .map(|_| {
+                pool.install(|| {
+                    let start = Instant::now();
+                    let a = AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
+                    (start.elapsed(), a.tlas().build_phases())
                 })
-                .collect(),
-        );
+            })
+            .min_by_key(|b| b.0)
+            .expect("builds");
         let mut builds = Vec::new();
         let mut embree = None;
         for _ in 0..BUILDS {
@@ -602,11 +602,17 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
         }
         let embree = embree.expect("built");
         let theirs_build = fastest(builds);
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
         println!(
-            "  {:<16} {threads} thr: ours {:7.1} ms | embree MEDIUM {:7.1} ms, ours / embree {:.2}",
+            "  {:<16} {threads} thr: ours {:7.1} ms (prepare {:.1}, ploc {:.1}, reinsertion {:.1}, wide nodes {:.1}, leaf triangles {:.1}) | embree MEDIUM {:7.1} ms, ours / embree {:.2}",
             "bvh build",
-            ours_build.as_secs_f64() * 1e3,
-            theirs_build.as_secs_f64() * 1e3,
+            ms(ours_build),
+            ms(phases.prepare),
+            ms(phases.ploc),
+            ms(phases.reinsertion),
+            ms(phases.wide),
+            ms(phases.leaves),
+            ms(theirs_build),
             ours_build.as_secs_f64() / theirs_build.as_secs_f64(),
         );
         let (mut a, mut b, mut c, mut p) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());

@@ -93,6 +93,8 @@ pub struct PhaseTimings {
     pub jit: Duration,
     /// BVH construction.
     pub bvh: Duration,
+    /// Where the triangle structures' build time went.
+    pub bvh_phases: dxr_scene::BuildPhases,
     /// DispatchRays.
     pub dispatch: Duration,
 }
@@ -256,6 +258,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
     let bounds = accel.tlas().bounds();
     warnings.push_str(&scene_warnings(accel.tlas(), empty));
     let bvh_time = t_bvh.elapsed();
+    let bvh_phases = accel.tlas().build_phases();
     let scene = run.spec.scene.clone().unwrap_or_default();
     let accel_name = scene
         .accel
@@ -523,6 +526,7 @@ pub fn render(run: &Run, opts: &RenderOptions) -> Result<Rendered, RunError> {
             check: lib.timings.check,
             jit: lib.timings.jit,
             bvh: bvh_time,
+            bvh_phases,
             dispatch: stats.time,
         },
         stats,

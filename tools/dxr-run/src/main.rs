@@ -784,6 +784,17 @@ fn render(a: RenderArgs) -> i32 {
                 ms(t.bvh),
                 ms(t.dispatch)
             );
+            let p = t.bvh_phases;
+            if p != Default::default() {
+                eprintln!(
+                    "bvh build: prepare {:.2} ms, ploc {:.2} ms, reinsertion {:.2} ms, wide nodes {:.2} ms, leaf triangles {:.2} ms",
+                    ms(p.prepare),
+                    ms(p.ploc),
+                    ms(p.reinsertion),
+                    ms(p.wide),
+                    ms(p.leaves)
+                );
+            }
             eprintln!(
                 "traversal: {} of {} rays on the opaque-triangle path (no candidate visitor)",
                 r.stats.opaque_rays, r.stats.rays

@@ -1384,6 +1384,53 @@ fn traversal_visitor_renders_the_same_image_and_timings_count_the_paths() {
     assert_eq!(code, 2, "{err}");
 }
 
+/// `--timings` splits the BVH build into its stages, each timed inside the build, so together
+/// they are at most the whole `bvh` time.
+#[test]
+fn timings_split_the_bvh_build_into_its_stages() {
+    let out = temp("stages.png");
+    let (code, _, err) = dxr_run(&[
+        "render",
+        "samples/lambert",
+        "-o",
+        out.to_str().unwrap(),
+        "--timings",
+        "--width",
+        "8",
+        "--height",
+        "8",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let ms_after = |line: &str, name: &str| -> f64 {
+        let at = line
+            .find(&format!("{name} "))
+            .unwrap_or_else(|| panic!("{name}: {line}"));
+        let rest = &line[at + name.len() + 1..];
+        rest[..rest.find(" ms").unwrap()].parse().unwrap()
+    };
+    let total_line = err.lines().find(|l| l.starts_with("timings:")).expect(&err);
+    let total = ms_after(total_line, "bvh");
+    let stages = err
+        .lines()
+        .find(|l| l.starts_with("bvh build:"))
+        .expect(&err);
+    let names = [
+        "prepare",
+        "ploc",
+        "reinsertion",
+        "wide nodes",
+        "leaf triangles",
+    ];
+    let times: Vec<f64> = names.iter().map(|n| ms_after(stages, n)).collect();
+    assert!(times.iter().all(|&t| t >= 0.0), "{stages}");
+    assert!(times[1] > 0.0, "PLOC takes some time: {stages}");
+    // Each figure is rounded to 0.01 ms.
+    assert!(
+        times.iter().sum::<f64>() <= total + 0.05,
+        "{stages} / {total_line}"
+    );
+}
+
 /// `check -T` knows shader model 6.9: SER code checks clean with `lib_6_9` (and with no
 /// target), and an older target gets one error naming the model it needs; before 6.9 the
 /// name `HitObject` is free for a file's own struct, as in DXC.
