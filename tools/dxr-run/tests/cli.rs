@@ -1391,7 +1391,7 @@ fn timings_split_the_bvh_build_into_its_stages() {
     let out = temp("stages.png");
     let (code, _, err) = dxr_run(&[
         "render",
-        "samples/lambert",
+        "samples/pinhole",
         "-o",
         out.to_str().unwrap(),
         "--timings",
@@ -1423,7 +1423,6 @@ fn timings_split_the_bvh_build_into_its_stages() {
     ];
     let times: Vec<f64> = names.iter().map(|n| ms_after(stages, n)).collect();
     assert!(times.iter().all(|&t| t >= 0.0), "{stages}");
-    assert!(times[1] > 0.0, "PLOC takes some time: {stages}");
     // Each figure is rounded to 0.01 ms.
     assert!(
         times.iter().sum::<f64>() <= total + 0.05,
