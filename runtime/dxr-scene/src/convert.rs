@@ -30,7 +30,10 @@ const PARALLEL_CW_LEVELS: u32 = 2;
 
 /// What the cost pass decides for a node given `i` (0 to 6) more children to distribute
 /// (obvhs's `Decision` without its cost, which only the parent's decision reads: the costs are
-/// returned up the recursion, and the conversion reads 21 bytes a node, not 56).
+/// returned up the recursion). In the table a choice is one byte ([`Choice::pack`]) and a
+/// node's seven are one `u64`, which never straddles a cache line: the table is 8 bytes a
+/// node, where obvhs's decisions are 56 (and the 21-byte entries before straddled a line one
+/// time in three).
 #[derive(Clone, Copy, Default)]
 struct Choice {
     kind: Kind,
@@ -38,17 +41,48 @@ struct Choice {
     right: u8,
 }
 
+/// A node's seven packed choices, choice `i` in byte `i`; zero is seven `Leaf` choices (the
+/// entry of every PLOC leaf).
+type Entry = u64;
+
+impl Choice {
+    /// The kind in bits 0–1, `left` and `right` in bits 2–4 and 5–7 (`INVALID` as 7; a count
+    /// is at most 6).
+    fn pack(self) -> u8 {
+        self.kind as u8 | (self.left.min(7) << 2) | (self.right.min(7) << 5)
+    }
+
+    /// Choice `i` (0 to 6) of `entry`.
+    fn of(entry: Entry, i: usize) -> Choice {
+        Choice::unpack((entry >> (8 * i)) as u8)
+    }
+
+    fn unpack(b: u8) -> Choice {
+        let count = |c: u8| if c == 7 { INVALID } else { c };
+        Choice {
+            kind: match b & 3 {
+                0 => Kind::Leaf,
+                1 => Kind::Internal,
+                _ => Kind::Distribute,
+            },
+            left: count((b >> 2) & 7),
+            right: count(b >> 5),
+        }
+    }
+}
+
 #[derive(Clone, Copy, Default, PartialEq, Eq)]
+#[repr(u8)]
 enum Kind {
     #[default]
-    Leaf,
-    Internal,
-    Distribute,
+    Leaf = 0,
+    Internal = 1,
+    Distribute = 2,
 }
 
 /// The choice table, written by tasks at disjoint nodes.
 #[derive(Clone, Copy)]
-struct Table(*mut [Choice; 7]);
+struct Table(*mut Entry);
 // SAFETY: each task writes only the entries of the nodes of its own subtree.
 unsafe impl Send for Table {}
 unsafe impl Sync for Table {}
@@ -98,7 +132,7 @@ pub(crate) fn bvh2_to_cwbvh(bvh2: &Bvh2, max_prims_per_leaf: u32) -> CwBvh {
     if bvh2.nodes.is_empty() {
         return CwBvh::default();
     }
-    let mut choices = vec![[Choice::default(); 7]; bvh2.nodes.len()];
+    let mut choices: Vec<Entry> = vec![0; bvh2.nodes.len()];
     let table = Table(choices.as_mut_ptr());
     cost(bvh2, table, 0, max_prims_per_leaf.clamp(1, 3), 0);
     let conv = Converter {
@@ -132,7 +166,7 @@ fn cost(
     let half_area = node.aabb().half_area();
     let first = node.first_index as usize;
     // SAFETY: the index is within the table (one entry per node), and no other task writes it.
-    let set = |d: [Choice; 7]| unsafe { *table.0.add(node_index) = d };
+    let set = |d: [u8; 8]| unsafe { *table.0.add(node_index) = Entry::from_le_bytes(d) };
     if node.prim_count != 0 {
         // A leaf of PLOC's tree holds one primitive. Its entry is left as the table was made
         // (every choice `Leaf`, which is what the conversion reads for it): half the nodes
@@ -155,7 +189,7 @@ fn cost(
     };
     let num_primitives = a + b;
     let mut c = [0.0f32; 7];
-    let mut d = [Choice::default(); 7];
+    let mut d = [0u8; 8];
     {
         let cost_leaf = if num_primitives <= max_prims {
             num_primitives as f32 * half_area * PRIM_COST
@@ -175,7 +209,8 @@ fn cost(
             kind: if leaf { Kind::Leaf } else { Kind::Internal },
             left,
             right,
-        };
+        }
+        .pack();
     }
     for i in 1..7 {
         let (cost_distribute, k) = first_min(c[i - 1], (0..i).map(|k| (l[k] + r[i - k - 1], true)));
@@ -186,7 +221,8 @@ fn cost(
                 kind: Kind::Distribute,
                 left: k as u8,
                 right: (i - k - 1) as u8,
-            },
+            }
+            .pack(),
         };
     }
     set(d);
@@ -215,7 +251,7 @@ struct Subtree {
 
 struct Converter<'a> {
     bvh2: &'a Bvh2,
-    choices: &'a [[Choice; 7]],
+    choices: &'a [Entry],
 }
 
 impl Converter<'_> {
@@ -325,7 +361,7 @@ impl Converter<'_> {
             node.child_max_x[i] = hi.x as u8;
             node.child_max_y[i] = hi.y as u8;
             node.child_max_z[i] = hi.z as u8;
-            if self.choices[child as usize][0].kind == Kind::Leaf {
+            if Choice::of(self.choices[child as usize], 0).kind == Kind::Leaf {
                 let n = self.leaf_primitives(child as usize, &mut out.prims);
                 // The three high bits count the leaf's primitives in unary.
                 node.child_meta[i] = num_primitives as u8
@@ -363,16 +399,13 @@ impl Converter<'_> {
             *count += 1;
             return;
         }
-        let d = self.choices[node_index2][i];
+        let d = Choice::of(self.choices[node_index2], i);
         let (left, right) = (d.left as usize, d.right as usize);
         let first = node.first_index as usize;
         for (child, k) in [(first, left), (first + 1, right)] {
             // A choice without a split (costs that overflowed to infinity leave it unset)
             // takes the child whole.
-            if self.choices[child]
-                .get(k)
-                .is_some_and(|d| d.kind == Kind::Distribute)
-            {
+            if k < 7 && Choice::of(self.choices[child], k).kind == Kind::Distribute {
                 self.children(child, children, count, k);
             } else {
                 children[*count as usize] = child as u32;
