@@ -176,6 +176,14 @@ fn cost(
             node.prim_count,
         );
     }
+    // The walk's loads form one dependent chain down the tree, each a likely cache miss on
+    // big trees: ask for the grandchildren now, so their lines arrive while the children's
+    // subtrees are walked.
+    for child in &bvh2.nodes[first..first + 2] {
+        if child.prim_count == 0 {
+            prefetch_pair(bvh2, child.first_index as usize);
+        }
+    }
     let ((l, a), (r, b)) = if level < PARALLEL_BVH2_LEVELS {
         rayon::join(
             || cost(bvh2, table, first, max_prims, level + 1),
@@ -227,6 +235,36 @@ fn cost(
     }
     set(d);
     (c, num_primitives)
+}
+
+/// Starts loading the line of `v[i]`, if there is one; a hint only.
+#[inline(always)]
+fn prefetch<T>(v: &[T], i: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(x) = v.get(i) {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        // SAFETY: prefetching has no effect on memory.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(x as *const T as *const i8) };
+    }
+}
+
+/// Starts loading the sibling pair of binary nodes at `first` (96 bytes, up to three lines);
+/// a hint only, which changes nothing but when the lines arrive.
+#[inline(always)]
+fn prefetch_pair(bvh2: &Bvh2, first: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(pair) = bvh2.nodes.get(first..first + 2) {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = pair.as_ptr() as *const i8;
+        // SAFETY: prefetching has no effect on memory; the addresses are within the pair.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.add(64));
+            _mm_prefetch::<_MM_HINT_T0>(
+                p.add(2 * std::mem::size_of::<obvhs::bvh2::node::Bvh2Node>() - 1),
+            );
+        }
+    }
 }
 
 /// The value and index of the first eligible value below `start` and below every eligible
@@ -375,6 +413,13 @@ impl Converter<'_> {
                 node.imask |= 1 << i;
                 node.child_meta[i] = (24 + i as u8) | 0b0010_0000;
                 internal.push(i);
+                // What encoding this child will read first: its choices, its two children
+                // and theirs (as in the cost pass, the lines arrive while its elder siblings'
+                // subtrees are converted).
+                let first = bvh2.nodes[child as usize].first_index as usize;
+                prefetch(self.choices, child as usize);
+                prefetch(self.choices, first);
+                prefetch_pair(bvh2, first);
             }
         }
         (node, children, internal)
