@@ -382,6 +382,18 @@ impl Converter<'_> {
         node.primitive_base_idx = out.prims.len() as u32;
         let mut internal = Slots::default();
         let mut num_primitives = 0u32;
+        // The leaf children's primitives are gathered below one after another, each a short
+        // walk of its own: start every first step now.
+        for &child in children.iter().filter(|&&c| c != INVALID32) {
+            if Choice::of(self.choices[child as usize], 0).kind == Kind::Leaf {
+                let n = &bvh2.nodes[child as usize];
+                if n.is_leaf() {
+                    prefetch(&bvh2.primitive_indices, n.first_index as usize);
+                } else {
+                    prefetch_pair(bvh2, n.first_index as usize);
+                }
+            }
+        }
         for (i, &child) in children.iter().enumerate() {
             if child == INVALID32 {
                 continue;
