@@ -300,13 +300,10 @@ impl TriangleBlas {
             .collect();
         let degenerate = classes.iter().filter(|&&c| c == Prep::Degenerate).count() as u32;
         let nonfinite = (classes.len() - active.len()) as u32 - degenerate;
-        let tris: Vec<Triangle> = active
+        let mut tris: Vec<Tri> = active
             .par_iter()
             .with_min_len(PREP_CHUNK)
-            .map(|&i| {
-                let [v0, v1, v2] = triangles[i as usize];
-                Triangle { v0, v1, v2 }
-            })
+            .map(|&i| Tri(triangles[i as usize]))
             .collect();
         let mut phases = BuildPhases {
             prepare: start.elapsed(),
@@ -317,7 +314,6 @@ impl TriangleBlas {
         } else {
             Some(convert::build(&tris, options.quality.params(), &mut phases))
         };
-        drop(tris);
         let leaves = std::time::Instant::now();
         let leaf_index: Vec<u32> = bvh.as_ref().map_or(Vec::new(), |b| {
             b.primitive_indices
@@ -326,11 +322,16 @@ impl TriangleBlas {
                 .map(|&p| active[p as usize])
                 .collect()
         });
-        let leaf_triangles = leaf_index
-            .par_iter()
+        // The leaf-order triangles go where the builder's copy was (one slot per active
+        // triangle, and the tree holds each once): on big meshes a fresh array of that size
+        // cost a page fault every 4 KiB.
+        tris.resize(leaf_index.len(), Tri([Vec3A::ZERO; 3]));
+        tris.par_iter_mut()
+            .zip(leaf_index.par_iter())
             .with_min_len(PREP_CHUNK)
-            .map(|&i| triangles[i as usize])
-            .collect();
+            .for_each(|(t, &i)| *t = Tri(triangles[i as usize]));
+        // In place (same size and alignment).
+        let leaf_triangles: Vec<[Vec3A; 3]> = tris.into_iter().map(|t| t.0).collect();
         phases.leaves = leaves.elapsed();
         Ok(TriangleBlas {
             bvh,
@@ -1365,6 +1366,20 @@ impl TriangleBlas {
                 None => Some(tmax),
             }
         });
+    }
+}
+
+/// A triangle as the builder bounds it (obvhs's `Triangle::aabb`, so the tree is the one
+/// built from obvhs triangles) and as the walk reads it.
+#[derive(Clone, Copy)]
+#[repr(transparent)]
+struct Tri([Vec3A; 3]);
+
+impl obvhs::Boundable for Tri {
+    #[inline(always)]
+    fn aabb(&self) -> obvhs::aabb::Aabb {
+        let [v0, v1, v2] = self.0;
+        Triangle { v0, v1, v2 }.aabb()
     }
 }
 
