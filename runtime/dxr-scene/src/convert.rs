@@ -303,7 +303,8 @@ impl Converter<'_> {
         out.nodes
             .resize(out.nodes.len() + internal.len(), CwBvhNode::default());
         let base = node.child_base_idx as usize;
-        if level < PARALLEL_CW_LEVELS && internal.len() > 1 {
+        // On one thread the subtrees would only be converted apart and copied together.
+        if level < PARALLEL_CW_LEVELS && internal.len() > 1 && rayon::current_num_threads() > 1 {
             use rayon::prelude::*;
             let subs: Vec<Subtree> = internal
                 .as_slice()
