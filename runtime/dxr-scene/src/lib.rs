@@ -185,7 +185,8 @@ pub struct TriangleBlas {
 /// a scene by [`Tlas::build_phases`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BuildPhases {
-    /// Checking and classifying the triangles (non-finite, degenerate, active).
+    /// Checking and classifying the triangles (non-finite, degenerate, active) and copying
+    /// the active ones for the builder.
     pub prepare: Duration,
     /// obvhs's PLOC: the binary tree.
     pub ploc: Duration,
