@@ -2,7 +2,8 @@
 //! meet only opaque triangles) finds exactly what the general visitor walk commits: the same
 //! instance, geometry, primitive, t and barycentrics, bit for bit, for the closest hit and for
 //! the first hit (ACCEPT_FIRST_HIT_AND_END_SEARCH), over instances with transforms, masks and
-//! several geometries, on rays aimed at shared vertices and edges.
+//! several geometries, on rays aimed at shared vertices and edges. Also what a top-level
+//! structure over shared structures reports of their builds.
 
 use dxr_scene::stress::{self, Rng};
 use dxr_scene::{
@@ -191,4 +192,45 @@ fn summary_reads_opacity_boxes_and_contributions() {
     );
     let empty = Tlas::build(vec![]).summary();
     assert!(empty.opaque && !empty.has_boxes && empty.max_geometries == 0);
+}
+
+/// `Tlas::build_phases` sums the build stages of the triangle structures its instances use,
+/// a structure shared by several instances once (it was built once), and skips inactive
+/// instances.
+#[test]
+fn build_phases_count_a_shared_structure_once() {
+    let a = TriangleBlas::build(&stress::icosphere(3, 1.0, [0.0; 3])).unwrap();
+    let b = TriangleBlas::build(&stress::torus(1.5, 0.4, 24, 12, [0.0; 3])).unwrap();
+    let (pa, pb) = (a.phases, b.phases);
+    let blas = |t: TriangleBlas| {
+        Arc::new(Blas {
+            geometries: vec![BlasGeometry {
+                geometry: Geometry::Triangles(t),
+                opaque: true,
+                no_duplicate_anyhit: false,
+                omm: None,
+            }],
+        })
+    };
+    let (shared, other) = (blas(a), blas(b));
+    let inst = |blas: Option<&Arc<Blas>>| Instance {
+        transform: dxr_scene::IDENTITY,
+        id: 0,
+        mask: 0xFF,
+        contribution: 0,
+        flags: 0,
+        blas: blas.cloned(),
+    };
+    let tlas = Tlas::build(vec![
+        inst(Some(&shared)),
+        inst(Some(&other)),
+        inst(Some(&shared)),
+        inst(None),
+    ]);
+    let mut want = pa;
+    want += pb;
+    assert_eq!(tlas.build_phases(), want);
+    // Each structure's PLOC took some time, so counting the shared one twice would show.
+    assert!(pa.ploc > std::time::Duration::ZERO && pb.ploc > std::time::Duration::ZERO);
+    assert_eq!(Tlas::build(Vec::new()).build_phases(), Default::default());
 }
