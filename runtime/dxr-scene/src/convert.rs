@@ -20,7 +20,6 @@ use obvhs::cwbvh::CwBvh;
 const PRIM_COST: f32 = 0.3;
 /// `1 / 255`: child planes are quantized to bytes.
 const DENOM: f32 = 1.0 / 255.0;
-const INVALID: u8 = u8::MAX;
 const INVALID32: u32 = u32::MAX;
 /// Levels of the binary tree (cost table) and of the wide tree (layout) whose subtrees are
 /// handed to rayon: enough tasks to balance two to eight threads, few enough that the copies
@@ -30,51 +29,51 @@ const PARALLEL_CW_LEVELS: u32 = 2;
 
 /// What the cost pass decides for a node given `i` (0 to 6) more children to distribute
 /// (obvhs's `Decision` without its cost, which only the parent's decision reads: the costs are
-/// returned up the recursion). In the table a choice is one byte ([`Choice::pack`]) and a
-/// node's seven are one `u64`, which never straddles a cache line: the table is 8 bytes a
-/// node, where obvhs's decisions are 56 (and the 21-byte entries before straddled a line one
-/// time in three).
-#[derive(Clone, Copy, Default)]
-struct Choice {
-    kind: Kind,
-    left: u8,
-    right: u8,
-}
+/// returned up the recursion), in one byte: the kind in bits 0–1, the counts given to the left
+/// and right child in bits 2–4 and 5–7 ([`NO_SPLIT`] when there is none). A node's seven are
+/// one `u64`, which never straddles a cache line: the table is 8 bytes a node, where obvhs's
+/// decisions are 56 (and the 21-byte entries before straddled a line one time in three).
+#[derive(Clone, Copy)]
+struct Choice(u8);
 
-/// A node's seven packed choices, choice `i` in byte `i`; zero is seven `Leaf` choices (the
-/// entry of every PLOC leaf).
+/// The count of a choice without a split (costs that overflowed to infinity leave it unset).
+const NO_SPLIT: u8 = 7;
+
+/// A node's seven choices, choice `i` in byte `i`; zero is seven `Leaf` choices (the entry of
+/// every PLOC leaf).
 type Entry = u64;
 
 impl Choice {
-    /// The kind in bits 0–1, `left` and `right` in bits 2–4 and 5–7 (`INVALID` as 7; a count
-    /// is at most 6).
-    fn pack(self) -> u8 {
-        self.kind as u8 | (self.left.min(7) << 2) | (self.right.min(7) << 5)
+    /// `left` and `right` are at most 6, or [`NO_SPLIT`].
+    fn new(kind: Kind, left: u8, right: u8) -> Choice {
+        Choice(kind as u8 | (left << 2) | (right << 5))
     }
 
     /// Choice `i` (0 to 6) of `entry`.
     fn of(entry: Entry, i: usize) -> Choice {
-        Choice::unpack((entry >> (8 * i)) as u8)
+        Choice((entry >> (8 * i)) as u8)
     }
 
-    fn unpack(b: u8) -> Choice {
-        let count = |c: u8| if c == 7 { INVALID } else { c };
-        Choice {
-            kind: match b & 3 {
-                0 => Kind::Leaf,
-                1 => Kind::Internal,
-                _ => Kind::Distribute,
-            },
-            left: count((b >> 2) & 7),
-            right: count(b >> 5),
+    fn kind(self) -> Kind {
+        match self.0 & 3 {
+            0 => Kind::Leaf,
+            1 => Kind::Internal,
+            _ => Kind::Distribute,
         }
+    }
+
+    fn left(self) -> u8 {
+        (self.0 >> 2) & 7
+    }
+
+    fn right(self) -> u8 {
+        self.0 >> 5
     }
 }
 
-#[derive(Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, PartialEq, Eq)]
 #[repr(u8)]
 enum Kind {
-    #[default]
     Leaf = 0,
     Internal = 1,
     Distribute = 2,
@@ -207,30 +206,21 @@ fn cost(
         let (cost_distribute, k) =
             first_min(f32::INFINITY, (0..7).map(|k| (l[k] + r[6 - k], true)));
         let (left, right) = match k {
-            usize::MAX => (INVALID, INVALID),
+            usize::MAX => (NO_SPLIT, NO_SPLIT),
             k => (k as u8, 6 - k as u8),
         };
         let cost_internal = cost_distribute + half_area;
         let leaf = cost_leaf < cost_internal;
         c[0] = if leaf { cost_leaf } else { cost_internal };
-        d[0] = Choice {
-            kind: if leaf { Kind::Leaf } else { Kind::Internal },
-            left,
-            right,
-        }
-        .pack();
+        let kind = if leaf { Kind::Leaf } else { Kind::Internal };
+        d[0] = Choice::new(kind, left, right).0;
     }
     for i in 1..7 {
         let (cost_distribute, k) = first_min(c[i - 1], (0..i).map(|k| (l[k] + r[i - k - 1], true)));
         c[i] = cost_distribute;
         d[i] = match k {
             usize::MAX => d[i - 1],
-            k => Choice {
-                kind: Kind::Distribute,
-                left: k as u8,
-                right: (i - k - 1) as u8,
-            }
-            .pack(),
+            k => Choice::new(Kind::Distribute, k as u8, (i - k - 1) as u8).0,
         };
     }
     set(d);
@@ -383,10 +373,13 @@ impl Converter<'_> {
         node.primitive_base_idx = out.prims.len() as u32;
         let mut internal = Slots::default();
         let mut num_primitives = 0u32;
-        // The leaf children's primitives are gathered below one after another, each a short
-        // walk of its own: start every first step now.
-        for &child in children.iter().filter(|&&c| c != INVALID32) {
-            if Choice::of(self.choices[child as usize], 0).kind == Kind::Leaf {
+        // Which children are wide leaves. Their primitives are gathered below one after
+        // another, each a short walk of its own: start every first step now.
+        let mut leaves = [false; 8];
+        for (leaf, &child) in leaves.iter_mut().zip(&children) {
+            *leaf = child != INVALID32
+                && Choice::of(self.choices[child as usize], 0).kind() == Kind::Leaf;
+            if *leaf {
                 let n = &bvh2.nodes[child as usize];
                 if n.is_leaf() {
                     prefetch(&bvh2.primitive_indices, n.first_index as usize);
@@ -412,7 +405,7 @@ impl Converter<'_> {
             node.child_max_x[i] = hi.x as u8;
             node.child_max_y[i] = hi.y as u8;
             node.child_max_z[i] = hi.z as u8;
-            if Choice::of(self.choices[child as usize], 0).kind == Kind::Leaf {
+            if leaves[i] {
                 let n = self.leaf_primitives(child as usize, &mut out.prims);
                 // The three high bits count the leaf's primitives in unary.
                 node.child_meta[i] = num_primitives as u8
@@ -458,13 +451,13 @@ impl Converter<'_> {
             return;
         }
         let d = Choice::of(self.choices[node_index2], i);
-        let (left, right) = (d.left as usize, d.right as usize);
         let first = node.first_index as usize;
-        for (child, k) in [(first, left), (first + 1, right)] {
-            // A choice without a split (costs that overflowed to infinity leave it unset)
-            // takes the child whole.
-            if k < 7 && Choice::of(self.choices[child], k).kind == Kind::Distribute {
-                self.children(child, children, count, k);
+        for (child, k) in [(first, d.left()), (first + 1, d.right())] {
+            // A choice without a split takes the child whole.
+            if k != NO_SPLIT
+                && Choice::of(self.choices[child], k as usize).kind() == Kind::Distribute
+            {
+                self.children(child, children, count, k as usize);
             } else {
                 children[*count as usize] = child as u32;
                 *count += 1;
