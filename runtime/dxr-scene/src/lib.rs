@@ -7,7 +7,7 @@
 mod convert;
 mod omm;
 pub mod stress;
-mod traverse;
+pub mod traverse;
 mod triangle;
 
 pub use omm::{
@@ -465,7 +465,7 @@ impl TriangleBlas {
                 let primitive = self.leaf_index[id as usize];
                 let mut ended = 0u8;
                 if let Some(w) = &wide {
-                    let h = w.intersect(&tmin, tmax, v);
+                    let h = w.intersect(lanes, &tmin, tmax, v);
                     let mut m = h.hit & lanes;
                     while m != 0 {
                         let k = m.trailing_zeros() as usize;

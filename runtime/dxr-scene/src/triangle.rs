@@ -149,17 +149,24 @@ impl ShearedPacket {
         })
     }
 
-    /// [`ShearedRay::intersect`] of every lane with triangle `v`, each lane with its own extent:
-    /// the same operations in the same order (f32 lanes for the shear, f64 lanes for the edge
-    /// functions and `t`), so each lane's answer is its own test's, bit for bit.
+    /// [`ShearedRay::intersect`] of the lanes in `lanes` with triangle `v`, each lane with its
+    /// own extent: the same operations in the same order (f32 lanes for the shear, f64 lanes for
+    /// the edge functions and `t`), so each lane's answer is its own test's, bit for bit. Lanes
+    /// outside `lanes` may or may not be tested.
     #[inline]
-    pub(crate) fn intersect(&self, tmin: &[f32; 8], tmax: &[f32; 8], v: &[Vec3A; 3]) -> Hits8 {
+    pub(crate) fn intersect(
+        &self,
+        lanes: u8,
+        tmin: &[f32; 8],
+        tmax: &[f32; 8],
+        v: &[Vec3A; 3],
+    ) -> Hits8 {
         // SAFETY: packets are only built where the CPU has AVX2 (`TriangleBlas::hits_packet`).
-        unsafe { self.intersect_avx2(tmin, tmax, v) }
+        unsafe { self.intersect_avx2(lanes, tmin, tmax, v) }
     }
 
     #[target_feature(enable = "avx2")]
-    fn intersect_avx2(&self, tmin: &[f32; 8], tmax: &[f32; 8], v: &[Vec3A; 3]) -> Hits8 {
+    fn intersect_avx2(&self, lanes: u8, tmin: &[f32; 8], tmax: &[f32; 8], v: &[Vec3A; 3]) -> Hits8 {
         use std::arch::x86_64::*;
         let [kx, ky, kz] = self.k;
         // SAFETY (every load and store here): whole arrays of 8, or 4 lanes from lane 0 or 4.
@@ -177,12 +184,40 @@ impl ShearedPacket {
             )
         };
         let (a, b, c) = (proj(&v[0]), proj(&v[1]), proj(&v[2]));
+        // Most lanes miss most triangles they are tested against, and most of them can be told
+        // in f32: rounding is monotonic, so `qx·py > qy·px` exactly wherever their f32 products
+        // compare so (and `<` likewise), and an f32 edge function `fl(qx·py) − fl(qy·px)` that
+        // is not zero (nor NaN) has the exact sign, which the f64 edge function has too, with no
+        // tie rule involved. A lane with one edge function positive and one negative in f32
+        // misses; a half whose lanes all do skips the f64 test.
+        let unsure = {
+            let zero = _mm256_setzero_ps();
+            // (positive, negative) of E(q, p) = qx·py − qy·px, in f32.
+            let sign = |qx: __m256, qy: __m256, px: __m256, py: __m256| {
+                let e = _mm256_sub_ps(_mm256_mul_ps(qx, py), _mm256_mul_ps(qy, px));
+                (
+                    _mm256_cmp_ps::<_CMP_GT_OQ>(e, zero),
+                    _mm256_cmp_ps::<_CMP_LT_OQ>(e, zero),
+                )
+            };
+            let (pu, nu) = sign(c.0, c.1, b.0, b.1);
+            let (pv, nv) = sign(a.0, a.1, c.0, c.1);
+            let (pw, nw) = sign(b.0, b.1, a.0, a.1);
+            let miss = _mm256_and_ps(
+                _mm256_or_ps(_mm256_or_ps(pu, pv), pw),
+                _mm256_or_ps(_mm256_or_ps(nu, nv), nw),
+            );
+            !(_mm256_movemask_ps(miss) as u8) & lanes
+        };
         let zero = _mm256_setzero_pd();
         let mut t = [0.0f32; 8];
         let mut b1 = [0.0f32; 8];
         let mut b2 = [0.0f32; 8];
         let (mut front, mut hit) = (0u8, 0u8);
         for half in 0..2 {
+            if (unsure >> (4 * half)) & 0xf == 0 {
+                continue;
+            }
             // Lanes 4·half … 4·half + 3 in f64 (exact conversions).
             let wide = |x: __m256| {
                 _mm256_cvtps_pd(if half == 0 {
@@ -228,7 +263,11 @@ impl ShearedPacket {
                 )
             };
             let within = _mm_and_ps(_mm_cmpgt_ps(th, tmin4), _mm_cmplt_ps(th, tmax4));
-            let mask = _mm_movemask_ps(within) & _mm256_movemask_pd(inside);
+            // The f32 verdicts stand in the half tested in f64 too (they agree with it there;
+            // taking them keeps the filter's soundness visible to the tests).
+            let mask = _mm_movemask_ps(within)
+                & _mm256_movemask_pd(inside)
+                & ((unsure >> lo) & 0xf) as i32;
             hit |= (mask as u8) << lo;
             front |=
                 ((_mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(det, zero)) & mask) as u8) << lo;
@@ -433,9 +472,22 @@ mod tests {
         let (mut compared, mut hits, mut packets) = (0u32, 0u32, 0u32);
         for round in 0..4000 {
             let o = Vec3A::new(rnd(), rnd(), rnd() - 3.0) * if round % 2 == 0 { 1.0 } else { 8.0 };
+            // Exact grid points; points on the edges at random (where the exact edge function
+            // is tiny and its f32 computation often exactly zero); anywhere near the fan.
+            let on_edge: [Vec3A; 8] = std::array::from_fn(|_| {
+                let i = (rnd().abs() * 6.0) as usize % 6;
+                let (p, q) = if rnd() < 0.0 {
+                    (c, ring[i])
+                } else {
+                    (ring[i], ring[(i + 1) % 6])
+                };
+                p + (q - p) * rnd().abs()
+            });
             let rays: [ShearedRay; 8] = std::array::from_fn(|k| {
                 let t = if round % 3 == 0 {
                     targets[(round + k) % targets.len()]
+                } else if round % 3 == 1 {
+                    on_edge[k]
                 } else {
                     c + Vec3A::new(rnd(), rnd(), rnd() * 0.5) * 1.2
                 };
@@ -456,8 +508,14 @@ mod tests {
                         (2, Some((t, ..))) => f32::from_bits(t.to_bits() + 1),
                         _ => f32::INFINITY,
                     });
-                    let got = packet.intersect(&tmin, &tmax, v);
-                    for k in 0..8 {
+                    // Every lane, or a few: a lane outside the mask is not compared.
+                    let lanes = if round % 5 == 4 {
+                        (round * 37 % 255 + 1) as u8
+                    } else {
+                        0xff
+                    };
+                    let got = packet.intersect(lanes, &tmin, &tmax, v);
+                    for k in (0..8).filter(|k| lanes & (1 << k) != 0) {
                         let want = rays[k].intersect(tmin[k], tmax[k], v);
                         let lane = (got.hit & (1 << k) != 0)
                             .then(|| (got.t[k], [got.b1[k], got.b2[k]], got.front & (1 << k) != 0));
