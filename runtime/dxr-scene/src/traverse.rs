@@ -534,6 +534,26 @@ pub(crate) struct Packet8 {
     oct_inv4: u32,
     neg: [bool; 3],
     sign: [f32; 3],
+    /// For lanes sharing one origin: per axis the least and greatest reciprocal, and the least
+    /// `tmin`, which bound every lane's box distances at once ([`traverse_packet8`]).
+    frustum: Option<Frustum>,
+}
+
+/// The bounds of a packet's lanes that a whole node's children are tested against first.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug)]
+struct Frustum {
+    inv_lo: [f32; 3],
+    inv_hi: [f32; 3],
+    tmin_lo: f32,
+}
+
+/// [`Frustum`] broadcast to vectors.
+#[cfg(target_arch = "x86_64")]
+struct FrustumLanes {
+    inv_lo: [std::arch::x86_64::__m256; 3],
+    inv_hi: [std::arch::x86_64::__m256; 3],
+    tmin_lo: std::arch::x86_64::__m256,
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -562,7 +582,19 @@ impl Packet8 {
             oct_inv4: 0,
             neg: [false; 3],
             sign: [1.0; 3],
+            frustum: None,
         };
+        // The frustum's bounds (see `traverse_packet8`) hold only where every lane has the
+        // same finite origin, finite reciprocals and a finite `tmin`: the primary rays of a
+        // pinhole camera.
+        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let inf = _mm256_set1_ps(f32::INFINITY);
+        let finite = |v: __m256| {
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(_mm256_and_ps(v, abs), inf)) == 0xff
+        };
+        // SAFETY: a whole array of 8.
+        let mut shared = finite(unsafe { _mm256_loadu_ps(p.tmin.as_ptr()) });
+        let (mut inv_lo, mut inv_hi) = ([0.0f32; 3], [0.0f32; 3]);
         for a in 0..3 {
             p.origin[a] = std::array::from_fn(|k| lane(k).origin[a]);
             let d: [f32; 8] = std::array::from_fn(|k| lane(k).direction[a]);
@@ -579,10 +611,28 @@ impl Packet8 {
             p.sign[a] = if p.neg[a] { -1.0 } else { 1.0 };
             let inv = _mm256_div_ps(_mm256_set1_ps(1.0), d);
             unsafe { _mm256_storeu_ps(p.inv[a].as_mut_ptr(), inv) };
+            let o = unsafe { _mm256_loadu_ps(p.origin[a].as_ptr()) };
+            let o0 = _mm256_castps_si256(_mm256_broadcastss_ps(_mm256_castps256_ps128(o)));
+            let same = _mm256_cmpeq_epi32(_mm256_castps_si256(o), o0);
+            shared &= _mm256_movemask_epi8(same) == -1 && finite(o) && finite(inv);
+            (inv_lo[a], inv_hi[a]) = (
+                horizontal(inv, |x, y| _mm_min_ps(x, y)),
+                horizontal(inv, |x, y| _mm_max_ps(x, y)),
+            );
         }
         p.oct_inv4 = (if p.neg[0] { 0 } else { 0x0404_0404 })
             | (if p.neg[1] { 0 } else { 0x0202_0202 })
             | (if p.neg[2] { 0 } else { 0x0101_0101 });
+        if shared {
+            p.frustum = Some(Frustum {
+                inv_lo,
+                inv_hi,
+                // SAFETY: a whole array of 8.
+                tmin_lo: horizontal(unsafe { _mm256_loadu_ps(p.tmin.as_ptr()) }, |x, y| {
+                    _mm_min_ps(x, y)
+                }),
+            });
+        }
         Some(p)
     }
 
@@ -631,6 +681,22 @@ impl Packet8 {
     }
 }
 
+/// `op` (a lane-wise min or max) over the 8 lanes of `v`.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn horizontal(
+    v: std::arch::x86_64::__m256,
+    op: impl Fn(std::arch::x86_64::__m128, std::arch::x86_64::__m128) -> std::arch::x86_64::__m128,
+) -> f32 {
+    use std::arch::x86_64::*;
+    // SAFETY: AVX is there wherever packets are made (AVX2); only registers are touched.
+    unsafe {
+        let m = op(_mm256_castps256_ps128(v), _mm256_extractf128_ps::<1>(v));
+        let m = op(m, _mm_movehl_ps(m, m));
+        _mm_cvtss_f32(op(m, _mm_shuffle_ps::<1>(m, m)))
+    }
+}
+
 /// [`traverse`] for a packet: every lane visits exactly the primitives, in exactly the order and
 /// with exactly the extents, that its own walk would (a child is walked with the lanes whose
 /// ray entered its box, so each lane's sequence is its own depth-first order), but each node is
@@ -658,6 +724,15 @@ pub(crate) unsafe fn traverse_packet8(
     let inv = [load(&p.inv[0]), load(&p.inv[1]), load(&p.inv[2])];
     let tmin = load(&p.tmin);
     let mut active = p.lanes;
+    // A lane whose extent is NaN never enters a box; the bounds below must not see one.
+    let bounds = p
+        .frustum
+        .filter(|_| tmax.iter().all(|t| !t.is_nan()))
+        .map(|f| FrustumLanes {
+            inv_lo: f.inv_lo.map(|x| _mm256_set1_ps(x)),
+            inv_hi: f.inv_hi.map(|x| _mm256_set1_ps(x)),
+            tmin_lo: _mm256_set1_ps(f.tmin_lo),
+        });
     // (node, lanes) pairs; a node's children are pushed lowest priority first. In an array for
     // the depths real trees have (no allocation per packet), spilling to the heap beyond; left
     // uninitialised (zeroing its 1 KiB was a memset per packet).
@@ -703,6 +778,11 @@ pub(crate) unsafe fn traverse_packet8(
         let mut o_near = [_mm256_setzero_ps(); 3];
         let mut o_far = [_mm256_setzero_ps(); 3];
         let abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let e8 = [
+            _mm256_set1_ps(e.x),
+            _mm256_set1_ps(e.y),
+            _mm256_set1_ps(e.z),
+        ];
         for a in 0..3 {
             let local = _mm256_mul_ps(
                 _mm256_sub_ps(o[a], _mm256_set1_ps(pn[a])),
@@ -712,7 +792,7 @@ pub(crate) unsafe fn traverse_packet8(
                 _mm256_set1_ps(GRID_SLACK),
                 _mm256_mul_ps(_mm256_and_ps(local, abs_mask), _mm256_set1_ps(ORIGIN_SLACK)),
             );
-            scale[a] = _mm256_mul_ps(_mm256_set1_ps(e[a]), inv[a]);
+            scale[a] = _mm256_mul_ps(e8[a], inv[a]);
             scale_far[a] = _mm256_mul_ps(scale[a], _mm256_set1_ps(FAR_SCALE));
             let signed = _mm256_mul_ps(_mm256_set1_ps(p.sign[a]), slack);
             o_near[a] = _mm256_add_ps(local, signed);
@@ -728,6 +808,8 @@ pub(crate) unsafe fn traverse_packet8(
         ];
         let mut q_near = [[0.0f32; 8]; 3];
         let mut q_far = [[0.0f32; 8]; 3];
+        let mut qn8 = [_mm256_setzero_ps(); 3];
+        let mut qf8 = [_mm256_setzero_ps(); 3];
         for (a, (lo, hi)) in planes.iter().enumerate() {
             let q = |v: &[u8; 8]| {
                 _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(i64::from_le_bytes(
@@ -735,8 +817,53 @@ pub(crate) unsafe fn traverse_packet8(
                 ))))
             };
             let (n, f) = if p.neg[a] { (hi, lo) } else { (lo, hi) };
-            _mm256_storeu_ps(q_near[a].as_mut_ptr(), q(n));
-            _mm256_storeu_ps(q_far[a].as_mut_ptr(), q(f));
+            (qn8[a], qf8[a]) = (q(n), q(f));
+            _mm256_storeu_ps(q_near[a].as_mut_ptr(), qn8[a]);
+            _mm256_storeu_ps(q_far[a].as_mut_ptr(), qf8[a]);
+        }
+        // Children that no lane's ray can enter, all 8 in one test. With one origin every lane's
+        // distance to a plane is `(q − o) · scale` with the same `q − o`; rounding is monotonic,
+        // so the products with the least and greatest `scale` (`e` times the least and greatest
+        // reciprocal, `e ≥ 0`) bound every lane's, and a child whose greatest
+        // entry bound exceeds its least exit bound is missed by all of them. Made only of finite
+        // values, the bounds have no NaN (the lane test's `0·∞` cases keep the frustum off).
+        let mut culled = 0u8;
+        if let Some(f) = &bounds {
+            let mut t0 = f.tmin_lo;
+            // The greatest exit bound of any lane, also those whose search ended.
+            let mut t1 = _mm256_set1_ps(horizontal(tmax_far, |x, y| _mm_max_ps(x, y)));
+            // Every lane of `o_near`, `o_far` is the same (one origin); what the bounds are
+            // made of is summed, so that a NaN or ∞ among them turns `t0` to NaN below.
+            let mut sum = _mm256_setzero_ps();
+            for a in 0..3 {
+                let (s_lo, s_hi) = (
+                    _mm256_mul_ps(e8[a], f.inv_lo[a]),
+                    _mm256_mul_ps(e8[a], f.inv_hi[a]),
+                );
+                let far = _mm256_set1_ps(FAR_SCALE);
+                let (sf_lo, sf_hi) = (_mm256_mul_ps(s_lo, far), _mm256_mul_ps(s_hi, far));
+                sum = _mm256_add_ps(
+                    _mm256_add_ps(
+                        _mm256_add_ps(sum, _mm256_add_ps(o_near[a], o_far[a])),
+                        _mm256_add_ps(s_lo, s_hi),
+                    ),
+                    _mm256_add_ps(sf_lo, sf_hi),
+                );
+                let xn = _mm256_sub_ps(qn8[a], o_near[a]);
+                let xf = _mm256_sub_ps(qf8[a], o_far[a]);
+                t0 = _mm256_max_ps(
+                    t0,
+                    _mm256_min_ps(_mm256_mul_ps(xn, s_lo), _mm256_mul_ps(xn, s_hi)),
+                );
+                t1 = _mm256_min_ps(
+                    t1,
+                    _mm256_max_ps(_mm256_mul_ps(xf, sf_lo), _mm256_mul_ps(xf, sf_hi)),
+                );
+            }
+            // `sum − sum` is 0 when the sum is finite, NaN otherwise (and then nothing is
+            // culled: the ordered comparison is false).
+            let t0 = _mm256_add_ps(t0, _mm256_sub_ps(sum, sum));
+            culled = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(t0, t1)) as u8;
         }
         let (child_bits8, bit_index8) = node.get_child_and_index_bits(p.oct_inv4);
         let mut prim_lanes = [0u8; 24];
@@ -745,11 +872,16 @@ pub(crate) unsafe fn traverse_packet8(
         // by bit): one 16-byte store to clear.
         let mut inner = [0u16; 8];
         let mut n_inner = 0;
-        for child in 0..8 {
+        // The children present (a nonzero byte of `child_bits8`) that no bound ruled out.
+        let present = !(_mm_movemask_epi8(_mm_cmpeq_epi8(
+            _mm_cvtsi64_si128(child_bits8 as i64),
+            _mm_setzero_si128(),
+        )) as u8);
+        let mut todo = present & !culled;
+        while todo != 0 {
+            let child = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
             let bits = ((child_bits8 >> (child * 8)) as u32) & 0xFF;
-            if bits == 0 {
-                continue;
-            }
             let mut t0 = tmin;
             let mut t1 = tmax_far;
             for a in 0..3 {
@@ -809,6 +941,149 @@ mod tests {
     use super::*;
     use obvhs::aabb::Aabb;
     use obvhs::BvhBuildParams;
+
+    /// With one origin, a packet's walk (which culls a node's children for all lanes at once by
+    /// the frustum's bounds) visits, lane by lane, exactly what each lane's own walk visits, in
+    /// the same order: on packets aimed around the corners of the nodes' child boxes, widened by
+    /// the walk's slack, where the box tests are decided by rounding, with extents that shrink
+    /// as boxes are visited and some short from the start.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn shared_origin_packets_visit_what_single_rays_visit() {
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: the packet walk needs AVX2");
+            return;
+        }
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 40) as f32 / (1u32 << 24) as f32
+        };
+        let mut boxes = Vec::new();
+        for _ in 0..400 {
+            let c = Vec3A::new(rnd(), rnd(), rnd()) * 20.0 - 10.0;
+            let h = Vec3A::new(rnd(), rnd(), rnd()) * 1.5 + 0.01;
+            boxes.push(Aabb::new(c - h, c + h));
+        }
+        let bvh = obvhs::cwbvh::builder::build_cwbvh(
+            &boxes,
+            BvhBuildParams::medium_build(),
+            &mut std::time::Duration::default(),
+        );
+        // A visit records the box and shrinks the extent to the box's entry distance when that
+        // is nearer: the same rule for both walks, so their sequences can be compared.
+        let entry = |o: Vec3A, d: Vec3A, b: &Aabb| {
+            let inv = Vec3A::ONE / d;
+            let (t0, t1) = ((b.min - o) * inv, (b.max - o) * inv);
+            t0.min(t1).max_element()
+        };
+        let (mut packets, mut culled_walks, mut visits) = (0, 0, 0usize);
+        for round in 0..3000 {
+            let node = &bvh.nodes[(rnd() * bvh.nodes.len() as f32) as usize % bvh.nodes.len()];
+            let present: Vec<usize> = (0..8).filter(|&c| !node.is_child_empty(c)).collect();
+            let child = present[(rnd() * present.len() as f32) as usize % present.len()];
+            let b = node.child_aabb(child);
+            let e = node.compute_extent();
+            let o = Vec3A::new(rnd(), rnd(), rnd()) * 60.0 - 30.0;
+            // All lanes around one corner in most packets (the frustum culls a child only when
+            // every lane misses it), around all eight in the others.
+            let one = (rnd() * 8.0) as usize % 8;
+            let rays: Vec<crate::RayInput> = (0..8)
+                .map(|k| {
+                    let c = if round % 4 == 0 { k } else { one };
+                    // A corner, moved out by (about) the walk's slack, which widens the box by
+                    // `GRID_SLACK + |local|·ORIGIN_SLACK` grid steps on every side (`local` the
+                    // origin in the node's grid), and a few ulps either way.
+                    let corner = Vec3A::select(
+                        glam::BVec3A::new(c & 1 != 0, c & 2 != 0, c & 4 != 0),
+                        b.max,
+                        b.min,
+                    );
+                    let out = Vec3A::select(
+                        glam::BVec3A::new(c & 1 != 0, c & 2 != 0, c & 4 != 0),
+                        Vec3A::ONE,
+                        -Vec3A::ONE,
+                    );
+                    let f = [0.0, 1.0, 1.0, 1.0, 0.999, 1.001][(rnd() * 6.0) as usize % 6];
+                    let local = (o - Vec3A::from(node.p)) / e;
+                    let slack = Vec3A::splat(GRID_SLACK) + local.abs() * ORIGIN_SLACK;
+                    let mut t = corner + out * e * slack * f;
+                    for a in 0..3 {
+                        let nudge = (rnd() * 7.0) as i32 - 3;
+                        t[a] = f32::from_bits((t[a].to_bits() as i32 + nudge) as u32);
+                    }
+                    let d = t - o;
+                    crate::RayInput {
+                        origin: o.to_array(),
+                        direction: d.to_array(),
+                        tmin: 0.0,
+                        tmax: if (round + k) % 7 == 0 {
+                            0.5 + rnd()
+                        } else {
+                            f32::INFINITY
+                        },
+                    }
+                })
+                .collect();
+            // SAFETY: the CPU has AVX2.
+            let Some(packet) = (unsafe { Packet8::from_rays(&rays) }) else {
+                continue;
+            };
+            assert!(
+                packet.frustum.is_some(),
+                "one finite origin: the frustum is used"
+            );
+            packets += 1;
+            let mut got: [Vec<u32>; 8] = Default::default();
+            let mut tmax: [f32; 8] = std::array::from_fn(|k| rays[k].tmax);
+            // SAFETY: as above.
+            unsafe {
+                traverse_packet8(&bvh, &packet, &mut tmax, |lanes, prim, tmax| {
+                    for k in (0..8).filter(|k| lanes & (1 << k) != 0) {
+                        got[k].push(prim);
+                        let r = &rays[k];
+                        let (o, d) = (Vec3A::from(r.origin), Vec3A::from(r.direction));
+                        let t = entry(o, d, &boxes[bvh.primitive_indices[prim as usize] as usize]);
+                        if t > r.tmin && t < tmax[k] {
+                            tmax[k] = t;
+                        }
+                    }
+                    0
+                })
+            };
+            for (k, r) in rays.iter().enumerate() {
+                let (o, d) = (Vec3A::from(r.origin), Vec3A::from(r.direction));
+                let mut want = Vec::new();
+                traverse(
+                    &bvh,
+                    &BoxRay::new(o, d),
+                    r.tmin,
+                    r.tmax,
+                    &(),
+                    |prim, tmax| {
+                        want.push(prim);
+                        let t = entry(o, d, &boxes[bvh.primitive_indices[prim as usize] as usize]);
+                        // `None` would end the walk.
+                        Some(if t > r.tmin && t < tmax { t } else { tmax })
+                    },
+                );
+                assert_eq!(got[k], want, "round {round}, lane {k}");
+                visits += want.len();
+            }
+            culled_walks += got.iter().any(|g| !g.is_empty()) as usize;
+        }
+        assert!(packets > 1500, "{packets} packets shared an octant");
+        assert!(
+            visits > packets * 4,
+            "{visits} visits: the rays reach the boxes"
+        );
+        assert!(
+            culled_walks > packets / 2,
+            "{culled_walks} packets visited a box"
+        );
+    }
 
     /// The SSE and scalar node tests (and the AVX2 one, where the CPU has it) agree child for
     /// child, on rays in every octant, axis-parallel rays included.
