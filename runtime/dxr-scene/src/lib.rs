@@ -460,12 +460,17 @@ impl TriangleBlas {
             .flatten();
         // SAFETY: the caller's CPU has AVX2.
         unsafe {
-            traverse::traverse_packet8(bvh, packet, &mut tmax, |lanes, id, tmax| {
+            let touch = |id: u32| traverse::prefetch(&self.leaf_triangles, id as usize);
+            // Hits hold the leaf-order index until the walk is over: the mesh index is looked up
+            // once per lane that hit, not once per candidate.
+            let mut hit_lanes = 0u8;
+            traverse::traverse_packet8(bvh, packet, &mut tmax, touch, |lanes, id, tmax| {
                 let v = &self.leaf_triangles[id as usize];
-                let primitive = self.leaf_index[id as usize];
+                let primitive = id;
                 let mut ended = 0u8;
                 if let Some(w) = &wide {
                     let h = w.intersect(lanes, &tmin, tmax, v);
+                    hit_lanes |= h.hit & lanes;
                     let mut m = h.hit & lanes;
                     while m != 0 {
                         let k = m.trailing_zeros() as usize;
@@ -497,13 +502,22 @@ impl TriangleBlas {
                             front_face,
                         });
                         tmax[k] = t;
+                        hit_lanes |= 1 << k;
                         if first {
                             ended |= 1 << k;
                         }
                     }
                 }
                 ended
-            })
+            });
+            let mut m = hit_lanes;
+            while m != 0 {
+                let k = m.trailing_zeros() as usize;
+                m &= m - 1;
+                if let Some(h) = &mut out[k] {
+                    h.primitive = self.leaf_index[h.primitive as usize];
+                }
+            }
         };
     }
 

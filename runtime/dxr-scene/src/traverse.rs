@@ -703,7 +703,8 @@ fn horizontal(
 /// fetched and decoded once for the lanes and its children tested for all 8 lanes at once.
 /// `visit(lanes, primitive, tmax)` tests the primitive for the lanes in the mask `lanes`
 /// (each lane's test independent of the others', as its own walk would make it), shrinks their
-/// `tmax` and returns the lanes whose search it ended.
+/// `tmax` and returns the lanes whose search it ended; `touch(primitive)` is called first for each
+/// primitive of a node that some lane may visit (to start loading it).
 ///
 /// # Safety
 /// The CPU must have AVX2.
@@ -713,6 +714,7 @@ pub(crate) unsafe fn traverse_packet8(
     bvh: &CwBvh,
     p: &Packet8,
     tmax: &mut [f32; 8],
+    touch: impl Fn(u32),
     mut visit: impl FnMut(u8, u32, &mut [f32; 8]) -> u8,
 ) {
     use std::arch::x86_64::*;
@@ -911,6 +913,26 @@ pub(crate) unsafe fn traverse_packet8(
                 prims |= enc;
             }
         }
+        // The primitives' data and the internal children's nodes start loading now, while the
+        // primitives are tested (hints only).
+        let mut m = prims;
+        while m != 0 {
+            let local = m.trailing_zeros();
+            m &= m - 1;
+            touch(node.primitive_base_idx + local);
+        }
+        // Internal children: the highest priority bit is walked first, so pushed last. Pushed
+        // before the primitives are visited, which changes nothing: a pushed entry's lanes are
+        // masked by `active` and its extents read from `tmax` when it is popped.
+        inner[..n_inner].sort_unstable();
+        for &key in &inner[..n_inner] {
+            let (bit, hit) = ((key >> 8) as u32, key as u8);
+            let slot = (bit - 24) ^ (p.oct_inv4 & 0xff);
+            let relative = (node.imask as u32 & !(0xffff_ffffu32 << slot)).count_ones();
+            let index = node.child_base_idx + relative;
+            prefetch(&bvh.nodes, index as usize);
+            push((index, hit), &mut inline, &mut len, &mut spill);
+        }
         // The node's leaf primitives, highest bit first (as `firstbithigh` takes them).
         while prims != 0 {
             let local = firstbithigh(prims);
@@ -920,18 +942,20 @@ pub(crate) unsafe fn traverse_packet8(
                 active &= !visit(l, node.primitive_base_idx + local, tmax);
             }
         }
-        // Internal children: the highest priority bit is walked first, so pushed last.
-        inner[..n_inner].sort_unstable();
-        for &key in &inner[..n_inner] {
-            let (bit, hit) = ((key >> 8) as u32, key as u8);
-            let slot = (bit - 24) ^ (p.oct_inv4 & 0xff);
-            let relative = (node.imask as u32 & !(0xffff_ffffu32 << slot)).count_ones();
-            push(
-                (node.child_base_idx + relative, hit),
-                &mut inline,
-                &mut len,
-                &mut spill,
-            );
+    }
+}
+
+/// Starts loading `v[i]` (every cache line of it) if it exists; a hint only.
+#[inline(always)]
+pub(crate) fn prefetch<T>(v: &[T], i: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(x) = v.get(i) {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = x as *const T as *const i8;
+        // SAFETY: prefetching has no effect on memory; both addresses are within `v[i]`.
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.add(std::mem::size_of::<T>() - 1));
         }
     }
 }
@@ -1040,18 +1064,25 @@ mod tests {
             let mut tmax: [f32; 8] = std::array::from_fn(|k| rays[k].tmax);
             // SAFETY: as above.
             unsafe {
-                traverse_packet8(&bvh, &packet, &mut tmax, |lanes, prim, tmax| {
-                    for k in (0..8).filter(|k| lanes & (1 << k) != 0) {
-                        got[k].push(prim);
-                        let r = &rays[k];
-                        let (o, d) = (Vec3A::from(r.origin), Vec3A::from(r.direction));
-                        let t = entry(o, d, &boxes[bvh.primitive_indices[prim as usize] as usize]);
-                        if t > r.tmin && t < tmax[k] {
-                            tmax[k] = t;
+                traverse_packet8(
+                    &bvh,
+                    &packet,
+                    &mut tmax,
+                    |_| {},
+                    |lanes, prim, tmax| {
+                        for k in (0..8).filter(|k| lanes & (1 << k) != 0) {
+                            got[k].push(prim);
+                            let r = &rays[k];
+                            let (o, d) = (Vec3A::from(r.origin), Vec3A::from(r.direction));
+                            let t =
+                                entry(o, d, &boxes[bvh.primitive_indices[prim as usize] as usize]);
+                            if t > r.tmin && t < tmax[k] {
+                                tmax[k] = t;
+                            }
                         }
-                    }
-                    0
-                })
+                        0
+                    },
+                )
             };
             for (k, r) in rays.iter().enumerate() {
                 let (o, d) = (Vec3A::from(r.origin), Vec3A::from(r.direction));
