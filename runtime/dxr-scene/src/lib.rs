@@ -447,17 +447,29 @@ impl TriangleBlas {
             (Vec3A::from_array(r.origin), Vec3A::from_array(r.direction))
         };
         let tmin: [f32; 8] = std::array::from_fn(|k| ray(k).tmin);
-        let sheared: [ShearedRay; 8] = std::array::from_fn(|k| {
-            let (o, d) = od(k);
-            ShearedRay::new(o, d)
-        });
         let mut tmax: [f32; 8] = std::array::from_fn(|k| ray(k).tmax);
         let test = self.test;
         // The watertight test of a triangle for all its lanes at once, where the lanes
-        // share their shear axes (neighbouring rays nearly always do).
-        let wide = (test == TriangleTest::Watertight)
-            .then(|| triangle::ShearedPacket::new(&sheared))
-            .flatten();
+        // share their shear axes (neighbouring rays nearly always do); else lane by lane.
+        let wide = if test == TriangleTest::Watertight {
+            let (mut origin, mut dir) = ([[0.0f32; 8]; 3], [[0.0f32; 8]; 3]);
+            for k in 0..8 {
+                let r = ray(k);
+                for a in 0..3 {
+                    (origin[a][k], dir[a][k]) = (r.origin[a], r.direction[a]);
+                }
+            }
+            // SAFETY: the caller's CPU has AVX2.
+            unsafe { triangle::ShearedPacket::from_lanes(&origin, &dir) }
+        } else {
+            None
+        };
+        let sheared: Option<[ShearedRay; 8]> = wide.is_none().then(|| {
+            std::array::from_fn(|k| {
+                let (o, d) = od(k);
+                ShearedRay::new(o, d)
+            })
+        });
         // SAFETY: the caller's CPU has AVX2.
         unsafe {
             let touch = |id: u32| traverse::prefetch(&self.leaf_triangles, id as usize);
@@ -488,6 +500,9 @@ impl TriangleBlas {
                     }
                     return ended;
                 }
+                let Some(sheared) = &sheared else {
+                    unreachable!("lanes are sheared one by one where they are not together")
+                };
                 let mut m = lanes;
                 while m != 0 {
                     let k = m.trailing_zeros() as usize;

@@ -130,7 +130,9 @@ pub(crate) struct Hits8 {
 
 #[cfg(target_arch = "x86_64")]
 impl ShearedPacket {
-    /// The lanes, or `None` when their shear axes differ.
+    /// The lanes, or `None` when their shear axes differ: what [`ShearedPacket::from_lanes`]
+    /// must make, which the tests compare it with.
+    #[cfg(test)]
     pub(crate) fn new(rays: &[ShearedRay; 8]) -> Option<ShearedPacket> {
         let k = rays[0].k;
         if rays.iter().any(|r| r.k != k) {
@@ -145,6 +147,55 @@ impl ShearedPacket {
                 lanes(&|r| r.origin.z),
             ],
             s: [lanes(&|r| r.s[0]), lanes(&|r| r.s[1]), lanes(&|r| r.s[2])],
+            k,
+        })
+    }
+
+    /// The lanes of rays `origin[k] + t·dir[k]` as [`ShearedPacket::new`] makes them from their
+    /// [`ShearedRay`]s, bit for bit, or `None` where it would be: the axes chosen by lane-wise
+    /// comparisons (those of `shear_axes`, exact in f32 as in f64), `s` by three lane-wise
+    /// divisions.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[target_feature(enable = "avx2")]
+    pub(crate) unsafe fn from_lanes(
+        origin: &[[f32; 8]; 3],
+        dir: &[[f32; 8]; 3],
+    ) -> Option<ShearedPacket> {
+        use std::arch::x86_64::*;
+        // SAFETY (loads and stores): whole arrays of 8.
+        let d = dir.map(|a| unsafe { _mm256_loadu_ps(a.as_ptr()) });
+        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fff_ffff));
+        let ad = d.map(|x| _mm256_and_ps(x, abs));
+        let gt = |a: __m256, b: __m256| _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_GT_OQ>(a, b));
+        let (x_y, x_z, y_z) = (gt(ad[0], ad[1]), gt(ad[0], ad[2]), gt(ad[1], ad[2]));
+        // `shear_axes`: x where |x| > |y| and |x| > |z|, y where not |x| > |y| but |y| > |z|,
+        // z otherwise.
+        let (on_x, on_y) = (x_y & x_z, !x_y & y_z & 0xff);
+        let kz = match (on_x, on_y) {
+            (0xff, _) => 0,
+            (_, 0xff) => 1,
+            (0, 0) => 2,
+            _ => return None,
+        };
+        let neg = _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(d[kz], _mm256_setzero_ps()));
+        let (kx, ky) = ((kz + 1) % 3, (kz + 2) % 3);
+        let k = match neg {
+            0 => [kx, ky, kz],
+            0xff => [ky, kx, kz],
+            _ => return None,
+        };
+        let mut s = [[0.0f32; 8]; 3];
+        let div = |a: __m256, b: __m256, out: &mut [f32; 8]| unsafe {
+            _mm256_storeu_ps(out.as_mut_ptr(), _mm256_div_ps(a, b))
+        };
+        div(d[k[0]], d[kz], &mut s[0]);
+        div(d[k[1]], d[kz], &mut s[1]);
+        div(_mm256_set1_ps(1.0), d[kz], &mut s[2]);
+        Some(ShearedPacket {
+            origin: *origin,
+            s,
             k,
         })
     }
@@ -431,6 +482,82 @@ pub fn is_degenerate(v: &[Vec3A; 3]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `ShearedPacket::from_lanes` makes what `ShearedPacket::new` makes of the lanes' own
+    /// `ShearedRay`s, bit for bit, or `None` with it: on directions with equal magnitudes on two
+    /// or three axes, zeros of both signs, NaN and infinities, mixed with ordinary ones.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn packets_from_lanes_are_packets_from_rays() {
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("skipped: the packet test needs AVX2");
+            return;
+        }
+        let mut s = 0x853c_49e6_748f_ea9bu64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            f32::NAN,
+            f32::INFINITY,
+            -f32::INFINITY,
+        ];
+        let (mut made, mut compared) = (0, 0);
+        for round in 0..20000 {
+            let base = [0, 1, 2].map(|_| (next() >> 40) as f32 / (1u32 << 23) as f32 - 1.0);
+            let mut dir = [[0.0f32; 8]; 3];
+            let mut origin = [[0.0f32; 8]; 3];
+            for k in 0..8 {
+                for a in 0..3 {
+                    let r = next();
+                    dir[a][k] = match (round % 4, r % 16) {
+                        // Mostly one direction for all lanes, a lane or two changed.
+                        (0, _) => base[a],
+                        (1, 0..=2) => special[(r >> 8) as usize % special.len()],
+                        (1, _) => base[a] + (r >> 40) as f32 / (1u32 << 30) as f32,
+                        (2, _) => special[(r >> 8) as usize % special.len()],
+                        _ => base[a] * if r % 2 == 0 { 1.0 } else { -1.0 },
+                    };
+                    origin[a][k] = (r >> 45) as f32 / 1024.0;
+                }
+            }
+            let rays: [ShearedRay; 8] = std::array::from_fn(|k| {
+                ShearedRay::new(
+                    Vec3A::new(origin[0][k], origin[1][k], origin[2][k]),
+                    Vec3A::new(dir[0][k], dir[1][k], dir[2][k]),
+                )
+            });
+            let want = ShearedPacket::new(&rays);
+            // SAFETY: the CPU has AVX2.
+            let got = unsafe { ShearedPacket::from_lanes(&origin, &dir) };
+            let bits = |p: &ShearedPacket| {
+                (
+                    p.k,
+                    p.s.map(|l| l.map(f32::to_bits)),
+                    p.origin.map(|l| l.map(f32::to_bits)),
+                )
+            };
+            assert_eq!(
+                got.as_ref().map(bits),
+                want.as_ref().map(bits),
+                "round {round}: {dir:?}"
+            );
+            made += got.is_some() as u32;
+            compared += 1;
+        }
+        assert!(
+            made > compared / 5 && made < compared,
+            "{made} of {compared} made"
+        );
+    }
 
     /// The lanes of a packet test answer what each lane's own test does, bit for bit: on rays
     /// aimed exactly at shared vertices and edges (where the tie rule decides), at random, and
