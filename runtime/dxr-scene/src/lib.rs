@@ -7,7 +7,7 @@
 mod convert;
 mod omm;
 pub mod stress;
-pub mod traverse;
+mod traverse;
 mod triangle;
 
 pub use omm::{
