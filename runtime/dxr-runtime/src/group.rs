@@ -116,6 +116,12 @@ pub(crate) fn trace_in_packet(
     let PacketLane { slot, policy } = lane;
     let round = slot.round.get();
     slot.round.set(round + 1);
+    // A ray that enters no instance's box misses whatever packet it would be walked in (the
+    // packet walk tests the box lane by lane, with the same operations): it need not wait for
+    // one, nor count for the policy, which judges the rays that are walked.
+    if tlas.enters_no_instance(&ray, mask) {
+        return Some(None);
+    }
     if !policy.pays(round) {
         policy.direct.set(policy.direct.get() + 1);
         return None;

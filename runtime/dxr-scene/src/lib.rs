@@ -1126,6 +1126,26 @@ impl Tlas {
         self.nearest_triangle_with(ray, mask, first, &())
     }
 
+    /// Whether `ray` enters the box of no instance that `mask` selects, by the test every walk
+    /// makes of each instance first (at the ray's own extent, which a walk only shortens): such
+    /// a ray hits nothing. Told only for structures of up to [`Tlas::FEW_INSTANCES`] instances
+    /// (`false` for larger ones), so that it is cheap next to a walk.
+    pub fn enters_no_instance(&self, ray: &RayInput, mask: u32) -> bool {
+        if self.instances.len() > Self::FEW_INSTANCES {
+            return false;
+        }
+        let world = BoxRay::new(
+            Vec3A::from_array(ray.origin),
+            Vec3A::from_array(ray.direction),
+        );
+        self.instances
+            .iter()
+            .all(|inst| inst.entered(&world, ray, mask, ray.tmax).is_none())
+    }
+
+    /// The most instances [`Tlas::enters_no_instance`] tests.
+    pub const FEW_INSTANCES: usize = 4;
+
     /// [`Tlas::nearest_triangle`], counting the bottom-level walks' work in `counter`.
     pub fn nearest_triangle_counted(
         &self,

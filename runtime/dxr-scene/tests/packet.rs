@@ -271,3 +271,111 @@ fn single_identity_instance_packets_hit_what_single_rays_hit() {
         assert!(walked > 4000, "most rays are walked in packets: {walked}");
     }
 }
+
+/// `Tlas::enters_no_instance` (which lets a packet lane's ray skip waiting for its packet) is
+/// true only for rays that hit nothing: rays aimed at the vertices that bound each instance
+/// (hits on the boxes' faces), near them and far off, with short extents and masks that reject
+/// one instance or both; it is false for every ray of a structure with more instances than it
+/// tests.
+#[test]
+fn rays_entering_no_instance_box_hit_nothing() {
+    use dxr_scene::{Instance, Tlas};
+    let mesh = stress::icosphere(3, 0.9, [0.1, 0.0, -0.2]);
+    let blas = stress::opaque_blas(&mesh);
+    let instance = |transform, mask| Instance {
+        transform,
+        id: 0,
+        mask,
+        contribution: 0,
+        flags: 0,
+        blas: Some(blas.clone()),
+    };
+    let moved = |x: f32| {
+        [
+            [1.0, 0.0, 0.0, x],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ]
+    };
+    let one = Tlas::build(vec![instance(dxr_scene::IDENTITY, 0x01)]);
+    let two = Tlas::build(vec![
+        instance(dxr_scene::IDENTITY, 0x01),
+        instance(moved(3.0), 0x02),
+    ]);
+    let many = Tlas::build(
+        (0..=Tlas::FEW_INSTANCES)
+            .map(|i| instance(moved(3.0 * i as f32), 0x01))
+            .collect(),
+    );
+    // The vertices with an extreme coordinate: they lie on the instance's box.
+    let extreme: Vec<[f32; 3]> = (0..3)
+        .flat_map(|a| {
+            let lo = *mesh
+                .positions
+                .iter()
+                .min_by(|p, q| p[a].total_cmp(&q[a]))
+                .unwrap();
+            let hi = *mesh
+                .positions
+                .iter()
+                .max_by(|p, q| p[a].total_cmp(&q[a]))
+                .unwrap();
+            [lo, hi]
+        })
+        .collect();
+    let mut rng = Rng::new(31);
+    let (mut none, mut some, mut hits) = (0, 0, 0);
+    for n in 0..6000 {
+        let o = rng.direction() * 5.0;
+        let shift = if n % 4 == 1 { 3.0 } else { 0.0 };
+        let target = match n % 3 {
+            0 => {
+                let v = extreme[n / 3 % extreme.len()];
+                [v[0] + shift, v[1], v[2]]
+            }
+            1 => {
+                let j = rng.direction() * 1.3;
+                [(j.x + shift as f64) as f32, j.y as f32, j.z as f32]
+            }
+            _ => {
+                let j = rng.direction() * 8.0;
+                [j.x as f32, j.y as f32, j.z as f32]
+            }
+        };
+        let origin = [o.x as f32, o.y as f32, o.z as f32];
+        let ray = RayInput {
+            origin,
+            direction: [
+                target[0] - origin[0],
+                target[1] - origin[1],
+                target[2] - origin[2],
+            ],
+            tmin: 0.0,
+            tmax: if n % 5 == 0 { 0.9 } else { f32::INFINITY },
+        };
+        for mask in [0xFF, 0x01, 0x02] {
+            for tlas in [&one, &two] {
+                let hit = tlas.nearest_triangle(&ray, mask, false);
+                if tlas.enters_no_instance(&ray, mask) {
+                    assert!(
+                        hit.is_none(),
+                        "ray {n}, mask {mask:#x}: {ray:?} hits {hit:?}"
+                    );
+                    none += 1;
+                } else {
+                    some += 1;
+                }
+                hits += hit.is_some() as u32;
+            }
+            assert!(
+                !many.enters_no_instance(&ray, mask),
+                "too many instances to tell"
+            );
+        }
+    }
+    println!("{none} rays enter no box, {some} enter one, {hits} hit");
+    assert!(
+        none > 5000 && some > 5000 && hits > 5000,
+        "{none} / {some} / {hits}"
+    );
+}
