@@ -197,6 +197,22 @@ pub fn opaque_blas(mesh: &TriangleMesh) -> std::sync::Arc<Blas> {
     })
 }
 
+/// An instance of `blas` with `transform` and `mask`, its ID, contribution and flags 0.
+pub fn instance(
+    transform: [[f32; 4]; 3],
+    mask: u32,
+    blas: &std::sync::Arc<Blas>,
+) -> crate::Instance {
+    crate::Instance {
+        transform,
+        id: 0,
+        mask,
+        contribution: 0,
+        flags: 0,
+        blas: Some(blas.clone()),
+    }
+}
+
 /// A torus around the z axis (`major` to the tube's centre, `minor` the tube radius), `nu × nv`
 /// quads: closed and not convex.
 pub fn torus(major: f32, minor: f32, nu: u32, nv: u32, center: [f32; 3]) -> TriangleMesh {

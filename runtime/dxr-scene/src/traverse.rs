@@ -978,13 +978,8 @@ mod tests {
             eprintln!("skipped: the packet walk needs AVX2");
             return;
         }
-        let mut s = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 40) as f32 / (1u32 << 24) as f32
-        };
+        let mut rng = crate::stress::Rng::new(0x2545_f491_4f6c_dd1d);
+        let mut rnd = || rng.unit() as f32;
         let mut boxes = Vec::new();
         for _ in 0..400 {
             let c = Vec3A::new(rnd(), rnd(), rnd()) * 20.0 - 10.0;

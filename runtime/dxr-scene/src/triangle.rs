@@ -493,13 +493,8 @@ mod tests {
             eprintln!("skipped: the packet test needs AVX2");
             return;
         }
-        let mut s = 0x853c_49e6_748f_ea9bu64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            s
-        };
+        let mut rng = crate::stress::Rng::new(0x853c_49e6_748f_ea9b);
+        let mut next = || rng.next_u64();
         let special = [
             0.0,
             -0.0,

@@ -279,17 +279,10 @@ fn single_identity_instance_packets_hit_what_single_rays_hit() {
 /// tests.
 #[test]
 fn rays_entering_no_instance_box_hit_nothing() {
-    use dxr_scene::{Instance, Tlas};
+    use dxr_scene::Tlas;
     let mesh = stress::icosphere(3, 0.9, [0.1, 0.0, -0.2]);
     let blas = stress::opaque_blas(&mesh);
-    let instance = |transform, mask| Instance {
-        transform,
-        id: 0,
-        mask,
-        contribution: 0,
-        flags: 0,
-        blas: Some(blas.clone()),
-    };
+    let instance = |transform, mask| stress::instance(transform, mask, &blas);
     let moved = |x: f32| {
         [
             [1.0, 0.0, 0.0, x],

@@ -40,14 +40,7 @@ fn scene() -> Tlas {
     let torus = Arc::new(Blas {
         geometries: vec![tri(stress::torus(1.5, 0.4, 24, 12, [0.0; 3]))],
     });
-    let inst = |transform, mask, blas: &Arc<Blas>| Instance {
-        transform,
-        id: 0,
-        mask,
-        contribution: 0,
-        flags: 0,
-        blas: Some(blas.clone()),
-    };
+    let inst = stress::instance;
     Tlas::build(vec![
         inst(dxr_scene::IDENTITY, 0xFF, &cubes),
         // Overlapping the first: the nearest hit may come from either.
