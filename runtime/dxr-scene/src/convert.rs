@@ -11,6 +11,7 @@
 //!   concatenated: a subtree's nodes and primitives are contiguous in the depth-first layout, so
 //!   joining them only adds the subtree's start to its indices.
 
+use crate::prefetch;
 use glam::Vec3A;
 use obvhs::bvh2::Bvh2;
 use obvhs::cwbvh::node::CwBvhNode;
@@ -227,33 +228,11 @@ fn cost(
     (c, num_primitives)
 }
 
-/// Starts loading the line of `v[i]`, if there is one; a hint only.
-#[inline(always)]
-fn prefetch<T>(v: &[T], i: usize) {
-    #[cfg(target_arch = "x86_64")]
-    if let Some(x) = v.get(i) {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        // SAFETY: prefetching has no effect on memory.
-        unsafe { _mm_prefetch::<_MM_HINT_T0>(x as *const T as *const i8) };
-    }
-}
-
-/// Starts loading the sibling pair of binary nodes at `first` (96 bytes, up to three lines);
-/// a hint only, which changes nothing but when the lines arrive.
+/// Starts loading the sibling pair of binary nodes at `first` (96 bytes, up to three lines).
 #[inline(always)]
 fn prefetch_pair(bvh2: &Bvh2, first: usize) {
-    #[cfg(target_arch = "x86_64")]
     if let Some(pair) = bvh2.nodes.get(first..first + 2) {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let p = pair.as_ptr() as *const i8;
-        // SAFETY: prefetching has no effect on memory; the addresses are within the pair.
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(p);
-            _mm_prefetch::<_MM_HINT_T0>(p.add(64));
-            _mm_prefetch::<_MM_HINT_T0>(
-                p.add(2 * std::mem::size_of::<obvhs::bvh2::node::Bvh2Node>() - 1),
-            );
-        }
+        prefetch::lines(pair);
     }
 }
 
@@ -382,7 +361,7 @@ impl Converter<'_> {
             if *leaf {
                 let n = &bvh2.nodes[child as usize];
                 if n.is_leaf() {
-                    prefetch(&bvh2.primitive_indices, n.first_index as usize);
+                    prefetch::item(&bvh2.primitive_indices, n.first_index as usize);
                 } else {
                     prefetch_pair(bvh2, n.first_index as usize);
                 }
@@ -423,8 +402,8 @@ impl Converter<'_> {
                 // and theirs (as in the cost pass, the lines arrive while its elder siblings'
                 // subtrees are converted).
                 let first = bvh2.nodes[child as usize].first_index as usize;
-                prefetch(self.choices, child as usize);
-                prefetch(self.choices, first);
+                prefetch::item(self.choices, child as usize);
+                prefetch::item(self.choices, first);
                 prefetch_pair(bvh2, first);
             }
         }

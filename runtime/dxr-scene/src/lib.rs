@@ -6,6 +6,7 @@
 
 mod convert;
 mod omm;
+mod prefetch;
 pub mod stress;
 mod traverse;
 mod triangle;
@@ -452,15 +453,11 @@ impl TriangleBlas {
         // The watertight test of a triangle for all its lanes at once, where the lanes
         // share their shear axes (neighbouring rays nearly always do); else lane by lane.
         let wide = if test == TriangleTest::Watertight {
-            let (mut origin, mut dir) = ([[0.0f32; 8]; 3], [[0.0f32; 8]; 3]);
-            for k in 0..8 {
-                let r = ray(k);
-                for a in 0..3 {
-                    (origin[a][k], dir[a][k]) = (r.origin[a], r.direction[a]);
-                }
-            }
+            // The packet holds the origins as lanes already (those of the same `ray(k)`).
+            let dir: [[f32; 8]; 3] =
+                std::array::from_fn(|a| std::array::from_fn(|k| ray(k).direction[a]));
             // SAFETY: the caller's CPU has AVX2.
-            unsafe { triangle::ShearedPacket::from_lanes(&origin, &dir) }
+            unsafe { triangle::ShearedPacket::from_lanes(&packet.origin, &dir) }
         } else {
             None
         };
@@ -472,13 +469,12 @@ impl TriangleBlas {
         });
         // SAFETY: the caller's CPU has AVX2.
         unsafe {
-            let touch = |id: u32| traverse::prefetch(&self.leaf_triangles, id as usize);
+            let touch = |id: u32| prefetch::item(&self.leaf_triangles, id as usize);
             // Hits hold the leaf-order index until the walk is over: the mesh index is looked up
             // once per lane that hit, not once per candidate.
             let mut hit_lanes = 0u8;
             traverse::traverse_packet8(bvh, packet, &mut tmax, touch, |lanes, id, tmax| {
                 let v = &self.leaf_triangles[id as usize];
-                let primitive = id;
                 let mut ended = 0u8;
                 if let Some(w) = &wide {
                     let h = w.intersect(lanes, &tmin, tmax, v);
@@ -490,7 +486,7 @@ impl TriangleBlas {
                         out[k] = Some(TriangleHit {
                             t: h.t[k],
                             barycentrics: [h.b1[k], h.b2[k]],
-                            primitive,
+                            primitive: id,
                             front_face: h.front & (1 << k) != 0,
                         });
                         tmax[k] = h.t[k];
@@ -513,7 +509,7 @@ impl TriangleBlas {
                         out[k] = Some(TriangleHit {
                             t,
                             barycentrics,
-                            primitive,
+                            primitive: id,
                             front_face,
                         });
                         tmax[k] = t;

@@ -526,7 +526,8 @@ fn walk<const WIDE: bool>(
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Packet8 {
-    origin: [[f32; 8]; 3],
+    /// The lanes' origins, axis by axis.
+    pub(crate) origin: [[f32; 8]; 3],
     inv: [[f32; 8]; 3],
     tmin: [f32; 8],
     /// Lanes holding a ray.
@@ -594,7 +595,6 @@ impl Packet8 {
         };
         // SAFETY: a whole array of 8.
         let mut shared = finite(unsafe { _mm256_loadu_ps(p.tmin.as_ptr()) });
-        let (mut inv_lo, mut inv_hi) = ([0.0f32; 3], [0.0f32; 3]);
         for a in 0..3 {
             p.origin[a] = std::array::from_fn(|k| lane(k).origin[a]);
             let d: [f32; 8] = std::array::from_fn(|k| lane(k).direction[a]);
@@ -615,22 +615,17 @@ impl Packet8 {
             let o0 = _mm256_castps_si256(_mm256_broadcastss_ps(_mm256_castps256_ps128(o)));
             let same = _mm256_cmpeq_epi32(_mm256_castps_si256(o), o0);
             shared &= _mm256_movemask_epi8(same) == -1 && finite(o) && finite(inv);
-            (inv_lo[a], inv_hi[a]) = (
-                horizontal(inv, |x, y| _mm_min_ps(x, y)),
-                horizontal(inv, |x, y| _mm_max_ps(x, y)),
-            );
         }
         p.oct_inv4 = (if p.neg[0] { 0 } else { 0x0404_0404 })
             | (if p.neg[1] { 0 } else { 0x0202_0202 })
             | (if p.neg[2] { 0 } else { 0x0101_0101 });
         if shared {
+            // SAFETY (loads): whole arrays of 8.
+            let ld = |v: &[f32; 8]| unsafe { _mm256_loadu_ps(v.as_ptr()) };
             p.frustum = Some(Frustum {
-                inv_lo,
-                inv_hi,
-                // SAFETY: a whole array of 8.
-                tmin_lo: horizontal(unsafe { _mm256_loadu_ps(p.tmin.as_ptr()) }, |x, y| {
-                    _mm_min_ps(x, y)
-                }),
+                inv_lo: p.inv.map(|v| horizontal(ld(&v), |x, y| _mm_min_ps(x, y))),
+                inv_hi: p.inv.map(|v| horizontal(ld(&v), |x, y| _mm_max_ps(x, y))),
+                tmin_lo: horizontal(ld(&p.tmin), |x, y| _mm_min_ps(x, y)),
             });
         }
         Some(p)
@@ -930,7 +925,7 @@ pub(crate) unsafe fn traverse_packet8(
             let slot = (bit - 24) ^ (p.oct_inv4 & 0xff);
             let relative = (node.imask as u32 & !(0xffff_ffffu32 << slot)).count_ones();
             let index = node.child_base_idx + relative;
-            prefetch(&bvh.nodes, index as usize);
+            crate::prefetch::item(&bvh.nodes, index as usize);
             push((index, hit), &mut inline, &mut len, &mut spill);
         }
         // The node's leaf primitives, highest bit first (as `firstbithigh` takes them).
@@ -941,21 +936,6 @@ pub(crate) unsafe fn traverse_packet8(
             if l != 0 {
                 active &= !visit(l, node.primitive_base_idx + local, tmax);
             }
-        }
-    }
-}
-
-/// Starts loading `v[i]` (every cache line of it) if it exists; a hint only.
-#[inline(always)]
-pub(crate) fn prefetch<T>(v: &[T], i: usize) {
-    #[cfg(target_arch = "x86_64")]
-    if let Some(x) = v.get(i) {
-        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let p = x as *const T as *const i8;
-        // SAFETY: prefetching has no effect on memory; both addresses are within `v[i]`.
-        unsafe {
-            _mm_prefetch::<_MM_HINT_T0>(p);
-            _mm_prefetch::<_MM_HINT_T0>(p.add(std::mem::size_of::<T>() - 1));
         }
     }
 }
