@@ -854,6 +854,17 @@ pub struct Tlas {
     /// Instances in index order (`InstanceIndex()`).
     pub instances: Vec<PreparedInstance>,
     summary: TlasSummary,
+    /// The world boxes of the active instances, when there are at most
+    /// [`Tlas::FEW_INSTANCES`] instances (for [`Tlas::enters_no_instance`]).
+    few: Vec<InstanceBox>,
+}
+
+/// An active instance's world box and mask, packed for [`Tlas::enters_no_instance`].
+#[derive(Clone, Copy, Debug)]
+struct InstanceBox {
+    lo: Vec3A,
+    hi: Vec3A,
+    mask: u32,
 }
 
 /// What a whole top-level structure can present to a ray, for choosing a traversal: a ray that
@@ -948,7 +959,28 @@ impl Tlas {
                 .max(inst.desc.contribution & 0xFF_FFFF);
             summary.max_geometries = summary.max_geometries.max(blas.geometries.len() as u32);
         }
-        Tlas { instances, summary }
+        let few = if instances.len() <= Self::FEW_INSTANCES {
+            instances
+                .iter()
+                .filter_map(|inst| {
+                    let (Some(_), Some((lo, hi))) = (&inst.desc.blas, inst.bounds) else {
+                        return None;
+                    };
+                    Some(InstanceBox {
+                        lo,
+                        hi,
+                        mask: inst.desc.mask,
+                    })
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Tlas {
+            instances,
+            summary,
+            few,
+        }
     }
 
     /// What the structure can present to a ray.
@@ -1122,21 +1154,40 @@ impl Tlas {
         self.nearest_triangle_with(ray, mask, first, &())
     }
 
-    /// Whether `ray` enters the box of no instance that `mask` selects, by the test every walk
-    /// makes of each instance first (at the ray's own extent, which a walk only shortens): such
-    /// a ray hits nothing. Told only for structures of up to [`Tlas::FEW_INSTANCES`] instances
-    /// (`false` for larger ones), so that it is cheap next to a walk.
+    /// Whether `ray` (a valid ray: [`RayInput::is_valid`]) enters the box of no instance that
+    /// `mask` selects, by the test every walk makes of each instance first (at the ray's own
+    /// extent, which a walk only shortens): such a ray hits nothing. Told only for structures
+    /// of up to [`Tlas::FEW_INSTANCES`] instances (`false` for larger ones), so that it is cheap
+    /// next to a walk.
+    ///
+    /// The three slabs are tested as one vector, with the operations of [`BoxRay::slab`] on
+    /// each axis: the entry is the greatest of `tmin` and the axes' entries, the exit the least
+    /// of the scaled `tmax` and their exits, where an axis whose distance is NaN (the ray lies
+    /// in the slab's plane) drops out, as `f32::max`/`min` drop it there. So the verdict is
+    /// that test's, ray for ray (a unit test compares them).
     pub fn enters_no_instance(&self, ray: &RayInput, mask: u32) -> bool {
         if self.instances.len() > Self::FEW_INSTANCES {
             return false;
         }
-        let world = BoxRay::new(
-            Vec3A::from_array(ray.origin),
-            Vec3A::from_array(ray.direction),
-        );
-        self.instances
-            .iter()
-            .all(|inst| inst.entered(&world, ray, mask, ray.tmax).is_none())
+        let origin = Vec3A::from_array(ray.origin);
+        // As `BoxRay::new`: a −0 component counts as +0.
+        let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
+        let inv = Vec3A::ONE / dir;
+        let neg = dir.cmplt(Vec3A::ZERO);
+        let tmin = Vec3A::splat(ray.tmin);
+        let tmax = Vec3A::splat(ray.tmax * traverse::FAR_SCALE);
+        self.few.iter().all(|b| {
+            if b.mask & mask & 0xFF == 0 {
+                return true;
+            }
+            let near = Vec3A::select(neg, b.hi, b.lo);
+            let far = Vec3A::select(neg, b.lo, b.hi);
+            let tn = (near - origin) * inv;
+            let tf = (far - origin) * inv * traverse::FAR_SCALE;
+            let t0 = Vec3A::select(tn.is_nan_mask(), tmin, tn.max(tmin)).max_element();
+            let t1 = Vec3A::select(tf.is_nan_mask(), tmax, tf.min(tmax)).min_element();
+            t0 > t1
+        })
     }
 
     /// The most instances [`Tlas::enters_no_instance`] tests.
@@ -1667,5 +1718,107 @@ mod tests {
             TriangleBlas::build(&m),
             Err(SceneError::IndexOutOfRange { index: 5, .. })
         ));
+    }
+
+    /// `Tlas::enters_no_instance` gives the verdict of the walks' own instance box test
+    /// (`PreparedInstance::entered`) ray for ray: on rays that start on the boxes' planes, run
+    /// in them (zero and −0 direction components, NaN slab distances), graze their corners and
+    /// end just before, at and after entering them or start just before, at and after leaving
+    /// them, with masks that select one instance or none.
+    #[test]
+    fn few_instances_box_verdict_is_the_walks() {
+        let mesh = stress::icosphere(1, 0.75, [0.25, -0.5, 0.125]);
+        let blas = stress::opaque_blas(&mesh);
+        let moved = |x: f32, y: f32| [[1.0, 0.0, 0.0, x], [0.0, 1.0, 0.0, y], [0.0, 0.0, 1.0, 0.0]];
+        let tlas = Tlas::build(vec![
+            stress::instance(IDENTITY, 0x01, &blas),
+            stress::instance(moved(2.5, 0.0), 0x02, &blas),
+            stress::instance(moved(0.0, -3.0), 0x06, &blas),
+        ]);
+        let boxes: Vec<(Vec3A, Vec3A)> = tlas.instances.iter().filter_map(|i| i.bounds).collect();
+        assert_eq!(boxes.len(), 3);
+        let mut rng = stress::Rng::new(7);
+        let mut pick = |n: usize| (rng.next_u64() % n as u64) as usize;
+        let (mut none, mut some) = (0, 0);
+        for n in 0..40_000 {
+            let (lo, hi) = boxes[pick(3)];
+            // A corner, or a point on a face or edge of the box.
+            let corner = |k: usize| {
+                Vec3A::new(
+                    if k & 1 == 0 { lo.x } else { hi.x },
+                    if k & 2 == 0 { lo.y } else { hi.y },
+                    if k & 4 == 0 { lo.z } else { hi.z },
+                )
+            };
+            let (a, b) = (corner(pick(8)), corner(pick(8)));
+            let f = [0.0, 0.5, 1.0, 0.25][pick(4)];
+            let target = a + (b - a) * f;
+            let mut origin = target + Vec3A::new(3.0, -2.0, 1.5) * [0.0, 1.0, -1.0, 0.5][pick(4)];
+            let mut dir = target - origin;
+            // Axes along the box's planes: zero (or −0) components, origins on the plane.
+            for axis in 0..3 {
+                match pick(6) {
+                    0 => dir[axis] = 0.0,
+                    1 => dir[axis] = -0.0,
+                    2 => {
+                        dir[axis] = 0.0;
+                        origin[axis] = if pick(2) == 0 { lo[axis] } else { hi[axis] };
+                    }
+                    _ => {}
+                }
+            }
+            if dir == Vec3A::ZERO {
+                dir = Vec3A::X;
+            }
+            // Extents that end before, at, or past the entry.
+            let entry = BoxRay::new(origin, dir + Vec3A::ZERO).slab(lo, hi, 0.0, f32::INFINITY);
+            let tmax = match (pick(4), entry) {
+                (0, Some(t)) => t,
+                (1, Some(t)) => t * (1.0 - f32::EPSILON),
+                (2, Some(t)) => t * (1.0 - 4.0 * f32::EPSILON),
+                _ => f32::INFINITY,
+            };
+            // Extents that start before, at, or past the exit.
+            let exit = (0..3)
+                .filter(|&a| dir[a] != 0.0)
+                .map(|a| {
+                    let far = if dir[a] < 0.0 { lo[a] } else { hi[a] };
+                    (far - origin[a]) / dir[a]
+                })
+                .fold(f32::INFINITY, f32::min);
+            let tmin = match pick(5) {
+                0 if exit.is_finite() && exit > 0.0 => exit,
+                1 if exit.is_finite() && exit > 0.0 => exit * (1.0 + f32::EPSILON),
+                2 if exit.is_finite() && exit > 0.0 => exit * (1.0 + 4.0 * f32::EPSILON),
+                _ => 0.0,
+            };
+            let tmax = if tmin > 0.0 { f32::INFINITY } else { tmax };
+            let ray = RayInput {
+                origin: origin.to_array(),
+                direction: dir.to_array(),
+                tmin,
+                tmax,
+            };
+            if !ray.is_valid() {
+                continue;
+            }
+            let mask = [0xFF, 0x01, 0x02, 0x04, 0x08, 0x100][pick(6)];
+            let world = BoxRay::new(origin, dir);
+            let want = tlas
+                .instances
+                .iter()
+                .all(|i| i.entered(&world, &ray, mask, ray.tmax).is_none());
+            assert_eq!(
+                tlas.enters_no_instance(&ray, mask),
+                want,
+                "ray {n}, mask {mask:#x}: {ray:?}"
+            );
+            if want {
+                none += 1;
+            } else {
+                some += 1;
+            }
+        }
+        assert!(none > 5_000 && some > 5_000, "{none} / {some}");
     }
 }

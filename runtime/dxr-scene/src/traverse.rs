@@ -85,7 +85,7 @@ const fn gamma(n: f32) -> f32 {
 
 /// Far distances grow by this factor (Ize 2013: 1 + 2γ₃ for the subtraction, the product and
 /// the reciprocal; γ₄ here, as the factor is folded into the per-node scale, one more rounding).
-const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(4.0);
+pub(crate) const FAR_SCALE: f32 = 1.0 + 2.0 * gamma(4.0);
 
 /// Slack in quantization units for the builder's rounding of `(bound − p) / e` (at most a few
 /// ulps of 255) and our rounding of the local origin, relative to its magnitude.
