@@ -182,21 +182,30 @@ pub(crate) fn stage_of(ctx: &InvocationCtx) -> Stage {
 }
 
 /// Checks the intrinsic table for a call from `ctx`'s stage (the runtime half of the stage rules).
+/// Inlined: the check is a table load and a bit test, the call around it cost more (20
+/// instructions of every TraceRay); only the failure is a call.
+#[inline(always)]
 pub(crate) fn stage_allowed(
     ctx: &InvocationCtx,
     inv: &Inv,
     intrinsic: Intrinsic,
 ) -> Result<(), u32> {
-    let stage = stage_of(ctx);
-    let info = intrinsic.info();
-    if info.stages.contains(stage) {
+    if intrinsic.info().stages.contains(stage_of(ctx)) {
         return Ok(());
     }
+    Err(stage_violation(ctx, inv, intrinsic))
+}
+
+#[cold]
+#[inline(never)]
+fn stage_violation(ctx: &InvocationCtx, inv: &Inv, intrinsic: Intrinsic) -> u32 {
+    let stage = stage_of(ctx);
+    let info = intrinsic.info();
     inv.fail(format!(
         "`{}` was called from {stage} shader `{}`, where DXR does not allow it",
         info.name, inv.shader
     ));
-    Err(Fault::StageViolation as u32)
+    Fault::StageViolation as u32
 }
 
 host_fns! {
