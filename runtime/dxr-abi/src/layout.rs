@@ -248,6 +248,28 @@ pub struct InvocationCtx {
     pub hit: [u32; 8],
 }
 
+impl InvocationCtx {
+    /// Sets `dispatch_index` (the pad word 0) with two 8-byte stores. Generated code reads the
+    /// index's `xy` as one 8-byte load, and a load that spans two stores is not forwarded from
+    /// them: it waits until both have retired (on the processors measured, a stall at every
+    /// shader's entry when each word was stored on its own).
+    #[inline(always)]
+    pub fn set_dispatch_index(&mut self, index: [u32; 3]) {
+        let pair = |a: u32, b: u32| {
+            let mut w = [0u8; 8];
+            w[..4].copy_from_slice(&a.to_ne_bytes());
+            w[4..].copy_from_slice(&b.to_ne_bytes());
+            u64::from_ne_bytes(w)
+        };
+        let words = self.dispatch_index.as_mut_ptr() as *mut u64;
+        // SAFETY: the field is 16 bytes; the stores need no alignment.
+        unsafe {
+            words.write_unaligned(pair(index[0], index[1]));
+            words.add(1).write_unaligned(pair(index[2], 0));
+        }
+    }
+}
+
 /// Where generated code reads system value `sv` from the context without a host call: the
 /// field's byte offset and the stages in which the runtime fills it. In other stages the
 /// value goes through [`crate::HostFn::SysVal`], which reports a stage the table does not

@@ -302,10 +302,10 @@ pub(crate) struct ThreadState {
     pub(crate) heat: Option<Box<Heat>>,
     /// The TraceRays of the thread of [`DispatchOptions::trace`].
     pub(crate) ray_tree: Vec<RaySegment>,
-    /// The last TraceRay's (accel slot, walk flags, contribution, multiplier) and whether
-    /// every candidate it can meet is an opaque triangle (`trace::opaque_triangles_only`);
-    /// fixed for a dispatch, so kept from thread to thread.
-    pub(crate) opaque_memo: Option<([u32; 4], bool)>,
+    /// The last TraceRay's (accel slot, walk flags, hit-group arguments' low bits) and what
+    /// they decide ([`crate::trace::TraceMemo`]); fixed for a dispatch, so kept from thread to
+    /// thread.
+    pub(crate) opaque_memo: Option<([u32; 3], crate::trace::TraceMemo)>,
 }
 
 impl ThreadState {
@@ -568,7 +568,7 @@ pub(crate) fn run_threads_in<'a>(
         budget.set(shared.loop_limit);
         // SAFETY: `inv` outlives the loop, and no reference to it is held between threads.
         unsafe { (*inv_ptr).index = index };
-        ctx.dispatch_index = [index[0], index[1], index[2], 0];
+        ctx.set_dispatch_index(index);
         let start = shared.heatmap.then(Instant::now);
         // SAFETY: the launch entry has the EntryFn ABI; a ray-generation shader takes no
         // payload and a compute shader reads its `ComputeIds` through it.

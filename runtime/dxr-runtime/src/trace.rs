@@ -250,7 +250,7 @@ pub(crate) fn invoke<'a>(
         statics: std::ptr::null_mut(),
         groupshared: std::ptr::null_mut(),
         loop_budget: inv.budget,
-        dispatch_index: [inv.index[0], inv.index[1], inv.index[2], 0],
+        dispatch_index: [0; 4],
         dispatch_dims: [
             inv.shared.dims[0],
             inv.shared.dims[1],
@@ -260,6 +260,7 @@ pub(crate) fn invoke<'a>(
         ray: [0; 8],
         hit: [0; 8],
     };
+    cctx.set_dispatch_index(inv.index);
     // The system values generated code reads from the context (`dxr_abi::ctx_system_value`),
     // written in place.
     if let Some(r) = ray {
@@ -446,6 +447,34 @@ fn opaque_triangles_only(
     opaque && (summary.max_geometries == 0 || reach < pipeline.hit_groups.len() as u64)
 }
 
+/// TraceRay's ray as the scene's ray, in place: the two types are laid out alike (checked
+/// below), so that copies of it move whole halves, as generated code stores them (a copy
+/// field by field, read back in halves, waited for its stores to reach the cache).
+#[inline(always)]
+fn ray_input(ray: &dxr_abi::RayDesc) -> &RayInput {
+    use std::mem::{align_of, offset_of, size_of};
+    const _: () = assert!(
+        size_of::<dxr_abi::RayDesc>() == size_of::<RayInput>()
+            && align_of::<dxr_abi::RayDesc>() == align_of::<RayInput>()
+            && offset_of!(dxr_abi::RayDesc, origin) == offset_of!(RayInput, origin)
+            && offset_of!(dxr_abi::RayDesc, tmin) == offset_of!(RayInput, tmin)
+            && offset_of!(dxr_abi::RayDesc, direction) == offset_of!(RayInput, direction)
+            && offset_of!(dxr_abi::RayDesc, tmax) == offset_of!(RayInput, tmax)
+    );
+    // SAFETY: both are `repr(C)` structs of the same f32 fields at the same offsets.
+    unsafe { &*(ray as *const dxr_abi::RayDesc as *const RayInput) }
+}
+
+/// What a TraceRay's structure, walk flags and hit-group arguments decide, kept by the
+/// thread from one TraceRay to the next ([`ThreadState::opaque_memo`](crate::dispatch::ThreadState)).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TraceMemo {
+    /// Every candidate the ray can meet is an opaque triangle ([`opaque_triangles_only`]).
+    pub(crate) opaque_only: bool,
+    /// The walk flags are an invalid combination (counted for a warning).
+    pub(crate) invalid_flags: bool,
+}
+
 /// TraceRay: the traversal, then the closest-hit or miss shader.
 ///
 /// Inlined, with the plain instance, into `host_trace_ray` (and [`guard`] with it): a packet
@@ -575,12 +604,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
     let shared = inv.shared;
     let pipeline = shared.pipeline;
     check_depth(ctx, inv, caller)?;
-    let ray = RayInput {
-        origin: args.ray.origin,
-        direction: args.ray.direction,
-        tmin: args.ray.tmin,
-        tmax: args.ray.tmax,
-    };
+    let ray = *ray_input(&args.ray);
     let flags = args.ray_flags;
     // The pipeline's SKIP_TRIANGLES and SKIP_PROCEDURAL_PRIMITIVES join every TraceRay's
     // flags for the walk; RayFlags() shows the ray's own.
@@ -593,27 +617,30 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
     {
         let mut t = inv.thread.borrow_mut();
         // What a TraceRay's structure, flags and hit-group arguments allow is the same for
-        // the whole dispatch: the thread keeps the last answer.
+        // the whole dispatch: the thread keeps the last answer. The key holds the 4 bits of
+        // each hit-group argument that the answer reads, packed (the words as generated code
+        // stored them, compared as one 8-byte load, could not be forwarded from its stores).
         let key = [
             args.accel_slot,
             walk,
-            args.ray_contribution,
-            args.geometry_multiplier,
+            (args.ray_contribution & 0xF) | (args.geometry_multiplier & 0xF) << 4,
         ];
-        let opaque_only = match t.opaque_memo {
+        let memo = match t.opaque_memo {
             Some((k, v)) if k == key => v,
             _ => {
-                let v = accel
-                    .is_some_and(|a| opaque_triangles_only(pipeline, a.tlas.summary(), args, walk));
+                let v = TraceMemo {
+                    opaque_only: accel.is_some_and(|a| {
+                        opaque_triangles_only(pipeline, a.tlas.summary(), args, walk)
+                    }),
+                    invalid_flags: ray_flags::invalid_combination(walk).is_some(),
+                };
                 t.opaque_memo = Some((key, v));
                 v
             }
         };
-        opaque_path = !traced && !shared.visitor_traversal && valid && opaque_only;
+        opaque_path = !traced && !shared.visitor_traversal && valid && memo.opaque_only;
         t.counts.rays += 1;
-        if ray_flags::invalid_combination(walk).is_some() {
-            t.counts.invalid_flags += 1;
-        }
+        t.counts.invalid_flags += memo.invalid_flags as u64;
         // [policy] NaN components or an invalid extent: a miss-only ray, counted for a warning.
         t.counts.invalid_rays += !valid as u64;
         t.counts.opaque_rays += opaque_path as u64;

@@ -41,7 +41,24 @@ impl Gen<'_, '_> {
             .ins()
             .store(flags(), pid, args, offset_of!(A, payload_type) as i32);
         let (ra, ro, _, rt) = self.address(&t.ray)?;
-        self.copy_value(args, offset_of!(A, ray) as i32, ra, ro, &rt);
+        if self.m.size_of(&rt) != std::mem::size_of::<dxr_abi::RayDesc>() as u32 {
+            return invariant("TraceRay's ray is not a RayDesc");
+        }
+        // The ray as two 16-byte stores (origin and TMin, direction and TMax), each assembled
+        // from loads of the pieces the RayDesc's stores wrote: the runtime reads the ray in
+        // 16-byte halves, and a load is forwarded from the store buffer only when one store
+        // holds it (across the 8 + 4 + 4-byte stores of a piecewise copy it waited until they
+        // had reached the cache).
+        let ray = offset_of!(A, ray) as i32;
+        let float3 = Type::vec(ScalarKind::Float, 3);
+        for half in [0, 16] {
+            let xyz = self.load_value(&float3, ra, ro + half)?;
+            let w = self.load_scalar(ScalarKind::Float, ra, ro + half + 12);
+            let v = self.b.ins().insertlane(xyz, w, 3);
+            self.b
+                .ins()
+                .store(MemFlagsData::new().with_notrap(), v, args, ray + half);
+        }
         let (pa, po, _, _) = self.address(&t.payload)?;
         let payload = self.b.ins().iadd_imm_s(pa, po as i64);
         self.host_call(HostFn::TraceRay, &[args, payload])
