@@ -278,7 +278,17 @@ pub(crate) fn invoke<'a>(
         let id = tlas
             .and_then(|t| t.instances.get(h.instance as usize))
             .map_or(0, |i| i.desc.id & 0xFF_FFFF);
-        cctx.hit[1..6].copy_from_slice(&[h.instance, id, h.geometry, h.primitive, h.kind]);
+        // Word by word: the hit was just written field by field, and a load of two of its
+        // fields as one word (what the copy became) is not forwarded from their two stores.
+        // SAFETY: a read of a field through a live reference.
+        let word = |w: &u32| unsafe { std::ptr::read_volatile(w) };
+        cctx.hit[1..6].copy_from_slice(&[
+            word(&h.instance),
+            id,
+            word(&h.geometry),
+            word(&h.primitive),
+            word(&h.kind),
+        ]);
         attrs = h.attrs.as_ptr() as *const u8;
     }
     // SAFETY: `entry.func` has the EntryFn ABI; payload and attributes outlive the call.

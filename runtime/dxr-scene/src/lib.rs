@@ -150,13 +150,17 @@ impl RayInput {
     }
 }
 
-/// A triangle hit.
+/// A triangle hit. Laid out with the barycentrics first, so that in an [`InstanceHit`] they
+/// share its first 16 bytes with the indices: copies of a hit move it as 16 + 8 + … bytes, and
+/// an 8-byte load of the barycentrics across two of those stores is not forwarded from the
+/// store buffer (it waits until both reach the cache).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct TriangleHit {
-    /// Distance along the (unnormalized) direction.
-    pub t: f32,
     /// Barycentrics: `x` weights vertex 1, `y` weights vertex 2.
     pub barycentrics: [f32; 2],
+    /// Distance along the (unnormalized) direction.
+    pub t: f32,
     /// The triangle's index in its mesh.
     pub primitive: u32,
     /// Whether the ray sees the front face (clockwise winding, fact sheet §5.7).
@@ -901,8 +905,10 @@ pub mod instance_flags {
     pub const DISABLE_OMMS: u32 = 0x20;
 }
 
-/// The nearest (or first) opaque triangle hit found by [`Tlas::nearest_triangle`].
+/// The nearest (or first) opaque triangle hit found by [`Tlas::nearest_triangle`] (`repr(C)`:
+/// see [`TriangleHit`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct InstanceHit {
     /// Index of the instance in the top-level structure.
     pub instance: u32,
