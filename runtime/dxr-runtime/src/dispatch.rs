@@ -305,7 +305,7 @@ pub(crate) struct ThreadState {
     /// The last TraceRay's (accel slot, walk flags, hit-group arguments' low bits) and what
     /// they decide ([`crate::trace::TraceMemo`]); fixed for a dispatch, so kept from thread to
     /// thread.
-    pub(crate) opaque_memo: Option<([u32; 3], crate::trace::TraceMemo)>,
+    pub(crate) trace_memo: Option<([u32; 3], crate::trace::TraceMemo)>,
 }
 
 impl ThreadState {
@@ -337,7 +337,7 @@ impl ThreadState {
             heat,
             ray_tree,
             // Kept: the answer does not depend on the thread.
-            opaque_memo: _,
+            trace_memo: _,
         } = self;
         *error = None;
         *error_at = None;

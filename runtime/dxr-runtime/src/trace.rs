@@ -476,7 +476,7 @@ fn ray_input(ray: &dxr_abi::RayDesc) -> &RayInput {
 }
 
 /// What a TraceRay's structure, walk flags and hit-group arguments decide, kept by the
-/// thread from one TraceRay to the next ([`ThreadState::opaque_memo`](crate::dispatch::ThreadState)).
+/// thread from one TraceRay to the next ([`ThreadState::trace_memo`](crate::dispatch::ThreadState)).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TraceMemo {
     /// Every candidate the ray can meet is an opaque triangle ([`opaque_triangles_only`]).
@@ -635,7 +635,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
             walk,
             (args.ray_contribution & 0xF) | (args.geometry_multiplier & 0xF) << 4,
         ];
-        let memo = match t.opaque_memo {
+        let memo = match t.trace_memo {
             Some((k, v)) if k == key => v,
             _ => {
                 let v = TraceMemo {
@@ -644,7 +644,7 @@ fn traverse_as<'a, const TRACED: bool, const COUNTED: bool>(
                     }),
                     invalid_flags: ray_flags::invalid_combination(walk).is_some(),
                 };
-                t.opaque_memo = Some((key, v));
+                t.trace_memo = Some((key, v));
                 v
             }
         };
