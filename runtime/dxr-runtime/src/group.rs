@@ -403,7 +403,10 @@ pub(crate) const PACKET: usize = 8;
 type Lane = Coroutine<(), Wait, (), DefaultStack>;
 
 /// How many blocks past the oldest unfinished one a lane may start threads of.
-const AHEAD: usize = 8;
+const AHEAD: usize = 16;
+/// The reach of the lanes grows by at least this many blocks at a time (see [`run_blocks`]);
+/// below `AHEAD + 1`, so the oldest block stays within reach.
+const REACH_STEP: usize = AHEAD / 2;
 
 /// What the packet lanes of a tile and their scheduler share.
 struct LaneShared {
@@ -644,8 +647,13 @@ fn run_blocks(
             // The blocks the lanes may have started finish on them; the caller runs the rest.
             end = end.min(ls.reach.get());
         }
+        // Raised in steps of `REACH_STEP` blocks (or to the end): a lane waiting for blocks
+        // then starts several threads per resume instead of one, and each resume is two
+        // coroutine switches (on a frame where most rays miss everything, most lanes run ahead
+        // and wait so: in the kitchen's 1024² Lambert frame 490k such waits when the reach rose
+        // block by block with 8 blocks ahead, 72k now, against 404k packet waits).
         let reach = end.min(oldest + AHEAD + 1);
-        if reach > ls.reach.get() {
+        if reach > ls.reach.get() && (reach == end || reach >= ls.reach.get() + REACH_STEP) {
             ls.reach.set(reach);
             // The lanes that wait for blocks go on.
             for n in 0..PACKET {
