@@ -59,12 +59,19 @@ pub(crate) struct PacketPolicy {
     /// Rays walked in packets of two or more, and rays traced directly by a lane.
     packed: Cell<u32>,
     direct: Cell<u32>,
+    /// Rays of each round tested against the instance boxes before waiting
+    /// ([`Tlas::enters_no_instance`]), and those of them that entered none.
+    boxed: [Cell<u32>; ROUNDS],
+    outside: [Cell<u32>; ROUNDS],
 }
 
 /// A round's rays are walked together on average with at least this many rays, or alone.
 const MIN_MATES: u32 = 4;
 /// Rays of a round seen before it is judged.
 const JUDGE_AFTER: u32 = 32;
+/// The box test before waiting pays when at least one in this many rays enters no box: it
+/// costs about what that share of the rays' coroutine switches does.
+const OUTSIDE_SHARE: u32 = 8;
 
 impl PacketPolicy {
     fn pays(&self, round: usize) -> bool {
@@ -80,6 +87,23 @@ impl PacketPolicy {
         if mates > 1 {
             self.packed.set(self.packed.get() + 1);
         }
+    }
+
+    /// Whether testing a round's rays against the instance boxes before they wait pays: once
+    /// [`JUDGE_AFTER`] of them were tested, at least one in [`OUTSIDE_SHARE`] must have
+    /// entered no box (shadow rays from surfaces inside the boxes always enter one). A ray
+    /// not tested waits and misses in its packet's walk, which tests the boxes lane by lane:
+    /// the same answer, for two coroutine switches.
+    fn box_test_pays(&self, round: usize) -> bool {
+        let r = round.min(ROUNDS - 1);
+        let n = self.boxed[r].get();
+        n < JUDGE_AFTER || OUTSIDE_SHARE * self.outside[r].get() >= n
+    }
+
+    fn count_box_test(&self, round: usize, outside: bool) {
+        let r = round.min(ROUNDS - 1);
+        self.boxed[r].set(self.boxed[r].get() + 1);
+        self.outside[r].set(self.outside[r].get() + outside as u32);
     }
 
     /// Whether the lanes pay for themselves: once a tile has traced a few blocks, at least half
@@ -119,8 +143,12 @@ pub(crate) fn trace_in_packet(
     // A ray that enters no instance's box misses whatever packet it would be walked in (the
     // packet walk tests the box lane by lane, with the same operations): it need not wait for
     // one, nor count for the policy, which judges the rays that are walked.
-    if tlas.enters_no_instance(&ray, mask) {
-        return Some(None);
+    if policy.box_test_pays(round) {
+        let outside = tlas.enters_no_instance(&ray, mask);
+        policy.count_box_test(round, outside);
+        if outside {
+            return Some(None);
+        }
     }
     if !policy.pays(round) {
         policy.direct.set(policy.direct.get() + 1);
