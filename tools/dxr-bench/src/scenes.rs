@@ -566,7 +566,7 @@ fn primary_blocks(s: &Scene, w: u32, h: u32) -> Vec<RayInput> {
 #[cfg(feature = "embree")]
 fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
     use crate::embree::Embree;
-    const BUILDS: usize = 3;
+    const BUILDS: usize = 5;
     let primary = primary_blocks(s, 4, 4);
     let per_ray = |d: Duration, n: usize| d.as_secs_f64() * 1e9 / n.max(1) as f64;
     for &threads in thread_counts {
@@ -574,21 +574,20 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
             .num_threads(threads)
             .build()
             .expect("a thread pool");
-        // The build runs on the pool's threads, as a render's does on its own.
-        // The fastest build, with where its time went.
-        let (ours_build, phases) = (0..BUILDS)
-            .map(|_| {
-                pool.install(|| {
-                    let start = Instant::now();
-                    let a = AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
-                    (start.elapsed(), a.tlas().build_phases())
-                })
-            })
-            .min_by_key(|b| b.0)
-            .expect("builds");
+        // The build runs on the pool's threads, as a render's does on its own. Ours and
+        // Embree's alternate, so that a slow phase of the machine slows both; the fastest
+        // of each, ours with where its time went.
+        let mut ours = Vec::new();
         let mut builds = Vec::new();
         let mut embree = None;
         for _ in 0..BUILDS {
+            ours.push(pool.install(|| {
+                let start = Instant::now();
+                let a = AccelerationStructure::from_mesh(&s.mesh).expect("the BVH builds");
+                (start.elapsed(), a.tlas().build_phases())
+            }));
+            // The last structure is kept for the rays below; the others are dropped first.
+            drop(embree.take());
             match Embree::new(&s.mesh, threads) {
                 Ok(e) => {
                     builds.push(e.build);
@@ -600,6 +599,10 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
                 }
             }
         }
+        let (ours_build, phases) = ours
+            .into_iter()
+            .min_by_key(|b| b.0)
+            .expect("builds");
         let embree = embree.expect("built");
         let theirs_build = fastest(builds);
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
