@@ -599,10 +599,7 @@ fn embree_anchor(s: &Scene, shadow: &[RayInput], thread_counts: &[usize]) {
                 }
             }
         }
-        let (ours_build, phases) = ours
-            .into_iter()
-            .min_by_key(|b| b.0)
-            .expect("builds");
+        let (ours_build, phases) = ours.into_iter().min_by_key(|b| b.0).expect("builds");
         let embree = embree.expect("built");
         let theirs_build = fastest(builds);
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
