@@ -65,6 +65,11 @@ pub(crate) struct PacketPolicy {
     outside: [Cell<u32>; ROUNDS],
 }
 
+/// Where round `round`'s counts are kept (rounds from `ROUNDS - 1` on share the last).
+fn round_slot(round: usize) -> usize {
+    round.min(ROUNDS - 1)
+}
+
 /// A round's rays are walked together on average with at least this many rays, or alone.
 const MIN_MATES: u32 = 4;
 /// Rays of a round seen before it is judged.
@@ -75,13 +80,13 @@ const OUTSIDE_SHARE: u32 = 8;
 
 impl PacketPolicy {
     fn pays(&self, round: usize) -> bool {
-        let r = round.min(ROUNDS - 1);
+        let r = round_slot(round);
         let n = self.rays[r].get();
         n < JUDGE_AFTER || self.mates[r].get() >= MIN_MATES * n
     }
 
     fn count(&self, round: usize, mates: u32) {
-        let r = round.min(ROUNDS - 1);
+        let r = round_slot(round);
         self.rays[r].set(self.rays[r].get() + 1);
         self.mates[r].set(self.mates[r].get() + mates);
         if mates > 1 {
@@ -95,13 +100,13 @@ impl PacketPolicy {
     /// not tested waits and misses in its packet's walk, which tests the boxes lane by lane:
     /// the same answer, for two coroutine switches.
     fn box_test_pays(&self, round: usize) -> bool {
-        let r = round.min(ROUNDS - 1);
+        let r = round_slot(round);
         let n = self.boxed[r].get();
         n < JUDGE_AFTER || OUTSIDE_SHARE * self.outside[r].get() >= n
     }
 
     fn count_box_test(&self, round: usize, outside: bool) {
-        let r = round.min(ROUNDS - 1);
+        let r = round_slot(round);
         self.boxed[r].set(self.boxed[r].get() + 1);
         self.outside[r].set(self.outside[r].get() + outside as u32);
     }

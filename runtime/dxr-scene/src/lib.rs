@@ -859,8 +859,8 @@ pub struct Tlas {
     pub instances: Vec<PreparedInstance>,
     summary: TlasSummary,
     /// The world boxes of the active instances, when there are at most
-    /// [`Tlas::FEW_INSTANCES`] instances (for [`Tlas::enters_no_instance`]).
-    few: Vec<InstanceBox>,
+    /// [`Tlas::FEW_INSTANCES`] instances (for [`Tlas::enters_no_instance`]); `None` otherwise.
+    few: Option<Vec<InstanceBox>>,
 }
 
 /// An active instance's world box and mask, packed for [`Tlas::enters_no_instance`].
@@ -965,7 +965,7 @@ impl Tlas {
                 .max(inst.desc.contribution & 0xFF_FFFF);
             summary.max_geometries = summary.max_geometries.max(blas.geometries.len() as u32);
         }
-        let few = if instances.len() <= Self::FEW_INSTANCES {
+        let few = (instances.len() <= Self::FEW_INSTANCES).then(|| {
             instances
                 .iter()
                 .filter_map(|inst| {
@@ -979,9 +979,7 @@ impl Tlas {
                     })
                 })
                 .collect()
-        } else {
-            Vec::new()
-        };
+        });
         Tlas {
             instances,
             summary,
@@ -1172,9 +1170,9 @@ impl Tlas {
     /// in the slab's plane) drops out, as `f32::max`/`min` drop it there. So the verdict is
     /// that test's, ray for ray (a unit test compares them).
     pub fn enters_no_instance(&self, ray: &RayInput, mask: u32) -> bool {
-        if self.instances.len() > Self::FEW_INSTANCES {
+        let Some(few) = &self.few else {
             return false;
-        }
+        };
         let origin = Vec3A::from_array(ray.origin);
         // As `BoxRay::new`: a −0 component counts as +0.
         let dir = Vec3A::from_array(ray.direction) + Vec3A::ZERO;
@@ -1182,7 +1180,7 @@ impl Tlas {
         let neg = dir.cmplt(Vec3A::ZERO);
         let tmin = Vec3A::splat(ray.tmin);
         let tmax = Vec3A::splat(ray.tmax * traverse::FAR_SCALE);
-        self.few.iter().all(|b| {
+        few.iter().all(|b| {
             if b.mask & mask & 0xFF == 0 {
                 return true;
             }
